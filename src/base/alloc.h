@@ -1,0 +1,38 @@
+/* libeom base layer: allocation through a caller-chosen allocator.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_BASE_ALLOC_H
+#define EOM_BASE_ALLOC_H
+
+#include <stddef.h>
+
+#include "eom/eom.h"
+
+/* An allocator: every allocation of a system and its results goes through
+ * eomi_alloc/eomi_realloc/eomi_free with the system's allocator, so that a
+ * test can make any single allocation fail. */
+typedef struct eomi_allocator {
+    eom_realloc_fn realloc_fn;
+    eom_free_fn free_fn;
+    void *user;
+} eomi_allocator;
+
+/* The C library's malloc family (read-only, shared). */
+const eomi_allocator *eomi_default_allocator(void);
+
+void *eomi_alloc(const eomi_allocator *a, size_t size);   /* zeroed */
+void *eomi_realloc(const eomi_allocator *a, void *p, size_t size);
+void eomi_free(const eomi_allocator *a, void *p);
+char *eomi_strdup(const eomi_allocator *a, const char *s); /* NULL -> NULL */
+/* Allocates n doubles, zeroed; n == 0 returns a valid unique pointer. */
+double *eomi_dalloc(const eomi_allocator *a, size_t n);
+
+/* A growing list of strings (warnings). */
+typedef struct eomi_strlist {
+    char **items;
+    int count, cap;
+} eomi_strlist;
+int eomi_strlist_push(const eomi_allocator *a, eomi_strlist *l, const char *s);
+void eomi_strlist_clear(const eomi_allocator *a, eomi_strlist *l);
+
+#endif

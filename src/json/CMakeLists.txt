@@ -1,0 +1,1 @@
+# Files of this layer, compiled into libeom.

@@ -1,0 +1,1 @@
+target_sources(eom_objects PRIVATE la.c)

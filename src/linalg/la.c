@@ -1,0 +1,204 @@
+/* libeom linear algebra: dense helpers.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include <cblas.h>
+#include <lapacke.h>
+
+#include "eom/eom.h"
+#include "linalg/la.h"
+
+void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
+             const double *B, int ldb, double beta, double *C, int ldc)
+{
+    if (m <= 0 || n <= 0)
+        return;
+    if (k <= 0) {
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < m; i++)
+                C[i + (size_t)j * ldc] = beta == 0.0 ? 0.0 : beta * C[i + (size_t)j * ldc];
+        return;
+    }
+    cblas_dgemm(CblasColMajor, ta == 'T' ? CblasTrans : CblasNoTrans,
+                tb == 'T' ? CblasTrans : CblasNoTrans, m, n, k, alpha, A, lda, B, ldb, beta, C,
+                ldc);
+}
+
+void la_copy(int m, int n, const double *A, int lda, double *B, int ldb)
+{
+    for (int j = 0; j < n; j++)
+        memcpy(B + (size_t)j * ldb, A + (size_t)j * lda, (size_t)m * sizeof(double));
+}
+
+double la_maxabs(int m, int n, const double *A, int lda)
+{
+    double r = 0.0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            double v = fabs(A[i + (size_t)j * lda]);
+            if (v > r)
+                r = v;
+        }
+    return r;
+}
+
+/* QR with column pivoting of the transpose of A (m x n) into an n x max(m, n)
+ * work array W (ld n); returns the rank.  tau has min(m, n) entries. */
+static int qrp_transpose(int m, int n, const double *A, int lda, double *W, lapack_int *jpvt,
+                         double *tau, int *rank)
+{
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < n; j++)
+            W[j + (size_t)i * n] = A[i + (size_t)j * lda];
+    memset(jpvt, 0, (size_t)m * sizeof *jpvt);
+    lapack_int info = LAPACKE_dgeqp3(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau);
+    if (info != 0)
+        return EOM_ERR_NUMERICAL;
+    int kmin = m < n ? m : n;
+    double r00 = kmin > 0 ? fabs(W[0]) : 0.0;
+    double tol = (m > n ? m : n) * DBL_EPSILON * r00;
+    int r = 0;
+    while (r < kmin && fabs(W[r + (size_t)r * n]) > tol)
+        r++;
+    *rank = r;
+    return EOM_OK;
+}
+
+int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, double **N,
+            int *k, int *rank)
+{
+    *N = NULL;
+    *k = 0;
+    if (m == 0) {
+        double *Id = eomi_dalloc(al, (size_t)n * n);
+        if (!Id)
+            return EOM_ERR_NOMEM;
+        for (int i = 0; i < n; i++)
+            Id[i + (size_t)i * n] = 1.0;
+        *N = Id;
+        *k = n;
+        if (rank)
+            *rank = 0;
+        return EOM_OK;
+    }
+    int wcols = m > n ? m : n;
+    double *W = eomi_dalloc(al, (size_t)n * wcols);
+    double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
+    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
+    int status = EOM_ERR_NOMEM;
+    if (!W || !tau || !jpvt)
+        goto done;
+    int r;
+    status = qrp_transpose(m, n, A, lda, W, jpvt, tau, &r);
+    if (status)
+        goto done;
+    int kmin = m < n ? m : n;
+    /* Q is n x n; its last n - r columns span the null space of A. */
+    status = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dorgqr(LAPACK_COL_MAJOR, n, n, kmin, W, n, tau) != 0)
+        goto done;
+    status = EOM_ERR_NOMEM;
+    double *B = eomi_dalloc(al, (size_t)n * (n - r));
+    if (!B)
+        goto done;
+    la_copy(n, n - r, W + (size_t)r * n, n, B, n);
+    *N = B;
+    *k = n - r;
+    if (rank)
+        *rank = r;
+    status = EOM_OK;
+done:
+    eomi_free(al, W);
+    eomi_free(al, tau);
+    eomi_free(al, jpvt);
+    return status;
+}
+
+int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, int *rank)
+{
+    *rank = 0;
+    if (m == 0 || n == 0)
+        return EOM_OK;
+    /* rank(A) = rank(A^T): factor A^T, as la_null does. */
+    int wcols = m > n ? m : n;
+    double *W = eomi_dalloc(al, (size_t)n * wcols);
+    double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
+    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
+    int status = EOM_ERR_NOMEM;
+    if (W && tau && jpvt)
+        status = qrp_transpose(m, n, A, lda, W, jpvt, tau, rank);
+    eomi_free(al, W);
+    eomi_free(al, tau);
+    eomi_free(al, jpvt);
+    return status;
+}
+
+int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
+             const double *B, int ldb, double *X, int *rank)
+{
+    if (rank)
+        *rank = 0;
+    if (n == 0)
+        return EOM_OK;
+    if (m == 0) {
+        memset(X, 0, (size_t)n * nrhs * sizeof(double));
+        return EOM_OK;
+    }
+    int ldw = m > n ? m : n;
+    double *Aw = eomi_dalloc(al, (size_t)m * n);
+    double *Bw = eomi_dalloc(al, (size_t)ldw * nrhs);
+    lapack_int *jpvt = eomi_alloc(al, (size_t)n * sizeof *jpvt);
+    int status = EOM_ERR_NOMEM;
+    if (!Aw || !Bw || !jpvt)
+        goto done;
+    la_copy(m, n, A, lda, Aw, m);
+    for (int j = 0; j < nrhs; j++)
+        memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
+    lapack_int rk = 0;
+    double rcond = (m > n ? m : n) * DBL_EPSILON;
+    status = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgelsy(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond, &rk) != 0)
+        goto done;
+    for (int j = 0; j < nrhs; j++)
+        memcpy(X + (size_t)j * n, Bw + (size_t)j * ldw, (size_t)n * sizeof(double));
+    if (rank)
+        *rank = (int)rk;
+    status = EOM_OK;
+done:
+    eomi_free(al, Aw);
+    eomi_free(al, Bw);
+    eomi_free(al, jpvt);
+    return status;
+}
+
+int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                      int *dep, int *ndep)
+{
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    *ndep = 0;
+    if (m == 0)
+        return EOM_OK;
+    /* The left null space of A is the null space of A^T. */
+    double *At = eomi_dalloc(al, (size_t)n * m);
+    if (!At)
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            At[j + (size_t)i * n] = A[i + (size_t)j * lda];
+    double *N = NULL;
+    int k = 0;
+    int status = la_null(al, n, m, At, n, &N, &k, NULL);
+    eomi_free(al, At);
+    if (status)
+        return status;
+    for (int j = 0; j < k; j++)
+        for (int i = 0; i < m; i++)
+            if (fabs(N[i + (size_t)j * m]) > 1e-8)
+                dep[i] = 1;
+    *ndep = k;
+    eomi_free(al, N);
+    return EOM_OK;
+}

@@ -1,0 +1,25 @@
+# Tests: one folder per layer; each adds its programs with eom_add_test.
+# Tests read their data from this folder (never from outside the checkout).
+set(EOM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_library(eom_testutil INTERFACE)
+target_include_directories(eom_testutil INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# eom_add_test(NAME SOURCE [LIBS...]): a C test program linked to libeom,
+# run from the tests folder with EOM_TEST_DATA in its environment.
+function(eom_add_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE eom eom_testutil LAPACKE::LAPACKE m ${ARGN})
+  target_compile_definitions(${name} PRIVATE EOM_TEST_DATA="${EOM_TEST_DATA}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+endfunction()
+
+add_library(LAPACKE::LAPACKE INTERFACE IMPORTED)
+target_link_libraries(LAPACKE::LAPACKE INTERFACE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
+
+foreach(area core json analysis cli report vrml python packaging reliability)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
