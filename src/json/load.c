@@ -1,0 +1,417 @@
+/* libeom JSON layer: from JSON text to the parsed model (model.h).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * Item fields are looked up in the core's field table (eom_item_field), so
+ * a field added to eom_items.h is read from files with no change here.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "json/model.h"
+
+typedef struct loader {
+    eom_json_model *m;
+    int strict;
+    char err[EOMJ_ERRMSG_SIZE]; /* messages of the expression compiler */
+} loader;
+
+static char *copy_string(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *c = malloc(n);
+    if (c)
+        memcpy(c, s, n);
+    return c;
+}
+
+/* printf into a new string, or NULL. */
+static char *format_alloc(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static char *format_alloc(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return NULL;
+    char *s = malloc((size_t)n + 1);
+    if (!s)
+        return NULL;
+    va_start(ap, fmt);
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+static int nomem(loader *ld) { return eomj_fail(ld->m, EOM_ERR_NOMEM, "out of memory"); }
+
+/* Something the format does not know: a warning, or in strict mode an
+ * error.  what is "<context>: ..." without the file name. */
+static int unknown(loader *ld, const char *what)
+{
+    if (ld->strict)
+        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_FIELD, "%s", what);
+    eom_json_model *m = ld->m;
+    char **list = realloc(m->warnings, (size_t)(m->nwarnings + 1) * sizeof *list);
+    if (!list)
+        return nomem(ld);
+    m->warnings = list;
+    list[m->nwarnings] = format_alloc("%s: %s, ignored", m->source, what);
+    if (!list[m->nwarnings])
+        return nomem(ld);
+    m->nwarnings++;
+    return EOM_OK;
+}
+
+/* cJSON keeps every copy of a repeated key; a silent choice between them
+ * would hide a mistake.  Returns the first repeated member, or NULL. */
+static const cJSON *repeated_key(const cJSON *obj)
+{
+    for (const cJSON *a = obj->child; a; a = a->next)
+        for (const cJSON *b = obj->child; b != a; b = b->next)
+            if (strcmp(a->string, b->string) == 0)
+                return a;
+    return NULL;
+}
+
+/* ---- syntax errors ---- */
+
+static int syntax_error(loader *ld, const char *json, const char *at)
+{
+    int line = 1;
+    const char *line_start = json;
+    for (const char *p = json; p < at; p++)
+        if (*p == '\n') {
+            line++;
+            line_start = p + 1;
+        }
+    int col = (int)(at - line_start) + 1;
+    int shown = 0;
+    while (shown < 20 && at[shown] && at[shown] != '\n' && at[shown] != '\r')
+        shown++;
+    if (*at == '\0')
+        snprintf(ld->m->errmsg, sizeof ld->m->errmsg, "%s:%d:%d: malformed JSON: unexpected end of input",
+                 ld->m->source, line, col);
+    else
+        snprintf(ld->m->errmsg, sizeof ld->m->errmsg, "%s:%d:%d: malformed JSON near '%.*s'",
+                 ld->m->source, line, col, shown, at);
+    return EOM_ERR_PARSE;
+}
+
+/* ---- parameters ---- */
+
+static int parameter_value(loader *ld, const cJSON *v, int i)
+{
+    eomj_params *p = &ld->m->params;
+    const char *name = p->names[i];
+    if (cJSON_IsNumber(v)) {
+        p->values[i] = v->valuedouble;
+    } else if (cJSON_IsString(v)) {
+        eomj_expr *e;
+        int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count,
+                                       i, &e, ld->err, sizeof ld->err);
+        if (status)
+            return eomj_fail(ld->m, status, "parameter '%s': %s", name, ld->err);
+        p->values[i] = eomj_expr_eval(e, p->values);
+        if (eomj_expr_is_constant(e))
+            eomj_expr_free(e);
+        else
+            p->exprs[i] = e;
+    } else {
+        return eomj_fail(ld->m, EOM_ERR_TYPE,
+                         "parameter '%s': expected a number or an expression string", name);
+    }
+    if (!isfinite(p->values[i]))
+        return eomj_fail(ld->m, EOM_ERR_NOT_FINITE, "parameter '%s': value %s%s%sis not finite",
+                         name, cJSON_IsString(v) ? "'" : "", cJSON_IsString(v) ? v->valuestring : "",
+                         cJSON_IsString(v) ? "' " : "");
+    return EOM_OK;
+}
+
+static int parse_parameters(loader *ld, const cJSON *obj)
+{
+    if (!cJSON_IsObject(obj))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "key 'parameters': expected an object of name: value");
+    const cJSON *rep = repeated_key(obj);
+    if (rep)
+        return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "parameter '%s' defined twice", rep->string);
+    eomj_params *p = &ld->m->params;
+    int n = cJSON_GetArraySize(obj);
+    if (n == 0)
+        return EOM_OK;
+    p->names = calloc((size_t)n, sizeof *p->names);
+    p->values = calloc((size_t)n, sizeof *p->values);
+    p->exprs = calloc((size_t)n, sizeof *p->exprs);
+    p->overridden = calloc((size_t)n, 1);
+    if (!p->names || !p->values || !p->exprs || !p->overridden)
+        return nomem(ld);
+    /* All names first, so that a forward reference can be reported as
+     * such rather than as an unknown name. */
+    const cJSON *v = obj->child;
+    for (int i = 0; i < n; i++, v = v->next) {
+        p->names[i] = copy_string(v->string);
+        p->count = i + 1;
+        if (!p->names[i])
+            return nomem(ld);
+        if (strcmp(v->string, "pi") == 0)
+            return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME,
+                             "parameter 'pi': the name is reserved for the constant pi");
+    }
+    v = obj->child;
+    for (int i = 0; i < n; i++, v = v->next) {
+        int status = parameter_value(ld, v, i);
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+/* ---- items ---- */
+
+/* One number of a field: a JSON number or an expression string. */
+static int parse_number(loader *ld, const eomj_item *it, eomj_field *f, const cJSON *v, int comp,
+                        const char *where)
+{
+    const char *field = f->info->name;
+    if (cJSON_IsNumber(v)) {
+        f->v[comp].number = v->valuedouble;
+        return EOM_OK;
+    }
+    if (!cJSON_IsString(v))
+        return eomj_fail(ld->m, EOM_ERR_TYPE,
+                         "%s: field '%s'%s: expected a number or an expression string", it->label,
+                         field, where);
+    eomj_params *p = &ld->m->params;
+    eomj_expr *e;
+    int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count,
+                                   p->count, &e, ld->err, sizeof ld->err);
+    if (status)
+        return eomj_fail(ld->m, status, "%s: field '%s'%s: %s", it->label, field, where, ld->err);
+    if (eomj_expr_is_constant(e)) {
+        f->v[comp].number = eomj_expr_eval(e, NULL);
+        eomj_expr_free(e);
+    } else {
+        f->v[comp].expr = e;
+    }
+    return EOM_OK;
+}
+
+static int parse_vector(loader *ld, const eomj_item *it, eomj_field *f, const cJSON *v, int n)
+{
+    /* weight.g alone may be a scalar: the magnitude along -z. */
+    int scalar_ok = it->type == EOM_ITEM_WEIGHT && strcmp(f->info->name, "g") == 0;
+    if (scalar_ok && (cJSON_IsNumber(v) || cJSON_IsString(v))) {
+        f->scalar_g = 1;
+        return parse_number(ld, it, f, v, 0, "");
+    }
+    if (!cJSON_IsArray(v))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field '%s': expected %san array of %d numbers",
+                         it->label, f->info->name, scalar_ok ? "a number or " : "", n);
+    int got = cJSON_GetArraySize(v);
+    if (got != n)
+        return eomj_fail(ld->m, EOM_ERR_TYPE,
+                         "%s: field '%s': expected an array of %d numbers, got %d", it->label,
+                         f->info->name, n, got);
+    const cJSON *e = v->child;
+    for (int k = 0; k < n; k++, e = e->next) {
+        char where[32];
+        snprintf(where, sizeof where, ", element %d", k);
+        int status = parse_number(ld, it, f, e, k, where);
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+static int parse_field(loader *ld, eomj_item *it, const eom_field_info *info, const cJSON *v)
+{
+    eomj_field *f = &it->fields[it->nfields++];
+    f->info = info;
+    switch (info->kind) {
+    case EOM_FIELD_STRING:
+    case EOM_FIELD_BODY:
+        if (!cJSON_IsString(v))
+            return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field '%s': expected a string%s", it->label,
+                             info->name, info->kind == EOM_FIELD_BODY ? " naming a body" : "");
+        f->string = copy_string(v->valuestring);
+        return f->string ? EOM_OK : nomem(ld);
+    case EOM_FIELD_REAL:
+    case EOM_FIELD_INT: return parse_number(ld, it, f, v, 0, "");
+    case EOM_FIELD_VEC2: return parse_vector(ld, it, f, v, 2);
+    case EOM_FIELD_VEC3: return parse_vector(ld, it, f, v, 3);
+    }
+    return EOM_OK;
+}
+
+static const eom_field_info *find_field(int type, const char *name)
+{
+    int n = eom_item_field_count(type);
+    for (int i = 0; i < n; i++) {
+        const eom_field_info *f = eom_item_field(type, i);
+        if (strcmp(f->name, name) == 0)
+            return f;
+    }
+    return NULL;
+}
+
+/* Reads name and type, and sets the label every later message uses. */
+static int parse_item_head(loader *ld, eomj_item *it, const cJSON *obj, int index)
+{
+    if (!cJSON_IsObject(obj))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "item #%d: expected a JSON object", index);
+    const cJSON *name = cJSON_GetObjectItemCaseSensitive(obj, "name");
+    if (name && !cJSON_IsString(name))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "item #%d: field 'name': expected a string", index);
+    char who[300];
+    if (name && name->valuestring[0])
+        snprintf(who, sizeof who, "item '%s'", name->valuestring);
+    else
+        snprintf(who, sizeof who, "item #%d", index);
+    const cJSON *type = cJSON_GetObjectItemCaseSensitive(obj, "type");
+    if (!type)
+        return eomj_fail(ld->m, EOM_ERR_MISSING_FIELD, "%s: field 'type': missing (every item needs one)",
+                         who);
+    if (!cJSON_IsString(type))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field 'type': expected a string", who);
+    it->type = eom_item_type_from_name(type->valuestring);
+    if (it->type < 0)
+        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_TYPE, "%s: field 'type': unknown item type '%s'",
+                         who, type->valuestring);
+    it->label = format_alloc("%s (%s)", who, type->valuestring);
+    return it->label ? EOM_OK : nomem(ld);
+}
+
+static int parse_item(loader *ld, eomj_item *it, const cJSON *obj, int index)
+{
+    int status = parse_item_head(ld, it, obj, index);
+    if (status)
+        return status;
+    const cJSON *rep = repeated_key(obj);
+    if (rep)
+        return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "%s: field '%s' given twice", it->label,
+                         rep->string);
+    it->fields = calloc((size_t)cJSON_GetArraySize(obj), sizeof *it->fields);
+    if (!it->fields)
+        return nomem(ld);
+    for (const cJSON *v = obj->child; v; v = v->next) {
+        if (strcmp(v->string, "type") == 0)
+            continue;
+        const eom_field_info *info = find_field(it->type, v->string);
+        if (info) {
+            status = parse_field(ld, it, info, v);
+        } else {
+            char what[EOMJ_ERRMSG_SIZE];
+            snprintf(what, sizeof what, "%s: field '%s': unknown field", it->label, v->string);
+            status = unknown(ld, what);
+        }
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+static int parse_items(loader *ld, const cJSON *arr)
+{
+    if (!cJSON_IsArray(arr))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "key 'items': expected an array of items");
+    int n = cJSON_GetArraySize(arr);
+    if (n == 0)
+        return EOM_OK;
+    ld->m->items = calloc((size_t)n, sizeof *ld->m->items);
+    if (!ld->m->items)
+        return nomem(ld);
+    const cJSON *obj = arr->child;
+    for (int i = 0; i < n; i++, obj = obj->next) {
+        ld->m->nitems = i + 1; /* counted first, so that clearing frees it */
+        int status = parse_item(ld, &ld->m->items[i], obj, i);
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+/* Evaluates every item once with the file's parameter values, so that a
+ * non-finite or non-integral value is reported at load time. */
+static int check_values(loader *ld)
+{
+    size_t size = 0;
+    for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++)
+        if (eom_item_desc_size(t) > size)
+            size = eom_item_desc_size(t);
+    void *desc = malloc(size);
+    if (!desc)
+        return nomem(ld);
+    int status = EOM_OK;
+    for (int i = 0; i < ld->m->nitems && !status; i++)
+        status = eomj_fill_desc(ld->m, i, desc);
+    free(desc);
+    return status;
+}
+
+/* ---- the top level ---- */
+
+static int check_top_keys(loader *ld, const cJSON *root)
+{
+    const cJSON *rep = repeated_key(root);
+    if (rep)
+        return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "key '%s' given twice", rep->string);
+    for (const cJSON *v = root->child; v; v = v->next) {
+        if (strcmp(v->string, "name") == 0 || strcmp(v->string, "parameters") == 0 ||
+            strcmp(v->string, "items") == 0)
+            continue;
+        char what[EOMJ_ERRMSG_SIZE];
+        snprintf(what, sizeof what, "unknown top-level key '%s'", v->string);
+        int status = unknown(ld, what);
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+static int parse_root(loader *ld, const cJSON *root)
+{
+    if (!cJSON_IsObject(root))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "the model must be a JSON object");
+    int status = check_top_keys(ld, root);
+    if (status)
+        return status;
+    const cJSON *name = cJSON_GetObjectItemCaseSensitive(root, "name");
+    if (name) {
+        if (!cJSON_IsString(name))
+            return eomj_fail(ld->m, EOM_ERR_TYPE, "key 'name': expected a string");
+        ld->m->name = copy_string(name->valuestring);
+        if (!ld->m->name)
+            return nomem(ld);
+    }
+    const cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "parameters");
+    if (params && (status = parse_parameters(ld, params)))
+        return status;
+    const cJSON *items = cJSON_GetObjectItemCaseSensitive(root, "items");
+    if (!items)
+        return eomj_fail(ld->m, EOM_ERR_MISSING_FIELD, "key 'items': missing");
+    if ((status = parse_items(ld, items)))
+        return status;
+    return check_values(ld);
+}
+
+int eomj_parse(eom_json_model *model, const char *json, size_t len, int flags)
+{
+    loader ld = {model, (flags & EOM_JSON_STRICT) != 0, ""};
+    if (strlen(json) != len)
+        return eomj_fail(model, EOM_ERR_PARSE, "malformed JSON: NUL byte at offset %zu",
+                         strlen(json));
+    const char *end = NULL;
+    /* len + 1 takes in the NUL, which require_null_terminated looks for:
+     * text after the top-level value is an error. */
+    cJSON *root = cJSON_ParseWithLengthOpts(json, len + 1, &end, 1);
+    if (!root)
+        return end ? syntax_error(&ld, json, end) : nomem(&ld);
+    int status = parse_root(&ld, root);
+    cJSON_Delete(root);
+    return status;
+}
