@@ -1,1 +1,5 @@
-# command line
+# The eom command line.
+add_executable(eom_cli main.c common.c cmd_linearise.c cmd_run.c)
+set_target_properties(eom_cli PROPERTIES OUTPUT_NAME eom)
+target_link_libraries(eom_cli PRIVATE eom m)
+install(TARGETS eom_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,46 @@
+/* eom command line: what the subcommands share.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_CLI_H
+#define EOM_CLI_H
+
+#include <stdio.h>
+
+#include "eom/eom_json.h"
+
+/* Exit statuses of every subcommand. */
+enum { EOMCLI_OK = 0, EOMCLI_FAILED = 1, EOMCLI_USAGE = 2 };
+
+/* A subcommand: argv[0] is its name. */
+int eomcli_cmd_linearise(int argc, char **argv);
+int eomcli_cmd_run(int argc, char **argv);
+
+/* "eom: FILE: MESSAGE" on stderr; the file name is not repeated when the
+ * library message already starts with it. */
+void eomcli_report(const char *path, const char *message);
+
+/* One --set NAME=VALUE. */
+typedef struct eomcli_setting {
+    char *name;
+    double value;
+} eomcli_setting;
+
+/* Parses "NAME=VALUE" (VALUE read by strtod, all of it).  Returns 0, or -1
+ * with nothing allocated. */
+int eomcli_parse_setting(const char *arg, eomcli_setting *out);
+void eomcli_free_settings(eomcli_setting *s, int n);
+
+/* Loads path, applies the settings and builds a system.  On failure
+ * reports the error and returns EOMCLI_FAILED with *model and *sys NULL. */
+int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
+                 eom_json_model **model, eom_system **sys);
+
+/* JSON output: a string with escapes, a number ("%.17g", null when not
+ * finite), an array of n numbers, and a matrix (column-major, rows x cols)
+ * as an array of rows, one row a line, "[]" when empty. */
+void eomcli_json_string(FILE *fp, const char *s);
+void eomcli_json_number(FILE *fp, double x);
+void eomcli_json_numbers(FILE *fp, const double *x, int n);
+void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent);
+
+#endif

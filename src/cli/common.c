@@ -1,0 +1,125 @@
+/* eom command line: error reports, --set, loading, JSON output.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+void eomcli_report(const char *path, const char *message)
+{
+    size_t n = strlen(path);
+    if (strncmp(message, path, n) == 0 && message[n] == ':')
+        fprintf(stderr, "eom: %s\n", message);
+    else
+        fprintf(stderr, "eom: %s: %s\n", path, message);
+}
+
+int eomcli_parse_setting(const char *arg, eomcli_setting *out)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg || eq[1] == '\0')
+        return -1;
+    char *end;
+    double value = strtod(eq + 1, &end);
+    if (*end != '\0')
+        return -1;
+    size_t n = (size_t)(eq - arg);
+    out->name = malloc(n + 1);
+    if (!out->name)
+        return -1;
+    memcpy(out->name, arg, n);
+    out->name[n] = '\0';
+    out->value = value;
+    return 0;
+}
+
+void eomcli_free_settings(eomcli_setting *s, int n)
+{
+    for (int i = 0; s && i < n; i++)
+        free(s[i].name);
+    free(s);
+}
+
+int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
+                 eom_json_model **model, eom_system **sys)
+{
+    *sys = NULL;
+    *model = eom_json_model_create();
+    if (!*model) {
+        eomcli_report(path, "out of memory");
+        return EOMCLI_FAILED;
+    }
+    int status = eom_json_model_load_file(*model, path, flags);
+    for (int i = 0; i < n && !status; i++)
+        status = eom_json_model_set_parameter(*model, s[i].name, s[i].value);
+    if (!status)
+        status = eom_json_model_build(*model, sys);
+    if (status) {
+        eomcli_report(path, eom_json_errmsg(*model));
+        eom_json_model_free(*model);
+        *model = NULL;
+        return EOMCLI_FAILED;
+    }
+    return EOMCLI_OK;
+}
+
+void eomcli_json_string(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        switch (*p) {
+        case '"': fputs("\\\"", fp); break;
+        case '\\': fputs("\\\\", fp); break;
+        case '\n': fputs("\\n", fp); break;
+        case '\r': fputs("\\r", fp); break;
+        case '\t': fputs("\\t", fp); break;
+        default:
+            if (*p < 0x20)
+                fprintf(fp, "\\u%04x", *p);
+            else
+                fputc(*p, fp);
+        }
+    }
+    fputc('"', fp);
+}
+
+void eomcli_json_number(FILE *fp, double x)
+{
+    /* 17 significant digits read back to the same double. */
+    if (isfinite(x))
+        fprintf(fp, "%.17g", x);
+    else
+        fputs("null", fp);
+}
+
+void eomcli_json_numbers(FILE *fp, const double *x, int n)
+{
+    fputc('[', fp);
+    for (int i = 0; i < n; i++) {
+        if (i)
+            fputs(", ", fp);
+        eomcli_json_number(fp, x[i]);
+    }
+    fputc(']', fp);
+}
+
+void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent)
+{
+    if (!m || rows <= 0 || cols <= 0) {
+        fputs("[]", fp);
+        return;
+    }
+    fputs("[\n", fp);
+    for (int i = 0; i < rows; i++) {
+        fprintf(fp, "%s  [", indent);
+        for (int j = 0; j < cols; j++) {
+            if (j)
+                fputs(", ", fp);
+            eomcli_json_number(fp, m[i + (size_t)j * (size_t)rows]);
+        }
+        fprintf(fp, "]%s\n", i + 1 < rows ? "," : "");
+    }
+    fprintf(fp, "%s]", indent);
+}

@@ -1,0 +1,58 @@
+/* eom: the command line of libeom.  A dispatcher: each subcommand lives in
+ * its own file (cmd_*.c) and gets argv from its own name on.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary; /* NULL: an alias, not listed */
+} command;
+
+static const command commands[] = {
+    {"linearise", eomcli_cmd_linearise, "print the linear equations of motion of a model as JSON"},
+    {"linearize", eomcli_cmd_linearise, NULL},
+    {"run", eomcli_cmd_run, "run the analyses of a model (not implemented yet)"},
+};
+#define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
+
+static void usage(FILE *fp)
+{
+    fputs("usage: eom COMMAND [ARGUMENTS]\n"
+          "       eom --help | --version\n"
+          "\n"
+          "commands:\n",
+          fp);
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (commands[i].summary)
+            fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fputs("\nRun 'eom COMMAND --help' for the arguments of a command.\n", fp);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EOMCLI_USAGE;
+    }
+    const char *name = argv[1];
+    if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0) {
+        usage(stdout);
+        return EOMCLI_OK;
+    }
+    if (strcmp(name, "--version") == 0) {
+        /* The library actually linked, which may differ from the header. */
+        printf("eom %s\n", eom_version_string());
+        return EOMCLI_OK;
+    }
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (strcmp(name, commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "eom: unknown command '%s'\n", name);
+    usage(stderr);
+    return EOMCLI_USAGE;
+}
