@@ -441,5 +441,6 @@ int eomj_expr_compile(const char *text, const char *const *names, int nnames, in
         e->ops[0] = (op){OP_CONST, 0, run(e->ops, e->nops, NULL)};
         e->nops = 1;
     }
+    *out = e;
     return EOM_OK;
 }
