@@ -1,8 +1,316 @@
-/* placeholder, replaced by the engine */
+/* libeom core: eom_linearise, the pipeline of method.md sections 1-8.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/eliminate.h"
 #include "core/result.h"
+#include "linalg/la.h"
+
+/* Sensors name their paired actuator; inputs are numbered in item order. */
+static int pair_sensors(eomi_model *m)
+{
+    for (int i = 0; i < m->nitems; i++) {
+        citem *ci = &m->items[i];
+        if (ci->type != EOM_ITEM_SENSOR)
+            continue;
+        const char *want = ((const eom_sensor_desc *)ci->desc)->actuator;
+        if (!want || !*want)
+            continue;
+        int found = -1, count = 0;
+        for (int j = 0; j < m->nitems; j++) {
+            const citem *cj = &m->items[j];
+            if (cj->type != EOM_ITEM_ACTUATOR)
+                continue;
+            const char *name = ((const eom_actuator_desc *)cj->desc)->name;
+            if (name && strcmp(name, want) == 0) {
+                found = cj->row0;
+                count++;
+            }
+        }
+        if (found < 0)
+            return eomi_field_error(m, ci, EOM_ERR_UNKNOWN_ACTUATOR, "actuator",
+                                    "no actuator named '%s'", want);
+        if (count > 1)
+            return eomi_field_error(m, ci, EOM_ERR_DUPLICATE_NAME, "actuator",
+                                    "%d actuators are named '%s'", count, want);
+        ci->actuator = found;
+    }
+    return EOM_OK;
+}
+
+/* Names the items whose rows of the set take part in a dependence. */
+static int warn_dependent(eomi_model *m, const double *rows, int nrows, int n6, row_set s1,
+                          row_set s2, const char *what)
+{
+    if (nrows == 0)
+        return EOM_OK;
+    int *dep = eomi_alloc(m->al, (size_t)nrows * sizeof *dep);
+    if (!dep)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    int ndep = 0;
+    int st = la_dependent_rows(m->al, nrows, n6, rows, nrows, dep, &ndep);
+    if (!st && ndep > 0) {
+        char list[700];
+        size_t used = 0;
+        list[0] = 0;
+        int offset2 = m->rows[s1];
+        for (int i = 0; i < m->nitems && used + 80 < sizeof list; i++) {
+            const citem *ci = &m->items[i];
+            int base = ci->set == s1 ? 0 : ci->set == s2 ? offset2 : -1;
+            if (base < 0)
+                continue;
+            int involved = 0;
+            for (int r = 0; r < ci->nrows; r++)
+                involved |= dep[base + ci->row0 + r];
+            if (!involved)
+                continue;
+            char label[EOMI_LABEL_SIZE];
+            int w = snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "",
+                             eomi_citem_label(m, ci, label, sizeof label));
+            if (w > 0)
+                used += (size_t)w;
+        }
+        st = eomi_warn(m->sys, "%s (%d redundant row%s) among: %s", what, ndep,
+                       ndep == 1 ? "" : "s", list);
+    }
+    eomi_free(m->al, dep);
+    return st;
+}
+
+static int check_redundancy(eomi_model *m, const eomi_eqs *e)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    double *Jc = eomi_dalloc(m->al, (size_t)(q + t) * n6);
+    if (!Jc)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    for (int c = 0; c < n6; c++) {
+        memcpy(Jc + (size_t)c * (q + t), e->rows[ROWS_CONSTRAINT] + (size_t)c * q,
+               (size_t)q * sizeof(double));
+        memcpy(Jc + (size_t)c * (q + t) + q, e->rows[ROWS_NH] + (size_t)c * t,
+               (size_t)t * sizeof(double));
+    }
+    int st = warn_dependent(m, Jc, q + t, n6, ROWS_CONSTRAINT, ROWS_NH,
+                            "redundant constraints");
+    eomi_free(m->al, Jc);
+    if (!st)
+        st = warn_dependent(m, e->rows[ROWS_DEFLECTION], e->nrow[ROWS_DEFLECTION], n6,
+                            ROWS_DEFLECTION, ROWS_DEFLECTION,
+                            "the flexible items are statically indeterminate");
+    return st;
+}
+
+static char *dup_or_empty(const eomi_allocator *al, const char *s)
+{
+    return eomi_strdup(al, s ? s : "");
+}
+
+/* Item name, or "#INDEX" for unnamed items. */
+static char *item_key(const eomi_allocator *al, const eom_system *sys, const citem *ci)
+{
+    const char *name = *(const char *const *)((const char *)ci->desc + sizeof(size_t));
+    if (name && *name)
+        return eomi_strdup(al, name);
+    char buf[32];
+    snprintf(buf, sizeof buf, "#%d", ci->item);
+    (void)sys;
+    return eomi_strdup(al, buf);
+}
+
+static int fill_names(const eomi_model *m, eom_result *r)
+{
+    const eomi_allocator *al = &r->alloc;
+    int ni = r->dims[EOM_DIM_INPUTS], no = r->dims[EOM_DIM_OUTPUTS], nb = m->nbody;
+    r->input_names = eomi_alloc(al, (size_t)(ni + 1) * sizeof(char *));
+    r->input_units = eomi_alloc(al, (size_t)(ni + 1) * sizeof(char *));
+    r->output_names = eomi_alloc(al, (size_t)(no + 1) * sizeof(char *));
+    r->output_units = eomi_alloc(al, (size_t)(no + 1) * sizeof(char *));
+    r->body_names = eomi_alloc(al, (size_t)(nb + 1) * sizeof(char *));
+    if (!r->input_names || !r->input_units || !r->output_names || !r->output_units ||
+        !r->body_names)
+        return EOM_ERR_NOMEM;
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set == ROWS_ACTUATOR) {
+            const eom_actuator_desc *d = ci->desc;
+            r->input_names[ci->row0] = item_key(al, m->sys, ci);
+            r->input_units[ci->row0] = dup_or_empty(al, d->units);
+            if (!r->input_names[ci->row0] || !r->input_units[ci->row0])
+                return EOM_ERR_NOMEM;
+        } else if (ci->set == ROWS_SENSOR) {
+            const eom_sensor_desc *d = ci->desc;
+            r->output_names[ci->row0] = item_key(al, m->sys, ci);
+            r->output_units[ci->row0] = dup_or_empty(al, d->units);
+            if (!r->output_names[ci->row0] || !r->output_units[ci->row0])
+                return EOM_ERR_NOMEM;
+        }
+    }
+    for (int b = 0; b < nb; b++)
+        if (!(r->body_names[b] = eomi_strdup(al, m->bodies[b].name)))
+            return EOM_ERR_NOMEM;
+    return EOM_OK;
+}
+
+/* The basis-free preload quantities of method.md section 5. */
+static int preload_values(const citem *ci, const double *lam, double *out, eom_preload_kind *kind)
+{
+    switch (ci->type) {
+    case EOM_ITEM_SPRING:
+    case EOM_ITEM_LINK:
+        out[0] = lam[0];
+        *kind = EOM_PRELOAD_TENSION;
+        return 1;
+    case EOM_ITEM_RIGID_POINT:
+    case EOM_ITEM_FLEX_POINT:
+        memset(out, 0, 6 * sizeof(double));
+        for (int i = 0; i < ci->nf; i++)
+            for (int c = 0; c < 3; c++)
+                out[c] += ci->sf[i][c] * lam[i];
+        for (int i = 0; i < ci->nm; i++)
+            for (int c = 0; c < 3; c++)
+                out[3 + c] += ci->sm[i][c] * lam[ci->nf + i];
+        *kind = EOM_PRELOAD_POINT;
+        return 6;
+    case EOM_ITEM_BEAM: {
+        /* End loads D^T lambda in (t1a t1b p1a p1b t2a t2b p2a p2b), then
+         * as vectors: shear and moment at each end. */
+        const double l = ci->len;
+        const double D[4][8] = {{0, 0, 0, -1, 0, 0, 0, 1},
+                                {2 / l, 0, 0, 1, -2 / l, 0, 0, 1},
+                                {0, 0, -1, 0, 0, 0, 1, 0},
+                                {0, 2 / l, -1, 0, 0, -2 / l, -1, 0}};
+        double end[8];
+        for (int j = 0; j < 8; j++) {
+            end[j] = 0;
+            for (int i = 0; i < 4; i++)
+                end[j] += D[i][j] * lam[i];
+        }
+        for (int v = 0; v < 4; v++)
+            for (int c = 0; c < 3; c++)
+                out[3 * v + c] = end[2 * v] * ci->nu[0][c] + end[2 * v + 1] * ci->nu[1][c];
+        *kind = EOM_PRELOAD_BEAM;
+        return 12;
+    }
+    default: return 0;
+    }
+}
+
+static int fill_preloads(const eomi_model *m, const eomi_eqs *e, eom_result *r)
+{
+    const eomi_allocator *al = &r->alloc;
+    int q = e->nrow[ROWS_CONSTRAINT], n = 0;
+    double tmp[12];
+    eom_preload_kind kind = EOM_PRELOAD_TENSION;
+    for (int i = 0; i < m->nitems; i++)
+        if (m->items[i].set == ROWS_CONSTRAINT || m->items[i].set == ROWS_DEFLECTION)
+            n++;
+    r->preloads = eomi_alloc(al, (size_t)(n + 1) * sizeof *r->preloads);
+    r->preload_names = eomi_alloc(al, (size_t)(n + 1) * sizeof(char *));
+    r->preload_values = eomi_dalloc(al, (size_t)12 * n + 1);
+    if (!r->preloads || !r->preload_names || !r->preload_values)
+        return EOM_ERR_NOMEM;
+    double *vals = r->preload_values;
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_DEFLECTION)
+            continue;
+        const double *lam = e->lambda + ci->row0 + (ci->set == ROWS_DEFLECTION ? q : 0);
+        int count = preload_values(ci, lam, tmp, &kind);
+        char *name = eomi_strdup(al, *(const char *const *)((const char *)ci->desc + sizeof(size_t))
+                                         ? *(const char *const *)((const char *)ci->desc + sizeof(size_t))
+                                         : "");
+        if (!name)
+            return EOM_ERR_NOMEM;
+        memcpy(vals, tmp, (size_t)count * sizeof(double));
+        r->preload_names[r->npreloads] = name;
+        r->preloads[r->npreloads] = (eom_preload){name, ci->item, ci->type, kind, count, vals};
+        r->npreloads++;
+        vals += count;
+    }
+    return EOM_OK;
+}
+
+static void take_matrix(eom_result *r, eom_matrix which, double **p, int rows, int cols)
+{
+    r->mat[which] = *p;
+    *p = NULL;
+    r->rows[which] = rows;
+    r->cols[which] = cols;
+}
+
+static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, int warn0,
+                       eom_result **out)
+{
+    eom_system *sys = m->sys;
+    eom_result *r = eomi_result_new(&sys->alloc);
+    if (!r)
+        return EOM_ERR_NOMEM;
+    int ns = ss->nr, ni = ss->nin, no = ss->nout;
+    r->dims[EOM_DIM_STATES] = ns;
+    r->dims[EOM_DIM_INPUTS] = ni;
+    r->dims[EOM_DIM_OUTPUTS] = no;
+    r->dims[EOM_DIM_BODIES] = m->nbody;
+    r->dims[EOM_DIM_COORDINATES] = e->n6;
+    r->dims[EOM_DIM_CONSTRAINTS] = e->nrow[ROWS_CONSTRAINT];
+    r->dims[EOM_DIM_NH_CONSTRAINTS] = e->nrow[ROWS_NH];
+    r->dims[EOM_DIM_DOF] = ss->dof;
+    r->dims[EOM_DIM_ITEMS] = sys->item_count;
+    take_matrix(r, EOM_A, &ss->A, ns, ns);
+    take_matrix(r, EOM_B, &ss->B, ns, ni);
+    take_matrix(r, EOM_C, &ss->C, no, ns);
+    take_matrix(r, EOM_D, &ss->D, no, ni);
+    take_matrix(r, EOM_E, &ss->E, ns, ns);
+    take_matrix(r, EOM_PHI, &ss->Phi, e->n6, ns);
+    int st = EOM_ERR_NOMEM;
+    r->name = eomi_strdup(&r->alloc, sys->name);
+    r->deflections = eomi_dalloc(&r->alloc, (size_t)e->n6 + 1);
+    if (!r->name || !r->deflections)
+        goto fail;
+    memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
+    if (fill_names(m, r) || fill_preloads(m, e, r))
+        goto fail;
+    for (int i = warn0; i < sys->warnings.count; i++)
+        if (eomi_strlist_push(&r->alloc, &r->warnings, sys->warnings.items[i]))
+            goto fail;
+    *out = r;
+    return EOM_OK;
+fail:
+    eom_result_free(r);
+    return st;
+}
+
 int eom_linearise(eom_system *sys, eom_result **out)
 {
     if (out)
         *out = NULL;
-    return eomi_error(sys, EOM_ERR_UNSUPPORTED, "not yet");
+    if (!sys || !out)
+        return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_linearise: NULL argument");
+    sys->errmsg[0] = 0;
+    int warn0 = sys->warnings.count;
+    eomi_model m;
+    eomi_eqs e;
+    eomi_ss ss;
+    memset(&e, 0, sizeof e);
+    memset(&ss, 0, sizeof ss);
+    int st = eomi_model_compile(sys, &m);
+    if (!st)
+        st = pair_sensors(&m);
+    if (!st && (st = eomi_eqs_build(&m, &e)) == EOM_ERR_NOMEM)
+        eomi_error(sys, st, "out of memory building the equations");
+    if (!st)
+        st = eomi_preload(&m, &e);
+    if (!st) {
+        eomi_tangent(&m, &e);
+        st = check_redundancy(&m, &e);
+    }
+    if (!st)
+        st = eomi_eliminate(&m, &e, &ss);
+    if (!st && (st = make_result(&m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
+        eomi_error(sys, st, "out of memory storing the result");
+    eomi_ss_free(&sys->alloc, &ss);
+    eomi_eqs_free(&sys->alloc, &e);
+    eomi_model_free(&m);
+    return st;
 }

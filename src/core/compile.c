@@ -1,0 +1,276 @@
+/* libeom core: checking the items of a system and compiling them.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * Checks common to all types (required fields, finite numbers, body names)
+ * are driven by the field tables of eom_items.h, so they live here once;
+ * each type's own rules are in its item_*.c file.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/model.h"
+
+const char *eomi_citem_label(const eomi_model *m, const citem *ci, char *buf, size_t size)
+{
+    return eomi_item_label(m->sys, ci->item, buf, size);
+}
+
+int eomi_field_error(eomi_model *m, const citem *ci, int status, const char *field,
+                     const char *fmt, ...)
+{
+    char label[EOMI_LABEL_SIZE], what[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    return eomi_error(m->sys, status, "%s: field '%s': %s",
+                      eomi_item_label(m->sys, ci->item, label, sizeof label), field, what);
+}
+
+/* Checks that every number is finite or, where the field may be unset, all
+ * NaN; required fields must be given. */
+static int check_fields(eomi_model *m, const citem *ci)
+{
+    int n;
+    const eom_field_info *f = eomi_fields(ci->type, &n);
+    for (int i = 0; i < n; i++) {
+        const char *p = (const char *)ci->desc + f[i].offset;
+        int len = f[i].kind == EOM_FIELD_VEC3 ? 3 : f[i].kind == EOM_FIELD_VEC2 ? 2 : 1;
+        int required = f[i].flags & EOM_FIELD_REQUIRED;
+        if (f[i].kind == EOM_FIELD_STRING || f[i].kind == EOM_FIELD_BODY) {
+            if (required && !*(const char *const *)p)
+                return eomi_field_error(m, ci, EOM_ERR_MISSING_FIELD, f[i].name,
+                                        "required field not given");
+            continue;
+        }
+        if (f[i].kind == EOM_FIELD_INT)
+            continue;
+        const double *x = (const double *)p;
+        int nans = 0, bad = 0;
+        for (int k = 0; k < len; k++) {
+            nans += isnan(x[k]) != 0;
+            bad += !isfinite(x[k]);
+        }
+        int may_be_unset = isnan(f[i].default_number);
+        if (may_be_unset && nans == len) {
+            if (required)
+                return eomi_field_error(m, ci, EOM_ERR_MISSING_FIELD, f[i].name,
+                                        "required field not given");
+            continue;
+        }
+        if (bad)
+            return eomi_field_error(m, ci, EOM_ERR_NOT_FINITE, f[i].name,
+                                    "not a finite number");
+    }
+    return EOM_OK;
+}
+
+static const char *body_name_of(const eomi_model *m, int i) { return m->bodies[i].name; }
+
+
+int eomi_find_body(eomi_model *m, const citem *ci, const char *field, const char *name, int *index)
+{
+    if (!name)
+        return eomi_field_error(m, ci, EOM_ERR_MISSING_FIELD, field, "required field not given");
+    if (strcmp(name, "ground") == 0) {
+        *index = m->nbody;
+        return EOM_OK;
+    }
+    int lo = 0, hi = m->nbody - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        int c = strcmp(name, body_name_of(m, m->by_name[mid]));
+        if (c == 0) {
+            *index = m->by_name[mid];
+            return EOM_OK;
+        }
+        if (c < 0)
+            hi = mid - 1;
+        else
+            lo = mid + 1;
+    }
+    return eomi_field_error(m, ci, EOM_ERR_UNKNOWN_BODY, field, "no body named '%s'", name);
+}
+
+static int compile_body(eomi_model *m, int item, cbody *b)
+{
+    const eom_body_desc *d = m->sys->items[item].desc;
+    citem tmp = {.item = item, .type = EOM_ITEM_BODY, .desc = d};
+    int st = check_fields(m, &tmp);
+    if (st)
+        return st;
+    if (!d->name || !*d->name)
+        return eomi_field_error(m, &tmp, EOM_ERR_MISSING_FIELD, "name", "a body needs a name");
+    if (strcmp(d->name, "ground") == 0)
+        return eomi_field_error(m, &tmp, EOM_ERR_GROUND_REDEFINED, "name",
+                                "'ground' exists already and may not be defined");
+    if (d->mass < 0)
+        return eomi_field_error(m, &tmp, EOM_ERR_INVALID_VALUE, "mass", "negative mass %g",
+                                d->mass);
+    b->item = item;
+    b->name = d->name;
+    b->mass = d->mass;
+    memcpy(b->loc, d->location, sizeof b->loc);
+    memcpy(b->v, d->velocity, sizeof b->v);
+    memcpy(b->w, d->angular_velocity, sizeof b->w);
+    const double *mi = d->momentsofinertia, *pi = d->productsofinertia;
+    double I[9] = {mi[0], -pi[0], -pi[2], -pi[0], mi[1], -pi[1], -pi[2], -pi[1], mi[2]};
+    memcpy(b->inertia, I, sizeof I);
+    /* A spinning body must spin about a principal axis: I w parallel to w. */
+    double h[3], c[3];
+    for (int i = 0; i < 3; i++)
+        h[i] = I[i] * b->w[0] + I[i + 3] * b->w[1] + I[i + 6] * b->w[2];
+    v3_cross(b->w, h, c);
+    if (v3_norm(c) > 1e-9 * v3_norm(b->w) * v3_norm(h))
+        return eomi_field_error(m, &tmp, EOM_ERR_OFF_AXIS_SPIN, "angular_velocity",
+                                "the body spins about a non-principal axis (|w x Iw| = %g)",
+                                v3_norm(c));
+    return EOM_OK;
+}
+
+/* Sorting body indices by name needs the model in the comparison; qsort
+ * takes no context, so sort (index, name) pairs instead. */
+typedef struct name_key {
+    const char *name;
+    int index;
+} name_key;
+
+static int cmp_key(const void *a, const void *b)
+{
+    const name_key *x = a, *y = b;
+    int c = strcmp(x->name, y->name);
+    return c ? c : (x->index > y->index) - (x->index < y->index);
+}
+
+static int index_bodies(eomi_model *m)
+{
+    name_key *keys = eomi_alloc(m->al, (size_t)(m->nbody + 1) * sizeof *keys);
+    m->by_name = eomi_alloc(m->al, (size_t)(m->nbody + 1) * sizeof *m->by_name);
+    if (!keys || !m->by_name) {
+        eomi_free(m->al, keys);
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory indexing the bodies");
+    }
+    for (int i = 0; i < m->nbody; i++)
+        keys[i] = (name_key){m->bodies[i].name, i};
+    qsort(keys, (size_t)m->nbody, sizeof *keys, cmp_key);
+    int st = EOM_OK;
+    for (int i = 0; i < m->nbody; i++) {
+        m->by_name[i] = keys[i].index;
+        if (i > 0 && strcmp(keys[i].name, keys[i - 1].name) == 0 && !st) {
+            citem tmp = {.item = m->bodies[keys[i].index].item, .type = EOM_ITEM_BODY};
+            char other[EOMI_LABEL_SIZE];
+            eomi_item_label(m->sys, m->bodies[keys[i - 1].index].item, other, sizeof other);
+            st = eomi_field_error(m, &tmp, EOM_ERR_DUPLICATE_NAME, "name",
+                                  "the name '%s' is used by %s already", keys[i].name, other);
+        }
+    }
+    eomi_free(m->al, keys);
+    return st;
+}
+
+const item_rules *eomi_rules(int type)
+{
+    switch (type) {
+    case EOM_ITEM_LOAD: return &eomi_load_rules;
+    case EOM_ITEM_WEIGHT: return &eomi_weight_rules;
+    case EOM_ITEM_SPRING: return &eomi_spring_rules;
+    case EOM_ITEM_LINK: return &eomi_link_rules;
+    case EOM_ITEM_RIGID_POINT: return &eomi_rigid_point_rules;
+    case EOM_ITEM_FLEX_POINT: return &eomi_flex_point_rules;
+    case EOM_ITEM_NH_POINT: return &eomi_nh_point_rules;
+    case EOM_ITEM_BEAM: return &eomi_beam_rules;
+    case EOM_ITEM_TRIANGLE_3: return &eomi_triangle_3_rules;
+    case EOM_ITEM_TRIANGLE_5: return &eomi_triangle_5_rules;
+    case EOM_ITEM_ACTUATOR: return &eomi_actuator_rules;
+    case EOM_ITEM_SENSOR: return &eomi_sensor_rules;
+    default: return NULL;
+    }
+}
+
+/* Row order within each matrix follows method.md section 3: links before
+ * rigid points; springs, flex points, beams, triangle_3, triangle_5. */
+static int row_rank(int type)
+{
+    switch (type) {
+    case EOM_ITEM_LINK: return 0;
+    case EOM_ITEM_RIGID_POINT: return 1;
+    case EOM_ITEM_SPRING: return 0;
+    case EOM_ITEM_FLEX_POINT: return 1;
+    case EOM_ITEM_BEAM: return 2;
+    case EOM_ITEM_TRIANGLE_3: return 3;
+    case EOM_ITEM_TRIANGLE_5: return 4;
+    default: return 0;
+    }
+}
+
+static void assign_rows(eomi_model *m)
+{
+    for (int s = 0; s < ROW_SET_COUNT; s++)
+        m->rows[s] = 0;
+    for (int rank = 0; rank < 5; rank++)
+        for (int i = 0; i < m->nitems; i++) {
+            citem *ci = &m->items[i];
+            if (ci->set == ROWS_NONE || row_rank(ci->type) != rank)
+                continue;
+            ci->row0 = m->rows[ci->set];
+            m->rows[ci->set] += ci->nrows;
+        }
+}
+
+int eomi_model_compile(eom_system *sys, eomi_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->sys = sys;
+    m->al = &sys->alloc;
+    int nb = 0;
+    for (int i = 0; i < sys->item_count; i++)
+        nb += sys->items[i].type == EOM_ITEM_BODY;
+    m->bodies = eomi_alloc(m->al, (size_t)(nb + 1) * sizeof *m->bodies);
+    m->items = eomi_alloc(m->al, (size_t)(sys->item_count - nb + 1) * sizeof *m->items);
+    if (!m->bodies || !m->items)
+        return eomi_error(sys, EOM_ERR_NOMEM, "out of memory compiling the system");
+    for (int i = 0; i < sys->item_count; i++)
+        if (sys->items[i].type == EOM_ITEM_BODY) {
+            int st = compile_body(m, i, &m->bodies[m->nbody]);
+            if (st)
+                return st;
+            m->nbody++;
+        }
+    if (m->nbody == 0)
+        return eomi_error(sys, EOM_ERR_EMPTY, "the system has no bodies (only ground)");
+    int st = index_bodies(m);
+    if (st)
+        return st;
+    for (int i = 0; i < sys->item_count; i++) {
+        if (sys->items[i].type == EOM_ITEM_BODY)
+            continue;
+        citem *ci = &m->items[m->nitems];
+        memset(ci, 0, sizeof *ci);
+        ci->item = i;
+        ci->type = sys->items[i].type;
+        ci->desc = sys->items[i].desc;
+        ci->actuator = -1;
+        const item_rules *rules = eomi_rules(ci->type);
+        st = check_fields(m, ci);
+        if (!st)
+            st = rules->compile(m, ci);
+        if (st)
+            return st;
+        ci->set = rules->set;
+        m->nitems++;
+    }
+    assign_rows(m);
+    return EOM_OK;
+}
+
+void eomi_model_free(eomi_model *m)
+{
+    if (!m->al)
+        return;
+    eomi_free(m->al, m->bodies);
+    eomi_free(m->al, m->items);
+    eomi_free(m->al, m->by_name);
+    memset(m, 0, sizeof *m);
+}

@@ -1,0 +1,329 @@
+/* libeom core: constraint elimination (method.md sections 7 and 8).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * The admissible states satisfy J q = 0, J w = J V q and J_nh w = 0.  Rather
+ * than a null space of the whole stacked matrix J_r (12n columns), two small
+ * ones are used:  q = N1 a with N1 = null(J), and w = W a + N2 b with
+ * N2 = N1 null(J_nh N1) and W the minimum-norm solution of
+ * [J; J_nh] W = [J V N1; 0].  The left basis is blockdiag(N1, N2), exactly
+ * null(J_l).  When W is inconsistent (nonholonomic rows that repeat
+ * holonomic ones while the reference state moves) the null space of the
+ * whole J_r is used instead.
+ */
+#include <math.h>
+#include <float.h>
+#include <string.h>
+
+#include "core/eliminate.h"
+#include "linalg/la.h"
+
+typedef struct bases {
+    int n6, k1, k2, nr;
+    double *N1, *N2; /* left bases (n6 x k1, n6 x k2) */
+    double *Rq, *Rw; /* right basis rows for q and w (n6 x nr each) */
+} bases;
+
+static void free_bases(const eomi_allocator *al, bases *b)
+{
+    eomi_free(al, b->N1);
+    eomi_free(al, b->N2);
+    eomi_free(al, b->Rq);
+    eomi_free(al, b->Rw);
+}
+
+/* The null space of J_r = [J 0; -JV J; 0 J_nh], split into q and w rows. */
+static int dense_right_basis(const eomi_allocator *al, const eomi_eqs *e, bases *b)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int rows = 2 * q + t, cols = 2 * n6;
+    const double *J = e->rows[ROWS_CONSTRAINT], *Jnh = e->rows[ROWS_NH];
+    double *Jr = eomi_dalloc(al, (size_t)rows * cols);
+    double *JV = eomi_dalloc(al, (size_t)q * n6);
+    if (!Jr || !JV) {
+        eomi_free(al, Jr);
+        eomi_free(al, JV);
+        return EOM_ERR_NOMEM;
+    }
+    la_gemm('N', 'N', q, n6, n6, 1.0, J, q, e->V, n6, 0.0, JV, q);
+    for (int c = 0; c < n6; c++) {
+        for (int r = 0; r < q; r++) {
+            Jr[r + (size_t)c * rows] = J[r + (size_t)c * q];
+            Jr[q + r + (size_t)c * rows] = -JV[r + (size_t)c * q];
+            Jr[q + r + (size_t)(n6 + c) * rows] = J[r + (size_t)c * q];
+        }
+        for (int r = 0; r < t; r++)
+            Jr[2 * q + r + (size_t)(n6 + c) * rows] = Jnh[r + (size_t)c * t];
+    }
+    eomi_free(al, JV);
+    double *R = NULL;
+    int k;
+    int st = la_null(al, rows, cols, Jr, rows, &R, &k, NULL);
+    eomi_free(al, Jr);
+    if (st)
+        return st;
+    eomi_free(al, b->Rq);
+    eomi_free(al, b->Rw);
+    b->Rq = eomi_dalloc(al, (size_t)n6 * k);
+    b->Rw = eomi_dalloc(al, (size_t)n6 * k);
+    if (!b->Rq || !b->Rw) {
+        eomi_free(al, R);
+        return EOM_ERR_NOMEM;
+    }
+    la_copy(n6, k, R, cols, b->Rq, n6);
+    la_copy(n6, k, R + n6, cols, b->Rw, n6);
+    b->nr = k;
+    eomi_free(al, R);
+    return EOM_OK;
+}
+
+static int find_bases(const eomi_allocator *al, const eomi_eqs *e, bases *b)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    const double *J = e->rows[ROWS_CONSTRAINT], *Jnh = e->rows[ROWS_NH];
+    memset(b, 0, sizeof *b);
+    b->n6 = n6;
+    int st = la_null(al, q, n6, J, q, &b->N1, &b->k1, NULL);
+    if (st)
+        return st;
+    int k1 = b->k1;
+    /* N2 = N1 null(J_nh N1) */
+    double *JN = eomi_dalloc(al, (size_t)t * k1);
+    double *N3 = NULL;
+    int k3 = 0;
+    if (!JN)
+        return EOM_ERR_NOMEM;
+    la_gemm('N', 'N', t, k1, n6, 1.0, Jnh, t, b->N1, n6, 0.0, JN, t);
+    st = la_null(al, t, k1, JN, t, &N3, &k3, NULL);
+    eomi_free(al, JN);
+    if (st)
+        return st;
+    b->k2 = k3;
+    b->N2 = eomi_dalloc(al, (size_t)n6 * k3);
+    if (!b->N2) {
+        eomi_free(al, N3);
+        return EOM_ERR_NOMEM;
+    }
+    la_gemm('N', 'N', n6, k3, k1, 1.0, b->N1, n6, N3, k1, 0.0, b->N2, n6);
+    eomi_free(al, N3);
+
+    /* W: [J; J_nh] W = [J V N1; 0], minimum norm. */
+    int m = q + t, nr = k1 + k3;
+    double *Jc = eomi_dalloc(al, (size_t)m * n6);
+    double *rhs = eomi_dalloc(al, (size_t)m * k1);
+    double *VN = eomi_dalloc(al, (size_t)n6 * k1);
+    double *Wm = eomi_dalloc(al, (size_t)n6 * k1);
+    b->Rq = eomi_dalloc(al, (size_t)n6 * nr);
+    b->Rw = eomi_dalloc(al, (size_t)n6 * nr);
+    st = EOM_ERR_NOMEM;
+    if (!Jc || !rhs || !VN || !Wm || !b->Rq || !b->Rw)
+        goto done;
+    for (int c = 0; c < n6; c++) {
+        memcpy(Jc + (size_t)c * m, J + (size_t)c * q, (size_t)q * sizeof(double));
+        memcpy(Jc + (size_t)c * m + q, Jnh + (size_t)c * t, (size_t)t * sizeof(double));
+    }
+    la_gemm('N', 'N', n6, k1, n6, 1.0, e->V, n6, b->N1, n6, 0.0, VN, n6);
+    la_gemm('N', 'N', q, k1, n6, 1.0, J, q, VN, n6, 0.0, rhs, m);
+    st = la_lstsq(al, m, n6, k1, Jc, m, rhs, m, Wm, NULL);
+    if (st)
+        goto done;
+    /* consistency: residual of [J; J_nh] W against the right-hand side */
+    la_gemm('N', 'N', m, k1, n6, -1.0, Jc, m, Wm, n6, 1.0, rhs, m);
+    double scale = la_maxabs(m, n6, Jc, m) * la_maxabs(n6, k1, Wm, n6) +
+                   la_maxabs(n6, k1, VN, n6) * la_maxabs(m, n6, Jc, m);
+    int consistent = la_maxabs(m, k1, rhs, m) <= 1e3 * DBL_EPSILON * (n6 + 1) * scale;
+    la_copy(n6, k1, b->N1, n6, b->Rq, n6);
+    la_copy(n6, k1, Wm, n6, b->Rw, n6);
+    la_copy(n6, k3, b->N2, n6, b->Rw + (size_t)k1 * n6, n6);
+    b->nr = nr;
+    st = consistent ? EOM_OK : dense_right_basis(al, e, b);
+done:
+    eomi_free(al, Jc);
+    eomi_free(al, rhs);
+    eomi_free(al, VN);
+    eomi_free(al, Wm);
+    return st;
+}
+
+/* Input matrices F = -(diag(gain) J_a)^T for gains g (n6 x nin). */
+static void input_matrix(const eomi_model *m, const eomi_eqs *e, int rate, double *Fm)
+{
+    int n6 = e->n6, na = e->nrow[ROWS_ACTUATOR];
+    const double *Ja = e->rows[ROWS_ACTUATOR];
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != ROWS_ACTUATOR)
+            continue;
+        const eom_actuator_desc *d = ci->desc;
+        double g = rate ? d->rategain : d->gain;
+        for (int c = 0; c < n6; c++)
+            Fm[c + (size_t)ci->row0 * n6] = -g * Ja[ci->row0 + (size_t)c * na];
+    }
+}
+
+static int assemble(const eomi_allocator *al, const eomi_eqs *e, const bases *b, const double *Fu,
+                    const double *Fr, int nin, eomi_ss *ss)
+{
+    int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
+    int nl = k1 + k2 + nin, ns = nr + nin;
+    ss->nl = nl;
+    ss->nr = ns;
+    ss->nin = nin;
+    ss->dof = k1;
+    ss->E = eomi_dalloc(al, (size_t)nl * ns);
+    ss->A = eomi_dalloc(al, (size_t)nl * ns);
+    ss->B = eomi_dalloc(al, (size_t)nl * nin);
+    ss->Phi = eomi_dalloc(al, (size_t)n6 * ns);
+    double *T1 = eomi_dalloc(al, (size_t)n6 * nr);
+    double *T2 = eomi_dalloc(al, (size_t)n6 * nr);
+    int st = EOM_ERR_NOMEM;
+    if (!ss->E || !ss->A || !ss->B || !ss->Phi || !T1 || !T2)
+        goto done;
+    /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] */
+    la_gemm('T', 'N', k1, nr, n6, 1.0, b->N1, n6, b->Rq, n6, 0.0, ss->E, nl);
+    la_gemm('N', 'N', n6, nr, n6, 1.0, e->M, n6, b->Rw, n6, 0.0, T1, n6);
+    la_gemm('T', 'N', k2, nr, n6, 1.0, b->N2, n6, T1, n6, 0.0, ss->E + k1, nl);
+    la_gemm('T', 'N', k2, nin, n6, -1.0, b->N2, n6, Fr, n6, 0.0, ss->E + k1 + (size_t)nr * nl, nl);
+    /* A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
+    la_copy(n6, nr, b->Rw, n6, T1, n6);
+    la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
+    la_gemm('T', 'N', k1, nr, n6, -1.0, b->N1, n6, T1, n6, 0.0, ss->A, nl);
+    la_gemm('N', 'N', n6, nr, n6, 1.0, e->K, n6, b->Rq, n6, 0.0, T2, n6);
+    la_gemm('N', 'N', n6, nr, n6, 1.0, e->C, n6, b->Rw, n6, 1.0, T2, n6);
+    la_gemm('T', 'N', k2, nr, n6, -1.0, b->N2, n6, T2, n6, 0.0, ss->A + k1, nl);
+    la_gemm('T', 'N', k2, nin, n6, 1.0, b->N2, n6, Fu, n6, 0.0, ss->A + k1 + (size_t)nr * nl, nl);
+    for (int i = 0; i < nin; i++) {
+        ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
+        ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
+    }
+    la_copy(n6, nr, b->Rq, n6, ss->Phi, n6);
+    st = EOM_OK;
+done:
+    eomi_free(al, T1);
+    eomi_free(al, T2);
+    return st;
+}
+
+/* Sensor rows.  c = -gain J_s; position reads q, global velocity w - V q,
+ * local velocity w; accelerations are k (A x + B u) where the velocity row
+ * is k E (method.md section 7). */
+static int outputs(const eomi_model *m, const eomi_eqs *e, const bases *b, eomi_ss *ss)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, no = e->nrow[ROWS_SENSOR], nr = b->nr, ns = ss->nr, nl = ss->nl;
+    int nin = ss->nin;
+    ss->nout = no;
+    ss->C = eomi_dalloc(al, (size_t)no * ns);
+    ss->D = eomi_dalloc(al, (size_t)no * nin);
+    double *cs = eomi_dalloc(al, (size_t)n6);
+    double *VRq = eomi_dalloc(al, (size_t)n6 * nr);
+    double *row = eomi_dalloc(al, (size_t)ns);
+    double *k = eomi_dalloc(al, (size_t)nl + 1);
+    double *Et = eomi_dalloc(al, (size_t)nl * ns);
+    int st = EOM_ERR_NOMEM;
+    if (!ss->C || !ss->D || !cs || !VRq || !row || !k || !Et)
+        goto done;
+    la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, 0.0, VRq, n6);
+    for (int i = 0; i < ns; i++)
+        for (int j = 0; j < nl; j++)
+            Et[i + (size_t)j * ns] = ss->E[j + (size_t)i * nl];
+    const double *Js = e->rows[ROWS_SENSOR];
+    st = EOM_OK;
+    for (int i = 0; i < m->nitems && !st; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != ROWS_SENSOR)
+            continue;
+        const eom_sensor_desc *d = ci->desc;
+        int r = ci->row0;
+        for (int c = 0; c < n6; c++)
+            cs[c] = -d->gain * Js[r + (size_t)c * no];
+        memset(row, 0, (size_t)ns * sizeof(double));
+        const double *basis = d->order == 1 ? b->Rq : b->Rw;
+        la_gemm('N', 'N', 1, nr, n6, 1.0, cs, 1, basis, n6, 0.0, row, 1);
+        if (d->order > 1 && d->frame == 1)
+            la_gemm('N', 'N', 1, nr, n6, -1.0, cs, 1, VRq, n6, 1.0, row, 1);
+        if (d->order == 3) {
+            /* k E = row: solve E^T k^T = row^T and check it is exact. */
+            st = la_lstsq(al, ns, nl, 1, Et, ns, row, ns, k, NULL);
+            if (st)
+                break;
+            double res = 0, scale = la_maxabs(1, ns, row, 1);
+            for (int c = 0; c < ns; c++) {
+                double s = -row[c];
+                for (int j = 0; j < nl; j++)
+                    s += k[j] * ss->E[j + (size_t)c * nl];
+                res = fmax(res, fabs(s));
+            }
+            if (!(res <= 1e-9 * scale) && scale > 0) {
+                char label[EOMI_LABEL_SIZE];
+                st = eomi_error(m->sys, EOM_ERR_UNDEFINED_OUTPUT,
+                                "%s: field 'order': the acceleration this sensor reads is not "
+                                "defined by the model (it measures a massless motion)",
+                                eomi_citem_label(m, ci, label, sizeof label));
+                break;
+            }
+            la_gemm('N', 'N', 1, ns, nl, 1.0, k, 1, ss->A, nl, 0.0, ss->C + r, no);
+            la_gemm('N', 'N', 1, nin, nl, 1.0, k, 1, ss->B, nl, 0.0, ss->D + r, no);
+        } else {
+            for (int c = 0; c < ns; c++)
+                ss->C[r + (size_t)c * no] = row[c];
+        }
+        if (ci->actuator >= 0)
+            ss->D[r + (size_t)ci->actuator * no] += -d->gain;
+    }
+done:
+    eomi_free(al, cs);
+    eomi_free(al, VRq);
+    eomi_free(al, row);
+    eomi_free(al, k);
+    eomi_free(al, Et);
+    if (st == EOM_ERR_NOMEM)
+        return eomi_error(m->sys, st, "out of memory forming the outputs");
+    return st;
+}
+
+int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss)
+{
+    const eomi_allocator *al = m->al;
+    memset(ss, 0, sizeof *ss);
+    int nin = e->nrow[ROWS_ACTUATOR], n6 = e->n6;
+    bases b;
+    double *Fu = eomi_dalloc(al, (size_t)n6 * nin);
+    double *Fr = eomi_dalloc(al, (size_t)n6 * nin);
+    int st = EOM_ERR_NOMEM;
+    if (!Fu || !Fr) {
+        memset(&b, 0, sizeof b);
+        goto done;
+    }
+    st = find_bases(al, e, &b);
+    if (st)
+        goto done;
+    if (b.nr != b.k1 + b.k2) {
+        st = eomi_error(m->sys, EOM_ERR_NUMERICAL,
+                        "the constraints give %d independent states but %d independent "
+                        "equations; the constraint set is degenerate",
+                        b.nr, b.k1 + b.k2);
+        goto done;
+    }
+    input_matrix(m, e, 0, Fu);
+    input_matrix(m, e, 1, Fr);
+    st = assemble(al, e, &b, Fu, Fr, nin, ss);
+    if (!st)
+        st = outputs(m, e, &b, ss);
+done:
+    free_bases(al, &b);
+    eomi_free(al, Fu);
+    eomi_free(al, Fr);
+    if (st == EOM_ERR_NOMEM)
+        return eomi_error(m->sys, st, "out of memory eliminating the constraints");
+    if (st == EOM_ERR_NUMERICAL && !m->sys->errmsg[0])
+        return eomi_error(m->sys, st, "a linear-algebra routine failed eliminating the constraints");
+    return st;
+}
+
+void eomi_ss_free(const eomi_allocator *al, eomi_ss *ss)
+{
+    double *all[] = {ss->A, ss->B, ss->C, ss->D, ss->E, ss->Phi};
+    for (int i = 0; i < 6; i++)
+        eomi_free(al, all[i]);
+    memset(ss, 0, sizeof *ss);
+}

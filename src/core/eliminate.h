@@ -1,0 +1,21 @@
+/* libeom core: constraint elimination and the descriptor state space
+ * (method.md sections 7 and 8).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_CORE_ELIMINATE_H
+#define EOM_CORE_ELIMINATE_H
+
+#include "core/equations.h"
+
+/* The reduced system, dense column-major. */
+typedef struct eomi_ss {
+    int nl, nr, nin, nout; /* rows of E (equations), columns (states) */
+    double *A, *B, *C, *D, *E, *Phi;
+    int dof;               /* k1: configuration degrees of freedom */
+} eomi_ss;
+
+/* Eliminates the constraints of e and forms A, B, C, D, E and Phi. */
+int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss);
+void eomi_ss_free(const eomi_allocator *al, eomi_ss *ss);
+
+#endif

@@ -1,0 +1,97 @@
+/* libeom core: small vector helpers and the geometry shared by item types.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <math.h>
+#include <string.h>
+
+#include "core/model.h"
+
+void v3_sub(const double a[3], const double b[3], double out[3])
+{
+    for (int i = 0; i < 3; i++)
+        out[i] = a[i] - b[i];
+}
+
+void v3_cross(const double a[3], const double b[3], double out[3])
+{
+    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                   a[0] * b[1] - a[1] * b[0]};
+    memcpy(out, c, sizeof c);
+}
+
+double v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+double v3_norm(const double a[3]) { return sqrt(v3_dot(a, a)); }
+
+void skew3(const double a[3], double S[9])
+{
+    /* column-major: S[i + 3j] */
+    S[0] = 0;     S[3] = -a[2]; S[6] = a[1];
+    S[1] = a[2];  S[4] = 0;     S[7] = -a[0];
+    S[2] = -a[1]; S[5] = a[0];  S[8] = 0;
+}
+
+void normal_basis(const double u[3], double nu[2][3])
+{
+    /* Start from the global axis least aligned with u, so the basis is
+     * well conditioned and deterministic. */
+    int k = 0;
+    for (int i = 1; i < 3; i++)
+        if (fabs(u[i]) < fabs(u[k]))
+            k = i;
+    double e[3] = {0, 0, 0};
+    e[k] = 1.0;
+    double t[3];
+    v3_cross(u, e, t);
+    double n = v3_norm(t);
+    for (int i = 0; i < 3; i++)
+        nu[0][i] = t[i] / n;
+    v3_cross(u, nu[0], nu[1]); /* u . (nu1 x nu2) = +1 */
+}
+
+int selection_rows(int k, const double u[3], const double nu[2][3], double rows[3][3])
+{
+    memset(rows, 0, 9 * sizeof(double));
+    switch (k) {
+    case 3:
+        for (int i = 0; i < 3; i++)
+            rows[i][i] = 1.0;
+        break;
+    case 2:
+        memcpy(rows[0], nu[0], sizeof rows[0]);
+        memcpy(rows[1], nu[1], sizeof rows[1]);
+        break;
+    case 1: memcpy(rows[0], u, sizeof rows[0]); break;
+    default: break;
+    }
+    return k;
+}
+
+/* G_j = [S_f, -S_f [r]x; 0, S_m] for one body, scaled by sign. */
+static void body_rows(const citem *ci, const double r[3], double sign, double G[][6])
+{
+    double R[9];
+    skew3(r, R);
+    for (int i = 0; i < ci->nf; i++) {
+        for (int c = 0; c < 3; c++) {
+            G[i][c] = sign * ci->sf[i][c];
+            /* (-S_f [r]x)_{ic} = -sum_k sf[i][k] R[k + 3c] */
+            double s = 0;
+            for (int k = 0; k < 3; k++)
+                s += ci->sf[i][k] * R[k + 3 * c];
+            G[i][3 + c] = -sign * s;
+        }
+    }
+    for (int i = 0; i < ci->nm; i++)
+        for (int c = 0; c < 3; c++) {
+            G[ci->nf + i][c] = 0.0;
+            G[ci->nf + i][3 + c] = sign * ci->sm[i][c];
+        }
+}
+
+void point_line_rows(citem *ci, double sign2)
+{
+    ci->nrows = ci->nf + ci->nm;
+    body_rows(ci, ci->r[0], 1.0, ci->G[0]);
+    body_rows(ci, ci->r[1], sign2, ci->G[1]);
+}

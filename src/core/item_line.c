@@ -1,0 +1,137 @@
+/* libeom core: two-point items: spring, link, actuator, sensor, beam.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * All join location1 on body1 to location2 on body2 along u = (l2 - l1)/L.
+ * With twist 0 they carry one force along u, with twist 1 one moment
+ * about u.  A beam carries the two shear forces and bending moments normal
+ * to u, reduced to four deformations (method.md section 3).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "core/model.h"
+
+int eomi_line_geometry(eomi_model *m, citem *ci, const char *b1, const char *b2,
+                       const double l1[3], const double l2[3])
+{
+    int st = eomi_find_body(m, ci, "body1", b1, &ci->body[0]);
+    if (!st)
+        st = eomi_find_body(m, ci, "body2", b2, &ci->body[1]);
+    if (st)
+        return st;
+    if (ci->body[0] == ci->body[1])
+        return eomi_field_error(m, ci, EOM_ERR_SELF_JOINED, "body2",
+                                "the item joins body '%s' to itself", b1);
+    ci->nb = 2;
+    double d[3];
+    v3_sub(l2, l1, d);
+    ci->len = v3_norm(d);
+    double size = fmax(v3_norm(l1), v3_norm(l2));
+    if (!(ci->len > 1e-12 * size) || ci->len == 0.0)
+        return eomi_field_error(m, ci, EOM_ERR_ZERO_LENGTH, "location2",
+                                "location2 coincides with location1 (zero length)");
+    for (int i = 0; i < 3; i++)
+        ci->u[i] = d[i] / ci->len;
+    normal_basis(ci->u, ci->nu);
+    memcpy(ci->loc[0], l1, sizeof ci->loc[0]);
+    memcpy(ci->loc[1], l2, sizeof ci->loc[1]);
+    for (int b = 0; b < 2; b++) {
+        const double *c = ci->body[b] < m->nbody ? m->bodies[ci->body[b]].loc : (double[3]){0, 0, 0};
+        v3_sub(ci->loc[b], c, ci->r[b]);
+    }
+    return EOM_OK;
+}
+
+/* One force along u (twist 0) or one moment about u (twist 1). */
+static int line_rows(eomi_model *m, citem *ci, int twist)
+{
+    if (twist != 0 && twist != 1)
+        return eomi_field_error(m, ci, EOM_ERR_INVALID_VALUE, "twist", "must be 0 or 1, not %d",
+                                twist);
+    ci->nf = twist ? 0 : 1;
+    ci->nm = twist ? 1 : 0;
+    selection_rows(ci->nf, ci->u, ci->nu, ci->sf);
+    selection_rows(ci->nm, ci->u, ci->nu, ci->sm);
+    point_line_rows(ci, -1.0);
+    return EOM_OK;
+}
+
+static int compile_spring(eomi_model *m, citem *ci)
+{
+    const eom_spring_desc *d = ci->desc;
+    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
+    return st ? st : line_rows(m, ci, d->twist);
+}
+
+static int compile_link(eomi_model *m, citem *ci)
+{
+    const eom_link_desc *d = ci->desc;
+    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
+    return st ? st : line_rows(m, ci, d->twist);
+}
+
+static int compile_actuator(eomi_model *m, citem *ci)
+{
+    const eom_actuator_desc *d = ci->desc;
+    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
+    return st ? st : line_rows(m, ci, d->twist);
+}
+
+static int compile_sensor(eomi_model *m, citem *ci)
+{
+    const eom_sensor_desc *d = ci->desc;
+    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
+    if (st)
+        return st;
+    if (d->order < 1 || d->order > 3)
+        return eomi_field_error(m, ci, EOM_ERR_INVALID_VALUE, "order",
+                                "must be 1 (position), 2 (velocity) or 3 (acceleration), not %d",
+                                d->order);
+    if (d->frame != 0 && d->frame != 1)
+        return eomi_field_error(m, ci, EOM_ERR_INVALID_VALUE, "frame",
+                                "must be 1 (global) or 0 (local), not %d", d->frame);
+    if (d->order == 1 && d->frame == 0)
+        return eomi_field_error(m, ci, EOM_ERR_UNDEFINED_OUTPUT, "frame",
+                                "a position in the local frame (order 1, frame 0) is not defined");
+    return line_rows(m, ci, d->twist);
+}
+
+/* Beam: 8 end motions (translations along nu1, nu2, then rotations about
+ * nu1, nu2 at each end), reduced to the 4 deformations whose stiffness is
+ * diag(k, 3k, k, 3k): the exact Euler-Bernoulli stiffness, diagonalised. */
+static int compile_beam(eomi_model *m, citem *ci)
+{
+    const eom_beam_desc *d = ci->desc;
+    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
+    if (st)
+        return st;
+    ci->nf = ci->nm = 2;
+    selection_rows(2, ci->u, ci->nu, ci->sf);
+    selection_rows(2, ci->u, ci->nu, ci->sm);
+    point_line_rows(ci, 1.0); /* end motions of both bodies, both positive */
+    double e[2][4][6];
+    memcpy(e, ci->G, sizeof e);
+    const double l = ci->len;
+    /* D[row][8]: columns t1a t1b p1a p1b t2a t2b p2a p2b */
+    const double D[4][8] = {{0, 0, 0, -1, 0, 0, 0, 1},
+                            {2 / l, 0, 0, 1, -2 / l, 0, 0, 1},
+                            {0, 0, -1, 0, 0, 0, 1, 0},
+                            {0, 2 / l, -1, 0, 0, -2 / l, -1, 0}};
+    memset(ci->G, 0, sizeof ci->G);
+    for (int b = 0; b < 2; b++)
+        for (int i = 0; i < 4; i++)
+            for (int c = 0; c < 6; c++) {
+                double s = 0;
+                for (int k = 0; k < 4; k++)
+                    s += D[i][4 * b + k] * e[b][k][c];
+                ci->G[b][i][c] = s;
+            }
+    ci->nrows = 4;
+    return EOM_OK;
+}
+
+const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_spring};
+const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_link};
+const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_actuator};
+const item_rules eomi_sensor_rules = {ROWS_SENSOR, compile_sensor};
+const item_rules eomi_beam_rules = {ROWS_DEFLECTION, compile_beam};

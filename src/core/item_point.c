@@ -1,0 +1,84 @@
+/* libeom core: point items: rigid_point, flex_point, nh_point.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * A point item joins body1 and body2 at one location and carries 0..3
+ * forces and 0..3 moments: all three, the two normal to its axis, or the
+ * one along it.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "core/model.h"
+
+/* Checks a direction field: given, finite (checked already), non-zero. */
+static int unit_axis(eomi_model *m, citem *ci, const char *field, const double a[3], double u[3])
+{
+    if (isnan(a[0]))
+        return eomi_field_error(m, ci, EOM_ERR_AXIS, field,
+                                "an axis is needed when forces or moments is 1 or 2");
+    double n = v3_norm(a);
+    if (n == 0.0)
+        return eomi_field_error(m, ci, EOM_ERR_AXIS, field, "the axis has zero length");
+    for (int i = 0; i < 3; i++)
+        u[i] = a[i] / n;
+    return EOM_OK;
+}
+
+static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d, int has_rolling)
+{
+    int st = eomi_find_body(m, ci, "body1", d->body1, &ci->body[0]);
+    if (!st)
+        st = eomi_find_body(m, ci, "body2", d->body2, &ci->body[1]);
+    if (st)
+        return st;
+    if (ci->body[0] == ci->body[1])
+        return eomi_field_error(m, ci, EOM_ERR_SELF_JOINED, "body2",
+                                "the item joins body '%s' to itself", d->body1);
+    ci->nb = 2;
+    if (d->forces < 0 || d->forces > 3)
+        return eomi_field_error(m, ci, EOM_ERR_COUNT, "forces", "must be 0..3, not %d",
+                                d->forces);
+    if (d->moments < 0 || d->moments > 3)
+        return eomi_field_error(m, ci, EOM_ERR_COUNT, "moments", "must be 0..3, not %d",
+                                d->moments);
+    ci->nf = d->forces;
+    ci->nm = d->moments;
+    int needs_axis = ci->nf == 1 || ci->nf == 2 || ci->nm == 1 || ci->nm == 2;
+    if (needs_axis) {
+        st = unit_axis(m, ci, "axis", d->axis, ci->u);
+        if (st)
+            return st;
+        normal_basis(ci->u, ci->nu);
+    } else if (!isnan(d->axis[0]) && v3_norm(d->axis) > 0) {
+        /* not needed, but keep it for drawing */
+        double n = v3_norm(d->axis);
+        for (int i = 0; i < 3; i++)
+            ci->u[i] = d->axis[i] / n;
+        normal_basis(ci->u, ci->nu);
+    }
+    if (has_rolling && !isnan(d->rolling_axis[0])) {
+        st = unit_axis(m, ci, "rolling_axis", d->rolling_axis, ci->ur);
+        if (st)
+            return st;
+        ci->rolling = 1;
+    }
+    for (int b = 0; b < 2; b++) {
+        memcpy(ci->loc[b], d->location, sizeof ci->loc[b]);
+        const double *c = ci->body[b] < m->nbody ? m->bodies[ci->body[b]].loc : (double[3]){0, 0, 0};
+        v3_sub(ci->loc[b], c, ci->r[b]);
+    }
+    selection_rows(ci->nf, ci->u, ci->nu, ci->sf);
+    selection_rows(ci->nm, ci->u, ci->nu, ci->sm);
+    point_line_rows(ci, -1.0);
+    return EOM_OK;
+}
+
+/* The three descriptors share their leading fields (EOM_POINT_FIELDS), so
+ * one reading serves all; only flex and rigid points have rolling_axis. */
+static int compile_rigid(eomi_model *m, citem *ci) { return compile_point(m, ci, ci->desc, 1); }
+static int compile_flex(eomi_model *m, citem *ci) { return compile_point(m, ci, ci->desc, 1); }
+static int compile_nh(eomi_model *m, citem *ci) { return compile_point(m, ci, ci->desc, 0); }
+
+const item_rules eomi_rigid_point_rules = {ROWS_CONSTRAINT, compile_rigid};
+const item_rules eomi_flex_point_rules = {ROWS_DEFLECTION, compile_flex};
+const item_rules eomi_nh_point_rules = {ROWS_NH, compile_nh};

@@ -1,0 +1,122 @@
+/* libeom core: the compiled model that eom_linearise works on.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * Compiling checks every item (method.md section 2) and reduces it to its
+ * geometry: the bodies it joins, its radii, its axes and its Jacobian rows
+ * G_j (method.md section 3), stored per body as small dense blocks.
+ */
+#ifndef EOM_CORE_MODEL_H
+#define EOM_CORE_MODEL_H
+
+#include "core/internal.h"
+
+/* Which matrix an item's rows belong to. */
+typedef enum row_set {
+    ROWS_NONE,     /* bodies and loads */
+    ROWS_CONSTRAINT, /* J: links, rigid points */
+    ROWS_NH,       /* J_nh: nh points */
+    ROWS_DEFLECTION, /* H: springs, flex points, beams, triangles */
+    ROWS_ACTUATOR, /* J_a */
+    ROWS_SENSOR,   /* J_s */
+    ROW_SET_COUNT
+} row_set;
+
+#define MAX_ITEM_BODIES 3
+#define MAX_ITEM_ROWS 6
+
+typedef struct cbody {
+    int item;          /* index in the system's items */
+    const char *name;
+    double loc[3];
+    double mass;
+    double inertia[9]; /* column-major 3x3, products with their sign changed */
+    double v[3], w[3];
+} cbody;
+
+typedef struct citem {
+    int item;  /* index in the system's items */
+    int type;  /* eom_item_type */
+    const void *desc;
+    int nb;                           /* bodies joined (1 for loads) */
+    int body[MAX_ITEM_BODIES];        /* body index; the ground is nbody */
+    double loc[MAX_ITEM_BODIES][3];   /* attachment point on each body */
+    double r[MAX_ITEM_BODIES][3];     /* attachment point minus mass centre */
+    double u[3];                      /* unit axis (line, point axis, normal) */
+    double nu[2][3];                  /* basis of the plane normal to u */
+    double len;                       /* two-point items */
+    double ur[3];                     /* rolling axis, unit */
+    int rolling;
+    int nf, nm;                       /* forces and moments carried */
+    double sf[3][3], sm[3][3];        /* selection rows S_f (nf x 3), S_m (nm x 3) */
+    row_set set;
+    int row0, nrows;                  /* position in its matrix */
+    /* G[b] is the nrows x 6 block of body b (row-major), signs included. */
+    double G[MAX_ITEM_BODIES][MAX_ITEM_ROWS][6];
+    int frame;                        /* loads: body whose axes they follow */
+    double force[3], moment[3];       /* loads, weights */
+    int actuator;                     /* sensors: input index of the paired actuator, or -1 */
+} citem;
+
+typedef struct eomi_model {
+    eom_system *sys;
+    const eomi_allocator *al;
+    int nbody;
+    cbody *bodies;
+    int nitems;
+    citem *items;
+    int rows[ROW_SET_COUNT];  /* row count of each matrix */
+    int *by_name;             /* body indices sorted by name */
+} eomi_model;
+
+/* Compiles sys into m (validating every item).  On failure the message is
+ * on sys; eomi_model_free(m) is safe either way. */
+int eomi_model_compile(eom_system *sys, eomi_model *m);
+void eomi_model_free(eomi_model *m);
+
+/* The error-message label of compiled item ci. */
+const char *eomi_citem_label(const eomi_model *m, const citem *ci, char *buf, size_t size);
+
+/* ---- per-type rules (one file per family of item types) ---- */
+
+typedef struct item_rules {
+    row_set set;
+    /* Checks the item's own fields and fills ci's geometry and rows. */
+    int (*compile)(eomi_model *m, citem *ci);
+} item_rules;
+
+const item_rules *eomi_rules(int type);
+
+extern const item_rules eomi_load_rules, eomi_weight_rules, eomi_spring_rules,
+    eomi_link_rules, eomi_rigid_point_rules, eomi_flex_point_rules, eomi_nh_point_rules,
+    eomi_beam_rules, eomi_actuator_rules, eomi_sensor_rules, eomi_triangle_3_rules,
+    eomi_triangle_5_rules;
+
+/* ---- shared geometry helpers (geometry.c) ---- */
+
+void v3_sub(const double a[3], const double b[3], double out[3]);
+void v3_cross(const double a[3], const double b[3], double out[3]);
+double v3_dot(const double a[3], const double b[3]);
+double v3_norm(const double a[3]);
+/* [a]x as a column-major 3x3 matrix. */
+void skew3(const double a[3], double S[9]);
+/* Orthonormal nu1, nu2 normal to the unit vector u with u . (nu1 x nu2) = +1. */
+void normal_basis(const double u[3], double nu[2][3]);
+/* Selection rows for k = 0..3 directions about axis u (method.md section 2). */
+int selection_rows(int k, const double u[3], const double nu[2][3], double rows[3][3]);
+/* Fills ci->G for a point or line item from sf/sm/r: +G_1 for body 0 and
+ * sign2 * G_2 for body 1 (sign2 = -1 for most items). */
+void point_line_rows(citem *ci, double sign2);
+
+/* Resolves a body name to an index (ground = m->nbody); reports an error
+ * naming the field otherwise. */
+int eomi_find_body(eomi_model *m, const citem *ci, const char *field, const char *name, int *index);
+
+/* Two-point geometry: locations, length (zero is an error), unit vector,
+ * normal basis, radii. */
+int eomi_line_geometry(eomi_model *m, citem *ci, const char *b1, const char *b2,
+                       const double l1[3], const double l2[3]);
+/* Error helper: "item ...: field 'F': message". */
+int eomi_field_error(eomi_model *m, const citem *ci, int status, const char *field,
+                     const char *fmt, ...) __attribute__((format(printf, 5, 6)));
+
+#endif

@@ -1,0 +1,1 @@
+eom_add_test(core_bicycle test_bicycle.c)
