@@ -1,0 +1,613 @@
+/* libeom analysis: eom_analyse and its parts (minimal realisation, zeros,
+ * gains, Hankel singular values, frequency and time responses).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include <lapacke.h>
+
+#include "analysis/internal.h"
+#include "analysis/slicot.h"
+#include "linalg/la.h"
+
+static const double two_pi = 6.283185307179586476925286766559;
+
+void eom_analysis_options_init(eom_analysis_options *o)
+{
+    if (!o)
+        return;
+    memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->flags = EOM_ANALYSE_ALL;
+    o->deflation_tol = 1e-11;
+    o->max_structural = -1;
+}
+
+/* Options as given, read only up to their struct_size. */
+static void read_options(const eom_analysis_options *in, eom_analysis_options *o)
+{
+    eom_analysis_options_init(o);
+    if (in && in->struct_size > sizeof(size_t)) {
+        size_t n = in->struct_size < sizeof *o ? in->struct_size : sizeof *o;
+        memcpy(o, in, n);
+        o->struct_size = sizeof *o;
+    }
+}
+
+static int bit(unsigned flag)
+{
+    for (int i = 0; i < 7; i++)
+        if (flag == (1u << i))
+            return i;
+    return -1;
+}
+
+void eom_analysis_free(eom_analysis *an)
+{
+    if (!an)
+        return;
+    eomi_allocator al = an->alloc;
+    eom_ss_free(an->expl);
+    eom_ss_free(an->minimal);
+    eomi_free(&al, an->eig);
+    for (int i = 0; i < 4; i++)
+        eomi_free(&al, an->prop[i]);
+    eomi_free(&al, an->modes);
+    eomi_free(&al, an->centres);
+    eomi_free(&al, an->track);
+    eomi_free(&al, an->zeros);
+    eomi_free(&al, an->gain);
+    eomi_free(&al, an->hsv);
+    eomi_free(&al, an->freq);
+    eomi_free(&al, an->fresp);
+    eomi_free(&al, an->times);
+    eomi_free(&al, an->impulse);
+    eomi_free(&al, an->step);
+    eomi_free(&al, an);
+}
+
+/* ---- steady-state gain ---------------------------------------------------- */
+
+/* D - C A^-1 B when A is well conditioned: 1; 0 when singular. */
+static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *A,
+                   const double *B, const double *C, const double *D, double *G, int *st)
+{
+    *st = EOM_OK;
+    memcpy(G, D, (size_t)p * m * sizeof *G);
+    if (n == 0)
+        return 1;
+    double *LU = eomi_dalloc(al, (size_t)n * n + (size_t)n * m);
+    lapack_int *piv = eomi_alloc(al, (size_t)n * sizeof *piv);
+    int ok = 0;
+    if (!LU || !piv) {
+        *st = EOM_ERR_NOMEM;
+        goto done;
+    }
+    double *X = LU + (size_t)n * n;
+    memcpy(LU, A, (size_t)n * n * sizeof *LU);
+    double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', n, n, A, n), rcond = 0.0;
+    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, LU, n, piv) != 0)
+        goto done;
+    if (LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, LU, n, anorm, &rcond) != 0 ||
+        !(rcond > 1e3 * n * DBL_EPSILON))
+        goto done;
+    memcpy(X, B, (size_t)n * m * sizeof *X);
+    if (m > 0 && LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)
+        goto done;
+    la_gemm('N', 'N', p, m, n, -1.0, C, p, X, n, 1.0, G, p);
+    ok = 1;
+done:
+    eomi_free(al, LU);
+    eomi_free(al, piv);
+    return ok;
+}
+
+static int compute_gain(eom_analysis *an, const eom_ss *mn)
+{
+    const eomi_allocator *al = &an->alloc;
+    int n = mn->n, m = mn->m, p = mn->p, st;
+    an->gain_rows = p;
+    an->gain_cols = m;
+    an->gain = eomi_dalloc(al, (size_t)p * m);
+    if (!an->gain)
+        return EOM_ERR_NOMEM;
+    if (dc_gain(al, n, m, p, mn->A, mn->B, mn->C, mn->D, an->gain, &st))
+        return EOM_OK;
+    if (st)
+        return st;
+    /* A pole at 0: channel by channel, through its own minimal realisation. */
+    double *b = eomi_dalloc(al, (size_t)n + 1), *c = eomi_dalloc(al, (size_t)n + 1);
+    if (!b || !c) {
+        eomi_free(al, b);
+        eomi_free(al, c);
+        return EOM_ERR_NOMEM;
+    }
+    int status = EOM_OK;
+    for (int j = 0; j < m && !status; j++)
+        for (int i = 0; i < p && !status; i++) {
+            memcpy(b, mn->B + (size_t)j * n, (size_t)n * sizeof *b);
+            for (int k = 0; k < n; k++)
+                c[k] = mn->C[i + (size_t)k * p];
+            double d = mn->D[i + (size_t)j * p];
+            eom_ss *siso = NULL, *sm = NULL;
+            status = eom_ss_from_matrices(n, 1, 1, mn->A, b, c, &d, NULL, 0, NULL, &siso);
+            if (!status)
+                status = eom_ss_minimal(siso, 0.0, &sm);
+            if (!status) {
+                double g;
+                if (dc_gain(al, sm->n, 1, 1, sm->A, sm->B, sm->C, sm->D, &g, &st))
+                    an->gain[i + (size_t)j * p] = g;
+                else
+                    an->gain[i + (size_t)j * p] = st ? NAN : INFINITY;
+                status = st;
+            }
+            eom_ss_free(siso);
+            eom_ss_free(sm);
+        }
+    eomi_free(al, b);
+    eomi_free(al, c);
+    return status;
+}
+
+/* ---- frequency response --------------------------------------------------- */
+
+static void choose_grid(const eom_analysis *an, const eom_analysis_options *o, double *lo,
+                        double *hi)
+{
+    double fmin = INFINITY, fmax = 0.0;
+    for (int i = 0; i < an->neig; i++) {
+        double f = an->prop[EOM_NATURAL_FREQUENCY_HZ][i];
+        if (f > 2e-5 && isfinite(f)) {
+            fmin = f < fmin ? f : fmin;
+            fmax = f > fmax ? f : fmax;
+        }
+    }
+    double l, h;
+    if (fmax > 0.0) {
+        l = floor(log10(0.5 * fmin));
+        h = ceil(log10(2.0 * fmax));
+    } else {
+        l = -1.0;
+        h = 2.0;
+    }
+    if (h - l < 1.0)
+        l = h - 1.0;
+    if (o->fmin_hz > 0.0)
+        l = log10(o->fmin_hz);
+    if (o->fmax_hz > 0.0)
+        h = log10(o->fmax_hz);
+    if (!(h > l))
+        h = l + 1.0;
+    *lo = l;
+    *hi = h;
+}
+
+/* G(jw) on the grid, from the explicit system through its Hessenberg form. */
+static int freq_explicit(eom_analysis *an, const eom_ss *ex)
+{
+    const eomi_allocator *al = &an->alloc;
+    int n = ex->n, m = ex->m, p = ex->p, nf = an->nfreq;
+    size_t pm = (size_t)p * m;
+    if (pm == 0)
+        return EOM_OK;
+    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + (size_t)p * n + n + 1);
+    double complex *W = eomi_alloc(al, ((size_t)n * n + (size_t)n * m + 1) * sizeof *W);
+    int status = EOM_ERR_NOMEM;
+    if (!w || !W)
+        goto done;
+    double *H = w, *Bt = H + (size_t)n * n, *Ct = Bt + (size_t)n * m, *tau = Ct + (size_t)p * n;
+    memcpy(H, ex->A, (size_t)n * n * sizeof *H);
+    memcpy(Bt, ex->B, (size_t)n * m * sizeof *Bt);
+    memcpy(Ct, ex->C, (size_t)p * n * sizeof *Ct);
+    status = EOM_ERR_NUMERICAL;
+    if (n > 1) {
+        if (LAPACKE_dgehrd(LAPACK_COL_MAJOR, n, 1, n, H, n, tau) != 0)
+            goto done;
+        if (m > 0 && LAPACKE_dormhr(LAPACK_COL_MAJOR, 'L', 'T', n, m, 1, n, H, n, tau, Bt, n))
+            goto done;
+        if (p > 0 && LAPACKE_dormhr(LAPACK_COL_MAJOR, 'R', 'N', p, n, 1, n, H, n, tau, Ct, p))
+            goto done;
+        for (int j = 0; j < n; j++)
+            for (int i = j + 2; i < n; i++)
+                H[i + (size_t)j * n] = 0.0;
+    }
+    double complex *X = W + (size_t)n * n;
+    for (int f = 0; f < nf; f++) {
+        double om = two_pi * an->freq[f];
+        for (size_t i = 0; i < (size_t)n * n; i++)
+            W[i] = -H[i];
+        for (int i = 0; i < n; i++)
+            W[i + (size_t)i * n] += I * om;
+        for (size_t i = 0; i < (size_t)n * m; i++)
+            X[i] = Bt[i];
+        int singular = 0;
+        for (int k = 0; k + 1 < n; k++) {
+            if (cabs(W[k + 1 + (size_t)k * n]) > cabs(W[k + (size_t)k * n])) {
+                for (int j = k; j < n; j++) {
+                    double complex t = W[k + (size_t)j * n];
+                    W[k + (size_t)j * n] = W[k + 1 + (size_t)j * n];
+                    W[k + 1 + (size_t)j * n] = t;
+                }
+                for (int j = 0; j < m; j++) {
+                    double complex t = X[k + (size_t)j * n];
+                    X[k + (size_t)j * n] = X[k + 1 + (size_t)j * n];
+                    X[k + 1 + (size_t)j * n] = t;
+                }
+            }
+            double complex piv = W[k + (size_t)k * n];
+            if (piv == 0.0) {
+                singular = 1;
+                break;
+            }
+            double complex l = W[k + 1 + (size_t)k * n] / piv;
+            if (l != 0.0) {
+                for (int j = k + 1; j < n; j++)
+                    W[k + 1 + (size_t)j * n] -= l * W[k + (size_t)j * n];
+                for (int j = 0; j < m; j++)
+                    X[k + 1 + (size_t)j * n] -= l * X[k + (size_t)j * n];
+            }
+        }
+        for (int k = n - 1; k >= 0 && !singular; k--) {
+            double complex piv = W[k + (size_t)k * n];
+            if (piv == 0.0) {
+                singular = 1;
+                break;
+            }
+            for (int j = 0; j < m; j++) {
+                double complex s = X[k + (size_t)j * n];
+                for (int l = k + 1; l < n; l++)
+                    s -= W[k + (size_t)l * n] * X[l + (size_t)j * n];
+                X[k + (size_t)j * n] = s / piv;
+            }
+        }
+        double *g = an->fresp + 2 * pm * f;
+        for (int j = 0; j < m; j++)
+            for (int i = 0; i < p; i++) {
+                double complex s = ex->D[i + (size_t)j * p];
+                for (int l = 0; l < n; l++)
+                    s += Ct[i + (size_t)l * p] * X[l + (size_t)j * n];
+                if (singular)
+                    s = NAN;
+                g[2 * (i + (size_t)j * p)] = creal(s);
+                g[2 * (i + (size_t)j * p) + 1] = cimag(s);
+            }
+    }
+    status = EOM_OK;
+done:
+    eomi_free(al, w);
+    eomi_free(al, W);
+    return status;
+}
+
+/* G(jw) straight from the pencil (no explicit form exists). */
+static int freq_pencil(eom_analysis *an, const eom_ss *ss)
+{
+    const eomi_allocator *al = &an->alloc;
+    int n = ss->n, m = ss->m, p = ss->p;
+    size_t pm = (size_t)p * m;
+    if (pm == 0)
+        return EOM_OK;
+    lapack_complex_double *W =
+        eomi_alloc(al, ((size_t)n * n + (size_t)n * m + 1) * sizeof *W);
+    lapack_int *piv = eomi_alloc(al, ((size_t)n + 1) * sizeof *piv);
+    if (!W || !piv) {
+        eomi_free(al, W);
+        eomi_free(al, piv);
+        return EOM_ERR_NOMEM;
+    }
+    lapack_complex_double *X = W + (size_t)n * n;
+    for (int f = 0; f < an->nfreq; f++) {
+        double om = two_pi * an->freq[f];
+        for (size_t i = 0; i < (size_t)n * n; i++)
+            W[i] = I * om * ss->E[i] - ss->A[i];
+        for (size_t i = 0; i < (size_t)n * m; i++)
+            X[i] = ss->B[i];
+        int singular = n > 0 && LAPACKE_zgesv(LAPACK_COL_MAJOR, n, m, W, n, piv, X, n) != 0;
+        double *g = an->fresp + 2 * pm * f;
+        for (int j = 0; j < m; j++)
+            for (int i = 0; i < p; i++) {
+                double complex s = ss->D[i + (size_t)j * p];
+                for (int l = 0; l < n; l++)
+                    s += ss->C[i + (size_t)l * p] * X[l + (size_t)j * n];
+                if (singular)
+                    s = NAN;
+                g[2 * (i + (size_t)j * p)] = creal(s);
+                g[2 * (i + (size_t)j * p) + 1] = cimag(s);
+            }
+    }
+    eomi_free(al, W);
+    eomi_free(al, piv);
+    return EOM_OK;
+}
+
+/* ---- time responses -------------------------------------------------------- */
+
+static void choose_time(const eom_analysis *an, const eom_analysis_options *o, double *tmax,
+                        int *nt)
+{
+    double t = 0.0, grow = 0.0, fmax = 0.0;
+    for (int i = 0; i < an->neig; i++) {
+        double re = an->eig[2 * i], mag = hypot(re, an->eig[2 * i + 1]);
+        if (mag == 0.0)
+            continue;
+        double ti = fabs(re) > 0.0 ? 5.0 / fabs(re) : INFINITY;
+        double cap = 10.0 * two_pi / mag;
+        ti = ti < cap ? ti : cap;
+        t = ti > t ? ti : t;
+        if (re > 0.0 && re > grow)
+            grow = re;
+        fmax = mag / two_pi > fmax ? mag / two_pi : fmax;
+    }
+    if (grow > 0.0 && 10.0 / grow < t)
+        t = 10.0 / grow;
+    if (!(t > 0.0) || !isfinite(t))
+        t = 10.0;
+    if (o->tmax > 0.0)
+        t = o->tmax;
+    int n = o->ntime;
+    if (n < 2) {
+        double dt = fmax > 0.0 ? 1.0 / (20.0 * fmax) : t / 1000.0;
+        double k = ceil(t / dt) + 1.0;
+        n = k > 2001.0 ? 2001 : k < 101.0 ? 101 : (int)k;
+    }
+    *tmax = t;
+    *nt = n;
+}
+
+static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_options *o)
+{
+    const eomi_allocator *al = &an->alloc;
+    double tmax;
+    int nt;
+    choose_time(an, o, &tmax, &nt);
+    int n = s->n, m = s->m, p = s->p, na = n + m;
+    size_t pm = (size_t)p * m;
+    an->ntime = nt;
+    an->times = eomi_dalloc(al, (size_t)nt);
+    an->impulse = eomi_dalloc(al, pm * nt);
+    an->step = eomi_dalloc(al, pm * nt);
+    if (!an->times || !an->impulse || !an->step)
+        return EOM_ERR_NOMEM;
+    double dt = tmax / (nt - 1);
+    for (int k = 0; k < nt; k++)
+        an->times[k] = k * dt;
+    if (pm == 0)
+        return EOM_OK;
+    size_t nn = (size_t)na * na;
+    double *w = eomi_dalloc(al, 2 * nn + 4 * (size_t)n * m + 1);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    double *Mx = w, *Ex = Mx + nn, *Xi = Ex + nn, *Xs = Xi + (size_t)n * m,
+           *T = Xs + (size_t)n * m, *Bd = T + (size_t)n * m;
+    /* exp([A B; 0 0] dt) = [Ad Bd; 0 I] */
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            Mx[i + (size_t)j * na] = s->A[i + (size_t)j * n] * dt;
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            Mx[i + (size_t)(n + j) * na] = s->B[i + (size_t)j * n] * dt;
+    int status = eoma_expm(al, na, Mx, Ex);
+    if (status) {
+        eomi_free(al, w);
+        return status;
+    }
+    la_copy(n, m, Ex + (size_t)n * na, na, Bd, n);
+    memcpy(Xi, s->B, (size_t)n * m * sizeof *Xi);
+    memset(Xs, 0, (size_t)n * m * sizeof *Xs);
+    for (int k = 0; k < nt; k++) {
+        double *yi = an->impulse + pm * k, *ys = an->step + pm * k;
+        memset(yi, 0, pm * sizeof *yi);
+        memcpy(ys, s->D, pm * sizeof *ys);
+        la_gemm('N', 'N', p, m, n, 1.0, s->C, p, Xi, n, 0.0, yi, p);
+        la_gemm('N', 'N', p, m, n, 1.0, s->C, p, Xs, n, 1.0, ys, p);
+        if (k + 1 == nt)
+            break;
+        la_gemm('N', 'N', n, m, n, 1.0, Ex, na, Xi, n, 0.0, T, n);
+        memcpy(Xi, T, (size_t)n * m * sizeof *Xi);
+        memcpy(T, Bd, (size_t)n * m * sizeof *T);
+        la_gemm('N', 'N', n, m, n, 1.0, Ex, na, Xs, n, 1.0, T, n);
+        memcpy(Xs, T, (size_t)n * m * sizeof *Xs);
+    }
+    eomi_free(al, w);
+    return EOM_OK;
+}
+
+/* ---- the driver ------------------------------------------------------------ */
+
+int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    if (!ss)
+        return EOM_ERR_ARGUMENT;
+    eom_analysis_options o;
+    read_options(opts, &o);
+    const eomi_allocator *al = &ss->alloc;
+    eom_analysis *an = eomi_alloc(al, sizeof *an);
+    if (!an)
+        return EOM_ERR_NOMEM;
+    an->alloc = *al;
+    for (int i = 0; i < 7; i++)
+        an->status[i] = EOM_ERR_UNSUPPORTED;
+
+    int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
+    if (status == EOM_OK)
+        status = eoma_eigen(an, an->expl, &o);
+    else if (status == EOM_ERR_UNSUPPORTED)
+        status = eoma_eigen_pencil(an, ss, &o);
+    if (status)
+        goto fail;
+    if ((o.flags & EOM_ANALYSE_MODES) && an->modes)
+        an->status[bit(EOM_ANALYSE_MODES)] = EOM_OK;
+
+    unsigned need_min = EOM_ANALYSE_MINIMAL | EOM_ANALYSE_ZEROS | EOM_ANALYSE_GAIN |
+                        EOM_ANALYSE_HSV | EOM_ANALYSE_TIME;
+    if ((o.flags & need_min) && an->expl) {
+        int st = eom_ss_minimal(an->expl, o.minimal_tol, &an->minimal);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_MINIMAL)] = st;
+    }
+    const eom_ss *mn = an->minimal;
+    if ((o.flags & EOM_ANALYSE_ZEROS) && mn) {
+        int st = eoma_zeros(al, mn->n, mn->m, mn->p, mn->A, mn->B, mn->C, mn->D, &an->zeros,
+                            &an->nzero);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_ZEROS)] = st;
+    }
+    if ((o.flags & EOM_ANALYSE_GAIN) && mn) {
+        int st = compute_gain(an, mn);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_GAIN)] = st;
+    }
+    if ((o.flags & EOM_ANALYSE_HSV) && mn) {
+        an->hsv = eomi_dalloc(al, (size_t)mn->n + 1);
+        if (!an->hsv) {
+            status = EOM_ERR_NOMEM;
+            goto fail;
+        }
+        int st = eoma_ab13ad(al, mn->n, mn->m, mn->p, mn->A, mn->B, mn->C, 0.0, an->hsv,
+                             &an->nhsv, NULL);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_HSV)] = st;
+    }
+    if (o.flags & EOM_ANALYSE_FREQUENCY) {
+        int nf;
+        if (o.freq_hz && o.nfreq > 0) {
+            nf = o.nfreq;
+        } else {
+            double lo, hi;
+            choose_grid(an, &o, &lo, &hi);
+            nf = o.nfreq > 1 ? o.nfreq : (int)lround((hi - lo) * 100.0) + 1;
+            an->freq = eomi_dalloc(al, (size_t)nf);
+            if (!an->freq) {
+                status = EOM_ERR_NOMEM;
+                goto fail;
+            }
+            for (int k = 0; k < nf; k++)
+                an->freq[k] = pow(10.0, lo + (hi - lo) * k / (nf - 1));
+        }
+        if (!an->freq) {
+            an->freq = eomi_dalloc(al, (size_t)nf);
+            if (!an->freq) {
+                status = EOM_ERR_NOMEM;
+                goto fail;
+            }
+            memcpy(an->freq, o.freq_hz, (size_t)nf * sizeof(double));
+        }
+        an->nfreq = nf;
+        an->fresp = eomi_dalloc(al, 2 * (size_t)ss->p * ss->m * nf);
+        if (!an->fresp) {
+            status = EOM_ERR_NOMEM;
+            goto fail;
+        }
+        int st = an->expl ? freq_explicit(an, an->expl) : freq_pencil(an, ss);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_FREQUENCY)] = st;
+    }
+    if ((o.flags & EOM_ANALYSE_TIME) && (mn || an->expl)) {
+        int st = time_responses(an, mn ? mn : an->expl, &o);
+        if (st == EOM_ERR_NOMEM) {
+            status = st;
+            goto fail;
+        }
+        an->status[bit(EOM_ANALYSE_TIME)] = st;
+    }
+    *out = an;
+    return EOM_OK;
+fail:
+    eom_analysis_free(an);
+    return status;
+}
+
+int eom_analyse_result(const eom_result *res, const eom_analysis_options *opts,
+                       eom_analysis **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    eom_ss *ss = NULL;
+    int st = eom_ss_from_result(res, &ss);
+    if (st)
+        return st;
+    st = eom_analyse(ss, opts, out);
+    eom_ss_free(ss);
+    return st;
+}
+
+/* ---- accessors -------------------------------------------------------------- */
+
+int eom_analysis_status(const eom_analysis *an, unsigned flag)
+{
+    int b = bit(flag);
+    if (!an || b < 0)
+        return EOM_ERR_ARGUMENT;
+    return an->status[b];
+}
+
+const eom_ss *eom_analysis_explicit(const eom_analysis *an) { return an ? an->expl : NULL; }
+const eom_ss *eom_analysis_minimal(const eom_analysis *an) { return an ? an->minimal : NULL; }
+int eom_analysis_eigen_count(const eom_analysis *an) { return an ? an->neig : 0; }
+const double *eom_analysis_eigenvalues(const eom_analysis *an) { return an ? an->eig : NULL; }
+int eom_analysis_structural_zeros(const eom_analysis *an) { return an ? an->nstruct : 0; }
+
+const double *eom_analysis_eigen_property(const eom_analysis *an, eom_eigen_property which)
+{
+    if (!an || (int)which < 0 || (int)which > 3)
+        return NULL;
+    return an->prop[which];
+}
+
+const double *eom_analysis_mode(const eom_analysis *an, int k)
+{
+    if (!an || !an->modes || k < 0 || k >= an->neig)
+        return NULL;
+    return an->modes + 2 * (size_t)an->ncoord * k;
+}
+
+const double *eom_analysis_centre(const eom_analysis *an, int k, int b)
+{
+    if (!an || !an->centres || k < 0 || k >= an->neig || b < 0 || b >= an->nbody)
+        return NULL;
+    return an->centres + 6 * ((size_t)an->nbody * k + b);
+}
+
+int eom_analysis_zero_count(const eom_analysis *an) { return an ? an->nzero : 0; }
+const double *eom_analysis_zeros(const eom_analysis *an) { return an ? an->zeros : NULL; }
+
+const double *eom_analysis_gain(const eom_analysis *an, int *rows, int *cols)
+{
+    if (rows)
+        *rows = an && an->gain ? an->gain_rows : 0;
+    if (cols)
+        *cols = an && an->gain ? an->gain_cols : 0;
+    return an ? an->gain : NULL;
+}
+
+int eom_analysis_hsv_count(const eom_analysis *an) { return an ? an->nhsv : 0; }
+const double *eom_analysis_hsv(const eom_analysis *an) { return an ? an->hsv : NULL; }
+int eom_analysis_freq_count(const eom_analysis *an) { return an ? an->nfreq : 0; }
+const double *eom_analysis_frequencies(const eom_analysis *an) { return an ? an->freq : NULL; }
+const double *eom_analysis_freq_response(const eom_analysis *an) { return an ? an->fresp : NULL; }
+int eom_analysis_time_count(const eom_analysis *an) { return an ? an->ntime : 0; }
+const double *eom_analysis_times(const eom_analysis *an) { return an ? an->times : NULL; }
+const double *eom_analysis_impulse(const eom_analysis *an) { return an ? an->impulse : NULL; }
+const double *eom_analysis_step(const eom_analysis *an) { return an ? an->step : NULL; }

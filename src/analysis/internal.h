@@ -1,0 +1,70 @@
+/* libeom analysis: private declarations of the analysis layer.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * This layer uses only the public API (eom.h), linalg/la.h and base/alloc.h.
+ */
+#ifndef EOM_ANALYSIS_INTERNAL_H
+#define EOM_ANALYSIS_INTERNAL_H
+
+#include "base/alloc.h"
+#include "eom/eom_analysis.h"
+
+struct eom_ss {
+    eomi_allocator alloc;
+    int n, m, p, ncoord;
+    int is_explicit; /* E == I exactly */
+    double *A, *B, *C, *D, *E, *PHI; /* PHI NULL when unknown */
+    char **input_names, **output_names; /* NULL or m / p strings */
+};
+
+struct eom_analysis {
+    eomi_allocator alloc;
+    int status[7]; /* per EOM_ANALYSE_* bit */
+    eom_ss *expl, *minimal;
+    int neig, nstruct;
+    double *eig;      /* 2 * neig */
+    double *prop[4];  /* neig each */
+    int ncoord, nbody;
+    double *modes;    /* 2 * ncoord * neig */
+    double *centres;  /* 6 * nbody * neig */
+    /* eigenvalues of the deflated part (no structural zeros), unsorted
+     * order of LAPACK, for root tracking */
+    int ntrack;
+    double *track;    /* 2 * ntrack */
+    int nzero;
+    double *zeros;
+    double *gain;     /* p x m */
+    int gain_rows, gain_cols;
+    int nhsv;
+    double *hsv;
+    int nfreq;
+    double *freq, *fresp;
+    int ntime;
+    double *times, *impulse, *step;
+};
+
+/* Is alpha/beta a finite generalised eigenvalue?  |beta| must not be tiny
+ * relative to |alpha| and to the norms of the pencil. */
+int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n);
+/* Sort n complex numbers (interleaved) by modulus, real part, imaginary
+ * part descending; stable and deterministic. */
+void eoma_sort_complex(double *z, int n);
+/* Same, also permuting idx (n ints) alongside. */
+void eoma_sort_complex_idx(double *z, int *idx, int n);
+
+/* A new zeroed state space of the given sizes, all matrices allocated
+ * (PHI only if ncoord > 0), E zero. */
+eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
+
+/* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
+ * Pade), into X. */
+int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);
+
+/* Eigen part of eom_analyse (eigen.c): fills eig, prop, modes, centres,
+ * track from the explicit state space ex. */
+int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o);
+/* The same from the descriptor pencil directly (DGGEV), when no explicit
+ * form exists. */
+int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_options *o);
+
+#endif

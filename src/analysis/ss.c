@@ -1,0 +1,505 @@
+/* libeom analysis: state spaces, explicit and minimal realisations.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include <cblas.h>
+#include <lapacke.h>
+
+#include "analysis/internal.h"
+#include "analysis/slicot.h"
+#include "linalg/la.h"
+
+/* ---- small shared helpers ------------------------------------------------ */
+
+int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n)
+{
+    double b = fabs(beta), a = hypot(ar, ai);
+    double tiny = 100.0 * (n > 0 ? n : 1) * DBL_EPSILON;
+    if (!(b > 0.0) || !isfinite(a))
+        return 0;
+    /* beta negligible next to the norm of E, or the quotient beyond what
+     * the norms can produce. */
+    if (norm_b > 0.0 && b <= tiny * norm_b)
+        return 0;
+    if (norm_b > 0.0 && norm_a > 0.0 && a * norm_b * tiny >= b * norm_a)
+        return 0;
+    return 1;
+}
+
+static int cmp_complex(const double *x, const double *y)
+{
+    double mx = hypot(x[0], x[1]), my = hypot(y[0], y[1]);
+    if (mx != my)
+        return mx < my ? -1 : 1;
+    if (x[0] != y[0])
+        return x[0] < y[0] ? -1 : 1;
+    if (x[1] != y[1])
+        return x[1] > y[1] ? -1 : 1;
+    return 0;
+}
+
+void eoma_sort_complex_idx(double *z, int *idx, int n)
+{
+    /* insertion sort: n is small, and it is stable */
+    for (int i = 1; i < n; i++) {
+        double t[2] = {z[2 * i], z[2 * i + 1]};
+        int ti = idx ? idx[i] : 0;
+        int j = i - 1;
+        while (j >= 0 && cmp_complex(z + 2 * j, t) > 0) {
+            z[2 * j + 2] = z[2 * j];
+            z[2 * j + 3] = z[2 * j + 1];
+            if (idx)
+                idx[j + 1] = idx[j];
+            j--;
+        }
+        z[2 * j + 2] = t[0];
+        z[2 * j + 3] = t[1];
+        if (idx)
+            idx[j + 1] = ti;
+    }
+}
+
+void eoma_sort_complex(double *z, int n) { eoma_sort_complex_idx(z, NULL, n); }
+
+int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X)
+{
+    if (n == 0)
+        return EOM_OK;
+    size_t nn = (size_t)n * n;
+    double *w = eomi_dalloc(al, 5 * nn);
+    lapack_int *piv = eomi_alloc(al, (size_t)n * sizeof *piv);
+    if (!w || !piv) {
+        eomi_free(al, w);
+        eomi_free(al, piv);
+        return EOM_ERR_NOMEM;
+    }
+    double *As = w, *P = As + nn, *N = P + nn, *Dm = N + nn, *T = Dm + nn;
+    double norm = LAPACKE_dlange(LAPACK_COL_MAJOR, 'I', n, n, A, n);
+    int s = 0;
+    if (norm > 0.5)
+        s = (int)ceil(log2(norm / 0.5));
+    if (s < 0)
+        s = 0;
+    double scale = ldexp(1.0, -s);
+    for (size_t i = 0; i < nn; i++)
+        As[i] = A[i] * scale;
+    /* [6/6] Pade: c_k = c_{k-1} (q - k + 1) / (k (2q - k + 1)) */
+    const int q = 6;
+    double c = 1.0;
+    memset(N, 0, nn * sizeof *N);
+    memset(Dm, 0, nn * sizeof *Dm);
+    memset(P, 0, nn * sizeof *P);
+    for (int i = 0; i < n; i++)
+        N[i + (size_t)i * n] = Dm[i + (size_t)i * n] = P[i + (size_t)i * n] = 1.0;
+    for (int k = 1; k <= q; k++) {
+        c = c * (q - k + 1) / (double)(k * (2 * q - k + 1));
+        la_gemm('N', 'N', n, n, n, 1.0, P, n, As, n, 0.0, T, n);
+        memcpy(P, T, nn * sizeof *P);
+        double sg = (k % 2) ? -c : c;
+        for (size_t i = 0; i < nn; i++) {
+            N[i] += c * P[i];
+            Dm[i] += sg * P[i];
+        }
+    }
+    int status = EOM_OK;
+    if (LAPACKE_dgesv(LAPACK_COL_MAJOR, n, n, Dm, n, piv, N, n) != 0)
+        status = EOM_ERR_NUMERICAL;
+    for (int k = 0; k < s && !status; k++) {
+        la_gemm('N', 'N', n, n, n, 1.0, N, n, N, n, 0.0, T, n);
+        memcpy(N, T, nn * sizeof *N);
+    }
+    if (!status)
+        memcpy(X, N, nn * sizeof *X);
+    eomi_free(al, w);
+    eomi_free(al, piv);
+    return status;
+}
+
+/* ---- the handle -------------------------------------------------------- */
+
+eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord)
+{
+    eom_ss *ss = eomi_alloc(al, sizeof *ss);
+    if (!ss)
+        return NULL;
+    ss->alloc = *al;
+    ss->n = n;
+    ss->m = m;
+    ss->p = p;
+    ss->ncoord = ncoord > 0 ? ncoord : 0;
+    ss->A = eomi_dalloc(al, (size_t)n * n);
+    ss->B = eomi_dalloc(al, (size_t)n * m);
+    ss->C = eomi_dalloc(al, (size_t)p * n);
+    ss->D = eomi_dalloc(al, (size_t)p * m);
+    ss->E = eomi_dalloc(al, (size_t)n * n);
+    if (ss->ncoord > 0)
+        ss->PHI = eomi_dalloc(al, (size_t)ss->ncoord * n);
+    if (!ss->A || !ss->B || !ss->C || !ss->D || !ss->E || (ss->ncoord > 0 && !ss->PHI)) {
+        eom_ss_free(ss);
+        return NULL;
+    }
+    return ss;
+}
+
+static void free_names(const eomi_allocator *al, char **names, int k)
+{
+    if (!names)
+        return;
+    for (int i = 0; i < k; i++)
+        eomi_free(al, names[i]);
+    eomi_free(al, names);
+}
+
+void eom_ss_free(eom_ss *ss)
+{
+    if (!ss)
+        return;
+    eomi_allocator al = ss->alloc;
+    eomi_free(&al, ss->A);
+    eomi_free(&al, ss->B);
+    eomi_free(&al, ss->C);
+    eomi_free(&al, ss->D);
+    eomi_free(&al, ss->E);
+    eomi_free(&al, ss->PHI);
+    free_names(&al, ss->input_names, ss->m);
+    free_names(&al, ss->output_names, ss->p);
+    eomi_free(&al, ss);
+}
+
+static void set_identity(double *E, int n)
+{
+    memset(E, 0, (size_t)n * n * sizeof *E);
+    for (int i = 0; i < n; i++)
+        E[i + (size_t)i * n] = 1.0;
+}
+
+static int check_identity(const double *E, int n)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            if (E[i + (size_t)j * n] != (i == j ? 1.0 : 0.0))
+                return 0;
+    return 1;
+}
+
+static char **copy_names(const eomi_allocator *al, char *const *src, int k, int *fail)
+{
+    if (!src || k == 0)
+        return NULL;
+    char **d = eomi_alloc(al, (size_t)k * sizeof *d);
+    if (!d) {
+        *fail = 1;
+        return NULL;
+    }
+    for (int i = 0; i < k; i++) {
+        d[i] = eomi_strdup(al, src[i] ? src[i] : "");
+        if (!d[i])
+            *fail = 1;
+    }
+    return d;
+}
+
+static int copy_ss_names(eom_ss *dst, const eom_ss *src)
+{
+    int fail = 0;
+    if (dst->m == src->m)
+        dst->input_names = copy_names(&dst->alloc, src->input_names, src->m, &fail);
+    if (dst->p == src->p)
+        dst->output_names = copy_names(&dst->alloc, src->output_names, src->p, &fail);
+    return fail ? EOM_ERR_NOMEM : EOM_OK;
+}
+
+int eom_ss_from_matrices(int n, int m, int p, const double *A, const double *B,
+                         const double *C, const double *D, const double *E, int ncoord,
+                         const double *PHI, eom_ss **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    if (n < 0 || m < 0 || p < 0 || (n > 0 && !A) || (n * m > 0 && !B) || (n * p > 0 && !C) ||
+        (PHI && ncoord <= 0))
+        return EOM_ERR_ARGUMENT;
+    eom_ss *ss = eoma_ss_new(eomi_default_allocator(), n, m, p, PHI ? ncoord : 0);
+    if (!ss)
+        return EOM_ERR_NOMEM;
+    size_t d = sizeof(double);
+    if (n)
+        memcpy(ss->A, A, (size_t)n * n * d);
+    if (n > 0 && m > 0)
+        memcpy(ss->B, B, (size_t)n * m * d);
+    if (n > 0 && p > 0)
+        memcpy(ss->C, C, (size_t)p * n * d);
+    if (D && p > 0 && m > 0)
+        memcpy(ss->D, D, (size_t)p * m * d);
+    if (E)
+        memcpy(ss->E, E, (size_t)n * n * d);
+    else
+        set_identity(ss->E, n);
+    if (PHI)
+        memcpy(ss->PHI, PHI, (size_t)ncoord * n * d);
+    ss->is_explicit = check_identity(ss->E, n);
+    for (size_t i = 0; i < (size_t)n * n; i++)
+        if (!isfinite(ss->A[i]) || !isfinite(ss->E[i])) {
+            eom_ss_free(ss);
+            return EOM_ERR_NOT_FINITE;
+        }
+    *out = ss;
+    return EOM_OK;
+}
+
+int eom_ss_from_result(const eom_result *res, eom_ss **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    if (!res)
+        return EOM_ERR_ARGUMENT;
+    int n = eom_result_dimension(res, EOM_DIM_STATES);
+    int m = eom_result_dimension(res, EOM_DIM_INPUTS);
+    int p = eom_result_dimension(res, EOM_DIM_OUTPUTS);
+    int r, c;
+    const double *PHI = eom_result_matrix(res, EOM_PHI, &r, &c);
+    int ncoord = (PHI && c == n) ? r : 0;
+    int status = eom_ss_from_matrices(n, m, p, eom_result_matrix(res, EOM_A, NULL, NULL),
+                                      eom_result_matrix(res, EOM_B, NULL, NULL),
+                                      eom_result_matrix(res, EOM_C, NULL, NULL),
+                                      eom_result_matrix(res, EOM_D, NULL, NULL),
+                                      eom_result_matrix(res, EOM_E, NULL, NULL), ncoord,
+                                      ncoord ? PHI : NULL, out);
+    if (status)
+        return status;
+    eom_ss *ss = *out;
+    int fail = 0;
+    if (m > 0) {
+        ss->input_names = eomi_alloc(&ss->alloc, (size_t)m * sizeof(char *));
+        fail |= !ss->input_names;
+        for (int i = 0; i < m && ss->input_names; i++) {
+            const char *s = eom_result_input_name(res, i);
+            ss->input_names[i] = eomi_strdup(&ss->alloc, s ? s : "");
+            fail |= !ss->input_names[i];
+        }
+    }
+    if (p > 0) {
+        ss->output_names = eomi_alloc(&ss->alloc, (size_t)p * sizeof(char *));
+        fail |= !ss->output_names;
+        for (int i = 0; i < p && ss->output_names; i++) {
+            const char *s = eom_result_output_name(res, i);
+            ss->output_names[i] = eomi_strdup(&ss->alloc, s ? s : "");
+            fail |= !ss->output_names[i];
+        }
+    }
+    if (fail) {
+        eom_ss_free(ss);
+        *out = NULL;
+        return EOM_ERR_NOMEM;
+    }
+    return EOM_OK;
+}
+
+int eom_ss_dimension(const eom_ss *ss, eom_dimension which)
+{
+    if (!ss)
+        return -1;
+    switch (which) {
+    case EOM_DIM_STATES: return ss->n;
+    case EOM_DIM_INPUTS: return ss->m;
+    case EOM_DIM_OUTPUTS: return ss->p;
+    case EOM_DIM_COORDINATES: return ss->PHI ? ss->ncoord : 0;
+    case EOM_DIM_BODIES: return ss->PHI ? ss->ncoord / 6 : 0;
+    default: return -1;
+    }
+}
+
+const double *eom_ss_matrix(const eom_ss *ss, eom_matrix which, int *rows, int *cols)
+{
+    int r = 0, c = 0;
+    const double *M = NULL;
+    if (ss) {
+        switch (which) {
+        case EOM_A: M = ss->A; r = c = ss->n; break;
+        case EOM_B: M = ss->B; r = ss->n; c = ss->m; break;
+        case EOM_C: M = ss->C; r = ss->p; c = ss->n; break;
+        case EOM_D: M = ss->D; r = ss->p; c = ss->m; break;
+        case EOM_E: M = ss->E; r = c = ss->n; break;
+        case EOM_PHI:
+            M = ss->PHI;
+            r = ss->PHI ? ss->ncoord : 0;
+            c = ss->PHI ? ss->n : 0;
+            break;
+        }
+    }
+    if (rows)
+        *rows = r;
+    if (cols)
+        *cols = c;
+    return M;
+}
+
+int eom_ss_is_explicit(const eom_ss *ss) { return ss ? ss->is_explicit : 0; }
+
+static int ss_copy(const eom_ss *s, eom_ss **out)
+{
+    eom_ss *d = eoma_ss_new(&s->alloc, s->n, s->m, s->p, s->PHI ? s->ncoord : 0);
+    if (!d)
+        return EOM_ERR_NOMEM;
+    size_t sz = sizeof(double);
+    memcpy(d->A, s->A, (size_t)s->n * s->n * sz);
+    memcpy(d->B, s->B, (size_t)s->n * s->m * sz);
+    memcpy(d->C, s->C, (size_t)s->p * s->n * sz);
+    memcpy(d->D, s->D, (size_t)s->p * s->m * sz);
+    memcpy(d->E, s->E, (size_t)s->n * s->n * sz);
+    if (s->PHI)
+        memcpy(d->PHI, s->PHI, (size_t)s->ncoord * s->n * sz);
+    d->is_explicit = s->is_explicit;
+    if (copy_ss_names(d, s)) {
+        eom_ss_free(d);
+        return EOM_ERR_NOMEM;
+    }
+    *out = d;
+    return EOM_OK;
+}
+
+int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    if (!ss)
+        return EOM_ERR_ARGUMENT;
+    if (ss->is_explicit)
+        return ss_copy(ss, out);
+    const eomi_allocator *al = &ss->alloc;
+    int n = ss->n, m = ss->m, p = ss->p;
+    size_t nn = (size_t)n * n;
+    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
+    memcpy(A, ss->A, nn * sizeof *A);
+    memcpy(E, ss->E, nn * sizeof *E);
+    memcpy(B, ss->B, (size_t)n * m * sizeof *B);
+    memcpy(C, ss->C, (size_t)p * n * sizeof *C);
+    int r, r22, status;
+    double t = tol > 0.0 ? tol : (double)n * n * DBL_EPSILON;
+    status = eoma_tg01fd(al, n, m, p, A, E, B, C, Z, t, &r, &r22);
+    if (status) {
+        eomi_free(al, w);
+        return status;
+    }
+    int n2 = n - r;
+    if (r22 < n2) {
+        eomi_free(al, w);
+        return EOM_ERR_UNSUPPORTED;
+    }
+    eom_ss *ex = eoma_ss_new(al, r, m, p, ss->PHI ? ss->ncoord : 0);
+    double *X = eomi_dalloc(al, (size_t)n2 * (r + m)); /* [A22^-1 A21, A22^-1 B2] */
+    double *T = eomi_dalloc(al, (size_t)n * r);
+    if (!ex || !X || !T) {
+        eom_ss_free(ex);
+        eomi_free(al, X);
+        eomi_free(al, T);
+        eomi_free(al, w);
+        return EOM_ERR_NOMEM;
+    }
+    double *Y = X + (size_t)n2 * r;
+    const double *A11 = A, *A12 = A + (size_t)r * n, *A21 = A + r, *A22 = A + r + (size_t)r * n;
+    if (n2 > 0) {
+        la_copy(n2, r, A21, n, X, n2);
+        la_copy(n2, m, B + r, n, Y, n2);
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, n2, r + m,
+                    1.0, A22, n, X, n2);
+    }
+    /* Ae = Er^-1 (A11 - A12 X), Be = Er^-1 (B1 - A12 Y) */
+    la_copy(r, r, A11, n, ex->A, r);
+    la_copy(r, m, B, n, ex->B, r);
+    if (n2 > 0) {
+        la_gemm('N', 'N', r, r, n2, -1.0, A12, n, X, n2, 1.0, ex->A, r);
+        la_gemm('N', 'N', r, m, n2, -1.0, A12, n, Y, n2, 1.0, ex->B, r);
+    }
+    if (r > 0) {
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, r, r, 1.0,
+                    E, n, ex->A, r);
+        if (m > 0)
+            cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, r, m,
+                        1.0, E, n, ex->B, r);
+    }
+    /* Ce = C1 - C2 X, De = D - C2 Y */
+    la_copy(p, r, C, p > 0 ? p : 1, ex->C, p > 0 ? p : 1);
+    memcpy(ex->D, ss->D, (size_t)p * m * sizeof(double));
+    if (n2 > 0 && p > 0) {
+        la_gemm('N', 'N', p, r, n2, -1.0, C + (size_t)r * p, p, X, n2, 1.0, ex->C, p);
+        la_gemm('N', 'N', p, m, n2, -1.0, C + (size_t)r * p, p, Y, n2, 1.0, ex->D, p);
+    }
+    set_identity(ex->E, r);
+    ex->is_explicit = 1;
+    if (ss->PHI && r > 0) {
+        /* x = Z [I; -X] x1 */
+        la_copy(n, r, Z, n, T, n);
+        if (n2 > 0)
+            la_gemm('N', 'N', n, r, n2, -1.0, Z + (size_t)r * n, n, X, n2, 1.0, T, n);
+        la_gemm('N', 'N', ss->ncoord, r, n, 1.0, ss->PHI, ss->ncoord, T, n, 0.0, ex->PHI,
+                ss->ncoord);
+    }
+    eomi_free(al, X);
+    eomi_free(al, T);
+    eomi_free(al, w);
+    if (copy_ss_names(ex, ss)) {
+        eom_ss_free(ex);
+        return EOM_ERR_NOMEM;
+    }
+    *out = ex;
+    return EOM_OK;
+}
+
+int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
+{
+    if (!out)
+        return EOM_ERR_ARGUMENT;
+    *out = NULL;
+    if (!ss)
+        return EOM_ERR_ARGUMENT;
+    eom_ss *ex = NULL;
+    int status = eom_ss_explicit(ss, 0.0, &ex);
+    if (status)
+        return status;
+    const eomi_allocator *al = &ss->alloc;
+    int n = ex->n, m = ex->m, p = ex->p;
+    int mp = m > p ? m : p, ldc = mp > 1 ? mp : 1;
+    double *B = eomi_dalloc(al, (size_t)(n > 0 ? n : 1) * (mp > 0 ? mp : 1));
+    double *C = eomi_dalloc(al, (size_t)ldc * (n > 0 ? n : 1));
+    int nr = 0;
+    status = EOM_ERR_NOMEM;
+    if (!B || !C)
+        goto done;
+    if (n > 0) {
+        la_copy(n, m, ex->B, n, B, n);
+        la_copy(p, n, ex->C, p > 0 ? p : 1, C, ldc);
+    }
+    status = eoma_tb01pd(al, n, m, p, ex->A, B, n > 0 ? n : 1, C, ldc, tol, &nr);
+    if (status)
+        goto done;
+    eom_ss *mn = eoma_ss_new(al, nr, m, p, 0);
+    status = EOM_ERR_NOMEM;
+    if (!mn)
+        goto done;
+    la_copy(nr, nr, ex->A, n, mn->A, nr);
+    la_copy(nr, m, B, n, mn->B, nr);
+    la_copy(p, nr, C, ldc, mn->C, p > 0 ? p : 1);
+    memcpy(mn->D, ex->D, (size_t)p * m * sizeof(double));
+    set_identity(mn->E, nr);
+    mn->is_explicit = 1;
+    if (copy_ss_names(mn, ss)) {
+        eom_ss_free(mn);
+        goto done;
+    }
+    *out = mn;
+    status = EOM_OK;
+done:
+    eomi_free(al, B);
+    eomi_free(al, C);
+    eom_ss_free(ex);
+    return status;
+}
