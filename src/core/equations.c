@@ -36,35 +36,18 @@ static void scatter_rows(const eomi_model *m, eomi_eqs *e)
     }
 }
 
-/* Stiffness, damping and inertance of each deflection row (block diagonal). */
+/* Stiffness, damping and inertance of each deflection row: one block per
+ * item, from its own rules. */
 static void elastic_blocks(const eomi_model *m, eomi_eqs *e)
 {
     int s = e->nrow[ROWS_DEFLECTION];
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
-        if (ci->set != ROWS_DEFLECTION)
+        const item_rules *rules = eomi_rules(ci->type);
+        if (ci->set != ROWS_DEFLECTION || !rules->elastic)
             continue;
-        int r0 = ci->row0;
-#define DIAG(M, k) (M)[(size_t)(r0 + (k)) * (s + 1)]
-        if (ci->type == EOM_ITEM_SPRING) {
-            const eom_spring_desc *d = ci->desc;
-            DIAG(e->Ks, 0) = d->stiffness;
-            DIAG(e->Cs, 0) = d->damping;
-            DIAG(e->Is, 0) = d->inertia;
-        } else if (ci->type == EOM_ITEM_FLEX_POINT) {
-            const eom_flex_point_desc *d = ci->desc;
-            for (int k = 0; k < ci->nrows; k++) {
-                int t = k < ci->nf ? 0 : 1;
-                DIAG(e->Ks, k) = d->stiffness[t];
-                DIAG(e->Cs, k) = d->damping[t];
-            }
-        } else if (ci->type == EOM_ITEM_BEAM) {
-            const eom_beam_desc *d = ci->desc;
-            const double f[4] = {1, 3, 1, 3};
-            for (int k = 0; k < 4; k++)
-                DIAG(e->Ks, k) = f[k] * d->stiffness;
-        }
-#undef DIAG
+        size_t at = (size_t)ci->row0 * (s + 1);
+        rules->elastic(ci, e->Ks + at, e->Cs + at, e->Is + at, s);
     }
 }
 

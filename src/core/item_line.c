@@ -96,6 +96,17 @@ static int compile_sensor(eomi_model *m, citem *ci)
     return line_rows(m, ci, d->twist);
 }
 
+/* The 4 beam deformations from the 8 end motions (columns t1a t1b p1a p1b
+ * t2a t2b p2a p2b: translations along nu1, nu2 and rotations about them). */
+static void beam_deformation(double l, double D[4][8])
+{
+    const double d[4][8] = {{0, 0, 0, -1, 0, 0, 0, 1},
+                            {2 / l, 0, 0, 1, -2 / l, 0, 0, 1},
+                            {0, 0, -1, 0, 0, 0, 1, 0},
+                            {0, 2 / l, -1, 0, 0, -2 / l, -1, 0}};
+    memcpy(D, d, sizeof d);
+}
+
 /* Beam: 8 end motions (translations along nu1, nu2, then rotations about
  * nu1, nu2 at each end), reduced to the 4 deformations whose stiffness is
  * diag(k, 3k, k, 3k): the exact Euler-Bernoulli stiffness, diagonalised. */
@@ -111,12 +122,8 @@ static int compile_beam(eomi_model *m, citem *ci)
     point_line_rows(ci, 1.0); /* end motions of both bodies, both positive */
     double e[2][4][6];
     memcpy(e, ci->G, sizeof e);
-    const double l = ci->len;
-    /* D[row][8]: columns t1a t1b p1a p1b t2a t2b p2a p2b */
-    const double D[4][8] = {{0, 0, 0, -1, 0, 0, 0, 1},
-                            {2 / l, 0, 0, 1, -2 / l, 0, 0, 1},
-                            {0, 0, -1, 0, 0, 0, 1, 0},
-                            {0, 2 / l, -1, 0, 0, -2 / l, -1, 0}};
+    double D[4][8];
+    beam_deformation(ci->len, D);
     memset(ci->G, 0, sizeof ci->G);
     for (int b = 0; b < 2; b++)
         for (int i = 0; i < 4; i++)
@@ -130,8 +137,56 @@ static int compile_beam(eomi_model *m, citem *ci)
     return EOM_OK;
 }
 
-const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_spring};
-const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_link};
-const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_actuator};
-const item_rules eomi_sensor_rules = {ROWS_SENSOR, compile_sensor};
-const item_rules eomi_beam_rules = {ROWS_DEFLECTION, compile_beam};
+static void spring_elastic(const citem *ci, double *Ks, double *Cs, double *Is, int ld)
+{
+    const eom_spring_desc *d = ci->desc;
+    (void)ld;
+    Ks[0] = d->stiffness;
+    Cs[0] = d->damping;
+    Is[0] = d->inertia;
+}
+
+static void beam_elastic(const citem *ci, double *Ks, double *Cs, double *Is, int ld)
+{
+    const eom_beam_desc *d = ci->desc;
+    const double f[4] = {1, 3, 1, 3};
+    (void)Cs;
+    (void)Is;
+    for (int k = 0; k < 4; k++)
+        Ks[(size_t)k * (ld + 1)] = f[k] * d->stiffness;
+}
+
+/* Springs and links: the tension (the moment, with twist). */
+int eomi_tension_preload(const citem *ci, const double *lam, double *out, eom_preload_kind *kind)
+{
+    (void)ci;
+    out[0] = lam[0];
+    *kind = EOM_PRELOAD_TENSION;
+    return 1;
+}
+
+/* Beams: the end loads D^T lambda in (t1a t1b p1a p1b t2a t2b p2a p2b),
+ * then as vectors: shear force and bending moment at each end. */
+static int beam_preload(const citem *ci, const double *lam, double *out, eom_preload_kind *kind)
+{
+    double D[4][8];
+    beam_deformation(ci->len, D);
+    double end[8];
+    for (int j = 0; j < 8; j++) {
+        end[j] = 0;
+        for (int i = 0; i < 4; i++)
+            end[j] += D[i][j] * lam[i];
+    }
+    for (int v = 0; v < 4; v++)
+        for (int c = 0; c < 3; c++)
+            out[3 * v + c] = end[2 * v] * ci->nu[0][c] + end[2 * v + 1] * ci->nu[1][c];
+    *kind = EOM_PRELOAD_BEAM;
+    return 12;
+}
+
+const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_spring, spring_elastic,
+                                      eomi_tension_preload};
+const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_link, NULL, eomi_tension_preload};
+const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_actuator, NULL, NULL};
+const item_rules eomi_sensor_rules = {ROWS_SENSOR, compile_sensor, NULL, NULL};
+const item_rules eomi_beam_rules = {ROWS_DEFLECTION, compile_beam, beam_elastic, beam_preload};

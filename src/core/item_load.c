@@ -45,5 +45,5 @@ static int compile_weight(eomi_model *m, citem *ci)
     return EOM_OK;
 }
 
-const item_rules eomi_load_rules = {ROWS_NONE, compile_load};
-const item_rules eomi_weight_rules = {ROWS_NONE, compile_weight};
+const item_rules eomi_load_rules = {ROWS_NONE, compile_load, NULL, NULL};
+const item_rules eomi_weight_rules = {ROWS_NONE, compile_weight, NULL, NULL};

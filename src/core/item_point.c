@@ -79,6 +79,36 @@ static int compile_rigid(eomi_model *m, citem *ci) { return compile_point(m, ci,
 static int compile_flex(eomi_model *m, citem *ci) { return compile_point(m, ci, ci->desc, 1); }
 static int compile_nh(eomi_model *m, citem *ci) { return compile_point(m, ci, ci->desc, 0); }
 
-const item_rules eomi_rigid_point_rules = {ROWS_CONSTRAINT, compile_rigid};
-const item_rules eomi_flex_point_rules = {ROWS_DEFLECTION, compile_flex};
-const item_rules eomi_nh_point_rules = {ROWS_NH, compile_nh};
+/* Translational stiffness and damping on the force rows, torsional on the
+ * moment rows. */
+static void flex_elastic(const citem *ci, double *Ks, double *Cs, double *Is, int ld)
+{
+    const eom_flex_point_desc *d = ci->desc;
+    (void)Is;
+    for (int k = 0; k < ci->nrows; k++) {
+        int t = k < ci->nf ? 0 : 1;
+        Ks[(size_t)k * (ld + 1)] = d->stiffness[t];
+        Cs[(size_t)k * (ld + 1)] = d->damping[t];
+    }
+}
+
+/* The carried force f = S_f^T lambda_f and moment mu = S_m^T lambda_m as
+ * global vectors. */
+int eomi_point_preload(const citem *ci, const double *lam, double *out, eom_preload_kind *kind)
+{
+    memset(out, 0, 6 * sizeof(double));
+    for (int i = 0; i < ci->nf; i++)
+        for (int c = 0; c < 3; c++)
+            out[c] += ci->sf[i][c] * lam[i];
+    for (int i = 0; i < ci->nm; i++)
+        for (int c = 0; c < 3; c++)
+            out[3 + c] += ci->sm[i][c] * lam[ci->nf + i];
+    *kind = EOM_PRELOAD_POINT;
+    return 6;
+}
+
+const item_rules eomi_rigid_point_rules = {ROWS_CONSTRAINT, compile_rigid, NULL,
+                                           eomi_point_preload};
+const item_rules eomi_flex_point_rules = {ROWS_DEFLECTION, compile_flex, flex_elastic,
+                                          eomi_point_preload};
+const item_rules eomi_nh_point_rules = {ROWS_NH, compile_nh, NULL, NULL};

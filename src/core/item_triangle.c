@@ -9,5 +9,5 @@ static int compile_triangle(eomi_model *m, citem *ci)
                             "triangles are not supported yet");
 }
 
-const item_rules eomi_triangle_3_rules = {ROWS_DEFLECTION, compile_triangle};
-const item_rules eomi_triangle_5_rules = {ROWS_DEFLECTION, compile_triangle};
+const item_rules eomi_triangle_3_rules = {ROWS_DEFLECTION, compile_triangle, NULL, NULL};
+const item_rules eomi_triangle_5_rules = {ROWS_DEFLECTION, compile_triangle, NULL, NULL};

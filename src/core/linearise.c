@@ -153,62 +153,18 @@ static int fill_names(const eomi_model *m, eom_result *r)
     return EOM_OK;
 }
 
-/* The basis-free preload quantities of method.md section 5. */
-static int preload_values(const citem *ci, const double *lam, double *out, eom_preload_kind *kind)
-{
-    switch (ci->type) {
-    case EOM_ITEM_SPRING:
-    case EOM_ITEM_LINK:
-        out[0] = lam[0];
-        *kind = EOM_PRELOAD_TENSION;
-        return 1;
-    case EOM_ITEM_RIGID_POINT:
-    case EOM_ITEM_FLEX_POINT:
-        memset(out, 0, 6 * sizeof(double));
-        for (int i = 0; i < ci->nf; i++)
-            for (int c = 0; c < 3; c++)
-                out[c] += ci->sf[i][c] * lam[i];
-        for (int i = 0; i < ci->nm; i++)
-            for (int c = 0; c < 3; c++)
-                out[3 + c] += ci->sm[i][c] * lam[ci->nf + i];
-        *kind = EOM_PRELOAD_POINT;
-        return 6;
-    case EOM_ITEM_BEAM: {
-        /* End loads D^T lambda in (t1a t1b p1a p1b t2a t2b p2a p2b), then
-         * as vectors: shear and moment at each end. */
-        const double l = ci->len;
-        const double D[4][8] = {{0, 0, 0, -1, 0, 0, 0, 1},
-                                {2 / l, 0, 0, 1, -2 / l, 0, 0, 1},
-                                {0, 0, -1, 0, 0, 0, 1, 0},
-                                {0, 2 / l, -1, 0, 0, -2 / l, -1, 0}};
-        double end[8];
-        for (int j = 0; j < 8; j++) {
-            end[j] = 0;
-            for (int i = 0; i < 4; i++)
-                end[j] += D[i][j] * lam[i];
-        }
-        for (int v = 0; v < 4; v++)
-            for (int c = 0; c < 3; c++)
-                out[3 * v + c] = end[2 * v] * ci->nu[0][c] + end[2 * v + 1] * ci->nu[1][c];
-        *kind = EOM_PRELOAD_BEAM;
-        return 12;
-    }
-    default: return 0;
-    }
-}
-
 static int fill_preloads(const eomi_model *m, const eomi_eqs *e, eom_result *r)
 {
     const eomi_allocator *al = &r->alloc;
     int q = e->nrow[ROWS_CONSTRAINT], n = 0;
-    double tmp[12];
+    double tmp[EOMI_MAX_PRELOAD];
     eom_preload_kind kind = EOM_PRELOAD_TENSION;
     for (int i = 0; i < m->nitems; i++)
         if (m->items[i].set == ROWS_CONSTRAINT || m->items[i].set == ROWS_DEFLECTION)
             n++;
     r->preloads = eomi_alloc(al, (size_t)(n + 1) * sizeof *r->preloads);
     r->preload_names = eomi_alloc(al, (size_t)(n + 1) * sizeof(char *));
-    r->preload_values = eomi_dalloc(al, (size_t)12 * n + 1);
+    r->preload_values = eomi_dalloc(al, (size_t)EOMI_MAX_PRELOAD * n + 1);
     if (!r->preloads || !r->preload_names || !r->preload_values)
         return EOM_ERR_NOMEM;
     double *vals = r->preload_values;
@@ -217,7 +173,7 @@ static int fill_preloads(const eomi_model *m, const eomi_eqs *e, eom_result *r)
         if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_DEFLECTION)
             continue;
         const double *lam = e->lambda + ci->row0 + (ci->set == ROWS_DEFLECTION ? q : 0);
-        int count = preload_values(ci, lam, tmp, &kind);
+        int count = eomi_rules(ci->type)->preload(ci, lam, tmp, &kind);
         char *name = eomi_strdup(al, *(const char *const *)((const char *)ci->desc + sizeof(size_t))
                                          ? *(const char *const *)((const char *)ci->desc + sizeof(size_t))
                                          : "");

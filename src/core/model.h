@@ -82,7 +82,21 @@ typedef struct item_rules {
     row_set set;
     /* Checks the item's own fields and fills ci's geometry and rows. */
     int (*compile)(eomi_model *m, citem *ci);
+    /* Deflection items: writes the item's nrows x nrows stiffness, damping
+     * and inertance blocks at S[0], with leading dimension ld (NULL: none). */
+    void (*elastic)(const citem *ci, double *Ks, double *Cs, double *Is, int ld);
+    /* Constraint and deflection items: the basis-free preload quantities of
+     * method.md section 5 from the item's slice of lambda; returns how many
+     * (at most EOMI_MAX_PRELOAD) and sets *kind. */
+    int (*preload)(const citem *ci, const double *lambda, double *out, eom_preload_kind *kind);
 } item_rules;
+
+#define EOMI_MAX_PRELOAD 12
+
+/* Preload quantities shared by item families (item_line.c, item_point.c). */
+int eomi_tension_preload(const citem *ci, const double *lambda, double *out,
+                         eom_preload_kind *kind);
+int eomi_point_preload(const citem *ci, const double *lambda, double *out, eom_preload_kind *kind);
 
 const item_rules *eomi_rules(int type);
 

@@ -100,15 +100,12 @@ static void line_twist(const kctx *k, const citem *ci, double M)
 
 /* A rigid or flex point carrying the force f = S_f^T lambda_f and moment
  * mu = S_m^T lambda_m. */
-static void point_preload(const kctx *k, const citem *ci, const double *lam)
+static void point_tangent(const kctx *k, const citem *ci, const double *lam)
 {
-    double f[3] = {0, 0, 0}, mu[3] = {0, 0, 0};
-    for (int i = 0; i < ci->nf; i++)
-        for (int c = 0; c < 3; c++)
-            f[c] += ci->sf[i][c] * lam[i];
-    for (int i = 0; i < ci->nm; i++)
-        for (int c = 0; c < 3; c++)
-            mu[c] += ci->sm[i][c] * lam[ci->nf + i];
+    double fm[6];
+    eom_preload_kind kind;
+    eomi_point_preload(ci, lam, fm, &kind);
+    const double *f = fm, *mu = fm + 3;
     int b1 = ci->body[0], b2 = ci->body[1];
     /* The force direction follows body2 when the joint can misalign. */
     int c = (ci->nm < 2 && (ci->nf == 1 || ci->nf == 2) && !ci->rolling) ? b2 : k->nbody;
@@ -182,7 +179,7 @@ void eomi_tangent(const eomi_model *m, eomi_eqs *e)
                 line_twist(&k, ci, lam[0]);
             break;
         case EOM_ITEM_RIGID_POINT:
-        case EOM_ITEM_FLEX_POINT: point_preload(&k, ci, lam); break;
+        case EOM_ITEM_FLEX_POINT: point_tangent(&k, ci, lam); break;
         default: break;
         }
     }
