@@ -193,8 +193,14 @@ static int parse_number(loader *ld, const eomj_item *it, eomj_field *f, const cJ
     if (status)
         return eomj_fail(ld->m, status, "%s: field '%s'%s: %s", it->label, field, where, ld->err);
     if (eomj_expr_is_constant(e)) {
-        f->v[comp].number = eomj_expr_eval(e, NULL);
+        /* Checked here, while its text is at hand for the message. */
+        double x = eomj_expr_eval(e, NULL);
         eomj_expr_free(e);
+        if (!isfinite(x))
+            return eomj_fail(ld->m, EOM_ERR_NOT_FINITE,
+                             "%s: field '%s'%s: expression '%s' is not finite (%g)", it->label,
+                             field, where, v->valuestring, x);
+        f->v[comp].number = x;
     } else {
         f->v[comp].expr = e;
     }

@@ -1,0 +1,84 @@
+/* Running the built `eom` program from a test and capturing its output.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_TEST_CLI_RUN_H
+#define EOM_TEST_CLI_RUN_H
+
+#define _POSIX_C_SOURCE 200809L /* WEXITSTATUS */
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+/* Standard output and error of the last cli_run (malloc'd). */
+static char *cli_out, *cli_err;
+
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return calloc(1, 1);
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    for (;;) {
+        if (n + 1 == cap)
+            buf = realloc(buf, cap *= 2);
+        size_t got = fread(buf + n, 1, cap - n - 1, fp);
+        if (got == 0)
+            break;
+        n += got;
+    }
+    buf[n] = '\0';
+    fclose(fp);
+    return buf;
+}
+
+/* A file of tests/data, in a static buffer. */
+static const char *cli_data(const char *name)
+{
+    static char buf[4096];
+    const char *dir = getenv("EOM_TEST_DATA");
+    snprintf(buf, sizeof buf, "%s/%s", dir && *dir ? dir : EOM_TEST_DATA, name);
+    return buf;
+}
+
+/* Runs `eom ARGS` through the shell (args is shell text), output into
+ * files named after tag in the current (build) directory.  Returns the
+ * exit status, -1 if it did not exit normally. */
+static int cli_run(const char *tag, const char *args)
+{
+    char out[256], err[256], cmd[8192];
+    snprintf(out, sizeof out, "%s.stdout", tag);
+    snprintf(err, sizeof err, "%s.stderr", tag);
+    snprintf(cmd, sizeof cmd, "'%s' %s >'%s' 2>'%s'", EOM_CLI, args, out, err);
+    int st = system(cmd);
+    free(cli_out);
+    free(cli_err);
+    cli_out = slurp(out);
+    cli_err = slurp(err);
+    remove(out);
+    remove(err);
+    return st != -1 && WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* Writes text into a file of the current directory. */
+static void cli_write(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    if (fp) {
+        fputs(text, fp);
+        fclose(fp);
+    }
+}
+
+/* Occurrences of needle in s. */
+static int count_of(const char *s, const char *needle)
+{
+    int n = 0;
+    for (const char *p = strstr(s, needle); p; p = strstr(p + 1, needle))
+        n++;
+    return n;
+}
+
+#endif

@@ -1,0 +1,8 @@
+# Tests of the JSON loader (src/json).
+eom_add_test(json_load test_json_load.c)
+eom_add_test(json_errors test_json_errors.c)
+# The expression compiler is internal to libeom: its source is compiled
+# into the test itself.
+eom_add_test(json_expr test_json_expr.c)
+target_sources(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src/json/expr.c)
+target_include_directories(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src)
