@@ -1,0 +1,158 @@
+/* Test helpers for the physics tests of the core engine: small builders,
+ * the frequency response computed here (not by libeom's analysis layer)
+ * and eigenvalue summaries.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_TEST_PHYS_UTIL_H
+#define EOM_TEST_PHYS_UTIL_H
+
+#include <complex.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "eig_util.h"
+#include "eom/eom.h"
+#include "test_util.h"
+
+static inline void pv3(double d[3], double x, double y, double z)
+{
+    d[0] = x;
+    d[1] = y;
+    d[2] = z;
+}
+
+static inline int p_body(eom_system *s, const char *name, double m, double x, double y, double z,
+                         double ixx, double iyy, double izz)
+{
+    eom_body_desc b;
+    eom_body_init(&b);
+    b.name = name;
+    b.mass = m;
+    pv3(b.location, x, y, z);
+    pv3(b.momentsofinertia, ixx, iyy, izz);
+    return eom_add_body(s, &b);
+}
+
+static inline int p_weight(eom_system *s, const char *body, double gx, double gy, double gz)
+{
+    eom_weight_desc w;
+    eom_weight_init(&w);
+    w.body = body;
+    pv3(w.g, gx, gy, gz);
+    return eom_add_weight(s, &w);
+}
+
+static inline int p_spring(eom_system *s, const char *name, const char *b1, const double l1[3],
+                           const char *b2, const double l2[3], double k, double c, int twist)
+{
+    eom_spring_desc d;
+    eom_spring_init(&d);
+    d.name = name;
+    d.body1 = b1;
+    d.body2 = b2;
+    memcpy(d.location1, l1, sizeof d.location1);
+    memcpy(d.location2, l2, sizeof d.location2);
+    d.stiffness = k;
+    d.damping = c;
+    d.twist = twist;
+    return eom_add_spring(s, &d);
+}
+
+static inline int p_rigid(eom_system *s, const char *name, const char *b1, const char *b2,
+                          double x, double y, double z, int forces, int moments, double ax,
+                          double ay, double az)
+{
+    eom_rigid_point_desc d;
+    eom_rigid_point_init(&d);
+    d.name = name;
+    d.body1 = b1;
+    d.body2 = b2;
+    pv3(d.location, x, y, z);
+    d.forces = forces;
+    d.moments = moments;
+    if (ax != 0 || ay != 0 || az != 0)
+        pv3(d.axis, ax, ay, az);
+    return eom_add_rigid_point(s, &d);
+}
+
+/* The preload of the item called name (NULL if none). */
+static inline const eom_preload *p_preload(const eom_result *r, const char *name)
+{
+    for (int i = 0; i < eom_result_preload_count(r); i++) {
+        const eom_preload *p = eom_result_preload(r, i);
+        if (p && p->name && strcmp(p->name, name) == 0)
+            return p;
+    }
+    return NULL;
+}
+
+/* G(jw) = C (jw E - A)^{-1} B + D, ny x nu column-major into G; returns 0
+ * on success. */
+static inline int p_freq_response(const eom_result *r, double w, double complex *G)
+{
+    int n, nu, ny;
+    const double *A = eom_result_matrix(r, EOM_A, &n, NULL);
+    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
+    const double *B = eom_result_matrix(r, EOM_B, NULL, &nu);
+    const double *C = eom_result_matrix(r, EOM_C, &ny, NULL);
+    const double *D = eom_result_matrix(r, EOM_D, NULL, NULL);
+    if (n <= 0 || nu <= 0 || ny <= 0)
+        return -1;
+    lapack_complex_double *M = malloc(sizeof *M * (size_t)n * n);
+    lapack_complex_double *X = malloc(sizeof *X * (size_t)n * nu);
+    lapack_int *piv = malloc(sizeof *piv * (size_t)n);
+    for (int i = 0; i < n * n; i++)
+        M[i] = I * w * E[i] - A[i];
+    for (int i = 0; i < n * nu; i++)
+        X[i] = B[i];
+    int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, nu, M, n, piv, X, n);
+    if (info == 0)
+        for (int j = 0; j < nu; j++)
+            for (int i = 0; i < ny; i++) {
+                double complex g = D[i + j * ny];
+                for (int k = 0; k < n; k++)
+                    g += C[i + k * ny] * X[k + j * n];
+                G[i + j * ny] = g;
+            }
+    free(M);
+    free(X);
+    free(piv);
+    return info;
+}
+
+/* Largest real part of the finite eigenvalues of the result after exact
+ * zero eigenvalues are deflated (number of remaining eigenvalues in *n). */
+static inline double p_max_real(const eom_result *r, test_eig *ev)
+{
+    int removed;
+    test_eigenvalues_deflated(r, 0, 1e-13, ev, &removed);
+    double m = -INFINITY;
+    for (int i = 0; i < ev->n; i++)
+        m = fmax(m, ev->re[i]);
+    return m;
+}
+
+/* Checks that the expected eigenvalue (re, im) is among ev to rtol of its
+ * modulus (plus atol). */
+#define CHECK_EIG(ev, re_, im_, rtol, atol)                                    \
+    do {                                                                       \
+        double er_ = (re_), ei_ = (im_);                                       \
+        int j_ = test_nearest((ev), er_, ei_);                                 \
+        double d_ = j_ < 0 ? INFINITY : hypot((ev)->re[j_] - er_, (ev)->im[j_] - ei_); \
+        CHECK_MSG(d_ <= (rtol) * hypot(er_, ei_) + (atol),                     \
+                  "expected eigenvalue %.15g%+.15gi, nearest %.15g%+.15gi", er_, ei_, \
+                  j_ < 0 ? NAN : (ev)->re[j_], j_ < 0 ? NAN : (ev)->im[j_]); \
+    } while (0)
+
+/* Complex values agree to rtol of |b|. */
+#define CHECK_CCLOSE(a, b, rtol)                                               \
+    do {                                                                       \
+        double complex ca_ = (a), cb_ = (b);                                   \
+        CHECK_MSG(cabs(ca_ - cb_) <= (rtol) * cabs(cb_),                       \
+                  "%s = %.15g%+.15gi, expected %.15g%+.15gi", #a, creal(ca_), cimag(ca_), \
+                  creal(cb_), cimag(cb_));                                     \
+    } while (0)
+
+#endif
