@@ -135,19 +135,6 @@ static void *worker(void *arg)
 
 /* ---- stability boundaries ------------------------------------------------- */
 
-/* Roots with Im >= 0 of an analysis (the tracked, non-structural ones). */
-static int upper_roots(const eom_analysis *an, double *z)
-{
-    int k = 0;
-    for (int i = 0; i < an->ntrack; i++)
-        if (an->track[2 * i + 1] >= 0.0) {
-            z[2 * k] = an->track[2 * i];
-            z[2 * k + 1] = an->track[2 * i + 1];
-            k++;
-        }
-    return k;
-}
-
 /* The root of an nearest to the prediction pr (complex). */
 static int nearest_root(const eom_analysis *an, const double *pr, double *out)
 {
@@ -299,7 +286,7 @@ static int find_boundaries(eom_sweep *sw, const sweep_ctx *cx, const eom_sweep_o
     for (int i = 0; i < sw->n; i++)
         maxr = sw->an[i]->ntrack > maxr ? sw->an[i]->ntrack : maxr;
     double *za = eomi_dalloc(al, 2 * (size_t)maxr + 2), *zb = eomi_dalloc(al, 2 * (size_t)maxr + 2);
-    char *used = eomi_alloc(al, (size_t)maxr + 1);
+    char *used = eomi_alloc(al, 2 * (size_t)maxr + 2), *useda = used ? used + maxr + 1 : NULL;
     int cap = 8;
     sw->b = eomi_alloc(al, cap * sizeof *sw->b);
     if (!za || !zb || !used || !sw->b) {
@@ -317,25 +304,39 @@ static int find_boundaries(eom_sweep *sw, const sweep_ctx *cx, const eom_sweep_o
     t.ao.max_structural = kmin;
     double xtol = so->boundary_tol > 0.0 ? so->boundary_tol : 1e-10;
     for (int i = 0; i + 1 < sw->n && !status; i++) {
-        int na = upper_roots(sw->an[i], za), nb = upper_roots(sw->an[i + 1], zb);
+        const eom_analysis *A0 = sw->an[i], *A1 = sw->an[i + 1];
+        int na = A0->ntrack, nb = A1->ntrack;
+        memcpy(za, A0->track, 2 * (size_t)na * sizeof *za);
+        memcpy(zb, A1->track, 2 * (size_t)nb * sizeof *zb);
         memset(used, 0, (size_t)maxr + 1);
-        /* greedy matching: each root of point i with its nearest free root
-         * of point i + 1, in order of the roots of point i */
-        for (int a = 0; a < na; a++) {
-            int best = -1;
+        memset(useda, 0, (size_t)maxr + 1);
+        /* greedy matching over all roots (conjugates too, so that two real
+         * roots merging into a pair stay matched): the closest free pair
+         * first */
+        for (int round = 0; round < na && round < nb; round++) {
+            int ba = -1, bb = -1;
             double bd = INFINITY;
-            for (int b = 0; b < nb; b++) {
-                if (used[b])
+            for (int a = 0; a < na; a++) {
+                if (useda[a])
                     continue;
-                double dd = hypot(za[2 * a] - zb[2 * b], za[2 * a + 1] - zb[2 * b + 1]);
-                if (dd < bd) {
-                    bd = dd;
-                    best = b;
+                for (int b = 0; b < nb; b++) {
+                    if (used[b])
+                        continue;
+                    double dd = hypot(za[2 * a] - zb[2 * b], za[2 * a + 1] - zb[2 * b + 1]);
+                    if (dd < bd) {
+                        bd = dd;
+                        ba = a;
+                        bb = b;
+                    }
                 }
             }
-            if (best < 0)
+            if (ba < 0)
+                break;
+            useda[ba] = used[bb] = 1;
+            int a = ba, best = bb;
+            /* one member of each pair */
+            if (za[2 * a + 1] < 0.0 || zb[2 * best + 1] < 0.0)
                 continue;
-            used[best] = 1;
             double ra = za[2 * a], rb = zb[2 * best];
             if ((ra < 0.0) == (rb < 0.0) || (ra == 0.0 && rb == 0.0))
                 continue;
@@ -354,6 +355,9 @@ static int find_boundaries(eom_sweep *sw, const sweep_ctx *cx, const eom_sweep_o
                          t.status ? t.msg : eom_strerror(status));
                 break;
             }
+            /* a jump of the matching, not a crossing */
+            if (!(fabs(bd_.re) <= 1e-6 * (1.0 + hypot(bd_.re, bd_.im))))
+                continue;
             bd_.kind = bd_.im > 0.0 ? EOM_BOUNDARY_COMPLEX : EOM_BOUNDARY_REAL;
             if (bd_.im < 0.0)
                 bd_.im = -bd_.im;

@@ -1,0 +1,2 @@
+eom_add_test(analysis_matrices test_analysis_matrices.c)
+eom_add_test(analysis_models test_analysis_models.c)

@@ -1,0 +1,503 @@
+/* Analysis layer on hand-made state spaces: analytic checks.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lapacke.h>
+
+#include "eom/eom_analysis.h"
+#include "test_util.h"
+
+static const double PI = 3.14159265358979323846;
+
+static eom_analysis *analyse(eom_ss *ss)
+{
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
+    return an;
+}
+
+/* index of the eigenvalue nearest (re, im), or -1 */
+static int find_eig(const eom_analysis *an, double re, double im, double tol)
+{
+    const double *e = eom_analysis_eigenvalues(an);
+    for (int i = 0; i < eom_analysis_eigen_count(an); i++)
+        if (hypot(e[2 * i] - re, e[2 * i + 1] - im) <= tol * (1.0 + hypot(re, im)))
+            return i;
+    return -1;
+}
+
+/* ---- spring-mass-damper ------------------------------------------------- */
+
+static void test_smd(void)
+{
+    double m = 2.0, k = 50.0, c = 0.8;
+    double A[4] = {0, -k / m, 1, -c / m}, B[2] = {0, 1 / m}, C[2] = {1, 0};
+    /* the body moves along z: PHI maps q to coordinate z (index 2) */
+    double PHI[12] = {0};
+    PHI[2] = 1.0;
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(2, 1, 1, A, B, C, NULL, NULL, 6, PHI, &ss), EOM_OK);
+    CHECK(eom_ss_is_explicit(ss));
+    eom_analysis *an = analyse(ss);
+    double wn = sqrt(k / m), z = c / (2 * sqrt(k * m)), wd = wn * sqrt(1 - z * z);
+    CHECK(eom_analysis_eigen_count(an) == 2);
+    const double *e = eom_analysis_eigenvalues(an);
+    CHECK_CLOSE(e[0], -z * wn, 1e-12, 1e-14);
+    CHECK_CLOSE(e[1], wd, 1e-12, 0);
+    CHECK_CLOSE(e[3], -wd, 1e-12, 0);
+    CHECK_CLOSE(eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ)[0], wn / (2 * PI), 1e-12, 0);
+    CHECK_CLOSE(eom_analysis_eigen_property(an, EOM_DAMPING_RATIO)[0], z, 1e-12, 0);
+    CHECK_CLOSE(eom_analysis_eigen_property(an, EOM_TIME_CONSTANT)[0], 1 / (z * wn), 1e-12, 0);
+    CHECK_CLOSE(eom_analysis_eigen_property(an, EOM_WAVELENGTH)[0], 2 * PI / wd, 1e-12, 0);
+    /* mode: z coordinate is exactly 1 */
+    const double *md = eom_analysis_mode(an, 0);
+    CHECK(md && md[4] == 1.0 && md[5] == 0.0);
+    /* gain */
+    int r, cc;
+    const double *g = eom_analysis_gain(an, &r, &cc);
+    CHECK(g && r == 1 && cc == 1);
+    CHECK_CLOSE(g[0], 1 / k, 1e-12, 0);
+    /* frequency response */
+    int nf = eom_analysis_freq_count(an);
+    CHECK(nf > 100);
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    double maxerr = 0;
+    for (int i = 0; i < nf; i++) {
+        double w = 2 * PI * f[i];
+        double complex ga = 1.0 / (k - m * w * w + I * c * w);
+        double complex gc = G[2 * i] + I * G[2 * i + 1];
+        double err = cabs(gc - ga) / cabs(ga);
+        maxerr = err > maxerr ? err : maxerr;
+    }
+    CHECK_MSG(maxerr < 1e-11, "G(jw) error %g", maxerr);
+    CHECK(f[0] <= wn / (2 * PI) && f[nf - 1] >= wn / (2 * PI));
+    /* impulse and step */
+    int nt = eom_analysis_time_count(an);
+    const double *t = eom_analysis_times(an), *h = eom_analysis_impulse(an),
+                 *s = eom_analysis_step(an);
+    CHECK(nt > 100 && t[0] == 0.0);
+    double ierr = 0, serr = 0, phi = atan2(sqrt(1 - z * z), z);
+    for (int i = 0; i < nt; i++) {
+        double ha = exp(-z * wn * t[i]) * sin(wd * t[i]) / (m * wd);
+        double sa = (1 - exp(-z * wn * t[i]) * sin(wd * t[i] + phi) / sqrt(1 - z * z)) / k;
+        ierr = fmax(ierr, fabs(h[i] - ha));
+        serr = fmax(serr, fabs(s[i] - sa));
+    }
+    CHECK_MSG(ierr < 1e-12 / (m * wd) * 100, "impulse error %g", ierr);
+    CHECK_MSG(serr < 1e-12 / k * 100, "step error %g", serr);
+    CHECK(eom_analysis_hsv_count(an) == 2);
+    CHECK(eom_analysis_zero_count(an) == 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* the same with the input as an algebraic descriptor state: 0 = -z + u */
+static void test_input_state(void)
+{
+    double m = 2.0, k = 50.0, c = 0.8;
+    double E[9] = {1, 0, 0, 0, m, 0, 0, 0, 0};
+    double A[9] = {0, -k, 0, 1, -c, 0, 0, 1, -1};
+    double B[3] = {0, 0, 1}, C[3] = {1, 0, 0};
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(3, 1, 1, A, B, C, NULL, E, 0, NULL, &ss), EOM_OK);
+    CHECK(!eom_ss_is_explicit(ss));
+    eom_ss *ex = NULL;
+    CHECK_STATUS(eom_ss_explicit(ss, 0, &ex), EOM_OK);
+    CHECK(ex && eom_ss_dimension(ex, EOM_DIM_STATES) == 2);
+    eom_ss_free(ex);
+    eom_analysis *an = analyse(ss);
+    CHECK(eom_analysis_eigen_count(an) == 2);
+    CHECK_CLOSE(eom_analysis_gain(an, NULL, NULL)[0], 1 / k, 1e-12, 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* a massless node between a damper (to the mass) and a spring (to ground):
+ * X/U = (cs + k) / (s (m c s^2 + m k s + k c)) */
+static void test_massless_series(void)
+{
+    double m = 3.0, k = 40.0, c = 2.5;
+    /* states x, y, vx, vy; E = diag(1, 1, m, 0) */
+    double E[16] = {0};
+    E[0] = 1;
+    E[5] = 1;
+    E[10] = m;
+    double A[16] = {0};
+#define AT(i, j) A[(i) + 4 * (j)]
+    AT(0, 2) = 1;
+    AT(1, 3) = 1;
+    AT(2, 2) = -c;
+    AT(2, 3) = c;
+    AT(3, 2) = c;
+    AT(3, 3) = -c;
+    AT(3, 1) = -k;
+#undef AT
+    double B[4] = {0, 0, 1, 0}, C[4] = {1, 0, 0, 0};
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(4, 1, 1, A, B, C, NULL, E, 0, NULL, &ss), EOM_OK);
+    eom_analysis *an = analyse(ss);
+    const eom_ss *ex = eom_analysis_explicit(an);
+    CHECK(ex && eom_ss_dimension(ex, EOM_DIM_STATES) == 3);
+    CHECK(eom_analysis_eigen_count(an) == 3);
+    double disc = m * m * k * k - 4 * m * c * k * c;
+    double complex r1 = (-m * k + csqrt(disc)) / (2 * m * c), r2 = (-m * k - csqrt(disc)) / (2 * m * c);
+    CHECK(find_eig(an, 0, 0, 1e-12) >= 0);
+    CHECK(find_eig(an, creal(r1), fabs(cimag(r1)), 1e-10) >= 0);
+    CHECK(find_eig(an, creal(r2), -fabs(cimag(r2)), 1e-10) >= 0);
+    int nf = eom_analysis_freq_count(an);
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    double maxerr = 0;
+    for (int i = 0; i < nf; i++) {
+        double complex s = I * 2 * PI * f[i];
+        double complex ga = (c * s + k) / (s * (m * c * s * s + m * k * s + k * c));
+        double complex gc = G[2 * i] + I * G[2 * i + 1];
+        maxerr = fmax(maxerr, cabs(gc - ga) / cabs(ga));
+    }
+    CHECK_MSG(maxerr < 1e-10, "G(jw) error %g", maxerr);
+    /* an integrator: infinite steady-state gain */
+    CHECK(isinf(eom_analysis_gain(an, NULL, NULL)[0]));
+    /* zero at -k/c */
+    CHECK(eom_analysis_zero_count(an) == 1);
+    CHECK_CLOSE(eom_analysis_zeros(an)[0], -k / c, 1e-10, 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* two-mass chain: k1, c1 ground-m1, k2, c2 m1-m2; states x1, x2, v1, v2 */
+static eom_ss *chain(int force_on, int sense, int extra_output)
+{
+    double m1 = 1.5, m2 = 0.7, k1 = 30, k2 = 12, c1 = 0.4, c2 = 0.3;
+    double A[16] = {0};
+#define AT(i, j) A[(i) + 4 * (j)]
+    AT(0, 2) = 1;
+    AT(1, 3) = 1;
+    AT(2, 0) = -(k1 + k2) / m1;
+    AT(2, 1) = k2 / m1;
+    AT(2, 2) = -(c1 + c2) / m1;
+    AT(2, 3) = c2 / m1;
+    AT(3, 0) = k2 / m2;
+    AT(3, 1) = -k2 / m2;
+    AT(3, 2) = c2 / m2;
+    AT(3, 3) = -c2 / m2;
+#undef AT
+    double B[4] = {0}, C[8] = {0};
+    B[2 + force_on] = force_on == 0 ? 1 / m1 : 1 / m2;
+    int p = extra_output ? 2 : 1;
+    C[0 + p * sense] = 1;
+    if (extra_output)
+        C[1 + p * 2] = 1; /* velocity of m1 */
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(4, 1, p, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    return ss;
+}
+
+static void test_zeros(void)
+{
+    double m2 = 0.7, k2 = 12, c2 = 0.3;
+    /* force on m2, sensor on m1: numerator c2 s + k2 */
+    eom_ss *ss = chain(1, 0, 0);
+    eom_analysis *an = analyse(ss);
+    CHECK(eom_analysis_zero_count(an) == 1);
+    CHECK_CLOSE(eom_analysis_zeros(an)[0], -k2 / c2, 1e-10, 0);
+    CHECK_CLOSE(eom_analysis_zeros(an)[1], 0.0, 0, 1e-10);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+    /* collocated on m1: m2 s^2 + c2 s + k2 */
+    ss = chain(0, 0, 0);
+    an = analyse(ss);
+    CHECK(eom_analysis_zero_count(an) == 2);
+    double re = -c2 / (2 * m2), im = sqrt(k2 / m2 - re * re);
+    const double *z = eom_analysis_zeros(an);
+    CHECK_CLOSE(z[0], re, 1e-10, 0);
+    CHECK_CLOSE(z[1], im, 1e-10, 0);
+    CHECK_CLOSE(z[3], -im, 1e-10, 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+static void test_minimal(void)
+{
+    /* SMD plus a second oscillator driven by u and never measured */
+    double A[16] = {0};
+#define AT(i, j) A[(i) + 4 * (j)]
+    AT(0, 1) = 1;
+    AT(1, 0) = -25;
+    AT(1, 1) = -0.5;
+    AT(2, 3) = 1;
+    AT(3, 2) = -4;
+    AT(3, 3) = -0.2;
+#undef AT
+    double B[4] = {0, 1, 0, 1}, C[4] = {1, 0, 0, 0};
+    eom_ss *ss = NULL, *mn = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(4, 1, 1, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(eom_ss_minimal(ss, 0, &mn), EOM_OK);
+    CHECK(mn && eom_ss_dimension(mn, EOM_DIM_STATES) == 2);
+    eom_analysis *an = analyse(ss);
+    CHECK(eom_analysis_eigen_count(an) == 4);
+    CHECK(eom_ss_dimension(eom_analysis_minimal(an), EOM_DIM_STATES) == 2);
+    CHECK(eom_analysis_hsv_count(an) == 2);
+    CHECK_CLOSE(eom_analysis_gain(an, NULL, NULL)[0], 1 / 25.0, 1e-12, 0);
+    eom_analysis_free(an);
+    eom_ss_free(mn);
+    eom_ss_free(ss);
+}
+
+/* Solve A X + X A' + Q = 0 by the Kronecker form (I (x) A + A (x) I). */
+static void lyap(int n, const double *A, const double *Q, double *X)
+{
+    int nn = n * n;
+    double *K = calloc((size_t)nn * nn, sizeof *K);
+    lapack_int *piv = calloc((size_t)nn, sizeof *piv);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            for (int k = 0; k < n; k++) {
+                /* vec index (row i, col j) = i + n j */
+                K[(i + n * j) + nn * (k + n * j)] += A[i + n * k]; /* A X */
+                K[(i + n * j) + nn * (i + n * k)] += A[j + n * k]; /* X A' */
+            }
+    for (int i = 0; i < nn; i++)
+        X[i] = -Q[i];
+    LAPACKE_dgesv(LAPACK_COL_MAJOR, nn, 1, K, nn, piv, X, nn);
+    free(K);
+    free(piv);
+}
+
+static void test_hsv(void)
+{
+    eom_ss *ss = chain(1, 0, 1);
+    eom_analysis *an = analyse(ss);
+    int n = 4, p = 2;
+    const double *A = eom_ss_matrix(ss, EOM_A, NULL, NULL), *B = eom_ss_matrix(ss, EOM_B, NULL, NULL),
+                 *C = eom_ss_matrix(ss, EOM_C, NULL, NULL);
+    double BB[16], CC[16], At[16], P[16], Q[16], PQ[16], wr[4], wi[4];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            BB[i + n * j] = B[i] * B[j];
+            double s = 0;
+            for (int k = 0; k < p; k++)
+                s += C[k + p * i] * C[k + p * j];
+            CC[i + n * j] = s;
+            At[i + n * j] = A[j + n * i];
+        }
+    lyap(n, A, BB, P);
+    lyap(n, At, CC, Q);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double s = 0;
+            for (int k = 0; k < n; k++)
+                s += P[i + n * k] * Q[k + n * j];
+            PQ[i + n * j] = s;
+        }
+    LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', n, PQ, n, wr, wi, NULL, 1, NULL, 1);
+    double h[4];
+    for (int i = 0; i < n; i++)
+        h[i] = sqrt(fabs(wr[i]));
+    for (int i = 0; i < n; i++) /* decreasing */
+        for (int j = i + 1; j < n; j++)
+            if (h[j] > h[i]) {
+                double t = h[i];
+                h[i] = h[j];
+                h[j] = t;
+            }
+    CHECK(eom_analysis_hsv_count(an) == 4);
+    for (int i = 0; i < 4 && i < eom_analysis_hsv_count(an); i++)
+        CHECK_CLOSE(eom_analysis_hsv(an)[i], h[i], 1e-9, 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+static void test_no_io(void)
+{
+    double m = 2.0, k = 50.0, c = 0.8;
+    double A[4] = {0, -k / m, 1, -c / m}, C[2] = {1, 0}, B[2] = {0, 1 / m};
+    double PHI[12] = {0};
+    PHI[2] = 1.0;
+    for (int variant = 0; variant < 3; variant++) {
+        eom_ss *ss = NULL;
+        int mm = variant == 1 ? 1 : 0, pp = variant == 2 ? 1 : 0;
+        CHECK_STATUS(eom_ss_from_matrices(2, mm, pp, A, mm ? B : NULL, pp ? C : NULL, NULL,
+                                          NULL, 6, PHI, &ss),
+                     EOM_OK);
+        eom_analysis *an = analyse(ss);
+        CHECK(an && eom_analysis_eigen_count(an) == 2);
+        CHECK(an && eom_analysis_mode(an, 0) != NULL);
+        CHECK(an && eom_analysis_status(an, EOM_ANALYSE_MODES) == EOM_OK);
+        CHECK(an && eom_analysis_zero_count(an) == 0 && eom_analysis_hsv_count(an) == 0);
+        eom_analysis_free(an);
+        eom_ss_free(ss);
+    }
+}
+
+/* ---- benchmark bicycle from the published matrices ---------------------- */
+
+typedef struct bike {
+    double Q[36], R[36]; /* orthogonal mixing of rows and columns */
+} bike;
+
+static void orthogonal(double *Q, int n, unsigned seed)
+{
+    double tau[8];
+    srand(seed);
+    for (int i = 0; i < n * n; i++)
+        Q[i] = rand() / (double)RAND_MAX - 0.5;
+    LAPACKE_dgeqrf(LAPACK_COL_MAJOR, n, n, Q, n, tau);
+    LAPACKE_dorgqr(LAPACK_COL_MAJOR, n, n, n, Q, n, tau);
+}
+
+static int build_bike(void *user, double v, eom_ss **out)
+{
+    const bike *bk = user;
+    const double M[4] = {80.81722, 2.31941332208709, 2.31941332208709, 0.29784188199686};
+    const double C1[4] = {0, -0.85035641456978, 33.86641391492494, 1.68540397397560};
+    const double K0[4] = {-80.95, -2.59951685249872, -2.59951685249872, -0.80329488458618};
+    const double K2[4] = {0, 0, 76.59734589573222, 2.65431523794604};
+    const double g = 9.81, lam = PI / 10, w = 1.02, c = 0.08;
+    double E[36] = {0}, A[36] = {0}, B[6] = {0}, Cm[12] = {0};
+#define EE(i, j) E[(i) + 6 * (j)]
+#define AA(i, j) A[(i) + 6 * (j)]
+    for (int i = 0; i < 2; i++) {
+        EE(i, i) = 1;
+        AA(i, i + 2) = 1;
+        EE(i + 4, i + 4) = 1;
+        for (int j = 0; j < 2; j++) {
+            EE(2 + i, 2 + j) = M[i + 2 * j];
+            AA(2 + i, j) = -(g * K0[i + 2 * j] + v * v * K2[i + 2 * j]);
+            AA(2 + i, 2 + j) = -v * C1[i + 2 * j];
+        }
+    }
+    AA(4, 1) = v * cos(lam) / w; /* yaw rate */
+    AA(4, 3) = c * cos(lam) / w;
+    AA(5, 4) = v; /* lateral position */
+    B[3] = 1;     /* steer torque */
+    Cm[0] = 1;    /* roll angle */
+    Cm[1 + 2 * 1] = 1; /* steer angle */
+#undef EE
+#undef AA
+    /* E' = Q' E R, A' = Q' A R, B' = Q' B, C' = C R */
+    double T[36], E2[36], A2[36], B2[6], C2[12];
+    for (int pass = 0; pass < 2; pass++) {
+        const double *X = pass ? A : E;
+        double *Y = pass ? A2 : E2;
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) {
+                double s = 0;
+                for (int k = 0; k < 6; k++)
+                    s += X[i + 6 * k] * bk->R[k + 6 * j];
+                T[i + 6 * j] = s;
+            }
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) {
+                double s = 0;
+                for (int k = 0; k < 6; k++)
+                    s += bk->Q[k + 6 * i] * T[k + 6 * j];
+                Y[i + 6 * j] = s;
+            }
+    }
+    for (int i = 0; i < 6; i++) {
+        double s = 0;
+        for (int k = 0; k < 6; k++)
+            s += bk->Q[k + 6 * i] * B[k];
+        B2[i] = s;
+    }
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 6; j++) {
+            double s = 0;
+            for (int k = 0; k < 6; k++)
+                s += Cm[i + 2 * k] * bk->R[k + 6 * j];
+            C2[i + 2 * j] = s;
+        }
+    return eom_ss_from_matrices(6, 1, 2, A2, B2, C2, NULL, E2, 0, NULL, out);
+}
+
+static const double table[11][8] = {
+    {-5.530943717654, 0, -3.131643247907, 0, 3.131643247907, 0, 5.530943717654, 0},
+    {-7.110080146374, 0, -3.134231250666, 0, 3.526961709901, 0.807740275199, 3.526961709901, -0.807740275199},
+    {-8.673879848317, 0, -3.071586456415, 0, 2.682345175127, 1.680662965907, 2.682345175127, -1.680662965907},
+    {-10.351014672459, 0, -2.633661372537, 0, 1.706756056640, 2.315824473843, 1.706756056640, -2.315824473843},
+    {-12.158614265764, 0, -1.429444273613, 0, 0.413253315211, 3.079108186032, 0.413253315211, -3.079108186032},
+    {-14.078389692798, 0, -0.775341882196, 4.464867713788, -0.775341882196, -4.464867713788, -0.322866429004, 0},
+    {-16.085371230980, 0, -1.526444865841, 5.876730605987, -1.526444865841, -5.876730605987, -0.004066900770, 0},
+    {-18.157884661252, 0, -2.138756442584, 7.195259133298, -2.138756442584, -7.195259133298, 0.102681705748, 0},
+    {-20.279408943945, 0, -2.693486835811, 8.460379713969, -2.693486835811, -8.460379713969, 0.143278797657, 0},
+    {-22.437885590408, 0, -3.216754022525, 9.693773515318, -3.216754022525, -9.693773515318, 0.157901840309, 0},
+    {-24.624596350174, 0, -3.720168404373, 10.906811394763, -3.720168404373, -10.906811394763, 0.161053386532, 0},
+};
+
+static void test_bicycle(void)
+{
+    bike bk;
+    orthogonal(bk.Q, 6, 7);
+    orthogonal(bk.R, 6, 11);
+    double values[51];
+    for (int i = 0; i <= 50; i++)
+        values[i] = 0.2 * i;
+    eom_sweep_options so;
+    eom_sweep_options_init(&so);
+    char err[256];
+    so.errbuf = err;
+    so.errsize = sizeof err;
+    eom_sweep *s1 = NULL, *s2 = NULL;
+    CHECK_STATUS(eom_sweep_run_ss(build_bike, &bk, 51, values, &so, &s1), EOM_OK);
+    so.jobs = 2;
+    CHECK_STATUS(eom_sweep_run_ss(build_bike, &bk, 51, values, &so, &s2), EOM_OK);
+    if (!s1 || !s2) {
+        fprintf(stderr, "%s\n", err);
+        return;
+    }
+    /* eigenvalues at v = 0..10 */
+    for (int v = 0; v <= 10; v++) {
+        const eom_analysis *an = eom_sweep_analysis(s1, 5 * v);
+        CHECK(eom_analysis_eigen_count(an) == 6);
+        CHECK_MSG(eom_analysis_structural_zeros(an) == 2, "v=%d: %d structural", v,
+                  eom_analysis_structural_zeros(an));
+        for (int j = 0; j < 4; j++) {
+            double re = table[v][2 * j], im = table[v][2 * j + 1];
+            int k = find_eig(an, re, im, 1e-9);
+            CHECK_MSG(k >= 0, "v=%d: eigenvalue %.12f%+.12fi not found", v, re, im);
+        }
+    }
+    int nb = eom_sweep_boundary_count(s1);
+    CHECK_MSG(nb == 2, "%d boundaries", nb);
+    for (int i = 0; i < nb; i++)
+        printf("boundary %.15g kind %d eig %g %g dir %d\n", eom_sweep_boundary(s1, i)->value, eom_sweep_boundary(s1, i)->kind, eom_sweep_boundary(s1, i)->re, eom_sweep_boundary(s1, i)->im, eom_sweep_boundary(s1, i)->direction);
+    if (nb == 2) {
+        const eom_boundary *w = eom_sweep_boundary(s1, 0), *c = eom_sweep_boundary(s1, 1);
+        CHECK_CLOSE(w->value, 4.29238253634111, 0, 1e-8);
+        CHECK(w->kind == EOM_BOUNDARY_COMPLEX && w->direction == -1);
+        CHECK_CLOSE(c->value, 6.02426201538837, 0, 1e-8);
+        CHECK(c->kind == EOM_BOUNDARY_REAL && c->direction == 1);
+        printf("weave %.15f (err %.2e), capsize %.15f (err %.2e)\n", w->value,
+               w->value - 4.29238253634111, c->value, c->value - 6.02426201538837);
+    }
+    /* jobs 2 identical */
+    CHECK(eom_sweep_boundary_count(s2) == nb);
+    for (int i = 0; i < nb && i < eom_sweep_boundary_count(s2); i++)
+        CHECK(memcmp(eom_sweep_boundary(s1, i), eom_sweep_boundary(s2, i), sizeof(eom_boundary)) == 0);
+    for (int i = 0; i < 51; i++) {
+        const eom_analysis *a = eom_sweep_analysis(s1, i), *b = eom_sweep_analysis(s2, i);
+        CHECK(eom_analysis_eigen_count(a) == eom_analysis_eigen_count(b));
+        CHECK(memcmp(eom_analysis_eigenvalues(a), eom_analysis_eigenvalues(b),
+                     2 * sizeof(double) * eom_analysis_eigen_count(a)) == 0);
+        CHECK(memcmp(eom_analysis_freq_response(a), eom_analysis_freq_response(b),
+                     2 * sizeof(double) * 2 * eom_analysis_freq_count(a)) == 0);
+    }
+    eom_sweep_free(s1);
+    eom_sweep_free(s2);
+}
+
+int main(void)
+{
+    test_smd();
+    test_input_state();
+    test_massless_series();
+    test_zeros();
+    test_minimal();
+    test_hsv();
+    test_no_io();
+    test_bicycle();
+    return test_summary("analysis_matrices");
+}
