@@ -16,8 +16,9 @@ int eomcli_cmd_linearise(int argc, char **argv);
 int eomcli_cmd_run(int argc, char **argv);
 
 /* "eom: FILE: MESSAGE" on stderr; the file name is not repeated when the
- * library message already starts with it. */
-void eomcli_report(const char *path, const char *message);
+ * library message already starts with it.  An empty message is replaced
+ * by eom_strerror(status). */
+void eomcli_report(const char *path, int status, const char *message);
 
 /* One --set NAME=VALUE. */
 typedef struct eomcli_setting {
@@ -36,8 +37,9 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
                  eom_json_model **model, eom_system **sys);
 
 /* JSON output: a string with escapes, a number ("%.17g", null when not
- * finite), an array of n numbers, and a matrix (column-major, rows x cols)
- * as an array of rows, one row a line, "[]" when empty. */
+ * finite), an array of n numbers ("[]" for NULL), and a matrix
+ * (column-major, rows x cols) as an array of rows, one row a line, "[]"
+ * when empty. */
 void eomcli_json_string(FILE *fp, const char *s);
 void eomcli_json_number(FILE *fp, double x);
 void eomcli_json_numbers(FILE *fp, const double *x, int n);

@@ -204,8 +204,9 @@ static int linearise(const options *o)
     if (code)
         return code;
     eom_result *res = NULL;
-    if (eom_linearise(sys, &res) != EOM_OK) {
-        eomcli_report(o->model, eom_errmsg(sys));
+    int status = eom_linearise(sys, &res);
+    if (status != EOM_OK) {
+        eomcli_report(o->model, status, eom_errmsg(sys));
         code = EOMCLI_FAILED;
     } else {
         /* Also on stderr: whoever reads only the JSON may miss them. */

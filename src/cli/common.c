@@ -7,8 +7,10 @@
 
 #include "cli.h"
 
-void eomcli_report(const char *path, const char *message)
+void eomcli_report(const char *path, int status, const char *message)
 {
+    if (!message || !message[0])
+        message = eom_strerror(status); /* better than nothing */
     size_t n = strlen(path);
     if (strncmp(message, path, n) == 0 && message[n] == ':')
         fprintf(stderr, "eom: %s\n", message);
@@ -48,7 +50,7 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
     *sys = NULL;
     *model = eom_json_model_create();
     if (!*model) {
-        eomcli_report(path, "out of memory");
+        eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
     int status = eom_json_model_load_file(*model, path, flags);
@@ -57,7 +59,7 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
     if (!status)
         status = eom_json_model_build(*model, sys);
     if (status) {
-        eomcli_report(path, eom_json_errmsg(*model));
+        eomcli_report(path, status, eom_json_errmsg(*model));
         eom_json_model_free(*model);
         *model = NULL;
         return EOMCLI_FAILED;
@@ -97,7 +99,7 @@ void eomcli_json_number(FILE *fp, double x)
 void eomcli_json_numbers(FILE *fp, const double *x, int n)
 {
     fputc('[', fp);
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; x && i < n; i++) {
         if (i)
             fputs(", ", fp);
         eomcli_json_number(fp, x[i]);

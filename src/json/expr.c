@@ -14,7 +14,18 @@
 /* C11 does not define M_PI. */
 #define EOMJ_PI 3.14159265358979323846
 
-enum opcode { OP_CONST, OP_PARAM, OP_NEG, OP_ADD, OP_SUB, OP_MUL, OP_DIV, OP_POW, OP_FN1, OP_ATAN2 };
+enum opcode {
+    OP_CONST,
+    OP_PARAM,
+    OP_NEG,
+    OP_ADD,
+    OP_SUB,
+    OP_MUL,
+    OP_DIV,
+    OP_POW,
+    OP_FN1,
+    OP_ATAN2
+};
 
 typedef struct op {
     int code;
@@ -36,7 +47,7 @@ typedef struct function {
 } function;
 
 static const function functions[] = {
-    {"sin", 1, sin},   {"cos", 1, cos},   {"tan", 1, tan},   {"asin", 1, asin},
+    {"sin", 1, sin},   {"cos", 1, cos},   {"tan", 1, tan},    {"asin", 1, asin},
     {"acos", 1, acos}, {"atan", 1, atan}, {"atan2", 2, NULL}, {"sqrt", 1, sqrt},
     {"exp", 1, exp},   {"log", 1, log},   {"abs", 1, fabs},
 };
@@ -110,7 +121,10 @@ static void skip_space(parser *ps)
 }
 
 static int is_digit(char c) { return c >= '0' && c <= '9'; }
-static int is_name_start(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+static int is_name_start(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
 static int is_name_char(char c) { return is_name_start(c) || is_digit(c); }
 
 /* Scans digits [. digits] [e [+-] digits] ourselves (strtod alone would also
@@ -342,6 +356,18 @@ static void parse_expr(parser *ps)
 
 /* ---- evaluation ---- */
 
+static double binary(int code, double a, double b)
+{
+    switch (code) {
+    case OP_ADD: return a + b;
+    case OP_SUB: return a - b;
+    case OP_MUL: return a * b;
+    case OP_DIV: return a / b;
+    case OP_POW: return pow(a, b);
+    default: return atan2(a, b); /* OP_ATAN2 */
+    }
+}
+
 static double run(const op *ops, int nops, const double *values)
 {
     double stack[EOMJ_EXPR_MAX_STACK];
@@ -353,12 +379,10 @@ static double run(const op *ops, int nops, const double *values)
         case OP_PARAM: stack[sp++] = values[o->index]; break;
         case OP_NEG: stack[sp - 1] = -stack[sp - 1]; break;
         case OP_FN1: stack[sp - 1] = functions[o->index].fn(stack[sp - 1]); break;
-        case OP_ADD: sp--; stack[sp - 1] += stack[sp]; break;
-        case OP_SUB: sp--; stack[sp - 1] -= stack[sp]; break;
-        case OP_MUL: sp--; stack[sp - 1] *= stack[sp]; break;
-        case OP_DIV: sp--; stack[sp - 1] /= stack[sp]; break;
-        case OP_POW: sp--; stack[sp - 1] = pow(stack[sp - 1], stack[sp]); break;
-        case OP_ATAN2: sp--; stack[sp - 1] = atan2(stack[sp - 1], stack[sp]); break;
+        default:
+            sp--;
+            stack[sp - 1] = binary(o->code, stack[sp - 1], stack[sp]);
+            break;
         }
     }
     return sp == 1 ? stack[0] : NAN;
@@ -406,8 +430,13 @@ int eomj_expr_compile(const char *text, const char *const *names, int nnames, in
     int status = check_text(text, err, errsize);
     if (status)
         return status;
-    parser ps = {.text = text, .p = text, .names = names, .nnames = nnames, .nknown = nknown,
-                 .err = err, .errsize = errsize};
+    parser ps = {.text = text,
+                 .p = text,
+                 .names = names,
+                 .nnames = nnames,
+                 .nknown = nknown,
+                 .err = err,
+                 .errsize = errsize};
     parse_expr(&ps);
     skip_space(&ps);
     if (!ps.status && *ps.p != '\0')

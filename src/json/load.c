@@ -95,8 +95,8 @@ static int syntax_error(loader *ld, const char *json, const char *at)
     while (shown < 20 && at[shown] && at[shown] != '\n' && at[shown] != '\r')
         shown++;
     if (*at == '\0')
-        snprintf(ld->m->errmsg, sizeof ld->m->errmsg, "%s:%d:%d: malformed JSON: unexpected end of input",
-                 ld->m->source, line, col);
+        snprintf(ld->m->errmsg, sizeof ld->m->errmsg,
+                 "%s:%d:%d: malformed JSON: unexpected end of input", ld->m->source, line, col);
     else
         snprintf(ld->m->errmsg, sizeof ld->m->errmsg, "%s:%d:%d: malformed JSON near '%.*s'",
                  ld->m->source, line, col, shown, at);
@@ -113,8 +113,8 @@ static int parameter_value(loader *ld, const cJSON *v, int i)
         p->values[i] = v->valuedouble;
     } else if (cJSON_IsString(v)) {
         eomj_expr *e;
-        int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count,
-                                       i, &e, ld->err, sizeof ld->err);
+        int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count, i,
+                                       &e, ld->err, sizeof ld->err);
         if (status)
             return eomj_fail(ld->m, status, "parameter '%s': %s", name, ld->err);
         p->values[i] = eomj_expr_eval(e, p->values);
@@ -128,18 +128,20 @@ static int parameter_value(loader *ld, const cJSON *v, int i)
     }
     if (!isfinite(p->values[i]))
         return eomj_fail(ld->m, EOM_ERR_NOT_FINITE, "parameter '%s': value %s%s%sis not finite",
-                         name, cJSON_IsString(v) ? "'" : "", cJSON_IsString(v) ? v->valuestring : "",
-                         cJSON_IsString(v) ? "' " : "");
+                         name, cJSON_IsString(v) ? "'" : "",
+                         cJSON_IsString(v) ? v->valuestring : "", cJSON_IsString(v) ? "' " : "");
     return EOM_OK;
 }
 
 static int parse_parameters(loader *ld, const cJSON *obj)
 {
     if (!cJSON_IsObject(obj))
-        return eomj_fail(ld->m, EOM_ERR_TYPE, "key 'parameters': expected an object of name: value");
+        return eomj_fail(ld->m, EOM_ERR_TYPE,
+                         "key 'parameters': expected an object of name: value");
     const cJSON *rep = repeated_key(obj);
     if (rep)
-        return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "parameter '%s' defined twice", rep->string);
+        return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "parameter '%s' defined twice",
+                         rep->string);
     eomj_params *p = &ld->m->params;
     int n = cJSON_GetArraySize(obj);
     if (n == 0)
@@ -280,8 +282,8 @@ static int parse_item_head(loader *ld, eomj_item *it, const cJSON *obj, int inde
         snprintf(who, sizeof who, "item #%d", index);
     const cJSON *type = cJSON_GetObjectItemCaseSensitive(obj, "type");
     if (!type)
-        return eomj_fail(ld->m, EOM_ERR_MISSING_FIELD, "%s: field 'type': missing (every item needs one)",
-                         who);
+        return eomj_fail(ld->m, EOM_ERR_MISSING_FIELD,
+                         "%s: field 'type': missing (every item needs one)", who);
     if (!cJSON_IsString(type))
         return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field 'type': expected a string", who);
     it->type = eom_item_type_from_name(type->valuestring);

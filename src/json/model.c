@@ -28,8 +28,8 @@ static char *copy_string(const char *s)
 
 int eomj_fail(eom_json_model *model, int status, const char *fmt, ...)
 {
-    int n = snprintf(model->errmsg, sizeof model->errmsg, "%s: ",
-                     model->source ? model->source : "<string>");
+    int n = snprintf(model->errmsg, sizeof model->errmsg,
+                     "%s: ", model->source ? model->source : "<string>");
     if (n < 0 || (size_t)n >= sizeof model->errmsg)
         return status;
     va_list ap;
@@ -117,8 +117,7 @@ static int set_source(eom_json_model *model, const char *source)
 
 /* A failed load leaves the model empty, so that nothing stale can be built
  * from it by mistake. */
-static int load(eom_json_model *model, const char *json, size_t len, const char *source,
-                int flags)
+static int load(eom_json_model *model, const char *json, size_t len, const char *source, int flags)
 {
     eomj_model_clear(model);
     model->errmsg[0] = '\0';
@@ -167,8 +166,8 @@ static int read_file(eom_json_model *model, const char *path, char **out, size_t
     while (!status) {
         if (cap - n < 2) {
             if (cap >= EOMJ_MAX_FILE_SIZE) {
-                status = eomj_fail(model, EOM_ERR_IO, "file larger than %zu bytes",
-                                   EOMJ_MAX_FILE_SIZE);
+                status =
+                    eomj_fail(model, EOM_ERR_IO, "file larger than %zu bytes", EOMJ_MAX_FILE_SIZE);
                 break;
             }
             char *bigger = realloc(buf, 2 * cap);
@@ -274,8 +273,8 @@ int eom_json_model_set_parameter(eom_json_model *model, const char *name, double
                          "unknown parameter '%s' (the model declares: %s)", name, known);
     }
     if (!isfinite(value))
-        return eomj_fail(model, EOM_ERR_NOT_FINITE, "parameter '%s': value %g is not finite",
-                         name, value);
+        return eomj_fail(model, EOM_ERR_NOT_FINITE, "parameter '%s': value %g is not finite", name,
+                         value);
     /* Recompute into a copy, so that a failure leaves the model as it was.
      * Parameters only refer to earlier ones: one pass in order suffices. */
     double *v = malloc((size_t)p->count * sizeof *v);
@@ -305,8 +304,8 @@ int eom_json_model_set_parameter(eom_json_model *model, const char *name, double
 /* ---- building ---- */
 
 /* The value of component comp of f, checked. */
-static int field_number(eom_json_model *model, const eomj_item *it, const eomj_field *f,
-                        int comp, double *out)
+static int field_number(eom_json_model *model, const eomj_item *it, const eomj_field *f, int comp,
+                        double *out)
 {
     const eomj_value *v = &f->v[comp];
     double x = v->expr ? eomj_expr_eval(v->expr, model->params.values) : v->number;
@@ -323,8 +322,9 @@ static int field_number(eom_json_model *model, const eomj_item *it, const eomj_f
                          it->label, f->info->name, where);
     }
     if (f->info->kind == EOM_FIELD_INT && (x != floor(x) || fabs(x) > INT_MAX))
-        return eomj_fail(model, EOM_ERR_TYPE, "%s: field '%s': expected an integer, not %.17g%s%s%s",
-                         it->label, f->info->name, x, v->expr ? " (expression '" : "",
+        return eomj_fail(model, EOM_ERR_TYPE,
+                         "%s: field '%s': expected an integer, not %.17g%s%s%s", it->label,
+                         f->info->name, x, v->expr ? " (expression '" : "",
                          v->expr ? eomj_expr_text(v->expr) : "", v->expr ? "')" : "");
     *out = x;
     return EOM_OK;

@@ -22,8 +22,8 @@ typedef struct eomj_value {
 
 typedef struct eomj_field {
     const eom_field_info *info;
-    int scalar_g; /* weight.g given as a scalar g: the vector (0, 0, -g) */
-    char *string; /* STRING and BODY */
+    int scalar_g;    /* weight.g given as a scalar g: the vector (0, 0, -g) */
+    char *string;    /* STRING and BODY */
     eomj_value v[3]; /* REAL and INT use v[0]; VEC2 v[0..1]; VEC3 v[0..2] */
 } eomj_field;
 

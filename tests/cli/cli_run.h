@@ -14,7 +14,7 @@
 /* Standard output and error of the last cli_run (malloc'd). */
 static char *cli_out, *cli_err;
 
-static char *slurp(const char *path)
+static inline char *slurp(const char *path)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
@@ -35,7 +35,7 @@ static char *slurp(const char *path)
 }
 
 /* A file of tests/data, in a static buffer. */
-static const char *cli_data(const char *name)
+static inline const char *cli_data(const char *name)
 {
     static char buf[4096];
     const char *dir = getenv("EOM_TEST_DATA");
@@ -46,7 +46,7 @@ static const char *cli_data(const char *name)
 /* Runs `eom ARGS` through the shell (args is shell text), output into
  * files named after tag in the current (build) directory.  Returns the
  * exit status, -1 if it did not exit normally. */
-static int cli_run(const char *tag, const char *args)
+static inline int cli_run(const char *tag, const char *args)
 {
     char out[256], err[256], cmd[8192];
     snprintf(out, sizeof out, "%s.stdout", tag);
@@ -63,7 +63,7 @@ static int cli_run(const char *tag, const char *args)
 }
 
 /* Writes text into a file of the current directory. */
-static void cli_write(const char *path, const char *text)
+static inline void cli_write(const char *path, const char *text)
 {
     FILE *fp = fopen(path, "w");
     if (fp) {
@@ -73,7 +73,7 @@ static void cli_write(const char *path, const char *text)
 }
 
 /* Occurrences of needle in s. */
-static int count_of(const char *s, const char *needle)
+static inline int count_of(const char *s, const char *needle)
 {
     int n = 0;
     for (const char *p = strstr(s, needle); p; p = strstr(p + 1, needle))

@@ -24,9 +24,9 @@ static void test_help_and_version(void)
 static void test_usage_errors(void)
 {
     static const char *const cases[] = {
-        "",                      /* no command */
-        "frobnicate",            /* unknown command */
-        "linearise",             /* no model */
+        "",           /* no command */
+        "frobnicate", /* unknown command */
+        "linearise",  /* no model */
         "linearise a.json b.json",
         "linearise --bogus a.json",
         "linearise a.json --set",
@@ -51,10 +51,12 @@ static void test_error_reports(void)
 {
     /* A missing file: "eom: FILE: message", the file named once. */
     CHECK(cli_run("basic", "linearise no-such-dir/model.json") == 1);
-    CHECK(strcmp(cli_err, "eom: no-such-dir/model.json: cannot open: No such file or directory\n") == 0);
+    CHECK(strcmp(cli_err,
+                 "eom: no-such-dir/model.json: cannot open: No such file or directory\n") == 0);
     CHECK(cli_out[0] == '\0');
 
-    cli_write("cli_basic_bad.json", "{\n  \"items\": [\n    {\"type\": \"body\" \"name\": \"x\"}\n  ]\n}\n");
+    cli_write("cli_basic_bad.json",
+              "{\n  \"items\": [\n    {\"type\": \"body\" \"name\": \"x\"}\n  ]\n}\n");
     CHECK(cli_run("basic", "linearise cli_basic_bad.json") == 1);
     CHECK_CONTAINS(cli_err, "eom: cli_basic_bad.json:3:21: malformed JSON");
     CHECK(count_of(cli_err, "cli_basic_bad.json") == 1);
@@ -77,7 +79,8 @@ static void test_error_reports(void)
     cli_write("cli_basic_expr.json",
               "{\"items\": [{\"type\": \"body\", \"name\": \"b\", \"mass\": \"2*q\"}]}");
     CHECK(cli_run("basic", "linearise cli_basic_expr.json") == 1);
-    CHECK_CONTAINS(cli_err, "eom: cli_basic_expr.json: item 'b' (body): field 'mass': unknown name 'q'");
+    CHECK_CONTAINS(cli_err,
+                   "eom: cli_basic_expr.json: item 'b' (body): field 'mass': unknown name 'q'");
     remove("cli_basic_expr.json");
 }
 

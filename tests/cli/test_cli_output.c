@@ -8,10 +8,9 @@
 
 #include "test_util.h"
 
-static const char *const keys[] = {"name",    "parameters",   "states",       "inputs",
-                                   "outputs", "input_names",  "output_names", "A",
-                                   "B",       "C",            "D",            "E",
-                                   "phys",    "preloads",     "deflections",  "warnings"};
+static const char *const keys[] = {
+    "name", "parameters", "states", "inputs", "outputs", "input_names", "output_names", "A",
+    "B",    "C",          "D",      "E",      "phys",    "preloads",    "deflections",  "warnings"};
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
 /* Runs eom linearise with args and parses its output (NULL on failure). */
@@ -49,8 +48,8 @@ static void check_matrix(const cJSON *root, const char *key, int rows, int cols)
     const cJSON *row;
     cJSON_ArrayForEach(row, m)
     {
-        CHECK_MSG(cJSON_IsArray(row) && cJSON_GetArraySize(row) == cols, "%s: a row of %d, expected %d",
-                  key, cJSON_GetArraySize(row), cols);
+        CHECK_MSG(cJSON_IsArray(row) && cJSON_GetArraySize(row) == cols,
+                  "%s: a row of %d, expected %d", key, cJSON_GetArraySize(row), cols);
         const cJSON *x;
         cJSON_ArrayForEach(x, row) CHECK(cJSON_IsNumber(x) || cJSON_IsNull(x));
     }
@@ -89,16 +88,10 @@ static int check_layout(const cJSON *root, int nbodies)
     check_matrix(root, "phys", 6 * nbodies, ns);
     const cJSON *pre = cJSON_GetObjectItemCaseSensitive(root, "preloads");
     CHECK(cJSON_IsObject(pre));
-    cJSON_ArrayForEach(v, pre)
-    {
-        CHECK(cJSON_IsArray(v) && cJSON_GetArraySize(v) > 0);
-    }
+    cJSON_ArrayForEach(v, pre) { CHECK(cJSON_IsArray(v) && cJSON_GetArraySize(v) > 0); }
     const cJSON *def = cJSON_GetObjectItemCaseSensitive(root, "deflections");
     CHECK(cJSON_IsObject(def) && cJSON_GetArraySize(def) == nbodies);
-    cJSON_ArrayForEach(v, def)
-    {
-        CHECK(cJSON_IsArray(v) && cJSON_GetArraySize(v) == 6);
-    }
+    cJSON_ArrayForEach(v, def) { CHECK(cJSON_IsArray(v) && cJSON_GetArraySize(v) == 6); }
     check_strings(cJSON_GetObjectItemCaseSensitive(root, "warnings"),
                   cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(root, "warnings")));
     return ns;
@@ -121,7 +114,8 @@ static void test_smd(void)
         return;
     int ns = check_layout(root, 1);
     CHECK(ns > 0);
-    CHECK(strcmp(cJSON_GetObjectItemCaseSensitive(root, "name")->valuestring, "Spring Mass Damper") == 0);
+    CHECK(strcmp(cJSON_GetObjectItemCaseSensitive(root, "name")->valuestring,
+                 "Spring Mass Damper") == 0);
     CHECK(param(root, "k") == 20);
     CHECK(param(root, "c") == 0.1); /* %.17g reads back to the same double */
     CHECK(int_of(root, "inputs") == 1 && int_of(root, "outputs") == 3);
@@ -168,7 +162,8 @@ static void test_unnamed_and_warnings(void)
     if (!root)
         return;
     check_layout(root, 1);
-    CHECK(strcmp(cJSON_GetObjectItemCaseSensitive(root, "name")->valuestring, "unnamed \"spring\"") == 0);
+    CHECK(strcmp(cJSON_GetObjectItemCaseSensitive(root, "name")->valuestring,
+                 "unnamed \"spring\"") == 0);
     const cJSON *pre = cJSON_GetObjectItemCaseSensitive(root, "preloads");
     CHECK(cJSON_GetObjectItemCaseSensitive(pre, "#2") != NULL);
     CHECK(cJSON_GetObjectItemCaseSensitive(pre, "slider") != NULL);

@@ -20,7 +20,8 @@ static char *dequote(const char *s)
     return c;
 }
 
-static void expect_at(int line, const char *model, int flags, int status, const char *const *needles)
+static void expect_at(int line, const char *model, int flags, int status,
+                      const char *const *needles)
 {
     char *json = dequote(model);
     eom_json_model *m = eom_json_model_create();
@@ -49,16 +50,16 @@ static void expect_at(int line, const char *model, int flags, int status, const 
     free(json);
 }
 
-#define EXPECT(model, flags, status, ...)                                      \
-    do {                                                                       \
-        const char *n_[] = {__VA_ARGS__, NULL};                                \
-        expect_at(__LINE__, model, flags, status, n_);                         \
+#define EXPECT(model, flags, status, ...)              \
+    do {                                               \
+        const char *n_[] = {__VA_ARGS__, NULL};        \
+        expect_at(__LINE__, model, flags, status, n_); \
     } while (0)
 
 /* A model of one body with the given extra fields. */
 #define BODY(fields) "{'items': [{'type': 'body', 'name': 'b'" fields "}]}"
-#define SPRING(fields)                                                         \
-    "{'parameters': {'k': 2}, 'items': [{'type': 'body', 'name': 'b'}, {'type': 'spring', "     \
+#define SPRING(fields)                                                                      \
+    "{'parameters': {'k': 2}, 'items': [{'type': 'body', 'name': 'b'}, {'type': 'spring', " \
     "'body1': 'b', 'body2': 'ground', 'location1': [0, 0, 0], 'location2': [0, 0, 1]" fields "}]}"
 
 static void test_syntax(void)
@@ -101,7 +102,8 @@ static void test_field_types(void)
 {
     EXPECT(BODY(", 'mass': true"), 0, EOM_ERR_TYPE,
            "t.json: item 'b' (body): field 'mass': expected a number or an expression");
-    EXPECT(BODY(", 'group': 1"), 0, EOM_ERR_TYPE, "item 'b' (body): field 'group': expected a string");
+    EXPECT(BODY(", 'group': 1"), 0, EOM_ERR_TYPE,
+           "item 'b' (body): field 'group': expected a string");
     EXPECT(BODY(", 'location': 1"), 0, EOM_ERR_TYPE, "field 'location': expected an array of 3");
     EXPECT(BODY(", 'location': [1, 2]"), 0, EOM_ERR_TYPE,
            "item 'b' (body): field 'location': expected an array of 3 numbers, got 2");
@@ -115,7 +117,8 @@ static void test_field_types(void)
            "'k/4'");
     EXPECT(SPRING(", 'twist': 1e12"), 0, EOM_ERR_TYPE, "field 'twist'");
     EXPECT("{'items': [{'type': 'flex_point', 'name': 'f', 'stiffness': [1, 2, 3]}]}", 0,
-           EOM_ERR_TYPE, "item 'f' (flex_point): field 'stiffness': expected an array of 2 numbers, got 3");
+           EOM_ERR_TYPE,
+           "item 'f' (flex_point): field 'stiffness': expected an array of 2 numbers, got 3");
     EXPECT("{'items': [{'type': 'weight', 'body': 'b', 'g': [0, 9.81]}]}", 0, EOM_ERR_TYPE,
            "item #0 (weight): field 'g': expected an array of 3 numbers, got 2");
     EXPECT("{'items': [{'type': 'weight', 'body': 'b', 'g': false}]}", 0, EOM_ERR_TYPE,
@@ -159,8 +162,8 @@ static void test_parameters(void)
            "parameter 'a': unknown name 'q'");
     EXPECT("{'parameters': {'a': true}, 'items': []}", 0, EOM_ERR_TYPE, "parameter 'a'");
     EXPECT("{'parameters': {'a': [1]}, 'items': []}", 0, EOM_ERR_TYPE, "parameter 'a'");
-    EXPECT("{'parameters': {'a': '1/0'}, 'items': []}", 0, EOM_ERR_NOT_FINITE,
-           "parameter 'a'", "not finite");
+    EXPECT("{'parameters': {'a': '1/0'}, 'items': []}", 0, EOM_ERR_NOT_FINITE, "parameter 'a'",
+           "not finite");
     EXPECT("{'parameters': {'a': 1, 'a': 2}, 'items': []}", 0, EOM_ERR_DUPLICATE_NAME,
            "parameter 'a' defined twice");
     EXPECT("{'parameters': {'pi': 3}, 'items': []}", 0, EOM_ERR_DUPLICATE_NAME, "parameter 'pi'");
@@ -199,7 +202,8 @@ static void test_build_errors(void)
     CHECK_STATUS(eom_json_model_set_parameter(m, "a", 2), EOM_OK);
     CHECK_STATUS(eom_json_model_set_parameter(m, "n", 1.5), EOM_OK);
     CHECK_STATUS(eom_json_model_build(m, &sys), EOM_ERR_TYPE);
-    CHECK_CONTAINS(eom_json_errmsg(m), "o.json: item #1 (rigid_point): field 'forces': expected an integer");
+    CHECK_CONTAINS(eom_json_errmsg(m),
+                   "o.json: item #1 (rigid_point): field 'forces': expected an integer");
     CHECK_STATUS(eom_json_model_set_parameter(m, "n", 3), EOM_OK);
     CHECK_STATUS(eom_json_model_build(m, &sys), EOM_OK);
     eom_system_free(sys);
@@ -211,8 +215,8 @@ static void test_files(void)
     eom_json_model *m = eom_json_model_create();
     CHECK_STATUS(eom_json_model_load_file(m, "no/such/model.json", 0), EOM_ERR_IO);
     CHECK_CONTAINS(eom_json_errmsg(m), "no/such/model.json: cannot open");
-    CHECK_STATUS(eom_json_model_load_file(m, getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA")
-                                                                     : EOM_TEST_DATA, 0),
+    CHECK_STATUS(eom_json_model_load_file(
+                     m, getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA") : EOM_TEST_DATA, 0),
                  EOM_ERR_IO); /* a directory */
     CHECK_STATUS(eom_json_model_load_file(m, NULL, 0), EOM_ERR_ARGUMENT);
 

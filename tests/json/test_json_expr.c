@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "eom/eom.h"
-#include "json/expr.h"
 #include "test_util.h"
+#include "json/expr.h"
 
 #define PI 3.14159265358979323846
 
@@ -53,7 +53,7 @@ static void test_precedence(void)
 {
     EV("1+2*3", 7);
     EV("(1+2)*3", 9);
-    EV("a-b-1", -2);  /* left-associative */
+    EV("a-b-1", -2); /* left-associative */
     EV("8/2/2", 2);
     EV("2^3^2", 512); /* right-associative */
     EV("-2^2", -4);   /* ^ binds tighter than unary minus */
@@ -102,7 +102,7 @@ static void test_functions(void)
     EV("abs(a-b)", 1);
     EV("sqrt(a*a+b*b)", sqrt(13));
     EV("1.1-0.8*sin(pi/10)", 1.1 - 0.8 * sin(PI / 10));
-    EV("sin (0)", 0); /* space before ( */
+    EV("sin (0)", 0);             /* space before ( */
     CHECK(isnan(ev("sqrt(-1)"))); /* compiles; the loader refuses the value */
     CHECK(isinf(ev("1/0")));
 }
@@ -135,7 +135,8 @@ static void test_errors(void)
     BAD("inf", EOM_ERR_UNKNOWN_PARAMETER, "'inf'");
     BAD("nan", EOM_ERR_UNKNOWN_PARAMETER, "'nan'");
     BAD("0x10", EOM_ERR_EXPRESSION, "unexpected text");
-    bad_at(__LINE__, "b+1", EOM_ERR_UNKNOWN_PARAMETER, "parameter 'b' used before it is defined", 1);
+    bad_at(__LINE__, "b+1", EOM_ERR_UNKNOWN_PARAMETER, "parameter 'b' used before it is defined",
+           1);
 }
 
 static char *repeat(const char *head, const char *unit, int n, const char *tail)

@@ -157,8 +157,9 @@ static void test_bicycle(void)
 static void test_dependent_parameters(void)
 {
     eom_json_model *m = eom_json_model_create();
-    const char *json = "{\"parameters\": {\"a\": 2, \"b\": \"a*3\", \"c\": \"b+1\", \"d\": \"2^-1\"},"
-                       " \"items\": [{\"type\": \"body\", \"name\": \"x\", \"mass\": \"c\"}]}";
+    const char *json =
+        "{\"parameters\": {\"a\": 2, \"b\": \"a*3\", \"c\": \"b+1\", \"d\": \"2^-1\"},"
+        " \"items\": [{\"type\": \"body\", \"name\": \"x\", \"mass\": \"c\"}]}";
     CHECK_STATUS(eom_json_model_load_string(m, json, NULL, 0), EOM_OK);
     CHECK(eom_json_model_parameter_value(m, 1) == 6 && eom_json_model_parameter_value(m, 2) == 7);
     CHECK(eom_json_model_parameter_value(m, 3) == 0.5);
@@ -225,7 +226,8 @@ static void test_fields(void)
         "  {\"type\": \"sensor\", \"name\": \"s\", \"body1\": \"b\", \"body2\": \"ground\","
         "   \"location1\": [0, 0, 0], \"location2\": [1, 0, 0], \"frame\": 0,"
         "   \"actuator\": \"act\", \"units\": \"m\"},"
-        "  {\"type\": \"triangle_5\", \"body1\": \"b\", \"body2\": \"ground\", \"body3\": \"ground\","
+        "  {\"type\": \"triangle_5\", \"body1\": \"b\", \"body2\": \"ground\", \"body3\": "
+        "\"ground\","
         "   \"location1\": [0, 0, 0], \"location2\": [1, 0, 0], \"location3\": [0, 1, 0],"
         "   \"modulus\": \"2e11\", \"name\": \"\"}]}";
     eom_system *sys = build_string(json, 0);
@@ -274,8 +276,9 @@ static void test_convenience(void)
     const double values[] = {40, 2};
     eom_system *sys = NULL;
     char err[256] = "untouched";
-    CHECK_STATUS(eom_json_load_file(data_path("smd.json"), 0, 2, names, values, &sys, err, sizeof err),
-                 EOM_OK);
+    CHECK_STATUS(
+        eom_json_load_file(data_path("smd.json"), 0, 2, names, values, &sys, err, sizeof err),
+        EOM_OK);
     const eom_flex_point_desc *fp = item_of(sys, 2, EOM_ITEM_FLEX_POINT);
     CHECK(fp && fp->stiffness[0] == 40);
     const eom_body_desc *b = item_of(sys, 0, EOM_ITEM_BODY);
@@ -283,13 +286,15 @@ static void test_convenience(void)
     eom_system_free(sys);
 
     const char *bad[] = {"q"};
-    CHECK_STATUS(eom_json_load_file(data_path("smd.json"), 0, 1, bad, values, &sys, err, sizeof err),
-                 EOM_ERR_UNKNOWN_PARAMETER);
+    CHECK_STATUS(
+        eom_json_load_file(data_path("smd.json"), 0, 1, bad, values, &sys, err, sizeof err),
+        EOM_ERR_UNKNOWN_PARAMETER);
     CHECK(sys == NULL);
     CHECK_CONTAINS(err, "unknown parameter 'q'");
     char small[8];
-    CHECK_STATUS(eom_json_load_file("no-such-file.json", 0, 0, NULL, NULL, &sys, small, sizeof small),
-                 EOM_ERR_IO);
+    CHECK_STATUS(
+        eom_json_load_file("no-such-file.json", 0, 0, NULL, NULL, &sys, small, sizeof small),
+        EOM_ERR_IO);
     CHECK(strlen(small) == 7); /* truncated, terminated */
     CHECK_STATUS(eom_json_load_file("x", 0, 1, NULL, NULL, &sys, NULL, 0), EOM_ERR_ARGUMENT);
 }
