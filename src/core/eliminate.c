@@ -19,14 +19,12 @@
 
 typedef struct bases {
     int n6, k1, k2, nr;
-    double *N1, *N2; /* left bases (n6 x k1, n6 x k2) */
-    double *Rq, *Rw; /* right basis rows for q and w (n6 x nr each) */
+    const double *N1, *N2; /* left bases (n6 x k1, n6 x k2), borrowed from eqs */
+    double *Rq, *Rw;       /* right basis rows for q and w (n6 x nr each) */
 } bases;
 
 static void free_bases(const eomi_allocator *al, bases *b)
 {
-    eomi_free(al, b->N1);
-    eomi_free(al, b->N2);
     eomi_free(al, b->Rq);
     eomi_free(al, b->Rw);
 }
@@ -76,71 +74,56 @@ static int dense_right_basis(const eomi_allocator *al, const eomi_eqs *e, bases 
     return EOM_OK;
 }
 
+/* Right basis [Rq; Rw] = [N1 0; W N2] with W a solution of J W = J V N1,
+ * J_nh W = 0: W = Y a + N1 b, where Y a (in the range of J^T) is the
+ * minimum-norm solution of the first and b the minimum-norm solution of
+ * (J_nh N1) b = -J_nh Y a. */
 static int find_bases(const eomi_allocator *al, const eomi_eqs *e, bases *b)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int k1 = e->k1, k2 = e->k2, nr = k1 + k2;
     const double *J = e->rows[ROWS_CONSTRAINT], *Jnh = e->rows[ROWS_NH];
     memset(b, 0, sizeof *b);
     b->n6 = n6;
-    int st = la_null(al, q, n6, J, q, &b->N1, &b->k1, NULL);
-    if (st)
-        return st;
-    int k1 = b->k1;
-    /* N2 = N1 null(J_nh N1) */
-    double *JN = eomi_dalloc(al, (size_t)t * k1);
-    double *N3 = NULL;
-    int k3 = 0;
-    if (!JN)
-        return EOM_ERR_NOMEM;
-    la_gemm('N', 'N', t, k1, n6, 1.0, Jnh, t, b->N1, n6, 0.0, JN, t);
-    st = la_null(al, t, k1, JN, t, &N3, &k3, NULL);
-    eomi_free(al, JN);
-    if (st)
-        return st;
-    b->k2 = k3;
-    b->N2 = eomi_dalloc(al, (size_t)n6 * k3);
-    if (!b->N2) {
-        eomi_free(al, N3);
-        return EOM_ERR_NOMEM;
-    }
-    la_gemm('N', 'N', n6, k3, k1, 1.0, b->N1, n6, N3, k1, 0.0, b->N2, n6);
-    eomi_free(al, N3);
-
-    /* W: [J; J_nh] W = [J V N1; 0], minimum norm. */
-    int m = q + t, nr = k1 + k3;
-    double *Jc = eomi_dalloc(al, (size_t)m * n6);
-    double *rhs = eomi_dalloc(al, (size_t)m * k1);
-    double *VN = eomi_dalloc(al, (size_t)n6 * k1);
-    double *Wm = eomi_dalloc(al, (size_t)n6 * k1);
-    b->Rq = eomi_dalloc(al, (size_t)n6 * nr);
-    b->Rw = eomi_dalloc(al, (size_t)n6 * nr);
-    st = EOM_ERR_NOMEM;
-    if (!Jc || !rhs || !VN || !Wm || !b->Rq || !b->Rw)
+    b->k1 = k1;
+    b->k2 = k2;
+    b->N1 = e->N1;
+    b->N2 = e->N2;
+    double *VN = eomi_dalloc(al, (size_t)n6 * k1 + 1);
+    double *rhs = eomi_dalloc(al, (size_t)(q > t ? q : t) * k1 + 1);
+    double *beta = eomi_dalloc(al, (size_t)k1 * k1 + 1);
+    b->Rq = eomi_dalloc(al, (size_t)n6 * nr + 1);
+    b->Rw = eomi_dalloc(al, (size_t)n6 * nr + 1);
+    int st = EOM_ERR_NOMEM;
+    if (!VN || !rhs || !beta || !b->Rq || !b->Rw)
         goto done;
-    for (int c = 0; c < n6; c++) {
-        memcpy(Jc + (size_t)c * m, J + (size_t)c * q, (size_t)q * sizeof(double));
-        memcpy(Jc + (size_t)c * m + q, Jnh + (size_t)c * t, (size_t)t * sizeof(double));
-    }
-    la_gemm('N', 'N', n6, k1, n6, 1.0, e->V, n6, b->N1, n6, 0.0, VN, n6);
-    la_gemm('N', 'N', q, k1, n6, 1.0, J, q, VN, n6, 0.0, rhs, m);
-    st = la_lstsq(al, m, n6, k1, Jc, m, rhs, m, Wm, NULL);
-    if (st)
-        goto done;
-    /* consistency: residual of [J; J_nh] W against the right-hand side */
-    la_gemm('N', 'N', m, k1, n6, -1.0, Jc, m, Wm, n6, 1.0, rhs, m);
-    double scale = la_maxabs(m, n6, Jc, m) * la_maxabs(n6, k1, Wm, n6) +
-                   la_maxabs(n6, k1, VN, n6) * la_maxabs(m, n6, Jc, m);
-    int consistent = la_maxabs(m, k1, rhs, m) <= 1e3 * DBL_EPSILON * (n6 + 1) * scale;
-    la_copy(n6, k1, b->N1, n6, b->Rq, n6);
-    la_copy(n6, k1, Wm, n6, b->Rw, n6);
-    la_copy(n6, k3, b->N2, n6, b->Rw + (size_t)k1 * n6, n6);
+    la_copy(n6, k1, e->N1, n6, b->Rq, n6);
+    la_copy(n6, k2, e->N2, n6, b->Rw + (size_t)k1 * n6, n6);
     b->nr = nr;
-    st = consistent ? EOM_OK : dense_right_basis(al, e, b);
+    double *W = b->Rw; /* its first k1 columns */
+    la_gemm('N', 'N', n6, k1, n6, 1.0, e->V, n6, e->N1, n6, 0.0, VN, n6);
+    la_gemm('N', 'N', q, k1, n6, 1.0, J, q, VN, n6, 0.0, rhs, q);
+    if ((st = la_qr_solve(al, &e->fJ, k1, rhs, q, W, n6)))
+        goto done;
+    if (t > 0) {
+        la_gemm('N', 'N', t, k1, n6, -1.0, Jnh, t, W, n6, 0.0, rhs, t);
+        if ((st = la_qr_solve(al, &e->fN, k1, rhs, t, beta, k1)))
+            goto done;
+        /* consistent unless nonholonomic rows repeat holonomic ones while
+         * the reference state moves: check J_nh (Y a + N1 b) = 0 */
+        la_gemm('N', 'N', n6, k1, k1, 1.0, e->N1, n6, beta, k1, 1.0, W, n6);
+        la_gemm('N', 'N', t, k1, n6, 1.0, Jnh, t, W, n6, 0.0, rhs, t);
+        double scale = la_maxabs(t, n6, Jnh, t) * (la_maxabs(n6, k1, W, n6) + la_maxabs(n6, k1, VN, n6));
+        if (la_maxabs(t, k1, rhs, t) > 1e3 * DBL_EPSILON * (n6 + 1) * scale) {
+            st = dense_right_basis(al, e, b);
+            goto done;
+        }
+    }
+    st = EOM_OK;
 done:
-    eomi_free(al, Jc);
-    eomi_free(al, rhs);
     eomi_free(al, VN);
-    eomi_free(al, Wm);
+    eomi_free(al, rhs);
+    eomi_free(al, beta);
     return st;
 }
 

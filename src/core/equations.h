@@ -8,6 +8,7 @@
 #define EOM_CORE_EQUATIONS_H
 
 #include "core/model.h"
+#include "linalg/la.h"
 
 typedef struct eomi_eqs {
     int n6;
@@ -22,11 +23,19 @@ typedef struct eomi_eqs {
     double *F;                  /* applied loads (n6) */
     double *lambda;             /* preloads: q of J, then s of H */
     double *defl;               /* static deflection, -x (n6) */
-    int rank_J;                 /* rank of J */
+    /* The constraint bases (constraints.c): one factorisation of J^T and
+     * one of (J_nh N1)^T serve the preloads, the redundancy warnings and
+     * the elimination. */
+    la_qr fJ, fN;
+    int k1, k2;                 /* dimensions of null(J) and null([J; J_nh]) */
+    const double *N1;           /* null(J), n6 x k1 (borrowed from fJ) */
+    double *N2;                 /* null([J; J_nh]) = N1 null(J_nh N1), n6 x k2 */
 } eomi_eqs;
 
 /* Builds rows, mass, elastic, load and reference-motion matrices. */
 int eomi_eqs_build(const eomi_model *m, eomi_eqs *e);
+/* Factors the constraints and warns of redundant ones (constraints.c). */
+int eomi_constraints(const eomi_model *m, eomi_eqs *e);
 /* Solves for the preloads and the static deflection, checks equilibrium
  * (preload.c). */
 int eomi_preload(const eomi_model *m, eomi_eqs *e);

@@ -41,67 +41,6 @@ static int pair_sensors(eomi_model *m)
     return EOM_OK;
 }
 
-/* Names the items whose rows of the set take part in a dependence. */
-static int warn_dependent(eomi_model *m, const double *rows, int nrows, int n6, row_set s1,
-                          row_set s2, const char *what)
-{
-    if (nrows == 0)
-        return EOM_OK;
-    int *dep = eomi_alloc(m->al, (size_t)nrows * sizeof *dep);
-    if (!dep)
-        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
-    int ndep = 0;
-    int st = la_dependent_rows(m->al, nrows, n6, rows, nrows, dep, &ndep);
-    if (!st && ndep > 0) {
-        char list[700];
-        size_t used = 0;
-        list[0] = 0;
-        int offset2 = m->rows[s1];
-        for (int i = 0; i < m->nitems && used + 80 < sizeof list; i++) {
-            const citem *ci = &m->items[i];
-            int base = ci->set == s1 ? 0 : ci->set == s2 ? offset2 : -1;
-            if (base < 0)
-                continue;
-            int involved = 0;
-            for (int r = 0; r < ci->nrows; r++)
-                involved |= dep[base + ci->row0 + r];
-            if (!involved)
-                continue;
-            char label[EOMI_LABEL_SIZE];
-            int w = snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "",
-                             eomi_citem_label(m, ci, label, sizeof label));
-            if (w > 0)
-                used += (size_t)w;
-        }
-        st = eomi_warn(m->sys, "%s (%d redundant row%s) among: %s", what, ndep,
-                       ndep == 1 ? "" : "s", list);
-    }
-    eomi_free(m->al, dep);
-    return st;
-}
-
-static int check_redundancy(eomi_model *m, const eomi_eqs *e)
-{
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    double *Jc = eomi_dalloc(m->al, (size_t)(q + t) * n6);
-    if (!Jc)
-        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
-    for (int c = 0; c < n6; c++) {
-        memcpy(Jc + (size_t)c * (q + t), e->rows[ROWS_CONSTRAINT] + (size_t)c * q,
-               (size_t)q * sizeof(double));
-        memcpy(Jc + (size_t)c * (q + t) + q, e->rows[ROWS_NH] + (size_t)c * t,
-               (size_t)t * sizeof(double));
-    }
-    int st = warn_dependent(m, Jc, q + t, n6, ROWS_CONSTRAINT, ROWS_NH,
-                            "redundant constraints");
-    eomi_free(m->al, Jc);
-    if (!st)
-        st = warn_dependent(m, e->rows[ROWS_DEFLECTION], e->nrow[ROWS_DEFLECTION], n6,
-                            ROWS_DEFLECTION, ROWS_DEFLECTION,
-                            "the flexible items are statically indeterminate");
-    return st;
-}
-
 static char *dup_or_empty(const eomi_allocator *al, const char *s)
 {
     return eomi_strdup(al, s ? s : "");
@@ -256,11 +195,11 @@ int eom_linearise(eom_system *sys, eom_result **out)
     if (!st && (st = eomi_eqs_build(&m, &e)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory building the equations");
     if (!st)
+        st = eomi_constraints(&m, &e);
+    if (!st)
         st = eomi_preload(&m, &e);
-    if (!st) {
+    if (!st)
         eomi_tangent(&m, &e);
-        st = check_redundancy(&m, &e);
-    }
     if (!st)
         st = eomi_eliminate(&m, &e, &ss);
     if (!st && (st = make_result(&m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)

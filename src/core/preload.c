@@ -56,22 +56,6 @@ static void free_given(const eomi_allocator *al, given_preloads *g)
     eomi_free(al, g->value);
 }
 
-/* T = [J^T H^T; 0 S], (n6 + p) x (q + s). */
-static void equilibrium_matrix(const eomi_eqs *e, const given_preloads *g, double *T)
-{
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
-    int ld = n6 + g->p;
-    const double *J = e->rows[ROWS_CONSTRAINT], *H = e->rows[ROWS_DEFLECTION];
-    for (int j = 0; j < q; j++)
-        for (int i = 0; i < n6; i++)
-            T[i + (size_t)j * ld] = J[j + (size_t)i * q];
-    for (int j = 0; j < s; j++)
-        for (int i = 0; i < n6; i++)
-            T[i + (size_t)(q + j) * ld] = H[j + (size_t)i * s];
-    for (int k = 0; k < g->p; k++)
-        T[n6 + k + (size_t)(q + g->row[k]) * ld] = 1.0;
-}
-
 /* The augmented matrix with columns (lambda_J, x, d) of method.md 5:
  *   [ 0    J        0     ]
  *   [ J^T  K_e   H^T S^T P ]
@@ -202,50 +186,183 @@ static int check_equilibrium(const eomi_model *m, const eomi_eqs *e)
     return st;
 }
 
-/* Statically determinate: lambda from equilibrium, then the deflection as
- * the minimum-norm solution of [J 0; K_e H^T S^T P; P S H P][x; d] =
- * [0; -F - J^T lambda_J; f_p]. */
+/* H^T S^T P (n6 x p): column k is k_k times the H row of given spring k. */
+static void given_columns(const eomi_eqs *e, const given_preloads *g, double *HSP)
+{
+    int n6 = e->n6, s = e->nrow[ROWS_DEFLECTION];
+    const double *H = e->rows[ROWS_DEFLECTION];
+    for (int k = 0; k < g->p; k++)
+        for (int c = 0; c < n6; c++)
+            HSP[c + (size_t)k * n6] = g->k[k] * H[g->row[k] + (size_t)c * s];
+}
+
+/* lambda_J = the solution of J^T lambda_J = -F - extra (extra n6, may be
+ * NULL), exact when J has full row rank. */
+static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *extra)
+{
+    int n6 = e->n6;
+    double *c = eomi_dalloc(m->al, (size_t)n6 + 1);
+    if (!c)
+        return EOM_ERR_NOMEM;
+    for (int i = 0; i < n6; i++)
+        c[i] = -e->F[i] - (extra ? extra[i] : 0.0);
+    int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, e->fJ.m);
+    eomi_free(m->al, c);
+    return st;
+}
+
+/* The reduced unknowns: with q = N1 xi the constraint rows of the systems of
+ * method.md 5 are met, and what remains is small (k1 + p unknowns).
+ * Forms [K_e N1, H^T S^T P; P S H N1, P] ((n6 + p) x (k1 + p)) when
+ * project is 0, or N1^T times its first block row when project is 1. */
+static int reduced_matrix(const eomi_model *m, const eomi_eqs *e, const given_preloads *g,
+                          int project, double **out, int *rows)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, k1 = e->k1, p = g->p;
+    int top = project ? k1 : n6, nr = top + p, nc = k1 + p;
+    double *Z = eomi_dalloc(al, (size_t)nr * nc + 1);
+    double *KN = eomi_dalloc(al, (size_t)n6 * k1 + 1);
+    double *HSP = eomi_dalloc(al, (size_t)n6 * p + 1);
+    if (!Z || !KN || !HSP) {
+        eomi_free(al, Z);
+        eomi_free(al, KN);
+        eomi_free(al, HSP);
+        return EOM_ERR_NOMEM;
+    }
+    la_gemm('N', 'N', n6, k1, n6, 1.0, e->Ke, n6, e->N1, n6, 0.0, KN, n6);
+    given_columns(e, g, HSP);
+    if (project) {
+        la_gemm('T', 'N', k1, k1, n6, 1.0, e->N1, n6, KN, n6, 0.0, Z, nr);
+        la_gemm('T', 'N', k1, p, n6, 1.0, e->N1, n6, HSP, n6, 0.0, Z + (size_t)k1 * nr, nr);
+    } else {
+        la_copy(n6, k1, KN, n6, Z, nr);
+        la_copy(n6, p, HSP, n6, Z + (size_t)k1 * nr, nr);
+    }
+    /* P S H N1 = (N1^T H^T S^T P)^T, and P */
+    for (int k = 0; k < p; k++) {
+        for (int j = 0; j < k1; j++) {
+            double v = 0;
+            for (int c = 0; c < n6; c++)
+                v += HSP[c + (size_t)k * n6] * e->N1[c + (size_t)j * n6];
+            Z[top + k + (size_t)j * nr] = v;
+        }
+        Z[top + k + (size_t)(k1 + k) * nr] = g->k[k];
+    }
+    eomi_free(al, KN);
+    eomi_free(al, HSP);
+    *out = Z;
+    *rows = nr;
+    return EOM_OK;
+}
+
+/* From the reduced solution (xi, d): x = N1 xi, the deflection -x, and
+ * lambda_H = K_s H x + S^T P d. */
+static int expand_reduced(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                          const double *xd, double *x)
+{
+    int n6 = e->n6, k1 = e->k1, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    la_gemm('N', 'N', n6, 1, k1, 1.0, e->N1, n6, xd, k1, 0.0, x, n6);
+    for (int i = 0; i < n6; i++)
+        e->defl[i] = -x[i];
+    double *Hx = eomi_dalloc(m->al, (size_t)s + 1);
+    if (!Hx)
+        return EOM_ERR_NOMEM;
+    la_gemm('N', 'N', s, 1, n6, 1.0, e->rows[ROWS_DEFLECTION], s, x, n6, 0.0, Hx, s);
+    la_gemm('N', 'N', s, 1, s, 1.0, e->Ks, s, Hx, s, 0.0, e->lambda + q, s);
+    for (int k = 0; k < g->p; k++)
+        e->lambda[q + g->row[k]] += g->k[k] * xd[k1 + k];
+    eomi_free(m->al, Hx);
+    return EOM_OK;
+}
+
+/* Statically determinate (J of full row rank, [N1^T H^T; S] of full column
+ * rank): lambda_H from the equilibrium across the free directions, lambda_J
+ * from the rest; then the deflection, the minimum-norm solution of
+ * [J 0; K_e H^T S^T P; P S H P][x; d] = [0; -F - J^T lambda_J; f_p] which,
+ * with x = N1 xi, is the minimum-norm solution in (xi, d). */
 static int solve_determinate(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
-                             const double *T)
+                             const double *G, int gr, const double *grhs)
 {
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
-    int st = EOM_ERR_NOMEM;
-    double *rhs = eomi_dalloc(al, (size_t)(n6 + p));
-    int N = q + n6 + p;
-    double *W = eomi_dalloc(al, (size_t)N * N);
-    double *rhs2 = eomi_dalloc(al, (size_t)N);
-    double *xd = eomi_dalloc(al, (size_t)(n6 + p));
-    if (!rhs || !W || !rhs2 || !xd)
+    int k1 = e->k1;
+    double *HtL = eomi_dalloc(al, (size_t)n6 + 1);
+    double *rhs = eomi_dalloc(al, (size_t)(n6 + p) + 1);
+    double *xd = eomi_dalloc(al, (size_t)(k1 + p) + 1);
+    double *x = eomi_dalloc(al, (size_t)n6 + 1);
+    double *Z = NULL;
+    int st = EOM_ERR_NOMEM, zr;
+    if (!HtL || !rhs || !xd || !x)
         goto done;
+    if ((st = la_lstsq(al, gr, s, 1, G, gr, grhs, gr, e->lambda + q, NULL)))
+        goto done;
+    la_gemm('T', 'N', n6, 1, s, 1.0, e->rows[ROWS_DEFLECTION], s, e->lambda + q, s, 0.0, HtL, n6);
+    if ((st = constraint_forces(m, e, HtL)))
+        goto done;
+    /* r2 = -F - J^T lambda_J */
     for (int i = 0; i < n6; i++)
         rhs[i] = -e->F[i];
+    la_gemm('T', 'N', n6, 1, q, -1.0, e->rows[ROWS_CONSTRAINT], q, e->lambda, q, 1.0, rhs, n6);
     for (int k = 0; k < p; k++)
         rhs[n6 + k] = g->value[k];
-    st = la_lstsq(al, n6 + p, q + s, 1, T, n6 + p, rhs, n6 + p, e->lambda, NULL);
-    if (st)
+    if ((st = reduced_matrix(m, e, g, 0, &Z, &zr)))
         goto done;
-    augmented_matrix(e, g, W);
-    const double *J = e->rows[ROWS_CONSTRAINT];
-    for (int i = 0; i < n6; i++) {
-        double v = -e->F[i];
-        for (int j = 0; j < q; j++)
-            v -= J[j + (size_t)i * q] * e->lambda[j];
-        rhs2[q + i] = v;
-    }
-    for (int k = 0; k < p; k++)
-        rhs2[q + n6 + k] = g->value[k];
-    /* columns (x, d) of the augmented matrix */
-    st = la_lstsq(al, N, n6 + p, 1, W + (size_t)q * N, N, rhs2, N, xd, NULL);
-    if (st)
+    if ((st = la_lstsq(al, zr, k1 + p, 1, Z, zr, rhs, zr, xd, NULL)))
         goto done;
+    la_gemm('N', 'N', n6, 1, k1, 1.0, e->N1, n6, xd, k1, 0.0, x, n6);
     for (int i = 0; i < n6; i++)
-        e->defl[i] = -xd[i];
+        e->defl[i] = -x[i];
 done:
+    eomi_free(al, HtL);
     eomi_free(al, rhs);
-    eomi_free(al, W);
-    eomi_free(al, rhs2);
     eomi_free(al, xd);
+    eomi_free(al, x);
+    eomi_free(al, Z);
+    return st;
+}
+
+/* Indeterminate with J of full row rank: the augmented system reduced to
+ * the free directions, N1^T (K_e N1 xi + H^T S^T P d) = -N1^T F,
+ * P S H N1 xi + P d = f_p.  Sets *regular to 0, changing nothing, when it
+ * is singular (the caller then takes EoM's joint minimum-norm guess). */
+static int solve_reduced(const eomi_model *m, eomi_eqs *e, const given_preloads *g, int *regular)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, k1 = e->k1, p = g->p;
+    int N = k1 + p, zr, rank;
+    double *Z = NULL;
+    double *rhs = eomi_dalloc(al, (size_t)N + 1), *xd = eomi_dalloc(al, (size_t)N + 1);
+    double *x = eomi_dalloc(al, (size_t)n6 + 1), *extra = eomi_dalloc(al, (size_t)n6 + 1);
+    int st = EOM_ERR_NOMEM;
+    if (!rhs || !xd || !x || !extra)
+        goto done;
+    la_gemm('T', 'N', k1, 1, n6, -1.0, e->N1, n6, e->F, n6, 0.0, rhs, N);
+    for (int k = 0; k < p; k++)
+        rhs[k1 + k] = g->value[k];
+    if ((st = reduced_matrix(m, e, g, 1, &Z, &zr)))
+        goto done;
+    if ((st = la_lstsq(al, N, N, 1, Z, zr, rhs, N, xd, &rank)))
+        goto done;
+    *regular = rank == N;
+    if (!*regular)
+        goto done;
+    if ((st = expand_reduced(m, e, g, xd, x)))
+        goto done;
+    /* J^T lambda_J = -F - K_e x - H^T S^T P d */
+    la_gemm('N', 'N', n6, 1, n6, 1.0, e->Ke, n6, x, n6, 0.0, extra, n6);
+    const double *H = e->rows[ROWS_DEFLECTION];
+    int s = e->nrow[ROWS_DEFLECTION];
+    for (int k = 0; k < p; k++)
+        for (int c = 0; c < n6; c++)
+            extra[c] += g->k[k] * H[g->row[k] + (size_t)c * s] * xd[k1 + k];
+    st = constraint_forces(m, e, extra);
+done:
+    eomi_free(al, Z);
+    eomi_free(al, rhs);
+    eomi_free(al, xd);
+    eomi_free(al, x);
+    eomi_free(al, extra);
     return st;
 }
 
@@ -301,47 +418,81 @@ done:
     return st;
 }
 
+/* [N1^T H^T; S] and [-N1^T F; f_p]: equilibrium across the free directions. */
+static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_preloads *g,
+                            double **G, double **rhs)
+{
+    int n6 = e->n6, k1 = e->k1, s = e->nrow[ROWS_DEFLECTION], p = g->p, gr = k1 + p;
+    *G = eomi_dalloc(m->al, (size_t)gr * s + 1);
+    *rhs = eomi_dalloc(m->al, (size_t)gr + 1);
+    if (!*G || !*rhs)
+        return EOM_ERR_NOMEM;
+    la_gemm('T', 'T', k1, s, n6, 1.0, e->N1, n6, e->rows[ROWS_DEFLECTION], s, 0.0, *G, gr);
+    for (int k = 0; k < p; k++)
+        (*G)[k1 + k + (size_t)g->row[k] * gr] = 1.0;
+    la_gemm('T', 'N', k1, 1, n6, -1.0, e->N1, n6, e->F, n6, 0.0, *rhs, gr);
+    for (int k = 0; k < p; k++)
+        (*rhs)[k1 + k] = g->value[k];
+    return EOM_OK;
+}
+
+/* Which branch of method.md 5 applies, and its solution.  The rank of
+ * [J^T H^T; 0 S] is full exactly when J has full row rank and
+ * [N1^T H^T; S] full column rank. */
+static int solve_branch(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    int q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    int full_J = e->fJ.rank == q, st = EOM_OK, guess = 0;
+    if (q + s == 0)
+        return EOM_OK;
+    if (full_J && s == 0)
+        return constraint_forces(m, e, NULL); /* rigid: nothing deflects */
+    if (full_J) {
+        double *G = NULL, *rhs = NULL;
+        int rank = 0;
+        st = free_equilibrium(m, e, g, &G, &rhs);
+        if (!st)
+            st = la_rank(m->al, e->k1 + g->p, s, G, e->k1 + g->p, &rank);
+        if (!st && rank == s)
+            st = solve_determinate(m, e, g, G, e->k1 + g->p, rhs);
+        eomi_free(m->al, G);
+        eomi_free(m->al, rhs);
+        if (st || rank == s)
+            return st;
+        int regular = 0;
+        st = solve_reduced(m, e, g, &regular);
+        if (st || regular)
+            return st;
+    }
+    st = solve_indeterminate(m, e, g, &guess);
+    if (!st && guess)
+        st = eomi_warn(m->sys, "some preloads cannot be found uniquely: the preloads are a "
+                               "minimum-norm best guess");
+    return st;
+}
+
+/* Springs of known preload report exactly the given value (the solution
+ * reproduces it only to round-off). */
+static int solve_preloads(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    int st = solve_branch(m, e, g);
+    for (int k = 0; !st && k < g->p; k++)
+        e->lambda[e->nrow[ROWS_CONSTRAINT] + g->row[k]] = g->value[k];
+    return st;
+}
+
 int eomi_preload(const eomi_model *m, eomi_eqs *e)
 {
-    const eomi_allocator *al = m->al;
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
     given_preloads g;
     int st = collect_given(m, &g);
-    double *T = NULL;
-    if (st)
-        goto nomem;
-    if (q + s > 0) {
-        T = eomi_dalloc(al, (size_t)(n6 + g.p) * (q + s));
-        if (!T)
-            goto nomem;
-        equilibrium_matrix(e, &g, T);
-        int rank;
-        st = la_rank(al, n6 + g.p, q + s, T, n6 + g.p, &rank);
-        if (st)
-            goto fail;
-        if (rank == q + s) {
-            st = solve_determinate(m, e, &g, T);
-        } else {
-            int best_guess = 0;
-            st = solve_indeterminate(m, e, &g, &best_guess);
-            if (!st && best_guess)
-                st = eomi_warn(m->sys, "some preloads cannot be found uniquely: the preloads "
-                                       "are a minimum-norm best guess");
-        }
-        if (st)
-            goto fail;
-    }
-    free_given(al, &g);
-    eomi_free(al, T);
-    return check_equilibrium(m, e);
-nomem:
-    st = EOM_ERR_NOMEM;
-fail:
-    free_given(al, &g);
-    eomi_free(al, T);
+    if (!st)
+        st = solve_preloads(m, e, &g);
+    free_given(m->al, &g);
     if (st == EOM_ERR_NOMEM)
         return eomi_error(m->sys, st, "out of memory finding the preloads");
     if (st == EOM_ERR_NUMERICAL)
         return eomi_error(m->sys, st, "a linear-algebra routine failed finding the preloads");
-    return st;
+    if (st)
+        return st;
+    return check_equilibrium(m, e);
 }

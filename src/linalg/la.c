@@ -202,3 +202,127 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
     eomi_free(al, N);
     return EOM_OK;
 }
+
+/* ---- reusable QR of A^T ---- */
+
+int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f)
+{
+    memset(f, 0, sizeof *f);
+    f->m = m;
+    f->n = n;
+    int kmin = m < n ? m : n;
+    f->F = eomi_dalloc(al, (size_t)n * (m > 0 ? m : 1));
+    f->Q = eomi_dalloc(al, (size_t)n * n);
+    f->tau = eomi_dalloc(al, (size_t)kmin + 1);
+    f->perm = eomi_alloc(al, (size_t)(m + 1) * sizeof *f->perm);
+    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
+    int st = EOM_ERR_NOMEM;
+    if (!f->F || !f->Q || !f->tau || !f->perm || !jpvt)
+        goto done;
+    if (m == 0) {
+        for (int i = 0; i < n; i++)
+            f->Q[i + (size_t)i * n] = 1.0;
+        st = EOM_OK;
+        goto done;
+    }
+    st = qrp_transpose(m, n, A, lda, f->F, jpvt, f->tau, &f->rank);
+    if (st)
+        goto done;
+    for (int j = 0; j < m; j++)
+        f->perm[j] = (int)jpvt[j] - 1;
+    la_copy(n, kmin, f->F, n, f->Q, n);
+    st = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dorgqr(LAPACK_COL_MAJOR, n, n, kmin, f->Q, n, f->tau) != 0)
+        goto done;
+    st = EOM_OK;
+done:
+    eomi_free(al, jpvt);
+    if (st)
+        la_qr_free(al, f);
+    return st;
+}
+
+void la_qr_free(const eomi_allocator *al, la_qr *f)
+{
+    eomi_free(al, f->F);
+    eomi_free(al, f->Q);
+    eomi_free(al, f->tau);
+    eomi_free(al, f->perm);
+    memset(f, 0, sizeof *f);
+}
+
+const double *la_qr_null(const la_qr *f) { return f->Q + (size_t)f->rank * f->n; }
+
+/* A = P R^T Q^T, so A x = b is R(1:r,:)^T Q1^T x = P^T b: with x = Q1 z,
+ * R11^T z = (P^T b)(1:r). */
+int la_qr_solve(const eomi_allocator *al, const la_qr *f, int nrhs, const double *b, int ldb,
+                double *x, int ldx)
+{
+    int n = f->n, r = f->rank;
+    for (int j = 0; j < nrhs; j++)
+        memset(x + (size_t)j * ldx, 0, (size_t)n * sizeof(double));
+    if (r == 0 || nrhs == 0)
+        return EOM_OK;
+    double *z = eomi_dalloc(al, (size_t)r * nrhs);
+    if (!z)
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < nrhs; j++)
+        for (int i = 0; i < r; i++)
+            z[i + (size_t)j * r] = b[f->perm[i] + (size_t)j * ldb];
+    cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasTrans, CblasNonUnit, r, nrhs, 1.0,
+                f->F, n, z, r);
+    la_gemm('N', 'N', n, nrhs, r, 1.0, f->Q, n, z, r, 0.0, x, ldx);
+    eomi_free(al, z);
+    return EOM_OK;
+}
+
+/* A^T P = Q R: A^T y = c gives R (P^T y) = Q^T c; basic solution
+ * (P^T y)(1:r) = R11^{-1} (Q^T c)(1:r), the rest zero. */
+int la_qr_solve_transpose(const eomi_allocator *al, const la_qr *f, int nrhs, const double *c,
+                          int ldc, double *y, int ldy)
+{
+    int n = f->n, m = f->m, r = f->rank;
+    for (int j = 0; j < nrhs; j++)
+        memset(y + (size_t)j * ldy, 0, (size_t)m * sizeof(double));
+    if (r == 0 || nrhs == 0)
+        return EOM_OK;
+    double *z = eomi_dalloc(al, (size_t)r * nrhs);
+    if (!z)
+        return EOM_ERR_NOMEM;
+    la_gemm('T', 'N', r, nrhs, n, 1.0, f->Q, n, c, ldc, 0.0, z, r);
+    cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, r, nrhs, 1.0,
+                f->F, n, z, r);
+    for (int j = 0; j < nrhs; j++)
+        for (int i = 0; i < r; i++)
+            y[f->perm[i] + (size_t)j * ldy] = z[i + (size_t)j * r];
+    eomi_free(al, z);
+    return EOM_OK;
+}
+
+/* Left null vectors of A^T: P [-R11^{-1} R12; I]; a row takes part in a
+ * dependence when its weight in one of them is not negligible. */
+int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep)
+{
+    int m = f->m, n = f->n, r = f->rank;
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    if (r == m)
+        return 0;
+    double *w = eomi_dalloc(al, (size_t)r + 1);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    for (int j = r; j < m; j++) {
+        dep[f->perm[j]] = 1;
+        for (int i = 0; i < r; i++)
+            w[i] = f->F[i + (size_t)j * n];
+        if (r > 0)
+            cblas_dtrsv(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit, r, f->F, n, w, 1);
+        double big = 0;
+        for (int i = 0; i < r; i++)
+            big = fmax(big, fabs(w[i]));
+        for (int i = 0; i < r; i++)
+            if (fabs(w[i]) > 1e-8 * fmax(1.0, big))
+                dep[f->perm[i]] = 1;
+    }
+    eomi_free(al, w);
+    return m - r;
+}

@@ -43,4 +43,37 @@ void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 /* Largest absolute entry. */
 double la_maxabs(int m, int n, const double *A, int lda);
 
+
+/* ---- QR with column pivoting of A^T, kept for reuse ----
+ *
+ * For an m x n matrix A (the rows of a constraint set), A^T P = Q R with Q
+ * n x n orthogonal.  The rank r is decided as in la_null.  From one
+ * factorisation: the null space of A (Q's last n - r columns), the range of
+ * A^T (the first r), minimum-norm solutions of A x = b, least-squares
+ * solutions of A^T y = c, and the dependences among the rows of A.
+ */
+typedef struct la_qr {
+    int m, n, rank;
+    double *F;  /* the factored A^T, n x m */
+    double *Q;  /* Q, n x n */
+    double *tau;
+    int *perm;  /* column permutation of A^T (0-based): A^T[:, perm[j]] = (Q R)[:, j] */
+} la_qr;
+
+int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f);
+void la_qr_free(const eomi_allocator *al, la_qr *f);
+/* Columns r..n-1 of Q: the null space of A (borrowed, n x (n - r), ld n). */
+const double *la_qr_null(const la_qr *f);
+/* x (n x nrhs, ld n) = minimum-norm solution of A x = b (b m x nrhs, ld m),
+ * exact when b is in the range of A; b is not changed. */
+int la_qr_solve(const eomi_allocator *al, const la_qr *f, int nrhs, const double *b, int ldb,
+                double *x, int ldx);
+/* y (m x nrhs) = a least-squares solution of A^T y = c (c n x nrhs), with
+ * y = 0 on the dependent rows (the basic solution). */
+int la_qr_solve_transpose(const eomi_allocator *al, const la_qr *f, int nrhs, const double *c,
+                          int ldc, double *y, int ldy);
+/* dep[i] = 1 for the rows of A that take part in a dependence; returns the
+ * number of dependences (m - r), or EOM_ERR_NOMEM. */
+int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);
+
 #endif

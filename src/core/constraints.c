@@ -1,0 +1,97 @@
+/* libeom core: the bases of the constraint set (method.md section 8).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * q = N1 a with N1 = null(J); velocities also satisfy J_nh w = 0, so their
+ * free directions are N2 = N1 null(J_nh N1) = null([J; J_nh]).  The two QR
+ * factorisations behind them are kept: the preloads solve with J^T through
+ * the first, and the dependences they reveal name the redundant items.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "core/equations.h"
+
+/* Appends the labels of the items of set whose rows are marked in dep. */
+static void list_items(const eomi_model *m, row_set set, const int *dep, char *list, size_t size,
+                       size_t *used)
+{
+    for (int i = 0; i < m->nitems && *used + 80 < size; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != set)
+            continue;
+        int involved = 0;
+        for (int r = 0; r < ci->nrows; r++)
+            involved |= dep[ci->row0 + r];
+        if (!involved)
+            continue;
+        char label[EOMI_LABEL_SIZE];
+        int w = snprintf(list + *used, size - *used, "%s%s", *used ? ", " : "",
+                         eomi_citem_label(m, ci, label, sizeof label));
+        if (w > 0)
+            *used += (size_t)w;
+    }
+}
+
+/* Redundant rows of J, and rows of J_nh that repeat constraints already
+ * imposed: a warning naming the items involved. */
+static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
+{
+    int q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int nq = q - e->fJ.rank, nt = t - e->fN.rank;
+    if (nq == 0 && nt == 0)
+        return EOM_OK;
+    int *dep = eomi_alloc(m->al, (size_t)(q + t + 1) * sizeof *dep);
+    if (!dep)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    char list[800];
+    size_t used = 0;
+    list[0] = 0;
+    int st = EOM_OK;
+    if (nq > 0 && (st = la_qr_dependent_rows(m->al, &e->fJ, dep)) >= 0) {
+        list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
+        st = EOM_OK;
+    }
+    if (!st && nt > 0 && (st = la_qr_dependent_rows(m->al, &e->fN, dep)) >= 0) {
+        list_items(m, ROWS_NH, dep, list, sizeof list, &used);
+        st = EOM_OK;
+    }
+    eomi_free(m->al, dep);
+    if (st)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    return eomi_warn(m->sys,
+                     "redundant constraints: %d constraint row%s repeat%s others, among: %s",
+                     nq + nt, nq + nt == 1 ? "" : "s", nq + nt == 1 ? "s" : "", list);
+}
+
+int eomi_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
+    if (st)
+        goto fail;
+    e->k1 = n6 - e->fJ.rank;
+    e->N1 = la_qr_null(&e->fJ);
+    double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
+    if (!JN) {
+        st = EOM_ERR_NOMEM;
+        goto fail;
+    }
+    la_gemm('N', 'N', t, e->k1, n6, 1.0, e->rows[ROWS_NH], t, e->N1, n6, 0.0, JN, t);
+    st = la_qr_factor(al, t, e->k1, JN, t, &e->fN);
+    eomi_free(al, JN);
+    if (st)
+        goto fail;
+    e->k2 = e->k1 - e->fN.rank;
+    e->N2 = eomi_dalloc(al, (size_t)n6 * e->k2 + 1);
+    if (!e->N2) {
+        st = EOM_ERR_NOMEM;
+        goto fail;
+    }
+    la_gemm('N', 'N', n6, e->k2, e->k1, 1.0, e->N1, n6, la_qr_null(&e->fN), e->k1, 0.0, e->N2, n6);
+    return warn_redundant(m, e);
+fail:
+    if (st == EOM_ERR_NOMEM)
+        return eomi_error(m->sys, st, "out of memory factoring the constraints");
+    return eomi_error(m->sys, st, "a linear-algebra routine failed factoring the constraints");
+}
