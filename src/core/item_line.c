@@ -121,7 +121,8 @@ static int compile_beam(eomi_model *m, citem *ci)
     selection_rows(2, ci->u, ci->nu, ci->sm);
     point_line_rows(ci, 1.0); /* end motions of both bodies, both positive */
     double e[2][4][6];
-    memcpy(e, ci->G, sizeof e);
+    for (int b = 0; b < 2; b++)
+        memcpy(e[b], ci->G[b], sizeof e[b]);
     double D[4][8];
     beam_deformation(ci->len, D);
     memset(ci->G, 0, sizeof ci->G);
