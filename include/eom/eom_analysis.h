@@ -66,8 +66,8 @@ EOM_API int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out);
 
 /* A minimal (controllable and observable) realisation of the explicit form
  * of ss (SLICOT TB01PD with scaling).  tol: the reciprocal-condition bound
- * of the rank decisions, 0 for SLICOT's default (n^2 eps, scaled by the
- * norms).  The states have no body meaning: PHI is dropped. */
+ * of the rank decisions, 0 for the default 1e-10.  The states have no body
+ * meaning: PHI is dropped. */
 EOM_API int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out);
 
 /* ---- Analysis ----------------------------------------------------------- */

@@ -217,8 +217,11 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
     double complex *X = W + (size_t)n * n;
     for (int f = 0; f < nf; f++) {
         double om = two_pi * an->freq[f];
-        for (size_t i = 0; i < (size_t)n * n; i++)
-            W[i] = -H[i];
+        for (int j = 0; j < n; j++) {
+            int last = j + 2 < n ? j + 2 : n;
+            for (int i = 0; i < last; i++)
+                W[i + (size_t)j * n] = -H[i + (size_t)j * n];
+        }
         for (int i = 0; i < n; i++)
             W[i + (size_t)i * n] += I * om;
         for (size_t i = 0; i < (size_t)n * m; i++)
@@ -397,18 +400,46 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
     la_copy(n, m, Ex + (size_t)n * na, na, Bd, n);
     memcpy(Xi, s->B, (size_t)n * m * sizeof *Xi);
     memset(Xs, 0, (size_t)n * m * sizeof *Xs);
+    /* plain loops: the matrices are small and BLAS calls would cost more
+     * than the arithmetic */
+    const double *Cm = s->C;
     for (int k = 0; k < nt; k++) {
         double *yi = an->impulse + pm * k, *ys = an->step + pm * k;
-        memset(yi, 0, pm * sizeof *yi);
-        memcpy(ys, s->D, pm * sizeof *ys);
-        la_gemm('N', 'N', p, m, n, 1.0, s->C, p, Xi, n, 0.0, yi, p);
-        la_gemm('N', 'N', p, m, n, 1.0, s->C, p, Xs, n, 1.0, ys, p);
+        for (int j = 0; j < m; j++)
+            for (int i = 0; i < p; i++) {
+                double si = 0.0, ss = s->D[i + (size_t)j * p];
+                for (int l = 0; l < n; l++) {
+                    double c = Cm[i + (size_t)l * p];
+                    si += c * Xi[l + (size_t)j * n];
+                    ss += c * Xs[l + (size_t)j * n];
+                }
+                yi[i + (size_t)j * p] = si;
+                ys[i + (size_t)j * p] = ss;
+            }
         if (k + 1 == nt)
             break;
-        la_gemm('N', 'N', n, m, n, 1.0, Ex, na, Xi, n, 0.0, T, n);
+        for (int j = 0; j < m; j++) {
+            double *ti = T + (size_t)j * n;
+            for (int i = 0; i < n; i++)
+                ti[i] = 0.0;
+            for (int l = 0; l < n; l++) {
+                double x = Xi[l + (size_t)j * n];
+                const double *col = Ex + (size_t)l * na;
+                for (int i = 0; i < n; i++)
+                    ti[i] += col[i] * x;
+            }
+        }
         memcpy(Xi, T, (size_t)n * m * sizeof *Xi);
-        memcpy(T, Bd, (size_t)n * m * sizeof *T);
-        la_gemm('N', 'N', n, m, n, 1.0, Ex, na, Xs, n, 1.0, T, n);
+        for (int j = 0; j < m; j++) {
+            double *ti = T + (size_t)j * n;
+            memcpy(ti, Bd + (size_t)j * n, (size_t)n * sizeof *ti);
+            for (int l = 0; l < n; l++) {
+                double x = Xs[l + (size_t)j * n];
+                const double *col = Ex + (size_t)l * na;
+                for (int i = 0; i < n; i++)
+                    ti[i] += col[i] * x;
+            }
+        }
         memcpy(Xs, T, (size_t)n * m * sizeof *Xs);
     }
     eomi_free(al, w);

@@ -478,7 +478,10 @@ int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
         la_copy(n, m, ex->B, n, B, n);
         la_copy(p, n, ex->C, p > 0 ? p : 1, C, ldc);
     }
-    status = eoma_tb01pd(al, n, m, p, ex->A, B, n > 0 ? n : 1, C, ldc, tol, &nr);
+    /* SLICOT's own default (n^2 eps) proved too tight: unobservable rigid-
+     * body states of the bicycle survived it at some speeds */
+    status = eoma_tb01pd(al, n, m, p, ex->A, B, n > 0 ? n : 1, C, ldc, tol > 0.0 ? tol : 1e-10,
+                         &nr);
     if (status)
         goto done;
     eom_ss *mn = eoma_ss_new(al, nr, m, p, 0);
