@@ -72,6 +72,13 @@ target_compile_definitions(eom_static INTERFACE EOM_STATIC)
 target_link_libraries(eom_static PUBLIC ${EOM_PRIVATE_LIBS})
 add_library(eom::eom ALIAS eom)
 
+# Optional modules, each its own library on top of libeom.
+foreach(module report vrml)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
 add_subdirectory(src/cli)
 
 if(EOM_BUILD_BENCH)
