@@ -180,17 +180,51 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
         *info_out = 0;
     if (n == 0 || m == 0 || p == 0)
         return EOM_OK;
-    int s = imax(n, imax(m, p));
-    f_int nn = n, mm = m, pp = p, lda = n, ldb = n, ldc = p, nsf = 0, info = 0;
+    /* The Gramians depend on B B' and C'C only: with more outputs (inputs)
+     * than states, C (B') is replaced by its triangular QR factor, n x n.
+     * Besides saving work this keeps SLICOT 5.0's SB03OU from copying
+     * between overlapping arrays (undefined behaviour) when p > n. */
+    int mc = imin(m, n), pc = imin(p, n);
+    int s = imax(n, imax(mc, pc));
+    f_int nn = n, mm = mc, pp = pc, lda = n, ldb = n, ldc = pc, nsf = 0, info = 0;
     f_int ldwork = n * (s + 5) + n * (n + 1) / 2 + 64 * n;
     double al_ = alpha > 0.0 ? 0.0 : alpha;
-    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + (size_t)p * n + (size_t)ldwork);
+    size_t extra = (size_t)imax(m, p) * n + (size_t)n;
+    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * mc + (size_t)pc * n +
+                                    (size_t)ldwork + extra);
     if (!w)
         return EOM_ERR_NOMEM;
-    double *a = w, *b = a + (size_t)n * n, *c = b + (size_t)n * m, *dwork = c + (size_t)p * n;
+    double *a = w, *b = a + (size_t)n * n, *c = b + (size_t)n * mc, *dwork = c + (size_t)pc * n;
+    double *q = dwork + ldwork, *tau = q + (size_t)imax(m, p) * n;
     memcpy(a, A, (size_t)n * n * sizeof *a);
-    memcpy(b, B, (size_t)n * m * sizeof *b);
-    memcpy(c, C, (size_t)p * n * sizeof *c);
+    if (m > n) {
+        /* B' = Q R (m x n): B B' = R' R, so B -> R' (n x n) */
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < m; j++)
+                q[j + (size_t)i * m] = B[i + (size_t)j * n];
+        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, m, n, q, m, tau) != 0) {
+            eomi_free(al, w);
+            return EOM_ERR_NUMERICAL;
+        }
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                b[i + (size_t)j * n] = i >= j ? q[j + (size_t)i * m] : 0.0;
+    } else {
+        memcpy(b, B, (size_t)n * m * sizeof *b);
+    }
+    if (p > n) {
+        /* C = Q R (p x n): C'C = R'R, so C -> R */
+        memcpy(q, C, (size_t)p * n * sizeof *q);
+        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, p, n, q, p, tau) != 0) {
+            eomi_free(al, w);
+            return EOM_ERR_NUMERICAL;
+        }
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++)
+                c[i + (size_t)j * n] = i <= j ? q[i + (size_t)j * p] : 0.0;
+    } else {
+        memcpy(c, C, (size_t)p * n * sizeof *c);
+    }
     (void)ab13ad_("C", "N", &nn, &mm, &pp, &al_, a, &lda, b, &ldb, c, &ldc, &nsf, hsv, dwork,
                   &ldwork, &info, 1, 1);
     eomi_free(al, w);
