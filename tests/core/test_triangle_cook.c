@@ -147,11 +147,17 @@ int main(void)
         /* monotone convergence from below (both elements are too stiff) */
         CHECK_MSG(v3[k] > v3[k - 1] && v3[k] < ref, "triangle_3 N=%d: %g", sizes[k], v3[k]);
         CHECK_MSG(v5[k] > v5[k - 1] && v5[k] < ref, "triangle_5 N=%d: %g", sizes[k], v5[k]);
-        /* the error at least halves with each refinement */
-        CHECK(ref - v3[k] < 0.5 * (ref - v3[k - 1]));
-        CHECK(ref - v5[k] < 0.5 * (ref - v5[k - 1]));
+        /* the error falls with each refinement, at the rate of a
+         * second-order method once N >= 8 (triangle_3 is slow to get
+         * there: bending locks it on coarse meshes) */
+        double r3 = (ref - v3[k]) / (ref - v3[k - 1]), r5 = (ref - v5[k]) / (ref - v5[k - 1]);
+        CHECK_MSG(r3 < (sizes[k] >= 16 ? 0.4 : 0.8), "triangle_3 N=%d: error ratio %g", sizes[k], r3);
+        CHECK_MSG(r5 < 0.4, "triangle_5 N=%d: error ratio %g", sizes[k], r5);
         /* the drilling element is the better one */
         CHECK(v5[k] > v3[k]);
     }
+    /* the finest meshes: within 10 % (triangle_3) and 1 % (triangle_5) */
+    CHECK(ref - v3[ns - 1] < 0.1 * ref);
+    CHECK(ref - v5[ns - 1] < 0.01 * ref);
     return test_summary("core_triangle_cook");
 }
