@@ -11,6 +11,7 @@
 
 #include "analysis/internal.h"
 #include "analysis/slicot.h"
+#include "linalg/la.h"
 
 typedef int f_int; /* Fortran INTEGER of the Debian SLICOT build */
 
@@ -32,11 +33,10 @@ extern void ab08nd_(const char *equil, const f_int *n, const f_int *m, const f_i
                     f_int *infz, f_int *kronr, f_int *kronl, double *af, const f_int *ldaf,
                     double *bf, const f_int *ldbf, const double *tol, f_int *iwork,
                     double *dwork, const f_int *ldwork, f_int *info, size_t);
-extern double ab13ad_(const char *dico, const char *equil, const f_int *n, const f_int *m,
-                      const f_int *p, const double *alpha, double *a, const f_int *lda,
-                      double *b, const f_int *ldb, double *c, const f_int *ldc, f_int *ns,
-                      double *hsv, double *dwork, const f_int *ldwork, f_int *info, size_t,
-                      size_t);
+extern double ab13ax_(const char *dico, const f_int *n, const f_int *m, const f_int *p,
+                      const double *a, const f_int *lda, const double *b, const f_int *ldb,
+                      const double *c, const f_int *ldc, double *hsv, double *dwork,
+                      const f_int *ldwork, f_int *info, size_t);
 
 static int imax(int a, int b) { return a > b ? a : b; }
 static int imin(int a, int b) { return a < b ? a : b; }
@@ -171,67 +171,98 @@ done:
     return status;
 }
 
+/* Eigenvalues left of -sqrt(eps): the stable part. */
+static lapack_logical stable_root(const double *re, const double *im)
+{
+    (void)im;
+    return *re < -1.4901161193847656e-08;
+}
+
 int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
-                const double *B, const double *C, double alpha, double *hsv, int *ns,
+                const double *B, const double *C, double alpha, double *hsv, int *ns_out,
                 int *info_out)
 {
-    *ns = 0;
+    /* The stable part is separated here (ordered real Schur form, then a
+     * Sylvester equation decouples it) and its Hankel singular values come
+     * from AB13AX.  SLICOT's AB13AD does the same, but its SB03OU copies
+     * between overlapping arrays (undefined behaviour) when there are more
+     * outputs than stable states; the Gramians depend only on B B' and C'C,
+     * so B' and C are compressed to triangular factors first. */
+    (void)alpha;
+    *ns_out = 0;
     if (info_out)
         *info_out = 0;
     if (n == 0 || m == 0 || p == 0)
         return EOM_OK;
-    /* The Gramians depend on B B' and C'C only: with more outputs (inputs)
-     * than states, C (B') is replaced by its triangular QR factor, n x n.
-     * Besides saving work this keeps SLICOT 5.0's SB03OU from copying
-     * between overlapping arrays (undefined behaviour) when p > n. */
-    int mc = imin(m, n), pc = imin(p, n);
-    int s = imax(n, imax(mc, pc));
-    f_int nn = n, mm = mc, pp = pc, lda = n, ldb = n, ldc = pc, nsf = 0, info = 0;
-    f_int ldwork = n * (s + 5) + n * (n + 1) / 2 + 64 * n;
-    double al_ = alpha > 0.0 ? 0.0 : alpha;
-    size_t extra = (size_t)imax(m, p) * n + (size_t)n;
-    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * mc + (size_t)pc * n +
-                                    (size_t)ldwork + extra);
+    size_t nn = (size_t)n * n;
+    int mp = imax(m, p);
+    f_int ldwork = n * (imax(n, mp) + 5) + n * (n + 1) / 2 + 64 * n;
+    double *w = eomi_dalloc(al, 2 * nn + (size_t)n * m + (size_t)p * n + 2 * (size_t)n * mp +
+                                    (size_t)ldwork + 3 * (size_t)n + 2);
     if (!w)
         return EOM_ERR_NOMEM;
-    double *a = w, *b = a + (size_t)n * n, *c = b + (size_t)n * mc, *dwork = c + (size_t)pc * n;
-    double *q = dwork + ldwork, *tau = q + (size_t)imax(m, p) * n;
-    memcpy(a, A, (size_t)n * n * sizeof *a);
-    if (m > n) {
-        /* B' = Q R (m x n): B B' = R' R, so B -> R' (n x n) */
-        for (int i = 0; i < n; i++)
+    double *S = w, *U = S + nn, *Bt = U + nn, *Ct = Bt + (size_t)n * m, *b = Ct + (size_t)p * n,
+           *c = b + (size_t)n * mp, *dwork = c + (size_t)n * mp, *wr = dwork + ldwork,
+           *wi = wr + n, *tau = wi + n;
+    int status = EOM_ERR_NUMERICAL;
+    lapack_int sdim = 0;
+    memcpy(S, A, nn * sizeof *S);
+    if (LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'S', stable_root, n, S, n, &sdim, wr, wi, U, n))
+        goto done;
+    int ns = sdim, nu = n - ns;
+    if (ns == 0) {
+        status = EOM_OK;
+        goto done;
+    }
+    /* Bt = U' B, Ct = C U */
+    la_gemm('T', 'N', n, m, n, 1.0, U, n, B, n, 0.0, Bt, n);
+    la_gemm('N', 'N', p, n, n, 1.0, C, p, U, n, 0.0, Ct, p);
+    if (nu > 0) {
+        /* S11 X - X S22 = -S12; then B1 <- B1 - X B2 (T = [I X; 0 I]) */
+        double *X = U; /* U is no longer needed: X is ns x nu, ld ns */
+        for (int j = 0; j < nu; j++)
+            for (int i = 0; i < ns; i++)
+                X[i + (size_t)j * ns] = -S[i + (size_t)(ns + j) * n];
+        double scale = 1.0;
+        if (LAPACKE_dtrsyl(LAPACK_COL_MAJOR, 'N', 'N', -1, ns, nu, S, n, S + ns + (size_t)ns * n,
+                           n, X, ns, &scale) < 0)
+            goto done;
+        if (scale != 1.0 && scale > 0.0)
+            for (size_t i = 0; i < (size_t)ns * nu; i++)
+                X[i] /= scale;
+        la_gemm('N', 'N', ns, m, nu, -1.0, X, ns, Bt + ns, n, 1.0, Bt, n);
+    }
+    int mc = imin(m, ns), pc = imin(p, ns);
+    if (m > ns) {
+        /* B1' = Q R: B1 B1' = R'R, B1 -> R' */
+        for (int i = 0; i < ns; i++)
             for (int j = 0; j < m; j++)
-                q[j + (size_t)i * m] = B[i + (size_t)j * n];
-        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, m, n, q, m, tau) != 0) {
-            eomi_free(al, w);
-            return EOM_ERR_NUMERICAL;
-        }
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++)
-                b[i + (size_t)j * n] = i >= j ? q[j + (size_t)i * m] : 0.0;
+                c[j + (size_t)i * m] = Bt[i + (size_t)j * n];
+        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, m, ns, c, m, tau) != 0)
+            goto done;
+        for (int j = 0; j < ns; j++)
+            for (int i = 0; i < ns; i++)
+                b[i + (size_t)j * ns] = i >= j ? c[j + (size_t)i * m] : 0.0;
     } else {
-        memcpy(b, B, (size_t)n * m * sizeof *b);
+        la_copy(ns, m, Bt, n, b, ns);
     }
-    if (p > n) {
-        /* C = Q R (p x n): C'C = R'R, so C -> R */
-        memcpy(q, C, (size_t)p * n * sizeof *q);
-        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, p, n, q, p, tau) != 0) {
-            eomi_free(al, w);
-            return EOM_ERR_NUMERICAL;
-        }
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++)
-                c[i + (size_t)j * n] = i <= j ? q[i + (size_t)j * p] : 0.0;
-    } else {
-        memcpy(c, C, (size_t)p * n * sizeof *c);
+    if (p > ns) {
+        la_copy(p, ns, Ct, p, c, p);
+        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, p, ns, c, p, tau) != 0)
+            goto done;
+        for (int j = 0; j < ns; j++)
+            for (int i = 0; i < ns; i++)
+                Ct[i + (size_t)j * ns] = i <= j ? c[i + (size_t)j * p] : 0.0;
     }
-    (void)ab13ad_("C", "N", &nn, &mm, &pp, &al_, a, &lda, b, &ldb, c, &ldc, &nsf, hsv, dwork,
-                  &ldwork, &info, 1, 1);
-    eomi_free(al, w);
+    f_int nsf = ns, mm = mc, pp = pc, lda = n, ldb = ns, ldc = pc, info = 0, lw = ldwork;
+    (void)ab13ax_("C", &nsf, &mm, &pp, S, &lda, b, &ldb, Ct, &ldc, hsv, dwork, &lw, &info, 1);
     if (info_out)
         *info_out = info;
     if (info != 0)
-        return EOM_ERR_NUMERICAL;
-    *ns = nsf;
-    return EOM_OK;
+        goto done;
+    *ns_out = ns;
+    status = EOM_OK;
+done:
+    eomi_free(al, w);
+    return status;
 }

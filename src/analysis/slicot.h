@@ -27,7 +27,7 @@ int eoma_tb01pd(const eomi_allocator *al, int n, int m, int p, double *A, double
 int eoma_zeros(const eomi_allocator *al, int n, int m, int p, const double *A, const double *B,
                const double *C, const double *D, double **z, int *nz);
 
-/* AB13AD ('C', 'N', alpha): Hankel singular values of the stable part of
+/* Hankel singular values of the stable part (Re l < -sqrt(eps)) of
  * (A, B, C) (copies taken); hsv has room for n values; *ns the count. */
 int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
                 const double *B, const double *C, double alpha, double *hsv, int *ns,
