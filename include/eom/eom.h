@@ -96,21 +96,28 @@ EOM_API const char *eom_strerror(int status);
 
 typedef struct eom_system eom_system;
 
+/* Allocation functions a caller may supply (see *_create_with_allocator). */
+typedef void *(*eom_realloc_fn)(void *user, void *ptr, size_t size);
+typedef void (*eom_free_fn)(void *user, void *ptr);
+
 /* Creates an empty system (ground only).  name may be NULL ("Unnamed
  * System"); it is copied.  Returns NULL only when memory runs out. */
 EOM_API eom_system *eom_system_create(const char *name);
+/* The same, with every allocation of the system (the handle included) and
+ * of its results made by realloc_fn / free_fn, which receive user.
+ * realloc_fn(user, NULL, n) must behave as malloc(n).  Both NULL: the C
+ * library's.  Returns NULL when memory runs out or only one is given. */
+EOM_API eom_system *eom_system_create_with_allocator(const char *name, eom_realloc_fn realloc_fn,
+                                                     eom_free_fn free_fn, void *user);
 EOM_API void eom_system_free(eom_system *sys);
 /* The system's name (borrowed). */
 EOM_API const char *eom_system_name(const eom_system *sys);
 /* Renames the system (name copied). */
 EOM_API int eom_system_set_name(eom_system *sys, const char *name);
 
-/* Custom allocator for everything this system and its results allocate.
- * Must be set before the first item is added; user is passed through.
- * realloc_fn(user, NULL, n) must behave as malloc.  Returns EOM_ERR_ARGUMENT
- * if items exist already. */
-typedef void *(*eom_realloc_fn)(void *user, void *ptr, size_t size);
-typedef void (*eom_free_fn)(void *user, void *ptr);
+/* Replaces the allocator of an empty system (no items, no warnings);
+ * EOM_ERR_ARGUMENT otherwise.  The handle itself stays with the allocator
+ * that made it.  Prefer eom_system_create_with_allocator. */
 EOM_API int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn,
                                      eom_free_fn free_fn, void *user);
 
@@ -272,10 +279,14 @@ EOM_API const double *eom_result_deflection(const eom_result *res, int index);
 
 /* What the numbers of a preload are. */
 typedef enum eom_preload_kind {
-    EOM_PRELOAD_TENSION, /* 1: tension of a spring or link (moment if twist) */
-    EOM_PRELOAD_POINT,   /* 6: global force vector, then global moment vector */
-    EOM_PRELOAD_BEAM,    /* 12: shear force and bending moment vectors at end 1,
-                            then at end 2, acting on the beam */
+    EOM_PRELOAD_TENSION, /* 1: tension of a spring or link, positive pulling
+                            its ends together (with twist: the moment about u
+                            that it exerts on body1) */
+    EOM_PRELOAD_POINT,   /* 6: global force vector, then global moment vector,
+                            that the item exerts on body1 */
+    EOM_PRELOAD_BEAM,    /* 12: shear force and bending moment vectors that the
+                            beam exerts on body1 at end 1, then on body2 at
+                            end 2 */
     EOM_PRELOAD_STRESS   /* 3: in-plane stresses sigma_x, sigma_y, tau in the
                             element axes */
 } eom_preload_kind;

@@ -160,7 +160,13 @@ static int check_equilibrium(const eomi_model *m, const eomi_eqs *e)
     for (int i = 0; i < m->nitems; i++)
         for (int b = 0; b < m->items[i].nb; b++)
             size = fmax(size, v3_norm(m->items[i].r[b]));
-    sm = fmax(sm, sf * size);
+    /* Forces and moments are compared in one currency: a force row whose
+     * own terms are all round-off is judged against the moments too. */
+    if (size == 0)
+        size = 1;
+    double sf0 = sf;
+    sf = fmax(sf, sm / size);
+    sm = fmax(sm, sf0 * size);
     const double rtol = 1e-7;
     double worst = 0;
     int bad = 0;

@@ -57,14 +57,17 @@ static void cantilever(double L, double EI, double P, double Q, double Ty, doubl
         for (int i = 0; i < 6; i++)
             CHECK_MSG(fabs(d[i] - expect[i]) <= 1e-10 * scale,
                       "deflection[%d] = %.15g, expected %.15g", i, d[i], expect[i]);
-    /* preload: forces and moments acting on the beam; at end 2 the tip
+    /* preload: the loads the beam exerts on its bodies (eom.h), the
+     * negatives of those acting on the beam.  On the beam: at end 2 the tip
      * applies (0, Q, -P) and (0, Ty, 0) (the load passes straight through
      * the tip body), at end 1 the ground balances them:
      * f1 = (0, -Q, P), m1 = -(L x f2) - (0, Ty, 0) = (0, -P L - Ty, -Q L). */
     const eom_preload *p = p_preload(r, "beam");
     CHECK(p && p->kind == EOM_PRELOAD_BEAM && p->count == 12);
     if (p && p->count == 12) {
-        double want[12] = {0, -Q, P, 0, -P * L - Ty, -Q * L, 0, Q, -P, 0, Ty, 0};
+        double on_beam[12] = {0, -Q, P, 0, -P * L - Ty, -Q * L, 0, Q, -P, 0, Ty, 0}, want[12];
+        for (int i = 0; i < 12; i++)
+            want[i] = -on_beam[i];
         double fs = fabs(P) + fabs(Q) + (fabs(Ty) + (fabs(P) + fabs(Q)) * L);
         for (int i = 0; i < 12; i++)
             CHECK_MSG(fabs(p->values[i] - want[i]) <= 1e-10 * fs,
