@@ -1,0 +1,133 @@
+/* eom run: the bicycle sweep through the command line; --jobs 2 writes a
+ * byte-identical results.json.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#include "test_util.h"
+
+static char *slurp(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    size_t got = fread(b, 1, (size_t)n, fp);
+    b[got] = '\0';
+    fclose(fp);
+    return b;
+}
+
+/* Runs eom run with args; returns the exit status and the results folder
+ * (from the "results: DIR" line) in dir. */
+static int run(const char *args, char *dir, size_t size)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "'%s' run %s > '%s/stdout.txt' 2> '%s/stderr.txt'", EOM_CLI_PATH,
+             args, EOM_TEST_OUT, EOM_TEST_OUT);
+    int rc = system(cmd);
+    rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/stdout.txt", EOM_TEST_OUT);
+    char *out = slurp(path);
+    dir[0] = '\0';
+    const char *r = out ? strstr(out, "results: ") : NULL;
+    if (r) {
+        r += 9;
+        size_t n = strcspn(r, "\n");
+        if (n < size) {
+            memcpy(dir, r, n);
+            dir[n] = '\0';
+        }
+    }
+    if (rc != 0) {
+        snprintf(path, sizeof path, "%s/stderr.txt", EOM_TEST_OUT);
+        char *err = slurp(path);
+        fprintf(stderr, "eom run %s: exit %d: %s\n", args, rc, err ? err : "");
+        free(err);
+    }
+    free(out);
+    return rc;
+}
+
+/* The "value" of stability boundary i in results.json. */
+static double boundary(const char *json, int i, char *kind, size_t ksize)
+{
+    const char *p = strstr(json, "\"stability_boundaries\"");
+    for (int k = 0; p && k <= i; k++) {
+        p = strstr(p + 1, "\"value\": ");
+    }
+    if (!p)
+        return NAN;
+    double v = strtod(p + 9, NULL);
+    const char *kd = strstr(p, "\"kind\": \"");
+    if (kd) {
+        kd += 9;
+        size_t n = strcspn(kd, "\"");
+        if (n < ksize) {
+            memcpy(kind, kd, n);
+            kind[n] = '\0';
+        }
+    }
+    return v;
+}
+
+int main(void)
+{
+    char cmd[1024], d1[1024], d2[1024], args[2048];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", EOM_TEST_OUT, EOM_TEST_OUT);
+    CHECK(system(cmd) == 0);
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 1",
+             EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 0);
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 2",
+             EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d2, sizeof d2) == 0);
+    CHECK(d1[0] && d2[0] && strcmp(d1, d2) != 0); /* never the same folder */
+    char p1[1200], p2[1200];
+    snprintf(p1, sizeof p1, "%s/results.json", d1);
+    snprintf(p2, sizeof p2, "%s/results.json", d2);
+    char *r1 = slurp(p1), *r2 = slurp(p2);
+    CHECK(r1 && r2);
+    if (r1 && r2) {
+        CHECK_MSG(strcmp(r1, r2) == 0, "results.json differ between --jobs 1 and --jobs 2");
+        char k0[32] = "", k1[32] = "";
+        double w = boundary(r1, 0, k0, sizeof k0), c = boundary(r1, 1, k1, sizeof k1);
+        CHECK_CLOSE(w, 4.29238253634111, 0, 1e-8);
+        CHECK_CLOSE(c, 6.02426201538837, 0, 1e-8);
+        CHECK(strcmp(k0, "complex") == 0 && strcmp(k1, "real") == 0);
+        CHECK_CONTAINS(r1, "\"sweep\": {\"parameter\": \"v\"");
+        CHECK_CONTAINS(r1, "\"hankel_singular_values\"");
+    }
+    free(r1);
+    free(r2);
+    /* single model: eigenvalue table and files */
+    snprintf(args, sizeof args, "'%s/smd.json' --out '%s/out'", EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 0);
+    snprintf(p1, sizeof p1, "%s/results.json", d1);
+    r1 = slurp(p1);
+    CHECK(r1 != NULL);
+    if (r1) {
+        CHECK_CONTAINS(r1, "\"sweep\": {\"parameter\": null, \"values\": []}");
+        CHECK_CONTAINS(r1, "\"stability_boundaries\": []");
+    }
+    free(r1);
+    snprintf(p1, sizeof p1, "%s/frequency_response_000.tsv", d1);
+    r1 = slurp(p1);
+    CHECK(r1 != NULL);
+    free(r1);
+    /* bad arguments */
+    CHECK(run("x.json --sweep v=0:0:1", d1, sizeof d1) == 2);
+    CHECK(run("x.json --jobs 0", d1, sizeof d1) == 2);
+    snprintf(args, sizeof args, "'%s/smd.json' --sweep nosuch=1,2 --out '%s/out'", EOM_TEST_DATA,
+             EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 1);
+    return test_summary("analysis_cli_run");
+}
