@@ -26,6 +26,11 @@ typedef struct eom_json_model eom_json_model;
 
 /* A new empty model; NULL only when memory runs out. */
 EOM_API eom_json_model *eom_json_model_create(void);
+/* The same with a caller's allocator (see eom_system_create_with_allocator)
+ * for the model and every system built from it; NULL when memory runs out
+ * or only one of the two functions is given. */
+EOM_API eom_json_model *eom_json_model_create_with_allocator(eom_realloc_fn realloc_fn,
+                                                             eom_free_fn free_fn, void *user);
 EOM_API void eom_json_model_free(eom_json_model *model);
 /* Message of the last error on model, or "" (borrowed).  Never NULL. */
 EOM_API const char *eom_json_errmsg(const eom_json_model *model);

@@ -112,7 +112,17 @@ void eom_set_warning_callback(eom_system *sys, eom_warning_fn fn, void *user)
 
 eom_system *eom_system_create(const char *name)
 {
+    return eom_system_create_with_allocator(name, NULL, NULL, NULL);
+}
+
+eom_system *eom_system_create_with_allocator(const char *name, eom_realloc_fn realloc_fn,
+                                             eom_free_fn free_fn, void *user)
+{
     eomi_allocator a = *eomi_default_allocator();
+    if (realloc_fn && free_fn)
+        a = (eomi_allocator){realloc_fn, free_fn, user};
+    else if (realloc_fn || free_fn)
+        return NULL;
     eom_system *sys = eomi_alloc(&a, sizeof *sys);
     if (!sys)
         return NULL;

@@ -38,6 +38,7 @@ struct eomj_expr {
     op *ops;
     int nops;
     int nparams; /* OP_PARAM ops; 0: the value never changes */
+    const eomi_allocator *al; /* the model's, which outlives it */
 };
 
 typedef struct function {
@@ -65,6 +66,7 @@ typedef struct parser {
     int sp, maxsp; /* stack height the program reaches, to bound evaluation */
     int nparams;
     int status; /* first error, EOM_OK while none */
+    const eomi_allocator *al;
     char *err;
     size_t errsize;
 } parser;
@@ -94,7 +96,7 @@ static void emit(parser *ps, int code, int index, double value)
         return;
     if (ps->nops == ps->cap) {
         int cap = ps->cap ? 2 * ps->cap : 16;
-        op *ops = realloc(ps->ops, (size_t)cap * sizeof *ops);
+        op *ops = eomi_realloc(ps->al, ps->ops, (size_t)cap * sizeof *ops);
         if (!ops) {
             ps->status = EOM_ERR_NOMEM;
             snprintf(ps->err, ps->errsize, "out of memory compiling an expression");
@@ -401,9 +403,10 @@ void eomj_expr_free(eomj_expr *e)
 {
     if (!e)
         return;
-    free(e->text);
-    free(e->ops);
-    free(e);
+    const eomi_allocator *al = e->al;
+    eomi_free(al, e->text);
+    eomi_free(al, e->ops);
+    eomi_free(al, e);
 }
 
 /* ---- compiling ---- */
@@ -423,14 +426,15 @@ static int check_text(const char *text, char *err, size_t errsize)
     return EOM_ERR_EXPRESSION;
 }
 
-int eomj_expr_compile(const char *text, const char *const *names, int nnames, int nknown,
+int eomj_expr_compile(const eomi_allocator *al, const char *text, const char *const *names, int nnames, int nknown,
                       eomj_expr **out, char *err, size_t errsize)
 {
     *out = NULL;
     int status = check_text(text, err, errsize);
     if (status)
         return status;
-    parser ps = {.text = text,
+    parser ps = {.al = al,
+                 .text = text,
                  .p = text,
                  .names = names,
                  .nnames = nnames,
@@ -445,19 +449,21 @@ int eomj_expr_compile(const char *text, const char *const *names, int nnames, in
         fail(&ps, EOM_ERR_EXPRESSION, "too complex", 0);
     eomj_expr *e = NULL;
     if (!ps.status) {
-        e = calloc(1, sizeof *e);
-        if (e)
-            e->text = malloc(strlen(text) + 1);
+        e = eomi_alloc(al, sizeof *e);
+        if (e) {
+            e->al = al;
+            e->text = eomi_alloc(al, strlen(text) + 1);
+        }
         if (!e || !e->text) {
             ps.status = EOM_ERR_NOMEM;
             snprintf(err, errsize, "out of memory compiling an expression");
         }
     }
     if (ps.status) {
-        free(ps.ops);
+        eomi_free(al, ps.ops);
         if (e)
-            free(e->text);
-        free(e);
+            eomi_free(al, e->text);
+        eomi_free(al, e);
         return ps.status;
     }
     strcpy(e->text, text);

@@ -18,6 +18,8 @@
 
 #include <stddef.h>
 
+#include "base/alloc.h"
+
 /* Longer texts are refused (they are not hand-written arithmetic). */
 #define EOMJ_EXPR_MAX_LENGTH 4096
 /* Nesting bound, so that hostile input cannot exhaust the C stack. */
@@ -35,7 +37,7 @@ typedef struct eomj_expr eomj_expr;
  * status is EOM_ERR_EXPRESSION (malformed, too long, too deep),
  * EOM_ERR_UNKNOWN_PARAMETER (unknown or not yet defined name) or
  * EOM_ERR_NOMEM. */
-int eomj_expr_compile(const char *text, const char *const *names, int nnames, int nknown,
+int eomj_expr_compile(const eomi_allocator *al, const char *text, const char *const *names, int nnames, int nknown,
                       eomj_expr **out, char *err, size_t errsize);
 
 /* The value of e for the parameter values given (may be non-finite). */

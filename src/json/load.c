@@ -20,18 +20,12 @@ typedef struct loader {
     char err[EOMJ_ERRMSG_SIZE]; /* messages of the expression compiler */
 } loader;
 
-static char *copy_string(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *c = malloc(n);
-    if (c)
-        memcpy(c, s, n);
-    return c;
-}
+#define AL (&ld->m->alloc)
 
 /* printf into a new string, or NULL. */
-static char *format_alloc(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static char *format_alloc(const char *fmt, ...)
+static char *format_alloc(const eomi_allocator *al, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static char *format_alloc(const eomi_allocator *al, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -39,7 +33,7 @@ static char *format_alloc(const char *fmt, ...)
     va_end(ap);
     if (n < 0)
         return NULL;
-    char *s = malloc((size_t)n + 1);
+    char *s = eomi_alloc(al, (size_t)n + 1);
     if (!s)
         return NULL;
     va_start(ap, fmt);
@@ -57,11 +51,11 @@ static int unknown(loader *ld, const char *what)
     if (ld->strict)
         return eomj_fail(ld->m, EOM_ERR_UNKNOWN_FIELD, "%s", what);
     eom_json_model *m = ld->m;
-    char **list = realloc(m->warnings, (size_t)(m->nwarnings + 1) * sizeof *list);
+    char **list = eomi_realloc(AL, m->warnings, (size_t)(m->nwarnings + 1) * sizeof *list);
     if (!list)
         return nomem(ld);
     m->warnings = list;
-    list[m->nwarnings] = format_alloc("%s: %s, ignored", m->source, what);
+    list[m->nwarnings] = format_alloc(AL, "%s: %s, ignored", m->source, what);
     if (!list[m->nwarnings])
         return nomem(ld);
     m->nwarnings++;
@@ -113,7 +107,7 @@ static int parameter_value(loader *ld, const cJSON *v, int i)
         p->values[i] = v->valuedouble;
     } else if (cJSON_IsString(v)) {
         eomj_expr *e;
-        int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count, i,
+        int status = eomj_expr_compile(AL, v->valuestring, (const char *const *)p->names, p->count, i,
                                        &e, ld->err, sizeof ld->err);
         if (status)
             return eomj_fail(ld->m, status, "parameter '%s': %s", name, ld->err);
@@ -146,17 +140,17 @@ static int parse_parameters(loader *ld, const cJSON *obj)
     int n = cJSON_GetArraySize(obj);
     if (n == 0)
         return EOM_OK;
-    p->names = calloc((size_t)n, sizeof *p->names);
-    p->values = calloc((size_t)n, sizeof *p->values);
-    p->exprs = calloc((size_t)n, sizeof *p->exprs);
-    p->overridden = calloc((size_t)n, 1);
+    p->names = eomi_alloc(AL, (size_t)n * sizeof *p->names);
+    p->values = eomi_alloc(AL, (size_t)n * sizeof *p->values);
+    p->exprs = eomi_alloc(AL, (size_t)n * sizeof *p->exprs);
+    p->overridden = eomi_alloc(AL, (size_t)n);
     if (!p->names || !p->values || !p->exprs || !p->overridden)
         return nomem(ld);
     /* All names first, so that a forward reference can be reported as
      * such rather than as an unknown name. */
     const cJSON *v = obj->child;
     for (int i = 0; i < n; i++, v = v->next) {
-        p->names[i] = copy_string(v->string);
+        p->names[i] = eomi_strdup(AL, v->string);
         p->count = i + 1;
         if (!p->names[i])
             return nomem(ld);
@@ -190,7 +184,7 @@ static int parse_number(loader *ld, const eomj_item *it, eomj_field *f, const cJ
                          field, where);
     eomj_params *p = &ld->m->params;
     eomj_expr *e;
-    int status = eomj_expr_compile(v->valuestring, (const char *const *)p->names, p->count,
+    int status = eomj_expr_compile(AL, v->valuestring, (const char *const *)p->names, p->count,
                                    p->count, &e, ld->err, sizeof ld->err);
     if (status)
         return eomj_fail(ld->m, status, "%s: field '%s'%s: %s", it->label, field, where, ld->err);
@@ -246,7 +240,7 @@ static int parse_field(loader *ld, eomj_item *it, const eom_field_info *info, co
         if (!cJSON_IsString(v))
             return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field '%s': expected a string%s", it->label,
                              info->name, info->kind == EOM_FIELD_BODY ? " naming a body" : "");
-        f->string = copy_string(v->valuestring);
+        f->string = eomi_strdup(AL, v->valuestring);
         return f->string ? EOM_OK : nomem(ld);
     case EOM_FIELD_REAL:
     case EOM_FIELD_INT: return parse_number(ld, it, f, v, 0, "");
@@ -290,7 +284,7 @@ static int parse_item_head(loader *ld, eomj_item *it, const cJSON *obj, int inde
     if (it->type < 0)
         return eomj_fail(ld->m, EOM_ERR_UNKNOWN_TYPE, "%s: field 'type': unknown item type '%s'",
                          who, type->valuestring);
-    it->label = format_alloc("%s (%s)", who, type->valuestring);
+    it->label = format_alloc(AL, "%s (%s)", who, type->valuestring);
     return it->label ? EOM_OK : nomem(ld);
 }
 
@@ -303,7 +297,7 @@ static int parse_item(loader *ld, eomj_item *it, const cJSON *obj, int index)
     if (rep)
         return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "%s: field '%s' given twice", it->label,
                          rep->string);
-    it->fields = calloc((size_t)cJSON_GetArraySize(obj), sizeof *it->fields);
+    it->fields = eomi_alloc(AL, (size_t)cJSON_GetArraySize(obj) * sizeof *it->fields);
     if (!it->fields)
         return nomem(ld);
     for (const cJSON *v = obj->child; v; v = v->next) {
@@ -330,7 +324,7 @@ static int parse_items(loader *ld, const cJSON *arr)
     int n = cJSON_GetArraySize(arr);
     if (n == 0)
         return EOM_OK;
-    ld->m->items = calloc((size_t)n, sizeof *ld->m->items);
+    ld->m->items = eomi_alloc(AL, (size_t)n * sizeof *ld->m->items);
     if (!ld->m->items)
         return nomem(ld);
     const cJSON *obj = arr->child;
@@ -351,13 +345,13 @@ static int check_values(loader *ld)
     for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++)
         if (eom_item_desc_size(t) > size)
             size = eom_item_desc_size(t);
-    void *desc = malloc(size);
+    void *desc = eomi_alloc(AL, size);
     if (!desc)
         return nomem(ld);
     int status = EOM_OK;
     for (int i = 0; i < ld->m->nitems && !status; i++)
         status = eomj_fill_desc(ld->m, i, desc);
-    free(desc);
+    eomi_free(AL, desc);
     return status;
 }
 
@@ -392,7 +386,7 @@ static int parse_root(loader *ld, const cJSON *root)
     if (name) {
         if (!cJSON_IsString(name))
             return eomj_fail(ld->m, EOM_ERR_TYPE, "key 'name': expected a string");
-        ld->m->name = copy_string(name->valuestring);
+        ld->m->name = eomi_strdup(AL, name->valuestring);
         if (!ld->m->name)
             return nomem(ld);
     }

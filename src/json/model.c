@@ -17,14 +17,6 @@
 /* Model files beyond this are refused rather than read into memory. */
 #define EOMJ_MAX_FILE_SIZE ((size_t)256 << 20)
 
-static char *copy_string(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *c = malloc(n);
-    if (c)
-        memcpy(c, s, n);
-    return c;
-}
 
 int eomj_fail(eom_json_model *model, int status, const char *fmt, ...)
 {
@@ -41,44 +33,62 @@ int eomj_fail(eom_json_model *model, int status, const char *fmt, ...)
 
 /* ---- the handle ---- */
 
-eom_json_model *eom_json_model_create(void) { return calloc(1, sizeof(eom_json_model)); }
+eom_json_model *eom_json_model_create(void)
+{
+    return eom_json_model_create_with_allocator(NULL, NULL, NULL);
+}
 
-static void free_item(eomj_item *it)
+eom_json_model *eom_json_model_create_with_allocator(eom_realloc_fn realloc_fn,
+                                                     eom_free_fn free_fn, void *user)
+{
+    eomi_allocator a = *eomi_default_allocator();
+    if (realloc_fn && free_fn)
+        a = (eomi_allocator){realloc_fn, free_fn, user};
+    else if (realloc_fn || free_fn)
+        return NULL;
+    eom_json_model *model = eomi_alloc(&a, sizeof *model);
+    if (model)
+        model->alloc = a;
+    return model;
+}
+
+static void free_item(const eomi_allocator *al, eomj_item *it)
 {
     for (int i = 0; i < it->nfields; i++) {
-        free(it->fields[i].string);
+        eomi_free(al, it->fields[i].string);
         for (int k = 0; k < 3; k++)
             eomj_expr_free(it->fields[i].v[k].expr);
     }
-    free(it->fields);
-    free(it->label);
+    eomi_free(al, it->fields);
+    eomi_free(al, it->label);
 }
 
 void eomj_model_clear(eom_json_model *model)
 {
+    const eomi_allocator *al = &model->alloc;
     eomj_params *p = &model->params;
     for (int i = 0; i < p->count; i++) {
         if (p->names)
-            free(p->names[i]);
+            eomi_free(al, p->names[i]);
         if (p->exprs)
             eomj_expr_free(p->exprs[i]);
     }
-    free(p->names);
-    free(p->values);
-    free(p->exprs);
-    free(p->overridden);
+    eomi_free(al, p->names);
+    eomi_free(al, p->values);
+    eomi_free(al, p->exprs);
+    eomi_free(al, p->overridden);
     memset(p, 0, sizeof *p);
     for (int i = 0; i < model->nitems; i++)
-        free_item(&model->items[i]);
-    free(model->items);
+        free_item(al, &model->items[i]);
+    eomi_free(al, model->items);
     model->items = NULL;
     model->nitems = 0;
     for (int i = 0; i < model->nwarnings; i++)
-        free(model->warnings[i]);
-    free(model->warnings);
+        eomi_free(al, model->warnings[i]);
+    eomi_free(al, model->warnings);
     model->warnings = NULL;
     model->nwarnings = 0;
-    free(model->name);
+    eomi_free(al, model->name);
     model->name = NULL;
 }
 
@@ -86,9 +96,10 @@ void eom_json_model_free(eom_json_model *model)
 {
     if (!model)
         return;
+    eomi_allocator al = model->alloc;
     eomj_model_clear(model);
-    free(model->source);
-    free(model);
+    eomi_free(&al, model->source);
+    eomi_free(&al, model);
 }
 
 const char *eom_json_errmsg(const eom_json_model *model)
@@ -105,12 +116,12 @@ const char *eom_json_model_name(const eom_json_model *model)
 
 static int set_source(eom_json_model *model, const char *source)
 {
-    char *s = copy_string(source ? source : "<string>");
+    char *s = eomi_strdup(&model->alloc, source ? source : "<string>");
     if (!s) {
         snprintf(model->errmsg, sizeof model->errmsg, "out of memory");
         return EOM_ERR_NOMEM;
     }
-    free(model->source);
+    eomi_free(&model->alloc, model->source);
     model->source = s;
     return EOM_OK;
 }
@@ -161,7 +172,7 @@ static int read_file(eom_json_model *model, const char *path, char **out, size_t
     if (!fp)
         return io_error(model, "cannot open", errno);
     size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
+    char *buf = eomi_alloc(&model->alloc, cap);
     int status = buf ? EOM_OK : eomj_fail(model, EOM_ERR_NOMEM, "out of memory reading the file");
     while (!status) {
         if (cap - n < 2) {
@@ -170,7 +181,7 @@ static int read_file(eom_json_model *model, const char *path, char **out, size_t
                     eomj_fail(model, EOM_ERR_IO, "file larger than %zu bytes", EOMJ_MAX_FILE_SIZE);
                 break;
             }
-            char *bigger = realloc(buf, 2 * cap);
+            char *bigger = eomi_realloc(&model->alloc, buf, 2 * cap);
             if (!bigger) {
                 status = eomj_fail(model, EOM_ERR_NOMEM, "out of memory reading the file");
                 break;
@@ -188,7 +199,7 @@ static int read_file(eom_json_model *model, const char *path, char **out, size_t
     }
     fclose(fp);
     if (status) {
-        free(buf);
+        eomi_free(&model->alloc, buf);
         return status;
     }
     buf[n] = '\0';
@@ -215,7 +226,7 @@ int eom_json_model_load_file(eom_json_model *model, const char *path, int flags)
     if (status)
         return status;
     status = load(model, json, len, path, flags);
-    free(json);
+    eomi_free(&model->alloc, json);
     return status;
 }
 
@@ -277,7 +288,7 @@ int eom_json_model_set_parameter(eom_json_model *model, const char *name, double
                          value);
     /* Recompute into a copy, so that a failure leaves the model as it was.
      * Parameters only refer to earlier ones: one pass in order suffices. */
-    double *v = malloc((size_t)p->count * sizeof *v);
+    double *v = eomi_alloc(&model->alloc, (size_t)p->count * sizeof *v);
     if (!v)
         return eomj_fail(model, EOM_ERR_NOMEM, "out of memory");
     memcpy(v, p->values, (size_t)p->count * sizeof *v);
@@ -291,12 +302,12 @@ int eom_json_model_set_parameter(eom_json_model *model, const char *name, double
                                    "parameter '%s': expression '%s' is not finite (%g) when "
                                    "%s = %.17g",
                                    p->names[i], eomj_expr_text(p->exprs[i]), v[i], name, value);
-            free(v);
+            eomi_free(&model->alloc, v);
             return status;
         }
     }
     memcpy(p->values, v, (size_t)p->count * sizeof *v);
-    free(v);
+    eomi_free(&model->alloc, v);
     p->overridden[index] = 1;
     return EOM_OK;
 }
@@ -387,7 +398,7 @@ static size_t max_desc_size(void)
 
 static int add_items(eom_json_model *model, eom_system *sys)
 {
-    void *desc = malloc(max_desc_size());
+    void *desc = eomi_alloc(&model->alloc, max_desc_size());
     if (!desc)
         return eomj_fail(model, EOM_ERR_NOMEM, "out of memory");
     int status = EOM_OK;
@@ -399,7 +410,7 @@ static int add_items(eom_json_model *model, eom_system *sys)
                 eomj_fail(model, status, "%s: %s", model->items[i].label, eom_errmsg(sys));
         }
     }
-    free(desc);
+    eomi_free(&model->alloc, desc);
     return status;
 }
 
@@ -411,7 +422,9 @@ int eom_json_model_build(eom_json_model *model, eom_system **out)
         return EOM_ERR_ARGUMENT;
     if (!out)
         return eomj_fail(model, EOM_ERR_ARGUMENT, "eom_json_model_build: NULL out");
-    eom_system *sys = eom_system_create(eom_json_model_name(model));
+    const eomi_allocator *al = &model->alloc;
+    eom_system *sys = eom_system_create_with_allocator(eom_json_model_name(model), al->realloc_fn,
+                                                       al->free_fn, al->user);
     if (!sys)
         return eomj_fail(model, EOM_ERR_NOMEM, "out of memory");
     int status = add_items(model, sys);

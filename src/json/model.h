@@ -44,6 +44,7 @@ typedef struct eomj_params {
 } eomj_params;
 
 struct eom_json_model {
+    eomi_allocator alloc; /* everything below, and the systems built */
     char *source; /* file name or "<string>", starts every message */
     char *name;
     eomj_params params;

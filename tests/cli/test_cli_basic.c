@@ -43,8 +43,11 @@ static void test_usage_errors(void)
         CHECK_CONTAINS(cli_err, "usage: eom");
         CHECK(cli_out[0] == '\0');
     }
-    CHECK(cli_run("basic", "run x.json") == 2);
-    CHECK_CONTAINS(cli_err, "eom run: not implemented yet");
+    /* run: a missing model is a usage error, a missing file an error */
+    CHECK(cli_run("basic", "run") == 2);
+    CHECK_CONTAINS(cli_err, "usage: eom run");
+    CHECK(cli_run("basic", "run x.json") == 1);
+    CHECK_CONTAINS(cli_err, "eom: x.json: cannot open");
 }
 
 static void test_error_reports(void)

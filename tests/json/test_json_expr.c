@@ -20,7 +20,7 @@ static double ev(const char *text)
 {
     char err[512];
     eomj_expr *e;
-    int st = eomj_expr_compile(text, names, 3, 3, &e, err, sizeof err);
+    int st = eomj_expr_compile(eomi_default_allocator(), text, names, 3, 3, &e, err, sizeof err);
     if (st) {
         fprintf(stderr, "'%s': %s\n", text, err);
         return NAN;
@@ -37,7 +37,7 @@ static void bad_at(int line, const char *text, int status, const char *needle, i
 {
     char err[512] = "";
     eomj_expr *e = (eomj_expr *)1;
-    int st = eomj_expr_compile(text, names, 3, nknown, &e, err, sizeof err);
+    int st = eomj_expr_compile(eomi_default_allocator(), text, names, 3, nknown, &e, err, sizeof err);
     test_checks++;
     if (st != status || e != NULL || !strstr(err, needle)) {
         test_failures++;
@@ -197,12 +197,12 @@ static void test_compiled_form(void)
 {
     char err[256];
     eomj_expr *e;
-    CHECK_STATUS(eomj_expr_compile("2*pi+sin(0)", names, 3, 3, &e, err, sizeof err), EOM_OK);
+    CHECK_STATUS(eomj_expr_compile(eomi_default_allocator(), "2*pi+sin(0)", names, 3, 3, &e, err, sizeof err), EOM_OK);
     CHECK(eomj_expr_is_constant(e));
     CHECK(strcmp(eomj_expr_text(e), "2*pi+sin(0)") == 0);
     CHECK_CLOSE(eomj_expr_eval(e, NULL), 2 * PI, 1e-15, 0); /* folded: needs no values */
     eomj_expr_free(e);
-    CHECK_STATUS(eomj_expr_compile("a*b", names, 3, 3, &e, err, sizeof err), EOM_OK);
+    CHECK_STATUS(eomj_expr_compile(eomi_default_allocator(), "a*b", names, 3, 3, &e, err, sizeof err), EOM_OK);
     CHECK(!eomj_expr_is_constant(e));
     double v[3] = {2, 3, 0};
     CHECK(eomj_expr_eval(e, v) == 6);
@@ -214,7 +214,7 @@ static void test_compiled_form(void)
     char *s = malloc(400);
     memset(s, 'z', 399);
     s[399] = '\0';
-    CHECK_STATUS(eomj_expr_compile(s, names, 3, 3, &e, err, sizeof err), EOM_ERR_UNKNOWN_PARAMETER);
+    CHECK_STATUS(eomj_expr_compile(eomi_default_allocator(), s, names, 3, 3, &e, err, sizeof err), EOM_ERR_UNKNOWN_PARAMETER);
     CHECK(strlen(err) < 250);
     free(s);
 }
