@@ -466,7 +466,7 @@ static void check_patches(void)
  * sigma_y = nu sigma_x, tau = 0.  For triangle_5 the drilling rotations of
  * the boundary nodes are held too (they would need the consistent edge
  * moments otherwise); the interior one is free. */
-static void check_stretch(int type, double E, double nu, double t, double Pload)
+static void check_stretch(int type, double E, double nu, double t, double Pload, int reverse)
 {
     eom_system *s = sys_new();
     const double xy[5][2] = {{0, 0}, {2, 0}, {2, 1}, {0, 1}, {0.8, 0.4}};
@@ -481,7 +481,10 @@ static void check_stretch(int type, double E, double nu, double t, double Pload)
         int a = e, b = (e + 1) % 4;
         double p1[3] = {xy[a][0], xy[a][1], 0}, p2[3] = {xy[b][0], xy[b][1], 0},
                p3[3] = {xy[4][0], xy[4][1], 0};
-        tri_add(s, type, tn[e], names[a], names[b], names[4], p1, p2, p3, E, nu, t);
+        if (reverse) /* clockwise seen from +z: normal -z, element axes x and -y */
+            tri_add(s, type, tn[e], names[a], names[4], names[b], p1, p3, p2, E, nu, t);
+        else
+            tri_add(s, type, tn[e], names[a], names[b], names[4], p1, p2, p3, E, nu, t);
     }
     for (int k = 0; k < 5; k++) {
         int left = xy[k][0] == 0, interior = k == 4;
@@ -556,7 +559,8 @@ static void check_validation(int type)
     const double one[3][3] = {{2, 2, 2}, {2, 2, 2}, {2, 2, 2}};
     const char *abc[3] = {"A", "B", "C"}, *aac[3] = {"A", "A", "C"}, *abb[3] = {"A", "B", "B"},
                *cba[3] = {"C", "B", "A"}, *gbc[3] = {"ground", "B", "C"},
-               *abg[3] = {"A", "B", "ground"}, *abx[3] = {"A", "B", "X"};
+               *abg[3] = {"A", "B", "ground"}, *abx[3] = {"A", "B", "X"},
+               *ggc[3] = {"ground", "ground", "C"};
     expect_error(type, "valid", EOM_OK, NULL, ok, abc, 1, 0.3, 1);
     expect_error(type, "ground corner", EOM_OK, NULL, ok, gbc, 1, 0.3, 1);
     expect_error(type, "clockwise", EOM_OK, NULL, ok, cba, 1, 0.3, 1);
@@ -566,6 +570,7 @@ static void check_validation(int type)
     expect_error(type, "sliver", EOM_ERR_DEGENERATE, "location3", thin, abc, 1, 0.3, 1);
     expect_error(type, "self joined 1-2", EOM_ERR_SELF_JOINED, "body2", ok, aac, 1, 0.3, 1);
     expect_error(type, "self joined 2-3", EOM_ERR_SELF_JOINED, "body3", ok, abb, 1, 0.3, 1);
+    expect_error(type, "two corners on ground", EOM_ERR_SELF_JOINED, "body2", ok, ggc, 1, 0.3, 1);
     expect_error(type, "unknown body", EOM_ERR_UNKNOWN_BODY, "body3", ok, abx, 1, 0.3, 1);
     expect_error(type, "ground corner 3", EOM_OK, NULL, ok, abg, 1, 0.3, 1);
     /* Poisson's ratio: (-1, 0.5], the manual's default 0.5 included */
@@ -622,9 +627,10 @@ int main(void)
     for (int type = 3; type <= 5; type += 2) {
         check_free_triangle(type);
         check_inplane_count(type);
-        check_stretch(type, 1.0, 0.3, 1.0, 1.0);
-        check_stretch(type, 70e9, 0.5, 0.003, -2.5e4);
-        check_stretch(type, 2.0, -0.4, 0.1, 3.0);
+        check_stretch(type, 1.0, 0.3, 1.0, 1.0, 0);
+        check_stretch(type, 1.0, 0.3, 1.0, 1.0, 1);
+        check_stretch(type, 70e9, 0.5, 0.003, -2.5e4, 0);
+        check_stretch(type, 2.0, -0.4, 0.1, 3.0, 1);
         check_validation(type);
     }
     check_patches();
