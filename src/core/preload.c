@@ -442,6 +442,42 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
     return EOM_OK;
 }
 
+/* When stiffness is needed to share the loads and the elastic rows are
+ * themselves dependent (rank H < s), say which items share them. */
+static int warn_indeterminate(const eomi_model *m, const eomi_eqs *e)
+{
+    int n6 = e->n6, s = e->nrow[ROWS_DEFLECTION];
+    if (s == 0)
+        return EOM_OK;
+    int *dep = eomi_alloc(m->al, (size_t)s * sizeof *dep);
+    if (!dep)
+        return EOM_ERR_NOMEM;
+    int ndep = 0;
+    int st = la_dependent_rows(m->al, s, n6, e->rows[ROWS_DEFLECTION], s, dep, &ndep);
+    if (!st && ndep > 0) {
+        char list[800];
+        size_t used = 0;
+        list[0] = 0;
+        for (int i = 0; i < m->nitems && used + 80 < sizeof list; i++) {
+            const citem *ci = &m->items[i];
+            int involved = 0;
+            for (int r = 0; ci->set == ROWS_DEFLECTION && r < ci->nrows; r++)
+                involved |= dep[ci->row0 + r];
+            if (!involved)
+                continue;
+            char label[EOMI_LABEL_SIZE];
+            int w = snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "",
+                             eomi_citem_label(m, ci, label, sizeof label));
+            if (w > 0)
+                used += (size_t)w;
+        }
+        st = eomi_warn(m->sys, "the flexible items are statically indeterminate (their preloads "
+                               "follow from their stiffnesses): %s", list);
+    }
+    eomi_free(m->al, dep);
+    return st;
+}
+
 /* Which branch of method.md 5 applies, and its solution.  The rank of
  * [J^T H^T; 0 S] is full exactly when J has full row rank and
  * [N1^T H^T; S] full column rank. */
@@ -464,6 +500,8 @@ static int solve_branch(const eomi_model *m, eomi_eqs *e, const given_preloads *
         eomi_free(m->al, G);
         eomi_free(m->al, rhs);
         if (st || rank == s)
+            return st;
+        if ((st = warn_indeterminate(m, e)))
             return st;
         int regular = 0;
         st = solve_reduced(m, e, g, &regular);
