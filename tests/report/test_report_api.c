@@ -1,0 +1,127 @@
+/* libeom-report without LaTeX: escaping, number formats, arguments, files.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <stdlib.h>
+#include <sys/stat.h>
+
+#include "eom/eom_analysis.h"
+#include "eom/eom_json.h"
+#include "eom/eom_report.h"
+#include "test_util.h"
+
+static void check_escape(const char *in, const char *out)
+{
+    char buf[512];
+    size_t n = eom_report_escape(in, buf, sizeof buf);
+    CHECK_MSG(strcmp(buf, out) == 0, "escape('%s') = '%s', expected '%s'", in, buf, out);
+    CHECK(n == strlen(out));
+}
+
+static void test_escape(void)
+{
+    check_escape("plain", "plain");
+    check_escape("a_b%c&d#e", "a\\_b\\%c\\&d\\#e");
+    check_escape("{x}~^\\", "\\{x\\}\\textasciitilde{}\\textasciicircum{}\\textbackslash{}");
+    check_escape("$\\phi$", "$\\phi$");
+    check_escape("angle $\\phi$ (rad)", "angle $\\phi$ (rad)");
+    check_escape("costs $5", "costs \\$5");
+    check_escape("$}$", "\\$\\}\\$");
+    check_escape("$$", "\\$\\$");
+    check_escape("$a%b$", "\\$a\\%b\\$");
+    check_escape("$a\\$", "\\$a\\textbackslash{}\\$");
+    check_escape("$x^{2}$ and $y", "$x^{2}$ and \\$y");
+    check_escape("a--b", "a-{}-{}b");
+    check_escape("<|>", "\\eomlt{}\\eombar{}\\eomgt{}");
+    check_escape("\xce\xb1", "\\ensuremath{\\alpha}");
+    check_escape("\xc3\xa9t\xc3\xa9", "\xc3\xa9t\xc3\xa9");
+    check_escape("\xe4\xb8\xad\xff", "??");
+    char small[4];
+    CHECK(eom_report_escape("a_b", small, sizeof small) == 4);
+    CHECK(strcmp(small, "a\\_") == 0);
+}
+
+static void test_numbers(void)
+{
+    char b[64];
+    eom_report_format_number(-0.05, 6, b, sizeof b);
+    CHECK(strcmp(b, "-0.05") == 0);
+    eom_report_format_number(3.16188022, 6, b, sizeof b);
+    CHECK(strcmp(b, "3.16188") == 0);
+    eom_report_format_number(-0.0, 6, b, sizeof b);
+    CHECK(strcmp(b, "0") == 0);
+    eom_report_format_number(-1e-300 * 1e-300, 6, b, sizeof b);
+    CHECK(strcmp(b, "0") == 0);
+    eom_report_format_number(INFINITY, 6, b, sizeof b);
+    CHECK(strcmp(b, "inf") == 0);
+    eom_report_format_number(NAN, 6, b, sizeof b);
+    CHECK(strcmp(b, "nan") == 0);
+    CHECK(eom_report_format_number(1.0 / 3.0, 3, b, sizeof b) == 5 && strcmp(b, "0.333") == 0);
+}
+
+static void test_write(void)
+{
+    char err[256] = "x";
+    eom_report_options o;
+    eom_report_options_init(&o);
+    CHECK(o.struct_size == sizeof o && o.sections == EOM_REPORT_ALL && o.digits == 6);
+    o.errbuf = err;
+    o.errsize = sizeof err;
+    eom_system *sys = NULL;
+    char msg[256];
+    int st = eom_json_load_file(EOM_TEST_DATA "/smd.json", 0, 0, NULL, NULL, &sys, msg, sizeof msg);
+    CHECK_MSG(st == EOM_OK, "%s", msg);
+    if (st)
+        return;
+    eom_result *res = NULL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    CHECK_STATUS(eom_analyse_result(res, NULL, &an), EOM_OK);
+    CHECK_STATUS(eom_report_write(NULL, sys, res, an, &o), EOM_ERR_ARGUMENT);
+    CHECK(err[0] != '\0');
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, NULL, an, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o), EOM_ERR_IO);
+    CHECK_CONTAINS(err, "no/such/folder");
+    eom_report_options bad = o;
+    bad.struct_size = 3;
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, res, an, &bad), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_report_write_sweep(REPORT_WORK, sys, NULL, &o), EOM_ERR_ARGUMENT);
+
+    mkdir(REPORT_WORK "/api", 0777);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", sys, res, an, NULL), EOM_OK);
+    FILE *fp = fopen(REPORT_WORK "/api/report.tex", "r");
+    CHECK(fp != NULL);
+    if (fp) {
+        char *tex = calloc(1, 1 << 20);
+        size_t n = tex ? fread(tex, 1, (1 << 20) - 1, fp) : 0;
+        fclose(fp);
+        CHECK(n > 1000);
+        if (tex) {
+            CHECK_CONTAINS(tex, "\\documentclass");
+            CHECK_CONTAINS(tex, "Spring Mass Damper");
+            CHECK_CONTAINS(tex, "report_bode_1_1.dat");
+            CHECK_CONTAINS(tex, "\\end{document}");
+        }
+        free(tex);
+    }
+    fp = fopen(REPORT_WORK "/api/report_bode_1_3.dat", "r");
+    CHECK(fp != NULL);
+    if (fp)
+        fclose(fp);
+    /* no system: the item tables are left out, the rest is written */
+    o.sections = EOM_REPORT_ALL & ~EOM_REPORT_FREQUENCY;
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", NULL, res, an, &o), EOM_OK);
+    eom_analysis_free(an);
+    eom_result_free(res);
+    eom_system_free(sys);
+}
+
+int main(void)
+{
+    mkdir(REPORT_WORK, 0777);
+    test_escape();
+    test_numbers();
+    test_write();
+    return test_summary("report_api");
+}

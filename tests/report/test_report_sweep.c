@@ -1,0 +1,100 @@
+/* The report of the bicycle sweep v = 0:0.2:10: compiles, names the system
+ * and bodies, shows both stability boundaries (weave 4.29238, capsize
+ * 6.02426 m/s) and draws its plots.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "report_util.h"
+
+#include <pthread.h>
+
+#include "eom/eom_analysis.h"
+#include "eom/eom_json.h"
+
+typedef struct bike {
+    eom_json_model *model;
+    pthread_mutex_t lock;
+} bike;
+
+static int build(void *user, double v, eom_system **out)
+{
+    bike *b = user;
+    pthread_mutex_lock(&b->lock);
+    int st = eom_json_model_set_parameter(b->model, "v", v);
+    if (!st)
+        st = eom_json_model_build(b->model, out);
+    pthread_mutex_unlock(&b->lock);
+    return st;
+}
+
+int main(void)
+{
+    if (report_tools_missing())
+        return REPORT_SKIP;
+    bike b;
+    b.model = eom_json_model_create();
+    pthread_mutex_init(&b.lock, NULL);
+    int st = eom_json_model_load_file(b.model, EOM_TEST_DATA "/bicycle.json", 0);
+    CHECK_MSG(st == EOM_OK, "%s", eom_json_errmsg(b.model));
+    double values[51];
+    for (int i = 0; i <= 50; i++)
+        values[i] = 0.2 * i;
+    eom_sweep *sw = NULL;
+    eom_system *sys = NULL;
+    char err[512] = "";
+    if (!st) {
+        eom_sweep_options so;
+        eom_sweep_options_init(&so);
+        so.jobs = 2;
+        so.errbuf = err;
+        so.errsize = sizeof err;
+        st = eom_sweep_run(build, &b, 51, values, &so, &sw);
+        CHECK_MSG(st == EOM_OK, "sweep: %s", err);
+    }
+    if (!st)
+        st = build(&b, values[0], &sys);
+    if (!st) {
+        CHECK(eom_sweep_boundary_count(sw) == 2);
+        const char *dir = REPORT_WORK "/sweep";
+        make_dir(dir);
+        eom_report_options o;
+        eom_report_options_init(&o);
+        o.parameter = "v";
+        o.parameter_units = "m/s";
+        o.errbuf = err;
+        o.errsize = sizeof err;
+        st = eom_report_write_sweep(dir, sys, sw, &o);
+        CHECK_MSG(st == EOM_OK, "eom_report_write_sweep: %s", err);
+        if (!st)
+            st = compile_report(dir);
+        CHECK_MSG(st == 0, "pdflatex failed for the sweep");
+        char *t = st ? NULL : report_text(dir);
+        if (t) {
+            CHECK_CONTAINS(t, "Rigid Rider Bicycle");
+            CHECK_CONTAINS(t, "frame");
+            CHECK_CONTAINS(t, "rear-wheel");
+            CHECK_CONTAINS(t, "Stability boundaries");
+            for (int i = 0; i < eom_sweep_boundary_count(sw); i++)
+                CHECK_MSG(has_number(t, eom_sweep_boundary(sw, i)->value, 6),
+                          "boundary %d missing", i);
+            CHECK_CONTAINS(t, "4.29238");
+            CHECK_CONTAINS(t, "6.02426");
+            CHECK_CONTAINS(t, "complex pair");
+            CHECK_CONTAINS(t, "real root");
+            CHECK_CONTAINS(t, "Root locus");
+            int page = page_with(t, "Real parts of the eigenvalues");
+            CHECK(page > 0);
+            long dark = 0, blue = 0;
+            if (page > 0) {
+                CHECK(page_pixels(dir, page, &dark, &blue) == 0);
+                CHECK_MSG(dark > 3000, "page %d nearly blank (%ld)", page, dark);
+                CHECK_MSG(blue > 100, "page %d has no marks (%ld)", page, blue);
+            }
+            free(t);
+        }
+    }
+    eom_system_free(sys);
+    eom_sweep_free(sw);
+    eom_json_model_free(b.model);
+    pthread_mutex_destroy(&b.lock);
+    return test_summary("report_sweep");
+}
