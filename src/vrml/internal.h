@@ -1,0 +1,115 @@
+/* libeom-vrml internals: the geometric scene built from a system, and the
+ * text output.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#ifndef EOM_VRML_INTERNAL_H
+#define EOM_VRML_INTERNAL_H
+
+#include <stdio.h>
+
+#include "eom/eom_vrml.h"
+
+#define VR_GROUND (-1)
+#define VR_PI 3.14159265358979323846
+
+typedef struct vr_body {
+    const char *name;
+    double c[3];    /* mass centre */
+    double semi[3]; /* semi-axes of the drawn ellipsoid */
+    double axes[9]; /* its principal axes, column j = axis j (model frame) */
+    double radius;  /* largest semi-axis */
+    int from_inertia;
+} vr_body;
+
+typedef enum vr_conn_kind {
+    VR_SPRING,
+    VR_LINK,
+    VR_BEAM,
+    VR_ACTUATOR,
+    VR_SENSOR,
+    VR_CONN_KINDS
+} vr_conn_kind;
+
+typedef struct vr_conn {
+    vr_conn_kind kind;
+    const char *name;
+    int b1, b2; /* body indices or VR_GROUND */
+    double p1[3], p2[3];
+    int twist;
+} vr_conn;
+
+typedef struct vr_point {
+    int type; /* EOM_ITEM_RIGID_POINT ... */
+    const char *name;
+    int body;  /* the body it is drawn on (body1, or body2 when body1 is ground) */
+    double p[3];
+    double axis[3];
+    int has_axis;
+} vr_point;
+
+typedef struct vr_tri {
+    const char *name;
+    int b[3];
+    double p[3][3];
+} vr_tri;
+
+typedef struct vr_scene {
+    eom_vrml_options o;
+    const char *title;
+    int nb, nc, np, nt;
+    vr_body *bodies;
+    vr_conn *conns;
+    vr_point *points;
+    vr_tri *tris;
+    double lo[3], hi[3]; /* bounding box of every location */
+    double centre[3], diag;
+    double up[3];
+    double W[9]; /* model -> world rotation, row-major: world = W model */
+    double floor; /* height (along up) of the ground grid */
+} vr_scene;
+
+/* Text output with '.' decimals whatever the locale; the first failure
+ * sticks. */
+typedef struct vr_out {
+    FILE *f;
+    int failed;
+} vr_out;
+
+void vr_printf(vr_out *o, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+void vr_num(vr_out *o, double x);
+void vr_vec(vr_out *o, const double v[3]);
+void vr_string(vr_out *o, const char *s); /* quoted, escaped */
+
+/* Message into the caller's errbuf. */
+int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Reads opts (NULL: defaults) into *dst; EOM_ERR_ARGUMENT for a bad
+ * struct_size. */
+int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst);
+
+/* Builds the scene of sys; res must be its linearisation. */
+int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_options *o,
+                   vr_scene *sc);
+void vr_scene_free(vr_scene *sc);
+
+/* Small vector algebra. */
+double vr_dot(const double a[3], const double b[3]);
+double vr_norm(const double a[3]);
+void vr_cross(const double a[3], const double b[3], double out[3]);
+/* Rotation matrix (row-major) of the rotation vector r (Rodrigues). */
+void vr_rotvec_matrix(const double r[3], double R[9]);
+/* Axis and angle (out[0..2], out[3]) of a rotation matrix (row-major);
+ * 0 0 1 0 for the identity. */
+void vr_matrix_axis_angle(const double R[9], double out[4]);
+/* Rotation (axis, angle) taking unit vector a to unit vector b. */
+void vr_align(const double a[3], const double b[3], double out[4]);
+
+#endif

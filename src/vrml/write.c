@@ -1,0 +1,1076 @@
+/* libeom-vrml: the VRML97 text of a scene at rest and of a mode.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include "internal.h"
+
+/* ---- Sizes, relative to the diagonal D of the bounding box -------------- */
+
+#define R_SPRING 0.006
+#define R_LINK 0.005
+#define R_BEAM 0.008
+#define R_ACTUATOR 0.0075
+#define R_SENSOR 0.0035
+#define R_POINT 0.012
+#define L_AXIS 0.12
+#define R_AXIS 0.0025
+#define CONE_H 0.025
+#define CONE_R 0.007
+#define TEXT_NAME 0.035
+#define TEXT_TITLE 0.035
+#define MAX_NAMED_BODIES 20
+
+static const double BACKGROUND[3] = {0.96, 0.965, 0.975};
+
+static const double PALETTE[][3] = {
+    {0.26, 0.45, 0.78}, {0.85, 0.45, 0.15}, {0.30, 0.65, 0.35}, {0.70, 0.30, 0.60},
+    {0.80, 0.70, 0.20}, {0.25, 0.65, 0.70}, {0.60, 0.40, 0.30}, {0.55, 0.55, 0.60},
+};
+
+/* ---- The animation of one mode ------------------------------------------ */
+
+typedef struct vr_anim {
+    int K;
+    double *mot; /* (K + 1) x nb x 6: displacement, rotation vector */
+    double s;    /* the scale applied to the mode shape */
+    int index;   /* 0-based mode index */
+    double re, im, fn, zeta;
+} vr_anim;
+
+static const double *motion(const vr_anim *a, int nb, int k, int b)
+{
+    return a->mot + ((size_t)k * (size_t)nb + (size_t)b) * 6;
+}
+
+/* Where point p, fixed to body b (or ground), is at key k. */
+static void moved(const vr_scene *sc, const vr_anim *a, int k, int b, const double p[3],
+                  double out[3])
+{
+    if (!a || b == VR_GROUND) {
+        memcpy(out, p, 3 * sizeof *out);
+        return;
+    }
+    const double *m = motion(a, sc->nb, k, b), *c = sc->bodies[b].c;
+    double R[9], r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+    vr_rotvec_matrix(m + 3, R);
+    for (int i = 0; i < 3; i++)
+        out[i] = c[i] + m[i] + R[3 * i] * r[0] + R[3 * i + 1] * r[1] + R[3 * i + 2] * r[2];
+}
+
+/* ---- Writer state ------------------------------------------------------- */
+
+enum {
+    N_CYL,
+    N_SPH,
+    N_CONE,
+    N_A_CONN,                       /* + VR_CONN_KINDS */
+    N_A_POINT = N_A_CONN + VR_CONN_KINDS, /* + 3 */
+    N_A_AXIS = N_A_POINT + 3,
+    N_A_TEXT,
+    N_F_NAME,
+    N_COUNT
+};
+
+typedef struct vr_ctx {
+    vr_out out;
+    const vr_scene *sc;
+    const vr_anim *an;
+    char defined[N_COUNT];
+} vr_ctx;
+
+static const double CONN_COLOUR[VR_CONN_KINDS][3] = {
+    {0.15, 0.60, 0.20}, /* spring */
+    {0.30, 0.30, 0.33}, /* link */
+    {0.90, 0.55, 0.10}, /* beam */
+    {0.85, 0.15, 0.15}, /* actuator */
+    {0.15, 0.35, 0.90}, /* sensor */
+};
+static const double CONN_RADIUS[VR_CONN_KINDS] = {R_SPRING, R_LINK, R_BEAM, R_ACTUATOR,
+                                                  R_SENSOR};
+static const char *const CONN_NAME[VR_CONN_KINDS] = {"spring", "link", "beam", "actuator",
+                                                     "sensor"};
+static const double POINT_COLOUR[3][3] = {
+    {0.95, 0.80, 0.10}, /* rigid point */
+    {0.20, 0.75, 0.30}, /* flex point */
+    {0.80, 0.20, 0.70}, /* nh point */
+};
+
+static void P(vr_ctx *c, const char *s)
+{
+    vr_printf(&c->out, "%s", s);
+}
+
+static void num(vr_ctx *c, double x)
+{
+    vr_num(&c->out, x);
+}
+
+static void vec(vr_ctx *c, const double v[3])
+{
+    vr_vec(&c->out, v);
+}
+
+static void rot(vr_ctx *c, const double r[4])
+{
+    vec(c, r);
+    P(c, " ");
+    num(c, r[3]);
+}
+
+static void material(vr_ctx *c, const double col[3], double transparency, int emissive)
+{
+    P(c, "Appearance { material Material { diffuseColor ");
+    vec(c, col);
+    if (emissive) {
+        P(c, " emissiveColor ");
+        vec(c, col);
+    } else {
+        P(c, " specularColor 0.35 0.35 0.35 shininess 0.25");
+    }
+    if (transparency > 0) {
+        P(c, " transparency ");
+        num(c, transparency);
+    }
+    P(c, " } }");
+}
+
+/* "USE name" after the first time, "DEF name <node>" the first time. */
+static int use(vr_ctx *c, int id, const char *name)
+{
+    if (c->defined[id]) {
+        vr_printf(&c->out, "USE %s", name);
+        return 1;
+    }
+    c->defined[id] = 1;
+    vr_printf(&c->out, "DEF %s ", name);
+    return 0;
+}
+
+static void unit_cylinder(vr_ctx *c)
+{
+    if (!use(c, N_CYL, "UnitCylinder"))
+        P(c, "Cylinder { radius 1 height 1 }");
+}
+
+static void unit_sphere(vr_ctx *c)
+{
+    if (!use(c, N_SPH, "UnitSphere"))
+        P(c, "Sphere { radius 1 }");
+}
+
+static void unit_cone(vr_ctx *c)
+{
+    if (!use(c, N_CONE, "UnitCone"))
+        P(c, "Cone { bottomRadius 1 height 1 }");
+}
+
+static void text_appearance(vr_ctx *c)
+{
+    static const double ink[3] = {0.1, 0.1, 0.12};
+    if (!use(c, N_A_TEXT, "TextInk"))
+        material(c, ink, 0, 1);
+}
+
+/* A Billboard Text at p (model frame) facing the viewer. */
+static void label(vr_ctx *c, const double p[3], const char *const *lines, int n, double size,
+                  int font_id)
+{
+    P(c, "Transform { translation ");
+    vec(c, p);
+    P(c, " children Billboard { axisOfRotation 0 0 0 children Shape {\n  appearance ");
+    text_appearance(c);
+    P(c, "\n  geometry Text { string [");
+    for (int i = 0; i < n; i++) {
+        P(c, " ");
+        vr_string(&c->out, lines[i]);
+    }
+    P(c, " ] fontStyle ");
+    if (font_id < 0 || !use(c, font_id, "NameFont")) {
+        P(c, "FontStyle { family \"SANS\" size ");
+        num(c, size);
+        P(c, " justify [ \"MIDDLE\" \"MIDDLE\" ] }");
+    }
+    P(c, " } } } }\n");
+}
+
+/* ---- Scene parts -------------------------------------------------------- */
+
+/* What a viewpoint must show: spheres, or screen-aligned text boxes
+ * (model frame). */
+typedef struct vr_fit {
+    int n;
+    double (*p)[5]; /* centre, half width, half height (across the screen) */
+} vr_fit;
+
+/* Camera basis (world frame) of azimuth az and elevation el: the rotation
+ * Ry(az) Rx(-el), whose columns are the camera's right, up and back. */
+static void camera(double az, double el, double R[9])
+{
+    double ca = cos(az), sa = sin(az), ce = cos(el), se = sin(el);
+    double Ry[9] = {ca, 0, sa, 0, 1, 0, -sa, 0, ca};
+    double Rx[9] = {1, 0, 0, 0, ce, se, 0, -se, ce};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            R[3 * i + j] = Ry[3 * i] * Rx[j] + Ry[3 * i + 1] * Rx[3 + j] + Ry[3 * i + 2] * Rx[6 + j];
+}
+
+/* A viewpoint looking at the middle of what must be shown, from as close
+ * as lets all of it into the field of view (0.785398 rad across the
+ * smaller side of the window, taken as 4:3 landscape, 8 % margin). */
+static void viewpoint(vr_ctx *c, const char *desc, double az, double el, const vr_fit *fit)
+{
+    const vr_scene *sc = c->sc;
+    double R[9], aa[4];
+    camera(az, el, R);
+    double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
+    for (int i = 0; i < fit->n; i++) {
+        double w[3], x = 0, y = 0;
+        for (int k = 0; k < 3; k++)
+            w[k] = vr_dot(sc->W + 3 * k, fit->p[i]);
+        for (int k = 0; k < 3; k++)
+            x += R[3 * k] * w[k], y += R[3 * k + 1] * w[k];
+        xl = fmin(xl, x - fit->p[i][3]), xh = fmax(xh, x + fit->p[i][3]);
+        yl = fmin(yl, y - fit->p[i][4]), yh = fmax(yh, y + fit->p[i][4]);
+    }
+    double xm = 0.5 * (xl + xh), ym = 0.5 * (yl + yh), zm = 0;
+    double t = 0.92 * tan(0.5 * 0.785398), dist = 0;
+    for (int i = 0; i < fit->n; i++) {
+        double w[3], x = 0, y = 0, z = 0;
+        for (int k = 0; k < 3; k++)
+            w[k] = vr_dot(sc->W + 3 * k, fit->p[i]);
+        for (int k = 0; k < 3; k++)
+            x += R[3 * k] * w[k], y += R[3 * k + 1] * w[k], z += R[3 * k + 2] * w[k];
+        (void)x, (void)y;
+        zm += z / fit->n;
+    }
+    for (int i = 0; i < fit->n; i++) {
+        double w[3], x = 0, y = 0, z = 0, rx = fit->p[i][3], ry = fit->p[i][4];
+        for (int k = 0; k < 3; k++)
+            w[k] = vr_dot(sc->W + 3 * k, fit->p[i]);
+        for (int k = 0; k < 3; k++)
+            x += R[3 * k] * w[k], y += R[3 * k + 1] * w[k], z += R[3 * k + 2] * w[k];
+        x -= xm, y -= ym, z -= zm;
+        double rz = fmax(rx, ry);
+        double need = fmax(z + rz + (fabs(x) + rx) / (t * 4.0 / 3.0), z + rz + (fabs(y) + ry) / t);
+        dist = fmax(dist, need);
+    }
+    if (!(dist > 0))
+        dist = sc->diag;
+    double eye[3];
+    for (int k = 0; k < 3; k++)
+        eye[k] = xm * R[3 * k] + ym * R[3 * k + 1] + (zm + dist) * R[3 * k + 2];
+    vr_matrix_axis_angle(R, aa);
+    P(c, "Viewpoint { description ");
+    vr_string(&c->out, desc);
+    P(c, " position ");
+    vec(c, eye);
+    P(c, " orientation ");
+    rot(c, aa);
+    P(c, " fieldOfView 0.785398 }\n");
+}
+
+/* The overview's azimuth and elevation: a three-quarter view, from higher
+ * up for a flat system (a membrane, a planar mechanism lying down). */
+static void overview_angles(const vr_scene *sc, double *az, double *el)
+{
+    double hmin = INFINITY, hmax = -INFINITY, wmax = 0;
+    for (int k = 0; k < 8; k++) {
+        double p[3] = {(k & 1) ? sc->hi[0] : sc->lo[0], (k & 2) ? sc->hi[1] : sc->lo[1],
+                       (k & 4) ? sc->hi[2] : sc->lo[2]};
+        double h = vr_dot(p, sc->up);
+        hmin = h < hmin ? h : hmin;
+        hmax = h > hmax ? h : hmax;
+        for (int m = 0; m < 8; m++) {
+            double q[3] = {(m & 1) ? sc->hi[0] : sc->lo[0], (m & 2) ? sc->hi[1] : sc->lo[1],
+                           (m & 4) ? sc->hi[2] : sc->lo[2]};
+            double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+            double dh = vr_dot(d, sc->up);
+            double w = sqrt(fmax(0, vr_dot(d, d) - dh * dh));
+            wmax = w > wmax ? w : wmax;
+        }
+    }
+    double flat = wmax > 0 ? (hmax - hmin) / wmax : 1;
+    *az = 0.6;
+    *el = flat < 0.2 ? 0.35 + 0.6 * (1 - flat / 0.2) : 0.35;
+}
+
+static void header(vr_ctx *c, const char *title, const char *const *info, int ninfo,
+                   const vr_fit *fit)
+{
+    const vr_scene *sc = c->sc;
+    double D = sc->diag;
+    P(c, "#VRML V2.0 utf8\n# Written by libeom-vrml " EOM_VERSION_STRING
+         ".  Units: metres and seconds.\n\nWorldInfo {\n  title ");
+    vr_string(&c->out, title);
+    P(c, "\n  info [");
+    for (int i = 0; i < ninfo; i++) {
+        P(c, "\n    ");
+        vr_string(&c->out, info[i]);
+    }
+    P(c, " ]\n}\nNavigationInfo { type [ \"EXAMINE\" \"ANY\" ] headlight TRUE speed ");
+    num(c, 0.5 * D);
+    P(c, " avatarSize [ ");
+    num(c, 0.01 * D);
+    P(c, " ");
+    num(c, 0.016 * D);
+    P(c, " ");
+    num(c, 0.0075 * D);
+    P(c, " ] }\nBackground { skyColor [ ");
+    vec(c, BACKGROUND);
+    P(c, " ] }\n");
+    double az, el;
+    overview_angles(sc, &az, &el);
+    viewpoint(c, "Overview", az, el, fit);
+    if (sc->o.flags & EOM_VRML_VIEWPOINTS) {
+        viewpoint(c, "Side", 0, 0, fit);
+        viewpoint(c, "Front", 0.5 * VR_PI, 0, fit);
+        viewpoint(c, "Top", 0, 0.5 * VR_PI, fit);
+    }
+}
+
+static void grid(vr_ctx *c)
+{
+    const vr_scene *sc = c->sc;
+    const double *e1 = sc->W, *up = sc->W + 3, *e3 = sc->W + 6;
+    double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
+    for (int k = 0; k < 8; k++) {
+        double p[3] = {(k & 1) ? sc->hi[0] : sc->lo[0], (k & 2) ? sc->hi[1] : sc->lo[1],
+                       (k & 4) ? sc->hi[2] : sc->lo[2]};
+        double u = vr_dot(p, e1), v = vr_dot(p, e3);
+        umin = fmin(umin, u), umax = fmax(umax, u);
+        vmin = fmin(vmin, v), vmax = fmax(vmax, v);
+    }
+    /* Square around the system, a fifth of its size beyond it. */
+    double half = 0.5 * fmax(umax - umin, vmax - vmin) + 0.2 * sc->diag;
+    double um = 0.5 * (umin + umax), vm = 0.5 * (vmin + vmax);
+    umin = um - half, umax = um + half, vmin = vm - half, vmax = vm + half;
+    double span = fmax(umax - umin, vmax - vmin);
+    /* A round spacing giving about 12 lines across. */
+    double raw = span / 12, p10 = pow(10, floor(log10(raw))), sp = p10;
+    if (raw > 5 * p10)
+        sp = 10 * p10;
+    else if (raw > 2 * p10)
+        sp = 5 * p10;
+    else if (raw > p10)
+        sp = 2 * p10;
+    int i0 = (int)ceil(umin / sp), i1 = (int)floor(umax / sp);
+    int j0 = (int)ceil(vmin / sp), j1 = (int)floor(vmax / sp);
+    umin = i0 * sp, umax = i1 * sp, vmin = j0 * sp, vmax = j1 * sp;
+    P(c, "# The ground: a grid of ");
+    num(c, sp);
+    P(c, " m squares.\nShape {\n  appearance ");
+    static const double grey[3] = {0.62, 0.64, 0.68};
+    material(c, grey, 0, 1);
+    P(c, "\n  geometry IndexedLineSet { coord Coordinate { point [");
+    int n = 0;
+    for (int i = i0; i <= i1; i++)
+        for (int e = 0; e < 2; e++) {
+            double u = i * sp, v = e ? vmax : vmin, p[3];
+            for (int k = 0; k < 3; k++)
+                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
+            P(c, n % 4 ? ", " : "\n    ");
+            vec(c, p);
+            n++;
+        }
+    for (int j = j0; j <= j1; j++)
+        for (int e = 0; e < 2; e++) {
+            double v = j * sp, u = e ? umax : umin, p[3];
+            for (int k = 0; k < 3; k++)
+                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
+            P(c, n % 4 ? ", " : "\n    ");
+            vec(c, p);
+            n++;
+        }
+    P(c, " ] }\n    coordIndex [");
+    for (int i = 0; i < n; i += 2)
+        vr_printf(&c->out, "%s%d %d -1", i % 16 ? " " : "\n     ", i, i + 1);
+    P(c, " ]\n  }\n}\n");
+}
+
+static void axes(vr_ctx *c)
+{
+    const vr_scene *sc = c->sc;
+    double D = sc->diag;
+    if (vr_norm(sc->centre) > D)
+        return; /* the origin is far from the system */
+    static const double col[3][3] = {{0.8, 0.1, 0.1}, {0.1, 0.6, 0.1}, {0.1, 0.2, 0.85}};
+    static const char *const nm[3] = {"x", "y", "z"};
+    double len = 0.1 * D, y[3] = {0, 1, 0};
+    P(c, "# The model's axes at its origin.\n");
+    for (int a = 0; a < 3; a++) {
+        double dir[3] = {0, 0, 0}, aa[4], mid[3] = {0, 0, 0}, tip[3] = {0, 0, 0};
+        dir[a] = 1;
+        mid[a] = 0.5 * len;
+        tip[a] = len + 0.5 * CONE_H * D;
+        vr_align(y, dir, aa);
+        P(c, "Transform { translation ");
+        vec(c, mid);
+        P(c, " rotation ");
+        rot(c, aa);
+        P(c, " children [\n  Transform { scale ");
+        double s1[3] = {R_AXIS * D, len, R_AXIS * D};
+        vec(c, s1);
+        P(c, " children Shape { appearance ");
+        material(c, col[a], 0, 0);
+        P(c, " geometry ");
+        unit_cylinder(c);
+        P(c, " } }\n  Transform { translation 0 ");
+        num(c, 0.5 * len + 0.5 * CONE_H * D);
+        P(c, " 0 scale ");
+        double s2[3] = {CONE_R * D, CONE_H * D, CONE_R * D};
+        vec(c, s2);
+        P(c, " children Shape { appearance ");
+        material(c, col[a], 0, 0);
+        P(c, " geometry ");
+        unit_cone(c);
+        P(c, " } }\n] }\n");
+        tip[a] += 0.04 * D;
+        const char *line[1] = {nm[a]};
+        label(c, tip, line, 1, TEXT_NAME * D, N_F_NAME);
+    }
+}
+
+static void point_item(vr_ctx *c, const vr_point *p)
+{
+    double D = c->sc->diag;
+    int t = p->type == EOM_ITEM_FLEX_POINT ? 1 : p->type == EOM_ITEM_NH_POINT ? 2 : 0;
+    static const char *const aname[3] = {"RigidPointLook", "FlexPointLook", "NhPointLook"};
+    static const char *const tname[3] = {"rigid_point", "flex_point", "nh_point"};
+    vr_printf(&c->out, "# %s ", tname[t]);
+    vr_string(&c->out, p->name ? p->name : "");
+    P(c, "\nTransform { translation ");
+    vec(c, p->p);
+    P(c, " children [\n  Transform { scale ");
+    double s[3] = {R_POINT * D, R_POINT * D, R_POINT * D};
+    vec(c, s);
+    P(c, " children Shape { appearance ");
+    if (!use(c, N_A_POINT + t, aname[t]))
+        material(c, POINT_COLOUR[t], 0, 0);
+    P(c, " geometry ");
+    unit_sphere(c);
+    P(c, " } }\n");
+    if (p->has_axis) {
+        double y[3] = {0, 1, 0}, aa[4];
+        static const double ink[3] = {0.25, 0.25, 0.28};
+        vr_align(y, p->axis, aa);
+        P(c, "  Transform { rotation ");
+        rot(c, aa);
+        P(c, " children [\n    Transform { scale ");
+        double s1[3] = {R_AXIS * D, L_AXIS * D, R_AXIS * D};
+        vec(c, s1);
+        P(c, " children Shape { appearance ");
+        if (!use(c, N_A_AXIS, "AxisLook"))
+            material(c, ink, 0, 0);
+        P(c, " geometry ");
+        unit_cylinder(c);
+        P(c, " } }\n    Transform { translation 0 ");
+        num(c, 0.5 * (L_AXIS + CONE_H) * D);
+        P(c, " 0 scale ");
+        double s2[3] = {CONE_R * D, CONE_H * D, CONE_R * D};
+        vec(c, s2);
+        P(c, " children Shape { appearance USE AxisLook geometry ");
+        unit_cone(c);
+        P(c, " } }\n  ] }\n");
+    }
+    P(c, "] }\n");
+}
+
+static void body(vr_ctx *c, int i)
+{
+    const vr_scene *sc = c->sc;
+    const vr_body *b = &sc->bodies[i];
+    double D = sc->diag, aa[4];
+    vr_printf(&c->out, "\n# body %d: ", i + 1);
+    vr_string(&c->out, b->name);
+    vr_printf(&c->out, "\nDEF B%d Transform { center ", i + 1);
+    vec(c, b->c);
+    P(c, " children [\nTransform { translation ");
+    vec(c, b->c);
+    vr_matrix_axis_angle(b->axes, aa);
+    /* axes is column-major in the sense "column j = axis j", which is the
+     * row-major rotation matrix taking local axes to the model frame. */
+    P(c, " rotation ");
+    rot(c, aa);
+    P(c, " scale ");
+    vec(c, b->semi);
+    P(c, " children Shape { appearance ");
+    material(c, PALETTE[i % (int)(sizeof PALETTE / sizeof PALETTE[0])], 0.25, 0);
+    P(c, " geometry ");
+    unit_sphere(c);
+    P(c, " } }\n");
+    for (int k = 0; k < sc->np; k++)
+        if (sc->points[k].body == i)
+            point_item(c, &sc->points[k]);
+    if ((sc->o.flags & EOM_VRML_NAMES) && sc->nb <= MAX_NAMED_BODIES) {
+        double p[3];
+        for (int k = 0; k < 3; k++)
+            p[k] = b->c[k] + (b->radius + 0.6 * TEXT_NAME * D) * sc->up[k];
+        const char *line[1] = {b->name};
+        label(c, p, line, 1, TEXT_NAME * D, N_F_NAME);
+    }
+    P(c, "] }\n");
+}
+
+/* Midpoint, unit direction and length of connector q at key k. */
+static void conn_at(const vr_ctx *c, const vr_conn *q, int k, double mid[3], double dir[3],
+                    double *len)
+{
+    double a[3], b[3];
+    moved(c->sc, c->an, k, q->b1, q->p1, a);
+    moved(c->sc, c->an, k, q->b2, q->p2, b);
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    *len = vr_norm(d);
+    for (int j = 0; j < 3; j++) {
+        mid[j] = 0.5 * (a[j] + b[j]);
+        dir[j] = *len > 0 ? d[j] / *len : (j == 1);
+    }
+}
+
+static void connector(vr_ctx *c, int i)
+{
+    const vr_scene *sc = c->sc;
+    const vr_conn *q = &sc->conns[i];
+    static const char *const look[VR_CONN_KINDS] = {"SpringLook", "LinkLook", "BeamLook",
+                                                    "ActuatorLook", "SensorLook"};
+    double mid[3], dir[3], len, y[3] = {0, 1, 0}, aa[4];
+    conn_at(c, q, 0, mid, dir, &len);
+    if (c->an) /* the rest state, not key 0, sets the fixed orientation */
+        conn_at(&(vr_ctx){.sc = sc, .an = NULL}, q, 0, mid, dir, &len);
+    double r = CONN_RADIUS[q->kind] * sc->diag;
+    vr_printf(&c->out, "# %s%s ", CONN_NAME[q->kind], q->twist ? " (twist)" : "");
+    vr_string(&c->out, q->name ? q->name : "");
+    vr_printf(&c->out, "\nDEF C%d Transform { translation ", i + 1);
+    vec(c, mid);
+    vr_align(y, dir, aa);
+    P(c, " children Transform { rotation ");
+    rot(c, aa);
+    vr_printf(&c->out, " children DEF C%d_len Transform { scale ", i + 1);
+    double s[3] = {r, len, r};
+    vec(c, s);
+    P(c, " children Shape { appearance ");
+    if (!use(c, N_A_CONN + (int)q->kind, look[q->kind]))
+        material(c, CONN_COLOUR[q->kind], q->kind == VR_SENSOR ? 0.3 : 0, 0);
+    P(c, " geometry ");
+    unit_cylinder(c);
+    P(c, " } } } }\n");
+}
+
+static void triangles(vr_ctx *c)
+{
+    const vr_scene *sc = c->sc;
+    if (sc->nt == 0)
+        return;
+    static const double face[3] = {0.55, 0.70, 0.88}, edge[3] = {0.12, 0.2, 0.35};
+    vr_printf(&c->out, "# %d triangles\nShape {\n  appearance ", sc->nt);
+    material(c, face, 0.15, 0);
+    P(c, "\n  geometry IndexedFaceSet { solid FALSE creaseAngle 0\n    coord DEF TriCorners "
+         "Coordinate { point [");
+    for (int t = 0; t < sc->nt; t++)
+        for (int k = 0; k < 3; k++) {
+            P(c, (3 * t + k) % 4 ? ", " : "\n      ");
+            vec(c, sc->tris[t].p[k]);
+        }
+    P(c, " ] }\n    coordIndex [");
+    for (int t = 0; t < sc->nt; t++)
+        vr_printf(&c->out, "%s%d %d %d -1", t % 8 ? " " : "\n      ", 3 * t, 3 * t + 1,
+                  3 * t + 2);
+    P(c, " ]\n  }\n}\nShape {\n  appearance ");
+    material(c, edge, 0, 1);
+    P(c, "\n  geometry IndexedLineSet { coord USE TriCorners coordIndex [");
+    for (int t = 0; t < sc->nt; t++)
+        vr_printf(&c->out, "%s%d %d %d %d -1", t % 8 ? " " : "\n      ", 3 * t, 3 * t + 1,
+                  3 * t + 2, 3 * t);
+    P(c, " ]\n  }\n}\n");
+}
+
+/* ---- Interpolators ------------------------------------------------------ */
+
+static void keys(vr_ctx *c)
+{
+    int K = c->an->K;
+    P(c, "  key [");
+    for (int k = 0; k <= K; k++) {
+        P(c, k % 12 ? " " : "\n    ");
+        num(c, (double)k / K);
+    }
+    P(c, " ]\n");
+}
+
+static void interpolators(vr_ctx *c)
+{
+    const vr_scene *sc = c->sc;
+    const vr_anim *a = c->an;
+    int K = a->K;
+    P(c, "\n# The animation: body b's mass centre moves by B<b>_move (displacements "
+         "from rest)\n# and the body turns about it by B<b>_turn (axis and angle of the "
+         "rotation vector).\nDEF Clock TimeSensor { cycleInterval ");
+    num(c, sc->o.period);
+    P(c, " loop TRUE }\n");
+    for (int b = 0; b < sc->nb; b++) {
+        vr_printf(&c->out, "DEF B%d_move PositionInterpolator {\n", b + 1);
+        keys(c);
+        P(c, "  keyValue [");
+        for (int k = 0; k <= K; k++) {
+            P(c, k % 4 ? ", " : "\n    ");
+            vec(c, motion(a, sc->nb, k, b));
+        }
+        vr_printf(&c->out, " ]\n}\nDEF B%d_turn OrientationInterpolator {\n", b + 1);
+        keys(c);
+        P(c, "  keyValue [");
+        for (int k = 0; k <= K; k++) {
+            const double *r = motion(a, sc->nb, k, b) + 3;
+            double th = vr_norm(r), aa[4] = {0, 0, 1, 0};
+            if (th > 0)
+                aa[0] = r[0] / th, aa[1] = r[1] / th, aa[2] = r[2] / th, aa[3] = th;
+            P(c, k % 4 ? ", " : "\n    ");
+            rot(c, aa);
+        }
+        P(c, " ]\n}\n");
+        vr_printf(&c->out,
+                  "ROUTE Clock.fraction_changed TO B%d_move.set_fraction\n"
+                  "ROUTE Clock.fraction_changed TO B%d_turn.set_fraction\n"
+                  "ROUTE B%d_move.value_changed TO B%d.set_translation\n"
+                  "ROUTE B%d_turn.value_changed TO B%d.set_rotation\n",
+                  b + 1, b + 1, b + 1, b + 1, b + 1, b + 1);
+    }
+    vr_ctx rest = {.sc = sc, .an = NULL};
+    for (int i = 0; i < sc->nc; i++) {
+        const vr_conn *q = &sc->conns[i];
+        if (q->b1 == VR_GROUND && q->b2 == VR_GROUND)
+            continue;
+        double mid0[3], dir0[3], len0, r = CONN_RADIUS[q->kind] * sc->diag;
+        conn_at(&rest, q, 0, mid0, dir0, &len0);
+        vr_printf(&c->out, "DEF C%d_move PositionInterpolator {\n", i + 1);
+        keys(c);
+        P(c, "  keyValue [");
+        for (int k = 0; k <= K; k++) {
+            double mid[3], dir[3], len;
+            conn_at(c, q, k, mid, dir, &len);
+            P(c, k % 4 ? ", " : "\n    ");
+            vec(c, mid);
+        }
+        vr_printf(&c->out, " ]\n}\nDEF C%d_turn OrientationInterpolator {\n", i + 1);
+        keys(c);
+        P(c, "  keyValue [");
+        for (int k = 0; k <= K; k++) {
+            double mid[3], dir[3], len, aa[4];
+            conn_at(c, q, k, mid, dir, &len);
+            vr_align(dir0, dir, aa); /* small: from the rest direction */
+            P(c, k % 4 ? ", " : "\n    ");
+            rot(c, aa);
+        }
+        vr_printf(&c->out, " ]\n}\nDEF C%d_stretch PositionInterpolator {\n", i + 1);
+        keys(c);
+        P(c, "  keyValue [");
+        for (int k = 0; k <= K; k++) {
+            double mid[3], dir[3], len;
+            conn_at(c, q, k, mid, dir, &len);
+            double s[3] = {r, len, r};
+            P(c, k % 4 ? ", " : "\n    ");
+            vec(c, s);
+        }
+        P(c, " ]\n}\n");
+        vr_printf(&c->out,
+                  "ROUTE Clock.fraction_changed TO C%d_move.set_fraction\n"
+                  "ROUTE Clock.fraction_changed TO C%d_turn.set_fraction\n"
+                  "ROUTE Clock.fraction_changed TO C%d_stretch.set_fraction\n"
+                  "ROUTE C%d_move.value_changed TO C%d.set_translation\n"
+                  "ROUTE C%d_turn.value_changed TO C%d.set_rotation\n"
+                  "ROUTE C%d_stretch.value_changed TO C%d_len.set_scale\n",
+                  i + 1, i + 1, i + 1, i + 1, i + 1, i + 1, i + 1, i + 1, i + 1);
+    }
+    if (sc->nt > 0) {
+        P(c, "DEF TriMove CoordinateInterpolator {\n");
+        keys(c);
+        P(c, "  keyValue [");
+        int n = 0;
+        for (int k = 0; k <= K; k++)
+            for (int t = 0; t < sc->nt; t++)
+                for (int j = 0; j < 3; j++) {
+                    double p[3];
+                    moved(sc, a, k, sc->tris[t].b[j], sc->tris[t].p[j], p);
+                    P(c, n++ % 4 ? ", " : "\n    ");
+                    vec(c, p);
+                }
+        P(c, " ]\n}\nROUTE Clock.fraction_changed TO TriMove.set_fraction\n"
+             "ROUTE TriMove.value_changed TO TriCorners.set_point\n");
+    }
+}
+
+/* ---- Whole files -------------------------------------------------------- */
+
+static void fmt(char *buf, size_t n, const char *f, double x)
+{
+    snprintf(buf, n, f, x);
+    for (char *p = buf; *p; p++)
+        if (*p == ',')
+            *p = '.';
+}
+
+static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
+                       const char *title, const char *const *info, int ninfo,
+                       const char *const *banner, int nbanner)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, strerror(errno));
+    vr_ctx c;
+    memset(&c, 0, sizeof c);
+    c.out.f = f;
+    c.sc = sc;
+    c.an = an;
+
+    double D = sc->diag, bpos[3], amp = an ? sc->o.amplitude * D : 0;
+    vr_fit fit;
+    fit.n = 0;
+    fit.p = malloc((size_t)(sc->nb + 10) * sizeof *fit.p);
+    if (!fit.p) {
+        fclose(f);
+        return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
+    }
+    for (int k = 0; k < 8; k++) {
+        double *p = fit.p[fit.n++];
+        p[0] = (k & 1) ? sc->hi[0] : sc->lo[0];
+        p[1] = (k & 2) ? sc->hi[1] : sc->lo[1];
+        p[2] = (k & 4) ? sc->hi[2] : sc->lo[2];
+        p[3] = p[4] = 0.02 * D + 0.5 * amp;
+    }
+    for (int i = 0; i < sc->nb; i++) {
+        double *p = fit.p[fit.n++];
+        memcpy(p, sc->bodies[i].c, 3 * sizeof *p);
+        p[3] = sc->bodies[i].radius + amp;
+        p[4] = p[3] + ((sc->o.flags & EOM_VRML_NAMES) ? 1.2 * TEXT_NAME * D : 0);
+    }
+    if (nbanner) {
+        /* Above the system and beyond it, as seen from the overview, so
+         * that it stays clear of the bodies from above too. */
+        double az, el, R[9], back[3], top = -INFINITY, depth = -INFINITY;
+        overview_angles(sc, &az, &el);
+        camera(az, el, R);
+        for (int k = 0; k < 3; k++) /* the camera's back, horizontal, in the model */
+            back[k] = -(sc->W[k] * R[2] + sc->W[6 + k] * R[8]);
+        double nb = vr_norm(back);
+        for (int k = 0; k < 3; k++)
+            back[k] /= nb;
+        for (int i = 0; i < fit.n; i++) {
+            double d[3] = {fit.p[i][0] - sc->centre[0], fit.p[i][1] - sc->centre[1],
+                           fit.p[i][2] - sc->centre[2]};
+            top = fmax(top, vr_dot(d, sc->up) + fit.p[i][4]);
+            depth = fmax(depth, vr_dot(d, back));
+        }
+        size_t wmax = 0;
+        for (int i = 0; i < nbanner; i++)
+            wmax = strlen(banner[i]) > wmax ? strlen(banner[i]) : wmax;
+        for (int k = 0; k < 3; k++)
+            bpos[k] = sc->centre[k] + (top + 0.5 * nbanner * TEXT_TITLE * D) * sc->up[k] +
+                      depth * back[k];
+        double *p = fit.p[fit.n++];
+        memcpy(p, bpos, sizeof bpos);
+        p[3] = 0.27 * TEXT_TITLE * D * (double)wmax;
+        p[4] = 0.6 * TEXT_TITLE * D * nbanner;
+    }
+    if ((sc->o.flags & EOM_VRML_AXES) && vr_norm(sc->centre) <= D) {
+        double *p = fit.p[fit.n++];
+        p[0] = p[1] = p[2] = 0;
+        p[3] = p[4] = 0.15 * D;
+    }
+    header(&c, title, info, ninfo, &fit);
+    free(fit.p);
+
+    double aa[4];
+    vr_matrix_axis_angle(sc->W, aa);
+    P(&c, "\n# The model frame; this rotation turns its up direction (");
+    vec(&c, sc->up);
+    P(&c, ") to the viewer's +y.\nTransform { rotation ");
+    rot(&c, aa);
+    P(&c, " children [\nDirectionalLight { direction ");
+    double ld[3];
+    for (int k = 0; k < 3; k++)
+        ld[k] = -sc->up[k] + 0.3 * sc->W[k] - 0.2 * sc->W[6 + k];
+    vec(&c, ld);
+    P(&c, " intensity 0.45 }\n");
+    if (sc->o.flags & EOM_VRML_GRID)
+        grid(&c);
+    if (sc->o.flags & EOM_VRML_AXES)
+        axes(&c);
+    for (int i = 0; i < sc->np; i++)
+        if (sc->points[i].body == VR_GROUND)
+            point_item(&c, &sc->points[i]);
+    for (int i = 0; i < sc->nb; i++)
+        body(&c, i);
+    P(&c, "\n");
+    for (int i = 0; i < sc->nc; i++)
+        connector(&c, i);
+    triangles(&c);
+    if (nbanner)
+        label(&c, bpos, banner, nbanner, TEXT_TITLE * D, -1);
+    P(&c, "] }\n");
+    if (an)
+        interpolators(&c);
+    int failed = c.out.failed || ferror(f);
+    if (fclose(f) != 0)
+        failed = 1;
+    if (failed)
+        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: writing '%s' failed: %s", path,
+                       strerror(errno));
+    return EOM_OK;
+}
+
+static int begin(const eom_system *sys, const eom_result *res, const char *path,
+                 const eom_vrml_options *opts, eom_vrml_options *o, vr_scene *sc)
+{
+    int st = vr_options(opts, o);
+    if (st != EOM_OK)
+        return st;
+    if (!sys || !res || !path)
+        return vr_fail(o, EOM_ERR_ARGUMENT, "vrml: NULL %s",
+                       !sys ? "system" : !res ? "result" : "path");
+    return vr_scene_build(sys, res, o, sc);
+}
+
+int eom_vrml_write_system(const eom_system *sys, const eom_result *res, const char *path,
+                          const eom_vrml_options *opts)
+{
+    eom_vrml_options o;
+    vr_scene sc;
+    int st = begin(sys, res, path, opts, &o, &sc);
+    if (st != EOM_OK)
+        return st;
+    char line[3][200];
+    const char *info[3] = {line[0], line[1], line[2]};
+    snprintf(line[0], sizeof line[0], "%s at rest, drawn by libeom-vrml.", sc.title);
+    snprintf(line[1], sizeof line[1],
+             "%d bodies (inertia ellipsoids), %d connectors, %d points, %d triangles.", sc.nb,
+             sc.nc, sc.np, sc.nt);
+    char u[3][32];
+    for (int i = 0; i < 3; i++)
+        fmt(u[i], sizeof u[i], "%.3g", sc.up[i]);
+    snprintf(line[2], sizeof line[2], "Up is the model's (%s, %s, %s).", u[0], u[1], u[2]);
+    st = write_scene(&sc, NULL, path, sc.title, info, 3, NULL, 0);
+    vr_scene_free(&sc);
+    return st;
+}
+
+int eom_vrml_mode_is_drawn(const eom_analysis *an, int k)
+{
+    if (!an || k < 0 || k >= eom_analysis_eigen_count(an))
+        return 0;
+    const double *ev = eom_analysis_eigenvalues(an);
+    if (ev[2 * k + 1] < 0)
+        return 0;
+    const double *v = eom_analysis_mode(an, k);
+    const eom_ss *ex = eom_analysis_explicit(an);
+    int nc = ex ? eom_ss_dimension(ex, EOM_DIM_COORDINATES) : 0;
+    if (!v || nc <= 0)
+        return 0;
+    for (int i = 0; i < 2 * nc; i++)
+        if (v[i] != 0)
+            return 1;
+    return 0;
+}
+
+int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_analysis *an,
+                        int k, const char *path, const eom_vrml_options *opts)
+{
+    eom_vrml_options o;
+    vr_scene sc;
+    int st = vr_options(opts, &o);
+    if (st != EOM_OK)
+        return st;
+    if (!an)
+        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: NULL analysis");
+    if (k < 0 || k >= eom_analysis_eigen_count(an))
+        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: mode %d out of range (%d modes)", k,
+                       eom_analysis_eigen_count(an));
+    const double *v = eom_analysis_mode(an, k);
+    if (!v)
+        return vr_fail(&o, EOM_ERR_UNSUPPORTED,
+                       "vrml: the analysis has no mode shapes (EOM_ANALYSE_MODES, body motions)");
+    st = begin(sys, res, path, opts, &o, &sc);
+    if (st != EOM_OK)
+        return st;
+    const eom_ss *ex = eom_analysis_explicit(an);
+    if (!ex || eom_ss_dimension(ex, EOM_DIM_COORDINATES) != 6 * sc.nb) {
+        vr_scene_free(&sc);
+        return vr_fail(&o, EOM_ERR_ARGUMENT,
+                       "vrml: the analysis does not belong to the result (%d body coordinates, "
+                       "not %d)",
+                       ex ? eom_ss_dimension(ex, EOM_DIM_COORDINATES) : 0, 6 * sc.nb);
+    }
+
+    vr_anim a;
+    memset(&a, 0, sizeof a);
+    a.K = o.keys;
+    a.index = k;
+    a.re = eom_analysis_eigenvalues(an)[2 * k];
+    a.im = eom_analysis_eigenvalues(an)[2 * k + 1];
+    a.fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ)[k];
+    a.zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO)[k];
+    a.mot = malloc((size_t)(a.K + 1) * (size_t)sc.nb * 6 * sizeof *a.mot);
+    if (!a.mot) {
+        vr_scene_free(&sc);
+        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
+    }
+    /* One factor for translations and rotations keeps the shape: the
+     * largest translation reaches amplitude * D, or the largest rotation
+     * max_rotation, whichever comes first. */
+    double tmax = 0, rmax = 0;
+    for (int b = 0; b < sc.nb; b++) {
+        double t = 0, r = 0;
+        for (int j = 0; j < 3; j++) {
+            t += v[2 * (6 * b + j)] * v[2 * (6 * b + j)] +
+                 v[2 * (6 * b + j) + 1] * v[2 * (6 * b + j) + 1];
+            r += v[2 * (6 * b + 3 + j)] * v[2 * (6 * b + 3 + j)] +
+                 v[2 * (6 * b + 3 + j) + 1] * v[2 * (6 * b + 3 + j) + 1];
+        }
+        tmax = fmax(tmax, sqrt(t));
+        rmax = fmax(rmax, sqrt(r));
+    }
+    double s = INFINITY;
+    if (tmax > 0)
+        s = o.amplitude * sc.diag / tmax;
+    if (rmax > 0 && o.max_rotation / rmax < s)
+        s = o.max_rotation / rmax;
+    if (!isfinite(s))
+        s = 0; /* no motion at all: a still scene */
+    a.s = s;
+    int osc = a.im != 0;
+    for (int kk = 0; kk <= a.K; kk++) {
+        double phi = 2 * VR_PI * kk / a.K, cp = cos(phi), sp = sin(phi), h = sin(0.5 * phi);
+        for (int b = 0; b < sc.nb; b++) {
+            double *m = a.mot + ((size_t)kk * (size_t)sc.nb + (size_t)b) * 6;
+            for (int j = 0; j < 6; j++) {
+                double re = v[2 * (6 * b + j)], im = v[2 * (6 * b + j) + 1];
+                m[j] = osc ? s * (re * cp - im * sp) : s * re * h;
+            }
+        }
+    }
+
+    /* Round-off dust (a real part of 1e-17 beside an imaginary part of 0.1)
+     * is not worth printing. */
+    double mag = hypot(a.re, a.im), re = fabs(a.re) <= 1e-10 * mag ? 0 : a.re;
+    double zeta = osc && fabs(a.zeta) <= 1e-10 ? 0 : a.zeta;
+    char line[5][240], ban[3][200], nb1[32], nb2[32], nb3[32];
+    int nban = 3;
+    fmt(nb1, sizeof nb1, "%.6g", re);
+    fmt(nb2, sizeof nb2, "%.6g", fabs(a.im));
+    fmt(nb3, sizeof nb3, "%.3g", o.period);
+    if (osc) {
+        snprintf(ban[1], sizeof ban[1], "lambda = %s +/- %si 1/s", nb1, nb2);
+        snprintf(line[1], sizeof line[1], "Eigenvalue %s", ban[1]);
+        fmt(nb1, sizeof nb1, "%.4g", a.fn);
+        fmt(nb2, sizeof nb2, "%.4g", zeta);
+        snprintf(ban[0], sizeof ban[0], "Mode %d: %s Hz, damping ratio %s", k + 1, nb1, nb2);
+        snprintf(line[2], sizeof line[2], "Natural frequency %s Hz, damping ratio %s.", nb1, nb2);
+        snprintf(line[3], sizeof line[3],
+                 "Oscillatory: one cycle of the mode every %s s whatever its frequency; the "
+                 "motion at phase phi is Re(shape e^(i phi)); the decay is not shown.",
+                 nb3);
+        nban = 2;
+    } else {
+        snprintf(ban[0], sizeof ban[0], "Mode %d: real root", k + 1);
+        snprintf(ban[1], sizeof ban[1], "lambda = %s 1/s", nb1);
+        snprintf(line[1], sizeof line[1], "Eigenvalue %s (real)", ban[1]);
+        if (re != 0) {
+            fmt(nb1, sizeof nb1, "%.4g", 1 / fabs(re));
+            snprintf(ban[2], sizeof ban[2], "%s, time constant %s s",
+                     re < 0 ? "stable" : "unstable", nb1);
+        } else {
+            snprintf(ban[2], sizeof ban[2], "zero root: a free or neutral motion");
+        }
+        snprintf(line[2], sizeof line[2], "%s.", ban[2]);
+        snprintf(line[3], sizeof line[3],
+                 "Real: the bodies move out along the shape and back once every %s s "
+                 "(sin(phi / 2) law).",
+                 nb3);
+    }
+    snprintf(line[0], sizeof line[0], "Mode %d of %.120s, drawn by libeom-vrml.", k + 1,
+             sc.title);
+    fmt(nb1, sizeof nb1, "%.6g", s);
+    fmt(nb2, sizeof nb2, "%.4g", sc.diag);
+    snprintf(line[4], sizeof line[4],
+             "Mode shape (largest entry 1) scaled by %s; system size (box diagonal) %s m.", nb1,
+             nb2);
+    char title[260];
+    if (osc) {
+        fmt(nb1, sizeof nb1, "%.4g", a.fn);
+        fmt(nb2, sizeof nb2, "%.3g", zeta);
+        snprintf(title, sizeof title, "%.120s: mode %d, %s Hz, damping %s", sc.title, k + 1, nb1,
+                 nb2);
+    } else {
+        fmt(nb1, sizeof nb1, "%.4g", re);
+        snprintf(title, sizeof title, "%.120s: mode %d, real root %s 1/s", sc.title, k + 1, nb1);
+    }
+    const char *info[5] = {line[0], line[1], line[2], line[3], line[4]};
+    const char *banner[3] = {ban[0], ban[1], ban[2]};
+    st = write_scene(&sc, &a, path, title, info, 5, banner, nban);
+    free(a.mot);
+    vr_scene_free(&sc);
+    return st;
+}
+
+static char *join(const char *dir, const char *name)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *p = malloc(n);
+    if (p)
+        snprintf(p, n, "%s/%s", dir, name);
+    return p;
+}
+
+int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_analysis *an,
+                       const char *dir, const eom_vrml_options *opts, int *written)
+{
+    eom_vrml_options o;
+    if (written)
+        *written = 0;
+    int st = vr_options(opts, &o);
+    if (st != EOM_OK)
+        return st;
+    if (!dir)
+        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: NULL folder");
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return vr_fail(&o, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir,
+                       strerror(errno));
+    struct stat sb;
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        return vr_fail(&o, EOM_ERR_IO, "vrml: '%s' is not a folder", dir);
+    char *path = join(dir, "system.wrl");
+    if (!path)
+        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
+    st = eom_vrml_write_system(sys, res, path, opts);
+    free(path);
+    if (st != EOM_OK)
+        return st;
+    if (written)
+        (*written)++;
+    if (!an)
+        return EOM_OK;
+    int n = eom_analysis_eigen_count(an), width = 2;
+    for (int m = n; m >= 100; m /= 10)
+        width++;
+    for (int k = 0; k < n; k++) {
+        if (!eom_vrml_mode_is_drawn(an, k))
+            continue;
+        char name[48];
+        snprintf(name, sizeof name, "mode_%0*d.wrl", width, k + 1);
+        path = join(dir, name);
+        if (!path)
+            return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
+        st = eom_vrml_write_mode(sys, res, an, k, path, opts);
+        free(path);
+        if (st != EOM_OK)
+            return st;
+        if (written)
+            (*written)++;
+    }
+    return EOM_OK;
+}
