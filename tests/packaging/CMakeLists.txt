@@ -68,3 +68,9 @@ add_custom_target(update-manual
           -DMANUAL=${PROJECT_SOURCE_DIR}/docs/manual.md -DUPDATE=ON
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_manual.cmake
   DEPENDS gen_manual_fields VERBATIM)
+
+# The C example of README.md compiles and runs.
+add_test(NAME packaging_readme_example
+  COMMAND ${CMAKE_COMMAND} -DCC=${CMAKE_C_COMPILER} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+          -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DLIBDIR=$<TARGET_FILE_DIR:eom>
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
