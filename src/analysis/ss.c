@@ -212,9 +212,22 @@ static int copy_ss_names(eom_ss *dst, const eom_ss *src)
     return fail ? EOM_ERR_NOMEM : EOM_OK;
 }
 
+static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const double *A,
+                            const double *B, const double *C, const double *D, const double *E,
+                            int ncoord, const double *PHI, eom_ss **out);
+
 int eom_ss_from_matrices(int n, int m, int p, const double *A, const double *B,
                          const double *C, const double *D, const double *E, int ncoord,
                          const double *PHI, eom_ss **out)
+{
+    return ss_from_matrices(eomi_default_allocator(), n, m, p, A, B, C, D, E, ncoord, PHI, out);
+}
+
+/* The state space takes the allocator of what it comes from: a result
+ * uses its system's, so that a caller's allocator sees every allocation. */
+static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const double *A,
+                            const double *B, const double *C, const double *D, const double *E,
+                            int ncoord, const double *PHI, eom_ss **out)
 {
     if (!out)
         return EOM_ERR_ARGUMENT;
@@ -222,7 +235,7 @@ int eom_ss_from_matrices(int n, int m, int p, const double *A, const double *B,
     if (n < 0 || m < 0 || p < 0 || (n > 0 && !A) || (n * m > 0 && !B) || (n * p > 0 && !C) ||
         (PHI && ncoord <= 0))
         return EOM_ERR_ARGUMENT;
-    eom_ss *ss = eoma_ss_new(eomi_default_allocator(), n, m, p, PHI ? ncoord : 0);
+    eom_ss *ss = eoma_ss_new(al, n, m, p, PHI ? ncoord : 0);
     if (!ss)
         return EOM_ERR_NOMEM;
     size_t d = sizeof(double);
@@ -263,12 +276,13 @@ int eom_ss_from_result(const eom_result *res, eom_ss **out)
     int r, c;
     const double *PHI = eom_result_matrix(res, EOM_PHI, &r, &c);
     int ncoord = (PHI && c == n) ? r : 0;
-    int status = eom_ss_from_matrices(n, m, p, eom_result_matrix(res, EOM_A, NULL, NULL),
-                                      eom_result_matrix(res, EOM_B, NULL, NULL),
-                                      eom_result_matrix(res, EOM_C, NULL, NULL),
-                                      eom_result_matrix(res, EOM_D, NULL, NULL),
-                                      eom_result_matrix(res, EOM_E, NULL, NULL), ncoord,
-                                      ncoord ? PHI : NULL, out);
+    int status = ss_from_matrices(eomi_result_allocator(res), n, m, p,
+                                  eom_result_matrix(res, EOM_A, NULL, NULL),
+                                  eom_result_matrix(res, EOM_B, NULL, NULL),
+                                  eom_result_matrix(res, EOM_C, NULL, NULL),
+                                  eom_result_matrix(res, EOM_D, NULL, NULL),
+                                  eom_result_matrix(res, EOM_E, NULL, NULL), ncoord,
+                                  ncoord ? PHI : NULL, out);
     if (status)
         return status;
     eom_ss *ss = *out;

@@ -35,4 +35,8 @@ typedef struct eomi_strlist {
 int eomi_strlist_push(const eomi_allocator *a, eomi_strlist *l, const char *s);
 void eomi_strlist_clear(const eomi_allocator *a, eomi_strlist *l);
 
+/* The allocator of a result (its system's): implemented by the core, for
+ * the layers above it that derive objects from results. */
+const eomi_allocator *eomi_result_allocator(const eom_result *res);
+
 #endif

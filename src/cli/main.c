@@ -16,7 +16,7 @@ typedef struct command {
 static const command commands[] = {
     {"linearise", eomcli_cmd_linearise, "print the linear equations of motion of a model as JSON"},
     {"linearize", eomcli_cmd_linearise, NULL},
-    {"run", eomcli_cmd_run, "run the analyses of a model (not implemented yet)"},
+    {"run", eomcli_cmd_run, "analyse a model (eigenvalues, modes, responses; sweeps), write the results"},
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

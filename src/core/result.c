@@ -11,6 +11,11 @@ eom_result *eomi_result_new(const eomi_allocator *a)
     return r;
 }
 
+const eomi_allocator *eomi_result_allocator(const eom_result *r)
+{
+    return r ? &r->alloc : eomi_default_allocator();
+}
+
 static void free_strings(const eomi_allocator *a, char **s, int n)
 {
     if (!s)
