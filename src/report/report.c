@@ -115,6 +115,24 @@ static void cols(rep *r, const double *v, int n)
     }
 }
 
+/* Table columns whose round-off (at most 1e-9 of scale, the largest
+ * magnitude of the table) is shown as 0. */
+static void cols_snap(rep *r, const double *v, int n, double scale)
+{
+    for (int i = 0; i < n; i++) {
+        T(" & ");
+        NUM(fabs(v[i]) <= 1e-9 * scale ? 0.0 : v[i]);
+    }
+}
+
+static double max_abs(const double *v, int n, double m)
+{
+    for (int i = 0; i < n; i++)
+        if (isfinite(v[i]))
+            m = fmax(m, fabs(v[i]));
+    return m;
+}
+
 static void item_name(rep *r, const char *name, int index)
 {
     if (name && name[0])
@@ -146,7 +164,7 @@ static void ratio_units(rep *r, const char *out, const char *in)
  * rules. */
 static void table_begin(rep *r, const char *spec, const char *caption, const char *head)
 {
-    tb_printf(&r->tex, "{\\footnotesize\\setlength{\\tabcolsep}{3.5pt}\n"
+    tb_printf(&r->tex, "{\\footnotesize\\setlength{\\tabcolsep}{3pt}\n"
               "\\begin{longtable}{%s}\n\\caption{", spec);
     T(caption);
     T("}\\\\\n\\toprule\n");
@@ -227,14 +245,14 @@ static void preamble(rep *r, const char *name, const char *subtitle)
       "\\usepackage{pgfplots}\n"
       "\\pgfplotsset{compat=1.16}\n"
       "\\usepackage[hidelinks]{hyperref}\n"
-      "\\setlength{\\LTcapwidth}{\\textwidth}\n"
+
       "\\renewcommand{\\arraystretch}{1.1}\n"
       "\\setlength{\\parindent}{0pt}\n"
       "\\setlength{\\parskip}{0.5\\baselineskip}\n"
       "\\definecolor{eomblue}{RGB}{31,84,153}\n"
       "\\definecolor{eomred}{RGB}{192,57,43}\n"
       "\\definecolor{eomgrey}{RGB}{110,110,110}\n"
-      "\\pgfplotsset{eom/.style={width=\\linewidth, height=0.42\\linewidth, grid=major,\n"
+      "\\pgfplotsset{eom/.style={width=0.95\\linewidth, height=0.42\\linewidth, grid=major,\n"
       "  grid style={gray!25}, tick label style={font=\\footnotesize},\n"
       "  label style={font=\\small}, legend style={font=\\footnotesize},\n"
       "  unbounded coords=jump, scaled ticks=false,\n"
@@ -326,10 +344,12 @@ static void points_table(rep *r)
     unsigned mask = BIT(EOM_ITEM_RIGID_POINT) | BIT(EOM_ITEM_FLEX_POINT) | BIT(EOM_ITEM_NH_POINT);
     if (!count_type(sys, mask))
         return;
-    table_begin(r, "@{}l l l l rrr c c l@{}", "Point connections",
-                "& & & & \\multicolumn{3}{c}{Location (m)} & & & \\\\\n"
+    T("Point connections carry $F$ forces and $M$ moments (the column $F$/$M$); the "
+      "axis is their direction.\n\n");
+    table_begin(r, "@{}l l l l rrr c l@{}", "Point connections",
+                "& & & & \\multicolumn{3}{c}{Location (m)} & & \\\\\n"
                 "\\cmidrule(lr){5-7}\n"
-                "Name & Point & Body 1 & Body 2 & $x$ & $y$ & $z$ & Forces & Moments & Axis");
+                "Name & Point & Body 1 & Body 2 & $x$ & $y$ & $z$ & $F$/$M$ & Axis");
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
         const void *d = eom_system_item(sys, i, &type);
@@ -346,11 +366,11 @@ static void points_table(rep *r)
         T(" & ");
         ESC(p->body2);
         cols(r, p->location, 3);
-        tb_printf(&r->tex, " & %d & %d & ", p->forces, p->moments);
+        tb_printf(&r->tex, " & %d/%d & ", p->forces, p->moments);
         if (isnan(p->axis[0]))
             T("--");
         else
-            vec(r, p->axis, 3);
+            tuple(r, p->axis, 3, 4);
         T("\\\\\n");
     }
     table_end(r);
@@ -686,6 +706,21 @@ static void preload_section(rep *r, const eom_result *res)
       "tension pulls the ends together.\n\n");
     if (np == 0)
         T("No item carries a preload.\n\n");
+    double fscale = 0.0, mscale = 0.0, tscale = 0.0, sscale = 0.0;
+    for (int i = 0; i < np; i++) {
+        const eom_preload *p = eom_result_preload(res, i);
+        for (int k = 0; k < p->count; k++) {
+            double x = isfinite(p->values[k]) ? fabs(p->values[k]) : 0.0;
+            if (p->kind == EOM_PRELOAD_TENSION)
+                tscale = fmax(tscale, x);
+            else if (p->kind == EOM_PRELOAD_STRESS)
+                sscale = fmax(sscale, x);
+            else if (k % 6 < 3)
+                fscale = fmax(fscale, x);
+            else
+                mscale = fmax(mscale, x);
+        }
+    }
     if (nf) {
         table_begin(r, "@{}l l rrr rrr@{}", "Preloads of points and beams",
                     "& & \\multicolumn{3}{c}{Force (N)} & \\multicolumn{3}{c}{Moment (N\\,m)}\\\\\n"
@@ -697,14 +732,16 @@ static void preload_section(rep *r, const eom_result *res)
                 item_name(r, p->name, p->item);
                 T(" & ");
                 T(type_label(p->type, 0));
-                cols(r, p->values, 6);
+                cols_snap(r, p->values, 3, fscale);
+                cols_snap(r, p->values + 3, 3, mscale);
                 T("\\\\\n");
             } else if (p->kind == EOM_PRELOAD_BEAM && p->count >= 12) {
                 for (int e = 0; e < 2; e++) {
                     if (e == 0)
                         item_name(r, p->name, p->item);
                     T(e ? " & beam, end 2" : " & beam, end 1");
-                    cols(r, p->values + 6 * e, 6);
+                    cols_snap(r, p->values + 6 * e, 3, fscale);
+                    cols_snap(r, p->values + 6 * e + 3, 3, mscale);
                     T("\\\\\n");
                 }
             }
@@ -728,7 +765,7 @@ static void preload_section(rep *r, const eom_result *res)
             T(" & ");
             T(type_label(p->type, twist));
             T(" & ");
-            NUM(p->values[0]);
+            NUM(fabs(p->values[0]) <= 1e-9 * tscale ? 0.0 : p->values[0]);
             T(twist ? " & N\\,m\\\\\n" : " & N\\\\\n");
         }
         table_end(r);
@@ -743,7 +780,7 @@ static void preload_section(rep *r, const eom_result *res)
             item_name(r, p->name, p->item);
             T(" & ");
             T(type_label(p->type, 0));
-            cols(r, p->values, 3);
+            cols_snap(r, p->values, 3, sscale);
             T("\\\\\n");
         }
         table_end(r);
@@ -754,9 +791,15 @@ static void preload_section(rep *r, const eom_result *res)
                     "& \\multicolumn{3}{c}{Mass centre (m)} & \\multicolumn{3}{c}{Rotation (rad)}\\\\\n"
                     "\\cmidrule(lr){2-4}\\cmidrule(l){5-7}\n"
                     "Body & $x$ & $y$ & $z$ & $\\theta_x$ & $\\theta_y$ & $\\theta_z$");
+        double ts = 0.0, rs = 0.0;
+        for (int b = 0; b < nb; b++) {
+            ts = max_abs(eom_result_deflection(res, b), 3, ts);
+            rs = max_abs(eom_result_deflection(res, b) + 3, 3, rs);
+        }
         for (int b = 0; b < nb; b++) {
             ESC(eom_result_body_name(res, b));
-            cols(r, eom_result_deflection(res, b), 6);
+            cols_snap(r, eom_result_deflection(res, b), 3, ts);
+            cols_snap(r, eom_result_deflection(res, b) + 3, 3, rs);
             T("\\\\\n");
         }
         table_end(r);
@@ -771,8 +814,9 @@ static void size_row(rep *r, const char *what, int n)
 
 static void size_table(rep *r, const eom_result *res, const eom_analysis *an)
 {
-    T("\\begin{table}[htbp]\n\\centering\n\\caption{Size of the equations of motion}\n"
-      "\\begin{tabular}{@{}l r@{}}\n\\toprule\nQuantity & Number\\\\\n\\midrule\n");
+    /* a longtable like the others: a float just before a longtable can
+     * overfill the page */
+    table_begin(r, "@{}l r@{}", "Size of the equations of motion", "Quantity & Number");
     if (res) {
         size_row(r, "Bodies (ground excluded)", eom_result_dimension(res, EOM_DIM_BODIES));
         size_row(r, "Coordinates (6 per body)", eom_result_dimension(res, EOM_DIM_COORDINATES));
@@ -793,7 +837,7 @@ static void size_table(rep *r, const eom_result *res, const eom_analysis *an)
     }
     if (an)
         size_row(r, "Structural zero eigenvalues", eom_analysis_structural_zeros(an));
-    T("\\bottomrule\n\\end{tabular}\n\\end{table}\n\n");
+    table_end(r);
 }
 
 /* ---- eigenvalues and modes ----------------------------------------------- */
@@ -914,7 +958,7 @@ static void modes_section(rep *r, const eom_result *res, const eom_analysis *an)
       "largest entry is 1; translations in m, rotations in rad, with their phase), and "
       "the instantaneous centre of rotation of the body that rotates most: the point "
       "of the screw axis nearest to its mass centre, and the direction of the axis.\n\n"
-      "\\begin{description}\n");
+      "\\begin{description}\\setlength{\\itemsep}{2pt}\n");
     int row = 0;
     for (int k = 0; k < n; k++) {
         if (is_conjugate(e, k))
@@ -1077,12 +1121,12 @@ static void bode_section(rep *r, const eom_result *res, const eom_analysis *an)
             } else {
                 tb_printf(&r->tex,
                           "\\begin{tikzpicture}\n"
-                          "\\begin{semilogxaxis}[eom, name=mag, height=0.36\\linewidth, enlarge x limits=false,\n"
+                          "\\begin{semilogxaxis}[eom, name=mag, width=0.95\\linewidth, height=0.36\\linewidth, enlarge x limits=false,\n"
                           "  xticklabels={}, ylabel={Magnitude (dB)}]\n"
                           "\\addplot[eomline] table[x=f, y=mag] {%s};\n"
                           "\\end{semilogxaxis}\n"
                           "\\begin{semilogxaxis}[eom, at={(mag.below south west)}, "
-                          "anchor=above north west,\n  yshift=-4pt, height=0.36\\linewidth, enlarge x limits=false, "
+                          "anchor=above north west,\n  yshift=-4pt, width=0.95\\linewidth, height=0.36\\linewidth, enlarge x limits=false, "
                           "xlabel={Frequency (Hz)}, ylabel={Phase (deg)}]\n"
                           "\\addplot[eomline, eomred] table[x=f, y=phase] {%s};\n"
                           "\\end{semilogxaxis}\n\\end{tikzpicture}\n",
@@ -1520,7 +1564,7 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     T("\\subsection{Root locus}\n\n"
       "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
       "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
-      "\\begin{axis}[eom, height=0.7\\linewidth, xlabel={Real part (1/s)}, "
+      "\\begin{axis}[eom, width=0.82\\linewidth, height=0.7\\linewidth, xlabel={Real part (1/s)}, "
       "ylabel={Imaginary part (rad/s)},\n  colorbar, colormap/viridis, "
       "colorbar style={ylabel={");
     param_label(r);
