@@ -55,6 +55,10 @@ static double lowest(int nx, int ny, int type, int *nmodes)
     double w = NAN;
     *nmodes = 0;
     if (!st) {
+        for (int i = 0; i < eom_result_warning_count(r); i++)
+            CHECK_MSG(!strstr(eom_result_warning(r, i), "best guess") &&
+                          !strstr(eom_result_warning(r, i), "redundant"),
+                      "%s", eom_result_warning(r, i));
         int dof = eom_result_dimension(r, EOM_DIM_DOF);
         int free_nodes = nx * (ny + 1);
         CHECK(dof == (type == 5 ? 3 : 2) * free_nodes);
