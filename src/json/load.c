@@ -51,10 +51,15 @@ static int unknown(loader *ld, const char *what)
     if (ld->strict)
         return eomj_fail(ld->m, EOM_ERR_UNKNOWN_FIELD, "%s", what);
     eom_json_model *m = ld->m;
-    char **list = eomi_realloc(AL, m->warnings, (size_t)(m->nwarnings + 1) * sizeof *list);
-    if (!list)
-        return nomem(ld);
-    m->warnings = list;
+    if (m->nwarnings == m->warnings_cap) { /* doubling: 10^5 unknown fields stay cheap */
+        int cap = m->warnings_cap ? 2 * m->warnings_cap : 8;
+        char **list = eomi_realloc(AL, m->warnings, (size_t)cap * sizeof *list);
+        if (!list)
+            return nomem(ld);
+        m->warnings = list;
+        m->warnings_cap = cap;
+    }
+    char **list = m->warnings;
     list[m->nwarnings] = format_alloc(AL, "%s: %s, ignored", m->source, what);
     if (!list[m->nwarnings])
         return nomem(ld);
@@ -62,15 +67,56 @@ static int unknown(loader *ld, const char *what)
     return EOM_OK;
 }
 
-/* cJSON keeps every copy of a repeated key; a silent choice between them
- * would hide a mistake.  Returns the first repeated member, or NULL. */
-static const cJSON *repeated_key(const cJSON *obj)
+typedef struct keyed {
+    const cJSON *member;
+    int pos; /* in the object */
+} keyed;
+
+static int compare_keys(const void *a, const void *b)
 {
+    const keyed *x = a, *y = b;
+    int c = strcmp(x->member->string, y->member->string);
+    return c ? c : (x->pos > y->pos) - (x->pos < y->pos);
+}
+
+/* cJSON keeps every copy of a repeated key; a silent choice between them
+ * would hide a mistake.  Sets *rep to the first member (in file order) that
+ * repeats an earlier key, or NULL.  Small objects are compared pairwise;
+ * large ones (a file may hold a million parameters) are sorted, so that the
+ * check stays O(n log n). */
+static int repeated_key(loader *ld, const cJSON *obj, const cJSON **rep)
+{
+    *rep = NULL;
+    int n = 0;
     for (const cJSON *a = obj->child; a; a = a->next)
-        for (const cJSON *b = obj->child; b != a; b = b->next)
-            if (strcmp(a->string, b->string) == 0)
-                return a;
-    return NULL;
+        n++;
+    if (n <= 32) {
+        for (const cJSON *a = obj->child; a && !*rep; a = a->next)
+            for (const cJSON *b = obj->child; b != a; b = b->next)
+                if (strcmp(a->string, b->string) == 0) {
+                    *rep = a;
+                    break;
+                }
+        return EOM_OK;
+    }
+    keyed *keys = eomi_alloc(AL, (size_t)n * sizeof *keys);
+    if (!keys)
+        return nomem(ld);
+    int k = 0;
+    for (const cJSON *a = obj->child; a; a = a->next, k++)
+        keys[k] = (keyed){a, k};
+    qsort(keys, (size_t)n, sizeof *keys, compare_keys);
+    int best = -1;
+    for (int i = 1; i < n; i++)
+        if (strcmp(keys[i - 1].member->string, keys[i].member->string) == 0 &&
+            keys[i - 1].pos < keys[i].pos && (i < 2 || strcmp(keys[i - 2].member->string,
+                                                               keys[i].member->string) != 0))
+            if (best < 0 || keys[i].pos < keys[best].pos)
+                best = i; /* the second copy of its key */
+    if (best >= 0)
+        *rep = keys[best].member;
+    eomi_free(AL, keys);
+    return EOM_OK;
 }
 
 /* ---- syntax errors ---- */
@@ -132,7 +178,10 @@ static int parse_parameters(loader *ld, const cJSON *obj)
     if (!cJSON_IsObject(obj))
         return eomj_fail(ld->m, EOM_ERR_TYPE,
                          "key 'parameters': expected an object of name: value");
-    const cJSON *rep = repeated_key(obj);
+    const cJSON *rep;
+    int status = repeated_key(ld, obj, &rep);
+    if (status)
+        return status;
     if (rep)
         return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "parameter '%s' defined twice",
                          rep->string);
@@ -160,7 +209,7 @@ static int parse_parameters(loader *ld, const cJSON *obj)
     }
     v = obj->child;
     for (int i = 0; i < n; i++, v = v->next) {
-        int status = parameter_value(ld, v, i);
+        status = parameter_value(ld, v, i);
         if (status)
             return status;
     }
@@ -293,7 +342,9 @@ static int parse_item(loader *ld, eomj_item *it, const cJSON *obj, int index)
     int status = parse_item_head(ld, it, obj, index);
     if (status)
         return status;
-    const cJSON *rep = repeated_key(obj);
+    const cJSON *rep;
+    if ((status = repeated_key(ld, obj, &rep)))
+        return status;
     if (rep)
         return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "%s: field '%s' given twice", it->label,
                          rep->string);
@@ -359,7 +410,10 @@ static int check_values(loader *ld)
 
 static int check_top_keys(loader *ld, const cJSON *root)
 {
-    const cJSON *rep = repeated_key(root);
+    const cJSON *rep;
+    int status = repeated_key(ld, root, &rep);
+    if (status)
+        return status;
     if (rep)
         return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "key '%s' given twice", rep->string);
     for (const cJSON *v = root->child; v; v = v->next) {
@@ -368,7 +422,7 @@ static int check_top_keys(loader *ld, const cJSON *root)
             continue;
         char what[EOMJ_ERRMSG_SIZE];
         snprintf(what, sizeof what, "unknown top-level key '%s'", v->string);
-        int status = unknown(ld, what);
+        status = unknown(ld, what);
         if (status)
             return status;
     }

@@ -87,7 +87,7 @@ void eomj_model_clear(eom_json_model *model)
         eomi_free(al, model->warnings[i]);
     eomi_free(al, model->warnings);
     model->warnings = NULL;
-    model->nwarnings = 0;
+    model->nwarnings = model->warnings_cap = 0;
     eomi_free(al, model->name);
     model->name = NULL;
 }

@@ -51,7 +51,7 @@ struct eom_json_model {
     eomj_item *items;
     int nitems;
     char **warnings;
-    int nwarnings;
+    int nwarnings, warnings_cap;
     char errmsg[EOMJ_ERRMSG_SIZE];
 };
 

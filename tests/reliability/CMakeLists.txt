@@ -1,0 +1,19 @@
+# Reliability tests (issue 9, docs/reliability.md): bad input, allocation
+# failure, threads, determinism and numerical honesty.  Every test here
+# carries the label "reliability".
+set(EOM_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+
+# The bad-input corpus (corpus/MANIFEST.tsv) and the generated extremes.
+eom_add_test(reliability_corpus test_corpus.c)
+target_compile_definitions(reliability_corpus PRIVATE EOM_CORPUS_DIR="${EOM_CORPUS_DIR}")
+# Cases the library outside src/json gets wrong (corpus/KNOWN_BUGS.tsv):
+# this test fails until they are fixed.
+add_test(NAME reliability_corpus_known_bugs
+  COMMAND reliability_corpus --manifest KNOWN_BUGS.tsv)
+set_tests_properties(reliability_corpus_known_bugs PROPERTIES
+  ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+
+set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs)
+foreach(t IN LISTS EOM_RELIABILITY_TESTS)
+  set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
+endforeach()
