@@ -128,3 +128,8 @@ endif()
 # documentation in share/doc/libeom/ and the examples in
 # share/doc/libeom/examples/ (a CMake project of their own).
 include(cmake/eomInstall.cmake)
+
+# The Python binding (bindings/python: ctypes over libeom.so, nothing to compile).
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)
+  add_subdirectory(bindings/python)
+endif()

@@ -21,6 +21,7 @@ import enum
 import inspect
 import math
 import os
+import sys
 import threading
 import warnings
 import weakref
@@ -117,9 +118,16 @@ def _error(status, message):
     return EomError(message, status)
 
 
-def _warn(messages, stacklevel):
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__)) + os.sep
+
+
+def _warn(messages):
+    """Warns with the line of the first caller outside this package."""
+    f, level = sys._getframe(0), 1
+    while f is not None and f.f_code.co_filename.startswith(_PACKAGE_DIR):
+        f, level = f.f_back, level + 1
     for m in messages:
-        warnings.warn(m, EomWarning, stacklevel=stacklevel + 1)
+        warnings.warn(m, EomWarning, stacklevel=level)
 
 
 # ---- Handles -------------------------------------------------------------
@@ -248,8 +256,8 @@ class System(_Handle):
             self._nwarned += 1
             yield m
 
-    def _emit_warnings(self, stacklevel=2):
-        _warn(list(self._new_warnings()), stacklevel + 1)
+    def _emit_warnings(self):
+        _warn(list(self._new_warnings()))
 
     @property
     def warnings(self):
@@ -268,7 +276,7 @@ class System(_Handle):
         keep = t.fill(desc, fields, method)
         self._check(lib.eom_add_item(h, t.index, ctypes.byref(desc)))
         del keep  # the library has copied the strings
-        self._emit_warnings(3)
+        self._emit_warnings()
         return lib.eom_system_item_count(h) - 1
 
     def __len__(self):
@@ -606,8 +614,11 @@ class Analysis:
 
     @property
     def stable(self):
-        """True when every eigenvalue has a negative real part."""
-        return bool(np.all(self.eigenvalues.real < 0))
+        """True when every eigenvalue but the structural zeros (free
+        rigid-body motions, exact zeros) has a negative real part."""
+        ev = self.eigenvalues
+        rest = ev[ev != 0] if self.structural_zeros else ev
+        return bool(np.all(rest.real < 0)) and rest.size + self.structural_zeros >= ev.size
 
     def __repr__(self):
         return "<eom.Analysis: %d eigenvalues>" % len(self.eigenvalues)
@@ -674,7 +685,7 @@ class Model(_Handle):
         out = ctypes.c_void_p()
         self._check(lib.eom_json_model_build(self._handle(), ctypes.byref(out)))
         system = System._from_pointer(out.value)
-        system._emit_warnings(2)
+        system._emit_warnings()
         return system
 
 
@@ -810,7 +821,7 @@ def _sweep_result(sw, name):
         for w in ws:
             if w not in seen:
                 seen.add(w)
-                warnings.warn("%s = %.17g: %s" % (name, r.values[i], w), EomWarning, stacklevel=3)
+                _warn(["%s = %.17g: %s" % (name, r.values[i], w)])
     r.boundaries = []
     for i in range(lib.eom_sweep_boundary_count(sw)):
         b = lib.eom_sweep_boundary(sw, i).contents
