@@ -13,7 +13,15 @@ add_test(NAME reliability_corpus_known_bugs
 set_tests_properties(reliability_corpus_known_bugs PROPERTIES
   ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
 
-set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs)
+# The k-th allocation fails, for every k, through the bicycle's pipeline.
+eom_add_test(reliability_nomem test_nomem.c)
+# The analysis layer allocates through its result's allocator.
+add_test(NAME reliability_analysis_allocator COMMAND reliability_nomem --analysis-allocator)
+set_tests_properties(reliability_analysis_allocator PROPERTIES
+  ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+
+set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs reliability_nomem
+  reliability_analysis_allocator)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
 endforeach()
