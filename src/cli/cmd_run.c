@@ -16,11 +16,12 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "report_hook.h"
 #include "eom/eom_analysis.h"
 
 static const char usage_text[] =
     "usage: eom run MODEL.json [--set NAME=VALUE]... [--sweep NAME=FIRST:STEP:LAST |\n"
-    "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--noreport]\n"
+    "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--noreport] [--pdf]\n"
     "       [--noanimate] [--strict]\n";
 
 static const char help_text[] =
@@ -38,7 +39,10 @@ static const char help_text[] =
     "  --out DIR          where the dated folder is made (default: output)\n"
     "  --jobs N           analyse the sweep in N threads (same results)\n"
     "  --quiet            print nothing but errors\n"
-    "  --noreport, --noanimate  accepted (no report or animation yet)\n"
+    "  --noreport         no report.tex (the LaTeX report, compiled to report.pdf\n"
+    "                     when pdflatex is on the PATH; --quiet also skips it)\n"
+    "  --pdf              a missing or failing pdflatex is an error\n"
+    "  --noanimate        accepted (no animation yet)\n"
     "  --strict           unknown fields and keys are errors, not warnings\n"
     "  --help             show this text\n"
     "\n"
@@ -47,7 +51,7 @@ static const char help_text[] =
 
 typedef struct options {
     const char *model, *out;
-    int flags, quiet, jobs;
+    int flags, quiet, jobs, noreport, pdf;
     eomcli_setting *sets;
     int nsets;
     char *sweep_name;
@@ -156,8 +160,12 @@ static int parse_args(int argc, char **argv, options *o)
             o->flags |= EOM_JSON_STRICT;
         } else if (strcmp(a, "--quiet") == 0) {
             o->quiet = 1;
-        } else if (strcmp(a, "--noreport") == 0 || strcmp(a, "--noanimate") == 0) {
-            /* the report and animation modules come later */
+        } else if (strcmp(a, "--noreport") == 0) {
+            o->noreport = 1;
+        } else if (strcmp(a, "--pdf") == 0) {
+            o->pdf = 1;
+        } else if (strcmp(a, "--noanimate") == 0) {
+            /* the animation module comes later */
         } else if (strcmp(a, "--set") == 0 || strcmp(a, "--sweep") == 0 ||
                    strcmp(a, "--out") == 0 || strcmp(a, "--jobs") == 0) {
             if (i + 1 >= argc)
@@ -668,6 +676,9 @@ int eomcli_cmd_run(int argc, char **argv)
         fprintf(stderr, "eom run: writing into %s failed: %s\n", dir, strerror(errno));
         goto done;
     }
+    if (!o.quiet && !o.noreport &&
+        eomcli_write_report(dir, b.model, o.sweep_name, o.values, sw, o.pdf) != 0)
+        goto done;
     if (!o.quiet)
         print_summary(&o, b.model, sw, dir);
     status = EOMCLI_OK;
