@@ -18,3 +18,11 @@ foreach(name results build errors memory sweep)
     LABELS python)
 endforeach()
 set_tests_properties(python_memory python_sweep PROPERTIES TIMEOUT 300)
+
+# The installed package, in a temporary prefix.
+add_test(NAME python_install
+         COMMAND ${EOM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_install.py
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(python_install PROPERTIES
+  ENVIRONMENT "${EOM_PYTHON_BUILD_ENV};CMAKE_COMMAND=${CMAKE_COMMAND};EOM_BUILD_DIR=${PROJECT_BINARY_DIR};EOM_TEST_DATA=${EOM_TEST_DATA}"
+  SKIP_RETURN_CODE 77 LABELS python)
