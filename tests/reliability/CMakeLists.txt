@@ -20,8 +20,16 @@ add_test(NAME reliability_analysis_allocator COMMAND reliability_nomem --analysi
 set_tests_properties(reliability_analysis_allocator PROPERTIES
   ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
 
+# 8 threads, the example models, bit-identical to a serial run.
+eom_add_test(reliability_threads test_threads.c Threads::Threads)
+
+# eom linearise: byte-identical output in 3 runs on each example model.
+add_test(NAME reliability_determinism COMMAND ${CMAKE_COMMAND} -DEOM=$<TARGET_FILE:eom_cli>
+  -DDATA=${EOM_TEST_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+
 set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs reliability_nomem
-  reliability_analysis_allocator)
+  reliability_analysis_allocator reliability_threads
+  reliability_determinism)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
 endforeach()
