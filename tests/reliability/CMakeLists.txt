@@ -23,13 +23,20 @@ set_tests_properties(reliability_analysis_allocator PROPERTIES
 # 8 threads, the example models, bit-identical to a serial run.
 eom_add_test(reliability_threads test_threads.c Threads::Threads)
 
+# No NaN/Inf without an error; redundancy warnings name the items; 0 DOF.
+eom_add_test(reliability_honesty test_honesty.c)
+# A nearly redundant constraint set warns (fails until the core does).
+add_test(NAME reliability_ill_conditioned COMMAND reliability_honesty --ill-conditioned)
+set_tests_properties(reliability_ill_conditioned PROPERTIES
+  ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+
 # eom linearise: byte-identical output in 3 runs on each example model.
 add_test(NAME reliability_determinism COMMAND ${CMAKE_COMMAND} -DEOM=$<TARGET_FILE:eom_cli>
   -DDATA=${EOM_TEST_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 
 set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs reliability_nomem
   reliability_analysis_allocator reliability_threads
-  reliability_determinism)
+  reliability_determinism reliability_honesty reliability_ill_conditioned)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
 endforeach()

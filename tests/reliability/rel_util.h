@@ -31,7 +31,7 @@ typedef struct rel_alloc {
 /* The size is kept in a header, so that the budget can be enforced. */
 #define REL_HEADER 16
 
-static void *rel_realloc(void *user, void *ptr, size_t size)
+static inline void *rel_realloc(void *user, void *ptr, size_t size)
 {
     rel_alloc *a = user;
     a->calls++;
@@ -65,7 +65,7 @@ static void *rel_realloc(void *user, void *ptr, size_t size)
     return p + REL_HEADER;
 }
 
-static void rel_free(void *user, void *ptr)
+static inline void rel_free(void *user, void *ptr)
 {
     rel_alloc *a = user;
     if (!ptr)
