@@ -428,16 +428,16 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
     double D = sc->diag;
 
     /* Body sizes: the inertia ellipsoids shrunk by one common factor so
-     * that no two of them overlap their neighbours' and none exceeds a
-     * quarter of the system; bodies without mass or inertia get a small
-     * sphere. */
+     * that neighbours stay apart (the sum of two radii at most 0.7 times
+     * the distance of their centres) and none exceeds a fifth of the
+     * system; bodies without mass or inertia get a sphere. */
     double f = 1;
     for (int i = 0; i < sc->nb; i++) {
         const vr_body *a = &sc->bodies[i];
         if (!a->from_inertia)
             continue;
-        if (a->radius * f > 0.25 * D)
-            f = 0.25 * D / a->radius;
+        if (a->radius * f > 0.2 * D)
+            f = 0.2 * D / a->radius;
         for (int k = i + 1; k < sc->nb; k++) {
             const vr_body *b = &sc->bodies[k];
             if (!b->from_inertia)
@@ -446,22 +446,32 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
             double dist = vr_norm(dc);
             if (dist < 1e-9 * D)
                 continue; /* coincident centres overlap whatever the size */
-            double lim = 0.9 * dist / (a->radius + b->radius);
+            double lim = 0.7 * dist / (a->radius + b->radius);
             if (lim < f)
                 f = lim;
         }
     }
-    double r0 = 0.045 * D;
     for (int i = 0; i < sc->nb; i++) {
         vr_body *b = &sc->bodies[i];
         if (b->from_inertia) {
             for (int j = 0; j < 3; j++)
                 b->semi[j] *= f;
             b->radius *= f;
-        } else {
-            b->semi[0] = b->semi[1] = b->semi[2] = r0;
-            b->radius = r0;
+            continue;
         }
+        /* A tenth of the system, or less among close neighbours. */
+        double r0 = 0.1 * D;
+        for (int k = 0; k < sc->nb; k++) {
+            double dc[3] = {b->c[0] - sc->bodies[k].c[0], b->c[1] - sc->bodies[k].c[1],
+                            b->c[2] - sc->bodies[k].c[2]};
+            double dist = vr_norm(dc);
+            if (k != i && dist > 1e-9 * D && 0.3 * dist < r0)
+                r0 = 0.3 * dist;
+        }
+        if (r0 < 0.02 * D)
+            r0 = 0.02 * D;
+        b->semi[0] = b->semi[1] = b->semi[2] = r0;
+        b->radius = r0;
     }
 
     choose_frame(sc, sys);

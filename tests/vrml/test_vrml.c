@@ -1,0 +1,529 @@
+/* libeom-vrml: the files written for the test models, parsed back.  Every
+ * interpolator has as many key values as keys; the motion of every body in
+ * a mode file is the analysis's mode shape (to one scale, within the
+ * documented limits); connectors and triangles follow their bodies; the
+ * API's errors; the output does not depend on the locale.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "test_util.h"
+#include "vrml_models.h"
+
+static const double PI = 3.14159265358979323846;
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        s = NULL;
+    }
+    if (s)
+        s[n] = 0;
+    fclose(f);
+    return s;
+}
+
+/* Numbers of the array that starts after "field [" at or after p (before
+ * the end of the node); *n of them, malloc'd. */
+static double *array_after(const char *p, const char *field, int *n)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "%s [", field);
+    const char *q = strstr(p, pat);
+    *n = 0;
+    if (!q)
+        return NULL;
+    q += strlen(pat);
+    const char *end = strchr(q, ']');
+    int cap = 64;
+    double *v = malloc(cap * sizeof *v);
+    while (q < end) {
+        while (q < end && (*q == ' ' || *q == ',' || *q == '\n'))
+            q++;
+        if (q >= end)
+            break;
+        char *e;
+        double x = strtod(q, &e);
+        if (e == q)
+            break;
+        if (*n == cap)
+            v = realloc(v, (cap *= 2) * sizeof *v);
+        v[(*n)++] = x;
+        q = e;
+    }
+    return v;
+}
+
+/* The node "DEF name " (NULL when absent). */
+static const char *def(const char *text, const char *name)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "DEF %s ", name);
+    return strstr(text, pat);
+}
+
+
+/* Every interpolator: keys from 0 to 1, increasing, as many key values as
+ * keys (3 numbers each for positions, 4 for orientations, 3 per corner for
+ * coordinates). */
+static int check_interpolators(const char *path, const char *text, int *count)
+{
+    int ncorner = 0, nk0 = -1, ok = 1;
+    const char *tc = def(text, "TriCorners");
+    if (tc) {
+        int n;
+        double *v = array_after(tc, "point", &n);
+        ncorner = n / 3;
+        free(v);
+    }
+    *count = 0;
+    static const char *const kinds[] = {"PositionInterpolator", "OrientationInterpolator",
+                                        "CoordinateInterpolator"};
+    for (int t = 0; t < 3; t++) {
+        for (const char *p = strstr(text, kinds[t]); p; p = strstr(p + 1, kinds[t])) {
+            int nk, nv, width = t == 1 ? 4 : t == 0 ? 3 : 3 * ncorner;
+            double *k = array_after(p, "key", &nk), *v = array_after(p, "keyValue", &nv);
+            (*count)++;
+            CHECK_MSG(nk >= 3 && nv == width * nk, "%s: %s with %d keys and %d values", path,
+                      kinds[t], nk, nv);
+            if (nk0 < 0)
+                nk0 = nk;
+            CHECK(nk == nk0);
+            for (int i = 1; i < nk; i++)
+                CHECK(k[i] > k[i - 1]);
+            CHECK(nk > 0 && k[0] == 0 && k[nk - 1] == 1);
+            if (nv != width * nk)
+                ok = 0;
+            free(k);
+            free(v);
+        }
+    }
+    return ok;
+}
+
+/* Generic item access through the field table. */
+static const void *field(int type, const void *desc, const char *name)
+{
+    for (int i = 0; i < eom_item_field_count(type); i++) {
+        const eom_field_info *f = eom_item_field(type, i);
+        if (strcmp(f->name, name) == 0)
+            return (const char *)desc + f->offset;
+    }
+    return NULL;
+}
+
+static int body_of(const eom_result *res, const char *name)
+{
+    if (!name || strcmp(name, "ground") == 0)
+        return -1;
+    for (int i = 0; i < eom_result_dimension(res, EOM_DIM_BODIES); i++)
+        if (strcmp(eom_result_body_name(res, i), name) == 0)
+            return i;
+    return -2;
+}
+
+/* Diagonal of the box around the mass centres and every location field. */
+static double system_diagonal(const eom_system *sys)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < eom_system_item_count(sys); i++) {
+        int type;
+        const void *d = eom_system_item(sys, i, &type);
+        for (int f = 0; f < eom_item_field_count(type); f++) {
+            const eom_field_info *fi = eom_item_field(type, f);
+            if (fi->kind != EOM_FIELD_VEC3 || strncmp(fi->name, "location", 8) != 0)
+                continue;
+            if (type == EOM_ITEM_LOAD)
+                continue;
+            const double *p = (const double *)((const char *)d + fi->offset);
+            if (!isfinite(p[0]))
+                continue;
+            for (int j = 0; j < 3; j++)
+                lo[j] = fmin(lo[j], p[j]), hi[j] = fmax(hi[j], p[j]);
+        }
+    }
+    double e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    return sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+}
+
+static void rotate(const double r[3], const double v[3], double out[3])
+{
+    double th = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    if (th == 0) {
+        memcpy(out, v, 3 * sizeof *v);
+        return;
+    }
+    double k[3] = {r[0] / th, r[1] / th, r[2] / th}, c = cos(th), s = sin(th);
+    double kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+    double kx[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2],
+                    k[0] * v[1] - k[1] * v[0]};
+    for (int j = 0; j < 3; j++)
+        out[j] = v[j] * c + kx[j] * s + k[j] * kv * (1 - c);
+}
+
+typedef struct motion {
+    int nb, nk;
+    double *d; /* nk x nb x 6: displacement, rotation vector, parsed */
+} motion;
+
+static void moved(const eom_system *sys, const eom_result *res, const motion *m, int k, int b,
+                  const double p[3], double out[3])
+{
+    if (b < 0) {
+        memcpy(out, p, 3 * sizeof *p);
+        return;
+    }
+    /* The mass centre: the b-th body item. */
+    const double *c = NULL;
+    int seen = 0;
+    for (int i = 0; i < eom_system_item_count(sys) && !c; i++) {
+        int type;
+        const void *d = eom_system_item(sys, i, &type);
+        if (type == EOM_ITEM_BODY && seen++ == b)
+            c = ((const eom_body_desc *)d)->location;
+    }
+    (void)res;
+    const double *x = m->d + ((size_t)k * m->nb + b) * 6;
+    double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, rr[3];
+    rotate(x + 3, r, rr);
+    for (int j = 0; j < 3; j++)
+        out[j] = c[j] + x[j] + rr[j];
+}
+
+/* The mode law and the scale; connectors and triangles follow. */
+static void check_mode_file(const vm_model *m, int mode, const char *path, const char *text)
+{
+    int nb = eom_result_dimension(m->res, EOM_DIM_BODIES);
+    const double *v = eom_analysis_mode(m->an, mode);
+    const double *ev = eom_analysis_eigenvalues(m->an);
+    int osc = ev[2 * mode + 1] != 0;
+    motion mo = {nb, 0, NULL};
+    for (int b = 0; b < nb; b++) {
+        char name[32];
+        int nk, nv, nk2, nv2;
+        snprintf(name, sizeof name, "B%d_move", b + 1);
+        const char *p = def(text, name);
+        snprintf(name, sizeof name, "B%d_turn", b + 1);
+        const char *q = def(text, name);
+        CHECK_MSG(p && q, "%s: no interpolators of body %d", path, b + 1);
+        if (!p || !q)
+            return;
+        double *key = array_after(p, "key", &nk), *pv = array_after(p, "keyValue", &nv);
+        double *key2 = array_after(q, "key", &nk2), *qv = array_after(q, "keyValue", &nv2);
+        CHECK(nk2 == nk && nv == 3 * nk && nv2 == 4 * nk);
+        if (!mo.d) {
+            mo.nk = nk;
+            mo.d = calloc((size_t)nk * nb * 6, sizeof *mo.d);
+        }
+        for (int k = 0; k < nk && k < mo.nk && nv == 3 * nk && nv2 == 4 * nk; k++) {
+            double *x = mo.d + ((size_t)k * nb + b) * 6;
+            CHECK_CLOSE(key[k], (double)k / (nk - 1), 1e-12, 1e-12);
+            for (int j = 0; j < 3; j++) {
+                x[j] = pv[3 * k + j];
+                x[3 + j] = qv[4 * k + j] * qv[4 * k + 3];
+            }
+        }
+        free(key), free(pv), free(key2), free(qv);
+    }
+    /* Expected shape at key k, and the scale by least squares. */
+    int K = mo.nk - 1;
+    double se = 0, ee = 0, mm = 0;
+    double *ex = malloc((size_t)mo.nk * nb * 6 * sizeof *ex);
+    for (int k = 0; k <= K; k++) {
+        double phi = 2 * PI * k / K;
+        for (int b = 0; b < nb; b++)
+            for (int j = 0; j < 6; j++) {
+                double re = v[2 * (6 * b + j)], im = v[2 * (6 * b + j) + 1];
+                double e = osc ? re * cos(phi) - im * sin(phi) : re * sin(0.5 * phi);
+                double x = mo.d[((size_t)k * nb + b) * 6 + j];
+                ex[((size_t)k * nb + b) * 6 + j] = e;
+                se += x * e, ee += e * e, mm = fmax(mm, fabs(x));
+            }
+    }
+    double s = ee > 0 ? se / ee : 0;
+    CHECK_MSG(s > 0, "%s: scale %g", path, s);
+    double worst = 0, tmax = 0, rmax = 0;
+    for (int k = 0; k <= K; k++)
+        for (int b = 0; b < nb; b++) {
+            const double *x = mo.d + ((size_t)k * nb + b) * 6;
+            const double *e = ex + ((size_t)k * nb + b) * 6;
+            for (int j = 0; j < 6; j++)
+                worst = fmax(worst, fabs(x[j] - s * e[j]));
+            tmax = fmax(tmax, sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+            rmax = fmax(rmax, sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]));
+        }
+    CHECK_MSG(worst <= 1e-7 * mm, "%s: body motion differs from the mode shape by %g (of %g)",
+              path, worst, mm);
+    /* Small against the system, but visible. */
+    double D = system_diagonal(m->sys);
+    CHECK_MSG(tmax <= 0.1 * D * (1 + 1e-6) && rmax <= 0.35 * (1 + 1e-6),
+              "%s: largest translation %g (D %g), rotation %g", path, tmax, D, rmax);
+    CHECK_MSG(tmax >= 0.06 * D || rmax >= 0.2, "%s: largest translation %g (D %g), rotation %g",
+              path, tmax, D, rmax);
+    free(ex);
+
+    /* Connectors: midpoint and length follow the ends on their bodies. */
+    int ci = 0;
+    for (int i = 0; i < eom_system_item_count(m->sys); i++) {
+        int type;
+        const void *d = eom_system_item(m->sys, i, &type);
+        if (type != EOM_ITEM_SPRING && type != EOM_ITEM_LINK && type != EOM_ITEM_BEAM &&
+            type != EOM_ITEM_ACTUATOR && type != EOM_ITEM_SENSOR)
+            continue;
+        const double *l1 = field(type, d, "location1"), *l2 = field(type, d, "location2");
+        if (l1[0] == l2[0] && l1[1] == l2[1] && l1[2] == l2[2])
+            continue;
+        ci++;
+        int b1 = body_of(m->res, *(const char *const *)field(type, d, "body1"));
+        int b2 = body_of(m->res, *(const char *const *)field(type, d, "body2"));
+        char name[32];
+        int nm, ns;
+        snprintf(name, sizeof name, "C%d_move", ci);
+        const char *p = def(text, name);
+        snprintf(name, sizeof name, "C%d_stretch", ci);
+        const char *q = def(text, name);
+        CHECK_MSG(p && q, "%s: connector %d not animated", path, ci);
+        if (!p || !q)
+            continue;
+        double *mv = array_after(p, "keyValue", &nm), *sv = array_after(q, "keyValue", &ns);
+        CHECK(nm == 3 * mo.nk && ns == 3 * mo.nk);
+        for (int k = 0; k <= K && nm == 3 * mo.nk && ns == 3 * mo.nk; k++) {
+            double a[3], b[3];
+            moved(m->sys, m->res, &mo, k, b1, l1, a);
+            moved(m->sys, m->res, &mo, k, b2, l2, b);
+            double L = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                            (a[2] - b[2]) * (a[2] - b[2]));
+            for (int j = 0; j < 3; j++)
+                CHECK_CLOSE(mv[3 * k + j], 0.5 * (a[j] + b[j]), 0, 1e-6 * D);
+            CHECK_CLOSE(sv[3 * k + 1], L, 0, 1e-6 * D);
+        }
+        free(mv), free(sv);
+    }
+    /* Triangles: every corner on its body. */
+    const char *tm = def(text, "TriMove");
+    int nt = 0;
+    for (int i = 0; i < eom_system_item_count(m->sys); i++) {
+        int type;
+        eom_system_item(m->sys, i, &type);
+        nt += type == EOM_ITEM_TRIANGLE_3 || type == EOM_ITEM_TRIANGLE_5;
+    }
+    CHECK((tm != NULL) == (nt > 0));
+    if (tm) {
+        int n;
+        double *tv = array_after(tm, "keyValue", &n);
+        CHECK(n == 9 * nt * mo.nk);
+        for (int k = 0; k <= K && n == 9 * nt * mo.nk; k++) {
+            int t = 0;
+            for (int i = 0; i < eom_system_item_count(m->sys); i++) {
+                int type;
+                const void *d = eom_system_item(m->sys, i, &type);
+                if (type != EOM_ITEM_TRIANGLE_3 && type != EOM_ITEM_TRIANGLE_5)
+                    continue;
+                for (int c = 0; c < 3; c++) {
+                    char ln[16], bn[16];
+                    snprintf(ln, sizeof ln, "location%d", c + 1);
+                    snprintf(bn, sizeof bn, "body%d", c + 1);
+                    double p[3];
+                    moved(m->sys, m->res, &mo, k,
+                          body_of(m->res, *(const char *const *)field(type, d, bn)),
+                          field(type, d, ln), p);
+                    for (int j = 0; j < 3; j++)
+                        CHECK_CLOSE(tv[((size_t)k * nt + t) * 9 + 3 * c + j], p[j], 0, 1e-6 * D);
+                }
+                t++;
+            }
+        }
+        free(tv);
+    }
+    free(mo.d);
+}
+
+static void check_model(vm_model *m, const char *outdir)
+{
+    char dir[1024], path[1200], err[512] = "";
+    snprintf(dir, sizeof dir, "%s/%s", outdir, m->tag);
+    eom_vrml_options o;
+    eom_vrml_options_init(&o);
+    o.errbuf = err;
+    o.errsize = sizeof err;
+    int written = -1;
+    CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written), EOM_OK);
+    CHECK_MSG(err[0] == 0, "%s", err);
+    int n = eom_analysis_eigen_count(m->an), drawn = 0;
+    for (int k = 0; k < n; k++)
+        drawn += eom_vrml_mode_is_drawn(m->an, k);
+    CHECK_MSG(written == 1 + drawn, "%s: %d files for %d modes", m->tag, written, drawn);
+    CHECK_MSG(drawn > 0, "%s: no mode drawn", m->tag);
+
+    for (int k = -1; k < n; k++) {
+        if (k >= 0 && !eom_vrml_mode_is_drawn(m->an, k)) {
+            snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
+            struct stat sb;
+            CHECK_MSG(stat(path, &sb) != 0, "%s written for a mode not drawn", path);
+            continue;
+        }
+        if (k < 0)
+            snprintf(path, sizeof path, "%s/system.wrl", dir);
+        else
+            snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
+        char *text = slurp(path);
+        CHECK_MSG(text != NULL, "%s not written", path);
+        if (!text)
+            continue;
+        CHECK(strncmp(text, "#VRML V2.0 utf8\n", 16) == 0);
+        CHECK(strstr(text, "Viewpoint {") != NULL);
+        int ninterp;
+        check_interpolators(path, text, &ninterp);
+        if (k < 0) {
+            CHECK_MSG(ninterp == 0, "%s: %d interpolators at rest", path, ninterp);
+        } else {
+            CHECK(ninterp >= 2 * eom_result_dimension(m->res, EOM_DIM_BODIES));
+            CHECK(strstr(text, "TimeSensor { cycleInterval 2 loop TRUE }") != NULL);
+            /* Frequency and damping are in the scene. */
+            char want[64];
+            const double *fn = eom_analysis_eigen_property(m->an, EOM_NATURAL_FREQUENCY_HZ);
+            snprintf(want, sizeof want, "Mode %d: ", k + 1);
+            CHECK_CONTAINS(text, want);
+            if (eom_analysis_eigenvalues(m->an)[2 * k + 1] != 0) {
+                snprintf(want, sizeof want, "%.4g Hz, damping ratio", fn[k]);
+                CHECK_CONTAINS(text, want);
+            }
+            check_mode_file(m, k, path, text);
+        }
+        free(text);
+    }
+}
+
+static void check_errors(vm_model *a, vm_model *b, const char *outdir)
+{
+    char err[256], path[1100];
+    eom_vrml_options o;
+    eom_vrml_options_init(&o);
+    CHECK(o.struct_size == sizeof o && o.keys == 32 && o.period == 2 && o.amplitude == 0.1);
+    CHECK(o.flags == EOM_VRML_DEFAULT_FLAGS && isnan(o.up[0]));
+    o.errbuf = err;
+    o.errsize = sizeof err;
+    snprintf(path, sizeof path, "%s/err.wrl", outdir);
+
+    CHECK_STATUS(eom_vrml_write_system(NULL, a->res, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, NULL, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, NULL, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, NULL), EOM_OK);
+    /* A result of another system. */
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, b->res, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "does not belong");
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "does not belong");
+    /* Bad options. */
+    eom_vrml_options bad = o;
+    bad.keys = 1;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "keys");
+    bad = o;
+    bad.period = -1;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    bad = o;
+    bad.struct_size = 0;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    /* An older, shorter struct: the fields it lacks take their defaults. */
+    bad = o;
+    bad.struct_size = offsetof(eom_vrml_options, keys) + sizeof bad.keys;
+    bad.errbuf = NULL;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_OK);
+    /* Mode index, missing modes, unwritable path. */
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, -1, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, eom_analysis_eigen_count(a->an),
+                                     path, &o),
+                 EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, NULL, 0, path, &o), EOM_ERR_ARGUMENT);
+    eom_analysis_options ao;
+    eom_analysis_options_init(&ao);
+    ao.flags = 0;
+    eom_analysis *plain;
+    CHECK_STATUS(eom_analyse_result(a->res, &ao, &plain), EOM_OK);
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, plain, 0, path, &o), EOM_ERR_UNSUPPORTED);
+    CHECK_CONTAINS(err, "mode shapes");
+    CHECK(!eom_vrml_mode_is_drawn(plain, 0));
+    eom_analysis_free(plain);
+    CHECK(!eom_vrml_mode_is_drawn(NULL, 0));
+    CHECK(!eom_vrml_mode_is_drawn(a->an, -1));
+    err[0] = 0;
+    snprintf(path, sizeof path, "%s/no/such/folder/x.wrl", outdir);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o), EOM_ERR_IO);
+    CHECK_CONTAINS(err, "no/such/folder");
+    int written = -1;
+    snprintf(path, sizeof path, "%s/no/such", outdir);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written), EOM_ERR_IO);
+    CHECK(written == 0);
+    /* Without an analysis, only the system. */
+    snprintf(path, sizeof path, "%s/only_system", outdir);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, NULL, path, &o, &written), EOM_OK);
+    CHECK(written == 1);
+    /* The conjugate of a drawn pair is not drawn. */
+    const double *ev = eom_analysis_eigenvalues(a->an);
+    for (int k = 0; k < eom_analysis_eigen_count(a->an); k++)
+        if (ev[2 * k + 1] < 0)
+            CHECK(!eom_vrml_mode_is_drawn(a->an, k));
+}
+
+/* A decimal-comma locale must not change a byte. */
+static void check_locale(vm_model *m, const char *outdir)
+{
+    static const char *const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "C.UTF-8"};
+    char p1[1100], p2[1100];
+    snprintf(p1, sizeof p1, "%s/locale_c.wrl", outdir);
+    snprintf(p2, sizeof p2, "%s/locale_comma.wrl", outdir);
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL), EOM_OK);
+    const char *got = NULL;
+    for (int i = 0; i < 4 && !got; i++)
+        if (setlocale(LC_NUMERIC, names[i]) && strcmp(localeconv()->decimal_point, ",") == 0)
+            got = names[i];
+    if (!got) {
+        printf("vrml: no decimal-comma locale installed; locale check skipped\n");
+        setlocale(LC_NUMERIC, "C");
+        return;
+    }
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL), EOM_OK);
+    setlocale(LC_NUMERIC, "C");
+    char *a = slurp(p1), *b = slurp(p2);
+    CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in locale %s", got);
+    free(a), free(b);
+}
+
+int main(void)
+{
+    const char *outdir = VRML_OUT;
+    mkdir(outdir, 0777);
+    vm_model m[VM_COUNT];
+    for (int i = 0; i < VM_COUNT; i++) {
+        int st = vm_get(&m[i], i);
+        CHECK_MSG(st == 0, "model %d did not load", i);
+        if (st == 0)
+            check_model(&m[i], outdir);
+    }
+    if (m[0].an && m[1].an) {
+        check_errors(&m[0], &m[1], outdir);
+        check_locale(&m[1], outdir);
+    }
+    for (int i = 0; i < VM_COUNT; i++)
+        vm_free(&m[i]);
+    return test_summary("vrml_write");
+}
