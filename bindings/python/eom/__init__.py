@@ -34,7 +34,7 @@ from ._lib import lib, text, c_double_p
 from ._items import ITEM_TYPES, BY_NAME, Field
 
 __all__ = [
-    "System", "StateSpace", "Analysis", "Model", "SweepResult", "EomError", "EomWarning",
+    "__version__", "System", "StateSpace", "Analysis", "Model", "SweepResult", "EomError", "EomWarning",
     "Status", "load", "loads", "sweep", "sweep_values", "item_types", "item_fields",
     "FrequencyResponse", "TimeResponse", "ExplicitStateSpace", "Boundary", "Field",
     "library_version", "library_path", "ANALYSE_MODES", "ANALYSE_MINIMAL", "ANALYSE_ZEROS",
@@ -427,6 +427,8 @@ class StateSpace(_Handle):
         for i in range(lib.eom_result_preload_count(r)):
             p = lib.eom_result_preload(r, i).contents
             key = text(p.name) or "#%d" % p.item
+            if key in self.preloads:  # two items of one name: the later gets its index
+                key = "%s#%d" % (key, p.item)
             self.preloads[key] = _copy(p.values, p.count)
             self.preload_kinds[key] = (_PRELOAD_KINDS[p.kind] if 0 <= p.kind < len(_PRELOAD_KINDS)
                                        else p.kind)
@@ -746,6 +748,8 @@ def sweep(path, name, values, jobs=1, strict=False, flags=None, boundaries=True,
     linearisation and analysis run in parallel).  progress(done, total) is
     called from the worker threads.  Returns a SweepResult."""
     values = np.ascontiguousarray(values, dtype=float).ravel()
+    if values.size == 0:
+        raise ValueError("sweep: no values")
     bname = _encode(name, "parameter")
     errors = []
     with Model(path, strict) as model:
