@@ -1602,6 +1602,18 @@ static void sweep_section(rep *r, const eom_sweep *sw)
             tb_datum(&g, gi && (size_t)rr * cc == pm ? gi[q] : NAN);
         }
         tb_putc(&g, '\n');
+        /* a real root crossing zero is a pole of the gain: no line across it */
+        for (int b = 0; i + 1 < n && b < eom_sweep_boundary_count(sw); b++) {
+            const eom_boundary *bd = eom_sweep_boundary(sw, b);
+            double a = eom_sweep_value(sw, i), c = eom_sweep_value(sw, i + 1);
+            if (bd->kind == EOM_BOUNDARY_REAL && bd->value > fmin(a, c) && bd->value < fmax(a, c)) {
+                tb_puts(&g, "nan");
+                for (size_t q = 0; q < pm; q++)
+                    tb_puts(&g, " nan");
+                tb_putc(&g, '\n');
+                break;
+            }
+        }
     }
     write_file(r, "report_sweep_gains.dat", &g);
     tb_free(&g);
