@@ -715,6 +715,15 @@ static void fmt(char *buf, size_t n, const char *f, double x)
             *p = '.';
 }
 
+/* Removes a failed output, only if it is a regular file (never a device
+ * such as /dev/full that the caller named). */
+static void discard(const char *path)
+{
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode))
+        remove(path);
+}
+
 static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
                        const char *title, const char *const *info, int ninfo,
                        const char *const *banner, int nbanner)
@@ -734,6 +743,7 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     fit.p = malloc((size_t)(sc->nb + 10) * sizeof *fit.p);
     if (!fit.p) {
         fclose(f);
+        discard(path);
         return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
     }
     for (int k = 0; k < 8; k++) {
@@ -818,9 +828,11 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     int failed = c.out.failed || ferror(f);
     if (fclose(f) != 0)
         failed = 1;
-    if (failed)
-        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: writing '%s' failed: %s", path,
-                       strerror(errno));
+    if (failed) {
+        int e = errno;
+        discard(path); /* no half-written scene left behind */
+        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: writing '%s' failed: %s", path, strerror(e));
+    }
     return EOM_OK;
 }
 

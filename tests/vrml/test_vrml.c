@@ -469,6 +469,14 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     snprintf(path, sizeof path, "%s/no/such/folder/x.wrl", outdir);
     CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o), EOM_ERR_IO);
     CHECK_CONTAINS(err, "no/such/folder");
+    /* A device that fills up: the failure is seen, and the device stays. */
+    struct stat sb;
+    if (stat("/dev/full", &sb) == 0) {
+        err[0] = 0;
+        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, "/dev/full", &o), EOM_ERR_IO);
+        CHECK_CONTAINS(err, "/dev/full");
+        CHECK(stat("/dev/full", &sb) == 0);
+    }
     int written = -1;
     snprintf(path, sizeof path, "%s/no/such", outdir);
     CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written), EOM_ERR_IO);
