@@ -40,3 +40,15 @@ set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs relia
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
 endforeach()
+
+# The corpus under valgrind (memcheck, leaks), in builds without the
+# sanitizers (valgrind cannot run them).  The generated extremes are left
+# out: they take minutes under valgrind and run in the ASan build.
+find_program(EOM_VALGRIND valgrind)
+if(EOM_VALGRIND AND NOT EOM_SANITIZE)
+  add_test(NAME reliability_corpus_valgrind
+    COMMAND ${EOM_VALGRIND} -q --error-exitcode=1 --leak-check=full
+            --errors-for-leak-kinds=definite,indirect $<TARGET_FILE:reliability_corpus>)
+  set_tests_properties(reliability_corpus_valgrind PROPERTIES LABELS "reliability;valgrind"
+    ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA};EOM_CORPUS_SKIP_GENERATED=1")
+endif()
