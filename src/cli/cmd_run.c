@@ -17,6 +17,7 @@
 
 #include "cli.h"
 #include "report_hook.h"
+#include "vrml_hook.h"
 #include "eom/eom_analysis.h"
 
 static const char usage_text[] =
@@ -42,7 +43,8 @@ static const char help_text[] =
     "  --noreport         no report.tex (the LaTeX report, compiled to report.pdf\n"
     "                     when pdflatex is on the PATH; --quiet also skips it)\n"
     "  --pdf              a missing or failing pdflatex is an error\n"
-    "  --noanimate        accepted (no animation yet)\n"
+    "  --noanimate        no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl\n"
+    "                     of the first point; --quiet also skips them)\n"
     "  --strict           unknown fields and keys are errors, not warnings\n"
     "  --help             show this text\n"
     "\n"
@@ -51,7 +53,7 @@ static const char help_text[] =
 
 typedef struct options {
     const char *model, *out;
-    int flags, quiet, jobs, noreport, pdf;
+    int flags, quiet, jobs, noreport, pdf, noanimate;
     eomcli_setting *sets;
     int nsets;
     char *sweep_name;
@@ -165,7 +167,7 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (strcmp(a, "--pdf") == 0) {
             o->pdf = 1;
         } else if (strcmp(a, "--noanimate") == 0) {
-            /* the animation module comes later */
+            o->noanimate = 1;
         } else if (strcmp(a, "--set") == 0 || strcmp(a, "--sweep") == 0 ||
                    strcmp(a, "--out") == 0 || strcmp(a, "--jobs") == 0) {
             if (i + 1 >= argc)
@@ -678,6 +680,9 @@ int eomcli_cmd_run(int argc, char **argv)
     }
     if (!o.quiet && !o.noreport &&
         eomcli_write_report(dir, b.model, o.sweep_name, o.values, sw, o.pdf) != 0)
+        goto done;
+    if (!o.quiet && !o.noanimate &&
+        eomcli_write_vrml(dir, b.model, o.sweep_name, o.values, sw) != 0)
         goto done;
     if (!o.quiet)
         print_summary(&o, b.model, sw, dir);
