@@ -13,3 +13,9 @@ set_tests_properties(vrml_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME vrml_screenshot COMMAND vrml_viewer screenshot)
 set_tests_properties(vrml_screenshot PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
   ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+
+# vrml_cli: eom run writes the animations (and not with --noanimate, --quiet).
+eom_add_test(vrml_cli test_vrml_cli.c)
+target_compile_definitions(vrml_cli PRIVATE EOM_CLI="$<TARGET_FILE:eom_cli>"
+  VRML_OUT="${CMAKE_CURRENT_BINARY_DIR}/cli")
+add_dependencies(vrml_cli eom_cli)
