@@ -37,7 +37,7 @@ static void list_items(const eomi_model *m, row_set set, const int *dep, char *l
 static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
 {
     int q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    int nq = q - e->fJ.rank, nt = t - e->fN.rank;
+    int nq = q - e->rankJ, nt = t - e->fN.rank;
     if (nq == 0 && nt == 0)
         return EOM_OK;
     int *dep = eomi_alloc(m->al, (size_t)(q + t + 1) * sizeof *dep);
@@ -63,13 +63,72 @@ static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
                      nq + nt, nq + nt == 1 ? "" : "s", nq + nt == 1 ? "s" : "", list);
 }
 
+/* The structured path: one sparse QR of J^T, A E = Q R, gives
+ * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
+ * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
+ * N2 = Q [0; null(J_nh N1)].  Redundant rows of either kind fall back to
+ * the dense path, which names the items involved. */
+static int constraints_sparse(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    la_sp At;
+    int st = la_sp_transpose(al, &e->sJ, &At);
+    if (st)
+        return st;
+    st = la_sqr_factor(al, &At, &e->qJ);
+    la_sp_free(al, &At);
+    if (st)
+        return st;
+    e->rankJ = e->qJ.rank;
+    if (e->rankJ < q)
+        return EOMI_FALLBACK;
+    int k1 = e->k1 = n6 - q;
+    if (!(e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1)))
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < k1; j++)
+        e->N1own[q + j + (size_t)j * n6] = 1.0;
+    if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
+        return st;
+    e->N1 = e->N1own;
+    if (t == 0) {
+        e->k2 = k1;
+        e->N2 = e->N1own;
+        e->n2_alias = 1;
+        return EOM_OK;
+    }
+    double *JN = eomi_dalloc(al, (size_t)t * k1 + 1);
+    if (!JN)
+        return EOM_ERR_NOMEM;
+    la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
+    st = la_qr_factor(al, t, k1, JN, t, &e->fN);
+    eomi_free(al, JN);
+    if (st)
+        return st;
+    if (e->fN.rank < t)
+        return EOMI_FALLBACK;
+    int k2 = e->k2 = k1 - e->fN.rank;
+    if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
+        return EOM_ERR_NOMEM;
+    la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
+    return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+}
+
 int eomi_constraints(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    int st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
+    int st;
+    if (e->sparse) {
+        st = constraints_sparse(m, e);
+        if (st <= 0 && st != EOM_OK)
+            goto fail;
+        return st;
+    }
+    st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
     if (st)
         goto fail;
+    e->rankJ = e->fJ.rank;
     e->k1 = n6 - e->fJ.rank;
     e->N1 = la_qr_null(&e->fJ);
     double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);

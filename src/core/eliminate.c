@@ -21,12 +21,23 @@ typedef struct bases {
     int n6, k1, k2, nr;
     const double *N1, *N2; /* left bases (n6 x k1, n6 x k2), borrowed from eqs */
     double *Rq, *Rw;       /* right basis rows for q and w (n6 x nr each) */
+    int rq_borrowed;       /* Rq is the first nr columns of Phi */
 } bases;
 
 static void free_bases(const eomi_allocator *al, bases *b)
 {
-    eomi_free(al, b->Rq);
+    if (!b->rq_borrowed)
+        eomi_free(al, b->Rq);
     eomi_free(al, b->Rw);
+}
+
+/* Y = V X (n6 x ncols), either storage. */
+static void mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y)
+{
+    if (e->sparse)
+        la_sp_mul('N', 1.0, &e->sV, ncols, X, e->n6, 0.0, Y, e->n6);
+    else
+        la_gemm('N', 'N', e->n6, ncols, e->n6, 1.0, e->V, e->n6, X, e->n6, 0.0, Y, e->n6);
 }
 
 /* The null space of J_r = [J 0; -JV J; 0 J_nh], split into q and w rows. */
@@ -198,15 +209,21 @@ static int outputs(const eomi_model *m, const eomi_eqs *e, const bases *b, eomi_
     ss->C = eomi_dalloc(al, (size_t)no * ns);
     ss->D = eomi_dalloc(al, (size_t)no * nin);
     double *cs = eomi_dalloc(al, (size_t)n6);
-    double *VRq = eomi_dalloc(al, (size_t)n6 * nr);
+    double *VRq = eomi_dalloc(al, (size_t)n6 * (no > 0 ? nr : 0) + 1);
     double *row = eomi_dalloc(al, (size_t)ns);
     double *k = eomi_dalloc(al, (size_t)nl + 1);
-    double *Et = eomi_dalloc(al, (size_t)nl * ns);
-    int st = EOM_ERR_NOMEM;
-    if (!ss->C || !ss->D || !cs || !VRq || !row || !k || !Et)
+    double *Et = NULL;
+    int st = EOM_ERR_NOMEM, accel = 0;
+    for (int i = 0; i < m->nitems; i++)
+        accel |= m->items[i].set == ROWS_SENSOR &&
+                 ((const eom_sensor_desc *)m->items[i].desc)->order == 3;
+    if (accel && !(Et = eomi_dalloc(al, (size_t)nl * ns)))
         goto done;
-    la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, 0.0, VRq, n6);
-    for (int i = 0; i < ns; i++)
+    if (!ss->C || !ss->D || !cs || !VRq || !row || !k)
+        goto done;
+    if (no > 0)
+        mul_V(e, nr, b->Rq, VRq);
+    for (int i = 0; i < ns && accel; i++)
         for (int j = 0; j < nl; j++)
             Et[i + (size_t)j * ns] = ss->E[j + (size_t)i * nl];
     const double *Js = e->rows[ROWS_SENSOR];
@@ -264,6 +281,165 @@ done:
     return st;
 }
 
+/* ---- the structured path ----
+ *
+ * N1 and N2 are never multiplied as dense matrices from the left: N1^T X
+ * is the last k1 rows of Q^T X (Q of the sparse QR of J^T, applied in
+ * Householder form), N2^T X the last k2 rows of Qn^T N1^T X (Qn of the
+ * small dense QR of (J_nh N1)^T).  The products with M, K, C, V are sparse
+ * times dense, and the columns are treated in blocks of PROJECT_BLOCK. */
+
+#define PROJECT_BLOCK 256
+
+/* dst (ld) = alpha B^T X for the left basis B = N1 (level 1) or N2
+ * (level 2); X (n6 x ncols) is overwritten. */
+static int left_project(const eomi_allocator *al, const eomi_eqs *e, int level, int ncols,
+                        double *X, double alpha, double *dst, int ld)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], off = q, rows = e->k1;
+    int st = la_sqr_qmult(&e->qJ, 'T', ncols, X, n6);
+    if (!st && level == 2 && !e->n2_alias) {
+        st = la_qr_apply_qt(al, &e->fN, ncols, X + q, n6);
+        off = q + e->fN.rank;
+        rows = e->k2;
+    }
+    if (st)
+        return st;
+    for (int j = 0; j < ncols; j++)
+        for (int i = 0; i < rows; i++)
+            dst[i + (size_t)j * ld] = alpha * X[off + i + (size_t)j * n6];
+    return EOM_OK;
+}
+
+/* Right basis [N1 0; W N2] as in find_bases, with sparse products and the
+ * solves through the sparse QR; N1 beta = Q [0; beta]. */
+static int find_bases_sparse(const eomi_allocator *al, const eomi_eqs *e, bases *b)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int k1 = e->k1, k2 = e->k2, nr = k1 + k2;
+    memset(b, 0, sizeof *b);
+    b->n6 = n6;
+    b->k1 = k1;
+    b->k2 = k2;
+    b->N1 = e->N1;
+    b->N2 = e->N2;
+    b->nr = nr;
+    double *VN = eomi_dalloc(al, (size_t)n6 * k1 + 1);
+    double *rhs = eomi_dalloc(al, (size_t)(q > t ? q : t) * k1 + 1);
+    double *beta = NULL;
+    b->Rw = eomi_dalloc(al, (size_t)n6 * nr + 1);
+    int st = EOM_ERR_NOMEM;
+    if (!VN || !rhs || !b->Rw)
+        goto done;
+    la_copy(n6, k2, e->N2, n6, b->Rw + (size_t)k1 * n6, n6);
+    double *W = b->Rw;
+    la_sp_mul('N', 1.0, &e->sV, k1, e->N1, n6, 0.0, VN, n6);
+    la_sp_mul('N', 1.0, &e->sJ, k1, VN, n6, 0.0, rhs, q);
+    if ((st = la_sqr_minnorm_t(&e->qJ, k1, rhs, q, W, n6)))
+        goto done;
+    if (t > 0) {
+        st = EOM_ERR_NOMEM;
+        if (!(beta = eomi_dalloc(al, (size_t)n6 * k1 + 1)))
+            goto done;
+        la_sp_mul('N', -1.0, &e->sJnh, k1, W, n6, 0.0, rhs, t);
+        if ((st = la_qr_solve(al, &e->fN, k1, rhs, t, beta + q, n6)))
+            goto done;
+        if ((st = la_sqr_qmult(&e->qJ, 'N', k1, beta, n6)))
+            goto done;
+        for (size_t i = 0; i < (size_t)n6 * k1; i++)
+            W[i] += beta[i];
+        la_sp_mul('N', 1.0, &e->sJnh, k1, W, n6, 0.0, rhs, t);
+        double jmax = 0;
+        for (la_index k = 0; k < e->sJnh.p[n6]; k++)
+            jmax = fmax(jmax, fabs(e->sJnh.x[k]));
+        double scale = jmax * (la_maxabs(n6, k1, W, n6) + la_maxabs(n6, k1, VN, n6));
+        if (la_maxabs(t, k1, rhs, t) > 1e3 * DBL_EPSILON * (n6 + 1) * scale) {
+            st = EOMI_FALLBACK;
+            goto done;
+        }
+    }
+    st = EOM_OK;
+done:
+    eomi_free(al, VN);
+    eomi_free(al, rhs);
+    eomi_free(al, beta);
+    return st;
+}
+
+/* Column j of kind 0: V Rq - Rw, 1: K Rq + C Rw, 2: M Rw, for j in
+ * [j0, j0 + nc) within one block column of [Rq; Rw]. */
+static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, int nc, double *X)
+{
+    int n6 = e->n6, k1 = b->k1;
+    const double *Rw = b->Rw + (size_t)j0 * n6, *N1 = b->N1 + (size_t)j0 * n6;
+    int has_q = j0 < k1; /* Rq = [N1 0] */
+    if (kind == 0) {
+        if (has_q)
+            la_sp_mul('N', 1.0, &e->sV, nc, N1, n6, 0.0, X, n6);
+        for (int j = 0; j < nc; j++)
+            for (int i = 0; i < n6; i++)
+                X[i + (size_t)j * n6] = (has_q ? X[i + (size_t)j * n6] : 0.0) - Rw[i + (size_t)j * n6];
+    } else if (kind == 1) {
+        la_sp_mul('N', 1.0, &e->sC, nc, Rw, n6, 0.0, X, n6);
+        if (has_q)
+            la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
+    } else {
+        la_sp_mul('N', 1.0, &e->sM, nc, Rw, n6, 0.0, X, n6);
+    }
+}
+
+static int assemble_sparse(const eomi_allocator *al, const eomi_eqs *e, bases *b, const double *Fu,
+                           const double *Fr, int nin, eomi_ss *ss)
+{
+    int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
+    int nl = k1 + k2 + nin, ns = nr + nin;
+    ss->nl = nl;
+    ss->nr = ns;
+    ss->nin = nin;
+    ss->dof = k1;
+    ss->E = eomi_dalloc(al, (size_t)nl * ns);
+    ss->A = eomi_dalloc(al, (size_t)nl * ns);
+    ss->B = eomi_dalloc(al, (size_t)nl * nin);
+    ss->Phi = eomi_dalloc(al, (size_t)n6 * ns);
+    double *X = eomi_dalloc(al, (size_t)n6 * PROJECT_BLOCK);
+    int st = EOM_ERR_NOMEM;
+    if (!ss->E || !ss->A || !ss->B || !ss->Phi || !X)
+        goto done;
+    la_copy(n6, k1, b->N1, n6, ss->Phi, n6);
+    b->Rq = ss->Phi;
+    b->rq_borrowed = 1;
+    /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
+     * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
+    for (int i = 0; i < k1; i++)
+        ss->E[i + (size_t)i * nl] = 1.0;
+    for (int kind = 0; kind < 3; kind++)
+        for (int part = 0; part < 2; part++) {
+            int lo = part ? k1 : 0, hi = part ? nr : k1;
+            for (int j0 = lo; j0 < hi; j0 += PROJECT_BLOCK) {
+                int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
+                block_columns(e, b, kind, j0, nc, X);
+                double *dst = kind == 0 ? ss->A : kind == 1 ? ss->A + k1 : ss->E + k1;
+                st = left_project(al, e, kind == 0 ? 1 : 2, nc, X, kind == 2 ? 1.0 : -1.0,
+                                  dst + (size_t)j0 * nl, nl);
+                if (st)
+                    goto done;
+            }
+        }
+    for (int i = 0; i < nin; i++) {
+        memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
+        memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
+        if ((st = left_project(al, e, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl, nl)) ||
+            (st = left_project(al, e, 2, 1, X + n6, 1.0, ss->A + k1 + (size_t)(nr + i) * nl, nl)))
+            goto done;
+        ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
+        ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
+    }
+    st = EOM_OK;
+done:
+    eomi_free(al, X);
+    return st;
+}
+
 int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss)
 {
     const eomi_allocator *al = m->al;
@@ -277,7 +453,7 @@ int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss)
         memset(&b, 0, sizeof b);
         goto done;
     }
-    st = find_bases(al, e, &b);
+    st = e->sparse ? find_bases_sparse(al, e, &b) : find_bases(al, e, &b);
     if (st)
         goto done;
     if (b.nr != b.k1 + b.k2) {
@@ -289,7 +465,8 @@ int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss)
     }
     input_matrix(m, e, 0, Fu);
     input_matrix(m, e, 1, Fr);
-    st = assemble(al, e, &b, Fu, Fr, nin, ss);
+    st = e->sparse ? assemble_sparse(al, e, &b, Fu, Fr, nin, ss)
+                   : assemble(al, e, &b, Fu, Fr, nin, ss);
     if (!st)
         st = outputs(m, e, &b, ss);
 done:

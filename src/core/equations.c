@@ -17,12 +17,25 @@ void eomi_add_block(double *K, int n6, int nbody, int rb, int ro, int cb, int co
             p[i + (size_t)j * n6] += s * B[i + 3 * j];
 }
 
-/* Scatters every item's G blocks into its dense row matrix. */
+void eomi_sink_block(eomi_sink *k, int rb, int ro, int cb, int co, const double B[9], double s)
+{
+    if (k->D) {
+        eomi_add_block(k->D, k->n6, k->nbody, rb, ro, cb, co, B, s);
+        return;
+    }
+    if (rb >= k->nbody || cb >= k->nbody)
+        return;
+    if (la_trip_block(k->al, k->T, 6 * rb + ro, 6 * cb + co, 3, 3, B, 3, s))
+        k->err = 1;
+}
+
+/* Scatters every item's G blocks into its dense row matrix (the sets with
+ * dense storage only). */
 static void scatter_rows(const eomi_model *m, eomi_eqs *e)
 {
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
-        if (ci->set == ROWS_NONE)
+        if (ci->set == ROWS_NONE || !e->rows[ci->set])
             continue;
         int ld = e->nrow[ci->set];
         double *R = e->rows[ci->set];
@@ -66,33 +79,32 @@ static int congruence(const eomi_allocator *al, int s, int n6, const double *H, 
     return EOM_OK;
 }
 
-static void mass_and_motion(const eomi_model *m, eomi_eqs *e)
+static void mass_and_motion(const eomi_model *m, eomi_sink *M, eomi_sink *V, eomi_sink *C)
 {
-    int n6 = e->n6;
     for (int b = 0; b < m->nbody; b++) {
         const cbody *B = &m->bodies[b];
         double mI[9] = {B->mass, 0, 0, 0, B->mass, 0, 0, 0, B->mass};
-        eomi_add_block(e->M, n6, m->nbody, b, 0, b, 0, mI, 1.0);
-        eomi_add_block(e->M, n6, m->nbody, b, 3, b, 3, B->inertia, 1.0);
+        eomi_sink_block(M, b, 0, b, 0, mI, 1.0);
+        eomi_sink_block(M, b, 3, b, 3, B->inertia, 1.0);
         double S[9], h[3], mv[3];
         skew3(B->v, S);
-        eomi_add_block(e->V, n6, m->nbody, b, 0, b, 3, S, 1.0);
+        eomi_sink_block(V, b, 0, b, 3, S, 1.0);
         for (int i = 0; i < 3; i++) {
             h[i] = B->inertia[i] * B->w[0] + B->inertia[i + 3] * B->w[1] + B->inertia[i + 6] * B->w[2];
             mv[i] = B->mass * B->v[i];
         }
         skew3(h, S);
-        eomi_add_block(e->C, n6, m->nbody, b, 3, b, 3, S, -1.0);
+        eomi_sink_block(C, b, 3, b, 3, S, -1.0);
         skew3(mv, S);
-        eomi_add_block(e->C, n6, m->nbody, b, 0, b, 3, S, -1.0);
+        eomi_sink_block(C, b, 0, b, 3, S, -1.0);
     }
 }
 
 /* Generalised loads and their stiffness: a load fixed in the axes of body
  * c, seen from body b rotated by theta_b, changes by [f]x (theta_b - theta_c). */
-static void loads(const eomi_model *m, eomi_eqs *e)
+static void loads(const eomi_model *m, eomi_eqs *e, eomi_sink *K)
 {
-    int n6 = e->n6, nb = m->nbody;
+    int nb = m->nbody;
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
         if (ci->type != EOM_ITEM_LOAD && ci->type != EOM_ITEM_WEIGHT)
@@ -109,16 +121,16 @@ static void loads(const eomi_model *m, eomi_eqs *e)
         double Fx[9], Rx[9], T[9];
         skew3(ci->force, Fx);
         skew3(ci->r[0], Rx);
-        eomi_add_block(e->K, n6, nb, b, 0, b, 3, Fx, -1.0);
-        eomi_add_block(e->K, n6, nb, b, 0, c, 3, Fx, 1.0);
+        eomi_sink_block(K, b, 0, b, 3, Fx, -1.0);
+        eomi_sink_block(K, b, 0, c, 3, Fx, 1.0);
         /* [r]x [f]x + [tau]x */
         skew3(ci->moment, T);
         for (int jj = 0; jj < 3; jj++)
             for (int ii = 0; ii < 3; ii++)
                 for (int k = 0; k < 3; k++)
                     T[ii + 3 * jj] += Rx[ii + 3 * k] * Fx[k + 3 * jj];
-        eomi_add_block(e->K, n6, nb, b, 3, b, 3, T, -1.0);
-        eomi_add_block(e->K, n6, nb, b, 3, c, 3, T, 1.0);
+        eomi_sink_block(K, b, 3, b, 3, T, -1.0);
+        eomi_sink_block(K, b, 3, c, 3, T, 1.0);
     }
 }
 
@@ -151,8 +163,10 @@ int eomi_eqs_build(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     scatter_rows(m, e);
     elastic_blocks(m, e);
-    mass_and_motion(m, e);
-    loads(m, e);
+    eomi_sink sM = {e->M, NULL, al, n6, m->nbody, 0}, sV = {e->V, NULL, al, n6, m->nbody, 0};
+    eomi_sink sC = {e->C, NULL, al, n6, m->nbody, 0}, sK = {e->K, NULL, al, n6, m->nbody, 0};
+    mass_and_motion(m, &sM, &sV, &sC);
+    loads(m, e, &sK);
     const double *H = e->rows[ROWS_DEFLECTION];
     if (congruence(al, s, n6, H, e->Ks, e->Ke) || congruence(al, s, n6, H, e->Cs, e->C) ||
         congruence(al, s, n6, H, e->Is, e->M))
@@ -160,8 +174,142 @@ int eomi_eqs_build(const eomi_model *m, eomi_eqs *e)
     return EOM_OK;
 }
 
+/* ---- the structured storage ---- */
+
+/* Triplets of the rows of set (nrow x n6) from the items' G blocks. */
+static int sparse_rows(const eomi_model *m, row_set set, int nrow, int n6, la_sp *out)
+{
+    la_trip t;
+    la_trip_init(&t, nrow, n6);
+    int st = EOM_OK;
+    for (int i = 0; i < m->nitems && !st; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != set)
+            continue;
+        for (int b = 0; b < ci->nb && !st; b++)
+            if (ci->body[b] < m->nbody)
+                for (int r = 0; r < ci->nrows && !st; r++)
+                    for (int c = 0; c < 6 && !st; c++)
+                        st = la_trip_add(m->al, &t, ci->row0 + r, 6 * ci->body[b] + c,
+                                         ci->G[b][r][c]);
+    }
+    if (!st)
+        st = la_sp_from_trips(m->al, &t, 1, out);
+    la_trip_free(m->al, &t);
+    return st;
+}
+
+/* s * G_b^T S G_c for every pair of the item's bodies: the item's share of
+ * H^T S H (S its nrows x nrows block, ld nr). */
+static int item_congruence(const eomi_model *m, const citem *ci, const double *S, int nr,
+                           la_trip *t)
+{
+    for (int b = 0; b < ci->nb; b++) {
+        if (ci->body[b] >= m->nbody)
+            continue;
+        double SG[MAX_ITEM_ROWS * 6]; /* S G_c, nr x 6 */
+        for (int c = 0; c < ci->nb; c++) {
+            if (ci->body[c] >= m->nbody)
+                continue;
+            for (int j = 0; j < 6; j++)
+                for (int i = 0; i < nr; i++) {
+                    double v = 0;
+                    for (int k = 0; k < nr; k++)
+                        v += S[i + k * nr] * ci->G[c][k][j];
+                    SG[i + j * nr] = v;
+                }
+            double B[36];
+            for (int j = 0; j < 6; j++)
+                for (int i = 0; i < 6; i++) {
+                    double v = 0;
+                    for (int k = 0; k < nr; k++)
+                        v += ci->G[b][k][i] * SG[k + j * nr];
+                    B[i + 6 * j] = v;
+                }
+            if (la_trip_block(m->al, t, 6 * ci->body[b], 6 * ci->body[c], 6, 6, B, 6, 1.0))
+                return EOM_ERR_NOMEM;
+        }
+    }
+    return EOM_OK;
+}
+
+int eomi_eqs_build_sparse(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    memset(e, 0, sizeof *e);
+    e->sparse = 1;
+    int n6 = e->n6 = 6 * m->nbody, nb = m->nbody;
+    for (int s = ROWS_CONSTRAINT; s < ROW_SET_COUNT; s++)
+        e->nrow[s] = m->rows[s];
+    for (int s = ROWS_ACTUATOR; s <= ROWS_SENSOR; s++)
+        if (!(e->rows[s] = eomi_dalloc(al, (size_t)m->rows[s] * n6)))
+            return EOM_ERR_NOMEM;
+    int s = e->nrow[ROWS_DEFLECTION], q = e->nrow[ROWS_CONSTRAINT];
+    e->F = eomi_dalloc(al, (size_t)n6 + 1);
+    e->lambda = eomi_dalloc(al, (size_t)(q + s) + 1);
+    e->defl = eomi_dalloc(al, (size_t)n6 + 1);
+    if (!e->F || !e->lambda || !e->defl)
+        return EOM_ERR_NOMEM;
+    scatter_rows(m, e);
+    if (sparse_rows(m, ROWS_CONSTRAINT, q, n6, &e->sJ) ||
+        sparse_rows(m, ROWS_NH, e->nrow[ROWS_NH], n6, &e->sJnh) ||
+        sparse_rows(m, ROWS_DEFLECTION, s, n6, &e->sH))
+        return EOM_ERR_NOMEM;
+    la_trip tKs, tM, tV, tC;
+    la_trip_init(&tKs, s, s);
+    la_trip_init(&tM, n6, n6);
+    la_trip_init(&tV, n6, n6);
+    la_trip_init(&tC, n6, n6);
+    la_trip_init(&e->tKe, n6, n6);
+    la_trip_init(&e->tK, n6, n6);
+    int st = EOM_OK;
+    for (int i = 0; i < m->nitems && !st; i++) {
+        const citem *ci = &m->items[i];
+        const item_rules *rules = eomi_rules(ci->type);
+        if (ci->set != ROWS_DEFLECTION || !rules->elastic)
+            continue;
+        int nr = ci->nrows;
+        double Ks[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0}, Cs[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0},
+               Is[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0};
+        rules->elastic(ci, Ks, Cs, Is, nr);
+        st = la_trip_block(al, &tKs, ci->row0, ci->row0, nr, nr, Ks, nr, 1.0);
+        if (!st)
+            st = item_congruence(m, ci, Ks, nr, &e->tKe);
+        if (!st)
+            st = item_congruence(m, ci, Cs, nr, &tC);
+        if (!st)
+            st = item_congruence(m, ci, Is, nr, &tM);
+    }
+    eomi_sink sM = {NULL, &tM, al, n6, nb, 0}, sV = {NULL, &tV, al, n6, nb, 0};
+    eomi_sink sC = {NULL, &tC, al, n6, nb, 0}, sK = {NULL, &e->tK, al, n6, nb, 0};
+    if (!st) {
+        mass_and_motion(m, &sM, &sV, &sC);
+        loads(m, e, &sK);
+        if (sM.err || sV.err || sC.err || sK.err)
+            st = EOM_ERR_NOMEM;
+    }
+    if (!st && (la_sp_from_trips(al, &tKs, 1, &e->sKs) || la_sp_from_trips(al, &tM, 1, &e->sM) ||
+                la_sp_from_trips(al, &tV, 1, &e->sV) || la_sp_from_trips(al, &tC, 1, &e->sC) ||
+                la_sp_from_trips(al, &e->tKe, 1, &e->sKe)))
+        st = EOM_ERR_NOMEM;
+    la_trip_free(al, &tKs);
+    la_trip_free(al, &tM);
+    la_trip_free(al, &tV);
+    la_trip_free(al, &tC);
+    return st;
+}
+
 void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e)
 {
+    la_sp *sp[] = {&e->sJ, &e->sJnh, &e->sH, &e->sKs, &e->sM, &e->sKe, &e->sK, &e->sC, &e->sV};
+    for (size_t i = 0; i < sizeof sp / sizeof sp[0]; i++)
+        la_sp_free(al, sp[i]);
+    la_trip_free(al, &e->tKe);
+    la_trip_free(al, &e->tK);
+    la_sqr_free(al, &e->qJ);
+    eomi_free(al, e->N1own);
+    if (e->n2_alias)
+        e->N2 = NULL;
     for (int s = 0; s < ROW_SET_COUNT; s++)
         eomi_free(al, e->rows[s]);
     double *all[] = {e->Ks, e->Cs, e->Is, e->M, e->K, e->Ke, e->C, e->V, e->F, e->lambda, e->defl};

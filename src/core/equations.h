@@ -1,14 +1,32 @@
 /* libeom core: the matrices of the unconstrained system (method.md 4-7).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * All matrices are dense, column-major, over the n6 = 6 * nbody body
- * coordinates (ground's columns dropped).
+ * Two storages, one pipeline (docs/performance.md):
+ * - the dense path: all matrices dense, column-major, over the n6 = 6 *
+ *   nbody body coordinates (ground's columns dropped);
+ * - the structured path (sparse = 1): J, J_nh, H, K_s and the n6 x n6
+ *   matrices M, K_e, K, C, V in compressed columns (built from each item's
+ *   body blocks, never densified), one sparse QR of J^T (SuiteSparseQR)
+ *   whose Q is applied in Householder form.  J_a, J_s, F stay dense.
+ * A structured stage that meets a case it does not handle (redundant
+ * constraints, a singular preload system ...) returns EOMI_FALLBACK before
+ * any warning is raised, and eom_linearise starts again on the dense path.
  */
 #ifndef EOM_CORE_EQUATIONS_H
 #define EOM_CORE_EQUATIONS_H
 
 #include "core/model.h"
 #include "linalg/la.h"
+#include "linalg/sparse.h"
+
+/* A structured stage cannot handle the model: use the dense path. */
+#define EOMI_FALLBACK 1
+
+/* Which storage eom_linearise uses. */
+typedef enum eomi_path { EOMI_PATH_AUTO, EOMI_PATH_DENSE, EOMI_PATH_SPARSE } eomi_path;
+
+/* The automatic choice: the structured path from this many bodies on. */
+#define EOMI_SPARSE_MIN_BODIES 24
 
 typedef struct eomi_eqs {
     int n6;
@@ -30,18 +48,46 @@ typedef struct eomi_eqs {
     int k1, k2;                 /* dimensions of null(J) and null([J; J_nh]) */
     const double *N1;           /* null(J), n6 x k1 (borrowed from fJ) */
     double *N2;                 /* null([J; J_nh]) = N1 null(J_nh N1), n6 x k2 */
+    int rankJ;                  /* rank of J */
+    /* ---- the structured path ---- */
+    int sparse;
+    la_sp sJ, sJnh, sH;         /* J, J_nh, H (rows[] of these sets stay NULL) */
+    la_sp sKs;                  /* block-diagonal K_s */
+    la_sp sM, sKe, sK, sC, sV;  /* M0 + M_e, K_e, K, C, V */
+    la_trip tKe, tK;            /* K_e and the load + tangent stiffness, until K is formed */
+    la_sqr qJ;                  /* A E = Q R for A = J^T */
+    double *N1own;              /* N1 = Q(:, q:) (n6 x k1) */
+    int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
 } eomi_eqs;
+
+/* Dense or triplet target of 3 x 3 blocks (mass, loads, tangent). */
+typedef struct eomi_sink {
+    double *D;          /* dense n6 x n6, or NULL */
+    la_trip *T;         /* triplets otherwise */
+    const eomi_allocator *al;
+    int n6, nbody, err; /* err: an allocation failed */
+} eomi_sink;
+void eomi_sink_block(eomi_sink *k, int rb, int ro, int cb, int co, const double B[9], double s);
 
 /* Builds rows, mass, elastic, load and reference-motion matrices. */
 int eomi_eqs_build(const eomi_model *m, eomi_eqs *e);
+/* The same in the structured storage (e->sparse = 1). */
+int eomi_eqs_build_sparse(const eomi_model *m, eomi_eqs *e);
 /* Factors the constraints and warns of redundant ones (constraints.c). */
 int eomi_constraints(const eomi_model *m, eomi_eqs *e);
 /* Solves for the preloads and the static deflection, checks equilibrium
  * (preload.c). */
 int eomi_preload(const eomi_model *m, eomi_eqs *e);
 /* Adds the tangent stiffness of the preloads to e->K (tangent.c). */
-void eomi_tangent(const eomi_model *m, eomi_eqs *e);
+int eomi_tangent(const eomi_model *m, eomi_eqs *e);
 void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e);
+
+/* eom_linearise on the path asked for (EOMI_PATH_AUTO: by size).  The
+ * comparison test and the benchmark call it through the static library. */
+int eomi_linearise_path(eom_system *sys, eomi_path path, eom_result **out);
+/* The same; *sparse (may be NULL) tells whether the structured path made
+ * the result (0 after a fallback or on the dense path). */
+int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *sparse);
 
 /* Adds s * B (3x3, column-major) into the n x n matrix K at the block of
  * (body rb, offset ro) rows and (body cb, offset co) columns; blocks of the

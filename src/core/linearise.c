@@ -176,8 +176,41 @@ fail:
     return st;
 }
 
-int eom_linearise(eom_system *sys, eom_result **out)
+/* The pipeline on one storage; EOMI_FALLBACK (nothing reported yet) when
+ * the structured path meets a case it leaves to the dense one. */
+static int run_pipeline(eomi_model *m, int sparse, int warn0, eom_result **out)
 {
+    eom_system *sys = m->sys;
+    eomi_eqs e;
+    eomi_ss ss;
+    memset(&ss, 0, sizeof ss);
+    int st = sparse ? eomi_eqs_build_sparse(m, &e) : eomi_eqs_build(m, &e);
+    if (st == EOM_ERR_NOMEM)
+        eomi_error(sys, st, "out of memory building the equations");
+    if (!st)
+        st = eomi_constraints(m, &e);
+    if (!st)
+        st = eomi_preload(m, &e);
+    if (!st)
+        st = eomi_tangent(m, &e);
+    if (!st)
+        st = eomi_eliminate(m, &e, &ss);
+    if (!st && (st = make_result(m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
+        eomi_error(sys, st, "out of memory storing the result");
+    eomi_ss_free(&sys->alloc, &ss);
+    eomi_eqs_free(&sys->alloc, &e);
+    return st;
+}
+
+int eomi_linearise_path(eom_system *sys, eomi_path path, eom_result **out)
+{
+    return eomi_linearise_used(sys, path, out, NULL);
+}
+
+int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *used)
+{
+    if (used)
+        *used = 0;
     if (out)
         *out = NULL;
     if (!sys || !out)
@@ -185,27 +218,25 @@ int eom_linearise(eom_system *sys, eom_result **out)
     sys->errmsg[0] = 0;
     int warn0 = sys->warnings.count;
     eomi_model m;
-    eomi_eqs e;
-    eomi_ss ss;
-    memset(&e, 0, sizeof e);
-    memset(&ss, 0, sizeof ss);
     int st = eomi_model_compile(sys, &m);
     if (!st)
         st = pair_sensors(&m);
-    if (!st && (st = eomi_eqs_build(&m, &e)) == EOM_ERR_NOMEM)
-        eomi_error(sys, st, "out of memory building the equations");
-    if (!st)
-        st = eomi_constraints(&m, &e);
-    if (!st)
-        st = eomi_preload(&m, &e);
-    if (!st)
-        eomi_tangent(&m, &e);
-    if (!st)
-        st = eomi_eliminate(&m, &e, &ss);
-    if (!st && (st = make_result(&m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
-        eomi_error(sys, st, "out of memory storing the result");
-    eomi_ss_free(&sys->alloc, &ss);
-    eomi_eqs_free(&sys->alloc, &e);
+    if (!st) {
+        int sparse = path == EOMI_PATH_SPARSE ||
+                     (path == EOMI_PATH_AUTO && m.nbody >= EOMI_SPARSE_MIN_BODIES);
+        st = run_pipeline(&m, sparse, warn0, out);
+        if (st == EOMI_FALLBACK) {
+            sparse = 0;
+            st = run_pipeline(&m, 0, warn0, out);
+        }
+        if (used)
+            *used = sparse && !st;
+    }
     eomi_model_free(&m);
     return st;
+}
+
+int eom_linearise(eom_system *sys, eom_result **out)
+{
+    return eomi_linearise_path(sys, EOMI_PATH_AUTO, out);
 }

@@ -135,7 +135,7 @@ static int check_equilibrium(const eomi_model *m, const eomi_eqs *e)
         return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory checking equilibrium");
     }
     const double *J = e->rows[ROWS_CONSTRAINT], *H = e->rows[ROWS_DEFLECTION];
-    for (int i = 0; i < n6; i++) {
+    for (int i = 0; i < n6 && !e->sparse; i++) {
         double ri = e->F[i], ai = fabs(e->F[i]);
         for (int j = 0; j < q; j++) {
             double t = J[j + (size_t)i * q] * e->lambda[j];
@@ -147,6 +147,20 @@ static int check_equilibrium(const eomi_model *m, const eomi_eqs *e)
             ri += t;
             ai += fabs(t);
         }
+        r[i] = ri;
+        a[i] = ai;
+    }
+    /* the same sums over the stored entries (column i of J and H) */
+    for (int i = 0; i < n6 && e->sparse; i++) {
+        double ri = e->F[i], ai = fabs(e->F[i]);
+        const la_sp *S[2] = {&e->sJ, &e->sH};
+        const double *lam[2] = {e->lambda, e->lambda + q};
+        for (int k = 0; k < 2; k++)
+            for (la_index p = S[k]->p[i]; p < S[k]->p[i + 1]; p++) {
+                double t = S[k]->x[p] * lam[k][S[k]->i[p]];
+                ri += t;
+                ai += fabs(t);
+            }
         r[i] = ri;
         a[i] = ai;
     }
@@ -442,6 +456,38 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
     return EOM_OK;
 }
 
+/* la_dependent_rows for a sparse A (m x n): the left null space of A is
+ * Q(:, r:) of A E = Q R (the same rank rule as la_null on A^T). */
+static int sparse_dependent_rows(const eomi_allocator *al, const la_sp *A, int *dep, int *ndep)
+{
+    int m = A->m;
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    *ndep = 0;
+    if (m == 0)
+        return EOM_OK;
+    la_sqr f;
+    int st = la_sqr_factor(al, A, &f);
+    if (st)
+        return st;
+    int k = m - f.rank;
+    double *N = eomi_dalloc(al, (size_t)m * k + 1);
+    if (!N) {
+        la_sqr_free(al, &f);
+        return EOM_ERR_NOMEM;
+    }
+    for (int j = 0; j < k; j++)
+        N[f.rank + j + (size_t)j * m] = 1.0;
+    st = la_sqr_qmult(&f, 'N', k, N, m);
+    for (int j = 0; !st && j < k; j++)
+        for (int i = 0; i < m; i++)
+            if (fabs(N[i + (size_t)j * m]) > 1e-8)
+                dep[i] = 1;
+    *ndep = k;
+    eomi_free(al, N);
+    la_sqr_free(al, &f);
+    return st;
+}
+
 /* When stiffness is needed to share the loads and the elastic rows are
  * themselves dependent (rank H < s), say which items share them. */
 static int warn_indeterminate(const eomi_model *m, const eomi_eqs *e)
@@ -453,7 +499,8 @@ static int warn_indeterminate(const eomi_model *m, const eomi_eqs *e)
     if (!dep)
         return EOM_ERR_NOMEM;
     int ndep = 0;
-    int st = la_dependent_rows(m->al, s, n6, e->rows[ROWS_DEFLECTION], s, dep, &ndep);
+    int st = e->sparse ? sparse_dependent_rows(m->al, &e->sH, dep, &ndep)
+                       : la_dependent_rows(m->al, s, n6, e->rows[ROWS_DEFLECTION], s, dep, &ndep);
     if (!st && ndep > 0) {
         char list[800];
         size_t used = 0;
@@ -515,11 +562,216 @@ static int solve_branch(const eomi_model *m, eomi_eqs *e, const given_preloads *
     return st;
 }
 
+/* ---- the structured path ----
+ *
+ * The same branches, decided and solved with sparse QR factorisations of
+ * the full (not reduced) systems, which are sparse:
+ *   determinate:   [J^T H^T; 0 S] of full column rank, lambda its
+ *                  least-squares solution; the deflection from
+ *                  [J 0; K_e H^T S^T P; P S H P] when it has full column rank
+ *                  (then its solution is the minimum-norm one);
+ *   indeterminate: the augmented matrix of method.md 5 when regular.
+ * A rank-deficient deflection system or a singular augmented one (EoM's
+ * minimum-norm best guess) returns EOMI_FALLBACK: the dense path takes
+ * over.  J has full row rank here (constraints_sparse). */
+
+/* Triplets of J (transposed or not) at (r0, c0). */
+static int trip_sparse(const eomi_allocator *al, la_trip *t, const la_sp *A, int trans, int r0,
+                       int c0, double s)
+{
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++) {
+            int i = (int)A->i[k];
+            if (la_trip_add(al, t, trans ? r0 + c : r0 + i, trans ? c0 + i : c0 + c, s * A->x[k]))
+                return EOM_ERR_NOMEM;
+        }
+    return EOM_OK;
+}
+
+/* Rows of H that belong to given springs: k_k times H row g->row[k], as
+ * triplets of H^T S^T P at (r0, c0) (trans 1: n6 x p) or P S H (trans 0). */
+static int trip_given(const eomi_allocator *al, la_trip *t, const eomi_eqs *e,
+                      const given_preloads *g, int trans, int r0, int c0)
+{
+    const la_sp *H = &e->sH;
+    for (int k = 0; k < g->p; k++)
+        for (int c = 0; c < H->n; c++)
+            for (la_index p = H->p[c]; p < H->p[c + 1]; p++)
+                if (H->i[p] == g->row[k] &&
+                    la_trip_add(al, t, trans ? r0 + c : r0 + k, trans ? c0 + k : c0 + c,
+                                g->k[k] * H->x[p]))
+                    return EOM_ERR_NOMEM;
+    return EOM_OK;
+}
+
+/* Factors the matrix of the triplets; *full = rank equals its columns. */
+static int factor_trip(const eomi_allocator *al, const la_trip *t, la_sqr *f, int *full)
+{
+    la_sp A;
+    int st = la_sp_from_trips(al, t, 1, &A);
+    if (st)
+        return st;
+    st = la_sqr_factor(al, &A, f);
+    *full = !st && f->rank == A.n;
+    la_sp_free(al, &A);
+    return st;
+}
+
+/* The deflection of a determinate system, lambda_J known. */
+static int sparse_deflection(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], p = g->p, rows = q + n6 + p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, rows, n6 + p);
+    double *rhs = eomi_dalloc(al, (size_t)rows), *x = eomi_dalloc(al, (size_t)(n6 + p) + 1);
+    int st = EOM_ERR_NOMEM, full = 0;
+    if (!rhs || !x || trip_sparse(al, &t, &e->sJ, 0, 0, 0, 1.0) ||
+        trip_sparse(al, &t, &e->sKe, 0, q, 0, 1.0) || trip_given(al, &t, e, g, 1, q, n6) ||
+        trip_given(al, &t, e, g, 0, q + n6, 0))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, q + n6 + k, n6 + k, g->k[k]))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, &full)))
+        goto done;
+    if (!full) {
+        st = EOMI_FALLBACK;
+        goto done;
+    }
+    for (int i = 0; i < n6; i++)
+        rhs[q + i] = -e->F[i];
+    la_sp_mul('T', -1.0, &e->sJ, 1, e->lambda, q, 1.0, rhs + q, n6);
+    for (int k = 0; k < p; k++)
+        rhs[q + n6 + k] = g->value[k];
+    if ((st = la_sqr_lstsq(al, &f, 1, rhs, rows, x, n6 + p)))
+        goto done;
+    for (int i = 0; i < n6; i++)
+        e->defl[i] = -x[i];
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    eomi_free(al, x);
+    return st;
+}
+
+/* Determinate when [J^T H^T; 0 S] has full column rank. */
+static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                              int *determinate)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, n6 + p, q + s);
+    double *rhs = eomi_dalloc(al, (size_t)(n6 + p));
+    int st = EOM_ERR_NOMEM;
+    if (!rhs || trip_sparse(al, &t, &e->sJ, 1, 0, 0, 1.0) ||
+        trip_sparse(al, &t, &e->sH, 1, 0, q, 1.0))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, n6 + k, q + g->row[k], 1.0))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, determinate)) || !*determinate)
+        goto done;
+    for (int i = 0; i < n6; i++)
+        rhs[i] = -e->F[i];
+    for (int k = 0; k < p; k++)
+        rhs[n6 + k] = g->value[k];
+    st = la_sqr_lstsq(al, &f, 1, rhs, n6 + p, e->lambda, q + s);
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    return st;
+}
+
+/* The regular augmented system, solved by sparse QR. */
+static int sparse_augmented(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
+    int N = q + n6 + p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, N, N);
+    double *rhs = eomi_dalloc(al, (size_t)N), *sol = eomi_dalloc(al, (size_t)N);
+    double *Hx = eomi_dalloc(al, (size_t)s + 1);
+    int st = EOM_ERR_NOMEM, full = 0;
+    if (!rhs || !sol || !Hx || trip_sparse(al, &t, &e->sJ, 0, 0, q, 1.0) ||
+        trip_sparse(al, &t, &e->sJ, 1, q, 0, 1.0) || trip_sparse(al, &t, &e->sKe, 0, q, q, 1.0) ||
+        trip_given(al, &t, e, g, 1, q, q + n6) || trip_given(al, &t, e, g, 0, q + n6, q))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, q + n6 + k, q + n6 + k, g->k[k]))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, &full)))
+        goto done;
+    if (!full) {
+        st = EOMI_FALLBACK;
+        goto done;
+    }
+    if ((st = warn_indeterminate(m, e)))
+        goto done;
+    for (int i = 0; i < n6; i++)
+        rhs[q + i] = -e->F[i];
+    for (int k = 0; k < p; k++)
+        rhs[q + n6 + k] = g->value[k];
+    if ((st = la_sqr_lstsq(al, &f, 1, rhs, N, sol, N)))
+        goto done;
+    memcpy(e->lambda, sol, (size_t)q * sizeof(double));
+    const double *x = sol + q, *d = sol + q + n6;
+    /* lambda_H = K_s H x + S^T P d */
+    la_sp_mul('N', 1.0, &e->sH, 1, x, n6, 0.0, Hx, s);
+    la_sp_mul('N', 1.0, &e->sKs, 1, Hx, s, 0.0, e->lambda + q, s);
+    for (int k = 0; k < p; k++)
+        e->lambda[q + g->row[k]] += g->k[k] * d[k];
+    for (int i = 0; i < n6; i++)
+        e->defl[i] = -x[i];
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    eomi_free(al, sol);
+    eomi_free(al, Hx);
+    return st;
+}
+
+static int solve_branch_sparse(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    if (q + s == 0)
+        return EOM_OK;
+    if (s == 0) {
+        /* rigid: J^T lambda_J = -F, J of full row rank */
+        double *c = eomi_dalloc(m->al, (size_t)n6 + 1);
+        if (!c)
+            return EOM_ERR_NOMEM;
+        for (int i = 0; i < n6; i++)
+            c[i] = -e->F[i];
+        int st = la_sqr_lstsq(m->al, &e->qJ, 1, c, n6, e->lambda, q);
+        eomi_free(m->al, c);
+        return st;
+    }
+    int determinate = 0;
+    int st = sparse_determinate(m, e, g, &determinate);
+    if (st)
+        return st;
+    if (determinate)
+        return sparse_deflection(m, e, g);
+    return sparse_augmented(m, e, g);
+}
+
 /* Springs of known preload report exactly the given value (the solution
  * reproduces it only to round-off). */
 static int solve_preloads(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
 {
-    int st = solve_branch(m, e, g);
+    int st = e->sparse ? solve_branch_sparse(m, e, g) : solve_branch(m, e, g);
     for (int k = 0; !st && k < g->p; k++)
         e->lambda[e->nrow[ROWS_CONSTRAINT] + g->row[k]] = g->value[k];
     return st;
@@ -537,6 +789,6 @@ int eomi_preload(const eomi_model *m, eomi_eqs *e)
     if (st == EOM_ERR_NUMERICAL)
         return eomi_error(m->sys, st, "a linear-algebra routine failed finding the preloads");
     if (st)
-        return st;
+        return st; /* including EOMI_FALLBACK */
     return check_equilibrium(m, e);
 }

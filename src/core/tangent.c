@@ -8,14 +8,11 @@
 
 #include "core/equations.h"
 
-typedef struct kctx {
-    double *K;
-    int n6, nbody;
-} kctx;
+typedef eomi_sink kctx;
 
 static void add3(const kctx *k, int rb, int ro, int cb, int co, const double B[9], double s)
 {
-    eomi_add_block(k->K, k->n6, k->nbody, rb, ro, cb, co, B, s);
+    eomi_sink_block((kctx *)k, rb, ro, cb, co, B, s);
 }
 
 static void mul3(const double A[9], const double B[9], double C[9])
@@ -159,9 +156,9 @@ static void point_tangent(const kctx *k, const citem *ci, const double *lam)
     }
 }
 
-void eomi_tangent(const eomi_model *m, eomi_eqs *e)
+int eomi_tangent(const eomi_model *m, eomi_eqs *e)
 {
-    kctx k = {e->K, e->n6, m->nbody};
+    kctx k = {e->sparse ? NULL : e->K, e->sparse ? &e->tK : NULL, m->al, e->n6, m->nbody, 0};
     int q = e->nrow[ROWS_CONSTRAINT];
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
@@ -183,7 +180,16 @@ void eomi_tangent(const eomi_model *m, eomi_eqs *e)
         default: break;
         }
     }
+    if (e->sparse) {
+        /* K = K_e + the load and tangent stiffness */
+        la_trip both[2] = {e->tKe, e->tK};
+        int st = k.err ? EOM_ERR_NOMEM : la_sp_from_trips(m->al, both, 2, &e->sK);
+        la_trip_free(m->al, &e->tKe);
+        la_trip_free(m->al, &e->tK);
+        return st ? eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory forming the stiffness") : EOM_OK;
+    }
     size_t nn = (size_t)e->n6 * e->n6;
     for (size_t i = 0; i < nn; i++)
         e->K[i] += e->Ke[i];
+    return EOM_OK;
 }

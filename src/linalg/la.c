@@ -326,3 +326,22 @@ int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep)
     eomi_free(al, w);
     return m - r;
 }
+
+int la_qr_apply_qt(const eomi_allocator *al, const la_qr *f, int ncols, double *X, int ldx)
+{
+    int n = f->n, kmin = f->m < f->n ? f->m : f->n;
+    if (kmin == 0 || ncols == 0)
+        return EOM_OK;
+    double wq;
+    if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, ncols, kmin, f->F, n, f->tau, X, ldx,
+                            &wq, -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    lapack_int lw = (lapack_int)wq;
+    double *w = eomi_dalloc(al, (size_t)lw + 1);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    lapack_int info =
+        LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, ncols, kmin, f->F, n, f->tau, X, ldx, w, lw);
+    eomi_free(al, w);
+    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+}

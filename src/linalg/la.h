@@ -72,6 +72,8 @@ int la_qr_solve(const eomi_allocator *al, const la_qr *f, int nrhs, const double
  * y = 0 on the dependent rows (the basic solution). */
 int la_qr_solve_transpose(const eomi_allocator *al, const la_qr *f, int nrhs, const double *c,
                           int ldc, double *y, int ldy);
+/* X (n x ncols, ld ldx) := Q^T X, Q applied in its Householder form. */
+int la_qr_apply_qt(const eomi_allocator *al, const la_qr *f, int ncols, double *X, int ldx);
 /* dep[i] = 1 for the rows of A that take part in a dependence; returns the
  * number of dependences (m - r), or EOM_ERR_NOMEM. */
 int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);

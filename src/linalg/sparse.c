@@ -1,0 +1,429 @@
+/* libeom linear algebra: sparse matrices and SuiteSparseQR.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include <SuiteSparseQR_C.h>
+
+#include "eom/eom.h"
+#include "linalg/sparse.h"
+
+_Static_assert(sizeof(la_index) == sizeof(SuiteSparse_long), "la_index is SuiteSparse_long");
+
+/* ---- triplets ---- */
+
+void la_trip_init(la_trip *t, int m, int n)
+{
+    memset(t, 0, sizeof *t);
+    t->m = m;
+    t->n = n;
+}
+
+static int trip_reserve(const eomi_allocator *al, la_trip *t, size_t extra)
+{
+    if (t->nz + extra <= t->cap)
+        return EOM_OK;
+    size_t cap = t->cap ? t->cap : 64;
+    while (cap < t->nz + extra)
+        cap *= 2;
+    int *i = eomi_realloc(al, t->i, cap * sizeof *i);
+    if (!i)
+        return EOM_ERR_NOMEM;
+    t->i = i;
+    int *j = eomi_realloc(al, t->j, cap * sizeof *j);
+    if (!j)
+        return EOM_ERR_NOMEM;
+    t->j = j;
+    double *x = eomi_realloc(al, t->x, cap * sizeof *x);
+    if (!x)
+        return EOM_ERR_NOMEM;
+    t->x = x;
+    t->cap = cap;
+    return EOM_OK;
+}
+
+int la_trip_add(const eomi_allocator *al, la_trip *t, int i, int j, double x)
+{
+    if (x == 0.0)
+        return EOM_OK;
+    if (trip_reserve(al, t, 1))
+        return EOM_ERR_NOMEM;
+    t->i[t->nz] = i;
+    t->j[t->nz] = j;
+    t->x[t->nz] = x;
+    t->nz++;
+    return EOM_OK;
+}
+
+int la_trip_block(const eomi_allocator *al, la_trip *t, int r0, int c0, int rows, int cols,
+                  const double *B, int ldb, double s)
+{
+    if (trip_reserve(al, t, (size_t)rows * cols))
+        return EOM_ERR_NOMEM;
+    for (int c = 0; c < cols; c++)
+        for (int r = 0; r < rows; r++) {
+            double v = s * B[r + (size_t)c * ldb];
+            if (v == 0.0)
+                continue;
+            t->i[t->nz] = r0 + r;
+            t->j[t->nz] = c0 + c;
+            t->x[t->nz] = v;
+            t->nz++;
+        }
+    return EOM_OK;
+}
+
+void la_trip_free(const eomi_allocator *al, la_trip *t)
+{
+    eomi_free(al, t->i);
+    eomi_free(al, t->j);
+    eomi_free(al, t->x);
+    memset(t, 0, sizeof *t);
+}
+
+/* ---- compressed columns ---- */
+
+static int sp_alloc(const eomi_allocator *al, la_sp *A, int m, int n, size_t nz)
+{
+    memset(A, 0, sizeof *A);
+    A->m = m;
+    A->n = n;
+    A->p = eomi_alloc(al, (size_t)(n + 1) * sizeof *A->p);
+    A->i = eomi_alloc(al, (nz + 1) * sizeof *A->i);
+    A->x = eomi_dalloc(al, nz + 1);
+    if (!A->p || !A->i || !A->x) {
+        la_sp_free(al, A);
+        return EOM_ERR_NOMEM;
+    }
+    return EOM_OK;
+}
+
+void la_sp_free(const eomi_allocator *al, la_sp *A)
+{
+    eomi_free(al, A->p);
+    eomi_free(al, A->i);
+    eomi_free(al, A->x);
+    memset(A, 0, sizeof *A);
+}
+
+/* Counting sort by column, then by row within each column (a second pass
+ * through the transpose order), duplicates summed. */
+int la_sp_from_trips(const eomi_allocator *al, const la_trip *t, int nt, la_sp *A)
+{
+    int m = t[0].m, n = t[0].n;
+    size_t nz = 0;
+    for (int k = 0; k < nt; k++)
+        nz += t[k].nz;
+    /* by row first: rowptr */
+    la_index *rp = eomi_alloc(al, (size_t)(m + 1) * sizeof *rp);
+    la_index *cj = eomi_alloc(al, (nz + 1) * sizeof *cj);
+    double *cx = eomi_dalloc(al, nz + 1);
+    int st = EOM_ERR_NOMEM;
+    if (!rp || !cj || !cx)
+        goto done;
+    for (int k = 0; k < nt; k++)
+        for (size_t e = 0; e < t[k].nz; e++)
+            rp[t[k].i[e] + 1]++;
+    for (int r = 0; r < m; r++)
+        rp[r + 1] += rp[r];
+    {
+        la_index *next = eomi_alloc(al, (size_t)(m + 1) * sizeof *next);
+        if (!next)
+            goto done;
+        memcpy(next, rp, (size_t)(m + 1) * sizeof *next);
+        for (int k = 0; k < nt; k++)
+            for (size_t e = 0; e < t[k].nz; e++) {
+                la_index at = next[t[k].i[e]]++;
+                cj[at] = t[k].j[e];
+                cx[at] = t[k].x[e];
+            }
+        eomi_free(al, next);
+    }
+    /* then by column, rows ascending; duplicates are adjacent */
+    if ((st = sp_alloc(al, A, m, n, nz)))
+        goto done;
+    st = EOM_ERR_NOMEM;
+    for (size_t e = 0; e < nz; e++)
+        A->p[cj[e] + 1]++;
+    for (int c = 0; c < n; c++)
+        A->p[c + 1] += A->p[c];
+    la_index *next = eomi_alloc(al, (size_t)(n + 1) * sizeof *next);
+    if (!next) {
+        la_sp_free(al, A);
+        goto done;
+    }
+    memcpy(next, A->p, (size_t)(n + 1) * sizeof *next);
+    for (int r = 0; r < m; r++)
+        for (la_index e = rp[r]; e < rp[r + 1]; e++) {
+            la_index c = cj[e];
+            la_index at = next[c];
+            if (at > A->p[c] && A->i[at - 1] == r) {
+                A->x[at - 1] += cx[e];
+                continue;
+            }
+            A->i[at] = r;
+            A->x[at] = cx[e];
+            next[c]++;
+        }
+    /* squeeze out the gaps left by duplicates */
+    la_index w = 0;
+    for (int c = 0; c < n; c++) {
+        la_index b = A->p[c], e = next[c];
+        A->p[c] = w;
+        for (la_index k = b; k < e; k++) {
+            A->i[w] = A->i[k];
+            A->x[w] = A->x[k];
+            w++;
+        }
+    }
+    A->p[n] = w;
+    eomi_free(al, next);
+    st = EOM_OK;
+done:
+    eomi_free(al, rp);
+    eomi_free(al, cj);
+    eomi_free(al, cx);
+    return st;
+}
+
+int la_sp_transpose(const eomi_allocator *al, const la_sp *A, la_sp *At)
+{
+    la_index nz = A->p[A->n];
+    if (sp_alloc(al, At, A->n, A->m, (size_t)nz))
+        return EOM_ERR_NOMEM;
+    for (la_index k = 0; k < nz; k++)
+        At->p[A->i[k] + 1]++;
+    for (int r = 0; r < A->m; r++)
+        At->p[r + 1] += At->p[r];
+    la_index *next = eomi_alloc(al, (size_t)(A->m + 1) * sizeof *next);
+    if (!next) {
+        la_sp_free(al, At);
+        return EOM_ERR_NOMEM;
+    }
+    memcpy(next, At->p, (size_t)(A->m + 1) * sizeof *next);
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++) {
+            la_index at = next[A->i[k]]++;
+            At->i[at] = c;
+            At->x[at] = A->x[k];
+        }
+    eomi_free(al, next);
+    return EOM_OK;
+}
+
+void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X, int ldx,
+               double beta, double *Y, int ldy)
+{
+    int ny = op == 'T' ? A->n : A->m;
+    for (int j = 0; j < ncols; j++) {
+        double *y = Y + (size_t)j * ldy;
+        const double *x = X + (size_t)j * ldx;
+        if (beta == 0.0)
+            memset(y, 0, (size_t)ny * sizeof *y);
+        else if (beta != 1.0)
+            for (int i = 0; i < ny; i++)
+                y[i] *= beta;
+        if (op == 'T') {
+            for (int c = 0; c < A->n; c++) {
+                double s = 0;
+                for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+                    s += A->x[k] * x[A->i[k]];
+                y[c] += alpha * s;
+            }
+        } else {
+            for (int c = 0; c < A->n; c++) {
+                double s = alpha * x[c];
+                if (s == 0.0)
+                    continue;
+                for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+                    y[A->i[k]] += A->x[k] * s;
+            }
+        }
+    }
+}
+
+double *la_sp_dense(const eomi_allocator *al, const la_sp *A)
+{
+    double *D = eomi_dalloc(al, (size_t)A->m * A->n);
+    if (!D)
+        return NULL;
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+            D[A->i[k] + (size_t)c * A->m] = A->x[k];
+    return D;
+}
+
+double la_sp_max_colnorm(const la_sp *A)
+{
+    double big = 0;
+    for (int c = 0; c < A->n; c++) {
+        double s = 0;
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+            s += A->x[k] * A->x[k];
+        big = fmax(big, sqrt(s));
+    }
+    return big;
+}
+
+/* ---- SuiteSparseQR ---- */
+
+static cholmod_sparse sp_view(const la_sp *A)
+{
+    cholmod_sparse s;
+    memset(&s, 0, sizeof s);
+    s.nrow = (size_t)A->m;
+    s.ncol = (size_t)A->n;
+    s.nzmax = (size_t)A->p[A->n];
+    s.p = A->p;
+    s.i = A->i;
+    s.x = A->x;
+    s.stype = 0;
+    s.itype = CHOLMOD_LONG;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+}
+
+static cholmod_dense dense_view(int m, int n, const double *X, int ld)
+{
+    cholmod_dense d;
+    memset(&d, 0, sizeof d);
+    d.nrow = (size_t)m;
+    d.ncol = (size_t)n;
+    d.d = (size_t)ld;
+    d.nzmax = (size_t)ld * (size_t)(n > 0 ? n : 1);
+    d.x = (void *)X;
+    d.xtype = CHOLMOD_REAL;
+    d.dtype = CHOLMOD_DOUBLE;
+    return d;
+}
+
+/* Copies and frees a CHOLMOD result (rows x ncols) into X (ld ldx). */
+static int take_dense(cholmod_dense *Y, int rows, int ncols, double *X, int ldx, cholmod_common *cc)
+{
+    if (!Y)
+        return cc->status == CHOLMOD_OUT_OF_MEMORY ? EOM_ERR_NOMEM : EOM_ERR_NUMERICAL;
+    const double *y = Y->x;
+    for (int j = 0; j < ncols; j++)
+        memcpy(X + (size_t)j * ldx, y + (size_t)j * Y->d, (size_t)rows * sizeof(double));
+    cholmod_l_free_dense(&Y, cc);
+    return EOM_OK;
+}
+
+int la_sqr_factor(const eomi_allocator *al, const la_sp *A, la_sqr *f)
+{
+    memset(f, 0, sizeof *f);
+    f->m = A->m;
+    f->n = A->n;
+    cholmod_common *cc = eomi_alloc(al, sizeof *cc);
+    if (!cc)
+        return EOM_ERR_NOMEM;
+    cholmod_l_start(cc);
+    cc->print = 0;
+    f->cc = cc;
+    if (A->n == 0)
+        return EOM_OK;
+    /* la_null's rule: max(m, n) eps times the largest pivot, which for a
+     * column-pivoted QR is the largest column norm. */
+    double tol = (A->m > A->n ? A->m : A->n) * DBL_EPSILON * la_sp_max_colnorm(A);
+    cholmod_sparse s = sp_view(A);
+    SuiteSparseQR_C_factorization *qr = SuiteSparseQR_C_factorize(SPQR_ORDERING_DEFAULT, tol, &s, cc);
+    if (!qr) {
+        int st = cc->status == CHOLMOD_OUT_OF_MEMORY ? EOM_ERR_NOMEM : EOM_ERR_NUMERICAL;
+        la_sqr_free(al, f);
+        return st;
+    }
+    f->qr = qr;
+    f->rank = (int)cc->SPQR_istat[4];
+    return EOM_OK;
+}
+
+void la_sqr_free(const eomi_allocator *al, la_sqr *f)
+{
+    cholmod_common *cc = f->cc;
+    if (cc) {
+        if (f->qr) {
+            SuiteSparseQR_C_factorization *qr = f->qr;
+            SuiteSparseQR_C_free(&qr, cc);
+        }
+        cholmod_l_finish(cc);
+        eomi_free(al, cc);
+    }
+    memset(f, 0, sizeof *f);
+}
+
+#define QMULT_BLOCK 256
+
+int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
+{
+    if (!f->qr || ncols == 0 || f->m == 0)
+        return EOM_OK; /* Q = I when A has no columns */
+    cholmod_common *cc = f->cc;
+    for (int j0 = 0; j0 < ncols; j0 += QMULT_BLOCK) {
+        int nb = ncols - j0 < QMULT_BLOCK ? ncols - j0 : QMULT_BLOCK;
+        double *Xb = X + (size_t)j0 * ldx;
+        cholmod_dense d = dense_view(f->m, nb, Xb, ldx);
+        cholmod_dense *Y = SuiteSparseQR_C_qmult(trans == 'T' ? SPQR_QTX : SPQR_QX, f->qr, &d, cc);
+        int st = take_dense(Y, f->m, nb, Xb, ldx, cc);
+        if (st)
+            return st;
+    }
+    return EOM_OK;
+}
+
+static int sqr_solve(const la_sqr *f, int system, int brows, int xrows, int ncols, const double *B,
+                     int ldb, double *X, int ldx)
+{
+    if (ncols == 0)
+        return EOM_OK;
+    if (!f->qr || f->rank == 0) {
+        for (int j = 0; j < ncols; j++)
+            memset(X + (size_t)j * ldx, 0, (size_t)xrows * sizeof(double));
+        return EOM_OK;
+    }
+    cholmod_common *cc = f->cc;
+    cholmod_dense d = dense_view(brows, ncols, B, ldb);
+    cholmod_dense *Y = SuiteSparseQR_C_solve(system, f->qr, &d, cc);
+    if (Y && ((int)Y->nrow != xrows || (int)Y->ncol != ncols)) {
+        cholmod_l_free_dense(&Y, cc);
+        return EOM_ERR_NUMERICAL;
+    }
+    return take_dense(Y, xrows, ncols, X, ldx, cc);
+}
+
+int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
+{
+    return sqr_solve(f, SPQR_RETX_EQUALS_B, f->m, f->n, ncols, B, ldb, X, ldx);
+}
+
+int la_sqr_solve_rt(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
+{
+    return sqr_solve(f, SPQR_RTX_EQUALS_ETB, f->n, f->m, ncols, B, ldb, X, ldx);
+}
+
+int la_sqr_lstsq(const eomi_allocator *al, const la_sqr *f, int ncols, const double *b, int ldb,
+                 double *x, int ldx)
+{
+    double *w = eomi_dalloc(al, (size_t)f->m * ncols + 1);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < ncols; j++)
+        memcpy(w + (size_t)j * f->m, b + (size_t)j * ldb, (size_t)f->m * sizeof(double));
+    int st = la_sqr_qmult(f, 'T', ncols, w, f->m);
+    if (!st)
+        st = la_sqr_solve_r(f, ncols, w, f->m, x, ldx);
+    eomi_free(al, w);
+    return st;
+}
+
+int la_sqr_minnorm_t(const la_sqr *f, int ncols, const double *b, int ldb, double *x, int ldx)
+{
+    int st = la_sqr_solve_rt(f, ncols, b, ldb, x, ldx);
+    if (!st)
+        st = la_sqr_qmult(f, 'N', ncols, x, ldx);
+    return st;
+}

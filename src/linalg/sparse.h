@@ -1,0 +1,84 @@
+/* libeom linear algebra: sparse matrices (compressed columns) and the
+ * sparse QR of SuiteSparseQR, for the structured path of the core.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * Like la.h this layer knows no mechanics.  Matrices are allocated with the
+ * allocator passed in; the factorisations of la_sqr live partly in SPQR's
+ * own memory (CHOLMOD's malloc: its allocator hooks are process-wide in
+ * SuiteSparse 5, so they are left alone; docs/dependencies.md).
+ */
+#ifndef EOM_LINALG_SPARSE_H
+#define EOM_LINALG_SPARSE_H
+
+#include <stddef.h>
+
+#include "base/alloc.h"
+
+/* Compressed sparse columns, row indices sorted, no duplicates.  The index
+ * type is SuiteSparse's (long on LP64), so that SPQR reads it in place. */
+typedef long la_index;
+typedef struct la_sp {
+    int m, n;
+    la_index *p; /* n + 1 column starts */
+    la_index *i; /* row indices */
+    double *x;
+} la_sp;
+
+/* Triplets (i, j, x), duplicates summed on conversion. */
+typedef struct la_trip {
+    int m, n;
+    size_t nz, cap;
+    int *i, *j;
+    double *x;
+} la_trip;
+
+void la_trip_init(la_trip *t, int m, int n);
+/* Adds s * B (rows x cols, column-major, ld ldb) at (r0, c0); exact zeros
+ * are skipped.  EOM_OK or EOM_ERR_NOMEM. */
+int la_trip_block(const eomi_allocator *al, la_trip *t, int r0, int c0, int rows, int cols,
+                  const double *B, int ldb, double s);
+int la_trip_add(const eomi_allocator *al, la_trip *t, int i, int j, double x);
+void la_trip_free(const eomi_allocator *al, la_trip *t);
+
+/* A = the sum of the triplets of t[0..nt-1] (all m x n). */
+int la_sp_from_trips(const eomi_allocator *al, const la_trip *t, int nt, la_sp *A);
+int la_sp_transpose(const eomi_allocator *al, const la_sp *A, la_sp *At);
+void la_sp_free(const eomi_allocator *al, la_sp *A);
+/* Y = alpha op(A) X + beta Y for X with ncols columns (op 'N' or 'T'). */
+void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X, int ldx,
+               double beta, double *Y, int ldy);
+/* The dense copy (m x n, ld m) of A, allocated. */
+double *la_sp_dense(const eomi_allocator *al, const la_sp *A);
+/* Largest 2-norm of a column. */
+double la_sp_max_colnorm(const la_sp *A);
+
+/* ---- sparse QR (SuiteSparseQR) ----
+ *
+ * A E = Q R for the m x n matrix A, with the rank decided as la_null does
+ * for a pivoted QR: a column counts when its remaining 2-norm is above
+ * max(m, n) * eps * (the largest column norm of A).  Q is m x m, applied
+ * implicitly (Householder form). */
+typedef struct la_sqr {
+    int m, n, rank;
+    void *qr;     /* SuiteSparseQR_C_factorization */
+    void *cc;     /* its cholmod_common, one per factorisation */
+} la_sqr;
+
+int la_sqr_factor(const eomi_allocator *al, const la_sp *A, la_sqr *f);
+void la_sqr_free(const eomi_allocator *al, la_sqr *f);
+/* X (m x ncols, ld ldx) := Q^T X (trans 'T') or Q X (trans 'N'), in column
+ * blocks. */
+int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
+/* X (n x ncols) = E R^{-1} B(1:rank) for B m x ncols (the rows of B beyond
+ * the rank are ignored, the basic solution has zeros there). */
+int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx);
+/* X (m x ncols) = [R^{-T} E^T B; 0] for B n x ncols. */
+int la_sqr_solve_rt(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx);
+/* Least-squares solution of A x = b (full column rank assumed):
+ * x = E R^{-1} (Q^T b)(1:n).  b (m x ncols) is not changed. */
+int la_sqr_lstsq(const eomi_allocator *al, const la_sqr *f, int ncols, const double *b, int ldb,
+                 double *x, int ldx);
+/* Minimum-norm solution of A^T x = b (A of full column rank): x = Q [R^{-T} E^T b; 0]. */
+int la_sqr_minnorm_t(const la_sqr *f, int ncols, const double *b, int ldb, double *x, int ldx);
+
+#endif
