@@ -1,3 +1,7 @@
+# Regenerates the corpus files and MANIFEST.tsv / KNOWN_BUGS.tsv of this folder:
+#   python3 make_corpus.py tests/reliability/corpus
+# Files named fuzz_* are reproducers found by fuzz/run.sh, kept by hand (append
+# their lines to KNOWN_BUGS.tsv or MANIFEST.tsv again after regenerating).
 import json, os, sys
 out = sys.argv[1]
 os.makedirs(out, exist_ok=True)
