@@ -67,6 +67,23 @@ static int check_fields(eomi_model *m, const citem *ci)
     return EOM_OK;
 }
 
+/* An inertia matrix must be positive semi-definite.  The triangle
+ * inequalities of real mass distributions (I1 + I2 >= I3) are not
+ * enforced: planar models routinely give only the one moment that
+ * matters, e.g. (0, 0, Izz), and EoM accepts them. */
+static int check_inertia(eomi_model *m, const citem *ci, const double I[9])
+{
+    double ev[3];
+    sym3_eigenvalues(I, ev);
+    double tol = 1e-9 * (fabs(ev[0]) + fabs(ev[1]) + fabs(ev[2]));
+    if (ev[0] < -tol)
+        return eomi_field_error(m, ci, EOM_ERR_INVALID_VALUE, "momentsofinertia",
+                                "the inertia matrix has a negative principal moment (%g): no "
+                                "mass distribution has it",
+                                ev[0]);
+    return EOM_OK;
+}
+
 static const char *body_name_of(const eomi_model *m, int i) { return m->bodies[i].name; }
 
 
@@ -117,6 +134,8 @@ static int compile_body(eomi_model *m, int item, cbody *b)
     memcpy(b->w, d->angular_velocity, sizeof b->w);
     const double *mi = d->momentsofinertia, *pi = d->productsofinertia;
     double I[9] = {mi[0], -pi[0], -pi[2], -pi[0], mi[1], -pi[1], -pi[2], -pi[1], mi[2]};
+    if ((st = check_inertia(m, &tmp, I)))
+        return st;
     memcpy(b->inertia, I, sizeof I);
     /* A spinning body must spin about a principal axis: I w parallel to w. */
     double h[3], c[3];
@@ -168,6 +187,28 @@ static int index_bodies(eomi_model *m)
     }
     eomi_free(m->al, keys);
     return st;
+}
+
+/* Inputs are known by their actuators' names (results, sensor pairing):
+ * two actuators may not share one. */
+static int check_actuator_names(eomi_model *m)
+{
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *a = &m->items[i];
+        const char *name = a->type == EOM_ITEM_ACTUATOR ? ((const eom_actuator_desc *)a->desc)->name : NULL;
+        if (!name || !*name)
+            continue;
+        for (int j = 0; j < i; j++) {
+            const citem *b = &m->items[j];
+            const char *other =
+                b->type == EOM_ITEM_ACTUATOR ? ((const eom_actuator_desc *)b->desc)->name : NULL;
+            if (other && strcmp(name, other) == 0)
+                return eomi_field_error(m, a, EOM_ERR_DUPLICATE_NAME, "name",
+                                        "the actuator name '%s' is used already by item #%d",
+                                        name, b->item);
+        }
+    }
+    return EOM_OK;
 }
 
 const item_rules *eomi_rules(int type)
@@ -262,7 +303,7 @@ int eomi_model_compile(eom_system *sys, eomi_model *m)
         m->nitems++;
     }
     assign_rows(m);
-    return EOM_OK;
+    return check_actuator_names(m);
 }
 
 void eomi_model_free(eomi_model *m)

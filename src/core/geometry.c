@@ -31,6 +31,47 @@ void skew3(const double a[3], double S[9])
     S[2] = -a[1]; S[5] = a[0];  S[8] = 0;
 }
 
+void sym3_eigenvalues(const double A[9], double ev[3])
+{
+    /* Cyclic Jacobi rotations: a handful of sweeps reach round-off. */
+    double a[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            a[i][j] = 0.5 * (A[i + 3 * j] + A[j + 3 * i]);
+    for (int sweep = 0; sweep < 50; sweep++) {
+        double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
+        if (off == 0.0)
+            break;
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                if (a[p][q] == 0.0)
+                    continue;
+                double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
+                double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1));
+                double c = 1 / sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < 3; k++) {
+                    double akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; k++) {
+                    double apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+    }
+    double d[3] = {a[0][0], a[1][1], a[2][2]};
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (d[j] < d[i]) {
+                double t = d[i];
+                d[i] = d[j];
+                d[j] = t;
+            }
+    memcpy(ev, d, sizeof d);
+}
+
 void normal_basis(const double u[3], double nu[2][3])
 {
     /* Start from the global axis least aligned with u, so the basis is

@@ -20,6 +20,15 @@ static int compile_load(eomi_model *m, citem *ci)
     memcpy(ci->moment, d->moment, sizeof ci->moment);
     const double *c = ci->body[0] < m->nbody ? m->bodies[ci->body[0]].loc : (double[3]){0, 0, 0};
     v3_sub(ci->loc[0], c, ci->r[0]);
+    /* finite inputs can still overflow in the moment r x f + tau */
+    double rf[3];
+    v3_cross(ci->r[0], ci->force, rf);
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(rf[i] + ci->moment[i]))
+            return eomi_field_error(m, ci, EOM_ERR_NOT_FINITE, "force",
+                                    "the moment of this force about the mass centre of '%s' "
+                                    "overflows",
+                                    d->body);
     return EOM_OK;
 }
 
@@ -40,8 +49,13 @@ static int compile_weight(eomi_model *m, citem *ci)
     ci->nb = 1;
     ci->frame = m->nbody;
     memcpy(ci->loc[0], b->loc, sizeof ci->loc[0]);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 3; i++) {
         ci->force[i] = b->mass * g[i];
+        if (!isfinite(ci->force[i]))
+            return eomi_field_error(m, ci, EOM_ERR_NOT_FINITE, "g",
+                                    "the weight of '%s' (mass %g times g) overflows", b->name,
+                                    b->mass);
+    }
     return EOM_OK;
 }
 

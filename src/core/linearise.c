@@ -135,6 +135,23 @@ static void take_matrix(eom_result *r, eom_matrix which, double **p, int rows, i
     r->cols[which] = cols;
 }
 
+/* Numerical honesty: no NaN or Inf leaves the library without an error. */
+static int result_is_finite(const eom_result *r)
+{
+    for (int k = 0; k <= EOM_PHI; k++)
+        for (size_t i = 0; i < (size_t)r->rows[k] * r->cols[k]; i++)
+            if (!isfinite(r->mat[k][i]))
+                return 0;
+    for (int i = 0; i < 6 * r->dims[EOM_DIM_BODIES]; i++)
+        if (!isfinite(r->deflections[i]))
+            return 0;
+    for (int p = 0; p < r->npreloads; p++)
+        for (int i = 0; i < r->preloads[p].count; i++)
+            if (!isfinite(r->preloads[p].values[i]))
+                return 0;
+    return 1;
+}
+
 static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, int warn0,
                        eom_result **out)
 {
@@ -166,6 +183,12 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, int 
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
     if (fill_names(m, r) || fill_preloads(m, e, r))
         goto fail;
+    if (!result_is_finite(r)) {
+        st = eomi_error(sys, EOM_ERR_NUMERICAL,
+                        "the linearised equations contain a number that is not finite "
+                        "(overflow in the model's magnitudes?)");
+        goto fail;
+    }
     for (int i = warn0; i < sys->warnings.count; i++)
         if (eomi_strlist_push(&r->alloc, &r->warnings, sys->warnings.items[i]))
             goto fail;

@@ -113,6 +113,8 @@ double v3_dot(const double a[3], const double b[3]);
 double v3_norm(const double a[3]);
 /* [a]x as a column-major 3x3 matrix. */
 void skew3(const double a[3], double S[9]);
+/* Eigenvalues (ascending) of a symmetric 3x3 column-major matrix. */
+void sym3_eigenvalues(const double A[9], double ev[3]);
 /* Orthonormal nu1, nu2 normal to the unit vector u with u . (nu1 x nu2) = +1. */
 void normal_basis(const double u[3], double nu[2][3]);
 /* Selection rows for k = 0..3 directions about axis u (method.md section 2). */
