@@ -63,6 +63,34 @@ static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
                      nq + nt, nq + nt == 1 ? "" : "s", nq + nt == 1 ? "s" : "", list);
 }
 
+/* Constraint rows that are independent, but only just (pivot ratio below
+ * 1e-8: the reactions they share are then ill determined): a warning
+ * naming the items involved.  Dense path only. */
+static int warn_ill_conditioned(const eomi_model *m, const eomi_eqs *e)
+{
+    int q = e->nrow[ROWS_CONSTRAINT];
+    if (q < 2)
+        return EOM_OK;
+    int *dep = eomi_alloc(m->al, (size_t)q * sizeof *dep);
+    if (!dep)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    double ratio;
+    int n = la_qr_near_dependent_rows(m->al, &e->fJ, 1e-8, dep, &ratio);
+    int st = n < 0 ? eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory") : EOM_OK;
+    if (n > 0) {
+        char list[800];
+        size_t used = 0;
+        list[0] = 0;
+        list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
+        st = eomi_warn(m->sys,
+                       "nearly redundant constraints (pivot ratio %.1e: their shared reactions "
+                       "are ill determined) among: %s",
+                       ratio, list);
+    }
+    eomi_free(m->al, dep);
+    return st;
+}
+
 /* The structured path: one sparse QR of J^T, A E = Q R, gives
  * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
  * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
@@ -148,7 +176,8 @@ int eomi_constraints(const eomi_model *m, eomi_eqs *e)
         goto fail;
     }
     la_gemm('N', 'N', n6, e->k2, e->k1, 1.0, e->N1, n6, la_qr_null(&e->fN), e->k1, 0.0, e->N2, n6);
-    return warn_redundant(m, e);
+    st = warn_redundant(m, e);
+    return st ? st : warn_ill_conditioned(m, e);
 fail:
     if (st == EOM_ERR_NOMEM)
         return eomi_error(m->sys, st, "out of memory factoring the constraints");

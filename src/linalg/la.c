@@ -345,3 +345,37 @@ int la_qr_apply_qt(const eomi_allocator *al, const la_qr *f, int ncols, double *
     eomi_free(al, w);
     return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
 }
+
+int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double rtol, int *dep,
+                              double *ratio)
+{
+    int m = f->m, n = f->n, r = f->rank, count = 0;
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    *ratio = 1.0;
+    if (r == 0)
+        return 0;
+    double r00 = fabs(f->F[0]);
+    double *w = eomi_dalloc(al, (size_t)r + 1);
+    if (!w)
+        return EOM_ERR_NOMEM;
+    for (int k = 1; k < r; k++) {
+        double rkk = fabs(f->F[k + (size_t)k * n]);
+        *ratio = fmin(*ratio, rkk / r00);
+        if (rkk >= rtol * r00)
+            continue;
+        count++;
+        dep[f->perm[k]] = 1;
+        /* column k of R against the leading k x k triangle */
+        for (int i = 0; i < k; i++)
+            w[i] = f->F[i + (size_t)k * n];
+        cblas_dtrsv(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit, k, f->F, n, w, 1);
+        double big = 0;
+        for (int i = 0; i < k; i++)
+            big = fmax(big, fabs(w[i]));
+        for (int i = 0; i < k; i++)
+            if (fabs(w[i]) > 1e-8 * fmax(1.0, big))
+                dep[f->perm[i]] = 1;
+    }
+    eomi_free(al, w);
+    return count;
+}

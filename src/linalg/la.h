@@ -74,6 +74,12 @@ int la_qr_solve_transpose(const eomi_allocator *al, const la_qr *f, int nrhs, co
                           int ldc, double *y, int ldy);
 /* X (n x ncols, ld ldx) := Q^T X, Q applied in its Householder form. */
 int la_qr_apply_qt(const eomi_allocator *al, const la_qr *f, int ncols, double *X, int ldx);
+/* Near dependences: pivots k < rank with |R_kk| < rtol |R_00| (rows that
+ * count as independent, but only just).  Marks those rows and the rows they
+ * nearly depend on in dep; returns how many such pivots (0: well
+ * conditioned), or EOM_ERR_NOMEM; *ratio gets the smallest |R_kk| / |R_00|. */
+int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double rtol, int *dep,
+                              double *ratio);
 /* dep[i] = 1 for the rows of A that take part in a dependence; returns the
  * number of dependences (m - r), or EOM_ERR_NOMEM. */
 int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);
