@@ -29,6 +29,39 @@ int eomi_field_error(eomi_model *m, const citem *ci, int status, const char *fie
                       eomi_item_label(m->sys, ci->item, label, sizeof label), field, what);
 }
 
+/* Lists the items of set whose rows are marked in dep, appending to list
+ * (at most EOMI_LIST_MAX named, then "and N more"). */
+void eomi_list_items(const eomi_model *m, row_set set, const int *dep, char *list, size_t size,
+                     size_t *used)
+{
+    int named = 0, more = 0;
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != set)
+            continue;
+        int involved = 0;
+        for (int r = 0; r < ci->nrows; r++)
+            involved |= dep[ci->row0 + r];
+        if (!involved)
+            continue;
+        if (named == EOMI_LIST_MAX || *used + EOMI_LABEL_SIZE + 32 >= size) {
+            more++;
+            continue;
+        }
+        char label[EOMI_LABEL_SIZE];
+        int w = snprintf(list + *used, size - *used, "%s%s", *used ? ", " : "",
+                         eomi_citem_label(m, ci, label, sizeof label));
+        if (w > 0)
+            *used += (size_t)w;
+        named++;
+    }
+    if (more) {
+        int w = snprintf(list + *used, size - *used, " and %d more", more);
+        if (w > 0 && *used + (size_t)w < size)
+            *used += (size_t)w;
+    }
+}
+
 /* Checks that every number is finite or, where the field may be unset, all
  * NaN; required fields must be given. */
 static int check_fields(eomi_model *m, const citem *ci)

@@ -11,27 +11,6 @@
 
 #include "core/equations.h"
 
-/* Appends the labels of the items of set whose rows are marked in dep. */
-static void list_items(const eomi_model *m, row_set set, const int *dep, char *list, size_t size,
-                       size_t *used)
-{
-    for (int i = 0; i < m->nitems && *used + 80 < size; i++) {
-        const citem *ci = &m->items[i];
-        if (ci->set != set)
-            continue;
-        int involved = 0;
-        for (int r = 0; r < ci->nrows; r++)
-            involved |= dep[ci->row0 + r];
-        if (!involved)
-            continue;
-        char label[EOMI_LABEL_SIZE];
-        int w = snprintf(list + *used, size - *used, "%s%s", *used ? ", " : "",
-                         eomi_citem_label(m, ci, label, sizeof label));
-        if (w > 0)
-            *used += (size_t)w;
-    }
-}
-
 /* Redundant rows of J, and rows of J_nh that repeat constraints already
  * imposed: a warning naming the items involved. */
 static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
@@ -48,11 +27,11 @@ static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
     list[0] = 0;
     int st = EOM_OK;
     if (nq > 0 && (st = la_qr_dependent_rows(m->al, &e->fJ, dep)) >= 0) {
-        list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
+        eomi_list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
         st = EOM_OK;
     }
     if (!st && nt > 0 && (st = la_qr_dependent_rows(m->al, &e->fN, dep)) >= 0) {
-        list_items(m, ROWS_NH, dep, list, sizeof list, &used);
+        eomi_list_items(m, ROWS_NH, dep, list, sizeof list, &used);
         st = EOM_OK;
     }
     eomi_free(m->al, dep);
@@ -81,7 +60,7 @@ static int warn_ill_conditioned(const eomi_model *m, const eomi_eqs *e)
         char list[800];
         size_t used = 0;
         list[0] = 0;
-        list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
+        eomi_list_items(m, ROWS_CONSTRAINT, dep, list, sizeof list, &used);
         st = eomi_warn(m->sys,
                        "nearly redundant constraints (pivot ratio %.1e: their shared reactions "
                        "are ill determined) among: %s",

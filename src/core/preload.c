@@ -505,19 +505,7 @@ static int warn_indeterminate(const eomi_model *m, const eomi_eqs *e)
         char list[800];
         size_t used = 0;
         list[0] = 0;
-        for (int i = 0; i < m->nitems && used + 80 < sizeof list; i++) {
-            const citem *ci = &m->items[i];
-            int involved = 0;
-            for (int r = 0; ci->set == ROWS_DEFLECTION && r < ci->nrows; r++)
-                involved |= dep[ci->row0 + r];
-            if (!involved)
-                continue;
-            char label[EOMI_LABEL_SIZE];
-            int w = snprintf(list + used, sizeof list - used, "%s%s", used ? ", " : "",
-                             eomi_citem_label(m, ci, label, sizeof label));
-            if (w > 0)
-                used += (size_t)w;
-        }
+        eomi_list_items(m, ROWS_DEFLECTION, dep, list, sizeof list, &used);
         st = eomi_warn(m->sys, "the flexible items are statically indeterminate (their preloads "
                                "follow from their stiffnesses): %s", list);
     }
