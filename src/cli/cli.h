@@ -31,6 +31,32 @@ typedef struct eomcli_setting {
 int eomcli_parse_setting(const char *arg, eomcli_setting *out);
 void eomcli_free_settings(eomcli_setting *s, int n);
 
+/* The arguments every model-reading subcommand takes: the model file,
+ * --set NAME=VALUE (also --set=...), --strict, --help and --. */
+typedef struct eomcli_args {
+    const char *command;    /* "linearise": messages start "eom linearise: " */
+    const char *usage_text; /* printed after usage errors and by --help */
+    const char *help_text;  /* printed by --help after the usage */
+    const char *model;
+    int flags;              /* EOM_JSON_STRICT */
+    eomcli_setting *sets;
+    int nsets;
+    int only_files;         /* after "--" */
+} eomcli_args;
+
+/* Room for argc settings; EOMCLI_FAILED (reported) when memory runs out. */
+int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,
+                     const char *help_text, int argc);
+void eomcli_args_free(eomcli_args *a);
+/* "eom COMMAND: " + fmt (with arg) + the usage on stderr; EOMCLI_USAGE. */
+int eomcli_usage_error(const eomcli_args *a, const char *fmt, const char *arg);
+/* Takes argv[*i] when it is one of the shared arguments (advancing *i past
+ * a separate value): 1 taken, 0 not one of them, EOMCLI_USAGE, or -1 when
+ * --help was shown. */
+int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i);
+/* After the loop: EOMCLI_OK, or a usage error when no model was given. */
+int eomcli_args_done(const eomcli_args *a);
+
 /* Loads path, applies the settings and builds a system.  On failure
  * reports the error and returns EOMCLI_FAILED with *model and *sys NULL. */
 int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,

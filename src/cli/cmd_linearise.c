@@ -21,69 +21,19 @@ static const char help_text[] =
     "Exit status: 0 success, 1 the model could not be loaded or linearised,\n"
     "2 wrong arguments.\n";
 
-typedef struct options {
-    const char *model;
-    int flags;
-    eomcli_setting *sets;
-    int nsets;
-} options;
-
-static int usage_error(const char *fmt, const char *arg)
+/* Returns EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was
+ * shown. */
+static int parse_args(int argc, char **argv, eomcli_args *o)
 {
-    fputs("eom linearise: ", stderr);
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
-    fputs(usage_text, stderr);
-    return EOMCLI_USAGE;
-}
-
-static int add_setting(options *o, const char *arg)
-{
-    if (eomcli_parse_setting(arg, &o->sets[o->nsets]) != 0)
-        return usage_error("--set %s: expected NAME=VALUE with a number as VALUE", arg);
-    o->nsets++;
-    return EOMCLI_OK;
-}
-
-/* Returns EOMCLI_OK, EOMCLI_USAGE, or -1 when --help was shown. */
-static int parse_args(int argc, char **argv, options *o)
-{
-    o->sets = calloc((size_t)argc, sizeof *o->sets);
-    if (!o->sets) {
-        fputs("eom linearise: out of memory\n", stderr);
-        return EOMCLI_FAILED;
+    int st = eomcli_args_init(o, "linearise", usage_text, help_text, argc);
+    for (int i = 1; i < argc && !st; i++) {
+        int taken = eomcli_take_arg(o, argc, argv, &i);
+        if (taken == 0)
+            return eomcli_usage_error(o, "unknown option '%s'", argv[i]);
+        if (taken != 1)
+            return taken;
     }
-    int only_files = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int status = EOMCLI_OK;
-        if (only_files || a[0] != '-' || strcmp(a, "-") == 0) {
-            if (o->model)
-                return usage_error("more than one model given ('%s')", a);
-            o->model = a;
-        } else if (strcmp(a, "--") == 0) {
-            only_files = 1;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage_text, stdout);
-            fputs(help_text, stdout);
-            return -1;
-        } else if (strcmp(a, "--strict") == 0) {
-            o->flags |= EOM_JSON_STRICT;
-        } else if (strcmp(a, "--set") == 0) {
-            if (i + 1 >= argc)
-                return usage_error("%s needs NAME=VALUE", a);
-            status = add_setting(o, argv[++i]);
-        } else if (strncmp(a, "--set=", 6) == 0) {
-            status = add_setting(o, a + 6);
-        } else {
-            return usage_error("unknown option '%s'", a);
-        }
-        if (status)
-            return status;
-    }
-    if (!o->model)
-        return usage_error("%s", "no model file given");
-    return EOMCLI_OK;
+    return st ? st : eomcli_args_done(o);
 }
 
 /* ---- the output ---- */
@@ -196,7 +146,7 @@ static void print_result(FILE *fp, const eom_json_model *model, const eom_system
     fputs("}\n", fp);
 }
 
-static int linearise(const options *o)
+static int linearise(const eomcli_args *o)
 {
     eom_json_model *model;
     eom_system *sys;
@@ -226,12 +176,12 @@ static int linearise(const options *o)
 
 int eomcli_cmd_linearise(int argc, char **argv)
 {
-    options o = {0};
+    eomcli_args o;
     int code = parse_args(argc, argv, &o);
     if (code == EOMCLI_OK)
         code = linearise(&o);
     else if (code < 0)
         code = EOMCLI_OK; /* --help */
-    eomcli_free_settings(o.sets, o.nsets);
+    eomcli_args_free(&o);
     return code;
 }

@@ -52,10 +52,9 @@ static const char help_text[] =
     "analysed, or the results not written, 2 wrong arguments.\n";
 
 typedef struct options {
-    const char *model, *out;
-    int flags, quiet, jobs, noreport, pdf, noanimate;
-    eomcli_setting *sets;
-    int nsets;
+    eomcli_args base; /* model, --set, --strict */
+    const char *out;
+    int quiet, jobs, noreport, pdf, noanimate;
     char *sweep_name;
     double *values;
     int nvalues;
@@ -63,11 +62,8 @@ typedef struct options {
 
 static int usage_error(const char *fmt, const char *arg)
 {
-    fputs("eom run: ", stderr);
-    fprintf(stderr, fmt, arg);
-    fputc('\n', stderr);
-    fputs(usage_text, stderr);
-    return EOMCLI_USAGE;
+    static const eomcli_args run_args = {.command = "run", .usage_text = usage_text};
+    return eomcli_usage_error(&run_args, fmt, arg);
 }
 
 static int parse_number(const char *s, const char *end, double *x)
@@ -134,78 +130,66 @@ static int parse_sweep(options *o, const char *arg)
     return EOMCLI_OK;
 }
 
-/* Returns EOMCLI_OK, EOMCLI_USAGE, or -1 when --help was shown. */
+/* The options with a value: "--NAME VALUE" or "--NAME=VALUE". */
+static const char *option_value(const char *name, int argc, char **argv, int *i, int *missing)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    *missing = 0;
+    if (strncmp(a, name, n) != 0)
+        return NULL;
+    if (a[n] == '=')
+        return a + n + 1;
+    if (a[n] != '\0')
+        return NULL;
+    if (*i + 1 >= argc) {
+        *missing = 1;
+        return NULL;
+    }
+    return argv[++*i];
+}
+
+static int take_jobs(options *o, const char *val)
+{
+    char *e;
+    long j = strtol(val, &e, 10);
+    if (*e || j < 1 || j > 64)
+        return usage_error("--jobs %s: expected a number of threads, 1 to 64", val);
+    o->jobs = (int)j;
+    return EOMCLI_OK;
+}
+
+/* Returns EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was
+ * shown. */
 static int parse_args(int argc, char **argv, options *o)
 {
-    o->sets = calloc((size_t)argc, sizeof *o->sets);
+    int st = eomcli_args_init(&o->base, "run", usage_text, help_text, argc);
     o->jobs = 1;
-    if (!o->sets) {
-        fputs("eom run: out of memory\n", stderr);
-        return EOMCLI_FAILED;
-    }
-    int only_files = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int status = EOMCLI_OK;
-        const char *val = NULL;
-        if (only_files || a[0] != '-' || strcmp(a, "-") == 0) {
-            if (o->model)
-                return usage_error("more than one model given ('%s')", a);
-            o->model = a;
-        } else if (strcmp(a, "--") == 0) {
-            only_files = 1;
-        } else if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage_text, stdout);
-            fputs(help_text, stdout);
-            return -1;
-        } else if (strcmp(a, "--strict") == 0) {
-            o->flags |= EOM_JSON_STRICT;
-        } else if (strcmp(a, "--quiet") == 0) {
+    for (int i = 1; i < argc && !st; i++) {
+        const char *a = argv[i], *val;
+        int taken = eomcli_take_arg(&o->base, argc, argv, &i), missing = 0;
+        if (taken == 1)
+            continue;
+        if (taken != 0)
+            return taken;
+        if (strcmp(a, "--quiet") == 0)
             o->quiet = 1;
-        } else if (strcmp(a, "--noreport") == 0) {
+        else if (strcmp(a, "--noreport") == 0)
             o->noreport = 1;
-        } else if (strcmp(a, "--pdf") == 0) {
+        else if (strcmp(a, "--pdf") == 0)
             o->pdf = 1;
-        } else if (strcmp(a, "--noanimate") == 0) {
+        else if (strcmp(a, "--noanimate") == 0)
             o->noanimate = 1;
-        } else if (strcmp(a, "--set") == 0 || strcmp(a, "--sweep") == 0 ||
-                   strcmp(a, "--out") == 0 || strcmp(a, "--jobs") == 0) {
-            if (i + 1 >= argc)
-                return usage_error("%s needs a value", a);
-            val = argv[++i];
-        } else if (strncmp(a, "--set=", 6) == 0 || strncmp(a, "--out=", 6) == 0) {
-            val = a + 6;
-        } else if (strncmp(a, "--sweep=", 8) == 0 || strncmp(a, "--jobs=", 7) == 0) {
-            val = strchr(a, '=') + 1;
-        } else {
-            return usage_error("unknown option '%s'", a);
-        }
-        if (val) {
-            if (strncmp(a, "--set", 5) == 0) {
-                if (eomcli_parse_setting(val, &o->sets[o->nsets]) != 0)
-                    return usage_error("--set %s: expected NAME=VALUE with a number as VALUE",
-                                       val);
-                o->nsets++;
-            } else if (strncmp(a, "--sweep", 7) == 0) {
-                status = parse_sweep(o, val);
-            } else if (strncmp(a, "--out", 5) == 0) {
-                if (!val[0])
-                    return usage_error("%s", "--out needs a folder");
-                o->out = val;
-            } else {
-                char *e;
-                long j = strtol(val, &e, 10);
-                if (*e || j < 1 || j > 64)
-                    return usage_error("--jobs %s: expected a number of threads, 1 to 64", val);
-                o->jobs = (int)j;
-            }
-        }
-        if (status)
-            return status;
+        else if ((val = option_value("--sweep", argc, argv, &i, &missing)))
+            st = parse_sweep(o, val);
+        else if ((val = option_value("--jobs", argc, argv, &i, &missing)))
+            st = take_jobs(o, val);
+        else if ((val = option_value("--out", argc, argv, &i, &missing)))
+            st = val[0] ? (o->out = val, EOMCLI_OK) : usage_error("%s", "--out needs a folder");
+        else
+            return usage_error(missing ? "%s needs a value" : "unknown option '%s'", a);
     }
-    if (!o->model)
-        return usage_error("%s", "no model file given");
-    return EOMCLI_OK;
+    return st ? st : eomcli_args_done(&o->base);
 }
 
 /* ---- the sweep callback: one model shared by the threads, under a lock ---- */
@@ -620,7 +604,7 @@ int eomcli_cmd_run(int argc, char **argv)
     memset(&o, 0, sizeof o);
     int status = parse_args(argc, argv, &o);
     if (status) {
-        eomcli_free_settings(o.sets, o.nsets);
+        eomcli_args_free(&o.base);
         free(o.values);
         free(o.sweep_name);
         return status < 0 ? EOMCLI_OK : status;
@@ -631,7 +615,7 @@ int eomcli_cmd_run(int argc, char **argv)
     eom_system *sys = NULL;
     eom_sweep *sw = NULL;
     double *params = NULL;
-    status = eomcli_build(o.model, o.flags, o.sets, o.nsets, &b.model, &sys);
+    status = eomcli_build(o.base.model, o.base.flags, o.base.sets, o.base.nsets, &b.model, &sys);
     eom_system_free(sys); /* the load is checked; the sweep builds its own */
     if (status)
         goto done;
@@ -639,7 +623,7 @@ int eomcli_cmd_run(int argc, char **argv)
     if (o.sweep_name) {
         int st = eom_json_model_set_parameter(b.model, o.sweep_name, o.values[0]);
         if (st) {
-            eomcli_report(o.model, st, eom_json_errmsg(b.model));
+            eomcli_report(o.base.model, st, eom_json_errmsg(b.model));
             goto done;
         }
     }
@@ -661,9 +645,9 @@ int eomcli_cmd_run(int argc, char **argv)
     pthread_mutex_destroy(&b.lock);
     if (st) {
         if (b.msg[0])
-            eomcli_report(o.model, st, b.msg);
+            eomcli_report(o.base.model, st, b.msg);
         else
-            eomcli_report(o.model, st, err);
+            eomcli_report(o.base.model, st, err);
         goto done;
     }
     int np = 0;
@@ -691,7 +675,7 @@ done:
     free(params);
     eom_sweep_free(sw);
     eom_json_model_free(b.model);
-    eomcli_free_settings(o.sets, o.nsets);
+    eomcli_args_free(&o.base);
     free(o.values);
     free(o.sweep_name);
     return status;

@@ -125,3 +125,81 @@ void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const cha
     }
     fprintf(fp, "%s]", indent);
 }
+
+/* ---- the arguments shared by the subcommands ---- */
+
+int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,
+                     const char *help_text, int argc)
+{
+    memset(a, 0, sizeof *a);
+    a->command = command;
+    a->usage_text = usage_text;
+    a->help_text = help_text;
+    a->sets = calloc((size_t)argc + 1, sizeof *a->sets);
+    if (!a->sets) {
+        fprintf(stderr, "eom %s: out of memory\n", command);
+        return EOMCLI_FAILED;
+    }
+    return EOMCLI_OK;
+}
+
+void eomcli_args_free(eomcli_args *a)
+{
+    eomcli_free_settings(a->sets, a->nsets);
+    a->sets = NULL;
+    a->nsets = 0;
+}
+
+int eomcli_usage_error(const eomcli_args *a, const char *fmt, const char *arg)
+{
+    fprintf(stderr, "eom %s: ", a->command);
+    fprintf(stderr, fmt, arg);
+    fputc('\n', stderr);
+    fputs(a->usage_text, stderr);
+    return EOMCLI_USAGE;
+}
+
+static int take_setting(eomcli_args *a, const char *arg)
+{
+    if (eomcli_parse_setting(arg, &a->sets[a->nsets]) != 0)
+        return eomcli_usage_error(a, "--set %s: expected NAME=VALUE with a number as VALUE", arg);
+    a->nsets++;
+    return 1;
+}
+
+int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i];
+    if (a->only_files || arg[0] != '-' || strcmp(arg, "-") == 0) {
+        if (a->model)
+            return eomcli_usage_error(a, "more than one model given ('%s')", arg);
+        a->model = arg;
+        return 1;
+    }
+    if (strcmp(arg, "--") == 0) {
+        a->only_files = 1;
+        return 1;
+    }
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+        fputs(a->usage_text, stdout);
+        fputs(a->help_text, stdout);
+        return -1;
+    }
+    if (strcmp(arg, "--strict") == 0) {
+        a->flags |= EOM_JSON_STRICT;
+        return 1;
+    }
+    if (strcmp(arg, "--set") == 0) {
+        if (*i + 1 >= argc)
+            return eomcli_usage_error(a, "%s needs NAME=VALUE", arg);
+        return take_setting(a, argv[++*i]);
+    }
+    if (strncmp(arg, "--set=", 6) == 0)
+        return take_setting(a, arg + 6);
+    return 0;
+}
+
+int eomcli_args_done(const eomcli_args *a)
+{
+    return a->model ? EOMCLI_OK : eomcli_usage_error(a, "%s", "no model file given");
+}
