@@ -130,12 +130,12 @@ static int parse_sweep(options *o, const char *arg)
     return EOMCLI_OK;
 }
 
-/* The options with a value: "--NAME VALUE" or "--NAME=VALUE". */
+/* The options with a value: "--NAME VALUE" or "--NAME=VALUE"; sets
+ * *missing when NAME is the last argument. */
 static const char *option_value(const char *name, int argc, char **argv, int *i, int *missing)
 {
     const char *a = argv[*i];
     size_t n = strlen(name);
-    *missing = 0;
     if (strncmp(a, name, n) != 0)
         return NULL;
     if (a[n] == '=')
