@@ -74,3 +74,10 @@ add_test(NAME packaging_readme_example
   COMMAND ${CMAKE_COMMAND} -DCC=${CMAKE_C_COMPILER} -DREADME=${PROJECT_SOURCE_DIR}/README.md
           -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DLIBDIR=$<TARGET_FILE_DIR:eom>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+
+# These two compile programs outside CMake against libeom; a sanitizer-
+# instrumented libeom would need the sanitizer runtime in them first.  The
+# plain build (the README's test command) runs them.
+if(EOM_SANITIZE)
+  set_tests_properties(packaging_install packaging_readme_example PROPERTIES DISABLED TRUE)
+endif()
