@@ -3,6 +3,7 @@
  *
  * Usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]
  *                  [--max-analysis-states N] [--max-bodies N] [--threads N]
+ *                  [--case NAME]
  *
  * Cases: the benchmark bicycle, the full car (tests/data/models), Cook's
  * membrane (triangle_5, 4, 8, 16 elements a side) and chains of 10 ... 1000
@@ -162,6 +163,7 @@ static int run_case(const char *name, result_line *out)
 int main(int argc, char **argv)
 {
     int json = 0, max_bodies = 1000, threads = 0;
+    const char *only = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0)
             json = 1;
@@ -177,14 +179,18 @@ int main(int argc, char **argv)
             max_bodies = atoi(argv[++i]);
         else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
             threads = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--case") == 0 && i + 1 < argc)
+            only = argv[++i];
         else if (strcmp(argv[i], "--help") == 0) {
             printf("usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]\n"
                    "                 [--max-analysis-states N] [--max-bodies N] [--threads N]\n"
+                   "                 [--case NAME]\n"
                    "Times eom_linearise and eom_linearise + eom_analyse_result on the bicycle,\n"
                    "the full car, Cook's membrane (4, 8, 16) and chains of 10 ... 1000 links;\n"
                    "prints medians, peak memory and the growth exponent over the chains.\n"
                    "The analysis is not timed above N states (default 700).  --threads sets\n"
-                   "OpenBLAS's thread count for this process (default: OpenBLAS's own).\n");
+                   "OpenBLAS's thread count for this process (default: OpenBLAS's own).\n"
+                   "--case runs one case only (for profiling).\n");
             return 0;
         } else if (strcmp(argv[i], "--version") == 0) {
             printf("eom-bench %s\n", eom_version_string());
@@ -201,9 +207,9 @@ int main(int argc, char **argv)
     const int nbodies[] = {4, 0, 25, 81, 289, 10, 40, 160, 640, 1000};
     int nc = (int)(sizeof names / sizeof names[0]);
     result_line res[16];
-    int done[16] = {0}, fail = 0;
+    int done[16] = {0}, fail = 0, header = 0;
     for (int i = 0; i < nc; i++) {
-        if (nbodies[i] > max_bodies)
+        if (nbodies[i] > max_bodies || (only && strcmp(only, names[i]) != 0))
             continue;
         if (run_case(names[i], &res[i])) {
             fprintf(stderr, "eom-bench: case %s failed\n", names[i]);
@@ -212,7 +218,7 @@ int main(int argc, char **argv)
         }
         done[i] = 1;
         if (!json) {
-            if (i == 0 || !done[0])
+            if (!header++)
                 printf("%-12s %7s %6s %14s %16s %10s\n", "case", "states", "runs", "linearise",
                        "lin.+analysis", "peak RSS");
             char an[32] = "-";

@@ -267,7 +267,14 @@ double la_sp_max_colnorm(const la_sp *A)
     return big;
 }
 
-/* ---- SuiteSparseQR ---- */
+/* ---- SuiteSparseQR ----
+ *
+ * SuiteSparseQR_C returns the factors in plain form (R, E, and Q as the
+ * Householder vectors H with HTau and HPinv); they are copied into
+ * libeom's memory and CHOLMOD's workspace is released at once.  Q is then
+ * applied in place by libeom itself: SPQR's qmult allocates and zeroes a
+ * new m x ncols result on every call, which on the structured path cost
+ * more than the arithmetic (docs/performance.md). */
 
 static cholmod_sparse sp_view(const la_sp *A)
 {
@@ -288,29 +295,50 @@ static cholmod_sparse sp_view(const la_sp *A)
     return s;
 }
 
-static cholmod_dense dense_view(int m, int n, const double *X, int ld)
+static int status_of(const cholmod_common *cc)
 {
-    cholmod_dense d;
-    memset(&d, 0, sizeof d);
-    d.nrow = (size_t)m;
-    d.ncol = (size_t)n;
-    d.d = (size_t)ld;
-    d.nzmax = (size_t)ld * (size_t)(n > 0 ? n : 1);
-    d.x = (void *)X;
-    d.xtype = CHOLMOD_REAL;
-    d.dtype = CHOLMOD_DOUBLE;
-    return d;
+    return cc->status == CHOLMOD_OUT_OF_MEMORY ? EOM_ERR_NOMEM : EOM_ERR_NUMERICAL;
 }
 
-/* Copies and frees a CHOLMOD result (rows x ncols) into X (ld ldx). */
-static int take_dense(cholmod_dense *Y, int rows, int ncols, double *X, int ldx, cholmod_common *cc)
+/* A copy of a packed CHOLMOD matrix in libeom's memory. */
+static int copy_sparse(const eomi_allocator *al, const cholmod_sparse *S, la_sp *A)
 {
-    if (!Y)
-        return cc->status == CHOLMOD_OUT_OF_MEMORY ? EOM_ERR_NOMEM : EOM_ERR_NUMERICAL;
-    const double *y = Y->x;
-    for (int j = 0; j < ncols; j++)
-        memcpy(X + (size_t)j * ldx, y + (size_t)j * Y->d, (size_t)rows * sizeof(double));
-    cholmod_l_free_dense(&Y, cc);
+    const la_index *p = S->p;
+    size_t nz = (size_t)p[S->ncol];
+    if (sp_alloc(al, A, (int)S->nrow, (int)S->ncol, nz))
+        return EOM_ERR_NOMEM;
+    memcpy(A->p, p, (S->ncol + 1) * sizeof *A->p);
+    memcpy(A->i, S->i, nz * sizeof *A->i);
+    memcpy(A->x, S->x, nz * sizeof *A->x);
+    return EOM_OK;
+}
+
+static la_index *copy_index(const eomi_allocator *al, const SuiteSparse_long *v, size_t n)
+{
+    la_index *c = eomi_alloc(al, (n + 1) * sizeof *c);
+    if (c && v)
+        memcpy(c, v, n * sizeof *c);
+    return c;
+}
+
+typedef struct spqr_out {
+    cholmod_sparse *R, *H;
+    cholmod_dense *tau;
+    SuiteSparse_long *E, *hpinv;
+} spqr_out;
+
+static int take_factors(const eomi_allocator *al, const spqr_out *o, la_sqr *f)
+{
+    int nh = (int)o->H->ncol;
+    if (copy_sparse(al, o->R, &f->R) || copy_sparse(al, o->H, &f->H) ||
+        !(f->tau = eomi_dalloc(al, (size_t)nh + 1)) ||
+        !(f->hpinv = copy_index(al, o->hpinv, (size_t)f->m)) ||
+        (o->E && !(f->E = copy_index(al, o->E, (size_t)f->n))))
+        return EOM_ERR_NOMEM;
+    memcpy(f->tau, o->tau->x, (size_t)nh * sizeof *f->tau);
+    if (!o->hpinv)
+        for (int i = 0; i < f->m; i++)
+            f->hpinv[i] = i;
     return EOM_OK;
 }
 
@@ -319,90 +347,164 @@ int la_sqr_factor(const eomi_allocator *al, const la_sp *A, la_sqr *f)
     memset(f, 0, sizeof *f);
     f->m = A->m;
     f->n = A->n;
+    f->al = al;
+    if (A->n == 0 || A->m == 0)
+        return EOM_OK; /* Q = I, rank 0 */
     cholmod_common *cc = eomi_alloc(al, sizeof *cc);
     if (!cc)
         return EOM_ERR_NOMEM;
     cholmod_l_start(cc);
     cc->print = 0;
-    f->cc = cc;
-    if (A->n == 0)
-        return EOM_OK;
     /* la_null's rule: max(m, n) eps times the largest pivot, which for a
      * column-pivoted QR is the largest column norm. */
     double tol = (A->m > A->n ? A->m : A->n) * DBL_EPSILON * la_sp_max_colnorm(A);
     cholmod_sparse s = sp_view(A);
-    SuiteSparseQR_C_factorization *qr = SuiteSparseQR_C_factorize(SPQR_ORDERING_DEFAULT, tol, &s, cc);
-    if (!qr) {
-        int st = cc->status == CHOLMOD_OUT_OF_MEMORY ? EOM_ERR_NOMEM : EOM_ERR_NUMERICAL;
+    spqr_out o = {0};
+    SuiteSparse_long rank = SuiteSparseQR_C(SPQR_ORDERING_DEFAULT, tol, 0, 0, &s, NULL, NULL, NULL,
+                                            NULL, &o.R, &o.E, &o.H, &o.hpinv, &o.tau, cc);
+    int st = rank < 0 || !o.R || !o.H || !o.tau ? status_of(cc) : take_factors(al, &o, f);
+    f->rank = (int)rank;
+    cholmod_l_free_sparse(&o.R, cc);
+    cholmod_l_free_sparse(&o.H, cc);
+    cholmod_l_free_dense(&o.tau, cc);
+    cholmod_l_free((size_t)A->n, sizeof(SuiteSparse_long), o.E, cc);
+    cholmod_l_free((size_t)A->m, sizeof(SuiteSparse_long), o.hpinv, cc);
+    cholmod_l_finish(cc);
+    eomi_free(al, cc);
+    if (st)
         la_sqr_free(al, f);
-        return st;
-    }
-    f->qr = qr;
-    f->rank = (int)cc->SPQR_istat[4];
-    return EOM_OK;
+    return st;
 }
 
 void la_sqr_free(const eomi_allocator *al, la_sqr *f)
 {
-    cholmod_common *cc = f->cc;
-    if (cc) {
-        if (f->qr) {
-            SuiteSparseQR_C_factorization *qr = f->qr;
-            SuiteSparseQR_C_free(&qr, cc);
-        }
-        cholmod_l_finish(cc);
-        eomi_free(al, cc);
-    }
+    la_sp_free(al, &f->R);
+    la_sp_free(al, &f->H);
+    eomi_free(al, f->tau);
+    eomi_free(al, f->hpinv);
+    eomi_free(al, f->E);
     memset(f, 0, sizeof *f);
 }
 
-#define QMULT_BLOCK 256
+/* Columns of X are applied QBLOCK at a time, gathered into a row-major
+ * block W (m x QBLOCK): a Householder vector then touches whole rows of
+ * W, and its dot products and updates run over contiguous columns. */
+#define QBLOCK 16
 
+/* W := H_k W for the reflectors k in the order Q^T (forward) or Q needs. */
+static void reflect_block(const la_sqr *f, int forward, double *W)
+{
+    const la_index *Hp = f->H.p, *Hi = f->H.i;
+    const double *Hx = f->H.x;
+    int nh = f->H.n;
+    for (int t = 0; t < nh; t++) {
+        int k = forward ? t : nh - 1 - t;
+        if (f->tau[k] == 0.0)
+            continue;
+        double s[QBLOCK] = {0};
+        for (la_index p = Hp[k]; p < Hp[k + 1]; p++) {
+            const double *w = W + (size_t)Hi[p] * QBLOCK;
+            for (int j = 0; j < QBLOCK; j++)
+                s[j] += Hx[p] * w[j];
+        }
+        for (int j = 0; j < QBLOCK; j++)
+            s[j] *= f->tau[k];
+        for (la_index p = Hp[k]; p < Hp[k + 1]; p++) {
+            double *w = W + (size_t)Hi[p] * QBLOCK;
+            for (int j = 0; j < QBLOCK; j++)
+                w[j] -= Hx[p] * s[j];
+        }
+    }
+}
+
+/* Q^T x = H_{nh-1} ... H_0 (P x) and Q x = P^T H_0 ... H_{nh-1} x, where
+ * (P x)[hpinv[i]] = x[i]: rows enter W permuted for Q^T, leave it
+ * permuted for Q. */
 int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
 {
-    if (!f->qr || ncols == 0 || f->m == 0)
+    if (!f->H.p || ncols == 0)
         return EOM_OK; /* Q = I when A has no columns */
-    cholmod_common *cc = f->cc;
-    for (int j0 = 0; j0 < ncols; j0 += QMULT_BLOCK) {
-        int nb = ncols - j0 < QMULT_BLOCK ? ncols - j0 : QMULT_BLOCK;
+    int m = f->m, qt = trans == 'T';
+    double *W = eomi_dalloc(f->al, (size_t)m * QBLOCK);
+    if (!W)
+        return EOM_ERR_NOMEM;
+    for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
+        int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
         double *Xb = X + (size_t)j0 * ldx;
-        cholmod_dense d = dense_view(f->m, nb, Xb, ldx);
-        cholmod_dense *Y = SuiteSparseQR_C_qmult(trans == 'T' ? SPQR_QTX : SPQR_QX, f->qr, &d, cc);
-        int st = take_dense(Y, f->m, nb, Xb, ldx, cc);
-        if (st)
-            return st;
+        for (int i = 0; i < m; i++) {
+            double *w = W + (size_t)(qt ? f->hpinv[i] : i) * QBLOCK;
+            for (int j = 0; j < nb; j++)
+                w[j] = Xb[i + (size_t)j * ldx];
+        }
+        reflect_block(f, qt, W);
+        for (int i = 0; i < m; i++) {
+            const double *w = W + (size_t)(qt ? i : f->hpinv[i]) * QBLOCK;
+            for (int j = 0; j < nb; j++)
+                Xb[i + (size_t)j * ldx] = w[j];
+        }
     }
+    eomi_free(f->al, W);
     return EOM_OK;
 }
 
-static int sqr_solve(const la_sqr *f, int system, int brows, int xrows, int ncols, const double *B,
-                     int ldb, double *X, int ldx)
+/* The solves need R square and regular (A of full column rank). */
+static int solvable(const la_sqr *f)
 {
-    if (ncols == 0)
-        return EOM_OK;
-    if (!f->qr || f->rank == 0) {
-        for (int j = 0; j < ncols; j++)
-            memset(X + (size_t)j * ldx, 0, (size_t)xrows * sizeof(double));
-        return EOM_OK;
-    }
-    cholmod_common *cc = f->cc;
-    cholmod_dense d = dense_view(brows, ncols, B, ldb);
-    cholmod_dense *Y = SuiteSparseQR_C_solve(system, f->qr, &d, cc);
-    if (Y && ((int)Y->nrow != xrows || (int)Y->ncol != ncols)) {
-        cholmod_l_free_dense(&Y, cc);
-        return EOM_ERR_NUMERICAL;
-    }
-    return take_dense(Y, xrows, ncols, X, ldx, cc);
+    return f->rank == f->n && f->R.m == f->n;
 }
 
+/* X (n x ncols) = E R^{-1} B(1:n); back substitution by columns of R (the
+ * diagonal is the last entry of each column). */
 int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
 {
-    return sqr_solve(f, SPQR_RETX_EQUALS_B, f->m, f->n, ncols, B, ldb, X, ldx);
+    int n = f->n;
+    if (ncols == 0 || n == 0)
+        return EOM_OK;
+    if (!solvable(f))
+        return EOM_ERR_NUMERICAL;
+    double *y = eomi_dalloc(f->al, (size_t)n);
+    if (!y)
+        return EOM_ERR_NOMEM;
+    const la_index *Rp = f->R.p, *Ri = f->R.i;
+    const double *Rx = f->R.x;
+    for (int j = 0; j < ncols; j++) {
+        memcpy(y, B + (size_t)j * ldb, (size_t)n * sizeof *y);
+        for (int c = n - 1; c >= 0; c--) {
+            double v = y[c] /= Rx[Rp[c + 1] - 1];
+            for (la_index p = Rp[c]; p < Rp[c + 1] - 1; p++)
+                y[Ri[p]] -= Rx[p] * v;
+        }
+        double *x = X + (size_t)j * ldx;
+        for (int c = 0; c < n; c++)
+            x[f->E ? f->E[c] : c] = y[c];
+    }
+    eomi_free(f->al, y);
+    return EOM_OK;
 }
 
+/* X (m x ncols) = [R^{-T} E^T B; 0]: forward substitution, column c of R
+ * being row c of R^T. */
 int la_sqr_solve_rt(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
 {
-    return sqr_solve(f, SPQR_RTX_EQUALS_ETB, f->n, f->m, ncols, B, ldb, X, ldx);
+    int n = f->n, m = f->m;
+    if (ncols == 0)
+        return EOM_OK;
+    if (n > 0 && !solvable(f))
+        return EOM_ERR_NUMERICAL;
+    const la_index *Rp = f->R.p, *Ri = f->R.i;
+    const double *Rx = f->R.x;
+    for (int j = 0; j < ncols; j++) {
+        const double *b = B + (size_t)j * ldb;
+        double *x = X + (size_t)j * ldx;
+        for (int c = 0; c < n; c++) {
+            double v = b[f->E ? f->E[c] : c];
+            for (la_index p = Rp[c]; p < Rp[c + 1] - 1; p++)
+                v -= Rx[p] * x[Ri[p]];
+            x[c] = v / Rx[Rp[c + 1] - 1];
+        }
+        memset(x + n, 0, (size_t)(m - n) * sizeof *x);
+    }
+    return EOM_OK;
 }
 
 int la_sqr_lstsq(const eomi_allocator *al, const la_sqr *f, int ncols, const double *b, int ldb,

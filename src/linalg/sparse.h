@@ -56,12 +56,17 @@ double la_sp_max_colnorm(const la_sp *A);
  *
  * A E = Q R for the m x n matrix A, with the rank decided as la_null does
  * for a pivoted QR: a column counts when its remaining 2-norm is above
- * max(m, n) * eps * (the largest column norm of A).  Q is m x m, applied
- * implicitly (Householder form). */
+ * max(m, n) * eps * (the largest column norm of A).  Q is m x m, kept as
+ * Householder vectors and applied in place.  All factors live in libeom's
+ * memory (the allocator passed to la_sqr_factor). */
 typedef struct la_sqr {
     int m, n, rank;
-    void *qr;     /* SuiteSparseQR_C_factorization */
-    void *cc;     /* its cholmod_common, one per factorisation */
+    la_sp H;             /* Householder vectors, m x nh: H_k = I - tau_k h_k h_k^T */
+    double *tau;         /* nh */
+    la_index *hpinv;     /* row i of A is row hpinv[i] of the factored matrix */
+    la_sp R;             /* rank x n, upper triangular */
+    la_index *E;         /* A(:, E[k]) is column k of A E; NULL: identity */
+    const eomi_allocator *al; /* workspace of the solves and products */
 } la_sqr;
 
 int la_sqr_factor(const eomi_allocator *al, const la_sp *A, la_sqr *f);
@@ -69,8 +74,9 @@ void la_sqr_free(const eomi_allocator *al, la_sqr *f);
 /* X (m x ncols, ld ldx) := Q^T X (trans 'T') or Q X (trans 'N'), in column
  * blocks. */
 int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
-/* X (n x ncols) = E R^{-1} B(1:rank) for B m x ncols (the rows of B beyond
- * the rank are ignored, the basic solution has zeros there). */
+/* X (n x ncols) = E R^{-1} B(1:n) for B m x ncols (the rows of B beyond n
+ * are ignored).  The solves need A of full column rank (EOM_ERR_NUMERICAL
+ * otherwise). */
 int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx);
 /* X (m x ncols) = [R^{-T} E^T B; 0] for B n x ncols. */
 int la_sqr_solve_rt(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx);
