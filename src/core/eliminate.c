@@ -22,6 +22,9 @@ typedef struct bases {
     const double *N1, *N2; /* left bases (n6 x k1, n6 x k2), borrowed from eqs */
     double *Rq, *Rw;       /* right basis rows for q and w (n6 x nr each) */
     int rq_borrowed;       /* Rq is the first nr columns of Phi */
+    /* The structured path keeps Rw = [W N2] in its parts (Rw NULL); W is
+     * NULL when it is exactly zero (no reference motion, V = 0). */
+    double *W;
 } bases;
 
 static void free_bases(const eomi_allocator *al, bases *b)
@@ -29,6 +32,21 @@ static void free_bases(const eomi_allocator *al, bases *b)
     if (!b->rq_borrowed)
         eomi_free(al, b->Rq);
     eomi_free(al, b->Rw);
+    eomi_free(al, b->W);
+}
+
+/* row (1 x nr) = c^T Rq (order 1) or c^T Rw, either storage of Rw. */
+static void basis_row(const bases *b, int order, const double *c, double *row)
+{
+    int n6 = b->n6, k1 = b->k1;
+    if (order == 1 || b->Rw) {
+        la_gemm('N', 'N', 1, b->nr, n6, 1.0, c, 1, order == 1 ? b->Rq : b->Rw, n6, 0.0, row, 1);
+        return;
+    }
+    memset(row, 0, (size_t)k1 * sizeof *row);
+    if (b->W)
+        la_gemm('N', 'N', 1, k1, n6, 1.0, c, 1, b->W, n6, 0.0, row, 1);
+    la_gemm('N', 'N', 1, b->k2, n6, 1.0, c, 1, b->N2, n6, 0.0, row + k1, 1);
 }
 
 /* Y = V X (n6 x ncols), either storage. */
@@ -237,8 +255,7 @@ static int outputs(const eomi_model *m, const eomi_eqs *e, const bases *b, eomi_
         for (int c = 0; c < n6; c++)
             cs[c] = -d->gain * Js[r + (size_t)c * no];
         memset(row, 0, (size_t)ns * sizeof(double));
-        const double *basis = d->order == 1 ? b->Rq : b->Rw;
-        la_gemm('N', 'N', 1, nr, n6, 1.0, cs, 1, basis, n6, 0.0, row, 1);
+        basis_row(b, d->order, cs, row);
         if (d->order > 1 && d->frame == 1)
             la_gemm('N', 'N', 1, nr, n6, -1.0, cs, 1, VRq, n6, 1.0, row, 1);
         if (d->order == 3) {
@@ -311,8 +328,14 @@ static int left_project(const eomi_allocator *al, const eomi_eqs *e, int level, 
     return EOM_OK;
 }
 
+static int sp_zero(const la_sp *A)
+{
+    return A->p[A->n] == 0;
+}
+
 /* Right basis [N1 0; W N2] as in find_bases, with sparse products and the
- * solves through the sparse QR; N1 beta = Q [0; beta]. */
+ * solves through the sparse QR; N1 beta = Q [0; beta].  Without reference
+ * motion (V = 0) the right-hand side is zero and so is W: b->W stays NULL. */
 static int find_bases_sparse(const eomi_allocator *al, const eomi_eqs *e, bases *b)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
@@ -324,15 +347,15 @@ static int find_bases_sparse(const eomi_allocator *al, const eomi_eqs *e, bases 
     b->N1 = e->N1;
     b->N2 = e->N2;
     b->nr = nr;
-    double *VN = eomi_dalloc(al, (size_t)n6 * k1 + 1);
-    double *rhs = eomi_dalloc(al, (size_t)(q > t ? q : t) * k1 + 1);
+    if (sp_zero(&e->sV))
+        return EOM_OK;
+    double *VN = la_scratch(al, (size_t)n6 * k1);
+    double *rhs = la_scratch(al, (size_t)(q > t ? q : t) * k1);
     double *beta = NULL;
-    b->Rw = eomi_dalloc(al, (size_t)n6 * nr + 1);
+    double *W = b->W = la_scratch(al, (size_t)n6 * k1);
     int st = EOM_ERR_NOMEM;
-    if (!VN || !rhs || !b->Rw)
+    if (!VN || !rhs || !W)
         goto done;
-    la_copy(n6, k2, e->N2, n6, b->Rw + (size_t)k1 * n6, n6);
-    double *W = b->Rw;
     la_sp_mul('N', 1.0, &e->sV, k1, e->N1, n6, 0.0, VN, n6);
     la_sp_mul('N', 1.0, &e->sJ, k1, VN, n6, 0.0, rhs, q);
     if ((st = la_sqr_minnorm_t(&e->qJ, k1, rhs, q, W, n6)))
@@ -366,29 +389,103 @@ done:
     return st;
 }
 
-/* Column j of kind 0: V Rq - Rw, 1: K Rq + C Rw, 2: M Rw, for j in
- * [j0, j0 + nc) within one block column of [Rq; Rw]. */
-static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, int nc, double *X)
+/* The column blocks of [Rq; Rw] = [N1 0; W N2] that are projected:
+ * kind 0: V Rq - Rw (first k1 columns only), 1: K Rq + C Rw, 2: M Rw,
+ * for the columns [j0, j0 + nc), all within the first k1 or the last k2. */
+enum { COLS_V, COLS_KC, COLS_M };
+
+/* Blocks that are exactly zero (V, C or W zero) are not formed: they
+ * would only project to zeros. */
+static int zero_columns(const eomi_eqs *e, const bases *b, int kind, int part)
 {
-    int n6 = e->n6, k1 = b->k1;
-    const double *Rw = b->Rw + (size_t)j0 * n6, *N1 = b->N1 + (size_t)j0 * n6;
-    int has_q = j0 < k1; /* Rq = [N1 0] */
-    if (kind == 0) {
-        if (has_q)
-            la_sp_mul('N', 1.0, &e->sV, nc, N1, n6, 0.0, X, n6);
-        for (int j = 0; j < nc; j++)
-            for (int i = 0; i < n6; i++)
-                X[i + (size_t)j * n6] = (has_q ? X[i + (size_t)j * n6] : 0.0) - Rw[i + (size_t)j * n6];
-    } else if (kind == 1) {
-        la_sp_mul('N', 1.0, &e->sC, nc, Rw, n6, 0.0, X, n6);
-        if (has_q)
-            la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
-    } else {
-        la_sp_mul('N', 1.0, &e->sM, nc, Rw, n6, 0.0, X, n6);
-    }
+    int w0 = part == 0 && !b->W; /* this part of Rw is zero */
+    if (kind == COLS_V)
+        return w0 && sp_zero(&e->sV);
+    if (kind == COLS_KC)
+        return (w0 || sp_zero(&e->sC)) && (part == 1 || sp_zero(&e->sK));
+    return w0 || sp_zero(&e->sM);
 }
 
-static int assemble_sparse(const eomi_allocator *al, const eomi_eqs *e, bases *b, const double *Fu,
+static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, int nc, double *X)
+{
+    int n6 = e->n6, k1 = b->k1, part0 = j0 < k1;
+    size_t len = (size_t)n6 * nc;
+    const double *N1 = b->N1 + (size_t)j0 * n6;
+    const double *Rw = !part0 ? b->N2 + (size_t)(j0 - k1) * n6
+                       : b->W ? b->W + (size_t)j0 * n6 : NULL;
+    if (kind == COLS_V) {
+        la_sp_mul('N', 1.0, &e->sV, nc, N1, n6, 0.0, X, n6);
+        for (size_t i = 0; Rw && i < len; i++)
+            X[i] -= Rw[i];
+        return;
+    }
+    if (Rw)
+        la_sp_mul('N', 1.0, kind == COLS_KC ? &e->sC : &e->sM, nc, Rw, n6, 0.0, X, n6);
+    else
+        memset(X, 0, len * sizeof *X);
+    if (kind == COLS_KC && part0)
+        la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
+}
+
+/* Phi = [N1 0] (n6 x ns) in N1's own storage, grown in place: the largest
+ * dense matrix of the path is neither copied nor zeroed a second time.
+ * e->N1 (and N2 when it is N1) then point into Phi. */
+static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *ss)
+{
+    int n6 = e->n6, k1 = e->k1;
+    double *Phi = eomi_realloc(al, e->N1own, ((size_t)n6 * ns + 1) * sizeof *Phi);
+    if (!Phi)
+        return EOM_ERR_NOMEM;
+    e->N1own = NULL;
+    e->N1 = Phi;
+    if (e->n2_alias)
+        e->N2 = Phi;
+    memset(Phi + (size_t)n6 * k1, 0, (size_t)n6 * (ns - k1) * sizeof *Phi);
+    ss->Phi = Phi;
+    return EOM_OK;
+}
+
+/* A(1:k1, k1+1:nr) = N1^T N2, known without a product: I when N2 is N1,
+ * else null(J_nh N1) (N2 = N1 null(J_nh N1), N1^T N1 = I). */
+static void n1t_n2(const eomi_eqs *e, double *A, int nl)
+{
+    int k1 = e->k1, k2 = e->k2;
+    double *dst = A + (size_t)k1 * nl;
+    if (e->n2_alias)
+        for (int i = 0; i < k1; i++)
+            dst[i + (size_t)i * nl] = 1.0;
+    else
+        la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+}
+
+/* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
+ * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I]. */
+static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
+                          eomi_ss *ss, double *X)
+{
+    int k1 = b->k1, nr = b->nr, nl = ss->nl;
+    for (int i = 0; i < k1; i++)
+        ss->E[i + (size_t)i * nl] = 1.0;
+    n1t_n2(e, ss->A, nl);
+    for (int kind = COLS_V; kind <= COLS_M; kind++)
+        for (int part = 0; part < (kind == COLS_V ? 1 : 2); part++) {
+            if (zero_columns(e, b, kind, part))
+                continue;
+            int lo = part ? k1 : 0, hi = part ? nr : k1;
+            double *dst = kind == COLS_V ? ss->A : kind == COLS_KC ? ss->A + k1 : ss->E + k1;
+            for (int j0 = lo; j0 < hi; j0 += PROJECT_BLOCK) {
+                int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
+                block_columns(e, b, kind, j0, nc, X);
+                int st = left_project(al, e, kind == COLS_V ? 1 : 2, nc, X,
+                                      kind == COLS_M ? 1.0 : -1.0, dst + (size_t)j0 * nl, nl);
+                if (st)
+                    return st;
+            }
+        }
+    return EOM_OK;
+}
+
+static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, const double *Fu,
                            const double *Fr, int nin, eomi_ss *ss)
 {
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
@@ -400,31 +497,16 @@ static int assemble_sparse(const eomi_allocator *al, const eomi_eqs *e, bases *b
     ss->E = eomi_dalloc(al, (size_t)nl * ns);
     ss->A = eomi_dalloc(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
-    ss->Phi = eomi_dalloc(al, (size_t)n6 * ns);
-    double *X = eomi_dalloc(al, (size_t)n6 * PROJECT_BLOCK);
+    double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
     int st = EOM_ERR_NOMEM;
-    if (!ss->E || !ss->A || !ss->B || !ss->Phi || !X)
+    if (!ss->E || !ss->A || !ss->B || !X || phi_from_n1(al, e, ns, ss))
         goto done;
-    la_copy(n6, k1, b->N1, n6, ss->Phi, n6);
+    b->N1 = e->N1;
+    b->N2 = e->N2;
     b->Rq = ss->Phi;
     b->rq_borrowed = 1;
-    /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
-     * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
-    for (int i = 0; i < k1; i++)
-        ss->E[i + (size_t)i * nl] = 1.0;
-    for (int kind = 0; kind < 3; kind++)
-        for (int part = 0; part < 2; part++) {
-            int lo = part ? k1 : 0, hi = part ? nr : k1;
-            for (int j0 = lo; j0 < hi; j0 += PROJECT_BLOCK) {
-                int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
-                block_columns(e, b, kind, j0, nc, X);
-                double *dst = kind == 0 ? ss->A : kind == 1 ? ss->A + k1 : ss->E + k1;
-                st = left_project(al, e, kind == 0 ? 1 : 2, nc, X, kind == 2 ? 1.0 : -1.0,
-                                  dst + (size_t)j0 * nl, nl);
-                if (st)
-                    goto done;
-            }
-        }
+    if ((st = project_blocks(al, e, b, ss, X)))
+        goto done;
     for (int i = 0; i < nin; i++) {
         memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
         memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
@@ -440,7 +522,7 @@ done:
     return st;
 }
 
-int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss)
+int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
 {
     const eomi_allocator *al = m->al;
     memset(ss, 0, sizeof *ss);

@@ -14,8 +14,9 @@ typedef struct eomi_ss {
     int dof;               /* k1: configuration degrees of freedom */
 } eomi_ss;
 
-/* Eliminates the constraints of e and forms A, B, C, D, E and Phi. */
-int eomi_eliminate(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss);
+/* Eliminates the constraints of e and forms A, B, C, D, E and Phi.  On the
+ * structured path Phi takes over N1's storage (e->N1 then points into it). */
+int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss);
 void eomi_ss_free(const eomi_allocator *al, eomi_ss *ss);
 
 #endif

@@ -27,6 +27,11 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
                 ldc);
 }
 
+double *la_scratch(const eomi_allocator *al, size_t n)
+{
+    return eomi_realloc(al, NULL, (n ? n : 1) * sizeof(double));
+}
+
 void la_copy(int m, int n, const double *A, int lda, double *B, int ldb)
 {
     for (int j = 0; j < n; j++)

@@ -37,6 +37,10 @@ int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, 
 int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, int lda,
                       int *dep, int *ndep);
 
+/* n doubles, not zeroed (eomi_dalloc zeroes): for buffers that are written
+ * before they are read, so that large temporaries cost no memset. */
+double *la_scratch(const eomi_allocator *al, size_t n);
+
 /* Copies an m x n block. */
 void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 
