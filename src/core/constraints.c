@@ -91,8 +91,12 @@ static int constraints_sparse(const eomi_model *m, eomi_eqs *e)
     if (e->rankJ < q)
         return EOMI_FALLBACK;
     int k1 = e->k1 = n6 - q;
-    if (!(e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1)))
+    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
+     * takes this storage over: pages not touched cost nothing */
+    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
+    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
         return EOM_ERR_NOMEM;
+    memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
     for (int j = 0; j < k1; j++)
         e->N1own[q + j + (size_t)j * n6] = 1.0;
     if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))

@@ -427,14 +427,15 @@ static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, i
         la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
 }
 
-/* Phi = [N1 0] (n6 x ns) in N1's own storage, grown in place: the largest
- * dense matrix of the path is neither copied nor zeroed a second time.
- * e->N1 (and N2 when it is N1) then point into Phi. */
+/* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
+ * (constraints_sparse): the largest dense matrix of the path is neither
+ * copied nor zeroed a second time.  e->N1 (and N2 when it is N1) then
+ * point into Phi. */
 static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *ss)
 {
     int n6 = e->n6, k1 = e->k1;
-    double *Phi = eomi_realloc(al, e->N1own, ((size_t)n6 * ns + 1) * sizeof *Phi);
-    if (!Phi)
+    double *Phi = e->N1own;
+    if (ns > e->n1_cols && !(Phi = eomi_realloc(al, Phi, (size_t)n6 * ns * sizeof *Phi)))
         return EOM_ERR_NOMEM;
     e->N1own = NULL;
     e->N1 = Phi;
@@ -494,8 +495,8 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     ss->nr = ns;
     ss->nin = nin;
     ss->dof = k1;
-    ss->E = eomi_dalloc(al, (size_t)nl * ns);
-    ss->A = eomi_dalloc(al, (size_t)nl * ns);
+    ss->E = la_zalloc(al, (size_t)nl * ns);
+    ss->A = la_zalloc(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
     double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
     int st = EOM_ERR_NOMEM;

@@ -56,7 +56,8 @@ typedef struct eomi_eqs {
     la_sp sM, sKe, sK, sC, sV;  /* M0 + M_e, K_e, K, C, V */
     la_trip tKe, tK;            /* K_e and the load + tangent stiffness, until K is formed */
     la_sqr qJ;                  /* A E = Q R for A = J^T */
-    double *N1own;              /* N1 = Q(:, q:) (n6 x k1) */
+    double *N1own;              /* N1 = Q(:, q:) (n6 x k1), room for n1_cols columns */
+    int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
 } eomi_eqs;
 

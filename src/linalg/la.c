@@ -1,9 +1,14 @@
 /* libeom linear algebra: dense helpers.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#define _DEFAULT_SOURCE /* madvise */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <cblas.h>
 #include <lapacke.h>
@@ -27,9 +32,44 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
                 ldc);
 }
 
+/* Large buffers are offered to the kernel for transparent huge pages
+ * before their first touch (the whole 2 MiB pages inside the buffer only).
+ * On a virtual machine a 4 KiB page fault costs about 10 us: touching the
+ * 160 MB of results of chain_1000 took 0.4 s, against 20 ms with huge
+ * pages (docs/performance.md).  A hint: it changes no contents, and a
+ * refusal (THP disabled, a mapping that cannot have them) changes nothing. */
+#define HUGE_PAGE ((uintptr_t)2 << 20)
+#define HUGE_MIN ((size_t)8 << 20)
+
+static void advise_huge(void *p, size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (!p || bytes < HUGE_MIN)
+        return;
+    uintptr_t a = ((uintptr_t)p + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    uintptr_t e = ((uintptr_t)p + bytes) & ~(HUGE_PAGE - 1);
+    if (e > a)
+        (void)madvise((void *)a, e - a, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 double *la_scratch(const eomi_allocator *al, size_t n)
 {
-    return eomi_realloc(al, NULL, (n ? n : 1) * sizeof(double));
+    size_t bytes = (n ? n : 1) * sizeof(double);
+    double *p = eomi_realloc(al, NULL, bytes);
+    advise_huge(p, bytes);
+    return p;
+}
+
+double *la_zalloc(const eomi_allocator *al, size_t n)
+{
+    double *p = la_scratch(al, n);
+    if (p)
+        memset(p, 0, (n ? n : 1) * sizeof *p);
+    return p;
 }
 
 void la_copy(int m, int n, const double *A, int lda, double *B, int ldb)

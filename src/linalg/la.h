@@ -38,8 +38,11 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
                       int *dep, int *ndep);
 
 /* n doubles, not zeroed (eomi_dalloc zeroes): for buffers that are written
- * before they are read, so that large temporaries cost no memset. */
+ * before they are read, so that large temporaries cost no memset.  Large
+ * ones are advised for transparent huge pages before the first touch. */
 double *la_scratch(const eomi_allocator *al, size_t n);
+/* The same, zeroed: for the large dense results. */
+double *la_zalloc(const eomi_allocator *al, size_t n);
 
 /* Copies an m x n block. */
 void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
