@@ -90,16 +90,34 @@ double la_maxabs(int m, int n, const double *A, int lda)
     return r;
 }
 
-/* QR with column pivoting of the transpose of A (m x n) into an n x max(m, n)
- * work array W (ld n); returns the rank.  tau has min(m, n) entries. */
-static int qrp_transpose(int m, int n, const double *A, int lda, double *W, lapack_int *jpvt,
-                         double *tau, int *rank)
+/* LAPACK through its _work variants: the plain LAPACKE calls scan every
+ * input for NaN (the core checks its inputs once) and allocate their
+ * workspace with malloc, outside the system's allocator.  The workspace is
+ * the size a query returns, allocated once per call. */
+static double *lapack_work(const eomi_allocator *al, double query, lapack_int *lw)
+{
+    *lw = query >= 1.0 ? (lapack_int)query : 1;
+    return la_scratch(al, (size_t)*lw);
+}
+
+/* QR with column pivoting of the transpose of A (m x n) into the n x m work
+ * array W (ld n); returns the rank.  tau has min(m, n) entries. */
+static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                         double *W, lapack_int *jpvt, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
             W[j + (size_t)i * n] = A[i + (size_t)j * lda];
     memset(jpvt, 0, (size_t)m * sizeof *jpvt);
-    lapack_int info = LAPACKE_dgeqp3(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau);
+    double query;
+    lapack_int lw;
+    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, &query, -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    double *work = lapack_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, work, lw);
+    eomi_free(al, work);
     if (info != 0)
         return EOM_ERR_NUMERICAL;
     int kmin = m < n ? m : n;
@@ -112,49 +130,94 @@ static int qrp_transpose(int m, int n, const double *A, int lda, double *W, lapa
     return EOM_OK;
 }
 
+/* X := H_i X for the reflector H_i = I - tau_i v v^T, v = [1; F(i+1:n, i)]
+ * (LAPACK's Householder form), on the rows i..n-1 of the ncols columns. */
+static void reflect(int n, int ncols, const double *F, const double *tau, int i, double *X,
+                    int ldx)
+{
+    const double *v = F + (size_t)i * n;
+    for (int j = 0; j < ncols; j++) {
+        double *x = X + (size_t)j * ldx;
+        double w = x[i];
+        for (int l = i + 1; l < n; l++)
+            w += v[l] * x[l];
+        w *= tau[i];
+        x[i] -= w;
+        for (int l = i + 1; l < n; l++)
+            x[l] -= w * v[l];
+    }
+}
+
+/* Below this many multiply-adds the reflectors are applied by plain loops:
+ * for the small systems of the dense path the per-call cost of dormqr
+ * (dlarf's BLAS calls, the workspace) exceeds the arithmetic. */
+#define SMALL_APPLY 200000
+
+/* X (n x ncols) := Q X (trans 'N') or Q^T X ('T') for the Householder form
+ * (F, tau) of k reflectors of length n. */
+static int apply_q(const eomi_allocator *al, char trans, int n, int ncols, int k, const double *F,
+                   const double *tau, double *X, int ldx)
+{
+    if (k == 0 || ncols == 0)
+        return EOM_OK;
+    if ((double)n * k * ncols < SMALL_APPLY) {
+        for (int t = 0; t < k; t++)
+            reflect(n, ncols, F, tau, trans == 'T' ? t : k - 1 - t, X, ldx);
+        return EOM_OK;
+    }
+    double query;
+    lapack_int lw;
+    if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', trans, n, ncols, k, F, n, tau, X, ldx, &query,
+                            -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    double *work = lapack_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int info =
+        LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', trans, n, ncols, k, F, n, tau, X, ldx, work, lw);
+    eomi_free(al, work);
+    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+}
+
+/* N (n x (n - r), ld n) = Q(:, r:): Q applied to the last n - r unit
+ * vectors.  Q itself is never formed: the callers need only these columns
+ * and products with Q, and dorgqr of the whole n x n Q cost the bicycle
+ * more than all of its products with Q. */
+static int null_columns(const eomi_allocator *al, int n, int k, const double *F,
+                        const double *tau, int r, double *N)
+{
+    int c = n - r;
+    memset(N, 0, (size_t)n * c * sizeof *N);
+    for (int j = 0; j < c; j++)
+        N[r + j + (size_t)j * n] = 1.0;
+    return apply_q(al, 'N', n, c, k, F, tau, N, n);
+}
+
 int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, double **N,
             int *k, int *rank)
 {
     *N = NULL;
     *k = 0;
-    if (m == 0) {
-        double *Id = eomi_dalloc(al, (size_t)n * n);
-        if (!Id)
-            return EOM_ERR_NOMEM;
-        for (int i = 0; i < n; i++)
-            Id[i + (size_t)i * n] = 1.0;
-        *N = Id;
-        *k = n;
-        if (rank)
-            *rank = 0;
-        return EOM_OK;
-    }
-    int wcols = m > n ? m : n;
-    double *W = eomi_dalloc(al, (size_t)n * wcols);
+    double *W = eomi_dalloc(al, (size_t)n * m + 1);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
-    int status = EOM_ERR_NOMEM;
+    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
+    double *B = NULL;
+    int r = 0, status = EOM_ERR_NOMEM;
     if (!W || !tau || !jpvt)
         goto done;
-    int r;
-    status = qrp_transpose(m, n, A, lda, W, jpvt, tau, &r);
-    if (status)
-        goto done;
-    int kmin = m < n ? m : n;
-    /* Q is n x n; its last n - r columns span the null space of A. */
-    status = EOM_ERR_NUMERICAL;
-    if (LAPACKE_dorgqr(LAPACK_COL_MAJOR, n, n, kmin, W, n, tau) != 0)
+    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, &r)))
         goto done;
     status = EOM_ERR_NOMEM;
-    double *B = eomi_dalloc(al, (size_t)n * (n - r));
-    if (!B)
+    if (!(B = eomi_dalloc(al, (size_t)n * (n - r) + 1)))
         goto done;
-    la_copy(n, n - r, W + (size_t)r * n, n, B, n);
+    if ((status = null_columns(al, n, m < n ? m : n, W, tau, r, B))) {
+        eomi_free(al, B);
+        goto done;
+    }
     *N = B;
     *k = n - r;
     if (rank)
         *rank = r;
-    status = EOM_OK;
 done:
     eomi_free(al, W);
     eomi_free(al, tau);
@@ -168,13 +231,12 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
     if (m == 0 || n == 0)
         return EOM_OK;
     /* rank(A) = rank(A^T): factor A^T, as la_null does. */
-    int wcols = m > n ? m : n;
-    double *W = eomi_dalloc(al, (size_t)n * wcols);
+    double *W = eomi_dalloc(al, (size_t)n * m);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
     lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
     int status = EOM_ERR_NOMEM;
     if (W && tau && jpvt)
-        status = qrp_transpose(m, n, A, lda, W, jpvt, tau, rank);
+        status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, rank);
     eomi_free(al, W);
     eomi_free(al, tau);
     eomi_free(al, jpvt);
@@ -204,8 +266,21 @@ int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, 
         memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
     lapack_int rk = 0;
     double rcond = (m > n ? m : n) * DBL_EPSILON;
+    double query;
+    lapack_int lw;
     status = EOM_ERR_NUMERICAL;
-    if (LAPACKE_dgelsy(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond, &rk) != 0)
+    if (LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond, &rk, &query,
+                            -1) != 0)
+        goto done;
+    status = EOM_ERR_NOMEM;
+    double *work = lapack_work(al, query, &lw);
+    if (!work)
+        goto done;
+    lapack_int info = LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond,
+                                          &rk, work, lw);
+    eomi_free(al, work);
+    status = EOM_ERR_NUMERICAL;
+    if (info != 0)
         goto done;
     for (int j = 0; j < nrhs; j++)
         memcpy(X + (size_t)j * n, Bw + (size_t)j * ldw, (size_t)n * sizeof(double));
@@ -257,29 +332,20 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
     f->n = n;
     int kmin = m < n ? m : n;
     f->F = eomi_dalloc(al, (size_t)n * (m > 0 ? m : 1));
-    f->Q = eomi_dalloc(al, (size_t)n * n);
     f->tau = eomi_dalloc(al, (size_t)kmin + 1);
     f->perm = eomi_alloc(al, (size_t)(m + 1) * sizeof *f->perm);
     lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
     int st = EOM_ERR_NOMEM;
-    if (!f->F || !f->Q || !f->tau || !f->perm || !jpvt)
+    if (!f->F || !f->tau || !f->perm || !jpvt)
         goto done;
-    if (m == 0) {
-        for (int i = 0; i < n; i++)
-            f->Q[i + (size_t)i * n] = 1.0;
-        st = EOM_OK;
-        goto done;
-    }
-    st = qrp_transpose(m, n, A, lda, f->F, jpvt, f->tau, &f->rank);
-    if (st)
+    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, jpvt, f->tau, &f->rank)))
         goto done;
     for (int j = 0; j < m; j++)
         f->perm[j] = (int)jpvt[j] - 1;
-    la_copy(n, kmin, f->F, n, f->Q, n);
-    st = EOM_ERR_NUMERICAL;
-    if (LAPACKE_dorgqr(LAPACK_COL_MAJOR, n, n, kmin, f->Q, n, f->tau) != 0)
+    st = EOM_ERR_NOMEM;
+    if (!(f->N = eomi_dalloc(al, (size_t)n * (n - f->rank) + 1)))
         goto done;
-    st = EOM_OK;
+    st = null_columns(al, n, kmin, f->F, f->tau, f->rank, f->N);
 done:
     eomi_free(al, jpvt);
     if (st)
@@ -290,16 +356,37 @@ done:
 void la_qr_free(const eomi_allocator *al, la_qr *f)
 {
     eomi_free(al, f->F);
-    eomi_free(al, f->Q);
+    eomi_free(al, f->N);
     eomi_free(al, f->tau);
     eomi_free(al, f->perm);
     memset(f, 0, sizeof *f);
 }
 
-const double *la_qr_null(const la_qr *f) { return f->Q + (size_t)f->rank * f->n; }
+const double *la_qr_null(const la_qr *f) { return f->N; }
 
-/* A = P R^T Q^T, so A x = b is R(1:r,:)^T Q1^T x = P^T b: with x = Q1 z,
- * R11^T z = (P^T b)(1:r). */
+/* The Householder products sum v^T x over entries that may be near the
+ * overflow threshold (the fuzzing corpus has loads of 1e308, which an
+ * explicit orthonormal Q multiplied without overflow): the solves work on
+ * the right-hand sides scaled by a power of 2, which is exact, and scale
+ * the result back.  Returns the exponent e of the scale 2^e. */
+static int scale_exponent(int m, int n, const double *A, int lda)
+{
+    double big = la_maxabs(m, n, A, lda);
+    int e = 0;
+    if (big > 0 && isfinite(big))
+        frexp(big, &e);
+    return e;
+}
+
+static void scale_pow2(int m, int n, double *A, int lda, int e)
+{
+    for (int j = 0; e != 0 && j < n; j++)
+        for (int i = 0; i < m; i++)
+            A[i + (size_t)j * lda] = ldexp(A[i + (size_t)j * lda], e);
+}
+
+/* A = P R^T Q^T, so A x = b is R(1:r,:)^T Q1^T x = P^T b: with
+ * x = Q1 z = Q [z; 0], R11^T z = (P^T b)(1:r). */
 int la_qr_solve(const eomi_allocator *al, const la_qr *f, int nrhs, const double *b, int ldb,
                 double *x, int ldx)
 {
@@ -308,17 +395,16 @@ int la_qr_solve(const eomi_allocator *al, const la_qr *f, int nrhs, const double
         memset(x + (size_t)j * ldx, 0, (size_t)n * sizeof(double));
     if (r == 0 || nrhs == 0)
         return EOM_OK;
-    double *z = eomi_dalloc(al, (size_t)r * nrhs);
-    if (!z)
-        return EOM_ERR_NOMEM;
     for (int j = 0; j < nrhs; j++)
         for (int i = 0; i < r; i++)
-            z[i + (size_t)j * r] = b[f->perm[i] + (size_t)j * ldb];
+            x[i + (size_t)j * ldx] = b[f->perm[i] + (size_t)j * ldb];
+    int e = scale_exponent(r, nrhs, x, ldx);
+    scale_pow2(r, nrhs, x, ldx, -e);
     cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasTrans, CblasNonUnit, r, nrhs, 1.0,
-                f->F, n, z, r);
-    la_gemm('N', 'N', n, nrhs, r, 1.0, f->Q, n, z, r, 0.0, x, ldx);
-    eomi_free(al, z);
-    return EOM_OK;
+                f->F, n, x, ldx);
+    int st = apply_q(al, 'N', n, nrhs, f->m < n ? f->m : n, f->F, f->tau, x, ldx);
+    scale_pow2(n, nrhs, x, ldx, e);
+    return st;
 }
 
 /* A^T P = Q R: A^T y = c gives R (P^T y) = Q^T c; basic solution
@@ -331,17 +417,23 @@ int la_qr_solve_transpose(const eomi_allocator *al, const la_qr *f, int nrhs, co
         memset(y + (size_t)j * ldy, 0, (size_t)m * sizeof(double));
     if (r == 0 || nrhs == 0)
         return EOM_OK;
-    double *z = eomi_dalloc(al, (size_t)r * nrhs);
+    double *z = la_scratch(al, (size_t)n * nrhs);
     if (!z)
         return EOM_ERR_NOMEM;
-    la_gemm('T', 'N', r, nrhs, n, 1.0, f->Q, n, c, ldc, 0.0, z, r);
-    cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, r, nrhs, 1.0,
-                f->F, n, z, r);
-    for (int j = 0; j < nrhs; j++)
-        for (int i = 0; i < r; i++)
-            y[f->perm[i] + (size_t)j * ldy] = z[i + (size_t)j * r];
+    la_copy(n, nrhs, c, ldc, z, n);
+    int e = scale_exponent(n, nrhs, z, n);
+    scale_pow2(n, nrhs, z, n, -e);
+    int st = apply_q(al, 'T', n, nrhs, m < n ? m : n, f->F, f->tau, z, n);
+    if (!st) {
+        cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, r, nrhs, 1.0,
+                    f->F, n, z, n);
+        scale_pow2(r, nrhs, z, n, e);
+        for (int j = 0; j < nrhs; j++)
+            for (int i = 0; i < r; i++)
+                y[f->perm[i] + (size_t)j * ldy] = z[i + (size_t)j * n];
+    }
     eomi_free(al, z);
-    return EOM_OK;
+    return st;
 }
 
 /* Left null vectors of A^T: P [-R11^{-1} R12; I]; a row takes part in a
@@ -374,21 +466,7 @@ int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep)
 
 int la_qr_apply_qt(const eomi_allocator *al, const la_qr *f, int ncols, double *X, int ldx)
 {
-    int n = f->n, kmin = f->m < f->n ? f->m : f->n;
-    if (kmin == 0 || ncols == 0)
-        return EOM_OK;
-    double wq;
-    if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, ncols, kmin, f->F, n, f->tau, X, ldx,
-                            &wq, -1) != 0)
-        return EOM_ERR_NUMERICAL;
-    lapack_int lw = (lapack_int)wq;
-    double *w = eomi_dalloc(al, (size_t)lw + 1);
-    if (!w)
-        return EOM_ERR_NOMEM;
-    lapack_int info =
-        LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', n, ncols, kmin, f->F, n, f->tau, X, ldx, w, lw);
-    eomi_free(al, w);
-    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+    return apply_q(al, 'T', f->n, ncols, f->m < f->n ? f->m : f->n, f->F, f->tau, X, ldx);
 }
 
 int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double rtol, int *dep,

@@ -61,8 +61,8 @@ double la_maxabs(int m, int n, const double *A, int lda);
  */
 typedef struct la_qr {
     int m, n, rank;
-    double *F;  /* the factored A^T, n x m */
-    double *Q;  /* Q, n x n */
+    double *F;  /* the factored A^T, n x m (Householder form of Q) */
+    double *N;  /* Q(:, r:), n x (n - r): Q is applied, never formed */
     double *tau;
     int *perm;  /* column permutation of A^T (0-based): A^T[:, perm[j]] = (Q R)[:, j] */
 } la_qr;
