@@ -1,6 +1,7 @@
 /* libeom core: small vector helpers and the geometry shared by item types.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -44,6 +45,10 @@ void sym3_eigenvalues(const double A[9], double ev[3])
             break;
         for (int p = 0; p < 2; p++)
             for (int q = p + 1; q < 3; q++) {
+                /* negligible against the diagonal: zero it, or the sweeps
+                 * run to the limit on round-off (10% of the bicycle's time) */
+                if (fabs(a[p][q]) <= 1e-3 * DBL_EPSILON * (fabs(a[p][p]) + fabs(a[q][q])))
+                    a[p][q] = a[q][p] = 0.0;
                 if (a[p][q] == 0.0)
                     continue;
                 double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
@@ -59,6 +64,7 @@ void sym3_eigenvalues(const double A[9], double ev[3])
                     a[p][k] = c * apk - s * aqk;
                     a[q][k] = s * apk + c * aqk;
                 }
+                a[p][q] = a[q][p] = 0.0; /* what the rotation was chosen for */
             }
     }
     double d[3] = {a[0][0], a[1][1], a[2][2]};
