@@ -467,23 +467,9 @@ static int sparse_dependent_rows(const eomi_allocator *al, const la_sp *A, int *
         return EOM_OK;
     la_sqr f;
     int st = la_sqr_factor(al, A, &f);
-    if (st)
-        return st;
-    int k = m - f.rank;
-    double *N = eomi_dalloc(al, (size_t)m * k + 1);
-    if (!N) {
-        la_sqr_free(al, &f);
-        return EOM_ERR_NOMEM;
-    }
-    for (int j = 0; j < k; j++)
-        N[f.rank + j + (size_t)j * m] = 1.0;
-    st = la_sqr_qmult(&f, 'N', k, N, m);
-    for (int j = 0; !st && j < k; j++)
-        for (int i = 0; i < m; i++)
-            if (fabs(N[i + (size_t)j * m]) > 1e-8)
-                dep[i] = 1;
-    *ndep = k;
-    eomi_free(al, N);
+    if (!st)
+        st = la_sqr_null_rows(&f, 1e-8, dep);
+    *ndep = m - f.rank;
     la_sqr_free(al, &f);
     return st;
 }

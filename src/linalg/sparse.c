@@ -391,8 +391,12 @@ void la_sqr_free(const eomi_allocator *al, la_sqr *f)
  * W, and its dot products and updates run over contiguous columns. */
 #define QBLOCK 16
 
-/* W := H_k W for the reflectors k in the order Q^T (forward) or Q needs. */
-static void reflect_block(const la_sqr *f, int forward, double *W)
+/* W := H_k W for the reflectors k in the order Q^T (forward) or Q needs.
+ * With live (one flag per row of W) the rows known to be zero are
+ * tracked: a reflector that meets none of the live rows leaves W as it is
+ * and is skipped, which makes Q applied to unit vectors cheap while their
+ * images are still sparse. */
+static void reflect_block(const la_sqr *f, int forward, double *W, unsigned char *live)
 {
     const la_index *Hp = f->H.p, *Hi = f->H.i;
     const double *Hx = f->H.x;
@@ -401,6 +405,15 @@ static void reflect_block(const la_sqr *f, int forward, double *W)
         int k = forward ? t : nh - 1 - t;
         if (f->tau[k] == 0.0)
             continue;
+        if (live) {
+            la_index p = Hp[k];
+            while (p < Hp[k + 1] && !live[Hi[p]])
+                p++;
+            if (p == Hp[k + 1])
+                continue;
+            for (p = Hp[k]; p < Hp[k + 1]; p++)
+                live[Hi[p]] = 1;
+        }
         double s[QBLOCK] = {0};
         for (la_index p = Hp[k]; p < Hp[k + 1]; p++) {
             const double *w = W + (size_t)Hi[p] * QBLOCK;
@@ -436,7 +449,7 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
             for (int j = 0; j < nb; j++)
                 w[j] = Xb[i + (size_t)j * ldx];
         }
-        reflect_block(f, qt, W);
+        reflect_block(f, qt, W, NULL);
         for (int i = 0; i < m; i++) {
             const double *w = W + (size_t)(qt ? i : f->hpinv[i]) * QBLOCK;
             for (int j = 0; j < nb; j++)
@@ -445,6 +458,35 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
     }
     eomi_free(f->al, W);
     return EOM_OK;
+}
+
+int la_sqr_null_rows(const la_sqr *f, double tol, int *dep)
+{
+    int m = f->m, r = f->rank;
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    double *W = eomi_dalloc(f->al, (size_t)m * QBLOCK);
+    unsigned char *live = eomi_alloc(f->al, (size_t)m + 1);
+    int st = W && live ? EOM_OK : EOM_ERR_NOMEM;
+    for (int j0 = r; !st && j0 < m; j0 += QBLOCK) {
+        int nb = m - j0 < QBLOCK ? m - j0 : QBLOCK;
+        memset(W, 0, (size_t)m * QBLOCK * sizeof *W);
+        memset(live, 0, (size_t)m);
+        for (int j = 0; j < nb; j++) {
+            W[(size_t)(j0 + j) * QBLOCK + j] = 1.0;
+            live[j0 + j] = 1;
+        }
+        if (f->H.p)
+            reflect_block(f, 0, W, live);
+        for (int i = 0; i < m; i++) {
+            const double *w = W + (size_t)(f->H.p ? f->hpinv[i] : i) * QBLOCK;
+            for (int j = 0; j < nb; j++)
+                if (fabs(w[j]) > tol)
+                    dep[i] = 1;
+        }
+    }
+    eomi_free(f->al, W);
+    eomi_free(f->al, live);
+    return st;
 }
 
 /* The solves need R square and regular (A of full column rank). */

@@ -74,6 +74,10 @@ void la_sqr_free(const eomi_allocator *al, la_sqr *f);
 /* X (m x ncols, ld ldx) := Q^T X (trans 'T') or Q X (trans 'N'), in column
  * blocks. */
 int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
+/* dep[i] = 1 for the rows i of A where some column of Q(:, rank:) (the
+ * left null space of A) has an entry above tol in magnitude.  Works in
+ * blocks of columns: Q(:, rank:) is never stored. */
+int la_sqr_null_rows(const la_sqr *f, double tol, int *dep);
 /* X (n x ncols) = E R^{-1} B(1:n) for B m x ncols (the rows of B beyond n
  * are ignored).  The solves need A of full column rank (EOM_ERR_NUMERICAL
  * otherwise). */
