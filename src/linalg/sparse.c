@@ -439,17 +439,23 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
         return EOM_OK; /* Q = I when A has no columns */
     int m = f->m, qt = trans == 'T';
     double *W = eomi_dalloc(f->al, (size_t)m * QBLOCK);
-    if (!W)
+    unsigned char *live = eomi_alloc(f->al, (size_t)m + 1);
+    if (!W || !live) {
+        eomi_free(f->al, W);
+        eomi_free(f->al, live);
         return EOM_ERR_NOMEM;
+    }
     for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
         int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
         double *Xb = X + (size_t)j0 * ldx;
         for (int i = 0; i < m; i++) {
-            double *w = W + (size_t)(qt ? f->hpinv[i] : i) * QBLOCK;
+            size_t row = qt ? (size_t)f->hpinv[i] : (size_t)i;
+            double *w = W + row * QBLOCK;
+            live[row] = 0;
             for (int j = 0; j < nb; j++)
-                w[j] = Xb[i + (size_t)j * ldx];
+                live[row] |= (w[j] = Xb[i + (size_t)j * ldx]) != 0.0;
         }
-        reflect_block(f, qt, W, NULL);
+        reflect_block(f, qt, W, live);
         for (int i = 0; i < m; i++) {
             const double *w = W + (size_t)(qt ? i : f->hpinv[i]) * QBLOCK;
             for (int j = 0; j < nb; j++)
@@ -457,6 +463,7 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
         }
     }
     eomi_free(f->al, W);
+    eomi_free(f->al, live);
     return EOM_OK;
 }
 
