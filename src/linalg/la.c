@@ -366,23 +366,24 @@ const double *la_qr_null(const la_qr *f) { return f->N; }
 
 /* The Householder products sum v^T x over entries that may be near the
  * overflow threshold (the fuzzing corpus has loads of 1e308, which an
- * explicit orthonormal Q multiplied without overflow): the solves work on
- * the right-hand sides scaled by a power of 2, which is exact, and scale
- * the result back.  Returns the exponent e of the scale 2^e. */
+ * explicit orthonormal Q multiplied without overflow): right-hand sides
+ * that large are scaled by a power of 2, which is exact, and the result
+ * scaled back.  Returns the exponent e of the scale 2^e (0: none). */
 static int scale_exponent(int m, int n, const double *A, int lda)
 {
     double big = la_maxabs(m, n, A, lda);
     int e = 0;
-    if (big > 0 && isfinite(big))
+    if (big > 0x1p500 && isfinite(big))
         frexp(big, &e);
     return e;
 }
 
 static void scale_pow2(int m, int n, double *A, int lda, int e)
 {
+    double f = ldexp(1.0, e);
     for (int j = 0; e != 0 && j < n; j++)
         for (int i = 0; i < m; i++)
-            A[i + (size_t)j * lda] = ldexp(A[i + (size_t)j * lda], e);
+            A[i + (size_t)j * lda] *= f;
 }
 
 /* A = P R^T Q^T, so A x = b is R(1:r,:)^T Q1^T x = P^T b: with
