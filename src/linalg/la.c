@@ -368,7 +368,7 @@ const double *la_qr_null(const la_qr *f) { return f->N; }
  * overflow threshold (the fuzzing corpus has loads of 1e308, which an
  * explicit orthonormal Q multiplied without overflow): right-hand sides
  * that large are scaled by a power of 2, which is exact, and the result
- * scaled back.  Returns the exponent e of the scale 2^e (0: none). */
+ * scaled back (rare: the cost of ldexp does not matter).  Returns the exponent e of the scale 2^e (0: none). */
 static int scale_exponent(int m, int n, const double *A, int lda)
 {
     double big = la_maxabs(m, n, A, lda);
@@ -380,10 +380,10 @@ static int scale_exponent(int m, int n, const double *A, int lda)
 
 static void scale_pow2(int m, int n, double *A, int lda, int e)
 {
-    double f = ldexp(1.0, e);
+    /* ldexp per entry: 2^e itself may not be representable (e = 1024) */
     for (int j = 0; e != 0 && j < n; j++)
         for (int i = 0; i < m; i++)
-            A[i + (size_t)j * lda] *= f;
+            A[i + (size_t)j * lda] = ldexp(A[i + (size_t)j * lda], e);
 }
 
 /* A = P R^T Q^T, so A x = b is R(1:r,:)^T Q1^T x = P^T b: with
