@@ -368,7 +368,8 @@ const double *la_qr_null(const la_qr *f) { return f->N; }
  * overflow threshold (the fuzzing corpus has loads of 1e308, which an
  * explicit orthonormal Q multiplied without overflow): right-hand sides
  * that large are scaled by a power of 2, which is exact, and the result
- * scaled back (rare: the cost of ldexp does not matter).  Returns the exponent e of the scale 2^e (0: none). */
+ * scaled back (rare: the cost of ldexp does not matter).  Returns the
+ * exponent e of the scale 2^e (0: none). */
 static int scale_exponent(int m, int n, const double *A, int lda)
 {
     double big = la_maxabs(m, n, A, lda);
