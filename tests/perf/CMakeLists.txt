@@ -11,3 +11,4 @@ function(eom_add_static_test name source)
 endfunction()
 
 eom_add_static_test(perf_paths test_paths.c)
+eom_add_static_test(perf_sqr test_sqr.c)
