@@ -84,3 +84,12 @@ static void default_free(void *user, void *p)
 static const eomi_allocator default_allocator = {default_realloc, default_free, NULL};
 
 const eomi_allocator *eomi_default_allocator(void) { return &default_allocator; }
+
+int eomi_allocator_choose(eom_realloc_fn realloc_fn, eom_free_fn free_fn, void *user,
+                          eomi_allocator *out)
+{
+    if (!realloc_fn != !free_fn)
+        return -1;
+    *out = realloc_fn ? (eomi_allocator){realloc_fn, free_fn, user} : default_allocator;
+    return 0;
+}

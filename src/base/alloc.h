@@ -20,6 +20,11 @@ typedef struct eomi_allocator {
 /* The C library's malloc family (read-only, shared). */
 const eomi_allocator *eomi_default_allocator(void);
 
+/* A caller's allocator: both functions, or neither (the C library's).
+ * Returns 0, or -1 when only one is given. */
+int eomi_allocator_choose(eom_realloc_fn realloc_fn, eom_free_fn free_fn, void *user,
+                          eomi_allocator *out);
+
 void *eomi_alloc(const eomi_allocator *a, size_t size);   /* zeroed */
 void *eomi_realloc(const eomi_allocator *a, void *p, size_t size);
 void eomi_free(const eomi_allocator *a, void *p);

@@ -172,15 +172,22 @@ static void input_matrix(const eomi_model *m, const eomi_eqs *e, int rate, doubl
     }
 }
 
+/* The sizes of the reduced system: k1 + k2 equations of motion and nin
+ * input equations, nr + nin states. */
+static void set_sizes(const bases *b, int nin, eomi_ss *ss)
+{
+    ss->nl = b->k1 + b->k2 + nin;
+    ss->nr = b->nr + nin;
+    ss->nin = nin;
+    ss->dof = b->k1;
+}
+
 static int assemble(const eomi_allocator *al, const eomi_eqs *e, const bases *b, const double *Fu,
                     const double *Fr, int nin, eomi_ss *ss)
 {
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
-    int nl = k1 + k2 + nin, ns = nr + nin;
-    ss->nl = nl;
-    ss->nr = ns;
-    ss->nin = nin;
-    ss->dof = k1;
+    set_sizes(b, nin, ss);
+    int nl = ss->nl, ns = ss->nr;
     ss->E = eomi_dalloc(al, (size_t)nl * ns);
     ss->A = eomi_dalloc(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
@@ -490,11 +497,8 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
                            const double *Fr, int nin, eomi_ss *ss)
 {
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
-    int nl = k1 + k2 + nin, ns = nr + nin;
-    ss->nl = nl;
-    ss->nr = ns;
-    ss->nin = nin;
-    ss->dof = k1;
+    set_sizes(b, nin, ss);
+    int nl = ss->nl, ns = ss->nr;
     ss->E = la_zalloc(al, (size_t)nl * ns);
     ss->A = la_zalloc(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);

@@ -118,10 +118,8 @@ eom_system *eom_system_create(const char *name)
 eom_system *eom_system_create_with_allocator(const char *name, eom_realloc_fn realloc_fn,
                                              eom_free_fn free_fn, void *user)
 {
-    eomi_allocator a = *eomi_default_allocator();
-    if (realloc_fn && free_fn)
-        a = (eomi_allocator){realloc_fn, free_fn, user};
-    else if (realloc_fn || free_fn)
+    eomi_allocator a;
+    if (eomi_allocator_choose(realloc_fn, free_fn, user, &a))
         return NULL;
     eom_system *sys = eomi_alloc(&a, sizeof *sys);
     if (!sys)

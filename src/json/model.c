@@ -41,10 +41,8 @@ eom_json_model *eom_json_model_create(void)
 eom_json_model *eom_json_model_create_with_allocator(eom_realloc_fn realloc_fn,
                                                      eom_free_fn free_fn, void *user)
 {
-    eomi_allocator a = *eomi_default_allocator();
-    if (realloc_fn && free_fn)
-        a = (eomi_allocator){realloc_fn, free_fn, user};
-    else if (realloc_fn || free_fn)
+    eomi_allocator a;
+    if (eomi_allocator_choose(realloc_fn, free_fn, user, &a))
         return NULL;
     eom_json_model *model = eomi_alloc(&a, sizeof *model);
     if (model)
