@@ -55,6 +55,7 @@ static int cmp_double(const void *a, const void *b)
 typedef struct result_line {
     int states, runs, aruns, nbody;
     double lin, amed; /* medians; amed < 0: not timed */
+    double lin_min;   /* fastest linearise */
     long rss;         /* bytes */
     int ok;
 } result_line;
@@ -65,7 +66,8 @@ static int g_max_analysis = 700;
 
 /* Median of repeated calls, at least 1 run, up to budget seconds (at
  * least 3 runs when they are quick). */
-static int time_it(eom_system *s, int analyse, int *states, int *runs, double *median)
+static int time_it(eom_system *s, int analyse, int *states, int *runs, double *median,
+                   double *minimum)
 {
     int cap = 100000, n = 0;
     double *t = malloc(sizeof *t * (size_t)cap);
@@ -92,6 +94,7 @@ static int time_it(eom_system *s, int analyse, int *states, int *runs, double *m
     qsort(t, (size_t)n, sizeof *t, cmp_double);
     *runs = n;
     *median = t[n / 2];
+    *minimum = t[0];
     free(t);
     return st;
 }
@@ -126,9 +129,10 @@ static void run_child(const char *name, int fd)
     memset(&r, 0, sizeof r);
     r.amed = -1;
     eom_system *s = build_case(name);
-    if (s && !time_it(s, 0, &r.states, &r.runs, &r.lin)) {
+    double amin;
+    if (s && !time_it(s, 0, &r.states, &r.runs, &r.lin, &r.lin_min)) {
         r.ok = 1;
-        if (r.states <= g_max_analysis && time_it(s, 1, &r.states, &r.aruns, &r.amed))
+        if (r.states <= g_max_analysis && time_it(s, 1, &r.states, &r.aruns, &r.amed, &amin))
             r.ok = 0;
     }
     eom_system_free(s);
@@ -249,8 +253,9 @@ int main(int argc, char **argv)
             if (!done[i])
                 continue;
             printf("%s{\"name\": \"%s\", \"states\": %d, \"runs\": %d, \"linearise_median_s\": %.6e, "
-                   "\"analysis_median_s\": ",
-                   first ? "" : ", ", names[i], res[i].states, res[i].runs, res[i].lin);
+                   "\"linearise_min_s\": %.6e, \"analysis_median_s\": ",
+                   first ? "" : ", ", names[i], res[i].states, res[i].runs, res[i].lin,
+                   res[i].lin_min);
             if (res[i].amed >= 0)
                 printf("%.6e", res[i].amed);
             else
