@@ -114,6 +114,36 @@ static void check_smd(double m, double k, double c, double rategain)
     eom_system_free(s);
 }
 
+/* The smd without its actuator (actuator 0) and/or sensors (sensors 0):
+ * the missing dimensions are 0 with matrices of matching shapes, and the
+ * eigenvalues are unchanged. */
+static void check_io(const char *what, int actuator, int sensors)
+{
+    smd_opts o = {1, 10, 0.1, 0, actuator, sensors};
+    eom_system *s = smd_build(&o);
+    eom_result *r = NULL;
+    int st = eom_linearise(s, &r);
+    CHECK_MSG(st == EOM_OK, "%s: %s", what, eom_errmsg(s));
+    if (!st) {
+        int nu = actuator ? 1 : 0, ny = sensors ? 3 : 0, rows, cols;
+        CHECK(eom_result_dimension(r, EOM_DIM_INPUTS) == nu);
+        CHECK(eom_result_dimension(r, EOM_DIM_OUTPUTS) == ny);
+        CHECK(eom_result_dimension(r, EOM_DIM_STATES) == 2 + nu);
+        eom_result_matrix(r, EOM_B, &rows, &cols);
+        CHECK(cols == nu);
+        eom_result_matrix(r, EOM_C, &rows, &cols);
+        CHECK(rows == ny);
+        eom_result_matrix(r, EOM_D, &rows, &cols);
+        CHECK(rows == ny && cols == nu);
+        test_eig ev;
+        test_eigenvalues(r, 0, &ev);
+        CHECK(ev.n == 2);
+        CHECK_EIG(&ev, -0.05, sqrt(10 - 0.0025), 1e-12, 0);
+    }
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
 int main(void)
 {
     check_smd(1.0, 10.0, 0.1, 0);   /* tests/data/smd.json */
@@ -122,66 +152,9 @@ int main(void)
     check_smd(1.0, 10.0, 0.1, 0.2); /* actuator with a rate gain */
     check_smd(3.0, 5.0, 0.4, -0.5);
 
-    /* no actuator: inputs 0, eigenvalues still right */
-    {
-        smd_opts o = {1, 10, 0.1, 0, 0, 1};
-        eom_system *s = smd_build(&o);
-        eom_result *r = NULL;
-        int st = eom_linearise(s, &r);
-        CHECK_MSG(st == EOM_OK, "no actuator: %s", eom_errmsg(s));
-        if (!st) {
-            int rows, cols;
-            CHECK(eom_result_dimension(r, EOM_DIM_INPUTS) == 0);
-            CHECK(eom_result_dimension(r, EOM_DIM_OUTPUTS) == 3);
-            eom_result_matrix(r, EOM_B, &rows, &cols);
-            CHECK(cols == 0);
-            eom_result_matrix(r, EOM_D, &rows, &cols);
-            CHECK(rows == 3 && cols == 0);
-            test_eig ev;
-            test_eigenvalues(r, 0, &ev);
-            CHECK(ev.n == 2);
-            CHECK_EIG(&ev, -0.05, sqrt(10 - 0.0025), 1e-12, 0);
-        }
-        eom_result_free(r);
-        eom_system_free(s);
-    }
-    /* no sensor: outputs 0 */
-    {
-        smd_opts o = {1, 10, 0.1, 0, 1, 0};
-        eom_system *s = smd_build(&o);
-        eom_result *r = NULL;
-        int st = eom_linearise(s, &r);
-        CHECK_MSG(st == EOM_OK, "no sensor: %s", eom_errmsg(s));
-        if (!st) {
-            int rows, cols;
-            CHECK(eom_result_dimension(r, EOM_DIM_INPUTS) == 1);
-            CHECK(eom_result_dimension(r, EOM_DIM_OUTPUTS) == 0);
-            eom_result_matrix(r, EOM_C, &rows, &cols);
-            CHECK(rows == 0);
-            eom_result_matrix(r, EOM_D, &rows, &cols);
-            CHECK(rows == 0 && cols == 1);
-            test_eig ev;
-            test_eigenvalues(r, 0, &ev);
-            CHECK(ev.n == 2);
-            CHECK_EIG(&ev, -0.05, sqrt(10 - 0.0025), 1e-12, 0);
-        }
-        eom_result_free(r);
-        eom_system_free(s);
-    }
-    /* neither */
-    {
-        smd_opts o = {1, 10, 0.1, 0, 0, 0};
-        eom_system *s = smd_build(&o);
-        eom_result *r = NULL;
-        int st = eom_linearise(s, &r);
-        CHECK_MSG(st == EOM_OK, "no inputs or outputs: %s", eom_errmsg(s));
-        if (!st) {
-            CHECK(eom_result_dimension(r, EOM_DIM_INPUTS) == 0);
-            CHECK(eom_result_dimension(r, EOM_DIM_OUTPUTS) == 0);
-            CHECK(eom_result_dimension(r, EOM_DIM_STATES) == 2);
-        }
-        eom_result_free(r);
-        eom_system_free(s);
-    }
+    /* no actuator, no sensor, neither: dimensions 0, eigenvalues still right */
+    check_io("no actuator", 0, 1);
+    check_io("no sensor", 1, 0);
+    check_io("no inputs or outputs", 0, 0);
     return test_summary("smd");
 }
