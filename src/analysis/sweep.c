@@ -516,10 +516,11 @@ fail:
     return status;
 }
 
-int eom_sweep_run(eom_build_fn build, void *user, int nvalues, const double *values,
-                  const eom_sweep_options *opts, eom_sweep **out)
+/* Both entry points: exactly one of build and build_ss is given. */
+static int start_sweep(eom_build_fn build, eom_build_ss_fn build_ss, void *user, int nvalues,
+                       const double *values, const eom_sweep_options *opts, eom_sweep **out)
 {
-    if (!build) {
+    if (!build && !build_ss) {
         if (out)
             *out = NULL;
         return EOM_ERR_ARGUMENT;
@@ -527,23 +528,21 @@ int eom_sweep_run(eom_build_fn build, void *user, int nvalues, const double *val
     sweep_ctx cx;
     memset(&cx, 0, sizeof cx);
     cx.build = build;
+    cx.build_ss = build_ss;
     cx.user = user;
     return sweep_run(&cx, nvalues, values, opts, out);
+}
+
+int eom_sweep_run(eom_build_fn build, void *user, int nvalues, const double *values,
+                  const eom_sweep_options *opts, eom_sweep **out)
+{
+    return start_sweep(build, NULL, user, nvalues, values, opts, out);
 }
 
 int eom_sweep_run_ss(eom_build_ss_fn build, void *user, int nvalues, const double *values,
                      const eom_sweep_options *opts, eom_sweep **out)
 {
-    if (!build) {
-        if (out)
-            *out = NULL;
-        return EOM_ERR_ARGUMENT;
-    }
-    sweep_ctx cx;
-    memset(&cx, 0, sizeof cx);
-    cx.build_ss = build;
-    cx.user = user;
-    return sweep_run(&cx, nvalues, values, opts, out);
+    return start_sweep(NULL, build, user, nvalues, values, opts, out);
 }
 
 int eom_sweep_count(const eom_sweep *sw) { return sw ? sw->n : 0; }

@@ -7,6 +7,7 @@
  * to u, reduced to four deformations (method.md section 3).
  */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "core/model.h"
@@ -56,25 +57,32 @@ static int line_rows(eomi_model *m, citem *ci, int twist)
     return EOM_OK;
 }
 
-static int compile_spring(eomi_model *m, citem *ci)
+/* The twist field of a spring, link or actuator. */
+static int line_twist(const citem *ci)
 {
-    const eom_spring_desc *d = ci->desc;
-    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
-    return st ? st : line_rows(m, ci, d->twist);
+    switch (ci->type) {
+    case EOM_ITEM_SPRING: return ((const eom_spring_desc *)ci->desc)->twist;
+    case EOM_ITEM_LINK: return ((const eom_link_desc *)ci->desc)->twist;
+    default: return ((const eom_actuator_desc *)ci->desc)->twist;
+    }
 }
 
-static int compile_link(eomi_model *m, citem *ci)
+#define SAME_PREFIX(T, U)                                                      \
+    (offsetof(T, body1) == offsetof(U, body1) && offsetof(T, body2) == offsetof(U, body2) &&  \
+     offsetof(T, location1) == offsetof(U, location1) &&                       \
+     offsetof(T, location2) == offsetof(U, location2))
+_Static_assert(SAME_PREFIX(eom_spring_desc, eom_link_desc) &&
+                   SAME_PREFIX(eom_actuator_desc, eom_link_desc),
+               "line items share their leading fields");
+
+/* Springs, links and actuators: their descriptors all begin with
+ * body1, body2, location1, location2 (eom_items.h), read through the
+ * link's layout. */
+static int compile_line(eomi_model *m, citem *ci)
 {
     const eom_link_desc *d = ci->desc;
     int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
-    return st ? st : line_rows(m, ci, d->twist);
-}
-
-static int compile_actuator(eomi_model *m, citem *ci)
-{
-    const eom_actuator_desc *d = ci->desc;
-    int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
-    return st ? st : line_rows(m, ci, d->twist);
+    return st ? st : line_rows(m, ci, line_twist(ci));
 }
 
 static int compile_sensor(eomi_model *m, citem *ci)
@@ -185,9 +193,9 @@ static int beam_preload(const citem *ci, const double *lam, double *out, eom_pre
     return 12;
 }
 
-const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_spring, spring_elastic,
+const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_line, spring_elastic,
                                       eomi_tension_preload};
-const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_link, NULL, eomi_tension_preload};
-const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_actuator, NULL, NULL};
+const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_line, NULL, eomi_tension_preload};
+const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_line, NULL, NULL};
 const item_rules eomi_sensor_rules = {ROWS_SENSOR, compile_sensor, NULL, NULL};
 const item_rules eomi_beam_rules = {ROWS_DEFLECTION, compile_beam, beam_elastic, beam_preload};

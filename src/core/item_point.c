@@ -6,6 +6,7 @@
  * one along it.
  */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "core/model.h"
@@ -72,6 +73,11 @@ static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d
     point_line_rows(ci, -1.0);
     return EOM_OK;
 }
+
+_Static_assert(offsetof(eom_flex_point_desc, rolling_axis) ==
+                       offsetof(eom_rigid_point_desc, rolling_axis) &&
+                   offsetof(eom_nh_point_desc, axis) == offsetof(eom_rigid_point_desc, axis),
+               "point items share their leading fields");
 
 /* The three descriptors share their leading fields (EOM_POINT_FIELDS), so
  * one reading serves all; only flex and rigid points have rolling_axis. */
