@@ -6,12 +6,9 @@ set(EOM_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 # The bad-input corpus (corpus/MANIFEST.tsv) and the generated extremes.
 eom_add_test(reliability_corpus test_corpus.c)
 target_compile_definitions(reliability_corpus PRIVATE EOM_CORPUS_DIR="${EOM_CORPUS_DIR}")
-# Cases the library outside src/json gets wrong (corpus/KNOWN_BUGS.tsv):
-# this test fails until they are fixed.
-add_test(NAME reliability_corpus_known_bugs
-  COMMAND reliability_corpus --manifest KNOWN_BUGS.tsv)
-set_tests_properties(reliability_corpus_known_bugs PROPERTIES
-  ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+# corpus/KNOWN_BUGS.tsv holds cases the library gets wrong, run with
+# `reliability_corpus --manifest KNOWN_BUGS.tsv`; it is empty now (all
+# fixed), so no test runs it: a test of nothing could not fail.
 
 # The k-th allocation fails, for every k, through the bicycle's pipeline.
 eom_add_test(reliability_nomem test_nomem.c)
@@ -34,7 +31,7 @@ set_tests_properties(reliability_ill_conditioned PROPERTIES
 add_test(NAME reliability_determinism COMMAND ${CMAKE_COMMAND} -DEOM=$<TARGET_FILE:eom_cli>
   -DDATA=${EOM_TEST_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 
-set(EOM_RELIABILITY_TESTS reliability_corpus reliability_corpus_known_bugs reliability_nomem
+set(EOM_RELIABILITY_TESTS reliability_corpus reliability_nomem
   reliability_analysis_allocator reliability_threads
   reliability_determinism reliability_honesty reliability_ill_conditioned)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
