@@ -74,6 +74,9 @@ target_link_libraries(eom_objects PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE)
 target_include_directories(eom_objects SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 
 add_subdirectory(src/base)
+# The locale-proof number formatting and atomic files of src/base are
+# compiled into every library and program that writes text (never exported).
+set(EOM_BASE_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/base/text.c ${PROJECT_SOURCE_DIR}/src/base/file.c)
 add_subdirectory(src/linalg)
 add_subdirectory(src/core)
 add_subdirectory(src/analysis)

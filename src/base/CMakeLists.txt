@@ -1,1 +1,1 @@
-target_sources(eom_objects PRIVATE alloc.c)
+target_sources(eom_objects PRIVATE alloc.c text.c file.c)

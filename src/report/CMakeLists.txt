@@ -1,6 +1,7 @@
 # libeom-report: LaTeX reports (include/eom/eom_report.h), a library of its
 # own on top of libeom.  Only eom_report_* is exported.
-add_library(eom_report SHARED report.c texbuf.c)
+add_library(eom_report SHARED report.c texbuf.c ${EOM_BASE_IO_SOURCES})
+target_include_directories(eom_report PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_library(eom::report ALIAS eom_report)
 set_target_properties(eom_report PROPERTIES
   OUTPUT_NAME eom-report

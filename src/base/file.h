@@ -1,0 +1,42 @@
+/* libeom base layer: output files written atomically.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * A file is written under a temporary name beside its final one
+ * ("NAME.part-PID-N") and renamed onto NAME only when every byte has been
+ * written and the stream closed without error.  A run that is killed, or a
+ * write that fails (full disk), never leaves a file under NAME that looks
+ * complete; the temporary name is removed on failure.  A process killed
+ * by a signal may leave a ".part-" file behind, never a finished-looking
+ * one.
+ */
+#ifndef EOM_BASE_FILE_H
+#define EOM_BASE_FILE_H
+
+#include <stdio.h>
+
+typedef struct eomb_afile {
+    FILE *fp;   /* write here (eomb_fprintf, fwrite, fputs...) */
+    char *path; /* the final name */
+    char *tmp;  /* the temporary name */
+} eomb_afile;
+
+/* Opens a temporary file beside path for writing ("w" semantics, mode 0666
+ * less the umask).  Returns 0, or an errno value (f is then empty and
+ * needs no abort). */
+int eomb_afile_open(eomb_afile *f, const char *path);
+
+/* Flushes and closes the stream and renames the temporary file onto the
+ * final name.  Returns 0, or the errno value of the first failure (a
+ * write error recorded on the stream counts: EIO when errno is lost); on
+ * failure the temporary file is removed and nothing is renamed.  Frees f's
+ * names either way. */
+int eomb_afile_commit(eomb_afile *f);
+
+/* Closes and removes the temporary file; the final name is untouched. */
+void eomb_afile_abort(eomb_afile *f);
+
+/* The temporary name of an open file (for a caller that removes it from a
+ * signal handler), or NULL. */
+const char *eomb_afile_tmpname(const eomb_afile *f);
+
+#endif

@@ -1,0 +1,152 @@
+/* src/base: numbers are written and read with a '.' under a decimal-comma
+ * locale; the shortest form reads back exactly; atomic files appear only
+ * when complete.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <locale.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <dirent.h>
+
+#include "base/file.h"
+#include "base/text.h"
+#include "test_util.h"
+
+/* The process runs under de_DE.UTF-8, as a user's program may: the
+ * C library's own printf then writes "0,1" (checked, so this test cannot
+ * pass by running in the C locale). */
+static void test_locale(void)
+{
+    const char *loc = setlocale(LC_ALL, "de_DE.UTF-8");
+    CHECK_MSG(loc != NULL, "the de_DE.UTF-8 locale is missing (tools/install-deps.sh generates it)");
+    char buf[EOMB_NUMBER_MAX];
+    snprintf(buf, sizeof buf, "%.1f", 0.1);
+    CHECK_MSG(strcmp(buf, "0,1") == 0, "the locale is not in force: printf wrote %s", buf);
+    eomb_fmt_double(buf, sizeof buf, 31.84, 4);
+    CHECK_MSG(strcmp(buf, "31.84") == 0, "%s", buf);
+    eomb_snprintf(buf, sizeof buf, "%.3f", 2.5);
+    CHECK_MSG(strcmp(buf, "2.500") == 0, "%s", buf);
+    char *end;
+    CHECK(eomb_strtod("0.25", &end) == 0.25 && *end == '\0');
+    FILE *fp = tmpfile();
+    CHECK(fp != NULL);
+    if (fp) {
+        eomb_fprintf(fp, "%g", 1.5);
+        rewind(fp);
+        char line[16] = "";
+        CHECK(fgets(line, sizeof line, fp) && strcmp(line, "1.5") == 0);
+        fclose(fp);
+    }
+    /* the process locale is left as it was */
+    snprintf(buf, sizeof buf, "%.1f", 0.1);
+    CHECK(strcmp(buf, "0,1") == 0);
+    setlocale(LC_ALL, "C");
+}
+
+static void check_shortest(double x, const char *expected)
+{
+    char buf[EOMB_NUMBER_MAX];
+    eomb_fmt_shortest(buf, sizeof buf, x);
+    CHECK_MSG(strcmp(buf, expected) == 0, "%.17g gave %s, expected %s", x, buf, expected);
+}
+
+static void test_shortest(void)
+{
+    check_shortest(0.1, "0.1");
+    check_shortest(0.6000000000000001, "0.6000000000000001");
+    check_shortest(1.0 / 3.0, "0.3333333333333333");
+    check_shortest(0.0, "0");
+    check_shortest(-0.0, "-0");
+    check_shortest(1e300, "1e+300");
+    check_shortest(5e-324, "4.94065645841247e-324"); /* any 15 digits read back */
+    check_shortest(-INFINITY, "-inf");
+    /* every form reads back exactly, and none is longer than 17 digits */
+    uint64_t s = 88172645463325252u;
+    int bad = 0;
+    for (int i = 0; i < 20000; i++) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        double x;
+        memcpy(&x, &s, sizeof x);
+        if (!isfinite(x))
+            continue;
+        char buf[EOMB_NUMBER_MAX];
+        eomb_fmt_shortest(buf, sizeof buf, x);
+        bad += eomb_strtod(buf, NULL) != x;
+    }
+    CHECK_MSG(bad == 0, "%d numbers did not read back", bad);
+}
+
+static int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)))
+        n += e->d_name[0] != '.';
+    if (d)
+        closedir(d);
+    return n;
+}
+
+static void test_afile(const char *top)
+{
+    char dir[4096], path[4200];
+    snprintf(dir, sizeof dir, "%s/afile_XXXXXX", top);
+    CHECK(mkdtemp(dir) != NULL);
+    snprintf(path, sizeof path, "%s/out.txt", dir);
+
+    eomb_afile f;
+    CHECK(eomb_afile_open(&f, path) == 0);
+    eomb_fprintf(f.fp, "%s\n", "half");
+    struct stat st;
+    CHECK_MSG(stat(path, &st) != 0, "the final name exists before the commit");
+    CHECK(eomb_afile_commit(&f) == 0);
+    CHECK(stat(path, &st) == 0 && st.st_size == 5);
+    CHECK(count_entries(dir) == 1);
+
+    /* abort: the old file stays as it was, nothing else is left */
+    CHECK(eomb_afile_open(&f, path) == 0);
+    fputs("replacement that is never finished\n", f.fp);
+    eomb_afile_abort(&f);
+    CHECK(stat(path, &st) == 0 && st.st_size == 5);
+    CHECK(count_entries(dir) == 1);
+
+    /* a write error (the descriptor is gone) fails the commit and renames nothing */
+    CHECK(eomb_afile_open(&f, path) == 0);
+    fputs("lost\n", f.fp);
+    close(fileno(f.fp));
+    CHECK(eomb_afile_commit(&f) != 0);
+    CHECK(stat(path, &st) == 0 && st.st_size == 5);
+    CHECK(count_entries(dir) == 1);
+
+    /* a folder that does not exist is an errno, not a crash */
+    char missing[4300];
+    snprintf(missing, sizeof missing, "%s/no/such/file", dir);
+    CHECK(eomb_afile_open(&f, missing) == ENOENT);
+    unlink(path);
+    rmdir(dir);
+}
+
+static void test_strerror(void)
+{
+    char buf[64];
+    eomb_strerror(ENOENT, buf, sizeof buf);
+    CHECK(strlen(buf) > 0 && strlen(buf) < sizeof buf);
+    eomb_strerror(ENOENT, buf, 4);
+    CHECK(strlen(buf) <= 3);
+}
+
+int main(int argc, char **argv)
+{
+    test_locale();
+    test_shortest();
+    test_afile(argc > 1 ? argv[1] : ".");
+    test_strerror();
+    return test_summary("base_text_file");
+}
