@@ -104,8 +104,13 @@ static void point_tangent(const kctx *k, const citem *ci, const double *lam)
     eomi_point_preload(ci, lam, fm, &kind);
     const double *f = fm, *mu = fm + 3;
     int b1 = ci->body[0], b2 = ci->body[1];
-    /* The force direction follows body2 when the joint can misalign. */
-    int c = (ci->nm < 2 && (ci->nf == 1 || ci->nf == 2) && !ci->rolling) ? b2 : k->nbody;
+    /* A slider's normal (forces 1 or 2, no rolling axis) is fixed in body2,
+     * whatever its moments: the force keeps its direction in body2 as body2
+     * turns.  EoM takes it fixed in ground for 2 or 3 moments, which loses
+     * the coupling of a preloaded slider on a moving body
+     * (docs/method-notes.md, tests/core/test_slider.c). */
+    int slider = (ci->nf == 1 || ci->nf == 2) && !ci->rolling;
+    int c = slider ? b2 : k->nbody;
     double F[9], R1[9], R2[9], Rx[9], R1t[9], R2t[9];
     skew3(f, F);
     skew3(ci->r[0], Rx);
