@@ -222,6 +222,53 @@ done:
     return st;
 }
 
+/* The largest |k E(:, c) - row(c)| over the state columns c0 <= c < c1. */
+static double accel_residual(const eomi_ss *ss, const double *row, const double *k, int c0, int c1)
+{
+    int nl = ss->nl;
+    double res = 0;
+    for (int c = c0; c < c1; c++) {
+        double s = -row[c];
+        for (int j = 0; j < nl; j++)
+            s += k[j] * ss->E[j + (size_t)c * nl];
+        res = fmax(res, fabs(s));
+    }
+    return res;
+}
+
+/* An acceleration sensor reads k (A x + B u) where its velocity row is
+ * k E: solve E^T k^T = row^T (Et is E^T, ns x nl) and check it is exact.
+ * When it is not, say why: if the motion states alone are matched, the
+ * reading holds du/dt of an actuator with a rate gain, which y = C x + D u
+ * cannot hold; otherwise the sensor measures a massless motion. */
+static int accel_row(const eomi_model *m, const citem *ci, const eomi_ss *ss, const double *Et,
+                     const double *row, double *k)
+{
+    int ns = ss->nr, nl = ss->nl, nmotion = ss->nr - ss->nin;
+    int st = la_lstsq(m->al, ns, nl, 1, Et, ns, row, ns, k, NULL);
+    if (st)
+        return st;
+    double scale = la_maxabs(1, ns, row, 1);
+    if (scale == 0 || accel_residual(ss, row, k, 0, ns) <= 1e-9 * scale)
+        return EOM_OK;
+    char label[EOMI_LABEL_SIZE];
+    eomi_citem_label(m, ci, label, sizeof label);
+    st = la_lstsq(m->al, nmotion, nl, 1, Et, ns, row, ns, k, NULL);
+    if (st)
+        return st;
+    if (nmotion < ns && accel_residual(ss, row, k, 0, nmotion) <= 1e-9 * scale)
+        return eomi_error(m->sys, EOM_ERR_UNDEFINED_OUTPUT,
+                          "%s: field 'order': the acceleration this sensor reads contains the "
+                          "rate du/dt of an actuator input (through its 'rategain'), which "
+                          "y = C x + D u cannot hold; measure velocity instead, or drive that "
+                          "input without a rate gain",
+                          label);
+    return eomi_error(m->sys, EOM_ERR_UNDEFINED_OUTPUT,
+                      "%s: field 'order': the acceleration this sensor reads is not "
+                      "defined by the model (it measures a massless motion)",
+                      label);
+}
+
 /* Sensor rows.  c = -gain J_s; position reads q, global velocity w - V q,
  * local velocity w; accelerations are k (A x + B u) where the velocity row
  * is k E (method.md section 7). */
@@ -266,25 +313,9 @@ static int outputs(const eomi_model *m, const eomi_eqs *e, const bases *b, eomi_
         if (d->order > 1 && d->frame == 1)
             la_gemm('N', 'N', 1, nr, n6, -1.0, cs, 1, VRq, n6, 1.0, row, 1);
         if (d->order == 3) {
-            /* k E = row: solve E^T k^T = row^T and check it is exact. */
-            st = la_lstsq(al, ns, nl, 1, Et, ns, row, ns, k, NULL);
+            st = accel_row(m, ci, ss, Et, row, k);
             if (st)
                 break;
-            double res = 0, scale = la_maxabs(1, ns, row, 1);
-            for (int c = 0; c < ns; c++) {
-                double s = -row[c];
-                for (int j = 0; j < nl; j++)
-                    s += k[j] * ss->E[j + (size_t)c * nl];
-                res = fmax(res, fabs(s));
-            }
-            if (!(res <= 1e-9 * scale) && scale > 0) {
-                char label[EOMI_LABEL_SIZE];
-                st = eomi_error(m->sys, EOM_ERR_UNDEFINED_OUTPUT,
-                                "%s: field 'order': the acceleration this sensor reads is not "
-                                "defined by the model (it measures a massless motion)",
-                                eomi_citem_label(m, ci, label, sizeof label));
-                break;
-            }
             la_gemm('N', 'N', 1, ns, nl, 1.0, k, 1, ss->A, nl, 0.0, ss->C + r, no);
             la_gemm('N', 'N', 1, nin, nl, 1.0, k, 1, ss->B, nl, 0.0, ss->D + r, no);
         } else {

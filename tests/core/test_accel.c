@@ -147,6 +147,41 @@ static void massless(void)
     CHECK_STATUS(st, EOM_ERR_UNDEFINED_OUTPUT);
     CHECK_CONTAINS(eom_errmsg(s), "item 'acc' (sensor)");
     CHECK_CONTAINS(eom_errmsg(s), "field 'order'");
+    CHECK_CONTAINS(eom_errmsg(s), "massless");
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
+/* A block pushed by an actuator with a rate gain: its acceleration holds
+ * du/dt, which y = C x + D u cannot hold.  The refusal says so (not
+ * "massless": the block has mass); without the rate gain it is read. */
+static void rate_gain(double rategain)
+{
+    eom_system *s = eom_system_create("rate gain");
+    p_body(s, "block", 2, 0, 0, 1, 1, 1, 1);
+    p_rigid(s, "slider", "block", "ground", 0, 0, 1, 2, 3, 0, 0, 1);
+    double a[3] = {0, 0, 1}, b[3] = {0, 0, 0};
+    p_spring(s, "spring", "block", a, "ground", b, 50, 0.7, 0);
+    eom_actuator_desc f;
+    eom_actuator_init(&f);
+    f.name = "f";
+    f.body1 = "block";
+    f.body2 = "ground";
+    f.rategain = rategain;
+    memcpy(f.location1, a, sizeof a);
+    memcpy(f.location2, b, sizeof b);
+    eom_add_actuator(s, &f);
+    add_sensor(s, "acc", "block", a, b, 3);
+    eom_result *r = NULL;
+    int st = eom_linearise(s, &r);
+    if (rategain != 0) {
+        CHECK_STATUS(st, EOM_ERR_UNDEFINED_OUTPUT);
+        CHECK_CONTAINS(eom_errmsg(s), "item 'acc' (sensor)");
+        CHECK_CONTAINS(eom_errmsg(s), "rategain");
+        CHECK(strstr(eom_errmsg(s), "massless") == NULL);
+    } else {
+        CHECK_MSG(st == EOM_OK, "%s", eom_errmsg(s));
+    }
     eom_result_free(r);
     eom_system_free(s);
 }
@@ -156,5 +191,7 @@ int main(void)
     smd();
     pendulum();
     massless();
+    rate_gain(0.5);
+    rate_gain(0.0);
     return test_summary("accel");
 }
