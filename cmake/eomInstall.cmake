@@ -7,7 +7,7 @@
 #   lib/libeom.so.X.Y.Z, .so.X, .so       shared library (soname libeom.so.X)
 #   lib/libeom.a                          static library
 #   lib/libeom-report.so..., libeom-vrml.so...   optional modules, when built
-#   lib/pkgconfig/eom.pc, eom-report.pc, eom-vrml.pc
+#   lib/pkgconfig/eom.pc, eom-static.pc, eom-report.pc, eom-vrml.pc
 #   lib/cmake/eom/eomConfig.cmake, eomConfigVersion.cmake, eomTargets.cmake
 #   bin/eom                               the command line (src/cli)
 #   share/doc/libeom/*.md                 manual and reference documents
@@ -128,9 +128,22 @@ endfunction()
 eom_pc_libs(EOM_PC_LIBS_PRIVATE ${EOM_PRIVATE_LIBS})
 set(EOM_PC_REQUIRES_PRIVATE "libcjson lapacke")
 
-configure_file(${PROJECT_SOURCE_DIR}/pkgconfig/eom.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/eom.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/eom.pc DESTINATION ${EOM_INSTALL_PKGCONFIGDIR}
-        COMPONENT devel)
+foreach(pc eom eom-static)
+  configure_file(${PROJECT_SOURCE_DIR}/pkgconfig/${pc}.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc DESTINATION ${EOM_INSTALL_PKGCONFIGDIR}
+          COMPONENT devel)
+endforeach()
+# Installed into the system's library folders by root: refresh the dynamic
+# linker's cache, so that programs find libeom.so.X at once (a non-system
+# prefix needs an rpath or LD_LIBRARY_PATH instead: docs/manual.md).
+install(CODE [[
+  if("$ENV{DESTDIR}" STREQUAL "" AND CMAKE_INSTALL_PREFIX MATCHES "^/usr(/local)?/?$")
+    find_program(EOM_LDCONFIG ldconfig PATHS /sbin /usr/sbin)
+    if(EOM_LDCONFIG)
+      execute_process(COMMAND ${EOM_LDCONFIG} RESULT_VARIABLE rc ERROR_QUIET)
+    endif()
+  endif()
+]] COMPONENT runtime)
 foreach(module IN LISTS EOM_INSTALLED_MODULES)
   set(t ${EOM_MODULE_TARGET_${module}})
   get_target_property(EOM_PC_MODULE_LIB ${t} OUTPUT_NAME)

@@ -19,6 +19,10 @@ add_library(LAPACKE::LAPACKE INTERFACE IMPORTED)
 target_link_libraries(LAPACKE::LAPACKE INTERFACE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
 foreach(area base core json analysis cli reference perf report vrml python packaging reliability)
+  # the tests of an optional module only when it is built
+  if(area MATCHES "^(report|vrml)$" AND NOT TARGET eom_${area})
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,6 +1,17 @@
-# The eom command line.
-add_executable(eom_cli main.c common.c cmd_linearise.c cmd_run.c report_hook.c vrml_hook.c ${EOM_BASE_IO_SOURCES})
+# The eom command line.  A module switched off (EOM_DISABLE_MODULES) is
+# replaced by its stub, which says in one line that it was not built.
+set(EOM_CLI_SOURCES main.c common.c cmd_linearise.c cmd_run.c)
+set(EOM_CLI_MODULE_LIBS)
+foreach(module report vrml)
+  if(TARGET eom_${module})
+    list(APPEND EOM_CLI_SOURCES ${module}_hook.c)
+    list(APPEND EOM_CLI_MODULE_LIBS eom_${module})
+  else()
+    list(APPEND EOM_CLI_SOURCES ${module}_hook_stub.c)
+  endif()
+endforeach()
+add_executable(eom_cli ${EOM_CLI_SOURCES} ${EOM_BASE_IO_SOURCES})
 target_include_directories(eom_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(eom_cli PROPERTIES OUTPUT_NAME eom)
-target_link_libraries(eom_cli PRIVATE eom eom_report eom_vrml m)
+target_link_libraries(eom_cli PRIVATE eom ${EOM_CLI_MODULE_LIBS} m)
 install(TARGETS eom_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,3 +6,8 @@ foreach(t cli_basic cli_linearise_output)
   target_compile_definitions(${t} PRIVATE EOM_CLI="$<TARGET_FILE:eom_cli>")
   add_dependencies(${t} eom_cli)
 endforeach()
+# Built without the optional modules: the CLI's stubs.
+if(NOT TARGET eom_report AND NOT TARGET eom_vrml)
+  add_test(NAME cli_no_modules COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_modules.sh
+           $<TARGET_FILE:eom_cli> ${EOM_TEST_DATA}/smd.json)
+endif()

@@ -75,9 +75,16 @@ add_test(NAME packaging_readme_example
           -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DLIBDIR=$<TARGET_FILE_DIR:eom>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
 
-# These two compile programs outside CMake against libeom; a sanitizer-
+# The README's install, pkg-config and static-link lines, verbatim.
+add_test(NAME packaging_readme_commands
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh ${PROJECT_SOURCE_DIR}/README.md
+          ${PROJECT_BINARY_DIR})
+set_tests_properties(packaging_readme_commands PROPERTIES TIMEOUT 600)
+
+# These compile programs outside CMake against libeom; a sanitizer-
 # instrumented libeom would need the sanitizer runtime in them first.  The
 # plain build (the README's test command) runs them.
 if(EOM_SANITIZE)
-  set_tests_properties(packaging_install packaging_readme_example PROPERTIES DISABLED TRUE)
+  set_tests_properties(packaging_install packaging_readme_example packaging_readme_commands
+    PROPERTIES DISABLED TRUE)
 endif()

@@ -142,14 +142,11 @@ for f in src/*.cpp; do
     || fail "c++ $f \$(pkg-config --cflags --libs eom)"
   run "pc/$n"
 done
-# The static library, with the private dependencies from pkg-config --static.
-static_libs=""
-for w in $(pkg-config --static --libs eom); do
-  [ "$w" = "-leom" ] || static_libs="$static_libs $w"
-done
-# shellcheck disable=SC2086
-$CC -std=c11 "src/smd.c" $cflags "$libdir/libeom.a" $static_libs -lm -o pc/smd_static \
-  || fail "cc smd.c libeom.a \$(pkg-config --static --libs eom)"
+# The static library, as docs/manual.md says: pkg-config's eom-static.
+[ -f "$pcdir/eom-static.pc" ] || fail "eom-static.pc missing"
+# shellcheck disable=SC2046
+$CC -std=c11 "src/smd.c" $(pkg-config --cflags --libs eom-static) -lm -o pc/smd_static \
+  || fail "cc smd.c \$(pkg-config --cflags --libs eom-static)"
 run pc/smd_static static
 for m in $modules; do
   printf '#include <eom/eom_%s.h>\nint main(void) { return eom_version_number() > 0 ? 0 : 1; }\n' "$m" > "mod_$m.c"
