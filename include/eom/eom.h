@@ -150,11 +150,17 @@ EOM_API void eom_set_warning_callback(eom_system *sys, eom_warning_fn fn, void *
  * struct_size, name and group, then the fields of its list, in order.
  *
  * eom_<type>_init(&d) fills d with the defaults of the EoM manual and sets
- * d.struct_size = sizeof d.  eom_add_<type>(sys, &d) copies d (strings too)
- * into sys; it reads only d.struct_size bytes, so a program compiled against
- * an older, shorter struct keeps working (the missing fields take their
- * defaults).  Fields are checked when eom_linearise runs, in item order, so
- * items may refer to bodies added after them.
+ * d.struct_size = sizeof d, the size d has in the caller's compile: it is a
+ * macro passing sizeof *(&d) to eom_<type>_init_size, which writes only
+ * that many bytes, so a program compiled against an older, shorter header
+ * is safe with a newer library.  eom_add_<type>(sys, &d) copies d (strings
+ * too) into sys; it reads only d.struct_size bytes, so a program compiled
+ * against an older, shorter struct keeps working (the missing fields take
+ * their defaults).  A struct_size larger than this library's struct (a
+ * program compiled against a newer header) is accepted when the bytes this
+ * library does not know are all zero, and is EOM_ERR_ARGUMENT otherwise
+ * (docs/api.md, "Struct sizes").  Fields are checked when eom_linearise
+ * runs, in item order, so items may refer to bodies added after them.
  *
  * Numbers equal to EOM_UNSET (a NaN) mean "not given".
  */
@@ -174,9 +180,33 @@ EOM_API void eom_set_warning_callback(eom_system *sys, eom_warning_fn fn, void *
         EOM_COMMON_FIELDS(EOM__MEMBER)                                         \
         LIST(EOM__MEMBER)                                                      \
     } eom_##lower##_desc;                                                      \
-    EOM_API void eom_##lower##_init(eom_##lower##_desc *d);                    \
+    EOM_API int eom_##lower##_init_size(eom_##lower##_desc *d, size_t size);   \
+    EOM_API void (eom_##lower##_init)(eom_##lower##_desc *d);                  \
     EOM_API int eom_add_##lower(eom_system *sys, const eom_##lower##_desc *d);
 EOM_ITEM_TYPES(EOM__DESCRIPTOR)
+
+/* eom_<type>_init_size(d, size) fills the first size bytes of d (size is
+ * the caller's sizeof) with the defaults, zero past the library's struct,
+ * and sets d->struct_size = size; EOM_ERR_ARGUMENT, writing nothing, for a
+ * NULL d or a size below struct_size and name.  The functions
+ * (eom_<type>_init), reached by the name in parentheses or by address,
+ * remain for programs compiled before these macros: they fill the layout
+ * of those headers.  EOM__INIT_SIZED serves every *_init macro of the
+ * headers. */
+#define EOM__INIT_SIZED(fn, p) ((void)fn##_size((p), sizeof *(p)))
+#define eom_body_init(d) EOM__INIT_SIZED(eom_body_init, d)
+#define eom_load_init(d) EOM__INIT_SIZED(eom_load_init, d)
+#define eom_weight_init(d) EOM__INIT_SIZED(eom_weight_init, d)
+#define eom_spring_init(d) EOM__INIT_SIZED(eom_spring_init, d)
+#define eom_link_init(d) EOM__INIT_SIZED(eom_link_init, d)
+#define eom_rigid_point_init(d) EOM__INIT_SIZED(eom_rigid_point_init, d)
+#define eom_flex_point_init(d) EOM__INIT_SIZED(eom_flex_point_init, d)
+#define eom_nh_point_init(d) EOM__INIT_SIZED(eom_nh_point_init, d)
+#define eom_beam_init(d) EOM__INIT_SIZED(eom_beam_init, d)
+#define eom_triangle_3_init(d) EOM__INIT_SIZED(eom_triangle_3_init, d)
+#define eom_triangle_5_init(d) EOM__INIT_SIZED(eom_triangle_5_init, d)
+#define eom_actuator_init(d) EOM__INIT_SIZED(eom_actuator_init, d)
+#define eom_sensor_init(d) EOM__INIT_SIZED(eom_sensor_init, d)
 
 /* Item types, in the order of EOM_ITEM_TYPES. */
 #define EOM__TYPE_ENUM(E, lower, LIST) EOM_ITEM_##E,
@@ -213,8 +243,10 @@ EOM_API size_t eom_item_desc_size(int type);
 EOM_API int eom_item_field_count(int type);
 EOM_API const eom_field_info *eom_item_field(int type, int index);
 /* Same as eom_<type>_init / eom_add_<type>, with the type as a number.
- * desc must be at least eom_item_desc_size(type) bytes for init. */
+ * desc must be at least eom_item_desc_size(type) bytes for eom_item_init;
+ * eom_item_init_size fills size bytes (the rule of eom_<type>_init_size). */
 EOM_API int eom_item_init(int type, void *desc);
+EOM_API int eom_item_init_size(int type, void *desc, size_t size);
 EOM_API int eom_add_item(eom_system *sys, int type, const void *desc);
 
 /* Items added so far, in order.  eom_system_item returns the stored copy of

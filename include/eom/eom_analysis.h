@@ -100,8 +100,18 @@ typedef struct eom_analysis_options {
     double tmax;          /* time span (s); 0: chosen from the eigenvalues */
 } eom_analysis_options;
 
-/* Defaults; sets struct_size. */
-EOM_API void eom_analysis_options_init(eom_analysis_options *opts);
+/* Defaults; sets struct_size to sizeof *opts as the caller was compiled
+ * (a macro over eom_analysis_options_init_size, which writes only that
+ * many bytes and returns EOM_ERR_ARGUMENT for a NULL opts or a size below
+ * struct_size and flags; the function in parentheses fills the layout of
+ * the headers before the macro).  The library reads struct_size bytes: a
+ * shorter struct gets the defaults for the fields it lacks, a longer one
+ * is accepted when its bytes past this library's layout are zero
+ * (docs/api.md, "Struct sizes"); any other struct_size is
+ * EOM_ERR_ARGUMENT. */
+EOM_API int eom_analysis_options_init_size(eom_analysis_options *opts, size_t size);
+EOM_API void (eom_analysis_options_init)(eom_analysis_options *opts);
+#define eom_analysis_options_init(opts) EOM__INIT_SIZED(eom_analysis_options_init, opts)
 
 typedef struct eom_analysis eom_analysis;
 
@@ -216,7 +226,11 @@ typedef struct eom_sweep_options {
     size_t errsize;
 } eom_sweep_options;
 
-EOM_API void eom_sweep_options_init(eom_sweep_options *opts);
+/* Defaults; struct_size and its rule as eom_analysis_options_init (the
+ * message of a bad struct_size goes to errbuf when the struct has one). */
+EOM_API int eom_sweep_options_init_size(eom_sweep_options *opts, size_t size);
+EOM_API void (eom_sweep_options_init)(eom_sweep_options *opts);
+#define eom_sweep_options_init(opts) EOM__INIT_SIZED(eom_sweep_options_init, opts)
 
 typedef struct eom_sweep eom_sweep;
 

@@ -58,8 +58,13 @@ typedef struct eom_report_options {
     size_t errsize;
 } eom_report_options;
 
-/* Defaults; sets struct_size. */
-EOM_API void eom_report_options_init(eom_report_options *opts);
+/* Defaults; sets struct_size to the caller's sizeof *opts, with the rule
+ * of eom_analysis_options_init (eom_analysis.h): a shorter struct gets the
+ * defaults for the fields it lacks, a longer one must be zero past this
+ * library's layout, else EOM_ERR_ARGUMENT with the message in errbuf. */
+EOM_API int eom_report_options_init_size(eom_report_options *opts, size_t size);
+EOM_API void (eom_report_options_init)(eom_report_options *opts);
+#define eom_report_options_init(opts) EOM__INIT_SIZED(eom_report_options_init, opts)
 
 /* The report of one point: sys (the system that was linearised; may be
  * NULL, then the item tables are left out), res (its linearisation) and an

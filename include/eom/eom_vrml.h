@@ -44,7 +44,8 @@ extern "C" {
 
 /* Options.  Fill with eom_vrml_options_init, then change what you need.
  * The library reads only struct_size bytes: fields are only appended, so
- * a program built against an older header keeps working. */
+ * a program built against an older header keeps working (the rule of
+ * eom_analysis_options_init). */
 typedef struct eom_vrml_options {
     size_t struct_size;  /* sizeof, set by eom_vrml_options_init */
     unsigned flags;      /* EOM_VRML_* (default EOM_VRML_DEFAULT_FLAGS) */
@@ -66,8 +67,13 @@ typedef struct eom_vrml_options {
     size_t errsize;      /* size of errbuf (message truncated to fit) */
 } eom_vrml_options;
 
-/* Defaults; sets struct_size. */
-EOM_API void eom_vrml_options_init(eom_vrml_options *opts);
+/* Defaults; sets struct_size to the caller's sizeof *opts, with the rule
+ * of eom_analysis_options_init (eom_analysis.h): a shorter struct gets the
+ * defaults for the fields it lacks, a longer one must be zero past this
+ * library's layout, else EOM_ERR_ARGUMENT with the message in errbuf. */
+EOM_API int eom_vrml_options_init_size(eom_vrml_options *opts, size_t size);
+EOM_API void (eom_vrml_options_init)(eom_vrml_options *opts);
+#define eom_vrml_options_init(opts) EOM__INIT_SIZED(eom_vrml_options_init, opts)
 
 /* Writes the scene of sys at rest to path (created or replaced).
  * res must be a linearisation of sys (its bodies are matched by name);

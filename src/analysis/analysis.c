@@ -11,14 +11,13 @@
 
 #include "analysis/internal.h"
 #include "analysis/slicot.h"
+#include "base/struct_size.h"
 #include "linalg/la.h"
 
 static const double two_pi = 6.283185307179586476925286766559;
 
-void eom_analysis_options_init(eom_analysis_options *o)
+static void eom_analysis_options_defaults(eom_analysis_options *o)
 {
-    if (!o)
-        return;
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
     o->flags = EOM_ANALYSE_ALL;
@@ -26,15 +25,16 @@ void eom_analysis_options_init(eom_analysis_options *o)
     o->max_structural = -1;
 }
 
-/* Options as given, read only up to their struct_size. */
-static void read_options(const eom_analysis_options *in, eom_analysis_options *o)
+EOMI_DEFINE_OPTIONS_INIT(eom_analysis_options, eom_analysis_options, flags, tmax)
+
+int eoma_read_options(const eom_analysis_options *in, eom_analysis_options *o, char *msg,
+                      size_t msgsize)
 {
-    eom_analysis_options_init(o);
-    if (in && in->struct_size > sizeof(size_t)) {
-        size_t n = in->struct_size < sizeof *o ? in->struct_size : sizeof *o;
-        memcpy(o, in, n);
-        o->struct_size = sizeof *o;
-    }
+    eom_analysis_options_defaults(o);
+    if (!in)
+        return EOM_OK;
+    return eomi_struct_read(o, sizeof *o, in, EOMI_SIZE_THROUGH(eom_analysis_options, flags),
+                            "eom_analysis_options", msg, msgsize);
 }
 
 static int bit(unsigned flag)
@@ -456,7 +456,9 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     if (!ss)
         return EOM_ERR_ARGUMENT;
     eom_analysis_options o;
-    read_options(opts, &o);
+    char why[256];
+    if (eoma_read_options(opts, &o, why, sizeof why))
+        return EOM_ERR_ARGUMENT; /* no message channel: see eom_analysis.h */
     const eomi_allocator *al = &ss->alloc;
     eom_analysis *an = eomi_alloc(al, sizeof *an);
     if (!an)

@@ -43,6 +43,11 @@ struct eom_analysis {
     double *times, *impulse, *step;
 };
 
+/* The caller's analysis options in (NULL: the defaults) read into *o by
+ * the rule of base/struct_size.h; EOM_ERR_ARGUMENT with msg saying why. */
+int eoma_read_options(const eom_analysis_options *in, eom_analysis_options *o, char *msg,
+                      size_t msgsize);
+
 /* Is alpha/beta a finite generalised eigenvalue?  |beta| must not be tiny
  * relative to |alpha| and to the norms of the pencil. */
 int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n);

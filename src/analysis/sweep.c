@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "analysis/internal.h"
+#include "base/struct_size.h"
 
 struct eom_sweep {
     eomi_allocator alloc;
@@ -21,16 +22,16 @@ struct eom_sweep {
     eom_boundary *b;
 };
 
-void eom_sweep_options_init(eom_sweep_options *o)
+static void eom_sweep_options_defaults(eom_sweep_options *o)
 {
-    if (!o)
-        return;
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
     o->jobs = 1;
     o->boundaries = 1;
     o->boundary_tol = 1e-10;
 }
+
+EOMI_DEFINE_OPTIONS_INIT(eom_sweep_options, eom_sweep_options, jobs, errsize)
 
 /* What one evaluation needs. */
 typedef struct sweep_ctx {
@@ -412,20 +413,18 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
     if (nvalues < 0 || (nvalues > 0 && !values))
         return EOM_ERR_ARGUMENT;
     eom_sweep_options so;
-    eom_sweep_options_init(&so);
-    if (opts && opts->struct_size > sizeof(size_t)) {
-        size_t k = opts->struct_size < sizeof so ? opts->struct_size : sizeof so;
-        memcpy(&so, opts, k);
-    }
+    eom_sweep_options_defaults(&so);
+    char why[256];
+    int st = opts ? eomi_struct_read(&so, sizeof so, opts,
+                                     EOMI_SIZE_THROUGH(eom_sweep_options, jobs),
+                                     "eom_sweep_options", why, sizeof why)
+                  : EOM_OK;
+    if (st == EOM_OK)
+        st = eoma_read_options(so.analysis, &cx->aopts, why, sizeof why);
     if (so.errbuf && so.errsize)
-        so.errbuf[0] = '\0';
-    eom_analysis_options_init(&cx->aopts);
-    if (so.analysis && so.analysis->struct_size > sizeof(size_t)) {
-        size_t k = so.analysis->struct_size < sizeof cx->aopts ? so.analysis->struct_size
-                                                               : sizeof cx->aopts;
-        memcpy(&cx->aopts, so.analysis, k);
-        cx->aopts.struct_size = sizeof cx->aopts;
-    }
+        snprintf(so.errbuf, so.errsize, "%s", st ? why : "");
+    if (st)
+        return st;
     const eomi_allocator *al = eomi_default_allocator();
     eom_sweep *sw = eomi_alloc(al, sizeof *sw);
     if (!sw)

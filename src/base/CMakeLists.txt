@@ -1,1 +1,1 @@
-target_sources(eom_objects PRIVATE alloc.c)
+target_sources(eom_objects PRIVATE alloc.c struct_size.c)

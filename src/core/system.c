@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "base/struct_size.h"
 #include "core/internal.h"
 
 /* ---- version and status text ---- */
@@ -311,6 +312,43 @@ int eom_item_init(int type, void *desc)
     return EOM_OK;
 }
 
+/* Room for the descriptor of any type. */
+#define DESC_MEMBER(E, lower, LIST) eom_##lower##_desc lower;
+typedef union any_desc {
+    EOM_ITEM_TYPES(DESC_MEMBER)
+} any_desc;
+
+/* The smallest layout of any descriptor: struct_size and name. */
+#define DESC_MIN EOMI_SIZE_THROUGH(eom_body_desc, name)
+
+int eom_item_init_size(int type, void *desc, size_t size)
+{
+    if (type < 0 || type >= EOM_ITEM_TYPE_COUNT)
+        return EOM_ERR_ARGUMENT;
+    any_desc defaults;
+    apply_defaults(type, &defaults);
+    return eomi_struct_init(desc, size, &defaults, types[type].size, DESC_MIN);
+}
+
+/* What the functions eom_<type>_init fill: the layouts of the headers in
+ * which they were plain functions (0.1.0), whose programs call them.
+ * Appending a field to a type leaves its entry as it is. */
+static const size_t legacy_size[EOM_ITEM_TYPE_COUNT] = {
+    [EOM_ITEM_BODY] = EOMI_SIZE_THROUGH(eom_body_desc, angular_velocity),
+    [EOM_ITEM_LOAD] = EOMI_SIZE_THROUGH(eom_load_desc, frame),
+    [EOM_ITEM_WEIGHT] = EOMI_SIZE_THROUGH(eom_weight_desc, g),
+    [EOM_ITEM_SPRING] = EOMI_SIZE_THROUGH(eom_spring_desc, twist),
+    [EOM_ITEM_LINK] = EOMI_SIZE_THROUGH(eom_link_desc, twist),
+    [EOM_ITEM_RIGID_POINT] = EOMI_SIZE_THROUGH(eom_rigid_point_desc, rolling_axis),
+    [EOM_ITEM_FLEX_POINT] = EOMI_SIZE_THROUGH(eom_flex_point_desc, damping),
+    [EOM_ITEM_NH_POINT] = EOMI_SIZE_THROUGH(eom_nh_point_desc, axis),
+    [EOM_ITEM_BEAM] = EOMI_SIZE_THROUGH(eom_beam_desc, stiffness),
+    [EOM_ITEM_TRIANGLE_3] = EOMI_SIZE_THROUGH(eom_triangle_3_desc, psn_ratio),
+    [EOM_ITEM_TRIANGLE_5] = EOMI_SIZE_THROUGH(eom_triangle_5_desc, psn_ratio),
+    [EOM_ITEM_ACTUATOR] = EOMI_SIZE_THROUGH(eom_actuator_desc, units),
+    [EOM_ITEM_SENSOR] = EOMI_SIZE_THROUGH(eom_sensor_desc, units),
+};
+
 int eom_add_item(eom_system *sys, int type, const void *desc)
 {
     if (!sys)
@@ -318,11 +356,13 @@ int eom_add_item(eom_system *sys, int type, const void *desc)
     if (type < 0 || type >= EOM_ITEM_TYPE_COUNT || !desc)
         return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_add_item: invalid type or NULL descriptor");
     const type_info *ti = &types[type];
-    size_t given = *(const size_t *)desc;
-    if (given < offsetof(eom_body_desc, name) + sizeof(const char *))
-        return eomi_error(sys, EOM_ERR_ARGUMENT,
-                          "eom_add_%s: struct_size %zu is too small (call eom_%s_init first)",
-                          ti->name, given, ti->name);
+    /* Defaults first, then whatever part of the struct the caller knows. */
+    any_desc given;
+    apply_defaults(type, &given);
+    char what[64], why[256];
+    snprintf(what, sizeof what, "eom_add_%s: eom_%s_desc", ti->name, ti->name);
+    if (eomi_struct_read(&given, ti->size, desc, DESC_MIN, what, why, sizeof why))
+        return eomi_error(sys, EOM_ERR_ARGUMENT, "%s", why);
     if (sys->item_count == sys->item_cap) {
         int cap = sys->item_cap ? 2 * sys->item_cap : 16;
         eomi_item *items = eomi_realloc(&sys->alloc, sys->items, (size_t)cap * sizeof *items);
@@ -334,11 +374,7 @@ int eom_add_item(eom_system *sys, int type, const void *desc)
     void *copy = eomi_alloc(&sys->alloc, ti->size);
     if (!copy)
         return eomi_error(sys, EOM_ERR_NOMEM, "out of memory adding a %s", ti->name);
-    /* Defaults first, then whatever part of the struct the caller knows. */
-    apply_defaults(type, copy);
-    memcpy((char *)copy + sizeof(size_t), (const char *)desc + sizeof(size_t),
-           (given < ti->size ? given : ti->size) - sizeof(size_t));
-    *(size_t *)copy = ti->size;
+    memcpy(copy, &given, ti->size);
     int ok = 1;
     for (int i = 0; i < ti->nfields; i++) {
         const eom_field_info *f = &ti->fields[i];
@@ -360,10 +396,13 @@ int eom_add_item(eom_system *sys, int type, const void *desc)
 }
 
 #define TYPED_API(E, lower, LIST)                                              \
-    void eom_##lower##_init(eom_##lower##_desc *d)                             \
+    int eom_##lower##_init_size(eom_##lower##_desc *d, size_t size)            \
     {                                                                          \
-        if (d)                                                                 \
-            apply_defaults(EOM_ITEM_##E, d);                                   \
+        return eom_item_init_size(EOM_ITEM_##E, d, size);                      \
+    }                                                                          \
+    void (eom_##lower##_init)(eom_##lower##_desc *d)                           \
+    {                                                                          \
+        (void)eom_item_init_size(EOM_ITEM_##E, d, legacy_size[EOM_ITEM_##E]);  \
     }                                                                          \
     int eom_add_##lower(eom_system *sys, const eom_##lower##_desc *d)          \
     {                                                                          \

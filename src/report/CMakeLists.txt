@@ -1,6 +1,8 @@
 # libeom-report: LaTeX reports (include/eom/eom_report.h), a library of its
 # own on top of libeom.  Only eom_report_* is exported.
-add_library(eom_report SHARED report.c texbuf.c)
+# base/struct_size.c: libeom's one struct_size rule, compiled in (hidden)
+# because libeom exports only its public API.
+add_library(eom_report SHARED report.c texbuf.c ${PROJECT_SOURCE_DIR}/src/base/struct_size.c)
 add_library(eom::report ALIAS eom_report)
 set_target_properties(eom_report PROPERTIES
   OUTPUT_NAME eom-report
@@ -8,6 +10,7 @@ set_target_properties(eom_report PROPERTIES
   SOVERSION ${EOM_SOVERSION}
   C_VISIBILITY_PRESET hidden)
 target_compile_definitions(eom_report PRIVATE EOM_BUILDING_SHARED)
+target_include_directories(eom_report PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(eom_report PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/struct_size.h"
 #include "texbuf.h"
 
 #define PI 3.14159265358979323846
@@ -1272,28 +1273,26 @@ static void warnings_section(rep *r, const eom_result *res)
 
 /* ---- entry points --------------------------------------------------------- */
 
-void eom_report_options_init(eom_report_options *opts)
+static void eom_report_options_defaults(eom_report_options *opts)
 {
-    if (!opts)
-        return;
     memset(opts, 0, sizeof *opts);
     opts->struct_size = sizeof *opts;
     opts->sections = EOM_REPORT_ALL;
     opts->digits = 6;
 }
 
+EOMI_DEFINE_OPTIONS_INIT(eom_report_options, eom_report_options, sections, errsize)
+
 static int start(rep *r, const char *dir, const eom_system *sys, const eom_report_options *opts)
 {
     memset(r, 0, sizeof *r);
-    eom_report_options_init(&r->o);
-    if (opts) {
-        if (opts->struct_size < offsetof(eom_report_options, errsize) + sizeof(size_t) ||
-            opts->struct_size > sizeof *opts) {
-            /* the error buffer itself cannot be trusted then */
-            return EOM_ERR_ARGUMENT;
-        }
-        memcpy(&r->o, opts, opts->struct_size);
-        r->o.struct_size = sizeof r->o;
+    eom_report_options_defaults(&r->o);
+    char why[256];
+    if (opts && eomi_struct_read(&r->o, sizeof r->o, opts,
+                                 EOMI_SIZE_THROUGH(eom_report_options, sections),
+                                 "eom_report_options", why, sizeof why)) {
+        fail(r, EOM_ERR_ARGUMENT, "%s%s", why, NULL); /* an errbuf the caller's struct has */
+        return r->status;
     }
     if (r->o.errbuf && r->o.errsize)
         r->o.errbuf[0] = '\0';

@@ -1,8 +1,10 @@
 # libeom-vrml: VRML97 scenes of systems and their modes (include/eom/eom_vrml.h),
 # a library of its own on top of libeom.
-add_library(eom_vrml_objects OBJECT scene.c write.c out.c)
+# base/struct_size.c: libeom's one struct_size rule, compiled in (hidden)
+# because libeom exports only its public API.
+add_library(eom_vrml_objects OBJECT scene.c write.c out.c ${PROJECT_SOURCE_DIR}/src/base/struct_size.c)
 target_include_directories(eom_vrml_objects PRIVATE ${PROJECT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR})
+  ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(eom_vrml_objects PRIVATE EOM_BUILDING_SHARED)
 
 add_library(eom_vrml SHARED $<TARGET_OBJECTS:eom_vrml_objects>)

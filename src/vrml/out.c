@@ -7,12 +7,11 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "base/struct_size.h"
 #include "internal.h"
 
-void eom_vrml_options_init(eom_vrml_options *opts)
+static void eom_vrml_options_defaults(eom_vrml_options *opts)
 {
-    if (!opts)
-        return;
     memset(opts, 0, sizeof *opts);
     opts->struct_size = sizeof *opts;
     opts->flags = EOM_VRML_DEFAULT_FLAGS;
@@ -22,6 +21,8 @@ void eom_vrml_options_init(eom_vrml_options *opts)
     opts->max_rotation = 0.35;
     opts->up[0] = opts->up[1] = opts->up[2] = EOM_UNSET;
 }
+
+EOMI_DEFINE_OPTIONS_INIT(eom_vrml_options, eom_vrml_options, flags, errsize)
 
 int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
 {
@@ -36,15 +37,14 @@ int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
 
 int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst)
 {
-    eom_vrml_options_init(dst);
+    eom_vrml_options_defaults(dst);
     if (!opts)
         return EOM_OK;
     /* The errbuf of a caller's options is usable even if the rest is bad. */
-    size_t n = opts->struct_size < sizeof *dst ? opts->struct_size : sizeof *dst;
-    if (opts->struct_size < offsetof(eom_vrml_options, flags) + sizeof opts->flags)
-        return EOM_ERR_ARGUMENT; /* nothing sensible to read: no message possible */
-    memcpy(dst, opts, n);
-    dst->struct_size = sizeof *dst;
+    char why[256];
+    if (eomi_struct_read(dst, sizeof *dst, opts, EOMI_SIZE_THROUGH(eom_vrml_options, flags),
+                         "eom_vrml_options", why, sizeof why))
+        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: %s", why);
     if (!(dst->period > 0) || !isfinite(dst->period))
         return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: period must be positive (got %g)",
                        dst->period);

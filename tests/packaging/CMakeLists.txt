@@ -20,6 +20,18 @@ endforeach()
 
 # ABI: descriptors of older (shorter) layouts; field table vs structs.
 eom_add_test(packaging_abi_struct_size test_abi_struct_size.c)
+# ABI: the option structs of libeom and of the modules by the same rule.
+eom_add_test(packaging_abi_options test_abi_options.c)
+set(ABI_WORK ${CMAKE_CURRENT_BINARY_DIR}/abi_work)
+file(MAKE_DIRECTORY ${ABI_WORK})
+target_compile_definitions(packaging_abi_options PRIVATE ABI_WORK="${ABI_WORK}")
+foreach(module report vrml)
+  if(TARGET eom_${module})
+    string(TOUPPER ${module} upper)
+    target_link_libraries(packaging_abi_options PRIVATE eom_${module})
+    target_compile_definitions(packaging_abi_options PRIVATE EOM_TEST_${upper})
+  endif()
+endforeach()
 # Version macros, eom_version_*() and CMake's PROJECT_VERSION agree.
 eom_add_test(packaging_version test_version.c)
 target_compile_definitions(packaging_version PRIVATE EOM_PROJECT_VERSION="${PROJECT_VERSION}"

@@ -31,11 +31,16 @@ if [ "$soname" != "$base.so.$major" ]; then
   fail=1
 fi
 
-# Every plain EOM_API function declaration of the headers is exported (the
-# descriptor functions eom_<type>_init / eom_add_<type> come from a macro
-# and are checked by name below).
+# Every plain EOM_API function declaration of the headers is exported, and
+# so is every one declared with its name in parentheses (the *_init
+# functions that a macro of the same name stands in front of).  The
+# descriptor functions eom_<type>_init_size / eom_<type>_init /
+# eom_add_<type> come from a macro and are checked by name below.
 for h in "$@"; do
-  for f in $(tr '\n' ' ' < "$h" | grep -o 'EOM_API[^;(]*(' | grep -o 'eom_[A-Za-z0-9_]*[ ]*($' | tr -d ' ('); do
+  decls=$(tr '\n' ' ' < "$h")
+  plain=$(printf '%s' "$decls" | grep -o 'EOM_API[^;(]*(' | grep -o 'eom_[A-Za-z0-9_]*[ ]*($' | tr -d ' (')
+  paren=$(printf '%s' "$decls" | grep -o 'EOM_API[^;(]*(eom_[A-Za-z0-9_]*)' | grep -o 'eom_[A-Za-z0-9_]*')
+  for f in $plain $paren; do
     printf '%s\n' "$syms" | grep -qx "$f" || { echo "FAIL: $f declared in $(basename "$h") is not exported"; fail=1; }
   done
 done
@@ -43,7 +48,7 @@ case "$base" in
   libeom)
     for t in body load weight spring link rigid_point flex_point nh_point beam triangle_3 \
              triangle_5 actuator sensor; do
-      for f in eom_${t}_init eom_add_${t}; do
+      for f in eom_${t}_init_size eom_${t}_init eom_add_${t}; do
         printf '%s\n' "$syms" | grep -qx "$f" || { echo "FAIL: $f is not exported"; fail=1; }
       done
     done ;;

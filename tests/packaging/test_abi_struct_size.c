@@ -171,7 +171,9 @@ static void test_triangle(void)
 }
 
 /* Too small to hold even the name: refused.  Larger than this library
- * knows (a caller built against a newer header): the known part is used. */
+ * knows (a caller built against a newer header): accepted when the bytes
+ * this library does not know are zero (the newer fields left unset),
+ * refused, naming the struct, when one is set. */
 static void test_sizes(void)
 {
     eom_system *sys = eom_system_create("abi");
@@ -184,25 +186,140 @@ static void test_sizes(void)
     CHECK_CONTAINS(eom_errmsg(sys), "struct_size");
     l.struct_size = sizeof(size_t);
     CHECK_STATUS(eom_add_link(sys, &l), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(eom_errmsg(sys), "eom_link_desc");
 
     struct {
         eom_link_desc d;
         double newer_field;
     } big;
-    eom_link_init(&big.d);
-    big.d.struct_size = sizeof big;
+    memset(&big, GARBAGE, sizeof big);
+    CHECK_STATUS(eom_link_init_size(&big.d, sizeof big), EOM_OK);
+    CHECK(big.d.struct_size == sizeof big);
+    CHECK_MSG(big.newer_field == 0, "the unknown tail is zeroed by init");
     big.d.name = "l";
     big.d.body1 = "a";
     big.d.body2 = "ground";
     set3(big.d.location1, 0, 0, 0);
     set3(big.d.location2, 1, 0, 0);
     big.d.twist = 1;
-    big.newer_field = 42;
     CHECK_STATUS(eom_add_link(sys, &big.d), EOM_OK);
     const eom_link_desc *s = eom_system_item(sys, eom_system_item_count(sys) - 1, NULL);
     CHECK(s && s->struct_size == sizeof(eom_link_desc) && s->twist == 1);
+
+    int count = eom_system_item_count(sys);
+    big.newer_field = 42; /* a field this library cannot honour */
+    CHECK_STATUS(eom_add_link(sys, &big.d), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(eom_errmsg(sys), "eom_link_desc");
+    CHECK_CONTAINS(eom_errmsg(sys), "struct_size");
+    CHECK(eom_system_item_count(sys) == count);
     eom_system_free(sys);
 }
+
+/* Bytes p[from..to) all still GARBAGE. */
+static int untouched(const unsigned char *p, size_t from, size_t to)
+{
+    for (size_t i = from; i < to; i++)
+        if (p[i] != GARBAGE)
+            return 0;
+    return 1;
+}
+
+/* A program compiled against an older, shorter header calls
+ * eom_<type>_init_size with its own sizeof: only that many bytes are
+ * written (the canary after the struct survives), with the defaults. */
+static void test_init_shorter(void)
+{
+    OLD_BUFFER(spring_v0) sp;
+    memset(&sp, GARBAGE, sizeof sp);
+    CHECK_STATUS(eom_spring_init_size((eom_spring_desc *)(void *)&sp.d, sizeof sp.d), EOM_OK);
+    CHECK_MSG(untouched(sp.after, 0, sizeof sp.after), "eom_spring_init_size wrote past %zu bytes",
+              sizeof sp.d);
+    CHECK(sp.d.struct_size == sizeof sp.d);
+    CHECK(sp.d.name == NULL && sp.d.body1 == NULL && isnan(sp.d.location1[0]));
+    CHECK(sp.d.stiffness == 0 && sp.d.damping == 0 && sp.d.inertia == 0);
+
+    OLD_BUFFER(sensor_v0) se;
+    memset(&se, GARBAGE, sizeof se);
+    CHECK_STATUS(eom_sensor_init_size((eom_sensor_desc *)(void *)&se.d, sizeof se.d), EOM_OK);
+    CHECK(untouched(se.after, 0, sizeof se.after));
+    CHECK(se.d.struct_size == sizeof se.d && se.d.gain == 1);
+
+    OLD_BUFFER(triangle_v0) tr;
+    memset(&tr, GARBAGE, sizeof tr);
+    CHECK_STATUS(eom_item_init_size(EOM_ITEM_TRIANGLE_3, &tr.d, sizeof tr.d), EOM_OK);
+    CHECK(untouched(tr.after, 0, sizeof tr.after));
+    CHECK(tr.d.struct_size == sizeof tr.d && tr.d.modulus == 0);
+
+    /* The old struct so filled is read back with the defaults of the rest. */
+    eom_system *sys = eom_system_create("abi");
+    sp.d.body1 = "a";
+    sp.d.body2 = "ground";
+    set3(sp.d.location1, 0, 0, 1);
+    set3(sp.d.location2, 0, 0, 0);
+    CHECK_STATUS(eom_add_spring(sys, (const eom_spring_desc *)(const void *)&sp.d), EOM_OK);
+    const eom_spring_desc *s = eom_system_item(sys, 0, NULL);
+    CHECK(s && isnan(s->preload) && s->twist == 0);
+    eom_system_free(sys);
+}
+
+/* Every type, every size from the smallest layout to beyond the library's:
+ * exactly size bytes written, the library's defaults in the known part,
+ * zero past it; below the smallest layout nothing is written. */
+static void test_init_every_size(void)
+{
+    const size_t smallest = offsetof(eom_body_desc, name) + sizeof(const char *);
+    for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++) {
+        size_t own = eom_item_desc_size(t);
+        unsigned char full[512], buf[512 + 64];
+        CHECK(own + 64 <= sizeof full);
+        CHECK_STATUS(eom_item_init(t, full), EOM_OK);
+        int bad = 0;
+        for (size_t size = 0; size <= own + 64; size++) {
+            memset(buf, GARBAGE, sizeof buf);
+            int st = eom_item_init_size(t, buf, size);
+            if (size < smallest) {
+                bad += st != EOM_ERR_ARGUMENT || !untouched(buf, 0, sizeof buf);
+                continue;
+            }
+            size_t known = size < own ? size : own, got;
+            memcpy(&got, buf, sizeof got);
+            bad += st != EOM_OK || got != size || !untouched(buf, size, sizeof buf) ||
+                   memcmp(buf + sizeof(size_t), full + sizeof(size_t), known - sizeof(size_t));
+            for (size_t i = own; i < size; i++)
+                bad += buf[i] != 0;
+        }
+        CHECK_MSG(bad == 0, "%s: eom_item_init_size wrong for %d sizes", eom_item_type_name(t),
+                  bad);
+    }
+    CHECK_STATUS(eom_item_init_size(EOM_ITEM_TYPE_COUNT, NULL, 64), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_body_init_size(NULL, sizeof(eom_body_desc)), EOM_ERR_ARGUMENT);
+}
+
+/* eom_<type>_init(&d) is the macro passing the caller's sizeof; the
+ * function of that name (for programs compiled before the macro) fills the
+ * layout of 0.1.0, no more. */
+#define STR_(x) #x
+#define EXPANDED(x) STR_(x)
+#define MACRO_CHECK(E, lower, LIST)                                            \
+    {                                                                          \
+        CHECK_MSG(strstr(EXPANDED(eom_##lower##_init(&d_)), "_init_size") != NULL, \
+                  "eom_%s_init is not the sized macro", #lower);               \
+        struct {                                                               \
+            eom_##lower##_desc d;                                              \
+            unsigned char after[64];                                           \
+        } b_;                                                                  \
+        memset(&b_, GARBAGE, sizeof b_);                                       \
+        (eom_##lower##_init)(&b_.d);                                           \
+        CHECK_MSG(b_.d.struct_size <= sizeof b_.d &&                           \
+                      untouched((const unsigned char *)&b_, b_.d.struct_size, sizeof b_), \
+                  "eom_%s_init (the function) wrote past its struct_size %zu", #lower, \
+                  b_.d.struct_size);                                           \
+        CHECK(released[i_].type == EOM_ITEM_##E);                              \
+        CHECK_MSG(sizeof(void *) != 8 || b_.d.struct_size == released[i_].size, \
+                  "eom_%s_init (the function) fills %zu bytes, not 0.1.0's %zu", #lower, \
+                  b_.d.struct_size, released[i_].size);                        \
+        i_++;                                                                  \
+    }
 
 /* eom_analysis_options of an older layout: the frequency and time settings
  * (a garbage pointer among them) must not be read. */
@@ -335,6 +452,13 @@ static const struct {
     {EOM_ITEM_SENSOR, 128, 12},
 };
 
+static void test_init_macros(void)
+{
+    size_t i_ = 0;
+    EOM_ITEM_TYPES(MACRO_CHECK)
+    CHECK(i_ == sizeof released / sizeof released[0]);
+}
+
 static void test_released_layouts(void)
 {
     if (sizeof(void *) != 8 || sizeof(int) != 4 || sizeof(size_t) != 8 ||
@@ -366,6 +490,9 @@ int main(void)
     test_sensor();
     test_triangle();
     test_sizes();
+    test_init_shorter();
+    test_init_every_size();
+    test_init_macros();
     test_analysis_options();
     test_field_table();
     test_released_layouts();

@@ -1,0 +1,319 @@
+/* ABI: the option structs (analysis, sweep, report, VRML) follow the one
+ * struct_size rule of the item descriptors (docs/api.md, "Struct sizes"):
+ *   - *_options_init_size writes exactly the caller's sizeof: a copy of an
+ *     older, shorter layout compiled here keeps the canary after it; a
+ *     longer struct (a newer header) gets zeros past the library's layout;
+ *   - the readers take a shorter struct (the fields it lacks take their
+ *     defaults; the garbage after it is never read), a longer one whose
+ *     extra bytes are zero, and refuse, naming the struct, a longer one
+ *     with a non-zero extra byte, and a struct_size below the first field;
+ *   - the functions *_options_init (by name in parentheses: what programs
+ *     compiled before the macros call) fill the 0.1.0 layout, no more.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <eom/eom.h>
+#include <eom/eom_analysis.h>
+#include <eom/eom_json.h>
+#ifdef EOM_TEST_REPORT
+#include <eom/eom_report.h>
+#endif
+#ifdef EOM_TEST_VRML
+#include <eom/eom_vrml.h>
+#endif
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "test_util.h"
+
+#define GARBAGE 0xA5
+
+/* Older layouts, as a program compiled against an older header has them. */
+typedef struct analysis_options_v0 { /* without frequency and time settings */
+    size_t struct_size;
+    unsigned flags;
+    double rank_tol, minimal_tol, deflation_tol;
+    int max_structural;
+} analysis_options_v0;
+typedef struct sweep_options_v0 { /* without progress and errbuf */
+    size_t struct_size;
+    int jobs, boundaries;
+    double boundary_tol;
+    const eom_analysis_options *analysis;
+} sweep_options_v0;
+_Static_assert(sizeof(sweep_options_v0) == offsetof(eom_sweep_options, progress), "prefix");
+
+/* Bytes p[from..to) all still GARBAGE / all zero. */
+static int untouched(const void *p, size_t from, size_t to)
+{
+    for (size_t i = from; i < to; i++)
+        if (((const unsigned char *)p)[i] != GARBAGE)
+            return 0;
+    return 1;
+}
+
+static int zero(const void *p, size_t from, size_t to)
+{
+    for (size_t i = from; i < to; i++)
+        if (((const unsigned char *)p)[i] != 0)
+            return 0;
+    return 1;
+}
+
+/* An old struct followed by garbage that must never be read or written. */
+#define OLD_BUFFER(T)                                                          \
+    struct {                                                                   \
+        T d;                                                                   \
+        unsigned char after[256];                                              \
+    }
+/* A struct of a newer header: the library's, then fields it does not know. */
+#define NEW_BUFFER(T)                                                          \
+    struct {                                                                   \
+        T d;                                                                   \
+        double newer[4];                                                       \
+    }
+
+/* The init rule for options type T (init: T##_init_size), with OLD the
+ * older layout and released the sizeof of 0.1.0 (LP64). */
+#define CHECK_INIT(T, OLD, released)                                           \
+    {                                                                          \
+        OLD_BUFFER(OLD) old_;                                                  \
+        memset(&old_, GARBAGE, sizeof old_);                                   \
+        CHECK_STATUS(T##_init_size((T *)(void *)&old_.d, sizeof old_.d), EOM_OK); \
+        CHECK_MSG(untouched(old_.after, 0, sizeof old_.after), #T "_init_size wrote past %zu", \
+                  sizeof old_.d);                                              \
+        CHECK(old_.d.struct_size == sizeof old_.d);                            \
+        NEW_BUFFER(T) new_;                                                    \
+        memset(&new_, GARBAGE, sizeof new_);                                   \
+        CHECK_STATUS(T##_init_size(&new_.d, sizeof new_), EOM_OK);             \
+        CHECK(new_.d.struct_size == sizeof new_);                              \
+        CHECK_MSG(zero(&new_, sizeof(T), sizeof new_), #T ": unknown tail not zeroed"); \
+        memset(&old_, GARBAGE, sizeof old_);                                   \
+        CHECK_STATUS(T##_init_size((T *)(void *)&old_, sizeof(size_t)), EOM_ERR_ARGUMENT); \
+        CHECK(untouched(&old_, 0, sizeof old_));                               \
+        CHECK_STATUS(T##_init_size(NULL, sizeof(T)), EOM_ERR_ARGUMENT);        \
+        struct {                                                               \
+            T d;                                                               \
+            unsigned char after[64];                                           \
+        } fn_;                                                                 \
+        memset(&fn_, GARBAGE, sizeof fn_);                                     \
+        (T##_init)(&fn_.d);                                                    \
+        CHECK_MSG(fn_.d.struct_size <= sizeof fn_.d &&                         \
+                      untouched(&fn_, fn_.d.struct_size, sizeof fn_),          \
+                  #T "_init (the function) wrote past %zu", fn_.d.struct_size); \
+        CHECK_MSG(sizeof(void *) != 8 || fn_.d.struct_size == (released),      \
+                  #T "_init (the function) fills %zu bytes, not 0.1.0's %zu",  \
+                  fn_.d.struct_size, (size_t)(released));                      \
+    }
+
+static void test_init(void)
+{
+    CHECK_INIT(eom_analysis_options, analysis_options_v0, 88);
+    CHECK_INIT(eom_sweep_options, sweep_options_v0, 64);
+    /* The macro passes the caller's sizeof. */
+    eom_analysis_options a;
+    memset(&a, GARBAGE, sizeof a);
+    eom_analysis_options_init(&a);
+    CHECK(a.struct_size == sizeof a && a.flags == EOM_ANALYSE_ALL && a.max_structural == -1);
+}
+
+/* x' = -x + u, y = x: one state, stable. */
+static int build_ss(void *user, double value, eom_ss **out)
+{
+    (void)user;
+    double A = -value, B = 1, C = 1;
+    return eom_ss_from_matrices(1, 1, 1, &A, &B, &C, NULL, NULL, 0, NULL, out);
+}
+
+static void test_analysis(void)
+{
+    eom_ss *ss = NULL;
+    CHECK_STATUS(build_ss(NULL, 1, &ss), EOM_OK);
+    eom_analysis *an = NULL;
+    OLD_BUFFER(analysis_options_v0) old;
+    memset(&old, GARBAGE, sizeof old);
+    CHECK_STATUS(eom_analysis_options_init_size((eom_analysis_options *)(void *)&old.d,
+                                                sizeof old.d),
+                 EOM_OK);
+    old.d.flags = EOM_ANALYSE_FREQUENCY;
+    CHECK_STATUS(eom_analyse(ss, (const eom_analysis_options *)(const void *)&old.d, &an),
+                 EOM_OK);
+    CHECK_MSG(an && eom_analysis_freq_count(an) > 10, "defaults for nfreq, freq_hz: a grid");
+    eom_analysis_free(an);
+
+    NEW_BUFFER(eom_analysis_options) big;
+    eom_analysis_options_init_size(&big.d, sizeof big);
+    big.d.flags = 0;
+    CHECK_STATUS(eom_analyse(ss, &big.d, &an), EOM_OK);
+    eom_analysis_free(an);
+    big.newer[2] = 1;
+    CHECK_STATUS(eom_analyse(ss, &big.d, &an), EOM_ERR_ARGUMENT);
+    CHECK(an == NULL);
+    big.d.struct_size = 3;
+    big.newer[2] = 0;
+    CHECK_STATUS(eom_analyse(ss, &big.d, &an), EOM_ERR_ARGUMENT);
+    eom_ss_free(ss);
+}
+
+static void test_sweep(void)
+{
+    const double values[] = {1, 2};
+    eom_sweep *sw = NULL;
+    eom_analysis_options ao;
+    eom_analysis_options_init(&ao);
+    ao.flags = 0;
+    OLD_BUFFER(sweep_options_v0) old;
+    memset(&old, GARBAGE, sizeof old);
+    eom_sweep_options_init_size((eom_sweep_options *)(void *)&old.d, sizeof old.d);
+    old.d.analysis = &ao;
+    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values,
+                                  (const eom_sweep_options *)(const void *)&old.d, &sw),
+                 EOM_OK);
+    CHECK(sw && eom_sweep_count(sw) == 2);
+    eom_sweep_free(sw);
+
+    char err[512] = "";
+    NEW_BUFFER(eom_sweep_options) big;
+    eom_sweep_options_init_size(&big.d, sizeof big);
+    big.d.analysis = &ao;
+    big.d.errbuf = err;
+    big.d.errsize = sizeof err;
+    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_OK);
+    eom_sweep_free(sw);
+    big.newer[0] = -1;
+    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
+    CHECK(sw == NULL);
+    CHECK_CONTAINS(err, "eom_sweep_options");
+    CHECK_CONTAINS(err, "struct_size");
+    /* The analysis options it points to, by the same rule. */
+    big.newer[0] = 0;
+    NEW_BUFFER(eom_analysis_options) bigao;
+    eom_analysis_options_init_size(&bigao.d, sizeof bigao);
+    bigao.newer[3] = 1;
+    big.d.analysis = &bigao.d;
+    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_analysis_options");
+    big.d.struct_size = 0;
+    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
+}
+
+#if defined(EOM_TEST_REPORT) || defined(EOM_TEST_VRML)
+typedef struct point {
+    eom_system *sys;
+    eom_result *res;
+    eom_analysis *an;
+} point;
+
+static int point_load(point *p)
+{
+    char msg[256];
+    memset(p, 0, sizeof *p);
+    int st = eom_json_load_file(EOM_TEST_DATA "/smd.json", 0, 0, NULL, NULL, &p->sys, msg,
+                                sizeof msg);
+    CHECK_MSG(st == EOM_OK, "%s", msg);
+    if (st == EOM_OK)
+        st = eom_linearise(p->sys, &p->res);
+    if (st == EOM_OK)
+        st = eom_analyse_result(p->res, NULL, &p->an);
+    CHECK_STATUS(st, EOM_OK);
+    return st;
+}
+
+static void point_free(point *p)
+{
+    eom_analysis_free(p->an);
+    eom_result_free(p->res);
+    eom_system_free(p->sys);
+}
+#endif
+
+#ifdef EOM_TEST_REPORT
+typedef struct report_options_v0 { /* without max_bode and errbuf */
+    size_t struct_size;
+    unsigned sections;
+    const char *title, *author, *date, *parameter, *parameter_units;
+    int digits;
+} report_options_v0;
+_Static_assert(sizeof(report_options_v0) == offsetof(eom_report_options, max_bode) + sizeof(int),
+               "prefix");
+
+static void test_report(void)
+{
+    CHECK_INIT(eom_report_options, report_options_v0, 80);
+    point p;
+    if (point_load(&p))
+        return;
+    OLD_BUFFER(report_options_v0) old;
+    memset(&old, GARBAGE, sizeof old);
+    eom_report_options_init_size((eom_report_options *)(void *)&old.d, sizeof old.d);
+    old.d.sections = EOM_REPORT_EIGEN;
+    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an,
+                                  (const eom_report_options *)(const void *)&old.d),
+                 EOM_OK);
+    char err[512] = "";
+    NEW_BUFFER(eom_report_options) big;
+    eom_report_options_init_size(&big.d, sizeof big);
+    big.d.sections = EOM_REPORT_EIGEN;
+    big.d.errbuf = err;
+    big.d.errsize = sizeof err;
+    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_OK);
+    big.newer[1] = 1;
+    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_report_options");
+    big.newer[1] = 0;
+    big.d.struct_size = 3;
+    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_ERR_ARGUMENT);
+    point_free(&p);
+}
+#endif
+
+#ifdef EOM_TEST_VRML
+typedef struct vrml_options_v0 { /* without up and errbuf */
+    size_t struct_size;
+    unsigned flags;
+    double period;
+    int keys;
+    double amplitude, max_rotation;
+} vrml_options_v0;
+_Static_assert(sizeof(vrml_options_v0) == offsetof(eom_vrml_options, up), "prefix");
+
+static void test_vrml(void)
+{
+    CHECK_INIT(eom_vrml_options, vrml_options_v0, 88);
+    point p;
+    if (point_load(&p))
+        return;
+    const char *path = ABI_WORK "/abi.wrl";
+    OLD_BUFFER(vrml_options_v0) old;
+    memset(&old, GARBAGE, sizeof old);
+    eom_vrml_options_init_size((eom_vrml_options *)(void *)&old.d, sizeof old.d);
+    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path,
+                                       (const eom_vrml_options *)(const void *)&old.d),
+                 EOM_OK);
+    char err[512] = "";
+    NEW_BUFFER(eom_vrml_options) big;
+    eom_vrml_options_init_size(&big.d, sizeof big);
+    big.d.errbuf = err;
+    big.d.errsize = sizeof err;
+    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path, &big.d), EOM_OK);
+    big.newer[3] = 1;
+    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path, &big.d), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_vrml_options");
+    point_free(&p);
+}
+#endif
+
+int main(void)
+{
+    test_init();
+    test_analysis();
+    test_sweep();
+#ifdef EOM_TEST_REPORT
+    test_report();
+#endif
+#ifdef EOM_TEST_VRML
+    test_vrml();
+#endif
+    return test_summary("packaging_abi_options");
+}
