@@ -8,7 +8,7 @@ if(NOT EOM_PYTHON_EXECUTABLE)
   return()
 endif()
 
-foreach(name results build errors memory sweep doc)
+foreach(name results build errors memory sweep doc arguments interrupt)
   add_test(NAME python_${name}
            COMMAND ${EOM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -17,7 +17,7 @@ foreach(name results build errors memory sweep doc)
     SKIP_RETURN_CODE 77
     LABELS python)
 endforeach()
-set_tests_properties(python_memory python_sweep PROPERTIES TIMEOUT 300)
+set_tests_properties(python_memory python_sweep python_interrupt PROPERTIES TIMEOUT 300)
 
 # The installed package, in a temporary prefix.
 add_test(NAME python_install

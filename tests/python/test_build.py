@@ -77,7 +77,7 @@ class Generated(unittest.TestCase):
             self.assertIn(t, method.__doc__)
 
     def test_defaults(self):
-        # The defaults are the library's (eom_item_init), as the table says.
+        # The defaults are the library's (eom_item_init_size), as the table says.
         s = eom.System()
         s.add_triangle_3(body1="a", body2="b", body3="c")
         fields = s.item(0)[1]

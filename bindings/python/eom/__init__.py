@@ -16,11 +16,14 @@ the warnings module with category EomWarning.  See docs/python.md.
 """
 
 import collections
+import contextlib
 import ctypes
 import enum
 import inspect
 import math
+import operator
 import os
+import signal
 import sys
 import threading
 import warnings
@@ -31,7 +34,7 @@ import numpy as np
 from ._version import __version__
 from . import _lib
 from ._lib import lib, text, c_double_p
-from ._items import ITEM_TYPES, BY_NAME, Field
+from ._items import ITEM_TYPES, BY_NAME, Field, _real
 
 __all__ = [
     "__version__", "System", "StateSpace", "Analysis", "Model", "SweepResult", "EomError", "EomWarning",
@@ -285,6 +288,7 @@ class System(_Handle):
     def item(self, index):
         """The stored item index: (type name, dict of its fields)."""
         h = self._handle()
+        index = _index(index, "System.item(): index")
         if not -len(self) <= index < len(self):
             raise IndexError("item index out of range")
         if index < 0:
@@ -328,6 +332,77 @@ def _encode(value, what):
         b = value.encode("utf-8")
     else:
         raise TypeError("%s must be a string, not %s" % (what, type(value).__name__))
+    if b"\0" in b:
+        raise ValueError("%s contains a NUL character" % what)
+    return b
+
+
+# ---- Arguments passed to C: checked here, so that no value is cut, cast or
+# read past its end on the way (docs/python.md, "Arguments").
+
+_INT_MAX = 2**31 - 1  # the C ints of the API (counts, sizes)
+
+
+def _finite(value, where, minimum=None):
+    """A finite float: TypeError for a non-number, ValueError for NaN, an
+    infinity or a value below minimum."""
+    x = _real(value, where)
+    if not math.isfinite(x):
+        raise ValueError("%s must be finite, not %r" % (where, value))
+    if minimum is not None and x < minimum:
+        raise ValueError("%s must be at least %g, not %r" % (where, minimum, value))
+    return x
+
+
+def _count(value, where, minimum, maximum=_INT_MAX):
+    """An integer in minimum..maximum (a C int): TypeError for a
+    non-integer, ValueError outside the range."""
+    v = _index(value, where)
+    if not minimum <= v <= maximum:
+        raise ValueError("%s must be an integer in %d..%d, not %r" % (where, minimum, maximum, value))
+    return v
+
+
+def _index(value, where):
+    """value as a Python int (integral floats accepted, as in fields)."""
+    if isinstance(value, (str, bytes)) or np.ndim(value) != 0:
+        raise TypeError("%s must be an integer, not %s" % (where, type(value).__name__))
+    try:
+        return operator.index(value)
+    except TypeError:
+        x = _real(value, where)
+        if not math.isfinite(x) or x != math.floor(x):
+            raise ValueError("%s must be an integer, not %r" % (where, value)) from None
+        return int(x)
+
+
+def _float_array(value, where, minimum=None):
+    """A one-dimensional array of finite numbers (at most _INT_MAX, as C
+    counts them in an int), contiguous, as a C double array."""
+    if isinstance(value, (str, bytes)):
+        raise TypeError("%s must be a sequence of numbers, not a string" % where)
+    a = np.asarray(value)
+    if a.dtype.kind not in "biuf":
+        raise TypeError("%s must be a sequence of numbers, not %s of %s"
+                        % (where, type(value).__name__, a.dtype))
+    if a.ndim != 1:
+        raise ValueError("%s must be one-dimensional, not of shape %s" % (where, a.shape))
+    if a.size > _INT_MAX:
+        raise ValueError("%s has %d values, more than a C int counts (%d)" % (where, a.size, _INT_MAX))
+    a = np.ascontiguousarray(a, dtype=float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("%s must be finite (value %d is %r)"
+                         % (where, int(np.flatnonzero(~np.isfinite(a))[0]),
+                            float(a[~np.isfinite(a)][0])))
+    if minimum is not None and a.size and a.min() < minimum:
+        raise ValueError("%s must be at least %g (value %d is %r)"
+                         % (where, minimum, int(np.argmin(a)), float(a.min())))
+    return a
+
+
+def _path(value, what):
+    """A file name as bytes (str, bytes or os.PathLike), without NUL."""
+    b = os.fsencode(value)
     if b"\0" in b:
         raise ValueError("%s contains a NUL character" % what)
     return b
@@ -454,7 +529,7 @@ class StateSpace(_Handle):
         eom_analysis_options in eom_analysis.h): rank_tol, minimal_tol,
         deflation_tol, max_structural, nfreq, freq_hz (a sequence of Hz),
         fmin_hz, fmax_hz, ntime, tmax."""
-        opts, keep = _analysis_options(flags, options)
+        opts, keep = _analysis_options(flags, options, "analyse()")
         out = ctypes.c_void_p()
         status = lib.eom_analyse_result(self._handle(), ctypes.byref(opts), ctypes.byref(out))
         del keep
@@ -469,6 +544,7 @@ class StateSpace(_Handle):
     def explicit(self, tol=0.0):
         """The explicit state space (eom_ss_explicit): algebraic states
         eliminated.  tol: rank tolerance, 0 for the default."""
+        tol = _finite(tol, "explicit(): tol", 0.0)
         ss, ex = ctypes.c_void_p(), ctypes.c_void_p()
         _check_ss(lib.eom_ss_from_result(self._handle(), ctypes.byref(ss)), "eom_ss_from_result")
         try:
@@ -527,25 +603,41 @@ TimeResponse.__doc__ = """times (s, ntime); impulse and step (ntime x outputs x 
 [k, i, j] is output i for a unit impulse / step of input j at times[k]."""
 
 
-def _analysis_options(flags, options):
-    opts = _lib.init_struct(_lib.AnalysisOptions, lib.eom_analysis_options_init)
-    keep = None
+# The analysis options by kind: (minimum) for numbers, (minimum, maximum)
+# for C ints; freq_hz is an array.
+_OPTION_NUMBERS = {"rank_tol": 0.0, "minimal_tol": 0.0, "deflation_tol": 0.0, "fmin_hz": 0.0,
+                   "fmax_hz": 0.0, "tmax": 0.0}
+_OPTION_COUNTS = {"max_structural": (-1, _INT_MAX), "nfreq": (0, _INT_MAX),
+                  "ntime": (0, _INT_MAX)}
+
+
+def _analysis_options(flags, options, where):
+    """eom_analysis_options from flags and the keyword options, every value
+    checked; returns the struct and the array it points to (keep it alive
+    for the call)."""
+    opts = _lib.init_struct(_lib.AnalysisOptions, lib.eom_analysis_options_init_size)
     if flags is not None:
-        opts.flags = int(flags)
+        opts.flags = _count(flags, where + ": flags (ANALYSE_* bits)", 0, ANALYSE_ALL)
+    keep = None
     for key, value in options.items():
-        if key not in _OPTION_NAMES:
-            raise TypeError("analyse() got an unexpected keyword argument '%s' (options: %s)"
-                            % (key, ", ".join(_OPTION_NAMES)))
-        if key == "freq_hz":
-            if value is None:
-                continue
-            keep = np.ascontiguousarray(value, dtype=float).ravel()
-            opts.freq_hz = keep.ctypes.data_as(c_double_p)
-            opts.nfreq = keep.size
-        elif key in ("max_structural", "nfreq", "ntime"):
-            setattr(opts, key, int(value))
-        else:
-            setattr(opts, key, float(value))
+        what = "%s: %s" % (where, key)
+        if key in _OPTION_NUMBERS:
+            setattr(opts, key, _finite(value, what, _OPTION_NUMBERS[key]))
+        elif key in _OPTION_COUNTS:
+            setattr(opts, key, _count(value, what, *_OPTION_COUNTS[key]))
+        elif key != "freq_hz":
+            raise TypeError("%s got an unexpected keyword argument '%s' (options: %s)"
+                            % (where, key, ", ".join(_OPTION_NAMES)))
+    if options.get("freq_hz") is not None:
+        keep = _float_array(options["freq_hz"], where + ": freq_hz", 0.0)
+        if keep.size == 0:
+            raise ValueError("%s: freq_hz is empty (None: a grid chosen from the eigenvalues)"
+                             % where)
+        if options.get("nfreq", keep.size) != keep.size:
+            raise ValueError("%s: nfreq=%r but freq_hz has %d values (give one of the two)"
+                             % (where, options["nfreq"], keep.size))
+        opts.freq_hz = keep.ctypes.data_as(c_double_p)
+        opts.nfreq = keep.size
     return opts, keep
 
 
@@ -650,7 +742,7 @@ class Model(_Handle):
                                                 None if source is None else _encode(source, "source"),
                                                 flags)
         elif path is not None:
-            st = lib.eom_json_model_load_file(ptr, os.fsencode(path), flags)
+            st = lib.eom_json_model_load_file(ptr, _path(path, "path"), flags)
         else:
             raise TypeError("Model() needs a path or string=")
         self._check(st)
@@ -675,7 +767,7 @@ class Model(_Handle):
 
     def set_parameter(self, name, value):
         self._check(lib.eom_json_model_set_parameter(self._handle(), _encode(name, "parameter"),
-                                                     float(value)))
+                                                     _real(value, "parameter '%s'" % name)))
 
     def set(self, **values):
         for k, v in values.items():
@@ -747,38 +839,72 @@ def sweep(path, name, values, jobs=1, strict=False, flags=None, boundaries=True,
     Python callback, which takes the GIL and a lock (building is serialised,
     linearisation and analysis run in parallel).  progress(done, total) is
     called from the worker threads.  Returns a SweepResult."""
-    values = np.ascontiguousarray(values, dtype=float).ravel()
+    values = _float_array(values, "sweep(): values")
     if values.size == 0:
         raise ValueError("sweep: no values")
+    jobs = _count(jobs, "sweep(): jobs", 1)
+    if boundary_tol is not None:
+        boundary_tol = _finite(boundary_tol, "sweep(): boundary_tol", 0.0)
+        if boundary_tol == 0.0:
+            raise ValueError("sweep(): boundary_tol must be positive")
+    if progress is not None and not callable(progress):
+        raise TypeError("sweep(): progress must be callable, not %s" % type(progress).__name__)
     bname = _encode(name, "parameter")
-    errors = []
+    aopts, keep = _analysis_options(flags, {}, "sweep()")
     with Model(path, strict) as model:
         model.set(**dict(parameters or {}, **fixed))
-        model.set_parameter(name, values[0] if values.size else 0.0)
+        model.set_parameter(name, values[0])
         model.build().close()  # emits the loader's warnings once
-        mh = model._handle()
-        lock = threading.Lock()
+        return _sweep_run(model, bname, name, values, jobs, boundaries, boundary_tol, progress,
+                          aopts)
 
+
+@contextlib.contextmanager
+def _sigint_deferred():
+    """While the library runs a sweep: Ctrl-C (SIGINT) only sets a flag,
+    yielded as a list that is non-empty once it came.  Python would run its
+    handler at the start of the next callback into Python, and the
+    KeyboardInterrupt raised there would be lost at the ctypes boundary.
+    Only in the main thread and over Python's default handler (a program's
+    own SIGINT handler is left alone)."""
+    hit = []
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield hit
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: hit.append(signum))
+    try:
+        yield hit
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _sweep_run(model, bname, name, values, jobs, boundaries, boundary_tol, progress, aopts):
+    """eom_sweep_run over model.  Ctrl-C, or an exception in a callback,
+    stops the sweep at the next point built; once the library has returned
+    (freeing every point it built) KeyboardInterrupt, or the callback's
+    exception, is raised as itself.  The sweep is freed in every case."""
+    mh = model._handle()
+    lock = threading.Lock()
+    py_errors = []
+    with _sigint_deferred() as interrupted:
         def build(user, value, out):
             try:
+                if interrupted or py_errors:  # stop building
+                    return int(Status.ERR_ARGUMENT)
                 with lock:
                     st = lib.eom_json_model_set_parameter(mh, bname, value)
-                    if st == 0:
-                        st = lib.eom_json_model_build(mh, out)
-                    if st:
-                        errors.append(_error(st, text(lib.eom_json_errmsg(mh))))
-                    return st
+                    return st if st else lib.eom_json_model_build(mh, out)
             except BaseException as e:  # never let an exception cross into C
-                errors.append(e)
-                return int(Status.ERR_ARGUMENT)
+                py_errors.append(e)
+                return int(Status.ERR_ARGUMENT)  # a system in out is freed by the sweep
 
         build_cb = _lib.BUILD_FN(build)
-        aopts, keep = _analysis_options(flags, {})
-        sopts = _lib.init_struct(_lib.SweepOptions, lib.eom_sweep_options_init)
-        sopts.jobs = int(jobs)
+        sopts = _lib.init_struct(_lib.SweepOptions, lib.eom_sweep_options_init_size)
+        sopts.jobs = jobs
         sopts.boundaries = 1 if boundaries else 0
         if boundary_tol is not None:
-            sopts.boundary_tol = float(boundary_tol)
+            sopts.boundary_tol = boundary_tol
         sopts.analysis = ctypes.pointer(aopts)
         progress_cb = None
         if progress is not None:
@@ -786,26 +912,25 @@ def sweep(path, name, values, jobs=1, strict=False, flags=None, boundaries=True,
                 try:
                     progress(done, total)
                 except BaseException as e:
-                    errors.append(e)
+                    py_errors.append(e)
             progress_cb = _lib.PROGRESS_FN(on_progress)
             sopts.progress = progress_cb
         errbuf = ctypes.create_string_buffer(2048)
         sopts.errbuf = ctypes.cast(errbuf, ctypes.c_char_p)
         sopts.errsize = len(errbuf)
         out = ctypes.c_void_p()
-        status = lib.eom_sweep_run(build_cb, None, values.size, values.ctypes.data_as(c_double_p),
-                                   ctypes.byref(sopts), ctypes.byref(out))
-        del keep
-        py_errors = [e for e in errors if not isinstance(e, EomError)]
-        if status:
-            err = _error(status, text(errbuf.value))
-            if py_errors:
-                raise err from py_errors[0]
-            raise err
         try:
-            if py_errors:
+            status = lib.eom_sweep_run(build_cb, None, values.size,
+                                       values.ctypes.data_as(c_double_p), ctypes.byref(sopts),
+                                       ctypes.byref(out))
+            if not interrupted and py_errors:
                 raise py_errors[0]
-            return _sweep_result(out.value, name)
+            result = None if status or interrupted else _sweep_result(out.value, name)
+            if interrupted:
+                raise KeyboardInterrupt
+            if status:
+                raise _error(status, text(errbuf.value))
+            return result
         finally:
             lib.eom_sweep_free(out.value)
 

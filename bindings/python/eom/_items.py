@@ -74,11 +74,11 @@ class ItemType:
         return struct
 
     def new_desc(self):
-        """A descriptor with the library's defaults (eom_item_init)."""
+        """A descriptor with the library's defaults (eom_item_init_size)."""
         d = self.struct()
-        status = lib.eom_item_init(self.index, ctypes.byref(d))
+        status = lib.eom_item_init_size(self.index, ctypes.byref(d), ctypes.sizeof(d))
         if status:
-            raise RuntimeError("eom_item_init(%s) failed with status %d" % (self.name, status))
+            raise RuntimeError("eom_item_init_size(%s) failed with status %d" % (self.name, status))
         return d
 
     def fill(self, desc, values, method):

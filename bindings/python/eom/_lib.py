@@ -140,7 +140,7 @@ _PROTOTYPES = {
     "eom_item_desc_size": (ctypes.c_size_t, [_I]),
     "eom_item_field_count": (_I, [_I]),
     "eom_item_field": (ctypes.POINTER(FieldInfo), [_I, _I]),
-    "eom_item_init": (_I, [_I, _P]),
+    "eom_item_init_size": (_I, [_I, _P, ctypes.c_size_t]),
     "eom_add_item": (_I, [_P, _I, _P]),
     "eom_system_item_count": (_I, [_P]),
     "eom_system_item": (_P, [_P, _I, c_int_p]),
@@ -177,7 +177,7 @@ _PROTOTYPES = {
     "eom_ss_dimension": (_I, [_P, _I]),
     "eom_ss_matrix": (c_double_p, [_P, _I, c_int_p, c_int_p]),
     "eom_ss_explicit": (_I, [_P, _D, c_void_pp]),
-    "eom_analysis_options_init": (None, [_P]),
+    "eom_analysis_options_init_size": (_I, [_P, ctypes.c_size_t]),
     "eom_analyse_result": (_I, [_P, ctypes.POINTER(AnalysisOptions), c_void_pp]),
     "eom_analysis_free": (None, [_P]),
     "eom_analysis_status": (_I, [_P, _U]),
@@ -201,7 +201,7 @@ _PROTOTYPES = {
     "eom_analysis_times": (c_double_p, [_P]),
     "eom_analysis_impulse": (c_double_p, [_P]),
     "eom_analysis_step": (c_double_p, [_P]),
-    "eom_sweep_options_init": (None, [_P]),
+    "eom_sweep_options_init_size": (_I, [_P, ctypes.c_size_t]),
     "eom_sweep_run": (_I, [BUILD_FN, _P, _I, c_double_p, ctypes.POINTER(SweepOptions), c_void_pp]),
     "eom_sweep_free": (None, [_P]),
     "eom_sweep_count": (_I, [_P]),
@@ -218,14 +218,14 @@ for _name, (_res, _args) in _PROTOTYPES.items():
     _f.argtypes = _args
 
 
-def init_struct(struct_type, init_fn):
-    """A ctypes struct filled by the library's *_init, which may write a
-    longer (newer) struct than ours: it writes into a larger scratch buffer,
-    and struct_size is then set to the size this binding knows."""
-    scratch = ctypes.create_string_buffer(ctypes.sizeof(struct_type) + 1024)
-    init_fn(scratch)
-    s = struct_type.from_buffer_copy(scratch.raw[:ctypes.sizeof(struct_type)])
-    s.struct_size = ctypes.sizeof(struct_type)
+def init_struct(struct_type, init_size_fn):
+    """A ctypes struct filled with the library's defaults by its
+    *_init_size, which writes only the bytes of this binding's layout."""
+    s = struct_type()
+    status = init_size_fn(ctypes.byref(s), ctypes.sizeof(s))
+    if status:
+        raise RuntimeError("%s(%d bytes) failed with status %d"
+                           % (init_size_fn.__name__, ctypes.sizeof(s), status))
     return s
 
 
