@@ -118,6 +118,31 @@ static void test_init(void)
     CHECK(a.struct_size == sizeof a && a.flags == EOM_ANALYSE_ALL && a.max_structural == -1);
 }
 
+/* The read rule through a reader with an errbuf: CALL(o) runs it on the
+ * options pointer o.  An older layout followed by garbage works; a newer
+ * one works with a zero tail and is refused, naming T in errbuf, with a
+ * non-zero one; a struct_size below the first field is refused. */
+#define CHECK_READ(T, OLD, CALL)                                               \
+    {                                                                          \
+        OLD_BUFFER(OLD) old_;                                                  \
+        memset(&old_, GARBAGE, sizeof old_);                                   \
+        T##_init_size((T *)(void *)&old_.d, sizeof old_.d);                    \
+        CHECK_STATUS(CALL((const T *)(const void *)&old_.d), EOM_OK);          \
+        char err_[512] = "";                                                   \
+        NEW_BUFFER(T) big_;                                                    \
+        T##_init_size(&big_.d, sizeof big_);                                   \
+        big_.d.errbuf = err_;                                                  \
+        big_.d.errsize = sizeof err_;                                          \
+        CHECK_STATUS(CALL(&big_.d), EOM_OK);                                   \
+        big_.newer[1] = 1;                                                     \
+        CHECK_STATUS(CALL(&big_.d), EOM_ERR_ARGUMENT);                         \
+        CHECK_CONTAINS(err_, #T);                                              \
+        CHECK_CONTAINS(err_, "struct_size");                                   \
+        big_.newer[1] = 0;                                                     \
+        big_.d.struct_size = 3;                                                \
+        CHECK_STATUS(CALL(&big_.d), EOM_ERR_ARGUMENT);                         \
+    }
+
 /* x' = -x + u, y = x: one state, stable. */
 static int build_ss(void *user, double value, eom_ss **out)
 {
@@ -156,77 +181,35 @@ static void test_analysis(void)
     eom_ss_free(ss);
 }
 
-static void test_sweep(void)
+/* A two-point sweep of build_ss with opts; the sweep is freed. */
+static int sweep_with(const eom_sweep_options *opts)
 {
     const double values[] = {1, 2};
     eom_sweep *sw = NULL;
-    eom_analysis_options ao;
-    eom_analysis_options_init(&ao);
-    ao.flags = 0;
-    OLD_BUFFER(sweep_options_v0) old;
-    memset(&old, GARBAGE, sizeof old);
-    eom_sweep_options_init_size((eom_sweep_options *)(void *)&old.d, sizeof old.d);
-    old.d.analysis = &ao;
-    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values,
-                                  (const eom_sweep_options *)(const void *)&old.d, &sw),
-                 EOM_OK);
-    CHECK(sw && eom_sweep_count(sw) == 2);
+    int st = eom_sweep_run_ss(build_ss, NULL, 2, values, opts, &sw);
+    CHECK((st == EOM_OK) == (sw != NULL));
+    CHECK(st || eom_sweep_count(sw) == 2);
     eom_sweep_free(sw);
-
-    char err[512] = "";
-    NEW_BUFFER(eom_sweep_options) big;
-    eom_sweep_options_init_size(&big.d, sizeof big);
-    big.d.analysis = &ao;
-    big.d.errbuf = err;
-    big.d.errsize = sizeof err;
-    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_OK);
-    eom_sweep_free(sw);
-    big.newer[0] = -1;
-    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
-    CHECK(sw == NULL);
-    CHECK_CONTAINS(err, "eom_sweep_options");
-    CHECK_CONTAINS(err, "struct_size");
-    /* The analysis options it points to, by the same rule. */
-    big.newer[0] = 0;
-    NEW_BUFFER(eom_analysis_options) bigao;
-    eom_analysis_options_init_size(&bigao.d, sizeof bigao);
-    bigao.newer[3] = 1;
-    big.d.analysis = &bigao.d;
-    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
-    CHECK_CONTAINS(err, "eom_analysis_options");
-    big.d.struct_size = 0;
-    CHECK_STATUS(eom_sweep_run_ss(build_ss, NULL, 2, values, &big.d, &sw), EOM_ERR_ARGUMENT);
-}
-
-#if defined(EOM_TEST_REPORT) || defined(EOM_TEST_VRML)
-typedef struct point {
-    eom_system *sys;
-    eom_result *res;
-    eom_analysis *an;
-} point;
-
-static int point_load(point *p)
-{
-    char msg[256];
-    memset(p, 0, sizeof *p);
-    int st = eom_json_load_file(EOM_TEST_DATA "/smd.json", 0, 0, NULL, NULL, &p->sys, msg,
-                                sizeof msg);
-    CHECK_MSG(st == EOM_OK, "%s", msg);
-    if (st == EOM_OK)
-        st = eom_linearise(p->sys, &p->res);
-    if (st == EOM_OK)
-        st = eom_analyse_result(p->res, NULL, &p->an);
-    CHECK_STATUS(st, EOM_OK);
     return st;
 }
 
-static void point_free(point *p)
+static void test_sweep(void)
 {
-    eom_analysis_free(p->an);
-    eom_result_free(p->res);
-    eom_system_free(p->sys);
+    CHECK_READ(eom_sweep_options, sweep_options_v0, sweep_with);
+    /* The analysis options it points to, by the same rule. */
+    char err[512] = "";
+    eom_sweep_options so;
+    eom_sweep_options_init(&so);
+    so.errbuf = err;
+    so.errsize = sizeof err;
+    NEW_BUFFER(eom_analysis_options) bigao;
+    eom_analysis_options_init_size(&bigao.d, sizeof bigao);
+    so.analysis = &bigao.d;
+    CHECK_STATUS(sweep_with(&so), EOM_OK);
+    bigao.newer[3] = 1;
+    CHECK_STATUS(sweep_with(&so), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_analysis_options");
 }
-#endif
 
 #ifdef EOM_TEST_REPORT
 typedef struct report_options_v0 { /* without max_bode and errbuf */
@@ -238,33 +221,12 @@ typedef struct report_options_v0 { /* without max_bode and errbuf */
 _Static_assert(sizeof(report_options_v0) == offsetof(eom_report_options, max_bode) + sizeof(int),
                "prefix");
 
-static void test_report(void)
+static void test_report(const eom_system *sys, const eom_result *res, const eom_analysis *an)
 {
     CHECK_INIT(eom_report_options, report_options_v0, 80);
-    point p;
-    if (point_load(&p))
-        return;
-    OLD_BUFFER(report_options_v0) old;
-    memset(&old, GARBAGE, sizeof old);
-    eom_report_options_init_size((eom_report_options *)(void *)&old.d, sizeof old.d);
-    old.d.sections = EOM_REPORT_EIGEN;
-    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an,
-                                  (const eom_report_options *)(const void *)&old.d),
-                 EOM_OK);
-    char err[512] = "";
-    NEW_BUFFER(eom_report_options) big;
-    eom_report_options_init_size(&big.d, sizeof big);
-    big.d.sections = EOM_REPORT_EIGEN;
-    big.d.errbuf = err;
-    big.d.errsize = sizeof err;
-    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_OK);
-    big.newer[1] = 1;
-    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_ERR_ARGUMENT);
-    CHECK_CONTAINS(err, "eom_report_options");
-    big.newer[1] = 0;
-    big.d.struct_size = 3;
-    CHECK_STATUS(eom_report_write(ABI_WORK, p.sys, p.res, p.an, &big.d), EOM_ERR_ARGUMENT);
-    point_free(&p);
+#define REPORT(o) eom_report_write(ABI_WORK, sys, res, an, o)
+    CHECK_READ(eom_report_options, report_options_v0, REPORT);
+#undef REPORT
 }
 #endif
 
@@ -278,42 +240,48 @@ typedef struct vrml_options_v0 { /* without up and errbuf */
 } vrml_options_v0;
 _Static_assert(sizeof(vrml_options_v0) == offsetof(eom_vrml_options, up), "prefix");
 
-static void test_vrml(void)
+static void test_vrml(const eom_system *sys, const eom_result *res)
 {
     CHECK_INIT(eom_vrml_options, vrml_options_v0, 88);
-    point p;
-    if (point_load(&p))
-        return;
-    const char *path = ABI_WORK "/abi.wrl";
-    OLD_BUFFER(vrml_options_v0) old;
-    memset(&old, GARBAGE, sizeof old);
-    eom_vrml_options_init_size((eom_vrml_options *)(void *)&old.d, sizeof old.d);
-    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path,
-                                       (const eom_vrml_options *)(const void *)&old.d),
-                 EOM_OK);
-    char err[512] = "";
-    NEW_BUFFER(eom_vrml_options) big;
-    eom_vrml_options_init_size(&big.d, sizeof big);
-    big.d.errbuf = err;
-    big.d.errsize = sizeof err;
-    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path, &big.d), EOM_OK);
-    big.newer[3] = 1;
-    CHECK_STATUS(eom_vrml_write_system(p.sys, p.res, path, &big.d), EOM_ERR_ARGUMENT);
-    CHECK_CONTAINS(err, "eom_vrml_options");
-    point_free(&p);
+#define VRML(o) eom_vrml_write_system(sys, res, ABI_WORK "/abi.wrl", o)
+    CHECK_READ(eom_vrml_options, vrml_options_v0, VRML);
+#undef VRML
 }
 #endif
+
+/* The spring-mass-damper, linearised and analysed, for the writers. */
+static void test_writers(void)
+{
+    char msg[256];
+    eom_system *sys = NULL;
+    eom_result *res = NULL;
+    eom_analysis *an = NULL;
+    int st = eom_json_load_file(EOM_TEST_DATA "/smd.json", 0, 0, NULL, NULL, &sys, msg,
+                                sizeof msg);
+    CHECK_MSG(st == EOM_OK, "%s", msg);
+    if (st == EOM_OK)
+        st = eom_linearise(sys, &res);
+    if (st == EOM_OK)
+        st = eom_analyse_result(res, NULL, &an);
+    CHECK_STATUS(st, EOM_OK);
+    if (st == EOM_OK) {
+#ifdef EOM_TEST_REPORT
+        test_report(sys, res, an);
+#endif
+#ifdef EOM_TEST_VRML
+        test_vrml(sys, res);
+#endif
+    }
+    eom_analysis_free(an);
+    eom_result_free(res);
+    eom_system_free(sys);
+}
 
 int main(void)
 {
     test_init();
     test_analysis();
     test_sweep();
-#ifdef EOM_TEST_REPORT
-    test_report();
-#endif
-#ifdef EOM_TEST_VRML
-    test_vrml();
-#endif
+    test_writers();
     return test_summary("packaging_abi_options");
 }
