@@ -75,8 +75,11 @@ target_include_directories(eom_objects SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR}
 
 add_subdirectory(src/base)
 # The locale-proof number formatting and atomic files of src/base are
-# compiled into every library and program that writes text (never exported).
+# compiled into every library and program that writes text, and the one
+# struct_size rule into every module that reads a caller's options (never
+# exported: libeom exports only its public API).
 set(EOM_BASE_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/base/text.c ${PROJECT_SOURCE_DIR}/src/base/file.c)
+set(EOM_BASE_MODULE_SOURCES ${EOM_BASE_IO_SOURCES} ${PROJECT_SOURCE_DIR}/src/base/struct_size.c)
 add_subdirectory(src/linalg)
 add_subdirectory(src/core)
 add_subdirectory(src/analysis)

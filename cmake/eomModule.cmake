@@ -4,12 +4,12 @@
 #   eom_NAME           libeom-NAME.so.X (soname, version script: only the
 #                      module's API is exported), alias eom::NAME
 #   eom_NAME_static    libeom-NAME.a linking libeom.a, alias eom::NAME_static
-# The src/base text and file helpers are compiled into the module (never
-# exported).  Installation is done by cmake/eomInstall.cmake.
+# The src/base text, file and struct_size helpers are compiled into the
+# module (never exported).  Installation is done by cmake/eomInstall.cmake.
 function(eom_add_module name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "MAP" "SOURCES")
   set(objects eom_${name}_objects)
-  add_library(${objects} OBJECT ${arg_SOURCES} ${EOM_BASE_IO_SOURCES})
+  add_library(${objects} OBJECT ${arg_SOURCES} ${EOM_BASE_MODULE_SOURCES})
   target_include_directories(${objects} PRIVATE ${PROJECT_SOURCE_DIR}/include
     ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${objects} PRIVATE EOM_BUILDING_SHARED)
