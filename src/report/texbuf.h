@@ -19,14 +19,19 @@ void tb_free(texbuf *b);
 void tb_putn(texbuf *b, const char *s, size_t n);
 void tb_puts(texbuf *b, const char *s);
 void tb_putc(texbuf *b, char c);
+/* printf in the C locale ('.' decimals); libeom's own text only. */
 void tb_printf(texbuf *b, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
 
-/* text escaped for LaTeX text mode; $...$ passes through as math when it is
- * safe (balanced braces, no % # &, no trailing backslash, ASCII). */
+/* Model text (names, units, group and system names, warnings) as LaTeX:
+ * the one way any text that is not libeom's own reaches report.tex.
+ * Escaped for text mode, except a pair $...$ whose content parses as the
+ * math allow-list of texbuf.c (Greek letters, sub- and superscripts,
+ * primes, accents, \text{plain}), which passes through as math; a pair
+ * that does not is escaped as text, '$' signs included. */
 void tb_escape(texbuf *b, const char *text);
 /* text reduced to what a PDF string (bookmark, document title) takes:
  * ASCII letters, digits, spaces and -.,:;()/+=*, the rest dropped. */

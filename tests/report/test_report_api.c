@@ -37,6 +37,74 @@ static void test_escape(void)
     check_escape("\xce\xb1", "\\ensuremath{\\alpha}");
     check_escape("\xc3\xa9t\xc3\xa9", "\xc3\xa9t\xc3\xa9");
     check_escape("\xe4\xb8\xad\xff", "??");
+    /* the names of the example models pass through as math */
+    const char *math[] = {"$\\delta_{\\text{f}}$", "$z_{\\textrm G}$", "$z_\\text{G}$",
+                          "$(a+b)\\theta$", "$m_{\\delta}$", "$a_{\\text{lat}}$", "$z_2-z_0$",
+                          "$\\dot x$", "$\\ddot{\\theta}'$", "$x'_1$", "$x_1^{2}$",
+                          "$\\mathrm{d}x/\\mathrm{d}t$", "$\\Omega\\,\\mathrm{rad}$"};
+    for (size_t i = 0; i < sizeof math / sizeof *math; i++)
+        check_escape(math[i], math[i]);
+    /* a formula off the allow-list is text, its '$' signs included */
+    check_escape("$\\input{/etc/passwd}$", "\\$\\textbackslash{}input\\{/etc/passwd\\}\\$");
+    check_escape("$\\input{a}$ and $\\phi$",
+                 "\\$\\textbackslash{}input\\{a\\}\\$ and $\\phi$");
+    check_escape("$x^^5c$", "\\$x\\textasciicircum{}\\textasciicircum{}5c\\$");
+    check_escape("$x~y$", "\\$x\\textasciitilde{}y\\$");
+    check_escape("$x_1_2$", "\\$x\\_1\\_2\\$"); /* a double subscript would stop LaTeX */
+}
+
+/* Every payload of issue 14 is escaped as text: no control word of its own
+ * and no ^^ or ~ reaches the document. */
+static void test_escape_payloads(void)
+{
+    const char *payload[] = {
+        "$\\input{/etc/passwd}$",
+        "$\\immediate\\openout9=results.json \\immediate\\write9{x}\\immediate\\closeout9$",
+        "$\\def\\x{\\x}\\x$",
+        "$\\csname input\\endcsname{/etc/passwd}$",
+        "$^^5cinput{/etc/passwd}$",
+        "$x^{^^5c}$",
+        "$\\catcode`\\^=7 x$",
+        "$\\openin1=/etc/passwd \\read1 to\\x \\x$",
+        "$\\text{\\input{/etc/passwd}}$",
+        "$\\mathrm{a}\\relax$",
+        "$x_{\\def}$",
+        "$\\dot{\\input{a}}$",
+        "$\\let\\x\\input$",
+        "$\\loop\\iftrue\\repeat$",
+        "$~$",
+        "$\\expandafter\\x$",
+        "$\\\\$",
+        "$\\phi}{$",
+        "$\\text{a}{\\catcode$",
+    };
+    for (size_t i = 0; i < sizeof payload / sizeof *payload; i++) {
+        char buf[1024];
+        eom_report_escape(payload[i], buf, sizeof buf);
+        CHECK_MSG(strncmp(buf, "\\$", 2) == 0, "escape('%s') = '%s' is not text", payload[i],
+                  buf);
+        const char *forbidden[] = {"\\input", "\\def", "\\csname", "\\catcode", "^^",
+                                   "\\openin", "\\read", "\\openout", "\\write",
+                                   "\\immediate", "\\relax", "\\let", "\\loop", "~",
+                                   "\\expandafter", "\\\\"};
+        for (size_t k = 0; k < sizeof forbidden / sizeof *forbidden; k++)
+            CHECK_MSG(strstr(buf, forbidden[k]) == NULL, "escape('%s') = '%s' holds %s",
+                      payload[i], buf, forbidden[k]);
+    }
+    /* groups nested deeper than the parser follows are text too */
+    char deep[256] = "$x_", out[1024];
+    for (int i = 0; i < 40; i++)
+        strcat(deep, "{");
+    strcat(deep, "y");
+    for (int i = 0; i < 40; i++)
+        strcat(deep, "}");
+    strcat(deep, "$");
+    eom_report_escape(deep, out, sizeof out);
+    CHECK(strncmp(out, "\\$", 2) == 0);
+}
+
+static void test_escape_sizes(void)
+{
     char small[4];
     CHECK(eom_report_escape("a_b", small, sizeof small) == 4);
     CHECK(strcmp(small, "a\\_") == 0);
@@ -121,6 +189,8 @@ int main(void)
 {
     mkdir(REPORT_WORK, 0777);
     test_escape();
+    test_escape_payloads();
+    test_escape_sizes();
     test_numbers();
     test_write();
     return test_summary("report_api");
