@@ -124,6 +124,11 @@ EOM_API void eom_analysis_free(eom_analysis *an);
  * EOM_ERR_NUMERICAL when a routine failed. */
 EOM_API int eom_analysis_status(const eom_analysis *an, unsigned flag);
 
+/* Sizes of the system that was analysed, as eom_ss_dimension gives them
+ * (EOM_DIM_STATES, _INPUTS, _OUTPUTS, _COORDINATES, _BODIES; -1 for the
+ * others): what a caller checks before pairing an analysis with a result. */
+EOM_API int eom_analysis_dimension(const eom_analysis *an, eom_dimension which);
+
 /* The explicit and the minimal state spaces (borrowed; NULL when not
  * computed). */
 EOM_API const eom_ss *eom_analysis_explicit(const eom_analysis *an);

@@ -462,6 +462,10 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     if (!an)
         return EOM_ERR_NOMEM;
     an->alloc = *al;
+    an->sys_states = ss->n;
+    an->sys_inputs = ss->m;
+    an->sys_outputs = ss->p;
+    an->sys_coords = ss->PHI ? ss->ncoord : 0;
     for (int i = 0; i < 7; i++)
         an->status[i] = EOM_ERR_UNSUPPORTED;
 
@@ -592,6 +596,20 @@ int eom_analysis_status(const eom_analysis *an, unsigned flag)
     if (!an || b < 0)
         return EOM_ERR_ARGUMENT;
     return an->status[b];
+}
+
+int eom_analysis_dimension(const eom_analysis *an, eom_dimension which)
+{
+    if (!an)
+        return -1;
+    switch (which) {
+    case EOM_DIM_STATES: return an->sys_states;
+    case EOM_DIM_INPUTS: return an->sys_inputs;
+    case EOM_DIM_OUTPUTS: return an->sys_outputs;
+    case EOM_DIM_COORDINATES: return an->sys_coords;
+    case EOM_DIM_BODIES: return an->sys_coords / 6;
+    default: return -1;
+    }
 }
 
 const eom_ss *eom_analysis_explicit(const eom_analysis *an) { return an ? an->expl : NULL; }

@@ -21,6 +21,8 @@ struct eom_analysis {
     eomi_allocator alloc;
     int status[7]; /* per EOM_ANALYSE_* bit */
     eom_ss *expl, *minimal;
+    /* sizes of the analysed system (eom_analysis_dimension) */
+    int sys_states, sys_inputs, sys_outputs, sys_coords;
     int neig, nstruct;
     double *eig;      /* 2 * neig */
     double *prop[4];  /* neig each */

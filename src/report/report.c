@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/file.h"
+#include "base/text.h"
 #include "texbuf.h"
 
 #define PI 3.14159265358979323846
@@ -40,6 +42,16 @@ static void fail(rep *r, int status, const char *fmt, const char *a, const char 
     }
 }
 
+/* EOM_ERR_IO naming path and the system's reason. */
+static void fail_io(rep *r, const char *path, int err)
+{
+    char msg[128];
+    eomb_strerror(err, msg, sizeof msg);
+    fail(r, EOM_ERR_IO, "cannot write %s: %s", path, msg);
+}
+
+/* Writes b to dir/name atomically (base/file.h): the file appears under
+ * its name complete, or not at all. */
 static int write_file(rep *r, const char *name, const texbuf *b)
 {
     if (r->status)
@@ -57,19 +69,19 @@ static int write_file(rep *r, const char *name, const texbuf *b)
     memcpy(path, r->dir, dn);
     path[dn] = '/';
     memcpy(path + dn + 1, name, nn + 1);
-    FILE *fp = fopen(path, "wb");
-    int ok = fp != NULL;
-    if (fp) {
-        ok = fwrite(b->p ? b->p : "", 1, b->n, fp) == b->n;
-        ok = (fclose(fp) == 0) && ok;
+    eomb_afile f;
+    int e = eomb_afile_open(&f, path);
+    if (!e) {
+        errno = 0;
+        if (fwrite(b->p ? b->p : "", 1, b->n, f.fp) != b->n)
+            e = errno; /* the reason of a short write (commit then fails too) */
+        int ec = eomb_afile_commit(&f);
+        e = e ? e : ec;
     }
-    if (!ok) {
-        char msg[128] = "";
-        int e = errno;
-        if (strerror_r(e, msg, sizeof msg) != 0)
-            snprintf(msg, sizeof msg, "error %d", e);
-        fail(r, EOM_ERR_IO, "cannot write %s: %s", path, msg);
-    }
+    if (e == ENOMEM)
+        fail(r, EOM_ERR_NOMEM, "out of memory writing %s%s", path, NULL);
+    else if (e)
+        fail_io(r, path, e);
     free(path);
     return r->status;
 }
@@ -1317,6 +1329,27 @@ static int finish(rep *r)
     return r->status;
 }
 
+/* The sections index the analysis's arrays (frequency response, modes,
+ * gains) by the result's sizes: an must be an analysis of res (of its
+ * state space, or of a reduced form with the same inputs, outputs and
+ * coordinates).  Fails r otherwise. */
+static int check_analysis_of(rep *r, const eom_result *res, const eom_analysis *an)
+{
+    static const eom_dimension dims[3] = {EOM_DIM_INPUTS, EOM_DIM_OUTPUTS, EOM_DIM_COORDINATES};
+    static const char *const what[3] = {"inputs", "outputs", "body coordinates"};
+    for (int k = 0; k < 3; k++) {
+        int na = eom_analysis_dimension(an, dims[k]), nr = eom_result_dimension(res, dims[k]);
+        if (na == nr || (dims[k] == EOM_DIM_COORDINATES && na == 0))
+            continue; /* no coordinates: no mode shapes to index */
+        char msg[160];
+        eomb_snprintf(msg, sizeof msg, "the analysis does not belong to the result (%d %s, "
+                      "not %d)", na, what[k], nr);
+        fail(r, EOM_ERR_ARGUMENT, "%s%s", msg, NULL);
+        return r->status;
+    }
+    return EOM_OK;
+}
+
 int eom_report_write(const char *dir, const eom_system *sys, const eom_result *res,
                      const eom_analysis *an, const eom_report_options *opts)
 {
@@ -1328,6 +1361,10 @@ int eom_report_write(const char *dir, const eom_system *sys, const eom_result *r
     }
     if (!res || !an) {
         fail(&r, EOM_ERR_ARGUMENT, "no %s given%s", !res ? "result" : "analysis", NULL);
+        tb_free(&r.tex);
+        return r.status;
+    }
+    if (check_analysis_of(&r, res, an)) {
         tb_free(&r.tex);
         return r.status;
     }
