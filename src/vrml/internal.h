@@ -73,6 +73,7 @@ typedef struct vr_scene {
 typedef struct vr_out {
     FILE *f;
     int failed;
+    int err; /* the errno value of the first failure */
 } vr_out;
 
 void vr_printf(vr_out *o, const char *fmt, ...)

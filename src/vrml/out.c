@@ -1,12 +1,15 @@
 /* libeom-vrml: options, messages, locale-proof number output, rotations.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "base/text.h"
 #include "internal.h"
 
 void eom_vrml_options_init(eom_vrml_options *opts)
@@ -28,7 +31,7 @@ int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
     if (o && o->errbuf && o->errsize > 0) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(o->errbuf, o->errsize, fmt, ap);
+        eomb_vsnprintf(o->errbuf, o->errsize, fmt, ap);
         va_end(ap);
     }
     return status;
@@ -63,27 +66,46 @@ void vr_printf(vr_out *o, const char *fmt, ...)
 {
     if (o->failed)
         return;
+    char small[512], *text = small;
     va_list ap;
     va_start(ap, fmt);
-    if (vfprintf(o->f, fmt, ap) < 0)
-        o->failed = 1;
+    int n = eomb_vsnprintf(small, sizeof small, fmt, ap); /* '.' decimals in any locale */
     va_end(ap);
+    if (n >= 0 && (size_t)n >= sizeof small) {
+        text = malloc((size_t)n + 1);
+        if (text) {
+            va_start(ap, fmt);
+            eomb_vsnprintf(text, (size_t)n + 1, fmt, ap);
+            va_end(ap);
+        }
+    }
+    errno = 0;
+    if (n < 0 || !text) {
+        o->failed = 1;
+        o->err = ENOMEM; /* the C locale or the text could not be had */
+    } else if (fwrite(text, 1, (size_t)n, o->f) != (size_t)n) {
+        o->failed = 1;
+        o->err = errno ? errno : EIO;
+    }
+    if (text != small)
+        free(text);
 }
 
 void vr_num(vr_out *o, double x)
 {
-    char buf[64];
+    char buf[EOMB_NUMBER_MAX];
     if (!isfinite(x))
         x = 0; /* never reached by the writers; keeps the file parseable */
     if (fabs(x) < 1e-12)
         x = 0; /* no -0 and no round-off dust */
-    snprintf(buf, sizeof buf, "%.9g", x);
-    /* A locale with a decimal comma would split the number in two (a comma
-     * is white space in VRML). */
-    for (char *c = buf; *c; c++)
-        if (*c == ',')
-            *c = '.';
-    vr_printf(o, "%s", buf);
+    /* C locale: a decimal comma would split the number in two (a comma is
+     * white space in VRML) */
+    if (eomb_fmt_double(buf, sizeof buf, x, 9) < 0) {
+        o->failed = 1;
+        o->err = ENOMEM;
+    } else {
+        vr_printf(o, "%s", buf);
+    }
 }
 
 void vr_vec(vr_out *o, const double v[3])

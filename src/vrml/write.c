@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "base/file.h"
+#include "base/text.h"
 #include "internal.h"
 
 /* ---- Sizes, relative to the diagonal D of the bounding box -------------- */
@@ -707,33 +709,69 @@ static void interpolators(vr_ctx *c)
 
 /* ---- Whole files -------------------------------------------------------- */
 
-static void fmt(char *buf, size_t n, const char *f, double x)
-{
-    snprintf(buf, n, f, x);
-    for (char *p = buf; *p; p++)
-        if (*p == ',')
-            *p = '.';
-}
+/* The output file: written under a temporary name and renamed when
+ * complete (base/file.h), except an existing file that is not a regular
+ * one (a device such as /dev/full or /dev/stdout, a FIFO), which cannot be
+ * replaced and is written in place. */
+typedef struct vr_file {
+    eomb_afile af;
+    FILE *direct;
+} vr_file;
 
-/* Removes a failed output, only if it is a regular file (never a device
- * such as /dev/full that the caller named). */
-static void discard(const char *path)
+static int vr_file_open(vr_file *f, const char *path)
 {
     struct stat sb;
-    if (stat(path, &sb) == 0 && S_ISREG(sb.st_mode))
-        remove(path);
+    memset(f, 0, sizeof *f);
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        f->direct = fopen(path, "w");
+        return f->direct ? 0 : errno;
+    }
+    return eomb_afile_open(&f->af, path);
+}
+
+static FILE *vr_file_stream(const vr_file *f)
+{
+    return f->direct ? f->direct : f->af.fp;
+}
+
+/* Closes f; returns 0 or the errno value of the first failure (err: a
+ * failure already seen while writing), the temporary file then removed. */
+static int vr_file_close(vr_file *f, int err)
+{
+    if (f->direct) {
+        errno = 0;
+        if ((fflush(f->direct) != 0 || ferror(f->direct)) && !err)
+            err = errno ? errno : EIO;
+        if (fclose(f->direct) != 0 && !err)
+            err = errno ? errno : EIO;
+        return err;
+    }
+    if (err) {
+        eomb_afile_abort(&f->af);
+        return err;
+    }
+    return eomb_afile_commit(&f->af);
+}
+
+static int fail_io(const vr_scene *sc, const char *path, int err)
+{
+    char msg[128];
+    eomb_strerror(err, msg, sizeof msg);
+    return vr_fail(&sc->o, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, msg);
 }
 
 static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
                        const char *title, const char *const *info, int ninfo,
                        const char *const *banner, int nbanner)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, strerror(errno));
+    vr_file file;
+    int e = vr_file_open(&file, path);
+    if (e)
+        return e == ENOMEM ? vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory")
+                           : fail_io(sc, path, e);
     vr_ctx c;
     memset(&c, 0, sizeof c);
-    c.out.f = f;
+    c.out.f = vr_file_stream(&file);
     c.sc = sc;
     c.an = an;
 
@@ -742,8 +780,7 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     fit.n = 0;
     fit.p = malloc((size_t)(sc->nb + 10) * sizeof *fit.p);
     if (!fit.p) {
-        fclose(f);
-        discard(path);
+        vr_file_close(&file, ENOMEM);
         return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
     }
     for (int k = 0; k < 8; k++) {
@@ -825,15 +862,10 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     P(&c, "] }\n");
     if (an)
         interpolators(&c);
-    int failed = c.out.failed || ferror(f);
-    if (fclose(f) != 0)
-        failed = 1;
-    if (failed) {
-        int e = errno;
-        discard(path); /* no half-written scene left behind */
-        return vr_fail(&sc->o, EOM_ERR_IO, "vrml: writing '%s' failed: %s", path, strerror(e));
-    }
-    return EOM_OK;
+    e = vr_file_close(&file, c.out.err); /* no half-written scene left behind */
+    if (e == ENOMEM)
+        return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
+    return e ? fail_io(sc, path, e) : EOM_OK;
 }
 
 static int begin(const eom_system *sys, const eom_result *res, const char *path,
@@ -864,7 +896,7 @@ int eom_vrml_write_system(const eom_system *sys, const eom_result *res, const ch
              sc.nc, sc.np, sc.nt);
     char u[3][32];
     for (int i = 0; i < 3; i++)
-        fmt(u[i], sizeof u[i], "%.3g", sc.up[i]);
+        eomb_fmt_double(u[i], sizeof u[i], sc.up[i], 3);
     snprintf(line[2], sizeof line[2], "Up is the model's (%s, %s, %s).", u[0], u[1], u[2]);
     st = write_scene(&sc, NULL, path, sc.title, info, 3, NULL, 0);
     vr_scene_free(&sc);
@@ -909,13 +941,14 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
     st = begin(sys, res, path, opts, &o, &sc);
     if (st != EOM_OK)
         return st;
-    const eom_ss *ex = eom_analysis_explicit(an);
-    if (!ex || eom_ss_dimension(ex, EOM_DIM_COORDINATES) != 6 * sc.nb) {
+    int ncoord = eom_analysis_dimension(an, EOM_DIM_COORDINATES);
+    if (ncoord != 6 * sc.nb) {
+        /* the message before the scene is freed (it reads sc.nb) */
+        st = vr_fail(&o, EOM_ERR_ARGUMENT,
+                     "vrml: the analysis does not belong to the result (%d body coordinates, "
+                     "not %d)", ncoord, 6 * sc.nb);
         vr_scene_free(&sc);
-        return vr_fail(&o, EOM_ERR_ARGUMENT,
-                       "vrml: the analysis does not belong to the result (%d body coordinates, "
-                       "not %d)",
-                       ex ? eom_ss_dimension(ex, EOM_DIM_COORDINATES) : 0, 6 * sc.nb);
+        return st;
     }
 
     vr_anim a;
@@ -972,14 +1005,14 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
     double zeta = osc && fabs(a.zeta) <= 1e-10 ? 0 : a.zeta;
     char line[5][240], ban[3][200], nb1[32], nb2[32], nb3[32];
     int nban = 3;
-    fmt(nb1, sizeof nb1, "%.6g", re);
-    fmt(nb2, sizeof nb2, "%.6g", fabs(a.im));
-    fmt(nb3, sizeof nb3, "%.3g", o.period);
+    eomb_fmt_double(nb1, sizeof nb1, re, 6);
+    eomb_fmt_double(nb2, sizeof nb2, fabs(a.im), 6);
+    eomb_fmt_double(nb3, sizeof nb3, o.period, 3);
     if (osc) {
         snprintf(ban[1], sizeof ban[1], "lambda = %s +/- %si 1/s", nb1, nb2);
         snprintf(line[1], sizeof line[1], "Eigenvalue %s", ban[1]);
-        fmt(nb1, sizeof nb1, "%.4g", a.fn);
-        fmt(nb2, sizeof nb2, "%.4g", zeta);
+        eomb_fmt_double(nb1, sizeof nb1, a.fn, 4);
+        eomb_fmt_double(nb2, sizeof nb2, zeta, 4);
         snprintf(ban[0], sizeof ban[0], "Mode %d: %s Hz, damping ratio %s", k + 1, nb1, nb2);
         snprintf(line[2], sizeof line[2], "Natural frequency %s Hz, damping ratio %s.", nb1, nb2);
         snprintf(line[3], sizeof line[3],
@@ -992,7 +1025,7 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
         snprintf(ban[1], sizeof ban[1], "lambda = %s 1/s", nb1);
         snprintf(line[1], sizeof line[1], "Eigenvalue %s (real)", ban[1]);
         if (re != 0) {
-            fmt(nb1, sizeof nb1, "%.4g", 1 / fabs(re));
+            eomb_fmt_double(nb1, sizeof nb1, 1 / fabs(re), 4);
             snprintf(ban[2], sizeof ban[2], "%s, time constant %s s",
                      re < 0 ? "stable" : "unstable", nb1);
         } else {
@@ -1006,19 +1039,19 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
     }
     snprintf(line[0], sizeof line[0], "Mode %d of %.120s, drawn by libeom-vrml.", k + 1,
              sc.title);
-    fmt(nb1, sizeof nb1, "%.6g", s);
-    fmt(nb2, sizeof nb2, "%.4g", sc.diag);
+    eomb_fmt_double(nb1, sizeof nb1, s, 6);
+    eomb_fmt_double(nb2, sizeof nb2, sc.diag, 4);
     snprintf(line[4], sizeof line[4],
              "Mode shape (largest entry 1) scaled by %s; system size (box diagonal) %s m.", nb1,
              nb2);
     char title[260];
     if (osc) {
-        fmt(nb1, sizeof nb1, "%.4g", a.fn);
-        fmt(nb2, sizeof nb2, "%.3g", zeta);
+        eomb_fmt_double(nb1, sizeof nb1, a.fn, 4);
+        eomb_fmt_double(nb2, sizeof nb2, zeta, 3);
         snprintf(title, sizeof title, "%.120s: mode %d, %s Hz, damping %s", sc.title, k + 1, nb1,
                  nb2);
     } else {
-        fmt(nb1, sizeof nb1, "%.4g", re);
+        eomb_fmt_double(nb1, sizeof nb1, re, 4);
         snprintf(title, sizeof title, "%.120s: mode %d, real root %s 1/s", sc.title, k + 1, nb1);
     }
     const char *info[5] = {line[0], line[1], line[2], line[3], line[4]};
@@ -1050,8 +1083,11 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
     if (!dir)
         return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: NULL folder");
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return vr_fail(&o, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir,
-                       strerror(errno));
+    {
+        char msg[128];
+        eomb_strerror(errno, msg, sizeof msg);
+        return vr_fail(&o, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir, msg);
+    }
     struct stat sb;
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
         return vr_fail(&o, EOM_ERR_IO, "vrml: '%s' is not a folder", dir);

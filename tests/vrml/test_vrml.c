@@ -12,7 +12,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "test_util.h"
 #include "vrml_models.h"
@@ -431,6 +435,11 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     err[0] = 0;
     CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "does not belong");
+    /* the message counts the scene's coordinates (it read them after the
+     * scene was freed, and said "not 0") */
+    char expect[64];
+    snprintf(expect, sizeof expect, "not %d)", 6 * eom_result_dimension(a->res, EOM_DIM_BODIES));
+    CHECK_CONTAINS(err, expect);
     /* Bad options. */
     eom_vrml_options bad = o;
     bad.keys = 1;
@@ -492,28 +501,62 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
             CHECK(!eom_vrml_mode_is_drawn(a->an, k));
 }
 
-/* A decimal-comma locale must not change a byte. */
+/* A decimal-comma locale must not change a byte; the locale is checked to
+ * be in force (tools/install-deps.sh generates de_DE.UTF-8), so that the
+ * check cannot pass in the C locale. */
 static void check_locale(vm_model *m, const char *outdir)
 {
-    static const char *const names[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "C.UTF-8"};
-    char p1[1100], p2[1100];
+    char p1[1100], p2[1100], num[16];
     snprintf(p1, sizeof p1, "%s/locale_c.wrl", outdir);
     snprintf(p2, sizeof p2, "%s/locale_comma.wrl", outdir);
     CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL), EOM_OK);
-    const char *got = NULL;
-    for (int i = 0; i < 4 && !got; i++)
-        if (setlocale(LC_NUMERIC, names[i]) && strcmp(localeconv()->decimal_point, ",") == 0)
-            got = names[i];
-    if (!got) {
-        printf("vrml: no decimal-comma locale installed; locale check skipped\n");
-        setlocale(LC_NUMERIC, "C");
-        return;
-    }
+    CHECK_MSG(setlocale(LC_ALL, "de_DE.UTF-8") != NULL, "the de_DE.UTF-8 locale is missing");
+    snprintf(num, sizeof num, "%.1f", 0.5);
+    CHECK_MSG(strcmp(num, "0,5") == 0, "the locale is not in force: printf wrote %s", num);
     CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL), EOM_OK);
-    setlocale(LC_NUMERIC, "C");
+    setlocale(LC_ALL, "C");
     char *a = slurp(p1), *b = slurp(p2);
-    CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in locale %s", got);
+    CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in de_DE.UTF-8");
     free(a), free(b);
+}
+
+/* In a child limited to 2000-byte files: EOM_ERR_IO with the path and the
+ * reason, and neither the file nor its temporary name is left.  Exit
+ * status 0 when so. */
+static int write_limited(vm_model *m, const char *path)
+{
+    struct rlimit rl = {2000, 2000};
+    signal(SIGXFSZ, SIG_IGN); /* EFBIG from write() instead of the signal */
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0)
+        return 3;
+    char err[512] = "";
+    eom_vrml_options o;
+    eom_vrml_options_init(&o);
+    o.errbuf = err;
+    o.errsize = sizeof err;
+    int st = eom_vrml_write_mode(m->sys, m->res, m->an, 0, path, &o);
+    if (st != EOM_ERR_IO || !strstr(err, path) || !strstr(err, "File too large")) {
+        fprintf(stderr, "status %d, message '%s'\n", st, err);
+        return 1;
+    }
+    return 0;
+}
+
+static void check_write_error(vm_model *m, const char *outdir)
+{
+    char path[1100], cmd[2400];
+    snprintf(path, sizeof path, "%s/fsize.wrl", outdir);
+    snprintf(cmd, sizeof cmd, "rm -f '%s' '%s'.part-*", path, path);
+    CHECK(system(cmd) == 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0)
+        _exit(write_limited(m, path));
+    int ws = 0;
+    CHECK(pid > 0 && waitpid(pid, &ws, 0) == pid);
+    CHECK_MSG(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "the failed write was not reported");
+    snprintf(cmd, sizeof cmd, "ls '%s' '%s'.part-* >/dev/null 2>&1", path, path);
+    CHECK_MSG(system(cmd) != 0, "%s or a temporary file of it was left behind", path);
 }
 
 int main(void)
@@ -530,6 +573,7 @@ int main(void)
     if (m[0].an && m[1].an) {
         check_errors(&m[0], &m[1], outdir);
         check_locale(&m[1], outdir);
+        check_write_error(&m[1], outdir);
     }
     for (int i = 0; i < VM_COUNT; i++)
         vm_free(&m[i]);
