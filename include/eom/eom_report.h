@@ -13,10 +13,14 @@
  * changed), separate calls may run in separate threads.  docs/report.md
  * describes the document.
  *
- * Names (system, items, inputs, outputs, units) are escaped for LaTeX,
- * except text between a pair of '$', which is passed through as math
- * ("$\phi$"); a lone '$', or math with unbalanced braces or one of % # &,
- * is escaped as text.
+ * Names (system, items, groups, inputs, outputs, units) are escaped for
+ * LaTeX, except text between a pair of '$' that parses as the math
+ * allow-list of docs/report.md (Greek letters, sub- and superscripts,
+ * primes, a few accents and symbols, \text{plain text}): "$\phi$",
+ * "$\delta_{\text{f}}$" are typeset as math.  Any other formula (\input,
+ * \def, \csname, ^^, ~ ...), and a lone '$', is escaped as text, so that
+ * a model's text never acts as TeX.  Numbers are written in the C locale;
+ * files are written atomically (a temporary name renamed when complete).
  */
 #ifndef EOM_REPORT_H
 #define EOM_REPORT_H
@@ -66,7 +70,9 @@ EOM_API void eom_report_options_init(eom_report_options *opts);
  * (eom_analyse_result of res, any flags: missing parts are left out).
  * Writes dir/report.tex and dir/report_*.dat, replacing files of those
  * names.  opts may be NULL for the defaults.  EOM_ERR_ARGUMENT for a NULL
- * res, an or dir, or a bad struct_size; EOM_ERR_IO when a file cannot be
+ * res, an or dir, an an that is not an analysis of res (other inputs,
+ * outputs or body coordinates: eom_analysis_dimension), or a bad
+ * struct_size; EOM_ERR_IO when a file cannot be
  * written; EOM_ERR_NOMEM.  The message goes to opts->errbuf. */
 EOM_API int eom_report_write(const char *dir, const eom_system *sys, const eom_result *res,
                              const eom_analysis *an, const eom_report_options *opts);
