@@ -171,6 +171,7 @@ static int read_control_word(mscan *m)
 }
 
 static int math_list(mscan *m, int depth);
+static int math_arg(mscan *m, int depth);
 
 /* '{' list '}' at m->i. */
 static int math_group(mscan *m, int depth)
@@ -217,23 +218,14 @@ static int math_word_atom(mscan *m, int depth, int allow_accent)
     if (kind == CW_TEXT)
         return math_text(m);
     if (kind == CW_ACCENT && allow_accent) {
-        int c = peek(m);
-        while (c == ' ') {
+        while (peek(m) == ' ')
             m->i++;
-            c = peek(m);
-        }
-        if (c >= 0 && is_alnum(c)) {
-            m->i++;
-            return 1;
-        }
-        if (c == '{')
-            return math_group(m, depth);
-        return c == '\\' && math_word_atom(m, depth, 0);
+        return math_arg(m, depth);
     }
     return 0;
 }
 
-/* The argument of '_' or '^'. */
+/* The argument of '_', '^' or an accent. */
 static int math_arg(mscan *m, int depth)
 {
     int c = peek(m);

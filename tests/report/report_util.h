@@ -15,12 +15,14 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "eom/eom_analysis.h"
+#include "eom/eom_json.h"
 #include "eom/eom_report.h"
 #include "test_util.h"
 
 #define REPORT_SKIP 77
 
-static int have_program(const char *name)
+static inline int have_program(const char *name)
 {
     char cmd[256];
     snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
@@ -29,7 +31,7 @@ static int have_program(const char *name)
 }
 
 /* 0 when pdflatex, pdftotext and pdftoppm are all there; prints why not. */
-static int report_tools_missing(void)
+static inline int report_tools_missing(void)
 {
     const char *tools[] = {"pdflatex", "pdftotext", "pdftoppm"};
     for (int i = 0; i < 3; i++)
@@ -42,21 +44,21 @@ static int report_tools_missing(void)
     return 0;
 }
 
-static int run(const char *cmd)
+static inline int run(const char *cmd)
 {
     int rc = system(cmd);
     return rc != -1 && WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 /* A fresh folder (files of an earlier run are overwritten, not removed). */
-static void make_dir(const char *dir)
+static inline void make_dir(const char *dir)
 {
     char cmd[4200];
     snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
     run(cmd);
 }
 
-static char *read_all(const char *path, size_t *len)
+static inline char *read_all(const char *path, size_t *len)
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
@@ -88,7 +90,7 @@ static char *read_all(const char *path, size_t *len)
 
 /* Compiles dir/report.tex once; on failure prints the first "! " line of the
  * log.  Returns 0 on success. */
-static int compile_report(const char *dir)
+static inline int compile_report(const char *dir)
 {
     char cmd[4400];
     snprintf(cmd, sizeof cmd,
@@ -115,7 +117,7 @@ static int compile_report(const char *dir)
 
 /* The text of dir/report.pdf (pages separated by \f), with the minus sign
  * U+2212 turned into '-', or NULL. */
-static char *report_text(const char *dir)
+static inline char *report_text(const char *dir)
 {
     char cmd[4400], path[4200];
     snprintf(cmd, sizeof cmd, "cd '%s' && pdftotext -enc UTF-8 report.pdf report.txt", dir);
@@ -140,7 +142,7 @@ static char *report_text(const char *dir)
 }
 
 /* 1-based page of text that contains needle, or 0. */
-static int page_with(const char *text, const char *needle)
+static inline int page_with(const char *text, const char *needle)
 {
     const char *hit = strstr(text, needle);
     if (!hit)
@@ -154,7 +156,7 @@ static int page_with(const char *text, const char *needle)
 /* Renders page of dir/report.pdf at 50 dpi to a PPM and counts its pixels:
  * *dark (not near-white) and *blue (the plot colour of the curves).
  * Returns 0 on success. */
-static int page_pixels(const char *dir, int page, long *dark, long *blue)
+static inline int page_pixels(const char *dir, int page, long *dark, long *blue)
 {
     char cmd[4400], path[4200];
     snprintf(cmd, sizeof cmd,
@@ -188,11 +190,51 @@ static int page_pixels(const char *dir, int page, long *dark, long *blue)
 }
 
 /* Does text contain the plain form of x (as the tables print it)? */
-static int has_number(const char *text, double x, int digits)
+static inline int has_number(const char *text, double x, int digits)
 {
     char s[64];
     eom_report_format_number(x, digits, s, sizeof s);
     return strstr(text, s) != NULL;
+}
+
+/* A system, its linearisation and its analysis (default options). */
+typedef struct point {
+    eom_system *sys;
+    eom_result *res;
+    eom_analysis *an;
+} point;
+
+static inline int analyse(eom_system *sys, point *p)
+{
+    p->sys = sys;
+    p->res = NULL;
+    p->an = NULL;
+    int st = eom_linearise(sys, &p->res);
+    CHECK_MSG(st == EOM_OK, "linearise: %s", eom_errmsg(sys));
+    if (st)
+        return st;
+    st = eom_analyse_result(p->res, NULL, &p->an);
+    CHECK_STATUS(st, EOM_OK);
+    return st;
+}
+
+static inline void point_free(point *p)
+{
+    eom_analysis_free(p->an);
+    eom_result_free(p->res);
+    eom_system_free(p->sys);
+}
+
+static inline int load_point(const char *file, const char *param, double value, point *p)
+{
+    const char *names[1] = {param};
+    char err[512] = "";
+    eom_system *sys = NULL;
+    int st = eom_json_load_file(file, 0, param ? 1 : 0, names, &value, &sys, err, sizeof err);
+    CHECK_MSG(st == EOM_OK, "%s: %s", file, err);
+    if (st)
+        return st;
+    return analyse(sys, p);
 }
 
 #endif

@@ -8,49 +8,13 @@
  *   report.tex nor a temporary file.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _POSIX_C_SOURCE 200809L
+#include "report_util.h"
 
 #include <dirent.h>
 #include <locale.h>
 #include <signal.h>
-#include <stdlib.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
-
-#include "eom/eom_analysis.h"
-#include "eom/eom_json.h"
-#include "eom/eom_report.h"
-#include "test_util.h"
-
-typedef struct point {
-    eom_system *sys;
-    eom_result *res;
-    eom_analysis *an;
-} point;
-
-static int load(const char *file, const char *param, double value, point *p)
-{
-    const char *names[1] = {param};
-    char msg[256] = "";
-    memset(p, 0, sizeof *p);
-    int st = eom_json_load_file(file, 0, param ? 1 : 0, names, &value, &p->sys, msg, sizeof msg);
-    CHECK_MSG(st == EOM_OK, "%s: %s", file, msg);
-    if (!st)
-        st = eom_linearise(p->sys, &p->res);
-    if (!st)
-        st = eom_analyse_result(p->res, NULL, &p->an);
-    CHECK_STATUS(st, EOM_OK);
-    return st;
-}
-
-static void point_free(point *p)
-{
-    eom_analysis_free(p->an);
-    eom_result_free(p->res);
-    eom_system_free(p->sys);
-}
 
 static int write_report(const char *dir, const point *p, const eom_analysis *an, char *err,
                         size_t errsize)
@@ -64,8 +28,8 @@ static int write_report(const char *dir, const point *p, const eom_analysis *an,
     return eom_report_write(dir, p->sys, p->res, an, &o);
 }
 
-/* The smd (3 inputs, 3 outputs, 3 bodies) with the bicycle's analysis (1
- * input, 2 outputs... and 4 bodies), and the other way round. */
+/* The smd with the bicycle's analysis (other inputs, outputs and bodies),
+ * and the other way round. */
 static void test_mismatch(const point *smd, const point *bike)
 {
     char err[256] = "";
@@ -77,29 +41,6 @@ static void test_mismatch(const point *smd, const point *bike)
     CHECK_CONTAINS(err, "does not belong to the result");
     /* an analysis of the result's own state space is accepted */
     CHECK_STATUS(write_report(REPORT_WORK "/mismatch", smd, smd->an, err, sizeof err), EOM_OK);
-}
-
-static char *read_file(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, k;
-    char *p = malloc(cap + 1);
-    while (p && (k = fread(p + n, 1, cap - n, fp)) > 0) {
-        n += k;
-        if (n == cap) {
-            char *q = realloc(p, 2 * cap + 1);
-            if (!q)
-                break;
-            p = q;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (p)
-        p[n] = '\0';
-    return p;
 }
 
 /* Every file of dir a is in dir b with the same bytes (why: what a's
@@ -115,7 +56,7 @@ static int compare_dirs(const char *a, const char *b, const char *why)
         char pa[1024], pb[1024];
         snprintf(pa, sizeof pa, "%s/%s", a, e->d_name);
         snprintf(pb, sizeof pb, "%s/%s", b, e->d_name);
-        char *ta = read_file(pa), *tb = read_file(pb);
+        char *ta = read_all(pa, NULL), *tb = read_all(pb, NULL);
         CHECK_MSG(ta && tb && strcmp(ta, tb) == 0, "%s/%s (%s) differs from %s", a, e->d_name,
                   why, pb);
         free(ta);
@@ -202,14 +143,16 @@ int main(void)
 {
     mkdir(REPORT_WORK, 0777);
     point smd, bike;
-    int st = load(EOM_TEST_DATA "/smd.json", NULL, 0.0, &smd);
-    st = st ? st : load(EOM_TEST_DATA "/bicycle.json", "v", 5.0, &bike);
+    memset(&smd, 0, sizeof smd);
+    memset(&bike, 0, sizeof bike);
+    int st = load_point(EOM_TEST_DATA "/smd.json", NULL, 0.0, &smd);
+    st = st ? st : load_point(EOM_TEST_DATA "/bicycle.json", "v", 5.0, &bike);
     if (st == EOM_OK) {
         test_mismatch(&smd, &bike);
         test_locale(&bike);
         test_write_error(&bike);
-        point_free(&bike);
     }
+    point_free(&bike);
     point_free(&smd);
     return test_summary("report_files");
 }

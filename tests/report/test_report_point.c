@@ -7,48 +7,6 @@
  */
 #include "report_util.h"
 
-#include "eom/eom_analysis.h"
-#include "eom/eom_json.h"
-
-typedef struct point {
-    eom_system *sys;
-    eom_result *res;
-    eom_analysis *an;
-} point;
-
-static int analyse(eom_system *sys, point *p)
-{
-    p->sys = sys;
-    p->res = NULL;
-    p->an = NULL;
-    int st = eom_linearise(sys, &p->res);
-    CHECK_MSG(st == EOM_OK, "linearise: %s", eom_errmsg(sys));
-    if (st)
-        return st;
-    st = eom_analyse_result(p->res, NULL, &p->an);
-    CHECK_STATUS(st, EOM_OK);
-    return st;
-}
-
-static void point_free(point *p)
-{
-    eom_analysis_free(p->an);
-    eom_result_free(p->res);
-    eom_system_free(p->sys);
-}
-
-static int load_point(const char *file, const char *param, double value, point *p)
-{
-    const char *names[1] = {param};
-    char err[512] = "";
-    eom_system *sys = NULL;
-    int st = eom_json_load_file(file, 0, param ? 1 : 0, names, &value, &sys, err, sizeof err);
-    CHECK_MSG(st == EOM_OK, "%s: %s", file, err);
-    if (st)
-        return st;
-    return analyse(sys, p);
-}
-
 /* Writes, compiles and reads the report of p in dir; returns its text. */
 static char *report_of(const point *p, const char *dir)
 {

@@ -16,7 +16,6 @@
  * Skipped (77) without pdflatex or pdftotext.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#pragma GCC diagnostic ignored "-Wunused-function" /* report_util.h's other helpers */
 #include "report_util.h"
 
 #include <ctype.h>
