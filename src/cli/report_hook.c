@@ -46,8 +46,24 @@ void eomcli_report_kill_pdflatex(void)
         kill(-g, SIGKILL);
 }
 
-/* The full name of program name in a folder of $PATH into buf; 0 when it
- * is not there. */
+/* A relative file name in buf made absolute (the folder prepended);
+ * 0 when it does not fit. */
+static int make_absolute(char *buf, size_t size)
+{
+    char cwd[4096];
+    if (buf[0] == '/')
+        return 1;
+    size_t n = strlen(buf);
+    if (!getcwd(cwd, sizeof cwd) || strlen(cwd) + n + 2 > size)
+        return 0;
+    memmove(buf + strlen(cwd) + 1, buf, n + 1);
+    memcpy(buf, cwd, strlen(cwd));
+    buf[strlen(cwd)] = '/';
+    return 1;
+}
+
+/* The full name of program name in a folder of $PATH into buf, made
+ * absolute (pdflatex is started after a chdir); 0 when it is not there. */
 static int find_program(const char *name, char *buf, size_t size)
 {
     const char *path = getenv("PATH");
@@ -59,7 +75,7 @@ static int find_program(const char *name, char *buf, size_t size)
             buf[n] = '/';
             strcpy(buf + n + 1, name);
             if (access(buf, X_OK) == 0)
-                return 1;
+                return make_absolute(buf, size);
         }
         path += n + (end != NULL);
     }
