@@ -102,7 +102,7 @@ add_library(eom::eom ALIAS eom)
 # Optional modules, each its own library on top of libeom.
 # EOM_DISABLE_MODULES: a list of modules not to build (e.g. "report;vrml").
 set(EOM_DISABLE_MODULES "" CACHE STRING "Optional modules not to build (report, vrml)")
-foreach(module report vrml)
+foreach(module report vrml study)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt AND NOT module IN_LIST EOM_DISABLE_MODULES)
     add_subdirectory(src/${module})
   endif()

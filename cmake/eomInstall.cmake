@@ -24,7 +24,7 @@ set(EOM_INSTALL_PYTHONDIR "" CACHE STRING
 
 # The optional modules: target name -> module name (eom::report ...).
 set(EOM_INSTALLED_MODULES)
-foreach(module report vrml)
+foreach(module report vrml study)
   foreach(candidate eom_${module} eom-${module})
     if(TARGET ${candidate})
       get_target_property(kind ${candidate} TYPE)
@@ -39,7 +39,7 @@ endforeach()
 
 # ---- Headers and libraries -------------------------------------------------
 set(EOM_HEADER_EXCLUDES)
-foreach(module report vrml)
+foreach(module report vrml study)
   if(NOT module IN_LIST EOM_INSTALLED_MODULES)
     list(APPEND EOM_HEADER_EXCLUDES PATTERN "eom_${module}.h" EXCLUDE)
   endif()

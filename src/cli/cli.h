@@ -14,6 +14,7 @@ enum { EOMCLI_OK = 0, EOMCLI_FAILED = 1, EOMCLI_USAGE = 2 };
 /* A subcommand: argv[0] is its name. */
 int eomcli_cmd_linearise(int argc, char **argv);
 int eomcli_cmd_run(int argc, char **argv);
+int eomcli_cmd_study(int argc, char **argv); /* with libeom-study */
 
 /* "eom: FILE: MESSAGE" on stderr; the file name is not repeated when the
  * library message already starts with it.  An empty message is replaced

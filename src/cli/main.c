@@ -17,6 +17,9 @@ static const command commands[] = {
     {"linearise", eomcli_cmd_linearise, "print the linear equations of motion of a model as JSON"},
     {"linearize", eomcli_cmd_linearise, NULL},
     {"run", eomcli_cmd_run, "analyse a model (eigenvalues, modes, responses; sweeps), write the results"},
+#ifdef EOM_HAVE_STUDY
+    {"study", eomcli_cmd_study, "a design study over many points into one HDF5 file (MPI too)"},
+#endif
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 

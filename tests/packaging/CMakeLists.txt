@@ -7,7 +7,7 @@ add_test(NAME packaging_exports
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${EOM_SOVERSION} $<TARGET_FILE:eom>
           ${PROJECT_SOURCE_DIR}/include/eom/eom.h ${PROJECT_SOURCE_DIR}/include/eom/eom_analysis.h
           ${PROJECT_SOURCE_DIR}/include/eom/eom_json.h)
-foreach(module report vrml)
+foreach(module report vrml study)
   if(TARGET eom_${module})
     get_target_property(kind eom_${module} TYPE)
     if(kind STREQUAL "SHARED_LIBRARY")
