@@ -18,7 +18,7 @@ endfunction()
 add_library(LAPACKE::LAPACKE INTERFACE IMPORTED)
 target_link_libraries(LAPACKE::LAPACKE INTERFACE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 
-foreach(area core json analysis cli reference perf report vrml python packaging reliability)
+foreach(area core json analysis cli reference perf report vrml python packaging reliability study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -50,6 +50,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_libdir.py DESTINATION ${EOM_PYTHON_DE
         COMPONENT python)
 message(STATUS "Python binding: installed into <prefix>/${EOM_PYTHON_DEST}")
 
+# eom.study needs libeom-study (built with HDF5): where it is in the build tree.
+if(TARGET eom_study)
+  list(APPEND EOM_PYTHON_BUILD_ENV "EOM_STUDY_LIBRARY=$<TARGET_FILE:eom_study>")
+endif()
+
 # . build/python-env.sh: the package and the built library for a shell.
 string(REPLACE ";" "\"\nexport \"" EOM_PYTHON_ENV_LINES "${EOM_PYTHON_BUILD_ENV}")
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/python-env.sh

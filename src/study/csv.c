@@ -78,7 +78,7 @@ static int csv_row(csv *c, char *line, long lineno)
     for (char *p = line; p; k++) {
         char *f = next_field(&p), *end;
         if (k >= c->nnames)
-            break;
+            continue; /* counted, not stored */
         errno = 0;
         row[k] = strtod(f, &end);
         if (!f[0] || *end || !isfinite(row[k]))

@@ -32,12 +32,13 @@ from ._version import __version__
 from . import _lib
 from ._lib import lib, text, c_double_p
 from ._items import ITEM_TYPES, BY_NAME, Field
+from ._study import study  # libeom-study, loaded on first use (docs/study.md)
 
 __all__ = [
     "__version__", "System", "StateSpace", "Analysis", "Model", "SweepResult", "EomError", "EomWarning",
     "Status", "load", "loads", "sweep", "sweep_values", "item_types", "item_fields",
     "FrequencyResponse", "TimeResponse", "ExplicitStateSpace", "Boundary", "Field",
-    "library_version", "library_path", "ANALYSE_MODES", "ANALYSE_MINIMAL", "ANALYSE_ZEROS",
+    "library_version", "library_path", "study", "ANALYSE_MODES", "ANALYSE_MINIMAL", "ANALYSE_ZEROS",
     "ANALYSE_GAIN", "ANALYSE_HSV", "ANALYSE_FREQUENCY", "ANALYSE_TIME", "ANALYSE_ALL",
 ]
 
