@@ -144,11 +144,25 @@ static int scan_journal(eom_study_file *f)
     return EOM_OK;
 }
 
+static int new_journal(eom_study_file *f, int replace);
+
+/* 1 when the file is shorter than a header and is the start of want. */
+static int torn_header(int fd, const journal_header *want)
+{
+    unsigned char got[sizeof *want];
+    ssize_t n = pread(fd, got, sizeof got, 0);
+    return n >= 0 && (size_t)n < sizeof got && memcmp(got, want, (size_t)n) == 0;
+}
+
 static int continue_journal(eom_study_file *f)
 {
     journal_header want = make_header(f->st), got;
     if ((f->fd = open(f->part, O_RDWR)) < 0)
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, strerror(errno));
+    if (torn_header(f->fd, &want)) { /* killed while writing the header: start again */
+        close(f->fd);
+        return new_journal(f, 1);
+    }
     if (read_all(f->fd, &got, sizeof got, 0) || got.magic != JOURNAL_MAGIC ||
         got.check != study_hash(STUDY_FNV_START, &got, offsetof(journal_header, check)))
         return FILE_FAIL(f, EOM_ERR_INVALID_VALUE, "%s: not the partial file of a study; "

@@ -198,8 +198,12 @@ static void create_fields(h5out *o)
         if (per == 0)
             continue; /* no inputs, outputs or frequencies: no dataset */
         hid_t sp = H5Screate_simple(rank, dims, NULL), p = chunked_plist(rank, dims, rows, chunk);
+        /* whole chunks are written once, in order: no chunk cache (memory) */
+        hid_t access = H5Pcreate(H5P_DATASET_ACCESS);
+        H5Pset_chunk_cache(access, 0, 0, 1.0);
         o->data[f] = H5Dcreate2(o->file, field_names[f], field_type((eom_study_field)f), sp,
-                                H5P_DEFAULT, p, H5P_DEFAULT);
+                                H5P_DEFAULT, p, access);
+        H5Pclose(access);
         o->bad |= o->data[f] < 0;
         H5Pclose(p);
         H5Sclose(sp);
