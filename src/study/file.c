@@ -62,36 +62,31 @@ static journal_header make_header(const eom_study *st)
     return h;
 }
 
-static int write_all(int fd, const void *p, size_t n, off_t at)
+/* pwrite or pread all of n bytes at `at`; 0 or -1. */
+static int transfer(int fd, void *p, size_t n, off_t at, int writing)
 {
-    const char *b = p;
+    char *b = p;
     while (n) {
-        ssize_t w = pwrite(fd, b, n, at);
-        if (w < 0 && errno == EINTR)
+        ssize_t done = writing ? pwrite(fd, b, n, at) : pread(fd, b, n, at);
+        if (done < 0 && errno == EINTR)
             continue;
-        if (w <= 0)
+        if (done <= 0)
             return -1;
-        b += w;
-        n -= (size_t)w;
-        at += w;
+        b += done;
+        n -= (size_t)done;
+        at += done;
     }
     return 0;
 }
 
+static int write_all(int fd, const void *p, size_t n, off_t at)
+{
+    return transfer(fd, (void *)p, n, at, 1);
+}
+
 static int read_all(int fd, void *p, size_t n, off_t at)
 {
-    char *b = p;
-    while (n) {
-        ssize_t r = pread(fd, b, n, at);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            return -1;
-        b += r;
-        n -= (size_t)r;
-        at += r;
-    }
-    return 0;
+    return transfer(fd, p, n, at, 0);
 }
 
 /* Reads the record at `at`: its payload into *bytes (malloc'ed) and its

@@ -93,6 +93,7 @@ static void test_grid_points(void)
         CHECK_STATUS(eom_study_chunk_from_bytes(st, b, size, &back), EOM_OK);
         size_t size2;
         CHECK(back && !memcmp(eom_study_chunk_bytes(back, &size2), b, size) && size2 == size);
+        eom_study_chunk_free(back);
         CHECK_STATUS(eom_study_chunk_from_bytes(st, b, size - 8, &back), EOM_ERR_INVALID_VALUE);
         CHECK(back == NULL);
         eom_study_chunk_free(c);

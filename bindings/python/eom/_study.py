@@ -206,6 +206,17 @@ def _shape(study, name, n):
     return (n,) + extra.get(name, ())
 
 
+def _with_chunk(study, raw, use):
+    """use(chunk handle) on the chunk made from raw bytes, then frees it."""
+    c = ctypes.c_void_p()
+    _check(study.L.eom_study_chunk_from_bytes(study.h, raw, len(raw), ctypes.byref(c)),
+           "eom.study: a damaged chunk")
+    try:
+        use(c)
+    finally:
+        study.L.eom_study_chunk_free(c)
+
+
 class _Arrays:
     """The results as numpy arrays, filled chunk by chunk."""
 
@@ -220,25 +231,22 @@ class _Arrays:
         self.failures = []
 
     def add(self, raw):
+        _with_chunk(self.study, raw, self._fill)
+
+    def _fill(self, c):
         L = self.study.L
-        c = ctypes.c_void_p()
-        _check(L.eom_study_chunk_from_bytes(self.study.h, raw, len(raw), ctypes.byref(c)),
-               "eom.study: a damaged chunk")
-        try:
-            first, count = L.eom_study_chunk_first(c), L.eom_study_chunk_count(c)
-            for f, (name, t) in enumerate(FIELDS):
-                if name not in self.data:
-                    continue
-                per = _I()
-                p = L.eom_study_chunk_field(c, f, ctypes.byref(per))
-                flat = np.frombuffer(ctypes.string_at(p, count * per.value * np.dtype(t).itemsize), t)
-                self.data[name][first:first + count] = flat.reshape((count,) + self.data[name].shape[1:])
-            for k in range(L.eom_study_chunk_failure_count(c)):
-                point, status = _I64(), _I()
-                msg = L.eom_study_chunk_failure(c, k, ctypes.byref(point), ctypes.byref(status))
-                self.failures.append((point.value, status.value, _lib.text(msg)))
-        finally:
-            L.eom_study_chunk_free(c)
+        first, count = L.eom_study_chunk_first(c), L.eom_study_chunk_count(c)
+        for f, (name, t) in enumerate(FIELDS):
+            if name not in self.data:
+                continue
+            per = _I()
+            p = L.eom_study_chunk_field(c, f, ctypes.byref(per))
+            flat = np.frombuffer(ctypes.string_at(p, count * per.value * np.dtype(t).itemsize), t)
+            self.data[name][first:first + count] = flat.reshape((count,) + self.data[name].shape[1:])
+        for k in range(L.eom_study_chunk_failure_count(c)):
+            point, status = _I64(), _I()
+            msg = L.eom_study_chunk_failure(c, k, ctypes.byref(point), ctypes.byref(status))
+            self.failures.append((point.value, status.value, _lib.text(msg)))
 
     def result(self):
         self.failures.sort()
@@ -265,14 +273,7 @@ class _File:
         return bool(self.study.L.eom_study_file_has(self.h, k))
 
     def add(self, raw):
-        L = self.study.L
-        c = ctypes.c_void_p()
-        _check(L.eom_study_chunk_from_bytes(self.study.h, raw, len(raw), ctypes.byref(c)),
-               "eom.study: a damaged chunk")
-        try:
-            self._call(L.eom_study_file_append(self.h, c))
-        finally:
-            L.eom_study_chunk_free(c)
+        _with_chunk(self.study, raw, lambda c: self._call(self.study.L.eom_study_file_append(self.h, c)))
 
     def _call(self, status):
         _check(status, _lib.text(self.study.L.eom_study_file_errmsg(self.h)))
