@@ -41,6 +41,12 @@ int eomb_fmt_shortest(char *buf, size_t size, double x);
 /* strtod in the "C" locale. */
 double eomb_strtod(const char *s, char **end);
 
+/* The length (1 to 4) of the well-formed UTF-8 character at s, of which
+ * n bytes may be read; 0 when the bytes there are not one (a stray
+ * continuation byte, an overlong form, a surrogate, beyond U+10FFFF, or a
+ * character cut short). */
+int eomb_utf8_char(const unsigned char *s, size_t n);
+
 /* The text of errno value err (thread-safe, always NUL-terminated). */
 void eomb_strerror(int err, char *buf, size_t size);
 

@@ -3,12 +3,12 @@
  */
 #include "json/expr.h"
 
-#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/text.h"
 #include "eom/eom.h"
 
 /* C11 does not define M_PI. */
@@ -130,8 +130,8 @@ static int is_name_start(char c)
 static int is_name_char(char c) { return is_name_start(c) || is_digit(c); }
 
 /* Scans digits [. digits] [e [+-] digits] ourselves (strtod alone would also
- * take "inf", "nan" and hex), then converts with strtod, putting the
- * locale's decimal point in place of '.' as cJSON does. */
+ * take "inf", "nan" and hex), then converts in the "C" locale (whatever
+ * the process's locale, '.' is the decimal point). */
 static void parse_number(parser *ps)
 {
     const char *s = ps->p, *q = s;
@@ -167,10 +167,7 @@ static void parse_number(parser *ps)
     }
     memcpy(buf, s, n);
     buf[n] = '\0';
-    char *dot = strchr(buf, '.');
-    if (dot)
-        *dot = localeconv()->decimal_point[0];
-    emit(ps, OP_CONST, 0, strtod(buf, NULL));
+    emit(ps, OP_CONST, 0, eomb_strtod(buf, NULL));
     ps->p = q;
 }
 

@@ -5,6 +5,7 @@
  * a field added to eom_items.h is read from files with no change here.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,11 +13,14 @@
 
 #include <cjson/cJSON.h>
 
+#include "base/text.h"
 #include "json/model.h"
+#include "json/syntax.h"
 
 typedef struct loader {
     eom_json_model *m;
     int strict;
+    int nul_marks; /* the text parsed has its "\u0000" marked (syntax.h) */
     char err[EOMJ_ERRMSG_SIZE]; /* messages of the expression compiler */
 } loader;
 
@@ -29,7 +33,7 @@ static char *format_alloc(const eomi_allocator *al, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
+    int n = eomb_vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
     if (n < 0)
         return NULL;
@@ -37,7 +41,7 @@ static char *format_alloc(const eomi_allocator *al, const char *fmt, ...)
     if (!s)
         return NULL;
     va_start(ap, fmt);
-    vsnprintf(s, (size_t)n + 1, fmt, ap);
+    eomb_vsnprintf(s, (size_t)n + 1, fmt, ap);
     va_end(ap);
     return s;
 }
@@ -455,19 +459,161 @@ static int parse_root(loader *ld, const cJSON *root)
     return check_values(ld);
 }
 
+/* ---- strings: UTF-8, and no NUL inside ---- */
+
+/* Checks the string s (a key or a value) found at where; what says which
+ * ("field name", "value"). */
+static int check_string(loader *ld, const char *s, const char *where, const char *what)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    size_t n = strlen(s);
+    for (size_t i = 0; i < n;) {
+        int len = eomb_utf8_char(u + i, n - i);
+        if (len) {
+            i += (size_t)len;
+            continue;
+        }
+        if (ld->nul_marks && u[i] == EOMJ_NUL_MARK && strncmp(s + i + 1, "u0000", 5) == 0)
+            return eomj_fail(ld->m, EOM_ERR_INVALID_VALUE,
+                             "%s: %s holds \\u0000 (a NUL character) after %zu bytes: a name "
+                             "or text cannot hold one",
+                             where, what, i);
+        return eomj_fail(ld->m, EOM_ERR_INVALID_VALUE,
+                         "%s: %s is not valid UTF-8 (byte 0x%02x after %zu bytes)", where, what,
+                         u[i], i);
+    }
+    return EOM_OK;
+}
+
+/* Every key and string value in the tree under v (where names v). */
+static int check_tree(loader *ld, const cJSON *v, const char *where)
+{
+    if (cJSON_IsString(v))
+        return check_string(ld, v->valuestring, where, "the string");
+    for (const cJSON *c = v->child; c; c = c->next) {
+        int status = c->string ? check_string(ld, c->string, where, "a key") : EOM_OK;
+        if (!status)
+            status = check_tree(ld, c, where);
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+/* The members of obj: each key (a `what` of owner), then its value, at
+ * "<where_prefix>'KEY'". */
+static int check_members(loader *ld, const cJSON *obj, const char *owner, const char *what,
+                         const char *where_prefix)
+{
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        int status = check_string(ld, c->string, owner, what);
+        if (status)
+            return status;
+        char where[300];
+        snprintf(where, sizeof where, "%s'%.200s'", where_prefix, c->string);
+        if ((status = check_tree(ld, c, where)))
+            return status;
+    }
+    return EOM_OK;
+}
+
+/* Before anything is read from the tree, so that every message after it
+ * may quote the model's strings.  Items are named by their index: their
+ * name may be the string at fault. */
+static int check_strings(loader *ld, const cJSON *root)
+{
+    if (!cJSON_IsObject(root))
+        return EOM_OK;
+    for (const cJSON *c = root->child; c; c = c->next) {
+        int status = check_string(ld, c->string, "the model", "a top-level key");
+        if (status)
+            return status;
+        if (strcmp(c->string, "parameters") == 0 && cJSON_IsObject(c)) {
+            status = check_members(ld, c, "key 'parameters'", "a parameter name", "parameter ");
+        } else if (strcmp(c->string, "items") == 0 && cJSON_IsArray(c)) {
+            int i = 0;
+            for (const cJSON *it = c->child; it && !status; it = it->next, i++) {
+                char owner[32], prefix[48];
+                snprintf(owner, sizeof owner, "item #%d", i);
+                snprintf(prefix, sizeof prefix, "item #%d: field ", i);
+                status = cJSON_IsObject(it) ? check_members(ld, it, owner, "a field name", prefix)
+                                            : check_tree(ld, it, owner);
+            }
+        } else {
+            char where[300];
+            snprintf(where, sizeof where, "key '%.200s'", c->string);
+            status = check_tree(ld, c, where);
+        }
+        if (status)
+            return status;
+    }
+    return EOM_OK;
+}
+
+/* ---- parsing ---- */
+
+/* cJSON_ParseWithLengthOpts writes a process-global error variable on
+ * every call (cJSON 1.7.15), so that two threads parsing at once race:
+ * libeom's parses take turns under this lock.  It is the one piece of
+ * global state of the loader, initialised statically (docs/api.md). */
+static pthread_mutex_t cjson_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static cJSON *parse_locked(const char *json, size_t len, const char **end)
+{
+    pthread_mutex_lock(&cjson_lock);
+    /* len + 1 takes in the NUL, which require_null_terminated looks for:
+     * text after the top-level value is an error. */
+    cJSON *root = cJSON_ParseWithLengthOpts(json, len + 1, end, 1);
+    pthread_mutex_unlock(&cjson_lock);
+    return root;
+}
+
+/* "\u0000" cannot be kept in a C string: the copy that cJSON parses has
+ * them marked (syntax.h), and check_strings reports them.  A \u escape
+ * that is not four hex digits, which cJSON would read as U+0000, is a
+ * syntax error. */
+static int prepare_text(loader *ld, const char *json, size_t len, char **copy)
+{
+    size_t nuls, bad;
+    *copy = NULL;
+    if (eomj_scan_escapes(json, len, &nuls, &bad) != 0) {
+        syntax_error(ld, json, json + bad);
+        size_t n = strlen(ld->m->errmsg);
+        snprintf(ld->m->errmsg + n, sizeof ld->m->errmsg - n, " (\\u takes four hex digits)");
+        return EOM_ERR_PARSE;
+    }
+    if (nuls == 0)
+        return EOM_OK;
+    *copy = eomi_alloc(AL, len + 1);
+    if (!*copy)
+        return nomem(ld);
+    memcpy(*copy, json, len + 1);
+    eomj_mark_nul_escapes(*copy, len);
+    ld->nul_marks = 1;
+    return EOM_OK;
+}
+
 int eomj_parse(eom_json_model *model, const char *json, size_t len, int flags)
 {
-    loader ld = {model, (flags & EOM_JSON_STRICT) != 0, ""};
+    loader ld = {model, (flags & EOM_JSON_STRICT) != 0, 0, ""};
     if (strlen(json) != len)
         return eomj_fail(model, EOM_ERR_PARSE, "malformed JSON: NUL byte at offset %zu",
                          strlen(json));
-    const char *end = NULL;
-    /* len + 1 takes in the NUL, which require_null_terminated looks for:
-     * text after the top-level value is an error. */
-    cJSON *root = cJSON_ParseWithLengthOpts(json, len + 1, &end, 1);
-    if (!root)
-        return end ? syntax_error(&ld, json, end) : nomem(&ld);
-    int status = parse_root(&ld, root);
-    cJSON_Delete(root);
+    char *copy;
+    int status = prepare_text(&ld, json, len, &copy);
+    if (status)
+        return status;
+    const char *text = copy ? copy : json, *end = NULL;
+    cJSON *root = parse_locked(text, len, &end);
+    if (!root) {
+        /* cJSON says NULL both for bad text and for a failed allocation */
+        status = end && !eomj_json_valid(text, len) ? syntax_error(&ld, text, end) : nomem(&ld);
+    } else {
+        status = check_strings(&ld, root);
+        if (!status)
+            status = parse_root(&ld, root);
+        cJSON_Delete(root);
+    }
+    eomi_free(&model->alloc, copy);
     return status;
 }

@@ -2,7 +2,7 @@
  * systems from it.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _POSIX_C_SOURCE 200809L /* strerror_r (XSI form): strerror is not thread-safe */
+#define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
 #include <limits.h>
@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/text.h"
 #include "json/model.h"
 
 /* Model files beyond this are refused rather than read into memory. */
@@ -26,7 +27,8 @@ int eomj_fail(eom_json_model *model, int status, const char *fmt, ...)
         return status;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(model->errmsg + n, sizeof model->errmsg - (size_t)n, fmt, ap);
+    /* numbers in messages do not follow the locale either */
+    eomb_vsnprintf(model->errmsg + n, sizeof model->errmsg - (size_t)n, fmt, ap);
     va_end(ap);
     return status;
 }
@@ -157,8 +159,7 @@ int eom_json_model_load_string(eom_json_model *model, const char *json, const ch
 static int io_error(eom_json_model *model, const char *what, int err)
 {
     char text[256];
-    if (strerror_r(err, text, sizeof text) != 0)
-        snprintf(text, sizeof text, "error %d", err);
+    eomb_strerror(err, text, sizeof text); /* strerror is not thread-safe */
     return eomj_fail(model, EOM_ERR_IO, "%s: %s", what, text);
 }
 

@@ -5,6 +5,6 @@ eom_add_test(json_errors test_json_errors.c)
 # into the test itself.
 eom_add_test(json_expr test_json_expr.c)
 target_sources(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src/json/expr.c
-  ${PROJECT_SOURCE_DIR}/src/base/alloc.c)
+  ${PROJECT_SOURCE_DIR}/src/base/alloc.c ${PROJECT_SOURCE_DIR}/src/base/text.c)
 target_include_directories(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src)
 eom_add_test(json_robust test_json_robust.c)
