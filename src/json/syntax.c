@@ -5,10 +5,10 @@
 
 #include <string.h>
 
-/* cJSON's limits (cJSON.c of 1.7: CJSON_NESTING_LIMIT, and the 64-byte
- * buffer parse_number copies a number into). */
+/* cJSON's nesting limit (CJSON_NESTING_LIMIT).  Upstream 1.7.15 also
+ * refuses numbers of more than 63 characters; Debian's (1.7.15-1+deb12u4)
+ * takes any length, and so does this check (the test compares the two). */
 #define NESTING_LIMIT 1000
-#define NUMBER_MAX 63
 
 typedef struct scan {
     const unsigned char *p, *end; /* end: the NUL after the text */
@@ -91,10 +91,9 @@ static int digits(scan *s)
 }
 
 /* What strtod takes from the start of cJSON's number: [-] (digits [.
- * digits] | . digits) [e [+-] digits], at most NUMBER_MAX characters. */
+ * digits] | . digits) [e [+-] digits]. */
 static int number(scan *s)
 {
-    const unsigned char *start = s->p;
     if (*s->p == '-')
         s->p++;
     int whole = digits(s), fraction = 0;
@@ -112,7 +111,7 @@ static int number(scan *s)
         if (!digits(s))
             s->p = mark; /* strtod stops before the 'e' */
     }
-    return s->p - start <= NUMBER_MAX;
+    return 1;
 }
 
 static int literal(scan *s, const char *word)

@@ -7,9 +7,9 @@
  * process-global variable.  eomj_json_valid tells the two apart: it
  * accepts what cJSON 1.7 accepts (the grammar of RFC 8259 with cJSON's
  * leniencies: any byte below 0x21 is white space, raw control characters
- * inside strings, leading zeros, "1." and "-.5"; and its limits: 1000
- * levels of nesting, numbers of at most 63 characters), so text that it
- * accepts and cJSON did not parse means cJSON ran out of memory.
+ * inside strings, leading zeros, "1." and "-.5"; and its limit of 1000
+ * levels of nesting), so text that it accepts and cJSON did not parse
+ * means cJSON ran out of memory.
  *
  * eomj_scan_escapes finds what cJSON would silently turn into a NUL byte
  * inside a string: "\u0000", and a \u escape with a character that is

@@ -8,3 +8,9 @@ target_sources(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src/json/expr.c
   ${PROJECT_SOURCE_DIR}/src/base/alloc.c ${PROJECT_SOURCE_DIR}/src/base/text.c)
 target_include_directories(json_expr PRIVATE ${PROJECT_SOURCE_DIR}/src)
 eom_add_test(json_robust test_json_robust.c)
+# Strings of a model (NUL, UTF-8) and cJSON's failures; src/json/syntax.c
+# is internal to libeom and compiled into the test, which compares it with
+# cJSON.
+eom_add_test(json_strings test_json_strings.c PkgConfig::CJSON)
+target_sources(json_strings PRIVATE ${PROJECT_SOURCE_DIR}/src/json/syntax.c)
+target_include_directories(json_strings PRIVATE ${PROJECT_SOURCE_DIR}/src)

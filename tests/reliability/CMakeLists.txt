@@ -20,6 +20,13 @@ set_tests_properties(reliability_analysis_allocator PROPERTIES
 # 8 threads, the example models, bit-identical to a serial run.
 eom_add_test(reliability_threads test_threads.c Threads::Threads)
 
+# 2 threads load models, cJSON's parse included: libeom never runs two
+# cJSON parses at once (the test's own cJSON_ParseWithLengthOpts wraps the
+# real one, so its symbols are exported); also built by tsan.sh.
+eom_add_test(reliability_json_threads test_json_threads.c Threads::Threads PkgConfig::CJSON
+  ${CMAKE_DL_LIBS})
+set_target_properties(reliability_json_threads PROPERTIES ENABLE_EXPORTS ON)
+
 # No NaN/Inf without an error; redundancy warnings name the items; 0 DOF.
 eom_add_test(reliability_honesty test_honesty.c)
 # A nearly redundant constraint set warns (fails until the core does).
@@ -32,7 +39,7 @@ add_test(NAME reliability_determinism COMMAND ${CMAKE_COMMAND} -DEOM=$<TARGET_FI
   -DDATA=${EOM_TEST_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 
 set(EOM_RELIABILITY_TESTS reliability_corpus reliability_nomem
-  reliability_analysis_allocator reliability_threads
+  reliability_analysis_allocator reliability_threads reliability_json_threads
   reliability_determinism reliability_honesty reliability_ill_conditioned)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
   set_property(TEST ${t} APPEND PROPERTY LABELS reliability)
