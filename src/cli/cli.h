@@ -5,7 +5,10 @@
 #define EOM_CLI_H
 
 #include <stdio.h>
+#include <sys/types.h>
 
+#include "base/file.h"
+#include "base/text.h"
 #include "eom/eom_json.h"
 
 /* Exit statuses of every subcommand. */
@@ -54,6 +57,10 @@ int eomcli_usage_error(const eomcli_args *a, const char *fmt, const char *arg);
  * a separate value): 1 taken, 0 not one of them, EOMCLI_USAGE, or -1 when
  * --help was shown. */
 int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i);
+/* An option with a value, "--NAME VALUE" or "--NAME=VALUE", at argv[*i]:
+ * its value (advancing *i past a separate one), or NULL when argv[*i] is
+ * not that option or (*missing set) it is the last argument. */
+const char *eomcli_option_value(const char *name, int argc, char **argv, int *i, int *missing);
 /* After the loop: EOMCLI_OK, or a usage error when no model was given. */
 int eomcli_args_done(const eomcli_args *a);
 
@@ -62,13 +69,62 @@ int eomcli_args_done(const eomcli_args *a);
 int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
                  eom_json_model **model, eom_system **sys);
 
-/* JSON output: a string with escapes, a number ("%.17g", null when not
- * finite), an array of n numbers ("[]" for NULL), and a matrix
- * (column-major, rows x cols) as an array of rows, one row a line, "[]"
- * when empty. */
+/* JSON output: a string with escapes (always valid UTF-8: a byte that is
+ * not part of a UTF-8 character is written as \ufffd), a number (the
+ * shortest form that reads back as the same double, in the "C" locale;
+ * null when not finite), an array of n numbers ("[]" for NULL), and a
+ * matrix (column-major, rows x cols) as an array of rows, one row a line,
+ * "[]" when empty. */
 void eomcli_json_string(FILE *fp, const char *s);
 void eomcli_json_number(FILE *fp, double x);
 void eomcli_json_numbers(FILE *fp, const double *x, int n);
 void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent);
+/* An array of the n names name(res, i). */
+void eomcli_json_names(FILE *fp, const eom_result *res, int n,
+                       const char *(*name)(const eom_result *, int));
+/* The members "A", "B", "C", "D", "E", "phys" of an object, one a line
+ * with a comma between, then after (",\n" or "\n"). */
+void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after);
+
+/* Table output (tab-separated): text with '\\', tab, newline, CR, '#' and
+ * the other control characters written as \\, \t, \n, \r, \x23 and
+ * \xHH, so that a name never splits a column or a line nor starts a
+ * comment; and a number written as by eomcli_json_number, but "nan",
+ * "inf" and "-inf" for the non-finite. */
+void eomcli_tsv_text(FILE *fp, const char *s);
+void eomcli_tsv_number(FILE *fp, double x);
+
+/* ---- output that never looks complete when it is not (output.c) ---- */
+
+/* Installs the SIGINT and SIGTERM handlers (main, once).  The handler
+ * kills the process group given to eomcli_on_signal_kill_group, removes
+ * the temporary files of eomcli_file_open that are not yet committed, and
+ * raises the signal again with its default action, so that eom's exit
+ * status says it was killed by it. */
+void eomcli_signals_install(void);
+
+/* For a child run in its own process group (pdflatex: setpgid(0, 0) in
+ * the child, then this with its pid in the parent): the handler sends
+ * SIGKILL to group pgid before eom dies of SIGINT or SIGTERM.  0 (after
+ * the child is reaped) forgets it.  Async-signal-safe: one store. */
+void eomcli_on_signal_kill_group(pid_t pgid);
+
+/* A file written under a temporary name beside path (base/file.h) that
+ * the signal handler removes.  open returns the stream to write to, or
+ * NULL with errno set; commit flushes, closes and renames it onto path
+ * (0, or the errno value of the first failure, the temporary file then
+ * removed); abort removes it. */
+typedef struct eomcli_file {
+    eomb_afile af;
+    int slot; /* in the handler's table, or -1 */
+} eomcli_file;
+FILE *eomcli_file_open(eomcli_file *f, const char *path);
+int eomcli_file_commit(eomcli_file *f);
+void eomcli_file_abort(eomcli_file *f);
+
+/* Flushes standard output: EOMCLI_OK, or EOMCLI_FAILED with a message on
+ * stderr when anything written to it was lost (a full disk, a closed
+ * pipe). */
+int eomcli_stdout_flush(void);
 
 #endif

@@ -1,13 +1,15 @@
 /* eom linearise: one model in, one JSON object with its state space out.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#define _POSIX_C_SOURCE 200809L /* strdup */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 
 static const char usage_text[] =
-    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--strict]\n";
+    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--strict] [--output FILE]\n";
 
 static const char help_text[] =
     "\n"
@@ -16,38 +18,36 @@ static const char help_text[] =
     "\n"
     "  --set NAME=VALUE  override parameter NAME of the model (repeatable)\n"
     "  --strict          unknown fields and keys are errors, not warnings\n"
+    "  --output FILE     write the JSON into FILE (complete, or not at all)\n"
+    "                    instead of standard output\n"
     "  --help            show this text\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded or linearised,\n"
     "2 wrong arguments.\n";
 
 /* Returns EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was
- * shown. */
-static int parse_args(int argc, char **argv, eomcli_args *o)
+ * shown.  *output: the --output file, or NULL. */
+static int parse_args(int argc, char **argv, eomcli_args *o, const char **output)
 {
     int st = eomcli_args_init(o, "linearise", usage_text, help_text, argc);
+    *output = NULL;
     for (int i = 1; i < argc && !st; i++) {
-        int taken = eomcli_take_arg(o, argc, argv, &i);
-        if (taken == 0)
-            return eomcli_usage_error(o, "unknown option '%s'", argv[i]);
-        if (taken != 1)
+        int taken = eomcli_take_arg(o, argc, argv, &i), missing = 0;
+        if (taken == 1)
+            continue;
+        if (taken != 0)
             return taken;
+        const char *val = eomcli_option_value("--output", argc, argv, &i, &missing);
+        if (val && val[0])
+            *output = val;
+        else
+            return eomcli_usage_error(o, missing || val ? "%s needs a file name"
+                                                        : "unknown option '%s'", argv[i]);
     }
     return st ? st : eomcli_args_done(o);
 }
 
 /* ---- the output ---- */
-
-static void print_names(FILE *fp, const eom_result *res, int n,
-                        const char *(*name)(const eom_result *, int))
-{
-    fputc('[', fp);
-    for (int i = 0; i < n; i++) {
-        fputs(i ? ", " : "", fp);
-        eomcli_json_string(fp, name(res, i));
-    }
-    fputc(']', fp);
-}
 
 static void print_parameters(FILE *fp, const eom_json_model *model)
 {
@@ -62,40 +62,92 @@ static void print_parameters(FILE *fp, const eom_json_model *model)
     fputc('}', fp);
 }
 
-static void print_matrices(FILE *fp, const eom_result *res)
+typedef struct preload_key {
+    char *text;
+    int preload; /* its index in the result */
+} preload_key;
+
+static int compare_keys(const void *a, const void *b)
 {
-    static const struct {
-        const char *key;
-        eom_matrix which;
-    } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C},
-                {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
-    for (size_t k = 0; k < sizeof mats / sizeof mats[0]; k++) {
-        int rows = 0, cols = 0;
-        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
-        fprintf(fp, "  \"%s\": ", mats[k].key);
-        eomcli_json_matrix(fp, m, rows, cols, "  ");
-        fputs(",\n", fp);
-    }
+    const preload_key *x = a, *y = b;
+    int c = strcmp(x->text, y->text);
+    return c ? c : (x->preload > y->preload) - (x->preload < y->preload);
 }
 
-static void print_preloads(FILE *fp, const eom_result *res)
+/* "KEY#ITEM" in place of key (freed); NULL when memory runs out. */
+static char *with_item(char *key, int item)
+{
+    size_t n = strlen(key) + 16;
+    char *s = malloc(n);
+    if (s)
+        snprintf(s, n, "%s#%d", key, item);
+    free(key);
+    return s;
+}
+
+/* The keys of "preloads", one per preload, all different (the rule of the
+ * Python binding, StateSpace.preloads): the item's name, "#ITEM" for an
+ * unnamed item; a key that an earlier preload already has gets "#ITEM"
+ * appended, again until it is unique.  Sorting finds the repeats, so a
+ * model of 10^5 items costs n log n.  NULL when memory runs out. */
+static char **preload_keys(const eom_result *res, int n)
+{
+    char **keys = calloc((size_t)n + 1, sizeof *keys);
+    preload_key *order = malloc(((size_t)n + 1) * sizeof *order);
+    unsigned char *repeat = malloc((size_t)n + 1);
+    int ok = keys && order && repeat;
+    for (int i = 0; ok && i < n; i++) {
+        const eom_preload *p = eom_result_preload(res, i);
+        if (p->name && p->name[0]) {
+            keys[i] = strdup(p->name);
+        } else if ((keys[i] = malloc(16))) {
+            snprintf(keys[i], 16, "#%d", p->item); /* unnamed: its index in the model */
+        }
+        ok = keys[i] != NULL;
+    }
+    for (int again = 1; ok && again;) {
+        for (int i = 0; i < n; i++)
+            order[i] = (preload_key){keys[i], i};
+        qsort(order, (size_t)n, sizeof *order, compare_keys);
+        again = 0;
+        for (int j = 0; j < n; j++)
+            repeat[order[j].preload] = j > 0 && strcmp(order[j - 1].text, order[j].text) == 0;
+        for (int i = 0; ok && i < n; i++)
+            if (repeat[i]) {
+                keys[i] = with_item(keys[i], eom_result_preload(res, i)->item);
+                ok = keys[i] != NULL;
+                again = 1;
+            }
+    }
+    free(order);
+    free(repeat);
+    if (!ok && keys) {
+        for (int i = 0; i < n; i++)
+            free(keys[i]);
+        free(keys);
+        keys = NULL;
+    }
+    return keys;
+}
+
+static int print_preloads(FILE *fp, const eom_result *res)
 {
     int n = eom_result_preload_count(res);
+    char **keys = preload_keys(res, n);
+    if (!keys)
+        return EOMCLI_FAILED;
     fputs("  \"preloads\": {", fp);
     for (int i = 0; i < n; i++) {
         const eom_preload *p = eom_result_preload(res, i);
         fputs(i ? ",\n    " : "\n    ", fp);
-        if (p->name && p->name[0]) {
-            eomcli_json_string(fp, p->name);
-        } else {
-            char key[32];
-            snprintf(key, sizeof key, "#%d", p->item); /* unnamed: its index in the model */
-            eomcli_json_string(fp, key);
-        }
+        eomcli_json_string(fp, keys[i]);
         fputs(": ", fp);
         eomcli_json_numbers(fp, p->values, p->count);
+        free(keys[i]);
     }
+    free(keys);
     fputs(n ? "\n  },\n" : "},\n", fp);
+    return EOMCLI_OK;
 }
 
 static void print_deflections(FILE *fp, const eom_result *res)
@@ -123,8 +175,8 @@ static void print_warnings(FILE *fp, const eom_system *sys)
     fputs(n ? "\n  ]\n" : "]\n", fp);
 }
 
-static void print_result(FILE *fp, const eom_json_model *model, const eom_system *sys,
-                         const eom_result *res)
+static int print_result(FILE *fp, const eom_json_model *model, const eom_system *sys,
+                        const eom_result *res)
 {
     int ni = eom_result_dimension(res, EOM_DIM_INPUTS);
     int no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
@@ -135,18 +187,47 @@ static void print_result(FILE *fp, const eom_json_model *model, const eom_system
     fprintf(fp, ",\n  \"states\": %d,\n  \"inputs\": %d,\n  \"outputs\": %d,\n",
             eom_result_dimension(res, EOM_DIM_STATES), ni, no);
     fputs("  \"input_names\": ", fp);
-    print_names(fp, res, ni, eom_result_input_name);
+    eomcli_json_names(fp, res, ni, eom_result_input_name);
     fputs(",\n  \"output_names\": ", fp);
-    print_names(fp, res, no, eom_result_output_name);
+    eomcli_json_names(fp, res, no, eom_result_output_name);
     fputs(",\n", fp);
-    print_matrices(fp, res);
-    print_preloads(fp, res);
+    eomcli_json_state_space(fp, res, ",\n");
+    if (print_preloads(fp, res) != EOMCLI_OK) {
+        fputs("eom linearise: out of memory\n", stderr);
+        return EOMCLI_FAILED;
+    }
     print_deflections(fp, res);
     print_warnings(fp, sys);
     fputs("}\n", fp);
+    return EOMCLI_OK;
 }
 
-static int linearise(const eomcli_args *o)
+/* Into output (written under a temporary name, renamed when complete), or
+ * onto standard output (main checks that it got there). */
+static int write_result(const char *output, const eom_json_model *model, const eom_system *sys,
+                        const eom_result *res)
+{
+    if (!output)
+        return print_result(stdout, model, sys, res);
+    eomcli_file f;
+    FILE *fp = eomcli_file_open(&f, output);
+    int err = fp ? 0 : errno;
+    if (fp && print_result(fp, model, sys, res) != EOMCLI_OK) {
+        eomcli_file_abort(&f);
+        return EOMCLI_FAILED;
+    }
+    if (fp)
+        err = eomcli_file_commit(&f);
+    if (err) {
+        char msg[256];
+        eomb_strerror(err, msg, sizeof msg);
+        fprintf(stderr, "eom linearise: cannot write %s: %s\n", output, msg);
+        return EOMCLI_FAILED;
+    }
+    return EOMCLI_OK;
+}
+
+static int linearise(const eomcli_args *o, const char *output)
 {
     eom_json_model *model;
     eom_system *sys;
@@ -162,11 +243,7 @@ static int linearise(const eomcli_args *o)
         /* Also on stderr: whoever reads only the JSON may miss them. */
         for (int i = 0; i < eom_warning_count(sys); i++)
             fprintf(stderr, "eom: warning: %s\n", eom_warning(sys, i));
-        print_result(stdout, model, sys, res);
-        if (fflush(stdout) != 0 || ferror(stdout)) {
-            fputs("eom: cannot write the output\n", stderr);
-            code = EOMCLI_FAILED;
-        }
+        code = write_result(output, model, sys, res);
     }
     eom_result_free(res);
     eom_system_free(sys);
@@ -177,9 +254,10 @@ static int linearise(const eomcli_args *o)
 int eomcli_cmd_linearise(int argc, char **argv)
 {
     eomcli_args o;
-    int code = parse_args(argc, argv, &o);
+    const char *output;
+    int code = parse_args(argc, argv, &o, &output);
     if (code == EOMCLI_OK)
-        code = linearise(&o);
+        code = linearise(&o, output);
     else if (code < 0)
         code = EOMCLI_OK; /* --help */
     eomcli_args_free(&o);

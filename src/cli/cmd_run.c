@@ -2,13 +2,14 @@
  * write the results into a new folder (docs/results-json.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _POSIX_C_SOURCE 200809L
-#define _DEFAULT_SOURCE
+#define _GNU_SOURCE /* renameat2 (RENAME_NOREPLACE), RTLD_DEFAULT */
 
 #include <dlfcn.h>
 #include <errno.h>
+#include <fcntl.h> /* AT_FDCWD */
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -75,7 +76,7 @@ static int parse_number(const char *s, const char *end, double *x)
     memcpy(buf, s, n);
     buf[n] = '\0';
     char *e;
-    *x = strtod(buf, &e);
+    *x = eomb_strtod(buf, &e); /* '.' whatever the locale */
     return (*e == '\0' && isfinite(*x)) ? 0 : -1;
 }
 
@@ -130,25 +131,6 @@ static int parse_sweep(options *o, const char *arg)
     return EOMCLI_OK;
 }
 
-/* The options with a value: "--NAME VALUE" or "--NAME=VALUE"; sets
- * *missing when NAME is the last argument. */
-static const char *option_value(const char *name, int argc, char **argv, int *i, int *missing)
-{
-    const char *a = argv[*i];
-    size_t n = strlen(name);
-    if (strncmp(a, name, n) != 0)
-        return NULL;
-    if (a[n] == '=')
-        return a + n + 1;
-    if (a[n] != '\0')
-        return NULL;
-    if (*i + 1 >= argc) {
-        *missing = 1;
-        return NULL;
-    }
-    return argv[++*i];
-}
-
 static int take_jobs(options *o, const char *val)
 {
     char *e;
@@ -180,11 +162,11 @@ static int parse_args(int argc, char **argv, options *o)
             o->pdf = 1;
         else if (strcmp(a, "--noanimate") == 0)
             o->noanimate = 1;
-        else if ((val = option_value("--sweep", argc, argv, &i, &missing)))
+        else if ((val = eomcli_option_value("--sweep", argc, argv, &i, &missing)))
             st = parse_sweep(o, val);
-        else if ((val = option_value("--jobs", argc, argv, &i, &missing)))
+        else if ((val = eomcli_option_value("--jobs", argc, argv, &i, &missing)))
             st = take_jobs(o, val);
-        else if ((val = option_value("--out", argc, argv, &i, &missing)))
+        else if ((val = eomcli_option_value("--out", argc, argv, &i, &missing)))
             st = val[0] ? (o->out = val, EOMCLI_OK) : usage_error("%s", "--out needs a folder");
         else
             return usage_error(missing ? "%s needs a value" : "unknown option '%s'", a);
@@ -242,8 +224,10 @@ static int make_dirs(const char *path)
     return (mkdir(buf, 0777) != 0 && errno != EEXIST) ? -1 : 0;
 }
 
-/* A new folder base/YYYY-MM-DD/HH-MM-SS[-k]; 0 or -1. */
-static int new_folder(const char *base, char *dir, size_t size)
+/* The run is written into base/YYYY-MM-DD/HH-MM-SS.part-PID (tmp), and
+ * only a complete one is renamed to base/YYYY-MM-DD/HH-MM-SS[-k] (stem:
+ * the name without -k).  0, or -1 with errno set. */
+static int start_folder(const char *base, char *tmp, char *stem, size_t size)
 {
     time_t now = time(NULL);
     struct tm tmv;
@@ -251,15 +235,13 @@ static int new_folder(const char *base, char *dir, size_t size)
     char day[32], hms[32];
     strftime(day, sizeof day, "%Y-%m-%d", &tmv);
     strftime(hms, sizeof hms, "%H-%M-%S", &tmv);
-    snprintf(dir, size, "%s/%s", base, day);
-    if (make_dirs(dir) != 0)
+    snprintf(stem, size, "%s/%s", base, day);
+    if (make_dirs(stem) != 0)
         return -1;
+    snprintf(stem, size, "%s/%s/%s", base, day, hms);
     for (int k = 1; k < 1000; k++) {
-        if (k == 1)
-            snprintf(dir, size, "%s/%s/%s", base, day, hms);
-        else
-            snprintf(dir, size, "%s/%s/%s-%d", base, day, hms, k);
-        if (mkdir(dir, 0777) == 0)
+        snprintf(tmp, size, "%s.part-%ld%s%.0d", stem, (long)getpid(), k > 1 ? "-" : "", k > 1 ? k : 0);
+        if (mkdir(tmp, 0777) == 0)
             return 0;
         if (errno != EEXIST)
             return -1;
@@ -267,11 +249,66 @@ static int new_folder(const char *base, char *dir, size_t size)
     return -1;
 }
 
-static FILE *open_in(const char *dir, const char *name)
+/* Renames tmp to stem, stem-2, stem-3, ...: the first that does not
+ * exist, never replacing one (RENAME_NOREPLACE; where the file system
+ * lacks it, the name is first taken by mkdir and the empty folder then
+ * replaced).  The name given goes into final.  0, or -1 with errno set. */
+static int finish_folder(const char *tmp, const char *stem, char *final, size_t size)
+{
+    for (int k = 1; k < 1000; k++) {
+        if (k == 1)
+            snprintf(final, size, "%s", stem);
+        else
+            snprintf(final, size, "%s-%d", stem, k);
+        if (renameat2(AT_FDCWD, tmp, AT_FDCWD, final, RENAME_NOREPLACE) == 0)
+            return 0;
+        if (errno == EINVAL || errno == ENOSYS) {
+            if (mkdir(final, 0777) != 0) {
+                if (errno == EEXIST)
+                    continue;
+                return -1;
+            }
+            return rename(tmp, final);
+        }
+        if (errno != EEXIST)
+            return -1;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
+/* ---- what every file of the run is written from ---- */
+
+typedef struct run_data {
+    const options *o;
+    const eom_json_model *model;
+    const eom_sweep *sw;
+    const double *params; /* of every point, np each */
+    int np;
+    int point; /* the point of a per-point file */
+} run_data;
+
+typedef void (*file_writer)(FILE *fp, const run_data *d);
+
+/* dir/name, written by w, complete or not at all.  0, or an errno value
+ * (a message naming the file is on stderr). */
+static int write_file(const char *dir, const char *name, file_writer w, const run_data *d)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    return fopen(path, "w");
+    eomcli_file f;
+    FILE *fp = eomcli_file_open(&f, path);
+    int err = fp ? 0 : errno;
+    if (fp) {
+        w(fp, d);
+        err = eomcli_file_commit(&f);
+    }
+    if (err) {
+        char msg[256];
+        eomb_strerror(err, msg, sizeof msg);
+        fprintf(stderr, "eom run: cannot write %s: %s\n", path, msg);
+    }
+    return err;
 }
 
 /* ---- results.json ---- */
@@ -285,17 +322,6 @@ static void json_complex_list(FILE *fp, const double *z, int n)
         fputs(", ", fp);
         eomcli_json_number(fp, z[2 * i + 1]);
         fputc(']', fp);
-    }
-    fputc(']', fp);
-}
-
-static void json_names(FILE *fp, const eom_result *res, int n,
-                       const char *(*name)(const eom_result *, int))
-{
-    fputc('[', fp);
-    for (int i = 0; i < n; i++) {
-        fputs(i ? ", " : "", fp);
-        eomcli_json_string(fp, name(res, i));
     }
     fputc(']', fp);
 }
@@ -332,9 +358,9 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
     fprintf(fp, "},\n      \"states\": %d,\n      \"inputs\": %d,\n      \"outputs\": %d,\n",
             eom_result_dimension(res, EOM_DIM_STATES), ni, no);
     fputs("      \"input_names\": ", fp);
-    json_names(fp, res, ni, eom_result_input_name);
+    eomcli_json_names(fp, res, ni, eom_result_input_name);
     fputs(",\n      \"output_names\": ", fp);
-    json_names(fp, res, no, eom_result_output_name);
+    eomcli_json_names(fp, res, no, eom_result_output_name);
     fputs(",\n      \"eigenvalues\": ", fp);
     json_complex_list(fp, eom_analysis_eigenvalues(an), n);
     static const struct {
@@ -374,15 +400,12 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
     fprintf(fp, ",\n      \"minimal_states\": %d\n    }", mn ? eom_ss_dimension(mn, EOM_DIM_STATES) : -1);
 }
 
-static int write_results(const char *dir, const options *o, eom_json_model *model,
-                         const eom_sweep *sw, const double *params, int np)
+static void write_results(FILE *fp, const run_data *d)
 {
-    FILE *fp = open_in(dir, "results.json");
-    if (!fp)
-        return -1;
-    int n = eom_sweep_count(sw);
+    const options *o = d->o;
+    int n = eom_sweep_count(d->sw);
     fputs("{\n  \"name\": ", fp);
-    eomcli_json_string(fp, eom_json_model_name(model));
+    eomcli_json_string(fp, eom_json_model_name(d->model));
     fputs(",\n  \"sweep\": {\"parameter\": ", fp);
     if (o->sweep_name)
         eomcli_json_string(fp, o->sweep_name);
@@ -395,14 +418,14 @@ static int write_results(const char *dir, const options *o, eom_json_model *mode
         fputs("[]", fp);
     fputs("},\n  \"points\": [\n", fp);
     for (int i = 0; i < n; i++) {
-        write_point(fp, model, params + (size_t)i * np, eom_sweep_result(sw, i),
-                    eom_sweep_analysis(sw, i));
+        write_point(fp, d->model, d->params + (size_t)i * d->np, eom_sweep_result(d->sw, i),
+                    eom_sweep_analysis(d->sw, i));
         fputs(i + 1 < n ? ",\n" : "\n", fp);
     }
     fputs("  ],\n  \"stability_boundaries\": [", fp);
-    int nb = eom_sweep_boundary_count(sw);
+    int nb = eom_sweep_boundary_count(d->sw);
     for (int i = 0; i < nb; i++) {
-        const eom_boundary *b = eom_sweep_boundary(sw, i);
+        const eom_boundary *b = eom_sweep_boundary(d->sw, i);
         fputs(i ? ",\n    {\"parameter\": " : "\n    {\"parameter\": ", fp);
         eomcli_json_string(fp, o->sweep_name);
         fputs(", \"value\": ", fp);
@@ -415,142 +438,175 @@ static int write_results(const char *dir, const options *o, eom_json_model *mode
         fputs("]}", fp);
     }
     fputs(nb ? "\n  ]\n}\n" : "]\n}\n", fp);
-    return fclose(fp) == 0 ? 0 : -1;
 }
 
 /* ---- state spaces and tables ---- */
 
-static int write_statespace(const char *dir, int i, const eom_result *res)
+static void write_statespace(FILE *fp, const run_data *d)
 {
-    char name[64];
-    snprintf(name, sizeof name, "statespace_%03d.json", i);
-    FILE *fp = open_in(dir, name);
-    if (!fp)
-        return -1;
-    static const struct {
-        const char *key;
-        eom_matrix which;
-    } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C}, {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
     fputs("{\n", fp);
-    for (size_t k = 0; k < sizeof mats / sizeof mats[0]; k++) {
-        int r = 0, c = 0;
-        const double *m = eom_result_matrix(res, mats[k].which, &r, &c);
-        fprintf(fp, "  \"%s\": ", mats[k].key);
-        eomcli_json_matrix(fp, m, r, c, "  ");
-        fputs(k + 1 < sizeof mats / sizeof mats[0] ? ",\n" : "\n", fp);
-    }
+    eomcli_json_state_space(fp, eom_sweep_result(d->sw, d->point), "\n");
     fputs("}\n", fp);
-    return fclose(fp) == 0 ? 0 : -1;
 }
 
-static void tsv_number(FILE *fp, double x)
+static void write_eigenvalues(FILE *fp, const run_data *d)
 {
-    if (isfinite(x))
-        fprintf(fp, "\t%.17g", x);
-    else
-        fputs(isnan(x) ? "\tnan" : x > 0 ? "\tinf" : "\t-inf", fp);
-}
-
-static int write_tables(const char *dir, const options *o, const eom_sweep *sw)
-{
-    int n = eom_sweep_count(sw), fail = 0;
-    const char *pname = o->sweep_name ? o->sweep_name : "point";
-    FILE *fp = open_in(dir, "eigenvalues.tsv");
-    if (!fp)
-        return -1;
-    fprintf(fp, "# %s\tindex\tre\tim\tnatural_frequency_hz\tdamping_ratio\ttime_constant_s\twavelength_s\n", pname);
-    for (int i = 0; i < n; i++) {
-        const eom_analysis *an = eom_sweep_analysis(sw, i);
+    const options *o = d->o;
+    fputs("# ", fp);
+    eomcli_tsv_text(fp, o->sweep_name ? o->sweep_name : "point");
+    fputs("\tindex\tre\tim\tnatural_frequency_hz\tdamping_ratio\ttime_constant_s\twavelength_s\n", fp);
+    for (int i = 0; i < eom_sweep_count(d->sw); i++) {
+        const eom_analysis *an = eom_sweep_analysis(d->sw, i);
         const double *e = eom_analysis_eigenvalues(an);
         for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-            fprintf(fp, "%.17g\t%d", o->sweep_name ? o->values[i] : (double)i, k);
-            tsv_number(fp, e[2 * k]);
-            tsv_number(fp, e[2 * k + 1]);
+            eomcli_tsv_number(fp, o->sweep_name ? o->values[i] : (double)i);
+            fprintf(fp, "\t%d", k);
+            double row[6] = {e[2 * k], e[2 * k + 1]};
             for (int q = 0; q < 4; q++)
-                tsv_number(fp, eom_analysis_eigen_property(an, (eom_eigen_property)q)[k]);
+                row[2 + q] = eom_analysis_eigen_property(an, (eom_eigen_property)q)[k];
+            for (int c = 0; c < 6; c++) {
+                fputc('\t', fp);
+                eomcli_tsv_number(fp, row[c]);
+            }
             fputc('\n', fp);
         }
     }
-    fail |= fclose(fp) != 0;
-    for (int i = 0; i < n && !fail; i++) {
-        const eom_analysis *an = eom_sweep_analysis(sw, i);
-        const eom_result *res = eom_sweep_result(sw, i);
-        int ni = eom_result_dimension(res, EOM_DIM_INPUTS), no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
+}
+
+/* The header of a response table: first, then for each input j and
+ * output r the columns "<a>OUT/IN<b>" and "<c>OUT/IN<d>". */
+static void response_header(FILE *fp, const eom_result *res, const char *first,
+                            const char *const fix[4])
+{
+    int ni = eom_result_dimension(res, EOM_DIM_INPUTS), no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
+    fputs(first, fp);
+    for (int j = 0; j < ni; j++)
+        for (int r = 0; r < no; r++)
+            for (int half = 0; half < 2; half++) {
+                fputs(fix[2 * half], fp);
+                eomcli_tsv_text(fp, eom_result_output_name(res, r));
+                fputc('/', fp);
+                eomcli_tsv_text(fp, eom_result_input_name(res, j));
+                fputs(fix[2 * half + 1], fp);
+            }
+    fputc('\n', fp);
+}
+
+/* Rows of a response table: x[k], then the pairs (a, b) of every
+ * input/output pair q. */
+static void response_rows(FILE *fp, int nrows, const double *x, size_t pairs,
+                          void (*pair)(const run_data *d, int k, size_t q, double ab[2]),
+                          const run_data *d)
+{
+    for (int k = 0; k < nrows; k++) {
+        eomcli_tsv_number(fp, x[k]);
+        for (size_t q = 0; q < pairs; q++) {
+            double ab[2];
+            pair(d, k, q, ab);
+            for (int c = 0; c < 2; c++) {
+                fputc('\t', fp);
+                eomcli_tsv_number(fp, ab[c]);
+            }
+        }
+        fputc('\n', fp);
+    }
+}
+
+static size_t io_pairs(const eom_result *res)
+{
+    return (size_t)eom_result_dimension(res, EOM_DIM_INPUTS) *
+           (size_t)eom_result_dimension(res, EOM_DIM_OUTPUTS);
+}
+
+static void bode_pair(const run_data *d, int k, size_t q, double ab[2])
+{
+    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    size_t pm = io_pairs(eom_sweep_result(d->sw, d->point));
+    const double *G = eom_analysis_freq_response(an);
+    double re = G[2 * (q + pm * k)], im = G[2 * (q + pm * k) + 1];
+    ab[0] = 20.0 * log10(hypot(re, im));
+    ab[1] = atan2(im, re) * 180.0 / 3.14159265358979323846;
+}
+
+static void write_frequency_response(FILE *fp, const run_data *d)
+{
+    const eom_result *res = eom_sweep_result(d->sw, d->point);
+    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    response_header(fp, res, "# frequency_hz", (const char *const[]){"\t|", "| dB", "\tphase ", " deg"});
+    response_rows(fp, eom_analysis_freq_count(an), eom_analysis_frequencies(an), io_pairs(res),
+                  bode_pair, d);
+}
+
+static void time_pair(const run_data *d, int k, size_t q, double ab[2])
+{
+    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    size_t pm = io_pairs(eom_sweep_result(d->sw, d->point));
+    ab[0] = eom_analysis_impulse(an)[q + pm * k];
+    ab[1] = eom_analysis_step(an)[q + pm * k];
+}
+
+static void write_time_response(FILE *fp, const run_data *d)
+{
+    const eom_result *res = eom_sweep_result(d->sw, d->point);
+    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    response_header(fp, res, "# time_s", (const char *const[]){"\timpulse ", "", "\tstep ", ""});
+    response_rows(fp, eom_analysis_time_count(an), eom_analysis_times(an), io_pairs(res), time_pair,
+                  d);
+}
+
+static void write_modes(FILE *fp, const run_data *d)
+{
+    const eom_result *res = eom_sweep_result(d->sw, d->point);
+    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    fputs("# mode\teigen_re\teigen_im\tbody\tx_re\tx_im\ty_re\ty_im\tz_re\tz_im\t"
+          "rx_re\trx_im\try_re\try_im\trz_re\trz_im\tcentre_x\tcentre_y\tcentre_z\t"
+          "axis_x\taxis_y\taxis_z\n", fp);
+    const double *e = eom_analysis_eigenvalues(an);
+    int nb = eom_result_dimension(res, EOM_DIM_BODIES);
+    for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
+        const double *md = eom_analysis_mode(an, k);
+        for (int b = 0; b < nb; b++) {
+            fprintf(fp, "%d\t", k);
+            eomcli_tsv_number(fp, e[2 * k]);
+            fputc('\t', fp);
+            eomcli_tsv_number(fp, e[2 * k + 1]);
+            fputc('\t', fp);
+            eomcli_tsv_text(fp, eom_result_body_name(res, b));
+            const double *cn = eom_analysis_centre(an, k, b);
+            for (int c = 0; c < 18; c++) {
+                fputc('\t', fp);
+                eomcli_tsv_number(fp, c < 12 ? md[12 * b + c] : cn ? cn[c - 12] : NAN);
+            }
+            fputc('\n', fp);
+        }
+    }
+}
+
+/* results.json, then every table and state space.  0 or an errno value. */
+static int write_all(const char *dir, run_data *d)
+{
+    int err = write_file(dir, "results.json", write_results, d);
+    if (!err)
+        err = write_file(dir, "eigenvalues.tsv", write_eigenvalues, d);
+    for (int i = 0; i < eom_sweep_count(d->sw) && !err; i++) {
+        const eom_result *res = eom_sweep_result(d->sw, i);
         char name[64];
-        if (ni > 0 && no > 0) {
+        d->point = i;
+        if (io_pairs(res) > 0) {
             snprintf(name, sizeof name, "frequency_response_%03d.tsv", i);
-            if (!(fp = open_in(dir, name)))
-                return -1;
-            fputs("# frequency_hz", fp);
-            for (int j = 0; j < ni; j++)
-                for (int r = 0; r < no; r++)
-                    fprintf(fp, "\t|%s/%s| dB\tphase %s/%s deg", eom_result_output_name(res, r),
-                            eom_result_input_name(res, j), eom_result_output_name(res, r),
-                            eom_result_input_name(res, j));
-            fputc('\n', fp);
-            const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
-            size_t pm = (size_t)ni * no;
-            for (int k = 0; k < eom_analysis_freq_count(an); k++) {
-                fprintf(fp, "%.17g", f[k]);
-                for (size_t q = 0; q < pm; q++) {
-                    double re = G[2 * (q + pm * k)], im = G[2 * (q + pm * k) + 1];
-                    tsv_number(fp, 20.0 * log10(hypot(re, im)));
-                    tsv_number(fp, atan2(im, re) * 180.0 / 3.14159265358979323846);
-                }
-                fputc('\n', fp);
-            }
-            fail |= fclose(fp) != 0;
+            err = write_file(dir, name, write_frequency_response, d);
             snprintf(name, sizeof name, "time_response_%03d.tsv", i);
-            if (!(fp = open_in(dir, name)))
-                return -1;
-            fputs("# time_s", fp);
-            for (int j = 0; j < ni; j++)
-                for (int r = 0; r < no; r++)
-                    fprintf(fp, "\timpulse %s/%s\tstep %s/%s", eom_result_output_name(res, r),
-                            eom_result_input_name(res, j), eom_result_output_name(res, r),
-                            eom_result_input_name(res, j));
-            fputc('\n', fp);
-            const double *t = eom_analysis_times(an), *h = eom_analysis_impulse(an),
-                         *s = eom_analysis_step(an);
-            for (int k = 0; k < eom_analysis_time_count(an); k++) {
-                fprintf(fp, "%.17g", t[k]);
-                for (size_t q = 0; q < pm; q++) {
-                    tsv_number(fp, h[q + pm * k]);
-                    tsv_number(fp, s[q + pm * k]);
-                }
-                fputc('\n', fp);
-            }
-            fail |= fclose(fp) != 0;
+            if (!err)
+                err = write_file(dir, name, write_time_response, d);
         }
-        int nb = eom_result_dimension(res, EOM_DIM_BODIES);
-        if (eom_analysis_mode(an, 0)) {
-            snprintf(name, sizeof name, "modes_%03d.tsv", i);
-            if (!(fp = open_in(dir, name)))
-                return -1;
-            fputs("# mode\teigen_re\teigen_im\tbody\tx_re\tx_im\ty_re\ty_im\tz_re\tz_im\t"
-                  "rx_re\trx_im\try_re\try_im\trz_re\trz_im\tcentre_x\tcentre_y\tcentre_z\t"
-                  "axis_x\taxis_y\taxis_z\n", fp);
-            const double *e = eom_analysis_eigenvalues(an);
-            for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-                const double *md = eom_analysis_mode(an, k);
-                for (int b = 0; b < nb; b++) {
-                    fprintf(fp, "%d", k);
-                    tsv_number(fp, e[2 * k]);
-                    tsv_number(fp, e[2 * k + 1]);
-                    fprintf(fp, "\t%s", eom_result_body_name(res, b));
-                    for (int c = 0; c < 12; c++)
-                        tsv_number(fp, md[12 * b + c]);
-                    const double *cn = eom_analysis_centre(an, k, b);
-                    for (int c = 0; c < 6; c++)
-                        tsv_number(fp, cn ? cn[c] : NAN);
-                    fputc('\n', fp);
-                }
-            }
-            fail |= fclose(fp) != 0;
-        }
-        fail |= write_statespace(dir, i, res) != 0;
+        snprintf(name, sizeof name, "modes_%03d.tsv", i);
+        if (!err && eom_analysis_mode(eom_sweep_analysis(d->sw, i), 0))
+            err = write_file(dir, name, write_modes, d);
+        snprintf(name, sizeof name, "statespace_%03d.json", i);
+        if (!err)
+            err = write_file(dir, name, write_statespace, d);
     }
-    return fail ? -1 : 0;
+    return err;
 }
 
 /* ---- summary ---- */
@@ -565,27 +621,64 @@ static void print_summary(const options *o, const eom_json_model *model, const e
         printf("%4s %22s %22s %14s %12s %14s %14s\n", "#", "real", "imaginary", "freq (Hz)",
                "damping", "tau (s)", "lambda (s)");
         for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-            printf("%4d %22.15g %22.15g", k + 1, e[2 * k], e[2 * k + 1]);
+            eomb_fprintf(stdout, "%4d %22.15g %22.15g", k + 1, e[2 * k], e[2 * k + 1]);
             for (int q = 0; q < 4; q++) {
                 double x = eom_analysis_eigen_property(an, (eom_eigen_property)q)[k];
-                printf(q == 1 ? " %12.6g" : " %14.6g", x);
+                eomb_fprintf(stdout, q == 1 ? " %12.6g" : " %14.6g", x);
             }
             putchar('\n');
         }
     } else {
-        printf("sweep of %s: %d points from %.10g to %.10g\n", o->sweep_name, o->nvalues,
-               o->values[0], o->values[o->nvalues - 1]);
+        eomb_fprintf(stdout, "sweep of %s: %d points from %.10g to %.10g\n", o->sweep_name,
+                     o->nvalues, o->values[0], o->values[o->nvalues - 1]);
         int nb = eom_sweep_boundary_count(sw);
         if (nb == 0)
             printf("no stability boundaries\n");
         for (int i = 0; i < nb; i++) {
             const eom_boundary *b = eom_sweep_boundary(sw, i);
-            printf("stability boundary: %s = %.15g (%s, %s, eigenvalue %.6g%+.6gi)\n",
-                   o->sweep_name, b->value, b->kind == EOM_BOUNDARY_COMPLEX ? "complex pair" : "real root",
-                   b->direction > 0 ? "becomes unstable" : "becomes stable", b->re, b->im);
+            eomb_fprintf(stdout, "stability boundary: %s = %.15g (%s, %s, eigenvalue %.6g%+.6gi)\n",
+                         o->sweep_name, b->value,
+                         b->kind == EOM_BOUNDARY_COMPLEX ? "complex pair" : "real root",
+                         b->direction > 0 ? "becomes unstable" : "becomes stable", b->re, b->im);
         }
     }
     printf("results: %s\n", dir);
+}
+
+static void folder_error(const char *what, const char *dir)
+{
+    char msg[256];
+    eomb_strerror(errno, msg, sizeof msg);
+    fprintf(stderr, "eom run: cannot %s %s: %s\n", what, dir, msg);
+}
+
+/* The run folder, built under its temporary name and renamed when every
+ * file of it is written; a failure leaves it under the temporary name,
+ * which the message gives.  EOMCLI_OK or EOMCLI_FAILED. */
+static int write_run(const options *o, run_data *data, eom_json_model *model)
+{
+    char tmp[4096], stem[4096], dir[4200];
+    const char *base = o->out ? o->out : "output";
+    if (start_folder(base, tmp, stem, sizeof stem) != 0) {
+        folder_error("make the output folder in", base);
+        return EOMCLI_FAILED;
+    }
+    int ok = write_all(tmp, data) == 0;
+    if (ok && !o->quiet && !o->noreport)
+        ok = eomcli_write_report(tmp, model, o->sweep_name, o->values, data->sw, o->pdf) == 0;
+    if (ok && !o->quiet && !o->noanimate)
+        ok = eomcli_write_vrml(tmp, model, o->sweep_name, o->values, data->sw) == 0;
+    if (ok && finish_folder(tmp, stem, dir, sizeof dir) != 0) {
+        folder_error("rename the finished folder", tmp);
+        ok = 0;
+    }
+    if (!ok) {
+        fprintf(stderr, "eom run: the run is incomplete; what was written is in %s\n", tmp);
+        return EOMCLI_FAILED;
+    }
+    if (!o->quiet)
+        print_summary(o, model, data->sw, dir);
+    return EOMCLI_OK;
 }
 
 /* OpenBLAS's own threads only cost time on these small matrices (and the
@@ -652,25 +745,12 @@ int eomcli_cmd_run(int argc, char **argv)
     }
     int np = 0;
     params = point_parameters(b.model, o.sweep_name, o.values, eom_sweep_count(sw), &np);
-    char dir[4096];
-    if (!params || new_folder(o.out ? o.out : "output", dir, sizeof dir) != 0) {
-        fprintf(stderr, "eom run: cannot make the output folder in %s: %s\n",
-                o.out ? o.out : "output", strerror(errno));
+    if (!params) {
+        fputs("eom run: out of memory\n", stderr);
         goto done;
     }
-    if (write_results(dir, &o, b.model, sw, params, np) != 0 || write_tables(dir, &o, sw) != 0) {
-        fprintf(stderr, "eom run: writing into %s failed: %s\n", dir, strerror(errno));
-        goto done;
-    }
-    if (!o.quiet && !o.noreport &&
-        eomcli_write_report(dir, b.model, o.sweep_name, o.values, sw, o.pdf) != 0)
-        goto done;
-    if (!o.quiet && !o.noanimate &&
-        eomcli_write_vrml(dir, b.model, o.sweep_name, o.values, sw) != 0)
-        goto done;
-    if (!o.quiet)
-        print_summary(&o, b.model, sw, dir);
-    status = EOMCLI_OK;
+    run_data data = {.o = &o, .model = b.model, .sw = sw, .params = params, .np = np};
+    status = write_run(&o, &data, b.model);
 done:
     free(params);
     eom_sweep_free(sw);

@@ -24,7 +24,7 @@ int eomcli_parse_setting(const char *arg, eomcli_setting *out)
     if (!eq || eq == arg || eq[1] == '\0')
         return -1;
     char *end;
-    double value = strtod(eq + 1, &end);
+    double value = eomb_strtod(eq + 1, &end); /* '.' whatever the locale */
     if (*end != '\0')
         return -1;
     size_t n = (size_t)(eq - arg);
@@ -70,30 +70,66 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
 void eomcli_json_string(FILE *fp, const char *s)
 {
     fputc('"', fp);
-    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-        switch (*p) {
-        case '"': fputs("\\\"", fp); break;
-        case '\\': fputs("\\\\", fp); break;
-        case '\n': fputs("\\n", fp); break;
-        case '\r': fputs("\\r", fp); break;
-        case '\t': fputs("\\t", fp); break;
-        default:
-            if (*p < 0x20)
-                fprintf(fp, "\\u%04x", *p);
-            else
-                fputc(*p, fp);
+    const unsigned char *p = (const unsigned char *)(s ? s : "");
+    size_t left = strlen((const char *)p);
+    while (*p) {
+        int len = eomb_utf8_char(p, left);
+        if (len == 0) {
+            fputs("\\ufffd", fp); /* the replacement character: output stays UTF-8 */
+            len = 1;
+        } else if (len > 1) {
+            fwrite(p, 1, (size_t)len, fp);
+        } else {
+            switch (*p) {
+            case '"': fputs("\\\"", fp); break;
+            case '\\': fputs("\\\\", fp); break;
+            case '\n': fputs("\\n", fp); break;
+            case '\r': fputs("\\r", fp); break;
+            case '\t': fputs("\\t", fp); break;
+            default:
+                if (*p < 0x20)
+                    fprintf(fp, "\\u%04x", *p);
+                else
+                    fputc(*p, fp);
+            }
         }
+        p += len;
+        left -= (size_t)len;
     }
     fputc('"', fp);
 }
 
 void eomcli_json_number(FILE *fp, double x)
 {
-    /* 17 significant digits read back to the same double. */
-    if (isfinite(x))
-        fprintf(fp, "%.17g", x);
+    char buf[EOMB_NUMBER_MAX];
+    if (isfinite(x) && eomb_fmt_shortest(buf, sizeof buf, x) > 0)
+        fputs(buf, fp);
     else
         fputs("null", fp);
+}
+
+void eomcli_tsv_number(FILE *fp, double x)
+{
+    char buf[EOMB_NUMBER_MAX];
+    eomb_fmt_shortest(buf, sizeof buf, x); /* "nan", "inf", "-inf" too */
+    fputs(buf, fp);
+}
+
+void eomcli_tsv_text(FILE *fp, const char *s)
+{
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        switch (*p) {
+        case '\\': fputs("\\\\", fp); break;
+        case '\t': fputs("\\t", fp); break;
+        case '\n': fputs("\\n", fp); break;
+        case '\r': fputs("\\r", fp); break;
+        default:
+            if (*p < 0x20 || *p == 0x7f || *p == '#')
+                fprintf(fp, "\\x%02x", *p);
+            else
+                fputc(*p, fp);
+        }
+    }
 }
 
 void eomcli_json_numbers(FILE *fp, const double *x, int n)
@@ -105,6 +141,34 @@ void eomcli_json_numbers(FILE *fp, const double *x, int n)
         eomcli_json_number(fp, x[i]);
     }
     fputc(']', fp);
+}
+
+void eomcli_json_names(FILE *fp, const eom_result *res, int n,
+                       const char *(*name)(const eom_result *, int))
+{
+    fputc('[', fp);
+    for (int i = 0; i < n; i++) {
+        fputs(i ? ", " : "", fp);
+        eomcli_json_string(fp, name(res, i));
+    }
+    fputc(']', fp);
+}
+
+void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
+{
+    static const struct {
+        const char *key;
+        eom_matrix which;
+    } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C},
+                {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
+    size_t n = sizeof mats / sizeof mats[0];
+    for (size_t k = 0; k < n; k++) {
+        int rows = 0, cols = 0;
+        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
+        fprintf(fp, "  \"%s\": ", mats[k].key);
+        eomcli_json_matrix(fp, m, rows, cols, "  ");
+        fputs(k + 1 < n ? ",\n" : after, fp);
+    }
 }
 
 void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent)
@@ -202,4 +266,21 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
 int eomcli_args_done(const eomcli_args *a)
 {
     return a->model ? EOMCLI_OK : eomcli_usage_error(a, "%s", "no model file given");
+}
+
+const char *eomcli_option_value(const char *name, int argc, char **argv, int *i, int *missing)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    if (strncmp(a, name, n) != 0)
+        return NULL;
+    if (a[n] == '=')
+        return a + n + 1;
+    if (a[n] != '\0')
+        return NULL;
+    if (*i + 1 >= argc) {
+        *missing = 1;
+        return NULL;
+    }
+    return argv[++*i];
 }

@@ -2,6 +2,7 @@
  * its own file (cmd_*.c) and gets argv from its own name on.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <locale.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -33,7 +34,7 @@ static void usage(FILE *fp)
     fputs("\nRun 'eom COMMAND --help' for the arguments of a command.\n", fp);
 }
 
-int main(int argc, char **argv)
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
@@ -55,4 +56,17 @@ int main(int argc, char **argv)
     fprintf(stderr, "eom: unknown command '%s'\n", name);
     usage(stderr);
     return EOMCLI_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+    /* The user's locale, for the system's messages (strerror); every number
+     * eom reads or writes goes through base/text.h and keeps its '.'. */
+    setlocale(LC_ALL, "");
+    eomcli_signals_install();
+    int status = dispatch(argc, argv);
+    /* Output that did not reach standard output is a failure, whatever the
+     * command thought of it. */
+    int flushed = eomcli_stdout_flush();
+    return status ? status : flushed;
 }

@@ -1,0 +1,143 @@
+/* eom command line: files written atomically, and what SIGINT/SIGTERM
+ * clean up (see cli.h and docs/cli.md).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * The signal handler may only make async-signal-safe calls, so everything
+ * it needs is prepared here in fixed storage: the temporary names of the
+ * files being written (a slot is filled, then marked used; it is unmarked
+ * before its name changes) and the process group of a child to kill.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+#define NSLOTS 4
+#define SLOT_PATH 4200
+
+static char slot_path[NSLOTS][SLOT_PATH];
+static atomic_int slot_used[NSLOTS];
+static volatile sig_atomic_t group_to_kill; /* 0: none */
+static volatile sig_atomic_t handler_owner; /* the pid that installed the handler */
+
+static void on_signal(int sig)
+{
+    int saved = errno;
+    /* A child between fork and exec still has this handler: it must not
+     * remove its parent's files. */
+    if (getpid() == (pid_t)handler_owner) {
+        pid_t group = (pid_t)group_to_kill;
+        if (group > 0)
+            kill(-group, SIGKILL);
+        for (int i = 0; i < NSLOTS; i++)
+            if (atomic_load(&slot_used[i]))
+                unlink(slot_path[i]);
+    }
+    errno = saved;
+    /* SA_RESETHAND restored the default action: raised again, the signal
+     * ends the process once the handler returns, and the exit status says
+     * which signal it was. */
+    raise(sig);
+}
+
+void eomcli_signals_install(void)
+{
+    handler_owner = (sig_atomic_t)getpid();
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaddset(&sa.sa_mask, SIGINT);
+    sigaddset(&sa.sa_mask, SIGTERM);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+void eomcli_on_signal_kill_group(pid_t pgid)
+{
+    group_to_kill = (sig_atomic_t)(pgid > 0 ? pgid : 0);
+}
+
+/* SIGINT and SIGTERM wait while a name is created and registered, or
+ * renamed and unregistered: the handler sees every temporary file. */
+static void block_signals(sigset_t *old)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, old);
+}
+
+static void restore_signals(const sigset_t *old) { pthread_sigmask(SIG_SETMASK, old, NULL); }
+
+static int slot_take(const char *tmp)
+{
+    if (strlen(tmp) >= SLOT_PATH)
+        return -1;
+    for (int i = 0; i < NSLOTS; i++)
+        if (!atomic_load(&slot_used[i])) {
+            memcpy(slot_path[i], tmp, strlen(tmp) + 1);
+            atomic_store(&slot_used[i], 1);
+            return i;
+        }
+    return -1; /* more files open at once than slots: written, not cleaned up */
+}
+
+static void slot_release(int slot)
+{
+    if (slot >= 0)
+        atomic_store(&slot_used[slot], 0);
+}
+
+FILE *eomcli_file_open(eomcli_file *f, const char *path)
+{
+    sigset_t old;
+    block_signals(&old);
+    int err = eomb_afile_open(&f->af, path);
+    f->slot = err ? -1 : slot_take(eomb_afile_tmpname(&f->af));
+    restore_signals(&old);
+    if (err) {
+        errno = err;
+        return NULL;
+    }
+    return f->af.fp;
+}
+
+int eomcli_file_commit(eomcli_file *f)
+{
+    sigset_t old;
+    block_signals(&old);
+    int err = eomb_afile_commit(&f->af);
+    slot_release(f->slot);
+    f->slot = -1;
+    restore_signals(&old);
+    return err;
+}
+
+void eomcli_file_abort(eomcli_file *f)
+{
+    sigset_t old;
+    block_signals(&old);
+    eomb_afile_abort(&f->af);
+    slot_release(f->slot);
+    f->slot = -1;
+    restore_signals(&old);
+}
+
+int eomcli_stdout_flush(void)
+{
+    errno = 0;
+    if (fflush(stdout) == 0 && !ferror(stdout))
+        return EOMCLI_OK;
+    char msg[256];
+    eomb_strerror(errno ? errno : EIO, msg, sizeof msg);
+    fprintf(stderr, "eom: cannot write to standard output: %s\n", msg);
+    return EOMCLI_FAILED;
+}
