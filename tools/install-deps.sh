@@ -5,7 +5,7 @@ set -e
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 PACKAGES="build-essential cmake pkg-config gfortran liblapacke-dev libopenblas-dev \
-libcjson-dev libslicot-dev libsuitesparse-dev python3 python3-numpy locales"
+libcjson-dev libslicot-dev libsuitesparse-dev python3 python3-numpy locales libc-l10n"
 # Optional extras for the report, VRML checks, fuzzing and memory checks.
 [ -n "$EOM_EXTRA_PACKAGES" ] && PACKAGES="$PACKAGES $EOM_EXTRA_PACKAGES"
 missing=""
@@ -19,7 +19,8 @@ if [ -n "$missing" ]; then
   $SUDO apt-get install -y -qq $missing
 fi
 # The tests check that output does not follow a decimal-comma locale:
-# they need de_DE.UTF-8 generated.
+# they need de_DE.UTF-8 generated (and libc-l10n, whose German system
+# messages show tests/cli/test_cli_integrity.py that eom runs in it).
 if ! locale -a 2>/dev/null | grep -qi '^de_DE\.utf-\?8$'; then
   $SUDO sed -i 's/^# *\(de_DE.UTF-8 UTF-8\)/\1/' /etc/locale.gen
   grep -q '^de_DE.UTF-8 UTF-8' /etc/locale.gen || echo 'de_DE.UTF-8 UTF-8' | $SUDO tee -a /etc/locale.gen >/dev/null

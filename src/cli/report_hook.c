@@ -98,7 +98,15 @@ int eomcli_write_report(const char *dir, eom_json_model *model, const char *swee
     eom_system *sys = NULL;
     if (sweep_name)
         eom_json_model_set_parameter(model, sweep_name, values[0]);
-    eom_json_model_build(model, &sys); /* without it the item tables are left out */
+    /* Without the system the report would lack its item tables: a report
+     * that looks complete and is not.  A failed build fails the run. */
+    int built = eom_json_model_build(model, &sys);
+    if (built != EOM_OK) {
+        const char *why = eom_json_errmsg(model);
+        fprintf(stderr, "eom run: the report could not be written: %s\n",
+                why[0] ? why : eom_strerror(built));
+        return EOMCLI_FAILED;
+    }
     int st = sweep_name ? eom_report_write_sweep(dir, sys, sw, &o)
                         : eom_report_write(dir, sys, eom_sweep_result(sw, 0),
                                            eom_sweep_analysis(sw, 0), &o);

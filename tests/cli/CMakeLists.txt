@@ -6,3 +6,23 @@ foreach(t cli_basic cli_linearise_output)
   target_compile_definitions(${t} PRIVATE EOM_CLI="$<TARGET_FILE:eom_cli>")
   add_dependencies(${t} eom_cli)
 endforeach()
+
+# Output integrity (issue 14): /dev/full, de_DE.UTF-8, escaped table names
+# read by numpy, unique preload keys, UTF-8 JSON, a failed report build
+# (through an LD_PRELOAD shim, not under the sanitizers, whose runtime
+# must come first), linearise --output; and the interruption test.
+include(${PROJECT_SOURCE_DIR}/bindings/python/EomPython.cmake)
+if(EOM_PYTHON_EXECUTABLE)
+  set(EOM_CLI_PY_ENV "EOM_CLI=$<TARGET_FILE:eom_cli>;EOM_TEST_DATA=${EOM_TEST_DATA}")
+  if(NOT EOM_SANITIZE)
+    add_library(eom_fail_build_shim MODULE fail_build_shim.c)
+    target_link_libraries(eom_fail_build_shim PRIVATE eom ${CMAKE_DL_LIBS})
+    list(APPEND EOM_CLI_PY_ENV "EOM_FAIL_BUILD_SHIM=$<TARGET_FILE:eom_fail_build_shim>")
+  endif()
+  foreach(name integrity interrupt)
+    add_test(NAME cli_${name} COMMAND ${EOM_PYTHON_EXECUTABLE}
+             ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_${name}.py)
+    set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${EOM_CLI_PY_ENV}"
+      SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()

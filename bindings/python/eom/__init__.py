@@ -427,7 +427,7 @@ class StateSpace(_Handle):
         for i in range(lib.eom_result_preload_count(r)):
             p = lib.eom_result_preload(r, i).contents
             key = text(p.name) or "#%d" % p.item
-            if key in self.preloads:  # two items of one name: the later gets its index
+            while key in self.preloads:  # two items of one name: the later gets its index
                 key = "%s#%d" % (key, p.item)
             self.preloads[key] = _copy(p.values, p.count)
             self.preload_kinds[key] = (_PRELOAD_KINDS[p.kind] if 0 <= p.kind < len(_PRELOAD_KINDS)
