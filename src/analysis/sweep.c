@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "analysis/internal.h"
+#include "base/text.h" /* numbers in messages: locale-proof */
 
 struct eom_sweep {
     eomi_allocator alloc;
@@ -52,7 +53,7 @@ static int evaluate(const sweep_ctx *cx, double v, const eom_analysis_options *a
     if (cx->build_ss) {
         st = cx->build_ss(cx->user, v, &ss);
         if (st) {
-            snprintf(msg, msgsize, "building the model at %.17g: %s", v, eom_strerror(st));
+            eomb_snprintf(msg, msgsize, "building the model at %.17g: %s", v, eom_strerror(st));
             return st;
         }
     } else {
@@ -60,14 +61,14 @@ static int evaluate(const sweep_ctx *cx, double v, const eom_analysis_options *a
         eom_result *res = NULL;
         st = cx->build(cx->user, v, &sys);
         if (st) {
-            snprintf(msg, msgsize, "building the model at %.17g: %s%s%s", v, eom_strerror(st),
+            eomb_snprintf(msg, msgsize, "building the model at %.17g: %s%s%s", v, eom_strerror(st),
                      sys ? ": " : "", sys ? eom_errmsg(sys) : "");
             eom_system_free(sys);
             return st;
         }
         st = eom_linearise(sys, &res);
         if (st) {
-            snprintf(msg, msgsize, "linearising at %.17g: %s", v, eom_errmsg(sys));
+            eomb_snprintf(msg, msgsize, "linearising at %.17g: %s", v, eom_errmsg(sys));
             eom_system_free(sys);
             return st;
         }
@@ -82,14 +83,14 @@ static int evaluate(const sweep_ctx *cx, double v, const eom_analysis_options *a
                 eom_result_free(*res_out);
                 *res_out = NULL;
             }
-            snprintf(msg, msgsize, "at %.17g: %s", v, eom_strerror(st));
+            eomb_snprintf(msg, msgsize, "at %.17g: %s", v, eom_strerror(st));
             return st;
         }
     }
     st = eom_analyse(ss, ao, an);
     eom_ss_free(ss);
     if (st) {
-        snprintf(msg, msgsize, "analysing at %.17g: %s", v, eom_strerror(st));
+        eomb_snprintf(msg, msgsize, "analysing at %.17g: %s", v, eom_strerror(st));
         if (res_out && *res_out) {
             eom_result_free(*res_out);
             *res_out = NULL;
@@ -350,7 +351,7 @@ static int find_boundaries(eom_sweep *sw, const sweep_ctx *cx, const eom_sweep_o
             memset(&bd_, 0, sizeof bd_);
             status = refine(&t, ra, rb, xtol, &bd_);
             if (status) {
-                snprintf(msg, msgsize, "stability boundary between %.17g and %.17g: %s",
+                eomb_snprintf(msg, msgsize, "stability boundary between %.17g and %.17g: %s",
                          sw->values[i], sw->values[i + 1],
                          t.status ? t.msg : eom_strerror(status));
                 break;
