@@ -122,6 +122,13 @@ FILE *eomcli_file_open(eomcli_file *f, const char *path);
 int eomcli_file_commit(eomcli_file *f);
 void eomcli_file_abort(eomcli_file *f);
 
+/* Writes path through w(fp, ctx) with eomcli_file_*: complete, or not at
+ * all.  w returns 0, or non-zero to give the file up (having said why).
+ * Returns 0, or -1 ("eom COMMAND: cannot write PATH: REASON" on stderr
+ * when the writing failed). */
+typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
+int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
+
 /* Flushes standard output: EOMCLI_OK, or EOMCLI_FAILED with a message on
  * stderr when anything written to it was lost (a full disk, a closed
  * pipe). */

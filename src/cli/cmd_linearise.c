@@ -2,7 +2,6 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #define _POSIX_C_SOURCE 200809L /* strdup */
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -202,29 +201,28 @@ static int print_result(FILE *fp, const eom_json_model *model, const eom_system 
     return EOMCLI_OK;
 }
 
+typedef struct linearised {
+    const eom_json_model *model;
+    const eom_system *sys;
+    const eom_result *res;
+} linearised;
+
+static int print_linearised(FILE *fp, const void *ctx)
+{
+    const linearised *l = ctx;
+    return print_result(fp, l->model, l->sys, l->res);
+}
+
 /* Into output (written under a temporary name, renamed when complete), or
  * onto standard output (main checks that it got there). */
 static int write_result(const char *output, const eom_json_model *model, const eom_system *sys,
                         const eom_result *res)
 {
+    linearised l = {model, sys, res};
     if (!output)
-        return print_result(stdout, model, sys, res);
-    eomcli_file f;
-    FILE *fp = eomcli_file_open(&f, output);
-    int err = fp ? 0 : errno;
-    if (fp && print_result(fp, model, sys, res) != EOMCLI_OK) {
-        eomcli_file_abort(&f);
-        return EOMCLI_FAILED;
-    }
-    if (fp)
-        err = eomcli_file_commit(&f);
-    if (err) {
-        char msg[256];
-        eomb_strerror(err, msg, sizeof msg);
-        fprintf(stderr, "eom linearise: cannot write %s: %s\n", output, msg);
-        return EOMCLI_FAILED;
-    }
-    return EOMCLI_OK;
+        return print_linearised(stdout, &l);
+    return eomcli_write_file("linearise", output, print_linearised, &l) ? EOMCLI_FAILED
+                                                                         : EOMCLI_OK;
 }
 
 static int linearise(const eomcli_args *o, const char *output)

@@ -290,25 +290,26 @@ typedef struct run_data {
 
 typedef void (*file_writer)(FILE *fp, const run_data *d);
 
-/* dir/name, written by w, complete or not at all.  0, or an errno value
- * (a message naming the file is on stderr). */
+typedef struct writer_call {
+    file_writer w;
+    const run_data *d;
+} writer_call;
+
+static int call_writer(FILE *fp, const void *ctx)
+{
+    const writer_call *c = ctx;
+    c->w(fp, c->d);
+    return 0;
+}
+
+/* dir/name, written by w, complete or not at all.  0, or -1 (a message
+ * naming the file is on stderr). */
 static int write_file(const char *dir, const char *name, file_writer w, const run_data *d)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    eomcli_file f;
-    FILE *fp = eomcli_file_open(&f, path);
-    int err = fp ? 0 : errno;
-    if (fp) {
-        w(fp, d);
-        err = eomcli_file_commit(&f);
-    }
-    if (err) {
-        char msg[256];
-        eomb_strerror(err, msg, sizeof msg);
-        fprintf(stderr, "eom run: cannot write %s: %s\n", path, msg);
-    }
-    return err;
+    writer_call c = {w, d};
+    return eomcli_write_file("run", path, call_writer, &c);
 }
 
 /* ---- results.json ---- */
@@ -582,7 +583,7 @@ static void write_modes(FILE *fp, const run_data *d)
     }
 }
 
-/* results.json, then every table and state space.  0 or an errno value. */
+/* results.json, then every table and state space.  0 or -1. */
 static int write_all(const char *dir, run_data *d)
 {
     int err = write_file(dir, "results.json", write_results, d);

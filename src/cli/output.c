@@ -131,6 +131,26 @@ void eomcli_file_abort(eomcli_file *f)
     restore_signals(&old);
 }
 
+int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx)
+{
+    eomcli_file f;
+    FILE *fp = eomcli_file_open(&f, path);
+    int err = fp ? 0 : errno;
+    if (fp && w(fp, ctx) != 0) {
+        eomcli_file_abort(&f);
+        return -1; /* w said why */
+    }
+    if (fp)
+        err = eomcli_file_commit(&f);
+    if (err) {
+        char msg[256];
+        eomb_strerror(err, msg, sizeof msg);
+        fprintf(stderr, "eom %s: cannot write %s: %s\n", command, path, msg);
+        return -1;
+    }
+    return 0;
+}
+
 int eomcli_stdout_flush(void)
 {
     errno = 0;

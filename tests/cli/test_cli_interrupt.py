@@ -3,8 +3,9 @@
 moments (while it computes, and at several delays after its run folder
 appears, while it writes).  After each kill:
 - eom died of SIGTERM (the handler re-raises it), unless it had finished;
-- no folder has a finished run's name (HH-MM-SS[-k]) unless eom finished,
-  and a finished one holds results.json;
+- a folder with a finished run's name (HH-MM-SS[-k]) is complete: all
+  points in results.json, the last point's files there (one killed after
+  its rename, while eom frees its memory, may exist; any other may not);
 - every results.json anywhere parses;
 - no temporary file (NAME.part-PID-N) is left: the handler removed them.
 At least three kills must land while the folder is being written, or the
@@ -25,6 +26,7 @@ import time
 
 EOM = os.environ["EOM_CLI"]
 BIKE = os.path.join(os.environ["EOM_TEST_DATA"], "bicycle.json")
+NPOINTS = 501
 ARGS = ["run", BIKE, "--sweep", "v=0:0.02:10", "--jobs", "2", "--noreport", "--noanimate",
         "--quiet"]
 FINISHED = re.compile(r"^\d\d-\d\d-\d\d(-\d+)?$")
@@ -47,15 +49,32 @@ def start(out):
                             stderr=subprocess.PIPE)
 
 
+def complete(folder):
+    """Every file a finished run of ARGS has: results.json of all points,
+    and the last point's tables and state space."""
+    try:
+        with open(os.path.join(folder, "results.json"), "rb") as f:
+            doc = json.loads(f.read().decode("utf-8"))
+    except (OSError, ValueError):
+        return False
+    last = "%03d" % (NPOINTS - 1)
+    return len(doc["points"]) == NPOINTS and all(
+        os.path.exists(os.path.join(folder, name % last))
+        for name in ("statespace_%s.json", "modes_%s.tsv", "frequency_response_%s.tsv",
+                     "time_response_%s.tsv"))
+
+
 def inspect(out, rc, what):
     finished = [d for d in folders(out) if FINISHED.match(os.path.basename(d))]
     if rc == 0:
         check(len(finished) == 1, "%s: finished, %d finished folders" % (what, len(finished)))
     else:
         check(rc == -signal.SIGTERM, "%s: exit %s, not killed by SIGTERM" % (what, rc))
-        check(not finished, "%s: killed, yet %s looks finished" % (what, finished))
+        check(len(finished) <= 1, "%s: killed, %d finished folders" % (what, len(finished)))
+    # A folder with a finished run's name is complete (a kill after the
+    # rename, while eom frees its memory, may leave one).
     for d in finished:
-        check(os.path.exists(os.path.join(d, "results.json")), "%s: %s lacks results.json" % (what, d))
+        check(complete(d), "%s: %s looks finished and is not complete" % (what, d))
     for path in glob.glob(os.path.join(out, "**", "results.json"), recursive=True):
         try:
             with open(path, "rb") as f:

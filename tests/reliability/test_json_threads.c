@@ -69,7 +69,7 @@ typedef struct answer {
     char message[256];
 } answer;
 
-static char paths[MAXMODELS][1536];
+static char paths[MAXMODELS][REL_PATH_MAX];
 static int nmodels;
 static answer serial[MAXMODELS + 1];
 
@@ -119,20 +119,8 @@ static void *run_worker(void *arg)
 
 static void find_models(void)
 {
-    const char *dir = getenv("EOM_TEST_DATA");
-    char folder[1024];
-    snprintf(folder, sizeof folder, "%s/models", dir && *dir ? dir : EOM_TEST_DATA);
-    DIR *d = opendir(folder);
-    CHECK_MSG(d != NULL, "cannot open %s", folder);
-    if (!d)
-        return;
-    struct dirent *e;
-    while ((e = readdir(d)) && nmodels < MAXMODELS) {
-        size_t n = strlen(e->d_name);
-        if (n > 5 && strcmp(e->d_name + n - 5, ".json") == 0)
-            snprintf(paths[nmodels++], sizeof paths[0], "%s/%s", folder, e->d_name);
-    }
-    closedir(d);
+    nmodels = rel_find_models(paths, MAXMODELS);
+    CHECK_MSG(nmodels >= 0, "cannot open the folder of example models");
 }
 
 int main(int argc, char **argv)
