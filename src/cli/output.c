@@ -5,7 +5,8 @@
  * The signal handler may only make async-signal-safe calls, so everything
  * it needs is prepared here in fixed storage: the temporary names of the
  * files being written (a slot is filled, then marked used; it is unmarked
- * before its name changes) and the process group of a child to kill.
+ * once the file is renamed or removed) and the process group of a child
+ * to kill.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -24,25 +25,49 @@ static char slot_path[NSLOTS][SLOT_PATH];
 static atomic_int slot_used[NSLOTS];
 static volatile sig_atomic_t group_to_kill; /* 0: none */
 static volatile sig_atomic_t handler_owner; /* the pid that installed the handler */
+/* The signal being died of (0: none), and whether the main thread is
+ * between creating a temporary file and registering it (or renaming one
+ * and unregistering it).  A process-directed signal may be handled by any
+ * thread (OpenBLAS keeps threads of its own), so masking the main thread
+ * is not enough: the handler defers to the main thread instead, which
+ * checks on leaving the section.  Both sides store first and load second
+ * (sequentially consistent), so at least one of them sees the other. */
+static atomic_int dying_of, in_section;
+
+/* Removes the temporary files, kills the registered group, and dies of
+ * sig.  Async-signal-safe. */
+static void clean_up_and_die(int sig)
+{
+    pid_t group = (pid_t)group_to_kill;
+    if (group > 0)
+        kill(-group, SIGKILL);
+    for (int i = 0; i < NSLOTS; i++)
+        if (atomic_load(&slot_used[i]))
+            unlink(slot_path[i]);
+    /* The default action, raised again: the process ends of sig (at once,
+     * or when the handler returns, sig being blocked in it), and its exit
+     * status says which signal it was. */
+    struct sigaction dfl;
+    memset(&dfl, 0, sizeof dfl);
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    sigaction(sig, &dfl, NULL);
+    raise(sig);
+}
 
 static void on_signal(int sig)
 {
     int saved = errno;
-    /* A child between fork and exec still has this handler: it must not
-     * remove its parent's files. */
-    if (getpid() == (pid_t)handler_owner) {
-        pid_t group = (pid_t)group_to_kill;
-        if (group > 0)
-            kill(-group, SIGKILL);
-        for (int i = 0; i < NSLOTS; i++)
-            if (atomic_load(&slot_used[i]))
-                unlink(slot_path[i]);
+    if (getpid() != (pid_t)handler_owner) {
+        /* a child between fork and exec: not its parent's files */
+        signal(sig, SIG_DFL);
+        raise(sig);
+    } else {
+        atomic_store(&dying_of, sig);
+        if (!atomic_load(&in_section))
+            clean_up_and_die(sig);
     }
     errno = saved;
-    /* SA_RESETHAND restored the default action: raised again, the signal
-     * ends the process once the handler returns, and the exit status says
-     * which signal it was. */
-    raise(sig);
 }
 
 void eomcli_signals_install(void)
@@ -51,7 +76,6 @@ void eomcli_signals_install(void)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
     sigaddset(&sa.sa_mask, SIGINT);
     sigaddset(&sa.sa_mask, SIGTERM);
@@ -64,18 +88,21 @@ void eomcli_on_signal_kill_group(pid_t pgid)
     group_to_kill = (sig_atomic_t)(pgid > 0 ? pgid : 0);
 }
 
-/* SIGINT and SIGTERM wait while a name is created and registered, or
- * renamed and unregistered: the handler sees every temporary file. */
-static void block_signals(sigset_t *old)
+static void enter_section(void)
 {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, old);
+    atomic_store(&in_section, 1);
+    int sig = atomic_load(&dying_of);
+    if (sig)
+        clean_up_and_die(sig);
 }
 
-static void restore_signals(const sigset_t *old) { pthread_sigmask(SIG_SETMASK, old, NULL); }
+static void leave_section(void)
+{
+    atomic_store(&in_section, 0);
+    int sig = atomic_load(&dying_of);
+    if (sig)
+        clean_up_and_die(sig);
+}
 
 static int slot_take(const char *tmp)
 {
@@ -98,11 +125,10 @@ static void slot_release(int slot)
 
 FILE *eomcli_file_open(eomcli_file *f, const char *path)
 {
-    sigset_t old;
-    block_signals(&old);
+    enter_section();
     int err = eomb_afile_open(&f->af, path);
     f->slot = err ? -1 : slot_take(eomb_afile_tmpname(&f->af));
-    restore_signals(&old);
+    leave_section();
     if (err) {
         errno = err;
         return NULL;
@@ -112,23 +138,21 @@ FILE *eomcli_file_open(eomcli_file *f, const char *path)
 
 int eomcli_file_commit(eomcli_file *f)
 {
-    sigset_t old;
-    block_signals(&old);
+    enter_section();
     int err = eomb_afile_commit(&f->af);
     slot_release(f->slot);
     f->slot = -1;
-    restore_signals(&old);
+    leave_section();
     return err;
 }
 
 void eomcli_file_abort(eomcli_file *f)
 {
-    sigset_t old;
-    block_signals(&old);
+    enter_section();
     eomb_afile_abort(&f->af);
     slot_release(f->slot);
     f->slot = -1;
-    restore_signals(&old);
+    leave_section();
 }
 
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx)
