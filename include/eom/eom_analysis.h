@@ -143,7 +143,11 @@ typedef enum eom_eigen_property {
     EOM_DAMPING_RATIO,        /* -Re l / |l|: +-1 for real roots, NaN for 0 */
     EOM_TIME_CONSTANT,        /* -1 / Re l (s): negative when unstable,
                                  +Inf when Re l = 0 */
-    EOM_WAVELENGTH            /* 2 pi / |Im l| (s): +Inf for real roots */
+    EOM_WAVELENGTH,           /* 2 pi / |Im l| (s): +Inf for real roots */
+    EOM_EIGEN_ERROR_BOUND     /* round-off bound on |l - exact l| (1/s, absolute):
+                                 eps ||M||_F / s_l for the balanced matrix M
+                                 and the reciprocal condition number s_l of
+                                 l; 0 for a structural zero */
 } eom_eigen_property;
 /* count doubles, in the order of eom_analysis_eigenvalues (borrowed). */
 EOM_API const double *eom_analysis_eigen_property(const eom_analysis *an,

@@ -22,7 +22,7 @@ void eom_analysis_options_init(eom_analysis_options *o)
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
     o->flags = EOM_ANALYSE_ALL;
-    o->deflation_tol = 1e-11;
+    o->deflation_tol = 0.0; /* automatic (eigen.c) */
     o->max_structural = -1;
 }
 
@@ -53,11 +53,12 @@ void eom_analysis_free(eom_analysis *an)
     eom_ss_free(an->expl);
     eom_ss_free(an->minimal);
     eomi_free(&al, an->eig);
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < EOMA_NPROP; i++)
         eomi_free(&al, an->prop[i]);
     eomi_free(&al, an->modes);
     eomi_free(&al, an->centres);
     eomi_free(&al, an->track);
+    eomi_free(&al, an->track_marginal);
     eomi_free(&al, an->zeros);
     eomi_free(&al, an->gain);
     eomi_free(&al, an->hsv);
@@ -602,7 +603,7 @@ int eom_analysis_structural_zeros(const eom_analysis *an) { return an ? an->nstr
 
 const double *eom_analysis_eigen_property(const eom_analysis *an, eom_eigen_property which)
 {
-    if (!an || (int)which < 0 || (int)which > 3)
+    if (!an || (int)which < 0 || (int)which >= EOMA_NPROP)
         return NULL;
     return an->prop[which];
 }

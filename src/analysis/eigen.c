@@ -12,6 +12,12 @@
 #include "analysis/internal.h"
 #include "linalg/la.h"
 
+/* Default rank tolerance of the structural deflation, relative to the
+ * largest singular value of the balanced block (docs/analysis.md). */
+#define DEFLATION_TOL(r) (1e4 * (double)((r) > 1 ? (r) : 1) * DBL_EPSILON)
+/* A real part at most this many times its round-off bound is zero. */
+#define SNAP_FACTOR 10.0
+
 static const double two_pi = 6.283185307179586476925286766559;
 
 static int alloc_eigen(eom_analysis *an, int neig, int ncoord)
@@ -19,10 +25,11 @@ static int alloc_eigen(eom_analysis *an, int neig, int ncoord)
     const eomi_allocator *al = &an->alloc;
     an->neig = neig;
     an->eig = eomi_dalloc(al, 2 * (size_t)neig);
-    for (int i = 0; i < 4; i++)
-        an->prop[i] = eomi_dalloc(al, (size_t)neig);
-    if (!an->eig || !an->prop[0] || !an->prop[1] || !an->prop[2] || !an->prop[3])
+    if (!an->eig)
         return EOM_ERR_NOMEM;
+    for (int i = 0; i < EOMA_NPROP; i++)
+        if (!(an->prop[i] = eomi_dalloc(al, (size_t)neig)))
+            return EOM_ERR_NOMEM;
     if (ncoord > 0) {
         an->ncoord = ncoord;
         an->nbody = ncoord / 6;
@@ -94,45 +101,106 @@ static void finish_mode(eom_analysis *an, int k)
     }
 }
 
-int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o)
-{
-    const eomi_allocator *al = &an->alloc;
-    int r = ex->n;
-    int want_modes = (o->flags & EOM_ANALYSE_MODES) && ex->PHI && ex->ncoord > 0;
-    size_t rr = (size_t)r * r;
-    int status = EOM_ERR_NOMEM;
-    double *w = eomi_dalloc(al, 6 * rr + 6 * (size_t)r + 2);
-    int *idx = eomi_alloc(al, (size_t)(r + 1) * sizeof *idx);
-    double complex *cv = eomi_alloc(al, 2 * (size_t)(r + 1) * sizeof *cv);
-    if (!w || !idx || !cv)
-        goto done;
-    double *M = w, *U = M + rr, *S = U + rr, *VT = S + rr, *P = VT + rr, *T = P + rr;
-    double *sv = T + rr, *wr = sv + r, *wi = wr + r, *sup = wi + r;
-    memcpy(M, ex->A, rr * sizeof *M);
-    memset(U, 0, rr * sizeof *U);
-    for (int i = 0; i < r; i++)
-        U[i + (size_t)i * r] = 1.0;
+/* ---- the explicit path: balance, deflate, Schur form ----------------------
+ *
+ * M = U^-1 A U is brought to upper quasi-triangular form in three steps:
+ * balancing (permutations isolate eigenvalues exactly, a diagonal scaling
+ * removes the dependence on the units of each state), deflation of the
+ * exact null space of the balanced block, and the real Schur form of what
+ * remains.  The eigenvalues are then on the diagonal of M. */
+typedef struct eig_work {
+    int r;
+    double *M, *U;    /* r x r each */
+    double *wr, *wi;  /* eigenvalue of each diagonal position of M */
+    double *raw_re;   /* wr before snap_real_parts */
+    char *structural; /* 1 at the positions of structural zeros */
+} eig_work;
 
-    /* Deflate the exact null space of A repeatedly: in orthonormal
-     * coordinates [N Q], A = [0 N'AQ; 0 Q'AQ]; go on with Q'AQ. */
-    double tol = o->deflation_tol > 0.0 ? o->deflation_tol : 1e-11;
-    int budget = o->max_structural >= 0 ? o->max_structural : r;
-    int off = 0;
-    double smax = -1.0;
-    while (off < r && budget > 0) {
-        int md = r - off;
-        la_copy(md, md, M + off + (size_t)off * r, r, S, md);
+/* M = D^-1 P' A P D (LAPACK DGEBAL, permute and scale), U = P D; the
+ * balanced block is [lo, hi), outside it M is upper triangular. */
+static int balance(const eomi_allocator *al, eig_work *w, const double *A, int *lo, int *hi)
+{
+    int r = w->r;
+    *lo = *hi = 0;
+    if (r == 0)
+        return EOM_OK;
+    memcpy(w->M, A, (size_t)r * r * sizeof *w->M);
+    memset(w->U, 0, (size_t)r * r * sizeof *w->U);
+    for (int i = 0; i < r; i++)
+        w->U[i + (size_t)i * r] = 1.0;
+    double *scale = eomi_dalloc(al, (size_t)r + 1);
+    if (!scale)
+        return EOM_ERR_NOMEM;
+    lapack_int ilo = 1, ihi = r;
+    int status = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'B', r, w->M, r, &ilo, &ihi, scale) == 0 &&
+        LAPACKE_dgebak_work(LAPACK_COL_MAJOR, 'B', 'R', r, ilo, ihi, scale, r, w->U, r) == 0)
+        status = EOM_OK;
+    eomi_free(al, scale);
+    *lo = ilo - 1;
+    *hi = ihi;
+    return status;
+}
+
+/* M(:, c) = M(:, c) P, M(c, :) = P' M(c, :), U(:, c) = U(:, c) P for the
+ * columns c = [c0, c0 + md) and the md x md matrix P (ld md); T holds
+ * r * md doubles. */
+static void transform(eig_work *w, int c0, int md, const double *P, double *T)
+{
+    int r = w->r;
+    double *Mc = w->M + (size_t)c0 * r, *Uc = w->U + (size_t)c0 * r;
+    la_gemm('N', 'N', r, md, md, 1.0, Mc, r, P, md, 0.0, T, r);
+    la_copy(r, md, T, r, Mc, r);
+    la_gemm('T', 'N', md, r, md, 1.0, P, md, w->M + c0, r, 0.0, T, md);
+    la_copy(md, r, T, md, w->M + c0, r);
+    la_gemm('N', 'N', r, md, md, 1.0, Uc, r, P, md, 0.0, T, r);
+    la_copy(r, md, T, r, Uc, r);
+}
+
+/* Deflates the exact null space of the balanced block [lo, hi) repeatedly:
+ * in orthonormal coordinates [N Q] the block is [0 N'BQ; 0 Q'BQ]; go on
+ * with Q'BQ (a Jordan chain takes several steps).  A singular value counts
+ * as zero when it is at most tol times the largest of the block.  At most
+ * budget zeros; their number in *k, at positions lo .. lo + k. */
+static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double tol,
+                   int budget, int *k)
+{
+    int r = w->r, nb = hi - lo, off = 0;
+    *k = 0;
+    if (nb <= 0 || budget <= 0)
+        return EOM_OK;
+    size_t bb = (size_t)nb * nb;
+    double *buf = la_scratch(al, 3 * bb + (size_t)r * nb + nb);
+    if (!buf)
+        return EOM_ERR_NOMEM;
+    double *S = buf, *VT = S + bb, *P = VT + bb, *T = P + bb, *sv = T + (size_t)r * nb;
+    double smax = -1.0, query;
+    int status = EOM_OK;
+    while (off < nb && budget > 0) {
+        int md = nb - off, c0 = lo + off;
+        la_copy(md, md, w->M + c0 + (size_t)c0 * r, r, S, md);
         status = EOM_ERR_NUMERICAL;
-        if (LAPACKE_dgesvd(LAPACK_COL_MAJOR, 'N', 'A', md, md, S, md, sv, NULL, 1, VT, md,
-                           sup) != 0)
-            goto done;
+        if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', md, md, S, md, sv, NULL, 1, VT, md,
+                                &query, -1) != 0)
+            break;
+        lapack_int lw;
+        double *work = eoma_work(al, query, &lw);
+        status = EOM_ERR_NOMEM;
+        if (!work)
+            break;
+        lapack_int info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', md, md, S, md, sv,
+                                              NULL, 1, VT, md, work, lw);
+        eomi_free(al, work);
+        status = EOM_ERR_NUMERICAL;
+        if (info != 0)
+            break;
+        status = EOM_OK;
         if (smax < 0.0)
             smax = sv[0];
         int d = 0;
         while (d < md && sv[md - 1 - d] <= tol * smax)
             d++;
-        if (d > budget)
-            d = budget;
+        d = d < budget ? d : budget;
         if (d == 0)
             break;
         /* P = [V(:, md-d:md), V(:, 0:md-d)], V = VT' */
@@ -141,100 +209,269 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o
             for (int i = 0; i < md; i++)
                 P[i + (size_t)j * md] = VT[src + (size_t)i * md];
         }
-        la_gemm('N', 'N', r, md, md, 1.0, M + (size_t)off * r, r, P, md, 0.0, T, r);
-        la_copy(r, md, T, r, M + (size_t)off * r, r);
-        la_gemm('T', 'N', md, r, md, 1.0, P, md, M + off, r, 0.0, T, md);
-        la_copy(md, r, T, md, M + off, r);
-        la_gemm('N', 'N', r, md, md, 1.0, U + (size_t)off * r, r, P, md, 0.0, T, r);
-        la_copy(r, md, T, r, U + (size_t)off * r, r);
-        for (int j = off; j < off + d; j++)
-            for (int i = off; i < r; i++)
-                M[i + (size_t)j * r] = 0.0;
+        transform(w, c0, md, P, T);
+        for (int j = c0; j < c0 + d; j++)
+            for (int i = c0; i < hi; i++)
+                w->M[i + (size_t)j * r] = 0.0;
         off += d;
         budget -= d;
     }
-    int k = off, q = r - k;
-    an->nstruct = k;
+    eomi_free(al, buf);
+    *k = off;
+    return status;
+}
 
-    /* Eigenvalues of the deflated block. */
-    double *Ar = S, *VR = VT;
-    la_copy(q, q, M + k + (size_t)k * r, r, Ar, q > 0 ? q : 1);
-    status = EOM_ERR_NUMERICAL;
-    if (q > 0 && LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', want_modes ? 'V' : 'N', q, Ar, q, wr, wi,
-                               NULL, 1, VR, q) != 0)
-        goto done;
-    status = alloc_eigen(an, r, want_modes ? ex->ncoord : 0);
-    if (status)
-        goto done;
-    status = EOM_ERR_NOMEM;
-    an->ntrack = q;
-    an->track = eomi_dalloc(al, 2 * (size_t)q);
-    if (!an->track)
-        goto done;
-    for (int i = 0; i < q; i++) {
-        an->track[2 * i] = wr[i];
-        an->track[2 * i + 1] = wi[i];
-    }
-    for (int i = 0; i < k; i++) {
-        an->eig[2 * i] = an->eig[2 * i + 1] = 0.0;
-        idx[i] = -1 - i;
-    }
-    for (int i = 0; i < q; i++) {
-        an->eig[2 * (k + i)] = wr[i];
-        an->eig[2 * (k + i) + 1] = wi[i];
-        idx[k + i] = i;
-    }
-    eoma_sort_complex_idx(an->eig, idx, r);
-    properties(an);
-
-    if (want_modes) {
-        int nc = ex->ncoord;
-        double complex *xi = cv, *xe = cv + r; /* deflated and explicit coordinates */
-        for (int e = 0; e < r; e++) {
-            memset(xi, 0, (size_t)r * sizeof *xi);
-            if (idx[e] < 0) {
-                xi[-1 - idx[e]] = 1.0;
-            } else {
-                int i = idx[e];
-                double complex lam = wr[i] + I * wi[i];
-                for (int j = 0; j < q; j++) {
-                    double complex v;
-                    if (wi[i] > 0.0)
-                        v = VR[j + (size_t)i * q] + I * VR[j + (size_t)(i + 1) * q];
-                    else if (wi[i] < 0.0)
-                        v = VR[j + (size_t)(i - 1) * q] - I * VR[j + (size_t)i * q];
-                    else
-                        v = VR[j + (size_t)i * q];
-                    xi[k + j] = v;
-                }
-                /* (lam I - N11) a = N12 w, N11 strictly upper triangular */
-                for (int a = k - 1; a >= 0; a--) {
-                    double complex s = 0.0;
-                    for (int j = a + 1; j < r; j++)
-                        s += M[a + (size_t)j * r] * xi[j];
-                    xi[a] = lam != 0.0 ? s / lam : 0.0;
-                }
-            }
-            for (int a = 0; a < r; a++) {
-                double complex s = 0.0;
-                for (int j = 0; j < r; j++)
-                    s += U[a + (size_t)j * r] * xi[j];
-                xe[a] = s;
-            }
-            double complex *mode = (double complex *)(an->modes + 2 * (size_t)nc * e);
-            for (int c = 0; c < nc; c++) {
-                double complex s = 0.0;
-                for (int j = 0; j < r; j++)
-                    s += ex->PHI[c + (size_t)j * nc] * xe[j];
-                mode[c] = s;
-            }
-            finish_mode(an, e);
+/* Real Schur form of the block [c0, hi) (DGEES), its eigenvalues into wr,
+ * wi at their positions. */
+static int schur_block(const eomi_allocator *al, eig_work *w, int c0, int hi)
+{
+    int r = w->r, q = hi - c0;
+    if (q <= 0)
+        return EOM_OK;
+    size_t qq = (size_t)q * q;
+    double *buf = la_scratch(al, 2 * qq + (size_t)r * q);
+    if (!buf)
+        return EOM_ERR_NOMEM;
+    double *B = buf, *Z = B + qq, *T = Z + qq, query;
+    la_copy(q, q, w->M + c0 + (size_t)c0 * r, r, B, q);
+    lapack_int sdim = 0, lw, info = -1;
+    lapack_logical bwork = 0;
+    int status = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, q, B, q, &sdim, w->wr + c0,
+                           w->wi + c0, Z, q, &query, -1, &bwork) == 0) {
+        double *work = eoma_work(al, query, &lw);
+        status = EOM_ERR_NOMEM;
+        if (work) {
+            info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, q, B, q, &sdim,
+                                      w->wr + c0, w->wi + c0, Z, q, work, lw, &bwork);
+            eomi_free(al, work);
+            status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
         }
     }
+    if (status == EOM_OK) {
+        transform(w, c0, q, Z, T);
+        /* exactly the quasi-triangular T in the block */
+        for (int j = 0; j < q; j++)
+            for (int i = 0; i < q; i++) {
+                int below = i > j + 1 || (i == j + 1 && w->wi[c0 + j] == 0.0);
+                w->M[c0 + i + (size_t)(c0 + j) * r] = below ? 0.0 : B[i + (size_t)j * q];
+            }
+    }
+    eomi_free(al, buf);
+    return status;
+}
+
+/* Right (and, when VL is not NULL, left) eigenvectors of the q x q upper
+ * quasi-triangular T (ld ldt) by DTREVC: VR, VL q x q, in the order of the
+ * diagonal (a pair: real and imaginary parts in two columns). */
+static int eigenvectors(const eomi_allocator *al, int q, const double *T, int ldt, double *VL,
+                        double *VR)
+{
+    double *work = la_scratch(al, 3 * (size_t)q + 1);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int m = 0;
+    lapack_int info = LAPACKE_dtrevc_work(LAPACK_COL_MAJOR, VL ? 'B' : 'R', 'A', NULL, q, T, ldt,
+                                          VL ? VL : VR, q, VR, q, q, &m, work);
+    eomi_free(al, work);
+    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+}
+
+/* Round-off bound of each eigenvalue into bound (r values).  For the Schur
+ * block [c0, hi) of the deflated matrix: eps ||T||_F / s_i, s_i the
+ * reciprocal condition number of the eigenvalue in T (DTRSNA), LAPACK's
+ * error estimate.  The structural zeros are exact by construction, so they
+ * do not count as neighbours of a root near zero.  An eigenvalue isolated
+ * by the balancing permutation (outside [lo, hi)) is a diagonal entry of
+ * the permuted A itself, exact but for its own rounding: eps |l|. */
+static int error_bounds(const eomi_allocator *al, const eig_work *w, int lo, int hi, int c0,
+                        double *bound)
+{
+    int r = w->r, q = hi - c0;
+    for (int i = 0; i < r; i++)
+        bound[i] = (i < lo || i >= hi) ? DBL_EPSILON * fabs(w->wr[i]) : 0.0;
+    if (q <= 0)
+        return EOM_OK;
+    size_t qq = (size_t)q * q;
+    double *buf = la_scratch(al, 2 * qq + 2 * (size_t)q);
+    if (!buf)
+        return EOM_ERR_NOMEM;
+    double *VL = buf, *VR = VL + qq, *s = VR + qq, dummy = 0.0;
+    const double *T = w->M + c0 + (size_t)c0 * r;
+    lapack_int m = 0, idummy = 0;
+    int status = eigenvectors(al, q, T, r, VL, VR);
+    if (!status && LAPACKE_dtrsna_work(LAPACK_COL_MAJOR, 'E', 'A', NULL, q, T, r, VL, q, VR, q,
+                                       s, s + q, q, &m, &dummy, 1, &idummy) != 0)
+        status = EOM_ERR_NUMERICAL;
+    double norm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', q, q, T, r, NULL);
+    for (int i = 0; !status && i < q; i++)
+        bound[c0 + i] = s[i] > 0.0 ? DBL_EPSILON * norm / s[i] : INFINITY;
+    eomi_free(al, buf);
+    return status;
+}
+
+/* A real part within its round-off bound of zero is zero: the root is
+ * undamped (a pair) or a zero root, and its sign means nothing. */
+static void snap_real_parts(eig_work *w, const double *bound)
+{
+    memcpy(w->raw_re, w->wr, (size_t)w->r * sizeof *w->wr);
+    for (int i = 0; i < w->r; i++) {
+        if (w->structural[i])
+            continue;
+        int pair = w->wi[i] > 0.0 && i + 1 < w->r;
+        double b = SNAP_FACTOR * (pair ? fmax(bound[i], bound[i + 1]) : bound[i]);
+        if (fabs(w->wr[i]) <= b) {
+            w->wr[i] = 0.0;
+            if (pair)
+                w->wr[i + 1] = 0.0;
+        }
+        i += pair;
+    }
+}
+
+/* Mode of diagonal position e (eigenvector VR of M, a unit vector for a
+ * structural zero) in body coordinates: PHI U x. */
+static void mode_shape(eom_analysis *an, const eom_ss *ex, const eig_work *w,
+                       const double *VR, int e, int k, double complex *x, double complex *xe)
+{
+    int r = w->r, nc = ex->ncoord;
+    for (int j = 0; j < r; j++) {
+        if (w->structural[e])
+            x[j] = j == e ? 1.0 : 0.0;
+        else if (w->wi[e] > 0.0)
+            x[j] = VR[j + (size_t)e * r] + I * VR[j + (size_t)(e + 1) * r];
+        else if (w->wi[e] < 0.0)
+            x[j] = VR[j + (size_t)(e - 1) * r] - I * VR[j + (size_t)e * r];
+        else
+            x[j] = VR[j + (size_t)e * r];
+    }
+    for (int a = 0; a < r; a++) {
+        double complex s = 0.0;
+        for (int j = 0; j < r; j++)
+            s += w->U[a + (size_t)j * r] * x[j];
+        xe[a] = s;
+    }
+    double complex *mode = (double complex *)(an->modes + 2 * (size_t)nc * k);
+    for (int c = 0; c < nc; c++) {
+        double complex s = 0.0;
+        for (int j = 0; j < r; j++)
+            s += ex->PHI[c + (size_t)j * nc] * xe[j];
+        mode[c] = s;
+    }
+    finish_mode(an, k);
+}
+
+/* Structural zeros of the isolated part (exact zeros on the diagonal
+ * outside [lo, hi)), at most budget; their count. */
+static int isolated_zeros(eig_work *w, int lo, int hi, int budget)
+{
+    int k = 0;
+    for (int i = 0; i < w->r; i++) {
+        if (i >= lo && i < hi)
+            continue;
+        w->wr[i] = w->M[i + (size_t)i * w->r];
+        w->wi[i] = 0.0;
+        if (w->wr[i] == 0.0 && k < budget) {
+            w->structural[i] = 1;
+            k++;
+        }
+    }
+    return k;
+}
+
+/* The eigenvalues in the order of the interface, the tracked ones (not
+ * structural) in diagonal order; idx maps sorted position to diagonal. */
+static int store_eigenvalues(eom_analysis *an, const eig_work *w, const double *bound,
+                             int nstruct, int want_modes, int ncoord, int *idx)
+{
+    int r = w->r, status = alloc_eigen(an, r, want_modes ? ncoord : 0);
+    if (status)
+        return status;
+    an->nstruct = nstruct;
+    an->ntrack = r - nstruct;
+    an->track = eomi_dalloc(&an->alloc, 2 * (size_t)an->ntrack + 1);
+    an->track_marginal = eomi_alloc(&an->alloc, (size_t)an->ntrack + 1);
+    if (!an->track || !an->track_marginal)
+        return EOM_ERR_NOMEM;
+    /* structural zeros first: the stable sort keeps them ahead of any
+     * other exact zero */
+    int t = 0, c = 0;
+    for (int pass = 1; pass >= 0; pass--)
+        for (int i = 0; i < r; i++) {
+            if (w->structural[i] != pass)
+                continue;
+            an->eig[2 * c] = pass ? 0.0 : w->wr[i];
+            an->eig[2 * c + 1] = pass ? 0.0 : w->wi[i];
+            idx[c++] = i;
+            if (!pass) {
+                /* the sweep refines crossings on the unsnapped real part,
+                 * and ignores a root that is marginal at both ends */
+                an->track[2 * t] = w->raw_re[i];
+                an->track[2 * t + 1] = w->wi[i];
+                an->track_marginal[t] = w->wr[i] == 0.0;
+                t++;
+            }
+        }
+    eoma_sort_complex_idx(an->eig, idx, r);
+    properties(an);
+    for (int i = 0; i < r; i++)
+        an->prop[EOM_EIGEN_ERROR_BOUND][i] = w->structural[idx[i]] ? 0.0 : bound[idx[i]];
+    return EOM_OK;
+}
+
+int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o)
+{
+    const eomi_allocator *al = &an->alloc;
+    int r = ex->n;
+    int want_modes = (o->flags & EOM_ANALYSE_MODES) && ex->PHI && ex->ncoord > 0;
+    size_t rr = (size_t)r * r;
+    eig_work w = {r, NULL, NULL, NULL, NULL, NULL, NULL};
+    double *buf = la_scratch(al, 3 * rr + 4 * (size_t)r + 1);
+    int *idx = eomi_alloc(al, (size_t)(r + 1) * sizeof *idx);
+    w.structural = eomi_alloc(al, (size_t)r + 1);
+    double complex *cv = eomi_alloc(al, 2 * (size_t)(r + 1) * sizeof *cv);
+    int status = EOM_ERR_NOMEM;
+    if (!buf || !idx || !w.structural || !cv)
+        goto done;
+    w.M = buf;
+    w.U = w.M + rr;
+    double *VR = w.U + rr, *bound = VR + rr;
+    w.wr = bound + r;
+    w.wi = w.wr + r;
+    w.raw_re = w.wi + r;
+    int lo, hi, k;
+    status = balance(al, &w, ex->A, &lo, &hi);
+    if (status)
+        goto done;
+    int budget = o->max_structural >= 0 ? o->max_structural : r;
+    int nstruct = isolated_zeros(&w, lo, hi, budget);
+    double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
+    status = deflate(al, &w, lo, hi, tol, budget - nstruct, &k);
+    if (status)
+        goto done;
+    for (int i = lo; i < lo + k; i++) {
+        w.structural[i] = 1;
+        w.wr[i] = w.wi[i] = 0.0;
+    }
+    nstruct += k;
+    status = schur_block(al, &w, lo + k, hi);
+    if (!status && want_modes)
+        status = eigenvectors(al, r, w.M, r, NULL, VR);
+    if (!status)
+        status = error_bounds(al, &w, lo, hi, lo + k, bound);
+    if (status)
+        goto done;
+    snap_real_parts(&w, bound);
+    status = store_eigenvalues(an, &w, bound, nstruct, want_modes, ex->ncoord, idx);
+    if (status)
+        goto done;
+    for (int e = 0; want_modes && e < r; e++)
+        mode_shape(an, ex, &w, VR, idx[e], e, cv, cv + r);
     status = EOM_OK;
 done:
-    eomi_free(al, w);
+    eomi_free(al, buf);
     eomi_free(al, idx);
+    eomi_free(al, w.structural);
     eomi_free(al, cv);
     return status;
 }
@@ -269,8 +506,9 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
         goto done;
     status = EOM_ERR_NOMEM;
     an->ntrack = cnt;
-    an->track = eomi_dalloc(al, 2 * (size_t)cnt);
-    if (!an->track)
+    an->track = eomi_dalloc(al, 2 * (size_t)cnt + 1);
+    an->track_marginal = eomi_alloc(al, (size_t)cnt + 1);
+    if (!an->track || !an->track_marginal)
         goto done;
     int c = 0;
     for (int i = 0; i < n; i++)

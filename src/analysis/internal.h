@@ -6,6 +6,8 @@
 #ifndef EOM_ANALYSIS_INTERNAL_H
 #define EOM_ANALYSIS_INTERNAL_H
 
+#include <lapacke.h>
+
 #include "base/alloc.h"
 #include "eom/eom_analysis.h"
 
@@ -17,20 +19,24 @@ struct eom_ss {
     char **input_names, **output_names; /* NULL or m / p strings */
 };
 
+/* eom_eigen_property values */
+#define EOMA_NPROP 5
+
 struct eom_analysis {
     eomi_allocator alloc;
     int status[7]; /* per EOM_ANALYSE_* bit */
     eom_ss *expl, *minimal;
     int neig, nstruct;
     double *eig;      /* 2 * neig */
-    double *prop[4];  /* neig each */
+    double *prop[EOMA_NPROP]; /* neig each, by eom_eigen_property */
     int ncoord, nbody;
     double *modes;    /* 2 * ncoord * neig */
     double *centres;  /* 6 * nbody * neig */
     /* eigenvalues of the deflated part (no structural zeros), unsorted
      * order of LAPACK, for root tracking */
     int ntrack;
-    double *track;    /* 2 * ntrack */
+    double *track;    /* 2 * ntrack, real parts as computed (not snapped) */
+    char *track_marginal; /* ntrack: 1 when reported with real part 0 */
     int nzero;
     double *zeros;
     double *gain;     /* p x m */
@@ -42,6 +48,12 @@ struct eom_analysis {
     int ntime;
     double *times, *impulse, *step;
 };
+
+/* LAPACK workspace of the size a workspace query returned, from al: the
+ * analysis calls only the LAPACKE _work variants, so that the library never
+ * allocates outside its allocator (nor prints LAPACKE's "Not enough
+ * memory"). */
+double *eoma_work(const eomi_allocator *al, double query, lapack_int *lw);
 
 /* Is alpha/beta a finite generalised eigenvalue?  |beta| must not be tiny
  * relative to |alpha| and to the norms of the pencil. */

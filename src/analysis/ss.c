@@ -14,6 +14,12 @@
 
 /* ---- small shared helpers ------------------------------------------------ */
 
+double *eoma_work(const eomi_allocator *al, double query, lapack_int *lw)
+{
+    *lw = query >= 1.0 ? (lapack_int)query : 1;
+    return la_scratch(al, (size_t)*lw);
+}
+
 int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n)
 {
     double b = fabs(beta), a = hypot(ar, ai);

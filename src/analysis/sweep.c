@@ -340,6 +340,10 @@ static int find_boundaries(eom_sweep *sw, const sweep_ctx *cx, const eom_sweep_o
             double ra = za[2 * a], rb = zb[2 * best];
             if ((ra < 0.0) == (rb < 0.0) || (ra == 0.0 && rb == 0.0))
                 continue;
+            /* real parts within round-off of zero at both ends: no crossing
+             * that the numbers can show (an undamped root flickers) */
+            if (A0->track_marginal[a] && A1->track_marginal[best])
+                continue;
             t.va = sw->values[i];
             t.vb = sw->values[i + 1];
             t.la[0] = ra;
