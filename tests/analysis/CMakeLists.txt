@@ -4,3 +4,4 @@ eom_add_test(analysis_cli_run test_cli_run.c)
 target_compile_definitions(analysis_cli_run PRIVATE EOM_CLI_PATH="$<TARGET_FILE:eom_cli>"
   EOM_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/cli_run_out")
 add_dependencies(analysis_cli_run eom_cli)
+eom_add_test(analysis_reference test_analysis_reference.c PkgConfig::CJSON)

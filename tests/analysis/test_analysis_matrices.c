@@ -488,9 +488,111 @@ static void test_bicycle(void)
     eom_sweep_free(s1);
     eom_sweep_free(s2);
 }
+/* ---- scale invariance of the structural-zero decision (issue 13) ------- */
+
+/* eigenvalues of the explicit A = D^-1 A0 D / t (states scaled by D, time
+ * by t) must be those of A0 times 1/t, and none of them structural */
+static void check_scaled(const char *name, int n, const double *A0, const double *exact,
+                         const double *d, double t)
+{
+    double A[16];
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            A[i + n * j] = A0[i + n * j] * d[j] / (d[i] * t);
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(n, 0, 0, A, NULL, NULL, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis *an = analyse(ss);
+    CHECK_MSG(an && eom_analysis_structural_zeros(an) == 0, "%s: %d structural zeros", name,
+              an ? eom_analysis_structural_zeros(an) : -1);
+    CHECK(an && eom_analysis_eigen_count(an) == n);
+    for (int k = 0; an && k < n; k++) {
+        double re = exact[2 * k] / t, im = exact[2 * k + 1] / t;
+        const double *e = eom_analysis_eigenvalues(an);
+        double err = INFINITY;
+        for (int j = 0; j < eom_analysis_eigen_count(an); j++)
+            err = fmin(err, hypot(e[2 * j] - re, e[2 * j + 1] - im) / hypot(re, im));
+        CHECK_MSG(err <= 1e-12, "%s: %g%+gi missing (relative error %g)", name, re, im, err);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+static void test_scale_invariance(void)
+{
+    const double one[4] = {1, 1, 1, 1}, units[4] = {1e3, 1e-3, 1e3, 1e6};
+    /* a 10 g mass on a 2e9 N/m spring: +-i sqrt(2e11) */
+    double w = sqrt(2e9 / 0.01), A1[4] = {0, -2e9 / 0.01, 1, 0}, e1[4] = {0, w, 0, -w};
+    check_scaled("stiff oscillator", 2, A1, e1, one, 1.0);
+    check_scaled("stiff oscillator, mm/ms", 2, A1, e1, units, 1e3);
+    /* two independent oscillators, omega^2 = 1 and 1e12 */
+    double A2[16] = {0}, e2[8] = {0, 1, 0, -1, 0, 1e6, 0, -1e6};
+    A2[0 + 4 * 1] = 1;
+    A2[1 + 4 * 0] = -1;
+    A2[2 + 4 * 3] = 1;
+    A2[3 + 4 * 2] = -1e12;
+    check_scaled("two oscillators", 4, A2, e2, one, 1.0);
+    check_scaled("two oscillators, scaled", 4, A2, e2, units, 1e-3);
+    /* decoupled states: the eigenvalues are the entries themselves */
+    double A3[4] = {-1e15, 0, 0, -1}, e3[4] = {-1e15, 0, -1, 0};
+    check_scaled("diag(-1e15, -1)", 2, A3, e3, one, 1.0);
+    double A4[4] = {-1e17, 3.0, 0, -1}, e4[4] = {-1e17, 0, -1, 0};
+    check_scaled("triangular, 1e17", 2, A4, e4, units, 1.0);
+}
+
+/* ---- real parts within round-off are zero (issue 13) -------------------- */
+
+/* n masses in a chain of springs, mass-normalised: x'' = -K x - c x' */
+static eom_ss *spring_chain(int n, double c)
+{
+    int N = 2 * n;
+    double *A = calloc((size_t)N * N, sizeof *A);
+    for (int i = 0; i < n; i++) {
+        A[i + N * (n + i)] = 1.0;
+        double mi = 1.0 + 0.37 * i; /* unequal masses: K is not symmetric */
+        A[n + i + N * i] = -2.0 * 1000.0 / mi;
+        if (i > 0)
+            A[n + i + N * (i - 1)] = 1000.0 / mi;
+        if (i + 1 < n)
+            A[n + i + N * (i + 1)] = 1000.0 / mi;
+        A[n + i + N * (n + i)] = -c;
+    }
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(N, 0, 0, A, NULL, NULL, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    free(A);
+    return ss;
+}
+
+static void test_marginal(void)
+{
+    /* undamped: every real part is round-off, reported as exactly zero */
+    eom_ss *ss = spring_chain(6, 0.0);
+    eom_analysis *an = analyse(ss);
+    const double *e = an ? eom_analysis_eigenvalues(an) : NULL;
+    const double *z = an ? eom_analysis_eigen_property(an, EOM_DAMPING_RATIO) : NULL;
+    const double *b = an ? eom_analysis_eigen_property(an, EOM_EIGEN_ERROR_BOUND) : NULL;
+    for (int i = 0; e && i < eom_analysis_eigen_count(an); i++) {
+        CHECK_MSG(e[2 * i] == 0.0, "undamped root %d: Re %g", i, e[2 * i]);
+        CHECK(z[i] == 0.0);
+        CHECK(b[i] > 0.0 && b[i] < 1e-10 * hypot(e[2 * i], e[2 * i + 1]));
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+    /* a damping far above round-off but small is kept: -c/2 exactly in
+     * every root's real part (uniform damping) */
+    double c = 2e-9;
+    ss = spring_chain(6, c);
+    an = analyse(ss);
+    e = an ? eom_analysis_eigenvalues(an) : NULL;
+    for (int i = 0; e && i < eom_analysis_eigen_count(an); i++)
+        CHECK_CLOSE(e[2 * i], -c / 2, 1e-4, 0);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
 
 int main(void)
 {
+    test_scale_invariance();
+    test_marginal();
     test_smd();
     test_input_state();
     test_massless_series();
