@@ -72,4 +72,21 @@ static inline int test_summary(const char *name)
     return test_failures ? 1 : 0;
 }
 
+/* The whole file as a NUL-terminated string (malloc'd), or NULL. */
+#include <stdlib.h>
+static inline char *test_read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s)
+        s[fread(s, 1, (size_t)n, f)] = 0;
+    fclose(f);
+    return s;
+}
+
 #endif

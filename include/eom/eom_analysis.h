@@ -88,8 +88,9 @@ typedef struct eom_analysis_options {
     double rank_tol;      /* explicit form (eom_ss_explicit), 0: default */
     double minimal_tol;   /* minimal realisation (eom_ss_minimal), 0: default */
     double deflation_tol; /* structural zero eigenvalues: a singular value of
-                             the explicit A below deflation_tol * its largest
-                             singular value is structural (default 1e-11) */
+                             the balanced block of the explicit A at most
+                             deflation_tol * its largest is structural
+                             (0, the default: 1e4 n eps; docs/analysis.md) */
     int max_structural;   /* at most this many structural zeros (-1: no
                              limit, the default; sweeps set it) */
     int nfreq;            /* frequency grid points; 0: 100 per decade */
@@ -147,7 +148,8 @@ typedef enum eom_eigen_property {
     EOM_EIGEN_ERROR_BOUND     /* round-off bound on |l - exact l| (1/s, absolute):
                                  eps ||M||_F / s_l for the balanced matrix M
                                  and the reciprocal condition number s_l of
-                                 l; 0 for a structural zero */
+                                 l; 0 for a structural zero, NaN when
+                                 not computed (a pencil of index > 1) */
 } eom_eigen_property;
 /* count doubles, in the order of eom_analysis_eigenvalues (borrowed). */
 EOM_API const double *eom_analysis_eigen_property(const eom_analysis *an,

@@ -455,7 +455,7 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o
     }
     nstruct += k;
     status = schur_block(al, &w, lo + k, hi);
-    if (!status && want_modes)
+    if (!status && want_modes && r > 0)
         status = eigenvectors(al, r, w.M, r, NULL, VR);
     if (!status)
         status = error_bounds(al, &w, lo, hi, lo + k, bound);
@@ -519,6 +519,8 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
         }
     eoma_sort_complex_idx(an->eig, idx, cnt);
     properties(an);
+    for (int e = 0; e < cnt; e++) /* not computed on this path */
+        an->prop[EOM_EIGEN_ERROR_BOUND][e] = NAN;
     if (want_modes) {
         int nc = ss->ncoord;
         for (int e = 0; e < cnt; e++) {

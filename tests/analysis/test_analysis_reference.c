@@ -19,21 +19,6 @@
 #include "eom/eom_json.h"
 #include "test_util.h"
 
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = 0;
-    fclose(f);
-    return s;
-}
-
 static double ref_part(const cJSON *ref, int i, int k)
 {
     return cJSON_GetArrayItem(cJSON_GetArrayItem(ref, i), k)->valuedouble;
@@ -81,7 +66,7 @@ static int check_file(const char *data, const char *file)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/eom_reference/%s", data, file);
-    char *text = read_text(path);
+    char *text = test_read_text(path);
     cJSON *ref = text ? cJSON_Parse(text) : NULL;
     free(text);
     CHECK_MSG(ref != NULL, "cannot read %s", path);
