@@ -244,6 +244,8 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
     int st = eomi_model_compile(sys, &m);
     if (!st)
         st = pair_sensors(&m);
+    if (!st)
+        st = eomi_check_reference_motion(&m);
     if (!st) {
         int sparse = path == EOMI_PATH_SPARSE ||
                      (path == EOMI_PATH_AUTO && m.nbody >= EOMI_SPARSE_MIN_BODIES);

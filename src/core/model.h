@@ -73,6 +73,11 @@ typedef struct eomi_model {
 int eomi_model_compile(eom_system *sys, eomi_model *m);
 void eomi_model_free(eomi_model *m);
 
+/* The bodies' reference velocities against the constraint rows
+ * (motion.c): an error naming the item and its bodies when a constraint
+ * would slide. */
+int eomi_check_reference_motion(const eomi_model *m);
+
 /* Warnings name at most this many items, then say how many more. */
 #define EOMI_LIST_MAX 8
 void eomi_list_items(const eomi_model *m, row_set set, const int *dep, char *list, size_t size,

@@ -30,7 +30,17 @@ static const double g0 = 9.81;
  * constraint makes the contact a pivot fixed on the rim, and the disk falls
  * forward about it like an inverted pendulum,
  * s^2 = m g r / (I_axle + m r^2) = 2 g / (3 r), besides the lean pair. */
+static eom_system *disk_build_motion(double m, double r, double v, int z_up, int variant,
+                                     double spin, double v_lat);
+
 static eom_system *disk_build(double m, double r, double v, int z_up, int variant)
+{
+    return disk_build_motion(m, r, v, z_up, variant, 1.0, 0.0);
+}
+
+/* spin: the factor on the rolling spin v / r; v_lat: a sideways velocity. */
+static eom_system *disk_build_motion(double m, double r, double v, int z_up, int variant,
+                                     double spin, double v_lat)
 {
     int rolling = variant == 1;
     eom_system *s = eom_system_create("rolling disk");
@@ -41,8 +51,8 @@ static eom_system *disk_build(double m, double r, double v, int z_up, int varian
     b.mass = m;
     pv3(b.location, 0, 0, zs * r);
     pv3(b.momentsofinertia, m * r * r / 4, m * r * r / 2, m * r * r / 4);
-    pv3(b.velocity, v, 0, 0);
-    pv3(b.angular_velocity, 0, zs * v / r, 0);
+    pv3(b.velocity, v, v_lat, 0);
+    pv3(b.angular_velocity, 0, spin * zs * v / r, 0);
     eom_add_body(s, &b);
     p_weight(s, "disk", 0, 0, -zs * g0);
     eom_rigid_point_desc p;
@@ -187,8 +197,47 @@ static void top_case(double m, double Ia, double It, double l, double w)
     eom_system_free(s);
 }
 
+/* A reference motion that breaks a constraint is refused, naming the item
+ * and both bodies: the spin of the wrong sign (or size) slides the road
+ * contact, a sideways velocity slides the tire.  A spin right to 1e-9 is
+ * accepted, and the 'speed' point (at the mass centre, holding the forward
+ * speed) is not a violation. */
+static void motion_case(int z_up, int variant, double spin, double v_lat, const char *item)
+{
+    double r = 0.3, v = 2.0;
+    eom_system *s = disk_build_motion(2.0, r, v, z_up, variant, spin, v_lat);
+    eom_result *res = NULL;
+    int st = eom_linearise(s, &res);
+    if (!item) {
+        CHECK_MSG(st == EOM_OK, "spin %g, v_lat %g: %s", spin, v_lat, eom_errmsg(s));
+    } else {
+        CHECK_MSG(st == EOM_ERR_INVALID_VALUE, "spin %g v_lat %g variant %d: status %d", spin,
+                  v_lat, variant, st);
+        CHECK_CONTAINS(eom_errmsg(s), item);
+        CHECK_CONTAINS(eom_errmsg(s), "'disk'");
+        CHECK_CONTAINS(eom_errmsg(s), "'ground'");
+        CHECK(res == NULL);
+    }
+    eom_result_free(res);
+    eom_system_free(s);
+}
+
+static void reference_motion_cases(void)
+{
+    for (int z_up = 0; z_up <= 1; z_up++)
+        for (int variant = 0; variant <= 2; variant++) {
+            motion_case(z_up, variant, 1.0, 0.0, NULL);
+            motion_case(z_up, variant, 1.0 + 1e-9, 0.0, NULL);
+            motion_case(z_up, variant, -1.0, 0.0, "'road'");
+            motion_case(z_up, variant, 1.01, 0.0, "'road'");
+            motion_case(z_up, variant, 0.0, 0.0, "'road'");
+            motion_case(z_up, variant, 1.0, 0.1, "'tire'");
+        }
+}
+
 int main(void)
 {
+    reference_motion_cases();
     for (int z_up = 0; z_up <= 1; z_up++)
         for (int rolling = 0; rolling <= 2; rolling++) {
             disk_case(2.0, 0.3, z_up, rolling);

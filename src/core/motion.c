@@ -1,0 +1,127 @@
+/* libeom core: the reference motion against the constraints.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * The linearisation is about a steady reference motion (body velocities v
+ * and angular velocities w).  A constraint row G (method.md section 3)
+ * applied to those velocities gives the relative velocity, in the carried
+ * directions, of the point of body1 at the item's location with respect to
+ * the point of body2 there: it must vanish, or the constraint slides while
+ * it claims to hold (a rolling wheel spinning the wrong way).
+ *
+ * One kind of item is exempt from the force rows' test: a "speed holder",
+ * whose force rows have no rotation columns for any moving body (the
+ * item sits on the mass centre, or on the line through it along each
+ * force).  Its rows relate only the translations of mass centres, so they
+ * hold the perturbation of a steady relative speed -- the EoM idiom for
+ * "ride at constant speed" (the bicycle's and the yaw-plane model's
+ * 'speed' points).  Its moment rows are still checked.  Every other row
+ * must be met to the relative tolerance (docs/method-notes.md).
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "core/model.h"
+
+/* Relative size of a violation, against the velocity terms of the rows. */
+#define MOTION_RTOL 1e-6
+
+/* Relative size below which a force row has no rotation columns. */
+#define HOLDER_RTOL 1e-9
+
+static void body_motion(const eomi_model *m, int b, const double **v, const double **w)
+{
+    static const double zero[3] = {0, 0, 0};
+    *v = b < m->nbody ? m->bodies[b].v : zero;
+    *w = b < m->nbody ? m->bodies[b].w : zero;
+}
+
+/* The force rows of ci carry no rotation of a moving body: for each body
+ * b off the ground, every force direction s has s x r_b = 0. */
+static int speed_holder(const eomi_model *m, const citem *ci)
+{
+    for (int b = 0; b < ci->nb; b++) {
+        if (ci->body[b] >= m->nbody)
+            continue;
+        double size = fmax(v3_norm(ci->loc[b]), v3_norm(m->bodies[ci->body[b]].loc));
+        for (int r = 0; r < ci->nf; r++) {
+            double sr[3];
+            v3_cross(ci->sf[r], ci->r[b], sr);
+            if (v3_norm(sr) > HOLDER_RTOL * size)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* The relative velocity G [v; w] that the rows of ci forbid, as norms over
+ * the force rows and over the moment rows (the selection rows are
+ * orthonormal, so the norms do not depend on the basis chosen normal to
+ * the axis), and the sizes of the velocity terms they are judged by. */
+static void forbidden_motion(const eomi_model *m, const citem *ci, double size[2],
+                             double scale[2])
+{
+    double row[MAX_ITEM_ROWS] = {0};
+    scale[0] = scale[1] = 0;
+    for (int b = 0; b < ci->nb; b++) {
+        const double *v, *w;
+        body_motion(m, ci->body[b], &v, &w);
+        double wr[3];
+        v3_cross(w, ci->r[b], wr);
+        scale[0] += v3_norm(v) + v3_norm(wr);
+        scale[1] += v3_norm(w);
+        for (int r = 0; r < ci->nrows; r++)
+            for (int c = 0; c < 3; c++)
+                row[r] += ci->G[b][r][c] * v[c] + ci->G[b][r][3 + c] * w[c];
+    }
+    size[0] = size[1] = 0;
+    for (int r = 0; r < ci->nrows; r++)
+        size[r >= ci->nf] += row[r] * row[r];
+    size[0] = sqrt(size[0]);
+    size[1] = sqrt(size[1]);
+}
+
+/* 1 when the reference motion breaks ci; *rel the violation relative to
+ * the velocity terms. */
+static int violates(const eomi_model *m, const citem *ci, double size[2], double *rel)
+{
+    double scale[2];
+    forbidden_motion(m, ci, size, scale);
+    if (speed_holder(m, ci))
+        size[0] = 0;
+    *rel = 0;
+    int bad = 0;
+    for (int k = 0; k < 2; k++) {
+        bad |= size[k] > MOTION_RTOL * scale[k];
+        if (scale[k] > 0)
+            *rel = fmax(*rel, size[k] / scale[k]);
+    }
+    return bad;
+}
+
+static const char *body_label(const eomi_model *m, int b)
+{
+    return b < m->nbody ? m->bodies[b].name : "ground";
+}
+
+int eomi_check_reference_motion(const eomi_model *m)
+{
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_NH)
+            continue;
+        double size[2], rel;
+        if (!violates(m, ci, size, &rel))
+            continue;
+        char label[EOMI_LABEL_SIZE];
+        return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
+                          "%s: the reference motion of bodies '%s' and '%s' violates this "
+                          "constraint: their points at its location move apart in the directions "
+                          "it holds (relative velocity %.6g, relative angular velocity %.6g; %.2g of the velocities "
+                          "involved): check the signs and sizes of their velocity and "
+                          "angular_velocity",
+                          eomi_citem_label(m, ci, label, sizeof label),
+                          body_label(m, ci->body[0]), body_label(m, ci->body[1]), size[0], size[1],
+                          rel);
+    }
+    return EOM_OK;
+}
