@@ -81,6 +81,12 @@ int eomi_constraints(const eomi_model *m, eomi_eqs *e);
 int eomi_preload(const eomi_model *m, eomi_eqs *e);
 /* Adds the tangent stiffness of the preloads to e->K (tangent.c). */
 int eomi_tangent(const eomi_model *m, eomi_eqs *e);
+/* The relative error of a result beyond which a step that loses accuracy
+ * warns (docs/method-notes.md). */
+#define EOMI_ACCURACY_RTOL 1e-6
+/* Estimates the accuracy the elimination of the massless bodies costs and
+ * warns when it is poor (accuracy.c). */
+int eomi_check_massless_accuracy(const eomi_model *m, const eomi_eqs *e);
 void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e);
 
 /* eom_linearise on the path asked for (EOMI_PATH_AUTO: by size).  The

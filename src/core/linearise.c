@@ -217,6 +217,8 @@ static int run_pipeline(eomi_model *m, int sparse, int warn0, eom_result **out)
     if (!st)
         st = eomi_tangent(m, &e);
     if (!st)
+        st = eomi_check_massless_accuracy(m, &e);
+    if (!st)
         st = eomi_eliminate(m, &e, &ss);
     if (!st && (st = make_result(m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory storing the result");

@@ -10,3 +10,10 @@ eom_add_test(core_validation test_validation.c)
 eom_add_test(core_twist_fd test_twist_fd.c)
 eom_add_test(core_triangle_modes test_triangle_modes.c)
 eom_add_test(core_accel test_accel.c)
+
+# Compares both storages through the internal eomi_linearise_path, so it
+# links the static library.
+add_executable(core_accuracy test_accuracy.c)
+target_link_libraries(core_accuracy PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
+target_include_directories(core_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME core_accuracy COMMAND core_accuracy)
