@@ -41,6 +41,7 @@ typedef struct eomi_eqs {
     double *F;                  /* applied loads (n6) */
     double *lambda;             /* preloads: q of J, then s of H */
     double *defl;               /* static deflection, -x (n6) */
+    double preload_cond;        /* largest condition estimate of the preload solves */
     /* The constraint bases (constraints.c): one factorisation of J^T and
      * one of (J_nh N1)^T serve the preloads, the redundancy warnings and
      * the elimination. */

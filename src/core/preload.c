@@ -7,12 +7,25 @@
  * solved from equilibrium alone; otherwise the item stiffnesses are used
  * too, and a singular system gets EoM's minimum-norm best guess.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "core/equations.h"
 #include "linalg/la.h"
+
+/* Records the condition estimate of the equilibrium solve of a determinate
+ * system (the preloads from equilibrium alone: [N1^T H^T; S] on the dense
+ * path, [J^T H^T; 0 S] on the structured one, both pure geometry).  The
+ * deflection and indeterminate solves mix stiffnesses with geometry in one
+ * matrix, whose pivot ratio says nothing about accuracy, so they are not
+ * estimated (docs/method-notes.md). */
+static void note_cond(eomi_eqs *e, double cond)
+{
+    e->preload_cond = fmax(e->preload_cond, cond);
+}
+
 
 /* Springs whose preload is given: their H row, stiffness and value. */
 typedef struct given_preloads {
@@ -315,8 +328,10 @@ static int solve_determinate(const eomi_model *m, eomi_eqs *e, const given_prelo
     int st = EOM_ERR_NOMEM, zr;
     if (!HtL || !rhs || !xd || !x)
         goto done;
-    if ((st = la_lstsq(al, gr, s, 1, G, gr, grhs, gr, e->lambda + q, NULL)))
+    double cond = 1.0;
+    if ((st = la_lstsq_cond(al, gr, s, 1, G, gr, grhs, gr, e->lambda + q, NULL, &cond)))
         goto done;
+    note_cond(e, cond);
     la_gemm('T', 'N', n6, 1, s, 1.0, e->rows[ROWS_DEFLECTION], s, e->lambda + q, s, 0.0, HtL, n6);
     if ((st = constraint_forces(m, e, HtL)))
         goto done;
@@ -652,6 +667,7 @@ static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_prel
             goto done;
     if ((st = factor_trip(al, &t, &f, determinate)) || !*determinate)
         goto done;
+    note_cond(e, la_sqr_diag_cond(&f));
     for (int i = 0; i < n6; i++)
         rhs[i] = -e->F[i];
     for (int k = 0; k < p; k++)
@@ -751,6 +767,33 @@ static int solve_preloads(const eomi_model *m, eomi_eqs *e, const given_preloads
     return st;
 }
 
+/* The preloads come from a system of condition about e->preload_cond:
+ * warn when eps times it exceeds the accuracy bound, naming the items that
+ * carry preloads. */
+static int warn_preload_accuracy(const eomi_model *m, const eomi_eqs *e)
+{
+    double err = DBL_EPSILON * e->preload_cond;
+    if (!(err > EOMI_ACCURACY_RTOL))
+        return EOM_OK;
+    int q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    int *all = eomi_alloc(m->al, (size_t)(q + s + 1) * sizeof *all);
+    if (!all)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    for (int i = 0; i < q + s; i++)
+        all[i] = 1;
+    char list[800];
+    size_t used = 0;
+    list[0] = 0;
+    eomi_list_items(m, ROWS_CONSTRAINT, all, list, sizeof list, &used);
+    eomi_list_items(m, ROWS_DEFLECTION, all, list, sizeof list, &used);
+    eomi_free(m->al, all);
+    return eomi_warn(m->sys,
+                     "accuracy lost finding the preloads: the equilibrium they solve has a "
+                     "condition number of about %.1e, so they have a relative error of about "
+                     "%.1e (nearly parallel load paths?); among: %s",
+                     e->preload_cond, err, list);
+}
+
 int eomi_preload(const eomi_model *m, eomi_eqs *e)
 {
     given_preloads g;
@@ -764,5 +807,6 @@ int eomi_preload(const eomi_model *m, eomi_eqs *e)
         return eomi_error(m->sys, st, "a linear-algebra routine failed finding the preloads");
     if (st)
         return st; /* including EOMI_FALLBACK */
-    return check_equilibrium(m, e);
+    st = check_equilibrium(m, e);
+    return st ? st : warn_preload_accuracy(m, e);
 }

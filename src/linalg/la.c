@@ -246,8 +246,32 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
 int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
              const double *B, int ldb, double *X, int *rank)
 {
+    return la_lstsq_cond(al, m, n, nrhs, A, lda, B, ldb, X, rank, NULL);
+}
+
+/* max |T_kk| / min |T_kk| of the r x r upper triangle at T (ld ldt): the
+ * pivot ratio, as the structured path's la_sqr_diag_cond; +Inf when a
+ * pivot is zero. */
+static double triangle_cond(int r, const double *T, int ldt)
+{
+    double big = 0, small = INFINITY;
+    for (int k = 0; k < r; k++) {
+        double d = fabs(T[k + (size_t)k * ldt]);
+        big = fmax(big, d);
+        small = fmin(small, d);
+    }
+    if (r == 0)
+        return 1.0;
+    return small > 0 ? big / small : INFINITY;
+}
+
+int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
+                  const double *B, int ldb, double *X, int *rank, double *cond)
+{
     if (rank)
         *rank = 0;
+    if (cond)
+        *cond = 1.0;
     if (n == 0)
         return EOM_OK;
     if (m == 0) {
@@ -286,6 +310,11 @@ int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, 
         memcpy(X + (size_t)j * n, Bw + (size_t)j * ldw, (size_t)n * sizeof(double));
     if (rank)
         *rank = (int)rk;
+    /* dgelsy leaves the triangle T11 of its complete orthogonal
+     * factorisation in the leading rk x rk block: its condition is that of
+     * the part of A the solution uses */
+    if (cond)
+        *cond = triangle_cond((int)rk, Aw, m);
     status = EOM_OK;
 done:
     eomi_free(al, Aw);

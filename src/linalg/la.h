@@ -30,6 +30,11 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
  * B m x nrhs; the rank used is returned in *rank (may be NULL). */
 int la_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
              const double *B, int ldb, double *X, int *rank);
+/* The same, with *cond (may be NULL) an estimate (a lower bound) of the
+ * condition number of the full-rank part of A that the solution uses: the
+ * ratio of the largest to the smallest pivot of its triangular factor. */
+int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
+                  const double *B, int ldb, double *X, int *rank, double *cond);
 
 /* Marks (dep[i] = 1) the rows of A that take part in a linear dependence
  * among the rows: those with a weight above tolerance in some vector of the

@@ -504,6 +504,21 @@ static int solvable(const la_sqr *f)
 
 /* X (n x ncols) = E R^{-1} B(1:n); back substitution by columns of R (the
  * diagonal is the last entry of each column). */
+double la_sqr_diag_cond(const la_sqr *f)
+{
+    double big = 0, small = INFINITY;
+    int r = f->rank < f->R.n ? f->rank : f->R.n;
+    for (int c = 0; c < r; c++) {
+        la_index last = f->R.p[c + 1] - 1;
+        double d = last >= f->R.p[c] && f->R.i[last] == c ? fabs(f->R.x[last]) : 0.0;
+        big = fmax(big, d);
+        small = fmin(small, d);
+    }
+    if (r == 0)
+        return 1.0;
+    return small > 0 ? big / small : INFINITY;
+}
+
 int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
 {
     int n = f->n;

@@ -78,6 +78,9 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
  * left null space of A) has an entry above tol in magnitude.  Works in
  * blocks of columns: Q(:, rank:) is never stored. */
 int la_sqr_null_rows(const la_sqr *f, double tol, int *dep);
+/* max |R_kk| / min |R_kk| over the rank: an estimate (a lower bound) of
+ * the condition number of the full-rank part of A. */
+double la_sqr_diag_cond(const la_sqr *f);
 /* X (n x ncols) = E R^{-1} B(1:n) for B m x ncols (the rows of B beyond n
  * are ignored).  The solves need A of full column rank (EOM_ERR_NUMERICAL
  * otherwise). */

@@ -8,6 +8,12 @@
  * warned about.  With the stiff spring on the ground side (k2 >> k1)
  * nothing cancels, the result stays exact and there is no warning.  Both storages (dense, structured) must
  * agree, including the warning.
+ *
+ * The preload solve: a body of weight W hung from two springs to anchors
+ * at (+-1, 0, h), free in x and z only.  The tensions follow from
+ * equilibrium alone, T = W / (2 sin theta) with tan theta = h, from a
+ * system of condition cot theta: at theta = 1e-3 exact and not warned
+ * about, at 1e-11 warned about, naming both springs.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include "core/equations.h"
@@ -71,8 +77,45 @@ static void series_case(double k1, double k2, int expect_warning)
     }
 }
 
+static void vee_case(double h, int expect_warning)
+{
+    const double W = 9.81 * mass;
+    for (int path = EOMI_PATH_DENSE; path <= EOMI_PATH_SPARSE; path++) {
+        eom_system *s = eom_system_create("flat vee");
+        p_body(s, "apex", mass, 0, 0, 0, 0.1, 0.1, 0.1);
+        p_weight(s, "apex", 0, 0, -9.81);
+        p_spring(s, "left", "apex", (double[3]){0, 0, 0}, "ground", (double[3]){-1, 0, h}, soft,
+                 0, 0);
+        p_spring(s, "right", "apex", (double[3]){0, 0, 0}, "ground", (double[3]){1, 0, h}, soft,
+                 0, 0);
+        p_rigid(s, "plane", "apex", "ground", 0, 0, 0, 1, 3, 0, 1, 0);
+        eom_result *r = NULL;
+        int st = eomi_linearise_path(s, (eomi_path)path, &r);
+        CHECK_MSG(st == EOM_OK, "h %g: %s", h, eom_errmsg(s));
+        if (!st) {
+            int warned = has_accuracy_warning(r);
+            CHECK_MSG(warned == expect_warning, "h %g path %d: %d accuracy warnings", h, path,
+                      warned);
+            for (int i = 0; warned && i < eom_result_warning_count(r); i++) {
+                CHECK_CONTAINS(eom_result_warning(r, i), "preloads");
+                CHECK_CONTAINS(eom_result_warning(r, i), "'left'");
+                CHECK_CONTAINS(eom_result_warning(r, i), "'right'");
+            }
+            const eom_preload *pl = p_preload(r, "left");
+            double T = W / (2 * sin(atan(h)));
+            CHECK(pl != NULL);
+            if (pl && !expect_warning)
+                CHECK_CLOSE(pl->values[0], T, 1e-9, 0);
+        }
+        eom_result_free(r);
+        eom_system_free(s);
+    }
+}
+
 int main(void)
 {
+    vee_case(1e-3, 0);
+    vee_case(1e-11, 1);
     const double ratios[] = {1e3, 1e12, 1e15, 1e18};
     for (size_t i = 0; i < sizeof ratios / sizeof ratios[0]; i++) {
         series_case(ratios[i] * soft, soft, ratios[i] > 1e9); /* the stiff spring on the mass */
