@@ -74,6 +74,9 @@ target_link_libraries(eom_objects PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE)
 target_include_directories(eom_objects SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 
 add_subdirectory(src/base)
+# The locale-proof number formatting and atomic files of src/base are
+# compiled into every library and program that writes text (never exported).
+set(EOM_BASE_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/base/text.c ${PROJECT_SOURCE_DIR}/src/base/file.c)
 add_subdirectory(src/linalg)
 add_subdirectory(src/core)
 add_subdirectory(src/analysis)
@@ -102,6 +105,7 @@ add_library(eom::eom ALIAS eom)
 # Optional modules, each its own library on top of libeom.
 # EOM_DISABLE_MODULES: a list of modules not to build (e.g. "report;vrml").
 set(EOM_DISABLE_MODULES "" CACHE STRING "Optional modules not to build (report, vrml)")
+include(cmake/eomModule.cmake)
 foreach(module report vrml)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt AND NOT module IN_LIST EOM_DISABLE_MODULES)
     add_subdirectory(src/${module})
