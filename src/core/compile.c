@@ -244,49 +244,51 @@ static int check_actuator_names(eomi_model *m)
     return EOM_OK;
 }
 
+/* Bodies are compiled here (compile_body: they are indexed before any item
+ * refers to them); their entry in the table has no hooks. */
+const item_rules eomi_body_rules = {.set = ROWS_NONE};
+
+/* The rules table: one entry per type of EOM_ITEM_TYPES, in its order. */
+#define RULES_ENTRY(E, lower, LIST) [EOM_ITEM_##E] = &eomi_##lower##_rules,
+static const item_rules *const rules_table[EOM_ITEM_TYPE_COUNT] = {EOM_ITEM_TYPES(RULES_ENTRY)};
+
 const item_rules *eomi_rules(int type)
 {
-    switch (type) {
-    case EOM_ITEM_LOAD: return &eomi_load_rules;
-    case EOM_ITEM_WEIGHT: return &eomi_weight_rules;
-    case EOM_ITEM_SPRING: return &eomi_spring_rules;
-    case EOM_ITEM_LINK: return &eomi_link_rules;
-    case EOM_ITEM_RIGID_POINT: return &eomi_rigid_point_rules;
-    case EOM_ITEM_FLEX_POINT: return &eomi_flex_point_rules;
-    case EOM_ITEM_NH_POINT: return &eomi_nh_point_rules;
-    case EOM_ITEM_BEAM: return &eomi_beam_rules;
-    case EOM_ITEM_TRIANGLE_3: return &eomi_triangle_3_rules;
-    case EOM_ITEM_TRIANGLE_5: return &eomi_triangle_5_rules;
-    case EOM_ITEM_ACTUATOR: return &eomi_actuator_rules;
-    case EOM_ITEM_SENSOR: return &eomi_sensor_rules;
-    default: return NULL;
-    }
+    return type >= 0 && type < EOM_ITEM_TYPE_COUNT ? rules_table[type] : NULL;
 }
 
-/* Row order within each matrix follows method.md section 3: links before
- * rigid points; springs, flex points, beams, triangle_3, triangle_5. */
-static int row_rank(int type)
+const char *eomi_rules_missing(int type)
 {
-    switch (type) {
-    case EOM_ITEM_LINK: return 0;
-    case EOM_ITEM_RIGID_POINT: return 1;
-    case EOM_ITEM_SPRING: return 0;
-    case EOM_ITEM_FLEX_POINT: return 1;
-    case EOM_ITEM_BEAM: return 2;
-    case EOM_ITEM_TRIANGLE_3: return 3;
-    case EOM_ITEM_TRIANGLE_5: return 4;
-    default: return 0;
-    }
+    return eomi_rules_lack(eomi_rules(type), type == EOM_ITEM_BODY);
+}
+
+const char *eomi_rules_lack(const item_rules *r, int is_body)
+{
+    if (!r)
+        return "rules";
+    if (!is_body && !r->compile)
+        return "compile";
+    int loaded = r->set == ROWS_CONSTRAINT || r->set == ROWS_DEFLECTION;
+    if (loaded && !r->preload)
+        return "preload";
+    if (loaded && !r->tangent)
+        return "tangent";
+    if (r->set == ROWS_DEFLECTION && !r->elastic)
+        return "elastic";
+    return NULL;
 }
 
 static void assign_rows(eomi_model *m)
 {
+    int last = 0;
+    for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++)
+        last = rules_table[t]->row_order > last ? rules_table[t]->row_order : last;
     for (int s = 0; s < ROW_SET_COUNT; s++)
         m->rows[s] = 0;
-    for (int rank = 0; rank < 5; rank++)
+    for (int order = 0; order <= last; order++)
         for (int i = 0; i < m->nitems; i++) {
             citem *ci = &m->items[i];
-            if (ci->set == ROWS_NONE || row_rank(ci->type) != rank)
+            if (ci->set == ROWS_NONE || eomi_rules(ci->type)->row_order != order)
                 continue;
             ci->row0 = m->rows[ci->set];
             m->rows[ci->set] += ci->nrows;

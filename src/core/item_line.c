@@ -57,16 +57,6 @@ static int line_rows(eomi_model *m, citem *ci, int twist)
     return EOM_OK;
 }
 
-/* The twist field of a spring, link or actuator. */
-static int line_twist(const citem *ci)
-{
-    switch (ci->type) {
-    case EOM_ITEM_SPRING: return ((const eom_spring_desc *)ci->desc)->twist;
-    case EOM_ITEM_LINK: return ((const eom_link_desc *)ci->desc)->twist;
-    default: return ((const eom_actuator_desc *)ci->desc)->twist;
-    }
-}
-
 #define SAME_PREFIX(T, U)                                                      \
     (offsetof(T, body1) == offsetof(U, body1) && offsetof(T, body2) == offsetof(U, body2) &&  \
      offsetof(T, location1) == offsetof(U, location1) &&                       \
@@ -77,12 +67,27 @@ _Static_assert(SAME_PREFIX(eom_spring_desc, eom_link_desc) &&
 
 /* Springs, links and actuators: their descriptors all begin with
  * body1, body2, location1, location2 (eom_items.h), read through the
- * link's layout. */
-static int compile_line(eomi_model *m, citem *ci)
+ * link's layout; each type passes its own twist. */
+static int compile_line(eomi_model *m, citem *ci, int twist)
 {
     const eom_link_desc *d = ci->desc;
     int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
-    return st ? st : line_rows(m, ci, line_twist(ci));
+    return st ? st : line_rows(m, ci, twist);
+}
+
+static int compile_spring(eomi_model *m, citem *ci)
+{
+    return compile_line(m, ci, ((const eom_spring_desc *)ci->desc)->twist);
+}
+
+static int compile_link(eomi_model *m, citem *ci)
+{
+    return compile_line(m, ci, ((const eom_link_desc *)ci->desc)->twist);
+}
+
+static int compile_actuator(eomi_model *m, citem *ci)
+{
+    return compile_line(m, ci, ((const eom_actuator_desc *)ci->desc)->twist);
 }
 
 static int compile_sensor(eomi_model *m, citem *ci)
@@ -193,9 +198,34 @@ static int beam_preload(const citem *ci, const double *lam, double *out, eom_pre
     return 12;
 }
 
-const item_rules eomi_spring_rules = {ROWS_DEFLECTION, compile_line, spring_elastic,
-                                      eomi_tension_preload};
-const item_rules eomi_link_rules = {ROWS_CONSTRAINT, compile_line, NULL, eomi_tension_preload};
-const item_rules eomi_actuator_rules = {ROWS_ACTUATOR, compile_line, NULL, NULL};
-const item_rules eomi_sensor_rules = {ROWS_SENSOR, compile_sensor, NULL, NULL};
-const item_rules eomi_beam_rules = {ROWS_DEFLECTION, compile_beam, beam_elastic, beam_preload};
+/* A spring's preload may be given (unset: computed). */
+static int spring_given_preload(const citem *ci, double *value, double *stiffness)
+{
+    const eom_spring_desc *d = ci->desc;
+    *value = d->preload;
+    *stiffness = d->stiffness;
+    return !isnan(d->preload);
+}
+
+const item_rules eomi_spring_rules = {.set = ROWS_DEFLECTION,
+                                      .row_order = 0,
+                                      .compile = compile_spring,
+                                      .elastic = spring_elastic,
+                                      .preload = eomi_tension_preload,
+                                      .tangent = eomi_line_tangent,
+                                      .given_preload = spring_given_preload};
+const item_rules eomi_link_rules = {.set = ROWS_CONSTRAINT,
+                                    .row_order = 0,
+                                    .compile = compile_link,
+                                    .preload = eomi_tension_preload,
+                                    .tangent = eomi_line_tangent};
+const item_rules eomi_actuator_rules = {.set = ROWS_ACTUATOR, .compile = compile_actuator};
+const item_rules eomi_sensor_rules = {.set = ROWS_SENSOR, .compile = compile_sensor};
+/* A beam's shear forces and bending moments give no tangent stiffness in
+ * the method (method.md section 6 covers lines and points only). */
+const item_rules eomi_beam_rules = {.set = ROWS_DEFLECTION,
+                                    .row_order = 2,
+                                    .compile = compile_beam,
+                                    .elastic = beam_elastic,
+                                    .preload = beam_preload,
+                                    .tangent = eomi_no_tangent};

@@ -59,5 +59,5 @@ static int compile_weight(eomi_model *m, citem *ci)
     return EOM_OK;
 }
 
-const item_rules eomi_load_rules = {ROWS_NONE, compile_load, NULL, NULL};
-const item_rules eomi_weight_rules = {ROWS_NONE, compile_weight, NULL, NULL};
+const item_rules eomi_load_rules = {.set = ROWS_NONE, .compile = compile_load};
+const item_rules eomi_weight_rules = {.set = ROWS_NONE, .compile = compile_weight};

@@ -113,8 +113,16 @@ int eomi_point_preload(const citem *ci, const double *lam, double *out, eom_prel
     return 6;
 }
 
-const item_rules eomi_rigid_point_rules = {ROWS_CONSTRAINT, compile_rigid, NULL,
-                                           eomi_point_preload};
-const item_rules eomi_flex_point_rules = {ROWS_DEFLECTION, compile_flex, flex_elastic,
-                                          eomi_point_preload};
-const item_rules eomi_nh_point_rules = {ROWS_NH, compile_nh, NULL, NULL};
+const item_rules eomi_rigid_point_rules = {.set = ROWS_CONSTRAINT,
+                                           .row_order = 1,
+                                           .compile = compile_rigid,
+                                           .preload = eomi_point_preload,
+                                           .tangent = eomi_point_tangent};
+const item_rules eomi_flex_point_rules = {.set = ROWS_DEFLECTION,
+                                          .row_order = 1,
+                                          .compile = compile_flex,
+                                          .elastic = flex_elastic,
+                                          .preload = eomi_point_preload,
+                                          .tangent = eomi_point_tangent};
+/* Nonholonomic rows carry no preload, ever (method.md section 3). */
+const item_rules eomi_nh_point_rules = {.set = ROWS_NH, .compile = compile_nh};

@@ -366,7 +366,17 @@ static int triangle_preload(const citem *ci, const double *lam, double *out,
     return 3;
 }
 
-const item_rules eomi_triangle_3_rules = {ROWS_DEFLECTION, compile_triangle, triangle_elastic,
-                                          triangle_preload};
-const item_rules eomi_triangle_5_rules = {ROWS_DEFLECTION, compile_triangle, triangle_elastic,
-                                          triangle_preload};
+/* Membrane stresses give no tangent stiffness in the method (method.md
+ * section 6 covers lines and points only). */
+const item_rules eomi_triangle_3_rules = {.set = ROWS_DEFLECTION,
+                                          .row_order = 3,
+                                          .compile = compile_triangle,
+                                          .elastic = triangle_elastic,
+                                          .preload = triangle_preload,
+                                          .tangent = eomi_no_tangent};
+const item_rules eomi_triangle_5_rules = {.set = ROWS_DEFLECTION,
+                                          .row_order = 4,
+                                          .compile = compile_triangle,
+                                          .elastic = triangle_elastic,
+                                          .preload = triangle_preload,
+                                          .tangent = eomi_no_tangent};

@@ -86,11 +86,26 @@ void eomi_list_items(const eomi_model *m, row_set set, const int *dep, char *lis
 /* The error-message label of compiled item ci. */
 const char *eomi_citem_label(const eomi_model *m, const citem *ci, char *buf, size_t size);
 
-/* ---- per-type rules (one file per family of item types) ---- */
+/* ---- per-type rules (one file per family of item types) ----
+ *
+ * Everything the core knows about an item type is in its rules object,
+ * eomi_<type>_rules, defined in its item_*.c file and reached through one
+ * table indexed by type (compile.c, generated from EOM_ITEM_TYPES: a type
+ * without a rules object does not link).  Which hooks a type needs
+ * follows from its row set (eomi_rules_complete); tests/core/test_rules.c
+ * checks every type, so a forgotten hook fails the tests instead of being
+ * skipped silently.  docs/architecture.md walks through adding a type. */
+
+struct eomi_sink;
 
 typedef struct item_rules {
     row_set set;
-    /* Checks the item's own fields and fills ci's geometry and rows. */
+    /* Position of the type's rows within its matrix (method.md section 3:
+     * links before rigid points; springs, flex points, beams, triangle_3,
+     * triangle_5): rows go in increasing order, then item order. */
+    int row_order;
+    /* Checks the item's own fields and fills ci's geometry and rows
+     * (every type but the body, which compile.c compiles itself). */
     int (*compile)(eomi_model *m, citem *ci);
     /* Deflection items: writes the item's nrows x nrows stiffness, damping
      * and inertance blocks at S[0], with leading dimension ld (NULL: none). */
@@ -99,7 +114,26 @@ typedef struct item_rules {
      * method.md section 5 from the item's slice of lambda; returns how many
      * (at most EOMI_MAX_PRELOAD) and sets *kind. */
     int (*preload)(const citem *ci, const double *lambda, double *out, eom_preload_kind *kind);
+    /* Constraint and deflection items: adds the tangent stiffness of the
+     * preload lambda (the item's slice) to k (method.md section 6);
+     * eomi_no_tangent for types whose preloads give none. */
+    void (*tangent)(struct eomi_sink *k, const citem *ci, const double *lambda);
+    /* Deflection items: 1 when the preload of the item is given (then *value
+     * is it and *stiffness the stiffness of its one row), else 0; NULL:
+     * never given. */
+    int (*given_preload)(const citem *ci, double *value, double *stiffness);
 } item_rules;
+
+/* The hooks the rules of type need but lack: NULL when complete, else the
+ * name of the first one missing. */
+const char *eomi_rules_missing(int type);
+/* The same for one rules object (is_body: the body's, which needs none). */
+const char *eomi_rules_lack(const item_rules *r, int is_body);
+
+/* Tangent hooks (tangent.c). */
+void eomi_line_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
+void eomi_point_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
+void eomi_no_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
 
 #define EOMI_MAX_PRELOAD 12
 
@@ -110,10 +144,8 @@ int eomi_point_preload(const citem *ci, const double *lambda, double *out, eom_p
 
 const item_rules *eomi_rules(int type);
 
-extern const item_rules eomi_load_rules, eomi_weight_rules, eomi_spring_rules,
-    eomi_link_rules, eomi_rigid_point_rules, eomi_flex_point_rules, eomi_nh_point_rules,
-    eomi_beam_rules, eomi_actuator_rules, eomi_sensor_rules, eomi_triangle_3_rules,
-    eomi_triangle_5_rules;
+#define EOMI__RULES_DECL(E, lower, LIST) extern const item_rules eomi_##lower##_rules;
+EOM_ITEM_TYPES(EOMI__RULES_DECL)
 
 /* ---- shared geometry helpers (geometry.c) ---- */
 

@@ -27,21 +27,28 @@ static void note_cond(eomi_eqs *e, double cond)
 }
 
 
-/* Springs whose preload is given: their H row, stiffness and value. */
+/* Elastic items whose preload is given (their rules' given_preload): their
+ * H row, stiffness and value. */
 typedef struct given_preloads {
     int p;
     int *row;
     double *k, *value;
 } given_preloads;
 
+/* 1 when ci is an elastic item with a given preload (one row). */
+static int given_preload(const citem *ci, double *value, double *stiffness)
+{
+    const item_rules *r = eomi_rules(ci->type);
+    return ci->set == ROWS_DEFLECTION && r->given_preload && r->given_preload(ci, value, stiffness);
+}
+
 static int collect_given(const eomi_model *m, given_preloads *g)
 {
     memset(g, 0, sizeof *g);
     int n = 0;
+    double value, k;
     for (int i = 0; i < m->nitems; i++)
-        if (m->items[i].type == EOM_ITEM_SPRING &&
-            !isnan(((const eom_spring_desc *)m->items[i].desc)->preload))
-            n++;
+        n += given_preload(&m->items[i], &value, &k);
     g->row = eomi_alloc(m->al, (size_t)(n + 1) * sizeof *g->row);
     g->k = eomi_dalloc(m->al, (size_t)n + 1);
     g->value = eomi_dalloc(m->al, (size_t)n + 1);
@@ -49,14 +56,9 @@ static int collect_given(const eomi_model *m, given_preloads *g)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
-        if (ci->type != EOM_ITEM_SPRING)
-            continue;
-        const eom_spring_desc *d = ci->desc;
-        if (isnan(d->preload))
+        if (!given_preload(ci, &g->value[g->p], &g->k[g->p]))
             continue;
         g->row[g->p] = ci->row0;
-        g->k[g->p] = d->stiffness;
-        g->value[g->p] = d->preload;
         g->p++;
     }
     return EOM_OK;

@@ -95,9 +95,25 @@ static void line_twist(const kctx *k, const citem *ci, double M)
     add3(k, ci->body[1], 3, ci->body[1], 3, U, M);
 }
 
+/* Links and springs: the tension, or with twist the moment about u. */
+void eomi_line_tangent(kctx *k, const citem *ci, const double *lam)
+{
+    if (ci->nf)
+        line_tension(k, ci, lam[0]);
+    else
+        line_twist(k, ci, lam[0]);
+}
+
+void eomi_no_tangent(kctx *k, const citem *ci, const double *lam)
+{
+    (void)k;
+    (void)ci;
+    (void)lam;
+}
+
 /* A rigid or flex point carrying the force f = S_f^T lambda_f and moment
  * mu = S_m^T lambda_m. */
-static void point_tangent(const kctx *k, const citem *ci, const double *lam)
+void eomi_point_tangent(kctx *k, const citem *ci, const double *lam)
 {
     double fm[6];
     eom_preload_kind kind;
@@ -167,23 +183,10 @@ int eomi_tangent(const eomi_model *m, eomi_eqs *e)
     int q = e->nrow[ROWS_CONSTRAINT];
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
-        const double *lam = NULL;
         if (ci->set == ROWS_CONSTRAINT)
-            lam = e->lambda + ci->row0;
+            eomi_rules(ci->type)->tangent(&k, ci, e->lambda + ci->row0);
         else if (ci->set == ROWS_DEFLECTION)
-            lam = e->lambda + q + ci->row0;
-        switch (ci->type) {
-        case EOM_ITEM_LINK:
-        case EOM_ITEM_SPRING:
-            if (ci->nf)
-                line_tension(&k, ci, lam[0]);
-            else
-                line_twist(&k, ci, lam[0]);
-            break;
-        case EOM_ITEM_RIGID_POINT:
-        case EOM_ITEM_FLEX_POINT: point_tangent(&k, ci, lam); break;
-        default: break;
-        }
+            eomi_rules(ci->type)->tangent(&k, ci, e->lambda + q + ci->row0);
     }
     if (e->sparse) {
         /* K = K_e + the load and tangent stiffness */

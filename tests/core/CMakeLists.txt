@@ -18,3 +18,9 @@ add_executable(core_accuracy test_accuracy.c)
 target_link_libraries(core_accuracy PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
 target_include_directories(core_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME core_accuracy COMMAND core_accuracy)
+
+# The rules table is internal: linked from the static library.
+add_executable(core_rules test_rules.c)
+target_link_libraries(core_rules PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
+target_include_directories(core_rules PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME core_rules COMMAND core_rules)
