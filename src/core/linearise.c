@@ -217,6 +217,8 @@ static int run_pipeline(eomi_model *m, int sparse, int warn0, eom_result **out)
     if (!st)
         st = eomi_tangent(m, &e);
     if (!st)
+        st = eomi_check_massless_accuracy(m, &e);
+    if (!st)
         st = eomi_eliminate(m, &e, &ss);
     if (!st && (st = make_result(m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory storing the result");
@@ -244,6 +246,8 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
     int st = eomi_model_compile(sys, &m);
     if (!st)
         st = pair_sensors(&m);
+    if (!st)
+        st = eomi_check_reference_motion(&m);
     if (!st) {
         int sparse = path == EOMI_PATH_SPARSE ||
                      (path == EOMI_PATH_AUTO && m.nbody >= EOMI_SPARSE_MIN_BODIES);

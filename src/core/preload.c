@@ -7,6 +7,7 @@
  * solved from equilibrium alone; otherwise the item stiffnesses are used
  * too, and a singular system gets EoM's minimum-norm best guess.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -14,21 +15,40 @@
 #include "core/equations.h"
 #include "linalg/la.h"
 
-/* Springs whose preload is given: their H row, stiffness and value. */
+/* Records the condition estimate of the equilibrium solve of a determinate
+ * system (the preloads from equilibrium alone: [N1^T H^T; S] on the dense
+ * path, [J^T H^T; 0 S] on the structured one, both pure geometry).  The
+ * deflection and indeterminate solves mix stiffnesses with geometry in one
+ * matrix, whose pivot ratio says nothing about accuracy, so they are not
+ * estimated (docs/method-notes.md). */
+static void note_cond(eomi_eqs *e, double cond)
+{
+    e->preload_cond = fmax(e->preload_cond, cond);
+}
+
+
+/* Elastic items whose preload is given (their rules' given_preload): their
+ * H row, stiffness and value. */
 typedef struct given_preloads {
     int p;
     int *row;
     double *k, *value;
 } given_preloads;
 
+/* 1 when ci is an elastic item with a given preload (one row). */
+static int given_preload(const citem *ci, double *value, double *stiffness)
+{
+    const item_rules *r = eomi_rules(ci->type);
+    return ci->set == ROWS_DEFLECTION && r->given_preload && r->given_preload(ci, value, stiffness);
+}
+
 static int collect_given(const eomi_model *m, given_preloads *g)
 {
     memset(g, 0, sizeof *g);
     int n = 0;
+    double value, k;
     for (int i = 0; i < m->nitems; i++)
-        if (m->items[i].type == EOM_ITEM_SPRING &&
-            !isnan(((const eom_spring_desc *)m->items[i].desc)->preload))
-            n++;
+        n += given_preload(&m->items[i], &value, &k);
     g->row = eomi_alloc(m->al, (size_t)(n + 1) * sizeof *g->row);
     g->k = eomi_dalloc(m->al, (size_t)n + 1);
     g->value = eomi_dalloc(m->al, (size_t)n + 1);
@@ -36,14 +56,9 @@ static int collect_given(const eomi_model *m, given_preloads *g)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
-        if (ci->type != EOM_ITEM_SPRING)
-            continue;
-        const eom_spring_desc *d = ci->desc;
-        if (isnan(d->preload))
+        if (!given_preload(ci, &g->value[g->p], &g->k[g->p]))
             continue;
         g->row[g->p] = ci->row0;
-        g->k[g->p] = d->stiffness;
-        g->value[g->p] = d->preload;
         g->p++;
     }
     return EOM_OK;
@@ -315,8 +330,10 @@ static int solve_determinate(const eomi_model *m, eomi_eqs *e, const given_prelo
     int st = EOM_ERR_NOMEM, zr;
     if (!HtL || !rhs || !xd || !x)
         goto done;
-    if ((st = la_lstsq(al, gr, s, 1, G, gr, grhs, gr, e->lambda + q, NULL)))
+    double cond = 1.0;
+    if ((st = la_lstsq_cond(al, gr, s, 1, G, gr, grhs, gr, e->lambda + q, NULL, &cond)))
         goto done;
+    note_cond(e, cond);
     la_gemm('T', 'N', n6, 1, s, 1.0, e->rows[ROWS_DEFLECTION], s, e->lambda + q, s, 0.0, HtL, n6);
     if ((st = constraint_forces(m, e, HtL)))
         goto done;
@@ -652,6 +669,7 @@ static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_prel
             goto done;
     if ((st = factor_trip(al, &t, &f, determinate)) || !*determinate)
         goto done;
+    note_cond(e, la_sqr_diag_cond(&f));
     for (int i = 0; i < n6; i++)
         rhs[i] = -e->F[i];
     for (int k = 0; k < p; k++)
@@ -751,6 +769,33 @@ static int solve_preloads(const eomi_model *m, eomi_eqs *e, const given_preloads
     return st;
 }
 
+/* The preloads come from a system of condition about e->preload_cond:
+ * warn when eps times it exceeds the accuracy bound, naming the items that
+ * carry preloads. */
+static int warn_preload_accuracy(const eomi_model *m, const eomi_eqs *e)
+{
+    double err = DBL_EPSILON * e->preload_cond;
+    if (!(err > EOMI_ACCURACY_RTOL))
+        return EOM_OK;
+    int q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    int *all = eomi_alloc(m->al, (size_t)(q + s + 1) * sizeof *all);
+    if (!all)
+        return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
+    for (int i = 0; i < q + s; i++)
+        all[i] = 1;
+    char list[800];
+    size_t used = 0;
+    list[0] = 0;
+    eomi_list_items(m, ROWS_CONSTRAINT, all, list, sizeof list, &used);
+    eomi_list_items(m, ROWS_DEFLECTION, all, list, sizeof list, &used);
+    eomi_free(m->al, all);
+    return eomi_warn(m->sys,
+                     "accuracy lost finding the preloads: the equilibrium they solve has a "
+                     "condition number of about %.1e, so they have a relative error of about "
+                     "%.1e (nearly parallel load paths?); among: %s",
+                     e->preload_cond, err, list);
+}
+
 int eomi_preload(const eomi_model *m, eomi_eqs *e)
 {
     given_preloads g;
@@ -764,5 +809,6 @@ int eomi_preload(const eomi_model *m, eomi_eqs *e)
         return eomi_error(m->sys, st, "a linear-algebra routine failed finding the preloads");
     if (st)
         return st; /* including EOMI_FALLBACK */
-    return check_equilibrium(m, e);
+    st = check_equilibrium(m, e);
+    return st ? st : warn_preload_accuracy(m, e);
 }
