@@ -60,10 +60,11 @@ static void triple(eom_system *s, const char *name, const char *body, const doub
     }
 }
 
-/* Spring-mass-damper on a slider, pushed by an actuator. */
-static void smd(void)
+/* A block of 2 kg on a vertical slider at z = 1 with a spring and damper
+ * to ground, pushed along z by the actuator "f" (with rategain). */
+static eom_system *pushed_block(const char *name, double rategain)
 {
-    eom_system *s = eom_system_create("smd");
+    eom_system *s = eom_system_create(name);
     p_body(s, "block", 2, 0, 0, 1, 1, 1, 1);
     p_rigid(s, "slider", "block", "ground", 0, 0, 1, 2, 3, 0, 0, 1);
     double a[3] = {0, 0, 1}, b[3] = {0, 0, 0};
@@ -73,9 +74,18 @@ static void smd(void)
     f.name = "f";
     f.body1 = "block";
     f.body2 = "ground";
+    f.rategain = rategain;
     memcpy(f.location1, a, sizeof a);
     memcpy(f.location2, b, sizeof b);
     eom_add_actuator(s, &f);
+    return s;
+}
+
+/* Spring-mass-damper on a slider, pushed by an actuator. */
+static void smd(void)
+{
+    eom_system *s = pushed_block("smd", 0);
+    double a[3] = {0, 0, 1}, b[3] = {0, 0, 0};
     triple(s, "z", "block", a, b);
     eom_result *r = NULL;
     CHECK_MSG(eom_linearise(s, &r) == EOM_OK, "smd: %s", eom_errmsg(s));
@@ -157,20 +167,8 @@ static void massless(void)
  * "massless": the block has mass); without the rate gain it is read. */
 static void rate_gain(double rategain)
 {
-    eom_system *s = eom_system_create("rate gain");
-    p_body(s, "block", 2, 0, 0, 1, 1, 1, 1);
-    p_rigid(s, "slider", "block", "ground", 0, 0, 1, 2, 3, 0, 0, 1);
+    eom_system *s = pushed_block("rate gain", rategain);
     double a[3] = {0, 0, 1}, b[3] = {0, 0, 0};
-    p_spring(s, "spring", "block", a, "ground", b, 50, 0.7, 0);
-    eom_actuator_desc f;
-    eom_actuator_init(&f);
-    f.name = "f";
-    f.body1 = "block";
-    f.body2 = "ground";
-    f.rategain = rategain;
-    memcpy(f.location1, a, sizeof a);
-    memcpy(f.location2, b, sizeof b);
-    eom_add_actuator(s, &f);
     add_sensor(s, "acc", "block", a, b, 3);
     eom_result *r = NULL;
     int st = eom_linearise(s, &r);

@@ -9,21 +9,6 @@
 #include "json_helpers.h"
 #include "test_util.h"
 
-static char *read_all(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, fp);
-    s[got] = '\0';
-    fclose(fp);
-    return s;
-}
-
 /* Loads text; if it loads, builds and linearises it too.  Returns 1 if
  * the load succeeded. */
 static int try_load(eom_json_model *m, const char *text)
@@ -51,7 +36,7 @@ static unsigned next(unsigned *state)
 
 static void damage(const char *name, unsigned seed)
 {
-    char *text = read_all(data_path(name));
+    char *text = test_read_text(data_path(name));
     CHECK(text);
     if (!text)
         return;

@@ -17,21 +17,6 @@
 #include "eom/eom_json.h"
 #include "test_util.h"
 
-static char *read_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = 0;
-    fclose(f);
-    return s;
-}
-
 static void check_point(const char *name, eom_json_model *model, const cJSON *point)
 {
     const cJSON *par;
@@ -100,7 +85,7 @@ int main(void)
         if (!strstr(de->d_name, ".json"))
             continue;
         snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
-        char *text = read_file(path);
+        char *text = test_read_text(path);
         cJSON *ref = cJSON_Parse(text);
         free(text);
         const char *model_name = cJSON_GetStringValue(cJSON_GetObjectItem(ref, "model"));
