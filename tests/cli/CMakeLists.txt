@@ -19,7 +19,7 @@ endif()
 include(${PROJECT_SOURCE_DIR}/bindings/python/EomPython.cmake)
 if(EOM_PYTHON_EXECUTABLE)
   set(EOM_CLI_PY_ENV "EOM_CLI=$<TARGET_FILE:eom_cli>;EOM_TEST_DATA=${EOM_TEST_DATA}")
-  if(NOT EOM_SANITIZE)
+  if(NOT EOM_SANITIZE AND TARGET eom_report) # the shim fails the report's own build
     add_library(eom_fail_build_shim MODULE fail_build_shim.c)
     target_link_libraries(eom_fail_build_shim PRIVATE eom ${CMAKE_DL_LIBS})
     list(APPEND EOM_CLI_PY_ENV "EOM_FAIL_BUILD_SHIM=$<TARGET_FILE:eom_fail_build_shim>")
