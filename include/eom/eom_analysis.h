@@ -70,6 +70,45 @@ EOM_API int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out);
  * meaning: PHI is dropped. */
 EOM_API int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out);
 
+/* ---- Discretisation, simulation, frequency response (discrete.c) ------- */
+
+/* These work on the explicit form of ss: ss itself when E is the identity,
+ * else eom_ss_explicit(ss, 0, ...), whose states x0 and x then refer to
+ * (nx = its EOM_DIM_STATES; EOM_ERR_UNSUPPORTED when it does not exist).
+ * errbuf (may be NULL) receives the message of a failure, naming the
+ * argument at fault.  docs/analysis.md, "Discretisation and simulation". */
+typedef enum eom_discretisation {
+    EOM_DISCRETE_ZOH = 0,   /* zero-order hold: exp(A dt), int_0^dt exp(A s) ds B */
+    EOM_DISCRETE_TUSTIN = 1 /* bilinear (trapezoidal) rule, no prewarping */
+} eom_discretisation;
+
+/* The discrete system x[k+1] = Ad x[k] + Bd u[k], y[k] = Cd x[k] + Dd u[k]
+ * of the explicit form of ss, sampled every dt > 0 seconds (finite).  *out
+ * (E the identity, PHI and names of the explicit form) is owned by the
+ * caller (eom_ss_free). */
+EOM_API int eom_ss_discretise(const eom_ss *ss, double dt, eom_discretisation method,
+                              eom_ss **out, char *errbuf, size_t errsize);
+
+/* The response to the input samples u (m x nt, column k the input at time
+ * t[k]; NULL when m == 0) from the state x0 (nx values; NULL: zero) at
+ * t[0], times t strictly increasing (nt >= 1, any spacing).  Exact (to
+ * round-off) for an input linear between the samples (first-order hold):
+ * each step is the exponential of the augmented matrix
+ * [A B 0; 0 0 I/h; 0 0 0] h (SLICOT MB05ND).  y (p x nt) gets the outputs,
+ * x (nx x nt, or NULL) the states, both caller-allocated, column k at t[k]. */
+EOM_API int eom_ss_simulate(const eom_ss *ss, int nt, const double *t, const double *u,
+                            const double *x0, double *y, double *x, char *errbuf,
+                            size_t errsize);
+
+/* G(j w) = C (j w E - A)^-1 B + D at the nw angular frequencies w (rad/s,
+ * finite, any order and sign), from the descriptor form (LAPACK ZGESV; E
+ * may be singular).  G (caller-allocated, 2 * p * m * nw doubles) gets
+ * entry (i, j) at w[k] as the complex number at index
+ * 2 * (i + j * p + k * p * m), the layout of eom_analysis_freq_response;
+ * NaN where j w E - A is exactly singular (a pole on the axis). */
+EOM_API int eom_ss_freqresp(const eom_ss *ss, int nw, const double *w, double *G, char *errbuf,
+                            size_t errsize);
+
 /* ---- Analysis ----------------------------------------------------------- */
 
 /* What eom_analyse computes (eigenvalues always). */

@@ -1,4 +1,5 @@
 eom_add_test(analysis_matrices test_analysis_matrices.c)
+eom_add_test(analysis_discrete test_analysis_discrete.c)
 eom_add_test(analysis_models test_analysis_models.c)
 eom_add_test(analysis_cli_run test_cli_run.c)
 target_compile_definitions(analysis_cli_run PRIVATE EOM_CLI_PATH="$<TARGET_FILE:eom_cli>"
