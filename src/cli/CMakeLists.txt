@@ -1,6 +1,6 @@
 # The eom command line.  A module switched off (EOM_DISABLE_MODULES) is
 # replaced by its stub, which says in one line that it was not built.
-set(EOM_CLI_SOURCES main.c common.c output.c cmd_linearise.c cmd_run.c)
+set(EOM_CLI_SOURCES main.c common.c output.c cmd_linearise.c cmd_run.c mat_out.c)
 set(EOM_CLI_MODULE_LIBS)
 foreach(module report vrml)
   if(TARGET eom_${module})
@@ -14,6 +14,20 @@ add_executable(eom_cli ${EOM_CLI_SOURCES} ${EOM_BASE_IO_SOURCES})
 target_include_directories(eom_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 set_target_properties(eom_cli PROPERTIES OUTPUT_NAME eom)
 target_link_libraries(eom_cli PRIVATE eom ${EOM_CLI_MODULE_LIBS} m)
+# eom linearise --format mat: with libmatio when found (EOM_WITH_MATIO,
+# default on); without it the option says it was not built.
+option(EOM_WITH_MATIO "eom linearise --format mat through libmatio when found" ON)
+if(EOM_WITH_MATIO)
+  find_package(PkgConfig QUIET)
+  if(PKG_CONFIG_FOUND)
+    pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio)
+  endif()
+endif()
+if(MATIO_FOUND)
+  target_compile_definitions(eom_cli PRIVATE EOM_HAVE_MATIO)
+  target_link_libraries(eom_cli PRIVATE PkgConfig::MATIO)
+endif()
+message(STATUS "eom linearise --format mat (libmatio): ${MATIO_FOUND}")
 install(TARGETS eom_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # eom study (cmd_study.c, study_mpi.c): with libeom-study (HDF5), and MPI

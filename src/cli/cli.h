@@ -130,6 +130,12 @@ void eomcli_file_abort(eomcli_file *f);
 typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
 
+/* eom linearise --format mat (mat_out.c): A, B, C, D, E and the state,
+ * input and output names of res into the MAT-file path (level 5, written
+ * atomically).  EOMCLI_OK, or EOMCLI_FAILED having said why on stderr
+ * (also when eom was built without libmatio). */
+int eomcli_write_mat(const char *path, const eom_result *res);
+
 /* Flushes standard output: EOMCLI_OK, or EOMCLI_FAILED with a message on
  * stderr when anything written to it was lost (a full disk, a closed
  * pipe). */

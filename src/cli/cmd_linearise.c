@@ -8,7 +8,8 @@
 #include "cli.h"
 
 static const char usage_text[] =
-    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--strict] [--output FILE]\n";
+    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--strict] [--output FILE]\n"
+    "                     [--format json|mat]\n";
 
 static const char help_text[] =
     "\n"
@@ -19,23 +20,35 @@ static const char help_text[] =
     "  --strict          unknown fields and keys are errors, not warnings\n"
     "  --output FILE     write the JSON into FILE (complete, or not at all)\n"
     "                    instead of standard output\n"
+    "  --format FORMAT   json (the default) or mat: A, B, C, D, E and the state,\n"
+    "                    input and output names as a MAT-file (level 5) into\n"
+    "                    the --output FILE\n"
     "  --help            show this text\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded or linearised,\n"
     "2 wrong arguments.\n";
 
 /* Returns EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was
- * shown.  *output: the --output file, or NULL. */
-static int parse_args(int argc, char **argv, eomcli_args *o, const char **output)
+ * shown.  *output: the --output file, or NULL; *mat: --format mat. */
+static int parse_args(int argc, char **argv, eomcli_args *o, const char **output, int *mat)
 {
     int st = eomcli_args_init(o, "linearise", usage_text, help_text, argc);
     *output = NULL;
+    *mat = 0;
     for (int i = 1; i < argc && !st; i++) {
         int taken = eomcli_take_arg(o, argc, argv, &i), missing = 0;
         if (taken == 1)
             continue;
         if (taken != 0)
             return taken;
+        const char *format = eomcli_option_value("--format", argc, argv, &i, &missing);
+        if (format && (strcmp(format, "json") == 0 || strcmp(format, "mat") == 0)) {
+            *mat = strcmp(format, "mat") == 0;
+            continue;
+        }
+        if (format || missing)
+            return eomcli_usage_error(o, "--format needs json or mat, not '%s'",
+                                      format ? format : "");
         const char *val = eomcli_option_value("--output", argc, argv, &i, &missing);
         if (val && val[0])
             *output = val;
@@ -43,6 +56,8 @@ static int parse_args(int argc, char **argv, eomcli_args *o, const char **output
             return eomcli_usage_error(o, missing || val ? "%s needs a file name"
                                                         : "unknown option '%s'", argv[i]);
     }
+    if (!st && *mat && !*output)
+        return eomcli_usage_error(o, "%s needs --output FILE", "--format mat");
     return st ? st : eomcli_args_done(o);
 }
 
@@ -225,7 +240,7 @@ static int write_result(const char *output, const eom_json_model *model, const e
                                                                          : EOMCLI_OK;
 }
 
-static int linearise(const eomcli_args *o, const char *output)
+static int linearise(const eomcli_args *o, const char *output, int mat)
 {
     eom_json_model *model;
     eom_system *sys;
@@ -241,7 +256,7 @@ static int linearise(const eomcli_args *o, const char *output)
         /* Also on stderr: whoever reads only the JSON may miss them. */
         for (int i = 0; i < eom_warning_count(sys); i++)
             fprintf(stderr, "eom: warning: %s\n", eom_warning(sys, i));
-        code = write_result(output, model, sys, res);
+        code = mat ? eomcli_write_mat(output, res) : write_result(output, model, sys, res);
     }
     eom_result_free(res);
     eom_system_free(sys);
@@ -253,9 +268,10 @@ int eomcli_cmd_linearise(int argc, char **argv)
 {
     eomcli_args o;
     const char *output;
-    int code = parse_args(argc, argv, &o, &output);
+    int mat;
+    int code = parse_args(argc, argv, &o, &output, &mat);
     if (code == EOMCLI_OK)
-        code = linearise(&o, output);
+        code = linearise(&o, output, mat);
     else if (code < 0)
         code = EOMCLI_OK; /* --help */
     eomcli_args_free(&o);

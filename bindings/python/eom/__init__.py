@@ -35,6 +35,8 @@ from ._version import __version__
 from . import _lib
 from ._lib import lib, text, c_double_p
 from ._items import ITEM_TYPES, BY_NAME, Field, _real
+from . import _control
+from ._control import DiscreteStateSpace
 from ._study import study  # libeom-study, loaded on first use (docs/study.md)
 
 __all__ = [
@@ -568,6 +570,31 @@ class StateSpace(_Handle):
                               "(Debian: apt install python3-scipy)") from e
         ex = self.explicit(tol)
         return scipy.signal.StateSpace(ex.A, ex.B, ex.C, ex.D)
+
+    def discretise(self, dt, method="zoh"):
+        """DiscreteStateSpace(A, B, C, D, dt) of explicit() sampled every dt
+        seconds: method "zoh" (zero-order hold) or "tustin" (bilinear, as
+        scipy.signal.cont2discrete's "bilinear")."""
+        return _control.discretise(self, dt, method)
+
+    discretize = discretise
+
+    def simulate(self, t, u, x0=None):
+        """(y, x) at the times t (increasing, any spacing) for the input u
+        ((len(t), inputs), or (len(t),) for one input; None: zero) linear
+        between the samples, from the state x0 of explicit() (None: zero):
+        the shapes of scipy.signal.lsim's yout and xout."""
+        return _control.simulate(self, t, u, x0)
+
+    def freqresp(self, w):
+        """G(j w) (complex, len(w) x outputs x inputs) at the angular
+        frequencies w (rad/s)."""
+        return _control.freqresp(self, w)
+
+    def to_mat(self, path):
+        """A MAT-file (level 5) with the variables of `eom linearise
+        --format mat` (needs scipy)."""
+        _control.to_mat(self, path)
 
     def __repr__(self):
         return "<eom.StateSpace %r: %d states, %d inputs, %d outputs%s>" % (

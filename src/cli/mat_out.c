@@ -1,0 +1,145 @@
+/* eom linearise --format mat: the state space as a MAT-file (level 5)
+ * through libmatio, for MATLAB, Octave and scipy.io.loadmat (docs/cli.md).
+ * Built only with libmatio (EOM_HAVE_MATIO); without it, --format mat
+ * says so.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/text.h"
+#include "cli.h"
+
+#ifndef EOM_HAVE_MATIO
+
+int eomcli_write_mat(const char *path, const eom_result *res)
+{
+    (void)path;
+    (void)res;
+    fputs("eom linearise: --format mat: this eom was built without libmatio "
+          "(Debian: libmatio-dev)\n", stderr);
+    return EOMCLI_FAILED;
+}
+
+#else
+
+#include <matio.h>
+
+/* A double matrix, column-major as MATLAB's (the data is not copied). */
+static int write_matrix(mat_t *mat, const char *name, const double *m, int rows, int cols)
+{
+    static double none; /* matio wants a pointer even for 0 x 0 */
+    size_t dims[2] = {(size_t)(m ? rows : 0), (size_t)(m ? cols : 0)};
+    matvar_t *v = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
+                                (void *)(m && rows > 0 && cols > 0 ? m : &none),
+                                MAT_F_DONT_COPY_DATA);
+    int err = !v || Mat_VarWrite(mat, v, MAT_COMPRESSION_NONE) != 0;
+    Mat_VarFree(v);
+    return err;
+}
+
+/* A k x 1 cell array of char row vectors (UTF-8). */
+static int write_names(mat_t *mat, const char *name, const char *const *names, int k)
+{
+    size_t dims[2] = {(size_t)k, 1};
+    matvar_t *cell = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
+    int err = !cell;
+    for (int i = 0; i < k && !err; i++) {
+        const char *s = names[i] ? names[i] : "";
+        size_t sdims[2] = {1, strlen(s)};
+        matvar_t *str = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, sdims, (void *)s,
+                                      MAT_F_DONT_COPY_DATA);
+        err = !str;
+        if (str)
+            Mat_VarSetCell(cell, i, str); /* freed with the cell */
+    }
+    err = err || Mat_VarWrite(mat, cell, MAT_COMPRESSION_NONE) != 0;
+    Mat_VarFree(cell);
+    return err;
+}
+
+typedef const char *(*name_fn)(const eom_result *, int);
+
+/* The k names of res by get, or "x1".."xk" when get is NULL; NULL when
+ * memory runs out.  The names are in one allocation with the table. */
+static const char **names_of(const eom_result *res, int k, name_fn get)
+{
+    const char **t = malloc(((size_t)k + 1) * (sizeof *t + 16));
+    char *room = t ? (char *)(t + k + 1) : NULL;
+    for (int i = 0; t && i < k; i++) {
+        if (get) {
+            t[i] = get(res, i);
+        } else {
+            snprintf(room + 16 * (size_t)i, 16, "x%d", i + 1);
+            t[i] = room + 16 * (size_t)i;
+        }
+    }
+    return t;
+}
+
+static int write_name_list(mat_t *mat, const char *var, const eom_result *res, int k,
+                           name_fn get)
+{
+    const char **names = names_of(res, k, get);
+    int err = !names || write_names(mat, var, names, k);
+    free(names);
+    return err;
+}
+
+static int write_variables(mat_t *mat, const eom_result *res)
+{
+    static const struct {
+        const char *name;
+        eom_matrix which;
+    } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C}, {"D", EOM_D}, {"E", EOM_E}};
+    int err = 0;
+    for (size_t k = 0; k < sizeof mats / sizeof mats[0] && !err; k++) {
+        int rows = 0, cols = 0;
+        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
+        err = write_matrix(mat, mats[k].name, m, rows, cols);
+    }
+    /* states have no names of their own yet: x1 .. xn */
+    err = err || write_name_list(mat, "state_names", res,
+                                 eom_result_dimension(res, EOM_DIM_STATES), NULL);
+    err = err || write_name_list(mat, "input_names", res,
+                                 eom_result_dimension(res, EOM_DIM_INPUTS),
+                                 eom_result_input_name);
+    err = err || write_name_list(mat, "output_names", res,
+                                 eom_result_dimension(res, EOM_DIM_OUTPUTS),
+                                 eom_result_output_name);
+    return err;
+}
+
+static int cannot_write(const char *path, int err)
+{
+    char msg[256];
+    eomb_strerror(err, msg, sizeof msg);
+    fprintf(stderr, "eom linearise: cannot write %s: %s\n", path, msg);
+    return EOMCLI_FAILED;
+}
+
+/* matio writes by path: it writes the temporary file of eomcli_file (which
+ * the signal handler removes), and commit renames it onto path, so a
+ * complete file appears under path or none. */
+int eomcli_write_mat(const char *path, const eom_result *res)
+{
+    eomcli_file f;
+    if (!eomcli_file_open(&f, path))
+        return cannot_write(path, errno);
+    mat_t *mat = Mat_CreateVer(eomb_afile_tmpname(&f.af), "libeom: eom linearise", MAT_FT_MAT5);
+    int err = !mat || write_variables(mat, res);
+    if (mat && Mat_Close(mat) != 0)
+        err = 1;
+    if (err) {
+        eomcli_file_abort(&f);
+        fprintf(stderr, "eom linearise: cannot write %s: libmatio failed\n", path);
+        return EOMCLI_FAILED;
+    }
+    int e = eomcli_file_commit(&f);
+    return e ? cannot_write(path, e) : EOMCLI_OK;
+}
+
+#endif
