@@ -5,7 +5,7 @@ set -e
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 PACKAGES="build-essential cmake pkg-config gfortran liblapacke-dev libopenblas-dev \
-libcjson-dev libslicot-dev libsuitesparse-dev python3 python3-numpy locales libc-l10n"
+libcjson-dev libslicot-dev libsuitesparse-dev libmatio-dev python3 python3-numpy locales libc-l10n"
 # Optional extras for the report, VRML checks, fuzzing and memory checks.
 [ -n "$EOM_EXTRA_PACKAGES" ] && PACKAGES="$PACKAGES $EOM_EXTRA_PACKAGES"
 missing=""
