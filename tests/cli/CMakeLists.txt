@@ -31,3 +31,10 @@ if(EOM_PYTHON_EXECUTABLE)
       SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
 endif()
+# Built without libmatio (EOM_WITH_MATIO=OFF or not found): --format mat
+# says so.
+get_target_property(EOM_CLI_DEFS eom_cli COMPILE_DEFINITIONS)
+if(NOT "EOM_HAVE_MATIO" IN_LIST EOM_CLI_DEFS)
+  add_test(NAME cli_no_matio COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_matio.sh
+           $<TARGET_FILE:eom_cli> ${EOM_TEST_DATA}/smd.json)
+endif()
