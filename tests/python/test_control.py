@@ -119,8 +119,11 @@ class Control(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as scratch:
             for model in (os.path.join(MODELS, "bicycle.json"), data("smd.json")):
                 out = os.path.join(d, "ss.mat")
-                subprocess.run([eomtest.CLI, "linearise", model, "--format", "mat",
-                                "--output", out], check=True)
+                run = subprocess.run([eomtest.CLI, "linearise", model, "--format", "mat",
+                                      "--output", out], stderr=subprocess.PIPE)
+                if run.returncode == 1 and b"built without libmatio" in run.stderr:
+                    self.skipTest("eom is built without libmatio (cli_no_matio checks it)")
+                self.assertEqual(run.returncode, 0, run.stderr)
                 self.assertEqual(sorted(os.listdir(d)), ["ss.mat"])  # no temporary left
                 self.check_mat(scipy.io.loadmat(out), model)
                 if shutil.which("octave"):
