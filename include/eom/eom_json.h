@@ -7,8 +7,9 @@
  * overridden and the model built into any number of systems (a sweep
  * rebuilds it for every parameter value).  Error messages name the file,
  * the item (by name, else by its index in "items"), the field and, for JSON
- * syntax errors, the line and column.  Warnings (unknown fields or keys) are
- * raised on every system built from the model.
+ * syntax errors, the line and column.  Warnings (unknown fields or keys,
+ * loaded with EOM_JSON_LENIENT) are raised on every system built from the
+ * model.
  */
 #ifndef EOM_JSON_H
 #define EOM_JSON_H
@@ -21,8 +22,14 @@ extern "C" {
 
 typedef struct eom_json_model eom_json_model;
 
-/* Flags for eom_json_model_load_*. */
-#define EOM_JSON_STRICT 1 /* unknown fields and keys are errors, not warnings */
+/* Flags for eom_json_model_load_*.  By default an unknown field, top-level
+ * key or item type is an error whose message suggests the nearest valid
+ * names ("did you mean 'stiffness'?"); EOM_JSON_LENIENT makes them
+ * warnings (the field or key is ignored, the item left out).
+ * EOM_JSON_STRICT names the default; it cannot be combined with
+ * EOM_JSON_LENIENT. */
+#define EOM_JSON_STRICT 1
+#define EOM_JSON_LENIENT 2
 
 /* A new empty model; NULL only when memory runs out. */
 EOM_API eom_json_model *eom_json_model_create(void);

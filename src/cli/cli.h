@@ -36,13 +36,13 @@ int eomcli_parse_setting(const char *arg, eomcli_setting *out);
 void eomcli_free_settings(eomcli_setting *s, int n);
 
 /* The arguments every model-reading subcommand takes: the model file,
- * --set NAME=VALUE (also --set=...), --strict, --help and --. */
+ * --set NAME=VALUE (also --set=...), --lenient (--strict), --help and --. */
 typedef struct eomcli_args {
     const char *command;    /* "linearise": messages start "eom linearise: " */
     const char *usage_text; /* printed after usage errors and by --help */
     const char *help_text;  /* printed by --help after the usage */
     const char *model;
-    int flags;              /* EOM_JSON_STRICT */
+    int flags;              /* EOM_JSON_LENIENT */
     eomcli_setting *sets;
     int nsets;
     int only_files;         /* after "--" */

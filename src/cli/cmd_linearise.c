@@ -8,7 +8,7 @@
 #include "cli.h"
 
 static const char usage_text[] =
-    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--strict] [--output FILE]\n";
+    "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--lenient] [--output FILE]\n";
 
 static const char help_text[] =
     "\n"
@@ -16,7 +16,7 @@ static const char help_text[] =
     "of MODEL.json and prints them as one JSON object on standard output.\n"
     "\n"
     "  --set NAME=VALUE  override parameter NAME of the model (repeatable)\n"
-    "  --strict          unknown fields and keys are errors, not warnings\n"
+    "  --lenient         unknown fields, keys and item types are warnings, not errors\n"
     "  --output FILE     write the JSON into FILE (complete, or not at all)\n"
     "                    instead of standard output\n"
     "  --help            show this text\n"

@@ -24,7 +24,7 @@
 static const char usage_text[] =
     "usage: eom run MODEL.json [--set NAME=VALUE]... [--sweep NAME=FIRST:STEP:LAST |\n"
     "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--noreport] [--pdf]\n"
-    "       [--noanimate] [--strict]\n";
+    "       [--noanimate] [--lenient]\n";
 
 static const char help_text[] =
     "\n"
@@ -46,7 +46,7 @@ static const char help_text[] =
     "  --pdf              a missing or failing pdflatex is an error\n"
     "  --noanimate        no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl\n"
     "                     of the first point; --quiet also skips them)\n"
-    "  --strict           unknown fields and keys are errors, not warnings\n"
+    "  --lenient          unknown fields, keys and item types are warnings, not errors\n"
     "  --help             show this text\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded, linearised or\n"

@@ -19,7 +19,7 @@ static const char usage_text[] =
     "usage: eom study MODEL.json [--set NAME=VALUE]... --out FILE.h5\n"
     "       (--grid NAME=FIRST:STEP:LAST | --grid NAME=V1,V2,...)... | --samples FILE.csv |\n"
     "       (--random NAME=LO:HI)... --count N [--seed S]\n"
-    "       [--freq W1,W2,...] [--jobs N] [--chunk N] [--resume] [--force] [--quiet] [--strict]\n";
+    "       [--freq W1,W2,...] [--jobs N] [--chunk N] [--resume] [--force] [--quiet] [--lenient]\n";
 
 static const char help_text[] =
     "\n"
@@ -43,7 +43,7 @@ static const char help_text[] =
     "  --force            replace an existing FILE.h5 or FILE.h5.part\n"
     "  --set NAME=VALUE   fixed override (repeatable)\n"
     "  --quiet            no summary\n"
-    "  --strict           unknown fields and keys are errors, not warnings\n"
+    "  --lenient          unknown fields, keys and item types are warnings, not errors\n"
     "\n"
     "Exit status: 0 success, 1 the study could not be set up, run or written,\n"
     "2 wrong arguments.\n";

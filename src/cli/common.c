@@ -249,8 +249,12 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
         fputs(a->help_text, stdout);
         return -1;
     }
-    if (strcmp(arg, "--strict") == 0) {
-        a->flags |= EOM_JSON_STRICT;
+    if (strcmp(arg, "--lenient") == 0) {
+        a->flags |= EOM_JSON_LENIENT;
+        return 1;
+    }
+    if (strcmp(arg, "--strict") == 0) { /* the default; kept for old scripts */
+        a->flags &= ~EOM_JSON_LENIENT;
         return 1;
     }
     if (strcmp(arg, "--set") == 0) {

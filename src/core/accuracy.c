@@ -23,24 +23,69 @@
 #include "core/equations.h"
 #include "linalg/la.h"
 
+/* Whether column c of a matrix of the equations is exactly zero, in
+ * either storage. */
+static int column_zero(const eomi_eqs *e, const double *dense, const la_sp *sparse, int c)
+{
+    if (e->sparse) {
+        for (la_index p = sparse->p[c]; p < sparse->p[c + 1]; p++)
+            if (sparse->x[p] != 0.0)
+                return 0;
+        return 1;
+    }
+    for (int r = 0; r < e->n6; r++)
+        if (dense[r + (size_t)c * e->n6] != 0.0)
+            return 0;
+    return 1;
+}
+
 /* Coordinates whose column of M is exactly zero (no mass, no inertia, no
  * inertance): mask[c] = 1.  Returns how many. */
 static int massless_coordinates(const eomi_eqs *e, int *mask)
 {
-    int n6 = e->n6, count = 0;
-    for (int c = 0; c < n6; c++) {
-        int zero = 1;
-        if (e->sparse) {
-            for (la_index p = e->sM.p[c]; p < e->sM.p[c + 1] && zero; p++)
-                zero = e->sM.x[p] == 0.0;
-        } else {
-            for (int r = 0; r < n6 && zero; r++)
-                zero = e->M[r + (size_t)c * n6] == 0.0;
-        }
-        mask[c] = zero;
-        count += zero;
+    int count = 0;
+    for (int c = 0; c < e->n6; c++) {
+        mask[c] = column_zero(e, e->M, &e->sM, c);
+        count += mask[c];
     }
     return count;
+}
+
+/* Whether an item of a constraint set (links, rigid and nh points) joins
+ * body b. */
+static int constrained(const eomi_model *m, int b)
+{
+    for (int i = 0; i < m->nitems; i++)
+        if (m->items[i].set == ROWS_CONSTRAINT || m->items[i].set == ROWS_NH)
+            for (int k = 0; k < m->items[i].nb; k++)
+                if (m->items[i].body[k] == b)
+                    return 1;
+    return 0;
+}
+
+/* A body with no mass, no inertia, no stiffness on any of its coordinates
+ * and no constraint is free in a way the equations cannot determine (E and
+ * A both have zero columns): most often a misspelt "mass" loaded with
+ * EOM_JSON_LENIENT, or a body nothing was attached to.  A warning, not an
+ * error: the result is still well defined as a descriptor system.  Exact
+ * zeros are the test (a structural property, no tolerance). */
+static int warn_free_massless(const eomi_model *m, const eomi_eqs *e, const int *mask)
+{
+    for (int b = 0; b < m->nbody; b++) {
+        int free_body = 1;
+        for (int c = 6 * b; c < 6 * b + 6 && free_body; c++)
+            free_body = mask[c] && column_zero(e, e->K, &e->sK, c);
+        if (!free_body || constrained(m, b))
+            continue;
+        char label[EOMI_LABEL_SIZE];
+        int st = eomi_warn(m->sys,
+                           "%s has no mass and no inertia, and no stiffness or constraint "
+                           "holds it: its motion is undetermined (is 'mass' misspelt?)",
+                           eomi_item_label(m->sys, m->bodies[b].item, label, sizeof label));
+        if (st)
+            return st;
+    }
+    return EOM_OK;
 }
 
 /* Y = K X (n6 x ncols), either storage. */
@@ -237,8 +282,11 @@ int eomi_check_massless_accuracy(const eomi_model *m, const eomi_eqs *e)
     x.k1 = e->k1;
     double kappa = 0;
     int st = EOM_OK;
-    if (massless_coordinates(e, mask) > 0 && e->k1 > 0)
-        st = split_directions(al, e, mask, &x);
+    if (massless_coordinates(e, mask) > 0) {
+        st = warn_free_massless(m, e, mask);
+        if (!st && e->k1 > 0)
+            st = split_directions(al, e, mask, &x);
+    }
     if (!st && x.nz > 0 && x.ny > 0)
         st = reduced_stiffness(al, e, &x);
     if (!st && x.Ka)

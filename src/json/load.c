@@ -15,6 +15,7 @@
 
 #include "base/text.h"
 #include "json/model.h"
+#include "json/suggest.h"
 #include "json/syntax.h"
 
 typedef struct loader {
@@ -48,12 +49,13 @@ static char *format_alloc(const eomi_allocator *al, const char *fmt, ...)
 
 static int nomem(loader *ld) { return eomj_fail(ld->m, EOM_ERR_NOMEM, "out of memory"); }
 
-/* Something the format does not know: a warning, or in strict mode an
- * error.  what is "<context>: ..." without the file name. */
-static int unknown(loader *ld, const char *what)
+/* Something the format does not know: an error, or with EOM_JSON_LENIENT
+ * a warning.  what is "<context>: ..." without the file name; hint (a
+ * suggestion, or "") follows it. */
+static int unknown(loader *ld, const char *what, const char *hint)
 {
     if (ld->strict)
-        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_FIELD, "%s", what);
+        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_FIELD, "%s%s", what, hint);
     eom_json_model *m = ld->m;
     if (m->nwarnings == m->warnings_cap) { /* doubling: 10^5 unknown fields stay cheap */
         int cap = m->warnings_cap ? 2 * m->warnings_cap : 8;
@@ -64,11 +66,32 @@ static int unknown(loader *ld, const char *what)
         m->warnings_cap = cap;
     }
     char **list = m->warnings;
-    list[m->nwarnings] = format_alloc(AL, "%s: %s, ignored", m->source, what);
+    list[m->nwarnings] = format_alloc(AL, "%s: %s, ignored%s", m->source, what, hint);
     if (!list[m->nwarnings])
         return nomem(ld);
     m->nwarnings++;
     return EOM_OK;
+}
+
+/* Candidate names for the suggestions (suggest.h). */
+static const char *field_name_of(int i, const void *type)
+{
+    return i == 0 ? "type" : eom_item_field(*(const int *)type, i - 1)->name;
+}
+
+static const char *type_name_of(int i, const void *unused)
+{
+    (void)unused;
+    return eom_item_type_name(i);
+}
+
+static const char *const top_keys[] = {"name", "parameters", "items"};
+#define NTOP_KEYS ((int)(sizeof top_keys / sizeof top_keys[0]))
+
+static const char *top_key_of(int i, const void *unused)
+{
+    (void)unused;
+    return top_keys[i];
 }
 
 typedef struct keyed {
@@ -314,6 +337,25 @@ static const eom_field_info *find_field(int type, const char *name)
     return NULL;
 }
 
+/* An item type that is not in the table: an error naming the nearest
+ * types and listing all of them; with EOM_JSON_LENIENT a warning, and the
+ * item is left out (SKIP_ITEM). */
+#define SKIP_ITEM (-1000)
+static int unknown_type(loader *ld, const char *who, const char *type)
+{
+    char hint[EOMJ_ERRMSG_SIZE] = "";
+    eomj_suggest(hint, sizeof hint, type, EOM_ITEM_TYPE_COUNT, type_name_of, NULL);
+    eomj_list_candidates(hint, sizeof hint, " (valid types: ", EOM_ITEM_TYPE_COUNT,
+                         type_name_of, NULL);
+    if (ld->strict)
+        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_TYPE, "%s: field 'type': unknown item type '%s'%s",
+                         who, type, hint);
+    char what[EOMJ_ERRMSG_SIZE];
+    snprintf(what, sizeof what, "%s: field 'type': unknown item type '%s', the item", who, type);
+    int status = unknown(ld, what, hint);
+    return status ? status : SKIP_ITEM;
+}
+
 /* Reads name and type, and sets the label every later message uses. */
 static int parse_item_head(loader *ld, eomj_item *it, const cJSON *obj, int index)
 {
@@ -335,8 +377,7 @@ static int parse_item_head(loader *ld, eomj_item *it, const cJSON *obj, int inde
         return eomj_fail(ld->m, EOM_ERR_TYPE, "%s: field 'type': expected a string", who);
     it->type = eom_item_type_from_name(type->valuestring);
     if (it->type < 0)
-        return eomj_fail(ld->m, EOM_ERR_UNKNOWN_TYPE, "%s: field 'type': unknown item type '%s'",
-                         who, type->valuestring);
+        return unknown_type(ld, who, type->valuestring);
     it->label = format_alloc(AL, "%s (%s)", who, type->valuestring);
     return it->label ? EOM_OK : nomem(ld);
 }
@@ -362,9 +403,11 @@ static int parse_item(loader *ld, eomj_item *it, const cJSON *obj, int index)
         if (info) {
             status = parse_field(ld, it, info, v);
         } else {
-            char what[EOMJ_ERRMSG_SIZE];
+            char what[EOMJ_ERRMSG_SIZE], hint[EOMJ_ERRMSG_SIZE] = "";
             snprintf(what, sizeof what, "%s: field '%s': unknown field", it->label, v->string);
-            status = unknown(ld, what);
+            eomj_suggest(hint, sizeof hint, v->string, eom_item_field_count(it->type) + 1,
+                         field_name_of, &it->type);
+            status = unknown(ld, what, hint);
         }
         if (status)
             return status;
@@ -383,12 +426,19 @@ static int parse_items(loader *ld, const cJSON *arr)
     if (!ld->m->items)
         return nomem(ld);
     const cJSON *obj = arr->child;
+    int kept = 0;
     for (int i = 0; i < n; i++, obj = obj->next) {
-        ld->m->nitems = i + 1; /* counted first, so that clearing frees it */
-        int status = parse_item(ld, &ld->m->items[i], obj, i);
+        ld->m->nitems = kept + 1; /* counted first, so that clearing frees it */
+        eomj_item *it = &ld->m->items[kept];
+        memset(it, 0, sizeof *it);
+        int status = parse_item(ld, it, obj, i);
+        if (status == SKIP_ITEM) /* nothing of it was allocated */
+            continue;
         if (status)
             return status;
+        kept++;
     }
+    ld->m->nitems = kept;
     return EOM_OK;
 }
 
@@ -421,12 +471,15 @@ static int check_top_keys(loader *ld, const cJSON *root)
     if (rep)
         return eomj_fail(ld->m, EOM_ERR_DUPLICATE_NAME, "key '%s' given twice", rep->string);
     for (const cJSON *v = root->child; v; v = v->next) {
-        if (strcmp(v->string, "name") == 0 || strcmp(v->string, "parameters") == 0 ||
-            strcmp(v->string, "items") == 0)
+        int known = 0;
+        for (int k = 0; k < NTOP_KEYS; k++)
+            known |= strcmp(v->string, top_keys[k]) == 0;
+        if (known)
             continue;
-        char what[EOMJ_ERRMSG_SIZE];
+        char what[EOMJ_ERRMSG_SIZE], hint[EOMJ_ERRMSG_SIZE] = "";
         snprintf(what, sizeof what, "unknown top-level key '%s'", v->string);
-        status = unknown(ld, what);
+        eomj_suggest(hint, sizeof hint, v->string, NTOP_KEYS, top_key_of, NULL);
+        status = unknown(ld, what, hint);
         if (status)
             return status;
     }
@@ -595,7 +648,7 @@ static int prepare_text(loader *ld, const char *json, size_t len, char **copy)
 
 int eomj_parse(eom_json_model *model, const char *json, size_t len, int flags)
 {
-    loader ld = {model, (flags & EOM_JSON_STRICT) != 0, 0, ""};
+    loader ld = {model, (flags & EOM_JSON_LENIENT) == 0, 0, ""};
     if (strlen(json) != len)
         return eomj_fail(model, EOM_ERR_PARSE, "malformed JSON: NUL byte at offset %zu",
                          strlen(json));

@@ -135,8 +135,10 @@ static int load(eom_json_model *model, const char *json, size_t len, const char 
     int status = set_source(model, source);
     if (status)
         return status;
-    if (flags & ~EOM_JSON_STRICT)
+    if (flags & ~(EOM_JSON_STRICT | EOM_JSON_LENIENT))
         return eomj_fail(model, EOM_ERR_ARGUMENT, "unknown flags 0x%x", (unsigned)flags);
+    if ((flags & EOM_JSON_STRICT) && (flags & EOM_JSON_LENIENT))
+        return eomj_fail(model, EOM_ERR_ARGUMENT, "EOM_JSON_STRICT and EOM_JSON_LENIENT together");
     status = eomj_parse(model, json, len, flags);
     if (status)
         eomj_model_clear(model);

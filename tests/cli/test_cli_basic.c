@@ -17,7 +17,7 @@ static void test_help_and_version(void)
     CHECK(cli_run("basic", "linearise --help") == 0);
     CHECK_CONTAINS(cli_out, "usage: eom linearise MODEL.json");
     CHECK_CONTAINS(cli_out, "--set NAME=VALUE");
-    CHECK_CONTAINS(cli_out, "--strict");
+    CHECK_CONTAINS(cli_out, "--lenient");
     CHECK(cli_err[0] == '\0');
 }
 
@@ -74,9 +74,21 @@ static void test_error_reports(void)
 
     cli_write("cli_basic_strict.json",
               "{\"items\": [{\"type\": \"body\", \"name\": \"b\", \"mass\": 1, \"colour\": 3}]}");
-    CHECK(cli_run("basic", "linearise --strict cli_basic_strict.json") == 1);
+    CHECK(cli_run("basic", "linearise cli_basic_strict.json") == 1); /* the default */
     CHECK(strcmp(cli_err, "eom: cli_basic_strict.json: item 'b' (body): field 'colour': "
                           "unknown field\n") == 0);
+    CHECK(cli_run("basic", "linearise --strict cli_basic_strict.json") == 1); /* old spelling */
+    CHECK(cli_run("basic", "linearise --lenient cli_basic_strict.json") == 0);
+    CHECK_CONTAINS(cli_err, "eom: warning: cli_basic_strict.json: item 'b' (body): field "
+                            "'colour': unknown field, ignored");
+    cli_write("cli_basic_strict.json",
+              "{\"items\": [{\"type\": \"body\", \"name\": \"b\", \"mas\": 1}]}");
+    CHECK(cli_run("basic", "linearise cli_basic_strict.json") == 1);
+    CHECK_CONTAINS(cli_err, "field 'mas': unknown field; did you mean 'mass'?");
+    /* lenient: the massless free body left by the misspelling is named */
+    CHECK(cli_run("basic", "linearise --lenient cli_basic_strict.json") == 0);
+    CHECK_CONTAINS(cli_err, "eom: warning: item 'b' (body) has no mass and no inertia, and no "
+                            "stiffness or constraint holds it");
     remove("cli_basic_strict.json");
 
     cli_write("cli_basic_expr.json",

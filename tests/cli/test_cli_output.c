@@ -157,7 +157,7 @@ static void test_unnamed_and_warnings(void)
               "  {\"type\": \"flex_point\", \"body1\": \"block\", \"body2\": \"ground\","
               "   \"location\": [0, 0, 0.5], \"forces\": 1, \"moments\": 0, \"axis\": [0, 0, 1],"
               "   \"stiffness\": [\"k\", 0]}]}\n");
-    cJSON *root = linearise("cli_output_model.json");
+    cJSON *root = linearise("--lenient cli_output_model.json");
     remove("cli_output_model.json");
     if (!root)
         return;

@@ -171,16 +171,56 @@ static void test_parameters(void)
            "'1+'");
 }
 
+/* Unknown names are errors by default, with the nearest valid names; the
+ * lenient flag makes them warnings. */
 static void test_strict(void)
 {
-    EXPECT(BODY(", 'colour': 'red'"), EOM_JSON_STRICT, EOM_ERR_UNKNOWN_FIELD,
+    EXPECT(BODY(", 'colour': 'red'"), 0, EOM_ERR_UNKNOWN_FIELD,
            "t.json: item 'b' (body): field 'colour': unknown field");
-    EXPECT("{'items': [], 'author': 'me'}", EOM_JSON_STRICT, EOM_ERR_UNKNOWN_FIELD,
+    EXPECT(BODY(", 'colour': 'red'"), EOM_JSON_STRICT, EOM_ERR_UNKNOWN_FIELD, "'colour'");
+    EXPECT("{'items': [], 'author': 'me'}", 0, EOM_ERR_UNKNOWN_FIELD,
            "unknown top-level key 'author'");
-    /* Without strict, the same models load. */
+    /* the misspellings of the issue, each with its nearest valid name */
+    EXPECT(BODY(", 'mas': 1"), 0, EOM_ERR_UNKNOWN_FIELD,
+           "field 'mas': unknown field; did you mean 'mass'?");
+    EXPECT(SPRING(", 'stifness': 3"), 0, EOM_ERR_UNKNOWN_FIELD,
+           "item #1 (spring): field 'stifness': unknown field; did you mean 'stiffness'?");
+    EXPECT("{'item': []}", 0, EOM_ERR_UNKNOWN_FIELD, "did you mean 'items'?");
+    EXPECT(BODY(", 'colour': 'red'"), 0, EOM_ERR_UNKNOWN_FIELD, "unknown field");
+    /* nothing near 'colour': no suggestion */
     eom_json_model *m = eom_json_model_create();
     char *json = dequote(BODY(", 'colour': 'red'"));
-    CHECK_STATUS(eom_json_model_load_string(m, json, NULL, 0), EOM_OK);
+    CHECK_STATUS(eom_json_model_load_string(m, json, NULL, 0), EOM_ERR_UNKNOWN_FIELD);
+    CHECK(strstr(eom_json_errmsg(m), "did you mean") == NULL);
+    /* lenient: the same model loads */
+    CHECK_STATUS(eom_json_model_load_string(m, json, NULL, EOM_JSON_LENIENT), EOM_OK);
+    CHECK_STATUS(eom_json_model_load_string(m, json, NULL, EOM_JSON_LENIENT | EOM_JSON_STRICT),
+                 EOM_ERR_ARGUMENT);
+    free(json);
+    eom_json_model_free(m);
+}
+
+/* An unknown item type: the nearest types and the list of all of them;
+ * lenient: a warning, and the item is left out. */
+static void test_unknown_type(void)
+{
+    EXPECT("{'items': [{'type': 'sprng', 'name': 's'}]}", 0, EOM_ERR_UNKNOWN_TYPE,
+           "item 's': field 'type': unknown item type 'sprng'; did you mean 'spring'?",
+           "(valid types: body, ", ", sensor)");
+    eom_json_model *m = eom_json_model_create();
+    char *json = dequote("{'items': [{'type': 'body', 'name': 'a', 'mass': 1}, "
+                         "{'type': 'sprng', 'name': 's', 'stiffness': 1}, "
+                         "{'type': 'body', 'name': 'c', 'mass': 2}]}");
+    CHECK_STATUS(eom_json_model_load_string(m, json, "u.json", EOM_JSON_LENIENT), EOM_OK);
+    eom_system *sys = NULL;
+    CHECK_STATUS(eom_json_model_build(m, &sys), EOM_OK);
+    CHECK(eom_system_item_count(sys) == 2);
+    CHECK(eom_warning_count(sys) == 1);
+    if (eom_warning_count(sys) == 1)
+        CHECK_CONTAINS(eom_warning(sys, 0),
+                       "u.json: item 's': field 'type': unknown item type 'sprng', the item, "
+                       "ignored; did you mean 'spring'?");
+    eom_system_free(sys);
     free(json);
     eom_json_model_free(m);
 }
@@ -279,6 +319,7 @@ int main(void)
     test_not_finite();
     test_parameters();
     test_strict();
+    test_unknown_type();
     test_build_errors();
     test_files();
     test_linearise_labels();

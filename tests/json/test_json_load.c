@@ -250,7 +250,7 @@ static void test_warnings(void)
     const char *json = "{\"items\": [{\"type\": \"body\", \"name\": \"x\", \"colour\": \"red\"},"
                        " {\"type\": \"spring\", \"stifness\": 3}], \"comment\": \"hi\"}";
     eom_json_model *m = eom_json_model_create();
-    CHECK_STATUS(eom_json_model_load_string(m, json, "w.json", 0), EOM_OK);
+    CHECK_STATUS(eom_json_model_load_string(m, json, "w.json", EOM_JSON_LENIENT), EOM_OK);
     for (int round = 0; round < 2; round++) { /* every build gets them */
         eom_system *sys = NULL;
         CHECK_STATUS(eom_json_model_build(m, &sys), EOM_OK);
@@ -261,11 +261,11 @@ static void test_warnings(void)
             CHECK_CONTAINS(eom_warning(sys, 1), "w.json: item 'x' (body): field 'colour'");
             CHECK_CONTAINS(eom_warning(sys, 1), "unknown field");
             CHECK_CONTAINS(eom_warning(sys, 2), "item #1 (spring): field 'stifness'");
+            CHECK_CONTAINS(eom_warning(sys, 2), "ignored; did you mean 'stiffness'?");
         }
         eom_system_free(sys);
     }
-    CHECK_STATUS(eom_json_model_load_string(m, json, "w.json", EOM_JSON_STRICT),
-                 EOM_ERR_UNKNOWN_FIELD);
+    CHECK_STATUS(eom_json_model_load_string(m, json, "w.json", 0), EOM_ERR_UNKNOWN_FIELD);
     CHECK_CONTAINS(eom_json_errmsg(m), "w.json: unknown top-level key 'comment'");
     eom_json_model_free(m);
 }

@@ -63,20 +63,22 @@ class Errors(unittest.TestCase):
                  '"colour": "red"}]}')
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            s = eom.loads(model)
+            s = eom.loads(model, strict=False)
         ws = [w for w in caught if issubclass(w.category, eom.EomWarning)]
         self.assertEqual(len(ws), 1, [str(w.message) for w in caught])
         self.assertIn("colour", str(ws[0].message))
         self.assertEqual(ws[0].filename, __file__)  # points at the caller
         self.assertEqual(len(s.warnings), 1)
         with self.assertRaises(eom.EomError) as cm:
-            eom.loads(model, strict=True)
+            eom.loads(model)  # strict is the default
         self.assertEqual(cm.exception.status, eom.Status.ERR_UNKNOWN_FIELD)
+        with self.assertRaisesRegex(eom.EomError, "field 'mas': unknown field; did you mean 'mass'"):
+            eom.loads(model.replace('"mass"', '"mas"'))
         # Warnings as errors: the exception is raised, nothing leaks.
         with warnings.catch_warnings():
             warnings.simplefilter("error", eom.EomWarning)
             with self.assertRaises(eom.EomWarning):
-                eom.loads(model)
+                eom.loads(model, strict=False)
 
     def test_linearise_warning(self):
         # A second rigid point repeating the first one's rows: eom_linearise

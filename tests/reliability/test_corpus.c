@@ -371,7 +371,8 @@ static const generated gen[] = {
     {"gen:deep_unclosed", "EOM_ERR_PARSE", "malformed JSON", "", gen_deep_unclosed},
     {"gen:long_name", "EOM_ERR_UNKNOWN_BODY", "item 's'|'body1'|nnnnnnnn", "", gen_long_name},
     {"gen:long_name_ok", "EOM_OK", "", "", gen_long_name_ok},
-    {"gen:long_key", "EOM_OK", "", "kkkkkkkk", gen_long_key},
+    {"gen:lenient_long_key", "EOM_OK", "", "kkkkkkkk", gen_long_key},
+    {"gen:long_key", "EOM_ERR_UNKNOWN_FIELD", "item #3 (weight)|kkkkkkkk", "", gen_long_key},
     {"gen:long_array", "EOM_ERR_TYPE", "item 'b'|'location'|got 1000000", "", gen_long_array},
     {"gen:long_expression", "EOM_ERR_EXPRESSION", "item 'b'|'mass'|characters", "",
      gen_long_expression},
@@ -380,9 +381,20 @@ static const generated gen[] = {
     {"gen:many_parameters", "EOM_OK", "", "", gen_many_parameters},
     {"gen:many_same_parameter", "EOM_ERR_DUPLICATE_NAME", "parameter 'p0'", "",
      gen_many_same_parameter},
-    {"gen:many_fields", "EOM_OK", "", "item 'w'|'f0'", gen_many_fields},
+    {"gen:lenient_many_fields", "EOM_OK", "", "item 'w'|'f0'", gen_many_fields},
     {"gen:many_bodies", "EOM_ERR_NOMEM", "memory", "", gen_many_bodies},
 };
+
+/* strict_* (and gen:strict_*) are loaded with EOM_JSON_STRICT, the
+ * default spelt out; lenient_* with EOM_JSON_LENIENT; the rest with 0. */
+static int corpus_flags(const char *name)
+{
+    if (strncmp(name, "gen:", 4) == 0)
+        name += 4;
+    if (strncmp(name, "strict_", 7) == 0)
+        return EOM_JSON_STRICT;
+    return strncmp(name, "lenient_", 8) == 0 ? EOM_JSON_LENIENT : 0;
+}
 
 static int wanted(int argc, char **argv, const char *name)
 {
@@ -439,7 +451,7 @@ int main(int argc, char **argv)
             continue;
         char file[4096];
         snprintf(file, sizeof file, "%s/%s", EOM_CORPUS_DIR, f[0]);
-        int flags = strncmp(f[0], "strict_", 7) == 0 ? EOM_JSON_STRICT : 0;
+        int flags = corpus_flags(f[0]);
         outcome o;
         run_pipeline(f[0], file, NULL, flags, &o);
         if (f[2][0] == '\0' && status != EOM_OK)
@@ -465,7 +477,7 @@ int main(int argc, char **argv)
         int status = 0;
         CHECK(rel_status_from_name(gen[i].status, &status));
         outcome o;
-        run_pipeline(gen[i].name, NULL, b.s, 0, &o);
+        run_pipeline(gen[i].name, NULL, b.s, corpus_flags(gen[i].name), &o);
         expect(gen[i].name, &o, status, gen[i].subs, gen[i].warns);
         free(b.s);
         cases++;

@@ -721,23 +721,25 @@ class Analysis:
 
 # ---- JSON models -------------------------------------------------------------
 
-EOM_JSON_STRICT = 1
+_EOM_JSON_LENIENT = 2
 
 
 class Model(_Handle):
     """A parsed JSON model (eom_json_model): Model(path) or
     Model.from_string(text).  parameters is a dict of the current values;
     set(**values) or set_parameter(name, value) override them; build()
-    makes a new System.  strict: unknown fields and keys are errors."""
+    makes a new System.  strict (the default): unknown fields, keys and item
+    types are errors suggesting the nearest valid names; strict=False makes
+    them EomWarning (the field or key is ignored, the item left out)."""
 
     __slots__ = ()
 
-    def __init__(self, path=None, strict=False, *, string=None, source=None):
+    def __init__(self, path=None, strict=True, *, string=None, source=None):
         ptr = lib.eom_json_model_create()
         if not ptr:
             raise MemoryError("eom_json_model_create failed")
         self._own(ptr, lib.eom_json_model_free)
-        flags = EOM_JSON_STRICT if strict else 0
+        flags = 0 if strict else _EOM_JSON_LENIENT
         if string is not None:
             st = lib.eom_json_model_load_string(ptr, _encode(string, "model"),
                                                 None if source is None else _encode(source, "source"),
@@ -749,7 +751,7 @@ class Model(_Handle):
         self._check(st)
 
     @classmethod
-    def from_string(cls, string, strict=False, source=None):
+    def from_string(cls, string, strict=True, source=None):
         return cls(None, strict, string=string, source=source)
 
     def _check(self, status):
@@ -784,17 +786,18 @@ class Model(_Handle):
         return system
 
 
-def load(path, strict=False, parameters=None, **values):
+def load(path, strict=True, parameters=None, **values):
     """Loads a JSON model file (docs/model-format.md) into a System.
     Keyword arguments override parameters of the model (a parameter whose
     name clashes with strict or parameters can be given in the dict
-    parameters).  Unknown fields give EomWarning (EomError when strict)."""
+    parameters).  Unknown fields are EomError (EomWarning with
+    strict=False)."""
     with Model(path, strict) as model:
         model.set(**dict(parameters or {}, **values))
         return model.build()
 
 
-def loads(string, strict=False, parameters=None, **values):
+def loads(string, strict=True, parameters=None, **values):
     """As load(), from a JSON string."""
     with Model.from_string(string, strict) as model:
         model.set(**dict(parameters or {}, **values))
@@ -830,7 +833,7 @@ def sweep_values(first, step, last):
     return np.array([first + k * step for k in range(n)])
 
 
-def sweep(path, name, values, jobs=1, strict=False, flags=None, boundaries=True,
+def sweep(path, name, values, jobs=1, strict=True, flags=None, boundaries=True,
           boundary_tol=None, progress=None, parameters=None, **fixed):
     """Sweeps parameter name of the JSON model at path over values
     (eom_sweep_run): every point is built, linearised and analysed (flags:

@@ -313,7 +313,7 @@ def _samples_spec(samples):
 def _spec(model, grid, samples, random, count, seed, freq, chunk, strict, fixed):
     with open(model, "rb") as fp:
         text = fp.read()
-    return {"text": text, "source": os.fsencode(model), "flags": 1 if strict else 0,
+    return {"text": text, "source": os.fsencode(model), "flags": 0 if strict else 2,
             "sets": sorted(fixed.items()), "grid": [(n, list(np.atleast_1d(v))) for n, v in
                                                    (grid or {}).items()],
             "samples": _samples_spec(samples),
@@ -341,7 +341,7 @@ def _distribute(client, spec, key, todo, sink, batch):
 
 
 def study(model, grid=None, samples=None, random=None, count=None, seed=0, freq=None, out=None,
-          client=None, jobs=1, chunk=1024, resume=False, force=False, strict=False,
+          client=None, jobs=1, chunk=1024, resume=False, force=False, strict=True,
           parameters=None, batch=1):
     """A design study of the JSON model at path `model` (docs/study.md).
 
