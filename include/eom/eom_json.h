@@ -62,6 +62,13 @@ EOM_API double eom_json_model_parameter_value(const eom_json_model *model, int i
  * otherwise).  Parameters defined by expressions over it follow. */
 EOM_API int eom_json_model_set_parameter(eom_json_model *model, const char *name, double value);
 
+/* The same with VALUE given as text: a number or an expression of the
+ * model format ("2*pi", "m/2", naming the model's parameters), evaluated
+ * once with the current values.  Errors: those of the expression (quoting
+ * it), then those of eom_json_model_set_parameter. */
+EOM_API int eom_json_model_set_parameter_text(eom_json_model *model, const char *name,
+                                              const char *text);
+
 /* Builds a new system from the model with the current parameter values.
  * On success *out is owned by the caller (eom_system_free). */
 EOM_API int eom_json_model_build(eom_json_model *model, eom_system **out);

@@ -19,6 +19,10 @@ int eomcli_cmd_linearise(int argc, char **argv);
 int eomcli_cmd_run(int argc, char **argv);
 int eomcli_cmd_study(int argc, char **argv); /* with libeom-study */
 
+/* eom --version: the library's version, then its dependencies' as linked
+ * (versions.c). */
+void eomcli_print_versions(FILE *fp);
+
 /* "eom: FILE: MESSAGE" on stderr; the file name is not repeated when the
  * library message already starts with it.  An empty message is replaced
  * by eom_strerror(status). */
@@ -27,11 +31,17 @@ void eomcli_report(const char *path, int status, const char *message);
 /* One --set NAME=VALUE. */
 typedef struct eomcli_setting {
     char *name;
-    double value;
+    const char *text; /* VALUE as given (borrowed from argv) */
+    double value;     /* when is_number */
+    int is_number;    /* VALUE is a number in full; else an expression */
 } eomcli_setting;
 
-/* Parses "NAME=VALUE" (VALUE read by strtod, all of it).  Returns 0, or -1
- * with nothing allocated. */
+/* The name messages give the model read from standard input ("-"). */
+#define EOMCLI_STDIN_NAME "<stdin>"
+
+/* Parses "NAME=VALUE": VALUE read by strtod when it is a number in full,
+ * else kept as an expression for eom_json_model_set_parameter_text.
+ * Returns 0, or -1 with nothing allocated. */
 int eomcli_parse_setting(const char *arg, eomcli_setting *out);
 void eomcli_free_settings(eomcli_setting *s, int n);
 

@@ -23,8 +23,8 @@
 
 static const char usage_text[] =
     "usage: eom run MODEL.json [--set NAME=VALUE]... [--sweep NAME=FIRST:STEP:LAST |\n"
-    "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--noreport] [--pdf]\n"
-    "       [--noanimate] [--lenient]\n";
+    "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--no-report] [--pdf]\n"
+    "       [--no-animate] [--lenient]\n";
 
 static const char help_text[] =
     "\n"
@@ -35,25 +35,34 @@ static const char help_text[] =
     "data tables.  With --sweep, every value of the parameter is analysed and\n"
     "the stability boundaries between them are found.\n"
     "\n"
-    "  --set NAME=VALUE   override parameter NAME (repeatable)\n"
+    "MODEL.json '-' reads the model from standard input.\n"
+    "\n"
+    "  --set NAME=VALUE   override parameter NAME (repeatable); VALUE is a number\n"
+    "                     or an expression of the model format (2*pi, m/2)\n"
     "  --sweep NAME=FIRST:STEP:LAST, --sweep NAME=V1,V2,...\n"
     "                     analyse every value of parameter NAME\n"
     "  --out DIR          where the dated folder is made (default: output)\n"
     "  --jobs N           analyse the sweep in N threads (same results)\n"
     "  --quiet            print nothing but errors\n"
-    "  --noreport         no report.tex (the LaTeX report, compiled to report.pdf\n"
-    "                     when pdflatex is on the PATH; --quiet also skips it)\n"
+    "  --no-report        no report.tex (the LaTeX report, compiled to report.pdf\n"
+    "                     when pdflatex is on the PATH; --quiet also skips it;\n"
+    "                     --noreport is the old spelling)\n"
     "  --pdf              a missing or failing pdflatex is an error\n"
-    "  --noanimate        no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl\n"
-    "                     of the first point; --quiet also skips them)\n"
+    "  --no-animate       no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl\n"
+    "                     of the first point; --quiet also skips them;\n"
+    "                     --noanimate is the old spelling)\n"
     "  --lenient          unknown fields, keys and item types are warnings, not errors\n"
     "  --help             show this text\n"
+    "\n"
+    "Environment: EOM_PDFLATEX_TIMEOUT, the time limit of one pdflatex pass in\n"
+    "seconds (default 300); a pass that takes longer is stopped and the report\n"
+    "left as report.tex.\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded, linearised or\n"
     "analysed, or the results not written, 2 wrong arguments.\n";
 
 typedef struct options {
-    eomcli_args base; /* model, --set, --strict */
+    eomcli_args base; /* model, --set, --lenient */
     const char *out;
     int quiet, jobs, noreport, pdf, noanimate;
     char *sweep_name;
@@ -156,11 +165,11 @@ static int parse_args(int argc, char **argv, options *o)
             return taken;
         if (strcmp(a, "--quiet") == 0)
             o->quiet = 1;
-        else if (strcmp(a, "--noreport") == 0)
+        else if (strcmp(a, "--no-report") == 0 || strcmp(a, "--noreport") == 0)
             o->noreport = 1;
         else if (strcmp(a, "--pdf") == 0)
             o->pdf = 1;
-        else if (strcmp(a, "--noanimate") == 0)
+        else if (strcmp(a, "--no-animate") == 0 || strcmp(a, "--noanimate") == 0)
             o->noanimate = 1;
         else if ((val = eomcli_option_value("--sweep", argc, argv, &i, &missing)))
             st = parse_sweep(o, val);

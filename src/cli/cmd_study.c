@@ -240,8 +240,15 @@ static int make_study(const study_options *o, eom_study **out)
         return EOMCLI_FAILED;
     }
     eom_study *st = *out;
-    for (int i = 0; i < o->base.nsets && !status; i++)
+    for (int i = 0; i < o->base.nsets && !status; i++) {
+        if (!o->base.sets[i].is_number) {
+            fprintf(stderr, "eom study: --set %s=%s: a study takes a number\n",
+                    o->base.sets[i].name, o->base.sets[i].text);
+            status = EOM_ERR_ARGUMENT;
+            break;
+        }
         status = eom_study_set(st, o->base.sets[i].name, o->base.sets[i].value);
+    }
     for (int i = 0; i < o->ngrids && !status; i++)
         status = eom_study_add_grid_text(st, o->grids[i]);
     if (!status && o->samples)

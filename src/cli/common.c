@@ -9,6 +9,8 @@
 
 void eomcli_report(const char *path, int status, const char *message)
 {
+    if (strcmp(path, "-") == 0)
+        path = EOMCLI_STDIN_NAME;
     if (!message || !message[0])
         message = eom_strerror(status); /* better than nothing */
     size_t n = strlen(path);
@@ -24,16 +26,15 @@ int eomcli_parse_setting(const char *arg, eomcli_setting *out)
     if (!eq || eq == arg || eq[1] == '\0')
         return -1;
     char *end;
-    double value = eomb_strtod(eq + 1, &end); /* '.' whatever the locale */
-    if (*end != '\0')
-        return -1;
+    out->value = eomb_strtod(eq + 1, &end); /* '.' whatever the locale */
+    out->is_number = *end == '\0';
+    out->text = eq + 1;
     size_t n = (size_t)(eq - arg);
     out->name = malloc(n + 1);
     if (!out->name)
         return -1;
     memcpy(out->name, arg, n);
     out->name[n] = '\0';
-    out->value = value;
     return 0;
 }
 
@@ -42,6 +43,45 @@ void eomcli_free_settings(eomcli_setting *s, int n)
     for (int i = 0; s && i < n; i++)
         free(s[i].name);
     free(s);
+}
+
+/* The whole of standard input, NUL-terminated, or NULL (errno set). */
+static char *read_stdin(void)
+{
+    size_t cap = 65536, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        n += fread(buf + n, 1, cap - n - 1, stdin);
+        if (ferror(stdin) || feof(stdin))
+            break;
+        char *bigger = realloc(buf, 2 * cap);
+        if (!bigger)
+            free(buf);
+        buf = bigger;
+        cap *= 2;
+    }
+    if (buf && ferror(stdin)) {
+        free(buf);
+        return NULL;
+    }
+    if (buf)
+        buf[n] = '\0';
+    return buf;
+}
+
+/* The model file, or standard input for "-" (messages name it <stdin>). */
+static int load_model(eom_json_model *model, const char *path, int flags)
+{
+    if (strcmp(path, "-") != 0)
+        return eom_json_model_load_file(model, path, flags);
+    char *text = read_stdin();
+    if (!text) {
+        eomcli_report(EOMCLI_STDIN_NAME, EOM_ERR_IO, "cannot read standard input");
+        return EOM_ERR_IO;
+    }
+    int status = eom_json_model_load_string(model, text, EOMCLI_STDIN_NAME, flags);
+    free(text);
+    return status;
 }
 
 int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
@@ -53,9 +93,10 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
         eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
-    int status = eom_json_model_load_file(*model, path, flags);
+    int status = load_model(*model, path, flags);
     for (int i = 0; i < n && !status; i++)
-        status = eom_json_model_set_parameter(*model, s[i].name, s[i].value);
+        status = s[i].is_number ? eom_json_model_set_parameter(*model, s[i].name, s[i].value)
+                                : eom_json_model_set_parameter_text(*model, s[i].name, s[i].text);
     if (!status)
         status = eom_json_model_build(*model, sys);
     if (status) {
@@ -226,7 +267,7 @@ int eomcli_usage_error(const eomcli_args *a, const char *fmt, const char *arg)
 static int take_setting(eomcli_args *a, const char *arg)
 {
     if (eomcli_parse_setting(arg, &a->sets[a->nsets]) != 0)
-        return eomcli_usage_error(a, "--set %s: expected NAME=VALUE with a number as VALUE", arg);
+        return eomcli_usage_error(a, "--set %s: expected NAME=VALUE (VALUE a number or an expression)", arg);
     a->nsets++;
     return 1;
 }

@@ -27,14 +27,49 @@ static const command commands[] = {
 static void usage(FILE *fp)
 {
     fputs("usage: eom COMMAND [ARGUMENTS]\n"
-          "       eom --help | --version\n"
+          "       eom help [COMMAND] | --help | --version\n"
           "\n"
           "commands:\n",
           fp);
     for (int i = 0; i < NCOMMANDS; i++)
         if (commands[i].summary)
             fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
-    fputs("\nRun 'eom COMMAND --help' for the arguments of a command.\n", fp);
+    fputs("\nRun 'eom help COMMAND' (or 'eom COMMAND --help') for the arguments of a "
+          "command.\n", fp);
+}
+
+static const command *find_command(const char *name)
+{
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (strcmp(name, commands[i].name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+static int unknown_command(const char *name)
+{
+    fprintf(stderr, "eom: unknown command '%s'\n", name);
+    usage(stderr);
+    return EOMCLI_USAGE;
+}
+
+/* eom help [COMMAND]: the list of commands, or COMMAND --help. */
+static int help(int argc, char **argv)
+{
+    if (argc == 0) {
+        usage(stdout);
+        return EOMCLI_OK;
+    }
+    if (argc > 1) {
+        fputs("eom help: one command at most\n", stderr);
+        usage(stderr);
+        return EOMCLI_USAGE;
+    }
+    const command *c = find_command(argv[0]);
+    if (!c)
+        return unknown_command(argv[0]);
+    char *args[] = {argv[0], "--help", NULL};
+    return c->run(2, args);
 }
 
 static int dispatch(int argc, char **argv)
@@ -50,15 +85,13 @@ static int dispatch(int argc, char **argv)
     }
     if (strcmp(name, "--version") == 0) {
         /* The library actually linked, which may differ from the header. */
-        printf("eom %s\n", eom_version_string());
+        eomcli_print_versions(stdout);
         return EOMCLI_OK;
     }
-    for (int i = 0; i < NCOMMANDS; i++)
-        if (strcmp(name, commands[i].name) == 0)
-            return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "eom: unknown command '%s'\n", name);
-    usage(stderr);
-    return EOMCLI_USAGE;
+    if (strcmp(name, "help") == 0)
+        return help(argc - 2, argv + 2);
+    const command *c = find_command(name);
+    return c ? c->run(argc - 1, argv + 1) : unknown_command(name);
 }
 
 int main(int argc, char **argv)

@@ -255,8 +255,12 @@ static int compile_report(const char *dir, const char *texdir, int require_pdf)
 {
     char program[4096], pdf[4400], final[4400];
     if (!find_program("pdflatex", program, sizeof program)) {
-        if (!require_pdf)
+        if (!require_pdf) {
+            /* one line: the report was wanted, and a .tex is not what was hoped for */
+            fputs("eom run: no report.pdf: pdflatex is not on the PATH (report/report.tex "
+                  "written; install pdflatex, or pass --no-report)\n", stderr);
             return EOMCLI_OK;
+        }
         fprintf(stderr, "eom run: --pdf: pdflatex is not on the PATH (%s/report.tex was "
                 "written)\n", texdir);
         return EOMCLI_FAILED;

@@ -148,6 +148,30 @@ static int repeated_key(loader *ld, const cJSON *obj, const cJSON **rep)
 
 /* ---- syntax errors ---- */
 
+/* Appends the line holding at, and under it a caret at at's column, as
+ * compilers do: "\n    LINE\n    ^".  A long line is cut to a window of
+ * SHOWN_LINE characters around the column; a tab is kept in the caret
+ * line so that the caret stays under its character. */
+#define SHOWN_LINE 72
+static void show_line(char *msg, size_t size, const char *line_start, const char *at)
+{
+    const char *from = at - line_start > SHOWN_LINE / 2 ? at - SHOWN_LINE / 2 : line_start;
+    int len = 0;
+    while (len < SHOWN_LINE && from[len] && from[len] != '\n' && from[len] != '\r')
+        len++;
+    if (len == 0)
+        return;
+    size_t n = strlen(msg);
+    snprintf(msg + n, size - n, "\n    %s%.*s\n    %s", from > line_start ? "..." : "", len, from,
+             from > line_start ? "   " : "");
+    for (const char *p = from; p < at && (n = strlen(msg)) + 2 < size; p++) {
+        msg[n] = *p == '\t' ? '\t' : ' ';
+        msg[n + 1] = '\0';
+    }
+    n = strlen(msg);
+    snprintf(msg + n, size - n, "^");
+}
+
 static int syntax_error(loader *ld, const char *json, const char *at)
 {
     int line = 1;
@@ -167,6 +191,7 @@ static int syntax_error(loader *ld, const char *json, const char *at)
     else
         snprintf(ld->m->errmsg, sizeof ld->m->errmsg, "%s:%d:%d: malformed JSON near '%.*s'",
                  ld->m->source, line, col, shown, at);
+    show_line(ld->m->errmsg, sizeof ld->m->errmsg, line_start, at);
     return EOM_ERR_PARSE;
 }
 

@@ -415,6 +415,31 @@ static int add_items(eom_json_model *model, eom_system *sys)
     return status;
 }
 
+/* The expression is evaluated once, with the values the parameters have
+ * now: an override is a number, as on the command line, and a later
+ * override of a parameter it names does not change it. */
+int eom_json_model_set_parameter_text(eom_json_model *model, const char *name, const char *text)
+{
+    if (!model)
+        return EOM_ERR_ARGUMENT;
+    if (!name || !text)
+        return eomj_fail(model, EOM_ERR_ARGUMENT, "eom_json_model_set_parameter_text: NULL %s",
+                         name ? "text" : "name");
+    eomj_params *p = &model->params;
+    eomj_expr *e;
+    char err[EOMJ_ERRMSG_SIZE / 2];
+    int status = eomj_expr_compile(&model->alloc, text, (const char *const *)p->names, p->count,
+                                   p->count, &e, err, sizeof err);
+    if (status)
+        return eomj_fail(model, status, "parameter '%s': %s", name, err);
+    double value = eomj_expr_eval(e, p->values);
+    eomj_expr_free(e);
+    if (!isfinite(value))
+        return eomj_fail(model, EOM_ERR_NOT_FINITE, "parameter '%s': expression '%s' is not "
+                         "finite (%g)", name, text, value);
+    return eom_json_model_set_parameter(model, name, value);
+}
+
 int eom_json_model_build(eom_json_model *model, eom_system **out)
 {
     if (out)

@@ -33,8 +33,6 @@ static void test_usage_errors(void)
         "linearise a.json --set k",
         "linearise a.json --set =1",
         "linearise a.json --set k=",
-        "linearise a.json --set k=abc",
-        "linearise a.json --set k=1x",
         "linearise a.json --set=k=",
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -99,11 +97,77 @@ static void test_error_reports(void)
     remove("cli_basic_expr.json");
 }
 
+/* The GNU conventions of issue 18: help, --version, the long spellings,
+ * "-" for standard input, expressions in --set, the caret under a syntax
+ * error. */
+static void test_conventions(void)
+{
+    CHECK(cli_run("basic", "help") == 0);
+    CHECK_CONTAINS(cli_out, "usage: eom COMMAND");
+    CHECK(cli_run("basic", "help run") == 0);
+    CHECK_CONTAINS(cli_out, "usage: eom run MODEL.json");
+    CHECK_CONTAINS(cli_out, "--no-report");
+    CHECK_CONTAINS(cli_out, "--no-animate");
+    CHECK_CONTAINS(cli_out, "EOM_PDFLATEX_TIMEOUT");
+    CHECK(cli_run("basic", "help frobnicate") == 2);
+    CHECK_CONTAINS(cli_err, "unknown command 'frobnicate'");
+
+    CHECK(cli_run("basic", "--version") == 0);
+    CHECK_CONTAINS(cli_out, "cJSON 1.");
+    CHECK_CONTAINS(cli_out, "LAPACK ");
+    CHECK_CONTAINS(cli_out, "SLICOT ");
+    CHECK_CONTAINS(cli_out, "SuiteSparse ");
+
+    char args[6000];
+    /* standard input, named <stdin> in messages */
+    snprintf(args, sizeof args, "linearise - --set 'k=2*pi' < '%s'", cli_data("smd.json"));
+    CHECK(cli_run("basic", args) == 0);
+    CHECK_CONTAINS(cli_out, "\"k\": 6.283185307179586");
+    snprintf(args, sizeof args, "linearise - --set 'k=m*3' < '%s'", cli_data("smd.json"));
+    CHECK(cli_run("basic", args) == 0);
+    CHECK_CONTAINS(cli_out, "\"k\": 3,");
+    snprintf(args, sizeof args, "linearise - --set k=1x < '%s'", cli_data("smd.json"));
+    CHECK(cli_run("basic", args) == 1);
+    CHECK_CONTAINS(cli_err, "eom: <stdin>: parameter 'k': ");
+    CHECK_CONTAINS(cli_err, "'1x'");
+
+    cli_write("cli_basic_caret.json", "{\n  \"items\": [\n    {\"type\": \"body\" \"name\": \"x\"}\n  ]\n}\n");
+    CHECK(cli_run("basic", "linearise - < cli_basic_caret.json") == 1);
+    CHECK(strcmp(cli_err, "eom: <stdin>:3:21: malformed JSON near '\"name\": \"x\"}'\n"
+                          "        {\"type\": \"body\" \"name\": \"x\"}\n"
+                          "                        ^\n") == 0);
+    remove("cli_basic_caret.json");
+    /* an unknown item type lists the valid ones */
+    cli_write("cli_basic_type.json", "{\"items\": [{\"type\": \"sprng\"}]}");
+    CHECK(cli_run("basic", "linearise cli_basic_type.json") == 1);
+    CHECK_CONTAINS(cli_err, "unknown item type 'sprng'; did you mean 'spring'? (valid types: body,");
+    remove("cli_basic_type.json");
+
+    /* the long spellings and the old ones: no report.tex, no vrml/ */
+    const char *const spellings[] = {"--no-report --no-animate", "--noreport --noanimate"};
+    for (int i = 0; i < 2; i++) {
+        snprintf(args, sizeof args,
+                 "run '%s' --out cli_basic_run %s >/dev/null && { ls -R cli_basic_run; "
+                 "rm -rf cli_basic_run; }", cli_data("smd.json"), spellings[i]);
+        CHECK(cli_run("basic", args) == 0);
+        CHECK_CONTAINS(cli_out, "results.json");
+        CHECK(strstr(cli_out, "report.tex") == NULL && strstr(cli_out, "vrml") == NULL);
+    }
+    /* a report wanted and no pdflatex: one line says so */
+    snprintf(args, sizeof args,
+             "--version >/dev/null; { PATH=/nonexistent '%s' run '%s' --out cli_basic_run "
+             "--no-animate >/dev/null; rm -rf cli_basic_run; }", EOM_CLI, cli_data("smd.json"));
+    cli_run("basic", args);
+    CHECK_CONTAINS(cli_err, "pdflatex is not on the PATH");
+    CHECK(count_of(cli_err, "\n") == 1);
+}
+
 int main(void)
 {
     test_help_and_version();
     test_usage_errors();
     test_error_reports();
+    test_conventions();
     free(cli_out);
     free(cli_err);
     return test_summary("cli_basic");
