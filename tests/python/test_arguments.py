@@ -115,8 +115,8 @@ class Other(unittest.TestCase):
             eom.load(3)
 
     def test_parameters(self):
-        with self.assertRaisesRegex(TypeError, "parameter 'k'"):
-            eom.load(data("smd.json"), k="20")
+        # a string is an expression of the model format (issue 18)
+        self.assertEqual(eom.Model(data("smd.json")).set(k="20").parameters["k"], 20.0)
         with self.assertRaisesRegex(TypeError, "parameter 'k'"):
             eom.Model(data("smd.json")).set_parameter("k", [20])
 

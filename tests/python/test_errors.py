@@ -2,6 +2,7 @@
 # TypeError for unknown keywords, EomWarning for the library's warnings;
 # the status table and the version against include/eom/eom.h.
 # SPDX-License-Identifier: GPL-2.0-or-later
+import math
 import os
 import re
 import shutil
@@ -11,7 +12,7 @@ import tempfile
 import unittest
 import warnings
 
-from eomtest import eom, data
+from eomtest import eom, data, np
 
 HEADER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "include", "eom",
                       "eom.h")
@@ -79,6 +80,36 @@ class Errors(unittest.TestCase):
             warnings.simplefilter("error", eom.EomWarning)
             with self.assertRaises(eom.EomWarning):
                 eom.loads(model, strict=False)
+
+    def test_first_hour(self):
+        """Issue 18: dir(eom) is the API; a missing file is FileNotFoundError
+        (and EomError); overrides take expressions; G in python-control's
+        layout."""
+        self.assertEqual(dir(eom), sorted(eom.__all__))
+        self.assertNotIn("_lib", dir(eom))
+        self.assertNotIn("np", dir(eom))
+        with self.assertRaises(FileNotFoundError) as cm:
+            eom.load(data("no such model.json"))
+        self.assertIsInstance(cm.exception, eom.EomError)
+        self.assertEqual(cm.exception.filename, data("no such model.json"))
+        self.assertIn("cannot open", str(cm.exception))
+        with eom.Model(data("smd.json")) as m:
+            m.set(k="2*pi")
+            self.assertEqual(m.parameters["k"], 2 * math.pi)
+            m.set_parameter("c", "m/4 + k*0")
+            self.assertEqual(m.parameters["c"], 0.25)
+            with self.assertRaisesRegex(eom.EomError, "parameter 'k':.*'1x'"):
+                m.set(k="1x")
+        ss = eom.load(data("smd.json"), k="3*m").linearise()
+        an = ss.analyse(freq_hz=[0.1, 0.7])
+        fr = an.frequency_response
+        self.assertEqual(fr.G_oik.shape, (ss.outputs, ss.inputs, 2))
+        A, B, C, D, E = ss.A, ss.B, ss.C, ss.D, ss.E
+        for k, f in enumerate(fr.frequencies):
+            s = 2j * math.pi * f
+            G = C @ np.linalg.solve(s * E - A, B) + D  # independent of the library's solve
+            np.testing.assert_allclose(fr.G_oik[:, :, k], G, rtol=1e-10, atol=1e-14)
+        self.assertIn("drops", eom.StateSpace.to_scipy.__doc__)
 
     def test_linearise_warning(self):
         # A second rigid point repeating the first one's rows: eom_linearise

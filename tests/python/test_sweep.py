@@ -73,6 +73,23 @@ class Sweep(unittest.TestCase):
         self.assertEqual(r.boundaries, [])
         self.assertTrue(all(p.stable for p in r.points))
 
+    def test_model_and_options(self):
+        """A Model instead of a path (left open, usable after), and the
+        analysis options of analyse(); a System is refused with a hint."""
+        with eom.Model(data("smd.json")) as model:
+            r = eom.sweep(model, "k", [10.0, 40.0], options={"nfreq": 7}, m="2")
+            self.assertFalse(model.closed)
+            self.assertEqual(model.parameters["m"], 2.0)
+            for p, k in zip(r.points, (10.0, 40.0)):
+                self.assertEqual(p.frequency_response.frequencies.size, 7)
+                # undamped-ish natural frequency sqrt(k/m) / 2 pi, independently
+                self.assertAlmostEqual(p.natural_frequencies[0],
+                                       np.sqrt(k / 2.0) / (2 * np.pi), delta=1e-3)
+        with self.assertRaisesRegex(TypeError, "pass the eom.Model"):
+            eom.sweep(eom.load(data("smd.json")), "k", [1.0])
+        with self.assertRaisesRegex(TypeError, "nfrq"):
+            eom.sweep(data("smd.json"), "k", [1.0], options={"nfrq": 3})
+
 
 if __name__ == "__main__":
     unittest.main()

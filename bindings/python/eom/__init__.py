@@ -19,6 +19,7 @@ import collections
 import contextlib
 import ctypes
 import enum
+import errno
 import inspect
 import math
 import operator
@@ -39,6 +40,7 @@ from ._study import study  # libeom-study, loaded on first use (docs/study.md)
 
 __all__ = [
     "__version__", "System", "StateSpace", "Analysis", "Model", "SweepResult", "EomError", "EomWarning",
+    "EomFileNotFoundError",
     "Status", "load", "loads", "sweep", "sweep_values", "item_types", "item_fields",
     "FrequencyResponse", "TimeResponse", "ExplicitStateSpace", "Boundary", "Field",
     "library_version", "library_path", "study", "ANALYSE_MODES", "ANALYSE_MINIMAL", "ANALYSE_ZEROS",
@@ -47,6 +49,11 @@ __all__ = [
 
 library_version = _lib.library_version
 library_path = _lib.path
+
+
+def __dir__():
+    """The API only: the private modules and helpers stay out of dir(eom)."""
+    return sorted(__all__)
 
 # ---- Status codes and errors ---------------------------------------------
 
@@ -110,6 +117,21 @@ class EomError(Exception):
 
     def __reduce__(self):
         return (type(self), (self.message, int(self.status)))
+
+
+class EomFileNotFoundError(EomError, FileNotFoundError):
+    """A model file that is not there: both EomError (status ERR_IO) and
+    FileNotFoundError, so that either except clause catches it."""
+
+    def __init__(self, message, status, path=None):
+        EomError.__init__(self, message, status)
+        self.errno, self.strerror, self.filename = errno.ENOENT, message, path
+
+    def __str__(self):
+        return self.message
+
+    def __reduce__(self):
+        return (EomFileNotFoundError, (self.message, int(self.status), self.filename))
 
 
 class EomWarning(UserWarning):
@@ -560,7 +582,14 @@ class StateSpace(_Handle):
             lib.eom_ss_free(ss.value)
 
     def to_scipy(self, tol=0.0):
-        """scipy.signal.StateSpace of the explicit realisation (needs scipy)."""
+        """scipy.signal.StateSpace of the explicit realisation (needs scipy).
+
+        What it drops: E (the algebraic states of massless bodies and
+        constraints are eliminated first, see explicit(); a descriptor
+        system that has no explicit form, e.g. a massless body that nothing
+        holds, raises EomError), the physical-coordinate matrix phys, and
+        the names of the states, inputs and outputs (scipy's StateSpace has
+        none: keep ss.inputs / ss.outputs beside it)."""
         try:
             import scipy.signal
         except ImportError as e:
@@ -596,9 +625,18 @@ _PARTS = {"modes": ANALYSE_MODES, "minimal": ANALYSE_MINIMAL, "zeros": ANALYSE_Z
 _OPTION_NAMES = ("rank_tol", "minimal_tol", "deflation_tol", "max_structural", "nfreq",
                  "freq_hz", "fmin_hz", "fmax_hz", "ntime", "tmax")
 
-FrequencyResponse = collections.namedtuple("FrequencyResponse", "frequencies G")
-FrequencyResponse.__doc__ = """frequencies (Hz, nfreq) and G (complex, nfreq x outputs x
-inputs): G[k, i, j] is output i over input j at frequencies[k]."""
+class FrequencyResponse(collections.namedtuple("FrequencyResponse", "frequencies G")):
+    """frequencies (Hz, nfreq) and G (complex, nfreq x outputs x inputs):
+    G[k, i, j] is output i over input j at frequencies[k].  G_oik is the
+    same array in python-control's layout, [output, input, k]."""
+
+    __slots__ = ()
+
+    @property
+    def G_oik(self):
+        """G as outputs x inputs x nfreq (python-control's
+        FrequencyResponseData layout): G_oik[i, j, k] == G[k, i, j]."""
+        return np.ascontiguousarray(np.moveaxis(self.G, 0, -1))
 TimeResponse = collections.namedtuple("TimeResponse", "times impulse step")
 TimeResponse.__doc__ = """times (s, ntime); impulse and step (ntime x outputs x inputs):
 [k, i, j] is output i for a unit impulse / step of input j at times[k]."""
@@ -746,6 +784,9 @@ class Model(_Handle):
                                                 flags)
         elif path is not None:
             st = lib.eom_json_model_load_file(ptr, _path(path, "path"), flags)
+            if st == Status.ERR_IO and not os.path.exists(path):
+                raise EomFileNotFoundError(text(lib.eom_json_errmsg(ptr)), Status.ERR_IO,
+                                           os.fspath(path))
         else:
             raise TypeError("Model() needs a path or string=")
         self._check(st)
@@ -769,6 +810,12 @@ class Model(_Handle):
                 for i in range(lib.eom_json_model_parameter_count(h))}
 
     def set_parameter(self, name, value):
+        """value: a number, or an expression of the model format as a string
+        ("2*pi", "m/2"), evaluated once with the current values."""
+        if isinstance(value, str):
+            self._check(lib.eom_json_model_set_parameter_text(
+                self._handle(), _encode(name, "parameter"), _encode(value, "parameter value")))
+            return
         self._check(lib.eom_json_model_set_parameter(self._handle(), _encode(name, "parameter"),
                                                      _real(value, "parameter '%s'" % name)))
 
@@ -834,9 +881,13 @@ def sweep_values(first, step, last):
 
 
 def sweep(path, name, values, jobs=1, strict=True, flags=None, boundaries=True,
-          boundary_tol=None, progress=None, parameters=None, **fixed):
-    """Sweeps parameter name of the JSON model at path over values
-    (eom_sweep_run): every point is built, linearised and analysed (flags:
+          boundary_tol=None, progress=None, parameters=None, options=None, **fixed):
+    """Sweeps parameter name of a JSON model over values.  path: a file
+    name, or a Model (used as it is and left open; its overrides stay
+    after the sweep).  options: a dict of the analysis options of
+    StateSpace.analyse() (nfreq, freq_hz, ...).  A System has no parameters
+    to sweep: pass the Model it was built from.  In eom_sweep_run every
+    point is built, linearised and analysed (flags:
     ANALYSE_*, default all), then the stability boundaries are refined.
     fixed (and the dict parameters) override other parameters first.
     jobs > 1 analyses in that many C threads; the points are built by a
@@ -854,8 +905,12 @@ def sweep(path, name, values, jobs=1, strict=True, flags=None, boundaries=True,
     if progress is not None and not callable(progress):
         raise TypeError("sweep(): progress must be callable, not %s" % type(progress).__name__)
     bname = _encode(name, "parameter")
-    aopts, keep = _analysis_options(flags, {}, "sweep()")
-    with Model(path, strict) as model:
+    aopts, keep = _analysis_options(flags, dict(options or {}), "sweep()")
+    if isinstance(path, System):
+        raise TypeError("sweep(): a System has no parameters to sweep; pass the eom.Model "
+                        "it was built from (eom.Model(path)) or the file name")
+    given = isinstance(path, Model)
+    with contextlib.nullcontext(path) if given else Model(path, strict) as model:
         model.set(**dict(parameters or {}, **fixed))
         model.set_parameter(name, values[0])
         model.build().close()  # emits the loader's warnings once

@@ -170,6 +170,7 @@ _PROTOTYPES = {
     "eom_json_model_parameter_name": (_S, [_P, _I]),
     "eom_json_model_parameter_value": (_D, [_P, _I]),
     "eom_json_model_set_parameter": (_I, [_P, _S, _D]),
+    "eom_json_model_set_parameter_text": (_I, [_P, _S, _S]),
     "eom_json_model_build": (_I, [_P, c_void_pp]),
     # eom_analysis.h
     "eom_ss_from_result": (_I, [_P, c_void_pp]),
