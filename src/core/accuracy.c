@@ -13,7 +13,7 @@
  * This estimate is made here, once, for both storages (the dense and the
  * structured one differ only in how K N1 is formed), and a warning naming
  * the massless bodies and the elastic items on them is raised when it
- * exceeds EOMI_ACCURACY_RTOL (docs/method-notes.md).
+ * exceeds EOMI_ACCURACY_RTOL (docs/method.md).
  */
 #include <float.h>
 #include <math.h>

@@ -83,7 +83,7 @@ int eomi_preload(const eomi_model *m, eomi_eqs *e);
 /* Adds the tangent stiffness of the preloads to e->K (tangent.c). */
 int eomi_tangent(const eomi_model *m, eomi_eqs *e);
 /* The relative error of a result beyond which a step that loses accuracy
- * warns (docs/method-notes.md). */
+ * warns (docs/method.md). */
 #define EOMI_ACCURACY_RTOL 1e-6
 /* Estimates the accuracy the elimination of the massless bodies costs and
  * warns when it is poor (accuracy.c). */

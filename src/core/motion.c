@@ -15,7 +15,7 @@
  * hold the perturbation of a steady relative speed -- the EoM idiom for
  * "ride at constant speed" (the bicycle's and the yaw-plane model's
  * 'speed' points).  Its moment rows are still checked.  Every other row
- * must be met to the relative tolerance (docs/method-notes.md).
+ * must be met to the relative tolerance (docs/method.md).
  */
 #include <math.h>
 #include <stdio.h>

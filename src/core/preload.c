@@ -20,7 +20,7 @@
  * path, [J^T H^T; 0 S] on the structured one, both pure geometry).  The
  * deflection and indeterminate solves mix stiffnesses with geometry in one
  * matrix, whose pivot ratio says nothing about accuracy, so they are not
- * estimated (docs/method-notes.md). */
+ * estimated (docs/method.md). */
 static void note_cond(eomi_eqs *e, double cond)
 {
     e->preload_cond = fmax(e->preload_cond, cond);
@@ -137,7 +137,7 @@ static void describe_residual(const eomi_model *m, const double *r, int n6, char
 /* Residual r = J^T lambda_J + H^T lambda_H + F, judged against the size of
  * the terms that make it up: force rows against the largest force term,
  * moment rows against the largest moment term or the largest force times
- * the size of the model.  Relative tolerance 1e-7 (docs/method-notes.md). */
+ * the size of the model.  Relative tolerance 1e-7 (docs/method.md). */
 static int check_equilibrium(const eomi_model *m, const eomi_eqs *e)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];

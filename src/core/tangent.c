@@ -78,7 +78,7 @@ static void line_tension(const kctx *k, const citem *ci, double P)
 /* A twisted link or spring carrying the moment M about u: the moment M u
  * on body1 (-M u on body2) turns with the item's axis, du = -[u]x t q / L,
  * and is seen from axes that turn with each body.  This is not EoM's term
- * (EoM applies the tension formula with P = M); docs/method-notes.md. */
+ * (EoM applies the tension formula with P = M); docs/method.md. */
 static void line_twist(const kctx *k, const citem *ci, double M)
 {
     tblock t[2];
@@ -124,7 +124,7 @@ void eomi_point_tangent(kctx *k, const citem *ci, const double *lam)
      * whatever its moments: the force keeps its direction in body2 as body2
      * turns.  EoM takes it fixed in ground for 2 or 3 moments, which loses
      * the coupling of a preloaded slider on a moving body
-     * (docs/method-notes.md, tests/core/test_slider.c). */
+     * (docs/method.md, tests/core/test_slider.c). */
     int slider = (ci->nf == 1 || ci->nf == 2) && !ci->rolling;
     int c = slider ? b2 : k->nbody;
     double F[9], R1[9], R2[9], Rx[9], R1t[9], R2t[9];

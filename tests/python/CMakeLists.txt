@@ -8,7 +8,7 @@ if(NOT EOM_PYTHON_EXECUTABLE)
   return()
 endif()
 
-foreach(name results build errors memory sweep doc arguments interrupt)
+foreach(name results build errors memory sweep doc arguments interrupt manual)
   add_test(NAME python_${name}
            COMMAND ${EOM_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
