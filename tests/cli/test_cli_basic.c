@@ -102,21 +102,22 @@ static void test_error_reports(void)
  * error. */
 static void test_conventions(void)
 {
-    CHECK(cli_run("basic", "help") == 0);
-    CHECK_CONTAINS(cli_out, "usage: eom COMMAND");
-    CHECK(cli_run("basic", "help run") == 0);
-    CHECK_CONTAINS(cli_out, "usage: eom run MODEL.json");
-    CHECK_CONTAINS(cli_out, "--no-report");
-    CHECK_CONTAINS(cli_out, "--no-animate");
-    CHECK_CONTAINS(cli_out, "EOM_PDFLATEX_TIMEOUT");
-    CHECK(cli_run("basic", "help frobnicate") == 2);
-    CHECK_CONTAINS(cli_err, "unknown command 'frobnicate'");
-
-    CHECK(cli_run("basic", "--version") == 0);
-    CHECK_CONTAINS(cli_out, "cJSON 1.");
-    CHECK_CONTAINS(cli_out, "LAPACK ");
-    CHECK_CONTAINS(cli_out, "SLICOT ");
-    CHECK_CONTAINS(cli_out, "SuiteSparse ");
+    static const struct {
+        const char *args;
+        int code;
+        const char *needles[5]; /* in stdout for status 0, else in stderr */
+    } runs[] = {
+        {"help", 0, {"usage: eom COMMAND"}},
+        {"help run", 0, {"usage: eom run MODEL.json", "--no-report", "--no-animate",
+                         "EOM_PDFLATEX_TIMEOUT"}},
+        {"help frobnicate", 2, {"unknown command 'frobnicate'"}},
+        {"--version", 0, {"cJSON 1.", "LAPACK ", "SLICOT ", "SuiteSparse "}},
+    };
+    for (size_t r = 0; r < sizeof runs / sizeof runs[0]; r++) {
+        CHECK(cli_run("basic", runs[r].args) == runs[r].code);
+        for (int k = 0; k < 5 && runs[r].needles[k]; k++)
+            CHECK_CONTAINS(runs[r].code ? cli_err : cli_out, runs[r].needles[k]);
+    }
 
     char args[6000];
     /* standard input, named <stdin> in messages */
