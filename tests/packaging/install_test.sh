@@ -91,7 +91,9 @@ done
 # ---- the eom command ----------------------------------------------------------
 step "bin/eom from the prefix"
 out=$(env -u LD_LIBRARY_PATH "$prefix/bin/eom" --version) || fail "eom --version"
-[ "$out" = "eom $version" ] || fail "eom --version printed '$out'"
+# the first line names libeom; the lines after it the dependencies (docs/cli.md)
+[ "$(printf '%s\n' "$out" | head -n 1)" = "eom $version" ] || fail "eom --version printed '$out'"
+printf '%s\n' "$out" | grep -q '^  cJSON ' || fail "eom --version names no cJSON: '$out'"
 env -u LD_LIBRARY_PATH "$prefix/bin/eom" linearise "$docdir/examples/models/smd.json" > "$tmp/smd.out" \
   || fail "eom linearise smd.json"
 # The libeom.so a program loads (symbolic links and .. resolved).
