@@ -207,6 +207,7 @@ EOM_ITEM_TYPES(EOM__DESCRIPTOR)
 #define eom_triangle_5_init(d) EOM__INIT_SIZED(eom_triangle_5_init, d)
 #define eom_actuator_init(d) EOM__INIT_SIZED(eom_actuator_init, d)
 #define eom_sensor_init(d) EOM__INIT_SIZED(eom_sensor_init, d)
+#define eom_tyre_init(d) EOM__INIT_SIZED(eom_tyre_init, d)
 
 /* Item types, in the order of EOM_ITEM_TYPES. */
 #define EOM__TYPE_ENUM(E, lower, LIST) EOM_ITEM_##E,

@@ -126,6 +126,18 @@
     X(STRING, actuator, NULL, 0, "name of a paired actuator (feed-through)")   \
     X(STRING, units, NULL, 0, "units of the output, for reports")
 
+/* A linear tyre (docs/manual.md): with v_lat the velocity of body1's
+ * contact point relative to body2 along axis, in body1's axes, and V the
+ * magnitude of its reference velocity, the lateral force F on body1 obeys
+ * (sigma/V) dF/dt + F = -C v_lat / V. */
+#define EOM_TYRE_FIELDS(X)                                                     \
+    X(BODY, body1, NULL, EOM_FIELD_REQUIRED, "the wheel or the vehicle body")  \
+    X(BODY, body2, "ground", 0, "the road")                                    \
+    X(VEC3, location, EOM_UNSET, EOM_FIELD_REQUIRED, "the contact point (m)")  \
+    X(VEC3, axis, EOM_UNSET, EOM_FIELD_REQUIRED, "lateral direction of the tyre force, fixed in body1") \
+    X(REAL, cornering_stiffness, EOM_UNSET, EOM_FIELD_REQUIRED, "cornering stiffness C (N/rad, > 0)") \
+    X(REAL, relaxation_length, 0, 0, "relaxation length sigma (m, >= 0); 0: no lag")
+
 /* The item types: X(enum suffix, lower-case name, FIELD LIST macro). */
 #define EOM_ITEM_TYPES(X)                                                      \
     X(BODY, body, EOM_BODY_FIELDS)                                             \
@@ -140,6 +152,7 @@
     X(TRIANGLE_3, triangle_3, EOM_TRIANGLE_FIELDS)                             \
     X(TRIANGLE_5, triangle_5, EOM_TRIANGLE_FIELDS)                             \
     X(ACTUATOR, actuator, EOM_ACTUATOR_FIELDS)                                 \
-    X(SENSOR, sensor, EOM_SENSOR_FIELDS)
+    X(SENSOR, sensor, EOM_SENSOR_FIELDS)                                       \
+    X(TYRE, tyre, EOM_TYRE_FIELDS)
 
 #endif

@@ -172,21 +172,121 @@ static void input_matrix(const eomi_model *m, const eomi_eqs *e, int rate, doubl
     }
 }
 
-/* The sizes of the reduced system: k1 + k2 equations of motion and nin
- * input equations, nr + nin states. */
-static void set_sizes(const bases *b, int nin, eomi_ss *ss)
+/* The states items own: the law, item and row of each (item order). */
+typedef struct owned_states {
+    int n;
+    eomi_state_law *law;
+    const citem **owner;
+    int *row;
+} owned_states;
+
+static int item_states(const citem *ci, eomi_state_law law[MAX_ITEM_ROWS])
 {
-    ss->nl = b->k1 + b->k2 + nin;
-    ss->nr = b->nr + nin;
+    const item_rules *rules = eomi_rules(ci->type);
+    return rules->states ? rules->states(ci, law) : 0;
+}
+
+int eomi_item_state_count(const eomi_model *m)
+{
+    int n = 0;
+    eomi_state_law law[MAX_ITEM_ROWS];
+    for (int i = 0; i < m->nitems; i++)
+        n += item_states(&m->items[i], law);
+    return n;
+}
+
+static void free_states(const eomi_allocator *al, owned_states *os)
+{
+    eomi_free(al, os->law);
+    eomi_free(al, os->owner);
+    eomi_free(al, os->row);
+}
+
+/* Calls every item's states hook: the one place that asks which items own
+ * states, so a new type with states needs nothing in this file. */
+static int collect_states(const eomi_model *m, owned_states *os)
+{
+    int n = eomi_item_state_count(m);
+    os->n = 0;
+    os->law = eomi_alloc(m->al, (size_t)(n + 1) * sizeof *os->law);
+    os->owner = eomi_alloc(m->al, (size_t)(n + 1) * sizeof *os->owner);
+    os->row = eomi_alloc(m->al, (size_t)(n + 1) * sizeof *os->row);
+    if (!os->law || !os->owner || !os->row)
+        return EOM_ERR_NOMEM;
+    for (int i = 0; i < m->nitems; i++) {
+        eomi_state_law law[MAX_ITEM_ROWS];
+        int k = item_states(&m->items[i], law);
+        for (int j = 0; j < k; j++, os->n++) {
+            os->law[os->n] = law[j];
+            os->owner[os->n] = &m->items[i];
+            os->row[os->n] = j;
+        }
+    }
+    return EOM_OK;
+}
+
+/* g (n6) = row k of ci's G blocks over the body coordinates. */
+static void item_row(const eomi_model *m, const citem *ci, int k, int n6, double *g)
+{
+    memset(g, 0, (size_t)n6 * sizeof *g);
+    for (int b = 0; b < ci->nb; b++)
+        if (ci->body[b] < m->nbody)
+            for (int c = 0; c < 6; c++)
+                g[6 * ci->body[b] + c] += ci->G[b][k][c];
+}
+
+/* The generalised force G_k^T of each owned state: columns nin.. of Fu. */
+static void state_forces(const eomi_model *m, const owned_states *os, int n6, int nin, double *Fu)
+{
+    for (int j = 0; j < os->n; j++)
+        item_row(m, os->owner[j], os->row[j], n6, Fu + (size_t)(nin + j) * n6);
+}
+
+/* The equations of the owned states, after the inputs':
+ * rate s' = self s + gain G_k w, with w = Rw x (basis_row, order 2). */
+static int state_equations(const eomi_model *m, const owned_states *os, const bases *b,
+                           eomi_ss *ss)
+{
+    int n6 = b->n6, nl = ss->nl, nr = b->nr;
+    double *g = eomi_dalloc(m->al, (size_t)n6), *row = eomi_dalloc(m->al, (size_t)nr + 1);
+    if (!g || !row) {
+        eomi_free(m->al, g);
+        eomi_free(m->al, row);
+        return EOM_ERR_NOMEM;
+    }
+    for (int j = 0; j < os->n; j++) {
+        int r = b->k1 + b->k2 + ss->nin + j, c = nr + ss->nin + j;
+        const eomi_state_law *law = &os->law[j];
+        item_row(m, os->owner[j], os->row[j], n6, g);
+        basis_row(b, 2, g, row);
+        for (int k = 0; k < nr; k++)
+            ss->A[r + (size_t)k * nl] = law->gain * row[k];
+        ss->A[r + (size_t)c * nl] = law->self;
+        ss->E[r + (size_t)c * nl] = law->rate;
+    }
+    eomi_free(m->al, g);
+    eomi_free(m->al, row);
+    return EOM_OK;
+}
+
+/* The sizes of the reduced system: k1 + k2 equations of motion, nin input
+ * equations and nx equations of item states; nr + nin + nx states. */
+static void set_sizes(const bases *b, int nin, int nx, eomi_ss *ss)
+{
+    ss->nl = b->k1 + b->k2 + nin + nx;
+    ss->nr = b->nr + nin + nx;
     ss->nin = nin;
+    ss->nx = nx;
     ss->dof = b->k1;
 }
 
+/* Fu and Fr have nin + nx columns: the inputs', then the item states'
+ * forces (Fr zero there). */
 static int assemble(const eomi_allocator *al, const eomi_eqs *e, const bases *b, const double *Fu,
-                    const double *Fr, int nin, eomi_ss *ss)
+                    const double *Fr, int nin, int nx, eomi_ss *ss)
 {
-    int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
-    set_sizes(b, nin, ss);
+    int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr, nf = nin + nx;
+    set_sizes(b, nin, nx, ss);
     int nl = ss->nl, ns = ss->nr;
     ss->E = eomi_dalloc(al, (size_t)nl * ns);
     ss->A = eomi_dalloc(al, (size_t)nl * ns);
@@ -201,7 +301,7 @@ static int assemble(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
     la_gemm('T', 'N', k1, nr, n6, 1.0, b->N1, n6, b->Rq, n6, 0.0, ss->E, nl);
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->M, n6, b->Rw, n6, 0.0, T1, n6);
     la_gemm('T', 'N', k2, nr, n6, 1.0, b->N2, n6, T1, n6, 0.0, ss->E + k1, nl);
-    la_gemm('T', 'N', k2, nin, n6, -1.0, b->N2, n6, Fr, n6, 0.0, ss->E + k1 + (size_t)nr * nl, nl);
+    la_gemm('T', 'N', k2, nf, n6, -1.0, b->N2, n6, Fr, n6, 0.0, ss->E + k1 + (size_t)nr * nl, nl);
     /* A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
     la_copy(n6, nr, b->Rw, n6, T1, n6);
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
@@ -209,7 +309,7 @@ static int assemble(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->K, n6, b->Rq, n6, 0.0, T2, n6);
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->C, n6, b->Rw, n6, 1.0, T2, n6);
     la_gemm('T', 'N', k2, nr, n6, -1.0, b->N2, n6, T2, n6, 0.0, ss->A + k1, nl);
-    la_gemm('T', 'N', k2, nin, n6, 1.0, b->N2, n6, Fu, n6, 0.0, ss->A + k1 + (size_t)nr * nl, nl);
+    la_gemm('T', 'N', k2, nf, n6, 1.0, b->N2, n6, Fu, n6, 0.0, ss->A + k1 + (size_t)nr * nl, nl);
     for (int i = 0; i < nin; i++) {
         ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
         ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
@@ -244,7 +344,7 @@ static double accel_residual(const eomi_ss *ss, const double *row, const double 
 static int accel_row(const eomi_model *m, const citem *ci, const eomi_ss *ss, const double *Et,
                      const double *row, double *k)
 {
-    int ns = ss->nr, nl = ss->nl, nmotion = ss->nr - ss->nin;
+    int ns = ss->nr, nl = ss->nl, nmotion = ss->nr - ss->nin - ss->nx;
     int st = la_lstsq(m->al, ns, nl, 1, Et, ns, row, ns, k, NULL);
     if (st)
         return st;
@@ -525,10 +625,10 @@ static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, const bas
 }
 
 static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, const double *Fu,
-                           const double *Fr, int nin, eomi_ss *ss)
+                           const double *Fr, int nin, int nx, eomi_ss *ss)
 {
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
-    set_sizes(b, nin, ss);
+    set_sizes(b, nin, nx, ss);
     int nl = ss->nl, ns = ss->nr;
     ss->E = la_zalloc(al, (size_t)nl * ns);
     ss->A = la_zalloc(al, (size_t)nl * ns);
@@ -543,12 +643,14 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     b->rq_borrowed = 1;
     if ((st = project_blocks(al, e, b, ss, X)))
         goto done;
-    for (int i = 0; i < nin; i++) {
+    for (int i = 0; i < nin + nx; i++) {
         memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
         memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
         if ((st = left_project(al, e, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl, nl)) ||
             (st = left_project(al, e, 2, 1, X + n6, 1.0, ss->A + k1 + (size_t)(nr + i) * nl, nl)))
             goto done;
+        if (i >= nin)
+            continue;
         ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
         ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
     }
@@ -564,11 +666,13 @@ int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
     memset(ss, 0, sizeof *ss);
     int nin = e->nrow[ROWS_ACTUATOR], n6 = e->n6;
     bases b;
-    double *Fu = eomi_dalloc(al, (size_t)n6 * nin);
-    double *Fr = eomi_dalloc(al, (size_t)n6 * nin);
-    int st = EOM_ERR_NOMEM;
-    if (!Fu || !Fr) {
-        memset(&b, 0, sizeof b);
+    memset(&b, 0, sizeof b);
+    owned_states os;
+    int st = collect_states(m, &os), nx = os.n;
+    double *Fu = eomi_dalloc(al, (size_t)n6 * (nin + nx));
+    double *Fr = eomi_dalloc(al, (size_t)n6 * (nin + nx));
+    if (st || !Fu || !Fr) {
+        st = EOM_ERR_NOMEM;
         goto done;
     }
     st = e->sparse ? find_bases_sparse(al, e, &b) : find_bases(al, e, &b);
@@ -583,12 +687,16 @@ int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
     }
     input_matrix(m, e, 0, Fu);
     input_matrix(m, e, 1, Fr);
-    st = e->sparse ? assemble_sparse(al, e, &b, Fu, Fr, nin, ss)
-                   : assemble(al, e, &b, Fu, Fr, nin, ss);
+    state_forces(m, &os, n6, nin, Fu);
+    st = e->sparse ? assemble_sparse(al, e, &b, Fu, Fr, nin, nx, ss)
+                   : assemble(al, e, &b, Fu, Fr, nin, nx, ss);
+    if (!st)
+        st = state_equations(m, &os, &b, ss);
     if (!st)
         st = outputs(m, e, &b, ss);
 done:
     free_bases(al, &b);
+    free_states(al, &os);
     eomi_free(al, Fu);
     eomi_free(al, Fr);
     if (st == EOM_ERR_NOMEM)

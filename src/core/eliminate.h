@@ -10,6 +10,7 @@
 /* The reduced system, dense column-major. */
 typedef struct eomi_ss {
     int nl, nr, nin, nout; /* rows of E (equations), columns (states) */
+    int nx;                /* states the items own, the last nx (rules hook states) */
     double *A, *B, *C, *D, *E, *Phi;
     int dof;               /* k1: configuration degrees of freedom */
 } eomi_ss;

@@ -29,6 +29,8 @@ void eomi_sink_block(eomi_sink *k, int rb, int ro, int cb, int co, const double 
         k->err = 1;
 }
 
+static int row_free_damping(const eomi_model *m, la_trip *tC, double *C);
+
 /* Scatters every item's G blocks into its dense row matrix (the sets with
  * dense storage only). */
 static void scatter_rows(const eomi_model *m, eomi_eqs *e)
@@ -171,7 +173,7 @@ int eomi_eqs_build(const eomi_model *m, eomi_eqs *e)
     if (congruence(al, s, n6, H, e->Ks, e->Ke) || congruence(al, s, n6, H, e->Cs, e->C) ||
         congruence(al, s, n6, H, e->Is, e->M))
         return EOM_ERR_NOMEM;
-    return EOM_OK;
+    return row_free_damping(m, NULL, e->C);
 }
 
 /* ---- the structured storage ---- */
@@ -199,36 +201,68 @@ static int sparse_rows(const eomi_model *m, row_set set, int nrow, int n6, la_sp
     return st;
 }
 
-/* s * G_b^T S G_c for every pair of the item's bodies: the item's share of
- * H^T S H (S its nrows x nrows block, ld nr). */
-static int item_congruence(const eomi_model *m, const citem *ci, const double *S, int nr,
-                           la_trip *t)
+/* B (6 x 6) = G_b^T S G_c for the item's bodies b and c (S its nr x nr
+ * block, ld nr). */
+static void item_block(const citem *ci, const double *S, int nr, int b, int c, double B[36])
 {
+    double SG[MAX_ITEM_ROWS * 6]; /* S G_c, nr x 6 */
+    for (int j = 0; j < 6; j++)
+        for (int i = 0; i < nr; i++) {
+            double v = 0;
+            for (int k = 0; k < nr; k++)
+                v += S[i + k * nr] * ci->G[c][k][j];
+            SG[i + j * nr] = v;
+        }
+    for (int j = 0; j < 6; j++)
+        for (int i = 0; i < 6; i++) {
+            double v = 0;
+            for (int k = 0; k < nr; k++)
+                v += ci->G[b][k][i] * SG[k + j * nr];
+            B[i + 6 * j] = v;
+        }
+}
+
+/* The item's share of H^T S H, every pair of its bodies (the ground's
+ * blocks dropped), into triplets t or, when t is NULL, the dense D. */
+static int item_congruence(const eomi_model *m, const citem *ci, const double *S, int nr,
+                           la_trip *t, double *D)
+{
+    int n6 = 6 * m->nbody;
     for (int b = 0; b < ci->nb; b++) {
         if (ci->body[b] >= m->nbody)
             continue;
-        double SG[MAX_ITEM_ROWS * 6]; /* S G_c, nr x 6 */
         for (int c = 0; c < ci->nb; c++) {
             if (ci->body[c] >= m->nbody)
                 continue;
-            for (int j = 0; j < 6; j++)
-                for (int i = 0; i < nr; i++) {
-                    double v = 0;
-                    for (int k = 0; k < nr; k++)
-                        v += S[i + k * nr] * ci->G[c][k][j];
-                    SG[i + j * nr] = v;
-                }
             double B[36];
-            for (int j = 0; j < 6; j++)
-                for (int i = 0; i < 6; i++) {
-                    double v = 0;
-                    for (int k = 0; k < nr; k++)
-                        v += ci->G[b][k][i] * SG[k + j * nr];
-                    B[i + 6 * j] = v;
-                }
-            if (la_trip_block(m->al, t, 6 * ci->body[b], 6 * ci->body[c], 6, 6, B, 6, 1.0))
+            item_block(ci, S, nr, b, c, B);
+            int r0 = 6 * ci->body[b], c0 = 6 * ci->body[c];
+            if (!t)
+                for (int j = 0; j < 6; j++)
+                    for (int i = 0; i < 6; i++)
+                        D[r0 + i + (size_t)(c0 + j) * n6] += B[i + 6 * j];
+            else if (la_trip_block(m->al, t, r0, c0, 6, 6, B, 6, 1.0))
                 return EOM_ERR_NOMEM;
         }
+    }
+    return EOM_OK;
+}
+
+/* Row-free items with damping on their own rows (the tyre without
+ * relaxation length): G^T C_s G into C, triplets tC or the dense C. */
+static int row_free_damping(const eomi_model *m, la_trip *tC, double *C)
+{
+    for (int i = 0; i < m->nitems; i++) {
+        const citem *ci = &m->items[i];
+        const item_rules *rules = eomi_rules(ci->type);
+        if (ci->set != ROWS_NONE || !rules->elastic || ci->nrows == 0)
+            continue;
+        int nr = ci->nrows;
+        double Ks[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0}, Cs[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0},
+               Is[MAX_ITEM_ROWS * MAX_ITEM_ROWS] = {0};
+        rules->elastic(ci, Ks, Cs, Is, nr);
+        if (item_congruence(m, ci, Cs, nr, tC, C))
+            return EOM_ERR_NOMEM;
     }
     return EOM_OK;
 }
@@ -274,12 +308,14 @@ int eomi_eqs_build_sparse(const eomi_model *m, eomi_eqs *e)
         rules->elastic(ci, Ks, Cs, Is, nr);
         st = la_trip_block(al, &tKs, ci->row0, ci->row0, nr, nr, Ks, nr, 1.0);
         if (!st)
-            st = item_congruence(m, ci, Ks, nr, &e->tKe);
+            st = item_congruence(m, ci, Ks, nr, &e->tKe, NULL);
         if (!st)
-            st = item_congruence(m, ci, Cs, nr, &tC);
+            st = item_congruence(m, ci, Cs, nr, &tC, NULL);
         if (!st)
-            st = item_congruence(m, ci, Is, nr, &tM);
+            st = item_congruence(m, ci, Is, nr, &tM, NULL);
     }
+    if (!st)
+        st = row_free_damping(m, &tC, NULL);
     eomi_sink sM = {NULL, &tM, al, n6, nb, 0}, sV = {NULL, &tV, al, n6, nb, 0};
     eomi_sink sC = {NULL, &tC, al, n6, nb, 0}, sK = {NULL, &e->tK, al, n6, nb, 0};
     if (!st) {

@@ -55,6 +55,7 @@ typedef struct citem {
     int frame;                        /* loads: body whose axes they follow */
     double force[3], moment[3];       /* loads, weights */
     int actuator;                     /* sensors: input index of the paired actuator, or -1 */
+    double speed;                     /* tyres: V, reference speed of the contact point */
 } citem;
 
 typedef struct eomi_model {
@@ -98,6 +99,15 @@ const char *eomi_citem_label(const eomi_model *m, const citem *ci, char *buf, si
 
 struct eomi_sink;
 
+/* The law of one state s that an item owns (method-notes "Item states"):
+ *   rate ds/dt = self s + gain (G_k w),
+ * where G_k w is row k of the item's rows ci->G applied to the body-frame
+ * velocities w; the state acts on the bodies as the generalised force
+ * G_k^T s (on body2 with G's sign, i.e. the reaction). */
+typedef struct eomi_state_law {
+    double rate, self, gain;
+} eomi_state_law;
+
 typedef struct item_rules {
     row_set set;
     /* Position of the type's rows within its matrix (method.md section 3:
@@ -122,6 +132,15 @@ typedef struct item_rules {
      * is it and *stiffness the stiffness of its one row), else 0; NULL:
      * never given. */
     int (*given_preload)(const citem *ci, double *value, double *stiffness);
+    /* Items that own states: fills law[k] for each state, k < ci->nrows,
+     * and returns how many (0: none for this item).  The elimination adds
+     * them after the inputs, one equation and one column each (rows of E,
+     * A and zero columns of B, C and D); NULL: never any. */
+    int (*states)(const citem *ci, eomi_state_law *law);
+    /* Row-free items (set ROWS_NONE) may have an elastic hook too: its
+     * damping block on the item's rows ci->G enters C as G^T C_s G (the
+     * tyre without relaxation length).  Stiffness and inertance of
+     * row-free items are not supported and must stay zero. */
 } item_rules;
 
 /* The hooks the rules of type need but lack: NULL when complete, else the
@@ -134,6 +153,9 @@ const char *eomi_rules_lack(const item_rules *r, int is_body);
 void eomi_line_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
 void eomi_point_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
 void eomi_no_tangent(struct eomi_sink *k, const citem *ci, const double *lambda);
+
+/* The states the items of m own, in item order (sum of the states hooks). */
+int eomi_item_state_count(const eomi_model *m);
 
 #define EOMI_MAX_PRELOAD 12
 

@@ -228,6 +228,7 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
 #define triangle_5_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_triangle_5_desc)
 #define actuator_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_actuator_desc)
 #define sensor_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_sensor_desc)
+#define tyre_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_tyre_desc)
 EOM_ITEM_TYPES(TYPE_TABLE)
 
 typedef struct type_info {
@@ -347,6 +348,7 @@ static const size_t legacy_size[EOM_ITEM_TYPE_COUNT] = {
     [EOM_ITEM_TRIANGLE_5] = EOMI_SIZE_THROUGH(eom_triangle_5_desc, psn_ratio),
     [EOM_ITEM_ACTUATOR] = EOMI_SIZE_THROUGH(eom_actuator_desc, units),
     [EOM_ITEM_SENSOR] = EOMI_SIZE_THROUGH(eom_sensor_desc, units),
+    /* types added after 0.1.0 have no entry: their whole layout */
 };
 
 int eom_add_item(eom_system *sys, int type, const void *desc)
@@ -402,7 +404,8 @@ int eom_add_item(eom_system *sys, int type, const void *desc)
     }                                                                          \
     void (eom_##lower##_init)(eom_##lower##_desc *d)                           \
     {                                                                          \
-        (void)eom_item_init_size(EOM_ITEM_##E, d, legacy_size[EOM_ITEM_##E]);  \
+        size_t legacy = legacy_size[EOM_ITEM_##E];                             \
+        (void)eom_item_init_size(EOM_ITEM_##E, d, legacy ? legacy : sizeof *d); \
     }                                                                          \
     int eom_add_##lower(eom_system *sys, const eom_##lower##_desc *d)          \
     {                                                                          \

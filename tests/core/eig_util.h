@@ -111,16 +111,13 @@ static inline int test_deflate_zeros(int n, double *A, double *E, double rtol, i
     }
 }
 
-/* Finite eigenvalues with |lambda| >= zero_tol, sorted by (re, im); with
- * deflate_rtol > 0 exact zeros are deflated first (test_deflate_zeros). */
-static inline void test_eigenvalues_deflated(const eom_result *r, double zero_tol,
-                                             double deflate_rtol, test_eig *out, int *removed);
-static inline void test_eigenvalues_deflated(const eom_result *r, double zero_tol,
-                                             double deflate_rtol, test_eig *out, int *removed)
+/* Finite eigenvalues of the n x n pencil (A, E) with |lambda| >= zero_tol,
+ * sorted by (re, im); with deflate_rtol > 0 exact zeros are deflated first
+ * (test_deflate_zeros). */
+static inline void test_pencil_eigenvalues(int n, const double *A, const double *E,
+                                           double zero_tol, double deflate_rtol, test_eig *out,
+                                           int *removed)
 {
-    int n, nc;
-    const double *A = eom_result_matrix(r, EOM_A, &n, &nc);
-    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
     out->n = 0;
     *removed = 0;
     if (n == 0)
@@ -152,6 +149,16 @@ static inline void test_eigenvalues_deflated(const eom_result *r, double zero_to
     }
     out->n = k;
     free(a); free(e); free(ar); free(ai); free(be);
+}
+
+/* The same for the pencil of a result. */
+static inline void test_eigenvalues_deflated(const eom_result *r, double zero_tol,
+                                             double deflate_rtol, test_eig *out, int *removed)
+{
+    int n;
+    const double *A = eom_result_matrix(r, EOM_A, &n, NULL);
+    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
+    test_pencil_eigenvalues(n, A, E, zero_tol, deflate_rtol, out, removed);
 }
 
 static inline void test_eigenvalues(const eom_result *r, double zero_tol, test_eig *out)

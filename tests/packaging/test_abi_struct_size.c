@@ -314,10 +314,17 @@ static void test_init_every_size(void)
                       untouched((const unsigned char *)&b_, b_.d.struct_size, sizeof b_), \
                   "eom_%s_init (the function) wrote past its struct_size %zu", #lower, \
                   b_.d.struct_size);                                           \
-        CHECK(released[i_].type == EOM_ITEM_##E);                              \
-        CHECK_MSG(sizeof(void *) != 8 || b_.d.struct_size == released[i_].size, \
-                  "eom_%s_init (the function) fills %zu bytes, not 0.1.0's %zu", #lower, \
-                  b_.d.struct_size, released[i_].size);                        \
+        if (i_ < NRELEASED) {                                                  \
+            CHECK(released[i_].type == EOM_ITEM_##E);                          \
+            CHECK_MSG(sizeof(void *) != 8 || b_.d.struct_size == released[i_].size, \
+                      "eom_%s_init (the function) fills %zu bytes, not 0.1.0's %zu", #lower, \
+                      b_.d.struct_size, released[i_].size);                    \
+        } else {                                                               \
+            /* a type added after 0.1.0: its function fills all of it */       \
+            CHECK_MSG(b_.d.struct_size == sizeof b_.d,                         \
+                      "eom_%s_init (the function) fills %zu bytes, not %zu", #lower, \
+                      b_.d.struct_size, sizeof b_.d);                          \
+        }                                                                      \
         i_++;                                                                  \
     }
 
@@ -451,12 +458,13 @@ static const struct {
     {EOM_ITEM_TRIANGLE_5, 144, 11}, {EOM_ITEM_ACTUATOR, 120, 10},
     {EOM_ITEM_SENSOR, 128, 12},
 };
+#define NRELEASED (sizeof released / sizeof released[0])
 
 static void test_init_macros(void)
 {
     size_t i_ = 0;
     EOM_ITEM_TYPES(MACRO_CHECK)
-    CHECK(i_ == sizeof released / sizeof released[0]);
+    CHECK(i_ == EOM_ITEM_TYPE_COUNT && NRELEASED <= EOM_ITEM_TYPE_COUNT);
 }
 
 static void test_released_layouts(void)
