@@ -142,3 +142,12 @@ void point_line_rows(citem *ci, double sign2)
     body_rows(ci, ci->r[0], 1.0, ci->G[0]);
     body_rows(ci, ci->r[1], sign2, ci->G[1]);
 }
+
+void eomi_point_radii(const eomi_model *m, citem *ci, const double loc[3])
+{
+    for (int b = 0; b < 2; b++) {
+        memcpy(ci->loc[b], loc, sizeof ci->loc[b]);
+        const double *c = ci->body[b] < m->nbody ? m->bodies[ci->body[b]].loc : (double[3]){0, 0, 0};
+        v3_sub(ci->loc[b], c, ci->r[b]);
+    }
+}

@@ -23,6 +23,12 @@ struct eom_system {
     eomi_item *items;
     int item_count, item_cap;
     eomi_strlist warnings;
+    /* While eom_linearise runs, warnings of the current attempt wait here
+     * (collecting = 1) and are committed to warnings and the callback
+     * when the attempt decides the outcome; an attempt that falls back to
+     * the dense path is discarded, so a warning is never doubled or lost. */
+    eomi_strlist pending;
+    int collecting;
     eom_warning_fn warn_fn;
     void *warn_user;
     char errmsg[EOMI_ERRMSG_SIZE];
@@ -34,6 +40,14 @@ int eomi_error(eom_system *sys, int status, const char *fmt, ...)
 /* Formats a warning, stores it on sys and calls the callback.  Returns
  * EOM_OK or EOM_ERR_NOMEM. */
 int eomi_warn(eom_system *sys, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Starts collecting the warnings of one attempt (the pending ones of an
+ * earlier attempt dropped). */
+void eomi_warnings_begin(eom_system *sys);
+/* Drops the pending warnings after the first count (a discarded attempt). */
+void eomi_warnings_rewind(eom_system *sys, int count);
+/* Commits the pending warnings (list, then callback) and stops collecting;
+ * EOM_ERR_NOMEM when one could not be stored. */
+int eomi_warnings_commit(eom_system *sys);
 
 /* The field table of item type (common fields first). */
 const eom_field_info *eomi_fields(int type, int *count);

@@ -63,11 +63,7 @@ static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d
             return st;
         ci->rolling = 1;
     }
-    for (int b = 0; b < 2; b++) {
-        memcpy(ci->loc[b], d->location, sizeof ci->loc[b]);
-        const double *c = ci->body[b] < m->nbody ? m->bodies[ci->body[b]].loc : (double[3]){0, 0, 0};
-        v3_sub(ci->loc[b], c, ci->r[b]);
-    }
+    eomi_point_radii(m, ci, d->location);
     selection_rows(ci->nf, ci->u, ci->nu, ci->sf);
     selection_rows(ci->nm, ci->u, ci->nu, ci->sm);
     point_line_rows(ci, -1.0);

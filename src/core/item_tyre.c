@@ -76,11 +76,7 @@ static int compile_tyre(eomi_model *m, citem *ci)
     if (st)
         return st;
     ci->nb = 2;
-    for (int b = 0; b < 2; b++) {
-        memcpy(ci->loc[b], d->location, sizeof ci->loc[b]);
-        const double *c = ci->body[b] < m->nbody ? m->bodies[ci->body[b]].loc : (double[3]){0, 0, 0};
-        v3_sub(ci->loc[b], c, ci->r[b]);
-    }
+    eomi_point_radii(m, ci, d->location);
     ci->nf = 1;
     ci->nm = 0;
     selection_rows(1, ci->u, ci->nu, ci->sf);

@@ -152,8 +152,7 @@ static int result_is_finite(const eom_result *r)
     return 1;
 }
 
-static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, int warn0,
-                       eom_result **out)
+static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_result **out)
 {
     eom_system *sys = m->sys;
     eom_result *r = eomi_result_new(&sys->alloc);
@@ -189,8 +188,8 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, int 
                         "(overflow in the model's magnitudes?)");
         goto fail;
     }
-    for (int i = warn0; i < sys->warnings.count; i++)
-        if (eomi_strlist_push(&r->alloc, &r->warnings, sys->warnings.items[i]))
+    for (int i = 0; i < sys->pending.count; i++)
+        if (eomi_strlist_push(&r->alloc, &r->warnings, sys->pending.items[i]))
             goto fail;
     *out = r;
     return EOM_OK;
@@ -201,7 +200,7 @@ fail:
 
 /* The pipeline on one storage; EOMI_FALLBACK (nothing reported yet) when
  * the structured path meets a case it leaves to the dense one. */
-static int run_pipeline(eomi_model *m, int sparse, int warn0, eom_result **out)
+static int run_pipeline(eomi_model *m, int sparse, eom_result **out)
 {
     eom_system *sys = m->sys;
     eomi_eqs e;
@@ -220,7 +219,7 @@ static int run_pipeline(eomi_model *m, int sparse, int warn0, eom_result **out)
         st = eomi_check_massless_accuracy(m, &e);
     if (!st)
         st = eomi_eliminate(m, &e, &ss);
-    if (!st && (st = make_result(m, &e, &ss, warn0, out)) == EOM_ERR_NOMEM)
+    if (!st && (st = make_result(m, &e, &ss, out)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory storing the result");
     eomi_ss_free(&sys->alloc, &ss);
     eomi_eqs_free(&sys->alloc, &e);
@@ -241,7 +240,7 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
     if (!sys || !out)
         return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_linearise: NULL argument");
     sys->errmsg[0] = 0;
-    int warn0 = sys->warnings.count;
+    eomi_warnings_begin(sys);
     eomi_model m;
     int st = eomi_model_compile(sys, &m);
     if (!st)
@@ -251,15 +250,26 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
     if (!st) {
         int sparse = path == EOMI_PATH_SPARSE ||
                      (path == EOMI_PATH_AUTO && m.nbody >= EOMI_SPARSE_MIN_BODIES);
-        st = run_pipeline(&m, sparse, warn0, out);
+        int before = sys->pending.count;
+        st = run_pipeline(&m, sparse, out);
         if (st == EOMI_FALLBACK) {
+            /* the structured attempt's warnings go with it */
+            eomi_warnings_rewind(sys, before);
             sparse = 0;
-            st = run_pipeline(&m, 0, warn0, out);
+            st = run_pipeline(&m, 0, out);
         }
         if (used)
             *used = sparse && !st;
     }
     eomi_model_free(&m);
+    /* the attempt that decided the outcome commits its warnings, on
+     * failure too (a warning may explain the error) */
+    int wst = eomi_warnings_commit(sys);
+    if (wst && !st) {
+        eom_result_free(*out);
+        *out = NULL;
+        st = wst;
+    }
     return st;
 }
 

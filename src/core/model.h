@@ -191,6 +191,9 @@ void point_line_rows(citem *ci, double sign2);
  * naming the field otherwise. */
 int eomi_find_body(eomi_model *m, const citem *ci, const char *field, const char *name, int *index);
 
+/* One-point geometry of a two-body item: loc on both bodies and the radii
+ * from their mass centres (the ground's is the origin). */
+void eomi_point_radii(const eomi_model *m, citem *ci, const double loc[3]);
 /* Two-point geometry: locations, length (zero is an error), unit vector,
  * normal basis, radii. */
 int eomi_line_geometry(eomi_model *m, citem *ci, const char *b1, const char *b2,

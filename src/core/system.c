@@ -67,11 +67,38 @@ int eomi_warn(eom_system *sys, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (sys->collecting) {
+        if (eomi_strlist_push(&sys->alloc, &sys->pending, buf))
+            return eomi_error(sys, EOM_ERR_NOMEM, "out of memory while recording a warning");
+        return EOM_OK;
+    }
     if (sys->warn_fn)
         sys->warn_fn(sys->warn_user, buf);
     if (eomi_strlist_push(&sys->alloc, &sys->warnings, buf))
         return eomi_error(sys, EOM_ERR_NOMEM, "out of memory while recording a warning");
     return EOM_OK;
+}
+
+void eomi_warnings_begin(eom_system *sys)
+{
+    eomi_strlist_clear(&sys->alloc, &sys->pending);
+    sys->collecting = 1;
+}
+
+void eomi_warnings_rewind(eom_system *sys, int count)
+{
+    while (sys->pending.count > count)
+        eomi_free(&sys->alloc, sys->pending.items[--sys->pending.count]);
+}
+
+int eomi_warnings_commit(eom_system *sys)
+{
+    int st = EOM_OK;
+    sys->collecting = 0;
+    for (int i = 0; i < sys->pending.count && !st; i++)
+        st = eomi_warn(sys, "%s", sys->pending.items[i]);
+    eomi_strlist_clear(&sys->alloc, &sys->pending);
+    return st;
 }
 
 const char *eom_errmsg(const eom_system *sys)
@@ -153,6 +180,7 @@ void eom_system_free(eom_system *sys)
         free_item(sys, &sys->items[i]);
     eomi_free(&a, sys->items);
     eomi_strlist_clear(&a, &sys->warnings);
+    eomi_strlist_clear(&a, &sys->pending);
     eomi_free(&a, sys->name);
     eomi_free(&a, sys);
 }
