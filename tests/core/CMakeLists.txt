@@ -25,3 +25,9 @@ add_executable(core_rules test_rules.c)
 target_link_libraries(core_rules PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
 target_include_directories(core_rules PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME core_rules COMMAND core_rules)
+
+# Warnings per attempt: the internal commit and rewind, through the static library.
+add_executable(core_warnings test_warnings.c)
+target_link_libraries(core_warnings PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
+target_include_directories(core_warnings PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME core_warnings COMMAND core_warnings)
