@@ -44,7 +44,8 @@ static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
 
 /* Constraint rows that are independent, but only just (pivot ratio below
  * 1e-8: the reactions they share are then ill determined): a warning
- * naming the items involved.  Dense path only. */
+ * naming the items involved.  On the dense path; the structured one hands
+ * such models over (nearly_dependent). */
 static int warn_ill_conditioned(const eomi_model *m, const eomi_eqs *e)
 {
     int q = e->nrow[ROWS_CONSTRAINT];
@@ -70,6 +71,18 @@ static int warn_ill_conditioned(const eomi_model *m, const eomi_eqs *e)
     return st;
 }
 
+/* Near dependence seen on the structured factor: R's diagonal spreads by
+ * more than EOMI_NEAR_SPREAD.  The spread max|R_kk| / min|R_kk| is a lower
+ * bound of the condition number of J^T whatever the column order, and the
+ * dense path warns at a pivot ratio of 1e-8; handing the model over from a
+ * spread of 1e6 on leaves the dense path to decide and to name the items,
+ * so both paths give the same warnings (docs/performance.md). */
+#define EOMI_NEAR_SPREAD 1e6
+static int nearly_dependent(const la_sqr *f)
+{
+    return f->rank > 1 && la_sqr_diag_cond(f) > EOMI_NEAR_SPREAD;
+}
+
 /* The structured path: one sparse QR of J^T, A E = Q R, gives
  * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
  * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
@@ -88,7 +101,7 @@ static int constraints_sparse(const eomi_model *m, eomi_eqs *e)
     if (st)
         return st;
     e->rankJ = e->qJ.rank;
-    if (e->rankJ < q)
+    if (e->rankJ < q || nearly_dependent(&e->qJ))
         return EOMI_FALLBACK;
     int k1 = e->k1 = n6 - q;
     /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which

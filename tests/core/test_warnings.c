@@ -4,6 +4,7 @@
  * callback and the result exactly once.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <stdio.h>
 #include <string.h>
 
 #include "core/equations.h"
@@ -69,8 +70,54 @@ static void test_fallback_once(void)
     eom_system_free(s);
 }
 
+/* A chain of nb bodies (enough for the structured path from 24 on), each
+ * held to ground by a rigid joint; the first also by two lateral supports
+ * 1e-10 apart, nearly redundant with each other. */
+static eom_system *near_redundant_chain(int nb)
+{
+    eom_system *s = eom_system_create("near");
+    char name[2][16];
+    for (int i = 0; i < nb; i++) {
+        snprintf(name[0], sizeof name[0], "b%d", i);
+        p_body(s, name[0], 1, i, 0, 0, 1, 1, 1);
+        if (i > 0) {
+            snprintf(name[1], sizeof name[1], "b%d", i - 1);
+            p_rigid(s, NULL, name[0], name[1], i - 0.5, 0, 0, 3, 3, 0, 0, 0);
+        }
+    }
+    p_rigid(s, "support", "b0", "ground", 0, 0, 0, 1, 0, 0, 1, 0);
+    p_rigid(s, "support 2", "b0", "ground", 1e-10, 0, 0, 1, 0, 0, 1, 0);
+    return s;
+}
+
+/* Both storages give the same warnings, the near-dependence among them:
+ * before, the structured path (24 bodies) did not see it. */
+static void test_near_redundant_both_paths(void)
+{
+    eom_system *s = near_redundant_chain(24);
+    eom_result *r[2] = {NULL, NULL};
+    CHECK_MSG(eomi_linearise_path(s, EOMI_PATH_DENSE, &r[0]) == EOM_OK, "%s", eom_errmsg(s));
+    CHECK_MSG(eomi_linearise_path(s, EOMI_PATH_SPARSE, &r[1]) == EOM_OK, "%s", eom_errmsg(s));
+    if (r[0] && r[1]) {
+        int n = eom_result_warning_count(r[0]);
+        CHECK_MSG(n == eom_result_warning_count(r[1]), "dense %d warnings, structured %d", n,
+                  eom_result_warning_count(r[1]));
+        int near = 0;
+        for (int i = 0; i < n; i++) {
+            near += strstr(eom_result_warning(r[0], i), "nearly redundant") != NULL;
+            const char *w1 = eom_result_warning(r[1], i);
+            CHECK(w1 && strcmp(eom_result_warning(r[0], i), w1) == 0);
+        }
+        CHECK(near == 1);
+    }
+    eom_result_free(r[0]);
+    eom_result_free(r[1]);
+    eom_system_free(s);
+}
+
 int main(void)
 {
+    test_near_redundant_both_paths();
     test_rewind();
     test_fallback_once();
     return test_summary("core_warnings");
