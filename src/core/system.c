@@ -67,11 +67,38 @@ int eomi_warn(eom_system *sys, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    if (sys->collecting) {
+        if (eomi_strlist_push(&sys->alloc, &sys->pending, buf))
+            return eomi_error(sys, EOM_ERR_NOMEM, "out of memory while recording a warning");
+        return EOM_OK;
+    }
     if (sys->warn_fn)
         sys->warn_fn(sys->warn_user, buf);
     if (eomi_strlist_push(&sys->alloc, &sys->warnings, buf))
         return eomi_error(sys, EOM_ERR_NOMEM, "out of memory while recording a warning");
     return EOM_OK;
+}
+
+void eomi_warnings_begin(eom_system *sys)
+{
+    eomi_strlist_clear(&sys->alloc, &sys->pending);
+    sys->collecting = 1;
+}
+
+void eomi_warnings_rewind(eom_system *sys, int count)
+{
+    while (sys->pending.count > count)
+        eomi_free(&sys->alloc, sys->pending.items[--sys->pending.count]);
+}
+
+int eomi_warnings_commit(eom_system *sys)
+{
+    int st = EOM_OK;
+    sys->collecting = 0;
+    for (int i = 0; i < sys->pending.count && !st; i++)
+        st = eomi_warn(sys, "%s", sys->pending.items[i]);
+    eomi_strlist_clear(&sys->alloc, &sys->pending);
+    return st;
 }
 
 const char *eom_errmsg(const eom_system *sys)
@@ -153,6 +180,7 @@ void eom_system_free(eom_system *sys)
         free_item(sys, &sys->items[i]);
     eomi_free(&a, sys->items);
     eomi_strlist_clear(&a, &sys->warnings);
+    eomi_strlist_clear(&a, &sys->pending);
     eomi_free(&a, sys->name);
     eomi_free(&a, sys);
 }
@@ -228,6 +256,7 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
 #define triangle_5_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_triangle_5_desc)
 #define actuator_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_actuator_desc)
 #define sensor_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_sensor_desc)
+#define tyre_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_tyre_desc)
 EOM_ITEM_TYPES(TYPE_TABLE)
 
 typedef struct type_info {
@@ -347,6 +376,7 @@ static const size_t legacy_size[EOM_ITEM_TYPE_COUNT] = {
     [EOM_ITEM_TRIANGLE_5] = EOMI_SIZE_THROUGH(eom_triangle_5_desc, psn_ratio),
     [EOM_ITEM_ACTUATOR] = EOMI_SIZE_THROUGH(eom_actuator_desc, units),
     [EOM_ITEM_SENSOR] = EOMI_SIZE_THROUGH(eom_sensor_desc, units),
+    /* types added after 0.1.0 have no entry: their whole layout */
 };
 
 int eom_add_item(eom_system *sys, int type, const void *desc)
@@ -402,7 +432,8 @@ int eom_add_item(eom_system *sys, int type, const void *desc)
     }                                                                          \
     void (eom_##lower##_init)(eom_##lower##_desc *d)                           \
     {                                                                          \
-        (void)eom_item_init_size(EOM_ITEM_##E, d, legacy_size[EOM_ITEM_##E]);  \
+        size_t legacy = legacy_size[EOM_ITEM_##E];                             \
+        (void)eom_item_init_size(EOM_ITEM_##E, d, legacy ? legacy : sizeof *d); \
     }                                                                          \
     int eom_add_##lower(eom_system *sys, const eom_##lower##_desc *d)          \
     {                                                                          \

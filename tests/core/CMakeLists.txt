@@ -11,6 +11,7 @@ eom_add_test(core_twist_fd test_twist_fd.c)
 eom_add_test(core_triangle_modes test_triangle_modes.c)
 eom_add_test(core_accel test_accel.c)
 eom_add_test(core_slider test_slider.c)
+eom_add_test(core_tyre test_tyre.c)
 
 # Compares both storages through the internal eomi_linearise_path, so it
 # links the static library.
@@ -24,3 +25,9 @@ add_executable(core_rules test_rules.c)
 target_link_libraries(core_rules PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
 target_include_directories(core_rules PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME core_rules COMMAND core_rules)
+
+# Warnings per attempt: the internal commit and rewind, through the static library.
+add_executable(core_warnings test_warnings.c)
+target_link_libraries(core_warnings PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
+target_include_directories(core_warnings PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME core_warnings COMMAND core_warnings)
