@@ -65,6 +65,9 @@ typedef struct eom_vrml_options {
                             vectors, +z when there are no weights */
     char *errbuf;        /* receives the message of a failure, or NULL */
     size_t errsize;      /* size of errbuf (message truncated to fit) */
+    const char *caption; /* appended in parentheses to the system name in
+                            every title ("v = 5 m/s": the point of a sweep
+                            drawn), or NULL (default) */
 } eom_vrml_options;
 
 /* Defaults; sets struct_size to the caller's sizeof *opts, with the rule
@@ -98,9 +101,12 @@ EOM_API int eom_vrml_write_mode(const eom_system *sys, const eom_result *res,
                                 const eom_analysis *an, int k, const char *path,
                                 const eom_vrml_options *opts);
 
-/* 1 when mode k of an moves some body (its shape has a non-zero entry) and
- * is not the second member of a complex pair (Im lambda < 0: the same
- * motion as its conjugate), else 0. */
+/* 1 when mode k of an moves some body (its shape has a non-zero entry), is
+ * not a structural zero (k < eom_analysis_structural_zeros: a free
+ * rigid-body motion, not a mode) and is not the second member of a complex
+ * pair (Im lambda < 0: the same motion as its conjugate), else 0.  Modes
+ * are numbered k + 1 everywhere (file names, titles, the report, the
+ * eigenvalue list of results.json). */
 EOM_API int eom_vrml_mode_is_drawn(const eom_analysis *an, int k);
 
 /* Writes dir/system.wrl and dir/mode_NN.wrl (NN = k + 1, two digits at

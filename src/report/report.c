@@ -861,6 +861,17 @@ static int is_conjugate(const double *e, int k)
     return k > 0 && e[2 * k + 1] < 0.0 && e[2 * k - 2] == e[2 * k] && e[2 * k - 1] == -e[2 * k + 1];
 }
 
+/* The number of eigenvalue k, as the VRML files, the terminal and
+ * results.json count them (k + 1, the position in the eigenvalue list);
+ * "3, 4" for a pair listed once. */
+static void mode_label(rep *r, const double *e, int n, int k)
+{
+    if (k + 1 < n && is_conjugate(e, k + 1))
+        tb_printf(&r->tex, "%d,\\,%d", k + 1, k + 2);
+    else
+        tb_printf(&r->tex, "%d", k + 1);
+}
+
 static void eigen_number(rep *r, const double *e, int k)
 {
     NUM(e[2 * k]);
@@ -899,11 +910,11 @@ static void eigen_table(rep *r, const eom_analysis *an)
     table_begin(r, "@{}r r r r r r r@{}", "Eigenvalues",
                 "\\# & Real (1/s) & Imaginary (rad/s) & $f_n$ (Hz) & $\\zeta$ & $\\tau$ (s) & "
                 "Wavelength (s)");
-    int row = 0;
     for (int k = 0; k < n; k++) {
         if (is_conjugate(e, k))
             continue;
-        tb_printf(&r->tex, "%d & ", ++row);
+        mode_label(r, e, n, k);
+        T(" & ");
         NUM(e[2 * k]);
         T(" & ");
         if (e[2 * k + 1] != 0.0) {
@@ -913,7 +924,10 @@ static void eigen_table(rep *r, const eom_analysis *an)
             T("0");
         }
         T(" & ");
-        NUM(fn[k]);
+        if (e[2 * k + 1] != 0.0)
+            NUM(fn[k]);
+        else
+            T("--"); /* a real root has no frequency */
         T(" & ");
         NUM(zeta[k]);
         T(" & ");
@@ -972,32 +986,27 @@ static void modes_section(rep *r, const eom_result *res, const eom_analysis *an)
       "the instantaneous centre of rotation of the body that rotates most: the point "
       "of the screw axis nearest to its mass centre, and the direction of the axis.\n\n"
       "\\begin{description}\\setlength{\\itemsep}{2pt}\n");
-    int row = 0;
-    for (int k = 0; k < n; k++) {
+    /* structural zeros are free rigid-body motions, not modes: no paragraph */
+    for (int k = eom_analysis_structural_zeros(an); k < n; k++) {
         if (is_conjugate(e, k))
             continue;
-        row++;
         const double *md = eom_analysis_mode(an, k);
         if (!md)
             continue;
-        tb_printf(&r->tex, "\\item[Mode %d] $\\lambda = $ ", row);
+        T("\\item[Mode ");
+        mode_label(r, e, n, k);
+        T("] $\\lambda = $ ");
         eigen_number(r, e, k);
         if (e[2 * k] == 0.0 && e[2 * k + 1] == 0.0) {
-            T(" (zero root");
-            if (k < eom_analysis_structural_zeros(an))
-                T(", structural: a free rigid-body motion");
-            T(")");
-        } else {
+            T(" (zero root)");
+        } else if (e[2 * k + 1] != 0.0) {
             T(" (");
             NUM(fn[k]);
-            T("~Hz");
-            if (e[2 * k + 1] != 0.0) {
-                T(", $\\zeta = $ ");
-                NUM(zeta[k]);
-            } else {
-                T(e[2 * k] > 0 ? ", divergent" : ", real, decaying");
-            }
+            T("~Hz, $\\zeta = $ ");
+            NUM(zeta[k]);
             T(")");
+        } else { /* a real root has no frequency */
+            T(e[2 * k] > 0 ? " (real, divergent)" : " (real, decaying)");
         }
         T(".\\\\\nLargest motions: ");
         /* the four largest entries of at least 5 % of the largest */
@@ -1472,6 +1481,126 @@ static void boundary_lines(rep *r, const eom_sweep *sw)
     }
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The number of roots of point i with a positive real part (structural
+ * zeros left out). */
+static int unstable_roots(const eom_sweep *sw, int i)
+{
+    const eom_analysis *an = eom_sweep_analysis(sw, i);
+    const double *e = eom_analysis_eigenvalues(an);
+    int u = 0;
+    for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++)
+        u += e[2 * k] > 0.0;
+    return u;
+}
+
+/* One window "lo < p < hi" of the sentence; an end of the sweep is
+ * included (<=), a boundary is not. */
+static void window_text(rep *r, double lo, int lo_end, double hi, int hi_end)
+{
+    NUM(lo);
+    T(lo_end ? " $\\le$ " : " $<$ ");
+    ESC(r->o.parameter ? r->o.parameter : "the parameter");
+    T(hi_end ? " $\\le$ " : " $<$ ");
+    NUM(hi);
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T("~");
+        ESC(r->o.parameter_units);
+    }
+}
+
+/* The stable windows in words ("stable for 4.29238 < v < 6.02426 m/s"):
+ * the count of unstable roots at the lowest value, changed by each
+ * boundary's direction (two roots for a pair) in the order of the values. */
+static void stable_windows(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw), nb = eom_sweep_boundary_count(sw), lowest = 0;
+    for (int i = 1; i < n; i++)
+        if (eom_sweep_value(sw, i) < eom_sweep_value(sw, lowest))
+            lowest = i;
+    double lo = eom_sweep_value(sw, lowest), hi = lo;
+    for (int i = 0; i < n; i++)
+        hi = fmax(hi, eom_sweep_value(sw, i));
+    int u = unstable_roots(sw, lowest), windows = 0, lo_end = 1;
+    double start = lo, prev = -INFINITY;
+    T("The system is ");
+    for (int b = 0; b <= nb; b++) {
+        /* the next boundary above prev (the list need not be sorted) */
+        const eom_boundary *next = NULL;
+        for (int q = 0; q < nb; q++) {
+            const eom_boundary *c = eom_sweep_boundary(sw, q);
+            if (c->value > prev && (!next || c->value < next->value))
+                next = c;
+        }
+        double end = next ? next->value : hi;
+        if (u == 0 && end > start) {
+            T(windows++ ? " and for " : "stable for ");
+            window_text(r, start, lo_end, end, !next);
+        }
+        if (!next)
+            break;
+        /* a pair crosses with both its roots */
+        u += (next->direction > 0 ? 1 : -1) * (next->kind == EOM_BOUNDARY_COMPLEX ? 2 : 1);
+        start = prev = next->value;
+        lo_end = 0;
+    }
+    if (!windows)
+        T("unstable over the whole range");
+    T(".\n\n");
+}
+
+/* The real parts again, zoomed on the band around zero where the
+ * stability is decided: ymin/ymax at twice the median |Re| of the plotted
+ * roots (fast decaying roots, a castering -25, would squash it). */
+static void zoomed_real_parts(rep *r, const eom_sweep *sw)
+{
+    size_t cnt = 0, cap = 0;
+    double *a = NULL;
+    for (int i = 0; i < eom_sweep_count(sw); i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        const double *e = eom_analysis_eigenvalues(an);
+        for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++) {
+            if (cnt == cap) {
+                double *g = realloc(a, (cap = 2 * cap + 16) * sizeof *a);
+                if (!g) {
+                    free(a);
+                    return; /* the zoom is a convenience: left out */
+                }
+                a = g;
+            }
+            a[cnt++] = fabs(e[2 * k]);
+        }
+    }
+    qsort(a, cnt, sizeof *a, cmp_double);
+    double band = cnt ? 2.0 * a[cnt / 2] : 0.0;
+    free(a);
+    if (!(band > 0) || !isfinite(band))
+        return;
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    texbuf x;
+    tb_init(&x);
+    tb_puts(&x, ", ymin=");
+    tb_datum(&x, -band);
+    tb_puts(&x, ", ymax=");
+    tb_datum(&x, band);
+    tb_puts(&x, ", restrict y to domain=");
+    tb_datum(&x, -4 * band);
+    tb_puts(&x, ":");
+    tb_datum(&x, 4 * band);
+    sweep_axis(r, "Real part (1/s)", x.p && !x.oom ? x.p : NULL);
+    tb_free(&x);
+    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts near zero, where the "
+      "stability is decided}\n\\end{figure}\n\n");
+}
+
 static void sweep_section(rep *r, const eom_sweep *sw)
 {
     int n = eom_sweep_count(sw);
@@ -1509,9 +1638,10 @@ static void sweep_section(rep *r, const eom_sweep *sw)
             tb_putc(&d, ' ');
             tb_datum(&d, e[2 * k + 1]);
             tb_putc(&d, ' ');
-            tb_datum(&d, fn[k]);
+            /* a real root has no frequency: nan leaves it off those plots */
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? fn[k] : NAN);
             tb_putc(&d, ' ');
-            tb_datum(&d, zeta[k]);
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? zeta[k] : NAN);
             tb_putc(&d, '\n');
             rows++;
         }
@@ -1559,6 +1689,7 @@ static void sweep_section(rep *r, const eom_sweep *sw)
         }
         table_end(r);
     }
+    stable_windows(r, sw);
     if (!rows) {
         T("No eigenvalues to plot.\n\n");
         return;
@@ -1580,6 +1711,7 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     boundary_lines(r, sw);
     T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts of the eigenvalues}\n"
       "\\end{figure}\n\n");
+    zoomed_real_parts(r, sw);
     T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
     sweep_axis(r, "Imaginary part (rad/s)", NULL);
     T("\\addplot[eommarks] table[x=p, y=im] {report_sweep_eigenvalues.dat};\n");
@@ -1590,13 +1722,13 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     sweep_axis(r, "Natural frequency (Hz)", NULL);
     T("\\addplot[eommarks] table[x=p, y=fn] {report_sweep_eigenvalues.dat};\n");
     boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies}\n\\end{figure}\n\n");
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies of the oscillatory roots}\n\\end{figure}\n\n");
     T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
     sweep_axis(r, "Damping ratio", ", ymin=-1.05, ymax=1.05");
     T("\\addplot[eommarks] table[x=p, y=zeta] {report_sweep_eigenvalues.dat};\n");
     boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios (a real root has "
-      "$\\pm 1$)}\n\\end{figure}\n\n\\clearpage\n");
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios of the oscillatory "
+      "roots}\n\\end{figure}\n\n\\clearpage\n");
     T("\\subsection{Root locus}\n\n"
       "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
       "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"

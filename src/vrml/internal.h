@@ -55,7 +55,7 @@ typedef struct vr_tri {
 
 typedef struct vr_scene {
     eom_vrml_options o;
-    const char *title;
+    char title[168]; /* the system name, with the caption of the options */
     int nb, nc, np, nt;
     vr_body *bodies;
     vr_conn *conns;

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -202,12 +203,21 @@ static int bad_body(const eom_vrml_options *o, int item, const char *name)
                    name ? name : "(null)");
 }
 
+/* "<name> (<caption>)", or the name alone. */
+static void scene_title(vr_scene *sc, const char *name, const char *caption)
+{
+    if (caption && caption[0])
+        snprintf(sc->title, sizeof sc->title, "%.100s (%.60s)", name ? name : "", caption);
+    else
+        snprintf(sc->title, sizeof sc->title, "%.160s", name ? name : "");
+}
+
 int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_options *o,
                    vr_scene *sc)
 {
     memset(sc, 0, sizeof *sc);
     sc->o = *o;
-    sc->title = eom_system_name(sys);
+    scene_title(sc, eom_system_name(sys), o->caption);
     int nitems = eom_system_item_count(sys);
     int nres = eom_result_dimension(res, EOM_DIM_BODIES);
     int capb = 0, capc = 0, capp = 0, capt = 0;

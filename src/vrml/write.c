@@ -270,7 +270,9 @@ static void viewpoint(vr_ctx *c, const char *desc, double az, double el, const v
     for (int k = 0; k < 3; k++)
         eye[k] = xm * R[3 * k] + ym * R[3 * k + 1] + (zm + dist) * R[3 * k + 2];
     vr_matrix_axis_angle(R, aa);
-    P(c, "Viewpoint { description ");
+    /* DEF names the viewpoint for browsers that select one by name
+     * (view3dscene --viewpoint Front); desc is one word */
+    vr_printf(&c->out, "DEF %s Viewpoint { description ", desc);
     vr_string(&c->out, desc);
     P(c, " position ");
     vec(c, eye);
@@ -908,7 +910,7 @@ int eom_vrml_mode_is_drawn(const eom_analysis *an, int k)
     if (!an || k < 0 || k >= eom_analysis_eigen_count(an))
         return 0;
     const double *ev = eom_analysis_eigenvalues(an);
-    if (ev[2 * k + 1] < 0)
+    if (ev[2 * k + 1] < 0 || k < eom_analysis_structural_zeros(an))
         return 0;
     const double *v = eom_analysis_mode(an, k);
     const eom_ss *ex = eom_analysis_explicit(an);
