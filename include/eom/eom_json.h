@@ -51,6 +51,14 @@ EOM_API const char *eom_json_model_name(const eom_json_model *model);
 EOM_API int eom_json_model_parameter_count(const eom_json_model *model);
 EOM_API const char *eom_json_model_parameter_name(const eom_json_model *model, int index);
 EOM_API double eom_json_model_parameter_value(const eom_json_model *model, int index);
+/* The units ("m/s") and description of parameter index, given in the
+ * object form of the file ({"value": 5, "units": "m/s", "description":
+ * "forward speed"}); NULL when not given (the plain number form) or index
+ * is out of range.  Borrowed: valid while the model lives. */
+EOM_API const char *eom_json_model_parameter_units(const eom_json_model *model, int index);
+EOM_API const char *eom_json_model_parameter_description(const eom_json_model *model, int index);
+/* The index of the parameter called name, or -1. */
+EOM_API int eom_json_model_parameter_index(const eom_json_model *model, const char *name);
 /* Override a parameter declared in the file (EOM_ERR_UNKNOWN_PARAMETER
  * otherwise).  Parameters defined by expressions over it follow. */
 EOM_API int eom_json_model_set_parameter(eom_json_model *model, const char *name, double value);

@@ -60,6 +60,8 @@ typedef struct eom_report_options {
                                inputs outer (0: all, the default) */
     char *errbuf;           /* receives the message of a failure, or NULL */
     size_t errsize;
+    const char *animated;   /* the point the animations show ("v = 5 m/s"),
+                               named in the sweep section; NULL: none */
 } eom_report_options;
 
 /* Defaults; sets struct_size to the caller's sizeof *opts, with the rule

@@ -70,6 +70,11 @@ int eomcli_args_done(const eomcli_args *a);
 int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
                  eom_json_model **model, eom_system **sys);
 
+/* "NAME = VALUE UNITS" (the units of the model's parameter name, if any;
+ * VALUE in the shortest round-trip form) into buf; "" when name is NULL. */
+void eomcli_point_caption(const eom_json_model *model, const char *name, double value,
+                          char *buf, size_t size);
+
 /* JSON output: a string with escapes (always valid UTF-8: a byte that is
  * not part of a UTF-8 character is written as \ufffd), a number (the
  * shortest form that reads back as the same double, in the "C" locale;

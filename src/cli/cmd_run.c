@@ -24,7 +24,7 @@
 static const char usage_text[] =
     "usage: eom run MODEL.json [--set NAME=VALUE]... [--sweep NAME=FIRST:STEP:LAST |\n"
     "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--noreport] [--pdf]\n"
-    "       [--noanimate] [--strict]\n";
+    "       [--noanimate] [--animate-at NAME=VALUE] [--time-response] [--strict]\n";
 
 static const char help_text[] =
     "\n"
@@ -44,8 +44,12 @@ static const char help_text[] =
     "  --noreport         no report.tex (the LaTeX report, compiled to report.pdf\n"
     "                     when pdflatex is on the PATH; --quiet also skips it)\n"
     "  --pdf              a missing or failing pdflatex is an error\n"
-    "  --noanimate        no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl\n"
-    "                     of the first point; --quiet also skips them)\n"
+    "  --noanimate        no VRML animations (vrml/system.wrl and vrml/mode_NN.wrl;\n"
+    "                     --quiet also skips them)\n"
+    "  --animate-at NAME=VALUE  animate the sweep point nearest VALUE (default:\n"
+    "                     the point nearest the first stability boundary, else\n"
+    "                     the middle one)\n"
+    "  --time-response    also write time_response.tsv (impulse and step)\n"
     "  --strict           unknown fields and keys are errors, not warnings\n"
     "  --help             show this text\n"
     "\n"
@@ -55,7 +59,8 @@ static const char help_text[] =
 typedef struct options {
     eomcli_args base; /* model, --set, --strict */
     const char *out;
-    int quiet, jobs, noreport, pdf, noanimate;
+    int quiet, jobs, noreport, pdf, noanimate, time_response;
+    const char *animate_at; /* NAME=VALUE, or NULL */
     char *sweep_name;
     double *values;
     int nvalues;
@@ -162,6 +167,10 @@ static int parse_args(int argc, char **argv, options *o)
             o->pdf = 1;
         else if (strcmp(a, "--noanimate") == 0)
             o->noanimate = 1;
+        else if (strcmp(a, "--time-response") == 0)
+            o->time_response = 1;
+        else if ((val = eomcli_option_value("--animate-at", argc, argv, &i, &missing)))
+            o->animate_at = val; /* checked against the sweep in animated_point */
         else if ((val = eomcli_option_value("--sweep", argc, argv, &i, &missing)))
             st = parse_sweep(o, val);
         else if ((val = eomcli_option_value("--jobs", argc, argv, &i, &missing)))
@@ -286,6 +295,7 @@ typedef struct run_data {
     const double *params; /* of every point, np each */
     int np;
     int point; /* the point of a per-point file */
+    int animated; /* the point the animations show */
 } run_data;
 
 typedef void (*file_writer)(FILE *fp, const run_data *d);
@@ -417,6 +427,21 @@ static void write_results(FILE *fp, const run_data *d)
         eomcli_json_numbers(fp, o->values, o->nvalues);
     else
         fputs("[]", fp);
+    fprintf(fp, "},\n  \"animated_point\": %d,\n  \"parameter_info\": {", d->animated);
+    for (int k = 0, first = 1; k < d->np; k++) {
+        const char *u = eom_json_model_parameter_units(d->model, k);
+        const char *t = eom_json_model_parameter_description(d->model, k);
+        if (!u && !t)
+            continue;
+        fputs(first ? "\n    " : ",\n    ", fp);
+        first = 0;
+        eomcli_json_string(fp, eom_json_model_parameter_name(d->model, k));
+        fputs(": {\"units\": ", fp);
+        u ? eomcli_json_string(fp, u) : (void)fputs("null", fp);
+        fputs(", \"description\": ", fp);
+        t ? eomcli_json_string(fp, t) : (void)fputs("null", fp);
+        fputc('}', fp);
+    }
     fputs("},\n  \"points\": [\n", fp);
     for (int i = 0; i < n; i++) {
         write_point(fp, d->model, d->params + (size_t)i * d->np, eom_sweep_result(d->sw, i),
@@ -443,24 +468,48 @@ static void write_results(FILE *fp, const run_data *d)
 
 /* ---- state spaces and tables ---- */
 
-static void write_statespace(FILE *fp, const run_data *d)
+/* The value of point i in the first column of the tables: the swept
+ * parameter, or the point's index. */
+static double point_key(const run_data *d, int i)
 {
-    fputs("{\n", fp);
-    eomcli_json_state_space(fp, eom_sweep_result(d->sw, d->point), "\n");
-    fputs("}\n", fp);
+    return d->o->sweep_name ? d->o->values[i] : (double)i;
+}
+
+static void key_header(FILE *fp, const run_data *d)
+{
+    fputs("# ", fp);
+    eomcli_tsv_text(fp, d->o->sweep_name ? d->o->sweep_name : "point");
+}
+
+/* The state spaces of all points in one file: {"points": [{"parameter":
+ * value, "A": ...}, ...]}. */
+static void write_statespaces(FILE *fp, const run_data *d)
+{
+    fputs("{\n  \"parameter\": ", fp);
+    if (d->o->sweep_name)
+        eomcli_json_string(fp, d->o->sweep_name);
+    else
+        fputs("null", fp);
+    fputs(",\n  \"points\": [\n", fp);
+    for (int i = 0; i < eom_sweep_count(d->sw); i++) {
+        fputs(i ? ",\n{\n\"value\": " : "{\n\"value\": ", fp);
+        eomcli_json_number(fp, point_key(d, i));
+        fputs(",\n", fp);
+        eomcli_json_state_space(fp, eom_sweep_result(d->sw, i), "\n");
+        fputs("}", fp);
+    }
+    fputs("\n  ]\n}\n", fp);
 }
 
 static void write_eigenvalues(FILE *fp, const run_data *d)
 {
-    const options *o = d->o;
-    fputs("# ", fp);
-    eomcli_tsv_text(fp, o->sweep_name ? o->sweep_name : "point");
+    key_header(fp, d);
     fputs("\tindex\tre\tim\tnatural_frequency_hz\tdamping_ratio\ttime_constant_s\twavelength_s\n", fp);
     for (int i = 0; i < eom_sweep_count(d->sw); i++) {
         const eom_analysis *an = eom_sweep_analysis(d->sw, i);
         const double *e = eom_analysis_eigenvalues(an);
         for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-            eomcli_tsv_number(fp, o->sweep_name ? o->values[i] : (double)i);
+            eomcli_tsv_number(fp, point_key(d, i));
             fprintf(fp, "\t%d", k);
             double row[6] = {e[2 * k], e[2 * k + 1]};
             for (int q = 0; q < 4; q++)
@@ -476,10 +525,12 @@ static void write_eigenvalues(FILE *fp, const run_data *d)
 
 /* The header of a response table: first, then for each input j and
  * output r the columns "<a>OUT/IN<b>" and "<c>OUT/IN<d>". */
-static void response_header(FILE *fp, const eom_result *res, const char *first,
+static void response_header(FILE *fp, const run_data *d, const char *first,
                             const char *const fix[4])
 {
+    const eom_result *res = eom_sweep_result(d->sw, 0);
     int ni = eom_result_dimension(res, EOM_DIM_INPUTS), no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
+    key_header(fp, d);
     fputs(first, fp);
     for (int j = 0; j < ni; j++)
         for (int r = 0; r < no; r++)
@@ -493,20 +544,29 @@ static void response_header(FILE *fp, const eom_result *res, const char *first,
     fputc('\n', fp);
 }
 
-/* Rows of a response table: x[k], then the pairs (a, b) of every
- * input/output pair q. */
+/* Rows of a response table of point d->point: its key, x[k], then the
+ * pairs (a, b) of every input/output pair q, with digits significant
+ * digits (0: the shortest round-trip form), x[k] too. */
 static void response_rows(FILE *fp, int nrows, const double *x, size_t pairs,
                           void (*pair)(const run_data *d, int k, size_t q, double ab[2]),
-                          const run_data *d)
+                          const run_data *d, int digits)
 {
     for (int k = 0; k < nrows; k++) {
-        eomcli_tsv_number(fp, x[k]);
+        eomcli_tsv_number(fp, point_key(d, d->point));
+        fputc('\t', fp);
+        if (digits > 0)
+            eomb_fprintf(fp, "%.*g", digits, x[k]);
+        else
+            eomcli_tsv_number(fp, x[k]);
         for (size_t q = 0; q < pairs; q++) {
             double ab[2];
             pair(d, k, q, ab);
             for (int c = 0; c < 2; c++) {
                 fputc('\t', fp);
-                eomcli_tsv_number(fp, ab[c]);
+                if (digits > 0 && isfinite(ab[c]))
+                    eomb_fprintf(fp, "%.*g", digits, ab[c] + 0.0);
+                else
+                    eomcli_tsv_number(fp, ab[c]);
             }
         }
         fputc('\n', fp);
@@ -518,6 +578,10 @@ static size_t io_pairs(const eom_result *res)
     return (size_t)eom_result_dimension(res, EOM_DIM_INPUTS) *
            (size_t)eom_result_dimension(res, EOM_DIM_OUTPUTS);
 }
+
+/* dB and degrees are derived for plotting (no round trip to a state-space
+ * number): 7 digits, 1e-5 dB, keep a 51-point sweep's table small. */
+#define BODE_DIGITS 7
 
 static void bode_pair(const run_data *d, int k, size_t q, double ab[2])
 {
@@ -531,11 +595,14 @@ static void bode_pair(const run_data *d, int k, size_t q, double ab[2])
 
 static void write_frequency_response(FILE *fp, const run_data *d)
 {
-    const eom_result *res = eom_sweep_result(d->sw, d->point);
-    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
-    response_header(fp, res, "# frequency_hz", (const char *const[]){"\t|", "| dB", "\tphase ", " deg"});
-    response_rows(fp, eom_analysis_freq_count(an), eom_analysis_frequencies(an), io_pairs(res),
-                  bode_pair, d);
+    run_data p = *d;
+    response_header(fp, d, "\tfrequency_hz", (const char *const[]){"\t|", "| dB", "\tphase ", " deg"});
+    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++) {
+        const eom_analysis *an = eom_sweep_analysis(d->sw, p.point);
+        response_rows(fp, eom_analysis_freq_count(an), eom_analysis_frequencies(an),
+                      io_pairs(eom_sweep_result(d->sw, p.point)), bode_pair, &p,
+                      BODE_DIGITS);
+    }
 }
 
 static void time_pair(const run_data *d, int k, size_t q, double ab[2])
@@ -548,26 +615,28 @@ static void time_pair(const run_data *d, int k, size_t q, double ab[2])
 
 static void write_time_response(FILE *fp, const run_data *d)
 {
-    const eom_result *res = eom_sweep_result(d->sw, d->point);
-    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
-    response_header(fp, res, "# time_s", (const char *const[]){"\timpulse ", "", "\tstep ", ""});
-    response_rows(fp, eom_analysis_time_count(an), eom_analysis_times(an), io_pairs(res), time_pair,
-                  d);
+    run_data p = *d;
+    response_header(fp, d, "\ttime_s", (const char *const[]){"\timpulse ", "", "\tstep ", ""});
+    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++) {
+        const eom_analysis *an = eom_sweep_analysis(d->sw, p.point);
+        response_rows(fp, eom_analysis_time_count(an), eom_analysis_times(an),
+                      io_pairs(eom_sweep_result(d->sw, p.point)), time_pair, &p, 0);
+    }
 }
 
-static void write_modes(FILE *fp, const run_data *d)
+static void point_modes(FILE *fp, const run_data *d)
 {
     const eom_result *res = eom_sweep_result(d->sw, d->point);
     const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
-    fputs("# mode\teigen_re\teigen_im\tbody\tx_re\tx_im\ty_re\ty_im\tz_re\tz_im\t"
-          "rx_re\trx_im\try_re\try_im\trz_re\trz_im\tcentre_x\tcentre_y\tcentre_z\t"
-          "axis_x\taxis_y\taxis_z\n", fp);
+    if (!eom_analysis_mode(an, 0))
+        return;
     const double *e = eom_analysis_eigenvalues(an);
     int nb = eom_result_dimension(res, EOM_DIM_BODIES);
     for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
         const double *md = eom_analysis_mode(an, k);
         for (int b = 0; b < nb; b++) {
-            fprintf(fp, "%d\t", k);
+            eomcli_tsv_number(fp, point_key(d, d->point));
+            fprintf(fp, "\t%d\t", k + 1);
             eomcli_tsv_number(fp, e[2 * k]);
             fputc('\t', fp);
             eomcli_tsv_number(fp, e[2 * k + 1]);
@@ -583,37 +652,104 @@ static void write_modes(FILE *fp, const run_data *d)
     }
 }
 
-/* results.json, then every table and state space.  0 or -1. */
+/* Modes of every point; the mode number is k + 1, as in the report, the
+ * VRML file names and the eigenvalue list of results.json. */
+static void write_modes(FILE *fp, const run_data *d)
+{
+    run_data p = *d;
+    key_header(fp, d);
+    fputs("\tmode\teigen_re\teigen_im\tbody\tx_re\tx_im\ty_re\ty_im\tz_re\tz_im\t"
+          "rx_re\trx_im\try_re\try_im\trz_re\trz_im\tcentre_x\tcentre_y\tcentre_z\t"
+          "axis_x\taxis_y\taxis_z\n", fp);
+    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++)
+        point_modes(fp, &p);
+}
+
+/* What each file holds (README.txt); the tables that are written. */
+static void write_readme(FILE *fp, const run_data *d)
+{
+    const char *key = d->o->sweep_name ? d->o->sweep_name : "point";
+    fprintf(fp, "Results of eom run on %s (docs/results-json.md, docs/cli.md).\n"
+            "Tables are tab-separated; the first column of each is %s%s.\n\n",
+            eom_json_model_name(d->model), key,
+            d->o->sweep_name ? " (the swept parameter)" : " (the point index)");
+    fputs("results.json          every point: parameters, eigenvalues, gains, zeros, Hankel\n"
+          "                      singular values; the stability boundaries (the contract)\n"
+          "eigenvalues.tsv       eigenvalues with frequency, damping, time constant\n"
+          "modes.tsv             mode shapes of the bodies (mode N = eigenvalue N)\n"
+          "statespaces.json      E, A, B, C, D of every point\n", fp);
+    if (io_pairs(eom_sweep_result(d->sw, 0)) > 0)
+        fputs("frequency_response.tsv  gain (dB) and phase of every input/output pair\n", fp);
+    if (d->o->time_response)
+        fputs("time_response.tsv     impulse and step responses\n", fp);
+    fputs("report.pdf            the report (when pdflatex ran); report/ its LaTeX sources\n"
+          "vrml/                 system.wrl and mode_NN.wrl (mode NN of the eigenvalue list)\n"
+          "                      at the point named in their titles\n", fp);
+}
+
+/* results.json, then one table per kind (a parameter column for the
+ * points) and the state spaces of all points.  0 or -1. */
 static int write_all(const char *dir, run_data *d)
 {
     int err = write_file(dir, "results.json", write_results, d);
+    int pairs = io_pairs(eom_sweep_result(d->sw, 0)) > 0;
     if (!err)
         err = write_file(dir, "eigenvalues.tsv", write_eigenvalues, d);
-    for (int i = 0; i < eom_sweep_count(d->sw) && !err; i++) {
-        const eom_result *res = eom_sweep_result(d->sw, i);
-        char name[64];
-        d->point = i;
-        if (io_pairs(res) > 0) {
-            snprintf(name, sizeof name, "frequency_response_%03d.tsv", i);
-            err = write_file(dir, name, write_frequency_response, d);
-            snprintf(name, sizeof name, "time_response_%03d.tsv", i);
-            if (!err)
-                err = write_file(dir, name, write_time_response, d);
-        }
-        snprintf(name, sizeof name, "modes_%03d.tsv", i);
-        if (!err && eom_analysis_mode(eom_sweep_analysis(d->sw, i), 0))
-            err = write_file(dir, name, write_modes, d);
-        snprintf(name, sizeof name, "statespace_%03d.json", i);
-        if (!err)
-            err = write_file(dir, name, write_statespace, d);
-    }
+    if (!err && pairs)
+        err = write_file(dir, "frequency_response.tsv", write_frequency_response, d);
+    if (!err && pairs && d->o->time_response)
+        err = write_file(dir, "time_response.tsv", write_time_response, d);
+    if (!err && eom_analysis_mode(eom_sweep_analysis(d->sw, 0), 0))
+        err = write_file(dir, "modes.tsv", write_modes, d);
+    if (!err)
+        err = write_file(dir, "statespaces.json", write_statespaces, d);
+    if (!err)
+        err = write_file(dir, "README.txt", write_readme, d);
     return err;
+}
+
+/* The point to animate: the one nearest --animate-at's value, else the
+ * one nearest the first stability boundary, else the middle one.  -1
+ * (reported) for a --animate-at that does not name the swept parameter. */
+static int animated_point(const options *o, const eom_sweep *sw)
+{
+    int n = o->sweep_name ? o->nvalues : 1, best = n / 2;
+    double target = NAN;
+    if (o->animate_at) {
+        eomcli_setting at = {NULL, 0.0};
+        int ok = eomcli_parse_setting(o->animate_at, &at) == 0 && o->sweep_name &&
+                 strcmp(at.name, o->sweep_name) == 0;
+        free(at.name);
+        if (!ok) {
+            fprintf(stderr, "eom run: --animate-at %s: expected %s=VALUE with the swept "
+                    "parameter\n", o->animate_at, o->sweep_name ? o->sweep_name : "NAME");
+            return -1;
+        }
+        target = at.value;
+    } else if (eom_sweep_boundary_count(sw) > 0) {
+        target = eom_sweep_boundary(sw, 0)->value;
+    }
+    for (int i = 0; i < n && !isnan(target); i++)
+        if (fabs(o->values[i] - target) < fabs(o->values[best] - target))
+            best = i;
+    return best;
+}
+
+/* FIRST + k STEP as the decimal it stands for: 0.2 * 3 is 0.6, not
+ * 0.6000000000000001 (15 significant digits read back). */
+static void decimal_values(double *v, int n)
+{
+    char buf[EOMB_NUMBER_MAX];
+    for (int k = 0; k < n; k++) {
+        eomb_fmt_double(buf, sizeof buf, v[k], 15);
+        v[k] = eomb_strtod(buf, NULL) + 0.0;
+    }
 }
 
 /* ---- summary ---- */
 
 static void print_summary(const options *o, const eom_json_model *model, const eom_sweep *sw,
-                          const char *dir)
+                          int animated, const char *dir)
 {
     printf("%s\n", eom_json_model_name(model));
     if (!o->sweep_name) {
@@ -622,26 +758,40 @@ static void print_summary(const options *o, const eom_json_model *model, const e
         printf("%4s %22s %22s %14s %12s %14s %14s\n", "#", "real", "imaginary", "freq (Hz)",
                "damping", "tau (s)", "lambda (s)");
         for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-            eomb_fprintf(stdout, "%4d %22.15g %22.15g", k + 1, e[2 * k], e[2 * k + 1]);
+            char re[EOMB_NUMBER_MAX], im[EOMB_NUMBER_MAX];
+            eomb_fmt_shortest(re, sizeof re, e[2 * k] + 0.0); /* + 0.0: no "-0" */
+            eomb_fmt_shortest(im, sizeof im, e[2 * k + 1] + 0.0);
+            printf("%4d %22s %22s", k + 1, re, im);
             for (int q = 0; q < 4; q++) {
                 double x = eom_analysis_eigen_property(an, (eom_eigen_property)q)[k];
-                eomb_fprintf(stdout, q == 1 ? " %12.6g" : " %14.6g", x);
+                if (q == 0 && e[2 * k + 1] == 0.0)
+                    x = NAN; /* a real root has no frequency */
+                eomb_fprintf(stdout, q == 1 ? " %12.6g" : " %14.6g", x + 0.0);
             }
             putchar('\n');
         }
     } else {
-        eomb_fprintf(stdout, "sweep of %s: %d points from %.10g to %.10g\n", o->sweep_name,
-                     o->nvalues, o->values[0], o->values[o->nvalues - 1]);
+        char first[256], last[256];
+        eomcli_point_caption(model, o->sweep_name, o->values[0], first, sizeof first);
+        eomcli_point_caption(model, o->sweep_name, o->values[o->nvalues - 1], last, sizeof last);
+        printf("sweep of %s: %d points from %s to %s\n", o->sweep_name, o->nvalues, first, last);
         int nb = eom_sweep_boundary_count(sw);
         if (nb == 0)
             printf("no stability boundaries\n");
         for (int i = 0; i < nb; i++) {
             const eom_boundary *b = eom_sweep_boundary(sw, i);
-            eomb_fprintf(stdout, "stability boundary: %s = %.15g (%s, %s, eigenvalue %.6g%+.6gi)\n",
-                         o->sweep_name, b->value,
+            char at[256];
+            eomcli_point_caption(model, o->sweep_name, b->value, at, sizeof at);
+            eomb_fprintf(stdout, "stability boundary: %s (%s, %s, eigenvalue %.6g%+.6gi)\n", at,
                          b->kind == EOM_BOUNDARY_COMPLEX ? "complex pair" : "real root",
-                         b->direction > 0 ? "becomes unstable" : "becomes stable", b->re, b->im);
+                         b->direction > 0 ? "becomes unstable" : "becomes stable", b->re + 0.0,
+                         b->im + 0.0);
         }
+    }
+    if (o->sweep_name && !o->noanimate) {
+        char at[256];
+        eomcli_point_caption(model, o->sweep_name, o->values[animated], at, sizeof at);
+        printf("animations: %s\n", at);
     }
     printf("results: %s\n", dir);
 }
@@ -665,10 +815,13 @@ static int write_run(const options *o, run_data *data, eom_json_model *model)
         return EOMCLI_FAILED;
     }
     int ok = write_all(tmp, data) == 0;
+    int shown = o->quiet || o->noanimate || !o->sweep_name ? -1 : data->animated;
     if (ok && !o->quiet && !o->noreport)
-        ok = eomcli_write_report(tmp, model, o->sweep_name, o->values, data->sw, o->pdf) == 0;
+        ok = eomcli_write_report(tmp, model, o->sweep_name, o->values, data->sw, shown,
+                                 o->pdf) == 0;
     if (ok && !o->quiet && !o->noanimate)
-        ok = eomcli_write_vrml(tmp, model, o->sweep_name, o->values, data->sw) == 0;
+        ok = eomcli_write_vrml(tmp, model, o->sweep_name, o->values, data->sw,
+                               data->animated) == 0;
     if (ok && finish_folder(tmp, stem, dir, sizeof dir) != 0) {
         folder_error("rename the finished folder", tmp);
         ok = 0;
@@ -678,7 +831,7 @@ static int write_run(const options *o, run_data *data, eom_json_model *model)
         return EOMCLI_FAILED;
     }
     if (!o->quiet)
-        print_summary(o, model, data->sw, dir);
+        print_summary(o, model, data->sw, data->animated, dir);
     return EOMCLI_OK;
 }
 
@@ -704,6 +857,7 @@ int eomcli_cmd_run(int argc, char **argv)
         return status < 0 ? EOMCLI_OK : status;
     }
     single_threaded_blas();
+    decimal_values(o.values, o.nvalues);
     builder b;
     memset(&b, 0, sizeof b);
     eom_system *sys = NULL;
@@ -750,7 +904,12 @@ int eomcli_cmd_run(int argc, char **argv)
         fputs("eom run: out of memory\n", stderr);
         goto done;
     }
-    run_data data = {.o = &o, .model = b.model, .sw = sw, .params = params, .np = np};
+    run_data data = {.o = &o, .model = b.model, .sw = sw, .params = params, .np = np,
+                     .animated = animated_point(&o, sw)};
+    if (data.animated < 0) {
+        status = EOMCLI_USAGE;
+        goto done;
+    }
     status = write_run(&o, &data, b.model);
 done:
     free(params);

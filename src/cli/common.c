@@ -284,3 +284,17 @@ const char *eomcli_option_value(const char *name, int argc, char **argv, int *i,
     }
     return argv[++*i];
 }
+
+void eomcli_point_caption(const eom_json_model *model, const char *name, double value,
+                          char *buf, size_t size)
+{
+    char num[EOMB_NUMBER_MAX];
+    if (!name) {
+        snprintf(buf, size, "%s", "");
+        return;
+    }
+    eomb_fmt_shortest(num, sizeof num, value == 0.0 ? 0.0 : value); /* no "-0" */
+    const char *units = eom_json_model_parameter_units(
+        model, eom_json_model_parameter_index(model, name));
+    snprintf(buf, size, "%s = %s%s%s", name, num, units && units[0] ? " " : "", units ? units : "");
+}

@@ -310,7 +310,8 @@ static int build_first(eom_json_model *model, const char *sweep_name, const doub
 }
 
 int eomcli_write_report(const char *dir, eom_json_model *model, const char *sweep_name,
-                        const double *values, const eom_sweep *sw, int require_pdf)
+                        const double *values, const eom_sweep *sw, int animated,
+                        int require_pdf)
 {
     char texdir[4200];
     snprintf(texdir, sizeof texdir, "%s/%s", dir, EOMCLI_REPORT_SUBDIR);
@@ -329,6 +330,12 @@ int eomcli_write_report(const char *dir, eom_json_model *model, const char *swee
     o.errbuf = err;
     o.errsize = sizeof err;
     o.parameter = sweep_name;
+    o.parameter_units = eom_json_model_parameter_units(
+        model, eom_json_model_parameter_index(model, sweep_name));
+    char shown[300];
+    eomcli_point_caption(model, sweep_name, animated >= 0 ? values[animated] : 0.0, shown,
+                         sizeof shown);
+    o.animated = animated >= 0 ? shown : NULL;
     int st = sweep_name ? eom_report_write_sweep(texdir, sys, sw, &o)
                         : eom_report_write(texdir, sys, eom_sweep_result(sw, 0),
                                            eom_sweep_analysis(sw, 0), &o);

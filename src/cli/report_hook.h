@@ -27,7 +27,8 @@
  * reading and writing only below dir/report (openin_any=p, openout_any=p),
  * in a process group of its own, killed at the time limit.
  * require_pdf: a missing, failing or stopped pdflatex is an error (the
- * first "! " line of report.log is shown).  Messages go to stderr; returns
+ * first "! " line of report.log is shown).  animated: the point the VRML
+ * animations show (the report names it), or -1.  Messages go to stderr; returns
  * 0 or EOMCLI_FAILED.
  *
  * Signals: while pdflatex runs, SIGINT, SIGTERM and SIGHUP are held; one
@@ -37,7 +38,8 @@
  * eomcli_report_kill_pdflatex; if eom dies all the same, the kernel kills
  * pdflatex (PR_SET_PDEATHSIG). */
 int eomcli_write_report(const char *dir, eom_json_model *model, const char *sweep_name,
-                        const double *values, const eom_sweep *sw, int require_pdf);
+                        const double *values, const eom_sweep *sw, int animated,
+                        int require_pdf);
 
 /* Kills the process group of a running pdflatex, if any.  Async-signal-
  * safe: for eom run's SIGINT/SIGTERM handler. */

@@ -9,9 +9,10 @@
 #include "report_hook.h"
 
 int eomcli_write_report(const char *dir, eom_json_model *model, const char *sweep_name,
-                        const double *values, const eom_sweep *sw, int require_pdf)
+                        const double *values, const eom_sweep *sw, int animated,
+                        int require_pdf)
 {
-    (void)dir, (void)model, (void)sweep_name, (void)values, (void)sw;
+    (void)dir, (void)model, (void)sweep_name, (void)values, (void)sw, (void)animated;
     fprintf(stderr, "eom run: %s: this eom was built without libeom-report "
                     "(EOM_DISABLE_MODULES)\n", require_pdf ? "error: no report" : "no report");
     return require_pdf ? EOMCLI_FAILED : EOMCLI_OK;

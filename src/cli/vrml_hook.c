@@ -10,14 +10,14 @@
 #include "eom/eom_vrml.h"
 
 int eomcli_write_vrml(const char *dir, eom_json_model *model, const char *sweep_name,
-                      const double *values, const eom_sweep *sw)
+                      const double *values, const eom_sweep *sw, int point)
 {
-    const eom_result *res = eom_sweep_result(sw, 0);
-    const eom_analysis *an = eom_sweep_analysis(sw, 0);
+    const eom_result *res = eom_sweep_result(sw, point);
+    const eom_analysis *an = eom_sweep_analysis(sw, point);
     if (!res || !an)
         return 0; /* nothing to draw */
     if (sweep_name) {
-        int st = eom_json_model_set_parameter(model, sweep_name, values[0]);
+        int st = eom_json_model_set_parameter(model, sweep_name, values[point]);
         if (st != EOM_OK) {
             fprintf(stderr, "eom run: animation: %s\n", eom_json_errmsg(model));
             return EOMCLI_FAILED;
@@ -31,12 +31,15 @@ int eomcli_write_vrml(const char *dir, eom_json_model *model, const char *sweep_
         fprintf(stderr, "eom run: animation: %s\n", eom_json_errmsg(model));
         return EOMCLI_FAILED;
     }
-    char path[4200], err[1024] = "";
+    char path[4200], err[1024] = "", caption[256];
+    eomcli_point_caption(model, sweep_name, sweep_name ? values[point] : 0.0, caption,
+                         sizeof caption);
     snprintf(path, sizeof path, "%s/vrml", dir);
     eom_vrml_options o;
     eom_vrml_options_init(&o);
     o.errbuf = err;
     o.errsize = sizeof err;
+    o.caption = caption;
     st = eom_vrml_write_all(sys, res, an, path, &o, NULL);
     eom_system_free(sys);
     if (st != EOM_OK) {

@@ -8,11 +8,12 @@
 #include "eom/eom_json.h"
 
 /* Writes dir/vrml/system.wrl and dir/vrml/mode_NN.wrl (docs/vrml.md) for
- * the run's first point: model is rebuilt at values[0] when sweep_name is
- * not NULL (its parameter is left there), and drawn with the first
- * result and analysis of sw.  Messages go to stderr; returns 0 or
+ * point `point` of the run: model is rebuilt at values[point] when
+ * sweep_name is not NULL (its parameter is left there), drawn with that
+ * point's result and analysis, and "NAME = VALUE UNITS" is in every
+ * title.  Messages go to stderr; returns 0 or
  * EOMCLI_FAILED. */
 int eomcli_write_vrml(const char *dir, eom_json_model *model, const char *sweep_name,
-                      const double *values, const eom_sweep *sw);
+                      const double *values, const eom_sweep *sw, int point);
 
 #endif

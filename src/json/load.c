@@ -149,10 +149,54 @@ static int syntax_error(loader *ld, const char *json, const char *at)
 
 /* ---- parameters ---- */
 
+/* An optional string member key of parameter i's object form into *out. */
+static int parameter_text(loader *ld, const cJSON *obj, int i, const char *key, char **out)
+{
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!t)
+        return EOM_OK;
+    if (!cJSON_IsString(t))
+        return eomj_fail(ld->m, EOM_ERR_TYPE, "parameter '%s': key '%s': expected a string",
+                         ld->m->params.names[i], key);
+    *out = eomi_strdup(AL, t->valuestring);
+    return *out ? EOM_OK : nomem(ld);
+}
+
+/* The object form {"value": V, "units": "m/s", "description": "..."}:
+ * the units and description are kept, V is read as the plain form. */
+static int parameter_object(loader *ld, const cJSON **v, int i)
+{
+    eomj_params *p = &ld->m->params;
+    const cJSON *obj = *v;
+    for (const cJSON *c = obj->child; c; c = c->next)
+        if (strcmp(c->string, "value") && strcmp(c->string, "units") &&
+            strcmp(c->string, "description")) {
+            char what[300];
+            snprintf(what, sizeof what, "parameter '%.100s': unknown key '%.100s'", p->names[i],
+                     c->string);
+            int status = unknown(ld, what);
+            if (status)
+                return status;
+        }
+    int status = parameter_text(ld, obj, i, "units", &p->units[i]);
+    if (!status)
+        status = parameter_text(ld, obj, i, "description", &p->descriptions[i]);
+    *v = cJSON_GetObjectItemCaseSensitive(obj, "value");
+    if (!status && !*v)
+        status = eomj_fail(ld->m, EOM_ERR_MISSING_FIELD, "parameter '%s': key 'value' is missing",
+                           p->names[i]);
+    return status;
+}
+
 static int parameter_value(loader *ld, const cJSON *v, int i)
 {
     eomj_params *p = &ld->m->params;
     const char *name = p->names[i];
+    if (cJSON_IsObject(v)) {
+        int status = parameter_object(ld, &v, i);
+        if (status)
+            return status;
+    }
     if (cJSON_IsNumber(v)) {
         p->values[i] = v->valuedouble;
     } else if (cJSON_IsString(v)) {
@@ -168,7 +212,8 @@ static int parameter_value(loader *ld, const cJSON *v, int i)
             p->exprs[i] = e;
     } else {
         return eomj_fail(ld->m, EOM_ERR_TYPE,
-                         "parameter '%s': expected a number or an expression string", name);
+                         "parameter '%s': expected a number, an expression string or "
+                         "{\"value\": ..., \"units\": ..., \"description\": ...}", name);
     }
     if (!isfinite(p->values[i]))
         return eomj_fail(ld->m, EOM_ERR_NOT_FINITE, "parameter '%s': value %s%s%sis not finite",
@@ -197,7 +242,9 @@ static int parse_parameters(loader *ld, const cJSON *obj)
     p->values = eomi_alloc(AL, (size_t)n * sizeof *p->values);
     p->exprs = eomi_alloc(AL, (size_t)n * sizeof *p->exprs);
     p->overridden = eomi_alloc(AL, (size_t)n);
-    if (!p->names || !p->values || !p->exprs || !p->overridden)
+    p->units = eomi_alloc(AL, (size_t)n * sizeof *p->units);
+    p->descriptions = eomi_alloc(AL, (size_t)n * sizeof *p->descriptions);
+    if (!p->names || !p->values || !p->exprs || !p->overridden || !p->units || !p->descriptions)
         return nomem(ld);
     /* All names first, so that a forward reference can be reported as
      * such rather than as an unknown name. */

@@ -72,7 +72,13 @@ void eomj_model_clear(eom_json_model *model)
             eomi_free(al, p->names[i]);
         if (p->exprs)
             eomj_expr_free(p->exprs[i]);
+        if (p->units)
+            eomi_free(al, p->units[i]);
+        if (p->descriptions)
+            eomi_free(al, p->descriptions[i]);
     }
+    eomi_free(al, p->units);
+    eomi_free(al, p->descriptions);
     eomi_free(al, p->names);
     eomi_free(al, p->values);
     eomi_free(al, p->exprs);
@@ -248,6 +254,28 @@ double eom_json_model_parameter_value(const eom_json_model *model, int index)
     if (!model || index < 0 || index >= model->params.count)
         return NAN;
     return model->params.values[index];
+}
+
+const char *eom_json_model_parameter_units(const eom_json_model *model, int index)
+{
+    if (!model || index < 0 || index >= model->params.count || !model->params.units)
+        return NULL;
+    return model->params.units[index];
+}
+
+const char *eom_json_model_parameter_description(const eom_json_model *model, int index)
+{
+    if (!model || index < 0 || index >= model->params.count || !model->params.descriptions)
+        return NULL;
+    return model->params.descriptions[index];
+}
+
+int eom_json_model_parameter_index(const eom_json_model *model, const char *name)
+{
+    for (int i = 0; model && name && i < model->params.count; i++)
+        if (strcmp(model->params.names[i], name) == 0)
+            return i;
+    return -1;
 }
 
 /* "a, b, c" (truncated), to help whoever misspelt a name. */

@@ -41,6 +41,7 @@ typedef struct eomj_params {
     double *values;
     eomj_expr **exprs; /* NULL for a number */
     unsigned char *overridden;
+    char **units, **descriptions; /* of the object form, else NULL */
 } eomj_params;
 
 struct eom_json_model {

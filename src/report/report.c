@@ -1617,7 +1617,13 @@ static void sweep_section(rep *r, const eom_sweep *sw)
         ESC(r->o.parameter_units);
     }
     T(". Structural zero eigenvalues (free rigid-body motions) are left out of the "
-      "plots.\n\n");
+      "plots.");
+    if (r->o.animated && r->o.animated[0]) {
+        T(" The VRML animations (vrml/mode\\_NN.wrl) show the point ");
+        ESC(r->o.animated);
+        T(".");
+    }
+    T("\n\n");
 
     /* the data: one row per eigenvalue per point */
     texbuf d;
