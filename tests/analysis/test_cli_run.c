@@ -119,7 +119,7 @@ int main(void)
         CHECK_CONTAINS(r1, "\"stability_boundaries\": []");
     }
     free(r1);
-    snprintf(p1, sizeof p1, "%s/frequency_response_000.tsv", d1);
+    snprintf(p1, sizeof p1, "%s/frequency_response.tsv", d1);
     r1 = slurp(p1);
     CHECK(r1 != NULL);
     free(r1);

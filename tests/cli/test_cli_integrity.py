@@ -164,16 +164,16 @@ def names_and_keys(work):
     for path in glob.glob(os.path.join(folder, "*.tsv")):
         lines = open(path, encoding="utf-8").read().split("\n")
         ncols = len(lines[0][2:].split("\t"))
-        if os.path.basename(path).startswith("modes_"):
+        if os.path.basename(path).startswith("modes"):
             rows = numpy.loadtxt(path, delimiter="\t", dtype=str, comments=None, skiprows=1)
             rows = numpy.atleast_2d(rows)
-            check(all(unescape(r[3]) == "block\tB\n#1" for r in rows), "body names in %s" % path)
+            check(all(unescape(r[4]) == "block\tB\n#1" for r in rows), "body names in %s" % path)
         else:
             rows = numpy.atleast_2d(numpy.loadtxt(path, delimiter="\t"))
         check(rows.shape[1] == ncols and rows.shape[0] == len(lines) - 2,
               "%s: %s rows x columns, header of %d" % (path, rows.shape, ncols))
         if os.path.basename(path).startswith("frequency_"):
-            check(unescape(lines[0].split("\t")[1]) == "|z\\out#/f\tin\nput| dB",
+            check(unescape(lines[0].split("\t")[2]) == "|z\\out#/f\tin\nput| dB",
                   "escaped header of %s: %r" % (path, lines[0]))
 
 

@@ -51,17 +51,15 @@ def start(out):
 
 def complete(folder):
     """Every file a finished run of ARGS has: results.json of all points,
-    and the last point's tables and state space."""
+    the tables, the state spaces and the index, which is written last."""
     try:
         with open(os.path.join(folder, "results.json"), "rb") as f:
             doc = json.loads(f.read().decode("utf-8"))
     except (OSError, ValueError):
         return False
-    last = "%03d" % (NPOINTS - 1)
     return len(doc["points"]) == NPOINTS and all(
-        os.path.exists(os.path.join(folder, name % last))
-        for name in ("statespace_%s.json", "modes_%s.tsv", "frequency_response_%s.tsv",
-                     "time_response_%s.tsv"))
+        os.path.exists(os.path.join(folder, name))
+        for name in ("statespaces.json", "modes.tsv", "frequency_response.tsv", "README.txt"))
 
 
 def inspect(out, rc, what):

@@ -43,7 +43,9 @@ static void check_eigenvalues(const char *text, const eom_analysis *an, const ch
         CHECK_MSG(has_number(text, fabs(e[2 * k + 1]), 6),
                   "%s: eigenvalue %d: imaginary part %s missing", what, k, im);
         const double *fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ);
-        CHECK_MSG(has_number(text, fn[k], 6), "%s: natural frequency %g missing", what, fn[k]);
+        /* a real root has no frequency (its |lambda| / 2 pi is not one) */
+        if (e[2 * k + 1] != 0.0)
+            CHECK_MSG(has_number(text, fn[k], 6), "%s: natural frequency %g missing", what, fn[k]);
     }
 }
 

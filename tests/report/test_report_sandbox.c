@@ -227,7 +227,7 @@ static void test_payloads(void)
     snprintf(path, sizeof path, "%s/report/report.pdf", dir);
     CHECK_MSG(!exists(path), "%s was not moved up", path);
     char cmd[4400];
-    snprintf(cmd, sizeof cmd, "cd '%s' && ls | grep -v -x -e results.json -e 'statespace_.*json' "
+    snprintf(cmd, sizeof cmd, "cd '%s' && ls | grep -v -x -e results.json -e statespaces.json -e README.txt "
              "-e '.*\\.tsv' -e report -e report.pdf", dir);
     CHECK_MSG(run(cmd) != 0, "unexpected files in %s", dir);
     CHECK_MSG(run("find '" WORK "' -name '*PWN*' | grep -q .") != 0,
