@@ -24,7 +24,7 @@ if(EOM_PYTHON_EXECUTABLE)
     target_link_libraries(eom_fail_build_shim PRIVATE eom ${CMAKE_DL_LIBS})
     list(APPEND EOM_CLI_PY_ENV "EOM_FAIL_BUILD_SHIM=$<TARGET_FILE:eom_fail_build_shim>")
   endif()
-  foreach(name integrity interrupt)
+  foreach(name integrity interrupt report)
     add_test(NAME cli_${name} COMMAND ${EOM_PYTHON_EXECUTABLE}
              ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_${name}.py)
     set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${EOM_CLI_PY_ENV}"
