@@ -237,6 +237,30 @@ typedef struct eom_field_info {
 EOM_API const char *eom_item_type_name(int type);
 /* The type with that name, or -1. */
 EOM_API int eom_item_type_from_name(const char *name);
+/* The shape of an item type, for writers that draw or tabulate items
+ * without knowing every type: each class promises fields, read through
+ * eom_item_field (by name) on the descriptor of eom_system_item:
+ *   BODY         location (the mass centre);
+ *   LINE         body1, body2, location1, location2 (springs, links,
+ *                beams, actuators);
+ *   POINT        body1, body2, location (rigid, flex and nh points);
+ *   TRIANGLE     body1..3, location1..3;
+ *   LOAD         body (loads also a location; a weight acts at the
+ *                body's mass centre);
+ *   MEASUREMENT  body1, body2, location1, location2 (sensors).
+ * The core's rules table holds it (one entry per type; a type without one
+ * fails tests/core/test_rules.c). */
+typedef enum eom_shape_class {
+    EOM_SHAPE_NONE = 0, /* not a type */
+    EOM_SHAPE_BODY,
+    EOM_SHAPE_LINE,
+    EOM_SHAPE_POINT,
+    EOM_SHAPE_TRIANGLE,
+    EOM_SHAPE_LOAD,
+    EOM_SHAPE_MEASUREMENT
+} eom_shape_class;
+/* The shape class of type, EOM_SHAPE_NONE when out of range. */
+EOM_API eom_shape_class eom_item_class(int type);
 /* sizeof the descriptor of type (0 when out of range). */
 EOM_API size_t eom_item_desc_size(int type);
 /* Fields of type, common fields (name, group) first. */

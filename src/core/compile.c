@@ -246,7 +246,7 @@ static int check_actuator_names(eomi_model *m)
 
 /* Bodies are compiled here (compile_body: they are indexed before any item
  * refers to them); their entry in the table has no hooks. */
-const item_rules eomi_body_rules = {.set = ROWS_NONE};
+const item_rules eomi_body_rules = {.set = ROWS_NONE, .shape = EOM_SHAPE_BODY};
 
 /* The rules table: one entry per type of EOM_ITEM_TYPES, in its order. */
 #define RULES_ENTRY(E, lower, LIST) [EOM_ITEM_##E] = &eomi_##lower##_rules,
@@ -262,6 +262,12 @@ const char *eomi_rules_missing(int type)
     return eomi_rules_lack(eomi_rules(type), type == EOM_ITEM_BODY);
 }
 
+eom_shape_class eom_item_class(int type)
+{
+    const item_rules *r = eomi_rules(type);
+    return r ? r->shape : EOM_SHAPE_NONE;
+}
+
 const char *eomi_rules_lack(const item_rules *r, int is_body)
 {
     if (!r)
@@ -275,6 +281,8 @@ const char *eomi_rules_lack(const item_rules *r, int is_body)
         return "tangent";
     if (r->set == ROWS_DEFLECTION && !r->elastic)
         return "elastic";
+    if (r->shape == EOM_SHAPE_NONE)
+        return "shape";
     return NULL;
 }
 

@@ -207,23 +207,23 @@ static int spring_given_preload(const citem *ci, double *value, double *stiffnes
     return !isnan(d->preload);
 }
 
-const item_rules eomi_spring_rules = {.set = ROWS_DEFLECTION,
+const item_rules eomi_spring_rules = {.set = ROWS_DEFLECTION, .shape = EOM_SHAPE_LINE,
                                       .row_order = 0,
                                       .compile = compile_spring,
                                       .elastic = spring_elastic,
                                       .preload = eomi_tension_preload,
                                       .tangent = eomi_line_tangent,
                                       .given_preload = spring_given_preload};
-const item_rules eomi_link_rules = {.set = ROWS_CONSTRAINT,
+const item_rules eomi_link_rules = {.set = ROWS_CONSTRAINT, .shape = EOM_SHAPE_LINE,
                                     .row_order = 0,
                                     .compile = compile_link,
                                     .preload = eomi_tension_preload,
                                     .tangent = eomi_line_tangent};
-const item_rules eomi_actuator_rules = {.set = ROWS_ACTUATOR, .compile = compile_actuator};
-const item_rules eomi_sensor_rules = {.set = ROWS_SENSOR, .compile = compile_sensor};
+const item_rules eomi_actuator_rules = {.set = ROWS_ACTUATOR, .shape = EOM_SHAPE_LINE, .compile = compile_actuator};
+const item_rules eomi_sensor_rules = {.set = ROWS_SENSOR, .shape = EOM_SHAPE_MEASUREMENT, .compile = compile_sensor};
 /* A beam's shear forces and bending moments give no tangent stiffness in
  * the method (method.md section 6 covers lines and points only). */
-const item_rules eomi_beam_rules = {.set = ROWS_DEFLECTION,
+const item_rules eomi_beam_rules = {.set = ROWS_DEFLECTION, .shape = EOM_SHAPE_LINE,
                                     .row_order = 2,
                                     .compile = compile_beam,
                                     .elastic = beam_elastic,

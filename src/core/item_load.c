@@ -59,5 +59,5 @@ static int compile_weight(eomi_model *m, citem *ci)
     return EOM_OK;
 }
 
-const item_rules eomi_load_rules = {.set = ROWS_NONE, .compile = compile_load};
-const item_rules eomi_weight_rules = {.set = ROWS_NONE, .compile = compile_weight};
+const item_rules eomi_load_rules = {.set = ROWS_NONE, .shape = EOM_SHAPE_LOAD, .compile = compile_load};
+const item_rules eomi_weight_rules = {.set = ROWS_NONE, .shape = EOM_SHAPE_LOAD, .compile = compile_weight};

@@ -113,16 +113,16 @@ int eomi_point_preload(const citem *ci, const double *lam, double *out, eom_prel
     return 6;
 }
 
-const item_rules eomi_rigid_point_rules = {.set = ROWS_CONSTRAINT,
+const item_rules eomi_rigid_point_rules = {.set = ROWS_CONSTRAINT, .shape = EOM_SHAPE_POINT,
                                            .row_order = 1,
                                            .compile = compile_rigid,
                                            .preload = eomi_point_preload,
                                            .tangent = eomi_point_tangent};
-const item_rules eomi_flex_point_rules = {.set = ROWS_DEFLECTION,
+const item_rules eomi_flex_point_rules = {.set = ROWS_DEFLECTION, .shape = EOM_SHAPE_POINT,
                                           .row_order = 1,
                                           .compile = compile_flex,
                                           .elastic = flex_elastic,
                                           .preload = eomi_point_preload,
                                           .tangent = eomi_point_tangent};
 /* Nonholonomic rows carry no preload, ever (method.md section 3). */
-const item_rules eomi_nh_point_rules = {.set = ROWS_NH, .compile = compile_nh};
+const item_rules eomi_nh_point_rules = {.set = ROWS_NH, .shape = EOM_SHAPE_POINT, .compile = compile_nh};

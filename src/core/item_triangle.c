@@ -368,13 +368,13 @@ static int triangle_preload(const citem *ci, const double *lam, double *out,
 
 /* Membrane stresses give no tangent stiffness in the method (method.md
  * section 6 covers lines and points only). */
-const item_rules eomi_triangle_3_rules = {.set = ROWS_DEFLECTION,
+const item_rules eomi_triangle_3_rules = {.set = ROWS_DEFLECTION, .shape = EOM_SHAPE_TRIANGLE,
                                           .row_order = 3,
                                           .compile = compile_triangle,
                                           .elastic = triangle_elastic,
                                           .preload = triangle_preload,
                                           .tangent = eomi_no_tangent};
-const item_rules eomi_triangle_5_rules = {.set = ROWS_DEFLECTION,
+const item_rules eomi_triangle_5_rules = {.set = ROWS_DEFLECTION, .shape = EOM_SHAPE_TRIANGLE,
                                           .row_order = 4,
                                           .compile = compile_triangle,
                                           .elastic = triangle_elastic,

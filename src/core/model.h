@@ -100,6 +100,7 @@ struct eomi_sink;
 
 typedef struct item_rules {
     row_set set;
+    eom_shape_class shape; /* how report and VRML draw it (eom_item_class) */
     /* Position of the type's rows within its matrix (method.md section 3:
      * links before rigid points; springs, flex points, beams, triangle_3,
      * triangle_5): rows go in increasing order, then item order. */
