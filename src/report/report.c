@@ -212,15 +212,29 @@ static const char *type_label(int type, int twist)
     }
 }
 
+/* Field name of kind in descriptor d of type (the generic field access
+ * of eom.h), or NULL when the type has none: no per-type casts. */
+static const void *item_field(const void *d, int type, const char *name, eom_field_kind kind)
+{
+    for (int i = 0; i < eom_item_field_count(type); i++) {
+        const eom_field_info *f = eom_item_field(type, i);
+        if (f->kind == kind && strcmp(f->name, name) == 0)
+            return (const char *)d + f->offset;
+    }
+    return NULL;
+}
+
+static const char *item_text(const void *d, int type, const char *name)
+{
+    const void *p = item_field(d, type, name, strcmp(name, "name") ? EOM_FIELD_BODY
+                                                                   : EOM_FIELD_STRING);
+    return p ? *(const char *const *)p : NULL;
+}
+
 static int item_twist(const void *d, int type)
 {
-    switch (type) {
-    case EOM_ITEM_SPRING: return ((const eom_spring_desc *)d)->twist;
-    case EOM_ITEM_LINK: return ((const eom_link_desc *)d)->twist;
-    case EOM_ITEM_ACTUATOR: return ((const eom_actuator_desc *)d)->twist;
-    case EOM_ITEM_SENSOR: return ((const eom_sensor_desc *)d)->twist;
-    default: return 0;
-    }
+    const int *t = item_field(d, type, "twist", EOM_FIELD_INT);
+    return t ? *t : 0;
 }
 
 static int count_type(const eom_system *sys, unsigned mask)
@@ -230,6 +244,16 @@ static int count_type(const eom_system *sys, unsigned mask)
         if (eom_system_item(sys, i, &type) && (mask >> type & 1u))
             n++;
     return n;
+}
+
+/* The types of shape classes a and b, as a mask for count_type. */
+static unsigned class_mask(eom_shape_class a, eom_shape_class b)
+{
+    unsigned mask = 0;
+    for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++)
+        if (eom_item_class(t) == a || eom_item_class(t) == b)
+            mask |= 1u << t;
+    return mask;
 }
 
 #define BIT(t) (1u << (t))
@@ -354,7 +378,7 @@ static void bodies_table(rep *r)
 static void points_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_RIGID_POINT) | BIT(EOM_ITEM_FLEX_POINT) | BIT(EOM_ITEM_NH_POINT);
+    unsigned mask = class_mask(EOM_SHAPE_POINT, EOM_SHAPE_POINT);
     if (!count_type(sys, mask))
         return;
     T("Point connections carry $F$ forces and $M$ moments (the column $F$/$M$); the "
@@ -394,36 +418,25 @@ typedef struct line_ends {
     const double *l1, *l2;
 } line_ends;
 
+/* The ends of a line or measurement item (eom_item_class), found through
+ * the fields its class promises; 0 for any other item. */
 static int line_item(const void *d, int type, line_ends *e)
 {
-#define LINE_CASE(E, T_)                                                       \
-    case EOM_ITEM_##E: {                                                       \
-        const T_ *q = d;                                                       \
-        e->name = q->name;                                                     \
-        e->body1 = q->body1;                                                   \
-        e->body2 = q->body2;                                                   \
-        e->l1 = q->location1;                                                  \
-        e->l2 = q->location2;                                                  \
-        return 1;                                                              \
-    }
-    switch (type) {
-        LINE_CASE(SPRING, eom_spring_desc)
-        LINE_CASE(LINK, eom_link_desc)
-        LINE_CASE(BEAM, eom_beam_desc)
-        LINE_CASE(ACTUATOR, eom_actuator_desc)
-        LINE_CASE(SENSOR, eom_sensor_desc)
-    default:
+    eom_shape_class c = eom_item_class(type);
+    if (c != EOM_SHAPE_LINE && c != EOM_SHAPE_MEASUREMENT)
         return 0;
-    }
-#undef LINE_CASE
+    e->name = item_text(d, type, "name");
+    e->body1 = item_text(d, type, "body1");
+    e->body2 = item_text(d, type, "body2");
+    e->l1 = item_field(d, type, "location1", EOM_FIELD_VEC3);
+    e->l2 = item_field(d, type, "location2", EOM_FIELD_VEC3);
+    return e->body1 && e->body2 && e->l1 && e->l2;
 }
 
 static void lines_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_SPRING) | BIT(EOM_ITEM_LINK) | BIT(EOM_ITEM_BEAM) |
-                    BIT(EOM_ITEM_ACTUATOR) | BIT(EOM_ITEM_SENSOR);
-    if (!count_type(sys, mask))
+    if (!count_type(sys, class_mask(EOM_SHAPE_LINE, EOM_SHAPE_MEASUREMENT)))
         return;
     table_begin(r, "@{}l l l l rrr rrr@{}", "Line items: springs, links, beams, actuators, sensors",
                 "& & & & \\multicolumn{3}{c}{End 1 (m)} & \\multicolumn{3}{c}{End 2 (m)}\\\\\n"
@@ -452,7 +465,7 @@ static void lines_table(rep *r)
 static void triangles_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_TRIANGLE_3) | BIT(EOM_ITEM_TRIANGLE_5);
+    unsigned mask = class_mask(EOM_SHAPE_TRIANGLE, EOM_SHAPE_TRIANGLE);
     if (!count_type(sys, mask))
         return;
     table_begin(r, "@{}l l l l l@{}", "Triangular plate elements",
@@ -553,7 +566,7 @@ static void stiffness_table(rep *r)
 static void loads_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_LOAD) | BIT(EOM_ITEM_WEIGHT);
+    unsigned mask = class_mask(EOM_SHAPE_LOAD, EOM_SHAPE_LOAD);
     if (!count_type(sys, mask))
         return;
     table_begin(r, "@{}l l l l l l@{}", "Loads and weights",
@@ -579,7 +592,12 @@ static void loads_table(rep *r)
             double g[3] = {0, 0, -9.81};
             if (!isnan(w->g[0]))
                 memcpy(g, w->g, sizeof g);
-            item_name(r, w->name, i);
+            if (w->name && w->name[0]) {
+                ESC(w->name);
+            } else { /* the model format's name of an unnamed weight */
+                ESC(w->body);
+                T(" weight");
+            }
             T(" & weight & ");
             ESC(w->body);
             T(" & mass centre & ");
