@@ -79,7 +79,8 @@ add_subdirectory(src/base)
 # struct_size rule into every module that reads a caller's options (never
 # exported: libeom exports only its public API).
 set(EOM_BASE_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/base/text.c ${PROJECT_SOURCE_DIR}/src/base/file.c)
-set(EOM_BASE_MODULE_SOURCES ${EOM_BASE_IO_SOURCES} ${PROJECT_SOURCE_DIR}/src/base/struct_size.c)
+set(EOM_BASE_MODULE_SOURCES ${EOM_BASE_IO_SOURCES} ${PROJECT_SOURCE_DIR}/src/base/struct_size.c
+    ${PROJECT_SOURCE_DIR}/src/base/item_field.c)
 add_subdirectory(src/linalg)
 add_subdirectory(src/core)
 add_subdirectory(src/analysis)

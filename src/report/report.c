@@ -17,6 +17,7 @@
 
 #include "base/struct_size.h"
 #include "base/file.h"
+#include "base/item_field.h"
 #include "base/text.h"
 #include "texbuf.h"
 
@@ -212,31 +213,6 @@ static const char *type_label(int type, int twist)
     }
 }
 
-/* Field name of kind in descriptor d of type (the generic field access
- * of eom.h), or NULL when the type has none: no per-type casts. */
-static const void *item_field(const void *d, int type, const char *name, eom_field_kind kind)
-{
-    for (int i = 0; i < eom_item_field_count(type); i++) {
-        const eom_field_info *f = eom_item_field(type, i);
-        if (f->kind == kind && strcmp(f->name, name) == 0)
-            return (const char *)d + f->offset;
-    }
-    return NULL;
-}
-
-static const char *item_text(const void *d, int type, const char *name)
-{
-    const void *p = item_field(d, type, name, strcmp(name, "name") ? EOM_FIELD_BODY
-                                                                   : EOM_FIELD_STRING);
-    return p ? *(const char *const *)p : NULL;
-}
-
-static int item_twist(const void *d, int type)
-{
-    const int *t = item_field(d, type, "twist", EOM_FIELD_INT);
-    return t ? *t : 0;
-}
-
 static int count_type(const eom_system *sys, unsigned mask)
 {
     int n = 0, type;
@@ -425,11 +401,11 @@ static int line_item(const void *d, int type, line_ends *e)
     eom_shape_class c = eom_item_class(type);
     if (c != EOM_SHAPE_LINE && c != EOM_SHAPE_MEASUREMENT)
         return 0;
-    e->name = item_text(d, type, "name");
-    e->body1 = item_text(d, type, "body1");
-    e->body2 = item_text(d, type, "body2");
-    e->l1 = item_field(d, type, "location1", EOM_FIELD_VEC3);
-    e->l2 = item_field(d, type, "location2", EOM_FIELD_VEC3);
+    e->name = eomb_item_text(d, type, "name");
+    e->body1 = eomb_item_text(d, type, "body1");
+    e->body2 = eomb_item_text(d, type, "body2");
+    e->l1 = eomb_item_field(d, type, "location1", EOM_FIELD_VEC3);
+    e->l2 = eomb_item_field(d, type, "location2", EOM_FIELD_VEC3);
     return e->body1 && e->body2 && e->l1 && e->l2;
 }
 
@@ -450,7 +426,7 @@ static void lines_table(rep *r)
             continue;
         item_name(r, e.name, i);
         T(" & ");
-        T(type_label(type, item_twist(d, type)));
+        T(type_label(type, eomb_item_twist(d, type)));
         T(" & ");
         ESC(e.body1);
         T(" & ");
@@ -790,7 +766,7 @@ static void preload_section(rep *r, const eom_result *res)
             if (r->sys) {
                 const void *d = eom_system_item(r->sys, p->item, &type);
                 if (d && type == p->type)
-                    twist = item_twist(d, type);
+                    twist = eomb_item_twist(d, type);
             }
             item_name(r, p->name, p->item);
             T(" & ");

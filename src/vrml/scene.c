@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/item_field.h"
 #include "internal.h"
 
 static int body_index(const vr_scene *sc, const char *name)
@@ -203,6 +204,20 @@ static int bad_body(const eom_vrml_options *o, int item, const char *name)
                    name ? name : "(null)");
 }
 
+/* How a line or measurement item is drawn. */
+static vr_conn_kind conn_kind(int type)
+{
+    switch (type) {
+    case EOM_ITEM_SPRING: return VR_SPRING;
+    case EOM_ITEM_LINK: return VR_LINK;
+    case EOM_ITEM_BEAM: return VR_BEAM;
+    case EOM_ITEM_ACTUATOR: return VR_ACTUATOR;
+    case EOM_ITEM_SENSOR: return VR_SENSOR;
+    default: /* a new type: by its class */
+        return eom_item_class(type) == EOM_SHAPE_MEASUREMENT ? VR_SENSOR : VR_LINK;
+    }
+}
+
 /* "<name> (<caption>)", or the name alone. */
 static void scene_title(vr_scene *sc, const char *name, const char *caption)
 {
@@ -266,44 +281,16 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
         int type;
         const void *it = eom_system_item(sys, i, &type);
         const char *name = NULL;
-        switch (type) {
-        case EOM_ITEM_SPRING:
-        case EOM_ITEM_LINK:
-        case EOM_ITEM_BEAM:
-        case EOM_ITEM_ACTUATOR:
-        case EOM_ITEM_SENSOR: {
-            /* These share body1, body2, location1, location2 at the head
-             * of their lists, so one of them reads them all. */
-            const char *b1, *b2;
-            const double *l1, *l2;
-            int twist = 0;
-            vr_conn_kind kind;
-            if (type == EOM_ITEM_SPRING) {
-                const eom_spring_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, l1 = d->location1, l2 = d->location2;
-                twist = d->twist, kind = VR_SPRING;
-            } else if (type == EOM_ITEM_LINK) {
-                const eom_link_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, l1 = d->location1, l2 = d->location2;
-                twist = d->twist, kind = VR_LINK;
-            } else if (type == EOM_ITEM_BEAM) {
-                const eom_beam_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, l1 = d->location1, l2 = d->location2;
-                kind = VR_BEAM;
-            } else if (type == EOM_ITEM_ACTUATOR) {
-                const eom_actuator_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, l1 = d->location1, l2 = d->location2;
-                twist = d->twist, kind = VR_ACTUATOR;
-            } else {
-                const eom_sensor_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, l1 = d->location1, l2 = d->location2;
-                twist = d->twist, kind = VR_SENSOR;
-            }
+        switch (eom_item_class(type)) {
+        case EOM_SHAPE_LINE:
+        case EOM_SHAPE_MEASUREMENT: {
+            /* the fields the class promises (eom_item_class) */
+            name = eomb_item_text(it, type, "name");
+            const char *b1 = eomb_item_text(it, type, "body1"), *b2 = eomb_item_text(it, type, "body2");
+            const double *l1 = eomb_item_field(it, type, "location1", EOM_FIELD_VEC3);
+            const double *l2 = eomb_item_field(it, type, "location2", EOM_FIELD_VEC3);
+            int twist = eomb_item_twist(it, type);
+            vr_conn_kind kind = conn_kind(type);
             if (!finite3(l1) || !finite3(l2))
                 break;
             vr_conn c;
@@ -330,25 +317,11 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
             cs[sc->nc++] = c;
             break;
         }
-        case EOM_ITEM_RIGID_POINT:
-        case EOM_ITEM_FLEX_POINT:
-        case EOM_ITEM_NH_POINT: {
-            /* The three start with the fields of EOM_POINT_FIELDS. */
-            const char *b1, *b2;
-            const double *loc, *axis;
-            if (type == EOM_ITEM_RIGID_POINT) {
-                const eom_rigid_point_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, loc = d->location, axis = d->axis;
-            } else if (type == EOM_ITEM_FLEX_POINT) {
-                const eom_flex_point_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, loc = d->location, axis = d->axis;
-            } else {
-                const eom_nh_point_desc *d = it;
-                name = d->name;
-                b1 = d->body1, b2 = d->body2, loc = d->location, axis = d->axis;
-            }
+        case EOM_SHAPE_POINT: {
+            name = eomb_item_text(it, type, "name");
+            const char *b1 = eomb_item_text(it, type, "body1"), *b2 = eomb_item_text(it, type, "body2");
+            const double *loc = eomb_item_field(it, type, "location", EOM_FIELD_VEC3);
+            const double *axis = eomb_item_field(it, type, "axis", EOM_FIELD_VEC3);
             if (!finite3(loc))
                 break;
             vr_point p;
@@ -376,20 +349,15 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
             ps[sc->np++] = p;
             break;
         }
-        case EOM_ITEM_TRIANGLE_3:
-        case EOM_ITEM_TRIANGLE_5: {
+        case EOM_SHAPE_TRIANGLE: {
+            static const char *const body_field[3] = {"body1", "body2", "body3"};
+            static const char *const corner_field[3] = {"location1", "location2", "location3"};
             const char *bn[3];
             const double *l[3];
-            if (type == EOM_ITEM_TRIANGLE_3) {
-                const eom_triangle_3_desc *d = it;
-                name = d->name;
-                bn[0] = d->body1, bn[1] = d->body2, bn[2] = d->body3;
-                l[0] = d->location1, l[1] = d->location2, l[2] = d->location3;
-            } else {
-                const eom_triangle_5_desc *d = it;
-                name = d->name;
-                bn[0] = d->body1, bn[1] = d->body2, bn[2] = d->body3;
-                l[0] = d->location1, l[1] = d->location2, l[2] = d->location3;
+            name = eomb_item_text(it, type, "name");
+            for (int c = 0; c < 3; c++) {
+                bn[c] = eomb_item_text(it, type, body_field[c]);
+                l[c] = eomb_item_field(it, type, corner_field[c], EOM_FIELD_VEC3);
             }
             vr_tri t;
             t.name = name;
