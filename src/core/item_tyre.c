@@ -8,7 +8,7 @@
  * force F on body1 obeys (sigma/V) dF/dt + F = -C v_lat / V.  Its one row
  * G (a flex_point with one force along the axis) reads v_lat = G w and
  * applies F as G^T F.  sigma = 0: the damper C/V on that row, no state;
- * sigma > 0: the item owns the state F (docs/method-notes.md).
+ * sigma > 0: the item owns the state F (docs/method.md).
  */
 #include <math.h>
 #include <string.h>
@@ -107,6 +107,7 @@ static int tyre_states(const citem *ci, eomi_state_law *law)
 
 /* No rows in J, J_nh or H, so no preload and no tangent stiffness. */
 const item_rules eomi_tyre_rules = {.set = ROWS_NONE,
+                                    .shape = EOM_SHAPE_POINT, /* a contact point */
                                     .compile = compile_tyre,
                                     .elastic = tyre_damping,
                                     .states = tyre_states};

@@ -99,7 +99,7 @@ const char *eomi_citem_label(const eomi_model *m, const citem *ci, char *buf, si
 
 struct eomi_sink;
 
-/* The law of one state s that an item owns (method-notes "Item states"):
+/* The law of one state s that an item owns (method.md "Item states"):
  *   rate ds/dt = self s + gain (G_k w),
  * where G_k w is row k of the item's rows ci->G applied to the body-frame
  * velocities w; the state acts on the bodies as the generalised force
@@ -110,6 +110,7 @@ typedef struct eomi_state_law {
 
 typedef struct item_rules {
     row_set set;
+    eom_shape_class shape; /* how report and VRML draw it (eom_item_class) */
     /* Position of the type's rows within its matrix (method.md section 3:
      * links before rigid points; springs, flex points, beams, triangle_3,
      * triangle_5): rows go in increasing order, then item order. */

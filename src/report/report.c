@@ -17,6 +17,7 @@
 
 #include "base/struct_size.h"
 #include "base/file.h"
+#include "base/item_field.h"
 #include "base/text.h"
 #include "texbuf.h"
 
@@ -212,17 +213,6 @@ static const char *type_label(int type, int twist)
     }
 }
 
-static int item_twist(const void *d, int type)
-{
-    switch (type) {
-    case EOM_ITEM_SPRING: return ((const eom_spring_desc *)d)->twist;
-    case EOM_ITEM_LINK: return ((const eom_link_desc *)d)->twist;
-    case EOM_ITEM_ACTUATOR: return ((const eom_actuator_desc *)d)->twist;
-    case EOM_ITEM_SENSOR: return ((const eom_sensor_desc *)d)->twist;
-    default: return 0;
-    }
-}
-
 static int count_type(const eom_system *sys, unsigned mask)
 {
     int n = 0, type;
@@ -230,6 +220,16 @@ static int count_type(const eom_system *sys, unsigned mask)
         if (eom_system_item(sys, i, &type) && (mask >> type & 1u))
             n++;
     return n;
+}
+
+/* The types of shape classes a and b, as a mask for count_type. */
+static unsigned class_mask(eom_shape_class a, eom_shape_class b)
+{
+    unsigned mask = 0;
+    for (int t = 0; t < EOM_ITEM_TYPE_COUNT; t++)
+        if (eom_item_class(t) == a || eom_item_class(t) == b)
+            mask |= 1u << t;
+    return mask;
 }
 
 #define BIT(t) (1u << (t))
@@ -354,7 +354,7 @@ static void bodies_table(rep *r)
 static void points_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_RIGID_POINT) | BIT(EOM_ITEM_FLEX_POINT) | BIT(EOM_ITEM_NH_POINT);
+    unsigned mask = class_mask(EOM_SHAPE_POINT, EOM_SHAPE_POINT);
     if (!count_type(sys, mask))
         return;
     T("Point connections carry $F$ forces and $M$ moments (the column $F$/$M$); the "
@@ -394,36 +394,25 @@ typedef struct line_ends {
     const double *l1, *l2;
 } line_ends;
 
+/* The ends of a line or measurement item (eom_item_class), found through
+ * the fields its class promises; 0 for any other item. */
 static int line_item(const void *d, int type, line_ends *e)
 {
-#define LINE_CASE(E, T_)                                                       \
-    case EOM_ITEM_##E: {                                                       \
-        const T_ *q = d;                                                       \
-        e->name = q->name;                                                     \
-        e->body1 = q->body1;                                                   \
-        e->body2 = q->body2;                                                   \
-        e->l1 = q->location1;                                                  \
-        e->l2 = q->location2;                                                  \
-        return 1;                                                              \
-    }
-    switch (type) {
-        LINE_CASE(SPRING, eom_spring_desc)
-        LINE_CASE(LINK, eom_link_desc)
-        LINE_CASE(BEAM, eom_beam_desc)
-        LINE_CASE(ACTUATOR, eom_actuator_desc)
-        LINE_CASE(SENSOR, eom_sensor_desc)
-    default:
+    eom_shape_class c = eom_item_class(type);
+    if (c != EOM_SHAPE_LINE && c != EOM_SHAPE_MEASUREMENT)
         return 0;
-    }
-#undef LINE_CASE
+    e->name = eomb_item_text(d, type, "name");
+    e->body1 = eomb_item_text(d, type, "body1");
+    e->body2 = eomb_item_text(d, type, "body2");
+    e->l1 = eomb_item_field(d, type, "location1", EOM_FIELD_VEC3);
+    e->l2 = eomb_item_field(d, type, "location2", EOM_FIELD_VEC3);
+    return e->body1 && e->body2 && e->l1 && e->l2;
 }
 
 static void lines_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_SPRING) | BIT(EOM_ITEM_LINK) | BIT(EOM_ITEM_BEAM) |
-                    BIT(EOM_ITEM_ACTUATOR) | BIT(EOM_ITEM_SENSOR);
-    if (!count_type(sys, mask))
+    if (!count_type(sys, class_mask(EOM_SHAPE_LINE, EOM_SHAPE_MEASUREMENT)))
         return;
     table_begin(r, "@{}l l l l rrr rrr@{}", "Line items: springs, links, beams, actuators, sensors",
                 "& & & & \\multicolumn{3}{c}{End 1 (m)} & \\multicolumn{3}{c}{End 2 (m)}\\\\\n"
@@ -437,7 +426,7 @@ static void lines_table(rep *r)
             continue;
         item_name(r, e.name, i);
         T(" & ");
-        T(type_label(type, item_twist(d, type)));
+        T(type_label(type, eomb_item_twist(d, type)));
         T(" & ");
         ESC(e.body1);
         T(" & ");
@@ -452,7 +441,7 @@ static void lines_table(rep *r)
 static void triangles_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_TRIANGLE_3) | BIT(EOM_ITEM_TRIANGLE_5);
+    unsigned mask = class_mask(EOM_SHAPE_TRIANGLE, EOM_SHAPE_TRIANGLE);
     if (!count_type(sys, mask))
         return;
     table_begin(r, "@{}l l l l l@{}", "Triangular plate elements",
@@ -553,7 +542,7 @@ static void stiffness_table(rep *r)
 static void loads_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = BIT(EOM_ITEM_LOAD) | BIT(EOM_ITEM_WEIGHT);
+    unsigned mask = class_mask(EOM_SHAPE_LOAD, EOM_SHAPE_LOAD);
     if (!count_type(sys, mask))
         return;
     table_begin(r, "@{}l l l l l l@{}", "Loads and weights",
@@ -579,7 +568,12 @@ static void loads_table(rep *r)
             double g[3] = {0, 0, -9.81};
             if (!isnan(w->g[0]))
                 memcpy(g, w->g, sizeof g);
-            item_name(r, w->name, i);
+            if (w->name && w->name[0]) {
+                ESC(w->name);
+            } else { /* the model format's name of an unnamed weight */
+                ESC(w->body);
+                T(" weight");
+            }
             T(" & weight & ");
             ESC(w->body);
             T(" & mass centre & ");
@@ -772,7 +766,7 @@ static void preload_section(rep *r, const eom_result *res)
             if (r->sys) {
                 const void *d = eom_system_item(r->sys, p->item, &type);
                 if (d && type == p->type)
-                    twist = item_twist(d, type);
+                    twist = eomb_item_twist(d, type);
             }
             item_name(r, p->name, p->item);
             T(" & ");
@@ -861,6 +855,17 @@ static int is_conjugate(const double *e, int k)
     return k > 0 && e[2 * k + 1] < 0.0 && e[2 * k - 2] == e[2 * k] && e[2 * k - 1] == -e[2 * k + 1];
 }
 
+/* The number of eigenvalue k, as the VRML files, the terminal and
+ * results.json count them (k + 1, the position in the eigenvalue list);
+ * "3, 4" for a pair listed once. */
+static void mode_label(rep *r, const double *e, int n, int k)
+{
+    if (k + 1 < n && is_conjugate(e, k + 1))
+        tb_printf(&r->tex, "%d,\\,%d", k + 1, k + 2);
+    else
+        tb_printf(&r->tex, "%d", k + 1);
+}
+
 static void eigen_number(rep *r, const double *e, int k)
 {
     NUM(e[2 * k]);
@@ -899,11 +904,11 @@ static void eigen_table(rep *r, const eom_analysis *an)
     table_begin(r, "@{}r r r r r r r@{}", "Eigenvalues",
                 "\\# & Real (1/s) & Imaginary (rad/s) & $f_n$ (Hz) & $\\zeta$ & $\\tau$ (s) & "
                 "Wavelength (s)");
-    int row = 0;
     for (int k = 0; k < n; k++) {
         if (is_conjugate(e, k))
             continue;
-        tb_printf(&r->tex, "%d & ", ++row);
+        mode_label(r, e, n, k);
+        T(" & ");
         NUM(e[2 * k]);
         T(" & ");
         if (e[2 * k + 1] != 0.0) {
@@ -913,7 +918,10 @@ static void eigen_table(rep *r, const eom_analysis *an)
             T("0");
         }
         T(" & ");
-        NUM(fn[k]);
+        if (e[2 * k + 1] != 0.0)
+            NUM(fn[k]);
+        else
+            T("--"); /* a real root has no frequency */
         T(" & ");
         NUM(zeta[k]);
         T(" & ");
@@ -972,32 +980,27 @@ static void modes_section(rep *r, const eom_result *res, const eom_analysis *an)
       "the instantaneous centre of rotation of the body that rotates most: the point "
       "of the screw axis nearest to its mass centre, and the direction of the axis.\n\n"
       "\\begin{description}\\setlength{\\itemsep}{2pt}\n");
-    int row = 0;
-    for (int k = 0; k < n; k++) {
+    /* structural zeros are free rigid-body motions, not modes: no paragraph */
+    for (int k = eom_analysis_structural_zeros(an); k < n; k++) {
         if (is_conjugate(e, k))
             continue;
-        row++;
         const double *md = eom_analysis_mode(an, k);
         if (!md)
             continue;
-        tb_printf(&r->tex, "\\item[Mode %d] $\\lambda = $ ", row);
+        T("\\item[Mode ");
+        mode_label(r, e, n, k);
+        T("] $\\lambda = $ ");
         eigen_number(r, e, k);
         if (e[2 * k] == 0.0 && e[2 * k + 1] == 0.0) {
-            T(" (zero root");
-            if (k < eom_analysis_structural_zeros(an))
-                T(", structural: a free rigid-body motion");
-            T(")");
-        } else {
+            T(" (zero root)");
+        } else if (e[2 * k + 1] != 0.0) {
             T(" (");
             NUM(fn[k]);
-            T("~Hz");
-            if (e[2 * k + 1] != 0.0) {
-                T(", $\\zeta = $ ");
-                NUM(zeta[k]);
-            } else {
-                T(e[2 * k] > 0 ? ", divergent" : ", real, decaying");
-            }
+            T("~Hz, $\\zeta = $ ");
+            NUM(zeta[k]);
             T(")");
+        } else { /* a real root has no frequency */
+            T(e[2 * k] > 0 ? " (real, divergent)" : " (real, decaying)");
         }
         T(".\\\\\nLargest motions: ");
         /* the four largest entries of at least 5 % of the largest */
@@ -1472,6 +1475,126 @@ static void boundary_lines(rep *r, const eom_sweep *sw)
     }
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The number of roots of point i with a positive real part (structural
+ * zeros left out). */
+static int unstable_roots(const eom_sweep *sw, int i)
+{
+    const eom_analysis *an = eom_sweep_analysis(sw, i);
+    const double *e = eom_analysis_eigenvalues(an);
+    int u = 0;
+    for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++)
+        u += e[2 * k] > 0.0;
+    return u;
+}
+
+/* One window "lo < p < hi" of the sentence; an end of the sweep is
+ * included (<=), a boundary is not. */
+static void window_text(rep *r, double lo, int lo_end, double hi, int hi_end)
+{
+    NUM(lo);
+    T(lo_end ? " $\\le$ " : " $<$ ");
+    ESC(r->o.parameter ? r->o.parameter : "the parameter");
+    T(hi_end ? " $\\le$ " : " $<$ ");
+    NUM(hi);
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T("~");
+        ESC(r->o.parameter_units);
+    }
+}
+
+/* The stable windows in words ("stable for 4.29238 < v < 6.02426 m/s"):
+ * the count of unstable roots at the lowest value, changed by each
+ * boundary's direction (two roots for a pair) in the order of the values. */
+static void stable_windows(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw), nb = eom_sweep_boundary_count(sw), lowest = 0;
+    for (int i = 1; i < n; i++)
+        if (eom_sweep_value(sw, i) < eom_sweep_value(sw, lowest))
+            lowest = i;
+    double lo = eom_sweep_value(sw, lowest), hi = lo;
+    for (int i = 0; i < n; i++)
+        hi = fmax(hi, eom_sweep_value(sw, i));
+    int u = unstable_roots(sw, lowest), windows = 0, lo_end = 1;
+    double start = lo, prev = -INFINITY;
+    T("The system is ");
+    for (int b = 0; b <= nb; b++) {
+        /* the next boundary above prev (the list need not be sorted) */
+        const eom_boundary *next = NULL;
+        for (int q = 0; q < nb; q++) {
+            const eom_boundary *c = eom_sweep_boundary(sw, q);
+            if (c->value > prev && (!next || c->value < next->value))
+                next = c;
+        }
+        double end = next ? next->value : hi;
+        if (u == 0 && end > start) {
+            T(windows++ ? " and for " : "stable for ");
+            window_text(r, start, lo_end, end, !next);
+        }
+        if (!next)
+            break;
+        /* a pair crosses with both its roots */
+        u += (next->direction > 0 ? 1 : -1) * (next->kind == EOM_BOUNDARY_COMPLEX ? 2 : 1);
+        start = prev = next->value;
+        lo_end = 0;
+    }
+    if (!windows)
+        T("unstable over the whole range");
+    T(".\n\n");
+}
+
+/* The real parts again, zoomed on the band around zero where the
+ * stability is decided: ymin/ymax at twice the median |Re| of the plotted
+ * roots (fast decaying roots, a castering -25, would squash it). */
+static void zoomed_real_parts(rep *r, const eom_sweep *sw)
+{
+    size_t cnt = 0, cap = 0;
+    double *a = NULL;
+    for (int i = 0; i < eom_sweep_count(sw); i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        const double *e = eom_analysis_eigenvalues(an);
+        for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++) {
+            if (cnt == cap) {
+                double *g = realloc(a, (cap = 2 * cap + 16) * sizeof *a);
+                if (!g) {
+                    free(a);
+                    return; /* the zoom is a convenience: left out */
+                }
+                a = g;
+            }
+            a[cnt++] = fabs(e[2 * k]);
+        }
+    }
+    qsort(a, cnt, sizeof *a, cmp_double);
+    double band = cnt ? 2.0 * a[cnt / 2] : 0.0;
+    free(a);
+    if (!(band > 0) || !isfinite(band))
+        return;
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    texbuf x;
+    tb_init(&x);
+    tb_puts(&x, ", ymin=");
+    tb_datum(&x, -band);
+    tb_puts(&x, ", ymax=");
+    tb_datum(&x, band);
+    tb_puts(&x, ", restrict y to domain=");
+    tb_datum(&x, -4 * band);
+    tb_puts(&x, ":");
+    tb_datum(&x, 4 * band);
+    sweep_axis(r, "Real part (1/s)", x.p && !x.oom ? x.p : NULL);
+    tb_free(&x);
+    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts near zero, where the "
+      "stability is decided}\n\\end{figure}\n\n");
+}
+
 static void sweep_section(rep *r, const eom_sweep *sw)
 {
     int n = eom_sweep_count(sw);
@@ -1488,7 +1611,13 @@ static void sweep_section(rep *r, const eom_sweep *sw)
         ESC(r->o.parameter_units);
     }
     T(". Structural zero eigenvalues (free rigid-body motions) are left out of the "
-      "plots.\n\n");
+      "plots.");
+    if (r->o.animated && r->o.animated[0]) {
+        T(" The VRML animations (vrml/mode\\_NN.wrl) show the point ");
+        ESC(r->o.animated);
+        T(".");
+    }
+    T("\n\n");
 
     /* the data: one row per eigenvalue per point */
     texbuf d;
@@ -1509,9 +1638,10 @@ static void sweep_section(rep *r, const eom_sweep *sw)
             tb_putc(&d, ' ');
             tb_datum(&d, e[2 * k + 1]);
             tb_putc(&d, ' ');
-            tb_datum(&d, fn[k]);
+            /* a real root has no frequency: nan leaves it off those plots */
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? fn[k] : NAN);
             tb_putc(&d, ' ');
-            tb_datum(&d, zeta[k]);
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? zeta[k] : NAN);
             tb_putc(&d, '\n');
             rows++;
         }
@@ -1559,6 +1689,7 @@ static void sweep_section(rep *r, const eom_sweep *sw)
         }
         table_end(r);
     }
+    stable_windows(r, sw);
     if (!rows) {
         T("No eigenvalues to plot.\n\n");
         return;
@@ -1580,6 +1711,7 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     boundary_lines(r, sw);
     T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts of the eigenvalues}\n"
       "\\end{figure}\n\n");
+    zoomed_real_parts(r, sw);
     T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
     sweep_axis(r, "Imaginary part (rad/s)", NULL);
     T("\\addplot[eommarks] table[x=p, y=im] {report_sweep_eigenvalues.dat};\n");
@@ -1590,13 +1722,13 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     sweep_axis(r, "Natural frequency (Hz)", NULL);
     T("\\addplot[eommarks] table[x=p, y=fn] {report_sweep_eigenvalues.dat};\n");
     boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies}\n\\end{figure}\n\n");
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies of the oscillatory roots}\n\\end{figure}\n\n");
     T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
     sweep_axis(r, "Damping ratio", ", ymin=-1.05, ymax=1.05");
     T("\\addplot[eommarks] table[x=p, y=zeta] {report_sweep_eigenvalues.dat};\n");
     boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios (a real root has "
-      "$\\pm 1$)}\n\\end{figure}\n\n\\clearpage\n");
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios of the oscillatory "
+      "roots}\n\\end{figure}\n\n\\clearpage\n");
     T("\\subsection{Root locus}\n\n"
       "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
       "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
