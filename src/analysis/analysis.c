@@ -474,7 +474,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
 
     int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
     if (status == EOM_OK)
-        status = eoma_eigen(an, an->expl, &o);
+        status = eoma_eigen(an, an->expl, ss, &o);
     else if (status == EOM_ERR_UNSUPPORTED)
         status = eoma_eigen_pencil(an, ss, &o);
     if (status)

@@ -17,6 +17,10 @@
 #define DEFLATION_TOL(r) (1e4 * (double)((r) > 1 ? (r) : 1) * DBL_EPSILON)
 /* A real part at most this many times its round-off bound is zero. */
 #define SNAP_FACTOR 10.0
+/* Rank tolerance of the structural-zero count on the equilibrated pencil
+ * (docs/analysis.md) and the number of equilibration sweeps. */
+#define PENCIL_TOL(n) (8.0 * (double)((n) > 1 ? (n) : 1) * DBL_EPSILON)
+#define PENCIL_EQUIL_SWEEPS 20
 
 static const double two_pi = 6.283185307179586476925286766559;
 
@@ -221,6 +225,178 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
     return status;
 }
 
+/* ---- the structural-zero count on the descriptor pencil -----------------
+ *
+ * The explicit A = E^-1 A (after elimination) mixes the mass matrix into
+ * the stiffness: a long chain's lowest pair has sigma_min/sigma_max below
+ * 1e-11 there although it is a genuine root.  The pencil (A, E) itself
+ * keeps them apart (docs/analysis.md): its structural null vectors lie at
+ * <= 0.2 n eps, genuine small singular values at >= 4e8 n eps after
+ * scaling.  The count is the dimension of the generalised null space, the
+ * limit of the Wong sequence W_0 = 0, W_j = {x : A x in E W_(j-1)} (Jordan
+ * chains: A x1 = 0, A x2 = E x1, ...), each step one rank decision on
+ * [A, -E W] of the pencil balanced by DGGBAL (the same row and column
+ * scalings for A and E: an equivalence, eigenvalues unchanged, and the
+ * units of each state and each equation divided out). */
+
+/* Singular values of the m x c matrix S (overwritten) into sv and, when VT
+ * is not NULL, all right singular vectors (VT c x c). */
+static int svd(const eomi_allocator *al, int m, int c, double *S, double *sv, double *VT)
+{
+    char jobvt = VT ? 'A' : 'N';
+    double query, dummy = 0.0;
+    if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', jobvt, m, c, S, m, sv, NULL, 1,
+                            VT ? VT : &dummy, VT ? c : 1, &query, -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    lapack_int lw;
+    double *work = eoma_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', jobvt, m, c, S, m, sv, NULL, 1,
+                                          VT ? VT : &dummy, VT ? c : 1, work, lw);
+    eomi_free(al, work);
+    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+}
+
+/* Largest modulus of row (step 1, stride ld) or column (stride 1) i of A
+ * and E together. */
+static double line_max(int n, const double *A, const double *E, int i, int row)
+{
+    size_t at = row ? (size_t)i : (size_t)i * n, step = row ? (size_t)n : 1;
+    double m = 0.0;
+    for (int j = 0; j < n; j++, at += step)
+        m = fmax(m, fmax(fabs(A[at]), fabs(E[at])));
+    return m;
+}
+
+/* Scales row or column i of A and E by f. */
+static void line_scale(int n, double *A, double *E, int i, int row, double f)
+{
+    size_t at = row ? (size_t)i : (size_t)i * n, step = row ? (size_t)n : 1;
+    for (int j = 0; j < n; j++, at += step) {
+        A[at] *= f;
+        E[at] *= f;
+    }
+}
+
+/* Equilibrates the rows and columns of [A; E] jointly (Ruiz's iteration:
+ * each row and column divided by the square root of its largest entry,
+ * rounded to a power of 2 so that the scaling itself is exact).  The same
+ * row and column scalings for A and E are an equivalence of the pencil
+ * (eigenvalues and null-space dimensions unchanged); the result does not
+ * depend on the units of the states or of the equations.  DGGBAL's
+ * scaling is not used: on a long chain it produced entries of 1e-214. */
+static void equilibrate_pencil(int n, double *A, double *E)
+{
+    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++)
+        for (int row = 1; row >= 0; row--)
+            for (int i = 0; i < n; i++) {
+                double m = line_max(n, A, E, i, row);
+                int e;
+                if (m > 0.0 && isfinite(m)) {
+                    frexp(1.0 / sqrt(m), &e);
+                    line_scale(n, A, E, i, row, ldexp(1.0, e - 1));
+                }
+            }
+}
+
+/* S = [A, -E W] (n x (n + k)). */
+static void wong_matrix(int n, const double *A, const double *E, const double *W, int k,
+                        double *S)
+{
+    la_copy(n, n, A, n, S, n);
+    la_gemm('N', 'N', n, k, n, -1.0, E, n, W, n, 0.0, S + (size_t)n * n, n);
+}
+
+/* Orthonormal basis of the x parts of the last d right singular vectors
+ * (VT c x c) into W (n x d); S holds n d doubles, U n d, sv d. */
+static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const double *VT,
+                        double *S, double *U, double *sv, double *W)
+{
+    for (int j = 0; j < d; j++)
+        for (int i = 0; i < n; i++)
+            S[i + (size_t)j * n] = VT[c - d + j + (size_t)i * c];
+    double query, dummy = 0.0;
+    lapack_int lw;
+    if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n, &dummy, 1, &query,
+                            -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    double *work = eoma_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n,
+                                          &dummy, 1, work, lw);
+    eomi_free(al, work);
+    if (info != 0)
+        return EOM_ERR_NUMERICAL;
+    la_copy(n, d, U, n, W, n);
+    return EOM_OK;
+}
+
+/* One step of the Wong sequence: from the orthonormal W (n x k) the
+ * orthonormal basis of {x : A x in E W} into W, its dimension in *k (for
+ * a regular pencil E is injective on W, so it is the nullity of
+ * [A, -E W]).  A zero pencil block counts as all structural. */
+static int wong_step(const eomi_allocator *al, int n, const double *A, const double *E,
+                     double tol, double *W, int *k)
+{
+    int c = n + *k;
+    size_t nc = (size_t)n * c, cc = (size_t)c * c;
+    double *buf = la_scratch(al, nc + cc + nc + (size_t)c);
+    if (!buf)
+        return EOM_ERR_NOMEM;
+    double *S = buf, *VT = S + nc, *U = VT + cc, *sv = U + nc;
+    wong_matrix(n, A, E, W, *k, S);
+    int status = svd(al, n, c, S, sv, NULL), rank = 0;
+    while (!status && rank < n && sv[rank] > tol * sv[0])
+        rank++;
+    int d = c - rank;
+    if (!status && sv[0] == 0.0)
+        *k = n;
+    else if (!status && d > *k) {
+        wong_matrix(n, A, E, W, *k, S);
+        status = svd(al, n, c, S, sv, VT);
+        if (!status)
+            status = null_x_basis(al, n, c, d, VT, S, U, sv, W);
+        if (!status)
+            *k = d;
+    }
+    eomi_free(al, buf);
+    return status;
+}
+
+/* Number of structural zero eigenvalues of the pencil (A, E) of ss (the
+ * dimension of its generalised null space), at rank tolerance tol. */
+static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double tol, int *count)
+{
+    int n = ss->n;
+    size_t nn = (size_t)n * n;
+    *count = 0;
+    if (n == 0)
+        return EOM_OK;
+    double *buf = la_scratch(al, 3 * nn);
+    if (!buf)
+        return EOM_ERR_NOMEM;
+    double *A = buf, *E = A + nn, *W = E + nn;
+    memcpy(A, ss->A, nn * sizeof *A);
+    if (ss->is_explicit) {
+        memset(E, 0, nn * sizeof *E);
+        for (int i = 0; i < n; i++)
+            E[i + (size_t)i * n] = 1.0;
+    } else {
+        memcpy(E, ss->E, nn * sizeof *E);
+    }
+    equilibrate_pencil(n, A, E);
+    int status = EOM_OK, k = 0;
+    for (int prev = -1; !status && k > prev && k < n;) {
+        prev = k;
+        status = wong_step(al, n, A, E, tol, W, &k);
+    }
+    eomi_free(al, buf);
+    *count = k;
+    return status;
+}
+
 /* Real Schur form of the block [c0, hi) (DGEES), its eigenvalues into wr,
  * wi at their positions. */
 static int schur_block(const eomi_allocator *al, eig_work *w, int c0, int hi)
@@ -419,7 +595,8 @@ static int store_eigenvalues(eom_analysis *an, const eig_work *w, const double *
     return EOM_OK;
 }
 
-int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o)
+int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
+               const eom_analysis_options *o)
 {
     const eomi_allocator *al = &an->alloc;
     int r = ex->n;
@@ -443,9 +620,15 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o
     status = balance(al, &w, ex->A, &lo, &hi);
     if (status)
         goto done;
-    int budget = o->max_structural >= 0 ? o->max_structural : r;
-    int nstruct = isolated_zeros(&w, lo, hi, budget);
+    /* the pencil decides how many; the explicit A where they are */
     double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
+    int budget;
+    status = pencil_zero_count(al, ss, PENCIL_TOL(ss->n), &budget);
+    if (status)
+        goto done;
+    if (o->max_structural >= 0 && o->max_structural < budget)
+        budget = o->max_structural;
+    int nstruct = isolated_zeros(&w, lo, hi, budget);
     status = deflate(al, &w, lo, hi, tol, budget - nstruct, &k);
     if (status)
         goto done;

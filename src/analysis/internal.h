@@ -80,8 +80,11 @@ eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
 int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);
 
 /* Eigen part of eom_analyse (eigen.c): fills eig, prop, modes, centres,
- * track from the explicit state space ex. */
-int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_analysis_options *o);
+ * track from the explicit state space ex; the number of structural zeros
+ * is decided on the descriptor pencil of ss, of which ex is the explicit
+ * form. */
+int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
+               const eom_analysis_options *o);
 /* The same from the descriptor pencil directly (DGGEV), when no explicit
  * form exists. */
 int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_options *o);
