@@ -5,6 +5,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <lapacke.h>
@@ -27,14 +28,41 @@ static void eom_analysis_options_defaults(eom_analysis_options *o)
 
 EOMI_DEFINE_OPTIONS_INIT(eom_analysis_options, eom_analysis_options, flags, tmax)
 
+/* A limit option: 0 (chosen) or a finite positive number. */
+static int check_limit(double v, const char *name, char *msg, size_t msgsize)
+{
+    if (v == 0.0 || (isfinite(v) && v > 0.0))
+        return EOM_OK;
+    snprintf(msg, msgsize, "eom_analysis_options: %s = %g: must be 0 (chosen) or finite and > 0",
+             name, v);
+    return isfinite(v) ? EOM_ERR_ARGUMENT : EOM_ERR_NOT_FINITE;
+}
+
+/* The grid and time limits of the options (issue 13, item 7). */
+static int check_options(const eom_analysis_options *o, char *msg, size_t msgsize)
+{
+    int st = check_limit(o->fmin_hz, "fmin_hz", msg, msgsize);
+    if (!st)
+        st = check_limit(o->fmax_hz, "fmax_hz", msg, msgsize);
+    if (!st)
+        st = check_limit(o->tmax, "tmax", msg, msgsize);
+    if (!st && o->fmin_hz > 0.0 && o->fmax_hz > 0.0 && !(o->fmin_hz < o->fmax_hz)) {
+        snprintf(msg, msgsize, "eom_analysis_options: fmin_hz = %g is not below fmax_hz = %g",
+                 o->fmin_hz, o->fmax_hz);
+        st = EOM_ERR_ARGUMENT;
+    }
+    return st;
+}
+
 int eoma_read_options(const eom_analysis_options *in, eom_analysis_options *o, char *msg,
                       size_t msgsize)
 {
     eom_analysis_options_defaults(o);
     if (!in)
         return EOM_OK;
-    return eomi_struct_read(o, sizeof *o, in, EOMI_SIZE_THROUGH(eom_analysis_options, flags),
-                            "eom_analysis_options", msg, msgsize);
+    int st = eomi_struct_read(o, sizeof *o, in, EOMI_SIZE_THROUGH(eom_analysis_options, flags),
+                              "eom_analysis_options", msg, msgsize);
+    return st ? st : check_options(o, msg, msgsize);
 }
 
 static int bit(unsigned flag)
@@ -458,8 +486,9 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         return EOM_ERR_ARGUMENT;
     eom_analysis_options o;
     char why[256];
-    if (eoma_read_options(opts, &o, why, sizeof why))
-        return EOM_ERR_ARGUMENT; /* no message channel: see eom_analysis.h */
+    int bad = eoma_read_options(opts, &o, why, sizeof why);
+    if (bad)
+        return bad; /* no message channel: see eom_analysis.h */
     const eomi_allocator *al = &ss->alloc;
     eom_analysis *an = eomi_alloc(al, sizeof *an);
     if (!an)

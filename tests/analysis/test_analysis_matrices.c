@@ -589,8 +589,67 @@ static void test_marginal(void)
     eom_ss_free(ss);
 }
 
+static int one_state(void *user, double value, eom_ss **out)
+{
+    (void)user;
+    const double A[1] = {-value}, B[1] = {1}, C[1] = {1};
+    return eom_ss_from_matrices(1, 1, 1, A, B, C, NULL, NULL, 0, NULL, out);
+}
+
+/* Issue 13, item 7: unusable grid and time limits and non-finite B, C, D
+ * are refused (the sweep's errbuf names the option). */
+static void check_option(double fmin, double fmax, double tmax, int expect, const char *name)
+{
+    const double A[1] = {-1}, B[1] = {1}, C[1] = {1};
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.fmin_hz = fmin;
+    o.fmax_hz = fmax;
+    o.tmax = tmax;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, &o, &an), expect);
+    CHECK(an == NULL);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+    /* the same options through a sweep, whose errbuf carries the message */
+    char why[256] = "";
+    eom_sweep_options so;
+    eom_sweep_options_init(&so);
+    so.analysis = &o;
+    so.errbuf = why;
+    so.errsize = sizeof why;
+    double v = 1.0;
+    eom_sweep *sw = NULL;
+    CHECK_STATUS(eom_sweep_run_ss(one_state, NULL, 1, &v, &so, &sw), expect);
+    CHECK_CONTAINS(why, name);
+    eom_sweep_free(sw);
+}
+
+static void test_unchecked_inputs(void)
+{
+    check_option(INFINITY, 0, 0, EOM_ERR_NOT_FINITE, "fmin_hz");
+    check_option(NAN, 0, 0, EOM_ERR_NOT_FINITE, "fmin_hz");
+    check_option(-1, 0, 0, EOM_ERR_ARGUMENT, "fmin_hz");
+    check_option(0, INFINITY, 0, EOM_ERR_NOT_FINITE, "fmax_hz");
+    check_option(10, 1, 0, EOM_ERR_ARGUMENT, "fmin_hz");
+    check_option(0, 0, INFINITY, EOM_ERR_NOT_FINITE, "tmax");
+    check_option(0, 0, -2, EOM_ERR_ARGUMENT, "tmax");
+    const double A[1] = {-1}, ok[1] = {1}, bad[1] = {NAN}, inf[1] = {INFINITY};
+    const double *mats[3][3] = {{bad, ok, ok}, {ok, inf, ok}, {ok, ok, bad}};
+    for (int k = 0; k < 3; k++) {
+        eom_ss *ss = NULL;
+        CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, A, mats[k][0], mats[k][1], mats[k][2], NULL,
+                                          0, NULL, &ss),
+                     EOM_ERR_NOT_FINITE);
+        CHECK(ss == NULL);
+    }
+}
+
 int main(void)
 {
+    test_unchecked_inputs();
     test_scale_invariance();
     test_marginal();
     test_smd();
