@@ -130,9 +130,15 @@ EOM_API int eom_analyse_result(const eom_result *res, const eom_analysis_options
                                eom_analysis **out);
 EOM_API void eom_analysis_free(eom_analysis *an);
 
+/* eom_analysis_status of a part the options did not ask for: positive,
+ * neither success nor an error code. */
+#define EOM_ANALYSIS_NOT_REQUESTED 1
+
 /* Status of one part (one EOM_ANALYSE_* flag): EOM_OK when computed,
- * EOM_ERR_UNSUPPORTED when not requested or not possible for this system,
- * EOM_ERR_NUMERICAL when a routine failed. */
+ * EOM_ANALYSIS_NOT_REQUESTED when its flag was not set,
+ * EOM_ERR_UNSUPPORTED when not possible for this system, EOM_ERR_NUMERICAL
+ * (or another error) when a routine failed.  Only a part with EOM_OK hands
+ * out data: the counts of any other part are 0 and its arrays NULL. */
 EOM_API int eom_analysis_status(const eom_analysis *an, unsigned flag);
 
 /* Sizes of the system that was analysed, as eom_ss_dimension gives them

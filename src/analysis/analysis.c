@@ -499,7 +499,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     an->sys_outputs = ss->p;
     an->sys_coords = ss->PHI ? ss->ncoord : 0;
     for (int i = 0; i < 7; i++)
-        an->status[i] = EOM_ERR_UNSUPPORTED;
+        an->status[i] = (o.flags & (1u << i)) ? EOM_ERR_UNSUPPORTED : EOM_ANALYSIS_NOT_REQUESTED;
 
     int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
     if (status == EOM_OK)
@@ -671,24 +671,65 @@ const double *eom_analysis_centre(const eom_analysis *an, int k, int b)
     return an->centres + 6 * ((size_t)an->nbody * k + b);
 }
 
-int eom_analysis_zero_count(const eom_analysis *an) { return an ? an->nzero : 0; }
-const double *eom_analysis_zeros(const eom_analysis *an) { return an ? an->zeros : NULL; }
+/* A part hands out data only when it was computed: a part that failed or
+ * was not requested has count 0 and NULL arrays (issue 13, item 5). */
+static int part_ok(const eom_analysis *an, unsigned flag)
+{
+    return an && an->status[bit(flag)] == EOM_OK;
+}
+
+int eom_analysis_zero_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_ZEROS) ? an->nzero : 0;
+}
+const double *eom_analysis_zeros(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_ZEROS) ? an->zeros : NULL;
+}
 
 const double *eom_analysis_gain(const eom_analysis *an, int *rows, int *cols)
 {
+    int ok = part_ok(an, EOM_ANALYSE_GAIN) && an->gain;
     if (rows)
-        *rows = an && an->gain ? an->gain_rows : 0;
+        *rows = ok ? an->gain_rows : 0;
     if (cols)
-        *cols = an && an->gain ? an->gain_cols : 0;
-    return an ? an->gain : NULL;
+        *cols = ok ? an->gain_cols : 0;
+    return ok ? an->gain : NULL;
 }
 
-int eom_analysis_hsv_count(const eom_analysis *an) { return an ? an->nhsv : 0; }
-const double *eom_analysis_hsv(const eom_analysis *an) { return an ? an->hsv : NULL; }
-int eom_analysis_freq_count(const eom_analysis *an) { return an ? an->nfreq : 0; }
-const double *eom_analysis_frequencies(const eom_analysis *an) { return an ? an->freq : NULL; }
-const double *eom_analysis_freq_response(const eom_analysis *an) { return an ? an->fresp : NULL; }
-int eom_analysis_time_count(const eom_analysis *an) { return an ? an->ntime : 0; }
-const double *eom_analysis_times(const eom_analysis *an) { return an ? an->times : NULL; }
-const double *eom_analysis_impulse(const eom_analysis *an) { return an ? an->impulse : NULL; }
-const double *eom_analysis_step(const eom_analysis *an) { return an ? an->step : NULL; }
+int eom_analysis_hsv_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_HSV) ? an->nhsv : 0;
+}
+const double *eom_analysis_hsv(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_HSV) ? an->hsv : NULL;
+}
+int eom_analysis_freq_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->nfreq : 0;
+}
+const double *eom_analysis_frequencies(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->freq : NULL;
+}
+const double *eom_analysis_freq_response(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->fresp : NULL;
+}
+int eom_analysis_time_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->ntime : 0;
+}
+const double *eom_analysis_times(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->times : NULL;
+}
+const double *eom_analysis_impulse(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->impulse : NULL;
+}
+const double *eom_analysis_step(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->step : NULL;
+}

@@ -647,8 +647,37 @@ static void test_unchecked_inputs(void)
     }
 }
 
+/* Issue 13, item 5: a part not requested says so and hands out nothing. */
+static void test_not_requested(void)
+{
+    const double A[1] = {-1}, B[1] = {1}, C[1] = {1};
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = EOM_ANALYSE_MINIMAL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, &o, &an), EOM_OK);
+    CHECK(eom_analysis_status(an, EOM_ANALYSE_MINIMAL) == EOM_OK);
+    const unsigned parts[] = {EOM_ANALYSE_ZEROS, EOM_ANALYSE_GAIN, EOM_ANALYSE_HSV,
+                              EOM_ANALYSE_FREQUENCY, EOM_ANALYSE_TIME, EOM_ANALYSE_MODES};
+    for (int i = 0; i < 6; i++)
+        CHECK(eom_analysis_status(an, parts[i]) == EOM_ANALYSIS_NOT_REQUESTED);
+    int rows = -1, cols = -1;
+    CHECK(eom_analysis_zero_count(an) == 0 && eom_analysis_zeros(an) == NULL);
+    CHECK(eom_analysis_gain(an, &rows, &cols) == NULL && rows == 0 && cols == 0);
+    CHECK(eom_analysis_hsv_count(an) == 0 && eom_analysis_hsv(an) == NULL);
+    CHECK(eom_analysis_freq_count(an) == 0 && eom_analysis_freq_response(an) == NULL);
+    CHECK(eom_analysis_frequencies(an) == NULL);
+    CHECK(eom_analysis_time_count(an) == 0 && eom_analysis_times(an) == NULL);
+    CHECK(eom_analysis_impulse(an) == NULL && eom_analysis_step(an) == NULL);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
+    test_not_requested();
     test_unchecked_inputs();
     test_scale_invariance();
     test_marginal();
