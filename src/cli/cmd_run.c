@@ -610,6 +610,32 @@ static int write_all(const char *dir, run_data *d)
     return err;
 }
 
+/* An analysis part that was requested and failed (not merely impossible
+ * for the system: EOM_ERR_UNSUPPORTED) is reported, and the run fails
+ * (issue 13, item 5); the files hold no data for it. */
+static int failed_parts(const char *model, const eom_sweep *sw)
+{
+    static const struct {
+        unsigned flag;
+        const char *name;
+    } parts[] = {{EOM_ANALYSE_MODES, "modes"},        {EOM_ANALYSE_MINIMAL, "minimal realisation"},
+                 {EOM_ANALYSE_ZEROS, "zeros"},        {EOM_ANALYSE_GAIN, "steady-state gain"},
+                 {EOM_ANALYSE_HSV, "Hankel singular values"},
+                 {EOM_ANALYSE_FREQUENCY, "frequency response"},
+                 {EOM_ANALYSE_TIME, "time responses"}};
+    int failed = 0;
+    for (int i = 0; i < eom_sweep_count(sw); i++)
+        for (size_t k = 0; k < sizeof parts / sizeof parts[0]; k++) {
+            int st = eom_analysis_status(eom_sweep_analysis(sw, i), parts[k].flag);
+            if (st < 0 && st != EOM_ERR_UNSUPPORTED) {
+                fprintf(stderr, "eom run: %s: point %d: the %s failed (%s)\n", model, i,
+                        parts[k].name, eom_strerror(st));
+                failed = 1;
+            }
+        }
+    return failed;
+}
+
 /* ---- summary ---- */
 
 static void print_summary(const options *o, const eom_json_model *model, const eom_sweep *sw,
@@ -752,6 +778,8 @@ int eomcli_cmd_run(int argc, char **argv)
     }
     run_data data = {.o = &o, .model = b.model, .sw = sw, .params = params, .np = np};
     status = write_run(&o, &data, b.model);
+    if (status == EOMCLI_OK && failed_parts(o.base.model, sw))
+        status = EOMCLI_FAILED;
 done:
     free(params);
     eom_sweep_free(sw);

@@ -879,8 +879,12 @@ static void eigen_table(rep *r, const eom_analysis *an)
     const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
     const double *tau = eom_analysis_eigen_property(an, EOM_TIME_CONSTANT);
     const double *lam = eom_analysis_eigen_property(an, EOM_WAVELENGTH);
-    for (int k = 0; k < n; k++)
+    int nstruct = eom_analysis_structural_zeros(an), marginal = 0;
+    for (int k = 0; k < n; k++) {
         unstable += e[2 * k] > 0.0;
+        /* real part 0: within round-off of zero (docs/analysis.md) */
+        marginal += k >= nstruct && e[2 * k] == 0.0;
+    }
     tb_printf(&r->tex, "The system has %d finite eigenvalues", n);
     if (eom_analysis_structural_zeros(an))
         tb_printf(&r->tex, ", of which %d are structural zeros (free rigid-body motions, "
@@ -888,6 +892,10 @@ static void eigen_table(rep *r, const eom_analysis *an)
     if (unstable)
         tb_printf(&r->tex, "; %d %s a positive real part: the system is \\textbf{unstable}.\n\n",
                   unstable, unstable == 1 ? "has" : "have");
+    else if (marginal)
+        tb_printf(&r->tex, "; none has a positive real part, %d %s a zero real part "
+                  "(undamped, within round-off): the system is marginally stable.\n\n",
+                  marginal, marginal == 1 ? "has" : "have");
     else
         T("; none has a positive real part.\n\n");
     T("Complex pairs are listed once, as $\\sigma \\pm \\omega i$. Natural frequency "
