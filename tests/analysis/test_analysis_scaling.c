@@ -61,32 +61,33 @@ static void body(eom_system *s, const units *u, const char *name, double m, doub
     CHECK_STATUS(eom_add_weight(s, &w), EOM_OK);
 }
 
+/* The fields common to eom_rigid_point_desc and eom_nh_point_desc (two
+ * types with the same members). */
+#define FILL_POINT(d, u, name_, b1, b2, x, z, f, mo, ax)                                       \
+    do {                                                                                       \
+        (d).name = (name_);                                                                    \
+        (d).body1 = (b1);                                                                      \
+        (d).body2 = (b2);                                                                      \
+        set3((d).location, (x) * (u)->l, 0, (z) * (u)->l);                                     \
+        (d).forces = (f);                                                                      \
+        (d).moments = (mo);                                                                    \
+        set3((d).axis, (ax)[0], (ax)[1], (ax)[2]);                                             \
+    } while (0)
+
 static void point(eom_system *s, const units *u, int nh, const char *name, const char *b1,
                   const char *b2, double x, double z, int f, int mo, const double ax[3])
 {
     if (nh) {
         eom_nh_point_desc q;
         eom_nh_point_init(&q);
-        q.name = name;
-        q.body1 = b1;
-        q.body2 = b2;
-        set3(q.location, x * u->l, 0, z * u->l);
-        q.forces = f;
-        q.moments = mo;
-        set3(q.axis, ax[0], ax[1], ax[2]);
+        FILL_POINT(q, u, name, b1, b2, x, z, f, mo, ax);
         CHECK_STATUS(eom_add_nh_point(s, &q), EOM_OK);
-        return;
+    } else {
+        eom_rigid_point_desc p;
+        eom_rigid_point_init(&p);
+        FILL_POINT(p, u, name, b1, b2, x, z, f, mo, ax);
+        CHECK_STATUS(eom_add_rigid_point(s, &p), EOM_OK);
     }
-    eom_rigid_point_desc p;
-    eom_rigid_point_init(&p);
-    p.name = name;
-    p.body1 = b1;
-    p.body2 = b2;
-    set3(p.location, x * u->l, 0, z * u->l);
-    p.forces = f;
-    p.moments = mo;
-    set3(p.axis, ax[0], ax[1], ax[2]);
-    CHECK_STATUS(eom_add_rigid_point(s, &p), EOM_OK);
 }
 
 static const double Y[3] = {0, 1, 0}, Z[3] = {0, 0, 1}, X[3] = {1, 0, 0};
