@@ -107,7 +107,7 @@ class AnalyseEqualsCli(unittest.TestCase):
         np.testing.assert_array_equal(an.frequency_response.frequencies, [0.1, 1.0, 10.0])
         self.assertIsNone(an.modes)
         self.assertIsNone(an.steady_state_gain)
-        self.assertEqual(an.status["modes"], eom.Status.ERR_UNSUPPORTED)
+        self.assertEqual(an.status["modes"], 1)  # EOM_ANALYSIS_NOT_REQUESTED (eom_analysis.h)
         with self.assertRaisesRegex(TypeError, "nfrequ"):
             ss.analyse(nfrequ=3)
 
