@@ -5,6 +5,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <lapacke.h>
@@ -27,14 +28,41 @@ static void eom_analysis_options_defaults(eom_analysis_options *o)
 
 EOMI_DEFINE_OPTIONS_INIT(eom_analysis_options, eom_analysis_options, flags, tmax)
 
+/* A limit option: 0 (chosen) or a finite positive number. */
+static int check_limit(double v, const char *name, char *msg, size_t msgsize)
+{
+    if (v == 0.0 || (isfinite(v) && v > 0.0))
+        return EOM_OK;
+    snprintf(msg, msgsize, "eom_analysis_options: %s = %g: must be 0 (chosen) or finite and > 0",
+             name, v);
+    return isfinite(v) ? EOM_ERR_ARGUMENT : EOM_ERR_NOT_FINITE;
+}
+
+/* The grid and time limits of the options (issue 13, item 7). */
+static int check_options(const eom_analysis_options *o, char *msg, size_t msgsize)
+{
+    int st = check_limit(o->fmin_hz, "fmin_hz", msg, msgsize);
+    if (!st)
+        st = check_limit(o->fmax_hz, "fmax_hz", msg, msgsize);
+    if (!st)
+        st = check_limit(o->tmax, "tmax", msg, msgsize);
+    if (!st && o->fmin_hz > 0.0 && o->fmax_hz > 0.0 && !(o->fmin_hz < o->fmax_hz)) {
+        snprintf(msg, msgsize, "eom_analysis_options: fmin_hz = %g is not below fmax_hz = %g",
+                 o->fmin_hz, o->fmax_hz);
+        st = EOM_ERR_ARGUMENT;
+    }
+    return st;
+}
+
 int eoma_read_options(const eom_analysis_options *in, eom_analysis_options *o, char *msg,
                       size_t msgsize)
 {
     eom_analysis_options_defaults(o);
     if (!in)
         return EOM_OK;
-    return eomi_struct_read(o, sizeof *o, in, EOMI_SIZE_THROUGH(eom_analysis_options, flags),
-                            "eom_analysis_options", msg, msgsize);
+    int st = eomi_struct_read(o, sizeof *o, in, EOMI_SIZE_THROUGH(eom_analysis_options, flags),
+                              "eom_analysis_options", msg, msgsize);
+    return st ? st : check_options(o, msg, msgsize);
 }
 
 static int bit(unsigned flag)
@@ -458,8 +486,9 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         return EOM_ERR_ARGUMENT;
     eom_analysis_options o;
     char why[256];
-    if (eoma_read_options(opts, &o, why, sizeof why))
-        return EOM_ERR_ARGUMENT; /* no message channel: see eom_analysis.h */
+    int bad = eoma_read_options(opts, &o, why, sizeof why);
+    if (bad)
+        return bad; /* no message channel: see eom_analysis.h */
     const eomi_allocator *al = &ss->alloc;
     eom_analysis *an = eomi_alloc(al, sizeof *an);
     if (!an)
@@ -470,11 +499,11 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     an->sys_outputs = ss->p;
     an->sys_coords = ss->PHI ? ss->ncoord : 0;
     for (int i = 0; i < 7; i++)
-        an->status[i] = EOM_ERR_UNSUPPORTED;
+        an->status[i] = (o.flags & (1u << i)) ? EOM_ERR_UNSUPPORTED : EOM_ANALYSIS_NOT_REQUESTED;
 
     int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
     if (status == EOM_OK)
-        status = eoma_eigen(an, an->expl, &o);
+        status = eoma_eigen(an, an->expl, ss, &o);
     else if (status == EOM_ERR_UNSUPPORTED)
         status = eoma_eigen_pencil(an, ss, &o);
     if (status)
@@ -642,24 +671,65 @@ const double *eom_analysis_centre(const eom_analysis *an, int k, int b)
     return an->centres + 6 * ((size_t)an->nbody * k + b);
 }
 
-int eom_analysis_zero_count(const eom_analysis *an) { return an ? an->nzero : 0; }
-const double *eom_analysis_zeros(const eom_analysis *an) { return an ? an->zeros : NULL; }
+/* A part hands out data only when it was computed: a part that failed or
+ * was not requested has count 0 and NULL arrays (issue 13, item 5). */
+static int part_ok(const eom_analysis *an, unsigned flag)
+{
+    return an && an->status[bit(flag)] == EOM_OK;
+}
+
+int eom_analysis_zero_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_ZEROS) ? an->nzero : 0;
+}
+const double *eom_analysis_zeros(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_ZEROS) ? an->zeros : NULL;
+}
 
 const double *eom_analysis_gain(const eom_analysis *an, int *rows, int *cols)
 {
+    int ok = part_ok(an, EOM_ANALYSE_GAIN) && an->gain;
     if (rows)
-        *rows = an && an->gain ? an->gain_rows : 0;
+        *rows = ok ? an->gain_rows : 0;
     if (cols)
-        *cols = an && an->gain ? an->gain_cols : 0;
-    return an ? an->gain : NULL;
+        *cols = ok ? an->gain_cols : 0;
+    return ok ? an->gain : NULL;
 }
 
-int eom_analysis_hsv_count(const eom_analysis *an) { return an ? an->nhsv : 0; }
-const double *eom_analysis_hsv(const eom_analysis *an) { return an ? an->hsv : NULL; }
-int eom_analysis_freq_count(const eom_analysis *an) { return an ? an->nfreq : 0; }
-const double *eom_analysis_frequencies(const eom_analysis *an) { return an ? an->freq : NULL; }
-const double *eom_analysis_freq_response(const eom_analysis *an) { return an ? an->fresp : NULL; }
-int eom_analysis_time_count(const eom_analysis *an) { return an ? an->ntime : 0; }
-const double *eom_analysis_times(const eom_analysis *an) { return an ? an->times : NULL; }
-const double *eom_analysis_impulse(const eom_analysis *an) { return an ? an->impulse : NULL; }
-const double *eom_analysis_step(const eom_analysis *an) { return an ? an->step : NULL; }
+int eom_analysis_hsv_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_HSV) ? an->nhsv : 0;
+}
+const double *eom_analysis_hsv(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_HSV) ? an->hsv : NULL;
+}
+int eom_analysis_freq_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->nfreq : 0;
+}
+const double *eom_analysis_frequencies(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->freq : NULL;
+}
+const double *eom_analysis_freq_response(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_FREQUENCY) ? an->fresp : NULL;
+}
+int eom_analysis_time_count(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->ntime : 0;
+}
+const double *eom_analysis_times(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->times : NULL;
+}
+const double *eom_analysis_impulse(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->impulse : NULL;
+}
+const double *eom_analysis_step(const eom_analysis *an)
+{
+    return part_ok(an, EOM_ANALYSE_TIME) ? an->step : NULL;
+}
