@@ -108,8 +108,8 @@ static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *
     memcpy(G, D, (size_t)p * m * sizeof *G);
     if (n == 0)
         return 1;
-    double *LU = eomi_dalloc(al, (size_t)n * n + (size_t)n * m);
-    lapack_int *piv = eomi_alloc(al, (size_t)n * sizeof *piv);
+    double *LU = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + 4 * (size_t)n);
+    lapack_int *piv = eomi_alloc(al, 2 * (size_t)n * sizeof *piv);
     int ok = 0;
     if (!LU || !piv) {
         *st = EOM_ERR_NOMEM;
@@ -117,14 +117,17 @@ static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *
     }
     double *X = LU + (size_t)n * n;
     memcpy(LU, A, (size_t)n * n * sizeof *LU);
-    double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', n, n, A, n), rcond = 0.0;
-    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, LU, n, piv) != 0)
+    /* _work variants, workspace from al: LAPACKE's own allocations would
+     * bypass the caller's allocator (and print when they fail). */
+    double *work = X + (size_t)n * m, rcond = 0.0;
+    double anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, A, n, NULL);
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, LU, n, piv) != 0)
         goto done;
-    if (LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, LU, n, anorm, &rcond) != 0 ||
+    if (LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, LU, n, anorm, &rcond, work, piv + n) != 0 ||
         !(rcond > 1e3 * n * DBL_EPSILON))
         goto done;
     memcpy(X, B, (size_t)n * m * sizeof *X);
-    if (m > 0 && LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)
+    if (m > 0 && LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)
         goto done;
     la_gemm('N', 'N', p, m, n, -1.0, C, p, X, n, 1.0, G, p);
     ok = 1;
@@ -222,7 +225,9 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
     size_t pm = (size_t)p * m;
     if (pm == 0)
         return EOM_OK;
-    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + (size_t)p * n + n + 1);
+    /* workspace of the blocked Hessenberg routines: 64 columns' worth */
+    size_t lwork = 64 * (size_t)(n > m ? (n > p ? n : p) : (m > p ? m : p)) + 1;
+    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + (size_t)p * n + n + 1 + lwork);
     double complex *W = eomi_alloc(al, ((size_t)n * n + (size_t)n * m + 1) * sizeof *W);
     int status = EOM_ERR_NOMEM;
     if (!w || !W)
@@ -233,11 +238,15 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
     memcpy(Ct, ex->C, (size_t)p * n * sizeof *Ct);
     status = EOM_ERR_NUMERICAL;
     if (n > 1) {
-        if (LAPACKE_dgehrd(LAPACK_COL_MAJOR, n, 1, n, H, n, tau) != 0)
+        double *work = tau + n + 1;
+        lapack_int lw = (lapack_int)lwork;
+        if (LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, n, 1, n, H, n, tau, work, lw) != 0)
             goto done;
-        if (m > 0 && LAPACKE_dormhr(LAPACK_COL_MAJOR, 'L', 'T', n, m, 1, n, H, n, tau, Bt, n))
+        if (m > 0 && LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'T', n, m, 1, n, H, n, tau, Bt,
+                                         n, work, lw))
             goto done;
-        if (p > 0 && LAPACKE_dormhr(LAPACK_COL_MAJOR, 'R', 'N', p, n, 1, n, H, n, tau, Ct, p))
+        if (p > 0 && LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', p, n, 1, n, H, n, tau, Ct,
+                                         p, work, lw))
             goto done;
         for (int j = 0; j < n; j++)
             for (int i = j + 2; i < n; i++)
@@ -337,7 +346,7 @@ static int freq_pencil(eom_analysis *an, const eom_ss *ss)
             W[i] = I * om * ss->E[i] - ss->A[i];
         for (size_t i = 0; i < (size_t)n * m; i++)
             X[i] = ss->B[i];
-        int singular = n > 0 && LAPACKE_zgesv(LAPACK_COL_MAJOR, n, m, W, n, piv, X, n) != 0;
+        int singular = n > 0 && LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, m, W, n, piv, X, n) != 0;
         double *g = an->fresp + 2 * pm * f;
         for (int j = 0; j < m; j++)
             for (int i = 0; i < p; i++) {

@@ -673,11 +673,10 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
     double *A = w, *E = A + nn, *VR = E + nn, *ar = VR + nn, *ai = ar + n, *be = ai + n;
     memcpy(A, ss->A, nn * sizeof *A);
     memcpy(E, ss->E, nn * sizeof *E);
-    double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
-    double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
-    status = EOM_ERR_NUMERICAL;
-    if (n > 0 && LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', want_modes ? 'V' : 'N', n, A, n, E, n, ar,
-                               ai, be, NULL, 1, VR, n) != 0)
+    double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, A, n, NULL);
+    double ne = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, E, n, NULL);
+    status = n > 0 ? eoma_dggev(al, n, want_modes, A, n, E, n, ar, ai, be, VR) : EOM_OK;
+    if (status)
         goto done;
     int cnt = 0;
     for (int i = 0; i < n; i++)

@@ -62,6 +62,13 @@ int eoma_read_options(const eom_analysis_options *in, eom_analysis_options *o, c
  * memory"). */
 double *eoma_work(const eomi_allocator *al, double query, lapack_int *lw);
 
+/* LAPACK's dggev of the n x n pencil (A, E) (both overwritten; leading
+ * dimensions lda, lde): alpha in (ar, ai), beta in be, the right vectors
+ * into VR (n x n) when want_vectors (VR may be NULL otherwise).  Its
+ * workspace comes from al.  EOM_OK, EOM_ERR_NOMEM or EOM_ERR_NUMERICAL. */
+int eoma_dggev(const eomi_allocator *al, int n, int want_vectors, double *A, int lda, double *E,
+               int lde, double *ar, double *ai, double *be, double *VR);
+
 /* Is alpha/beta a finite generalised eigenvalue?  |beta| must not be tiny
  * relative to |alpha| and to the norms of the pencil. */
 int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n);

@@ -139,11 +139,10 @@ int eoma_zeros(const eomi_allocator *al, int n, int m, int p, const double *A, c
     if (!ar || !*z)
         goto done;
     if (nu > 0) {
-        double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', nu, nu, af, ldaf);
-        double nb = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', nu, nu, bf, ldbf);
-        status = EOM_ERR_NUMERICAL;
-        if (LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', nu, af, ldaf, bf, ldbf, ar, ar + nu,
-                          ar + 2 * nu, NULL, 1, NULL, 1) != 0)
+        double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', nu, nu, af, ldaf, NULL);
+        double nb = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', nu, nu, bf, ldbf, NULL);
+        status = eoma_dggev(al, nu, 0, af, ldaf, bf, ldbf, ar, ar + nu, ar + 2 * nu, NULL);
+        if (status)
             goto done;
         int k = 0;
         for (int i = 0; i < nu; i++) {
@@ -207,7 +206,16 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
     int status = EOM_ERR_NUMERICAL;
     lapack_int sdim = 0;
     memcpy(S, A, nn * sizeof *S);
-    if (LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'S', stable_root, n, S, n, &sdim, wr, wi, U, n))
+    /* _work variants: dwork (at least 64 n) is their workspace */
+    lapack_logical *bwork = eomi_alloc(al, (size_t)n * sizeof *bwork);
+    if (!bwork) {
+        status = EOM_ERR_NOMEM;
+        goto done;
+    }
+    lapack_int info_gees = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'S', stable_root, n, S, n,
+                                              &sdim, wr, wi, U, n, dwork, ldwork, bwork);
+    eomi_free(al, bwork);
+    if (info_gees)
         goto done;
     int ns = sdim, nu = n - ns;
     if (ns == 0) {
@@ -224,8 +232,8 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
             for (int i = 0; i < ns; i++)
                 X[i + (size_t)j * ns] = -S[i + (size_t)(ns + j) * n];
         double scale = 1.0;
-        if (LAPACKE_dtrsyl(LAPACK_COL_MAJOR, 'N', 'N', -1, ns, nu, S, n, S + ns + (size_t)ns * n,
-                           n, X, ns, &scale) < 0)
+        if (LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, 'N', 'N', -1, ns, nu, S, n,
+                                S + ns + (size_t)ns * n, n, X, ns, &scale) < 0)
             goto done;
         if (scale != 1.0 && scale > 0.0)
             for (size_t i = 0; i < (size_t)ns * nu; i++)
@@ -238,7 +246,7 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
         for (int i = 0; i < ns; i++)
             for (int j = 0; j < m; j++)
                 c[j + (size_t)i * m] = Bt[i + (size_t)j * n];
-        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, m, ns, c, m, tau) != 0)
+        if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, m, ns, c, m, tau, dwork, ldwork) != 0)
             goto done;
         for (int j = 0; j < ns; j++)
             for (int i = 0; i < ns; i++)
@@ -248,7 +256,7 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
     }
     if (p > ns) {
         la_copy(p, ns, Ct, p, c, p);
-        if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, p, ns, c, p, tau) != 0)
+        if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, p, ns, c, p, tau, dwork, ldwork) != 0)
             goto done;
         for (int j = 0; j < ns; j++)
             for (int i = 0; i < ns; i++)

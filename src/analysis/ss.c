@@ -20,6 +20,25 @@ double *eoma_work(const eomi_allocator *al, double query, lapack_int *lw)
     return la_scratch(al, (size_t)*lw);
 }
 
+int eoma_dggev(const eomi_allocator *al, int n, int want_vectors, double *A, int lda, double *E,
+               int lde, double *ar, double *ai, double *be, double *VR)
+{
+    char jobvr = want_vectors ? 'V' : 'N';
+    int ldvr = want_vectors ? n : 1;
+    double query = 0.0;
+    if (LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', jobvr, n, A, lda, E, lde, ar, ai, be, NULL, 1,
+                           VR, ldvr, &query, -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    lapack_int lw;
+    double *work = eoma_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    int info = LAPACKE_dggev_work(LAPACK_COL_MAJOR, 'N', jobvr, n, A, lda, E, lde, ar, ai, be,
+                                  NULL, 1, VR, ldvr, work, lw);
+    eomi_free(al, work);
+    return info != 0 ? EOM_ERR_NUMERICAL : EOM_OK;
+}
+
 int eoma_finite_pair(double ar, double ai, double beta, double norm_a, double norm_b, int n)
 {
     double b = fabs(beta), a = hypot(ar, ai);
@@ -83,7 +102,7 @@ int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X)
         return EOM_ERR_NOMEM;
     }
     double *As = w, *P = As + nn, *N = P + nn, *Dm = N + nn, *T = Dm + nn;
-    double norm = LAPACKE_dlange(LAPACK_COL_MAJOR, 'I', n, n, A, n);
+    double norm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'I', n, n, A, n, T); /* T: n of work */
     int s = 0;
     if (norm > 0.5)
         s = (int)ceil(log2(norm / 0.5));
@@ -111,7 +130,7 @@ int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X)
         }
     }
     int status = EOM_OK;
-    if (LAPACKE_dgesv(LAPACK_COL_MAJOR, n, n, Dm, n, piv, N, n) != 0)
+    if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, n, Dm, n, piv, N, n) != 0)
         status = EOM_ERR_NUMERICAL;
     for (int k = 0; k < s && !status; k++) {
         la_gemm('N', 'N', n, n, n, 1.0, N, n, N, n, 0.0, T, n);
