@@ -6,6 +6,9 @@ foreach(t cli_basic cli_linearise_output)
   target_compile_definitions(${t} PRIVATE EOM_CLI="$<TARGET_FILE:eom_cli>")
   add_dependencies(${t} eom_cli)
 endforeach()
+if(TARGET eom_report)
+  target_compile_definitions(cli_basic PRIVATE EOM_TEST_HAVE_REPORT)
+endif()
 # Built without the optional modules: the CLI's stubs.
 if(NOT TARGET eom_report AND NOT TARGET eom_vrml)
   add_test(NAME cli_no_modules COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_modules.sh
@@ -24,7 +27,11 @@ if(EOM_PYTHON_EXECUTABLE)
     target_link_libraries(eom_fail_build_shim PRIVATE eom ${CMAKE_DL_LIBS})
     list(APPEND EOM_CLI_PY_ENV "EOM_FAIL_BUILD_SHIM=$<TARGET_FILE:eom_fail_build_shim>")
   endif()
-  foreach(name integrity interrupt report)
+  set(EOM_CLI_PY_TESTS integrity interrupt)
+  if(TARGET eom_report AND TARGET eom_vrml)
+    list(APPEND EOM_CLI_PY_TESTS report) # the report and the animations of a run
+  endif()
+  foreach(name IN LISTS EOM_CLI_PY_TESTS)
     add_test(NAME cli_${name} COMMAND ${EOM_PYTHON_EXECUTABLE}
              ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_${name}.py)
     set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${EOM_CLI_PY_ENV}"

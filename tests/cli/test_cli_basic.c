@@ -154,13 +154,16 @@ static void test_conventions(void)
         CHECK_CONTAINS(cli_out, "results.json");
         CHECK(strstr(cli_out, "report.tex") == NULL && strstr(cli_out, "vrml") == NULL);
     }
-    /* a report wanted and no pdflatex: one line says so */
+#ifdef EOM_TEST_HAVE_REPORT
+    /* a report wanted and no pdflatex: one line says so (an eom built
+     * without libeom-report says that instead: tests/cli/no_modules.sh) */
     snprintf(args, sizeof args,
              "--version >/dev/null; { PATH=/nonexistent '%s' run '%s' --out cli_basic_run "
              "--no-animate >/dev/null; rm -rf cli_basic_run; }", EOM_CLI, cli_data("smd.json"));
     cli_run("basic", args);
     CHECK_CONTAINS(cli_err, "pdflatex is not on the PATH");
     CHECK(count_of(cli_err, "\n") == 1);
+#endif
 }
 
 int main(void)
