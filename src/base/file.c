@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static void afile_clear(eomb_afile *f)
@@ -47,6 +48,13 @@ int eomb_afile_open(eomb_afile *f, const char *path)
 {
     f->fp = NULL;
     f->tmp = NULL;
+    f->path = NULL;
+    /* The rename would replace whatever stands at path: never a device, a
+     * FIFO, a folder or a link such as /dev/stdout (a caller that means to
+     * write into a device opens it itself, as the VRML writer does). */
+    struct stat sb;
+    if (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
+        return S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
     size_t n = strlen(path);
     size_t len = n + 48;
     f->path = malloc(n + 1);

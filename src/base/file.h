@@ -22,7 +22,8 @@ typedef struct eomb_afile {
 
 /* Opens a temporary file beside path for writing ("w" semantics, mode 0666
  * less the umask).  Returns 0, or an errno value (f is then empty and
- * needs no abort). */
+ * needs no abort): EISDIR or EEXIST when path exists and is not a regular
+ * file (a device, FIFO or link is never replaced by the rename). */
 int eomb_afile_open(eomb_afile *f, const char *path);
 
 /* Flushes and closes the stream and renames the temporary file onto the

@@ -125,6 +125,16 @@ static void test_afile(const char *top)
     CHECK(stat(path, &st) == 0 && st.st_size == 5);
     CHECK(count_entries(dir) == 1);
 
+    /* a device or a link is never replaced by the rename */
+    CHECK(eomb_afile_open(&f, "/dev/null") == EEXIST);
+    CHECK(stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode));
+    char link[4300];
+    snprintf(link, sizeof link, "%s/link", dir);
+    CHECK(symlink("/dev/null", link) == 0);
+    CHECK(eomb_afile_open(&f, link) == EEXIST);
+    CHECK(unlink(link) == 0);
+    CHECK(eomb_afile_open(&f, dir) == EISDIR);
+
     /* a folder that does not exist is an errno, not a crash */
     char missing[4300];
     snprintf(missing, sizeof missing, "%s/no/such/file", dir);
