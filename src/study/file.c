@@ -135,7 +135,7 @@ static int scan_journal(eom_study_file *f)
     f->end = at;
     if (ftruncate(f->fd, at) != 0)
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot cut its torn last record: %s", f->part,
-                         strerror(errno));
+                         STUDY_ERRNO_TEXT());
     return EOM_OK;
 }
 
@@ -153,7 +153,7 @@ static int continue_journal(eom_study_file *f)
 {
     journal_header want = make_header(f->st), got;
     if ((f->fd = open(f->part, O_RDWR)) < 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, strerror(errno));
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, STUDY_ERRNO_TEXT());
     if (torn_header(f->fd, &want)) { /* killed while writing the header: start again */
         close(f->fd);
         return new_journal(f, 1);
@@ -174,9 +174,9 @@ static int new_journal(eom_study_file *f, int replace)
     journal_header h = make_header(f->st);
     f->fd = open(f->part, O_RDWR | O_CREAT | (replace ? O_TRUNC : O_EXCL), 0666);
     if (f->fd < 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create: %s", f->part, strerror(errno));
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create: %s", f->part, STUDY_ERRNO_TEXT());
     if (write_all(f->fd, &h, sizeof h, 0))
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, strerror(errno));
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, STUDY_ERRNO_TEXT());
     f->end = sizeof h;
     return EOM_OK;
 }
@@ -276,7 +276,7 @@ static int append_locked(eom_study_file *f, const eom_study_chunk *c)
     off_t at = f->end;
     if (write_all(f->fd, &rh, sizeof rh, at) || write_all(f->fd, bytes, size, at + (off_t)sizeof rh) ||
         write_all(f->fd, &check, sizeof check, at + (off_t)(sizeof rh + size)))
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, strerror(errno));
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, STUDY_ERRNO_TEXT());
     f->offset[k] = at;
     f->end = at + (off_t)(sizeof rh + size + sizeof check);
     f->missing--;
@@ -308,7 +308,7 @@ int eom_study_file_finish(eom_study_file *f)
     if (status)
         return status;
     if (rename(f->tmp, f->path) != 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "cannot rename %s to %s: %s", f->tmp, f->path, strerror(errno));
+        return FILE_FAIL(f, EOM_ERR_IO, "cannot rename %s to %s: %s", f->tmp, f->path, STUDY_ERRNO_TEXT());
     close(f->fd);
     f->fd = -1;
     unlink(f->part);

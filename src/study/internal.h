@@ -4,10 +4,12 @@
 #ifndef EOM_STUDY_INTERNAL_H
 #define EOM_STUDY_INTERNAL_H
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/text.h"
 #include "eom/eom_json.h"
 #include "eom/eom_study.h"
 
@@ -93,5 +95,14 @@ size_t study_chunk_layout(const eom_study *st, int64_t count, int64_t nfail,
 int64_t study_chunk_points(const eom_study *st, int64_t c);
 /* 1 for the int32 fields. */
 int study_field_is_int(eom_study_field f);
+
+/* The text of errno for a message, thread-safe (strerror is not): a
+ * compound literal gives each call its own buffer, alive for the call. */
+#define STUDY_ERRNO_TEXT() eomb_errno_text((char[128]){0}, 128)
+static inline const char *eomb_errno_text(char *buf, size_t size)
+{
+    eomb_strerror(errno, buf, size);
+    return buf;
+}
 
 #endif
