@@ -17,9 +17,19 @@ typedef struct vr_body {
     double c[3];    /* mass centre */
     double semi[3]; /* semi-axes of the drawn ellipsoid */
     double axes[9]; /* its principal axes, column j = axis j (model frame) */
-    double radius;  /* largest semi-axis */
+    double radius;  /* largest semi-axis (the wheel radius for a wheel) */
     int from_inertia;
+    int wheel;            /* 1: body1 of a rolling contact, drawn as a disc */
+    double wheel_axis[3]; /* its axle (unit, model frame) */
 } vr_body;
+
+/* A point of a body that a mode moves: a location of an item on it (the
+ * mode's scale makes the largest displacement of these, and of the mass
+ * centres, a fixed fraction of the system size). */
+typedef struct vr_anchor {
+    int body;
+    double r[3]; /* from the body's mass centre */
+} vr_anchor;
 
 typedef enum vr_conn_kind {
     VR_SPRING,
@@ -39,7 +49,7 @@ typedef struct vr_conn {
 } vr_conn;
 
 typedef struct vr_point {
-    int type; /* EOM_ITEM_RIGID_POINT ... */
+    int type; /* EOM_ITEM_RIGID_POINT ... EOM_ITEM_TYRE */
     const char *name;
     int body;  /* the body it is drawn on (body1, or body2 when body1 is ground) */
     double p[3];
@@ -56,8 +66,9 @@ typedef struct vr_tri {
 typedef struct vr_scene {
     eom_vrml_options o;
     char title[168]; /* the system name, with the caption of the options */
-    int nb, nc, np, nt;
+    int nb, nc, np, nt, na;
     vr_body *bodies;
+    vr_anchor *anchors;
     vr_conn *conns;
     vr_point *points;
     vr_tri *tris;

@@ -185,10 +185,133 @@ static void choose_frame(vr_scene *sc, const eom_system *sys)
 void vr_scene_free(vr_scene *sc)
 {
     free(sc->bodies);
+    free(sc->anchors);
     free(sc->conns);
     free(sc->points);
     free(sc->tris);
     memset(sc, 0, sizeof *sc);
+}
+
+/* ---- Body points a mode moves ------------------------------------------ */
+
+static int add_anchor(vr_scene *sc, const char *body, const double *p, int *cap)
+{
+    int b = body_index(sc, body);
+    if (b < 0 || !p || !finite3(p))
+        return 0; /* the ground does not move; bad names were reported */
+    vr_anchor *as = grow(sc->anchors, sc->na, sizeof *as, cap);
+    if (!as)
+        return -1;
+    sc->anchors = as;
+    vr_anchor *a = &as[sc->na++];
+    a->body = b;
+    for (int j = 0; j < 3; j++)
+        a->r[j] = p[j] - sc->bodies[b].c[j];
+    return 0;
+}
+
+/* Every location of every drawn item, on each body it belongs to: the
+ * ends of lines and measurements, a point on both its bodies, the corners
+ * of triangles.  -1 when out of memory. */
+static int collect_anchors(vr_scene *sc, const eom_system *sys)
+{
+    static const char *const body_field[3] = {"body1", "body2", "body3"};
+    static const char *const numbered[3] = {"location1", "location2", "location3"};
+    int cap = 0, n = eom_system_item_count(sys);
+    for (int i = 0; i < n; i++) {
+        int type, ends = 0, shared = 0;
+        const void *it = eom_system_item(sys, i, &type);
+        switch (eom_item_class(type)) {
+        case EOM_SHAPE_LINE:
+        case EOM_SHAPE_MEASUREMENT: ends = 2; break;
+        case EOM_SHAPE_POINT: ends = 2, shared = 1; break;
+        case EOM_SHAPE_TRIANGLE: ends = 3; break;
+        default: break;
+        }
+        for (int e = 0; e < ends; e++) {
+            const double *p = eomb_item_field(it, type, shared ? "location" : numbered[e],
+                                              EOM_FIELD_VEC3);
+            if (add_anchor(sc, eomb_item_text(it, type, body_field[e]), p, &cap))
+                return -1;
+        }
+    }
+    return 0;
+}
+
+/* ---- Wheels ------------------------------------------------------------- */
+
+static const double *body_desc_field(const eom_system *sys, int b, const char *name)
+{
+    int n = eom_system_item_count(sys), seen = 0;
+    for (int i = 0; i < n; i++) {
+        int type;
+        const void *it = eom_system_item(sys, i, &type);
+        if (type == EOM_ITEM_BODY && seen++ == b)
+            return eomb_item_field(it, type, name, EOM_FIELD_VEC3);
+    }
+    return NULL;
+}
+
+/* The unit vector of v into out; 0 when v is zero or not finite. */
+static int unit(const double *v, double out[3])
+{
+    double n = v && finite3(v) ? vr_norm(v) : 0;
+    if (!(n > 0))
+        return 0;
+    for (int j = 0; j < 3; j++)
+        out[j] = v[j] / n;
+    return 1;
+}
+
+/* The axle of the rolling contact item `it` on its body1 b: the item's
+ * rolling_axis; for an nh_point (no slip) the body's reference angular
+ * velocity, else the nh_point's axis, taken only when normal to the
+ * radius r (a lateral no-slip direction).  0 when the item is no rolling
+ * contact. */
+static int contact_axle(const eom_system *sys, int b, const void *it, int type, const double r[3],
+                        double axle[3])
+{
+    if (type == EOM_ITEM_RIGID_POINT || type == EOM_ITEM_FLEX_POINT)
+        return unit(eomb_item_field(it, type, "rolling_axis", EOM_FIELD_VEC3), axle);
+    if (type != EOM_ITEM_NH_POINT)
+        return 0;
+    if (!unit(body_desc_field(sys, b, "angular_velocity"), axle) &&
+        !unit(eomb_item_field(it, type, "axis", EOM_FIELD_VEC3), axle))
+        return 0;
+    return fabs(vr_dot(axle, r)) <= 1e-6 * vr_norm(r);
+}
+
+/* Bodies that roll are drawn as discs: body1 of a rolling contact (a
+ * rigid or flex point with a rolling_axis, or an nh_point) whose contact
+ * point lies at least WHEEL_MIN_RADIUS * D from the mass centre, normal
+ * to the axle; the radius is that distance.  The first such item of a
+ * body decides. */
+#define WHEEL_MIN_RADIUS 0.01
+static void find_wheels(vr_scene *sc, const eom_system *sys)
+{
+    int n = eom_system_item_count(sys);
+    for (int i = 0; i < n; i++) {
+        int type;
+        const void *it = eom_system_item(sys, i, &type);
+        const double *loc = eomb_item_field(it, type, "location", EOM_FIELD_VEC3);
+        int b = body_index(sc, eomb_item_text(it, type, "body1"));
+        if (eom_item_class(type) != EOM_SHAPE_POINT || b < 0 || sc->bodies[b].wheel || !loc ||
+            !finite3(loc))
+            continue;
+        vr_body *w = &sc->bodies[b];
+        double r[3] = {loc[0] - w->c[0], loc[1] - w->c[1], loc[2] - w->c[2]}, axle[3];
+        if (!contact_axle(sys, b, it, type, r, axle))
+            continue;
+        double along = vr_dot(r, axle), radial[3];
+        for (int j = 0; j < 3; j++)
+            radial[j] = r[j] - along * axle[j];
+        double R = vr_norm(radial);
+        if (!(R >= WHEEL_MIN_RADIUS * sc->diag))
+            continue;
+        w->wheel = 1;
+        memcpy(w->wheel_axis, axle, sizeof axle);
+        w->radius = R;
+    }
 }
 
 #define NOMEM()                                                                \
@@ -451,6 +574,9 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
         b->semi[0] = b->semi[1] = b->semi[2] = r0;
         b->radius = r0;
     }
+    find_wheels(sc, sys);
+    if (collect_anchors(sc, sys))
+        NOMEM();
 
     choose_frame(sc, sys);
     double lowest = INFINITY;

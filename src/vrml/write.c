@@ -26,6 +26,11 @@
 #define R_AXIS 0.0025
 #define CONE_H 0.025
 #define CONE_R 0.007
+#define TYRE_LENGTH 0.06 /* the tyre's contact patch */
+#define TYRE_WIDTH 0.035
+#define TYRE_THICKNESS 0.006
+#define WHEEL_WIDTH 0.2   /* a wheel disc's thickness, of its radius */
+#define WHEEL_STRIPE 0.12 /* the stripe across it, of the radius */
 #define TEXT_NAME 0.035
 #define TEXT_TITLE 0.035
 #define MAX_NAMED_BODIES 20
@@ -74,8 +79,9 @@ enum {
     N_SPH,
     N_CONE,
     N_A_CONN,                       /* + VR_CONN_KINDS */
-    N_A_POINT = N_A_CONN + VR_CONN_KINDS, /* + 3 */
-    N_A_AXIS = N_A_POINT + 3,
+    N_A_POINT = N_A_CONN + VR_CONN_KINDS, /* + POINT_STYLES */
+    N_A_AXIS = N_A_POINT + 4,
+    N_A_STRIPE,
     N_A_TEXT,
     N_F_NAME,
     N_COUNT
@@ -99,11 +105,21 @@ static const double CONN_RADIUS[VR_CONN_KINDS] = {R_SPRING, R_LINK, R_BEAM, R_AC
                                                   R_SENSOR};
 static const char *const CONN_NAME[VR_CONN_KINDS] = {"spring", "link", "beam", "actuator",
                                                      "sensor"};
-static const double POINT_COLOUR[3][3] = {
-    {0.95, 0.80, 0.10}, /* rigid point */
-    {0.20, 0.75, 0.30}, /* flex point */
-    {0.80, 0.20, 0.70}, /* nh point */
+/* How each point item type looks (a new point type is drawn as the
+ * first). */
+typedef struct point_style {
+    int type;
+    const char *comment, *look;
+    double colour[3];
+} point_style;
+#define POINT_STYLES 4
+static const point_style POINT_STYLE[POINT_STYLES] = {
+    {EOM_ITEM_RIGID_POINT, "rigid_point", "RigidPointLook", {0.95, 0.80, 0.10}},
+    {EOM_ITEM_FLEX_POINT, "flex_point", "FlexPointLook", {0.20, 0.75, 0.30}},
+    {EOM_ITEM_NH_POINT, "nh_point", "NhPointLook", {0.80, 0.20, 0.70}},
+    {EOM_ITEM_TYRE, "tyre", "TyreLook", {0.13, 0.13, 0.15}}, /* rubber */
 };
+_Static_assert(N_A_AXIS - N_A_POINT == POINT_STYLES, "a look per point style");
 
 static void P(vr_ctx *c, const char *s)
 {
@@ -442,49 +458,138 @@ static void axes(vr_ctx *c)
     }
 }
 
-static void point_item(vr_ctx *c, const vr_point *p)
+static const point_style *style_of(int type)
+{
+    for (int t = 0; t < POINT_STYLES; t++)
+        if (POINT_STYLE[t].type == type)
+            return &POINT_STYLE[t];
+    return &POINT_STYLE[0];
+}
+
+/* The rotation (axis, angle) whose matrix has the columns x, y, z. */
+static void frame_rotation(const double x[3], const double y[3], const double z[3], double aa[4])
+{
+    double R[9];
+    for (int i = 0; i < 3; i++)
+        R[3 * i] = x[i], R[3 * i + 1] = y[i], R[3 * i + 2] = z[i];
+    vr_matrix_axis_angle(R, aa);
+}
+
+/* A tyre's contact patch: a flat box at the contact point, its width along
+ * the tyre's axis (the lateral force), its length along the rolling
+ * direction, thin along the normal (up made normal to the axis). */
+static void tyre_patch(vr_ctx *c, const vr_point *p)
+{
+    const vr_scene *sc = c->sc;
+    double D = sc->diag, n[3], l[3], aa[4];
+    double u = vr_dot(sc->up, p->axis);
+    for (int j = 0; j < 3; j++)
+        n[j] = sc->up[j] - u * p->axis[j];
+    if (!(vr_norm(n) > 1e-6)) /* the axis is vertical: any normal */
+        memcpy(n, sc->W, sizeof n);
+    double nn = vr_norm(n);
+    for (int j = 0; j < 3; j++)
+        n[j] /= nn;
+    vr_cross(n, p->axis, l);
+    frame_rotation(l, n, p->axis, aa);
+    P(c, "  Transform { rotation ");
+    rot(c, aa);
+    P(c, " children Shape { appearance ");
+    if (!use(c, N_A_POINT + (int)(style_of(p->type) - POINT_STYLE), style_of(p->type)->look))
+        material(c, style_of(p->type)->colour, 0, 0);
+    P(c, " geometry Box { size ");
+    double size[3] = {TYRE_LENGTH * D, TYRE_THICKNESS * D, TYRE_WIDTH * D};
+    vec(c, size);
+    P(c, " } } }\n");
+}
+
+static void point_marker(vr_ctx *c, const vr_point *p)
 {
     double D = c->sc->diag;
-    int t = p->type == EOM_ITEM_FLEX_POINT ? 1 : p->type == EOM_ITEM_NH_POINT ? 2 : 0;
-    static const char *const aname[3] = {"RigidPointLook", "FlexPointLook", "NhPointLook"};
-    static const char *const tname[3] = {"rigid_point", "flex_point", "nh_point"};
-    vr_printf(&c->out, "# %s ", tname[t]);
-    vr_string(&c->out, p->name ? p->name : "");
-    P(c, "\nTransform { translation ");
-    vec(c, p->p);
-    P(c, " children [\n  Transform { scale ");
+    const point_style *st = style_of(p->type);
+    P(c, "  Transform { scale ");
     double s[3] = {R_POINT * D, R_POINT * D, R_POINT * D};
     vec(c, s);
     P(c, " children Shape { appearance ");
-    if (!use(c, N_A_POINT + t, aname[t]))
-        material(c, POINT_COLOUR[t], 0, 0);
+    if (!use(c, N_A_POINT + (int)(st - POINT_STYLE), st->look))
+        material(c, st->colour, 0, 0);
     P(c, " geometry ");
     unit_sphere(c);
     P(c, " } }\n");
-    if (p->has_axis) {
-        double y[3] = {0, 1, 0}, aa[4];
-        static const double ink[3] = {0.25, 0.25, 0.28};
-        vr_align(y, p->axis, aa);
-        P(c, "  Transform { rotation ");
-        rot(c, aa);
-        P(c, " children [\n    Transform { scale ");
-        double s1[3] = {R_AXIS * D, L_AXIS * D, R_AXIS * D};
-        vec(c, s1);
-        P(c, " children Shape { appearance ");
-        if (!use(c, N_A_AXIS, "AxisLook"))
-            material(c, ink, 0, 0);
-        P(c, " geometry ");
-        unit_cylinder(c);
-        P(c, " } }\n    Transform { translation 0 ");
-        num(c, 0.5 * (L_AXIS + CONE_H) * D);
-        P(c, " 0 scale ");
-        double s2[3] = {CONE_R * D, CONE_H * D, CONE_R * D};
-        vec(c, s2);
-        P(c, " children Shape { appearance USE AxisLook geometry ");
-        unit_cone(c);
-        P(c, " } }\n  ] }\n");
-    }
+}
+
+static void point_axis(vr_ctx *c, const vr_point *p)
+{
+    double D = c->sc->diag, y[3] = {0, 1, 0}, aa[4];
+    static const double ink[3] = {0.25, 0.25, 0.28};
+    vr_align(y, p->axis, aa);
+    P(c, "  Transform { rotation ");
+    rot(c, aa);
+    P(c, " children [\n    Transform { scale ");
+    double s1[3] = {R_AXIS * D, L_AXIS * D, R_AXIS * D};
+    vec(c, s1);
+    P(c, " children Shape { appearance ");
+    if (!use(c, N_A_AXIS, "AxisLook"))
+        material(c, ink, 0, 0);
+    P(c, " geometry ");
+    unit_cylinder(c);
+    P(c, " } }\n    Transform { translation 0 ");
+    num(c, 0.5 * (L_AXIS + CONE_H) * D);
+    P(c, " 0 scale ");
+    double s2[3] = {CONE_R * D, CONE_H * D, CONE_R * D};
+    vec(c, s2);
+    P(c, " children Shape { appearance USE AxisLook geometry ");
+    unit_cone(c);
+    P(c, " } }\n  ] }\n");
+}
+
+/* A point item: a small sphere (a tyre: its contact patch) with its axis
+ * as an arrow. */
+static void point_item(vr_ctx *c, const vr_point *p)
+{
+    vr_printf(&c->out, "# %s ", style_of(p->type)->comment);
+    vr_string(&c->out, p->name ? p->name : "");
+    P(c, "\nTransform { translation ");
+    vec(c, p->p);
+    P(c, " children [\n");
+    if (p->type == EOM_ITEM_TYRE && p->has_axis)
+        tyre_patch(c, p);
+    else
+        point_marker(c, p);
+    if (p->has_axis)
+        point_axis(c, p);
     P(c, "] }\n");
+}
+
+/* A wheel: a disc of its radius about its axle (the Cylinder's axis),
+ * with a stripe across it so that its turning shows. */
+static void wheel_disc(vr_ctx *c, const vr_body *b, const double colour[3])
+{
+    static const double stripe[3] = {0.97, 0.97, 0.95};
+    double y[3] = {0, 1, 0}, aa[4], R = b->radius;
+    vr_align(y, b->wheel_axis, aa);
+    P(c, "# wheel: radius ");
+    num(c, R);
+    P(c, ", axle ");
+    vec(c, b->wheel_axis);
+    P(c, "\nTransform { translation ");
+    vec(c, b->c);
+    P(c, " rotation ");
+    rot(c, aa);
+    P(c, " children [\n  Shape { appearance ");
+    material(c, colour, 0.25, 0);
+    P(c, " geometry Cylinder { radius ");
+    num(c, R);
+    P(c, " height ");
+    num(c, WHEEL_WIDTH * R);
+    P(c, " } }\n  Shape { appearance ");
+    if (!use(c, N_A_STRIPE, "StripeLook"))
+        material(c, stripe, 0, 0);
+    /* through the axle, out of both faces, its corners inside the rim */
+    P(c, " geometry Box { size ");
+    double size[3] = {1.96 * R, 1.1 * WHEEL_WIDTH * R, WHEEL_STRIPE * R};
+    vec(c, size);
+    P(c, " } }\n] }\n");
 }
 
 static void body(vr_ctx *c, int i)
@@ -496,20 +601,27 @@ static void body(vr_ctx *c, int i)
     vr_string(&c->out, b->name);
     vr_printf(&c->out, "\nDEF B%d Transform { center ", i + 1);
     vec(c, b->c);
-    P(c, " children [\nTransform { translation ");
-    vec(c, b->c);
-    vr_matrix_axis_angle(b->axes, aa);
-    /* axes is column-major in the sense "column j = axis j", which is the
-     * row-major rotation matrix taking local axes to the model frame. */
-    P(c, " rotation ");
-    rot(c, aa);
-    P(c, " scale ");
-    vec(c, b->semi);
-    P(c, " children Shape { appearance ");
-    material(c, PALETTE[i % (int)(sizeof PALETTE / sizeof PALETTE[0])], 0.25, 0);
-    P(c, " geometry ");
-    unit_sphere(c);
-    P(c, " } }\n");
+    P(c, " children [\n");
+    const double *colour = PALETTE[i % (int)(sizeof PALETTE / sizeof PALETTE[0])];
+    if (b->wheel) {
+        wheel_disc(c, b, colour);
+    } else {
+        P(c, "Transform { translation ");
+        vec(c, b->c);
+        vr_matrix_axis_angle(b->axes, aa);
+        /* axes is column-major in the sense "column j = axis j", which is
+         * the row-major rotation matrix taking local axes to the model
+         * frame. */
+        P(c, " rotation ");
+        rot(c, aa);
+        P(c, " scale ");
+        vec(c, b->semi);
+        P(c, " children Shape { appearance ");
+        material(c, colour, 0.25, 0);
+        P(c, " geometry ");
+        unit_sphere(c);
+        P(c, " } }\n");
+    }
     for (int k = 0; k < sc->np; k++)
         if (sc->points[k].body == i)
             point_item(c, &sc->points[k]);
@@ -707,6 +819,89 @@ static void interpolators(vr_ctx *c)
         P(c, " ]\n}\nROUTE Clock.fraction_changed TO TriMove.set_fraction\n"
              "ROUTE TriMove.value_changed TO TriCorners.set_point\n");
     }
+}
+
+/* ---- The scale of a mode ------------------------------------------------ */
+
+/* The motion at key k is s (Re v cr + Im v ci): Re(v e^(i phi)) for an
+ * oscillatory mode, Re(v) sin(phi / 2) for a real one, phi = 2 pi k / K. */
+static void key_phase(int osc, int k, int K, double *cr, double *ci)
+{
+    double phi = 2 * VR_PI * k / K;
+    *cr = osc ? cos(phi) : sin(0.5 * phi);
+    *ci = osc ? -sin(phi) : 0;
+}
+
+/* The largest length over the keys of the motion of the complex vector
+ * (wr, wi): what the browser shows, as it interpolates between keys. */
+static double key_peak(int osc, int K, const double wr[3], const double wi[3])
+{
+    double peak = 0;
+    for (int k = 0; k <= K; k++) {
+        double cr, ci, d[3];
+        key_phase(osc, k, K, &cr, &ci);
+        for (int j = 0; j < 3; j++)
+            d[j] = wr[j] * cr + wi[j] * ci;
+        peak = fmax(peak, vr_norm(d));
+    }
+    return peak;
+}
+
+/* Part `part` (0 translation, 3 rotation) of body b in the mode shape v:
+ * real and imaginary 3-vectors. */
+static void shape_part(const double *v, int b, int part, double re[3], double im[3])
+{
+    for (int j = 0; j < 3; j++) {
+        re[j] = v[2 * (6 * b + part + j)];
+        im[j] = v[2 * (6 * b + part + j) + 1];
+    }
+}
+
+/* The scales of mode shape v (docs/vrml.md, "The law"): s for every
+ * translation, so that the largest displacement over the keys of a body
+ * point (a mass centre, or an anchor moved by t + theta x r) is amplitude
+ * times D, and rot[b] for body b's rotation: s, or less where s would
+ * turn the body by more than max_rotation.  Returns how many bodies are
+ * capped so. */
+static int mode_scales(const vr_scene *sc, const double *v, int osc, int K, double *s_out,
+                       double *rot)
+{
+    double peak = 0, turn = 0, tr[3], ti[3], qr[3], qi[3];
+    for (int b = 0; b < sc->nb; b++) {
+        shape_part(v, b, 0, tr, ti);
+        shape_part(v, b, 3, qr, qi);
+        peak = fmax(peak, key_peak(osc, K, tr, ti));
+        rot[b] = key_peak(osc, K, qr, qi); /* the body's turn, for now */
+        turn = fmax(turn, rot[b]);
+    }
+    for (int i = 0; i < sc->na; i++) {
+        const vr_anchor *an = &sc->anchors[i];
+        double dr[3], di[3];
+        shape_part(v, an->body, 0, tr, ti);
+        shape_part(v, an->body, 3, qr, qi);
+        vr_cross(qr, an->r, dr);
+        vr_cross(qi, an->r, di);
+        for (int j = 0; j < 3; j++)
+            dr[j] += tr[j], di[j] += ti[j];
+        peak = fmax(peak, key_peak(osc, K, dr, di));
+    }
+    /* Translations a billion times smaller than the turns across the
+     * system are round-off: a pure rotation is scaled by its turn. */
+    if (peak <= 1e-9 * turn * sc->diag)
+        peak = 0;
+    double s = peak > 0 ? sc->o.amplitude * sc->diag / peak
+                        : turn > 0 ? sc->o.max_rotation / turn : 0;
+    int capped = 0;
+    for (int b = 0; b < sc->nb; b++) {
+        double t = rot[b];
+        rot[b] = s;
+        if (t * s > sc->o.max_rotation) {
+            rot[b] = sc->o.max_rotation / t;
+            capped++;
+        }
+    }
+    *s_out = s;
+    return capped;
 }
 
 /* ---- Whole files -------------------------------------------------------- */
@@ -966,40 +1161,26 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
         vr_scene_free(&sc);
         return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
     }
-    /* One factor for translations and rotations keeps the shape: the
-     * largest translation reaches amplitude * D, or the largest rotation
-     * max_rotation, whichever comes first. */
-    double tmax = 0, rmax = 0;
-    for (int b = 0; b < sc.nb; b++) {
-        double t = 0, r = 0;
-        for (int j = 0; j < 3; j++) {
-            t += v[2 * (6 * b + j)] * v[2 * (6 * b + j)] +
-                 v[2 * (6 * b + j) + 1] * v[2 * (6 * b + j) + 1];
-            r += v[2 * (6 * b + 3 + j)] * v[2 * (6 * b + 3 + j)] +
-                 v[2 * (6 * b + 3 + j) + 1] * v[2 * (6 * b + 3 + j) + 1];
-        }
-        tmax = fmax(tmax, sqrt(t));
-        rmax = fmax(rmax, sqrt(r));
+    double *rot = malloc((size_t)sc.nb * sizeof *rot);
+    if (!rot) {
+        free(a.mot);
+        vr_scene_free(&sc);
+        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
     }
-    double s = INFINITY;
-    if (tmax > 0)
-        s = o.amplitude * sc.diag / tmax;
-    if (rmax > 0 && o.max_rotation / rmax < s)
-        s = o.max_rotation / rmax;
-    if (!isfinite(s))
-        s = 0; /* no motion at all: a still scene */
-    a.s = s;
     int osc = a.im != 0;
+    double s;
+    int capped = mode_scales(&sc, v, osc, a.K, &s, rot);
+    a.s = s;
     for (int kk = 0; kk <= a.K; kk++) {
-        double phi = 2 * VR_PI * kk / a.K, cp = cos(phi), sp = sin(phi), h = sin(0.5 * phi);
+        double cr, ci;
+        key_phase(osc, kk, a.K, &cr, &ci);
         for (int b = 0; b < sc.nb; b++) {
             double *m = a.mot + ((size_t)kk * (size_t)sc.nb + (size_t)b) * 6;
-            for (int j = 0; j < 6; j++) {
-                double re = v[2 * (6 * b + j)], im = v[2 * (6 * b + j) + 1];
-                m[j] = osc ? s * (re * cp - im * sp) : s * re * h;
-            }
+            for (int j = 0; j < 6; j++)
+                m[j] = (j < 3 ? s : rot[b]) * (v[2 * (6 * b + j)] * cr + v[2 * (6 * b + j) + 1] * ci);
         }
     }
+    free(rot);
 
     /* Round-off dust (a real part of 1e-17 beside an imaginary part of 0.1)
      * is not worth printing. */
@@ -1043,9 +1224,10 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
              sc.title);
     eomb_fmt_double(nb1, sizeof nb1, s, 6);
     eomb_fmt_double(nb2, sizeof nb2, sc.diag, 4);
+    eomb_fmt_double(nb3, sizeof nb3, o.max_rotation, 4);
     snprintf(line[4], sizeof line[4],
-             "Mode shape (largest entry 1) scaled by %s; system size (box diagonal) %s m.", nb1,
-             nb2);
+             "Mode shape (largest entry 1) scaled by %s; system size (box diagonal) %s m; "
+             "rotations of %d bodies capped at %s rad.", nb1, nb2, capped, nb3);
     char title[260];
     if (osc) {
         eomb_fmt_double(nb1, sizeof nb1, a.fn, 4);

@@ -180,6 +180,74 @@ static void rotate(const double r[3], const double v[3], double out[3])
         out[j] = v[j] * c + kx[j] * s + k[j] * kv * (1 - c);
 }
 
+/* The law's limits (the default options). */
+#define AMPLITUDE 0.1
+#define MAX_ROTATION 0.35
+
+/* Mass centre of the b-th body item. */
+static const double *centre_of(const eom_system *sys, int b)
+{
+    int seen = 0;
+    for (int i = 0; i < eom_system_item_count(sys); i++) {
+        int type;
+        const void *d = eom_system_item(sys, i, &type);
+        if (type == EOM_ITEM_BODY && seen++ == b)
+            return ((const eom_body_desc *)d)->location;
+    }
+    return NULL;
+}
+
+static double norm3(const double a[3])
+{
+    return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+/* The largest linear displacement t + theta x (p - c) over the keys of x
+ * (nk x nb x 6) of every mass centre and of every location of a line,
+ * measurement, point or triangle item, as a point of each of its bodies. */
+static double largest_point_motion(const eom_system *sys, const eom_result *res, const double *x,
+                                   int nk)
+{
+    static const char *const bf[3] = {"body1", "body2", "body3"};
+    static const char *const lf[3] = {"location1", "location2", "location3"};
+    int nb = eom_result_dimension(res, EOM_DIM_BODIES);
+    double peak = 0;
+    for (int k = 0; k < nk; k++)
+        for (int b = 0; b < nb; b++)
+            peak = fmax(peak, norm3(x + ((size_t)k * nb + b) * 6));
+    for (int i = 0; i < eom_system_item_count(sys); i++) {
+        int type, ends = 0, cls;
+        const void *d = eom_system_item(sys, i, &type);
+        cls = eom_item_class(type);
+        ends = cls == EOM_SHAPE_TRIANGLE ? 3 : cls == EOM_SHAPE_LINE || cls == EOM_SHAPE_POINT ||
+                                                       cls == EOM_SHAPE_MEASUREMENT ? 2 : 0;
+        for (int e = 0; e < ends; e++) {
+            int b = body_of(res, *(const char *const *)field(type, d, bf[e]));
+            const double *p = field(type, d, cls == EOM_SHAPE_POINT ? "location" : lf[e]);
+            if (b < 0)
+                continue;
+            const double *c = centre_of(sys, b);
+            double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+            for (int k = 0; k < nk; k++) {
+                const double *t = x + ((size_t)k * nb + b) * 6, *q = t + 3;
+                double dsp[3] = {t[0] + q[1] * r[2] - q[2] * r[1], t[1] + q[2] * r[0] - q[0] * r[2],
+                                 t[2] + q[0] * r[1] - q[1] * r[0]};
+                peak = fmax(peak, norm3(dsp));
+            }
+        }
+    }
+    return peak;
+}
+
+/* Body b's largest rotation over the keys of x. */
+static double largest_turn(const double *x, int nk, int nb, int b)
+{
+    double turn = 0;
+    for (int k = 0; k < nk; k++)
+        turn = fmax(turn, norm3(x + ((size_t)k * nb + b) * 6 + 3));
+    return turn;
+}
+
 typedef struct motion {
     int nb, nk;
     double *d; /* nk x nb x 6: displacement, rotation vector, parsed */
@@ -192,15 +260,7 @@ static void moved(const eom_system *sys, const eom_result *res, const motion *m,
         memcpy(out, p, 3 * sizeof *p);
         return;
     }
-    /* The mass centre: the b-th body item. */
-    const double *c = NULL;
-    int seen = 0;
-    for (int i = 0; i < eom_system_item_count(sys) && !c; i++) {
-        int type;
-        const void *d = eom_system_item(sys, i, &type);
-        if (type == EOM_ITEM_BODY && seen++ == b)
-            c = ((const eom_body_desc *)d)->location;
-    }
+    const double *c = centre_of(sys, b);
     (void)res;
     const double *x = m->d + ((size_t)k * m->nb + b) * 6;
     double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]}, rr[3];
@@ -210,7 +270,8 @@ static void moved(const eom_system *sys, const eom_result *res, const motion *m,
 }
 
 /* The mode law and the scale; connectors and triangles follow. */
-static void check_mode_file(const vm_model *m, int mode, const char *path, const char *text)
+static void check_mode_file(const vm_model *m, int mode, const char *path, const char *text,
+                            int *capped_modes)
 {
     int nb = eom_result_dimension(m->res, EOM_DIM_BODIES);
     const double *v = eom_analysis_mode(m->an, mode);
@@ -244,42 +305,64 @@ static void check_mode_file(const vm_model *m, int mode, const char *path, const
         }
         free(key), free(pv), free(key2), free(qv);
     }
-    /* Expected shape at key k, and the scale by least squares. */
+    /* The shape at unit scale at key k (the law's phase). */
     int K = mo.nk - 1;
-    double se = 0, ee = 0, mm = 0;
     double *ex = malloc((size_t)mo.nk * nb * 6 * sizeof *ex);
     for (int k = 0; k <= K; k++) {
         double phi = 2 * PI * k / K;
         for (int b = 0; b < nb; b++)
             for (int j = 0; j < 6; j++) {
                 double re = v[2 * (6 * b + j)], im = v[2 * (6 * b + j) + 1];
-                double e = osc ? re * cos(phi) - im * sin(phi) : re * sin(0.5 * phi);
-                double x = mo.d[((size_t)k * nb + b) * 6 + j];
-                ex[((size_t)k * nb + b) * 6 + j] = e;
-                se += x * e, ee += e * e, mm = fmax(mm, fabs(x));
+                ex[((size_t)k * nb + b) * 6 + j] =
+                    osc ? re * cos(phi) - im * sin(phi) : re * sin(0.5 * phi);
             }
     }
-    double s = ee > 0 ? se / ee : 0;
-    CHECK_MSG(s > 0, "%s: scale %g", path, s);
-    double worst = 0, tmax = 0, rmax = 0;
-    for (int k = 0; k <= K; k++)
-        for (int b = 0; b < nb; b++) {
-            const double *x = mo.d + ((size_t)k * nb + b) * 6;
-            const double *e = ex + ((size_t)k * nb + b) * 6;
-            for (int j = 0; j < 6; j++)
-                worst = fmax(worst, fabs(x[j] - s * e[j]));
-            tmax = fmax(tmax, sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
-            rmax = fmax(rmax, sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]));
-        }
-    CHECK_MSG(worst <= 1e-7 * mm, "%s: body motion differs from the mode shape by %g (of %g)",
-              path, worst, mm);
-    /* Small against the system, but visible. */
-    double D = system_diagonal(m->sys);
-    CHECK_MSG(tmax <= 0.1 * D * (1 + 1e-6) && rmax <= 0.35 * (1 + 1e-6),
-              "%s: largest translation %g (D %g), rotation %g", path, tmax, D, rmax);
-    CHECK_MSG(tmax >= 0.06 * D || rmax >= 0.2, "%s: largest translation %g (D %g), rotation %g",
-              path, tmax, D, rmax);
+    /* The scales the law prescribes: s for translations, from the largest
+     * body-point displacement of the unit shape; each body's rotation at
+     * s unless that turns it beyond the cap. */
+    double D = system_diagonal(m->sys), turn = 0;
+    double *turn_b = malloc((size_t)nb * sizeof *turn_b);
+    for (int b = 0; b < nb; b++) {
+        turn_b[b] = largest_turn(ex, mo.nk, nb, b);
+        turn = fmax(turn, turn_b[b]);
+    }
+    double peak = largest_point_motion(m->sys, m->res, ex, mo.nk);
+    double s = peak > 1e-9 * turn * D ? AMPLITUDE * D / peak : MAX_ROTATION / turn;
+    int capped = 0;
+    double worst = 0, mm = 0;
+    for (int b = 0; b < nb; b++) {
+        int cap = turn_b[b] * s > MAX_ROTATION;
+        double sr = cap ? MAX_ROTATION / turn_b[b] : s;
+        capped += cap;
+        for (int k = 0; k <= K; k++)
+            for (int j = 0; j < 6; j++) {
+                double x = mo.d[((size_t)k * nb + b) * 6 + j];
+                worst = fmax(worst, fabs(x - (j < 3 ? s : sr) * ex[((size_t)k * nb + b) * 6 + j]));
+                mm = fmax(mm, fabs(x));
+            }
+        if (cap) /* the capped body turns by the cap exactly */
+            CHECK_CLOSE(largest_turn(mo.d, mo.nk, nb, b), MAX_ROTATION, 1e-7, 0);
+    }
+    CHECK_MSG(mm > 0 && worst <= 1e-7 * mm,
+              "%s: body motion differs from the law's by %g (of %g)", path, worst, mm);
+    /* What the file shows: the largest displacement of a body point is
+     * the stated fraction of D (less only where rotations are capped). */
+    double shown = largest_point_motion(m->sys, m->res, mo.d, mo.nk);
+    if (capped == 0)
+        CHECK_MSG(fabs(shown - AMPLITUDE * D) <= 1e-7 * D,
+                  "%s: largest body-point displacement %.9g, not %g of D = %g", path, shown,
+                  AMPLITUDE, D);
+    else
+        CHECK_MSG(shown <= AMPLITUDE * D * (1 + 1e-7) && s > MAX_ROTATION / turn,
+                  "%s: displacement %g (D %g), scale %g: translations flattened by the cap",
+                  path, shown, D, s);
+    char want[64];
+    snprintf(want, sizeof want, "rotations of %d bodies capped", capped);
+    CHECK_CONTAINS(text, want);
+    if (capped_modes)
+        *capped_modes += capped > 0;
     free(ex);
+    free(turn_b);
 
     /* Connectors: midpoint and length follow the ends on their bodies. */
     int ci = 0;
@@ -357,7 +440,8 @@ static void check_mode_file(const vm_model *m, int mode, const char *path, const
     free(mo.d);
 }
 
-static void check_model(vm_model *m, const char *outdir)
+/* Returns how many modes have a body whose rotation is capped. */
+static int check_model(vm_model *m, const char *outdir)
 {
     char dir[1024], path[1200], err[512] = "";
     snprintf(dir, sizeof dir, "%s/%s", outdir, m->tag);
@@ -368,7 +452,7 @@ static void check_model(vm_model *m, const char *outdir)
     int written = -1;
     CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written), EOM_OK);
     CHECK_MSG(err[0] == 0, "%s", err);
-    int n = eom_analysis_eigen_count(m->an), drawn = 0;
+    int n = eom_analysis_eigen_count(m->an), drawn = 0, capped_modes = 0;
     for (int k = 0; k < n; k++)
         drawn += eom_vrml_mode_is_drawn(m->an, k);
     CHECK_MSG(written == 1 + drawn, "%s: %d files for %d modes", m->tag, written, drawn);
@@ -407,10 +491,140 @@ static void check_model(vm_model *m, const char *outdir)
                 snprintf(want, sizeof want, "%.4g Hz, damping ratio", fn[k]);
                 CHECK_CONTAINS(text, want);
             }
-            check_mode_file(m, k, path, text);
+            check_mode_file(m, k, path, text, &capped_modes);
         }
         free(text);
     }
+    return capped_modes;
+}
+
+/* The rotation (axis, angle) after "rotation " at p, applied to v. */
+static int rotation_after(const char *p, const double v[3], double out[3])
+{
+    double r[4];
+    const char *q = strstr(p, "rotation ");
+    if (!q || sscanf(q, "rotation %lf %lf %lf %lf", &r[0], &r[1], &r[2], &r[3]) != 4)
+        return -1;
+    double axis[3] = {r[0] * r[3], r[1] * r[3], r[2] * r[3]};
+    rotate(axis, v, out);
+    return 0;
+}
+
+/* Between "# body b:" and the next body, or the end. */
+static char *body_block(const char *text, int b)
+{
+    char pat[32];
+    snprintf(pat, sizeof pat, "# body %d: ", b + 1);
+    const char *p = strstr(text, pat);
+    if (!p)
+        return NULL;
+    snprintf(pat, sizeof pat, "# body %d: ", b + 2);
+    const char *e = strstr(p, pat);
+    size_t n = e ? (size_t)(e - p) : strlen(p);
+    char *blk = malloc(n + 1);
+    memcpy(blk, p, n);
+    blk[n] = 0;
+    return blk;
+}
+
+/* Rolling wheels are discs: the body1 of each nh_point whose contact lies
+ * off its mass centre (the bicycle's wheels, the lateral no-slip axis as
+ * the axle) has, in its Transform, a Cylinder whose radius is the
+ * distance from the centre to the contact and whose axis (y, turned by
+ * the Transform's rotation) is the axle; every other body has none. */
+static void check_wheels(const vm_model *m, const char *outdir)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
+    char *text = slurp(path);
+    CHECK_MSG(text != NULL, "%s not written", path);
+    if (!text)
+        return;
+    int nb = eom_result_dimension(m->res, EOM_DIM_BODIES), wheels = 0;
+    for (int b = 0; b < nb; b++) {
+        double R = 0, axle[3] = {0, 0, 0};
+        for (int i = 0; i < eom_system_item_count(m->sys); i++) {
+            int type;
+            const eom_nh_point_desc *d = eom_system_item(m->sys, i, &type);
+            const double *c = centre_of(m->sys, b);
+            double r[3] = {d->location[0] - c[0], d->location[1] - c[1], d->location[2] - c[2]};
+            if (type == EOM_ITEM_NH_POINT && body_of(m->res, d->body1) == b && R == 0 &&
+                norm3(r) > 0) {
+                R = norm3(r);
+                memcpy(axle, d->axis, sizeof axle);
+            }
+        }
+        char *blk = body_block(text, b);
+        CHECK_MSG(blk != NULL, "%s: body %d not drawn", path, b + 1);
+        if (!blk)
+            continue;
+        const char *cyl = strstr(blk, "geometry Cylinder { radius ");
+        CHECK_MSG((cyl != NULL) == (R > 0), "%s: body %d %s a disc", path, b + 1,
+                  R > 0 ? "is not" : "is");
+        if (cyl && R > 0) {
+            wheels++;
+            double radius = 0, y[3] = {0, 1, 0}, got[3] = {0, 0, 0};
+            CHECK(sscanf(cyl, "geometry Cylinder { radius %lf", &radius) == 1);
+            CHECK_CLOSE(radius, R, 1e-8, 0);
+            /* the Transform that holds the disc: the last rotation before it */
+            const char *tr = NULL;
+            for (const char *q = strstr(blk, "Transform { translation "); q && q < cyl;
+                 q = strstr(q + 1, "Transform { translation "))
+                tr = q;
+            CHECK(tr && rotation_after(tr, y, got) == 0);
+            double dot = got[0] * axle[0] + got[1] * axle[1] + got[2] * axle[2];
+            CHECK_MSG(fabs(fabs(dot) - norm3(axle)) <= 1e-7 * norm3(axle),
+                      "%s: body %d's disc axis (%g %g %g) is not its axle", path, b + 1, got[0],
+                      got[1], got[2]);
+            CHECK_MSG(strstr(cyl, "Box { size ") != NULL, "%s: body %d's disc has no stripe",
+                      path, b + 1);
+        }
+        free(blk);
+    }
+    CHECK_MSG(wheels == 2, "%s: %d wheels drawn as discs", path, wheels);
+    free(text);
+}
+
+/* Each tyre is drawn as its contact patch: after "# tyre NAME", a flat
+ * Box (0.06 D long, 0.006 D thick, 0.035 D wide) at the contact point
+ * whose width (its z, turned by the rotation) lies along the tyre's axis. */
+static void check_tyres(const vm_model *m, const char *outdir)
+{
+    char path[1200], pat[160];
+    snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
+    char *text = slurp(path);
+    CHECK_MSG(text != NULL, "%s not written", path);
+    if (!text)
+        return;
+    double D = system_diagonal(m->sys);
+    int tyres = 0;
+    for (int i = 0; i < eom_system_item_count(m->sys); i++) {
+        int type;
+        const eom_tyre_desc *d = eom_system_item(m->sys, i, &type);
+        if (type != EOM_ITEM_TYRE)
+            continue;
+        tyres++;
+        snprintf(pat, sizeof pat, "# tyre \"%s\"\nTransform { translation ", d->name);
+        const char *p = strstr(text, pat);
+        CHECK_MSG(p != NULL, "%s: no drawing of tyre '%s'", path, d->name);
+        if (!p)
+            continue;
+        double at[3] = {0, 0, 0}, size[3] = {0, 0, 0}, z[3] = {0, 0, 1}, got[3] = {0, 0, 0};
+        CHECK(sscanf(p + strlen(pat), "%lf %lf %lf", &at[0], &at[1], &at[2]) == 3);
+        for (int j = 0; j < 3; j++)
+            CHECK_CLOSE(at[j], d->location[j], 0, 1e-9 * D);
+        const char *box = strstr(p, "geometry Box { size ");
+        CHECK(box && sscanf(box, "geometry Box { size %lf %lf %lf", &size[0], &size[1],
+                            &size[2]) == 3);
+        CHECK_CLOSE(size[0], 0.06 * D, 1e-7, 0);
+        CHECK_CLOSE(size[1], 0.006 * D, 1e-7, 0);
+        CHECK_CLOSE(size[2], 0.035 * D, 1e-7, 0);
+        CHECK(rotation_after(p + strlen(pat), z, got) == 0);
+        double dot = got[0] * d->axis[0] + got[1] * d->axis[1] + got[2] * d->axis[2];
+        CHECK_CLOSE(dot, norm3(d->axis), 1e-7, 0);
+    }
+    CHECK_MSG(tyres == 2, "%s: %d tyres", path, tyres);
+    free(text);
 }
 
 static void check_errors(vm_model *a, vm_model *b, const char *outdir)
@@ -564,12 +778,22 @@ int main(void)
     const char *outdir = VRML_OUT;
     mkdir(outdir, 0777);
     vm_model m[VM_COUNT];
+    int capped[VM_COUNT] = {0};
     for (int i = 0; i < VM_COUNT; i++) {
         int st = vm_get(&m[i], i);
         CHECK_MSG(st == 0, "model %d did not load", i);
         if (st == 0)
-            check_model(&m[i], outdir);
+            capped[i] = check_model(&m[i], outdir);
     }
+    /* The full car's wheel arms turn far more than anything moves: its
+     * rotations are capped, translations not (check_mode_file); nothing
+     * turns in the spring-mass-damper. */
+    CHECK_MSG(capped[VM_FULL_CAR] > 0, "no full-car mode has a capped rotation");
+    CHECK(capped[VM_SMD] == 0);
+    if (m[VM_BICYCLE].an)
+        check_wheels(&m[VM_BICYCLE], outdir);
+    if (m[VM_TYRES].an)
+        check_tyres(&m[VM_TYRES], outdir);
     if (m[0].an && m[1].an) {
         check_errors(&m[0], &m[1], outdir);
         check_locale(&m[1], outdir);

@@ -1,6 +1,8 @@
 /* The models the VRML tests draw: the spring-mass-damper, the bicycle at
- * 5 m/s, the Cook membrane (triangles) and a frame of springs, links and
- * beams built with the C API.
+ * 5 m/s (rolling wheels), the Cook membrane (triangles), a frame of
+ * springs, links and beams built with the C API, the full car (ride modes
+ * whose wheel arms turn far more than the body moves) and the yaw-plane
+ * vehicle on tyres.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #ifndef EOM_VRML_MODELS_H
@@ -142,7 +144,7 @@ static int vm_frame(vm_model *m)
     return vm_finish(m);
 }
 
-/* Loads model i of the test set (0..3); -1 on failure. */
+/* Loads model i of the test set (0..VM_COUNT - 1); -1 on failure. */
 static int vm_get(vm_model *m, int i)
 {
     switch (i) {
@@ -152,10 +154,18 @@ static int vm_get(vm_model *m, int i)
         return vm_load(m, "bicycle", "bicycle.json", "v", 5);
     case 2:
         return vm_load(m, "cook", "models/cook.json", NULL, 0);
-    default:
+    case 3:
         return vm_frame(m);
+    case 4:
+        return vm_load(m, "full_car", "models/full_car.json", NULL, 0);
+    default:
+        return vm_load(m, "yaw_plane_tyre", "models/yaw_plane_tyre.json", NULL, 0);
     }
 }
-#define VM_COUNT 4
+#define VM_COUNT 6
+#define VM_SMD 0
+#define VM_BICYCLE 1
+#define VM_FULL_CAR 4
+#define VM_TYRES 5
 
 #endif
