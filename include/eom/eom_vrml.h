@@ -53,13 +53,15 @@ typedef struct eom_vrml_options {
                             whatever the mode's own frequency */
     int keys;            /* K: key frames per cycle (default 32); every
                             interpolator has K + 1 keys, t_k = k / K */
-    double amplitude;    /* largest translation of a body in a mode, as a
-                            fraction of the diagonal of the system's
-                            bounding box (default 0.1) */
+    double amplitude;    /* largest displacement of a body point (a mass
+                            centre or an item's location on a body) in a
+                            mode, as a fraction of the diagonal of the
+                            system's bounding box (default 0.1) */
     double max_rotation; /* largest rotation of a body in a mode (rad,
-                            default 0.35); the same factor scales the
-                            translations and rotations of a mode, so the
-                            smaller of the two limits wins */
+                            default 0.35, 20 degrees): a body that the
+                            mode's scale would turn further has its
+                            rotation alone scaled down to this; the
+                            translations keep the scale (docs/vrml.md) */
     double up[3];        /* the model's "up" direction; EOM_UNSET (default):
                             opposite to the sum of the weights' gravity
                             vectors, +z when there are no weights */
