@@ -13,60 +13,88 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static void afile_clear(eomb_afile *f)
+static void tmpname_clear(eomb_tmpname *t)
 {
-    free(f->path);
-    free(f->tmp);
-    f->fp = NULL;
-    f->path = f->tmp = NULL;
+    free(t->path);
+    free(t->tmp);
+    t->path = t->tmp = NULL;
 }
 
 /* Creates a temporary name that did not exist (O_EXCL): NAME.part-PID-N.
  * The number only makes the name unique among this process's open files,
- * so it is taken from the attempt count, not from shared state. */
-static int open_tmp(eomb_afile *f, size_t len)
+ * so it is taken from the attempt count, not from shared state.  Returns
+ * the descriptor, or -1 with errno set. */
+static int open_tmp(eomb_tmpname *t, size_t len)
 {
     for (int attempt = 0; attempt < 1000; attempt++) {
-        snprintf(f->tmp, len, "%s.part-%ld-%d", f->path, (long)getpid(), attempt);
-        int fd = open(f->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd >= 0) {
-            f->fp = fdopen(fd, "w");
-            if (f->fp)
-                return 0;
-            int e = errno;
-            close(fd);
-            unlink(f->tmp);
-            return e;
-        }
-        if (errno != EEXIST)
-            return errno;
+        snprintf(t->tmp, len, "%s.part-%ld-%d", t->path, (long)getpid(), attempt);
+        int fd = open(t->tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd >= 0 || errno != EEXIST)
+            return fd;
     }
-    return EEXIST;
+    errno = EEXIST;
+    return -1;
 }
 
-int eomb_afile_open(eomb_afile *f, const char *path)
+int eomb_tmpname_reserve(eomb_tmpname *t, const char *path, int *fd)
 {
-    f->fp = NULL;
-    f->tmp = NULL;
-    f->path = NULL;
+    t->path = t->tmp = NULL;
     /* The rename would replace whatever stands at path: never a device, a
      * FIFO, a folder or a link such as /dev/stdout (a caller that means to
      * write into a device opens it itself, as the VRML writer does). */
     struct stat sb;
     if (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
         return S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
-    size_t n = strlen(path);
-    size_t len = n + 48;
-    f->path = malloc(n + 1);
-    f->tmp = malloc(len);
-    if (!f->path || !f->tmp) {
-        afile_clear(f);
+    size_t n = strlen(path), len = n + 48;
+    t->path = malloc(n + 1);
+    t->tmp = malloc(len);
+    if (!t->path || !t->tmp) {
+        tmpname_clear(t);
         return ENOMEM;
     }
-    memcpy(f->path, path, n + 1);
-    int e = open_tmp(f, len);
+    memcpy(t->path, path, n + 1);
+    int d = open_tmp(t, len);
+    if (d < 0) {
+        int e = errno;
+        tmpname_clear(t);
+        return e;
+    }
+    if (fd)
+        *fd = d;
+    else
+        close(d);
+    return 0;
+}
+
+int eomb_tmpname_commit(eomb_tmpname *t)
+{
+    int e = rename(t->tmp, t->path) == 0 ? 0 : errno ? errno : EIO;
     if (e)
-        afile_clear(f);
+        unlink(t->tmp);
+    tmpname_clear(t);
+    return e;
+}
+
+void eomb_tmpname_abort(eomb_tmpname *t)
+{
+    if (t->tmp)
+        unlink(t->tmp);
+    tmpname_clear(t);
+}
+
+int eomb_afile_open(eomb_afile *f, const char *path)
+{
+    int fd;
+    f->fp = NULL;
+    int e = eomb_tmpname_reserve(&f->name, path, &fd);
+    if (e)
+        return e;
+    f->fp = fdopen(fd, "w");
+    if (f->fp)
+        return 0;
+    e = errno;
+    close(fd);
+    eomb_tmpname_abort(&f->name);
     return e;
 }
 
@@ -81,24 +109,22 @@ int eomb_afile_commit(eomb_afile *f)
     if (fclose(f->fp) != 0 && !e)
         e = errno ? errno : EIO;
     f->fp = NULL;
-    if (!e && rename(f->tmp, f->path) != 0)
-        e = errno ? errno : EIO;
-    if (e)
-        unlink(f->tmp);
-    afile_clear(f);
-    return e;
+    if (e) {
+        eomb_tmpname_abort(&f->name);
+        return e;
+    }
+    return eomb_tmpname_commit(&f->name);
 }
 
 void eomb_afile_abort(eomb_afile *f)
 {
-    if (f->fp) {
+    if (f->fp)
         fclose(f->fp);
-        unlink(f->tmp);
-    }
-    afile_clear(f);
+    f->fp = NULL;
+    eomb_tmpname_abort(&f->name);
 }
 
 const char *eomb_afile_tmpname(const eomb_afile *f)
 {
-    return f->fp ? f->tmp : NULL;
+    return f->fp ? f->name.tmp : NULL;
 }

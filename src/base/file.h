@@ -14,10 +14,33 @@
 
 #include <stdio.h>
 
-typedef struct eomb_afile {
-    FILE *fp;   /* write here (eomb_fprintf, fwrite, fputs...) */
+/* A temporary name beside a final one, for any writer: one that writes
+ * a stream (eomb_afile below), or a library that creates its file by name
+ * (libmatio, HDF5: give it `tmp`, let it create or truncate the file
+ * there, then commit). */
+typedef struct eomb_tmpname {
     char *path; /* the final name */
-    char *tmp;  /* the temporary name */
+    char *tmp;  /* the temporary name, "PATH.part-PID-N" */
+} eomb_tmpname;
+
+/* Creates the temporary file (empty, O_EXCL, mode 0666 less the umask)
+ * and keeps its name in t; *fd receives its open descriptor (fd NULL: it
+ * is closed).  Returns 0, or an errno value (t is then empty and needs no
+ * abort): EISDIR or EEXIST when path exists and is not a regular file (a
+ * device, FIFO or link is never replaced by the rename). */
+int eomb_tmpname_reserve(eomb_tmpname *t, const char *path, int *fd);
+
+/* Renames the temporary file onto the final name (0, or the errno value;
+ * on failure the temporary file is removed).  Frees t's names. */
+int eomb_tmpname_commit(eomb_tmpname *t);
+
+/* Removes the temporary file; the final name is untouched.  Frees t's
+ * names; an empty t is fine. */
+void eomb_tmpname_abort(eomb_tmpname *t);
+
+typedef struct eomb_afile {
+    FILE *fp;          /* write here (eomb_fprintf, fwrite, fputs...) */
+    eomb_tmpname name; /* where the stream goes, and where it ends */
 } eomb_afile;
 
 /* Opens a temporary file beside path for writing ("w" semantics, mode 0666

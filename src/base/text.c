@@ -9,6 +9,7 @@
 
 #include "base/text.h"
 
+#include <errno.h>
 #include <locale.h>
 #include <math.h>
 #include <pthread.h>
@@ -77,6 +78,64 @@ double eomb_strtod(const char *s, char **end)
     if (c == (locale_t)0)
         return strtod(s, end); /* no memory for the locale: the best we can */
     return strtod_l(s, end, c);
+}
+
+int eomb_parse_number(const char *s, const char *end, double *x)
+{
+    char buf[64];
+    size_t n = (size_t)(end - s);
+    if (n == 0 || n >= sizeof buf)
+        return -1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    char *e;
+    *x = eomb_strtod(buf, &e);
+    return *e == '\0' && isfinite(*x) ? 0 : -1;
+}
+
+static int range_values(const char *spec, double max_steps, double **values, int *n)
+{
+    const char *c1 = strchr(spec, ':'), *c2 = strchr(c1 + 1, ':');
+    double first, step, last;
+    if (!c2 || eomb_parse_number(spec, c1, &first) || eomb_parse_number(c1 + 1, c2, &step) ||
+        eomb_parse_number(c2 + 1, c2 + 1 + strlen(c2 + 1), &last) || step == 0.0 ||
+        !((last - first) / step >= 0.0) || (last - first) / step > max_steps)
+        return EINVAL;
+    *n = (int)floor((last - first) / step * (1.0 + 1e-12) + 1e-9) + 1;
+    if (!(*values = malloc((size_t)*n * sizeof **values)))
+        return ENOMEM;
+    for (int k = 0; k < *n; k++)
+        (*values)[k] = first + k * step;
+    return 0;
+}
+
+static int list_values(const char *spec, double **values, int *n)
+{
+    *n = 1;
+    for (const char *p = spec; *p; p++)
+        *n += *p == ',';
+    if (!(*values = malloc((size_t)*n * sizeof **values)))
+        return ENOMEM;
+    for (int k = 0; k < *n; k++) {
+        const char *e = strchr(spec, ',');
+        if (!e)
+            e = spec + strlen(spec);
+        if (eomb_parse_number(spec, e, &(*values)[k])) {
+            free(*values);
+            *values = NULL;
+            return EINVAL;
+        }
+        spec = e + 1;
+    }
+    return 0;
+}
+
+int eomb_parse_values(const char *spec, double max_steps, double **values, int *n)
+{
+    *values = NULL;
+    *n = 0;
+    return strchr(spec, ':') ? range_values(spec, max_steps, values, n)
+                             : list_values(spec, values, n);
 }
 
 int eomb_fmt_shortest(char *buf, size_t size, double x)

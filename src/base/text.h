@@ -41,6 +41,19 @@ int eomb_fmt_shortest(char *buf, size_t size, double x);
 /* strtod in the "C" locale. */
 double eomb_strtod(const char *s, char **end);
 
+/* The finite number that fills [s, end) exactly, in the "C" locale
+ * (at most 63 characters): 0, or -1. */
+int eomb_parse_number(const char *s, const char *end, double *x);
+
+/* The values of a sweep or grid (eom run --sweep, eom study): spec is
+ * FIRST:STEP:LAST, the values FIRST + k STEP (each computed from FIRST,
+ * not accumulated) for k = 0 up to LAST (reached within 1e-9 of a step,
+ * so that 0:0.1:0.3 ends at 0.3), STEP non-zero and towards LAST, at most
+ * max_steps steps; or V1,V2,... (one value at least).  Returns 0 with
+ * *values (malloc'ed, n of them), EINVAL when spec is neither, or
+ * ENOMEM. */
+int eomb_parse_values(const char *spec, double max_steps, double **values, int *n);
+
 /* The length (1 to 4) of the well-formed UTF-8 character at s, of which
  * n bytes may be read; 0 when the bytes there are not one (a stray
  * continuation byte, an overlong form, a surrogate, beyond U+10FFFF, or a

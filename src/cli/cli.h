@@ -135,6 +135,10 @@ typedef struct eomcli_file {
     int slot; /* in the handler's table, or -1 */
 } eomcli_file;
 FILE *eomcli_file_open(eomcli_file *f, const char *path);
+/* For a library that creates its file by name (libmatio): the temporary
+ * name to give it (the file exists there, empty), or NULL with errno
+ * set; then commit or abort as for a stream. */
+const char *eomcli_file_reserve(eomcli_file *f, const char *path);
 int eomcli_file_commit(eomcli_file *f);
 void eomcli_file_abort(eomcli_file *f);
 

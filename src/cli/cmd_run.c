@@ -80,19 +80,6 @@ static int usage_error(const char *fmt, const char *arg)
     return eomcli_usage_error(&run_args, fmt, arg);
 }
 
-static int parse_number(const char *s, const char *end, double *x)
-{
-    char buf[64];
-    size_t n = (size_t)(end - s);
-    if (n == 0 || n >= sizeof buf)
-        return -1;
-    memcpy(buf, s, n);
-    buf[n] = '\0';
-    char *e;
-    *x = eomb_strtod(buf, &e); /* '.' whatever the locale */
-    return (*e == '\0' && isfinite(*x)) ? 0 : -1;
-}
-
 static int parse_sweep(options *o, const char *arg)
 {
     const char *eq = strchr(arg, '=');
@@ -101,40 +88,14 @@ static int parse_sweep(options *o, const char *arg)
     if (!eq || eq == arg || !eq[1])
         return usage_error("--sweep %s: expected NAME=FIRST:STEP:LAST or NAME=V1,V2,...", arg);
     const char *v = eq + 1;
-    if (strchr(v, ':')) {
-        const char *c1 = strchr(v, ':'), *c2 = strchr(c1 + 1, ':');
-        double first, step, last;
-        if (!c2 || parse_number(v, c1, &first) || parse_number(c1 + 1, c2, &step) ||
-            parse_number(c2 + 1, c2 + 1 + strlen(c2 + 1), &last) || step == 0.0 ||
-            (last - first) / step < 0.0 || (last - first) / step > 1e6)
-            return usage_error("--sweep %s: expected NAME=FIRST:STEP:LAST with a non-zero "
-                               "STEP towards LAST", arg);
-        /* each value computed from FIRST, not accumulated */
-        int n = (int)floor((last - first) / step * (1.0 + 1e-12) + 1e-9) + 1;
-        o->values = malloc((size_t)n * sizeof *o->values);
-        if (!o->values)
-            return usage_error("%s", "out of memory");
-        for (int k = 0; k < n; k++)
-            o->values[k] = first + k * step;
-        o->nvalues = n;
-    } else {
-        int n = 1;
-        for (const char *p = v; *p; p++)
-            n += *p == ',';
-        o->values = malloc((size_t)n * sizeof *o->values);
-        if (!o->values)
-            return usage_error("%s", "out of memory");
-        const char *s = v;
-        for (int k = 0; k < n; k++) {
-            const char *e = strchr(s, ',');
-            if (!e)
-                e = s + strlen(s);
-            if (parse_number(s, e, &o->values[k]))
-                return usage_error("--sweep %s: a value is not a number", arg);
-            s = e + 1;
-        }
-        o->nvalues = n;
-    }
+    int e = eomb_parse_values(v, 1e6, &o->values, &o->nvalues);
+    if (e == ENOMEM)
+        return usage_error("%s", "out of memory");
+    if (e && strchr(v, ':'))
+        return usage_error("--sweep %s: expected NAME=FIRST:STEP:LAST with a non-zero "
+                           "STEP towards LAST", arg);
+    if (e)
+        return usage_error("--sweep %s: a value is not a number", arg);
     size_t nn = (size_t)(eq - arg);
     o->sweep_name = malloc(nn + 1);
     if (!o->sweep_name)

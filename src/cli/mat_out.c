@@ -121,15 +121,16 @@ static int cannot_write(const char *path, int err)
     return EOMCLI_FAILED;
 }
 
-/* matio writes by path: it writes the temporary file of eomcli_file (which
- * the signal handler removes), and commit renames it onto path, so a
- * complete file appears under path or none. */
+/* matio writes by path: it writes the temporary name eomcli_file reserves
+ * (which the signal handler removes), and commit renames it onto path, so
+ * a complete file appears under path or none. */
 int eomcli_write_mat(const char *path, const eom_result *res)
 {
     eomcli_file f;
-    if (!eomcli_file_open(&f, path))
+    const char *tmp = eomcli_file_reserve(&f, path);
+    if (!tmp)
         return cannot_write(path, errno);
-    mat_t *mat = Mat_CreateVer(eomb_afile_tmpname(&f.af), "libeom: eom linearise", MAT_FT_MAT5);
+    mat_t *mat = Mat_CreateVer(tmp, "libeom: eom linearise", MAT_FT_MAT5);
     int err = !mat || write_variables(mat, res);
     if (mat && Mat_Close(mat) != 0)
         err = 1;

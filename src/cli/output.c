@@ -136,10 +136,25 @@ FILE *eomcli_file_open(eomcli_file *f, const char *path)
     return f->af.fp;
 }
 
+const char *eomcli_file_reserve(eomcli_file *f, const char *path)
+{
+    enter_section();
+    f->af.fp = NULL;
+    int err = eomb_tmpname_reserve(&f->af.name, path, NULL);
+    f->slot = err ? -1 : slot_take(f->af.name.tmp);
+    leave_section();
+    if (err) {
+        errno = err;
+        return NULL;
+    }
+    return f->af.name.tmp;
+}
+
 int eomcli_file_commit(eomcli_file *f)
 {
     enter_section();
-    int err = eomb_afile_commit(&f->af);
+    /* a stream to close first, or a file a library wrote by name */
+    int err = f->af.fp ? eomb_afile_commit(&f->af) : eomb_tmpname_commit(&f->af.name);
     slot_release(f->slot);
     f->slot = -1;
     leave_section();

@@ -2,7 +2,8 @@
  * appended to a journal PATH.part (a header naming the study, then records
  * of size, bytes and checksum), which a kill at any moment leaves readable
  * up to its last whole record.  When every chunk is in, the HDF5 file is
- * written from the journal under PATH.tmp and renamed to PATH (h5.c).
+ * written from the journal (h5.c) under a temporary name beside PATH
+ * (base/file.h: PATH.part-PID-N) and renamed to PATH.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #define _POSIX_C_SOURCE 200809L
@@ -14,6 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "base/file.h"
 #include "file.h"
 
 #define JOURNAL_MAGIC 0x5944555453454f45ull /* "EOESTUDY" */
@@ -216,7 +218,7 @@ int eom_study_file_open(const eom_study *st, const char *path, int flags, const 
         return study_fail(errbuf, errsize, EOM_ERR_ARGUMENT, "no prepared study or no file name");
     eom_study_file *f = calloc(1, sizeof *f);
     if (!f || !(f->path = with_suffix(path, "")) || !(f->part = with_suffix(path, ".part")) ||
-        !(f->tmp = with_suffix(path, ".tmp")) || !(f->command = with_suffix(command ? command : "", "")) ||
+        !(f->command = with_suffix(command ? command : "", "")) ||
         !(f->offset = malloc((size_t)st->nchunks * sizeof *f->offset))) {
         eom_study_file_close(f);
         return study_fail(errbuf, errsize, EOM_ERR_NOMEM, "out of memory");
@@ -304,11 +306,23 @@ int eom_study_file_finish(eom_study_file *f)
     if (f->missing)
         return FILE_FAIL(f, EOM_ERR_ARGUMENT, "%s: %lld chunks are missing", f->part,
                          (long long)f->missing);
-    int status = study_h5_write(f);
-    if (status)
+    eomb_tmpname out;
+    int e = eomb_tmpname_reserve(&out, f->path, NULL);
+    if (e) {
+        errno = e;
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create its temporary file: %s", f->path,
+                         STUDY_ERRNO_TEXT());
+    }
+    int status = study_h5_write(f, out.tmp);
+    if (status) {
+        eomb_tmpname_abort(&out);
         return status;
-    if (rename(f->tmp, f->path) != 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "cannot rename %s to %s: %s", f->tmp, f->path, STUDY_ERRNO_TEXT());
+    }
+    if ((e = eomb_tmpname_commit(&out)) != 0) {
+        errno = e;
+        return FILE_FAIL(f, EOM_ERR_IO, "cannot rename the finished file to %s: %s", f->path,
+                         STUDY_ERRNO_TEXT());
+    }
     close(f->fd);
     f->fd = -1;
     unlink(f->part);
@@ -326,7 +340,6 @@ void eom_study_file_close(eom_study_file *f)
         pthread_mutex_destroy(&f->lock);
     free(f->path);
     free(f->part);
-    free(f->tmp);
     free(f->command);
     free(f->offset);
     free(f->map);

@@ -11,7 +11,7 @@
 
 struct eom_study_file {
     const eom_study *st;
-    char *path, *part, *tmp, *command;
+    char *path, *part, *command;
     int fd;             /* the journal */
     pthread_mutex_t lock; /* appends from several threads */
     off_t end;          /* where the next record goes */
@@ -26,8 +26,9 @@ struct eom_study_file {
 
 /* Chunk k read back from the journal (checked). */
 int study_file_chunk(eom_study_file *f, int64_t k, eom_study_chunk **out);
-/* Writes f->tmp from the journal, fills the summary and map. */
-int study_h5_write(eom_study_file *f);
+/* Writes the HDF5 file at tmp (a name the caller reserved, renames and
+ * removes) from the journal, fills the summary and map. */
+int study_h5_write(eom_study_file *f, const char *tmp);
 /* The study_id attribute of an HDF5 file; 0 or -1. */
 int study_h5_read_id(const char *path, char *id, size_t size);
 /* The summary of a finished f->path, from its attributes. */

@@ -321,14 +321,14 @@ static void prepare_map(eom_study_file *f)
     }
 }
 
-int study_h5_write(eom_study_file *f)
+int study_h5_write(eom_study_file *f, const char *tmp)
 {
     quiet q = hdf5_quiet();
     h5out o = {.f = f};
-    o.file = H5Fcreate(f->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    o.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (o.file < 0) {
         hdf5_restore(q);
-        return study_fail(f->msg, sizeof f->msg, EOM_ERR_IO, "%s: cannot create", f->tmp);
+        return study_fail(f->msg, sizeof f->msg, EOM_ERR_IO, "%s: cannot create", tmp);
     }
     prepare_map(f);
     write_attributes(&o);
@@ -358,9 +358,7 @@ int study_h5_write(eom_study_file *f)
         o.bad = 1;
     hdf5_restore(q);
     if (!status && o.bad)
-        status = study_fail(f->msg, sizeof f->msg, EOM_ERR_IO, "%s: HDF5 could not write it", f->tmp);
-    if (status)
-        unlink(f->tmp);
+        status = study_fail(f->msg, sizeof f->msg, EOM_ERR_IO, "%s: HDF5 could not write it", tmp);
     return status;
 }
 

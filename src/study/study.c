@@ -238,55 +238,6 @@ int eom_study_add_grid(eom_study *st, const char *name, int n, const double *val
     return EOM_OK;
 }
 
-/* A number filling [s, e) exactly. */
-static int parse_number(const char *s, const char *e, double *x)
-{
-    char buf[64];
-    size_t n = (size_t)(e - s);
-    if (n == 0 || n >= sizeof buf)
-        return -1;
-    memcpy(buf, s, n);
-    buf[n] = '\0';
-    char *end;
-    *x = strtod(buf, &end);
-    return *end == '\0' && isfinite(*x) ? 0 : -1;
-}
-
-/* FIRST:STEP:LAST, each value computed from FIRST (as eom run --sweep). */
-static int range_values(const char *v, double **values, int *n)
-{
-    const char *c1 = strchr(v, ':'), *c2 = strchr(c1 + 1, ':');
-    double first, step, last;
-    if (!c2 || parse_number(v, c1, &first) || parse_number(c1 + 1, c2, &step) ||
-        parse_number(c2 + 1, c2 + 1 + strlen(c2 + 1), &last) || step == 0.0 ||
-        (last - first) / step < 0.0 || (last - first) / step > 1e8)
-        return -1;
-    *n = (int)floor((last - first) / step * (1.0 + 1e-12) + 1e-9) + 1;
-    if (!(*values = malloc((size_t)*n * sizeof **values)))
-        return -1;
-    for (int k = 0; k < *n; k++)
-        (*values)[k] = first + k * step;
-    return 0;
-}
-
-static int list_values(const char *v, double **values, int *n)
-{
-    *n = 1;
-    for (const char *p = v; *p; p++)
-        *n += *p == ',';
-    if (!(*values = malloc((size_t)*n * sizeof **values)))
-        return -1;
-    for (int k = 0; k < *n; k++) {
-        const char *e = strchr(v, ',');
-        if (!e)
-            e = v + strlen(v);
-        if (parse_number(v, e, &(*values)[k]))
-            return -1;
-        v = e + 1;
-    }
-    return 0;
-}
-
 int eom_study_add_grid_text(eom_study *st, const char *spec)
 {
     if (!st || !spec)
@@ -299,7 +250,9 @@ int eom_study_add_grid_text(eom_study *st, const char *spec)
     snprintf(name, sizeof name, "%.*s", (int)(eq - spec), spec);
     double *values = NULL;
     int n = 0;
-    int bad = strchr(eq + 1, ':') ? range_values(eq + 1, &values, &n) : list_values(eq + 1, &values, &n);
+    int bad = eomb_parse_values(eq + 1, 1e8, &values, &n);
+    if (bad == ENOMEM)
+        return FAIL(st, EOM_ERR_NOMEM, "out of memory");
     int status = bad ? FAIL(st, EOM_ERR_INVALID_VALUE, "grid '%s': expected NAME=FIRST:STEP:LAST "
                             "with a non-zero STEP towards LAST, or a list of numbers", spec)
                      : eom_study_add_grid(st, name, n, values);

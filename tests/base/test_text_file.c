@@ -1,6 +1,7 @@
 /* src/base: numbers are written and read with a '.' under a decimal-comma
- * locale; the shortest form reads back exactly; atomic files appear only
- * when complete.
+ * locale; the shortest form reads back exactly; sweep and grid values are
+ * parsed alike for eom run and eom study; atomic files appear only when
+ * complete, whether written as a stream or by name.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #define _POSIX_C_SOURCE 200809L
@@ -82,6 +83,45 @@ static void test_shortest(void)
     CHECK_MSG(bad == 0, "%d numbers did not read back", bad);
 }
 
+/* FIRST:STEP:LAST and lists, checked against the values written out; a
+ * decimal-comma locale changes nothing (study.c read with strtod). */
+static void check_values(const char *spec, int n_want, const double *want)
+{
+    double *v = NULL;
+    int n = -1;
+    int e = eomb_parse_values(spec, 1e6, &v, &n);
+    CHECK_MSG(e == 0 && n == n_want, "%s: status %d, %d values", spec, e, n);
+    for (int k = 0; e == 0 && k < n && k < n_want; k++)
+        CHECK_MSG(v[k] == want[k], "%s: value %d is %.17g, not %.17g", spec, k, v[k], want[k]);
+    free(v);
+}
+
+static void test_values(void)
+{
+    static const double tenths[4] = {0, 0.1, 0.2, 0.30000000000000004};
+    static const double down[3] = {2, 1.5, 1};
+    static const double list[3] = {1, 2.5, -3e-3};
+    CHECK_MSG(setlocale(LC_ALL, "de_DE.UTF-8") != NULL, "the de_DE.UTF-8 locale is missing");
+    check_values("0:0.1:0.3", 4, tenths); /* 0.3 is reached despite 3 * 0.1 > 0.3 */
+    check_values("2:-0.5:1", 3, down);
+    check_values("1,2.5,-3e-3", 3, list);
+    static const double seven[1] = {7};
+    check_values("7", 1, seven);
+    static const char *const bad[] = {"1:0:2", "2:1:1", "1:2", "1,x", "1,,2", "", "0,5:1:2",
+                                      "0:1e-9:1", "1:1:inf"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        double *v = NULL;
+        int n = -1;
+        CHECK_MSG(eomb_parse_values(bad[i], 1e6, &v, &n) == EINVAL && v == NULL,
+                  "'%s' was accepted", bad[i]);
+    }
+    double x;
+    const char *s = "12.5e1xyz";
+    CHECK(eomb_parse_number(s, s + 6, &x) == 0 && x == 125);
+    CHECK(eomb_parse_number(s, s + 7, &x) == -1);
+    setlocale(LC_ALL, "C");
+}
+
 static int count_entries(const char *dir)
 {
     DIR *d = opendir(dir);
@@ -143,6 +183,57 @@ static void test_afile(const char *top)
     rmdir(dir);
 }
 
+/* By name (libmatio, HDF5): the reserved file exists, empty, under the
+ * temporary name only; a library may write it by that name; commit
+ * renames it over the old file, abort leaves the old one. */
+static void test_tmpname(const char *top)
+{
+    char dir[4096], path[4200];
+    snprintf(dir, sizeof dir, "%s/tmpname_XXXXXX", top);
+    CHECK(mkdtemp(dir) != NULL);
+    snprintf(path, sizeof path, "%s/out.h5", dir);
+    struct stat st;
+    eomb_tmpname t;
+    CHECK(eomb_tmpname_reserve(&t, path, NULL) == 0);
+    CHECK(stat(t.tmp, &st) == 0 && st.st_size == 0);
+    CHECK(stat(path, &st) != 0);
+    CHECK(strncmp(t.tmp, path, strlen(path)) == 0 && strstr(t.tmp, ".part-") != NULL);
+    FILE *fp = fopen(t.tmp, "w"); /* as a library writing by name */
+    CHECK(fp && fputs("written\n", fp) >= 0 && fclose(fp) == 0);
+    CHECK(eomb_tmpname_commit(&t) == 0 && t.tmp == NULL && t.path == NULL);
+    CHECK(stat(path, &st) == 0 && st.st_size == 8);
+    CHECK(count_entries(dir) == 1);
+
+    int fd = -1;
+    CHECK(eomb_tmpname_reserve(&t, path, &fd) == 0 && fd >= 0);
+    CHECK(write(fd, "x", 1) == 1 && close(fd) == 0);
+    eomb_tmpname_abort(&t);
+    CHECK(stat(path, &st) == 0 && st.st_size == 8);
+    CHECK(count_entries(dir) == 1);
+
+    /* the name was taken by another file meanwhile: the commit fails, no
+     * temporary file is left, the final name is as it was */
+    CHECK(eomb_tmpname_reserve(&t, path, NULL) == 0);
+    CHECK(unlink(t.tmp) == 0 && mkdir(t.tmp, 0777) == 0);
+    char sub[4400];
+    snprintf(sub, sizeof sub, "%s/f", t.tmp);
+    fp = fopen(sub, "w");
+    CHECK(fp && fclose(fp) == 0);
+    char tmp_copy[4400];
+    snprintf(tmp_copy, sizeof tmp_copy, "%s", t.tmp);
+    CHECK(eomb_tmpname_commit(&t) != 0);
+    CHECK(stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 8);
+    unlink(sub);
+    rmdir(tmp_copy);
+    CHECK(count_entries(dir) == 1);
+
+    CHECK(eomb_tmpname_reserve(&t, "/dev/null", NULL) == EEXIST && t.tmp == NULL);
+    CHECK(eomb_tmpname_reserve(&t, dir, NULL) == EISDIR);
+    eomb_tmpname_abort(&t); /* an empty one is fine */
+    unlink(path);
+    rmdir(dir);
+}
+
 static void test_strerror(void)
 {
     char buf[64];
@@ -156,7 +247,9 @@ int main(int argc, char **argv)
 {
     test_locale();
     test_shortest();
+    test_values();
     test_afile(argc > 1 ? argv[1] : ".");
+    test_tmpname(argc > 1 ? argv[1] : ".");
     test_strerror();
     return test_summary("base_text_file");
 }
