@@ -466,6 +466,13 @@ static const point_style *style_of(int type)
     return &POINT_STYLE[0];
 }
 
+/* The appearance of a point style, defined once per file. */
+static void point_look(vr_ctx *c, const point_style *st)
+{
+    if (!use(c, N_A_POINT + (int)(st - POINT_STYLE), st->look))
+        material(c, st->colour, 0, 0);
+}
+
 /* The rotation (axis, angle) whose matrix has the columns x, y, z. */
 static void frame_rotation(const double x[3], const double y[3], const double z[3], double aa[4])
 {
@@ -495,8 +502,7 @@ static void tyre_patch(vr_ctx *c, const vr_point *p)
     P(c, "  Transform { rotation ");
     rot(c, aa);
     P(c, " children Shape { appearance ");
-    if (!use(c, N_A_POINT + (int)(style_of(p->type) - POINT_STYLE), style_of(p->type)->look))
-        material(c, style_of(p->type)->colour, 0, 0);
+    point_look(c, style_of(p->type));
     P(c, " geometry Box { size ");
     double size[3] = {TYRE_LENGTH * D, TYRE_THICKNESS * D, TYRE_WIDTH * D};
     vec(c, size);
@@ -511,8 +517,7 @@ static void point_marker(vr_ctx *c, const vr_point *p)
     double s[3] = {R_POINT * D, R_POINT * D, R_POINT * D};
     vec(c, s);
     P(c, " children Shape { appearance ");
-    if (!use(c, N_A_POINT + (int)(st - POINT_STYLE), st->look))
-        material(c, st->colour, 0, 0);
+    point_look(c, st);
     P(c, " geometry ");
     unit_sphere(c);
     P(c, " } }\n");

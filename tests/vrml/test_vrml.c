@@ -546,10 +546,11 @@ static void check_wheels(const vm_model *m, const char *outdir)
         for (int i = 0; i < eom_system_item_count(m->sys); i++) {
             int type;
             const eom_nh_point_desc *d = eom_system_item(m->sys, i, &type);
+            if (type != EOM_ITEM_NH_POINT)
+                continue;
             const double *c = centre_of(m->sys, b);
             double r[3] = {d->location[0] - c[0], d->location[1] - c[1], d->location[2] - c[2]};
-            if (type == EOM_ITEM_NH_POINT && body_of(m->res, d->body1) == b && R == 0 &&
-                norm3(r) > 0) {
+            if (body_of(m->res, d->body1) == b && R == 0 && norm3(r) > 0) {
                 R = norm3(r);
                 memcpy(axle, d->axis, sizeof axle);
             }
