@@ -527,12 +527,14 @@ static char *body_block(const char *text, int b)
     return blk;
 }
 
-/* Rolling wheels are discs: the body1 of each nh_point whose contact lies
- * off its mass centre (the bicycle's wheels, the lateral no-slip axis as
- * the axle) has, in its Transform, a Cylinder whose radius is the
- * distance from the centre to the contact and whose axis (y, turned by
- * the Transform's rotation) is the axle; every other body has none. */
-static void check_wheels(const vm_model *m, const char *outdir)
+/* Rolling wheels are discs: the body1 of each nh_point (the lateral
+ * no-slip axis as the axle: the bicycle) or rigid_point with a
+ * rolling_axis (ex_16's wheel on a platform) whose contact lies off its
+ * mass centre has, in its Transform, a Cylinder whose radius is the distance from the
+ * centre to the contact and whose axis (y, turned by the Transform's
+ * rotation) is the axle; every other body has none.  `wheels_want` of
+ * them. */
+static void check_wheels(const vm_model *m, const char *outdir, int wheels_want)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
@@ -545,14 +547,18 @@ static void check_wheels(const vm_model *m, const char *outdir)
         double R = 0, axle[3] = {0, 0, 0};
         for (int i = 0; i < eom_system_item_count(m->sys); i++) {
             int type;
-            const eom_nh_point_desc *d = eom_system_item(m->sys, i, &type);
-            if (type != EOM_ITEM_NH_POINT)
+            const void *d = eom_system_item(m->sys, i, &type);
+            if (type != EOM_ITEM_NH_POINT && type != EOM_ITEM_RIGID_POINT)
                 continue;
-            const double *c = centre_of(m->sys, b);
-            double r[3] = {d->location[0] - c[0], d->location[1] - c[1], d->location[2] - c[2]};
-            if (body_of(m->res, d->body1) == b && R == 0 && norm3(r) > 0) {
+            const double *roll = type == EOM_ITEM_RIGID_POINT
+                                     ? ((const eom_rigid_point_desc *)d)->rolling_axis
+                                     : ((const eom_nh_point_desc *)d)->axis;
+            const double *loc = field(type, d, "location"), *c = centre_of(m->sys, b);
+            double r[3] = {loc[0] - c[0], loc[1] - c[1], loc[2] - c[2]};
+            if (body_of(m->res, *(const char *const *)field(type, d, "body1")) == b && R == 0 &&
+                norm3(r) > 0 && isfinite(roll[0])) {
                 R = norm3(r);
-                memcpy(axle, d->axis, sizeof axle);
+                memcpy(axle, roll, sizeof axle);
             }
         }
         char *blk = body_block(text, b);
@@ -582,7 +588,7 @@ static void check_wheels(const vm_model *m, const char *outdir)
         }
         free(blk);
     }
-    CHECK_MSG(wheels == 2, "%s: %d wheels drawn as discs", path, wheels);
+    CHECK_MSG(wheels == wheels_want, "%s: %d wheels drawn as discs", path, wheels);
     free(text);
 }
 
@@ -792,7 +798,18 @@ int main(void)
     CHECK_MSG(capped[VM_FULL_CAR] > 0, "no full-car mode has a capped rotation");
     CHECK(capped[VM_SMD] == 0);
     if (m[VM_BICYCLE].an)
-        check_wheels(&m[VM_BICYCLE], outdir);
+        check_wheels(&m[VM_BICYCLE], outdir, 2);
+    vm_model platform;
+    if (vm_load(&platform, "platform_wheel", "models/ex_16.json", NULL, 0) == 0) {
+        char dir[1100];
+        snprintf(dir, sizeof dir, "%s/%s", outdir, platform.tag);
+        CHECK_STATUS(eom_vrml_write_all(platform.sys, platform.res, NULL, dir, NULL, NULL),
+                     EOM_OK);
+        check_wheels(&platform, outdir, 1);
+    } else {
+        CHECK_MSG(0, "%s", "ex_16 did not load");
+    }
+    vm_free(&platform);
     if (m[VM_TYRES].an)
         check_tyres(&m[VM_TYRES], outdir);
     if (m[0].an && m[1].an) {
