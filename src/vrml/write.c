@@ -1298,7 +1298,9 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
         if (!eom_vrml_mode_is_drawn(an, k))
             continue;
         char name[48];
-        snprintf(name, sizeof name, "mode_%0*d.wrl", width, k + 1);
+        int len = snprintf(name, sizeof name, "mode_%0*d.wrl", width, k + 1);
+        if (len < 0 || (size_t)len >= sizeof name)
+            return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: mode file name too long");
         path = join(dir, name);
         if (!path)
             return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
