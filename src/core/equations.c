@@ -3,7 +3,7 @@
  */
 #include <string.h>
 
-#include "core/equations.h"
+#include "core/storage.h"
 #include "linalg/la.h"
 
 void eomi_add_block(double *K, int n6, int nbody, int rb, int ro, int cb, int co,
@@ -140,6 +140,7 @@ int eomi_eqs_build(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
     memset(e, 0, sizeof *e);
+    e->store = &eomi_storage_dense;
     int n6 = e->n6 = 6 * m->nbody;
     for (int s = ROWS_CONSTRAINT; s < ROW_SET_COUNT; s++) {
         e->nrow[s] = m->rows[s];
@@ -272,6 +273,7 @@ int eomi_eqs_build_sparse(const eomi_model *m, eomi_eqs *e)
     const eomi_allocator *al = m->al;
     memset(e, 0, sizeof *e);
     e->sparse = 1;
+    e->store = &eomi_storage_sparse;
     int n6 = e->n6 = 6 * m->nbody, nb = m->nbody;
     for (int s = ROWS_CONSTRAINT; s < ROW_SET_COUNT; s++)
         e->nrow[s] = m->rows[s];

@@ -1,7 +1,8 @@
 /* libeom core: the matrices of the unconstrained system (method.md 4-7).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * Two storages, one pipeline (docs/performance.md):
+ * Two storages, one pipeline (docs/performance.md, docs/architecture.md;
+ * the operations that differ are behind core/storage.h):
  * - the dense path: all matrices dense, column-major, over the n6 = 6 *
  *   nbody body coordinates (ground's columns dropped);
  * - the structured path (sparse = 1): J, J_nh, H, K_s and the n6 x n6
@@ -28,7 +29,10 @@ typedef enum eomi_path { EOMI_PATH_AUTO, EOMI_PATH_DENSE, EOMI_PATH_SPARSE } eom
 /* The automatic choice: the structured path from this many bodies on. */
 #define EOMI_SPARSE_MIN_BODIES 24
 
+struct eomi_storage;
+
 typedef struct eomi_eqs {
+    const struct eomi_storage *store; /* the storage's operations (storage.h) */
     int n6;
     int nrow[ROW_SET_COUNT];    /* q (J), t (J_nh), s (H), actuators, sensors */
     double *rows[ROW_SET_COUNT]; /* J, J_nh, H, J_a, J_s: nrow x n6 */

@@ -593,3 +593,56 @@ int la_sqr_minnorm_t(const la_sqr *f, int ncols, const double *b, int ldb, doubl
         st = la_sqr_qmult(f, 'N', ncols, x, ldx);
     return st;
 }
+
+/* |R_kk|, 0 when column k holds no diagonal entry. */
+static double r_diag(const la_sqr *f, int k)
+{
+    la_index last = f->R.p[k + 1] - 1;
+    return last >= f->R.p[k] && f->R.i[last] == k ? fabs(f->R.x[last]) : 0.0;
+}
+
+/* w (k) := R(0:k, 0:k)^{-1} R(0:k, k): how column k of A E combines the
+ * columns before it (back substitution by columns of R). */
+static void leading_combination(const la_sqr *f, int k, double *w)
+{
+    const la_index *Rp = f->R.p, *Ri = f->R.i;
+    const double *Rx = f->R.x;
+    memset(w, 0, (size_t)k * sizeof *w);
+    for (la_index p = Rp[k]; p < Rp[k + 1] - 1; p++)
+        w[Ri[p]] = Rx[p];
+    for (int c = k - 1; c >= 0; c--) {
+        if (w[c] == 0.0)
+            continue;
+        double v = w[c] /= Rx[Rp[c + 1] - 1];
+        for (la_index p = Rp[c]; p < Rp[c + 1] - 1; p++)
+            w[Ri[p]] -= Rx[p] * v;
+    }
+}
+
+int la_sqr_near_dependent_cols(const eomi_allocator *al, const la_sqr *f, double rtol, int *dep)
+{
+    int r = f->rank < f->R.n ? f->rank : f->R.n, count = 0;
+    memset(dep, 0, (size_t)f->n * sizeof *dep);
+    double big = 0;
+    for (int k = 0; k < r; k++)
+        big = fmax(big, r_diag(f, k));
+    double *w = NULL;
+    for (int k = 0; k < r; k++) {
+        if (r_diag(f, k) >= rtol * big)
+            continue;
+        if (!w && !(w = eomi_dalloc(al, (size_t)r + 1)))
+            return EOM_ERR_NOMEM;
+        count++;
+        dep[f->E ? f->E[k] : k] = 1;
+        leading_combination(f, k, w);
+        double wmax = 0;
+        for (int i = 0; i < k; i++)
+            wmax = fmax(wmax, fabs(w[i]));
+        /* the same significance rule as la_qr_near_dependent_rows */
+        for (int i = 0; i < k; i++)
+            if (fabs(w[i]) > 1e-8 * fmax(1.0, wmax))
+                dep[f->E ? f->E[i] : i] = 1;
+    }
+    eomi_free(al, w);
+    return count;
+}

@@ -81,6 +81,13 @@ int la_sqr_null_rows(const la_sqr *f, double tol, int *dep);
 /* max |R_kk| / min |R_kk| over the rank: an estimate (a lower bound) of
  * the condition number of the full-rank part of A. */
 double la_sqr_diag_cond(const la_sqr *f);
+/* Near dependences among the columns of A (full column rank assumed):
+ * pivots k < rank with |R_kk| below rtol times the largest |R_jj|.  Marks
+ * in dep (n) the column of each and the columns it nearly combines
+ * (R(0:k, 0:k)^{-1} R(0:k, k), entries above 1e-8 of the largest, as
+ * la_qr_near_dependent_rows does); returns how many such pivots, or
+ * EOM_ERR_NOMEM. */
+int la_sqr_near_dependent_cols(const eomi_allocator *al, const la_sqr *f, double rtol, int *dep);
 /* X (n x ncols) = E R^{-1} B(1:n) for B m x ncols (the rows of B beyond n
  * are ignored).  The solves need A of full column rank (EOM_ERR_NUMERICAL
  * otherwise). */

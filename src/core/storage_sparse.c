@@ -1,0 +1,600 @@
+/* libeom core: the structured storage of the pipeline (storage.h).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * J, J_nh, H, K_s and the n6 x n6 matrices M, K_e, K, C, V in compressed
+ * columns (equations.c), one sparse QR of J^T (SuiteSparseQR) whose Q is
+ * applied in Householder form, and the preload systems factored whole
+ * (docs/performance.md).  What it cannot do (rank J < q, EoM's
+ * minimum-norm best guess, a rank-deficient deflection system, an
+ * inconsistent W) returns EOMI_FALLBACK.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "core/storage.h"
+#include "linalg/la.h"
+
+/* la_dependent_rows for a sparse A (m x n): the left null space of A is
+ * Q(:, r:) of A E = Q R (the same rank rule as la_null on A^T). */
+static int sparse_dependent_rows(const eomi_allocator *al, const la_sp *A, int *dep, int *ndep)
+{
+    int m = A->m;
+    memset(dep, 0, (size_t)m * sizeof *dep);
+    *ndep = 0;
+    if (m == 0)
+        return EOM_OK;
+    la_sqr f;
+    int st = la_sqr_factor(al, A, &f);
+    if (!st)
+        st = la_sqr_null_rows(&f, 1e-8, dep);
+    *ndep = m - f.rank;
+    la_sqr_free(al, &f);
+    return st;
+}
+
+/* ---- the structured path ----
+ *
+ * The same branches, decided and solved with sparse QR factorisations of
+ * the full (not reduced) systems, which are sparse:
+ *   determinate:   [J^T H^T; 0 S] of full column rank, lambda its
+ *                  least-squares solution; the deflection from
+ *                  [J 0; K_e H^T S^T P; P S H P] when it has full column rank
+ *                  (then its solution is the minimum-norm one);
+ *   indeterminate: the augmented matrix of method.md 5 when regular.
+ * A rank-deficient deflection system or a singular augmented one (EoM's
+ * minimum-norm best guess) returns EOMI_FALLBACK: the dense path takes
+ * over.  J has full row rank here (constraints_sparse). */
+
+/* Triplets of J (transposed or not) at (r0, c0). */
+static int trip_sparse(const eomi_allocator *al, la_trip *t, const la_sp *A, int trans, int r0,
+                       int c0, double s)
+{
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++) {
+            int i = (int)A->i[k];
+            if (la_trip_add(al, t, trans ? r0 + c : r0 + i, trans ? c0 + i : c0 + c, s * A->x[k]))
+                return EOM_ERR_NOMEM;
+        }
+    return EOM_OK;
+}
+
+/* Rows of H that belong to given springs: k_k times H row g->row[k], as
+ * triplets of H^T S^T P at (r0, c0) (trans 1: n6 x p) or P S H (trans 0). */
+static int trip_given(const eomi_allocator *al, la_trip *t, const eomi_eqs *e,
+                      const given_preloads *g, int trans, int r0, int c0)
+{
+    const la_sp *H = &e->sH;
+    for (int k = 0; k < g->p; k++)
+        for (int c = 0; c < H->n; c++)
+            for (la_index p = H->p[c]; p < H->p[c + 1]; p++)
+                if (H->i[p] == g->row[k] &&
+                    la_trip_add(al, t, trans ? r0 + c : r0 + k, trans ? c0 + k : c0 + c,
+                                g->k[k] * H->x[p]))
+                    return EOM_ERR_NOMEM;
+    return EOM_OK;
+}
+
+/* Factors the matrix of the triplets; *full = rank equals its columns. */
+static int factor_trip(const eomi_allocator *al, const la_trip *t, la_sqr *f, int *full)
+{
+    la_sp A;
+    int st = la_sp_from_trips(al, t, 1, &A);
+    if (st)
+        return st;
+    st = la_sqr_factor(al, &A, f);
+    *full = !st && f->rank == A.n;
+    la_sp_free(al, &A);
+    return st;
+}
+
+/* The deflection of a determinate system, lambda_J known. */
+static int sparse_deflection(const eomi_model *m, eomi_eqs *e, const given_preloads *g)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], p = g->p, rows = q + n6 + p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, rows, n6 + p);
+    double *rhs = eomi_dalloc(al, (size_t)rows), *x = eomi_dalloc(al, (size_t)(n6 + p) + 1);
+    int st = EOM_ERR_NOMEM, full = 0;
+    if (!rhs || !x || trip_sparse(al, &t, &e->sJ, 0, 0, 0, 1.0) ||
+        trip_sparse(al, &t, &e->sKe, 0, q, 0, 1.0) || trip_given(al, &t, e, g, 1, q, n6) ||
+        trip_given(al, &t, e, g, 0, q + n6, 0))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, q + n6 + k, n6 + k, g->k[k]))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, &full)))
+        goto done;
+    if (!full) {
+        st = EOMI_FALLBACK;
+        goto done;
+    }
+    for (int i = 0; i < n6; i++)
+        rhs[q + i] = -e->F[i];
+    la_sp_mul('T', -1.0, &e->sJ, 1, e->lambda, q, 1.0, rhs + q, n6);
+    for (int k = 0; k < p; k++)
+        rhs[q + n6 + k] = g->value[k];
+    if ((st = la_sqr_lstsq(al, &f, 1, rhs, rows, x, n6 + p)))
+        goto done;
+    for (int i = 0; i < n6; i++)
+        e->defl[i] = -x[i];
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    eomi_free(al, x);
+    return st;
+}
+
+/* Determinate when [J^T H^T; 0 S] has full column rank. */
+static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                              int *determinate)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, n6 + p, q + s);
+    double *rhs = eomi_dalloc(al, (size_t)(n6 + p));
+    int st = EOM_ERR_NOMEM;
+    if (!rhs || trip_sparse(al, &t, &e->sJ, 1, 0, 0, 1.0) ||
+        trip_sparse(al, &t, &e->sH, 1, 0, q, 1.0))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, n6 + k, q + g->row[k], 1.0))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, determinate)) || !*determinate)
+        goto done;
+    eomi_note_preload_cond(e, la_sqr_diag_cond(&f));
+    for (int i = 0; i < n6; i++)
+        rhs[i] = -e->F[i];
+    for (int k = 0; k < p; k++)
+        rhs[n6 + k] = g->value[k];
+    st = la_sqr_lstsq(al, &f, 1, rhs, n6 + p, e->lambda, q + s);
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    return st;
+}
+
+/* The augmented system, solved by sparse QR when regular (*regular 1). */
+static int sparse_augmented(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                            int *regular)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
+    int N = q + n6 + p;
+    la_trip t;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    la_trip_init(&t, N, N);
+    double *rhs = eomi_dalloc(al, (size_t)N), *sol = eomi_dalloc(al, (size_t)N);
+    double *Hx = eomi_dalloc(al, (size_t)s + 1);
+    int st = EOM_ERR_NOMEM, full = 0;
+    if (!rhs || !sol || !Hx || trip_sparse(al, &t, &e->sJ, 0, 0, q, 1.0) ||
+        trip_sparse(al, &t, &e->sJ, 1, q, 0, 1.0) || trip_sparse(al, &t, &e->sKe, 0, q, q, 1.0) ||
+        trip_given(al, &t, e, g, 1, q, q + n6) || trip_given(al, &t, e, g, 0, q + n6, q))
+        goto done;
+    for (int k = 0; k < p; k++)
+        if (la_trip_add(al, &t, q + n6 + k, q + n6 + k, g->k[k]))
+            goto done;
+    if ((st = factor_trip(al, &t, &f, &full)) || !(*regular = full))
+        goto done;
+    for (int i = 0; i < n6; i++)
+        rhs[q + i] = -e->F[i];
+    for (int k = 0; k < p; k++)
+        rhs[q + n6 + k] = g->value[k];
+    if ((st = la_sqr_lstsq(al, &f, 1, rhs, N, sol, N)))
+        goto done;
+    memcpy(e->lambda, sol, (size_t)q * sizeof(double));
+    const double *x = sol + q, *d = sol + q + n6;
+    /* lambda_H = K_s H x + S^T P d */
+    la_sp_mul('N', 1.0, &e->sH, 1, x, n6, 0.0, Hx, s);
+    la_sp_mul('N', 1.0, &e->sKs, 1, Hx, s, 0.0, e->lambda + q, s);
+    for (int k = 0; k < p; k++)
+        e->lambda[q + g->row[k]] += g->k[k] * d[k];
+    for (int i = 0; i < n6; i++)
+        e->defl[i] = -x[i];
+done:
+    la_trip_free(al, &t);
+    la_sqr_free(al, &f);
+    eomi_free(al, rhs);
+    eomi_free(al, sol);
+    eomi_free(al, Hx);
+    return st;
+}
+
+/* Rigid: J^T lambda_J = -F, J of full row rank. */
+static int sparse_rigid(const eomi_model *m, eomi_eqs *e)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT];
+    double *c = eomi_dalloc(m->al, (size_t)n6 + 1);
+    if (!c)
+        return EOM_ERR_NOMEM;
+    for (int i = 0; i < n6; i++)
+        c[i] = -e->F[i];
+    int st = la_sqr_lstsq(m->al, &e->qJ, 1, c, n6, e->lambda, q);
+    eomi_free(m->al, c);
+    return st;
+}
+
+/* Determinate: lambda from [J^T H^T; 0 S], then the deflection. */
+static int sparse_determinate_solve(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                                    int *determinate)
+{
+    int st = sparse_determinate(m, e, g, determinate);
+    return st || !*determinate ? st : sparse_deflection(m, e, g);
+}
+
+/* EoM's minimum-norm best guess needs a complete orthogonal factorisation
+ * of the singular augmented matrix, which SuiteSparseQR does not give. */
+static int sparse_best_guess(const eomi_model *m, eomi_eqs *e, const given_preloads *g, int *guess)
+{
+    (void)m;
+    (void)e;
+    (void)g;
+    *guess = 1;
+    return EOMI_FALLBACK;
+}
+
+/* r and a of the equilibrium check: the sums over the stored entries of
+ * column i of J and H. */
+static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
+{
+    int q = e->nrow[ROWS_CONSTRAINT];
+    for (int i = 0; i < e->n6; i++) {
+        double ri = e->F[i], ai = fabs(e->F[i]);
+        const la_sp *S[2] = {&e->sJ, &e->sH};
+        const double *lam[2] = {e->lambda, e->lambda + q};
+        for (int k = 0; k < 2; k++)
+            for (la_index p = S[k]->p[i]; p < S[k]->p[i + 1]; p++) {
+                double t = S[k]->x[p] * lam[k][S[k]->i[p]];
+                ri += t;
+                ai += fabs(t);
+            }
+        r[i] = ri;
+        a[i] = ai;
+    }
+}
+
+/* The structured path: one sparse QR of J^T, A E = Q R, gives
+ * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
+ * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
+ * N2 = Q [0; null(J_nh N1)].  Redundant rows of J fall back to the dense
+ * path: the preload solves here need J of full row rank. */
+static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    la_sp At;
+    int st = la_sp_transpose(al, &e->sJ, &At);
+    if (st)
+        return st;
+    st = la_sqr_factor(al, &At, &e->qJ);
+    la_sp_free(al, &At);
+    if (st)
+        return st;
+    e->rankJ = e->qJ.rank;
+    if (e->rankJ < q)
+        return EOMI_FALLBACK;
+    int k1 = e->k1 = n6 - q;
+    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
+     * takes this storage over: pages not touched cost nothing */
+    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
+    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
+        return EOM_ERR_NOMEM;
+    memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
+    for (int j = 0; j < k1; j++)
+        e->N1own[q + j + (size_t)j * n6] = 1.0;
+    if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
+        return st;
+    e->N1 = e->N1own;
+    if (t == 0) {
+        e->k2 = k1;
+        e->N2 = e->N1own;
+        e->n2_alias = 1;
+        return EOM_OK;
+    }
+    double *JN = eomi_dalloc(al, (size_t)t * k1 + 1);
+    if (!JN)
+        return EOM_ERR_NOMEM;
+    la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
+    st = la_qr_factor(al, t, k1, JN, t, &e->fN);
+    eomi_free(al, JN);
+    if (st)
+        return st;
+    if (e->fN.rank < t)
+        return EOMI_FALLBACK;
+    int k2 = e->k2 = k1 - e->fN.rank;
+    if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
+        return EOM_ERR_NOMEM;
+    la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
+    return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+}
+
+/* ---- the structured path ----
+ *
+ * N1 and N2 are never multiplied as dense matrices from the left: N1^T X
+ * is the last k1 rows of Q^T X (Q of the sparse QR of J^T, applied in
+ * Householder form), N2^T X the last k2 rows of Qn^T N1^T X (Qn of the
+ * small dense QR of (J_nh N1)^T).  The products with M, K, C, V are sparse
+ * times dense, and the columns are treated in blocks of PROJECT_BLOCK. */
+
+#define PROJECT_BLOCK 256
+
+/* dst (ld) = alpha B^T X for the left basis B = N1 (level 1) or N2
+ * (level 2); X (n6 x ncols) is overwritten. */
+static int left_project(const eomi_allocator *al, const eomi_eqs *e, int level, int ncols,
+                        double *X, double alpha, double *dst, int ld)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], off = q, rows = e->k1;
+    int st = la_sqr_qmult(&e->qJ, 'T', ncols, X, n6);
+    if (!st && level == 2 && !e->n2_alias) {
+        st = la_qr_apply_qt(al, &e->fN, ncols, X + q, n6);
+        off = q + e->fN.rank;
+        rows = e->k2;
+    }
+    if (st)
+        return st;
+    for (int j = 0; j < ncols; j++)
+        for (int i = 0; i < rows; i++)
+            dst[i + (size_t)j * ld] = alpha * X[off + i + (size_t)j * n6];
+    return EOM_OK;
+}
+
+static int sp_zero(const la_sp *A)
+{
+    return A->p[A->n] == 0;
+}
+
+/* Rw = [W N2] is kept in its parts; without reference motion (V = 0) W
+ * is exactly zero and stays NULL. */
+static int sparse_init_bases(const eomi_allocator *al, const eomi_eqs *e, bases *b, double **W)
+{
+    *W = NULL;
+    if (sp_zero(&e->sV))
+        return EOM_OK;
+    *W = b->W = la_scratch(al, (size_t)e->n6 * e->k1);
+    return b->W ? EOM_OK : EOM_ERR_NOMEM;
+}
+
+/* The rows of a set, stored. */
+static const la_sp *sparse_rows(const eomi_eqs *e, row_set set)
+{
+    return set == ROWS_CONSTRAINT ? &e->sJ : set == ROWS_NH ? &e->sJnh : &e->sH;
+}
+
+static void sparse_mul_rows(const eomi_eqs *e, row_set set, double alpha, int ncols,
+                            const double *X, int ldx, double beta, double *Y, int ldy)
+{
+    la_sp_mul('N', alpha, sparse_rows(e, set), ncols, X, ldx, beta, Y, ldy);
+}
+
+static double sparse_max_abs_rows(const eomi_eqs *e, row_set set)
+{
+    const la_sp *A = sparse_rows(e, set);
+    double big = 0;
+    for (la_index k = 0; k < A->p[A->n]; k++)
+        big = fmax(big, fabs(A->x[k]));
+    return big;
+}
+
+static void sparse_copy_rows(const eomi_eqs *e, row_set set, const int *pos, int count,
+                             double *out)
+{
+    const la_sp *A = sparse_rows(e, set);
+    for (int c = 0; c < A->n; c++)
+        for (la_index p = A->p[c]; p < A->p[c + 1]; p++)
+            if (pos[A->i[p]] >= 0)
+                out[pos[A->i[p]] + (size_t)c * count] = A->x[p];
+}
+
+static int sparse_dependent_set(const eomi_allocator *al, const eomi_eqs *e, row_set set,
+                                int *dep, int *ndep)
+{
+    return sparse_dependent_rows(al, sparse_rows(e, set), dep, ndep);
+}
+
+static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double rtol, int *dep)
+{
+    return la_sqr_near_dependent_cols(al, &e->qJ, rtol, dep);
+}
+
+static void sparse_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y)
+{
+    la_sp_mul('N', 1.0, &e->sV, ncols, X, e->n6, 0.0, Y, e->n6);
+}
+
+static int sparse_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
+                            const double *B, int ldb, double *W, int ldw)
+{
+    (void)al;
+    return la_sqr_minnorm_t(&e->qJ, ncols, B, ldb, W, ldw);
+}
+
+/* W += N1 beta with N1 beta = Q [0; beta]. */
+static int sparse_add_n1_nh(const eomi_allocator *al, const eomi_eqs *e, int ncols,
+                            const double *B, int ldb, double *W, int ldw)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT];
+    double *beta = eomi_dalloc(al, (size_t)n6 * ncols + 1);
+    if (!beta)
+        return EOM_ERR_NOMEM;
+    int st = la_qr_solve(al, &e->fN, ncols, B, ldb, beta + q, n6);
+    if (!st)
+        st = la_sqr_qmult(&e->qJ, 'N', ncols, beta, n6);
+    for (int j = 0; !st && j < ncols; j++)
+        for (int i = 0; i < n6; i++)
+            W[i + (size_t)j * ldw] += beta[i + (size_t)j * n6];
+    eomi_free(al, beta);
+    return st;
+}
+
+/* The null space of the whole J_r is not formed on this storage. */
+static int sparse_inconsistent_w(const eomi_allocator *al, const eomi_eqs *e, bases *b)
+{
+    (void)al;
+    (void)e;
+    (void)b;
+    return EOMI_FALLBACK;
+}
+
+/* The column blocks of [Rq; Rw] = [N1 0; W N2] that are projected:
+ * kind 0: V Rq - Rw (first k1 columns only), 1: K Rq + C Rw, 2: M Rw,
+ * for the columns [j0, j0 + nc), all within the first k1 or the last k2. */
+enum { COLS_V, COLS_KC, COLS_M };
+
+/* Blocks that are exactly zero (V, C or W zero) are not formed: they
+ * would only project to zeros. */
+static int zero_columns(const eomi_eqs *e, const bases *b, int kind, int part)
+{
+    int w0 = part == 0 && !b->W; /* this part of Rw is zero */
+    if (kind == COLS_V)
+        return w0 && sp_zero(&e->sV);
+    if (kind == COLS_KC)
+        return (w0 || sp_zero(&e->sC)) && (part == 1 || sp_zero(&e->sK));
+    return w0 || sp_zero(&e->sM);
+}
+
+static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, int nc, double *X)
+{
+    int n6 = e->n6, k1 = b->k1, part0 = j0 < k1;
+    size_t len = (size_t)n6 * nc;
+    const double *N1 = b->N1 + (size_t)j0 * n6;
+    const double *Rw = !part0 ? b->N2 + (size_t)(j0 - k1) * n6
+                       : b->W ? b->W + (size_t)j0 * n6 : NULL;
+    if (kind == COLS_V) {
+        la_sp_mul('N', 1.0, &e->sV, nc, N1, n6, 0.0, X, n6);
+        for (size_t i = 0; Rw && i < len; i++)
+            X[i] -= Rw[i];
+        return;
+    }
+    if (Rw)
+        la_sp_mul('N', 1.0, kind == COLS_KC ? &e->sC : &e->sM, nc, Rw, n6, 0.0, X, n6);
+    else
+        memset(X, 0, len * sizeof *X);
+    if (kind == COLS_KC && part0)
+        la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
+}
+
+/* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
+ * (constraints_sparse): the largest dense matrix of the path is neither
+ * copied nor zeroed a second time.  e->N1 (and N2 when it is N1) then
+ * point into Phi. */
+static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *ss)
+{
+    int n6 = e->n6, k1 = e->k1;
+    double *Phi = e->N1own;
+    if (ns > e->n1_cols && !(Phi = eomi_realloc(al, Phi, (size_t)n6 * ns * sizeof *Phi)))
+        return EOM_ERR_NOMEM;
+    e->N1own = NULL;
+    e->N1 = Phi;
+    if (e->n2_alias)
+        e->N2 = Phi;
+    memset(Phi + (size_t)n6 * k1, 0, (size_t)n6 * (ns - k1) * sizeof *Phi);
+    ss->Phi = Phi;
+    return EOM_OK;
+}
+
+/* A(1:k1, k1+1:nr) = N1^T N2, known without a product: I when N2 is N1,
+ * else null(J_nh N1) (N2 = N1 null(J_nh N1), N1^T N1 = I). */
+static void n1t_n2(const eomi_eqs *e, double *A, int nl)
+{
+    int k1 = e->k1, k2 = e->k2;
+    double *dst = A + (size_t)k1 * nl;
+    if (e->n2_alias)
+        for (int i = 0; i < k1; i++)
+            dst[i + (size_t)i * nl] = 1.0;
+    else
+        la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+}
+
+/* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
+ * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I]. */
+static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
+                          eomi_ss *ss, double *X)
+{
+    int k1 = b->k1, nr = b->nr, nl = ss->nl;
+    for (int i = 0; i < k1; i++)
+        ss->E[i + (size_t)i * nl] = 1.0;
+    n1t_n2(e, ss->A, nl);
+    for (int kind = COLS_V; kind <= COLS_M; kind++)
+        for (int part = 0; part < (kind == COLS_V ? 1 : 2); part++) {
+            if (zero_columns(e, b, kind, part))
+                continue;
+            int lo = part ? k1 : 0, hi = part ? nr : k1;
+            double *dst = kind == COLS_V ? ss->A : kind == COLS_KC ? ss->A + k1 : ss->E + k1;
+            for (int j0 = lo; j0 < hi; j0 += PROJECT_BLOCK) {
+                int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
+                block_columns(e, b, kind, j0, nc, X);
+                int st = left_project(al, e, kind == COLS_V ? 1 : 2, nc, X,
+                                      kind == COLS_M ? 1.0 : -1.0, dst + (size_t)j0 * nl, nl);
+                if (st)
+                    return st;
+            }
+        }
+    return EOM_OK;
+}
+
+static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, const double *Fu,
+                           const double *Fr, int nin, int nx, eomi_ss *ss)
+{
+    int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
+    eomi_ss_set_sizes(b, nin, nx, ss);
+    int nl = ss->nl, ns = ss->nr;
+    ss->E = la_zalloc(al, (size_t)nl * ns);
+    ss->A = la_zalloc(al, (size_t)nl * ns);
+    ss->B = eomi_dalloc(al, (size_t)nl * nin);
+    double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
+    int st = EOM_ERR_NOMEM;
+    if (!ss->E || !ss->A || !ss->B || !X || phi_from_n1(al, e, ns, ss))
+        goto done;
+    b->N1 = e->N1;
+    b->N2 = e->N2;
+    b->Rq = ss->Phi;
+    b->rq_borrowed = 1;
+    if ((st = project_blocks(al, e, b, ss, X)))
+        goto done;
+    for (int i = 0; i < nin + nx; i++) {
+        memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
+        memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
+        if ((st = left_project(al, e, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl, nl)) ||
+            (st = left_project(al, e, 2, 1, X + n6, 1.0, ss->A + k1 + (size_t)(nr + i) * nl, nl)))
+            goto done;
+        if (i >= nin)
+            continue;
+        ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
+        ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
+    }
+    st = EOM_OK;
+done:
+    eomi_free(al, X);
+    return st;
+}
+
+const eomi_storage eomi_storage_sparse = {
+    .name = "structured",
+    .factor_constraints = sparse_factor_constraints,
+    .redundant_rows = NULL, /* rank J < q falls back first */
+    .near_dependent_rows = sparse_near_rows,
+    .copy_rows = sparse_copy_rows,
+    .mul_rows = sparse_mul_rows,
+    .max_abs_rows = sparse_max_abs_rows,
+    .dependent_rows = sparse_dependent_set,
+    .rigid_forces = sparse_rigid,
+    .determinate = sparse_determinate_solve,
+    .regular = sparse_augmented,
+    .best_guess = sparse_best_guess,
+    .equilibrium_terms = sparse_equilibrium_terms,
+    .mul_V = sparse_mul_V,
+    .minnorm_J = sparse_minnorm_J,
+    .add_n1_nh = sparse_add_n1_nh,
+    .init_bases = sparse_init_bases,
+    .inconsistent_w = sparse_inconsistent_w,
+    .assemble = assemble_sparse,
+};
