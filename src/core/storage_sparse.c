@@ -266,7 +266,9 @@ static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
  * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
  * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
  * N2 = Q [0; null(J_nh N1)].  Redundant rows of J fall back to the dense
- * path: the preload solves here need J of full row rank. */
+ * path: the preload solves here need J of full row rank.  Redundant rows
+ * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
+ * rank), as on the dense path, which names them the same way. */
 static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
@@ -308,8 +310,6 @@ static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
     eomi_free(al, JN);
     if (st)
         return st;
-    if (e->fN.rank < t)
-        return EOMI_FALLBACK;
     int k2 = e->k2 = k1 - e->fN.rank;
     if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
         return EOM_ERR_NOMEM;

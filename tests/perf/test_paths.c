@@ -1,9 +1,11 @@
 #define _POSIX_C_SOURCE 200809L
 /* The structured (sparse) path of eom_linearise against the dense path on
- * every example model and on chains and Cook meshes: the same status,
- * warnings, dimensions, finite eigenvalues (exact zeros deflated),
- * frequency responses, preloads and static deflections, within 1e-12
- * relative (docs/performance.md).
+ * every example model (examples/models, tests/data/models, tests/data) and
+ * on chains, Cook meshes and chains of 23 and 24 bodies (either side of
+ * EOMI_SPARSE_MIN_BODIES) with nearly redundant constraints: the same
+ * status, warnings (the text list, in order), dimensions, finite
+ * eigenvalues (exact zeros deflated), frequency responses, preloads and
+ * static deflections, within 1e-12 relative (docs/performance.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
@@ -17,6 +19,7 @@
 
 #include "chain_model.h"
 #include "cook_model.h"
+#include "phys_util.h"
 #include "core/equations.h"
 #include "eig_util.h"
 #include "eom/eom.h"
@@ -25,6 +28,9 @@
 #include "test_util.h"
 
 #define RTOL 1e-12
+/* The bound of the comparisons in force: RTOL, or the accuracy a nearly
+ * redundant constraint set leaves (near_redundant_threshold). */
+static double rtol = RTOL;
 
 static double worst_analysis, worst_analysis_raw, worst_eig, worst_eig_scaled, worst_freq, worst_freq_scaled, worst_pre, worst_defl;
 static int sparse_used, fallbacks;
@@ -110,7 +116,7 @@ static void compare_eigen(const char *name, const eom_result *a, const eom_resul
         double rel = bd / fmax(big, 1e-300), rc = fmax(ea.rc[i], 1e-300);
         err = fmax(err, rel);
         scaled = fmax(scaled, rel * rc / DBL_EPSILON);
-        if (!(rel <= fmax(RTOL, 1e5 * DBL_EPSILON / rc))) {
+        if (!(rel <= fmax(rtol, 1e5 * DBL_EPSILON / rc))) {
             printf("FAIL %s: eigenvalue %.10g%+.10gi differs by %.3g relative (condition %.3g)\n",
                    name, ea.re[i], ea.im[i], rel, 1 / rc);
             failures++;
@@ -181,7 +187,7 @@ static void compare_analysis(const char *name, const eom_result *a, const eom_re
     if (getenv("EOM_TEST_VERBOSE"))
         printf("  %s analysis eigenvalues %.3g\n", name, err);
     worst_analysis = fmax(worst_analysis, err);
-    if (!(err <= RTOL))
+    if (!(err <= rtol))
         fail(name, "analysis eigenvalues differ", err);
 done:
     eom_analysis_free(x);
@@ -245,7 +251,7 @@ static void compare_freq(const char *name, const eom_result *a, const eom_result
         err = err / fmax(big, 1e-15 / RTOL);
         /* (jw E - A) amplifies the round-off of the bases: beyond a
          * condition number of about 450 the bound is 10 kappa eps */
-        double tol = fmax(RTOL, 10 * kappa * DBL_EPSILON);
+        double tol = fmax(rtol, 10 * kappa * DBL_EPSILON);
         if (getenv("EOM_TEST_VERBOSE"))
             printf("  %s w %g: err %.3g cond %.3g\n", name, w[k], err, kappa);
         worst_freq = fmax(worst_freq, err);
@@ -276,7 +282,7 @@ static void compare_statics(const char *name, const eom_result *a, const eom_res
     if (getenv("EOM_TEST_VERBOSE"))
         printf("  %s preloads %.3g\n", name, err);
     worst_pre = fmax(worst_pre, err);
-    if (!(err <= RTOL))
+    if (!(err <= rtol))
         fail(name, "preloads differ", err);
     int nb = eom_result_dimension(a, EOM_DIM_BODIES);
     big = err = 0;
@@ -289,12 +295,31 @@ static void compare_statics(const char *name, const eom_result *a, const eom_res
     }
     err = big > 0 ? err / big : err;
     worst_defl = fmax(worst_defl, err);
-    if (!(err <= RTOL))
+    if (!(err <= rtol))
         fail(name, "deflections differ", err);
 }
 
-/* Linearises sys both ways and compares. */
-static void compare(const char *name, eom_system *sys)
+/* The warnings of a and b differ (count or text, in order). */
+static int warnings_differ(const eom_result *a, const eom_result *b)
+{
+    int n = eom_result_warning_count(a);
+    if (n != eom_result_warning_count(b))
+        return 1;
+    for (int i = 0; i < n; i++)
+        if (strcmp(eom_result_warning(a, i), eom_result_warning(b, i)) != 0)
+            return 1;
+    return 0;
+}
+
+static void print_warnings(const char *path, const eom_result *r)
+{
+    for (int i = 0; r && i < eom_result_warning_count(r); i++)
+        printf("  %s warning %d: %s\n", path, i, eom_result_warning(r, i));
+}
+
+/* Linearises sys both ways and compares; 1 when the structured path made
+ * its result (no fallback). */
+static int compare(const char *name, eom_system *sys)
 {
     eom_result *a = NULL, *b = NULL;
     int sa = eomi_linearise_path(sys, EOMI_PATH_DENSE, &a);
@@ -311,12 +336,13 @@ static void compare(const char *name, eom_system *sys)
         int ok = 1;
         for (int d = 0; d <= EOM_DIM_ITEMS; d++)
             ok &= eom_result_dimension(a, d) == eom_result_dimension(b, d);
-        ok &= eom_result_warning_count(a) == eom_result_warning_count(b);
-        for (int i = 0; ok && i < eom_result_warning_count(a); i++)
-            ok &= strcmp(eom_result_warning(a, i), eom_result_warning(b, i)) == 0;
         if (!ok)
-            fail(name, "dimensions or warnings differ", 0);
-        else {
+            fail(name, "dimensions differ", 0);
+        else if (warnings_differ(a, b)) {
+            fail(name, "warnings differ", 0);
+            print_warnings("dense", a);
+            print_warnings("structured", b);
+        } else {
             compare_analysis(name, a, b);
             compare_eigen(name, a, b);
             compare_freq(name, a, b);
@@ -328,6 +354,7 @@ static void compare(const char *name, eom_system *sys)
            used ? "structured" : "structured -> dense fallback");
     eom_result_free(a);
     eom_result_free(b);
+    return used;
 }
 
 static int by_name(const void *x, const void *y)
@@ -335,13 +362,11 @@ static int by_name(const void *x, const void *y)
     return strcmp(*(char *const *)x, *(char *const *)y);
 }
 
-int main(void)
+/* Compares every model file *.json of dir (sorted by name); the count. */
+static int compare_dir(const char *label, const char *dir)
 {
-    const char *dir = getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA") : EOM_TEST_DATA;
-    char path[4096];
-    snprintf(path, sizeof path, "%s/models", dir);
-    DIR *d = opendir(path);
-    CHECK(d != NULL);
+    DIR *d = opendir(dir);
+    CHECK_MSG(d != NULL, "cannot open %s", dir);
     char *names[256];
     int nn = 0;
     struct dirent *de;
@@ -354,18 +379,108 @@ int main(void)
         closedir(d);
     qsort(names, (size_t)nn, sizeof names[0], by_name);
     for (int i = 0; i < nn; i++) {
-        snprintf(path, sizeof path, "%s/models/%s", dir, names[i]);
+        char path[4096], name[300];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        snprintf(name, sizeof name, "%s/%s", label, names[i]);
         eom_json_model *jm = eom_json_model_create();
         eom_system *sys = NULL;
         if (eom_json_model_load_file(jm, path, 0) || eom_json_model_build(jm, &sys)) {
-            printf("FAIL %s: %s\n", names[i], eom_json_errmsg(jm));
+            printf("FAIL %s: %s\n", name, eom_json_errmsg(jm));
             failures++;
         } else
-            compare(names[i], sys);
+            compare(name, sys);
         eom_system_free(sys);
         eom_json_model_free(jm);
         free(names[i]);
     }
+    return nn;
+}
+
+/* A chain of nb bodies joined by rigid joints, held by three springs
+ * (vertical at both ends, lengthwise at the first body); the first body is
+ * also held laterally by two supports 1e-10 apart and the last vertically
+ * by two 1e-9 apart: two nearly redundant pairs, in two places of J.
+ * Unloaded (the shared reactions are ill determined); stiffnesses of 1,
+ * the scale of J, so that the sparse QR of the augmented preload system
+ * does not take its 1e-10 direction for a rank deficiency. */
+static eom_system *near_redundant_chain(int nb)
+{
+    eom_system *s = eom_system_create("near");
+    char name[2][16];
+    for (int i = 0; i < nb; i++) {
+        snprintf(name[0], sizeof name[0], "b%d", i);
+        p_body(s, name[0], 1, i, 0, 0, 0.1, 0.1, 0.1);
+        if (i > 0) {
+            snprintf(name[1], sizeof name[1], "b%d", i - 1);
+            p_rigid(s, NULL, name[0], name[1], i - 0.5, 0, 0, 3, 3, 0, 0, 0);
+        }
+    }
+    const double top0[3] = {0, 0, 1}, top1[3] = {nb - 1.0, 0, 1};
+    const double at0[3] = {0, 0, 0}, at1[3] = {nb - 1.0, 0, 0}, back[3] = {-1, 0, 0};
+    p_spring(s, "hanger 1", "b0", at0, "ground", top0, 1, 0.1, 0);
+    p_spring(s, "hanger 2", name[0], at1, "ground", top1, 1, 0.1, 0);
+    p_spring(s, "tether", "b0", at0, "ground", back, 1, 0.1, 0);
+    p_rigid(s, "side 1", "b0", "ground", 0, 0, 0, 1, 0, 0, 1, 0);
+    p_rigid(s, "side 2", "b0", "ground", 1e-10, 0, 0, 1, 0, 0, 1, 0);
+    p_rigid(s, "end 1", name[0], "ground", nb - 1.0, 0, 0, 1, 0, 0, 0, 1);
+    p_rigid(s, "end 2", name[0], "ground", nb - 1.0, 1e-9, 0, 1, 0, 0, 0, 1);
+    return s;
+}
+
+/* The "nearly redundant" warning of r, NULL if none. */
+static const char *near_warning(const eom_result *r)
+{
+    for (int i = 0; r && i < eom_result_warning_count(r); i++)
+        if (strstr(eom_result_warning(r, i), "nearly redundant"))
+            return eom_result_warning(r, i);
+    return NULL;
+}
+
+/* Either side of EOMI_SPARSE_MIN_BODIES: both paths warn alike (compare),
+ * the structured one without falling back, and eom_linearise's automatic
+ * choice (dense for 23 bodies, structured for 24) gives the same warning,
+ * naming the four supports.  The free directions of constraints 1e-10
+ * from dependence are determined to about eps / 1e-10 = 2.2e-6 (what the
+ * warning says), so the results are compared to that bound, not RTOL. */
+static void near_redundant_threshold(void)
+{
+    rtol = DBL_EPSILON / 1e-10;
+    char text[2][1024] = {"", ""};
+    for (int k = 0; k < 2; k++) {
+        int nb = EOMI_SPARSE_MIN_BODIES - 1 + k;
+        char name[32];
+        snprintf(name, sizeof name, "near_redundant_%d", nb);
+        eom_system *s = near_redundant_chain(nb);
+        CHECK_MSG(compare(name, s), "%s fell back to the dense path", name);
+        eom_result *r = NULL;
+        int used = -1;
+        CHECK_MSG(eomi_linearise_used(s, EOMI_PATH_AUTO, &r, &used) == EOM_OK, "%s",
+                  eom_errmsg(s));
+        CHECK_MSG(used == k, "%s: automatic path %d", name, used);
+        const char *w = near_warning(r);
+        CHECK_MSG(w != NULL, "%s: no nearly-redundant warning", name);
+        if (w) {
+            snprintf(text[k], sizeof text[k], "%s", w);
+            const char *items[] = {"'side 1'", "'side 2'", "'end 1'", "'end 2'"};
+            for (int i = 0; i < 4; i++)
+                CHECK_MSG(strstr(w, items[i]) != NULL, "%s: %s not named in: %s", name, items[i],
+                          w);
+        }
+        eom_result_free(r);
+        eom_system_free(s);
+    }
+    CHECK_MSG(strcmp(text[0], text[1]) == 0, "23 bodies: %s\n24 bodies: %s", text[0], text[1]);
+    rtol = RTOL;
+}
+
+int main(void)
+{
+    const char *dir = getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA") : EOM_TEST_DATA;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/models", dir);
+    int nn = compare_dir("tests/data/models", path);
+    nn += compare_dir("tests/data", dir);
+    nn += compare_dir("examples/models", EOM_EXAMPLE_MODELS);
     const int chains[] = {1, 3, 12, 30};
     for (int i = 0; i < 4; i++) {
         char name[32];
@@ -381,13 +496,14 @@ int main(void)
         compare(name, s);
         eom_system_free(s);
     }
+    near_redundant_threshold();
     printf("worst relative differences: analysis eigenvalues %.2g of the pencil scale (%.2g of "
            "|lambda|max), pencil eigenvalues %.2g (%.2g eps/rc), frequency responses "
            "%.2g (%.2g kappa eps), preloads %.2g, deflections %.2g\n",
            worst_analysis, worst_analysis_raw, worst_eig, worst_eig_scaled, worst_freq, worst_freq_scaled, worst_pre, worst_defl);
     printf("%d cases on the structured path, %d fell back to the dense path\n", sparse_used,
            fallbacks);
-    CHECK(nn >= 30);
+    CHECK(nn >= 70);
     CHECK(failures == 0);
     return test_summary("perf_paths");
 }
