@@ -9,9 +9,9 @@
  *   matrices M, K_e, K, C, V in compressed columns (built from each item's
  *   body blocks, never densified), one sparse QR of J^T (SuiteSparseQR)
  *   whose Q is applied in Householder form.  J_a, J_s, F stay dense.
- * A structured stage that meets a case it does not handle (redundant
- * constraints, a singular preload system ...) returns EOMI_FALLBACK before
- * any warning is raised, and eom_linearise starts again on the dense path.
+ * A structured stage that meets a case it does not handle (rank J < q, a
+ * singular preload system ...) returns EOMI_FALLBACK before any warning of
+ * its own, and eom_linearise starts again on the dense path.
  */
 #ifndef EOM_CORE_EQUATIONS_H
 #define EOM_CORE_EQUATIONS_H

@@ -13,6 +13,8 @@
 #include "core/storage.h"
 #include "linalg/la.h"
 
+/* ---- preload solves (method.md 5) ---- */
+
 /* The augmented matrix with columns (lambda_J, x, d) of method.md 5:
  *   [ 0    J        0     ]
  *   [ J^T  K_e   H^T S^T P ]
@@ -293,6 +295,125 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
     return EOM_OK;
 }
 
+/* ---- constraints ---- */
+
+/* QR of J^T (N1 = its null space), of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
+static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    int st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
+    if (st)
+        return st;
+    e->rankJ = e->fJ.rank;
+    e->k1 = n6 - e->fJ.rank;
+    e->N1 = la_qr_null(&e->fJ);
+    double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
+    if (!JN)
+        return EOM_ERR_NOMEM;
+    la_gemm('N', 'N', t, e->k1, n6, 1.0, e->rows[ROWS_NH], t, e->N1, n6, 0.0, JN, t);
+    st = la_qr_factor(al, t, e->k1, JN, t, &e->fN);
+    eomi_free(al, JN);
+    if (st)
+        return st;
+    e->k2 = e->k1 - e->fN.rank;
+    e->N2 = eomi_dalloc(al, (size_t)n6 * e->k2 + 1);
+    if (!e->N2)
+        return EOM_ERR_NOMEM;
+    la_gemm('N', 'N', n6, e->k2, e->k1, 1.0, e->N1, n6, la_qr_null(&e->fN), e->k1, 0.0, e->N2, n6);
+    return EOM_OK;
+}
+
+static int dense_redundant_rows(const eomi_allocator *al, const eomi_eqs *e, int *dep)
+{
+    return la_qr_dependent_rows(al, &e->fJ, dep);
+}
+
+/* Pivots of the pivoted QR of J^T: the largest is |R_00|. */
+static int dense_near_rows(const eomi_allocator *al, const eomi_eqs *e, double rtol, int *dep)
+{
+    double ratio;
+    return la_qr_near_dependent_rows(al, &e->fJ, rtol, dep, &ratio);
+}
+
+static void dense_copy_rows(const eomi_eqs *e, row_set set, const int *pos, int count,
+                            double *out)
+{
+    int nrow = e->nrow[set];
+    const double *R = e->rows[set];
+    for (int c = 0; c < e->n6; c++)
+        for (int i = 0; i < nrow; i++)
+            if (pos[i] >= 0)
+                out[pos[i] + (size_t)c * count] = R[i + (size_t)c * nrow];
+}
+
+static void dense_mul_rows(const eomi_eqs *e, row_set set, double alpha, int ncols,
+                           const double *X, int ldx, double beta, double *Y, int ldy)
+{
+    int nrow = e->nrow[set];
+    la_gemm('N', 'N', nrow, ncols, e->n6, alpha, e->rows[set], nrow, X, ldx, beta, Y, ldy);
+}
+
+static double dense_max_abs_rows(const eomi_eqs *e, row_set set)
+{
+    return la_maxabs(e->nrow[set], e->n6, e->rows[set], e->nrow[set]);
+}
+
+static int dense_dependent_rows(const eomi_allocator *al, const eomi_eqs *e, row_set set,
+                                int *dep, int *ndep)
+{
+    int nrow = e->nrow[set];
+    return la_dependent_rows(al, nrow, e->n6, e->rows[set], nrow, dep, ndep);
+}
+
+/* ---- preload branches ---- */
+
+static int dense_rigid(const eomi_model *m, eomi_eqs *e)
+{
+    return constraint_forces(m, e, NULL);
+}
+
+/* Determinate when [N1^T H^T; S] has full column rank. */
+static int dense_determinate(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
+                             int *determinate)
+{
+    int s = e->nrow[ROWS_DEFLECTION], gr = e->k1 + g->p, rank = 0;
+    double *G = NULL, *rhs = NULL;
+    int st = free_equilibrium(m, e, g, &G, &rhs);
+    if (!st)
+        st = la_rank(m->al, gr, s, G, gr, &rank);
+    *determinate = !st && rank == s;
+    if (*determinate)
+        st = solve_determinate(m, e, g, G, gr, rhs);
+    eomi_free(m->al, G);
+    eomi_free(m->al, rhs);
+    return st;
+}
+
+/* r and a of the equilibrium check over the dense rows of J and H. */
+static void dense_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
+    const double *J = e->rows[ROWS_CONSTRAINT], *H = e->rows[ROWS_DEFLECTION];
+    for (int i = 0; i < n6; i++) {
+        double ri = e->F[i], ai = fabs(e->F[i]);
+        for (int j = 0; j < q; j++) {
+            double t = J[j + (size_t)i * q] * e->lambda[j];
+            ri += t;
+            ai += fabs(t);
+        }
+        for (int j = 0; j < s; j++) {
+            double t = H[j + (size_t)i * s] * e->lambda[q + j];
+            ri += t;
+            ai += fabs(t);
+        }
+        r[i] = ri;
+        a[i] = ai;
+    }
+}
+
+/* ---- elimination ---- */
+
 /* The null space of J_r = [J 0; -JV J; 0 J_nh], split into q and w rows. */
 static int dense_inconsistent_w(const eomi_allocator *al, const eomi_eqs *e, bases *b)
 {
@@ -379,125 +500,6 @@ done:
     eomi_free(al, T2);
     return st;
 }
-
-/* ---- constraints ---- */
-
-/* QR of J^T (N1 = its null space), of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
-static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
-{
-    const eomi_allocator *al = m->al;
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    int st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
-    if (st)
-        return st;
-    e->rankJ = e->fJ.rank;
-    e->k1 = n6 - e->fJ.rank;
-    e->N1 = la_qr_null(&e->fJ);
-    double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
-    if (!JN)
-        return EOM_ERR_NOMEM;
-    la_gemm('N', 'N', t, e->k1, n6, 1.0, e->rows[ROWS_NH], t, e->N1, n6, 0.0, JN, t);
-    st = la_qr_factor(al, t, e->k1, JN, t, &e->fN);
-    eomi_free(al, JN);
-    if (st)
-        return st;
-    e->k2 = e->k1 - e->fN.rank;
-    e->N2 = eomi_dalloc(al, (size_t)n6 * e->k2 + 1);
-    if (!e->N2)
-        return EOM_ERR_NOMEM;
-    la_gemm('N', 'N', n6, e->k2, e->k1, 1.0, e->N1, n6, la_qr_null(&e->fN), e->k1, 0.0, e->N2, n6);
-    return EOM_OK;
-}
-
-static int dense_redundant_rows(const eomi_allocator *al, const eomi_eqs *e, int *dep)
-{
-    return la_qr_dependent_rows(al, &e->fJ, dep);
-}
-
-/* Pivots of the pivoted QR of J^T: the largest is |R_00|. */
-static int dense_near_rows(const eomi_allocator *al, const eomi_eqs *e, double rtol, int *dep)
-{
-    double ratio;
-    return la_qr_near_dependent_rows(al, &e->fJ, rtol, dep, &ratio);
-}
-
-static void dense_copy_rows(const eomi_eqs *e, row_set set, const int *pos, int count,
-                            double *out)
-{
-    int nrow = e->nrow[set];
-    const double *R = e->rows[set];
-    for (int c = 0; c < e->n6; c++)
-        for (int i = 0; i < nrow; i++)
-            if (pos[i] >= 0)
-                out[pos[i] + (size_t)c * count] = R[i + (size_t)c * nrow];
-}
-
-static void dense_mul_rows(const eomi_eqs *e, row_set set, double alpha, int ncols,
-                           const double *X, int ldx, double beta, double *Y, int ldy)
-{
-    int nrow = e->nrow[set];
-    la_gemm('N', 'N', nrow, ncols, e->n6, alpha, e->rows[set], nrow, X, ldx, beta, Y, ldy);
-}
-
-static double dense_max_abs_rows(const eomi_eqs *e, row_set set)
-{
-    return la_maxabs(e->nrow[set], e->n6, e->rows[set], e->nrow[set]);
-}
-
-static int dense_dependent_rows(const eomi_allocator *al, const eomi_eqs *e, row_set set,
-                                int *dep, int *ndep)
-{
-    int nrow = e->nrow[set];
-    return la_dependent_rows(al, nrow, e->n6, e->rows[set], nrow, dep, ndep);
-}
-
-/* ---- preloads ---- */
-
-static int dense_rigid(const eomi_model *m, eomi_eqs *e)
-{
-    return constraint_forces(m, e, NULL);
-}
-
-/* Determinate when [N1^T H^T; S] has full column rank. */
-static int dense_determinate(const eomi_model *m, eomi_eqs *e, const given_preloads *g,
-                             int *determinate)
-{
-    int s = e->nrow[ROWS_DEFLECTION], gr = e->k1 + g->p, rank = 0;
-    double *G = NULL, *rhs = NULL;
-    int st = free_equilibrium(m, e, g, &G, &rhs);
-    if (!st)
-        st = la_rank(m->al, gr, s, G, gr, &rank);
-    *determinate = !st && rank == s;
-    if (*determinate)
-        st = solve_determinate(m, e, g, G, gr, rhs);
-    eomi_free(m->al, G);
-    eomi_free(m->al, rhs);
-    return st;
-}
-
-/* r and a of the equilibrium check over the dense rows of J and H. */
-static void dense_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
-{
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION];
-    const double *J = e->rows[ROWS_CONSTRAINT], *H = e->rows[ROWS_DEFLECTION];
-    for (int i = 0; i < n6; i++) {
-        double ri = e->F[i], ai = fabs(e->F[i]);
-        for (int j = 0; j < q; j++) {
-            double t = J[j + (size_t)i * q] * e->lambda[j];
-            ri += t;
-            ai += fabs(t);
-        }
-        for (int j = 0; j < s; j++) {
-            double t = H[j + (size_t)i * s] * e->lambda[q + j];
-            ri += t;
-            ai += fabs(t);
-        }
-        r[i] = ri;
-        a[i] = ai;
-    }
-}
-
-/* ---- elimination ---- */
 
 static void dense_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y)
 {

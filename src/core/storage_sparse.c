@@ -33,7 +33,106 @@ static int sparse_dependent_rows(const eomi_allocator *al, const la_sp *A, int *
     return st;
 }
 
-/* ---- the structured path ----
+/* ---- constraints and rows ---- */
+
+/* The rows of a set, stored. */
+static const la_sp *sparse_rows(const eomi_eqs *e, row_set set)
+{
+    return set == ROWS_CONSTRAINT ? &e->sJ : set == ROWS_NH ? &e->sJnh : &e->sH;
+}
+
+static void sparse_mul_rows(const eomi_eqs *e, row_set set, double alpha, int ncols,
+                            const double *X, int ldx, double beta, double *Y, int ldy)
+{
+    la_sp_mul('N', alpha, sparse_rows(e, set), ncols, X, ldx, beta, Y, ldy);
+}
+
+static double sparse_max_abs_rows(const eomi_eqs *e, row_set set)
+{
+    const la_sp *A = sparse_rows(e, set);
+    double big = 0;
+    for (la_index k = 0; k < A->p[A->n]; k++)
+        big = fmax(big, fabs(A->x[k]));
+    return big;
+}
+
+static void sparse_copy_rows(const eomi_eqs *e, row_set set, const int *pos, int count,
+                             double *out)
+{
+    const la_sp *A = sparse_rows(e, set);
+    for (int c = 0; c < A->n; c++)
+        for (la_index p = A->p[c]; p < A->p[c + 1]; p++)
+            if (pos[A->i[p]] >= 0)
+                out[pos[A->i[p]] + (size_t)c * count] = A->x[p];
+}
+
+static int sparse_dependent_set(const eomi_allocator *al, const eomi_eqs *e, row_set set,
+                                int *dep, int *ndep)
+{
+    return sparse_dependent_rows(al, sparse_rows(e, set), dep, ndep);
+}
+
+static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double rtol, int *dep)
+{
+    return la_sqr_near_dependent_cols(al, &e->qJ, rtol, dep);
+}
+
+/* The structured path: one sparse QR of J^T, A E = Q R, gives
+ * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
+ * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
+ * N2 = Q [0; null(J_nh N1)].  Redundant rows of J fall back to the dense
+ * path: the preload solves here need J of full row rank.  Redundant rows
+ * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
+ * rank), as on the dense path, which names them the same way. */
+static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    la_sp At;
+    int st = la_sp_transpose(al, &e->sJ, &At);
+    if (st)
+        return st;
+    st = la_sqr_factor(al, &At, &e->qJ);
+    la_sp_free(al, &At);
+    if (st)
+        return st;
+    e->rankJ = e->qJ.rank;
+    if (e->rankJ < q)
+        return EOMI_FALLBACK;
+    int k1 = e->k1 = n6 - q;
+    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
+     * takes this storage over: pages not touched cost nothing */
+    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
+    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
+        return EOM_ERR_NOMEM;
+    memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
+    for (int j = 0; j < k1; j++)
+        e->N1own[q + j + (size_t)j * n6] = 1.0;
+    if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
+        return st;
+    e->N1 = e->N1own;
+    if (t == 0) {
+        e->k2 = k1;
+        e->N2 = e->N1own;
+        e->n2_alias = 1;
+        return EOM_OK;
+    }
+    double *JN = eomi_dalloc(al, (size_t)t * k1 + 1);
+    if (!JN)
+        return EOM_ERR_NOMEM;
+    la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
+    st = la_qr_factor(al, t, k1, JN, t, &e->fN);
+    eomi_free(al, JN);
+    if (st)
+        return st;
+    int k2 = e->k2 = k1 - e->fN.rank;
+    if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
+        return EOM_ERR_NOMEM;
+    la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
+    return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+}
+
+/* ---- preloads ----
  *
  * The same branches, decided and solved with sparse QR factorisations of
  * the full (not reduced) systems, which are sparse:
@@ -44,7 +143,7 @@ static int sparse_dependent_rows(const eomi_allocator *al, const la_sp *A, int *
  *   indeterminate: the augmented matrix of method.md 5 when regular.
  * A rank-deficient deflection system or a singular augmented one (EoM's
  * minimum-norm best guess) returns EOMI_FALLBACK: the dense path takes
- * over.  J has full row rank here (constraints_sparse). */
+ * over.  J has full row rank here (sparse_factor_constraints). */
 
 /* Triplets of J (transposed or not) at (r0, c0). */
 static int trip_sparse(const eomi_allocator *al, la_trip *t, const la_sp *A, int trans, int r0,
@@ -75,17 +174,52 @@ static int trip_given(const eomi_allocator *al, la_trip *t, const eomi_eqs *e,
     return EOM_OK;
 }
 
-/* Factors the matrix of the triplets; *full = rank equals its columns. */
-static int factor_trip(const eomi_allocator *al, const la_trip *t, la_sqr *f, int *full)
+/* Factors the matrix of the triplets t and, when it has full column rank
+ * (*full), sets x (t->n) to its least-squares solution for rhs (t->m);
+ * *cond (may be NULL) gets the spread of R's diagonal. */
+static int solve_trip(const eomi_allocator *al, const la_trip *t, const double *rhs, double *x,
+                      int *full, double *cond)
 {
     la_sp A;
+    la_sqr f;
+    memset(&f, 0, sizeof f);
+    *full = 0;
     int st = la_sp_from_trips(al, t, 1, &A);
     if (st)
         return st;
-    st = la_sqr_factor(al, &A, f);
-    *full = !st && f->rank == A.n;
+    st = la_sqr_factor(al, &A, &f);
+    *full = !st && f.rank == A.n;
     la_sp_free(al, &A);
+    if (*full && cond)
+        *cond = la_sqr_diag_cond(&f);
+    if (*full)
+        st = la_sqr_lstsq(al, &f, 1, rhs, t->m, x, t->n);
+    la_sqr_free(al, &f);
     return st;
+}
+
+/* The blocks of [J 0; K_e H^T S^T P; P S H P] at column c0 (the deflection
+ * system, and the last columns of the augmented matrix). */
+static int trip_stiffness(const eomi_allocator *al, la_trip *t, const eomi_eqs *e,
+                          const given_preloads *g, int c0)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT];
+    if (trip_sparse(al, t, &e->sJ, 0, 0, c0, 1.0) || trip_sparse(al, t, &e->sKe, 0, q, c0, 1.0) ||
+        trip_given(al, t, e, g, 1, q, c0 + n6) || trip_given(al, t, e, g, 0, q + n6, c0))
+        return EOM_ERR_NOMEM;
+    for (int k = 0; k < g->p; k++)
+        if (la_trip_add(al, t, q + n6 + k, c0 + n6 + k, g->k[k]))
+            return EOM_ERR_NOMEM;
+    return EOM_OK;
+}
+
+/* rhs[r0 + i] = -F[i] (n6), then the given preloads (p). */
+static void loads_and_given(const eomi_eqs *e, const given_preloads *g, int r0, double *rhs)
+{
+    for (int i = 0; i < e->n6; i++)
+        rhs[r0 + i] = -e->F[i];
+    for (int k = 0; k < g->p; k++)
+        rhs[r0 + e->n6 + k] = g->value[k];
 }
 
 /* The deflection of a determinate system, lambda_J known. */
@@ -94,36 +228,21 @@ static int sparse_deflection(const eomi_model *m, eomi_eqs *e, const given_prelo
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], p = g->p, rows = q + n6 + p;
     la_trip t;
-    la_sqr f;
-    memset(&f, 0, sizeof f);
     la_trip_init(&t, rows, n6 + p);
     double *rhs = eomi_dalloc(al, (size_t)rows), *x = eomi_dalloc(al, (size_t)(n6 + p) + 1);
     int st = EOM_ERR_NOMEM, full = 0;
-    if (!rhs || !x || trip_sparse(al, &t, &e->sJ, 0, 0, 0, 1.0) ||
-        trip_sparse(al, &t, &e->sKe, 0, q, 0, 1.0) || trip_given(al, &t, e, g, 1, q, n6) ||
-        trip_given(al, &t, e, g, 0, q + n6, 0))
+    if (!rhs || !x || trip_stiffness(al, &t, e, g, 0))
         goto done;
-    for (int k = 0; k < p; k++)
-        if (la_trip_add(al, &t, q + n6 + k, n6 + k, g->k[k]))
-            goto done;
-    if ((st = factor_trip(al, &t, &f, &full)))
-        goto done;
-    if (!full) {
-        st = EOMI_FALLBACK;
-        goto done;
-    }
-    for (int i = 0; i < n6; i++)
-        rhs[q + i] = -e->F[i];
+    loads_and_given(e, g, q, rhs);
     la_sp_mul('T', -1.0, &e->sJ, 1, e->lambda, q, 1.0, rhs + q, n6);
-    for (int k = 0; k < p; k++)
-        rhs[q + n6 + k] = g->value[k];
-    if ((st = la_sqr_lstsq(al, &f, 1, rhs, rows, x, n6 + p)))
+    if ((st = solve_trip(al, &t, rhs, x, &full, NULL)))
         goto done;
-    for (int i = 0; i < n6; i++)
+    if (!full)
+        st = EOMI_FALLBACK;
+    for (int i = 0; full && i < n6; i++)
         e->defl[i] = -x[i];
 done:
     la_trip_free(al, &t);
-    la_sqr_free(al, &f);
     eomi_free(al, rhs);
     eomi_free(al, x);
     return st;
@@ -136,10 +255,8 @@ static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_prel
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
     la_trip t;
-    la_sqr f;
-    memset(&f, 0, sizeof f);
     la_trip_init(&t, n6 + p, q + s);
-    double *rhs = eomi_dalloc(al, (size_t)(n6 + p));
+    double *rhs = eomi_dalloc(al, (size_t)(n6 + p)), cond = 1.0;
     int st = EOM_ERR_NOMEM;
     if (!rhs || trip_sparse(al, &t, &e->sJ, 1, 0, 0, 1.0) ||
         trip_sparse(al, &t, &e->sH, 1, 0, q, 1.0))
@@ -147,17 +264,12 @@ static int sparse_determinate(const eomi_model *m, eomi_eqs *e, const given_prel
     for (int k = 0; k < p; k++)
         if (la_trip_add(al, &t, n6 + k, q + g->row[k], 1.0))
             goto done;
-    if ((st = factor_trip(al, &t, &f, determinate)) || !*determinate)
-        goto done;
-    eomi_note_preload_cond(e, la_sqr_diag_cond(&f));
-    for (int i = 0; i < n6; i++)
-        rhs[i] = -e->F[i];
-    for (int k = 0; k < p; k++)
-        rhs[n6 + k] = g->value[k];
-    st = la_sqr_lstsq(al, &f, 1, rhs, n6 + p, e->lambda, q + s);
+    loads_and_given(e, g, 0, rhs);
+    st = solve_trip(al, &t, rhs, e->lambda, determinate, &cond);
+    if (!st && *determinate)
+        eomi_note_preload_cond(e, cond);
 done:
     la_trip_free(al, &t);
-    la_sqr_free(al, &f);
     eomi_free(al, rhs);
     return st;
 }
@@ -170,26 +282,15 @@ static int sparse_augmented(const eomi_model *m, eomi_eqs *e, const given_preloa
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], s = e->nrow[ROWS_DEFLECTION], p = g->p;
     int N = q + n6 + p;
     la_trip t;
-    la_sqr f;
-    memset(&f, 0, sizeof f);
     la_trip_init(&t, N, N);
     double *rhs = eomi_dalloc(al, (size_t)N), *sol = eomi_dalloc(al, (size_t)N);
     double *Hx = eomi_dalloc(al, (size_t)s + 1);
-    int st = EOM_ERR_NOMEM, full = 0;
-    if (!rhs || !sol || !Hx || trip_sparse(al, &t, &e->sJ, 0, 0, q, 1.0) ||
-        trip_sparse(al, &t, &e->sJ, 1, q, 0, 1.0) || trip_sparse(al, &t, &e->sKe, 0, q, q, 1.0) ||
-        trip_given(al, &t, e, g, 1, q, q + n6) || trip_given(al, &t, e, g, 0, q + n6, q))
+    int st = EOM_ERR_NOMEM;
+    if (!rhs || !sol || !Hx || trip_sparse(al, &t, &e->sJ, 1, q, 0, 1.0) ||
+        trip_stiffness(al, &t, e, g, q))
         goto done;
-    for (int k = 0; k < p; k++)
-        if (la_trip_add(al, &t, q + n6 + k, q + n6 + k, g->k[k]))
-            goto done;
-    if ((st = factor_trip(al, &t, &f, &full)) || !(*regular = full))
-        goto done;
-    for (int i = 0; i < n6; i++)
-        rhs[q + i] = -e->F[i];
-    for (int k = 0; k < p; k++)
-        rhs[q + n6 + k] = g->value[k];
-    if ((st = la_sqr_lstsq(al, &f, 1, rhs, N, sol, N)))
+    loads_and_given(e, g, q, rhs);
+    if ((st = solve_trip(al, &t, rhs, sol, regular, NULL)) || !*regular)
         goto done;
     memcpy(e->lambda, sol, (size_t)q * sizeof(double));
     const double *x = sol + q, *d = sol + q + n6;
@@ -202,7 +303,6 @@ static int sparse_augmented(const eomi_model *m, eomi_eqs *e, const given_preloa
         e->defl[i] = -x[i];
 done:
     la_trip_free(al, &t);
-    la_sqr_free(al, &f);
     eomi_free(al, rhs);
     eomi_free(al, sol);
     eomi_free(al, Hx);
@@ -262,62 +362,7 @@ static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
     }
 }
 
-/* The structured path: one sparse QR of J^T, A E = Q R, gives
- * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
- * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
- * N2 = Q [0; null(J_nh N1)].  Redundant rows of J fall back to the dense
- * path: the preload solves here need J of full row rank.  Redundant rows
- * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
- * rank), as on the dense path, which names them the same way. */
-static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
-{
-    const eomi_allocator *al = m->al;
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    la_sp At;
-    int st = la_sp_transpose(al, &e->sJ, &At);
-    if (st)
-        return st;
-    st = la_sqr_factor(al, &At, &e->qJ);
-    la_sp_free(al, &At);
-    if (st)
-        return st;
-    e->rankJ = e->qJ.rank;
-    if (e->rankJ < q)
-        return EOMI_FALLBACK;
-    int k1 = e->k1 = n6 - q;
-    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
-     * takes this storage over: pages not touched cost nothing */
-    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
-    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
-        return EOM_ERR_NOMEM;
-    memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
-    for (int j = 0; j < k1; j++)
-        e->N1own[q + j + (size_t)j * n6] = 1.0;
-    if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
-        return st;
-    e->N1 = e->N1own;
-    if (t == 0) {
-        e->k2 = k1;
-        e->N2 = e->N1own;
-        e->n2_alias = 1;
-        return EOM_OK;
-    }
-    double *JN = eomi_dalloc(al, (size_t)t * k1 + 1);
-    if (!JN)
-        return EOM_ERR_NOMEM;
-    la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
-    st = la_qr_factor(al, t, k1, JN, t, &e->fN);
-    eomi_free(al, JN);
-    if (st)
-        return st;
-    int k2 = e->k2 = k1 - e->fN.rank;
-    if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
-        return EOM_ERR_NOMEM;
-    la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
-    return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
-}
-
-/* ---- the structured path ----
+/* ---- elimination ----
  *
  * N1 and N2 are never multiplied as dense matrices from the left: N1^T X
  * is the last k1 rows of Q^T X (Q of the sparse QR of J^T, applied in
@@ -361,48 +406,6 @@ static int sparse_init_bases(const eomi_allocator *al, const eomi_eqs *e, bases 
         return EOM_OK;
     *W = b->W = la_scratch(al, (size_t)e->n6 * e->k1);
     return b->W ? EOM_OK : EOM_ERR_NOMEM;
-}
-
-/* The rows of a set, stored. */
-static const la_sp *sparse_rows(const eomi_eqs *e, row_set set)
-{
-    return set == ROWS_CONSTRAINT ? &e->sJ : set == ROWS_NH ? &e->sJnh : &e->sH;
-}
-
-static void sparse_mul_rows(const eomi_eqs *e, row_set set, double alpha, int ncols,
-                            const double *X, int ldx, double beta, double *Y, int ldy)
-{
-    la_sp_mul('N', alpha, sparse_rows(e, set), ncols, X, ldx, beta, Y, ldy);
-}
-
-static double sparse_max_abs_rows(const eomi_eqs *e, row_set set)
-{
-    const la_sp *A = sparse_rows(e, set);
-    double big = 0;
-    for (la_index k = 0; k < A->p[A->n]; k++)
-        big = fmax(big, fabs(A->x[k]));
-    return big;
-}
-
-static void sparse_copy_rows(const eomi_eqs *e, row_set set, const int *pos, int count,
-                             double *out)
-{
-    const la_sp *A = sparse_rows(e, set);
-    for (int c = 0; c < A->n; c++)
-        for (la_index p = A->p[c]; p < A->p[c + 1]; p++)
-            if (pos[A->i[p]] >= 0)
-                out[pos[A->i[p]] + (size_t)c * count] = A->x[p];
-}
-
-static int sparse_dependent_set(const eomi_allocator *al, const eomi_eqs *e, row_set set,
-                                int *dep, int *ndep)
-{
-    return sparse_dependent_rows(al, sparse_rows(e, set), dep, ndep);
-}
-
-static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double rtol, int *dep)
-{
-    return la_sqr_near_dependent_cols(al, &e->qJ, rtol, dep);
 }
 
 static void sparse_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y)
@@ -483,7 +486,7 @@ static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, i
 }
 
 /* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
- * (constraints_sparse): the largest dense matrix of the path is neither
+ * (sparse_factor_constraints): the largest dense matrix of the path is neither
  * copied nor zeroed a second time.  e->N1 (and N2 when it is N1) then
  * point into Phi. */
 static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *ss)

@@ -77,6 +77,22 @@ static inline int p_rigid(eom_system *s, const char *name, const char *b1, const
     return eom_add_rigid_point(s, &d);
 }
 
+/* Bodies "b0" ... "b<nb-1>" of unit mass and moments of inertia inertia,
+ * one metre apart along x, each welded to the one before by a rigid joint
+ * halfway. */
+static inline void p_welded_chain(eom_system *s, int nb, double inertia)
+{
+    char name[2][16];
+    for (int i = 0; i < nb; i++) {
+        snprintf(name[0], sizeof name[0], "b%d", i);
+        p_body(s, name[0], 1, i, 0, 0, inertia, inertia, inertia);
+        if (i > 0) {
+            snprintf(name[1], sizeof name[1], "b%d", i - 1);
+            p_rigid(s, NULL, name[0], name[1], i - 0.5, 0, 0, 3, 3, 0, 0, 0);
+        }
+    }
+}
+
 /* The preload of the item called name (NULL if none). */
 static inline const eom_preload *p_preload(const eom_result *r, const char *name)
 {

@@ -76,15 +76,7 @@ static void test_fallback_once(void)
 static eom_system *near_redundant_chain(int nb)
 {
     eom_system *s = eom_system_create("near");
-    char name[2][16];
-    for (int i = 0; i < nb; i++) {
-        snprintf(name[0], sizeof name[0], "b%d", i);
-        p_body(s, name[0], 1, i, 0, 0, 1, 1, 1);
-        if (i > 0) {
-            snprintf(name[1], sizeof name[1], "b%d", i - 1);
-            p_rigid(s, NULL, name[0], name[1], i - 0.5, 0, 0, 3, 3, 0, 0, 0);
-        }
-    }
+    p_welded_chain(s, nb, 1);
     p_rigid(s, "support", "b0", "ground", 0, 0, 0, 1, 0, 0, 1, 0);
     p_rigid(s, "support 2", "b0", "ground", 1e-10, 0, 0, 1, 0, 0, 1, 0);
     return s;

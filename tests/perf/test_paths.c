@@ -406,24 +406,18 @@ static int compare_dir(const char *label, const char *dir)
 static eom_system *near_redundant_chain(int nb)
 {
     eom_system *s = eom_system_create("near");
-    char name[2][16];
-    for (int i = 0; i < nb; i++) {
-        snprintf(name[0], sizeof name[0], "b%d", i);
-        p_body(s, name[0], 1, i, 0, 0, 0.1, 0.1, 0.1);
-        if (i > 0) {
-            snprintf(name[1], sizeof name[1], "b%d", i - 1);
-            p_rigid(s, NULL, name[0], name[1], i - 0.5, 0, 0, 3, 3, 0, 0, 0);
-        }
-    }
+    char last[16];
+    snprintf(last, sizeof last, "b%d", nb - 1);
+    p_welded_chain(s, nb, 0.1);
     const double top0[3] = {0, 0, 1}, top1[3] = {nb - 1.0, 0, 1};
     const double at0[3] = {0, 0, 0}, at1[3] = {nb - 1.0, 0, 0}, back[3] = {-1, 0, 0};
     p_spring(s, "hanger 1", "b0", at0, "ground", top0, 1, 0.1, 0);
-    p_spring(s, "hanger 2", name[0], at1, "ground", top1, 1, 0.1, 0);
+    p_spring(s, "hanger 2", last, at1, "ground", top1, 1, 0.1, 0);
     p_spring(s, "tether", "b0", at0, "ground", back, 1, 0.1, 0);
     p_rigid(s, "side 1", "b0", "ground", 0, 0, 0, 1, 0, 0, 1, 0);
     p_rigid(s, "side 2", "b0", "ground", 1e-10, 0, 0, 1, 0, 0, 1, 0);
-    p_rigid(s, "end 1", name[0], "ground", nb - 1.0, 0, 0, 1, 0, 0, 0, 1);
-    p_rigid(s, "end 2", name[0], "ground", nb - 1.0, 1e-9, 0, 1, 0, 0, 0, 1);
+    p_rigid(s, "end 1", last, "ground", nb - 1.0, 0, 0, 1, 0, 0, 0, 1);
+    p_rigid(s, "end 2", last, "ground", nb - 1.0, 1e-9, 0, 1, 0, 0, 0, 1);
     return s;
 }
 
