@@ -502,15 +502,19 @@ static int solvable(const la_sqr *f)
     return f->rank == f->n && f->R.m == f->n;
 }
 
-/* X (n x ncols) = E R^{-1} B(1:n); back substitution by columns of R (the
- * diagonal is the last entry of each column). */
+/* |R_kk|, 0 when column k holds no diagonal entry. */
+static double r_diag(const la_sqr *f, int k)
+{
+    la_index last = f->R.p[k + 1] - 1;
+    return last >= f->R.p[k] && f->R.i[last] == k ? fabs(f->R.x[last]) : 0.0;
+}
+
 double la_sqr_diag_cond(const la_sqr *f)
 {
     double big = 0, small = INFINITY;
     int r = f->rank < f->R.n ? f->rank : f->R.n;
     for (int c = 0; c < r; c++) {
-        la_index last = f->R.p[c + 1] - 1;
-        double d = last >= f->R.p[c] && f->R.i[last] == c ? fabs(f->R.x[last]) : 0.0;
+        double d = r_diag(f, c);
         big = fmax(big, d);
         small = fmin(small, d);
     }
@@ -519,6 +523,8 @@ double la_sqr_diag_cond(const la_sqr *f)
     return small > 0 ? big / small : INFINITY;
 }
 
+/* X (n x ncols) = E R^{-1} B(1:n); back substitution by columns of R (the
+ * diagonal is the last entry of each column). */
 int la_sqr_solve_r(const la_sqr *f, int ncols, const double *B, int ldb, double *X, int ldx)
 {
     int n = f->n;
@@ -592,13 +598,6 @@ int la_sqr_minnorm_t(const la_sqr *f, int ncols, const double *b, int ldb, doubl
     if (!st)
         st = la_sqr_qmult(f, 'N', ncols, x, ldx);
     return st;
-}
-
-/* |R_kk|, 0 when column k holds no diagonal entry. */
-static double r_diag(const la_sqr *f, int k)
-{
-    la_index last = f->R.p[k + 1] - 1;
-    return last >= f->R.p[k] && f->R.i[last] == k ? fabs(f->R.x[last]) : 0.0;
 }
 
 /* w (k) := R(0:k, 0:k)^{-1} R(0:k, k): how column k of A E combines the

@@ -3,7 +3,9 @@
  * rank-deficient matrices), the R solves (least squares, minimum norm),
  * and la_sqr_null_rows against Q(:, r:) formed explicitly.  Tall, wide,
  * rank-deficient and singleton-rich matrices; column counts that are not
- * multiples of the internal block; a leading dimension above m.
+ * multiples of the internal block; a leading dimension above m.  And
+ * la_sqr_near_dependent_cols against a near dependence built in, and
+ * against the dense la_qr_near_dependent_rows of the same matrix.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -147,6 +149,64 @@ static void check_case(const char *name, int m, int n, double density, int dup, 
     la_sp_free(al, &A);
 }
 
+/* A (m x n, dense column-major) with three entries per column, then
+ * column 7 = column 2 - 0.5 column 9 + 1e-10 e_0: the near dependence of
+ * columns 2, 7 and 9, which both screens must mark, and nothing else. */
+static void check_near_dependence(void)
+{
+    const eomi_allocator *al = eomi_default_allocator();
+    enum { M = 40, N = 12 };
+    double A[M * N], At[N * M];
+    memset(A, 0, sizeof A);
+    for (int j = 0; j < N; j++)
+        for (int k = 0; k < 3; k++)
+            A[(3 * j + 7 * k) % M + j * M] = 1.0 + uniform();
+    for (int i = 0; i < M; i++)
+        A[i + 7 * M] = A[i + 2 * M] - 0.5 * A[i + 9 * M];
+    A[0 + 7 * M] += 1e-10;
+    la_trip t;
+    la_trip_init(&t, M, N);
+    CHECK(la_trip_block(al, &t, 0, 0, M, N, A, M, 1.0) == EOM_OK);
+    la_sp S;
+    la_sqr f;
+    CHECK(la_sp_from_trips(al, &t, 1, &S) == EOM_OK);
+    CHECK(la_sqr_factor(al, &S, &f) == EOM_OK);
+    CHECK_MSG(f.rank == N, "rank %d", f.rank);
+    int dep[N], dense_dep[N];
+    CHECK_MSG(la_sqr_near_dependent_cols(al, &f, 1e-8, dep) >= 1, "no near dependence");
+    for (int j = 0; j < N; j++)
+        for (int i = 0; i < M; i++)
+            At[j + i * N] = A[i + j * M];
+    la_qr d;
+    double ratio;
+    CHECK(la_qr_factor(al, N, M, At, N, &d) == EOM_OK);
+    CHECK(la_qr_near_dependent_rows(al, &d, 1e-8, dense_dep, &ratio) >= 1);
+    for (int j = 0; j < N; j++) {
+        int want = j == 2 || j == 7 || j == 9;
+        CHECK_MSG(dep[j] == want, "column %d: marked %d, expected %d", j, dep[j], want);
+        CHECK_MSG(dense_dep[j] == want, "dense row %d: marked %d", j, dense_dep[j]);
+    }
+    /* the same matrix without the dependence: nothing marked */
+    la_sqr_free(al, &f);
+    la_sp_free(al, &S);
+    la_trip_free(al, &t);
+    for (int i = 0; i < M; i++)
+        A[i + 7 * M] = 0;
+    A[(21 + 0) % M + 7 * M] = 1.0;
+    A[(21 + 7) % M + 7 * M] = -0.7;
+    la_trip_init(&t, M, N);
+    CHECK(la_trip_block(al, &t, 0, 0, M, N, A, M, 1.0) == EOM_OK);
+    CHECK(la_sp_from_trips(al, &t, 1, &S) == EOM_OK);
+    CHECK(la_sqr_factor(al, &S, &f) == EOM_OK);
+    CHECK(la_sqr_near_dependent_cols(al, &f, 1e-8, dep) == 0);
+    for (int j = 0; j < N; j++)
+        CHECK(dep[j] == 0);
+    la_sqr_free(al, &f);
+    la_sp_free(al, &S);
+    la_trip_free(al, &t);
+    la_qr_free(al, &d);
+}
+
 int main(void)
 {
     check_case("tall", 60, 40, 0.08, 0, 1);
@@ -155,5 +215,6 @@ int main(void)
     check_case("wide", 20, 41, 0.2, 0, 1);
     check_case("singletons", 45, 45, 0.0, 0, 1);
     check_case("singletons, dependent", 37, 37, 0.02, 4, 1);
+    check_near_dependence();
     return test_summary("perf_sqr");
 }
