@@ -49,10 +49,11 @@ static int warn_redundant(const eomi_model *m, const eomi_eqs *e)
 /* Near dependence of the rows of J (docs/method.md, "Constraint null
  * space").  Each storage screens its own factor of J^T: a pivot |R_kk|
  * below EOMI_NEAR_SCREEN of the largest marks its row and the rows it
- * combines with.  max|R_kk| / min|R_kk| bounds the condition number of J^T
- * from below whatever the column order (|R_kk| >= sigma_min, |R_kk| <=
- * sigma_max), so neither storage's screen misses a near dependence the
- * other's sees by more than the factor 100 between the two levels.  The
+ * combines with.  Whatever the column order, sigma_min <= |R_kk| <=
+ * sigma_max, so a small pivot always means a near dependence; the smallest
+ * pivot of a nearly dependent set is close to sigma_min in either order,
+ * not equal to it, and the factor 100 between the screen and the warning
+ * level absorbs the difference between the two storages' orders.  The
  * marked rows are then judged once, storage-independently: a pivoted QR of
  * those rows alone, whose pivots below EOMI_NEAR_RTOL of its largest
  * confirm the dependence, and a second one of the confirmed rows, whose

@@ -438,6 +438,12 @@ static const char *near_warning(const eom_result *r)
  * warning says), so the results are compared to that bound, not RTOL. */
 static void near_redundant_threshold(void)
 {
+    /* the worst differences printed are those of the well-conditioned cases */
+    double *const worst[] = {&worst_analysis, &worst_analysis_raw, &worst_eig, &worst_eig_scaled,
+                             &worst_freq, &worst_freq_scaled, &worst_pre, &worst_defl};
+    double kept[8];
+    for (int i = 0; i < 8; i++)
+        kept[i] = *worst[i];
     rtol = DBL_EPSILON / 1e-10;
     char text[2][1024] = {"", ""};
     for (int k = 0; k < 2; k++) {
@@ -465,6 +471,8 @@ static void near_redundant_threshold(void)
     }
     CHECK_MSG(strcmp(text[0], text[1]) == 0, "23 bodies: %s\n24 bodies: %s", text[0], text[1]);
     rtol = RTOL;
+    for (int i = 0; i < 8; i++)
+        *worst[i] = kept[i];
 }
 
 int main(void)
