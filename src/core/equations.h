@@ -1,16 +1,17 @@
 /* libeom core: the matrices of the unconstrained system (method.md 4-7).
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * Two storages, one pipeline (docs/performance.md):
+ * Two storages, one pipeline (docs/performance.md, docs/architecture.md;
+ * the operations that differ are behind core/storage.h):
  * - the dense path: all matrices dense, column-major, over the n6 = 6 *
  *   nbody body coordinates (ground's columns dropped);
  * - the structured path (sparse = 1): J, J_nh, H, K_s and the n6 x n6
  *   matrices M, K_e, K, C, V in compressed columns (built from each item's
  *   body blocks, never densified), one sparse QR of J^T (SuiteSparseQR)
  *   whose Q is applied in Householder form.  J_a, J_s, F stay dense.
- * A structured stage that meets a case it does not handle (redundant
- * constraints, a singular preload system ...) returns EOMI_FALLBACK before
- * any warning is raised, and eom_linearise starts again on the dense path.
+ * A structured stage that meets a case it does not handle (rank J < q, a
+ * singular preload system ...) returns EOMI_FALLBACK before any warning of
+ * its own, and eom_linearise starts again on the dense path.
  */
 #ifndef EOM_CORE_EQUATIONS_H
 #define EOM_CORE_EQUATIONS_H
@@ -28,7 +29,10 @@ typedef enum eomi_path { EOMI_PATH_AUTO, EOMI_PATH_DENSE, EOMI_PATH_SPARSE } eom
 /* The automatic choice: the structured path from this many bodies on. */
 #define EOMI_SPARSE_MIN_BODIES 24
 
+struct eomi_storage;
+
 typedef struct eomi_eqs {
+    const struct eomi_storage *store; /* the storage's operations (storage.h) */
     int n6;
     int nrow[ROW_SET_COUNT];    /* q (J), t (J_nh), s (H), actuators, sensors */
     double *rows[ROW_SET_COUNT]; /* J, J_nh, H, J_a, J_s: nrow x n6 */
