@@ -1,0 +1,499 @@
+/* libeom-report: the report of a sweep.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "report_internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- sweeps --------------------------------------------------------------- */
+
+/* Robust plotting limits: the 2nd to 98th percentile of the finite values,
+ * widened; returns 0 when there are none. */
+static int robust_limits(const double *v, int n, double *lo, double *hi)
+{
+    double *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
+    int m = 0;
+    if (!s)
+        return 0;
+    for (int i = 0; i < n; i++)
+        if (isfinite(v[i]))
+            s[m++] = v[i];
+    if (m == 0) {
+        free(s);
+        return 0;
+    }
+    for (int i = 1; i < m; i++) { /* insertion sort: sweeps are short */
+        double x = s[i];
+        int k = i - 1;
+        while (k >= 0 && s[k] > x) {
+            s[k + 1] = s[k];
+            k--;
+        }
+        s[k + 1] = x;
+    }
+    double a = s[(int)(0.02 * (m - 1))], b = s[(int)ceil(0.98 * (m - 1))];
+    double mn = s[0], mx = s[m - 1];
+    free(s);
+    double w = b - a;
+    if (!(w > 0.0))
+        w = fabs(a) > 0.0 ? fabs(a) : 1.0;
+    *lo = fmax(mn, a - 0.5 * w);
+    *hi = fmin(mx, b + 0.5 * w);
+    if (!(*hi > *lo)) {
+        *lo -= 0.5 * w;
+        *hi += 0.5 * w;
+    }
+    return 1;
+}
+
+static void param_label(rep *r)
+{
+    ESC(r->o.parameter ? r->o.parameter : "parameter");
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T(" (");
+        ESC(r->o.parameter_units);
+        T(")");
+    }
+}
+
+static void sweep_axis(rep *r, const char *ylabel, const char *extra)
+{
+    T("\\begin{axis}[eom, eomsweep, xlabel={");
+    param_label(r);
+    T("}, ylabel={");
+    T(ylabel);
+    T("}");
+    if (extra)
+        T(extra);
+    T("]\n");
+}
+
+static void boundary_lines(rep *r, const eom_sweep *sw)
+{
+    for (int b = 0; b < eom_sweep_boundary_count(sw); b++) {
+        T("\\draw[eomred, dashed, thin] ({axis cs:");
+        tb_datum(&r->tex, eom_sweep_boundary(sw, b)->value);
+        T(",0}|-{rel axis cs:0,0}) -- ({axis cs:");
+        tb_datum(&r->tex, eom_sweep_boundary(sw, b)->value);
+        T(",0}|-{rel axis cs:0,1});\n");
+    }
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The number of roots of point i with a positive real part (structural
+ * zeros left out). */
+static int unstable_roots(const eom_sweep *sw, int i)
+{
+    const eom_analysis *an = eom_sweep_analysis(sw, i);
+    const double *e = eom_analysis_eigenvalues(an);
+    int u = 0;
+    for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++)
+        u += e[2 * k] > 0.0;
+    return u;
+}
+
+/* One window "lo < p < hi" of the sentence; an end of the sweep is
+ * included (<=), a boundary is not. */
+static void window_text(rep *r, double lo, int lo_end, double hi, int hi_end)
+{
+    NUM(lo);
+    T(lo_end ? " $\\le$ " : " $<$ ");
+    ESC(r->o.parameter ? r->o.parameter : "the parameter");
+    T(hi_end ? " $\\le$ " : " $<$ ");
+    NUM(hi);
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T("~");
+        ESC(r->o.parameter_units);
+    }
+}
+
+/* The stable windows in words ("stable for 4.29238 < v < 6.02426 m/s"):
+ * the count of unstable roots at the lowest value, changed by each
+ * boundary's direction (two roots for a pair) in the order of the values. */
+static void stable_windows(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw), nb = eom_sweep_boundary_count(sw), lowest = 0;
+    for (int i = 1; i < n; i++)
+        if (eom_sweep_value(sw, i) < eom_sweep_value(sw, lowest))
+            lowest = i;
+    double lo = eom_sweep_value(sw, lowest), hi = lo;
+    for (int i = 0; i < n; i++)
+        hi = fmax(hi, eom_sweep_value(sw, i));
+    int u = unstable_roots(sw, lowest), windows = 0, lo_end = 1;
+    double start = lo, prev = -INFINITY;
+    T("The system is ");
+    for (int b = 0; b <= nb; b++) {
+        /* the next boundary above prev (the list need not be sorted) */
+        const eom_boundary *next = NULL;
+        for (int q = 0; q < nb; q++) {
+            const eom_boundary *c = eom_sweep_boundary(sw, q);
+            if (c->value > prev && (!next || c->value < next->value))
+                next = c;
+        }
+        double end = next ? next->value : hi;
+        if (u == 0 && end > start) {
+            T(windows++ ? " and for " : "stable for ");
+            window_text(r, start, lo_end, end, !next);
+        }
+        if (!next)
+            break;
+        /* a pair crosses with both its roots */
+        u += (next->direction > 0 ? 1 : -1) * (next->kind == EOM_BOUNDARY_COMPLEX ? 2 : 1);
+        start = prev = next->value;
+        lo_end = 0;
+    }
+    if (!windows)
+        T("unstable over the whole range");
+    T(".\n\n");
+}
+
+/* The real parts again, zoomed on the band around zero where the
+ * stability is decided: ymin/ymax at twice the median |Re| of the plotted
+ * roots (fast decaying roots, a castering -25, would squash it). */
+static void zoomed_real_parts(rep *r, const eom_sweep *sw)
+{
+    size_t cnt = 0, cap = 0;
+    double *a = NULL;
+    for (int i = 0; i < eom_sweep_count(sw); i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        const double *e = eom_analysis_eigenvalues(an);
+        for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++) {
+            if (cnt == cap) {
+                double *g = realloc(a, (cap = 2 * cap + 16) * sizeof *a);
+                if (!g) {
+                    free(a);
+                    return; /* the zoom is a convenience: left out */
+                }
+                a = g;
+            }
+            a[cnt++] = fabs(e[2 * k]);
+        }
+    }
+    qsort(a, cnt, sizeof *a, cmp_double);
+    double band = cnt ? 2.0 * a[cnt / 2] : 0.0;
+    free(a);
+    if (!(band > 0) || !isfinite(band))
+        return;
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    texbuf x;
+    tb_init(&x);
+    tb_puts(&x, ", ymin=");
+    tb_datum(&x, -band);
+    tb_puts(&x, ", ymax=");
+    tb_datum(&x, band);
+    tb_puts(&x, ", restrict y to domain=");
+    tb_datum(&x, -4 * band);
+    tb_puts(&x, ":");
+    tb_datum(&x, 4 * band);
+    sweep_axis(r, "Real part (1/s)", x.p && !x.oom ? x.p : NULL);
+    tb_free(&x);
+    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts near zero, where the "
+      "stability is decided}\n\\end{figure}\n\n");
+}
+
+static void sweep_section(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw);
+    double v0 = eom_sweep_value(sw, 0), v1 = eom_sweep_value(sw, n - 1);
+    T("\\section{Parameter sweep}\n\n");
+    tb_printf(&r->tex, "The model was linearised and analysed at %d values of ", n);
+    ESC(r->o.parameter ? r->o.parameter : "the parameter");
+    T(", from ");
+    NUM(v0);
+    T(" to ");
+    NUM(v1);
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T("~");
+        ESC(r->o.parameter_units);
+    }
+    T(". Structural zero eigenvalues (free rigid-body motions) are left out of the "
+      "plots.");
+    if (r->o.animated && r->o.animated[0]) {
+        T(" The VRML animations (vrml/mode\\_NN.wrl) show the point ");
+        ESC(r->o.animated);
+        T(".");
+    }
+    T("\n\n");
+
+    /* the data: one row per eigenvalue per point */
+    texbuf d;
+    tb_init(&d);
+    tb_puts(&d, "p re im fn zeta\n");
+    int rows = 0;
+    for (int i = 0; i < n; i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        int ne = eom_analysis_eigen_count(an), nz = eom_analysis_structural_zeros(an);
+        const double *e = eom_analysis_eigenvalues(an);
+        const double *fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ);
+        const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
+        /* the structural zeros are exact zeros, first in the order */
+        for (int k = nz < ne ? nz : ne; k < ne; k++) {
+            tb_datum(&d, eom_sweep_value(sw, i));
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k]);
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k + 1]);
+            tb_putc(&d, ' ');
+            /* a real root has no frequency: nan leaves it off those plots */
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? fn[k] : NAN);
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? zeta[k] : NAN);
+            tb_putc(&d, '\n');
+            rows++;
+        }
+    }
+    if (rows)
+        rep_write_file(r, "report_sweep_eigenvalues.dat", &d);
+    tb_free(&d);
+
+    /* stability boundaries */
+    int nb = eom_sweep_boundary_count(sw);
+    T("\\subsection{Stability boundaries}\n\n");
+    if (nb == 0) {
+        T("No eigenvalue crosses the imaginary axis in this range: no stability "
+          "boundaries.\n\n");
+    } else {
+        tb_printf(&r->tex, "%d eigenvalue%s cross%s the imaginary axis in this range. "
+                  "Each crossing was refined to the parameter tolerance.\n\n",
+                  nb, nb == 1 ? "" : "s", nb == 1 ? "es" : "");
+        texbuf h;
+        tb_init(&h);
+        tb_puts(&h, "\\# & ");
+        tb_escape(&h, r->o.parameter ? r->o.parameter : "Value");
+        if (r->o.parameter_units && r->o.parameter_units[0]) {
+            tb_puts(&h, " (");
+            tb_escape(&h, r->o.parameter_units);
+            tb_puts(&h, ")");
+        }
+        tb_puts(&h, " & Kind & Direction & Eigenvalue there");
+        rep_table_begin(r, "@{}r r l l l@{}", "Stability boundaries", h.p && !h.oom ? h.p : "");
+        tb_free(&h);
+        for (int b = 0; b < nb; b++) {
+            const eom_boundary *bd = eom_sweep_boundary(sw, b);
+            tb_printf(&r->tex, "%d & ", b + 1);
+            NUM(bd->value);
+            T(bd->kind == EOM_BOUNDARY_COMPLEX ? " & complex pair (oscillatory)" :
+                                                 " & real root (divergent)");
+            T(bd->direction > 0 ? " & becomes unstable" : " & becomes stable");
+            T(" & ");
+            double ev[2] = {bd->re, bd->im};
+            double re0 = fabs(ev[0]) < 1e-9 * (1.0 + fabs(ev[1])) ? 0.0 : ev[0];
+            ev[0] = re0;
+            T("$\\lambda = $ ");
+            rep_eigen_number(r, ev, 0);
+            T("\\\\\n");
+        }
+        rep_table_end(r);
+    }
+    stable_windows(r, sw);
+    if (!rows) {
+        T("No eigenvalues to plot.\n\n");
+        return;
+    }
+
+    T("\\pgfplotsset{eomsweep/.style={xmin=");
+    tb_datum(&r->tex, fmin(v0, v1));
+    T(", xmax=");
+    tb_datum(&r->tex, fmax(v0, v1) > fmin(v0, v1) ? fmax(v0, v1) : fmin(v0, v1) + 1.0);
+    T("}}\n");
+    T("\\subsection{Eigenvalues}\n\n"
+      "The real parts (growth rates) and imaginary parts (angular frequencies) of the "
+      "eigenvalues against the parameter. Dashed lines mark the stability "
+      "boundaries.\n\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Real part (1/s)", NULL);
+    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts of the eigenvalues}\n"
+      "\\end{figure}\n\n");
+    zoomed_real_parts(r, sw);
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Imaginary part (rad/s)", NULL);
+    T("\\addplot[eommarks] table[x=p, y=im] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Imaginary parts of the eigenvalues}\n"
+      "\\end{figure}\n\n\\clearpage\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Natural frequency (Hz)", NULL);
+    T("\\addplot[eommarks] table[x=p, y=fn] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies of the oscillatory roots}\n\\end{figure}\n\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Damping ratio", ", ymin=-1.05, ymax=1.05");
+    T("\\addplot[eommarks] table[x=p, y=zeta] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios of the oscillatory "
+      "roots}\n\\end{figure}\n\n\\clearpage\n");
+    T("\\subsection{Root locus}\n\n"
+      "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
+      "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
+      "\\begin{axis}[eom, width=0.82\\linewidth, height=0.7\\linewidth, xlabel={Real part (1/s)}, "
+      "ylabel={Imaginary part (rad/s)},\n  colorbar, colormap/viridis, "
+      "colorbar style={ylabel={");
+    param_label(r);
+    T("}, ylabel style={font=\\small}}]\n"
+      "\\addplot[scatter, only marks, mark=*, mark size=1.2pt, point meta=\\thisrow{p}]"
+      " table[x=re, y=im] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({axis cs:0,0}|-{rel axis cs:0,0}) -- ({axis cs:0,0}|-{rel axis cs:0,1});\n"
+      "\\end{axis}\n\\end{tikzpicture}\n\\caption{Root locus}\n\\end{figure}\n\n");
+
+    /* steady-state gains against the parameter */
+    const eom_analysis *a0 = eom_sweep_analysis(sw, 0);
+    int gr = 0, gc = 0;
+    eom_analysis_gain(a0, &gr, &gc);
+    const eom_result *res0 = eom_sweep_result(sw, 0);
+    if (!(r->o.sections & EOM_REPORT_GAINS) || gr <= 0 || gc <= 0)
+        return;
+    size_t pm = (size_t)gr * gc;
+    double *col = malloc((size_t)n * sizeof *col);
+    if (!col) {
+        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        return;
+    }
+    texbuf g;
+    tb_init(&g);
+    tb_puts(&g, "p");
+    for (size_t q = 0; q < pm; q++)
+        tb_printf(&g, " g%zu", q + 1);
+    tb_putc(&g, '\n');
+    for (int i = 0; i < n; i++) {
+        int rr = 0, cc = 0;
+        const double *gi = eom_analysis_gain(eom_sweep_analysis(sw, i), &rr, &cc);
+        tb_datum(&g, eom_sweep_value(sw, i));
+        for (size_t q = 0; q < pm; q++) {
+            tb_putc(&g, ' ');
+            tb_datum(&g, gi && (size_t)rr * cc == pm ? gi[q] : NAN);
+        }
+        tb_putc(&g, '\n');
+        /* a real root crossing zero is a pole of the gain: no line across it */
+        for (int b = 0; i + 1 < n && b < eom_sweep_boundary_count(sw); b++) {
+            const eom_boundary *bd = eom_sweep_boundary(sw, b);
+            double a = eom_sweep_value(sw, i), c = eom_sweep_value(sw, i + 1);
+            if (bd->kind == EOM_BOUNDARY_REAL && bd->value > fmin(a, c) && bd->value < fmax(a, c)) {
+                tb_puts(&g, "nan");
+                for (size_t q = 0; q < pm; q++)
+                    tb_puts(&g, " nan");
+                tb_putc(&g, '\n');
+                break;
+            }
+        }
+    }
+    rep_write_file(r, "report_sweep_gains.dat", &g);
+    tb_free(&g);
+    T("\\subsection{Steady-state gains}\n\n"
+      "The steady-state gain of every output for every input against the parameter. "
+      "Points where the gain is infinite (a root at the origin) are left out; the "
+      "vertical range is chosen to show the typical values.\n\n");
+    for (size_t q = 0; q < pm; q++) {
+        int i = (int)(q % gr), j = (int)(q / gr);
+        for (int p = 0; p < n; p++) {
+            int rr = 0, cc = 0;
+            const double *gi = eom_analysis_gain(eom_sweep_analysis(sw, p), &rr, &cc);
+            col[p] = gi && (size_t)rr * cc == pm ? gi[q] : NAN;
+        }
+        double lo, hi;
+        if (!robust_limits(col, n, &lo, &hi))
+            continue;
+        T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+        T("\\begin{axis}[eom, eomsweep, xlabel={");
+        param_label(r);
+        T("}, ylabel={Gain");
+        if (res0 && (eom_result_output_units(res0, i)[0] || eom_result_input_units(res0, j)[0])) {
+            T(" (");
+            rep_ratio_units(r, eom_result_output_units(res0, i), eom_result_input_units(res0, j));
+            T(")");
+        }
+        T("}, ymin=");
+        tb_datum(&r->tex, lo);
+        T(", ymax=");
+        tb_datum(&r->tex, hi);
+        T(", restrict y to domain=");
+        tb_datum(&r->tex, lo - 10.0 * (hi - lo));
+        T(":");
+        tb_datum(&r->tex, hi + 10.0 * (hi - lo));
+        T(", y tick label style={/pgf/number format/.cd, fixed, precision=3}]\n");
+        tb_printf(&r->tex, "\\addplot[eomline, mark=*, mark size=1pt] table[x=p, y=g%zu] "
+                  "{report_sweep_gains.dat};\n", q + 1);
+        boundary_lines(r, sw);
+        T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Steady-state gain");
+        if (res0) {
+            T(" of ");
+            ESC(eom_result_output_name(res0, i));
+            T(" for ");
+            ESC(eom_result_input_name(res0, j));
+        }
+        T("}\n\\end{figure}\n\n");
+    }
+    free(col);
+}
+
+int eom_report_write_sweep(const char *dir, const eom_system *sys, const eom_sweep *sw,
+                           const eom_report_options *opts)
+{
+    rep r;
+    int st = rep_start(&r, dir, sys, opts);
+    if (st) {
+        tb_free(&r.tex);
+        return st;
+    }
+    if (!sw || eom_sweep_count(sw) < 1) {
+        rep_fail(&r, EOM_ERR_ARGUMENT, "no sweep given%s%s", NULL, NULL);
+        tb_free(&r.tex);
+        return r.status;
+    }
+    const eom_result *res0 = eom_sweep_result(sw, 0);
+    const char *name = res0 ? eom_result_name(res0) : sys ? eom_system_name(sys) : "Sweep";
+    texbuf sub;
+    tb_init(&sub);
+    tb_puts(&sub, "Parameter sweep of ");
+    tb_escape(&sub, r.o.parameter ? r.o.parameter : "a parameter");
+    tb_puts(&sub, " from ");
+    tb_number(&sub, eom_sweep_value(sw, 0), r.o.digits);
+    tb_puts(&sub, " to ");
+    tb_number(&sub, eom_sweep_value(sw, eom_sweep_count(sw) - 1), r.o.digits);
+    if (r.o.parameter_units && r.o.parameter_units[0]) {
+        tb_puts(&sub, "~");
+        tb_escape(&sub, r.o.parameter_units);
+    }
+    if (sub.oom) {
+        tb_free(&sub);
+        rep_fail(&r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        tb_free(&r.tex);
+        return r.status;
+    }
+    rep_preamble(&r, name, sub.p);
+    tb_free(&sub);
+    unsigned s = r.o.sections;
+    if (s & EOM_REPORT_SYSTEM)
+        rep_system_section(&r, res0);
+    if (res0 && (s & EOM_REPORT_PRELOADS)) {
+        tb_puts(&r.tex, "\\emph{The preloads and deflections below are those of the first "
+                        "value of the sweep.}\n\n");
+        rep_preload_section(&r, res0);
+    }
+    if (s & EOM_REPORT_EIGEN) {
+        tb_puts(&r.tex, "\\section{Equations of motion}\n\n"
+                        "The size of the equations at the first value of the sweep.\n\n");
+        rep_size_table(&r, res0, eom_sweep_analysis(sw, 0));
+    }
+    if (s & EOM_REPORT_SWEEP)
+        sweep_section(&r, sw);
+    if (res0)
+        rep_warnings_section(&r, res0);
+    return rep_finish(&r);
+}
