@@ -77,7 +77,58 @@ static void eigen_table(rep *r, const eom_analysis *an)
     rep_table_end(r);
 }
 
-/* Eigenvalues in the complex plane, one point per eigenvalue. */
+/* A plot axis that holds 0 and every value: [lo, hi] padded by 8 % of its
+ * width, ticks every step (1, 2 or 5 times a power of ten, about six of
+ * them: multiples of the step, so 0 is one and the labels are short), shown
+ * with decimals digits after the point. */
+typedef struct axis_range {
+    double lo, hi, step;
+    int decimals;
+} axis_range;
+
+/* The range of v[0], v[stride], ... (n values) and 0.  fallback is the
+ * width to use when every value is 0 (the other axis's, so that the plot
+ * keeps the units' scale). */
+static double axis_of(const double *v, int n, int stride, double fallback, axis_range *a)
+{
+    double lo = 0.0, hi = 0.0;
+    for (int k = 0; k < n; k++)
+        if (isfinite(v[stride * k])) {
+            lo = fmin(lo, v[stride * k]);
+            hi = fmax(hi, v[stride * k]);
+        }
+    double w = hi - lo;
+    if (!(w > 0.0))
+        w = fallback > 0.0 ? fallback : 1.0;
+    double raw = w / 6.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
+    a->step = (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+    a->decimals = a->step < 1.0 ? (int)ceil(-log10(a->step) - 1e-9) : 0;
+    a->lo = lo - 0.08 * w;
+    a->hi = hi + 0.08 * w;
+    return w;
+}
+
+/* The pgfplots keys of axis ('x' or 'y') for a. */
+static void axis_keys(rep *r, char axis, const axis_range *a)
+{
+    tb_printf(&r->tex, ",\n  %cmin=", axis);
+    tb_datum(&r->tex, a->lo);
+    tb_printf(&r->tex, ", %cmax=", axis);
+    tb_datum(&r->tex, a->hi);
+    tb_printf(&r->tex, ", %ctick distance=", axis);
+    tb_datum(&r->tex, a->step);
+    /* fixed notation with as many decimals as the step has; sci beyond
+     * what reads well */
+    if (a->decimals > 4 || a->step >= 1e5)
+        tb_printf(&r->tex, ", %c tick label style={/pgf/number format/.cd, sci, precision=1}",
+                  axis);
+    else
+        tb_printf(&r->tex, ", %c tick label style={/pgf/number format/.cd, fixed, "
+                  "fixed zerofill, precision=%d, 1000 sep={}}", axis, a->decimals);
+}
+
+/* Eigenvalues in the complex plane, one point per eigenvalue; both axes
+ * include 0 and the imaginary axis is drawn (the stability boundary). */
 static void eigen_plot(rep *r, const eom_analysis *an)
 {
     int n = eom_analysis_eigen_count(an);
@@ -95,11 +146,17 @@ static void eigen_plot(rep *r, const eom_analysis *an)
     }
     rep_write_file(r, "report_eigenvalues.dat", &d);
     tb_free(&d);
+    axis_range ax, ay;
+    double wy = axis_of(e + 1, n, 2, 0.0, &ay);
+    double wx = axis_of(e, n, 2, wy, &ax);
+    axis_of(e + 1, n, 2, wx, &ay); /* all real: the real axis's width */
     T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
       "\\begin{axis}[eom, width=0.75\\linewidth, height=0.5\\linewidth,\n"
-      "  xlabel={Real part (1/s)}, ylabel={Imaginary part (rad/s)},\n"
-      "  enlargelimits=0.15, extra x ticks={0}, extra x tick labels={},\n"
-      "  extra x tick style={grid=major, grid style={black!60}}]\n"
+      "  xlabel={Real part (1/s)}, ylabel={Imaginary part (rad/s)}");
+    axis_keys(r, 'x', &ax);
+    axis_keys(r, 'y', &ay);
+    T("]\n\\draw[black!70] ({axis cs:0,0}|-{rel axis cs:0,0}) -- ({axis cs:0,0}|-{rel axis cs:0,1});\n"
+      "\\draw[black!40] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n"
       "\\addplot[only marks, mark=x, mark size=3pt, thick, eomblue] table[x=re, y=im]"
       " {report_eigenvalues.dat};\n"
       "\\end{axis}\n\\end{tikzpicture}\n"
@@ -223,99 +280,157 @@ static void modes_section(rep *r, const eom_result *res, const eom_analysis *an)
 
 /* ---- frequency response, gains, zeros, HSV ------------------------------- */
 
+/* "name (units)", escaped. */
+static void io_label(rep *r, const char *name, const char *units)
+{
+    ESC(name);
+    if (units && units[0]) {
+        T(" (");
+        ESC(units);
+        T(")");
+    }
+}
+
+/* Magnitude (dB) and unwrapped phase (deg) of pair q along the grid, into
+ * db[k], ph[k]; returns the number of finite magnitudes. */
+static int bode_curve(const double *G, size_t q, size_t pm, int nf, double *db, double *ph)
+{
+    int finite = 0;
+    double prev = NAN, offset = 0.0;
+    for (int k = 0; k < nf; k++) {
+        double re = G[2 * (q + pm * k)], im = G[2 * (q + pm * k) + 1];
+        double mag = hypot(re, im);
+        db[k] = mag > 0.0 ? 20.0 * log10(mag) : -INFINITY;
+        ph[k] = mag > 0.0 ? atan2(im, re) * 180.0 / PI : NAN;
+        if (isfinite(ph[k])) {
+            /* unwrap: keep the phase continuous along the grid */
+            if (isfinite(prev)) {
+                while (ph[k] + offset - prev > 180.0)
+                    offset -= 360.0;
+                while (ph[k] + offset - prev < -180.0)
+                    offset += 360.0;
+            }
+            ph[k] += offset;
+            prev = ph[k];
+        }
+        finite += isfinite(db[k]);
+    }
+    return finite;
+}
+
+/* One axis of the Bode figure of input j: a curve per output in shown[]. */
+static void bode_axis(rep *r, const char *name, const int *shown, int ns, int phase,
+                      const eom_result *res)
+{
+    if (!phase)
+        T("\\begin{semilogxaxis}[eom, name=mag, width=0.95\\linewidth, height=0.3\\linewidth, "
+          "enlarge x limits=false,\n  cycle list name=eomcurves, xticklabels={}, "
+          "ylabel={Magnitude (dB)}]\n");
+    else
+        T("\\begin{semilogxaxis}[eom, at={(mag.below south west)}, anchor=above north west,\n"
+          "  yshift=-4pt, width=0.95\\linewidth, height=0.3\\linewidth, enlarge x limits=false, "
+          "cycle list name=eomcurves,\n  xlabel={Frequency (Hz)}, ylabel={Phase (deg)}, "
+          "legend columns=2, legend cell align=left,\n"
+          "  legend style={at={(0.5,-0.3)}, anchor=north, draw=none}]\n");
+    for (int c = 0; c < ns; c++) {
+        tb_printf(&r->tex, "\\addplot+[mark=none] table[x=f, y=%s%d] {%s};\n",
+                  phase ? "p" : "m", c + 1, name);
+        if (phase) {
+            T("\\addlegendentry{");
+            io_label(r, eom_result_output_name(res, shown[c]), eom_result_output_units(res, shown[c]));
+            T("}\n");
+        }
+    }
+    T("\\end{semilogxaxis}\n");
+}
+
+/* The Bode figure of input j: outputs as curves (at most limit of them),
+ * those that do not respond named in the caption.  Returns the pairs
+ * plotted. */
+static int bode_figure(rep *r, const eom_result *res, const eom_analysis *an, int j, int limit)
+{
+    int no = eom_result_dimension(res, EOM_DIM_OUTPUTS), nf = eom_analysis_freq_count(an);
+    size_t pm = (size_t)no * eom_result_dimension(res, EOM_DIM_INPUTS);
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    double *db = malloc(2 * (size_t)nf * (size_t)no * sizeof *db);
+    int *shown = malloc((size_t)no * sizeof *shown), ns = 0, silent = 0, taken = 0;
+    if (!db || !shown) {
+        free(db);
+        free(shown);
+        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        return 0;
+    }
+    for (int i = 0; i < no && taken < limit; i++, taken++) {
+        double *col = db + 2 * (size_t)nf * ns;
+        if (bode_curve(G, (size_t)i + (size_t)j * no, pm, nf, col, col + nf))
+            shown[ns++] = i;
+        else
+            silent++;
+    }
+    char name[64];
+    snprintf(name, sizeof name, "report_bode_%d.dat", j + 1);
+    texbuf d;
+    tb_init(&d);
+    tb_puts(&d, "f");
+    for (int c = 0; c < ns; c++)
+        tb_printf(&d, " m%d p%d", c + 1, c + 1);
+    tb_putc(&d, '\n');
+    for (int k = 0; ns && k < nf; k++) {
+        tb_datum(&d, f[k]);
+        for (int c = 0; c < ns; c++) {
+            tb_putc(&d, ' ');
+            tb_datum(&d, db[2 * (size_t)nf * c + k]);
+            tb_putc(&d, ' ');
+            tb_datum(&d, db[2 * (size_t)nf * c + nf + k]);
+        }
+        tb_putc(&d, '\n');
+    }
+    if (ns)
+        rep_write_file(r, name, &d);
+    tb_free(&d);
+    free(db);
+    T("\\begin{figure}[htbp]\n\\centering\n");
+    if (!ns) {
+        T("\\fbox{\\parbox{0.8\\linewidth}{\\centering No output responds to this input "
+          "($G = 0$).}}\n");
+    } else {
+        T("\\begin{tikzpicture}\n");
+        bode_axis(r, name, shown, ns, 0, res);
+        bode_axis(r, name, shown, ns, 1, res);
+        T("\\end{tikzpicture}\n");
+    }
+    T("\\caption{Frequency response to ");
+    io_label(r, eom_result_input_name(res, j), eom_result_input_units(res, j));
+    if (silent && ns) {
+        tb_printf(&r->tex, "; %d output%s not responding (\\(G = 0\\)) left out", silent,
+                  silent == 1 ? "" : "s");
+    }
+    T("}\n\\end{figure}\n\n");
+    free(shown);
+    return taken;
+}
+
 static void bode_section(rep *r, const eom_result *res, const eom_analysis *an)
 {
     int ni = eom_result_dimension(res, EOM_DIM_INPUTS), no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
     int nf = eom_analysis_freq_count(an);
-    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
-    if (ni <= 0 || no <= 0 || nf <= 0 || !f || !G)
+    if (ni <= 0 || no <= 0 || nf <= 0 || !eom_analysis_frequencies(an) ||
+        !eom_analysis_freq_response(an))
         return;
     T("\\clearpage\n\\section{Frequency response}\n\n"
-      "Bode plots of every output for every input: magnitude $20\\log_{10}|G(j\\omega)|$ "
-      "in dB (units of the output per unit of the input) and phase in degrees, against "
-      "the frequency in Hz.\n\n");
-    size_t pm = (size_t)ni * no;
-    int plotted = 0;
+      "Bode plots of every output for one input per figure: magnitude "
+      "$20\\log_{10}|G(j\\omega)|$ in dB (units of the output per unit of the input) and "
+      "phase in degrees, against the frequency in Hz.\n\n");
+    int pm = ni * no, plotted = 0;
     for (int j = 0; j < ni; j++) {
-        for (int i = 0; i < no; i++) {
-            if (r->o.max_bode > 0 && plotted >= r->o.max_bode)
-                goto done;
-            size_t q = (size_t)i + (size_t)j * no;
-            texbuf d;
-            tb_init(&d);
-            tb_puts(&d, "f mag phase\n");
-            int finite = 0;
-            double prev = NAN, offset = 0.0;
-            for (int k = 0; k < nf; k++) {
-                double re = G[2 * (q + pm * k)], im = G[2 * (q + pm * k) + 1];
-                double mag = hypot(re, im), db = mag > 0.0 ? 20.0 * log10(mag) : -INFINITY;
-                double ph = mag > 0.0 ? atan2(im, re) * 180.0 / PI : NAN;
-                if (isfinite(ph)) {
-                    /* unwrap: keep the phase continuous along the grid */
-                    if (isfinite(prev)) {
-                        while (ph + offset - prev > 180.0)
-                            offset -= 360.0;
-                        while (ph + offset - prev < -180.0)
-                            offset += 360.0;
-                    }
-                    ph += offset;
-                    prev = ph;
-                }
-                finite += isfinite(db);
-                tb_datum(&d, f[k]);
-                tb_putc(&d, ' ');
-                tb_datum(&d, db);
-                tb_putc(&d, ' ');
-                tb_datum(&d, ph);
-                tb_putc(&d, '\n');
-            }
-            char name[64];
-            snprintf(name, sizeof name, "report_bode_%d_%d.dat", j + 1, i + 1);
-            if (finite)
-                rep_write_file(r, name, &d);
-            tb_free(&d);
-            T("\\begin{figure}[htbp]\n\\centering\n");
-            if (!finite) {
-                T("\\fbox{\\parbox{0.8\\linewidth}{\\centering The output does not respond "
-                  "to this input ($G = 0$).}}\n");
-            } else {
-                tb_printf(&r->tex,
-                          "\\begin{tikzpicture}\n"
-                          "\\begin{semilogxaxis}[eom, name=mag, width=0.95\\linewidth, height=0.36\\linewidth, enlarge x limits=false,\n"
-                          "  xticklabels={}, ylabel={Magnitude (dB)}]\n"
-                          "\\addplot[eomline] table[x=f, y=mag] {%s};\n"
-                          "\\end{semilogxaxis}\n"
-                          "\\begin{semilogxaxis}[eom, at={(mag.below south west)}, "
-                          "anchor=above north west,\n  yshift=-4pt, width=0.95\\linewidth, height=0.36\\linewidth, enlarge x limits=false, "
-                          "xlabel={Frequency (Hz)}, ylabel={Phase (deg)}]\n"
-                          "\\addplot[eomline, eomred] table[x=f, y=phase] {%s};\n"
-                          "\\end{semilogxaxis}\n\\end{tikzpicture}\n",
-                          name, name);
-            }
-            T("\\caption{Frequency response of ");
-            ESC(eom_result_output_name(res, i));
-            if (eom_result_output_units(res, i)[0]) {
-                T(" (");
-                ESC(eom_result_output_units(res, i));
-                T(")");
-            }
-            T(" to ");
-            ESC(eom_result_input_name(res, j));
-            if (eom_result_input_units(res, j)[0]) {
-                T(" (");
-                ESC(eom_result_input_units(res, j));
-                T(")");
-            }
-            T("}\n\\end{figure}\n\n");
-            plotted++;
-            if (plotted % 2 == 0)
-                T("\\clearpage\n");
-        }
+        int limit = r->o.max_bode > 0 ? r->o.max_bode - plotted : no;
+        if (limit <= 0)
+            break;
+        plotted += bode_figure(r, res, an, j, limit < no ? limit : no);
     }
-done:
-    if (plotted < (int)pm)
+    if (plotted < pm)
         tb_printf(&r->tex, "Only the first %d of the %d input/output pairs are plotted.\n\n",
-                  plotted, (int)pm);
+                  plotted, pm);
     T("\\clearpage\n");
 }
 

@@ -15,6 +15,10 @@
 
 /* Robust plotting limits: the 2nd to 98th percentile of the finite values,
  * widened; returns 0 when there are none. */
+/* The marks of the eigenvalue plots: coloured by branch (report_branches.c),
+ * eight colours in turn. */
+#define BRANCHES "eombranches, point meta={mod(\\thisrow{branch}-1,8)}"
+
 static int robust_limits(const double *v, int n, double *lo, double *hi)
 {
     double *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
@@ -198,161 +202,17 @@ static void zoomed_real_parts(rep *r, const eom_sweep *sw)
     tb_datum(&x, 4 * band);
     sweep_axis(r, "Real part (1/s)", x.p && !x.oom ? x.p : NULL);
     tb_free(&x);
-    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+    T("\\addplot[" BRANCHES "] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
       "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
     boundary_lines(r, sw);
     T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts near zero, where the "
       "stability is decided}\n\\end{figure}\n\n");
 }
 
-static void sweep_section(rep *r, const eom_sweep *sw)
+/* The steady-state gain of every pair against the parameter. */
+static void sweep_gains(rep *r, const eom_sweep *sw)
 {
     int n = eom_sweep_count(sw);
-    double v0 = eom_sweep_value(sw, 0), v1 = eom_sweep_value(sw, n - 1);
-    T("\\section{Parameter sweep}\n\n");
-    tb_printf(&r->tex, "The model was linearised and analysed at %d values of ", n);
-    ESC(r->o.parameter ? r->o.parameter : "the parameter");
-    T(", from ");
-    NUM(v0);
-    T(" to ");
-    NUM(v1);
-    if (r->o.parameter_units && r->o.parameter_units[0]) {
-        T("~");
-        ESC(r->o.parameter_units);
-    }
-    T(". Structural zero eigenvalues (free rigid-body motions) are left out of the "
-      "plots.");
-    if (r->o.animated && r->o.animated[0]) {
-        T(" The VRML animations (vrml/mode\\_NN.wrl) show the point ");
-        ESC(r->o.animated);
-        T(".");
-    }
-    T("\n\n");
-
-    /* the data: one row per eigenvalue per point */
-    texbuf d;
-    tb_init(&d);
-    tb_puts(&d, "p re im fn zeta\n");
-    int rows = 0;
-    for (int i = 0; i < n; i++) {
-        const eom_analysis *an = eom_sweep_analysis(sw, i);
-        int ne = eom_analysis_eigen_count(an), nz = eom_analysis_structural_zeros(an);
-        const double *e = eom_analysis_eigenvalues(an);
-        const double *fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ);
-        const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
-        /* the structural zeros are exact zeros, first in the order */
-        for (int k = nz < ne ? nz : ne; k < ne; k++) {
-            tb_datum(&d, eom_sweep_value(sw, i));
-            tb_putc(&d, ' ');
-            tb_datum(&d, e[2 * k]);
-            tb_putc(&d, ' ');
-            tb_datum(&d, e[2 * k + 1]);
-            tb_putc(&d, ' ');
-            /* a real root has no frequency: nan leaves it off those plots */
-            tb_datum(&d, e[2 * k + 1] != 0.0 ? fn[k] : NAN);
-            tb_putc(&d, ' ');
-            tb_datum(&d, e[2 * k + 1] != 0.0 ? zeta[k] : NAN);
-            tb_putc(&d, '\n');
-            rows++;
-        }
-    }
-    if (rows)
-        rep_write_file(r, "report_sweep_eigenvalues.dat", &d);
-    tb_free(&d);
-
-    /* stability boundaries */
-    int nb = eom_sweep_boundary_count(sw);
-    T("\\subsection{Stability boundaries}\n\n");
-    if (nb == 0) {
-        T("No eigenvalue crosses the imaginary axis in this range: no stability "
-          "boundaries.\n\n");
-    } else {
-        tb_printf(&r->tex, "%d eigenvalue%s cross%s the imaginary axis in this range. "
-                  "Each crossing was refined to the parameter tolerance.\n\n",
-                  nb, nb == 1 ? "" : "s", nb == 1 ? "es" : "");
-        texbuf h;
-        tb_init(&h);
-        tb_puts(&h, "\\# & ");
-        tb_escape(&h, r->o.parameter ? r->o.parameter : "Value");
-        if (r->o.parameter_units && r->o.parameter_units[0]) {
-            tb_puts(&h, " (");
-            tb_escape(&h, r->o.parameter_units);
-            tb_puts(&h, ")");
-        }
-        tb_puts(&h, " & Kind & Direction & Eigenvalue there");
-        rep_table_begin(r, "@{}r r l l l@{}", "Stability boundaries", h.p && !h.oom ? h.p : "");
-        tb_free(&h);
-        for (int b = 0; b < nb; b++) {
-            const eom_boundary *bd = eom_sweep_boundary(sw, b);
-            tb_printf(&r->tex, "%d & ", b + 1);
-            NUM(bd->value);
-            T(bd->kind == EOM_BOUNDARY_COMPLEX ? " & complex pair (oscillatory)" :
-                                                 " & real root (divergent)");
-            T(bd->direction > 0 ? " & becomes unstable" : " & becomes stable");
-            T(" & ");
-            double ev[2] = {bd->re, bd->im};
-            double re0 = fabs(ev[0]) < 1e-9 * (1.0 + fabs(ev[1])) ? 0.0 : ev[0];
-            ev[0] = re0;
-            T("$\\lambda = $ ");
-            rep_eigen_number(r, ev, 0);
-            T("\\\\\n");
-        }
-        rep_table_end(r);
-    }
-    stable_windows(r, sw);
-    if (!rows) {
-        T("No eigenvalues to plot.\n\n");
-        return;
-    }
-
-    T("\\pgfplotsset{eomsweep/.style={xmin=");
-    tb_datum(&r->tex, fmin(v0, v1));
-    T(", xmax=");
-    tb_datum(&r->tex, fmax(v0, v1) > fmin(v0, v1) ? fmax(v0, v1) : fmin(v0, v1) + 1.0);
-    T("}}\n");
-    T("\\subsection{Eigenvalues}\n\n"
-      "The real parts (growth rates) and imaginary parts (angular frequencies) of the "
-      "eigenvalues against the parameter. Dashed lines mark the stability "
-      "boundaries.\n\n");
-    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
-    sweep_axis(r, "Real part (1/s)", NULL);
-    T("\\addplot[eommarks] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
-      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
-    boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts of the eigenvalues}\n"
-      "\\end{figure}\n\n");
-    zoomed_real_parts(r, sw);
-    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
-    sweep_axis(r, "Imaginary part (rad/s)", NULL);
-    T("\\addplot[eommarks] table[x=p, y=im] {report_sweep_eigenvalues.dat};\n");
-    boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Imaginary parts of the eigenvalues}\n"
-      "\\end{figure}\n\n\\clearpage\n");
-    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
-    sweep_axis(r, "Natural frequency (Hz)", NULL);
-    T("\\addplot[eommarks] table[x=p, y=fn] {report_sweep_eigenvalues.dat};\n");
-    boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies of the oscillatory roots}\n\\end{figure}\n\n");
-    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
-    sweep_axis(r, "Damping ratio", ", ymin=-1.05, ymax=1.05");
-    T("\\addplot[eommarks] table[x=p, y=zeta] {report_sweep_eigenvalues.dat};\n");
-    boundary_lines(r, sw);
-    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios of the oscillatory "
-      "roots}\n\\end{figure}\n\n\\clearpage\n");
-    T("\\subsection{Root locus}\n\n"
-      "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
-      "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
-      "\\begin{axis}[eom, width=0.82\\linewidth, height=0.7\\linewidth, xlabel={Real part (1/s)}, "
-      "ylabel={Imaginary part (rad/s)},\n  colorbar, colormap/viridis, "
-      "colorbar style={ylabel={");
-    param_label(r);
-    T("}, ylabel style={font=\\small}}]\n"
-      "\\addplot[scatter, only marks, mark=*, mark size=1.2pt, point meta=\\thisrow{p}]"
-      " table[x=re, y=im] {report_sweep_eigenvalues.dat};\n"
-      "\\draw[black!60] ({axis cs:0,0}|-{rel axis cs:0,0}) -- ({axis cs:0,0}|-{rel axis cs:0,1});\n"
-      "\\end{axis}\n\\end{tikzpicture}\n\\caption{Root locus}\n\\end{figure}\n\n");
-
-    /* steady-state gains against the parameter */
     const eom_analysis *a0 = eom_sweep_analysis(sw, 0);
     int gr = 0, gc = 0;
     eom_analysis_gain(a0, &gr, &gc);
@@ -440,6 +300,361 @@ static void sweep_section(rep *r, const eom_sweep *sw)
         T("}\n\\end{figure}\n\n");
     }
     free(col);
+}
+
+
+/* Frequencies of the gain maps: at most this many, log-spaced over the
+ * range every point's grid covers; points: at most MAP_POINTS, evenly
+ * picked (a 1001-point sweep would give pgfplots a million cells). */
+#define MAP_FREQS 48
+#define MAP_POINTS 101
+
+/* The range of frequencies that every point's grid covers; 0 when none. */
+static int common_band(const eom_sweep *sw, double *lo, double *hi)
+{
+    *lo = 0.0;
+    *hi = INFINITY;
+    for (int i = 0; i < eom_sweep_count(sw); i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        int nf = eom_analysis_freq_count(an);
+        const double *f = eom_analysis_frequencies(an);
+        if (nf < 2 || !f || !eom_analysis_freq_response(an))
+            return 0;
+        *lo = fmax(*lo, f[0]);
+        *hi = fmin(*hi, f[nf - 1]);
+    }
+    return *lo > 0.0 && *hi > *lo && isfinite(*hi);
+}
+
+/* Frequency k of the maps' grid. */
+static double map_freq(double lo, double hi, int k)
+{
+    return lo * pow(hi / lo, (double)k / (MAP_FREQS - 1));
+}
+
+/* |G| in dB of pair q of an at frequency x, linear in log f between the
+ * grid's frequencies; -inf where G = 0. */
+static double gain_db_at(const eom_analysis *an, size_t q, size_t pm, double x)
+{
+    int nf = eom_analysis_freq_count(an), k = 0;
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    while (k + 2 < nf && f[k + 1] < x)
+        k++;
+    double db[2];
+    for (int c = 0; c < 2; c++) {
+        size_t at = 2 * (q + pm * (size_t)(k + c));
+        double m = hypot(G[at], G[at + 1]);
+        db[c] = m > 0.0 ? 20.0 * log10(m) : -INFINITY;
+    }
+    double t = (log(x) - log(f[k])) / (log(f[k + 1]) - log(f[k]));
+    t = fmin(1.0, fmax(0.0, t));
+    return isfinite(db[0]) && isfinite(db[1]) ? db[0] + t * (db[1] - db[0]) : db[t >= 0.5];
+}
+
+/* Gain maps: |G| in dB over the parameter and the frequency, one per
+ * input/output pair (report_sweep_freq.dat: p f g1 g2 ...). */
+static void sweep_freq_maps(rep *r, const eom_sweep *sw)
+{
+    const eom_result *res0 = eom_sweep_result(sw, 0);
+    int ni = res0 ? eom_result_dimension(res0, EOM_DIM_INPUTS) : 0;
+    int no = res0 ? eom_result_dimension(res0, EOM_DIM_OUTPUTS) : 0;
+    size_t pm = (size_t)ni * no;
+    double flo, fhi;
+    if (!pm || !common_band(sw, &flo, &fhi))
+        return;
+    int n = eom_sweep_count(sw), every = (n + MAP_POINTS - 1) / MAP_POINTS;
+    size_t cells = ((size_t)n / every + 1) * MAP_FREQS;
+    double *all = malloc(cells * pm * sizeof *all);
+    if (!all) {
+        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        return;
+    }
+    size_t c = 0;
+    for (int i = 0; i < n; i += every)
+        for (int k = 0; k < MAP_FREQS; k++, c++)
+            for (size_t q = 0; q < pm; q++)
+                all[q * cells + c] = gain_db_at(eom_sweep_analysis(sw, i), q, pm,
+                                                map_freq(flo, fhi, k));
+    /* the colour range of each pair; values beyond it (G = 0: -inf dB)
+     * are drawn at its ends */
+    double *lim = malloc(2 * pm * sizeof *lim);
+    if (!lim) {
+        free(all);
+        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        return;
+    }
+    int maps = 0;
+    for (size_t q = 0; q < pm; q++) {
+        if (!robust_limits(all + q * cells, (int)c, &lim[2 * q], &lim[2 * q + 1]))
+            lim[2 * q] = lim[2 * q + 1] = NAN;
+        maps += !isnan(lim[2 * q]);
+    }
+    texbuf d;
+    tb_init(&d);
+    tb_puts(&d, "p f");
+    for (size_t q = 0; q < pm; q++)
+        tb_printf(&d, " g%zu", q + 1);
+    tb_putc(&d, '\n');
+    c = 0;
+    for (int i = 0; i < n; i += every)
+        for (int k = 0; k < MAP_FREQS; k++, c++) {
+            tb_datum(&d, eom_sweep_value(sw, i));
+            tb_putc(&d, ' ');
+            tb_datum(&d, map_freq(flo, fhi, k));
+            for (size_t q = 0; q < pm; q++) {
+                tb_putc(&d, ' ');
+                tb_datum(&d, fmin(lim[2 * q + 1], fmax(lim[2 * q], all[q * cells + c])));
+            }
+            tb_putc(&d, '\n');
+        }
+    if (maps)
+        rep_write_file(r, "report_sweep_freq.dat", &d);
+    tb_free(&d);
+    free(all);
+    if (!maps) {
+        free(lim);
+        return;
+    }
+    T("\\subsection{Frequency response across the sweep}\n\n"
+      "The magnitude $|G|$ in dB of every output for every input over the parameter and "
+      "the frequency (the band that the frequency grids of all points cover), one map "
+      "per pair; the colour scale runs from the 2nd to the 98th percentile.\n\n");
+    for (size_t q = 0; q < pm; q++) {
+        if (isnan(lim[2 * q]))
+            continue;
+        int i = (int)(q % no), j = (int)(q / no);
+        T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
+          "\\begin{axis}[eom, eomsweep, ymode=log, height=0.45\\linewidth, enlargelimits=false, "
+          "xlabel={");
+        param_label(r);
+        T("}, ylabel={Frequency (Hz)},\n  colorbar, colormap/viridis, point meta min=");
+        tb_datum(&r->tex, lim[2 * q]);
+        T(", point meta max=");
+        tb_datum(&r->tex, lim[2 * q + 1]);
+        T(", colorbar style={ylabel={$|G|$ (dB)}}]\n");
+        tb_printf(&r->tex, "\\addplot[matrix plot*, mesh/cols=%d, mesh/ordering=y varies, "
+                  "point meta=\\thisrow{g%zu}] table[x=p, y=f] {report_sweep_freq.dat};\n",
+                  MAP_FREQS, q + 1);
+        T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Gain map of ");
+        ESC(eom_result_output_name(res0, i));
+        T(" for ");
+        ESC(eom_result_input_name(res0, j));
+        T("}\n\\end{figure}\n\n");
+    }
+    free(lim);
+}
+
+/* Hankel singular values against the parameter: the largest HSV_SHOWN of
+ * every point (report_sweep_hsv.dat: p h1 h2 ...; nan where a point has
+ * fewer, or none computed). */
+#define HSV_SHOWN 8
+
+static void sweep_hsv(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw), most = 0;
+    for (int i = 0; i < n; i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        if (eom_analysis_status(an, EOM_ANALYSE_HSV) == EOM_OK && eom_analysis_hsv(an)) {
+            int h = eom_analysis_hsv_count(an);
+            most = h > most ? h : most;
+        }
+    }
+    most = most < HSV_SHOWN ? most : HSV_SHOWN;
+    if (most == 0)
+        return;
+    texbuf d;
+    tb_init(&d);
+    tb_puts(&d, "p");
+    for (int k = 0; k < most; k++)
+        tb_printf(&d, " h%d", k + 1);
+    tb_putc(&d, '\n');
+    for (int i = 0; i < n; i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        int ok = eom_analysis_status(an, EOM_ANALYSE_HSV) == EOM_OK && eom_analysis_hsv(an);
+        int h = ok ? eom_analysis_hsv_count(an) : 0;
+        tb_datum(&d, eom_sweep_value(sw, i));
+        for (int k = 0; k < most; k++) {
+            tb_putc(&d, ' ');
+            tb_datum(&d, k < h && eom_analysis_hsv(an)[k] > 0.0 ? eom_analysis_hsv(an)[k] : NAN);
+        }
+        tb_putc(&d, '\n');
+    }
+    rep_write_file(r, "report_sweep_hsv.dat", &d);
+    tb_free(&d);
+    T("\\subsection{Hankel singular values across the sweep}\n\n");
+    tb_printf(&r->tex, "The %d largest Hankel singular values of the stable part of the "
+              "minimal realisation at every point (a point whose stable part could not be "
+              "separated has none).\n\n", most);
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Hankel singular value", ", ymode=log, cycle list name=eomcurves, "
+               "legend columns=8, legend style={at={(0.5,1.03)}, anchor=south, draw=none}");
+    for (int k = 0; k < most; k++)
+        tb_printf(&r->tex, "\\addplot+[mark=*, mark size=0.8pt] table[x=p, y=h%d] "
+                  "{report_sweep_hsv.dat};\n\\addlegendentry{$\\sigma_{%d}$}\n", k + 1, k + 1);
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Hankel singular values against the "
+      "parameter}\n\\end{figure}\n\n");
+}
+
+static void sweep_section(rep *r, const eom_sweep *sw)
+{
+    int n = eom_sweep_count(sw);
+    double v0 = eom_sweep_value(sw, 0), v1 = eom_sweep_value(sw, n - 1);
+    T("\\section{Parameter sweep}\n\n");
+    tb_printf(&r->tex, "The model was linearised and analysed at %d values of ", n);
+    ESC(r->o.parameter ? r->o.parameter : "the parameter");
+    T(", from ");
+    NUM(v0);
+    T(" to ");
+    NUM(v1);
+    if (r->o.parameter_units && r->o.parameter_units[0]) {
+        T("~");
+        ESC(r->o.parameter_units);
+    }
+    T(". Structural zero eigenvalues (free rigid-body motions) are left out of the "
+      "plots.");
+    if (r->o.animated && r->o.animated[0]) {
+        T(" The VRML animations (vrml/mode\\_NN.wrl) show the point ");
+        ESC(r->o.animated);
+        T(".");
+    }
+    T("\n\n");
+
+    /* the data: one row per eigenvalue per point, with its branch */
+    int nbranch = 0, *branch = rep_track_branches(sw, &nbranch);
+    if (!branch) {
+        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
+        return;
+    }
+    texbuf d;
+    tb_init(&d);
+    tb_puts(&d, "p re im fn zeta branch\n");
+    int rows = 0;
+    for (int i = 0, off = 0; i < n; i++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, i);
+        int ne = eom_analysis_eigen_count(an), nz = eom_analysis_structural_zeros(an);
+        const double *e = eom_analysis_eigenvalues(an);
+        const double *fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ);
+        const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
+        /* the structural zeros are exact zeros, first in the order */
+        for (int k = nz < ne ? nz : ne; k < ne; k++) {
+            tb_datum(&d, eom_sweep_value(sw, i));
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k]);
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k + 1]);
+            tb_putc(&d, ' ');
+            /* a real root has no frequency: nan leaves it off those plots */
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? fn[k] : NAN);
+            tb_putc(&d, ' ');
+            tb_datum(&d, e[2 * k + 1] != 0.0 ? zeta[k] : NAN);
+            tb_printf(&d, " %d\n", branch[off + k] + 1);
+            rows++;
+        }
+        off += ne;
+    }
+    free(branch);
+    if (rows)
+        rep_write_file(r, "report_sweep_eigenvalues.dat", &d);
+    tb_free(&d);
+
+    /* stability boundaries */
+    int nb = eom_sweep_boundary_count(sw);
+    T("\\subsection{Stability boundaries}\n\n");
+    if (nb == 0) {
+        T("No eigenvalue crosses the imaginary axis in this range: no stability "
+          "boundaries.\n\n");
+    } else {
+        tb_printf(&r->tex, "%d eigenvalue%s cross%s the imaginary axis in this range. "
+                  "Each crossing was refined to the parameter tolerance.\n\n",
+                  nb, nb == 1 ? "" : "s", nb == 1 ? "es" : "");
+        texbuf h;
+        tb_init(&h);
+        tb_puts(&h, "\\# & ");
+        tb_escape(&h, r->o.parameter ? r->o.parameter : "Value");
+        if (r->o.parameter_units && r->o.parameter_units[0]) {
+            tb_puts(&h, " (");
+            tb_escape(&h, r->o.parameter_units);
+            tb_puts(&h, ")");
+        }
+        tb_puts(&h, " & Kind & Direction & Eigenvalue there");
+        rep_table_begin(r, "@{}r r l l l@{}", "Stability boundaries", h.p && !h.oom ? h.p : "");
+        tb_free(&h);
+        for (int b = 0; b < nb; b++) {
+            const eom_boundary *bd = eom_sweep_boundary(sw, b);
+            tb_printf(&r->tex, "%d & ", b + 1);
+            NUM(bd->value);
+            T(bd->kind == EOM_BOUNDARY_COMPLEX ? " & complex pair (oscillatory)" :
+                                                 " & real root (divergent)");
+            T(bd->direction > 0 ? " & becomes unstable" : " & becomes stable");
+            T(" & ");
+            double ev[2] = {bd->re, bd->im};
+            double re0 = fabs(ev[0]) < 1e-9 * (1.0 + fabs(ev[1])) ? 0.0 : ev[0];
+            ev[0] = re0;
+            T("$\\lambda = $ ");
+            rep_eigen_number(r, ev, 0);
+            T("\\\\\n");
+        }
+        rep_table_end(r);
+    }
+    stable_windows(r, sw);
+    if (!rows) {
+        T("No eigenvalues to plot.\n\n");
+        return;
+    }
+
+    T("\\pgfplotsset{eomsweep/.style={xmin=");
+    tb_datum(&r->tex, fmin(v0, v1));
+    T(", xmax=");
+    tb_datum(&r->tex, fmax(v0, v1) > fmin(v0, v1) ? fmax(v0, v1) : fmin(v0, v1) + 1.0);
+    T("}}\n");
+    T("\\subsection{Eigenvalues}\n\n"
+      "The real parts (growth rates) and imaginary parts (angular frequencies) of the "
+      "eigenvalues against the parameter. Dashed lines mark the stability "
+      "boundaries.\n\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Real part (1/s)", NULL);
+    T("\\addplot[" BRANCHES "] table[x=p, y=re] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({rel axis cs:0,0}|-{axis cs:0,0}) -- ({rel axis cs:1,0}|-{axis cs:0,0});\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Real parts of the eigenvalues}\n"
+      "\\end{figure}\n\n");
+    zoomed_real_parts(r, sw);
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Imaginary part (rad/s)", NULL);
+    T("\\addplot[" BRANCHES "] table[x=p, y=im] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Imaginary parts of the eigenvalues}\n"
+      "\\end{figure}\n\n\\clearpage\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Natural frequency (Hz)", NULL);
+    T("\\addplot[" BRANCHES "] table[x=p, y=fn] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Natural frequencies of the oscillatory roots}\n\\end{figure}\n\n");
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n");
+    sweep_axis(r, "Damping ratio", ", ymin=-1.05, ymax=1.05");
+    T("\\addplot[" BRANCHES "] table[x=p, y=zeta] {report_sweep_eigenvalues.dat};\n");
+    boundary_lines(r, sw);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Damping ratios of the oscillatory "
+      "roots}\n\\end{figure}\n\n\\clearpage\n");
+    T("\\subsection{Root locus}\n\n"
+      "The eigenvalues in the complex plane, coloured by the parameter value.\n\n"
+      "\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
+      "\\begin{axis}[eom, width=0.82\\linewidth, height=0.7\\linewidth, xlabel={Real part (1/s)}, "
+      "ylabel={Imaginary part (rad/s)},\n  colorbar, colormap/viridis, "
+      "colorbar style={ylabel={");
+    param_label(r);
+    T("}, ylabel style={font=\\small}}]\n"
+      "\\addplot[scatter, only marks, mark=*, mark size=1.2pt, point meta=\\thisrow{p}]"
+      " table[x=re, y=im] {report_sweep_eigenvalues.dat};\n"
+      "\\draw[black!60] ({axis cs:0,0}|-{rel axis cs:0,0}) -- ({axis cs:0,0}|-{rel axis cs:0,1});\n"
+      "\\end{axis}\n\\end{tikzpicture}\n\\caption{Root locus}\n\\end{figure}\n\n");
+
+    sweep_gains(r, sw);
+    if (r->o.sections & EOM_REPORT_FREQUENCY)
+        sweep_freq_maps(r, sw);
+    if (r->o.sections & EOM_REPORT_HSV)
+        sweep_hsv(r, sw);
 }
 
 int eom_report_write_sweep(const char *dir, const eom_system *sys, const eom_sweep *sw,

@@ -58,6 +58,17 @@ static void bodies_table(rep *r)
     rep_table_end(r);
 }
 
+static const char *point_label(int type)
+{
+    switch (type) {
+    case EOM_ITEM_RIGID_POINT: return "rigid";
+    case EOM_ITEM_FLEX_POINT: return "flexible";
+    case EOM_ITEM_NH_POINT: return "nonholonomic";
+    case EOM_ITEM_TYRE: return "tyre";
+    default: return "point";
+    }
+}
+
 static void points_table(rep *r)
 {
     const eom_system *sys = r->sys;
@@ -75,22 +86,28 @@ static void points_table(rep *r)
         const void *d = eom_system_item(sys, i, &type);
         if (!d || !(mask >> type & 1u))
             continue;
-        /* the three point descriptors share their leading fields */
-        const eom_nh_point_desc *p = d;
-        rep_item_name(r, p->name, i);
+        /* through the fields the point class promises: a tyre has no
+         * forces/moments fields (one lateral force along its axis) */
+        const int *forces = eomb_item_field(d, type, "forces", EOM_FIELD_INT);
+        const int *moments = eomb_item_field(d, type, "moments", EOM_FIELD_INT);
+        const double *loc = eomb_item_field(d, type, "location", EOM_FIELD_VEC3);
+        const double *axis = eomb_item_field(d, type, "axis", EOM_FIELD_VEC3);
+        rep_item_name(r, eomb_item_text(d, type, "name"), i);
         T(" & ");
-        T(type == EOM_ITEM_RIGID_POINT ? "rigid" : type == EOM_ITEM_FLEX_POINT ? "flexible"
-                                                                        : "nonholonomic");
+        T(point_label(type));
         T(" & ");
-        ESC(p->body1);
+        ESC(eomb_item_text(d, type, "body1"));
         T(" & ");
-        ESC(p->body2);
-        rep_cols(r, p->location, 3);
-        tb_printf(&r->tex, " & %d/%d & ", p->forces, p->moments);
-        if (isnan(p->axis[0]))
+        ESC(eomb_item_text(d, type, "body2"));
+        if (loc)
+            rep_cols(r, loc, 3);
+        else
+            T(" & & & ");
+        tb_printf(&r->tex, " & %d/%d & ", forces ? *forces : 1, moments ? *moments : 0);
+        if (!axis || isnan(axis[0]))
             T("--");
         else
-            rep_tuple(r, p->axis, 3, 4);
+            rep_tuple(r, axis, 3, 4);
         T("\\\\\n");
     }
     rep_table_end(r);
@@ -174,10 +191,11 @@ static void triangles_table(rep *r)
     rep_table_end(r);
 }
 
-static void stiffness_row(rep *r, const char *name, int index, const char *type, double k,
-                          const char *ku, double c, const char *cu)
+/* One row of the stiffness table after the name cell: " & type & k & units
+ * & c & units \\" (no damping column when c is NaN). */
+static void stiffness_row(rep *r, const char *type, double k, const char *ku, double c,
+                          const char *cu)
 {
-    rep_item_name(r, name, index);
     T(" & ");
     T(type);
     T(" & ");
@@ -195,54 +213,121 @@ static void stiffness_row(rep *r, const char *name, int index, const char *type,
     T("\\\\\n");
 }
 
+/* A further row of the same item (empty name cell): " & \quad what & x &
+ * units & & \\". */
+static void stiffness_subrow(rep *r, const char *what, double x, const char *units)
+{
+    T(" & \\quad ");
+    T(what);
+    T(" & ");
+    NUM(x);
+    T(" & ");
+    T(units);
+    T(" & & \\\\\n");
+}
+
+/* The rows of item d after its name cell. */
+static void stiffness_cells(rep *r, const void *d, int type)
+{
+    if (type == EOM_ITEM_SPRING) {
+        const eom_spring_desc *s = d;
+        stiffness_row(r, rep_type_label(type, s->twist), s->stiffness,
+                      s->twist ? "N\\,m/rad" : "N/m", s->damping,
+                      s->twist ? "N\\,m\\,s/rad" : "N\\,s/m");
+        if (s->inertia != 0.0)
+            stiffness_subrow(r, "inertance", s->inertia, s->twist ? "kg\\,m$^2$" : "kg");
+    } else if (type == EOM_ITEM_FLEX_POINT) {
+        const eom_flex_point_desc *f = d;
+        int tors = f->stiffness[1] != 0.0 || f->damping[1] != 0.0;
+        int trans = f->stiffness[0] != 0.0 || f->damping[0] != 0.0 || !tors;
+        if (trans)
+            stiffness_row(r, "flexible point", f->stiffness[0], "N/m", f->damping[0],
+                          "N\\,s/m");
+        if (tors) {
+            if (trans)
+                T(" "); /* the name cell of a second row: empty */
+            stiffness_row(r, trans ? "\\quad torsional" : "flexible point (torsional)",
+                          f->stiffness[1], "N\\,m/rad", f->damping[1], "N\\,m\\,s/rad");
+        }
+    } else if (type == EOM_ITEM_BEAM) {
+        const eom_beam_desc *b = d;
+        stiffness_row(r, "beam ($EI/L$)", b->stiffness, "N\\,m", NAN, "");
+    } else if (type == EOM_ITEM_TYRE) {
+        const eom_tyre_desc *t = d;
+        stiffness_row(r, "tyre (cornering)", t->cornering_stiffness, "N/rad", NAN, "");
+        stiffness_subrow(r, "relaxation length", t->relaxation_length, "m");
+    } else {
+        const eom_triangle_3_desc *t = d;
+        stiffness_row(r, "triangle (modulus)", t->modulus, "Pa", NAN, "");
+        stiffness_subrow(r, "thickness", t->thickness, "m");
+        stiffness_subrow(r, "Poisson's ratio", t->psn_ratio, "");
+    }
+}
+
+/* A run of items whose rows are identical, written as one: the first
+ * item's name, or "first -- last (n items)". */
+typedef struct row_group {
+    int first, last, count;
+    texbuf cells;
+} row_group;
+
+static void group_flush(rep *r, row_group *g)
+{
+    if (g->count == 0)
+        return;
+    int type;
+    const void *d1 = eom_system_item(r->sys, g->first, &type);
+    rep_item_name(r, eomb_item_text(d1, type, "name"), g->first);
+    if (g->count > 1) {
+        const void *d2 = eom_system_item(r->sys, g->last, &type);
+        T(" -- ");
+        rep_item_name(r, eomb_item_text(d2, type, "name"), g->last);
+        tb_printf(&r->tex, " (%d items)", g->count);
+    }
+    tb_putn(&r->tex, g->cells.p ? g->cells.p : "", g->cells.n);
+    r->tex.oom |= g->cells.oom;
+    g->count = 0;
+}
+
 static void stiffness_table(rep *r)
 {
     const eom_system *sys = r->sys;
     unsigned mask = BIT(EOM_ITEM_SPRING) | BIT(EOM_ITEM_FLEX_POINT) | BIT(EOM_ITEM_BEAM) |
-                    BIT(EOM_ITEM_TRIANGLE_3) | BIT(EOM_ITEM_TRIANGLE_5);
+                    BIT(EOM_ITEM_TRIANGLE_3) | BIT(EOM_ITEM_TRIANGLE_5) | BIT(EOM_ITEM_TYRE);
     if (!rep_count_type(sys, mask))
         return;
+    T("Consecutive items with identical rows (the elements of a mesh) are listed once, "
+      "with the first and last name and their count.\n\n");
     rep_table_begin(r, "@{}l l r l r l@{}", "Stiffness and damping",
-                "Name & Type & Stiffness & Units & Damping & Units");
+                    "Name & Type & Stiffness & Units & Damping & Units");
+    row_group g = {0, 0, 0, {0}};
+    tb_init(&g.cells);
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
         const void *d = eom_system_item(sys, i, &type);
         if (!d || !(mask >> type & 1u))
             continue;
-        if (type == EOM_ITEM_SPRING) {
-            const eom_spring_desc *s = d;
-            stiffness_row(r, s->name, i, rep_type_label(type, s->twist), s->stiffness,
-                          s->twist ? "N\\,m/rad" : "N/m", s->damping,
-                          s->twist ? "N\\,m\\,s/rad" : "N\\,s/m");
-            if (s->inertia != 0.0) {
-                T(" & \\quad inertance & ");
-                NUM(s->inertia);
-                T(s->twist ? " & kg\\,m$^2$ & & \\\\\n" : " & kg & & \\\\\n");
-            }
-        } else if (type == EOM_ITEM_FLEX_POINT) {
-            const eom_flex_point_desc *f = d;
-            int tors = f->stiffness[1] != 0.0 || f->damping[1] != 0.0;
-            int trans = f->stiffness[0] != 0.0 || f->damping[0] != 0.0 || !tors;
-            if (trans)
-                stiffness_row(r, f->name, i, "flexible point", f->stiffness[0], "N/m",
-                              f->damping[0], "N\\,s/m");
-            if (tors)
-                stiffness_row(r, trans ? NULL : f->name, i,
-                              trans ? "\\quad torsional" : "flexible point (torsional)",
-                              f->stiffness[1], "N\\,m/rad", f->damping[1], "N\\,m\\,s/rad");
-        } else if (type == EOM_ITEM_BEAM) {
-            const eom_beam_desc *b = d;
-            stiffness_row(r, b->name, i, "beam ($EI/L$)", b->stiffness, "N\\,m", NAN, "");
-        } else {
-            const eom_triangle_3_desc *t = d;
-            stiffness_row(r, t->name, i, "triangle (modulus)", t->modulus, "Pa", NAN, "");
-            T(" & \\quad thickness & ");
-            NUM(t->thickness);
-            T(" & m & & \\\\\n & \\quad Poisson's ratio & ");
-            NUM(t->psn_ratio);
-            T(" & & & \\\\\n");
+        /* the rows are written to a buffer of their own, to compare */
+        texbuf doc = r->tex;
+        tb_init(&r->tex);
+        stiffness_cells(r, d, type);
+        texbuf cells = r->tex;
+        r->tex = doc;
+        if (g.count && cells.n == g.cells.n && !cells.oom &&
+            memcmp(cells.p, g.cells.p, cells.n) == 0) {
+            g.last = i;
+            g.count++;
+            tb_free(&cells);
+            continue;
         }
+        group_flush(r, &g);
+        tb_free(&g.cells);
+        g.cells = cells;
+        g.first = g.last = i;
+        g.count = 1;
     }
+    group_flush(r, &g);
+    tb_free(&g.cells);
     rep_table_end(r);
 }
 

@@ -168,15 +168,20 @@ static void test_write(void)
         if (tex) {
             CHECK_CONTAINS(tex, "\\documentclass");
             CHECK_CONTAINS(tex, "Spring Mass Damper");
-            CHECK_CONTAINS(tex, "report_bode_1_1.dat");
+            CHECK_CONTAINS(tex, "report_bode_1.dat");
             CHECK_CONTAINS(tex, "\\end{document}");
         }
         free(tex);
     }
-    fp = fopen(REPORT_WORK "/api/report_bode_1_3.dat", "r");
+    /* one table per input, magnitude and phase of each output (smd: 3) */
+    fp = fopen(REPORT_WORK "/api/report_bode_1.dat", "r");
     CHECK(fp != NULL);
-    if (fp)
+    if (fp) {
+        char head[128] = "";
+        CHECK(fgets(head, sizeof head, fp) != NULL);
+        CHECK_CONTAINS(head, "f m1 p1 m2 p2 m3 p3");
         fclose(fp);
+    }
     /* no system: the item tables are left out, the rest is written */
     o.sections = EOM_REPORT_ALL & ~EOM_REPORT_FREQUENCY;
     CHECK_STATUS(eom_report_write(REPORT_WORK "/api", NULL, res, an, &o), EOM_OK);
