@@ -66,6 +66,9 @@ void rep_preload_section(rep *r, const eom_result *res);
 void rep_size_table(rep *r, const eom_result *res, const eom_analysis *an);
 void rep_warnings_section(rep *r, const eom_result *res);
 
+/* The appendix of the matrices of res (report_matrices.c). */
+void rep_matrices_appendix(rep *r, const eom_result *res);
+
 /* The branch of every root of a sweep (report_branches.c): element
  * off_i + k for eigenvalue k of point i (off_i the eigenvalue counts of the
  * points before), -1 for a structural zero; *nbranch the branches.  Owned

@@ -78,8 +78,8 @@ static void eigen_table(rep *r, const eom_analysis *an)
 }
 
 /* A plot axis that holds 0 and every value: [lo, hi] padded by 8 % of its
- * width, ticks every step (1, 2 or 5 times a power of ten, about six of
- * them: multiples of the step, so 0 is one and the labels are short), shown
+ * width, ticks every step (1, 2 or 5 times a power of ten, four to eight
+ * of them: multiples of the step, so 0 is one and the labels are short), shown
  * with decimals digits after the point. */
 typedef struct axis_range {
     double lo, hi, step;
@@ -100,8 +100,8 @@ static double axis_of(const double *v, int n, int stride, double fallback, axis_
     double w = hi - lo;
     if (!(w > 0.0))
         w = fallback > 0.0 ? fallback : 1.0;
-    double raw = w / 6.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
-    a->step = (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+    double raw = w / 5.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
+    a->step = (m < 1.5 ? 1.0 : m < 3.0 ? 2.0 : m < 7.0 ? 5.0 : 10.0) * p;
     a->decimals = a->step < 1.0 ? (int)ceil(-log10(a->step) - 1e-9) : 0;
     a->lo = lo - 0.08 * w;
     a->hi = hi + 0.08 * w;
@@ -577,5 +577,7 @@ int eom_report_write(const char *dir, const eom_system *sys, const eom_result *r
     if (s & EOM_REPORT_FREQUENCY)
         bode_section(&r, res, an);
     rep_warnings_section(&r, res);
+    if (s & EOM_REPORT_EIGEN)
+        rep_matrices_appendix(&r, res);
     return rep_finish(&r);
 }

@@ -432,7 +432,7 @@ static void sweep_freq_maps(rep *r, const eom_sweep *sw)
         T(", point meta max=");
         tb_datum(&r->tex, lim[2 * q + 1]);
         T(", colorbar style={ylabel={$|G|$ (dB)}}]\n");
-        tb_printf(&r->tex, "\\addplot[matrix plot*, mesh/cols=%d, mesh/ordering=y varies, "
+        tb_printf(&r->tex, "\\addplot[matrix plot*, mesh/rows=%d, mesh/ordering=y varies, "
                   "point meta=\\thisrow{g%zu}] table[x=p, y=f] {report_sweep_freq.dat};\n",
                   MAP_FREQS, q + 1);
         T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Gain map of ");

@@ -29,7 +29,7 @@ if(EOM_PYTHON_EXECUTABLE)
   endif()
   set(EOM_CLI_PY_TESTS integrity interrupt)
   if(TARGET eom_report AND TARGET eom_vrml)
-    list(APPEND EOM_CLI_PY_TESTS report) # the report and the animations of a run
+    list(APPEND EOM_CLI_PY_TESTS report run_folder) # the report, the animations and the size of a run
   endif()
   foreach(name IN LISTS EOM_CLI_PY_TESTS)
     add_test(NAME cli_${name} COMMAND ${EOM_PYTHON_EXECUTABLE}

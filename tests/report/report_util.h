@@ -153,6 +153,27 @@ static inline int page_with(const char *text, const char *needle)
     return page;
 }
 
+/* Does the page of text that holds anchor (its first occurrence after
+ * from, a needle earlier in the text, or the start) also hold needle? */
+static inline int page_has(const char *text, const char *from, const char *anchor,
+                           const char *needle)
+{
+    const char *start = from ? strstr(text, from) : text;
+    const char *hit = start ? strstr(start, anchor) : NULL;
+    if (!hit)
+        return 0;
+    const char *a = hit, *b = hit;
+    while (a > text && a[-1] != '\f')
+        a--;
+    while (*b && *b != '\f')
+        b++;
+    size_t n = (size_t)(b - a), k = strlen(needle);
+    for (size_t i = 0; i + k <= n; i++)
+        if (memcmp(a + i, needle, k) == 0)
+            return 1;
+    return 0;
+}
+
 /* Renders page of dir/report.pdf at 50 dpi to a PPM and counts its pixels:
  * *dark (not near-white) and *blue (the plot colour of the curves).
  * Returns 0 on success. */

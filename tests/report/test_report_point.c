@@ -7,8 +7,11 @@
  */
 #include "report_util.h"
 
-/* Writes, compiles and reads the report of p in dir; returns its text. */
-static char *report_of(const point *p, const char *dir)
+#include <ctype.h>
+
+/* Writes, compiles and reads the report of p in dir (the sections given,
+ * 0: all); returns its text. */
+static char *report_sections(const point *p, const char *dir, unsigned sections)
 {
     make_dir(dir);
     char err[256] = "";
@@ -17,6 +20,8 @@ static char *report_of(const point *p, const char *dir)
     o.errbuf = err;
     o.errsize = sizeof err;
     o.date = "1 January 2026";
+    if (sections)
+        o.sections = sections;
     int st = eom_report_write(dir, p->sys, p->res, p->an, &o);
     CHECK_MSG(st == EOM_OK, "eom_report_write: %s", err);
     if (st)
@@ -28,6 +33,11 @@ static char *report_of(const point *p, const char *dir)
     char *text = report_text(dir);
     CHECK_MSG(text != NULL, "pdftotext failed in %s", dir);
     return text;
+}
+
+static char *report_of(const point *p, const char *dir)
+{
+    return report_sections(p, dir, 0);
 }
 
 /* Every eigenvalue of the analysis, as the table prints it. */
@@ -63,6 +73,65 @@ static void check_plot_page(const char *dir, const char *text, const char *needl
     CHECK_MSG(blue > 100, "%s: page %d shows no curve (%ld blue pixels)", dir, page, blue);
 }
 
+/* The output labels that the Bode legend of input 1 shows: its page holds
+ * "name (units)" of every output. */
+static void check_bode_legend(const char *text, const eom_result *res)
+{
+    for (int i = 0; i < eom_result_dimension(res, EOM_DIM_OUTPUTS); i++) {
+        char label[128];
+        snprintf(label, sizeof label, "%s (%s)", eom_result_output_name(res, i),
+                 eom_result_output_units(res, i));
+        CHECK_MSG(page_has(text, "5 Frequency response", "Phase (deg)", label),
+                  "Bode legend: no entry '%s'", label);
+    }
+}
+
+/* Does the text from anchor to the next table caption hold the word
+ * needle (between white space)? */
+static int table_has(const char *text, const char *anchor, const char *needle)
+{
+    const char *a = strstr(text, anchor);
+    if (!a)
+        return 0;
+    a += strlen(anchor);
+    const char *end = strstr(a, "Table ");
+    size_t k = strlen(needle);
+    for (const char *hit = strstr(a, needle); hit && (!end || hit < end);
+         hit = strstr(hit + 1, needle))
+        if (isspace((unsigned char)hit[-1]) && (!hit[k] || isspace((unsigned char)hit[k])))
+            return 1;
+    return 0;
+}
+
+/* The smd's layout: lists of figures and tables, the Bode legend, the
+ * complex plane's ticks, and the appendix with its matrices. */
+static void check_smd_layout(const char *t, const point *p)
+{
+    CHECK_CONTAINS(t, "List of Figures");
+    CHECK_CONTAINS(t, "List of Tables");
+    CHECK_CONTAINS(t, "Frequency response to f (N)");
+    check_bode_legend(t, p->res);
+    /* Re = 0 is on the real axis with a short label; the smd's roots at
+     * -0.05 give ticks 0.01 apart */
+    CHECK_MSG(page_has(t, NULL, ": Eigenvalues in the complex plane", "0.00") &&
+              page_has(t, NULL, ": Eigenvalues in the complex plane", "-0.05"),
+              "complex plane: no ticks 0.00 and -0.05 on its page");
+    CHECK_CONTAINS(t, "Matrices of the equations");
+    /* M, C, K of the smd are m = 1, c = 0.1, k = 10 (the model's numbers) */
+    CHECK_MSG(table_has(t, ": Mass matrix M", "1"), "no mass 1 in the appendix");
+    CHECK_MSG(table_has(t, ": Damping matrix C", "0.1"), "no damping 0.1 in the appendix");
+    CHECK_MSG(table_has(t, ": Stiffness matrix K", "10"), "no stiffness 10 in the appendix");
+    /* every entry of A as the appendix prints it (4 digits) */
+    int n = 0;
+    const double *A = eom_result_matrix(p->res, EOM_A, &n, NULL);
+    for (int k = 0; A && k < n * n; k++) {
+        char s[64];
+        eom_report_format_number(A[k], 4, s, sizeof s);
+        CHECK_MSG(table_has(t, ": Matrix A", s),
+                  "appendix: A entry %d (%s) missing", k, s);
+    }
+}
+
 static void test_smd(void)
 {
     point p;
@@ -79,6 +148,7 @@ static void test_smd(void)
             /* the gain of z for f is 1/k = 0.1 m/N */
             CHECK_CONTAINS(t, "0.1");
             check_plot_page(REPORT_WORK "/smd", t, "Phase (deg)");
+            check_smd_layout(t, &p);
             free(t);
         }
     }
@@ -104,6 +174,70 @@ static void test_bicycle(void)
             check_plot_page(REPORT_WORK "/bicycle", t, "Phase (deg)");
             free(t);
         }
+    }
+    point_free(&p);
+}
+
+/* The Cook membrane: its identical triangles are one stiffness row with
+ * their count. */
+static void test_mesh(void)
+{
+    point p;
+    if (load_point(EOM_TEST_DATA "/models/cook.json", NULL, 0, &p) != EOM_OK) {
+        point_free(&p);
+        return;
+    }
+    int type, count = 0, same = 1;
+    const eom_triangle_3_desc *first = NULL;
+    for (int i = 0; i < eom_system_item_count(p.sys); i++) {
+        const eom_triangle_3_desc *t = eom_system_item(p.sys, i, &type);
+        if (type != EOM_ITEM_TRIANGLE_3 && type != EOM_ITEM_TRIANGLE_5)
+            continue;
+        first = first ? first : t;
+        same &= t->modulus == first->modulus && t->thickness == first->thickness &&
+                t->psn_ratio == first->psn_ratio;
+        count++;
+    }
+    CHECK_MSG(count > 10 && same, "cook: %d triangles, identical %d", count, same);
+    char *t = report_sections(&p, REPORT_WORK "/cook", EOM_REPORT_SYSTEM);
+    if (t) {
+        char grouped[64];
+        snprintf(grouped, sizeof grouped, "(%d items)", count);
+        CHECK_MSG(table_has(t, ": Stiffness and damping", grouped),
+                  "cook: no grouped row '%s'", grouped);
+            CHECK_MSG(page_has(t, NULL, ": Stiffness and damping", "Poisson"), "cook: no Poisson row");
+        free(t);
+    }
+    point_free(&p);
+}
+
+/* A tyre is listed with its cornering stiffness and relaxation length. */
+static void test_tyre(void)
+{
+    point p;
+    if (load_point(EOM_TEST_DATA "/models/yaw_plane_tyre.json", NULL, 0, &p) != EOM_OK) {
+        point_free(&p);
+        return;
+    }
+    const eom_tyre_desc *tyre = NULL;
+    int type;
+    for (int i = 0; i < eom_system_item_count(p.sys) && !tyre; i++) {
+        const void *d = eom_system_item(p.sys, i, &type);
+        if (type == EOM_ITEM_TYRE)
+            tyre = d;
+    }
+    CHECK(tyre != NULL);
+    char *t = tyre ? report_sections(&p, REPORT_WORK "/tyre", EOM_REPORT_SYSTEM) : NULL;
+    if (t) {
+        CHECK_MSG(table_has(t, ": Point connections", "tyre"), "no tyre point row");
+        CHECK_CONTAINS(t, "tyre (cornering)");
+        CHECK_CONTAINS(t, "relaxation length");
+        CHECK_CONTAINS(t, tyre->name);
+        CHECK_MSG(has_number(t, tyre->cornering_stiffness, 6), "cornering stiffness %g missing",
+                  tyre->cornering_stiffness);
+        CHECK_MSG(has_number(t, tyre->relaxation_length, 6), "relaxation length %g missing",
+                  tyre->relaxation_length);
+        free(t);
     }
     point_free(&p);
 }
@@ -214,5 +348,7 @@ int main(void)
     test_smd();
     test_bicycle();
     test_names();
+    test_mesh();
+    test_tyre();
     return test_summary("report_point");
 }

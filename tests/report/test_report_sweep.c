@@ -5,6 +5,7 @@
  */
 #include "report_util.h"
 
+#include <math.h>
 #include <pthread.h>
 
 #include "eom/eom_analysis.h"
@@ -24,6 +25,55 @@ static int build(void *user, double v, eom_system **out)
         st = eom_json_model_build(b->model, out);
     pthread_mutex_unlock(&b->lock);
     return st;
+}
+
+/* The branches of report_sweep_eigenvalues.dat (p re im fn zeta branch):
+ * along every branch the root moves by at most a tenth of the largest
+ * |lambda| of the sweep between neighbouring points (a branch that jumps
+ * from one root to another jumps by the distance between them), and a
+ * conjugate pair shares its branch. */
+static void check_branches(const char *dir, const eom_sweep *sw)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/report_sweep_eigenvalues.dat", dir);
+    FILE *fp = fopen(path, "r");
+    CHECK_MSG(fp != NULL, "no %s", path);
+    if (!fp)
+        return;
+    enum { MAXB = 64 };
+    double last_p[MAXB], last_re[MAXB], last_im[MAXB], big = 0.0, worst = 0.0;
+    for (int b = 0; b < MAXB; b++)
+        last_p[b] = NAN;
+    char line[512];
+    int rows = 0, nb = 0, pair_ok = 1;
+    double prev_re = NAN, prev_im = NAN;
+    int prev_b = -1;
+    CHECK(fgets(line, sizeof line, fp) && strstr(line, "branch"));
+    double step = eom_sweep_value(sw, 1) - eom_sweep_value(sw, 0);
+    while (fgets(line, sizeof line, fp)) {
+        double p, re, im;
+        int b;
+        if (sscanf(line, "%lf %lf %lf %*s %*s %d", &p, &re, &im, &b) != 4 || b < 1 || b > MAXB)
+            continue;
+        rows++;
+        nb = b > nb ? b : nb;
+        if (im < 0.0) { /* the lower member follows its partner, same branch */
+            pair_ok &= b == prev_b && re == prev_re && im == -prev_im;
+            continue;
+        }
+        big = fmax(big, hypot(re, im));
+        b--;
+        if (fabs(p - last_p[b] - step) < 1e-9 * step)
+            worst = fmax(worst, hypot(re - last_re[b], im - last_im[b]));
+        last_p[b] = p, last_re[b] = re, last_im[b] = im;
+        prev_re = re, prev_im = im, prev_b = b + 1;
+    }
+    fclose(fp);
+    CHECK_MSG(rows > 100, "%d eigenvalue rows", rows);
+    CHECK_MSG(pair_ok, "a conjugate pair split over two branches");
+    CHECK_MSG(worst <= 0.1 * big, "a branch jumps by %g (largest |lambda| %g)", worst, big);
+    CHECK_MSG(nb >= 4 && nb <= 16, "%d branches", nb);
+    printf("branches: %d, largest step %g of |lambda| up to %g\n", nb, worst, big);
 }
 
 int main(void)
@@ -81,7 +131,13 @@ int main(void)
             CHECK_CONTAINS(t, "complex pair");
             CHECK_CONTAINS(t, "real root");
             CHECK_CONTAINS(t, "Root locus");
-            int page = page_with(t, "Real parts of the eigenvalues");
+            CHECK_CONTAINS(t, "List of Figures");
+            /* a gain map per pair, Hankel singular values across the sweep */
+            CHECK_CONTAINS(t, "Frequency response across the sweep");
+            CHECK_CONTAINS(t, "Gain map of roll angle for steer torque");
+            CHECK_CONTAINS(t, "Hankel singular values across the sweep");
+            check_branches(dir, sw);
+            int page = page_with(t, ": Real parts of the eigenvalues");
             CHECK(page > 0);
             long dark = 0, blue = 0;
             if (page > 0) {
