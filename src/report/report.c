@@ -236,6 +236,7 @@ void rep_preamble(rep *r, const char *name, const char *subtitle)
       "\\usepackage{longtable}\n"
       "\\usepackage{xcolor}\n"
       "\\usepackage{fancyhdr}\n"
+      "\\usepackage{graphicx}\n"
       "\\usepackage{pgfplots}\n"
       "\\pgfplotsset{compat=1.16}\n"
       "\\usepackage[hidelinks]{hyperref}\n"
@@ -271,6 +272,9 @@ void rep_preamble(rep *r, const char *name, const char *subtitle)
       "  colormap={eomeight}{rgb255=(31,84,153) rgb255=(192,57,43) rgb255=(39,140,72)\n"
       "  rgb255=(214,120,20) rgb255=(125,60,152) rgb255=(22,150,160) rgb255=(140,86,45)\n"
       "  rgb255=(210,80,150)}}}\n"
+      /* the gain maps' colours: report_sweep.c paints them the same */
+      "\\pgfplotsset{colormap={eommap}{rgb255=(68,1,84) rgb255=(59,82,139) rgb255=(33,145,140) "
+      "rgb255=(94,201,98) rgb255=(253,231,37)}}\n"
       /* a heading never ends a page: it starts a new one unless this much
        * is left below it (needspace's rule, written here: needspace is
        * not in texlive-latex-recommended) */

@@ -15,6 +15,10 @@
 
 /* Robust plotting limits: the 2nd to 98th percentile of the finite values,
  * widened; returns 0 when there are none. */
+/* At most this many points of a sweep in its eigenvalue plots (every
+ * k-th, and the last): 1001 points of marks would take pdflatex minutes. */
+#define PLOT_POINTS 201
+
 /* The marks of the eigenvalue plots: coloured by branch (report_branches.c),
  * eight colours in turn. */
 #define BRANCHES "eombranches, point meta={mod(\\thisrow{branch}-1,8)}"
@@ -303,11 +307,13 @@ static void sweep_gains(rep *r, const eom_sweep *sw)
 }
 
 
-/* Frequencies of the gain maps: at most this many, log-spaced over the
- * range every point's grid covers; points: at most MAP_POINTS, evenly
- * picked (a 1001-point sweep would give pgfplots a million cells). */
-#define MAP_FREQS 48
-#define MAP_POINTS 101
+/* The gain maps are one picture (report_sweep_maps.png, the maps stacked
+ * top to bottom): MAP_FREQS rows log-spaced over the band every point's
+ * grid covers, one column per point up to MAP_POINTS (the point nearest
+ * the column's centre).  pgfplots places the picture; drawn as cells it
+ * took seconds per map. */
+#define MAP_FREQS 96
+#define MAP_POINTS 201
 
 /* The range of frequencies that every point's grid covers; 0 when none. */
 static int common_band(const eom_sweep *sw, double *lo, double *hi)
@@ -326,10 +332,35 @@ static int common_band(const eom_sweep *sw, double *lo, double *hi)
     return *lo > 0.0 && *hi > *lo && isfinite(*hi);
 }
 
-/* Frequency k of the maps' grid. */
+/* Frequency of row k of the maps (row 0 at the top: the highest). */
 static double map_freq(double lo, double hi, int k)
 {
-    return lo * pow(hi / lo, (double)k / (MAP_FREQS - 1));
+    return hi * pow(lo / hi, (double)k / (MAP_FREQS - 1));
+}
+
+/* The point of column c of w columns over the sweep's range. */
+static int map_point(const eom_sweep *sw, int c, int w)
+{
+    int n = eom_sweep_count(sw), best = 0;
+    double v0 = eom_sweep_value(sw, 0), v1 = eom_sweep_value(sw, n - 1);
+    double x = v0 + (c + 0.5) * (v1 - v0) / w;
+    for (int i = 1; i < n; i++)
+        if (fabs(eom_sweep_value(sw, i) - x) < fabs(eom_sweep_value(sw, best) - x))
+            best = i;
+    return best;
+}
+
+/* Colour of t in [0, 1] on the maps' colour scale, the control points of
+ * "eommap" in the preamble (equally spaced, linear between them). */
+static void map_colour(double t, unsigned char rgb[3])
+{
+    static const unsigned char cp[5][3] = {
+        {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+    t = isnan(t) ? 0.0 : fmin(1.0, fmax(0.0, t)) * 4.0;
+    int k = t >= 4.0 ? 3 : (int)t;
+    double u = t - k;
+    for (int c = 0; c < 3; c++)
+        rgb[c] = (unsigned char)lround(cp[k][c] + u * (cp[k + 1][c] - cp[k][c]));
 }
 
 /* |G| in dB of pair q of an at frequency x, linear in log f between the
@@ -351,8 +382,58 @@ static double gain_db_at(const eom_analysis *an, size_t q, size_t pm, double x)
     return isfinite(db[0]) && isfinite(db[1]) ? db[0] + t * (db[1] - db[0]) : db[t >= 0.5];
 }
 
+/* |G| in dB of every pair over the map's cells: all[q * cells + k * w + c]
+ * for row k, column c.  NULL when out of memory. */
+static double *map_values(const eom_sweep *sw, size_t pm, int w, double flo, double fhi)
+{
+    size_t cells = (size_t)w * MAP_FREQS;
+    double *all = malloc(cells * pm * sizeof *all);
+    for (int c = 0; all && c < w; c++) {
+        const eom_analysis *an = eom_sweep_analysis(sw, map_point(sw, c, w));
+        for (int k = 0; k < MAP_FREQS; k++)
+            for (size_t q = 0; q < pm; q++)
+                all[q * cells + (size_t)k * w + c] = gain_db_at(an, q, pm, map_freq(flo, fhi, k));
+    }
+    return all;
+}
+
+/* The figure of map q (of pm, stacked in the picture w pixels wide). */
+static void map_figure(rep *r, const eom_sweep *sw, size_t q, size_t pm, int w, double flo,
+                       double fhi, const double *lim)
+{
+    const eom_result *res0 = eom_sweep_result(sw, 0);
+    int no = eom_result_dimension(res0, EOM_DIM_OUTPUTS);
+    int n = eom_sweep_count(sw);
+    T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
+      "\\begin{axis}[eom, eomsweep, ymode=log, height=0.45\\linewidth, enlargelimits=false, "
+      "axis on top, xlabel={");
+    param_label(r);
+    T("}, ylabel={Frequency (Hz)},\n  colorbar, colormap name=eommap, point meta min=");
+    tb_datum(&r->tex, lim[0]);
+    T(", point meta max=");
+    tb_datum(&r->tex, lim[1]);
+    T(", colorbar style={ylabel={$|G|$ (dB)}}]\n\\addplot graphics[xmin=");
+    tb_datum(&r->tex, eom_sweep_value(sw, 0));
+    T(", xmax=");
+    tb_datum(&r->tex, eom_sweep_value(sw, n - 1));
+    T(", ymin=");
+    tb_datum(&r->tex, flo);
+    T(", ymax=");
+    tb_datum(&r->tex, fhi);
+    /* this map's strip of the picture (1 pixel = 1 bp) */
+    tb_printf(&r->tex, ", includegraphics={trim=0 %zu %d %zu, clip}] {report_sweep_maps.png};\n",
+              (pm - 1 - q) * MAP_FREQS, 0, q * MAP_FREQS);
+    T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Gain map of ");
+    ESC(eom_result_output_name(res0, (int)(q % no)));
+    T(" for ");
+    ESC(eom_result_input_name(res0, (int)(q / no)));
+    T("}\n\\end{figure}\n\n");
+    (void)w;
+}
+
 /* Gain maps: |G| in dB over the parameter and the frequency, one per
- * input/output pair (report_sweep_freq.dat: p f g1 g2 ...). */
+ * input/output pair, the colour scale from the 2nd to the 98th
+ * percentile of its values (beyond: the ends; G = 0 is -inf dB). */
 static void sweep_freq_maps(rep *r, const eom_sweep *sw)
 {
     const eom_result *res0 = eom_sweep_result(sw, 0);
@@ -362,84 +443,41 @@ static void sweep_freq_maps(rep *r, const eom_sweep *sw)
     double flo, fhi;
     if (!pm || !common_band(sw, &flo, &fhi))
         return;
-    int n = eom_sweep_count(sw), every = (n + MAP_POINTS - 1) / MAP_POINTS;
-    size_t cells = ((size_t)n / every + 1) * MAP_FREQS;
-    double *all = malloc(cells * pm * sizeof *all);
-    if (!all) {
-        rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
-        return;
-    }
-    size_t c = 0;
-    for (int i = 0; i < n; i += every)
-        for (int k = 0; k < MAP_FREQS; k++, c++)
-            for (size_t q = 0; q < pm; q++)
-                all[q * cells + c] = gain_db_at(eom_sweep_analysis(sw, i), q, pm,
-                                                map_freq(flo, fhi, k));
-    /* the colour range of each pair; values beyond it (G = 0: -inf dB)
-     * are drawn at its ends */
+    int n = eom_sweep_count(sw), w = n < MAP_POINTS ? n : MAP_POINTS;
+    size_t cells = (size_t)w * MAP_FREQS;
+    double *all = map_values(sw, pm, w, flo, fhi);
     double *lim = malloc(2 * pm * sizeof *lim);
-    if (!lim) {
+    unsigned char *rgb = malloc(3 * cells * pm);
+    if (!all || !lim || !rgb) {
         free(all);
+        free(lim);
+        free(rgb);
         rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
         return;
     }
     int maps = 0;
     for (size_t q = 0; q < pm; q++) {
-        if (!robust_limits(all + q * cells, (int)c, &lim[2 * q], &lim[2 * q + 1]))
+        if (!robust_limits(all + q * cells, (int)cells, &lim[2 * q], &lim[2 * q + 1]))
             lim[2 * q] = lim[2 * q + 1] = NAN;
         maps += !isnan(lim[2 * q]);
-    }
-    texbuf d;
-    tb_init(&d);
-    tb_puts(&d, "p f");
-    for (size_t q = 0; q < pm; q++)
-        tb_printf(&d, " g%zu", q + 1);
-    tb_putc(&d, '\n');
-    c = 0;
-    for (int i = 0; i < n; i += every)
-        for (int k = 0; k < MAP_FREQS; k++, c++) {
-            tb_datum(&d, eom_sweep_value(sw, i));
-            tb_putc(&d, ' ');
-            tb_datum(&d, map_freq(flo, fhi, k));
-            for (size_t q = 0; q < pm; q++) {
-                tb_putc(&d, ' ');
-                tb_datum(&d, fmin(lim[2 * q + 1], fmax(lim[2 * q], all[q * cells + c])));
-            }
-            tb_putc(&d, '\n');
+        for (size_t c = 0; c < cells; c++) {
+            double x = all[q * cells + c];
+            map_colour(isnan(lim[2 * q]) ? NAN : (x - lim[2 * q]) / (lim[2 * q + 1] - lim[2 * q]),
+                       rgb + 3 * (q * cells + c));
         }
-    if (maps)
-        rep_write_file(r, "report_sweep_freq.dat", &d);
-    tb_free(&d);
-    free(all);
-    if (!maps) {
-        free(lim);
-        return;
     }
-    T("\\subsection{Frequency response across the sweep}\n\n"
-      "The magnitude $|G|$ in dB of every output for every input over the parameter and "
-      "the frequency (the band that the frequency grids of all points cover), one map "
-      "per pair; the colour scale runs from the 2nd to the 98th percentile.\n\n");
-    for (size_t q = 0; q < pm; q++) {
-        if (isnan(lim[2 * q]))
-            continue;
-        int i = (int)(q % no), j = (int)(q / no);
-        T("\\begin{figure}[htbp]\n\\centering\n\\begin{tikzpicture}\n"
-          "\\begin{axis}[eom, eomsweep, ymode=log, height=0.45\\linewidth, enlargelimits=false, "
-          "xlabel={");
-        param_label(r);
-        T("}, ylabel={Frequency (Hz)},\n  colorbar, colormap/viridis, point meta min=");
-        tb_datum(&r->tex, lim[2 * q]);
-        T(", point meta max=");
-        tb_datum(&r->tex, lim[2 * q + 1]);
-        T(", colorbar style={ylabel={$|G|$ (dB)}}]\n");
-        tb_printf(&r->tex, "\\addplot[matrix plot*, mesh/rows=%d, mesh/ordering=y varies, "
-                  "point meta=\\thisrow{g%zu}] table[x=p, y=f] {report_sweep_freq.dat};\n",
-                  MAP_FREQS, q + 1);
-        T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Gain map of ");
-        ESC(eom_result_output_name(res0, i));
-        T(" for ");
-        ESC(eom_result_input_name(res0, j));
-        T("}\n\\end{figure}\n\n");
+    free(all);
+    if (maps)
+        rep_write_png(r, "report_sweep_maps.png", w, (int)(MAP_FREQS * pm), rgb);
+    free(rgb);
+    if (maps) {
+        T("\\subsection{Frequency response across the sweep}\n\n"
+          "The magnitude $|G|$ in dB of every output for every input over the parameter and "
+          "the frequency (the band that the frequency grids of all points cover), one map "
+          "per pair; the colour scale runs from the 2nd to the 98th percentile of the map.\n\n");
+        for (size_t q = 0; q < pm; q++)
+            if (!isnan(lim[2 * q]))
+                map_figure(r, sw, q, pm, w, flo, fhi, lim + 2 * q);
     }
     free(lim);
 }
@@ -530,7 +568,10 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     tb_init(&d);
     tb_puts(&d, "p re im fn zeta branch\n");
     int rows = 0;
-    for (int i = 0, off = 0; i < n; i++) {
+    int every = (n + PLOT_POINTS - 1) / PLOT_POINTS;
+    for (int i = 0, off = 0; i < n; off += eom_analysis_eigen_count(eom_sweep_analysis(sw, i)), i++) {
+        if (i % every && i != n - 1)
+            continue; /* a dense sweep: every-th point plotted, the tracking saw all */
         const eom_analysis *an = eom_sweep_analysis(sw, i);
         int ne = eom_analysis_eigen_count(an), nz = eom_analysis_structural_zeros(an);
         const double *e = eom_analysis_eigenvalues(an);
@@ -551,7 +592,6 @@ static void sweep_section(rep *r, const eom_sweep *sw)
             tb_printf(&d, " %d\n", branch[off + k] + 1);
             rows++;
         }
-        off += ne;
     }
     free(branch);
     if (rows)

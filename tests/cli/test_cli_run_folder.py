@@ -55,7 +55,7 @@ def main():
                 if line.startswith("#") or not line[0].isdigit():
                     continue
                 fields = line.split("\t")[1:]  # the parameter keeps its shortest form
-                worst = max(significant_digits(f) for f in fields if f.strip())
+                worst = max(significant_digits(f.strip()) for f in fields if f.strip())
                 if worst > 7:
                     check(False, "frequency_response.tsv: %d digits in %r" % (worst, line))
                     break
