@@ -318,6 +318,55 @@ static int bode_curve(const double *G, size_t q, size_t pm, int nf, double *db, 
     return finite;
 }
 
+/* Does the line from row a to row b (in log f) pass within tol[c] of
+ * every row between them, for every curve c (curve c at y + c * nf)? */
+static int line_fits(const double *f, const double *y, int nf, int ncurves, const double *tol,
+                     int a, int b)
+{
+    for (int c = 0; c < ncurves; c++) {
+        const double *v = y + (size_t)c * nf;
+        for (int k = a + 1; k < b; k++) {
+            double t = log(f[k] / f[a]) / log(f[b] / f[a]);
+            double at = v[a] + t * (v[b] - v[a]);
+            if (!isfinite(at) || !isfinite(v[k]) || fabs(v[k] - at) > tol[c])
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* The rows of the Bode table that the plot needs, into keep[]: a row is
+ * left out when the straight line between its neighbours that are kept
+ * passes within 1/1000 of each curve's range of every row it replaces
+ * (0.05 mm on a plot 50 mm high).  The analysis's grid has 100 points per
+ * decade for the sharpest resonance; the flat stretches need few.  Halves
+ * pgfplots' work on a single-point report (docs/report.md). */
+static void thin_rows(const double *f, const double *y, int nf, int ncurves,
+                      unsigned char *keep)
+{
+    double tol[2 * 64];
+    int nc = ncurves < 2 * 64 ? ncurves : 0; /* more curves: every row kept */
+    for (int c = 0; c < nc; c++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < nf; k++)
+            if (isfinite(y[(size_t)c * nf + k])) {
+                lo = fmin(lo, y[(size_t)c * nf + k]);
+                hi = fmax(hi, y[(size_t)c * nf + k]);
+            }
+        tol[c] = hi > lo ? 1e-3 * (hi - lo) : 0.0;
+    }
+    for (int k = 0; k < nf; k++)
+        keep[k] = 1;
+    if (!nc)
+        return;
+    for (int a = 0, k = 1; k + 1 < nf; k++) {
+        if (line_fits(f, y, nf, nc, tol, a, k + 1))
+            keep[k] = 0;
+        else
+            a = k;
+    }
+}
+
 /* One axis of the Bode figure of input j: a curve per output in shown[]. */
 static void bode_axis(rep *r, const char *name, const int *shown, int ns, int phase,
                       const eom_result *res)
@@ -375,7 +424,12 @@ static int bode_figure(rep *r, const eom_result *res, const eom_analysis *an, in
     for (int c = 0; c < ns; c++)
         tb_printf(&d, " m%d p%d", c + 1, c + 1);
     tb_putc(&d, '\n');
+    unsigned char *keep = malloc((size_t)nf);
+    if (keep)
+        thin_rows(f, db, nf, 2 * ns, keep);
     for (int k = 0; ns && k < nf; k++) {
+        if (keep && !keep[k])
+            continue;
         tb_datum(&d, f[k]);
         for (int c = 0; c < ns; c++) {
             tb_putc(&d, ' ');
@@ -389,6 +443,7 @@ static int bode_figure(rep *r, const eom_result *res, const eom_analysis *an, in
         rep_write_file(r, name, &d);
     tb_free(&d);
     free(db);
+    free(keep);
     T("\\begin{figure}[htbp]\n\\centering\n");
     if (!ns) {
         T("\\fbox{\\parbox{0.8\\linewidth}{\\centering No output responds to this input "
