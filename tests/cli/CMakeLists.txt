@@ -37,6 +37,9 @@ if(EOM_PYTHON_EXECUTABLE)
     set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${EOM_CLI_PY_ENV}"
       SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
+  if(TEST cli_run_folder) # 1001 points analysed and reported: minutes on a loaded machine
+    set_tests_properties(cli_run_folder PROPERTIES TIMEOUT 900)
+  endif()
 endif()
 # Built without libmatio (EOM_WITH_MATIO=OFF or not found): --format mat
 # says so.
