@@ -149,11 +149,11 @@ static void second_order_tables(rep *r, const eom_result *res, const double *A, 
           "velocities): only its state-space matrices are shown.\n\n");
         return;
     }
-    tb_printf(&r->tex, "The first %d states are the independent coordinates $q$, the next "
-              "%d their velocities $w$: $E = \\begin{bmatrix} I & 0\\\\ 0 & M\\end{bmatrix}$ "
-              "on them and the velocity rows of $A$ are $[-K\\ \\ {-C}]$, which gives the mass, "
-              "damping and stiffness matrices (damping includes the gyroscopic terms, "
-              "stiffness the tangent stiffness of the preloads).\n\n", dof, dof);
+    tb_printf(&r->tex, "On the first %d state%s (the independent coordinates $q$) and the "
+              "next %d (their velocities $w$), $E = \\mathrm{diag}(I, M)$ and the velocity rows "
+              "of $A$ are $[-K\\ \\ {-C}]$, which gives the mass, damping and stiffness "
+              "matrices (damping includes the gyroscopic terms, stiffness the tangent stiffness "
+              "of the preloads).\n\n", dof, dof == 1 ? "" : "s", dof);
     matrix_view m = {"Mass matrix $M$", E, n, dof, dof, dof, dof, 1.0,
                      LABEL_STATE, LABEL_STATE, dof, dof};
     matrix_table(r, res, &m);
@@ -169,7 +169,9 @@ void rep_matrices_appendix(rep *r, const eom_result *res)
 {
     int n = eom_result_dimension(res, EOM_DIM_STATES);
     int ni = eom_result_dimension(res, EOM_DIM_INPUTS), no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
-    T("\\clearpage\n\\appendix\n\\section{Matrices of the equations}\n\n");
+    /* a page of its own, unless it is only the sentence of a large model */
+    T(n > MATRIX_MAX_STATES ? "\\appendix\n" : "\\clearpage\n\\appendix\n");
+    T("\\section{Matrices of the equations}\n\n");
     if (n > MATRIX_MAX_STATES) {
         tb_printf(&r->tex, "The system has %d states, more than the %d whose matrices this "
                   "report prints; statespaces.json of the run holds them.\n\n", n,
@@ -177,9 +179,10 @@ void rep_matrices_appendix(rep *r, const eom_result *res)
         return;
     }
     tb_printf(&r->tex, "The descriptor system $E\\dot x = A x + B u$, $y = C x + D u$ with "
-              "%d states $x$, %d inputs $u$ and %d outputs $y$, its entries with %d "
+              "%d state%s $x$, %d input%s $u$ and %d output%s $y$, its entries with %d "
               "significant digits (round-off below $10^{-9}$ of a matrix's largest entry is "
-              "shown as 0).\n\n", n, ni, no, MATRIX_DIGITS);
+              "shown as 0).\n\n", n, n == 1 ? "" : "s", ni, ni == 1 ? "" : "s", no,
+              no == 1 ? "" : "s", MATRIX_DIGITS);
     const double *A = eom_result_matrix(res, EOM_A, NULL, NULL);
     const double *E = eom_result_matrix(res, EOM_E, NULL, NULL);
     second_order_tables(r, res, A, E, n);
