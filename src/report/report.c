@@ -196,6 +196,12 @@ const char *rep_type_label(int type, int twist)
     }
 }
 
+const void *rep_item_in(const eom_system *sys, int i, unsigned mask, int *type)
+{
+    const void *d = eom_system_item(sys, i, type);
+    return d && (mask >> *type & 1u) ? d : NULL;
+}
+
 int rep_count_type(const eom_system *sys, unsigned mask)
 {
     int n = 0, type;

@@ -47,6 +47,9 @@ void rep_table_begin(rep *r, const char *spec, const char *caption, const char *
 void rep_table_end(rep *r);
 const char *rep_type_label(int type, int twist);
 int rep_count_type(const eom_system *sys, unsigned mask);
+/* Item i of sys and its *type when the type is in mask (BIT(type)), else
+ * NULL. */
+const void *rep_item_in(const eom_system *sys, int i, unsigned mask, int *type);
 unsigned rep_class_mask(eom_shape_class a, eom_shape_class b);
 
 /* eigenvalue numbering and text */

@@ -12,6 +12,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The cells "re & +-im & " of root k of a list (a real root: 0). */
+static void root_cells(rep *r, const double *e, int k)
+{
+    NUM(e[2 * k]);
+    T(" & ");
+    if (e[2 * k + 1] != 0.0) {
+        T("$\\pm$");
+        NUM(fabs(e[2 * k + 1]));
+    } else {
+        T("0");
+    }
+    T(" & ");
+}
+
 static void eigen_table(rep *r, const eom_analysis *an)
 {
     int n = eom_analysis_eigen_count(an), unstable = 0;
@@ -53,15 +67,7 @@ static void eigen_table(rep *r, const eom_analysis *an)
             continue;
         rep_mode_label(r, e, n, k);
         T(" & ");
-        NUM(e[2 * k]);
-        T(" & ");
-        if (e[2 * k + 1] != 0.0) {
-            T("$\\pm$");
-            NUM(fabs(e[2 * k + 1]));
-        } else {
-            T("0");
-        }
-        T(" & ");
+        root_cells(r, e, k);
         if (e[2 * k + 1] != 0.0)
             NUM(fn[k]);
         else
@@ -540,15 +546,7 @@ static void zeros_section(rep *r, const eom_analysis *an)
             continue;
         double m = hypot(z[2 * k], z[2 * k + 1]);
         tb_printf(&r->tex, "%d & ", ++row);
-        NUM(z[2 * k]);
-        T(" & ");
-        if (z[2 * k + 1] != 0.0) {
-            T("$\\pm$");
-            NUM(fabs(z[2 * k + 1]));
-        } else {
-            T("0");
-        }
-        T(" & ");
+        root_cells(r, z, k);
         NUM(m / (2.0 * PI));
         T(" & ");
         NUM(m > 0.0 ? -z[2 * k] / m : NAN);

@@ -23,6 +23,16 @@
  * eight colours in turn. */
 #define BRANCHES "eombranches, point meta={mod(\\thisrow{branch}-1,8)}"
 
+/* A fresh table b with its header "p x1 x2 ... xn" (x the column letter). */
+static void column_header(texbuf *b, char x, int n)
+{
+    tb_init(b);
+    tb_puts(b, "p");
+    for (int k = 0; k < n; k++)
+        tb_printf(b, " %c%d", x, k + 1);
+    tb_putc(b, '\n');
+}
+
 static int robust_limits(const double *v, int n, double *lo, double *hi)
 {
     double *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
@@ -230,11 +240,7 @@ static void sweep_gains(rep *r, const eom_sweep *sw)
         return;
     }
     texbuf g;
-    tb_init(&g);
-    tb_puts(&g, "p");
-    for (size_t q = 0; q < pm; q++)
-        tb_printf(&g, " g%zu", q + 1);
-    tb_putc(&g, '\n');
+    column_header(&g, 'g', (int)pm);
     for (int i = 0; i < n; i++) {
         int rr = 0, cc = 0;
         const double *gi = eom_analysis_gain(eom_sweep_analysis(sw, i), &rr, &cc);
@@ -501,11 +507,7 @@ static void sweep_hsv(rep *r, const eom_sweep *sw)
     if (most == 0)
         return;
     texbuf d;
-    tb_init(&d);
-    tb_puts(&d, "p");
-    for (int k = 0; k < most; k++)
-        tb_printf(&d, " h%d", k + 1);
-    tb_putc(&d, '\n');
+    column_header(&d, 'h', most);
     for (int i = 0; i < n; i++) {
         const eom_analysis *an = eom_sweep_analysis(sw, i);
         int ok = eom_analysis_status(an, EOM_ANALYSE_HSV) == EOM_OK && eom_analysis_hsv(an);

@@ -58,6 +58,18 @@ static void bodies_table(rep *r)
     rep_table_end(r);
 }
 
+/* Starts the table of the items of shape class c; returns the mask of
+ * their types, or 0 (nothing written) when the system has none. */
+static unsigned class_table(rep *r, eom_shape_class c, const char *spec, const char *caption,
+                            const char *head)
+{
+    unsigned mask = rep_class_mask(c, c);
+    if (!rep_count_type(r->sys, mask))
+        return 0;
+    rep_table_begin(r, spec, caption, head);
+    return mask;
+}
+
 static const char *point_label(int type)
 {
     switch (type) {
@@ -83,8 +95,8 @@ static void points_table(rep *r)
                 "Name & Point & Body 1 & Body 2 & $x$ & $y$ & $z$ & $F$/$M$ & Axis");
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
-        const void *d = eom_system_item(sys, i, &type);
-        if (!d || !(mask >> type & 1u))
+        const void *d = rep_item_in(sys, i, mask, &type);
+        if (!d)
             continue;
         /* through the fields the point class promises: a tyre has no
          * forces/moments fields (one lateral force along its axis) */
@@ -165,15 +177,15 @@ static void lines_table(rep *r)
 static void triangles_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = rep_class_mask(EOM_SHAPE_TRIANGLE, EOM_SHAPE_TRIANGLE);
-    if (!rep_count_type(sys, mask))
+    unsigned mask = class_table(r, EOM_SHAPE_TRIANGLE, "@{}l l l l l@{}",
+                                "Triangular plate elements",
+                                "Name & Type & Corner 1 (m) & Corner 2 (m) & Corner 3 (m)");
+    if (!mask)
         return;
-    rep_table_begin(r, "@{}l l l l l@{}", "Triangular plate elements",
-                "Name & Type & Corner 1 (m) & Corner 2 (m) & Corner 3 (m)");
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
-        const eom_triangle_3_desc *d = eom_system_item(sys, i, &type);
-        if (!d || !(mask >> type & 1u))
+        const eom_triangle_3_desc *d = rep_item_in(sys, i, mask, &type);
+        if (!d)
             continue;
         rep_item_name(r, d->name, i);
         T(" & ");
@@ -304,8 +316,8 @@ static void stiffness_table(rep *r)
     tb_init(&g.cells);
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
-        const void *d = eom_system_item(sys, i, &type);
-        if (!d || !(mask >> type & 1u))
+        const void *d = rep_item_in(sys, i, mask, &type);
+        if (!d)
             continue;
         /* the rows are written to a buffer of their own, to compare */
         texbuf doc = r->tex;
@@ -334,15 +346,15 @@ static void stiffness_table(rep *r)
 static void loads_table(rep *r)
 {
     const eom_system *sys = r->sys;
-    unsigned mask = rep_class_mask(EOM_SHAPE_LOAD, EOM_SHAPE_LOAD);
-    if (!rep_count_type(sys, mask))
+    unsigned mask = class_table(r, EOM_SHAPE_LOAD, "@{}l l l l l l@{}", "Loads and weights",
+                                "Name & Type & Body & Point (m) & Force (N) or gravity "
+                                "(m/s$^2$) & Moment (N\\,m)");
+    if (!mask)
         return;
-    rep_table_begin(r, "@{}l l l l l l@{}", "Loads and weights",
-                "Name & Type & Body & Point (m) & Force (N) or gravity (m/s$^2$) & Moment (N\\,m)");
     int type;
     for (int i = 0; i < eom_system_item_count(sys); i++) {
-        const void *d = eom_system_item(sys, i, &type);
-        if (!d || !(mask >> type & 1u))
+        const void *d = rep_item_in(sys, i, mask, &type);
+        if (!d)
             continue;
         if (type == EOM_ITEM_LOAD) {
             const eom_load_desc *l = d;
@@ -377,26 +389,29 @@ static void loads_table(rep *r)
     rep_table_end(r);
 }
 
-static const eom_sensor_desc *nth_sensor(const eom_system *sys, int k)
+/* The k-th item of type in sys, or NULL. */
+static const void *nth_item(const eom_system *sys, int want, int k)
 {
     int type;
     for (int i = 0; sys && i < eom_system_item_count(sys); i++) {
         const void *d = eom_system_item(sys, i, &type);
-        if (d && type == EOM_ITEM_SENSOR && k-- == 0)
+        if (d && type == want && k-- == 0)
             return d;
     }
     return NULL;
 }
 
-static const eom_actuator_desc *nth_actuator(const eom_system *sys, int k)
+/* "# & name & body1 -- body2": the start of an input or output row. */
+static void io_row_start(rep *r, int index, const char *name, const char *b1, const char *b2)
 {
-    int type;
-    for (int i = 0; sys && i < eom_system_item_count(sys); i++) {
-        const void *d = eom_system_item(sys, i, &type);
-        if (d && type == EOM_ITEM_ACTUATOR && k-- == 0)
-            return d;
+    tb_printf(&r->tex, "%d & ", index + 1);
+    ESC(name);
+    T(" & ");
+    if (b1) {
+        ESC(b1);
+        T(" -- ");
+        ESC(b2);
     }
-    return NULL;
 }
 
 static void io_tables(rep *r, const eom_result *res)
@@ -411,14 +426,10 @@ static void io_tables(rep *r, const eom_result *res)
         rep_table_begin(r, "@{}r l l l r r l@{}", "Inputs (actuators)",
                     "\\# & Name & Bodies & Kind & Gain & Rate gain & Units");
         for (int j = 0; j < ni; j++) {
-            const eom_actuator_desc *a = use_items ? nth_actuator(r->sys, j) : NULL;
-            tb_printf(&r->tex, "%d & ", j + 1);
-            ESC(eom_result_input_name(res, j));
-            T(" & ");
+            const eom_actuator_desc *a = use_items ? nth_item(r->sys, EOM_ITEM_ACTUATOR, j) : NULL;
+            io_row_start(r, j, eom_result_input_name(res, j), a ? a->body1 : NULL,
+                         a ? a->body2 : NULL);
             if (a) {
-                ESC(a->body1);
-                T(" -- ");
-                ESC(a->body2);
                 T(a->twist ? " & moment & " : " & force & ");
                 NUM(a->gain);
                 T(" & ");
@@ -437,14 +448,10 @@ static void io_tables(rep *r, const eom_result *res)
         rep_table_begin(r, "@{}r l l l r l@{}", "Outputs (sensors)",
                     "\\# & Name & Bodies & Measures & Gain & Units");
         for (int i = 0; i < no; i++) {
-            const eom_sensor_desc *s = use_items ? nth_sensor(r->sys, i) : NULL;
-            tb_printf(&r->tex, "%d & ", i + 1);
-            ESC(eom_result_output_name(res, i));
-            T(" & ");
+            const eom_sensor_desc *s = use_items ? nth_item(r->sys, EOM_ITEM_SENSOR, i) : NULL;
+            io_row_start(r, i, eom_result_output_name(res, i), s ? s->body1 : NULL,
+                         s ? s->body2 : NULL);
             if (s) {
-                ESC(s->body1);
-                T(" -- ");
-                ESC(s->body2);
                 T(" & ");
                 T(s->twist ? "angle" : "distance");
                 if (s->order >= 1 && s->order <= 3) {

@@ -81,7 +81,7 @@ static void check_bode_legend(const char *text, const eom_result *res)
         char label[128];
         snprintf(label, sizeof label, "%s (%s)", eom_result_output_name(res, i),
                  eom_result_output_units(res, i));
-        CHECK_MSG(page_has(text, "5 Frequency response", "Phase (deg)", label),
+        CHECK_MSG(page_has(text, NULL, ": Frequency response to", label),
                   "Bode legend: no entry '%s'", label);
     }
 }
@@ -178,15 +178,24 @@ static void test_bicycle(void)
     point_free(&p);
 }
 
+/* p: the example model name analysed; 0 (p freed) when it fails. */
+static int load_example(const char *name, point *p)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/models/%s", EOM_TEST_DATA, name);
+    if (load_point(path, NULL, 0, p) == EOM_OK)
+        return 1;
+    point_free(p);
+    return 0;
+}
+
 /* The Cook membrane: its identical triangles are one stiffness row with
  * their count. */
 static void test_mesh(void)
 {
     point p;
-    if (load_point(EOM_TEST_DATA "/models/cook.json", NULL, 0, &p) != EOM_OK) {
-        point_free(&p);
+    if (!load_example("cook.json", &p))
         return;
-    }
     int type, count = 0, same = 1;
     const eom_triangle_3_desc *first = NULL;
     for (int i = 0; i < eom_system_item_count(p.sys); i++) {
@@ -215,10 +224,8 @@ static void test_mesh(void)
 static void test_tyre(void)
 {
     point p;
-    if (load_point(EOM_TEST_DATA "/models/yaw_plane_tyre.json", NULL, 0, &p) != EOM_OK) {
-        point_free(&p);
+    if (!load_example("yaw_plane_tyre.json", &p))
         return;
-    }
     const eom_tyre_desc *tyre = NULL;
     int type;
     for (int i = 0; i < eom_system_item_count(p.sys) && !tyre; i++) {
