@@ -15,9 +15,21 @@
 
 /* Robust plotting limits: the 2nd to 98th percentile of the finite values,
  * widened; returns 0 when there are none. */
-/* At most this many points of a sweep in its eigenvalue plots (every
- * k-th, and the last): 1001 points of marks would take pdflatex minutes. */
+/* At most this many points of a sweep in its plots of eigenvalues, gains
+ * and Hankel singular values (every k-th, and the last): 1001 points of
+ * marks would take pdflatex minutes and megabytes. */
 #define PLOT_POINTS 201
+
+/* The point plotted after point i of n (i = -1: the first): every k-th,
+ * and the last, so that at most PLOT_POINTS are. */
+static int next_plotted(int i, int n)
+{
+    int every = (n + PLOT_POINTS - 1) / PLOT_POINTS;
+    if (i < 0)
+        return 0;
+    int next = (i / every + 1) * every;
+    return next < n - 1 ? next : (i < n - 1 ? n - 1 : n);
+}
 
 /* The marks of the eigenvalue plots: coloured by branch (report_branches.c),
  * eight colours in turn. */
@@ -241,7 +253,8 @@ static void sweep_gains(rep *r, const eom_sweep *sw)
     }
     texbuf g;
     column_header(&g, 'g', (int)pm);
-    for (int i = 0; i < n; i++) {
+    for (int i = 0, next; i < n; i = next) {
+        next = next_plotted(i, n);
         int rr = 0, cc = 0;
         const double *gi = eom_analysis_gain(eom_sweep_analysis(sw, i), &rr, &cc);
         tb_datum(&g, eom_sweep_value(sw, i));
@@ -251,9 +264,9 @@ static void sweep_gains(rep *r, const eom_sweep *sw)
         }
         tb_putc(&g, '\n');
         /* a real root crossing zero is a pole of the gain: no line across it */
-        for (int b = 0; i + 1 < n && b < eom_sweep_boundary_count(sw); b++) {
+        for (int b = 0; next < n && b < eom_sweep_boundary_count(sw); b++) {
             const eom_boundary *bd = eom_sweep_boundary(sw, b);
-            double a = eom_sweep_value(sw, i), c = eom_sweep_value(sw, i + 1);
+            double a = eom_sweep_value(sw, i), c = eom_sweep_value(sw, next);
             if (bd->kind == EOM_BOUNDARY_REAL && bd->value > fmin(a, c) && bd->value < fmax(a, c)) {
                 tb_puts(&g, "nan");
                 for (size_t q = 0; q < pm; q++)
@@ -403,9 +416,9 @@ static double *map_values(const eom_sweep *sw, size_t pm, int w, double flo, dou
     return all;
 }
 
-/* The figure of map q (of pm, stacked in the picture w pixels wide). */
-static void map_figure(rep *r, const eom_sweep *sw, size_t q, size_t pm, int w, double flo,
-                       double fhi, const double *lim)
+/* The figure of map q (of pm, stacked in the picture). */
+static void map_figure(rep *r, const eom_sweep *sw, size_t q, size_t pm, double flo, double fhi,
+                       const double *lim)
 {
     const eom_result *res0 = eom_sweep_result(sw, 0);
     int no = eom_result_dimension(res0, EOM_DIM_OUTPUTS);
@@ -434,7 +447,6 @@ static void map_figure(rep *r, const eom_sweep *sw, size_t q, size_t pm, int w, 
     T(" for ");
     ESC(eom_result_input_name(res0, (int)(q / no)));
     T("}\n\\end{figure}\n\n");
-    (void)w;
 }
 
 /* Gain maps: |G| in dB over the parameter and the frequency, one per
@@ -483,7 +495,7 @@ static void sweep_freq_maps(rep *r, const eom_sweep *sw)
           "per pair; the colour scale runs from the 2nd to the 98th percentile of the map.\n\n");
         for (size_t q = 0; q < pm; q++)
             if (!isnan(lim[2 * q]))
-                map_figure(r, sw, q, pm, w, flo, fhi, lim + 2 * q);
+                map_figure(r, sw, q, pm, flo, fhi, lim + 2 * q);
     }
     free(lim);
 }
@@ -508,7 +520,7 @@ static void sweep_hsv(rep *r, const eom_sweep *sw)
         return;
     texbuf d;
     column_header(&d, 'h', most);
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i = next_plotted(i, n)) {
         const eom_analysis *an = eom_sweep_analysis(sw, i);
         int ok = eom_analysis_status(an, EOM_ANALYSE_HSV) == EOM_OK && eom_analysis_hsv(an);
         int h = ok ? eom_analysis_hsv_count(an) : 0;
@@ -570,10 +582,9 @@ static void sweep_section(rep *r, const eom_sweep *sw)
     tb_init(&d);
     tb_puts(&d, "p re im fn zeta branch\n");
     int rows = 0;
-    int every = (n + PLOT_POINTS - 1) / PLOT_POINTS;
     for (int i = 0, off = 0; i < n; off += eom_analysis_eigen_count(eom_sweep_analysis(sw, i)), i++) {
-        if (i % every && i != n - 1)
-            continue; /* a dense sweep: every-th point plotted, the tracking saw all */
+        if (next_plotted(i - 1, n) != i)
+            continue; /* a dense sweep: every k-th point plotted, the tracking saw all */
         const eom_analysis *an = eom_sweep_analysis(sw, i);
         int ne = eom_analysis_eigen_count(an), nz = eom_analysis_structural_zeros(an);
         const double *e = eom_analysis_eigenvalues(an);
