@@ -69,9 +69,11 @@ void rep_preload_section(rep *r, const eom_result *res);
 void rep_size_table(rep *r, const eom_result *res, const eom_analysis *an);
 void rep_warnings_section(rep *r, const eom_result *res);
 
-/* Writes the w x h picture rgb (3 bytes a pixel, rows top to bottom) as
- * the PNG dir/name (report_png.c). */
-int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *rgb);
+/* Writes the w x h picture index (one byte a pixel, rows top to bottom,
+ * into palette: colours RGB triples, at most 256) as the PNG dir/name
+ * (report_png.c). */
+int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *index,
+                  const unsigned char *palette, int colours);
 
 /* The appendix of the matrices of res (report_matrices.c). */
 void rep_matrices_appendix(rep *r, const eom_result *res);

@@ -2,10 +2,11 @@
  * pgfplots places one picture instead of drawing thousands of cells.
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * The PNG is written uncompressed: 8-bit RGB, zlib "stored" blocks (no
- * compression library needed; a 201 x 96 map is 58 kB), each chunk with
- * its CRC-32 and the zlib stream with its Adler-32 (RFC 1950, 1951, the
- * PNG specification).
+ * The PNG is written uncompressed: 8-bit indices into a palette of at
+ * most 256 colours, zlib "stored" blocks (no compression library needed; a
+ * 201 x 96 map is 19 kB, and pdfTeX copies it into the PDF as it is, once
+ * per map), each chunk with its CRC-32 and the zlib stream with its
+ * Adler-32 (RFC 1950, 1951, the PNG specification).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -66,9 +67,10 @@ static int zlib_stored(const unsigned char *raw, size_t n, texbuf *z)
     return z->oom ? EOM_ERR_NOMEM : EOM_OK;
 }
 
-int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *rgb)
+int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *index,
+                  const unsigned char *palette, int colours)
 {
-    size_t row = 3 * (size_t)w + 1, n = row * (size_t)h;
+    size_t row = (size_t)w + 1, n = row * (size_t)h;
     unsigned char *raw = malloc(n ? n : 1);
     texbuf z, png;
     tb_init(&z);
@@ -76,7 +78,7 @@ int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *r
     if (raw) {
         for (int y = 0; y < h; y++) {
             raw[row * y] = 0; /* filter: none */
-            memcpy(raw + row * y + 1, rgb + 3 * (size_t)w * y, 3 * (size_t)w);
+            memcpy(raw + row * y + 1, index + (size_t)w * y, (size_t)w);
         }
         zlib_stored(raw, n, &z);
         free(raw);
@@ -84,9 +86,10 @@ int rep_write_png(rep *r, const char *name, int w, int h, const unsigned char *r
                                   (unsigned char)(w >> 8), (unsigned char)w,
                                   (unsigned char)(h >> 24), (unsigned char)(h >> 16),
                                   (unsigned char)(h >> 8), (unsigned char)h,
-                                  8, 2, 0, 0, 0}; /* 8 bits, RGB, deflate, no filter, no interlace */
+                                  8, 3, 0, 0, 0}; /* 8 bits, palette, deflate, no filter, no interlace */
         tb_putn(&png, "\x89PNG\r\n\x1a\n", 8);
         chunk(&png, "IHDR", ihdr, sizeof ihdr);
+        chunk(&png, "PLTE", palette, 3 * (size_t)colours);
         chunk(&png, "IDAT", (const unsigned char *)(z.p ? z.p : ""), z.n);
         chunk(&png, "IEND", (const unsigned char *)"", 0);
         png.oom |= z.oom;

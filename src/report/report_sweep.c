@@ -369,17 +369,28 @@ static int map_point(const eom_sweep *sw, int c, int w)
     return best;
 }
 
-/* Colour of t in [0, 1] on the maps' colour scale, the control points of
- * "eommap" in the preamble (equally spaced, linear between them). */
-static void map_colour(double t, unsigned char rgb[3])
+/* The maps' palette: MAP_COLOURS steps of the colour scale "eommap" of the
+ * preamble (its control points, equally spaced, linear between them). */
+#define MAP_COLOURS 256
+
+static void map_palette(unsigned char *pal)
 {
     static const unsigned char cp[5][3] = {
         {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-    t = isnan(t) ? 0.0 : fmin(1.0, fmax(0.0, t)) * 4.0;
-    int k = t >= 4.0 ? 3 : (int)t;
-    double u = t - k;
-    for (int c = 0; c < 3; c++)
-        rgb[c] = (unsigned char)lround(cp[k][c] + u * (cp[k + 1][c] - cp[k][c]));
+    for (int i = 0; i < MAP_COLOURS; i++) {
+        double t = 4.0 * i / (MAP_COLOURS - 1);
+        int k = t >= 4.0 ? 3 : (int)t;
+        double u = t - k;
+        for (int c = 0; c < 3; c++)
+            pal[3 * i + c] = (unsigned char)lround(cp[k][c] + u * (cp[k + 1][c] - cp[k][c]));
+    }
+}
+
+/* The palette index of t in [0, 1] (NaN: the bottom). */
+static unsigned char map_index(double t)
+{
+    t = isnan(t) ? 0.0 : fmin(1.0, fmax(0.0, t));
+    return (unsigned char)lround(t * (MAP_COLOURS - 1));
 }
 
 /* |G| in dB of pair q of an at frequency x, linear in log f between the
@@ -465,11 +476,11 @@ static void sweep_freq_maps(rep *r, const eom_sweep *sw)
     size_t cells = (size_t)w * MAP_FREQS;
     double *all = map_values(sw, pm, w, flo, fhi);
     double *lim = malloc(2 * pm * sizeof *lim);
-    unsigned char *rgb = malloc(3 * cells * pm);
-    if (!all || !lim || !rgb) {
+    unsigned char *pixels = malloc(cells * pm), pal[3 * MAP_COLOURS];
+    if (!all || !lim || !pixels) {
         free(all);
         free(lim);
-        free(rgb);
+        free(pixels);
         rep_fail(r, EOM_ERR_NOMEM, "out of memory%s%s", NULL, NULL);
         return;
     }
@@ -480,14 +491,17 @@ static void sweep_freq_maps(rep *r, const eom_sweep *sw)
         maps += !isnan(lim[2 * q]);
         for (size_t c = 0; c < cells; c++) {
             double x = all[q * cells + c];
-            map_colour(isnan(lim[2 * q]) ? NAN : (x - lim[2 * q]) / (lim[2 * q + 1] - lim[2 * q]),
-                       rgb + 3 * (q * cells + c));
+            pixels[q * cells + c] = map_index(isnan(lim[2 * q]) ? NAN : (x - lim[2 * q]) /
+                                                                   (lim[2 * q + 1] - lim[2 * q]));
         }
     }
     free(all);
-    if (maps)
-        rep_write_png(r, "report_sweep_maps.png", w, (int)(MAP_FREQS * pm), rgb);
-    free(rgb);
+    if (maps) {
+        map_palette(pal);
+        rep_write_png(r, "report_sweep_maps.png", w, (int)(MAP_FREQS * pm), pixels, pal,
+                      MAP_COLOURS);
+    }
+    free(pixels);
     if (maps) {
         T("\\subsection{Frequency response across the sweep}\n\n"
           "The magnitude $|G|$ in dB of every output for every input over the parameter and "
@@ -541,7 +555,7 @@ static void sweep_hsv(rep *r, const eom_sweep *sw)
     sweep_axis(r, "Hankel singular value", ", ymode=log, cycle list name=eomcurves, "
                "legend columns=8, legend style={at={(0.5,1.03)}, anchor=south, draw=none}");
     for (int k = 0; k < most; k++)
-        tb_printf(&r->tex, "\\addplot+[mark=*, mark size=0.8pt] table[x=p, y=h%d] "
+        tb_printf(&r->tex, "\\addplot+[mark=none] table[x=p, y=h%d] "
                   "{report_sweep_hsv.dat};\n\\addlegendentry{$\\sigma_{%d}$}\n", k + 1, k + 1);
     boundary_lines(r, sw);
     T("\\end{axis}\n\\end{tikzpicture}\n\\caption{Hankel singular values against the "
