@@ -289,6 +289,15 @@ typedef struct eom_result eom_result;
  * On failure *out is NULL and eom_errmsg(sys) says why.  sys is not
  * changed, except for its warning list and error message. */
 EOM_API int eom_linearise(eom_system *sys, eom_result **out);
+/* The same, written into res, a result of an earlier eom_linearise or
+ * eom_linearise_into (of any system) that the caller still owns: its
+ * memory is reused.  The system keeps the blocks one linearisation frees
+ * (until eom_system_free), so from the second call of the same shape on,
+ * this call asks the allocator for nothing (docs/api.md, "Repeated
+ * linearisation").  Pointers obtained from res before are invalid
+ * afterwards.  On failure res holds an empty result (no matrices, all
+ * dimensions 0), still freed with eom_result_free. */
+EOM_API int eom_linearise_into(eom_system *sys, eom_result *res);
 EOM_API void eom_result_free(eom_result *res);
 
 typedef enum eom_matrix {

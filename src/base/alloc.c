@@ -9,6 +9,8 @@
 
 void *eomi_alloc(const eomi_allocator *a, size_t size)
 {
+    if (a->zalloc_fn)
+        return a->zalloc_fn(a->user, size ? size : 1);
     void *p = a->realloc_fn(a->user, NULL, size ? size : 1);
     if (p)
         memset(p, 0, size ? size : 1);
@@ -81,7 +83,14 @@ static void default_free(void *user, void *p)
     free(p);
 }
 
-static const eomi_allocator default_allocator = {default_realloc, default_free, NULL};
+static void *default_zalloc(void *user, size_t n)
+{
+    (void)user;
+    return calloc(1, n);
+}
+
+static const eomi_allocator default_allocator = {default_realloc, default_free, NULL,
+                                                 default_zalloc};
 
 const eomi_allocator *eomi_default_allocator(void) { return &default_allocator; }
 
@@ -90,6 +99,6 @@ int eomi_allocator_choose(eom_realloc_fn realloc_fn, eom_free_fn free_fn, void *
 {
     if (!realloc_fn != !free_fn)
         return -1;
-    *out = realloc_fn ? (eomi_allocator){realloc_fn, free_fn, user} : default_allocator;
+    *out = realloc_fn ? (eomi_allocator){realloc_fn, free_fn, user, NULL} : default_allocator;
     return 0;
 }

@@ -15,6 +15,10 @@ typedef struct eomi_allocator {
     eom_realloc_fn realloc_fn;
     eom_free_fn free_fn;
     void *user;
+    /* Optional: zeroed blocks (NULL: realloc_fn and memset).  The C
+     * library's calloc gets large blocks as fresh pages from the kernel,
+     * already zero, so they cost no memset and no page touched twice. */
+    void *(*zalloc_fn)(void *user, size_t size);
 } eomi_allocator;
 
 /* The C library's malloc family (read-only, shared). */

@@ -19,7 +19,11 @@ typedef struct eomi_item {
 
 struct eom_system {
     char *name;
+    /* The caller's allocator; while eom_linearise runs, the pool's, which
+     * draws on it (pool.h: blocks kept between calls for reuse). */
     eomi_allocator alloc;
+    struct eomi_pool *pool; /* NULL until the first linearisation */
+    int pooling;            /* alloc is the pool's */
     eomi_item *items;
     int item_count, item_cap;
     eomi_strlist warnings;

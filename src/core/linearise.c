@@ -7,6 +7,7 @@
 
 #include "core/eliminate.h"
 #include "core/result.h"
+#include "base/pool.h"
 #include "linalg/la.h"
 
 /* Sensors name their paired actuator; inputs are numbered in item order. */
@@ -60,7 +61,7 @@ static char *item_key(const eomi_allocator *al, const eom_system *sys, const cit
 
 static int fill_names(const eomi_model *m, eom_result *r)
 {
-    const eomi_allocator *al = &r->alloc;
+    const eomi_allocator *al = m->al;
     int ni = r->dims[EOM_DIM_INPUTS], no = r->dims[EOM_DIM_OUTPUTS], nb = m->nbody;
     r->input_names = eomi_alloc(al, (size_t)(ni + 1) * sizeof(char *));
     r->input_units = eomi_alloc(al, (size_t)(ni + 1) * sizeof(char *));
@@ -94,13 +95,14 @@ static int fill_names(const eomi_model *m, eom_result *r)
 
 static int fill_preloads(const eomi_model *m, const eomi_eqs *e, eom_result *r)
 {
-    const eomi_allocator *al = &r->alloc;
+    const eomi_allocator *al = m->al;
     int q = e->nrow[ROWS_CONSTRAINT], n = 0;
     double tmp[EOMI_MAX_PRELOAD];
     eom_preload_kind kind = EOM_PRELOAD_TENSION;
     for (int i = 0; i < m->nitems; i++)
         if (m->items[i].set == ROWS_CONSTRAINT || m->items[i].set == ROWS_DEFLECTION)
             n++;
+    r->preload_slots = n;
     r->preloads = eomi_alloc(al, (size_t)(n + 1) * sizeof *r->preloads);
     r->preload_names = eomi_alloc(al, (size_t)(n + 1) * sizeof(char *));
     r->preload_values = eomi_dalloc(al, (size_t)EOMI_MAX_PRELOAD * n + 1);
@@ -127,8 +129,10 @@ static int fill_preloads(const eomi_model *m, const eomi_eqs *e, eom_result *r)
     return EOM_OK;
 }
 
-static void take_matrix(eom_result *r, eom_matrix which, double **p, int rows, int cols)
+static void take_matrix(const eom_system *sys, eom_result *r, eom_matrix which, double **p,
+                        int rows, int cols)
 {
+    r->mat_bytes[which] = sys->pooling ? eomi_pool_size(sys->pool, *p) : 0;
     r->mat[which] = *p;
     *p = NULL;
     r->rows[which] = rows;
@@ -152,12 +156,19 @@ static int result_is_finite(const eom_result *r)
     return 1;
 }
 
+/* The allocator results are freed with (eom_result_free). */
+static const eomi_allocator *caller_allocator(const eom_system *sys)
+{
+    return sys->pooling ? eomi_pool_owner(sys->pool) : &sys->alloc;
+}
+
 static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_result **out)
 {
     eom_system *sys = m->sys;
-    eom_result *r = eomi_result_new(&sys->alloc);
+    eom_result *r = eomi_result_new(&sys->alloc, caller_allocator(sys));
     if (!r)
         return EOM_ERR_NOMEM;
+    r->pooled = sys->pooling;
     int ns = ss->nr, ni = ss->nin, no = ss->nout;
     r->dims[EOM_DIM_STATES] = ns;
     r->dims[EOM_DIM_INPUTS] = ni;
@@ -168,15 +179,15 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_
     r->dims[EOM_DIM_NH_CONSTRAINTS] = e->nrow[ROWS_NH];
     r->dims[EOM_DIM_DOF] = ss->dof;
     r->dims[EOM_DIM_ITEMS] = sys->item_count;
-    take_matrix(r, EOM_A, &ss->A, ns, ns);
-    take_matrix(r, EOM_B, &ss->B, ns, ni);
-    take_matrix(r, EOM_C, &ss->C, no, ns);
-    take_matrix(r, EOM_D, &ss->D, no, ni);
-    take_matrix(r, EOM_E, &ss->E, ns, ns);
-    take_matrix(r, EOM_PHI, &ss->Phi, e->n6, ns);
+    take_matrix(sys, r, EOM_A, &ss->A, ns, ns);
+    take_matrix(sys, r, EOM_B, &ss->B, ns, ni);
+    take_matrix(sys, r, EOM_C, &ss->C, no, ns);
+    take_matrix(sys, r, EOM_D, &ss->D, no, ni);
+    take_matrix(sys, r, EOM_E, &ss->E, ns, ns);
+    take_matrix(sys, r, EOM_PHI, &ss->Phi, e->n6, ns);
     int st = EOM_ERR_NOMEM;
-    r->name = eomi_strdup(&r->alloc, sys->name);
-    r->deflections = eomi_dalloc(&r->alloc, (size_t)e->n6 + 1);
+    r->name = eomi_strdup(&sys->alloc, sys->name);
+    r->deflections = eomi_dalloc(&sys->alloc, (size_t)e->n6 + 1);
     if (!r->name || !r->deflections)
         goto fail;
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
@@ -189,12 +200,12 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_
         goto fail;
     }
     for (int i = 0; i < sys->pending.count; i++)
-        if (eomi_strlist_push(&r->alloc, &r->warnings, sys->pending.items[i]))
+        if (eomi_strlist_push(&sys->alloc, &r->warnings, sys->pending.items[i]))
             goto fail;
     *out = r;
     return EOM_OK;
 fail:
-    eom_result_free(r);
+    eomi_result_free_with(r, &sys->alloc);
     return st;
 }
 
@@ -231,18 +242,96 @@ int eomi_linearise_path(eom_system *sys, eomi_path path, eom_result **out)
     return eomi_linearise_used(sys, path, out, NULL);
 }
 
-int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *used)
+/* From here to pool_end, sys->alloc is the system's pool (created at the
+ * first call). */
+static int pool_begin(eom_system *sys)
+{
+    if (!sys->pool && !(sys->pool = eomi_pool_create(&sys->alloc)))
+        return eomi_error(sys, EOM_ERR_NOMEM, "out of memory (the system's memory pool)");
+    eomi_pool_begin(sys->pool, &sys->alloc);
+    sys->pooling = 1;
+    return EOM_OK;
+}
+
+static void pool_end(eom_system *sys)
+{
+    if (!sys->pooling)
+        return;
+    sys->alloc = *eomi_pool_owner(sys->pool);
+    sys->pooling = 0;
+    eomi_pool_end(sys->pool);
+}
+
+static void adopt_block(void *pool, void *block, size_t size)
+{
+    eomi_pool_adopt(pool, block, size);
+}
+
+static void free_block(void *al, void *block, size_t size)
+{
+    (void)size;
+    eomi_free(al, block);
+}
+
+static int same_allocator(const eomi_allocator *a, const eomi_allocator *b)
+{
+    return a->realloc_fn == b->realloc_fn && a->free_fn == b->free_fn && a->user == b->user;
+}
+
+static void count_block(void *count, void *block, size_t size)
+{
+    (void)block;
+    (void)size;
+    ++*(size_t *)count;
+}
+
+/* Empties res for eom_linearise_into: its blocks go into the pool when
+ * their sizes are known and the pool draws on the allocator that made
+ * them, else back to that allocator.  EOM_ERR_NOMEM when the pool cannot
+ * make room for them (res is emptied all the same). */
+static int recycle_result(eom_system *sys, eom_result *res)
+{
+    eomi_allocator owner = res->alloc;
+    size_t blocks = 0;
+    int st = EOM_OK, adopt = sys->pooling && res->pooled &&
+                              same_allocator(&owner, eomi_pool_owner(sys->pool));
+    if (adopt) {
+        eomi_result_release(res, count_block, &blocks);
+        if ((st = eomi_pool_reserve(sys->pool, blocks)))
+            adopt = 0;
+    }
+    if (adopt)
+        eomi_result_release(res, adopt_block, sys->pool);
+    else
+        eomi_result_release(res, free_block, &owner);
+    memset(res, 0, sizeof *res);
+    res->alloc = owner;
+    return st;
+}
+
+/* The linearisation; with reuse, the result is written into *reuse (whose
+ * blocks are recycled first) instead of a new one in *out. */
+static int linearise(eom_system *sys, eomi_path path, eom_result **out, int *used,
+                     eom_result *reuse)
 {
     if (used)
         *used = 0;
     if (out)
         *out = NULL;
-    if (!sys || !out)
+    if (!sys || (!out && !reuse))
         return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_linearise: NULL argument");
     sys->errmsg[0] = 0;
+    int st = pool_begin(sys);
+    if (reuse && recycle_result(sys, reuse) && !st)
+        st = eomi_error(sys, EOM_ERR_NOMEM, "out of memory (the system's memory pool)");
+    if (st) {
+        pool_end(sys);
+        return st;
+    }
+    eom_result *fresh = NULL;
     eomi_warnings_begin(sys);
     eomi_model m;
-    int st = eomi_model_compile(sys, &m);
+    st = eomi_model_compile(sys, &m);
     if (!st)
         st = pair_sensors(&m);
     if (!st)
@@ -251,12 +340,12 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
         int sparse = path == EOMI_PATH_SPARSE ||
                      (path == EOMI_PATH_AUTO && m.nbody >= EOMI_SPARSE_MIN_BODIES);
         int before = sys->pending.count;
-        st = run_pipeline(&m, sparse, out);
+        st = run_pipeline(&m, sparse, &fresh);
         if (st == EOMI_FALLBACK) {
             /* the structured attempt's warnings go with it */
             eomi_warnings_rewind(sys, before);
             sparse = 0;
-            st = run_pipeline(&m, 0, out);
+            st = run_pipeline(&m, 0, &fresh);
         }
         if (used)
             *used = sparse && !st;
@@ -266,14 +355,33 @@ int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *
      * failure too (a warning may explain the error) */
     int wst = eomi_warnings_commit(sys);
     if (wst && !st) {
-        eom_result_free(*out);
-        *out = NULL;
+        eomi_result_free_with(fresh, &sys->alloc);
+        fresh = NULL;
         st = wst;
     }
+    if (fresh && reuse) {
+        *reuse = *fresh; /* its allocator too: the blocks are this system's */
+        eomi_free(&sys->alloc, fresh); /* the shell only */
+    } else if (out) {
+        *out = fresh;
+    }
+    pool_end(sys);
     return st;
+}
+
+int eomi_linearise_used(eom_system *sys, eomi_path path, eom_result **out, int *used)
+{
+    return linearise(sys, path, out, used, NULL);
 }
 
 int eom_linearise(eom_system *sys, eom_result **out)
 {
     return eomi_linearise_path(sys, EOMI_PATH_AUTO, out);
+}
+
+int eom_linearise_into(eom_system *sys, eom_result *res)
+{
+    if (!res)
+        return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_linearise_into: NULL result");
+    return linearise(sys, EOMI_PATH_AUTO, NULL, NULL, res);
 }

@@ -1,13 +1,16 @@
 /* libeom core: accessors of the result of a linearisation.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <string.h>
+
+#include "core/model.h"
 #include "core/result.h"
 
-eom_result *eomi_result_new(const eomi_allocator *a)
+eom_result *eomi_result_new(const eomi_allocator *work, const eomi_allocator *owner)
 {
-    eom_result *r = eomi_alloc(a, sizeof *r);
+    eom_result *r = eomi_alloc(work, sizeof *r);
     if (r)
-        r->alloc = *a;
+        r->alloc = *owner;
     return r;
 }
 
@@ -16,34 +19,73 @@ const eomi_allocator *eomi_result_allocator(const eom_result *r)
     return r ? &r->alloc : eomi_default_allocator();
 }
 
-static void free_strings(const eomi_allocator *a, char **s, int n)
+typedef void (*give_fn)(void *ctx, void *block, size_t size);
+
+static void give_string(give_fn give, void *ctx, char *s)
+{
+    if (s)
+        give(ctx, s, strlen(s) + 1);
+}
+
+/* A list of n strings allocated with n + 1 entries (fill_names). */
+static void give_strings(give_fn give, void *ctx, char **s, int n)
 {
     if (!s)
         return;
     for (int i = 0; i < n; i++)
-        eomi_free(a, s[i]);
-    eomi_free(a, s);
+        give_string(give, ctx, s[i]);
+    give(ctx, s, (size_t)(n + 1) * sizeof *s);
+}
+
+static void give_block(give_fn give, void *ctx, void *p, size_t size)
+{
+    if (p)
+        give(ctx, p, size);
+}
+
+void eomi_result_release(eom_result *r, give_fn give, void *ctx)
+{
+    for (int i = 0; i < 6; i++)
+        give_block(give, ctx, r->mat[i], r->mat_bytes[i]);
+    give_strings(give, ctx, r->input_names, r->dims[EOM_DIM_INPUTS]);
+    give_strings(give, ctx, r->input_units, r->dims[EOM_DIM_INPUTS]);
+    give_strings(give, ctx, r->output_names, r->dims[EOM_DIM_OUTPUTS]);
+    give_strings(give, ctx, r->output_units, r->dims[EOM_DIM_OUTPUTS]);
+    give_strings(give, ctx, r->body_names, r->dims[EOM_DIM_BODIES]);
+    int np = r->preload_slots;
+    for (int i = 0; i < r->npreloads; i++)
+        give_string(give, ctx, r->preload_names[i]);
+    give_block(give, ctx, r->preload_names, (size_t)(np + 1) * sizeof(char *));
+    give_block(give, ctx, r->preloads, (size_t)(np + 1) * sizeof *r->preloads);
+    give_block(give, ctx, r->preload_values,
+               ((size_t)EOMI_MAX_PRELOAD * np + 1) * sizeof(double));
+    give_block(give, ctx, r->deflections,
+               ((size_t)r->dims[EOM_DIM_COORDINATES] + 1) * sizeof(double));
+    for (int i = 0; i < r->warnings.count; i++)
+        give_string(give, ctx, r->warnings.items[i]);
+    give_block(give, ctx, r->warnings.items, (size_t)r->warnings.cap * sizeof(char *));
+    give_string(give, ctx, r->name);
+}
+
+static void give_to_allocator(void *ctx, void *block, size_t size)
+{
+    (void)size;
+    eomi_free(ctx, block);
+}
+
+void eomi_result_free_with(eom_result *r, const eomi_allocator *a)
+{
+    if (!r)
+        return;
+    eomi_allocator keep = *a; /* a may live in r */
+    eomi_result_release(r, give_to_allocator, &keep);
+    eomi_free(&keep, r);
 }
 
 void eom_result_free(eom_result *r)
 {
-    if (!r)
-        return;
-    eomi_allocator a = r->alloc;
-    for (int i = 0; i < 6; i++)
-        eomi_free(&a, r->mat[i]);
-    free_strings(&a, r->input_names, r->dims[EOM_DIM_INPUTS]);
-    free_strings(&a, r->input_units, r->dims[EOM_DIM_INPUTS]);
-    free_strings(&a, r->output_names, r->dims[EOM_DIM_OUTPUTS]);
-    free_strings(&a, r->output_units, r->dims[EOM_DIM_OUTPUTS]);
-    free_strings(&a, r->body_names, r->dims[EOM_DIM_BODIES]);
-    free_strings(&a, r->preload_names, r->npreloads);
-    eomi_free(&a, r->deflections);
-    eomi_free(&a, r->preloads);
-    eomi_free(&a, r->preload_values);
-    eomi_strlist_clear(&a, &r->warnings);
-    eomi_free(&a, r->name);
-    eomi_free(&a, r);
+    if (r)
+        eomi_result_free_with(r, &r->alloc);
 }
 
 const double *eom_result_matrix(const eom_result *r, eom_matrix which, int *rows, int *cols)

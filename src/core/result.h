@@ -22,9 +22,26 @@ struct eom_result {
     double *preload_values;
     char **preload_names;
     eomi_strlist warnings;
+    /* For reuse by eom_linearise_into: each block's requested size is
+     * known when the result was made through the system's pool (pooled),
+     * the matrices' from the pool (they were allocated by the pipeline),
+     * the others from the counts below. */
+    int pooled;
+    size_t mat_bytes[6];
+    int preload_slots; /* entries allocated for preloads and their names */
 };
 
-/* A zeroed result using allocator a, or NULL. */
-eom_result *eomi_result_new(const eomi_allocator *a);
+/* A zeroed result whose blocks are allocated by work and freed by owner
+ * (the pool of a linearisation and the caller's allocator it draws on),
+ * or NULL. */
+eom_result *eomi_result_new(const eomi_allocator *work, const eomi_allocator *owner);
+
+/* Calls give(ctx, block, requested size) for every block r holds (r
+ * itself not included); strings have the sizes eomi_strdup asked for. */
+void eomi_result_release(eom_result *r, void (*give)(void *ctx, void *block, size_t size),
+                         void *ctx);
+/* Frees r and its blocks with a (the allocator that made them: the
+ * system's pool while a linearisation runs). */
+void eomi_result_free_with(eom_result *r, const eomi_allocator *a);
 
 #endif

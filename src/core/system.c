@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "base/pool.h"
 #include "base/struct_size.h"
 #include "core/internal.h"
 
@@ -181,6 +182,7 @@ void eom_system_free(eom_system *sys)
     eomi_free(&a, sys->items);
     eomi_strlist_clear(&a, &sys->warnings);
     eomi_strlist_clear(&a, &sys->pending);
+    eomi_pool_free(sys->pool);
     eomi_free(&a, sys->name);
     eomi_free(&a, sys);
 }
@@ -208,14 +210,17 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
         return eomi_error(sys, EOM_ERR_ARGUMENT,
                           "eom_system_set_allocator: the system already holds items");
     /* The name was allocated by the old allocator: move it to the new one. */
-    eomi_allocator na = {realloc_fn, free_fn, user};
+    eomi_allocator na = {realloc_fn, free_fn, user, NULL};
     char *name = eomi_strdup(&na, sys->name);
     if (!name)
         return eomi_error(sys, EOM_ERR_NOMEM, "out of memory");
     eomi_allocator old = sys->alloc;
     eomi_free(&old, sys->name);
     sys->name = name;
-    /* The handle itself stays with the allocator that made it. */
+    /* The handle itself stays with the allocator that made it; the pool
+     * drew on the old one. */
+    eomi_pool_free(sys->pool);
+    sys->pool = NULL;
     sys->alloc = na;
     return EOM_OK;
 }

@@ -17,6 +17,10 @@ add_test(NAME reliability_analysis_allocator COMMAND reliability_nomem --analysi
 set_tests_properties(reliability_analysis_allocator PROPERTIES
   ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
 
+# eom_linearise_into: no allocation from the second call on, bit-identical
+# results, reuse across shapes, failures (docs/api.md).
+eom_add_test(reliability_reuse test_reuse.c)
+
 # 8 threads, the example models, bit-identical to a serial run.
 eom_add_test(reliability_threads test_threads.c Threads::Threads)
 
@@ -38,7 +42,7 @@ set_tests_properties(reliability_ill_conditioned PROPERTIES
 add_test(NAME reliability_determinism COMMAND ${CMAKE_COMMAND} -DEOM=$<TARGET_FILE:eom_cli>
   -DDATA=${EOM_TEST_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 
-set(EOM_RELIABILITY_TESTS reliability_corpus reliability_nomem
+set(EOM_RELIABILITY_TESTS reliability_corpus reliability_nomem reliability_reuse
   reliability_analysis_allocator reliability_threads reliability_json_threads
   reliability_determinism reliability_honesty reliability_ill_conditioned)
 foreach(t IN LISTS EOM_RELIABILITY_TESTS)
