@@ -10,7 +10,7 @@
  * hinged links.  Each case runs in a child process, so that its peak
  * resident memory (getrusage of the child) is its own.  Per case: states,
  * runs, the median time of one eom_linearise (the system is built once),
- * the median time of eom_linearise + eom_analyse_result (all parts), and
+ * of one eom_linearise_into reusing the last result, the median time of eom_linearise + eom_analyse_result (all parts), and
  * the peak RSS; then the growth exponent of the chain times (least squares
  * of log t against log N).  docs/performance.md has the figures.
  */
@@ -56,6 +56,7 @@ typedef struct result_line {
     int states, runs, aruns, nbody;
     double lin, amed; /* medians; amed < 0: not timed */
     double lin_min;   /* fastest linearise */
+    double into;      /* median of eom_linearise_into, the result reused */
     long rss;         /* bytes */
     int ok;
 } result_line;
@@ -64,19 +65,31 @@ static eomi_path g_path = EOMI_PATH_AUTO;
 static double g_budget = 1.0;
 static int g_max_analysis = 700;
 
+enum { TIME_LINEARISE, TIME_ANALYSIS, TIME_INTO };
+
+/* One timed call: a new result (freed by the caller), or with TIME_INTO
+ * *r reused (eom_linearise_into: auto path). */
+static int one_call(eom_system *s, int what, eom_result **r)
+{
+    if (what == TIME_INTO)
+        return *r ? eom_linearise_into(s, *r) : eom_linearise(s, r);
+    return eomi_linearise_path(s, g_path, r);
+}
+
 /* Median of repeated calls, at least 1 run, up to budget seconds (at
  * least 3 runs when they are quick). */
-static int time_it(eom_system *s, int analyse, int *states, int *runs, double *median,
+static int time_it(eom_system *s, int what, int *states, int *runs, double *median,
                    double *minimum)
 {
-    int cap = 100000, n = 0;
+    int cap = 100000, n = 0, analyse = what == TIME_ANALYSIS;
     double *t = malloc(sizeof *t * (size_t)cap);
     double start = now();
     int st = 0;
+    eom_result *kept = NULL;
     while (n < cap && (n < 1 || (n < 3 && now() - start < 10 * g_budget) || now() - start < g_budget)) {
-        eom_result *r = NULL;
+        eom_result *r = what == TIME_INTO ? kept : NULL;
         double t0 = now();
-        st = eomi_linearise_path(s, g_path, &r);
+        st = one_call(s, what, &r);
         if (!st && analyse) {
             eom_analysis *an = NULL;
             st = eom_analyse_result(r, NULL, &an);
@@ -89,8 +102,12 @@ static int time_it(eom_system *s, int analyse, int *states, int *runs, double *m
             break;
         }
         *states = eom_result_dimension(r, EOM_DIM_STATES);
-        eom_result_free(r);
+        if (what == TIME_INTO)
+            kept = r;
+        else
+            eom_result_free(r);
     }
+    eom_result_free(kept);
     qsort(t, (size_t)n, sizeof *t, cmp_double);
     *runs = n;
     *median = t[n / 2];
@@ -129,10 +146,13 @@ static void run_child(const char *name, int fd)
     memset(&r, 0, sizeof r);
     r.amed = -1;
     eom_system *s = build_case(name);
-    double amin;
-    if (s && !time_it(s, 0, &r.states, &r.runs, &r.lin, &r.lin_min)) {
+    double amin, imin;
+    int iruns;
+    if (s && !time_it(s, TIME_LINEARISE, &r.states, &r.runs, &r.lin, &r.lin_min) &&
+        !time_it(s, TIME_INTO, &r.states, &iruns, &r.into, &imin)) {
         r.ok = 1;
-        if (r.states <= g_max_analysis && time_it(s, 1, &r.states, &r.aruns, &r.amed, &amin))
+        if (r.states <= g_max_analysis &&
+            time_it(s, TIME_ANALYSIS, &r.states, &r.aruns, &r.amed, &amin))
             r.ok = 0;
     }
     eom_system_free(s);
@@ -223,13 +243,14 @@ int main(int argc, char **argv)
         done[i] = 1;
         if (!json) {
             if (!header++)
-                printf("%-12s %7s %6s %14s %16s %10s\n", "case", "states", "runs", "linearise",
-                       "lin.+analysis", "peak RSS");
+                printf("%-12s %7s %6s %14s %14s %16s %10s\n", "case", "states", "runs",
+                       "linearise", "reused", "lin.+analysis", "peak RSS");
             char an[32] = "-";
             if (res[i].amed >= 0)
                 snprintf(an, sizeof an, "%.4g ms", 1e3 * res[i].amed);
-            printf("%-12s %7d %6d %11.4g ms %16s %7.1f MiB\n", names[i], res[i].states, res[i].runs,
-                   1e3 * res[i].lin, an, res[i].rss / 1048576.0);
+            printf("%-12s %7d %6d %11.4g ms %11.4g ms %16s %7.1f MiB\n", names[i],
+                   res[i].states, res[i].runs, 1e3 * res[i].lin, 1e3 * res[i].into, an,
+                   res[i].rss / 1048576.0);
         }
     }
     /* growth exponent of the linearise time over the chains */
@@ -253,9 +274,10 @@ int main(int argc, char **argv)
             if (!done[i])
                 continue;
             printf("%s{\"name\": \"%s\", \"states\": %d, \"runs\": %d, \"linearise_median_s\": %.6e, "
-                   "\"linearise_min_s\": %.6e, \"analysis_median_s\": ",
+                   "\"linearise_min_s\": %.6e, \"linearise_into_median_s\": %.6e, "
+                   "\"analysis_median_s\": ",
                    first ? "" : ", ", names[i], res[i].states, res[i].runs, res[i].lin,
-                   res[i].lin_min);
+                   res[i].lin_min, res[i].into);
             if (res[i].amed >= 0)
                 printf("%.6e", res[i].amed);
             else

@@ -33,6 +33,7 @@ struct eomi_pool {
     size_t lent_cap, lent_count;
     size_slot *sizes;
     size_t size_cap, size_count;
+    size_t kept, stale; /* kept blocks; those stamped by an earlier call */
     unsigned long call;
 };
 
@@ -136,6 +137,8 @@ static void keep(eomi_pool *p, void *ptr, size_t size, unsigned long call)
     k->next = p->sizes[i].head;
     k->call = call;
     p->sizes[i].head = ptr;
+    p->kept++;
+    p->stale += call != p->call;
 }
 
 /* A block of size bytes (zeroed when zero), lent out. */
@@ -147,7 +150,10 @@ static void *lend(eomi_pool *p, size_t size, int zero)
     size_t i = size_find(p, size);
     void *ptr = p->sizes[i].head;
     if (ptr) {
-        p->sizes[i].head = ((kept_block *)ptr)->next;
+        const kept_block *k = ptr;
+        p->sizes[i].head = k->next;
+        p->kept--;
+        p->stale -= k->call != p->call;
         if (zero)
             memset(ptr, 0, size);
     } else {
@@ -216,6 +222,8 @@ static void give_back_old(eomi_pool *p, size_slot *s, int all)
         kept_block *k = *link;
         if (all || k->call != p->call) {
             *link = k->next;
+            p->kept--;
+            p->stale -= k->call != p->call;
             eomi_free(&p->raw, k);
         } else {
             link = &k->next;
@@ -238,12 +246,16 @@ void eomi_pool_free(eomi_pool *p)
 void eomi_pool_begin(eomi_pool *p, eomi_allocator *out)
 {
     p->call++;
+    p->stale = p->kept;
     *out = (eomi_allocator){pool_realloc, pool_free, p, pool_zalloc};
 }
 
 void eomi_pool_end(eomi_pool *p)
 {
-    for (size_t i = 0; i < p->size_cap; i++) {
+    /* with every kept block from this call (the same shape again) there
+     * is nothing to give back, and sizes not kept now return next call */
+    size_t slots = p->stale ? p->size_cap : 0;
+    for (size_t i = 0; i < slots; i++) {
         /* sizes no longer kept leave the table; the backward shift may
          * refill slot i, which is then examined again */
         for (;;) {
