@@ -217,6 +217,34 @@ static void choose_grid(const eom_analysis *an, const eom_analysis_options *o, d
     *hi = h;
 }
 
+/* 1 when |a| > |b|.  The squared moduli decide (no hypot in the loop)
+ * where neither square can overflow or lose digits to underflow; that
+ * gives the choice cabs gave on every example model (bit-identical
+ * responses), which |re| + |im| (LAPACK's izamax) did not: on mac_strut
+ * and rotor the other pivot moved G by up to 4e-12 of its size. */
+static int larger_modulus(double complex a, double complex b)
+{
+    double m = fmax(fmax(fabs(creal(a)), fabs(cimag(a))), fmax(fabs(creal(b)), fabs(cimag(b))));
+    if (!(m < 1e150 && m > 1e-140))
+        return cabs(a) > cabs(b);
+    return creal(a) * creal(a) + cimag(a) * cimag(a) > creal(b) * creal(b) + cimag(b) * cimag(b);
+}
+
+/* a / b by Smith's method (the ratio of b's parts first, so no square of
+ * a part overflows), inline: the C library's __divdc3 rescales by logb and
+ * checks every special case, and was a tenth of an analysis point.  b is
+ * a nonzero pivot here. */
+static double complex cdiv(double complex a, double complex b)
+{
+    double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
+    if (fabs(br) >= fabs(bi)) {
+        double r = bi / br, d = br + bi * r;
+        return CMPLX((ar + ai * r) / d, (ai - ar * r) / d);
+    }
+    double r = br / bi, d = bi + br * r;
+    return CMPLX((ar * r + ai) / d, (ai * r - ar) / d);
+}
+
 /* G(jw) on the grid, from the explicit system through its Hessenberg form. */
 static int freq_explicit(eom_analysis *an, const eom_ss *ex)
 {
@@ -266,7 +294,7 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
             X[i] = Bt[i];
         int singular = 0;
         for (int k = 0; k + 1 < n; k++) {
-            if (cabs(W[k + 1 + (size_t)k * n]) > cabs(W[k + (size_t)k * n])) {
+            if (larger_modulus(W[k + 1 + (size_t)k * n], W[k + (size_t)k * n])) {
                 for (int j = k; j < n; j++) {
                     double complex t = W[k + (size_t)j * n];
                     W[k + (size_t)j * n] = W[k + 1 + (size_t)j * n];
@@ -283,7 +311,7 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
                 singular = 1;
                 break;
             }
-            double complex l = W[k + 1 + (size_t)k * n] / piv;
+            double complex l = cdiv(W[k + 1 + (size_t)k * n], piv);
             if (l != 0.0) {
                 for (int j = k + 1; j < n; j++)
                     W[k + 1 + (size_t)j * n] -= l * W[k + (size_t)j * n];
@@ -301,7 +329,7 @@ static int freq_explicit(eom_analysis *an, const eom_ss *ex)
                 double complex s = X[k + (size_t)j * n];
                 for (int l = k + 1; l < n; l++)
                     s -= W[k + (size_t)l * n] * X[l + (size_t)j * n];
-                X[k + (size_t)j * n] = s / piv;
+                X[k + (size_t)j * n] = cdiv(s, piv);
             }
         }
         double *g = an->fresp + 2 * pm * f;
