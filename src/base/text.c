@@ -79,12 +79,10 @@ double eomb_strtod(const char *s, char **end)
     return strtod_l(s, end, c);
 }
 
-int eomb_fmt_shortest(char *buf, size_t size, double x)
+/* The old way, kept for the cases the digits of one %.17g cannot decide:
+ * the first of %.15g, %.16g that reads back, else %.17g. */
+static int shortest_by_printf(char *buf, size_t size, double x)
 {
-    if (!isfinite(x))
-        return eomb_snprintf(buf, size, "%s", isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
-    if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
-        return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
     char tmp[EOMB_NUMBER_MAX];
     for (int digits = 15; digits < 17; digits++) {
         int n = eomb_fmt_double(tmp, sizeof tmp, x, digits);
@@ -92,6 +90,117 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
             return eomb_snprintf(buf, size, "%s", tmp);
     }
     return eomb_fmt_double(buf, size, x, 17);
+}
+
+/* Rounds the 17 significant digits d (value 0.d17 x 10^(*e + 1)) to p
+ * digits in place, as %.*g rounds x itself.  Returns 0 when the digits
+ * cut off are exactly half a unit: x may lie on either side of that
+ * midpoint (d is x rounded), so only printf can say. */
+static int round_digits(char *d, int p, int *e)
+{
+    int half = 1;
+    for (int i = p; i < 17; i++)
+        half = half && d[i] == (i == p ? '5' : '0');
+    if (half)
+        return 0;
+    if (d[p] >= '5') { /* above the midpoint: up, carrying */
+        int i = p - 1;
+        while (i >= 0 && d[i] == '9')
+            d[i--] = '0';
+        if (i >= 0) {
+            d[i]++;
+        } else {
+            d[0] = '1'; /* 99..9 -> 100..0 */
+            ++*e;
+        }
+    }
+    return 1;
+}
+
+/* %.*g of the p digits d (trailing zeros dropped), exponent e, into out. */
+static int format_g(char *out, int neg, const char *d, int p, int e)
+{
+    int last = p; /* digits kept: without trailing zeros */
+    while (last > 1 && d[last - 1] == '0')
+        last--;
+    char *o = out;
+    if (neg)
+        *o++ = '-';
+    if (e < -4 || e >= p) {
+        *o++ = d[0];
+        if (last > 1) {
+            *o++ = '.';
+            memcpy(o, d + 1, (size_t)(last - 1));
+            o += last - 1;
+        }
+        int ae = e < 0 ? -e : e;
+        *o++ = 'e';
+        *o++ = e < 0 ? '-' : '+';
+        if (ae >= 100)
+            *o++ = (char)('0' + ae / 100);
+        *o++ = (char)('0' + ae / 10 % 10);
+        *o++ = (char)('0' + ae % 10);
+    } else if (e >= 0) {
+        memcpy(o, d, (size_t)e + 1);
+        o += e + 1;
+        if (last > e + 1) {
+            *o++ = '.';
+            memcpy(o, d + e + 1, (size_t)(last - e - 1));
+            o += last - e - 1;
+        }
+    } else {
+        *o++ = '0';
+        *o++ = '.';
+        for (int i = 0; i < -e - 1; i++)
+            *o++ = '0';
+        memcpy(o, d, (size_t)last);
+        o += last;
+    }
+    *o = '\0';
+    return (int)(o - out);
+}
+
+static int copy_out(char *buf, size_t size, const char *s, int n)
+{
+    if (size) {
+        size_t k = (size_t)n < size ? (size_t)n : size - 1;
+        memcpy(buf, s, k);
+        buf[k] = '\0';
+    }
+    return n;
+}
+
+/* One %.17g gives the digits %.15g and %.16g would round from: 1 printf
+ * and at most 2 reads instead of 3 printfs (a third of `eom run`'s time
+ * was here).  Rounding the 17 digits again gives x's own rounding except
+ * when the digits cut off are exactly 5 or 50, which go to printf
+ * (tests/base/test_text_file.c compares with shortest_by_printf on 10^6
+ * numbers). */
+int eomb_fmt_shortest(char *buf, size_t size, double x)
+{
+    if (!isfinite(x))
+        return eomb_snprintf(buf, size, "%s", isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
+    if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
+        return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
+    char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
+    int neg = signbit(x) != 0;
+    if (eomb_snprintf(e17, sizeof e17, "%.16e", fabs(x)) < 21)
+        return shortest_by_printf(buf, size, x);
+    /* "d.dddddddddddddddde[+-]XX" */
+    d17[0] = e17[0];
+    memcpy(d17 + 1, e17 + 2, 16);
+    d17[17] = '\0';
+    int e17x = atoi(e17 + 19);
+    for (int p = 15; p <= 16; p++) {
+        int e = e17x;
+        memcpy(d, d17, sizeof d);
+        if (!round_digits(d, p, &e))
+            return shortest_by_printf(buf, size, x);
+        int n = format_g(out, neg, d, p, e);
+        if (eomb_strtod(out, NULL) == x)
+            return copy_out(buf, size, out, n);
+    }
+    return copy_out(buf, size, out, format_g(out, neg, d17, 17, e17x));
 }
 
 void eomb_strerror(int err, char *buf, size_t size)

@@ -7,6 +7,8 @@
 
 #include <errno.h>
 #include <locale.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -80,6 +82,79 @@ static void test_shortest(void)
         bad += eomb_strtod(buf, NULL) != x;
     }
     CHECK_MSG(bad == 0, "%d numbers did not read back", bad);
+}
+
+/* The rule itself, independently: the first of %.15g, %.16g that reads
+ * back exactly (C locale), else %.17g. */
+static void shortest_reference(char *out, size_t size, double x)
+{
+    for (int digits = 15; digits < 17; digits++) {
+        snprintf(out, size, "%.*g", digits, x);
+        if (strtod(out, NULL) == x)
+            return;
+    }
+    snprintf(out, size, "%.17g", x);
+}
+
+static int differs_from_reference(double x)
+{
+    char got[EOMB_NUMBER_MAX], want[64];
+    if (!isfinite(x) || x == 0.0)
+        return 0;
+    eomb_fmt_shortest(got, sizeof got, x);
+    shortest_reference(want, sizeof want, x);
+    if (strcmp(got, want) == 0)
+        return 0;
+    fprintf(stderr, "%a: %s, expected %s\n", x, got, want);
+    return 1;
+}
+
+/* eomb_fmt_shortest derives %.15g and %.16g from one %.17g: the same bytes
+ * as the rule on random bit patterns, short decimals, integers, carries
+ * (9.99...), digits cut off at exactly 5 and 50, subnormals, the range
+ * ends, and truncation into a short buffer. */
+static void test_shortest_same_bytes(void)
+{
+    uint64_t s = 0x9E3779B97F4A7C15u;
+    int bad = 0, tried = 0;
+    for (int i = 0; i < 300000; i++, tried++) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        double x;
+        memcpy(&x, &s, sizeof x);
+        bad += differs_from_reference(x);
+        /* numbers of a few digits and of 15-17, at any scale */
+        double scale = pow(10.0, (int)(s % 40) - 20);
+        bad += differs_from_reference((double)(s % 100000) * scale);
+        bad += differs_from_reference((double)(s >> 11) * scale);
+        bad += differs_from_reference((double)(s % 1000003) / 7.0);
+        tried += 3;
+    }
+    const char *edge[] = {"9.9999999999999995", "9.99999999999999999", "0.99999999999999995",
+                          "1.0000000000000005", "1.00000000000000050", "1.23456789012345650",
+                          "1.2345678901234565", "123456789012345650", "1.5e-5", "1e-5",
+                          "0.0001", "0.00012345678901234567", "1e15", "1e16", "1e17",
+                          "123456789012345678", "9007199254740993", "2.2250738585072014e-308",
+                          "4.9406564584124654e-324", "1.7976931348623157e308", "0.3", "2.5",
+                          "1e22", "1e23", "5e-324", "1e100", "9.5367431640625e-07"};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++, tried += 3) {
+        double x = strtod(edge[i], NULL);
+        bad += differs_from_reference(x) + differs_from_reference(-x);
+        bad += differs_from_reference(nextafter(x, 2 * x));
+    }
+    /* every 17-digit neighbour of numbers whose 16th or 15th digit ends a
+     * tie: the fallback and both roundings around it */
+    for (int k = 0; k < 2000; k++, tried += 3) {
+        char t[40];
+        snprintf(t, sizeof t, "%d.%015d5", 1 + k % 9, k * 7919 % 1000000);
+        double x = strtod(t, NULL);
+        bad += differs_from_reference(x) + differs_from_reference(nextafter(x, 0)) +
+               differs_from_reference(nextafter(x, 10));
+    }
+    CHECK_MSG(bad == 0, "%d of %d numbers formatted differently from the rule", bad, tried);
+    char small[6];
+    CHECK(eomb_fmt_shortest(small, sizeof small, 0.6000000000000001) == 18);
+    CHECK(strcmp(small, "0.600") == 0);
+    CHECK(eomb_fmt_shortest(NULL, 0, 1.0 / 3.0) == 18);
 }
 
 static int count_entries(const char *dir)
@@ -156,6 +231,7 @@ int main(int argc, char **argv)
 {
     test_locale();
     test_shortest();
+    test_shortest_same_bytes();
     test_afile(argc > 1 ? argv[1] : ".");
     test_strerror();
     return test_summary("base_text_file");
