@@ -84,44 +84,49 @@ static size_t size_find(const eomi_pool *p, size_t size)
 #define LENT_HOME(s) hash_word((uintptr_t)(s).ptr >> 4, p->lent_cap)
 #define SIZE_HOME(s) hash_word((s).size, p->size_cap)
 
-static int grow_lent(eomi_pool *p, size_t need)
+static void rehash_lent(eomi_pool *p, const void *slot)
 {
-    if (2 * need <= p->lent_cap)
+    const lent_slot *s = slot;
+    if (s->ptr)
+        p->lent[lent_find(p, s->ptr)] = *s;
+}
+
+static void rehash_size(eomi_pool *p, const void *slot)
+{
+    const size_slot *s = slot;
+    if (s->size)
+        p->sizes[size_find(p, s->size)] = *s;
+}
+
+/* Makes table *tab (*cap slots of slot bytes) hold need entries at half
+ * load: a new table, into which rehash puts each old slot. */
+static int grow_table(eomi_pool *p, void **tab, size_t *cap, size_t need, size_t slot,
+                      void (*rehash)(eomi_pool *, const void *))
+{
+    if (2 * need <= *cap)
         return 0;
-    size_t cap = p->lent_cap ? 2 * p->lent_cap : MIN_SLOTS;
-    while (2 * need > cap)
-        cap *= 2;
-    lent_slot *old = p->lent, *tab = eomi_alloc(&p->raw, cap * sizeof *tab);
-    if (!tab)
+    size_t old_cap = *cap, grown = old_cap ? 2 * old_cap : MIN_SLOTS;
+    while (2 * need > grown)
+        grown *= 2;
+    char *old = *tab, *fresh = eomi_alloc(&p->raw, grown * slot);
+    if (!fresh)
         return -1;
-    size_t old_cap = p->lent_cap;
-    p->lent = tab;
-    p->lent_cap = cap;
+    *tab = fresh;
+    *cap = grown;
     for (size_t i = 0; i < old_cap; i++)
-        if (old[i].ptr)
-            p->lent[lent_find(p, old[i].ptr)] = old[i];
+        rehash(p, old + i * slot);
     eomi_free(&p->raw, old);
     return 0;
 }
 
+static int grow_lent(eomi_pool *p, size_t need)
+{
+    return grow_table(p, (void **)&p->lent, &p->lent_cap, need, sizeof *p->lent, rehash_lent);
+}
+
 static int grow_sizes(eomi_pool *p, size_t need)
 {
-    if (2 * need <= p->size_cap)
-        return 0;
-    size_t cap = p->size_cap ? 2 * p->size_cap : MIN_SLOTS;
-    while (2 * need > cap)
-        cap *= 2;
-    size_slot *old = p->sizes, *tab = eomi_alloc(&p->raw, cap * sizeof *tab);
-    if (!tab)
-        return -1;
-    size_t old_cap = p->size_cap;
-    p->sizes = tab;
-    p->size_cap = cap;
-    for (size_t i = 0; i < old_cap; i++)
-        if (old[i].size)
-            p->sizes[size_find(p, old[i].size)] = old[i];
-    eomi_free(&p->raw, old);
-    return 0;
+    return grow_table(p, (void **)&p->sizes, &p->size_cap, need, sizeof *p->sizes, rehash_size);
 }
 
 /* Keeps block ptr (requested size), stamped with call; the size table
