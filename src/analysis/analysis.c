@@ -222,9 +222,14 @@ static void choose_grid(const eom_analysis *an, const eom_analysis_options *o, d
  * gives the choice cabs gave on every example model (bit-identical
  * responses), which |re| + |im| (LAPACK's izamax) did not: on mac_strut
  * and rotor the other pivot moved G by up to 4e-12 of its size. */
+static double larger(double x, double y) { return x > y ? x : y; } /* inline, unlike fmax */
+
 static int larger_modulus(double complex a, double complex b)
 {
-    double m = fmax(fmax(fabs(creal(a)), fabs(cimag(a))), fmax(fabs(creal(b)), fabs(cimag(b))));
+    /* a NaN part either leaves m NaN (cabs decides) or compares false in
+     * both forms */
+    double m = larger(larger(fabs(creal(a)), fabs(cimag(a))),
+                      larger(fabs(creal(b)), fabs(cimag(b))));
     if (!(m < 1e150 && m > 1e-140))
         return cabs(a) > cabs(b);
     return creal(a) * creal(a) + cimag(a) * cimag(a) > creal(b) * creal(b) + cimag(b) * cimag(b);
