@@ -227,10 +227,18 @@ EOM_API const double *eom_analysis_mode(const eom_analysis *an, int k);
  * radius is NaN and the axis 0 when the body does not rotate. */
 EOM_API const double *eom_analysis_centre(const eom_analysis *an, int k, int b);
 
-/* Transmission zeros (finite invariant zeros of the minimal realisation),
- * sorted as the eigenvalues: count and 2 * count doubles. */
+/* Transmission zeros (finite invariant zeros of the minimal realisation,
+ * computed on a scaled copy: docs/analysis.md), sorted as the
+ * eigenvalues: count and 2 * count doubles; the members of a complex pair
+ * are exact conjugates, the one with Im > 0 first. */
 EOM_API int eom_analysis_zero_count(const eom_analysis *an);
 EOM_API const double *eom_analysis_zeros(const eom_analysis *an);
+/* The zeros left out: returns how many finite zeros could not be told
+ * from infinite ones at the accuracy of the minimal realisation
+ * (ill-determined), and *infinite (may be NULL) gets the number of
+ * infinite zeros (with multiplicity).  0 (and *infinite 0) when the zeros
+ * were not computed. */
+EOM_API int eom_analysis_zeros_dropped(const eom_analysis *an, int *infinite);
 
 /* Steady-state gain G(0), outputs x inputs, column-major.  From the minimal
  * realisation: D - C A^-1 B; a channel whose own minimal realisation has a

@@ -532,8 +532,9 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     }
     const eom_ss *mn = an->minimal;
     if ((o.flags & EOM_ANALYSE_ZEROS) && mn) {
-        int st = eoma_zeros(al, mn->n, mn->m, mn->p, mn->A, mn->B, mn->C, mn->D, &an->zeros,
-                            &an->nzero);
+        double ztol = o.minimal_tol > 0.0 ? o.minimal_tol : EOMA_MINIMAL_TOL;
+        int st = eoma_zeros(al, mn, ztol, &an->zeros, &an->nzero, &an->nzero_inf,
+                            &an->nzero_dropped);
         if (st == EOM_ERR_NOMEM) {
             status = st;
             goto fail;
@@ -694,6 +695,13 @@ int eom_analysis_zero_count(const eom_analysis *an)
 const double *eom_analysis_zeros(const eom_analysis *an)
 {
     return part_ok(an, EOM_ANALYSE_ZEROS) ? an->zeros : NULL;
+}
+int eom_analysis_zeros_dropped(const eom_analysis *an, int *infinite)
+{
+    int ok = part_ok(an, EOM_ANALYSE_ZEROS);
+    if (infinite)
+        *infinite = ok ? an->nzero_inf : 0;
+    return ok ? an->nzero_dropped : 0;
 }
 
 const double *eom_analysis_gain(const eom_analysis *an, int *rows, int *cols)

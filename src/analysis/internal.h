@@ -39,7 +39,7 @@ struct eom_analysis {
     int ntrack;
     double *track;    /* 2 * ntrack, real parts as computed (not snapped) */
     char *track_marginal; /* ntrack: 1 when reported with real part 0 */
-    int nzero;
+    int nzero, nzero_inf, nzero_dropped; /* kept, infinite, ill-determined */
     double *zeros;
     double *gain;     /* p x m */
     int gain_rows, gain_cols;
@@ -50,6 +50,29 @@ struct eom_analysis {
     int ntime;
     double *times, *impulse, *step;
 };
+
+/* Default reciprocal-condition bound of the minimal realisation (TB01PD):
+ * also the relative accuracy assumed of its matrices by the zeros. */
+#define EOMA_MINIMAL_TOL 1e-10
+
+/* Transmission zeros of the minimal realisation mn (zeros.c): *z gets
+ * 2 * *nz doubles (exact conjugate pairs, sorted as the eigenvalues),
+ * allocated with al; *ninf the infinite zeros, *ndropped the finite ones
+ * left out as not distinguishable from infinity at the relative accuracy
+ * tol of the data. */
+int eoma_zeros(const eomi_allocator *al, const eom_ss *mn, double tol, double **z, int *nz,
+               int *ninf, int *ndropped);
+
+/* Brings (A, B, C, D) (lda = ldb = n, ldc >= max(1, p), ldd = p; D may
+ * be NULL) in place to a form that does not depend on the units of the
+ * states, inputs, outputs and of time (zeros.c): TB01ID on A alone, time
+ * scaled by 4^k nearest ||A||_1 (A / 4^k, B and C / 2^k), input columns of
+ * [B; D] and output rows of [C D] to norm about 1, TB01ID on the whole,
+ * inputs and outputs again.  Every factor is a power of 2.  The input j
+ * was multiplied by fin[j] (m values), output i by fout[i] (p) on top of
+ * the 2^-k of B and C.  docs/analysis.md, "Transmission zeros". */
+int eoma_scale_unitless(const eomi_allocator *al, int n, int m, int p, double *A, double *B,
+                        double *C, int ldc, double *D, double *fin, double *fout, int *k);
 
 /* The caller's analysis options in (NULL: the defaults) read into *o by
  * the rule of base/struct_size.h; EOM_ERR_ARGUMENT with msg saying why. */

@@ -33,6 +33,9 @@ extern void ab08nd_(const char *equil, const f_int *n, const f_int *m, const f_i
                     f_int *infz, f_int *kronr, f_int *kronl, double *af, const f_int *ldaf,
                     double *bf, const f_int *ldbf, const double *tol, f_int *iwork,
                     double *dwork, const f_int *ldwork, f_int *info, size_t);
+extern void tb01id_(const char *job, const f_int *n, const f_int *m, const f_int *p,
+                    double *maxred, double *a, const f_int *lda, double *b, const f_int *ldb,
+                    double *c, const f_int *ldc, double *scale, f_int *info, size_t);
 extern double ab13ax_(const char *dico, const f_int *n, const f_int *m, const f_int *p,
                       const double *a, const f_int *lda, const double *b, const f_int *ldb,
                       const double *c, const f_int *ldc, double *hsv, double *dwork,
@@ -100,74 +103,53 @@ int eoma_tb01pd(const eomi_allocator *al, int n, int m, int p, double *A, double
     return EOM_OK;
 }
 
-int eoma_zeros(const eomi_allocator *al, int n, int m, int p, const double *A, const double *B,
-               const double *C, const double *D, double **z, int *nz)
+int eoma_tb01id(const char *job, int n, int m, int p, double *A, double *B, double *C, int ldc,
+                double *scale)
 {
-    *z = NULL;
-    *nz = 0;
-    if (m == 0 || p == 0 || n == 0) {
-        *z = eomi_dalloc(al, 0);
-        return *z ? EOM_OK : EOM_ERR_NOMEM;
-    }
+    if (n == 0)
+        return EOM_OK;
+    f_int nn = n, mm = m, pp = p, lda = n, ldb = n, lc = imax(1, ldc), info = 0;
+    double maxred = 0.0, dummyb = 0.0, dummyc = 0.0; /* 0: SLICOT's default bound 10 */
+    tb01id_(job, &nn, &mm, &pp, &maxred, A, &lda, m > 0 ? B : &dummyb, &ldb,
+            p > 0 ? C : &dummyc, &lc, scale, &info, 1);
+    return info != 0 ? EOM_ERR_NUMERICAL : EOM_OK;
+}
+
+int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, const double *B,
+                const double *C, const double *D, double tol, double *af, double *bf, int *nu,
+                int *ninf)
+{
     int s = imax(m, p);
-    f_int nn = n, mm = m, pp = p, lda = n, ldb = n, ldc = p, ldd = p;
-    f_int ldaf = imax(1, n + m), ldbf = imax(1, n + p);
-    f_int nu = 0, rank = 0, dinfz = 0, nkror = 0, nkrol = 0, info = 0;
+    f_int nn = n, mm = m, pp = p, lda = imax(1, n), ldb = imax(1, n), ldc = imax(1, p);
+    f_int ldd = imax(1, p), ldaf = imax(1, n + m), ldbf = imax(1, n + p);
+    f_int nuf = 0, rank = 0, dinfz = 0, nkror = 0, nkrol = 0, info = 0;
     f_int ldwork = imax(1, imax(s, n) + imax(3 * s - 1, n + s)) + 64 * (n + s);
-    double tol = 0.0;
     size_t ni = (size_t)(n + 1) + (size_t)(imax(n, m) + 2) + (size_t)(imax(n, p) + 2) +
                 (size_t)(s + 1);
     f_int *ibuf = eomi_alloc(al, ni * sizeof *ibuf);
-    double *af = eomi_dalloc(al, (size_t)ldaf * (n + imin(p, m)));
-    double *bf = eomi_dalloc(al, (size_t)ldbf * (n + m));
     double *dwork = eomi_dalloc(al, (size_t)ldwork);
-    double *ar = NULL;
-    int status = EOM_ERR_NOMEM;
-    if (!ibuf || !af || !bf || !dwork)
-        goto done;
+    *nu = *ninf = 0;
+    if (!ibuf || !dwork) {
+        eomi_free(al, ibuf);
+        eomi_free(al, dwork);
+        return EOM_ERR_NOMEM;
+    }
     f_int *infz = ibuf, *kronr = infz + n + 1, *kronl = kronr + imax(n, m) + 2;
     f_int *iwork = kronl + imax(n, p) + 2;
-    ab08nd_("S", &nn, &mm, &pp, A, &lda, B, &ldb, C, &ldc, D, &ldd, &nu, &rank, &dinfz, &nkror,
-            &nkrol, infz, kronr, kronl, af, &ldaf, bf, &ldbf, &tol, iwork, dwork, &ldwork,
-            &info, 1);
-    status = EOM_ERR_NUMERICAL;
-    if (info != 0)
-        goto done;
-    status = EOM_ERR_NOMEM;
-    ar = eomi_dalloc(al, 3 * (size_t)(nu + 1));
-    *z = eomi_dalloc(al, 2 * (size_t)(nu + 1));
-    if (!ar || !*z)
-        goto done;
-    if (nu > 0) {
-        double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', nu, nu, af, ldaf, NULL);
-        double nb = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', nu, nu, bf, ldbf, NULL);
-        status = eoma_dggev(al, nu, 0, af, ldaf, bf, ldbf, ar, ar + nu, ar + 2 * nu, NULL);
-        if (status)
-            goto done;
-        int k = 0;
-        for (int i = 0; i < nu; i++) {
-            if (!eoma_finite_pair(ar[i], ar[nu + i], ar[2 * nu + i], na, nb, nu))
-                continue;
-            (*z)[2 * k] = ar[i] / ar[2 * nu + i];
-            (*z)[2 * k + 1] = ar[nu + i] / ar[2 * nu + i];
-            k++;
-        }
-        *nz = k;
-        eoma_sort_complex(*z, k);
-    }
-    status = EOM_OK;
-done:
-    if (status) {
-        eomi_free(al, *z);
-        *z = NULL;
-        *nz = 0;
-    }
+    ab08nd_("N", &nn, &mm, &pp, A, &lda, B, &ldb, C, &ldc, D, &ldd, &nuf, &rank, &dinfz,
+            &nkror, &nkrol, infz, kronr, kronl, af, &ldaf, bf, &ldbf, &tol, iwork, dwork,
+            &ldwork, &info, 1);
+    /* INFZ(i) infinite elementary divisors of degree i: i infinite zeros each */
+    int inf = 0;
+    for (int i = 0; info == 0 && i < dinfz; i++)
+        inf += (i + 1) * infz[i];
     eomi_free(al, ibuf);
-    eomi_free(al, af);
-    eomi_free(al, bf);
     eomi_free(al, dwork);
-    eomi_free(al, ar);
-    return status;
+    if (info != 0)
+        return EOM_ERR_NUMERICAL;
+    *nu = nuf;
+    *ninf = inf;
+    return EOM_OK;
 }
 
 /* Eigenvalues left of -sqrt(eps): the stable part. */

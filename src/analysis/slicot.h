@@ -21,11 +21,21 @@ int eoma_tg01fd(const eomi_allocator *al, int n, int m, int p, double *A, double
 int eoma_tb01pd(const eomi_allocator *al, int n, int m, int p, double *A, double *B, int ldb,
                 double *C, int ldc, double tol, int *nr);
 
-/* AB08ND + DGGEV: finite invariant zeros of (A, B, C, D) (all n-leading,
- * lda = n, ldb = n, ldc = p, ldd = p).  *z gets 2 * *nz doubles (re, im),
- * allocated with al. */
-int eoma_zeros(const eomi_allocator *al, int n, int m, int p, const double *A, const double *B,
-               const double *C, const double *D, double **z, int *nz);
+/* TB01ID: A, B, C (lda = ldb = n, ldc >= max(1, p)) balanced in place by a
+ * diagonal similarity of powers of 2 (scale: n values); job "A" balances
+ * [A B; C 0], "N" A alone (B and C follow the similarity all the same). */
+int eoma_tb01id(const char *job, int n, int m, int p, double *A, double *B, double *C, int ldc,
+                double *scale);
+
+/* AB08ND with EQUIL = 'N' and the relative rank tolerance tol on (A, B,
+ * C, D) (lda = ldb = n, ldc = ldd = p): the regular pencil (af, bf) of
+ * order *nu (leading dimensions n + m and n + p; af (n + m) x (n +
+ * min(m, p)), bf (n + p) x (n + m)) whose generalised eigenvalues are the
+ * finite invariant zeros, and *ninf the infinite zeros (with
+ * multiplicity). */
+int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, const double *B,
+                const double *C, const double *D, double tol, double *af, double *bf, int *nu,
+                int *ninf);
 
 /* Hankel singular values of the stable part (Re l < -sqrt(eps)) of
  * (A, B, C) (copies taken); hsv has room for n values; *ns the count. */

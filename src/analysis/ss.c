@@ -503,6 +503,21 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     return EOM_OK;
 }
 
+/* Undo the time and input/output scaling of eoma_scale_unitless on the
+ * minimal realisation (its state basis is its own: nothing to undo). */
+static void unscale_minimal(eom_ss *mn, int k, const double *fin, const double *fout)
+{
+    int n = mn->n, m = mn->m, p = mn->p;
+    for (size_t i = 0; i < (size_t)n * n; i++)
+        mn->A[i] = ldexp(mn->A[i], 2 * k);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            mn->B[i + (size_t)j * n] = ldexp(mn->B[i + (size_t)j * n], k) / fin[j];
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < p; i++)
+            mn->C[i + (size_t)j * p] = ldexp(mn->C[i + (size_t)j * p], k) / fout[i];
+}
+
 int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
 {
     if (!out)
@@ -519,18 +534,24 @@ int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
     int mp = m > p ? m : p, ldc = mp > 1 ? mp : 1;
     double *B = eomi_dalloc(al, (size_t)(n > 0 ? n : 1) * (mp > 0 ? mp : 1));
     double *C = eomi_dalloc(al, (size_t)ldc * (n > 0 ? n : 1));
+    double *fio = eomi_dalloc(al, (size_t)(m + p) + 1);
     int nr = 0;
     status = EOM_ERR_NOMEM;
-    if (!B || !C)
+    if (!B || !C || !fio)
         goto done;
     if (n > 0) {
         la_copy(n, m, ex->B, n, B, n);
         la_copy(p, n, ex->C, p > 0 ? p : 1, C, ldc);
     }
+    /* the rank decisions of TB01PD compare A, B and C: on the unit-free
+     * form, so that the order found does not depend on units */
+    int k = 0;
+    status = eoma_scale_unitless(al, n, m, p, ex->A, B, C, ldc, NULL, fio, fio + m, &k);
     /* SLICOT's own default (n^2 eps) proved too tight: unobservable rigid-
      * body states of the bicycle survived it at some speeds */
-    status = eoma_tb01pd(al, n, m, p, ex->A, B, n > 0 ? n : 1, C, ldc, tol > 0.0 ? tol : 1e-10,
-                         &nr);
+    if (!status)
+        status = eoma_tb01pd(al, n, m, p, ex->A, B, n > 0 ? n : 1, C, ldc,
+                             tol > 0.0 ? tol : EOMA_MINIMAL_TOL, &nr);
     if (status)
         goto done;
     eom_ss *mn = eoma_ss_new(al, nr, m, p, 0);
@@ -540,6 +561,7 @@ int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
     la_copy(nr, nr, ex->A, n, mn->A, nr);
     la_copy(nr, m, B, n, mn->B, nr);
     la_copy(p, nr, C, ldc, mn->C, p > 0 ? p : 1);
+    unscale_minimal(mn, k, fio, fio + m);
     memcpy(mn->D, ex->D, (size_t)p * m * sizeof(double));
     set_identity(mn->E, nr);
     mn->is_explicit = 1;
@@ -552,6 +574,7 @@ int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
 done:
     eomi_free(al, B);
     eomi_free(al, C);
+    eomi_free(al, fio);
     eom_ss_free(ex);
     return status;
 }

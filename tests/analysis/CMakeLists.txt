@@ -7,3 +7,4 @@ target_compile_definitions(analysis_cli_run PRIVATE EOM_CLI_PATH="$<TARGET_FILE:
 add_dependencies(analysis_cli_run eom_cli)
 eom_add_test(analysis_reference test_analysis_reference.c PkgConfig::CJSON)
 eom_add_test(analysis_scaling test_analysis_scaling.c)
+eom_add_test(analysis_zeros test_analysis_zeros.c)
