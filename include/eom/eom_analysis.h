@@ -156,18 +156,28 @@ EOM_API void (eom_analysis_options_init)(eom_analysis_options *opts);
 typedef struct eom_analysis eom_analysis;
 
 /* Analyses ss (which is not kept: eom_analysis holds its own copies).
- * opts may be NULL for the defaults.  *out is owned by the caller.
- * A part that cannot be computed for this system (the minimal realisation
- * of a system of index above 1, the Hankel singular values of a system whose
- * stable part cannot be separated) is left empty, and
- * eom_analysis_status(an, flag) tells why; only a failure of the
- * eigenvalues, or running out of memory, fails the call. */
+ * opts may be NULL for the defaults.  *out is owned by the caller, also
+ * when the call fails (as SQLite's open_v2 does): it then holds no data
+ * (every count 0, every status the call's) and eom_analysis_errmsg says
+ * why; *out is NULL only when ss or out is NULL or not even that handle
+ * could be allocated.  A part that cannot be computed for this system
+ * (the minimal realisation of a system of index above 1, the Hankel
+ * singular values of a system whose stable part cannot be separated) is
+ * left empty, and eom_analysis_status(an, flag) tells why; only bad
+ * options, a failure of the eigenvalues, or running out of memory, fail
+ * the call. */
 EOM_API int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts,
                         eom_analysis **out);
-/* Convenience: eom_ss_from_result then eom_analyse. */
+/* Convenience: eom_ss_from_result then eom_analyse (*out NULL when the
+ * first fails: no handle exists yet). */
 EOM_API int eom_analyse_result(const eom_result *res, const eom_analysis_options *opts,
                                eom_analysis **out);
 EOM_API void eom_analysis_free(eom_analysis *an);
+/* The message of the failed eom_analyse that made an, naming the option
+ * or the step at fault; "" after success (never NULL; "" for NULL).
+ * Borrowed: valid while an lives.  Written only inside eom_analyse, so
+ * reading it from several threads is safe. */
+EOM_API const char *eom_analysis_errmsg(const eom_analysis *an);
 
 /* eom_analysis_status of a part the options did not ask for: positive,
  * neither success nor an error code. */

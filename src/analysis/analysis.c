@@ -13,6 +13,7 @@
 #include "analysis/internal.h"
 #include "analysis/slicot.h"
 #include "base/struct_size.h"
+#include "base/text.h"
 #include "linalg/la.h"
 
 static const double two_pi = 6.283185307179586476925286766559;
@@ -486,6 +487,33 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
 
 /* ---- the driver ------------------------------------------------------------ */
 
+/* An analysis holding nothing but its message: what eom_analyse hands
+ * back on failure (NULL when even that cannot be allocated). */
+static eom_analysis *failed_analysis(const eomi_allocator *al, int status, const char *msg)
+{
+    eom_analysis *an = eomi_alloc(al, sizeof *an);
+    if (!an)
+        return NULL;
+    memset(an, 0, sizeof *an);
+    an->alloc = *al;
+    for (int i = 0; i < 7; i++)
+        an->status[i] = status;
+    eomb_snprintf(an->errmsg, sizeof an->errmsg, "%s", msg);
+    return an;
+}
+
+/* The computed parts are dropped (a failed call hands out no data): the
+ * analysis is replaced by one holding the message. */
+static int fail_analysis(eom_analysis *an, int status, const char *what, eom_analysis **out)
+{
+    eomi_allocator al = an->alloc;
+    char msg[sizeof an->errmsg];
+    eomb_snprintf(msg, sizeof msg, "eom_analyse: %s: %s", what, eom_strerror(status));
+    eom_analysis_free(an);
+    *out = failed_analysis(&al, status, msg);
+    return status;
+}
+
 int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis **out)
 {
     if (!out)
@@ -494,15 +522,17 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     if (!ss)
         return EOM_ERR_ARGUMENT;
     eom_analysis_options o;
-    char why[256];
-    int bad = eoma_read_options(opts, &o, why, sizeof why);
-    if (bad)
-        return bad; /* no message channel: see eom_analysis.h */
+    char why[200], msg[256];
     const eomi_allocator *al = &ss->alloc;
-    eom_analysis *an = eomi_alloc(al, sizeof *an);
+    int bad = eoma_read_options(opts, &o, why, sizeof why);
+    if (bad) {
+        eomb_snprintf(msg, sizeof msg, "eom_analyse: %s", why);
+        *out = failed_analysis(al, bad, msg);
+        return bad;
+    }
+    eom_analysis *an = failed_analysis(al, EOM_OK, "");
     if (!an)
         return EOM_ERR_NOMEM;
-    an->alloc = *al;
     an->sys_states = ss->n;
     an->sys_inputs = ss->m;
     an->sys_outputs = ss->p;
@@ -611,9 +641,10 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     *out = an;
     return EOM_OK;
 fail:
-    eom_analysis_free(an);
-    return status;
+    return fail_analysis(an, status, an->neig || an->ntrack ? "a part" : "the eigenvalues", out);
 }
+
+const char *eom_analysis_errmsg(const eom_analysis *an) { return an ? an->errmsg : ""; }
 
 int eom_analyse_result(const eom_result *res, const eom_analysis_options *opts,
                        eom_analysis **out)

@@ -24,6 +24,7 @@ struct eom_ss {
 
 struct eom_analysis {
     eomi_allocator alloc;
+    char errmsg[256]; /* set while eom_analyse runs, then read-only */
     int status[7]; /* per EOM_ANALYSE_* bit */
     eom_ss *expl, *minimal;
     /* sizes of the analysed system (eom_analysis_dimension) */

@@ -91,7 +91,10 @@ static int evaluate(const sweep_ctx *cx, double v, const eom_analysis_options *a
     st = eom_analyse(ss, ao, an);
     eom_ss_free(ss);
     if (st) {
-        eomb_snprintf(msg, msgsize, "analysing at %.17g: %s", v, eom_strerror(st));
+        eomb_snprintf(msg, msgsize, "analysing at %.17g: %s", v,
+                      *an ? eom_analysis_errmsg(*an) : eom_strerror(st));
+        eom_analysis_free(*an);
+        *an = NULL;
         if (res_out && *res_out) {
             eom_result_free(*res_out);
             *res_out = NULL;

@@ -362,6 +362,24 @@ static double *point_parameters(eom_json_model *model, const char *name, const d
     return p;
 }
 
+/* Roots with Re > 0, and the other roots with Re = 0 (the analysis sets a
+ * real part within its round-off bound to exactly 0; docs/analysis.md),
+ * as the report counts them; marginally stable: none of the first, some
+ * of the second. */
+static void write_stability_counts(FILE *fp, const eom_analysis *an)
+{
+    const double *e = eom_analysis_eigenvalues(an);
+    int n = eom_analysis_eigen_count(an), unstable = 0, marginal = 0;
+    for (int k = 0; k < n; k++) {
+        unstable += e[2 * k] > 0.0;
+        marginal += k >= eom_analysis_structural_zeros(an) && e[2 * k] == 0.0;
+    }
+    fprintf(fp, ",\n      \"unstable_roots\": %d,\n      \"marginal_roots\": %d", unstable,
+            marginal);
+    fprintf(fp, ",\n      \"marginally_stable\": %s",
+            unstable == 0 && marginal > 0 ? "true" : "false");
+}
+
 static void write_point(FILE *fp, const eom_json_model *model, const double *params,
                         const eom_result *res, const eom_analysis *an)
 {
@@ -394,6 +412,7 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
         eomcli_json_numbers(fp, eom_analysis_eigen_property(an, props[k].p), n);
     }
     fprintf(fp, ",\n      \"structural_zeros\": %d", eom_analysis_structural_zeros(an));
+    write_stability_counts(fp, an);
     int gr, gc;
     const double *g = eom_analysis_gain(an, &gr, &gc);
     fputs(",\n      \"steady_state_gain\": ", fp);
@@ -413,6 +432,8 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
     }
     fputs(",\n      \"zeros\": ", fp);
     json_complex_list(fp, eom_analysis_zeros(an), eom_analysis_zero_count(an));
+    int zinf = 0, zdropped = eom_analysis_zeros_dropped(an, &zinf);
+    fprintf(fp, ",\n      \"zeros_infinite\": %d,\n      \"zeros_dropped\": %d", zinf, zdropped);
     fputs(",\n      \"hankel_singular_values\": ", fp);
     eomcli_json_numbers(fp, eom_analysis_hsv(an), eom_analysis_hsv_count(an));
     const eom_ss *mn = eom_analysis_minimal(an);

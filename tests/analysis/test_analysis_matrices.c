@@ -597,7 +597,8 @@ static int one_state(void *user, double value, eom_ss **out)
 }
 
 /* Issue 13, item 7: unusable grid and time limits and non-finite B, C, D
- * are refused (the sweep's errbuf names the option). */
+ * are refused (eom_analysis_errmsg and the sweep's errbuf name the
+ * option). */
 static void check_option(double fmin, double fmax, double tmax, int expect, const char *name)
 {
     const double A[1] = {-1}, B[1] = {1}, C[1] = {1};
@@ -610,7 +611,12 @@ static void check_option(double fmin, double fmax, double tmax, int expect, cons
     o.tmax = tmax;
     eom_analysis *an = NULL;
     CHECK_STATUS(eom_analyse(ss, &o, &an), expect);
-    CHECK(an == NULL);
+    /* issue 16.3: the failed analysis is handed back, holding no data and
+     * the message naming the option */
+    CHECK(an != NULL);
+    CHECK_CONTAINS(eom_analysis_errmsg(an), name);
+    CHECK(eom_analysis_eigen_count(an) == 0 && eom_analysis_eigenvalues(an) == NULL);
+    CHECK(eom_analysis_status(an, EOM_ANALYSE_FREQUENCY) == expect);
     eom_analysis_free(an);
     eom_ss_free(ss);
     /* the same options through a sweep, whose errbuf carries the message */

@@ -78,7 +78,10 @@ static int one_pass(long k, walk_stats *ws, double *ref_eig, int *ref_count)
     STEP(3, eom_linearise(sys, &res), res != NULL, eom_errmsg(sys));
     eom_analysis_options opts;
     analysis_options(&opts);
-    STEP(4, eom_analyse_result(res, &opts, &an), an != NULL, "analysis");
+    /* a failed analysis is handed back holding its message: freed before
+     * the retry */
+    STEP(4, (eom_analysis_free(an), an = NULL, eom_analyse_result(res, &opts, &an)), an != NULL,
+         an ? eom_analysis_errmsg(an) : "analysis");
 #undef STEP
     /* The pass that survived a failure gives the same answer as a clean
      * one. */
@@ -147,7 +150,9 @@ static int analysis_allocator(void)
         an = NULL;
         a.fail_at = a.calls + 1;
         CHECK_STATUS(eom_analyse_result(res, &opts, &an), EOM_ERR_NOMEM);
-        CHECK(an == NULL);
+        /* no handle, or one holding only the message */
+        CHECK(an == NULL || (eom_analysis_eigen_count(an) == 0 &&
+                             strstr(eom_analysis_errmsg(an), "out of memory")));
     }
     eom_analysis_free(an);
     eom_result_free(res);

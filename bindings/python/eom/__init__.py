@@ -558,7 +558,11 @@ class StateSpace(_Handle):
         out = ctypes.c_void_p()
         status = lib.eom_analyse_result(self._handle(), ctypes.byref(opts), ctypes.byref(out))
         del keep
-        _check_ss(status, "eom_analyse")
+        if status:
+            # a failed analysis is handed back with its message (eom_analysis_errmsg)
+            msg = text(lib.eom_analysis_errmsg(out.value)) if out.value else ""
+            lib.eom_analysis_free(out.value)
+            raise _error(status, msg or "eom_analyse: %s" % text(lib.eom_strerror(status)))
         try:
             return Analysis._from_pointer(out.value, self.dimensions, self.warnings)
         finally:
@@ -715,7 +719,9 @@ class Analysis:
     natural_frequencies (Hz), damping_ratios, time_constants (s),
     wavelengths (s) (same order); modes (complex, eigenvalues x 6 per body,
     or None); centres (eigenvalues x bodies x 6: radius to the instantaneous
-    axis, then the axis; or None); zeros (complex); steady_state_gain
+    axis, then the axis; or None); zeros (complex, pairs exactly
+    conjugate); zeros_dropped (finite zeros left out as not distinguishable
+    from infinite ones), zeros_infinite (infinite zeros); steady_state_gain
     (outputs x inputs, inf for an integrating channel; or None);
     hankel_singular_values; frequency_response (FrequencyResponse or None);
     time_response (TimeResponse or None); minimal_states (-1: not computed);
@@ -723,6 +729,7 @@ class Analysis:
 
     __slots__ = ("eigenvalues", "structural_zeros", "natural_frequencies", "damping_ratios",
                  "time_constants", "wavelengths", "modes", "centres", "zeros",
+                 "zeros_dropped", "zeros_infinite",
                  "steady_state_gain", "hankel_singular_values", "frequency_response",
                  "time_response", "minimal_states", "status", "warnings")
 
@@ -748,6 +755,9 @@ class Analysis:
             self.centres = np.array([[_copy(lib.eom_analysis_centre(an, k, b), 6)
                                       for b in range(nb)] for k in range(n)]).reshape(n, nb, 6)
         self.zeros = _copy_complex(lib.eom_analysis_zeros(an), lib.eom_analysis_zero_count(an))
+        infinite = ctypes.c_int()
+        self.zeros_dropped = lib.eom_analysis_zeros_dropped(an, ctypes.byref(infinite))
+        self.zeros_infinite = infinite.value
         rows, cols = ctypes.c_int(), ctypes.c_int()
         g = lib.eom_analysis_gain(an, ctypes.byref(rows), ctypes.byref(cols))
         self.steady_state_gain = _matrix(g, rows.value, cols.value) if g else None
