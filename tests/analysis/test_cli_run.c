@@ -117,6 +117,23 @@ int main(void)
     if (r1) {
         CHECK_CONTAINS(r1, "\"sweep\": {\"parameter\": null, \"values\": []}");
         CHECK_CONTAINS(r1, "\"stability_boundaries\": []");
+        /* damped: no marginal root (issue 13, item 3) */
+        CHECK_CONTAINS(r1, "\"unstable_roots\": 0,\n      \"marginal_roots\": 0");
+        CHECK_CONTAINS(r1, "\"marginally_stable\": false");
+    }
+    free(r1);
+    /* undamped (c = 0): the pair +-i sqrt(k/m) is marginal, not unstable */
+    snprintf(args, sizeof args, "'%s/smd.json' --set c=0 --out '%s/out' --no-report --no-animate", EOM_TEST_DATA,
+             EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 0);
+    snprintf(p1, sizeof p1, "%s/results.json", d1);
+    r1 = d1[0] ? slurp(p1) : NULL;
+    CHECK(r1 != NULL);
+    if (r1) {
+        CHECK_CONTAINS(r1, "\"unstable_roots\": 0,\n      \"marginal_roots\": 2");
+        CHECK_CONTAINS(r1, "\"marginally_stable\": true");
+        CHECK_CONTAINS(r1, "\"zeros_infinite\": ");
+        CHECK_CONTAINS(r1, "\"zeros_dropped\": ");
     }
     free(r1);
     snprintf(p1, sizeof p1, "%s/frequency_response.tsv", d1);
