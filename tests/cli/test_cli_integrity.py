@@ -11,6 +11,9 @@
 - every JSON output is valid UTF-8;
 - a failed build of the report's system fails the run (an LD_PRELOAD shim
   makes that one build fail);
+- a failed analysis part (the frequency response, through the same shim
+  failing LAPACKE_dgehrd_work) fails the run (exit 1, the part named) and
+  its table holds no data (issue 13, item 5);
 - linearise --output writes its file whole.
 Environment: EOM_CLI (the eom program), EOM_TEST_DATA, EOM_FAIL_BUILD_SHIM.
 Exits 77 (skipped) without numpy.
@@ -190,6 +193,22 @@ def report_build_fails(work):
           "a failed run left a finished-looking folder")
 
 
+def analysis_part_fails(work):
+    shim = os.environ.get("EOM_FAIL_BUILD_SHIM")
+    if not shim:
+        return
+    out = os.path.join(work, "part-out")
+    p = run(["run", SMD, "--out", out, "--no-animate", "--no-report"],
+            env={"LD_PRELOAD": shim, "EOM_TEST_FAIL_HESSENBERG": "1"})
+    check(p.returncode == 1 and b"the frequency response failed" in p.stderr,
+          "failed frequency response: exit %d, %r" % (p.returncode, p.stderr))
+    tables = glob.glob(os.path.join(out, "*", "*", "frequency_response.tsv"))
+    rows = [l for t in tables for l in open(t) if not l.startswith("#")]
+    check(rows == [], "a failed frequency response wrote %d rows of data" % len(rows))
+    with_part = run(["run", SMD, "--out", out, "--no-animate", "--no-report"])
+    check(with_part.returncode == 0, "the same run without the shim: exit %d" % with_part.returncode)
+
+
 def linearise_output(work):
     target = os.path.join(work, "lin.json")
     p = run(["linearise", SMD, "--output", target])
@@ -209,6 +228,7 @@ def main():
     try:
         names_and_keys(work)
         report_build_fails(work)
+        analysis_part_fails(work)
         linearise_output(work)
     finally:
         shutil.rmtree(work)
