@@ -79,6 +79,20 @@ static double boundary(const char *json, int i, char *kind, size_t ksize)
     return v;
 }
 
+/* eom run ARGS must succeed and its results.json hold every string of
+ * expect (NULL-terminated); dir gets the folder. */
+static void check_results(const char *args, char *dir, size_t size, const char *const *expect)
+{
+    char path[1200];
+    CHECK(run(args, dir, size) == 0);
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    char *text = dir[0] ? slurp(path) : NULL;
+    CHECK(text != NULL);
+    for (int i = 0; text && expect[i]; i++)
+        CHECK_CONTAINS(text, expect[i]);
+    free(text);
+}
+
 int main(void)
 {
     char cmd[1024], d1[1024], d2[1024], args[2048];
@@ -108,34 +122,21 @@ int main(void)
     }
     free(r1);
     free(r2);
-    /* single model: eigenvalue table and files */
+    /* single model: eigenvalue table and files; damped, no marginal root
+     * (issue 13, item 3) */
+    static const char *const damped[] = {
+        "\"sweep\": {\"parameter\": null, \"values\": []}", "\"stability_boundaries\": []",
+        "\"unstable_roots\": 0,\n      \"marginal_roots\": 0", "\"marginally_stable\": false",
+        NULL};
     snprintf(args, sizeof args, "'%s/smd.json' --out '%s/out'", EOM_TEST_DATA, EOM_TEST_OUT);
-    CHECK(run(args, d1, sizeof d1) == 0);
-    snprintf(p1, sizeof p1, "%s/results.json", d1);
-    r1 = slurp(p1);
-    CHECK(r1 != NULL);
-    if (r1) {
-        CHECK_CONTAINS(r1, "\"sweep\": {\"parameter\": null, \"values\": []}");
-        CHECK_CONTAINS(r1, "\"stability_boundaries\": []");
-        /* damped: no marginal root (issue 13, item 3) */
-        CHECK_CONTAINS(r1, "\"unstable_roots\": 0,\n      \"marginal_roots\": 0");
-        CHECK_CONTAINS(r1, "\"marginally_stable\": false");
-    }
-    free(r1);
+    check_results(args, d1, sizeof d1, damped);
     /* undamped (c = 0): the pair +-i sqrt(k/m) is marginal, not unstable */
-    snprintf(args, sizeof args, "'%s/smd.json' --set c=0 --out '%s/out' --no-report --no-animate", EOM_TEST_DATA,
-             EOM_TEST_OUT);
-    CHECK(run(args, d1, sizeof d1) == 0);
-    snprintf(p1, sizeof p1, "%s/results.json", d1);
-    r1 = d1[0] ? slurp(p1) : NULL;
-    CHECK(r1 != NULL);
-    if (r1) {
-        CHECK_CONTAINS(r1, "\"unstable_roots\": 0,\n      \"marginal_roots\": 2");
-        CHECK_CONTAINS(r1, "\"marginally_stable\": true");
-        CHECK_CONTAINS(r1, "\"zeros_infinite\": ");
-        CHECK_CONTAINS(r1, "\"zeros_dropped\": ");
-    }
-    free(r1);
+    static const char *const undamped[] = {
+        "\"unstable_roots\": 0,\n      \"marginal_roots\": 2", "\"marginally_stable\": true",
+        "\"zeros_infinite\": ", "\"zeros_dropped\": ", NULL};
+    snprintf(args, sizeof args, "'%s/smd.json' --set c=0 --out '%s/out' --no-report --no-animate",
+             EOM_TEST_DATA, EOM_TEST_OUT);
+    check_results(args, d1, sizeof d1, undamped);
     snprintf(p1, sizeof p1, "%s/frequency_response.tsv", d1);
     r1 = slurp(p1);
     CHECK(r1 != NULL);
