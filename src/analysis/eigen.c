@@ -695,8 +695,12 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
     int c = 0;
     for (int i = 0; i < n; i++)
         if (eoma_finite_pair(ar[i], ai[i], be[i], na, ne, n)) {
-            an->eig[2 * c] = an->track[2 * c] = ar[i] / be[i];
-            an->eig[2 * c + 1] = an->track[2 * c + 1] = ai[i] / be[i];
+            /* DGGEV's betas of a pair differ in the last bits: the second
+             * member is made the exact conjugate of the first */
+            int second = ai[i] < 0.0 && c > 0 && idx[c - 1] == i - 1;
+            an->eig[2 * c] = an->track[2 * c] = second ? an->eig[2 * c - 2] : ar[i] / be[i];
+            an->eig[2 * c + 1] = an->track[2 * c + 1] =
+                second ? -an->eig[2 * c - 1] : ai[i] / be[i];
             idx[c++] = i;
         }
     eoma_sort_complex_idx(an->eig, idx, cnt);

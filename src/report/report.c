@@ -1225,7 +1225,14 @@ static void zeros_section(rep *r, const eom_analysis *an)
         T("The system has no finite transmission zeros.\n\n");
         return;
     }
-    T("The finite invariant zeros of the minimal realisation.\n\n");
+    int infinite = 0, dropped = eom_analysis_zeros_dropped(an, &infinite);
+    T("The finite invariant zeros of the minimal realisation");
+    if (infinite + dropped) /* their sum is what does not depend on round-off */
+        tb_printf(&r->tex, "; %d more %s infinite or cannot be told from infinite ones at the "
+                  "accuracy of the minimal realisation, and %s left out",
+                  infinite + dropped, infinite + dropped == 1 ? "is" : "are",
+                  infinite + dropped == 1 ? "is" : "are");
+    T(".\n\n");
     table_begin(r, "@{}r r r r r@{}", "Transmission zeros",
                 "\\# & Real (1/s) & Imaginary (rad/s) & $f_n$ (Hz) & $\\zeta$");
     int row = 0;

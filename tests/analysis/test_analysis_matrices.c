@@ -681,8 +681,55 @@ static void test_not_requested(void)
     eom_ss_free(ss);
 }
 
+/* A pencil of index 2 (no explicit form: the eigenvalues come from DGGEV
+ * of the pencil): a damped oscillator x'' + 0.4 x' + 4 x = 0 beside the
+ * nilpotent block N z' = z, turned by plane rotations from both sides.
+ * Its pair -0.2 +- i sqrt(3.96) is stored as exact conjugates, Im > 0
+ * first, as on the explicit path (DGGEV's two betas of a pair differ). */
+static void test_pencil_pair(void)
+{
+    double A[16] = {0}, E[16] = {0};
+    A[0 + 1 * 4] = 1.0;
+    A[1 + 0 * 4] = -4.0;
+    A[1 + 1 * 4] = -0.4;
+    A[2 + 2 * 4] = A[3 + 3 * 4] = 1.0;
+    E[0] = E[1 + 1 * 4] = 1.0;
+    E[2 + 3 * 4] = 1.0;
+    /* Q' (A, E) Z with plane rotations, so that QZ meets a full pencil */
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 2; k++) {
+            double *X = k ? E : A, cl = cos(0.4 + r), sl = sin(0.4 + r), cr = cos(1.1 - r),
+                   sr = sin(1.1 - r);
+            for (int j = 0; j < 4; j++) {
+                double a = X[r + j * 4], b = X[r + 1 + j * 4];
+                X[r + j * 4] = cl * a + sl * b;
+                X[r + 1 + j * 4] = -sl * a + cl * b;
+            }
+            for (int i = 0; i < 4; i++) {
+                double a = X[i + r * 4], b = X[i + (r + 1) * 4];
+                X[i + r * 4] = cr * a + sr * b;
+                X[i + (r + 1) * 4] = -sr * a + cr * b;
+            }
+        }
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(4, 0, 0, A, NULL, NULL, NULL, E, 0, NULL, &ss), EOM_OK);
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
+    CHECK(eom_analysis_explicit(an) == NULL);
+    CHECK(eom_analysis_eigen_count(an) == 2);
+    const double *e = eom_analysis_eigenvalues(an);
+    if (eom_analysis_eigen_count(an) == 2) {
+        CHECK_CLOSE(e[0], -0.2, 1e-13, 0);
+        CHECK_CLOSE(e[1], sqrt(3.96), 1e-13, 0);
+        CHECK(e[2] == e[0] && e[3] == -e[1]);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
+    test_pencil_pair();
     test_not_requested();
     test_unchecked_inputs();
     test_scale_invariance();

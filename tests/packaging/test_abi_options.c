@@ -174,10 +174,15 @@ static void test_analysis(void)
     eom_analysis_free(an);
     big.newer[2] = 1;
     CHECK_STATUS(eom_analyse(ss, &big.d, &an), EOM_ERR_ARGUMENT);
-    CHECK(an == NULL);
+    /* the failed analysis is handed back with the message (issue 16.3) */
+    CHECK(an && eom_analysis_eigen_count(an) == 0);
+    CHECK_CONTAINS(eom_analysis_errmsg(an), "eom_analysis_options");
+    eom_analysis_free(an);
     big.d.struct_size = 3;
     big.newer[2] = 0;
     CHECK_STATUS(eom_analyse(ss, &big.d, &an), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(eom_analysis_errmsg(an), "eom_analysis_options");
+    eom_analysis_free(an);
     eom_ss_free(ss);
 }
 
