@@ -84,7 +84,8 @@ typedef enum eom_status {
     EOM_ERR_EXPRESSION = -22,       /* a malformed arithmetic expression */
     EOM_ERR_UNKNOWN_PARAMETER = -23,/* an unknown parameter name */
     EOM_ERR_IO = -24,               /* a file could not be read or written */
-    EOM_ERR_DEGENERATE = -25,       /* degenerate geometry (zero-area triangle ...) */
+    EOM_ERR_DEGENERATE = -25,       /* degenerate geometry (zero-area triangle ...,
+                                       a dependent set of coordinates) */
     EOM_ERR_EMPTY = -26,            /* a system with no bodies */
     EOM_ERR_UNSUPPORTED = -27       /* a capability not available in this build */
 } eom_status;
@@ -146,7 +147,8 @@ EOM_API void eom_set_warning_callback(eom_system *sys, eom_warning_fn fn, void *
  * eom_items.h:  eom_body_desc, eom_load_desc, eom_weight_desc,
  * eom_spring_desc, eom_link_desc, eom_rigid_point_desc, eom_flex_point_desc,
  * eom_nh_point_desc, eom_beam_desc, eom_triangle_3_desc,
- * eom_triangle_5_desc, eom_actuator_desc, eom_sensor_desc.  Each starts with
+ * eom_triangle_5_desc, eom_actuator_desc, eom_sensor_desc, eom_tyre_desc,
+ * eom_coordinate_desc.  Each starts with
  * struct_size, name and group, then the fields of its list, in order.
  *
  * eom_<type>_init(&d) fills d with the defaults of the EoM manual and sets
@@ -208,6 +210,7 @@ EOM_ITEM_TYPES(EOM__DESCRIPTOR)
 #define eom_actuator_init(d) EOM__INIT_SIZED(eom_actuator_init, d)
 #define eom_sensor_init(d) EOM__INIT_SIZED(eom_sensor_init, d)
 #define eom_tyre_init(d) EOM__INIT_SIZED(eom_tyre_init, d)
+#define eom_coordinate_init(d) EOM__INIT_SIZED(eom_coordinate_init, d)
 
 /* Item types, in the order of EOM_ITEM_TYPES. */
 #define EOM__TYPE_ENUM(E, lower, LIST) EOM_ITEM_##E,
@@ -248,7 +251,8 @@ EOM_API int eom_item_type_from_name(const char *name);
  *   TRIANGLE     body1..3, location1..3;
  *   LOAD         body (loads also a location; a weight acts at the
  *                body's mass centre);
- *   MEASUREMENT  body1, body2, location1, location2 (sensors).
+ *   MEASUREMENT  body1, body2, location1, location2 (sensors,
+ *                coordinates).
  * The core's rules table holds it (one entry per type; a type without one
  * fails tests/core/test_rules.c). */
 typedef enum eom_shape_class {
@@ -280,6 +284,23 @@ EOM_API int eom_system_item_count(const eom_system *sys);
 EOM_API const void *eom_system_item(const eom_system *sys, int index, int *type);
 
 /* ---- Linearisation ------------------------------------------------------ */
+
+/* Which states eom_linearise returns (docs/method.md "Coordinates"):
+ *   PHYSICAL     (the default) positions are the coordinate items, in
+ *                order, completed with bodies' own motions (BODY.x ..
+ *                BODY.rz); velocities their rates (NAME'); E = [I 0; 0 M]
+ *                on them;
+ *   ORTHONORMAL  the null-space coordinates of EoM (q1 .., w1 ..), as the
+ *                original EoM gives them.
+ * Eigenvalues and transfer functions are the same either way. */
+typedef enum eom_coordinates {
+    EOM_COORDINATES_PHYSICAL = 0,
+    EOM_COORDINATES_ORTHONORMAL = 1
+} eom_coordinates;
+/* Sets (EOM_OK; EOM_ERR_ARGUMENT for an unknown value) or returns the
+ * choice of sys (PHYSICAL for a NULL sys). */
+EOM_API int eom_system_set_coordinates(eom_system *sys, int which);
+EOM_API int eom_system_coordinates(const eom_system *sys);
 
 typedef struct eom_result eom_result;
 
@@ -327,6 +348,13 @@ EOM_API const char *eom_result_input_name(const eom_result *res, int index);
 EOM_API const char *eom_result_output_name(const eom_result *res, int index);
 EOM_API const char *eom_result_input_units(const eom_result *res, int index);
 EOM_API const char *eom_result_output_units(const eom_result *res, int index);
+
+/* The name of state index (borrowed): a coordinate's name or BODY.x ..
+ * BODY.rz for positions, NAME' for the rate of position NAME, the
+ * actuator's name for its input state, the item's name (NAME.k when it
+ * owns several) for an item's state; q1 .., w1 .. with orthonormal
+ * coordinates.  NULL when index is out of range. */
+EOM_API const char *eom_result_state_name(const eom_result *res, int index);
 
 /* Bodies, in the order they were added; deflection: the static deflection of
  * the body in its reference state under the loads: x, y, z of the mass centre

@@ -138,6 +138,17 @@
     X(REAL, cornering_stiffness, EOM_UNSET, EOM_FIELD_REQUIRED, "cornering stiffness C (N/rad, > 0)") \
     X(REAL, relaxation_length, 0, 0, "relaxation length sigma (m, >= 0); 0: no lag")
 
+/* A physical coordinate (docs/manual.md "Coordinates"): it names a state.
+ * Its value is what a position sensor (order 1, frame global, gain 1) with
+ * the same fields reads; declared coordinates are the first position
+ * states, in item order, and their rates the first velocity states. */
+#define EOM_COORDINATE_FIELDS(X)                                               \
+    X(BODY, body1, NULL, EOM_FIELD_REQUIRED, "first body")                     \
+    X(BODY, body2, NULL, EOM_FIELD_REQUIRED, "second body")                    \
+    X(VEC3, location1, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body1 (m)")      \
+    X(VEC3, location2, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body2 (m)")      \
+    X(INT, twist, 0, 0, "0: stretch along the line, 1: twist about it")
+
 /* The item types: X(enum suffix, lower-case name, FIELD LIST macro). */
 #define EOM_ITEM_TYPES(X)                                                      \
     X(BODY, body, EOM_BODY_FIELDS)                                             \
@@ -153,6 +164,7 @@
     X(TRIANGLE_5, triangle_5, EOM_TRIANGLE_FIELDS)                             \
     X(ACTUATOR, actuator, EOM_ACTUATOR_FIELDS)                                 \
     X(SENSOR, sensor, EOM_SENSOR_FIELDS)                                       \
-    X(TYRE, tyre, EOM_TYRE_FIELDS)
+    X(TYRE, tyre, EOM_TYRE_FIELDS)                                             \
+    X(COORDINATE, coordinate, EOM_COORDINATE_FIELDS)
 
 #endif

@@ -1,1 +1,1 @@
-target_sources(eom_objects PRIVATE system.c result.c compile.c geometry.c item_line.c item_point.c item_load.c item_triangle.c item_tyre.c equations.c constraints.c preload.c tangent.c eliminate.c linearise.c motion.c accuracy.c)
+target_sources(eom_objects PRIVATE system.c result.c compile.c geometry.c item_line.c item_point.c item_load.c item_triangle.c item_tyre.c item_coordinate.c coordinates.c equations.c constraints.c preload.c tangent.c eliminate.c linearise.c motion.c accuracy.c)

@@ -180,7 +180,7 @@ typedef struct owned_states {
     int *row;
 } owned_states;
 
-static int item_states(const citem *ci, eomi_state_law law[MAX_ITEM_ROWS])
+int eomi_item_states(const citem *ci, eomi_state_law *law)
 {
     const item_rules *rules = eomi_rules(ci->type);
     return rules->states ? rules->states(ci, law) : 0;
@@ -191,7 +191,7 @@ int eomi_item_state_count(const eomi_model *m)
     int n = 0;
     eomi_state_law law[MAX_ITEM_ROWS];
     for (int i = 0; i < m->nitems; i++)
-        n += item_states(&m->items[i], law);
+        n += eomi_item_states(&m->items[i], law);
     return n;
 }
 
@@ -215,7 +215,7 @@ static int collect_states(const eomi_model *m, owned_states *os)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < m->nitems; i++) {
         eomi_state_law law[MAX_ITEM_ROWS];
-        int k = item_states(&m->items[i], law);
+        int k = eomi_item_states(&m->items[i], law);
         for (int j = 0; j < k; j++, os->n++) {
             os->law[os->n] = law[j];
             os->owner[os->n] = &m->items[i];

@@ -32,6 +32,7 @@ struct eom_system {
     eom_warning_fn warn_fn;
     void *warn_user;
     char errmsg[EOMI_ERRMSG_SIZE];
+    int coordinates; /* eom_coordinates: which states eom_linearise returns */
 };
 
 /* Sets sys's error message (printf style) and returns status. */

@@ -62,13 +62,14 @@ static int line_rows(eomi_model *m, citem *ci, int twist)
      offsetof(T, location1) == offsetof(U, location1) &&                       \
      offsetof(T, location2) == offsetof(U, location2))
 _Static_assert(SAME_PREFIX(eom_spring_desc, eom_link_desc) &&
-                   SAME_PREFIX(eom_actuator_desc, eom_link_desc),
+                   SAME_PREFIX(eom_actuator_desc, eom_link_desc) &&
+                   SAME_PREFIX(eom_coordinate_desc, eom_link_desc),
                "line items share their leading fields");
 
-/* Springs, links and actuators: their descriptors all begin with
- * body1, body2, location1, location2 (eom_items.h), read through the
+/* Springs, links, actuators and coordinates: their descriptors all begin
+ * with body1, body2, location1, location2 (eom_items.h), read through the
  * link's layout; each type passes its own twist. */
-static int compile_line(eomi_model *m, citem *ci, int twist)
+int eomi_compile_line(eomi_model *m, citem *ci, int twist)
 {
     const eom_link_desc *d = ci->desc;
     int st = eomi_line_geometry(m, ci, d->body1, d->body2, d->location1, d->location2);
@@ -77,17 +78,17 @@ static int compile_line(eomi_model *m, citem *ci, int twist)
 
 static int compile_spring(eomi_model *m, citem *ci)
 {
-    return compile_line(m, ci, ((const eom_spring_desc *)ci->desc)->twist);
+    return eomi_compile_line(m, ci, ((const eom_spring_desc *)ci->desc)->twist);
 }
 
 static int compile_link(eomi_model *m, citem *ci)
 {
-    return compile_line(m, ci, ((const eom_link_desc *)ci->desc)->twist);
+    return eomi_compile_line(m, ci, ((const eom_link_desc *)ci->desc)->twist);
 }
 
 static int compile_actuator(eomi_model *m, citem *ci)
 {
-    return compile_line(m, ci, ((const eom_actuator_desc *)ci->desc)->twist);
+    return eomi_compile_line(m, ci, ((const eom_actuator_desc *)ci->desc)->twist);
 }
 
 static int compile_sensor(eomi_model *m, citem *ci)

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/eliminate.h"
+#include "core/coordinates.h"
 #include "core/result.h"
 #include "linalg/la.h"
 
@@ -152,7 +152,17 @@ static int result_is_finite(const eom_result *r)
     return 1;
 }
 
-static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_result **out)
+static int fill_state_names(const eomi_model *m, const eomi_coords *co, eom_result *r)
+{
+    int ns = r->dims[EOM_DIM_STATES];
+    r->state_names = eomi_alloc(&r->alloc, (size_t)(ns + 1) * sizeof(char *));
+    if (!r->state_names)
+        return EOM_ERR_NOMEM;
+    return eomi_state_names(m, co, &r->alloc, r->state_names);
+}
+
+static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
+                       const eomi_coords *co, eom_result **out)
 {
     eom_system *sys = m->sys;
     eom_result *r = eomi_result_new(&sys->alloc);
@@ -180,7 +190,7 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_
     if (!r->name || !r->deflections)
         goto fail;
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
-    if (fill_names(m, r) || fill_preloads(m, e, r))
+    if (fill_names(m, r) || fill_preloads(m, e, r) || fill_state_names(m, co, r))
         goto fail;
     if (!result_is_finite(r)) {
         st = eomi_error(sys, EOM_ERR_NUMERICAL,
@@ -205,7 +215,9 @@ static int run_pipeline(eomi_model *m, int sparse, eom_result **out)
     eom_system *sys = m->sys;
     eomi_eqs e;
     eomi_ss ss;
+    eomi_coords co;
     memset(&ss, 0, sizeof ss);
+    memset(&co, 0, sizeof co);
     int st = sparse ? eomi_eqs_build_sparse(m, &e) : eomi_eqs_build(m, &e);
     if (st == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory building the equations");
@@ -219,8 +231,11 @@ static int run_pipeline(eomi_model *m, int sparse, eom_result **out)
         st = eomi_check_massless_accuracy(m, &e);
     if (!st)
         st = eomi_eliminate(m, &e, &ss);
-    if (!st && (st = make_result(m, &e, &ss, out)) == EOM_ERR_NOMEM)
+    if (!st)
+        st = eomi_coordinates(m, &e, &ss, &co);
+    if (!st && (st = make_result(m, &e, &ss, &co, out)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory storing the result");
+    eomi_coords_free(&sys->alloc, &co);
     eomi_ss_free(&sys->alloc, &ss);
     eomi_eqs_free(&sys->alloc, &e);
     return st;

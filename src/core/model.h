@@ -199,6 +199,13 @@ void eomi_point_radii(const eomi_model *m, citem *ci, const double loc[3]);
  * normal basis, radii. */
 int eomi_line_geometry(eomi_model *m, citem *ci, const char *b1, const char *b2,
                        const double l1[3], const double l2[3]);
+/* Two-point geometry and the one row along (twist 0) or about (twist 1)
+ * the line of a line item whose descriptor begins as the link's
+ * (item_line.c): the row a position sensor with the same fields reads
+ * (with the sign changed). */
+int eomi_compile_line(eomi_model *m, citem *ci, int twist);
+/* The states an item owns (its rules' states hook; 0 without one). */
+int eomi_item_states(const citem *ci, eomi_state_law *law);
 /* Error helper: "item ...: field 'F': message". */
 int eomi_field_error(eomi_model *m, const citem *ci, int status, const char *field,
                      const char *fmt, ...) __attribute__((format(printf, 5, 6)));

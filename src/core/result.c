@@ -37,6 +37,7 @@ void eom_result_free(eom_result *r)
     free_strings(&a, r->output_names, r->dims[EOM_DIM_OUTPUTS]);
     free_strings(&a, r->output_units, r->dims[EOM_DIM_OUTPUTS]);
     free_strings(&a, r->body_names, r->dims[EOM_DIM_BODIES]);
+    free_strings(&a, r->state_names, r->dims[EOM_DIM_STATES]);
     free_strings(&a, r->preload_names, r->npreloads);
     eomi_free(&a, r->deflections);
     eomi_free(&a, r->preloads);
@@ -93,6 +94,10 @@ const char *eom_result_input_units(const eom_result *r, int i)
 const char *eom_result_output_units(const eom_result *r, int i)
 {
     return string_at(r, r ? r->output_units : NULL, EOM_DIM_OUTPUTS, i);
+}
+const char *eom_result_state_name(const eom_result *r, int i)
+{
+    return string_at(r, r ? r->state_names : NULL, EOM_DIM_STATES, i);
 }
 const char *eom_result_body_name(const eom_result *r, int i)
 {

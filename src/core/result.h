@@ -16,6 +16,7 @@ struct eom_result {
     char **input_names, **input_units;
     char **output_names, **output_units;
     char **body_names;
+    char **state_names;
     double *deflections; /* 6 per body */
     eom_preload *preloads;
     int npreloads;

@@ -185,6 +185,24 @@ void eom_system_free(eom_system *sys)
     eomi_free(&a, sys);
 }
 
+int eom_system_set_coordinates(eom_system *sys, int which)
+{
+    if (!sys)
+        return EOM_ERR_ARGUMENT;
+    if (which != EOM_COORDINATES_PHYSICAL && which != EOM_COORDINATES_ORTHONORMAL)
+        return eomi_error(sys, EOM_ERR_ARGUMENT,
+                          "eom_system_set_coordinates: %d is neither EOM_COORDINATES_PHYSICAL "
+                          "nor EOM_COORDINATES_ORTHONORMAL",
+                          which);
+    sys->coordinates = which;
+    return EOM_OK;
+}
+
+int eom_system_coordinates(const eom_system *sys)
+{
+    return sys ? sys->coordinates : EOM_COORDINATES_PHYSICAL;
+}
+
 const char *eom_system_name(const eom_system *sys) { return sys ? sys->name : NULL; }
 
 int eom_system_set_name(eom_system *sys, const char *name)
@@ -257,6 +275,7 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
 #define actuator_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_actuator_desc)
 #define sensor_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_sensor_desc)
 #define tyre_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_tyre_desc)
+#define coordinate_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_coordinate_desc)
 EOM_ITEM_TYPES(TYPE_TABLE)
 
 typedef struct type_info {
