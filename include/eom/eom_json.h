@@ -77,6 +77,11 @@ EOM_API int eom_json_model_set_parameter(eom_json_model *model, const char *name
 EOM_API int eom_json_model_set_parameter_text(eom_json_model *model, const char *name,
                                               const char *text);
 
+/* The coordinates (eom_coordinates of eom.h) of every system built from
+ * model from now on: EOM_OK, or EOM_ERR_ARGUMENT for an unknown value.
+ * EOM_COORDINATES_PHYSICAL unless set. */
+EOM_API int eom_json_model_set_coordinates(eom_json_model *model, int which);
+
 /* Builds a new system from the model with the current parameter values.
  * On success *out is owned by the caller (eom_system_free). */
 EOM_API int eom_json_model_build(eom_json_model *model, eom_system **out);

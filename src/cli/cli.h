@@ -46,17 +46,22 @@ int eomcli_parse_setting(const char *arg, eomcli_setting *out);
 void eomcli_free_settings(eomcli_setting *s, int n);
 
 /* The arguments every model-reading subcommand takes: the model file,
- * --set NAME=VALUE (also --set=...), --lenient (--strict), --help and --. */
+ * --set NAME=VALUE (also --set=...), --lenient (--strict), --coordinates
+ * physical|orthonormal, --help and --. */
 typedef struct eomcli_args {
     const char *command;    /* "linearise": messages start "eom linearise: " */
     const char *usage_text; /* printed after usage errors and by --help */
     const char *help_text;  /* printed by --help after the usage */
     const char *model;
-    int flags;              /* EOM_JSON_LENIENT */
+    int flags;              /* EOM_JSON_LENIENT, EOMCLI_ORTHONORMAL */
     eomcli_setting *sets;
     int nsets;
     int only_files;         /* after "--" */
 } eomcli_args;
+
+/* --coordinates orthonormal, among the loader flags of eomcli_args and
+ * eomcli_build (a bit the loader does not use). */
+#define EOMCLI_ORTHONORMAL 0x10000
 
 /* Room for argc settings; EOMCLI_FAILED (reported) when memory runs out. */
 int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,
@@ -98,8 +103,8 @@ void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const cha
 /* An array of the n names name(res, i). */
 void eomcli_json_names(FILE *fp, const eom_result *res, int n,
                        const char *(*name)(const eom_result *, int));
-/* The members "A", "B", "C", "D", "E", "phys" of an object, one a line
- * with a comma between, then after (",\n" or "\n"). */
+/* The members "state_names", "A", "B", "C", "D", "E", "phys" of an
+ * object, one a line with a comma between, then after (",\n" or "\n"). */
 void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after);
 
 /* Table output (tab-separated): text with '\\', tab, newline, CR, '#' and

@@ -24,7 +24,8 @@
 static const char usage_text[] =
     "usage: eom run MODEL.json [--set NAME=VALUE]... [--sweep NAME=FIRST:STEP:LAST |\n"
     "       --sweep NAME=V1,V2,...] [--out DIR] [--jobs N] [--quiet] [--no-report] [--pdf]\n"
-    "       [--no-animate] [--animate-at NAME=VALUE] [--time-response] [--lenient]\n";
+    "       [--no-animate] [--animate-at NAME=VALUE] [--time-response] [--lenient]\n"
+    "       [--coordinates physical|orthonormal]\n";
 
 static const char help_text[] =
     "\n"
@@ -55,6 +56,8 @@ static const char help_text[] =
     "                     the middle one)\n"
     "  --time-response    also write time_response.tsv (impulse and step)\n"
     "  --lenient          unknown fields, keys and item types are warnings, not errors\n"
+    "  --coordinates orthonormal  the states of the original EoM (q1 .., w1 ..)\n"
+    "                     instead of the physical coordinates (the default)\n"
     "  --help             show this text\n"
     "\n"
     "Environment: EOM_PDFLATEX_TIMEOUT, the time limit of one pdflatex pass in\n"
@@ -380,6 +383,8 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
     eomcli_json_names(fp, res, ni, eom_result_input_name);
     fputs(",\n      \"output_names\": ", fp);
     eomcli_json_names(fp, res, no, eom_result_output_name);
+    fputs(",\n      \"state_names\": ", fp);
+    eomcli_json_names(fp, res, eom_result_dimension(res, EOM_DIM_STATES), eom_result_state_name);
     fputs(",\n      \"eigenvalues\": ", fp);
     json_complex_list(fp, eom_analysis_eigenvalues(an), n);
     static const struct {

@@ -234,7 +234,9 @@ static int set_frequencies(eom_study *st, const char *list)
 static int make_study(const study_options *o, eom_study **out)
 {
     char msg[1024];
-    int status = eom_study_create(o->base.model, o->base.flags, out, msg, sizeof msg);
+    /* eigenvalues and responses do not depend on the coordinates */
+    int status = eom_study_create(o->base.model, o->base.flags & ~EOMCLI_ORTHONORMAL, out, msg,
+                                  sizeof msg);
     if (status) {
         eomcli_report(o->base.model, status, msg);
         return EOMCLI_FAILED;

@@ -93,7 +93,11 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
         eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
-    int status = load_model(*model, path, flags);
+    int status = eom_json_model_set_coordinates(*model, flags & EOMCLI_ORTHONORMAL
+                                                            ? EOM_COORDINATES_ORTHONORMAL
+                                                            : EOM_COORDINATES_PHYSICAL);
+    if (!status)
+        status = load_model(*model, path, flags & ~EOMCLI_ORTHONORMAL);
     for (int i = 0; i < n && !status; i++)
         status = s[i].is_number ? eom_json_model_set_parameter(*model, s[i].name, s[i].value)
                                 : eom_json_model_set_parameter_text(*model, s[i].name, s[i].text);
@@ -203,6 +207,9 @@ void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
     } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C},
                 {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
     size_t n = sizeof mats / sizeof mats[0];
+    fputs("  \"state_names\": ", fp);
+    eomcli_json_names(fp, res, eom_result_dimension(res, EOM_DIM_STATES), eom_result_state_name);
+    fputs(",\n", fp);
     for (size_t k = 0; k < n; k++) {
         int rows = 0, cols = 0;
         const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
@@ -298,6 +305,16 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
         a->flags &= ~EOM_JSON_LENIENT;
         return 1;
     }
+    int missing = 0;
+    const char *coords = eomcli_option_value("--coordinates", argc, argv, i, &missing);
+    if (coords && (strcmp(coords, "physical") == 0 || strcmp(coords, "orthonormal") == 0)) {
+        a->flags = strcmp(coords, "orthonormal") == 0 ? a->flags | EOMCLI_ORTHONORMAL
+                                                      : a->flags & ~EOMCLI_ORTHONORMAL;
+        return 1;
+    }
+    if (coords || missing)
+        return eomcli_usage_error(a, "--coordinates needs physical or orthonormal, not '%s'",
+                                  coords ? coords : "");
     if (strcmp(arg, "--set") == 0) {
         if (*i + 1 >= argc)
             return eomcli_usage_error(a, "%s needs NAME=VALUE", arg);

@@ -12,6 +12,7 @@
  * N2 Lb^-1, the mass matrix in the new velocities: E' = L E G,
  * A' = L A G, B' = L B, C' = C G, Phi' = Phi G.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -276,66 +277,101 @@ done:
     return st;
 }
 
-/* G = Gi^-1; L = [T 0; -Lb^-T Z T, Lb^-T] with Lb^-T = G(k1:, k1:)^T and
- * Z = E(k1:nr, 0:nr) G(:, 0:k1). */
+/* inv (n x n, ld) = X^-1 for X n x n (ldx); EOM_ERR_NUMERICAL when X is
+ * singular (the picks make it well conditioned). */
+static int inverse(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
+{
+    double *I = eomi_dalloc(al, (size_t)n * n + 1), *Xc = eomi_dalloc(al, (size_t)n * n + 1);
+    double *out = eomi_dalloc(al, (size_t)n * n + 1);
+    int rank = 0, st = EOM_ERR_NOMEM;
+    if (I && Xc && out) {
+        for (int i = 0; i < n; i++)
+            I[i + (size_t)i * n] = 1.0;
+        la_copy(n, n, X, ldx, Xc, n);
+        st = la_lstsq(al, n, n, n, Xc, n, I, n, out, &rank);
+        if (!st && rank < n)
+            st = EOM_ERR_NUMERICAL;
+        if (!st)
+            la_copy(n, n, out, n, inv, ld);
+    }
+    eomi_free(al, I);
+    eomi_free(al, Xc);
+    eomi_free(al, out);
+    return st;
+}
+
+/* G = Gi^-1 = [T^-1 0; -Lb^-1 (P T X) T^-1, Lb^-1] (its zero block exact);
+ * L = [T 0; -Lb^-T Z T, Lb^-T] with Z = E(k1:nr, 0:nr) G(:, 0:k1). */
 static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
 {
-    int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl, rank = 0;
-    double *I = eomi_dalloc(m->al, (size_t)nr * nr + 1);
+    int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl;
     double *Z = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
     double *ZT = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
     int st = EOM_ERR_NOMEM;
-    if (!I || !Z || !ZT)
+    if (!Z || !ZT)
         goto done;
-    for (int i = 0; i < nr; i++)
-        I[i + (size_t)i * nr] = 1.0;
-    if ((st = la_lstsq(m->al, nr, nr, nr, w->Gi, nr, I, nr, w->G, &rank)))
+    double *Ti = w->G, *Lbi = w->G + k1 + (size_t)k1 * nr; /* T^-1, Lb^-1 (ld nr) */
+    if ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)) ||
+        (st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi, nr)))
         goto done;
-    if (rank < nr) {
-        st = EOM_ERR_NUMERICAL;
-        goto done;
-    }
+    la_gemm('N', 'N', k2, k1, k1, 1.0, w->Gi + k1, nr, Ti, nr, 0.0, Z, k2);
+    la_gemm('N', 'N', k2, k1, k2, -1.0, Lbi, nr, Z, k2, 0.0, w->G + k1, nr);
     la_gemm('N', 'N', k2, k1, nr, 1.0, ss->E + k1, nl, w->G, nr, 0.0, Z, k2);
     la_gemm('N', 'N', k2, k1, k1, 1.0, Z, k2, w->T, k1, 0.0, ZT, k2);
     la_copy(k1, k1, w->T, k1, w->L, nr);
-    const double *Lbi = w->G + k1 + (size_t)k1 * nr; /* Lb^-1, k2 x k2, ld nr */
     la_gemm('T', 'N', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, 0.0, w->L + k1, nr);
     for (int i = 0; i < k2; i++)
         for (int j = 0; j < k2; j++)
             w->L[k1 + i + (size_t)(k1 + j) * nr] = Lbi[j + (size_t)i * nr];
     st = EOM_OK;
 done:
-    eomi_free(m->al, I);
     eomi_free(m->al, Z);
     eomi_free(m->al, ZT);
     return st;
 }
 
-/* The first nr columns of M (rows x ., ld) := themselves times G. */
-static int right_mul(const eomi_allocator *al, int rows, double *M, int ld, const double *G,
-                     int nr)
+/* Entries of a product that are not above the round-off of their dot
+ * product are zero: |(X Y)_ij| <= ROUNDOFF(k) |X(i,:)| |Y(:,j)| (2-norms,
+ * the Cauchy-Schwarz bound; k the inner dimension, doubled for the error
+ * X and Y carry already).  Such an entry has no correct digit; zeroing it
+ * keeps the exact zeros of the model (columns of ignorable coordinates,
+ * decoupled blocks) exact, so that the analysis finds the same structural
+ * zeros in either form (docs/analysis.md). */
+#define ROUNDOFF(k) (2.0 * ((k) + 2) * DBL_EPSILON)
+
+/* P (m x n, ld) = X Y with X m x k (ldx), Y k x n (ldy), its round-off
+ * zeroed; rn (m) and cn (n): room for the norms. */
+static void clean_product(int m, int n, int k, const double *X, int ldx, const double *Y,
+                          int ldy, double *P, int ld, double *rn, double *cn)
 {
-    if (rows == 0 || nr == 0)
-        return EOM_OK;
-    double *t = eomi_dalloc(al, (size_t)rows * nr);
-    if (!t)
-        return EOM_ERR_NOMEM;
-    la_copy(rows, nr, M, ld, t, rows);
-    la_gemm('N', 'N', rows, nr, nr, 1.0, t, rows, G, nr, 0.0, M, ld);
-    eomi_free(al, t);
-    return EOM_OK;
+    la_gemm('N', 'N', m, n, k, 1.0, X, ldx, Y, ldy, 0.0, P, ld);
+    for (int i = 0; i < m; i++)
+        rn[i] = row_norm(k, X + i, ldx);
+    for (int j = 0; j < n; j++)
+        cn[j] = row_norm(k, Y + (size_t)j * ldy, 1);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            if (fabs(P[i + (size_t)j * ld]) <= ROUNDOFF(k) * rn[i] * cn[j])
+                P[i + (size_t)j * ld] = 0.0;
 }
 
-/* The first nr rows of M (. x cols, ld) := L times them. */
-static int left_mul(const eomi_allocator *al, int cols, double *M, int ld, const double *L, int nr)
+/* The first nr columns (side 'R': := themselves times X) or rows ('L':
+ * := X times them) of M (rows x cols, ld), X nr x nr. */
+static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
+                 const double *X, int nr)
 {
-    if (cols == 0 || nr == 0)
+    int m = side == 'R' ? rows : nr, n = side == 'R' ? nr : cols;
+    if (m == 0 || n == 0 || nr == 0)
         return EOM_OK;
-    double *t = eomi_dalloc(al, (size_t)nr * cols);
+    double *t = eomi_dalloc(al, (size_t)m * n + m + n);
     if (!t)
         return EOM_ERR_NOMEM;
-    la_copy(nr, cols, M, ld, t, nr);
-    la_gemm('N', 'N', nr, cols, nr, 1.0, L, nr, t, nr, 0.0, M, ld);
+    double *rn = t + (size_t)m * n, *cn = rn + m;
+    la_copy(m, n, M, ld, t, m);
+    if (side == 'R')
+        clean_product(m, n, nr, t, m, X, nr, M, ld, rn, cn);
+    else
+        clean_product(m, n, nr, X, nr, t, m, M, ld, rn, cn);
     eomi_free(al, t);
     return EOM_OK;
 }
@@ -363,19 +399,19 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
 {
     const eomi_allocator *al = m->al;
     int nr = w->nr, nl = ss->nl, ns = ss->nr;
-    int st = right_mul(al, nl, ss->E, nl, w->G, nr);
+    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, nr);
     if (!st)
-        st = right_mul(al, nl, ss->A, nl, w->G, nr);
+        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, nr);
     if (!st)
-        st = right_mul(al, ss->nout, ss->C, ss->nout, w->G, nr);
+        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, nr);
     if (!st)
-        st = right_mul(al, e->n6, ss->Phi, e->n6, w->G, nr);
+        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, nr);
     if (!st)
-        st = left_mul(al, ns, ss->E, nl, w->L, nr);
+        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, nr);
     if (!st)
-        st = left_mul(al, ns, ss->A, nl, w->L, nr);
+        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, nr);
     if (!st)
-        st = left_mul(al, ss->nin, ss->B, nl, w->L, nr);
+        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, nr);
     if (!st)
         exact_form(ss, w->k1, nr);
     return st;

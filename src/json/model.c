@@ -468,6 +468,17 @@ int eom_json_model_set_parameter_text(eom_json_model *model, const char *name, c
     return eom_json_model_set_parameter(model, name, value);
 }
 
+int eom_json_model_set_coordinates(eom_json_model *model, int which)
+{
+    if (!model)
+        return EOM_ERR_ARGUMENT;
+    if (which != EOM_COORDINATES_PHYSICAL && which != EOM_COORDINATES_ORTHONORMAL)
+        return eomj_fail(model, EOM_ERR_ARGUMENT,
+                         "eom_json_model_set_coordinates: unknown coordinates %d", which);
+    model->coordinates = which;
+    return EOM_OK;
+}
+
 int eom_json_model_build(eom_json_model *model, eom_system **out)
 {
     if (out)
@@ -481,7 +492,9 @@ int eom_json_model_build(eom_json_model *model, eom_system **out)
                                                        al->free_fn, al->user);
     if (!sys)
         return eomj_fail(model, EOM_ERR_NOMEM, "out of memory");
-    int status = add_items(model, sys);
+    int status = eom_system_set_coordinates(sys, model->coordinates);
+    if (!status)
+        status = add_items(model, sys);
     for (int i = 0; i < model->nwarnings && !status; i++)
         if (eom_add_warning(sys, model->warnings[i]))
             status = eomj_fail(model, EOM_ERR_NOMEM, "out of memory");

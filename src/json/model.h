@@ -54,6 +54,7 @@ struct eom_json_model {
     char **warnings;
     int nwarnings, warnings_cap;
     char errmsg[EOMJ_ERRMSG_SIZE];
+    int coordinates; /* eom_coordinates of the systems built (not the file's) */
 };
 
 /* Sets model->errmsg to "SOURCE: " followed by the formatted text; returns

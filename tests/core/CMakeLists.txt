@@ -31,3 +31,8 @@ add_executable(core_warnings test_warnings.c)
 target_link_libraries(core_warnings PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
 target_include_directories(core_warnings PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_test(NAME core_warnings COMMAND core_warnings)
+
+# Physical coordinates; compares every example model in both coordinates.
+eom_add_test(core_coordinates test_coordinates.c)
+target_compile_definitions(core_coordinates PRIVATE
+  EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")

@@ -1,0 +1,316 @@
+/* Physical coordinates (issue 15, docs/method.md "Coordinates"): the
+ * compound pendulum in its hinge angle (E = [1 0; 0 I_pivot], A(1,0) =
+ * -m g L in closed form), a sensor repeating a coordinate (a unit C row),
+ * dependent and excess coordinate sets (an error naming them), names;
+ * and every example model: eigenvalues and G(jw) the same with physical
+ * and orthonormal coordinates.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <complex.h>
+#include <dirent.h>
+
+#include "eom/eom_analysis.h"
+#include "eom/eom_json.h"
+#include "phys_util.h"
+
+/* A coordinate on the line l1 -> l2 between b1 and b2. */
+static int add_coord(eom_system *s, const char *name, const char *b1, const char *b2,
+                     const double l1[3], const double l2[3], int twist)
+{
+    eom_coordinate_desc d;
+    eom_coordinate_init(&d);
+    d.name = name;
+    d.body1 = b1;
+    d.body2 = b2;
+    memcpy(d.location1, l1, sizeof d.location1);
+    memcpy(d.location2, l2, sizeof d.location2);
+    d.twist = twist;
+    return eom_add_coordinate(s, &d);
+}
+
+static int add_sensor(eom_system *s, const char *name, const double l1[3], const double l2[3],
+                      int twist, int order)
+{
+    eom_sensor_desc d;
+    eom_sensor_init(&d);
+    d.name = name;
+    d.body1 = "bob";
+    d.body2 = "ground";
+    memcpy(d.location1, l1, sizeof d.location1);
+    memcpy(d.location2, l2, sizeof d.location2);
+    d.twist = twist;
+    d.order = order;
+    return eom_add_sensor(s, &d);
+}
+
+static const double ORIGIN[3] = {0, 0, 0}, Y_AXIS[3] = {0, 1, 0}, X_AXIS[3] = {1, 0, 0};
+
+/* A bob of mass m, inertia Ic about its centre (0, 0, -L), hinged about
+ * the y axis at the origin; weight g. */
+static eom_system *pendulum(double m, double Ic, double L, double g)
+{
+    eom_system *s = eom_system_create("pendulum");
+    p_body(s, "bob", m, 0, 0, -L, 0.3, Ic, 0.2);
+    p_weight(s, "bob", 0, 0, -g);
+    p_rigid(s, "hinge", "bob", "ground", 0, 0, 0, 3, 2, 0, 1, 0);
+    return s;
+}
+
+#define M_AT(M, n, i, j) ((M)[(i) + (size_t)(j) * (n)])
+
+/* theta: E = [1 0; 0 Ic + m L^2], A = [0 1; -m g L 0], the sensor that
+ * repeats theta reads C = [1 0], its rate sensor [0 1]; names. */
+static void pendulum_closed_form(double m, double Ic, double L, double g)
+{
+    eom_system *s = pendulum(m, Ic, L, g);
+    CHECK_STATUS(add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1), EOM_OK);
+    CHECK_STATUS(add_sensor(s, "angle", ORIGIN, Y_AXIS, 1, 1), EOM_OK);
+    CHECK_STATUS(add_sensor(s, "rate", ORIGIN, Y_AXIS, 1, 2), EOM_OK);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+    if (!r) {
+        fprintf(stderr, "%s\n", eom_errmsg(s));
+        eom_system_free(s);
+        return;
+    }
+    int n = eom_result_dimension(r, EOM_DIM_STATES);
+    CHECK(n == 2);
+    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
+    const double *A = eom_result_matrix(r, EOM_A, NULL, NULL);
+    const double *C = eom_result_matrix(r, EOM_C, NULL, NULL);
+    double ip = Ic + m * L * L, scale = m * g * L;
+    CHECK(M_AT(E, n, 0, 0) == 1.0 && M_AT(E, n, 0, 1) == 0.0 && M_AT(E, n, 1, 0) == 0.0);
+    CHECK_CLOSE(M_AT(E, n, 1, 1), ip, 1e-12, 0);
+    CHECK_CLOSE(M_AT(A, n, 1, 0), -m * g * L, 1e-12, 0);
+    CHECK_CLOSE(M_AT(A, n, 0, 1), 1.0, 1e-12, 0);
+    CHECK(fabs(M_AT(A, n, 0, 0)) <= 1e-12 && fabs(M_AT(A, n, 1, 1)) <= 1e-12 * scale);
+    /* E^-1 A gives -g/L for a point mass (Ic = 0) */
+    double w2 = -M_AT(A, n, 1, 0) / M_AT(E, n, 1, 1);
+    CHECK_CLOSE(w2, m * g * L / ip, 1e-12, 0);
+    CHECK_CLOSE(M_AT(C, 2, 0, 0), 1.0, 1e-12, 0);
+    CHECK(fabs(M_AT(C, 2, 0, 1)) <= 1e-12);
+    CHECK(fabs(M_AT(C, 2, 1, 0)) <= 1e-12);
+    CHECK_CLOSE(M_AT(C, 2, 1, 1), 1.0, 1e-12, 0);
+    CHECK(strcmp(eom_result_state_name(r, 0), "theta") == 0);
+    CHECK(strcmp(eom_result_state_name(r, 1), "theta'") == 0);
+    CHECK(eom_result_state_name(r, 2) == NULL && eom_result_state_name(r, -1) == NULL);
+    /* Phi maps theta to the bob's motion: x = -L theta... up to the sign
+     * of the coordinate, ry = +-1 and x = L ry (rotation about y at the
+     * origin of a point at z = -L moves it by ry x r = (-L ry, 0, 0)... ) */
+    const double *Phi = eom_result_matrix(r, EOM_PHI, NULL, NULL);
+    CHECK_CLOSE(fabs(Phi[4]), 1.0, 1e-12, 0);
+    CHECK_CLOSE(Phi[0], -L * Phi[4], 1e-12, 0);
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
+/* Without coordinates the library picks one of the bob's own motions. */
+static void pendulum_completed(void)
+{
+    eom_system *s = pendulum(2, 0.1, 0.5, 9.81);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+    const char *name = eom_result_state_name(r, 0);
+    CHECK_MSG(name && (strcmp(name, "bob.x") == 0 || strcmp(name, "bob.ry") == 0), "state 0: %s",
+              name ? name : "(null)");
+    char rate[64];
+    snprintf(rate, sizeof rate, "%s'", name ? name : "");
+    CHECK(strcmp(eom_result_state_name(r, 1), rate) == 0);
+    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
+    CHECK(E[0] == 1.0 && E[1] == 0.0 && E[2] == 0.0);
+    eom_result_free(r);
+    /* the orthonormal option keeps EoM's states and names them q1, w1 */
+    CHECK_STATUS(eom_system_set_coordinates(s, EOM_COORDINATES_ORTHONORMAL), EOM_OK);
+    CHECK(eom_system_coordinates(s) == EOM_COORDINATES_ORTHONORMAL);
+    CHECK_STATUS(eom_system_set_coordinates(s, 7), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+    CHECK(strcmp(eom_result_state_name(r, 0), "q1") == 0);
+    CHECK(strcmp(eom_result_state_name(r, 1), "w1") == 0);
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
+static void expect_error(eom_system *s, int status, const char *const *names)
+{
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), status);
+    CHECK(r == NULL);
+    for (int i = 0; names[i]; i++)
+        CHECK_CONTAINS(eom_errmsg(s), names[i]);
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
+/* A bob on a ball joint that carries the moment about z: it swings about
+ * x and y (2 degrees of freedom). */
+static eom_system *spherical(void)
+{
+    eom_system *s = eom_system_create("spherical pendulum");
+    p_body(s, "bob", 2, 0, 0, -0.5, 0.1, 0.1, 0.2);
+    p_weight(s, "bob", 0, 0, -9.81);
+    p_rigid(s, "joint", "bob", "ground", 0, 0, 0, 3, 1, 0, 0, 1);
+    return s;
+}
+
+/* The same rotation twice, a rotation the joint holds, more coordinates
+ * than degrees of freedom, no name, a name used twice. */
+static void bad_sets(void)
+{
+    eom_system *s = spherical();
+    add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1);
+    add_coord(s, "again", "bob", "ground", Y_AXIS, ORIGIN, 1);
+    expect_error(s, EOM_ERR_DEGENERATE, (const char *const[]){"'again'", "not independent", NULL});
+
+    s = spherical();
+    add_coord(s, "spin", "bob", "ground", ORIGIN, (double[3]){0, 0, 1}, 1);
+    add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1);
+    expect_error(s, EOM_ERR_DEGENERATE, (const char *const[]){"'spin'", "not independent", NULL});
+
+    /* a valid pair on the same joint: no error */
+    s = spherical();
+    add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1);
+    add_coord(s, "phi", "bob", "ground", ORIGIN, X_AXIS, 1);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+    CHECK(r && strcmp(eom_result_state_name(r, 1), "phi") == 0);
+    CHECK(r && strcmp(eom_result_state_name(r, 3), "phi'") == 0);
+    eom_result_free(r);
+    eom_system_free(s);
+
+    s = pendulum(2, 0.1, 0.5, 9.81);
+    add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1);
+    add_coord(s, "swing", "bob", "ground", (double[3]){0, 0, -0.5}, (double[3]){1, 0, -0.5}, 0);
+    expect_error(s, EOM_ERR_DEGENERATE,
+                 (const char *const[]){"'theta'", "'swing'", "1 degrees", NULL});
+
+    s = pendulum(2, 0.1, 0.5, 9.81);
+    add_coord(s, NULL, "bob", "ground", ORIGIN, Y_AXIS, 1);
+    expect_error(s, EOM_ERR_MISSING_FIELD, (const char *const[]){"'name'", NULL});
+
+    s = spherical();
+    add_coord(s, "theta", "bob", "ground", ORIGIN, Y_AXIS, 1);
+    add_coord(s, "theta", "bob", "ground", ORIGIN, X_AXIS, 1);
+    expect_error(s, EOM_ERR_DUPLICATE_NAME, (const char *const[]){"'theta'", NULL});
+}
+
+/* ---- every example model: physical and orthonormal agree ---- */
+
+static eom_result *linearise_model(const char *path, int coords)
+{
+    eom_json_model *model = eom_json_model_create();
+    eom_system *s = NULL;
+    eom_result *r = NULL;
+    int st = eom_json_model_load_file(model, path, 0);
+    if (!st)
+        st = eom_json_model_set_coordinates(model, coords);
+    if (!st)
+        st = eom_json_model_build(model, &s);
+    if (!st)
+        st = eom_linearise(s, &r);
+    CHECK_MSG(st == EOM_OK, "%s: %s", path, s ? eom_errmsg(s) : eom_json_errmsg(model));
+    eom_system_free(s);
+    eom_json_model_free(model);
+    return r;
+}
+
+/* The eigenvalues of the analysis (structural zeros deflated exactly,
+ * docs/analysis.md): the same number of structural zeros, and the others
+ * one to one to 1e-10 of the largest modulus.  Returns that modulus. */
+static double compare_eigenvalues(const char *name, const eom_result *p, const eom_result *o)
+{
+    eom_analysis *ap = NULL, *ao = NULL;
+    CHECK_STATUS(eom_analyse_result(p, NULL, &ap), EOM_OK);
+    CHECK_STATUS(eom_analyse_result(o, NULL, &ao), EOM_OK);
+    int np = eom_analysis_eigen_count(ap), no = eom_analysis_eigen_count(ao);
+    const double *ep = eom_analysis_eigenvalues(ap), *eo = eom_analysis_eigenvalues(ao);
+    CHECK_MSG(np == no, "%s: %d eigenvalues, orthonormal %d", name, np, no);
+    CHECK_MSG(eom_analysis_structural_zeros(ap) == eom_analysis_structural_zeros(ao),
+              "%s: %d structural zeros, orthonormal %d", name, eom_analysis_structural_zeros(ap),
+              eom_analysis_structural_zeros(ao));
+    double big = 0;
+    for (int i = 0; i < no; i++)
+        big = fmax(big, hypot(eo[2 * i], eo[2 * i + 1]));
+    int used[1024] = {0};
+    for (int i = 0; i < no && np == no && no <= 1024; i++) {
+        int best = -1;
+        double bd = INFINITY;
+        for (int j = 0; j < np; j++) {
+            double d = hypot(ep[2 * j] - eo[2 * i], ep[2 * j + 1] - eo[2 * i + 1]);
+            if (!used[j] && d < bd) {
+                bd = d;
+                best = j;
+            }
+        }
+        CHECK_MSG(bd <= 1e-10 * big, "%s: eigenvalue %.15g%+.15gi, physical %.15g%+.15gi", name,
+                  eo[2 * i], eo[2 * i + 1], best >= 0 ? ep[2 * best] : NAN,
+                  best >= 0 ? ep[2 * best + 1] : NAN);
+        if (best >= 0)
+            used[best] = 1;
+    }
+    eom_analysis_free(ap);
+    eom_analysis_free(ao);
+    return big;
+}
+
+/* G(jw) at three frequencies spanning the spectrum: every entry to 1e-10
+ * of the largest entry at that frequency. */
+static void compare_responses(const char *name, const eom_result *p, const eom_result *o,
+                              double big)
+{
+    int ni = eom_result_dimension(o, EOM_DIM_INPUTS), no = eom_result_dimension(o, EOM_DIM_OUTPUTS);
+    if (ni == 0 || no == 0)
+        return;
+    double complex *Gp = malloc(sizeof *Gp * (size_t)ni * no);
+    double complex *Go = malloc(sizeof *Go * (size_t)ni * no);
+    const double f[3] = {0.0123, 0.31, 1.7};
+    for (int k = 0; k < 3; k++) {
+        double w = f[k] * (big > 0 ? big : 1);
+        CHECK(p_freq_response(p, w, Gp) == 0 && p_freq_response(o, w, Go) == 0);
+        double gmax = 0;
+        for (int i = 0; i < ni * no; i++)
+            gmax = fmax(gmax, cabs(Go[i]));
+        for (int i = 0; i < ni * no; i++)
+            CHECK_MSG(cabs(Gp[i] - Go[i]) <= 1e-10 * gmax, "%s: G(%gj)[%d] %g%+gi, physical %g%+gi",
+                      name, w, i, creal(Go[i]), cimag(Go[i]), creal(Gp[i]), cimag(Gp[i]));
+    }
+    free(Gp);
+    free(Go);
+}
+
+static void example_models(void)
+{
+    DIR *d = opendir(EOM_EXAMPLE_MODELS);
+    CHECK_MSG(d != NULL, "cannot open %s", EOM_EXAMPLE_MODELS);
+    struct dirent *de;
+    int files = 0;
+    char path[2048];
+    while (d && (de = readdir(d))) {
+        size_t len = strlen(de->d_name);
+        if (len < 5 || strcmp(de->d_name + len - 5, ".json") != 0)
+            continue;
+        snprintf(path, sizeof path, "%s/%s", EOM_EXAMPLE_MODELS, de->d_name);
+        eom_result *p = linearise_model(path, EOM_COORDINATES_PHYSICAL);
+        eom_result *o = linearise_model(path, EOM_COORDINATES_ORTHONORMAL);
+        if (p && o) {
+            double big = compare_eigenvalues(de->d_name, p, o);
+            compare_responses(de->d_name, p, o, big);
+            files++;
+        }
+        eom_result_free(p);
+        eom_result_free(o);
+    }
+    if (d)
+        closedir(d);
+    CHECK_MSG(files >= 30, "only %d example models", files);
+}
+
+int main(void)
+{
+    pendulum_closed_form(2.0, 0.0, 1.0, 9.81);
+    pendulum_closed_form(3.5, 0.07, 0.4, 9.81);
+    pendulum_closed_form(3.5e3, 0.07e7, 400, 9.81e-3); /* other units */
+    pendulum_completed();
+    bad_sets();
+    example_models();
+    return test_summary("coordinates");
+}
