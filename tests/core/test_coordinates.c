@@ -2,8 +2,9 @@
  * compound pendulum in its hinge angle (E = [1 0; 0 I_pivot], A(1,0) =
  * -m g L in closed form), a sensor repeating a coordinate (a unit C row),
  * dependent and excess coordinate sets (an error naming them), names;
- * and every example model: eigenvalues and G(jw) the same with physical
- * and orthonormal coordinates.
+ * every example model: eigenvalues and G(jw) the same with physical and
+ * orthonormal coordinates; the benchmark bicycle in roll and steer equal
+ * to Meijaard et al.'s matrices.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
@@ -304,6 +305,107 @@ static void example_models(void)
     CHECK_MSG(files >= 30, "only %d example models", files);
 }
 
+/* ---- the benchmark bicycle in roll and steer (issue 15, item 4) ----
+ *
+ * Meijaard, Papadopoulos, Ruina, Schwab, Proc. R. Soc. A 463 (2007):
+ * M q'' + v C1 q' + (g K0 + v^2 K2) q = f, q = (roll, steer). */
+static const double BM_M[2][2] = {{80.81722, 2.31941332208709}, {2.31941332208709, 0.29784188199686}};
+static const double BM_C1[2][2] = {{0, 33.86641391492494}, {-0.85035641456978, 1.68540397397560}};
+static const double BM_K0[2][2] = {{-80.95, -2.59951685249872}, {-2.59951685249872, -0.80329488458618}};
+static const double BM_K2[2][2] = {{0, 76.59734589573222}, {0, 2.65431523794604}};
+
+/* The 4 x 4 reference [[0, I], [-M^-1 (g K0 + v^2 K2), -v M^-1 C1]]. */
+static void benchmark_block(double v, double g, double ref[4][4])
+{
+    double det = BM_M[0][0] * BM_M[1][1] - BM_M[0][1] * BM_M[1][0];
+    double Mi[2][2] = {{BM_M[1][1] / det, -BM_M[0][1] / det}, {-BM_M[1][0] / det, BM_M[0][0] / det}};
+    memset(ref, 0, 16 * sizeof(double));
+    ref[0][2] = ref[1][3] = 1.0;
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++)
+            for (int k = 0; k < 2; k++) {
+                ref[2 + i][j] -= Mi[i][k] * (g * BM_K0[k][j] + v * v * BM_K2[k][j]);
+                ref[2 + i][2 + j] -= v * Mi[i][k] * BM_C1[k][j];
+            }
+}
+
+static int state_index(const eom_result *r, const char *name)
+{
+    for (int i = 0; i < eom_result_dimension(r, EOM_DIM_STATES); i++)
+        if (strcmp(eom_result_state_name(r, i), name) == 0)
+            return i;
+    return -1;
+}
+
+/* Rows roll', steer', roll'', steer'' of E^-1 A over the motion states
+ * (E is [I 0; 0 M] there and zero in the input column, so the rows are
+ * x' = E_mm^-1 A_m x): the benchmark block on (roll, steer, roll',
+ * steer'), zeros elsewhere.  A coordinate of the opposite sign flips the
+ * entries coupling it to the other one (s = the sign of the mass
+ * coupling, M(0,1) > 0 in the benchmark). */
+static void bicycle_point(const eom_result *r, double v)
+{
+    int n = eom_result_dimension(r, EOM_DIM_STATES), nm = n - eom_result_dimension(r, EOM_DIM_INPUTS);
+    const double *A = eom_result_matrix(r, EOM_A, NULL, NULL);
+    const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
+    int at[4] = {state_index(r, "roll"), state_index(r, "steer"), state_index(r, "roll'"),
+                 state_index(r, "steer'")};
+    CHECK_MSG(at[0] == 0 && at[1] == 1 && at[2] >= 2 && at[3] == at[2] + 1,
+              "states roll %d, steer %d, roll' %d, steer' %d", at[0], at[1], at[2], at[3]);
+    if (at[0] < 0 || at[1] < 0 || at[2] < 0 || at[3] < 0)
+        return;
+    double *X = malloc(sizeof *X * (size_t)nm * nm), *Em = malloc(sizeof *Em * (size_t)nm * nm);
+    lapack_int *piv = malloc(sizeof *piv * (size_t)nm);
+    for (int j = 0; j < nm; j++)
+        for (int i = 0; i < nm; i++) {
+            X[i + (size_t)j * nm] = A[i + (size_t)j * n];
+            Em[i + (size_t)j * nm] = E[i + (size_t)j * n];
+        }
+    for (int i = 0; i < nm; i++)
+        CHECK(E[i + (size_t)(n - 1) * n] == 0.0);
+    CHECK(LAPACKE_dgesv(LAPACK_COL_MAJOR, nm, nm, Em, nm, piv, X, nm) == 0);
+    double ref[4][4];
+    benchmark_block(v, 9.81, ref);
+    double s = E[at[2] + (size_t)at[3] * n] > 0 ? 1.0 : -1.0;
+    for (int a = 0; a < 4; a++) {
+        double scale = 0;
+        for (int b = 0; b < 4; b++)
+            scale = fmax(scale, fabs(ref[a][b]));
+        for (int c = 0; c < nm; c++) {
+            double got = X[at[a] + (size_t)c * nm], want = 0;
+            for (int b = 0; b < 4; b++)
+                if (at[b] == c)
+                    want = ((a % 2) == (b % 2) ? 1.0 : s) * ref[a][b];
+            CHECK_MSG(fabs(got - want) <= 1e-9 * scale,
+                      "v = %g: row %s, column %s: %.15g, benchmark %.15g", v,
+                      eom_result_state_name(r, at[a]), eom_result_state_name(r, c), got, want);
+        }
+    }
+    free(X);
+    free(Em);
+    free(piv);
+}
+
+static void benchmark_bicycle(void)
+{
+    char path[2048];
+    snprintf(path, sizeof path, "%s/bicycle_benchmark.json", EOM_EXAMPLE_MODELS);
+    eom_json_model *model = eom_json_model_create();
+    CHECK_STATUS(eom_json_model_load_file(model, path, 0), EOM_OK);
+    for (int v = 0; v <= 10; v++) {
+        eom_system *s = NULL;
+        eom_result *r = NULL;
+        CHECK_STATUS(eom_json_model_set_parameter(model, "v", v), EOM_OK);
+        CHECK_STATUS(eom_json_model_build(model, &s), EOM_OK);
+        CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+        if (r)
+            bicycle_point(r, v);
+        eom_result_free(r);
+        eom_system_free(s);
+    }
+    eom_json_model_free(model);
+}
+
 int main(void)
 {
     pendulum_closed_form(2.0, 0.0, 1.0, 9.81);
@@ -312,5 +414,6 @@ int main(void)
     pendulum_completed();
     bad_sets();
     example_models();
+    benchmark_bicycle();
     return test_summary("coordinates");
 }

@@ -47,6 +47,7 @@ static void check_shape_classes(void)
         {EOM_ITEM_BEAM, EOM_SHAPE_LINE},           {EOM_ITEM_TRIANGLE_3, EOM_SHAPE_TRIANGLE},
         {EOM_ITEM_TRIANGLE_5, EOM_SHAPE_TRIANGLE}, {EOM_ITEM_ACTUATOR, EOM_SHAPE_LINE},
         {EOM_ITEM_SENSOR, EOM_SHAPE_MEASUREMENT},  {EOM_ITEM_TYRE, EOM_SHAPE_POINT},
+        {EOM_ITEM_COORDINATE, EOM_SHAPE_MEASUREMENT},
     };
     CHECK(sizeof expected / sizeof *expected == EOM_ITEM_TYPE_COUNT);
     for (size_t i = 0; i < sizeof expected / sizeof *expected; i++) {

@@ -206,7 +206,7 @@ static void test_unknown_type(void)
 {
     EXPECT("{'items': [{'type': 'sprng', 'name': 's'}]}", 0, EOM_ERR_UNKNOWN_TYPE,
            "item 's': field 'type': unknown item type 'sprng'; did you mean 'spring'?",
-           "(valid types: body, ", ", sensor, tyre)");
+           "(valid types: body, ", ", sensor, tyre, coordinate)");
     eom_json_model *m = eom_json_model_create();
     char *json = dequote("{'items': [{'type': 'body', 'name': 'a', 'mass': 1}, "
                          "{'type': 'sprng', 'name': 's', 'stiffness': 1}, "

@@ -47,7 +47,7 @@ done
 case "$base" in
   libeom)
     for t in body load weight spring link rigid_point flex_point nh_point beam triangle_3 \
-             triangle_5 actuator sensor tyre; do
+             triangle_5 actuator sensor tyre coordinate; do
       for f in eom_${t}_init_size eom_${t}_init eom_add_${t}; do
         printf '%s\n' "$syms" | grep -qx "$f" || { echo "FAIL: $f is not exported"; fail=1; }
       done
