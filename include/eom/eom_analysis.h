@@ -54,6 +54,11 @@ EOM_API int eom_ss_dimension(const eom_ss *ss, eom_dimension which);
 EOM_API const double *eom_ss_matrix(const eom_ss *ss, eom_matrix which, int *rows, int *cols);
 /* 1 when E is exactly the identity (an explicit state space), else 0. */
 EOM_API int eom_ss_is_explicit(const eom_ss *ss);
+/* The name of state index (borrowed; eom_result_state_name for a state
+ * space from a result, kept by eom_ss_explicit when it can keep the
+ * states), or NULL: out of range, or the states have no names (from
+ * matrices, a minimal realisation, an explicit form in mixed states). */
+EOM_API const char *eom_ss_state_name(const eom_ss *ss, int index);
 
 /* The explicit state space x1' = A x1 + B u, y = C x1 + D u of a descriptor
  * system: orthogonal reduction of E (SLICOT TG01FD) and elimination of the
@@ -61,7 +66,11 @@ EOM_API int eom_ss_is_explicit(const eom_ss *ss);
  * the massless bodies and the input states of EoM).  PHI follows (body
  * motions per explicit state).  tol: relative rank tolerance for E and the
  * algebraic block, 0 for the default (n^2 eps).  EOM_ERR_UNSUPPORTED for a
- * pencil of index above 1 (algebraic states not determined). */
+ * pencil of index above 1 (algebraic states not determined).  When the
+ * states are named and r of them that do not depend on u determine the
+ * explicit states, those become its states (the similarity Ts Ae Ts^-1,
+ * docs/analysis.md), named as before: the positions and velocities of a
+ * linearised model, its input states eliminated. */
 EOM_API int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out);
 
 /* A minimal (controllable and observable) realisation of the explicit form

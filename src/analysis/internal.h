@@ -17,7 +17,13 @@ struct eom_ss {
     int is_explicit; /* E == I exactly */
     double *A, *B, *C, *D, *E, *PHI; /* PHI NULL when unknown */
     char **input_names, **output_names; /* NULL or m / p strings */
+    char **state_names; /* NULL or n strings */
 };
+
+/* The explicit form ex of ss (x = T x1 + U u, T n x r, U n x m) in r of
+ * ss's own named states when they determine it (explicit_states.c);
+ * ex is left as it is (no state names) otherwise. */
+int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double *U);
 
 /* eom_eigen_property values */
 #define EOMA_NPROP 5

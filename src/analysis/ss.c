@@ -191,6 +191,7 @@ void eom_ss_free(eom_ss *ss)
     eomi_free(&al, ss->PHI);
     free_names(&al, ss->input_names, ss->m);
     free_names(&al, ss->output_names, ss->p);
+    free_names(&al, ss->state_names, ss->n);
     eomi_free(&al, ss);
 }
 
@@ -331,6 +332,15 @@ int eom_ss_from_result(const eom_result *res, eom_ss **out)
             fail |= !ss->input_names[i];
         }
     }
+    if (n > 0 && eom_result_state_name(res, 0)) {
+        ss->state_names = eomi_alloc(&ss->alloc, (size_t)n * sizeof(char *));
+        fail |= !ss->state_names;
+        for (int i = 0; i < n && ss->state_names; i++) {
+            const char *s = eom_result_state_name(res, i);
+            ss->state_names[i] = eomi_strdup(&ss->alloc, s ? s : "");
+            fail |= !ss->state_names[i];
+        }
+    }
     if (p > 0) {
         ss->output_names = eomi_alloc(&ss->alloc, (size_t)p * sizeof(char *));
         fail |= !ss->output_names;
@@ -389,6 +399,13 @@ const double *eom_ss_matrix(const eom_ss *ss, eom_matrix which, int *rows, int *
 
 int eom_ss_is_explicit(const eom_ss *ss) { return ss ? ss->is_explicit : 0; }
 
+const char *eom_ss_state_name(const eom_ss *ss, int index)
+{
+    if (!ss || !ss->state_names || index < 0 || index >= ss->n)
+        return NULL;
+    return ss->state_names[index];
+}
+
 static int ss_copy(const eom_ss *s, eom_ss **out)
 {
     eom_ss *d = eoma_ss_new(&s->alloc, s->n, s->m, s->p, s->PHI ? s->ncoord : 0);
@@ -403,7 +420,9 @@ static int ss_copy(const eom_ss *s, eom_ss **out)
     if (s->PHI)
         memcpy(d->PHI, s->PHI, (size_t)s->ncoord * s->n * sz);
     d->is_explicit = s->is_explicit;
-    if (copy_ss_names(d, s)) {
+    int fail = 0;
+    d->state_names = copy_names(&d->alloc, s->state_names, s->n, &fail);
+    if (fail || copy_ss_names(d, s)) {
         eom_ss_free(d);
         return EOM_ERR_NOMEM;
     }
@@ -445,11 +464,12 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     }
     eom_ss *ex = eoma_ss_new(al, r, m, p, ss->PHI ? ss->ncoord : 0);
     double *X = eomi_dalloc(al, (size_t)n2 * (r + m)); /* [A22^-1 A21, A22^-1 B2] */
-    double *T = eomi_dalloc(al, (size_t)n * r);
-    if (!ex || !X || !T) {
+    double *T = eomi_dalloc(al, (size_t)n * r), *U = eomi_dalloc(al, (size_t)n * m + 1);
+    if (!ex || !X || !T || !U) {
         eom_ss_free(ex);
         eomi_free(al, X);
         eomi_free(al, T);
+        eomi_free(al, U);
         eomi_free(al, w);
         return EOM_ERR_NOMEM;
     }
@@ -484,18 +504,22 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     }
     set_identity(ex->E, r);
     ex->is_explicit = 1;
-    if (ss->PHI && r > 0) {
-        /* x = Z [I; -X] x1 */
-        la_copy(n, r, Z, n, T, n);
-        if (n2 > 0)
-            la_gemm('N', 'N', n, r, n2, -1.0, Z + (size_t)r * n, n, X, n2, 1.0, T, n);
+    /* x = Z [I; -X] x1 - Z [0; Y] u = T x1 + U u */
+    la_copy(n, r, Z, n, T, n);
+    if (n2 > 0) {
+        la_gemm('N', 'N', n, r, n2, -1.0, Z + (size_t)r * n, n, X, n2, 1.0, T, n);
+        if (m > 0)
+            la_gemm('N', 'N', n, m, n2, -1.0, Z + (size_t)r * n, n, Y, n2, 0.0, U, n);
+    }
+    if (ss->PHI && r > 0)
         la_gemm('N', 'N', ss->ncoord, r, n, 1.0, ss->PHI, ss->ncoord, T, n, 0.0, ex->PHI,
                 ss->ncoord);
-    }
+    status = eoma_keep_states(ss, ex, T, U);
     eomi_free(al, X);
     eomi_free(al, T);
+    eomi_free(al, U);
     eomi_free(al, w);
-    if (copy_ss_names(ex, ss)) {
+    if (status || copy_ss_names(ex, ss)) {
         eom_ss_free(ex);
         return EOM_ERR_NOMEM;
     }

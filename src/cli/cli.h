@@ -106,6 +106,10 @@ void eomcli_json_names(FILE *fp, const eom_result *res, int n,
 /* The members "state_names", "A", "B", "C", "D", "E", "phys" of an
  * object, one a line with a comma between, then after (",\n" or "\n"). */
 void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after);
+/* The same for a state space (eom linearise --explicit); a state without
+ * a name is written as "". */
+struct eom_ss;
+void eomcli_json_ss(FILE *fp, const struct eom_ss *ss, const char *after);
 
 /* Table output (tab-separated): text with '\\', tab, newline, CR, '#' and
  * the other control characters written as \\, \t, \n, \r, \x23 and

@@ -6,10 +6,11 @@
 #include <string.h>
 
 #include "cli.h"
+#include "eom/eom_analysis.h"
 
 static const char usage_text[] =
     "usage: eom linearise MODEL.json [--set NAME=VALUE]... [--lenient] [--output FILE]\n"
-    "                     [--format json|mat]\n";
+    "                     [--format json|mat] [--explicit] [--coordinates physical|orthonormal]\n";
 
 static const char help_text[] =
     "\n"
@@ -23,24 +24,35 @@ static const char help_text[] =
     "  --format FORMAT   json (the default) or mat: A, B, C, D, E and the state,\n"
     "                    input and output names as a MAT-file (level 5) into\n"
     "                    the --output FILE\n"
+    "  --explicit        the explicit form x' = A x + B u (E = I): the algebraic\n"
+    "                    states (inputs, massless motions) eliminated, the\n"
+    "                    others kept with their names (JSON only)\n"
+    "  --coordinates orthonormal  the states of the original EoM (q1 .., w1 ..)\n"
+    "                    instead of the physical coordinates (the default)\n"
     "  --help            show this text\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded or linearised,\n"
     "2 wrong arguments.\n";
 
 /* Returns EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was
- * shown.  *output: the --output file, or NULL; *mat: --format mat. */
-static int parse_args(int argc, char **argv, eomcli_args *o, const char **output, int *mat)
+ * shown.  *output: the --output file, or NULL; *mat: --format mat;
+ * *explicit_form: --explicit. */
+static int parse_args(int argc, char **argv, eomcli_args *o, const char **output, int *mat,
+                      int *explicit_form)
 {
     int st = eomcli_args_init(o, "linearise", usage_text, help_text, argc);
     *output = NULL;
-    *mat = 0;
+    *mat = *explicit_form = 0;
     for (int i = 1; i < argc && !st; i++) {
         int taken = eomcli_take_arg(o, argc, argv, &i), missing = 0;
         if (taken == 1)
             continue;
         if (taken != 0)
             return taken;
+        if (strcmp(argv[i], "--explicit") == 0) {
+            *explicit_form = 1;
+            continue;
+        }
         const char *format = eomcli_option_value("--format", argc, argv, &i, &missing);
         if (format && (strcmp(format, "json") == 0 || strcmp(format, "mat") == 0)) {
             *mat = strcmp(format, "mat") == 0;
@@ -58,6 +70,8 @@ static int parse_args(int argc, char **argv, eomcli_args *o, const char **output
     }
     if (!st && *mat && !*output)
         return eomcli_usage_error(o, "%s needs --output FILE", "--format mat");
+    if (!st && *mat && *explicit_form)
+        return eomcli_usage_error(o, "%s is for the JSON output only", "--explicit");
     return st ? st : eomcli_args_done(o);
 }
 
@@ -189,8 +203,9 @@ static void print_warnings(FILE *fp, const eom_system *sys)
     fputs(n ? "\n  ]\n" : "]\n", fp);
 }
 
+/* ex: the explicit form (--explicit), or NULL. */
 static int print_result(FILE *fp, const eom_json_model *model, const eom_system *sys,
-                        const eom_result *res)
+                        const eom_result *res, const eom_ss *ex)
 {
     int ni = eom_result_dimension(res, EOM_DIM_INPUTS);
     int no = eom_result_dimension(res, EOM_DIM_OUTPUTS);
@@ -199,13 +214,17 @@ static int print_result(FILE *fp, const eom_json_model *model, const eom_system 
     fputs(",\n  \"parameters\": ", fp);
     print_parameters(fp, model);
     fprintf(fp, ",\n  \"states\": %d,\n  \"inputs\": %d,\n  \"outputs\": %d,\n",
-            eom_result_dimension(res, EOM_DIM_STATES), ni, no);
+            ex ? eom_ss_dimension(ex, EOM_DIM_STATES) : eom_result_dimension(res, EOM_DIM_STATES),
+            ni, no);
     fputs("  \"input_names\": ", fp);
     eomcli_json_names(fp, res, ni, eom_result_input_name);
     fputs(",\n  \"output_names\": ", fp);
     eomcli_json_names(fp, res, no, eom_result_output_name);
     fputs(",\n", fp);
-    eomcli_json_state_space(fp, res, ",\n");
+    if (ex)
+        eomcli_json_ss(fp, ex, ",\n");
+    else
+        eomcli_json_state_space(fp, res, ",\n");
     if (print_preloads(fp, res) != EOMCLI_OK) {
         fputs("eom linearise: out of memory\n", stderr);
         return EOMCLI_FAILED;
@@ -220,27 +239,46 @@ typedef struct linearised {
     const eom_json_model *model;
     const eom_system *sys;
     const eom_result *res;
+    const eom_ss *ex;
 } linearised;
 
 static int print_linearised(FILE *fp, const void *ctx)
 {
     const linearised *l = ctx;
-    return print_result(fp, l->model, l->sys, l->res);
+    return print_result(fp, l->model, l->sys, l->res, l->ex);
 }
 
 /* Into output (written under a temporary name, renamed when complete), or
  * onto standard output (main checks that it got there). */
 static int write_result(const char *output, const eom_json_model *model, const eom_system *sys,
-                        const eom_result *res)
+                        const eom_result *res, const eom_ss *ex)
 {
-    linearised l = {model, sys, res};
+    linearised l = {model, sys, res, ex};
     if (!output)
         return print_linearised(stdout, &l);
     return eomcli_write_file("linearise", output, print_linearised, &l) ? EOMCLI_FAILED
                                                                          : EOMCLI_OK;
 }
 
-static int linearise(const eomcli_args *o, const char *output, int mat)
+/* The explicit form of res into *ex; reports and returns EOMCLI_FAILED. */
+static int explicit_form(const char *path, const eom_result *res, eom_ss **ex)
+{
+    eom_ss *ss = NULL;
+    int status = eom_ss_from_result(res, &ss);
+    if (!status)
+        status = eom_ss_explicit(ss, 0.0, ex);
+    eom_ss_free(ss);
+    if (!status)
+        return EOMCLI_OK;
+    eomcli_report(path, status,
+                  status == EOM_ERR_UNSUPPORTED
+                      ? "--explicit: the algebraic states are not determined by the equations "
+                        "(index above 1): there is no explicit form"
+                      : "--explicit: the explicit form could not be computed");
+    return EOMCLI_FAILED;
+}
+
+static int linearise(const eomcli_args *o, const char *output, int mat, int want_explicit)
 {
     eom_json_model *model;
     eom_system *sys;
@@ -256,7 +294,11 @@ static int linearise(const eomcli_args *o, const char *output, int mat)
         /* Also on stderr: whoever reads only the JSON may miss them. */
         for (int i = 0; i < eom_warning_count(sys); i++)
             fprintf(stderr, "eom: warning: %s\n", eom_warning(sys, i));
-        code = mat ? eomcli_write_mat(output, res) : write_result(output, model, sys, res);
+        eom_ss *ex = NULL;
+        code = want_explicit ? explicit_form(o->model, res, &ex) : EOMCLI_OK;
+        if (!code)
+            code = mat ? eomcli_write_mat(output, res) : write_result(output, model, sys, res, ex);
+        eom_ss_free(ex);
     }
     eom_result_free(res);
     eom_system_free(sys);
@@ -268,10 +310,10 @@ int eomcli_cmd_linearise(int argc, char **argv)
 {
     eomcli_args o;
     const char *output;
-    int mat;
-    int code = parse_args(argc, argv, &o, &output, &mat);
+    int mat, want_explicit;
+    int code = parse_args(argc, argv, &o, &output, &mat, &want_explicit);
     if (code == EOMCLI_OK)
-        code = linearise(&o, output, mat);
+        code = linearise(&o, output, mat, want_explicit);
     else if (code < 0)
         code = EOMCLI_OK; /* --help */
     eomcli_args_free(&o);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "eom/eom_analysis.h"
 
 void eomcli_report(const char *path, int status, const char *message)
 {
@@ -199,7 +200,15 @@ void eomcli_json_names(FILE *fp, const eom_result *res, int n,
     fputc(']', fp);
 }
 
-void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
+/* The members of eomcli_json_state_space from src through its accessors. */
+typedef struct ss_source {
+    const void *src;
+    int states;
+    const double *(*matrix)(const void *src, eom_matrix which, int *rows, int *cols);
+    const char *(*state_name)(const void *src, int index);
+} ss_source;
+
+static void json_state_space(FILE *fp, const ss_source *s, const char *after)
 {
     static const struct {
         const char *key;
@@ -207,16 +216,42 @@ void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
     } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C},
                 {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
     size_t n = sizeof mats / sizeof mats[0];
-    fputs("  \"state_names\": ", fp);
-    eomcli_json_names(fp, res, eom_result_dimension(res, EOM_DIM_STATES), eom_result_state_name);
-    fputs(",\n", fp);
+    fputs("  \"state_names\": [", fp);
+    for (int i = 0; i < s->states; i++) {
+        fputs(i ? ", " : "", fp);
+        eomcli_json_string(fp, s->state_name(s->src, i));
+    }
+    fputs("],\n", fp);
     for (size_t k = 0; k < n; k++) {
         int rows = 0, cols = 0;
-        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
+        const double *m = s->matrix(s->src, mats[k].which, &rows, &cols);
         fprintf(fp, "  \"%s\": ", mats[k].key);
         eomcli_json_matrix(fp, m, rows, cols, "  ");
         fputs(k + 1 < n ? ",\n" : after, fp);
     }
+}
+
+static const double *result_matrix(const void *src, eom_matrix which, int *rows, int *cols)
+{
+    return eom_result_matrix(src, which, rows, cols);
+}
+static const char *result_state(const void *src, int i) { return eom_result_state_name(src, i); }
+static const double *ss_matrix(const void *src, eom_matrix which, int *rows, int *cols)
+{
+    return eom_ss_matrix(src, which, rows, cols);
+}
+static const char *ss_state(const void *src, int i) { return eom_ss_state_name(src, i); }
+
+void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
+{
+    ss_source s = {res, eom_result_dimension(res, EOM_DIM_STATES), result_matrix, result_state};
+    json_state_space(fp, &s, after);
+}
+
+void eomcli_json_ss(FILE *fp, const eom_ss *ss, const char *after)
+{
+    ss_source s = {ss, eom_ss_dimension(ss, EOM_DIM_STATES), ss_matrix, ss_state};
+    json_state_space(fp, &s, after);
 }
 
 void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent)

@@ -63,20 +63,12 @@ static int write_names(mat_t *mat, const char *name, const char *const *names, i
 
 typedef const char *(*name_fn)(const eom_result *, int);
 
-/* The k names of res by get, or "x1".."xk" when get is NULL; NULL when
- * memory runs out.  The names are in one allocation with the table. */
+/* The k names of res by get; NULL when memory runs out. */
 static const char **names_of(const eom_result *res, int k, name_fn get)
 {
-    const char **t = malloc(((size_t)k + 1) * (sizeof *t + 16));
-    char *room = t ? (char *)(t + k + 1) : NULL;
-    for (int i = 0; t && i < k; i++) {
-        if (get) {
-            t[i] = get(res, i);
-        } else {
-            snprintf(room + 16 * (size_t)i, 16, "x%d", i + 1);
-            t[i] = room + 16 * (size_t)i;
-        }
-    }
+    const char **t = malloc(((size_t)k + 1) * sizeof *t);
+    for (int i = 0; t && i < k; i++)
+        t[i] = get(res, i);
     return t;
 }
 
@@ -101,9 +93,9 @@ static int write_variables(mat_t *mat, const eom_result *res)
         const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
         err = write_matrix(mat, mats[k].name, m, rows, cols);
     }
-    /* states have no names of their own yet: x1 .. xn */
     err = err || write_name_list(mat, "state_names", res,
-                                 eom_result_dimension(res, EOM_DIM_STATES), NULL);
+                                 eom_result_dimension(res, EOM_DIM_STATES),
+                                 eom_result_state_name);
     err = err || write_name_list(mat, "input_names", res,
                                  eom_result_dimension(res, EOM_DIM_INPUTS),
                                  eom_result_input_name);

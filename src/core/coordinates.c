@@ -28,28 +28,6 @@
 #define EOMI_PICK_RTOL 1.5e-8
 #define EOMI_MOTION_RTOL 1e-10
 
-static double row_norm(int k, const double *r, int ld)
-{
-    double s = 0;
-    for (int j = 0; j < k; j++)
-        s += r[(size_t)j * ld] * r[(size_t)j * ld];
-    return sqrt(s);
-}
-
-/* v (k) := v minus its part in the span of the np orthonormal columns of
- * Q (k x np), twice for accuracy (classical Gram-Schmidt, reorthogonalised). */
-static void orthogonalise(int k, int np, const double *Q, double *v)
-{
-    for (int pass = 0; pass < 2; pass++)
-        for (int c = 0; c < np; c++) {
-            double d = 0;
-            for (int j = 0; j < k; j++)
-                d += Q[j + (size_t)c * k] * v[j];
-            for (int j = 0; j < k; j++)
-                v[j] -= d * Q[j + (size_t)c * k];
-        }
-}
-
 typedef struct picker {
     int n, k;        /* candidate rows of R (n x k, ld) */
     const double *R;
@@ -60,25 +38,6 @@ typedef struct picker {
     int *dep;        /* dep[i] = 1: row i < nfirst depends on those before */
     double *Q;       /* k x need: orthonormal basis of the picked rows */
 } picker;
-
-/* The first rows in order, each unless it depends on the ones picked. */
-static void pick_in_order(picker *p, double *v)
-{
-    for (int i = 0; i < p->nfirst && p->np < p->need; i++) {
-        for (int j = 0; j < p->k; j++)
-            v[j] = p->R[i + (size_t)j * p->ld];
-        double len = row_norm(p->k, v, 1);
-        orthogonalise(p->k, p->np, p->Q, v);
-        double rest = row_norm(p->k, v, 1);
-        if (!(rest > EOMI_PICK_RTOL * len)) {
-            p->dep[i] = 1;
-            continue;
-        }
-        for (int j = 0; j < p->k; j++)
-            p->Q[j + (size_t)p->np * p->k] = v[j] / rest;
-        p->pick[p->np++] = i;
-    }
-}
 
 /* The rest: column-pivoted QR (through la_qr_factor) of the other rows'
  * parts normal to the rows picked, each scaled by its own length. */
@@ -91,15 +50,15 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     if (!X)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < nc; i++)
-        big = fmax(big, row_norm(k, p->R + p->nfirst + i, p->ld));
+        big = fmax(big, la_row_norm(k, p->R + p->nfirst + i, p->ld));
     for (int i = 0; i < nc; i++) {
         const double *r = p->R + p->nfirst + i;
-        double len = row_norm(k, r, p->ld);
+        double len = la_row_norm(k, r, p->ld);
         if (!(len > EOMI_MOTION_RTOL * big))
             continue;
         for (int j = 0; j < k; j++)
             v[j] = r[(size_t)j * p->ld];
-        orthogonalise(k, p->np, p->Q, v);
+        la_orthogonalise(k, p->np, p->Q, v);
         for (int j = 0; j < k; j++)
             X[i + (size_t)j * nc] = v[j] / len;
     }
@@ -123,7 +82,8 @@ static int pick_rows(const eomi_allocator *al, picker *p)
     double *v = eomi_dalloc(al, (size_t)p->k + 1);
     int st = EOM_ERR_NOMEM;
     if (p->Q && v) {
-        pick_in_order(p, v);
+        la_pick_rows(p->nfirst, p->k, p->R, p->ld, NULL, EOMI_PICK_RTOL, p->need, p->pick,
+                     &p->np, p->dep, p->Q, v);
         st = pick_pivoted(al, p, v);
     }
     eomi_free(al, p->Q);
@@ -346,9 +306,9 @@ static void clean_product(int m, int n, int k, const double *X, int ldx, const d
 {
     la_gemm('N', 'N', m, n, k, 1.0, X, ldx, Y, ldy, 0.0, P, ld);
     for (int i = 0; i < m; i++)
-        rn[i] = row_norm(k, X + i, ldx);
+        rn[i] = la_row_norm(k, X + i, ldx);
     for (int j = 0; j < n; j++)
-        cn[j] = row_norm(k, Y + (size_t)j * ldy, 1);
+        cn[j] = la_row_norm(k, Y + (size_t)j * ldy, 1);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < m; i++)
             if (fabs(P[i + (size_t)j * ld]) <= ROUNDOFF(k) * rn[i] * cn[j])

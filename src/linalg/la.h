@@ -49,6 +49,24 @@ double *la_scratch(const eomi_allocator *al, size_t n);
 /* The same, zeroed: for the large dense results. */
 double *la_zalloc(const eomi_allocator *al, size_t n);
 
+/* ---- independent rows in order (pick.c) ---- */
+
+/* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
+ * matrix with leading dimension ld, or a vector with ld 1). */
+double la_row_norm(int k, const double *r, int ld);
+/* v (k) := v minus its part in the span of the np orthonormal columns of
+ * Q (k x np): classical Gram-Schmidt, done twice for accuracy. */
+void la_orthogonalise(int k, int np, const double *Q, double *v);
+/* Goes through the rows of R (n x k, ld) in order, skipping those with
+ * skip[i] set (skip may be NULL), and appends to pick (*np of them so
+ * far, with Q, k x need, the orthonormal basis of their span) each row
+ * whose part normal to the rows picked is above rtol of its own length,
+ * until need are picked; a row that is not gets dep[i] = 1 (dep may be
+ * NULL).  v: room for k doubles.  The test is invariant to the scale of
+ * each row. */
+void la_pick_rows(int n, int k, const double *R, int ld, const char *skip, double rtol, int need,
+                  int *pick, int *np, int *dep, double *Q, double *v);
+
 /* Copies an m x n block. */
 void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 
