@@ -286,19 +286,23 @@ EOM_API const void *eom_system_item(const eom_system *sys, int index, int *type)
 /* ---- Linearisation ------------------------------------------------------ */
 
 /* Which states eom_linearise returns (docs/method.md "Coordinates"):
- *   PHYSICAL     (the default) positions are the coordinate items, in
- *                order, completed with bodies' own motions (BODY.x ..
- *                BODY.rz); velocities their rates (NAME'); E = [I 0; 0 M]
- *                on them;
+ *   PHYSICAL     positions are the coordinate items, in order, completed
+ *                with bodies' own motions (BODY.x .. BODY.rz); velocities
+ *                their rates (NAME'); E = [I 0; 0 M] on them;
  *   ORTHONORMAL  the null-space coordinates of EoM (q1 .., w1 ..), as the
  *                original EoM gives them.
- * Eigenvalues and transfer functions are the same either way. */
+ * Eigenvalues and transfer functions are the same either way.  The
+ * default, EOM_COORDINATES_DEFAULT, is ORTHONORMAL for now: the analysis'
+ * count of structural zero eigenvalues (docs/analysis.md) is a rank
+ * decision at a few eps that the transformation's round-off can upset in
+ * some models (the bicycle in mm), so physical coordinates are asked for. */
 typedef enum eom_coordinates {
     EOM_COORDINATES_PHYSICAL = 0,
     EOM_COORDINATES_ORTHONORMAL = 1
 } eom_coordinates;
+#define EOM_COORDINATES_DEFAULT EOM_COORDINATES_ORTHONORMAL
 /* Sets (EOM_OK; EOM_ERR_ARGUMENT for an unknown value) or returns the
- * choice of sys (PHYSICAL for a NULL sys). */
+ * choice of sys (EOM_COORDINATES_DEFAULT for a NULL sys or unless set). */
 EOM_API int eom_system_set_coordinates(eom_system *sys, int which);
 EOM_API int eom_system_coordinates(const eom_system *sys);
 

@@ -79,7 +79,7 @@ EOM_API int eom_json_model_set_parameter_text(eom_json_model *model, const char 
 
 /* The coordinates (eom_coordinates of eom.h) of every system built from
  * model from now on: EOM_OK, or EOM_ERR_ARGUMENT for an unknown value.
- * EOM_COORDINATES_PHYSICAL unless set. */
+ * EOM_COORDINATES_DEFAULT unless set. */
 EOM_API int eom_json_model_set_coordinates(eom_json_model *model, int which);
 
 /* Builds a new system from the model with the current parameter values.

@@ -53,15 +53,15 @@ typedef struct eomcli_args {
     const char *usage_text; /* printed after usage errors and by --help */
     const char *help_text;  /* printed by --help after the usage */
     const char *model;
-    int flags;              /* EOM_JSON_LENIENT, EOMCLI_ORTHONORMAL */
+    int flags;              /* EOM_JSON_LENIENT, EOMCLI_PHYSICAL */
     eomcli_setting *sets;
     int nsets;
     int only_files;         /* after "--" */
 } eomcli_args;
 
-/* --coordinates orthonormal, among the loader flags of eomcli_args and
+/* --coordinates physical, among the loader flags of eomcli_args and
  * eomcli_build (a bit the loader does not use). */
-#define EOMCLI_ORTHONORMAL 0x10000
+#define EOMCLI_PHYSICAL 0x10000
 
 /* Room for argc settings; EOMCLI_FAILED (reported) when memory runs out. */
 int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,

@@ -37,10 +37,13 @@ typedef struct picker {
     int *pick, np;   /* the rows picked */
     int *dep;        /* dep[i] = 1: row i < nfirst depends on those before */
     double *Q;       /* k x need: orthonormal basis of the picked rows */
+    const double *weight; /* rows nfirst..: scale of each (unit invariance) */
 } picker;
 
 /* The rest: column-pivoted QR (through la_qr_factor) of the other rows'
- * parts normal to the rows picked, each scaled by its own length. */
+ * parts normal to the rows picked, each scaled by its weight: body
+ * translations by 1 / (the model's length), rotations by 1, so that the
+ * choice does not depend on the units (lengths in m or mm). */
 static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 {
     int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np;
@@ -50,17 +53,17 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     if (!X)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < nc; i++)
-        big = fmax(big, la_row_norm(k, p->R + p->nfirst + i, p->ld));
+        big = fmax(big, p->weight[i] * la_row_norm(k, p->R + p->nfirst + i, p->ld));
     for (int i = 0; i < nc; i++) {
         const double *r = p->R + p->nfirst + i;
-        double len = la_row_norm(k, r, p->ld);
+        double len = p->weight[i] * la_row_norm(k, r, p->ld);
         if (!(len > EOMI_MOTION_RTOL * big))
             continue;
         for (int j = 0; j < k; j++)
-            v[j] = r[(size_t)j * p->ld];
+            v[j] = p->weight[i] * r[(size_t)j * p->ld];
         la_orthogonalise(k, p->np, p->Q, v);
         for (int j = 0; j < k; j++)
-            X[i + (size_t)j * nc] = v[j] / len;
+            X[i + (size_t)j * nc] = v[j];
     }
     la_qr f;
     int st = la_qr_factor(al, nc, k, X, nc, &f);
@@ -170,14 +173,35 @@ typedef struct work {
     double *cand; /* (ng + n6) x k1: coordinate rows S_g N1, then N1's rows */
     double *T;    /* k1 x k1 */
     double *Gi, *G, *L; /* nr x nr */
+    double *weight;     /* n6: 1 / length for translations, 1 for rotations */
     int *which, *dep, *pick;
 } work;
 
 static void free_work(const eomi_allocator *al, work *w)
 {
-    void *all[] = {w->cand, w->T, w->Gi, w->G, w->L, w->which, w->dep, w->pick};
+    void *all[] = {w->cand, w->T, w->Gi, w->G, w->L, w->weight, w->which, w->dep, w->pick};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++)
         eomi_free(al, all[i]);
+}
+
+/* The weights of the body motions: a translation divided by the model's
+ * length (the largest distance of a mass centre from their centroid, else
+ * from the origin, else 1). */
+static void motion_weights(const eomi_model *m, double *weight)
+{
+    double c[3] = {0, 0, 0}, len = 0, far = 0;
+    for (int b = 0; b < m->nbody; b++)
+        for (int i = 0; i < 3; i++)
+            c[i] += m->bodies[b].loc[i] / m->nbody;
+    for (int b = 0; b < m->nbody; b++) {
+        double d[3];
+        v3_sub(m->bodies[b].loc, c, d);
+        len = fmax(len, v3_norm(d));
+        far = fmax(far, v3_norm(m->bodies[b].loc));
+    }
+    len = len > 0 ? len : far > 0 ? far : 1.0;
+    for (int j = 0; j < 6 * m->nbody; j++)
+        weight[j] = j % 6 < 3 ? 1.0 / len : 1.0;
 }
 
 /* Positions: the coordinate items, completed from the body motions. */
@@ -194,7 +218,7 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
     eomi_free(m->al, row);
     la_copy(n6, k1, ss->Phi, n6, w->cand + ng, nc);
     picker p = {.n = nc, .k = k1, .R = w->cand, .ld = nc, .nfirst = ng, .need = k1,
-                .pick = w->pick, .dep = w->dep};
+                .pick = w->pick, .dep = w->dep, .weight = w->weight};
     int st = pick_rows(m->al, &p);
     if (st)
         return st;
@@ -222,8 +246,11 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         return st;
     la_gemm('N', 'N', k1, nr, k1, 1.0, w->T, k1, ss->A, nl, 0.0, R, k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
+    double *weight = w->cand; /* free now: the weights of the completed positions */
+    for (int i = w->ng; i < k1; i++)
+        weight[i - w->ng] = w->weight[-1 - co->pos[i]];
     picker p = {.n = k1, .k = k2, .R = R + (size_t)k1 * k1, .ld = k1, .nfirst = w->ng,
-                .need = k2, .pick = w->pick, .dep = w->dep};
+                .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
     if ((st = pick_rows(m->al, &p)))
         goto done;
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
@@ -403,9 +430,11 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     w.Gi = eomi_dalloc(al, (size_t)nr * nr + 1);
     w.G = eomi_dalloc(al, (size_t)nr * nr + 1);
     w.L = eomi_dalloc(al, (size_t)nr * nr + 1);
+    w.weight = eomi_dalloc(al, (size_t)w.n6 + 1);
     int st = EOM_ERR_NOMEM;
-    if (!w.which || !w.dep || !w.pick || !w.cand || !w.T || !w.Gi || !w.G || !w.L)
+    if (!w.which || !w.dep || !w.pick || !w.cand || !w.T || !w.Gi || !w.G || !w.L || !w.weight)
         goto done;
+    motion_weights(m, w.weight);
     w.ng = coordinate_items(m, w.which);
     if (w.ng > k1) {
         st = too_many(m, w.which, w.ng, k1);

@@ -153,6 +153,7 @@ eom_system *eom_system_create_with_allocator(const char *name, eom_realloc_fn re
     if (!sys)
         return NULL;
     sys->alloc = a;
+    sys->coordinates = EOM_COORDINATES_DEFAULT;
     sys->name = eomi_strdup(&a, name ? name : "Unnamed System");
     if (!sys->name) {
         eomi_free(&a, sys);
@@ -200,7 +201,7 @@ int eom_system_set_coordinates(eom_system *sys, int which)
 
 int eom_system_coordinates(const eom_system *sys)
 {
-    return sys ? sys->coordinates : EOM_COORDINATES_PHYSICAL;
+    return sys ? sys->coordinates : EOM_COORDINATES_DEFAULT;
 }
 
 const char *eom_system_name(const eom_system *sys) { return sys ? sys->name : NULL; }

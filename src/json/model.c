@@ -47,8 +47,10 @@ eom_json_model *eom_json_model_create_with_allocator(eom_realloc_fn realloc_fn,
     if (eomi_allocator_choose(realloc_fn, free_fn, user, &a))
         return NULL;
     eom_json_model *model = eomi_alloc(&a, sizeof *model);
-    if (model)
+    if (model) {
         model->alloc = a;
+        model->coordinates = EOM_COORDINATES_DEFAULT;
+    }
     return model;
 }
 

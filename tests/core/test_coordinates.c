@@ -51,6 +51,8 @@ static const double ORIGIN[3] = {0, 0, 0}, Y_AXIS[3] = {0, 1, 0}, X_AXIS[3] = {1
 static eom_system *pendulum(double m, double Ic, double L, double g)
 {
     eom_system *s = eom_system_create("pendulum");
+    CHECK(eom_system_coordinates(s) == EOM_COORDINATES_DEFAULT);
+    CHECK_STATUS(eom_system_set_coordinates(s, EOM_COORDINATES_PHYSICAL), EOM_OK);
     p_body(s, "bob", m, 0, 0, -L, 0.3, Ic, 0.2);
     p_weight(s, "bob", 0, 0, -g);
     p_rigid(s, "hinge", "bob", "ground", 0, 0, 0, 3, 2, 0, 1, 0);
@@ -147,6 +149,7 @@ static void expect_error(eom_system *s, int status, const char *const *names)
 static eom_system *spherical(void)
 {
     eom_system *s = eom_system_create("spherical pendulum");
+    CHECK_STATUS(eom_system_set_coordinates(s, EOM_COORDINATES_PHYSICAL), EOM_OK);
     p_body(s, "bob", 2, 0, 0, -0.5, 0.1, 0.1, 0.2);
     p_weight(s, "bob", 0, 0, -9.81);
     p_rigid(s, "joint", "bob", "ground", 0, 0, 0, 3, 1, 0, 0, 1);
@@ -392,6 +395,7 @@ static void benchmark_bicycle(void)
     snprintf(path, sizeof path, "%s/bicycle_benchmark.json", EOM_EXAMPLE_MODELS);
     eom_json_model *model = eom_json_model_create();
     CHECK_STATUS(eom_json_model_load_file(model, path, 0), EOM_OK);
+    CHECK_STATUS(eom_json_model_set_coordinates(model, EOM_COORDINATES_PHYSICAL), EOM_OK);
     for (int v = 0; v <= 10; v++) {
         eom_system *s = NULL;
         eom_result *r = NULL;
