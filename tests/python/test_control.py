@@ -109,11 +109,10 @@ class Control(unittest.TestCase):
             assert_same_numbers(self, [v for row in js[name] for v in row],
                                 np.asarray(vars_[name]), name)
             self.assertEqual(np.shape(vars_[name]), (len(js[name]), len(js[name][0])), name)
-        for key in ("input_names", "output_names"):
+        for key in ("input_names", "output_names", "state_names"):
             self.assertEqual([str(np.ravel(c)[0]) if np.size(c) else "" for c in
                               np.ravel(vars_[key])], js[key], key)
-        self.assertEqual([str(np.ravel(c)[0]) for c in np.ravel(vars_["state_names"])],
-                         ["x%d" % (i + 1) for i in range(int(js["states"]))])
+        self.assertEqual(len(js["state_names"]), int(js["states"]))
 
     def test_cli_mat(self):
         with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as scratch:
@@ -150,8 +149,7 @@ class Control(unittest.TestCase):
             for v in col_major:
                 self.assertEqual(float(lines[k]), v, "octave %s" % name)
                 k += 1
-        names = js["input_names"] + js["output_names"] + ["x%d" % (i + 1) for i in
-                                                          range(int(js["states"]))]
+        names = js["input_names"] + js["output_names"] + js["state_names"]
         self.assertEqual(lines[k:], names)
 
     def test_to_mat(self):

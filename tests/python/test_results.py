@@ -25,6 +25,7 @@ class LineariseEqualsCli(unittest.TestCase):
             self.assertEqual(c["outputs"], ss.outputs)
             self.assertEqual(c["input_names"], ss.input_names)
             self.assertEqual(c["output_names"], ss.output_names)
+            self.assertEqual(c["state_names"], ss.state_names)
             for key, m in (("A", ss.A), ("B", ss.B), ("C", ss.C), ("D", ss.D), ("E", ss.E),
                            ("phys", ss.phys)):
                 assert_same_matrix(self, c[key], m, "%s %s" % (model, key))
@@ -110,6 +111,27 @@ class AnalyseEqualsCli(unittest.TestCase):
         self.assertEqual(an.status["modes"], 1)  # EOM_ANALYSIS_NOT_REQUESTED (eom_analysis.h)
         with self.assertRaisesRegex(TypeError, "nfrequ"):
             ss.analyse(nfrequ=3)
+
+
+class PhysicalStates(unittest.TestCase):
+    """--coordinates physical: the spring-mass-damper's states are the
+    block's height, its rate and the force (m z'' = -k z - c z' + f, closed
+    form), named; the CLI gives the same; explicit() keeps the names."""
+
+    def test_smd(self):
+        with eom.load(data("smd.json")) as system:
+            ss = system.linearise(coordinates="physical")
+            self.assertEqual(ss.state_names, ["block.z", "block.z'", "f"])
+            np.testing.assert_array_equal(ss.A, [[0, 1, 0], [-10, -0.1, 1], [0, 0, -1]])
+            np.testing.assert_array_equal(ss.C[0], [1, 0, 0])
+            ex = ss.explicit()
+            self.assertEqual(ex.state_names, ["block.z", "block.z'"])
+            c = cli_json("linearise", data("smd.json"), "--coordinates", "physical")
+            self.assertEqual(c["state_names"], ss.state_names)
+            assert_same_matrix(self, c["A"], ss.A, "smd A")
+            self.assertEqual(system.linearise().state_names, ["q1", "w1", "f"])
+            with self.assertRaises(ValueError):
+                system.linearise(coordinates="polar")
 
 
 class Explicit(unittest.TestCase):

@@ -327,11 +327,19 @@ class System(_Handle):
         """All items as (type name, fields) pairs."""
         return [self.item(i) for i in range(len(self))]
 
-    def linearise(self):
+    def linearise(self, coordinates="orthonormal"):
         """Linearises the system about its reference state (eom_linearise);
-        returns a StateSpace.  Raises EomError naming the item and field at
-        fault; warnings go through the warnings module (EomWarning)."""
+        returns a StateSpace.  coordinates: "orthonormal" (EoM's states, the
+        default) or "physical" (the coordinate items and bodies' own
+        motions, named: ss.state_names).  Raises EomError naming the item
+        and field at fault; warnings go through the warnings module
+        (EomWarning)."""
         h = self._handle()
+        if coordinates not in ("orthonormal", "physical"):
+            raise ValueError("linearise(): coordinates must be 'orthonormal' or 'physical', "
+                             "not %r" % (coordinates,))
+        _check_ss(lib.eom_system_set_coordinates(h, 0 if coordinates == "physical" else 1),
+                  "eom_system_set_coordinates")
         out = ctypes.c_void_p()
         status = lib.eom_linearise(h, ctypes.byref(out))
         if status:
@@ -473,9 +481,12 @@ _DIMENSIONS = {"states": _DIM_STATES, "inputs": _DIM_INPUTS, "outputs": _DIM_OUT
                "dof": _DIM_DOF, "items": _DIM_ITEMS}
 _PRELOAD_KINDS = ("tension", "point", "beam", "stress")
 
-ExplicitStateSpace = collections.namedtuple("ExplicitStateSpace", "A B C D phys")
+ExplicitStateSpace = collections.namedtuple("ExplicitStateSpace", "A B C D phys state_names",
+                                            defaults=(None,))
 ExplicitStateSpace.__doc__ = """The explicit form x1' = A x1 + B u, y = C x1 + D u
-(eom_ss_explicit); phys maps the explicit states to body motions."""
+(eom_ss_explicit); phys maps the explicit states to body motions;
+state_names names them (the descriptor's states it keeps), or is None when
+the explicit states mix them."""
 
 
 def _check_ss(status, what):
@@ -496,7 +507,7 @@ class StateSpace(_Handle):
     The matrices are copies: they stay valid after close()."""
 
     __slots__ = ("name", "A", "B", "C", "D", "E", "phys", "input_names", "output_names",
-                 "input_units", "output_units", "body_names", "preloads", "preload_kinds",
+                 "state_names", "input_units", "output_units", "body_names", "preloads", "preload_kinds",
                  "deflections", "warnings", "dimensions")
 
     def __init__(self):
@@ -517,6 +528,8 @@ class StateSpace(_Handle):
         ni, no = self.dimensions["inputs"], self.dimensions["outputs"]
         self.input_names = [text(lib.eom_result_input_name(r, i)) for i in range(ni)]
         self.output_names = [text(lib.eom_result_output_name(r, i)) for i in range(no)]
+        self.state_names = [text(lib.eom_result_state_name(r, i))
+                            for i in range(self.dimensions["states"])]
         self.input_units = [text(lib.eom_result_input_units(r, i)) for i in range(ni)]
         self.output_units = [text(lib.eom_result_output_units(r, i)) for i in range(no)]
         nb = self.dimensions["bodies"]
@@ -576,8 +589,10 @@ class StateSpace(_Handle):
             _check_ss(lib.eom_ss_explicit(ss.value, float(tol), ctypes.byref(ex)),
                       "eom_ss_explicit")
             try:
-                return ExplicitStateSpace(*(_ss_matrix(ex.value, w) for w in
-                                            (_EOM_A, _EOM_B, _EOM_C, _EOM_D, _EOM_PHI)))
+                mats = [_ss_matrix(ex.value, w) for w in (_EOM_A, _EOM_B, _EOM_C, _EOM_D, _EOM_PHI)]
+                names = [text(lib.eom_ss_state_name(ex.value, i)) for i in range(mats[0].shape[0])]
+                return ExplicitStateSpace(*mats, names if all(n is not None for n in names)
+                                          else None)
             finally:
                 lib.eom_ss_free(ex.value)
         finally:

@@ -163,7 +163,7 @@ def to_mat(result, path):
 
     n = result.states
     variables = {k: np.asarray(getattr(result, k), dtype=float) for k in "ABCDE"}
-    variables["state_names"] = cell(["x%d" % (i + 1) for i in range(n)])
+    variables["state_names"] = cell(result.state_names)
     variables["input_names"] = cell(result.input_names)
     variables["output_names"] = cell(result.output_names)
     # complete or not at all: a temporary name in the same folder, renamed
