@@ -60,11 +60,15 @@
     X(REAL, preload, EOM_UNSET, 0, "given preload, tension positive (N or N m); unset: computed") \
     X(INT, twist, 0, 0, "0: acts along the line, 1: acts as a torsion about it")
 
-#define EOM_LINK_FIELDS(X)                                                     \
+/* The two ends of a line item (the link's and the coordinate's). */
+#define EOM_LINE_ENDS(X)                                                       \
     X(BODY, body1, NULL, EOM_FIELD_REQUIRED, "first body")                     \
     X(BODY, body2, NULL, EOM_FIELD_REQUIRED, "second body")                    \
     X(VEC3, location1, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body1 (m)")      \
-    X(VEC3, location2, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body2 (m)")      \
+    X(VEC3, location2, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body2 (m)")
+
+#define EOM_LINK_FIELDS(X)                                                     \
+    EOM_LINE_ENDS(X)                                                           \
     X(INT, twist, 0, 0, "0: rigid in tension, 1: rigid in torsion")
 
 #define EOM_POINT_FIELDS(X)                                                    \
@@ -143,10 +147,7 @@
  * the same fields reads; declared coordinates are the first position
  * states, in item order, and their rates the first velocity states. */
 #define EOM_COORDINATE_FIELDS(X)                                               \
-    X(BODY, body1, NULL, EOM_FIELD_REQUIRED, "first body")                     \
-    X(BODY, body2, NULL, EOM_FIELD_REQUIRED, "second body")                    \
-    X(VEC3, location1, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body1 (m)")      \
-    X(VEC3, location2, EOM_UNSET, EOM_FIELD_REQUIRED, "end on body2 (m)")      \
+    EOM_LINE_ENDS(X)                                                           \
     X(INT, twist, 0, 0, "0: stretch along the line, 1: twist about it")
 
 /* The item types: X(enum suffix, lower-case name, FIELD LIST macro). */

@@ -130,6 +130,10 @@ class PhysicalStates(unittest.TestCase):
             self.assertEqual(c["state_names"], ss.state_names)
             assert_same_matrix(self, c["A"], ss.A, "smd A")
             self.assertEqual(system.linearise().state_names, ["q1", "w1", "f"])
+            ce = cli_json("linearise", data("smd.json"), "--coordinates", "physical", "--explicit")
+            self.assertEqual(ce["state_names"], ["block.z", "block.z'"])
+            self.assertEqual(ce["E"], [[1, 0], [0, 1]])
+            assert_same_matrix(self, ce["A"], ex.A, "smd explicit A")
             with self.assertRaises(ValueError):
                 system.linearise(coordinates="polar")
 
