@@ -9,8 +9,9 @@
 #include "test_util.h"
 
 static const char *const keys[] = {
-    "name", "parameters", "states", "inputs", "outputs", "input_names", "output_names", "A",
-    "B",    "C",          "D",      "E",      "phys",    "preloads",    "deflections",  "warnings"};
+    "name", "parameters", "states", "inputs",    "outputs",     "input_names", "output_names",
+    "state_names", "A",   "B",      "C",         "D",           "E",           "phys",
+    "preloads",    "deflections",   "warnings"};
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
 /* Runs eom linearise with args and parses its output (NULL on failure). */
@@ -80,6 +81,7 @@ static int check_layout(const cJSON *root, int nbodies)
     int ns = int_of(root, "states"), ni = int_of(root, "inputs"), no = int_of(root, "outputs");
     check_strings(cJSON_GetObjectItemCaseSensitive(root, "input_names"), ni);
     check_strings(cJSON_GetObjectItemCaseSensitive(root, "output_names"), no);
+    check_strings(cJSON_GetObjectItemCaseSensitive(root, "state_names"), ns);
     check_matrix(root, "A", ns, ns);
     check_matrix(root, "B", ns, ni);
     check_matrix(root, "C", no, ns);
