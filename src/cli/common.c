@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "eom/eom_analysis.h"
 
 void eomcli_report(const char *path, int status, const char *message)
 {
@@ -93,7 +94,11 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
         eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
-    int status = load_model(*model, path, flags);
+    int status = eom_json_model_set_coordinates(*model, flags & EOMCLI_PHYSICAL
+                                                            ? EOM_COORDINATES_PHYSICAL
+                                                            : EOM_COORDINATES_DEFAULT);
+    if (!status)
+        status = load_model(*model, path, flags & ~EOMCLI_PHYSICAL);
     for (int i = 0; i < n && !status; i++)
         status = s[i].is_number ? eom_json_model_set_parameter(*model, s[i].name, s[i].value)
                                 : eom_json_model_set_parameter_text(*model, s[i].name, s[i].text);
@@ -152,7 +157,9 @@ void eomcli_json_number(FILE *fp, double x)
 void eomcli_tsv_number(FILE *fp, double x)
 {
     char buf[EOMB_NUMBER_MAX];
-    eomb_fmt_shortest(buf, sizeof buf, x); /* "nan", "inf", "-inf" too */
+    /* + 0.0: tables print "0", not "-0" (a sign a reader takes for a
+     * meaning; JSON keeps the bits); "nan", "inf", "-inf" too */
+    eomb_fmt_shortest(buf, sizeof buf, x + 0.0);
     fputs(buf, fp);
 }
 
@@ -195,7 +202,15 @@ void eomcli_json_names(FILE *fp, const eom_result *res, int n,
     fputc(']', fp);
 }
 
-void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
+/* The members of eomcli_json_state_space from src through its accessors. */
+typedef struct ss_source {
+    const void *src;
+    int states;
+    const double *(*matrix)(const void *src, eom_matrix which, int *rows, int *cols);
+    const char *(*state_name)(const void *src, int index);
+} ss_source;
+
+static void json_state_space(FILE *fp, const ss_source *s, const char *after)
 {
     static const struct {
         const char *key;
@@ -203,13 +218,42 @@ void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
     } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C},
                 {"D", EOM_D}, {"E", EOM_E}, {"phys", EOM_PHI}};
     size_t n = sizeof mats / sizeof mats[0];
+    fputs("  \"state_names\": [", fp);
+    for (int i = 0; i < s->states; i++) {
+        fputs(i ? ", " : "", fp);
+        eomcli_json_string(fp, s->state_name(s->src, i));
+    }
+    fputs("],\n", fp);
     for (size_t k = 0; k < n; k++) {
         int rows = 0, cols = 0;
-        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
+        const double *m = s->matrix(s->src, mats[k].which, &rows, &cols);
         fprintf(fp, "  \"%s\": ", mats[k].key);
         eomcli_json_matrix(fp, m, rows, cols, "  ");
         fputs(k + 1 < n ? ",\n" : after, fp);
     }
+}
+
+static const double *result_matrix(const void *src, eom_matrix which, int *rows, int *cols)
+{
+    return eom_result_matrix(src, which, rows, cols);
+}
+static const char *result_state(const void *src, int i) { return eom_result_state_name(src, i); }
+static const double *ss_matrix(const void *src, eom_matrix which, int *rows, int *cols)
+{
+    return eom_ss_matrix(src, which, rows, cols);
+}
+static const char *ss_state(const void *src, int i) { return eom_ss_state_name(src, i); }
+
+void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
+{
+    ss_source s = {res, eom_result_dimension(res, EOM_DIM_STATES), result_matrix, result_state};
+    json_state_space(fp, &s, after);
+}
+
+void eomcli_json_ss(FILE *fp, const eom_ss *ss, const char *after)
+{
+    ss_source s = {ss, eom_ss_dimension(ss, EOM_DIM_STATES), ss_matrix, ss_state};
+    json_state_space(fp, &s, after);
 }
 
 void eomcli_json_matrix(FILE *fp, const double *m, int rows, int cols, const char *indent)
@@ -298,6 +342,16 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
         a->flags &= ~EOM_JSON_LENIENT;
         return 1;
     }
+    int missing = 0;
+    const char *coords = eomcli_option_value("--coordinates", argc, argv, i, &missing);
+    if (coords && (strcmp(coords, "physical") == 0 || strcmp(coords, "orthonormal") == 0)) {
+        a->flags = strcmp(coords, "physical") == 0 ? a->flags | EOMCLI_PHYSICAL
+                                                   : a->flags & ~EOMCLI_PHYSICAL;
+        return 1;
+    }
+    if (coords || missing)
+        return eomcli_usage_error(a, "--coordinates needs physical or orthonormal, not '%s'",
+                                  coords ? coords : "");
     if (strcmp(arg, "--set") == 0) {
         if (*i + 1 >= argc)
             return eomcli_usage_error(a, "%s needs NAME=VALUE", arg);

@@ -251,6 +251,18 @@ static double pdflatex_timeout(void)
 
 /* Runs both passes in texdir and moves report.pdf up into dir.  Returns 0
  * or EOMCLI_FAILED (reported; only a warning without require_pdf). */
+/* pdflatex's cross-reference files are rebuilt by any later compilation of
+ * report.tex, so a finished report keeps only its source, data and log. */
+static void remove_byproducts(const char *texdir)
+{
+    static const char *const ext[] = {"aux", "out", "toc", "lof", "lot"};
+    char path[4400];
+    for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++) {
+        snprintf(path, sizeof path, "%s/report.%s", texdir, ext[i]);
+        unlink(path); /* absent is fine */
+    }
+}
+
 static int compile_report(const char *dir, const char *texdir, int require_pdf)
 {
     char program[4096], pdf[4400], final[4400];
@@ -279,8 +291,10 @@ static int compile_report(const char *dir, const char *texdir, int require_pdf)
     free(env);
     snprintf(pdf, sizeof pdf, "%s/report.pdf", texdir);
     snprintf(final, sizeof final, "%s/report.pdf", dir);
-    if (how == PASS_OK && rename(pdf, final) == 0)
+    if (how == PASS_OK && rename(pdf, final) == 0) {
+        remove_byproducts(texdir);
         return EOMCLI_OK;
+    }
     const char *kind = require_pdf ? "error" : "warning";
     if (how == PASS_OK) {
         char msg[128];

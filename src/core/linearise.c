@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/eliminate.h"
+#include "core/coordinates.h"
 #include "core/result.h"
 #include "base/pool.h"
 #include "linalg/la.h"
@@ -162,7 +162,18 @@ static const eomi_allocator *caller_allocator(const eom_system *sys)
     return sys->pooling ? eomi_pool_owner(sys->pool) : &sys->alloc;
 }
 
-static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_result **out)
+
+static int fill_state_names(const eomi_model *m, const eomi_coords *co, eom_result *r)
+{
+    int ns = r->dims[EOM_DIM_STATES];
+    r->state_names = eomi_alloc(m->al, (size_t)(ns + 1) * sizeof(char *));
+    if (!r->state_names)
+        return EOM_ERR_NOMEM;
+    return eomi_state_names(m, co, m->al, r->state_names);
+}
+
+static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
+                       const eomi_coords *co, eom_result **out)
 {
     eom_system *sys = m->sys;
     eom_result *r = eomi_result_new(&sys->alloc, caller_allocator(sys));
@@ -191,7 +202,7 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eom_
     if (!r->name || !r->deflections)
         goto fail;
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
-    if (fill_names(m, r) || fill_preloads(m, e, r))
+    if (fill_names(m, r) || fill_preloads(m, e, r) || fill_state_names(m, co, r))
         goto fail;
     if (!result_is_finite(r)) {
         st = eomi_error(sys, EOM_ERR_NUMERICAL,
@@ -216,7 +227,9 @@ static int run_pipeline(eomi_model *m, int sparse, eom_result **out)
     eom_system *sys = m->sys;
     eomi_eqs e;
     eomi_ss ss;
+    eomi_coords co;
     memset(&ss, 0, sizeof ss);
+    memset(&co, 0, sizeof co);
     int st = sparse ? eomi_eqs_build_sparse(m, &e) : eomi_eqs_build(m, &e);
     if (st == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory building the equations");
@@ -230,8 +243,11 @@ static int run_pipeline(eomi_model *m, int sparse, eom_result **out)
         st = eomi_check_massless_accuracy(m, &e);
     if (!st)
         st = eomi_eliminate(m, &e, &ss);
-    if (!st && (st = make_result(m, &e, &ss, out)) == EOM_ERR_NOMEM)
+    if (!st)
+        st = eomi_coordinates(m, &e, &ss, &co);
+    if (!st && (st = make_result(m, &e, &ss, &co, out)) == EOM_ERR_NOMEM)
         eomi_error(sys, st, "out of memory storing the result");
+    eomi_coords_free(&sys->alloc, &co);
     eomi_ss_free(&sys->alloc, &ss);
     eomi_eqs_free(&sys->alloc, &e);
     return st;

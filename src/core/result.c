@@ -52,6 +52,7 @@ void eomi_result_release(eom_result *r, give_fn give, void *ctx)
     give_strings(give, ctx, r->output_names, r->dims[EOM_DIM_OUTPUTS]);
     give_strings(give, ctx, r->output_units, r->dims[EOM_DIM_OUTPUTS]);
     give_strings(give, ctx, r->body_names, r->dims[EOM_DIM_BODIES]);
+    give_strings(give, ctx, r->state_names, r->dims[EOM_DIM_STATES]);
     int np = r->preload_slots;
     for (int i = 0; i < r->npreloads; i++)
         give_string(give, ctx, r->preload_names[i]);
@@ -135,6 +136,10 @@ const char *eom_result_input_units(const eom_result *r, int i)
 const char *eom_result_output_units(const eom_result *r, int i)
 {
     return string_at(r, r ? r->output_units : NULL, EOM_DIM_OUTPUTS, i);
+}
+const char *eom_result_state_name(const eom_result *r, int i)
+{
+    return string_at(r, r ? r->state_names : NULL, EOM_DIM_STATES, i);
 }
 const char *eom_result_body_name(const eom_result *r, int i)
 {

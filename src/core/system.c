@@ -154,6 +154,7 @@ eom_system *eom_system_create_with_allocator(const char *name, eom_realloc_fn re
     if (!sys)
         return NULL;
     sys->alloc = a;
+    sys->coordinates = EOM_COORDINATES_DEFAULT;
     sys->name = eomi_strdup(&a, name ? name : "Unnamed System");
     if (!sys->name) {
         eomi_free(&a, sys);
@@ -185,6 +186,24 @@ void eom_system_free(eom_system *sys)
     eomi_pool_free(sys->pool);
     eomi_free(&a, sys->name);
     eomi_free(&a, sys);
+}
+
+int eom_system_set_coordinates(eom_system *sys, int which)
+{
+    if (!sys)
+        return EOM_ERR_ARGUMENT;
+    if (which != EOM_COORDINATES_PHYSICAL && which != EOM_COORDINATES_ORTHONORMAL)
+        return eomi_error(sys, EOM_ERR_ARGUMENT,
+                          "eom_system_set_coordinates: %d is neither EOM_COORDINATES_PHYSICAL "
+                          "nor EOM_COORDINATES_ORTHONORMAL",
+                          which);
+    sys->coordinates = which;
+    return EOM_OK;
+}
+
+int eom_system_coordinates(const eom_system *sys)
+{
+    return sys ? sys->coordinates : EOM_COORDINATES_DEFAULT;
 }
 
 const char *eom_system_name(const eom_system *sys) { return sys ? sys->name : NULL; }
@@ -262,6 +281,7 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
 #define actuator_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_actuator_desc)
 #define sensor_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_sensor_desc)
 #define tyre_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_tyre_desc)
+#define coordinate_ROW(k, m, d, f, doc) MAKE_ROW(k, m, d, f, doc, eom_coordinate_desc)
 EOM_ITEM_TYPES(TYPE_TABLE)
 
 typedef struct type_info {
