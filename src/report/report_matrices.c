@@ -21,12 +21,14 @@
  * enough for eight columns. */
 #define MATRIX_DIGITS 4
 
-/* The label of state i.  The one place the report names states: to become
- * eom_result_state_name(res, i) once the core has state names. */
+/* The label of state i: the one place the report names states. */
 static void state_label(rep *r, const eom_result *res, int i)
 {
-    (void)res;
-    tb_printf(&r->tex, "$x_{%d}$", i + 1);
+    const char *name = eom_result_state_name(res, i);
+    if (name && *name)
+        ESC(name); /* a model's text: escaped like every other name */
+    else
+        tb_printf(&r->tex, "$x_{%d}$", i + 1);
 }
 
 typedef enum label_kind { LABEL_STATE, LABEL_INPUT, LABEL_OUTPUT } label_kind;

@@ -121,6 +121,10 @@ static void check_smd_layout(const char *t, const point *p)
     CHECK_MSG(table_has(t, ": Mass matrix M", "1"), "no mass 1 in the appendix");
     CHECK_MSG(table_has(t, ": Damping matrix C", "0.1"), "no damping 0.1 in the appendix");
     CHECK_MSG(table_has(t, ": Stiffness matrix K", "10"), "no stiffness 10 in the appendix");
+    /* the states are labelled by their names (eom_result_state_name) */
+    for (int i = 0; i < eom_result_dimension(p->res, EOM_DIM_STATES); i++)
+        CHECK_MSG(table_has(t, ": Matrix A", eom_result_state_name(p->res, i)),
+                  "appendix: state %d not labelled '%s'", i, eom_result_state_name(p->res, i));
     /* every entry of A as the appendix prints it (4 digits) */
     int n = 0;
     const double *A = eom_result_matrix(p->res, EOM_A, &n, NULL);
