@@ -482,11 +482,17 @@ static int dense_assemble(const eomi_allocator *al, eomi_eqs *e, bases *b, const
     la_gemm('T', 'N', k2, nr, n6, 1.0, b->N2, n6, T1, n6, 0.0, ss->E + k1, nl);
     la_gemm('T', 'N', k2, nf, n6, -1.0, b->N2, n6, Fr, n6, 0.0, ss->E + k1 + (size_t)nr * nl, nl);
     /* A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
+    /* V and C are often exactly zero (no reference motion, no dampers):
+     * their products are then skipped, V Rq - Rw is -Rw. */
     la_copy(n6, nr, b->Rw, n6, T1, n6);
-    la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
+    if (la_is_zero(n6, n6, e->V, n6))
+        la_negate(n6, nr, T1, n6);
+    else
+        la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
     la_gemm('T', 'N', k1, nr, n6, -1.0, b->N1, n6, T1, n6, 0.0, ss->A, nl);
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->K, n6, b->Rq, n6, 0.0, T2, n6);
-    la_gemm('N', 'N', n6, nr, n6, 1.0, e->C, n6, b->Rw, n6, 1.0, T2, n6);
+    if (!la_is_zero(n6, n6, e->C, n6))
+        la_gemm('N', 'N', n6, nr, n6, 1.0, e->C, n6, b->Rw, n6, 1.0, T2, n6);
     la_gemm('T', 'N', k2, nr, n6, -1.0, b->N2, n6, T2, n6, 0.0, ss->A + k1, nl);
     la_gemm('T', 'N', k2, nf, n6, 1.0, b->N2, n6, Fu, n6, 0.0, ss->A + k1 + (size_t)nr * nl, nl);
     for (int i = 0; i < nin; i++) {
@@ -526,13 +532,16 @@ static int dense_add_n1_nh(const eomi_allocator *al, const eomi_eqs *e, int ncol
     return st;
 }
 
-/* [Rq; Rw] = [N1 0; W N2] formed whole; W is Rw's first k1 columns. */
+/* [Rq; Rw] = [N1 0; W N2] formed whole; W is Rw's first k1 columns.
+ * Without reference motion (V = 0) W is exactly zero (the minimum-norm
+ * solution of J W = 0) and is not solved for: *W stays NULL and Rw's
+ * first k1 columns keep the allocator's zeros. */
 static int dense_init_bases(const eomi_allocator *al, const eomi_eqs *e, bases *b, double **W)
 {
     int n6 = e->n6, k1 = b->k1, nr = b->nr;
     b->Rq = eomi_dalloc(al, (size_t)n6 * nr + 1);
     b->Rw = eomi_dalloc(al, (size_t)n6 * nr + 1);
-    *W = b->Rw;
+    *W = la_is_zero(n6, n6, e->V, n6) ? NULL : b->Rw;
     if (!b->Rq || !b->Rw)
         return EOM_ERR_NOMEM;
     la_copy(n6, k1, e->N1, n6, b->Rq, n6);

@@ -90,6 +90,22 @@ double la_maxabs(int m, int n, const double *A, int lda)
     return r;
 }
 
+void la_negate(int m, int n, double *A, int lda)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            A[i + (size_t)j * lda] = -A[i + (size_t)j * lda];
+}
+
+int la_is_zero(int m, int n, const double *A, int lda)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            if (A[i + (size_t)j * lda] != 0.0)
+                return 0;
+    return 1;
+}
+
 /* LAPACK through its _work variants: the plain LAPACKE calls scan every
  * input for NaN (the core checks its inputs once) and allocate their
  * workspace with malloc, outside the system's allocator.  The workspace is

@@ -54,6 +54,10 @@ void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 
 /* Largest absolute entry. */
 double la_maxabs(int m, int n, const double *A, int lda);
+/* A = -A (m x n). */
+void la_negate(int m, int n, double *A, int lda);
+/* 1 when every entry of the m x n matrix A is exactly zero (a NaN is not). */
+int la_is_zero(int m, int n, const double *A, int lda);
 
 
 /* ---- QR with column pivoting of A^T, kept for reuse ----
