@@ -66,11 +66,12 @@ static void elastic_blocks(const eomi_model *m, eomi_eqs *e)
     }
 }
 
-/* X += H^T S H for the s x s block-diagonal S. */
+/* X += H^T S H for the s x s block-diagonal S; nothing to add when S is
+ * exactly zero (no dampers, no item inertia: common). */
 static int congruence(const eomi_allocator *al, int s, int n6, const double *H, const double *S,
                       double *X)
 {
-    if (s == 0)
+    if (s == 0 || la_is_zero(s, s, S, s))
         return EOM_OK;
     double *SH = eomi_dalloc(al, (size_t)s * n6);
     if (!SH)

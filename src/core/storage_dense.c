@@ -471,8 +471,9 @@ static int dense_assemble(const eomi_allocator *al, eomi_eqs *e, bases *b, const
     ss->A = eomi_dalloc(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
     ss->Phi = eomi_dalloc(al, (size_t)n6 * ns);
-    double *T1 = eomi_dalloc(al, (size_t)n6 * nr);
-    double *T2 = eomi_dalloc(al, (size_t)n6 * nr);
+    /* T1 and T2 are written whole before they are read */
+    double *T1 = la_scratch(al, (size_t)n6 * nr);
+    double *T2 = la_scratch(al, (size_t)n6 * nr);
     int st = EOM_ERR_NOMEM;
     if (!ss->E || !ss->A || !ss->B || !ss->Phi || !T1 || !T2)
         goto done;
