@@ -214,13 +214,11 @@ int main(void)
     eom_sweep_options_init(&sopts);
     sopts.jobs = 2;
     sopts.analysis = &aopts;
-    char err[256] = "";
-    sopts.errbuf = err;
-    sopts.errsize = sizeof err;
     eom_sweep *sw = NULL;
     int st = eom_sweep_run(build, NULL, 51, speeds, &sopts, &sw);
     if (st != EOM_OK) {
-        fprintf(stderr, "bicycle: sweep failed: %s\n", err);
+        fprintf(stderr, "bicycle: sweep failed: %s\n", eom_sweep_errmsg(sw));
+        eom_sweep_free(sw);
         return 1;
     }
     double weave = NAN, capsize = NAN;

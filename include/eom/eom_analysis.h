@@ -296,12 +296,14 @@ typedef struct eom_sweep_options {
     const eom_analysis_options *analysis; /* NULL: defaults */
     eom_progress_fn progress; /* may be NULL */
     void *progress_user;
-    char *errbuf;             /* receives the message of a failure, or NULL */
-    size_t errsize;
+    /* Reserved (was errbuf/errsize before the message moved to the sweep:
+     * eom_sweep_errmsg); ignored, keeps the layout of older programs. */
+    void *reserved_ptr;
+    size_t reserved_size;
 } eom_sweep_options;
 
 /* Defaults; struct_size and its rule as eom_analysis_options_init (the
- * message of a bad struct_size goes to errbuf when the struct has one). */
+ * message of a bad struct_size goes to the sweep handed back). */
 EOM_API int eom_sweep_options_init_size(eom_sweep_options *opts, size_t size);
 EOM_API void (eom_sweep_options_init)(eom_sweep_options *opts);
 #define eom_sweep_options_init(opts) EOM__INIT_SIZED(eom_sweep_options_init, opts)
@@ -310,8 +312,11 @@ typedef struct eom_sweep eom_sweep;
 
 /* Builds, linearises and analyses every value (in any order, results in
  * the order given, identical for any number of jobs), then finds the
- * stability boundaries.  On failure *out is NULL, the status is the
- * failing point's and opts->errbuf names the value. */
+ * stability boundaries.  *out is owned by the caller, also when the call
+ * fails (as eom_analyse): it then holds no points and no boundaries, the
+ * status is the failing point's and eom_sweep_errmsg names the value (or
+ * the option at fault); *out is NULL only when out is NULL or not even
+ * that handle could be allocated. */
 EOM_API int eom_sweep_run(eom_build_fn build, void *user, int nvalues, const double *values,
                           const eom_sweep_options *opts, eom_sweep **out);
 EOM_API int eom_sweep_run_ss(eom_build_ss_fn build, void *user, int nvalues,
@@ -320,6 +325,10 @@ EOM_API int eom_sweep_run_ss(eom_build_ss_fn build, void *user, int nvalues,
 EOM_API void eom_sweep_free(eom_sweep *sw);
 
 EOM_API int eom_sweep_count(const eom_sweep *sw);
+/* The message of the failed run that made sw, naming the value, option or
+ * step at fault; "" after success (never NULL; "" for NULL).  Borrowed:
+ * valid while sw lives. */
+EOM_API const char *eom_sweep_errmsg(const eom_sweep *sw);
 EOM_API double eom_sweep_value(const eom_sweep *sw, int i);
 /* Borrowed: the analysis of point i, and its linearisation (NULL for
  * eom_sweep_run_ss). */

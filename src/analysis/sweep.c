@@ -21,6 +21,7 @@ struct eom_sweep {
     eom_analysis **an;
     int nb;
     eom_boundary *b;
+    char errmsg[512]; /* why the call that made it failed; "" after success */
 };
 
 static void eom_sweep_options_defaults(eom_sweep_options *o)
@@ -32,7 +33,7 @@ static void eom_sweep_options_defaults(eom_sweep_options *o)
     o->boundary_tol = 1e-10;
 }
 
-EOMI_DEFINE_OPTIONS_INIT(eom_sweep_options, eom_sweep_options, jobs, errsize)
+EOMI_DEFINE_OPTIONS_INIT(eom_sweep_options, eom_sweep_options, jobs, reserved_size)
 
 /* What one evaluation needs. */
 typedef struct sweep_ctx {
@@ -412,6 +413,19 @@ void eom_sweep_free(eom_sweep *sw)
     eomi_free(&al, sw);
 }
 
+/* A sweep holding nothing but its message: what a failed run hands back
+ * (NULL when even that cannot be allocated). */
+static eom_sweep *failed_sweep(const eomi_allocator *al, const char *msg)
+{
+    eom_sweep *sw = eomi_alloc(al, sizeof *sw);
+    if (!sw)
+        return NULL;
+    memset(sw, 0, sizeof *sw);
+    sw->alloc = *al;
+    eomb_snprintf(sw->errmsg, sizeof sw->errmsg, "%s", msg);
+    return sw;
+}
+
 static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
                      const eom_sweep_options *opts, eom_sweep **out)
 {
@@ -429,15 +443,14 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
                   : EOM_OK;
     if (st == EOM_OK)
         st = eoma_read_options(so.analysis, &cx->aopts, why, sizeof why);
-    if (so.errbuf && so.errsize)
-        snprintf(so.errbuf, so.errsize, "%s", st ? why : "");
-    if (st)
-        return st;
     const eomi_allocator *al = eomi_default_allocator();
-    eom_sweep *sw = eomi_alloc(al, sizeof *sw);
+    if (st) {
+        *out = failed_sweep(al, why);
+        return st;
+    }
+    eom_sweep *sw = failed_sweep(al, "");
     if (!sw)
         return EOM_ERR_NOMEM;
-    sw->alloc = *al;
     sw->n = nvalues;
     sw->values = eomi_dalloc(al, (size_t)nvalues);
     sw->res = eomi_alloc(al, ((size_t)nvalues + 1) * sizeof *sw->res);
@@ -446,7 +459,7 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
     memset(&ps, 0, sizeof ps);
     ps.status = eomi_alloc(al, ((size_t)nvalues + 1) * sizeof *ps.status);
     ps.msg = eomi_alloc(al, ((size_t)nvalues + 1) * sizeof *ps.msg);
-    char bmsg[512] = "";
+    char bmsg[sizeof sw->errmsg] = "eom_sweep: out of memory";
     int status = EOM_ERR_NOMEM;
     if (!sw->values || !sw->res || !sw->an || !ps.status || !ps.msg)
         goto fail;
@@ -475,8 +488,7 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
     for (int i = 0; i < nvalues; i++)
         if (ps.status[i] || !sw->an[i]) {
             status = ps.status[i] ? ps.status[i] : EOM_ERR_NUMERICAL;
-            if (so.errbuf && so.errsize)
-                snprintf(so.errbuf, so.errsize, "%s", ps.msg[i]);
+            eomb_snprintf(bmsg, sizeof bmsg, "%s", ps.msg[i]);
             break;
         }
     if (status)
@@ -498,7 +510,7 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
         eom_result *res = NULL;
         status = evaluate(cx, values[i], &capped, 1, &res, &an, bmsg, sizeof bmsg);
         if (status)
-            goto fail_msg;
+            goto fail;
         eom_analysis_free(sw->an[i]);
         eom_result_free(sw->res[i]);
         sw->an[i] = an;
@@ -507,19 +519,18 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
     if (so.boundaries && nvalues > 1) {
         status = find_boundaries(sw, cx, &so, kmin, bmsg, sizeof bmsg);
         if (status)
-            goto fail_msg;
+            goto fail;
     }
     eomi_free(al, ps.status);
     eomi_free(al, ps.msg);
     *out = sw;
     return EOM_OK;
-fail_msg:
-    if (so.errbuf && so.errsize)
-        snprintf(so.errbuf, so.errsize, "%s", bmsg);
 fail:
+    /* the points computed are dropped: a failed run hands out no data */
     eomi_free(al, ps.status);
     eomi_free(al, ps.msg);
     eom_sweep_free(sw);
+    *out = failed_sweep(al, bmsg);
     return status;
 }
 
@@ -529,7 +540,7 @@ static int start_sweep(eom_build_fn build, eom_build_ss_fn build_ss, void *user,
 {
     if (!build && !build_ss) {
         if (out)
-            *out = NULL;
+            *out = failed_sweep(eomi_default_allocator(), "eom_sweep_run: no build function given");
         return EOM_ERR_ARGUMENT;
     }
     sweep_ctx cx;
@@ -553,6 +564,7 @@ int eom_sweep_run_ss(eom_build_ss_fn build, void *user, int nvalues, const doubl
 }
 
 int eom_sweep_count(const eom_sweep *sw) { return sw ? sw->n : 0; }
+const char *eom_sweep_errmsg(const eom_sweep *sw) { return sw ? sw->errmsg : ""; }
 double eom_sweep_value(const eom_sweep *sw, int i)
 {
     return sw && i >= 0 && i < sw->n ? sw->values[i] : NAN;

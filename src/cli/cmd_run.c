@@ -894,13 +894,10 @@ int eomcli_cmd_run(int argc, char **argv)
     b.name = o.sweep_name;
     pthread_mutex_init(&b.lock, NULL);
     double single = 0.0;
-    char err[1024] = "";
     eom_sweep_options so;
     eom_sweep_options_init(&so);
     so.jobs = o.jobs;
     so.boundaries = o.sweep_name != NULL;
-    so.errbuf = err;
-    so.errsize = sizeof err;
     if (o.sweep_name && !o.quiet && isatty(2)) {
         so.progress = progress;
     }
@@ -911,7 +908,7 @@ int eomcli_cmd_run(int argc, char **argv)
         if (b.msg[0])
             eomcli_report(o.base.model, st, b.msg);
         else
-            eomcli_report(o.base.model, st, err);
+            eomcli_report(o.base.model, st, eom_sweep_errmsg(sw));
         goto done;
     }
     int np = 0;

@@ -437,15 +437,14 @@ static void test_bicycle(void)
         values[i] = 0.2 * i;
     eom_sweep_options so;
     eom_sweep_options_init(&so);
-    char err[256];
-    so.errbuf = err;
-    so.errsize = sizeof err;
     eom_sweep *s1 = NULL, *s2 = NULL;
     CHECK_STATUS(eom_sweep_run_ss(build_bike, &bk, 51, values, &so, &s1), EOM_OK);
     so.jobs = 2;
     CHECK_STATUS(eom_sweep_run_ss(build_bike, &bk, 51, values, &so, &s2), EOM_OK);
-    if (!s1 || !s2) {
-        fprintf(stderr, "%s\n", err);
+    if (eom_sweep_count(s1) != 51 || eom_sweep_count(s2) != 51) {
+        fprintf(stderr, "%s%s\n", eom_sweep_errmsg(s1), eom_sweep_errmsg(s2));
+        eom_sweep_free(s1);
+        eom_sweep_free(s2);
         return;
     }
     /* eigenvalues at v = 0..10 */
@@ -597,7 +596,7 @@ static int one_state(void *user, double value, eom_ss **out)
 }
 
 /* Issue 13, item 7: unusable grid and time limits and non-finite B, C, D
- * are refused (eom_analysis_errmsg and the sweep's errbuf name the
+ * are refused (eom_analysis_errmsg and eom_sweep_errmsg name the
  * option). */
 static void check_option(double fmin, double fmax, double tmax, int expect, const char *name)
 {
@@ -619,18 +618,39 @@ static void check_option(double fmin, double fmax, double tmax, int expect, cons
     CHECK(eom_analysis_status(an, EOM_ANALYSE_FREQUENCY) == expect);
     eom_analysis_free(an);
     eom_ss_free(ss);
-    /* the same options through a sweep, whose errbuf carries the message */
-    char why[256] = "";
+    /* the same options through a sweep, handed back with the message */
     eom_sweep_options so;
     eom_sweep_options_init(&so);
     so.analysis = &o;
-    so.errbuf = why;
-    so.errsize = sizeof why;
     double v = 1.0;
     eom_sweep *sw = NULL;
     CHECK_STATUS(eom_sweep_run_ss(one_state, NULL, 1, &v, &so, &sw), expect);
-    CHECK_CONTAINS(why, name);
+    CHECK(sw != NULL && eom_sweep_count(sw) == 0);
+    CHECK_CONTAINS(eom_sweep_errmsg(sw), name);
     eom_sweep_free(sw);
+}
+
+/* one_state, but the build fails at 2.5 */
+static int fails_at_2_5(void *user, double value, eom_ss **out)
+{
+    return value == 2.5 ? EOM_ERR_NUMERICAL : one_state(user, value, out);
+}
+
+/* Issue 16.3: a point that fails hands back the sweep, without points,
+ * whose message names the value. */
+static void test_sweep_failed_point(void)
+{
+    const double values[] = {1, 2.5, 4};
+    for (int jobs = 1; jobs <= 2; jobs++) {
+        eom_sweep_options so;
+        eom_sweep_options_init(&so);
+        so.jobs = jobs;
+        eom_sweep *sw = NULL;
+        CHECK_STATUS(eom_sweep_run_ss(fails_at_2_5, NULL, 3, values, &so, &sw), EOM_ERR_NUMERICAL);
+        CHECK(sw != NULL && eom_sweep_count(sw) == 0 && eom_sweep_boundary_count(sw) == 0);
+        CHECK_CONTAINS(eom_sweep_errmsg(sw), "2.5");
+        eom_sweep_free(sw);
+    }
 }
 
 static void test_unchecked_inputs(void)
@@ -732,6 +752,7 @@ int main(void)
     test_pencil_pair();
     test_not_requested();
     test_unchecked_inputs();
+    test_sweep_failed_point();
     test_scale_invariance();
     test_marginal();
     test_smd();

@@ -231,18 +231,15 @@ static void test_bicycle(void)
     double values[51];
     for (int i = 0; i <= 50; i++)
         values[i] = 0.2 * i;
-    char err[512] = "";
     eom_sweep_options so;
     eom_sweep_options_init(&so);
-    so.errbuf = err;
-    so.errsize = sizeof err;
     eom_sweep *s1 = NULL, *s2 = NULL;
     st = eom_sweep_run(build_bike, &b, 51, values, &so, &s1);
-    CHECK_MSG(st == EOM_OK, "sweep: %s", err);
+    CHECK_MSG(st == EOM_OK, "sweep: %s", eom_sweep_errmsg(s1));
     so.jobs = 2;
     st = eom_sweep_run(build_bike, &b, 51, values, &so, &s2);
-    CHECK_MSG(st == EOM_OK, "sweep --jobs 2: %s", err);
-    if (s1 && s2) {
+    CHECK_MSG(st == EOM_OK, "sweep --jobs 2: %s", eom_sweep_errmsg(s2));
+    if (eom_sweep_count(s1) == 51 && eom_sweep_count(s2) == 51) {
         for (int v = 0; v <= 10; v++) {
             const eom_analysis *an = eom_sweep_analysis(s1, 5 * v);
             int n = eom_analysis_eigen_count(an), ns = eom_analysis_structural_zeros(an);

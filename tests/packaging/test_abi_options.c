@@ -186,34 +186,50 @@ static void test_analysis(void)
     eom_ss_free(ss);
 }
 
-/* A two-point sweep of build_ss with opts; the sweep is freed. */
+/* A two-point sweep of build_ss with opts; the sweep is freed after its
+ * message (eom_sweep_errmsg: a failed sweep is handed back, holding no
+ * points, issue 16.3) is copied to sweep_msg. */
+static char sweep_msg[512];
 static int sweep_with(const eom_sweep_options *opts)
 {
     const double values[] = {1, 2};
     eom_sweep *sw = NULL;
     int st = eom_sweep_run_ss(build_ss, NULL, 2, values, opts, &sw);
-    CHECK((st == EOM_OK) == (sw != NULL));
-    CHECK(st || eom_sweep_count(sw) == 2);
+    CHECK(sw != NULL);
+    CHECK(eom_sweep_count(sw) == (st ? 0 : 2));
+    snprintf(sweep_msg, sizeof sweep_msg, "%s", eom_sweep_errmsg(sw));
+    CHECK(!st == !sweep_msg[0]);
     eom_sweep_free(sw);
     return st;
 }
 
 static void test_sweep(void)
 {
-    CHECK_READ(eom_sweep_options, sweep_options_v0, sweep_with);
+    OLD_BUFFER(sweep_options_v0) old;
+    memset(&old, GARBAGE, sizeof old);
+    eom_sweep_options_init_size((eom_sweep_options *)(void *)&old.d, sizeof old.d);
+    CHECK_STATUS(sweep_with((const eom_sweep_options *)(const void *)&old.d), EOM_OK);
+    NEW_BUFFER(eom_sweep_options) big;
+    eom_sweep_options_init_size(&big.d, sizeof big);
+    CHECK_STATUS(sweep_with(&big.d), EOM_OK);
+    big.newer[1] = 1;
+    CHECK_STATUS(sweep_with(&big.d), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(sweep_msg, "eom_sweep_options");
+    CHECK_CONTAINS(sweep_msg, "struct_size");
+    big.newer[1] = 0;
+    big.d.struct_size = 3;
+    CHECK_STATUS(sweep_with(&big.d), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(sweep_msg, "eom_sweep_options");
     /* The analysis options it points to, by the same rule. */
-    char err[512] = "";
     eom_sweep_options so;
     eom_sweep_options_init(&so);
-    so.errbuf = err;
-    so.errsize = sizeof err;
     NEW_BUFFER(eom_analysis_options) bigao;
     eom_analysis_options_init_size(&bigao.d, sizeof bigao);
     so.analysis = &bigao.d;
     CHECK_STATUS(sweep_with(&so), EOM_OK);
     bigao.newer[3] = 1;
     CHECK_STATUS(sweep_with(&so), EOM_ERR_ARGUMENT);
-    CHECK_CONTAINS(err, "eom_analysis_options");
+    CHECK_CONTAINS(sweep_msg, "eom_analysis_options");
 }
 
 #ifdef EOM_TEST_REPORT

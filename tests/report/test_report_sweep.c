@@ -95,10 +95,8 @@ int main(void)
         eom_sweep_options so;
         eom_sweep_options_init(&so);
         so.jobs = 2;
-        so.errbuf = err;
-        so.errsize = sizeof err;
         st = eom_sweep_run(build, &b, 51, values, &so, &sw);
-        CHECK_MSG(st == EOM_OK, "sweep: %s", err);
+        CHECK_MSG(st == EOM_OK, "sweep: %s", eom_sweep_errmsg(sw));
     }
     if (!st)
         st = build(&b, values[0], &sys);

@@ -1011,9 +1011,6 @@ def _sweep_run(model, bname, name, values, jobs, boundaries, boundary_tol, progr
                     py_errors.append(e)
             progress_cb = _lib.PROGRESS_FN(on_progress)
             sopts.progress = progress_cb
-        errbuf = ctypes.create_string_buffer(2048)
-        sopts.errbuf = ctypes.cast(errbuf, ctypes.c_char_p)
-        sopts.errsize = len(errbuf)
         out = ctypes.c_void_p()
         try:
             status = lib.eom_sweep_run(build_cb, None, values.size,
@@ -1025,7 +1022,8 @@ def _sweep_run(model, bname, name, values, jobs, boundaries, boundary_tol, progr
             if interrupted:
                 raise KeyboardInterrupt
             if status:
-                raise _error(status, text(errbuf.value))
+                # a failed sweep is handed back with its message (eom_sweep_errmsg)
+                raise _error(status, text(lib.eom_sweep_errmsg(out.value)))
             return result
         finally:
             lib.eom_sweep_free(out.value)

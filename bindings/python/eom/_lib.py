@@ -120,8 +120,8 @@ PROGRESS_FN = ctypes.CFUNCTYPE(None, _P, _I, _I)
 class SweepOptions(ctypes.Structure):
     _fields_ = [("struct_size", ctypes.c_size_t), ("jobs", _I), ("boundaries", _I),
                 ("boundary_tol", _D), ("analysis", ctypes.POINTER(AnalysisOptions)),
-                ("progress", PROGRESS_FN), ("progress_user", _P), ("errbuf", ctypes.c_char_p),
-                ("errsize", ctypes.c_size_t)]
+                ("progress", PROGRESS_FN), ("progress_user", _P), ("reserved_ptr", _P),
+                ("reserved_size", ctypes.c_size_t)]
 
 
 _PROTOTYPES = {
@@ -208,6 +208,7 @@ _PROTOTYPES = {
     "eom_sweep_run": (_I, [BUILD_FN, _P, _I, c_double_p, ctypes.POINTER(SweepOptions), c_void_pp]),
     "eom_sweep_free": (None, [_P]),
     "eom_sweep_count": (_I, [_P]),
+    "eom_sweep_errmsg": (ctypes.c_char_p, [_P]),
     "eom_sweep_value": (_D, [_P, _I]),
     "eom_sweep_analysis": (_P, [_P, _I]),
     "eom_sweep_result": (_P, [_P, _I]),
