@@ -236,6 +236,18 @@ static int larger_modulus(double complex a, double complex b)
     return creal(a) * creal(a) + cimag(a) * cimag(a) > creal(b) * creal(b) + cimag(b) * cimag(b);
 }
 
+/* re + i im without arithmetic (an inf or NaN part stays where it is);
+ * C11's CMPLX is missing from glibc's <complex.h> under clang 14, which
+ * builds the fuzzer.  C11 6.2.5: a complex has the layout of double[2]. */
+static double complex make_complex(double re, double im)
+{
+    union {
+        double complex z;
+        double part[2];
+    } u = {.part = {re, im}};
+    return u.z;
+}
+
 /* a / b by Smith's method (the ratio of b's parts first, so no square of
  * a part overflows), inline: the C library's __divdc3 rescales by logb and
  * checks every special case, and was a tenth of an analysis point.  b is
@@ -245,10 +257,10 @@ static double complex cdiv(double complex a, double complex b)
     double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
     if (fabs(br) >= fabs(bi)) {
         double r = bi / br, d = br + bi * r;
-        return CMPLX((ar + ai * r) / d, (ai - ar * r) / d);
+        return make_complex((ar + ai * r) / d, (ai - ar * r) / d);
     }
     double r = br / bi, d = bi + br * r;
-    return CMPLX((ar * r + ai) / d, (ai * r - ar) / d);
+    return make_complex((ar * r + ai) / d, (ai * r - ar) / d);
 }
 
 /* G(jw) on the grid, from the explicit system through its Hessenberg form. */
