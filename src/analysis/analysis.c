@@ -34,7 +34,7 @@ static int check_limit(double v, const char *name, char *msg, size_t msgsize)
 {
     if (v == 0.0 || (isfinite(v) && v > 0.0))
         return EOM_OK;
-    snprintf(msg, msgsize, "eom_analysis_options: %s = %g: must be 0 (chosen) or finite and > 0",
+    eomb_snprintf(msg, msgsize, "eom_analysis_options: %s = %g: must be 0 (chosen) or finite and > 0",
              name, v);
     return isfinite(v) ? EOM_ERR_ARGUMENT : EOM_ERR_NOT_FINITE;
 }
@@ -48,7 +48,7 @@ static int check_options(const eom_analysis_options *o, char *msg, size_t msgsiz
     if (!st)
         st = check_limit(o->tmax, "tmax", msg, msgsize);
     if (!st && o->fmin_hz > 0.0 && o->fmax_hz > 0.0 && !(o->fmin_hz < o->fmax_hz)) {
-        snprintf(msg, msgsize, "eom_analysis_options: fmin_hz = %g is not below fmax_hz = %g",
+        eomb_snprintf(msg, msgsize, "eom_analysis_options: fmin_hz = %g is not below fmax_hz = %g",
                  o->fmin_hz, o->fmax_hz);
         st = EOM_ERR_ARGUMENT;
     }
@@ -585,6 +585,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     for (int i = 0; i < 7; i++)
         an->status[i] = (o.flags & (1u << i)) ? EOM_ERR_UNSUPPORTED : EOM_ANALYSIS_NOT_REQUESTED;
 
+    const char *what = "the eigenvalues"; /* the part under way, for the message */
     int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
     if (status == EOM_OK)
         status = eoma_eigen(an, an->expl, ss, &o);
@@ -598,6 +599,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     unsigned need_min = EOM_ANALYSE_MINIMAL | EOM_ANALYSE_ZEROS | EOM_ANALYSE_GAIN |
                         EOM_ANALYSE_HSV | EOM_ANALYSE_TIME;
     if ((o.flags & need_min) && an->expl) {
+        what = "the minimal realisation";
         int st = eom_ss_minimal(an->expl, o.minimal_tol, &an->minimal);
         if (st == EOM_ERR_NOMEM) {
             status = st;
@@ -607,6 +609,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     }
     const eom_ss *mn = an->minimal;
     if ((o.flags & EOM_ANALYSE_ZEROS) && mn) {
+        what = "the transmission zeros";
         double ztol = o.minimal_tol > 0.0 ? o.minimal_tol : EOMA_MINIMAL_TOL;
         int st = eoma_zeros(al, mn, ztol, &an->zeros, &an->nzero, &an->nzero_inf,
                             &an->nzero_dropped);
@@ -617,6 +620,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         an->status[bit(EOM_ANALYSE_ZEROS)] = st;
     }
     if ((o.flags & EOM_ANALYSE_GAIN) && mn) {
+        what = "the steady-state gain";
         int st = compute_gain(an, mn);
         if (st == EOM_ERR_NOMEM) {
             status = st;
@@ -625,6 +629,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         an->status[bit(EOM_ANALYSE_GAIN)] = st;
     }
     if ((o.flags & EOM_ANALYSE_HSV) && mn) {
+        what = "the Hankel singular values";
         an->hsv = eomi_dalloc(al, (size_t)mn->n + 1);
         if (!an->hsv) {
             status = EOM_ERR_NOMEM;
@@ -639,6 +644,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         an->status[bit(EOM_ANALYSE_HSV)] = st;
     }
     if (o.flags & EOM_ANALYSE_FREQUENCY) {
+        what = "the frequency response";
         int nf;
         if (o.freq_hz && o.nfreq > 0) {
             nf = o.nfreq;
@@ -676,6 +682,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         an->status[bit(EOM_ANALYSE_FREQUENCY)] = st;
     }
     if ((o.flags & EOM_ANALYSE_TIME) && (mn || an->expl)) {
+        what = "the time responses";
         int st = time_responses(an, mn ? mn : an->expl, &o);
         if (st == EOM_ERR_NOMEM) {
             status = st;
@@ -686,7 +693,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
     *out = an;
     return EOM_OK;
 fail:
-    return fail_analysis(an, status, an->neig || an->ntrack ? "a part" : "the eigenvalues", out);
+    return fail_analysis(an, status, what, out);
 }
 
 const char *eom_analysis_errmsg(const eom_analysis *an) { return an ? an->errmsg : ""; }
