@@ -249,8 +249,6 @@ static double pdflatex_timeout(void)
     return t;
 }
 
-/* Runs both passes in texdir and moves report.pdf up into dir.  Returns 0
- * or EOMCLI_FAILED (reported; only a warning without require_pdf). */
 /* pdflatex's cross-reference files are rebuilt by any later compilation of
  * report.tex, so a finished report keeps only its source, data and log. */
 static void remove_byproducts(const char *texdir)
@@ -263,6 +261,8 @@ static void remove_byproducts(const char *texdir)
     }
 }
 
+/* Runs both passes in texdir and moves report.pdf up into dir.  Returns 0
+ * or EOMCLI_FAILED (reported; only a warning without require_pdf). */
 static int compile_report(const char *dir, const char *texdir, int require_pdf)
 {
     char program[4096], pdf[4400], final[4400];

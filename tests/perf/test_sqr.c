@@ -172,7 +172,7 @@ static void check_near_dependence(void)
     CHECK(la_sp_from_trips(al, &t, 1, &S) == EOM_OK);
     CHECK(la_sqr_factor(al, &S, &f) == EOM_OK);
     CHECK_MSG(f.rank == N, "rank %d", f.rank);
-    int dep[N], dense_dep[N];
+    int dep[N] = {0}, dense_dep[N] = {0}; /* defined even if a call fails */
     CHECK_MSG(la_sqr_near_dependent_cols(al, &f, 1e-8, dep) >= 1, "no near dependence");
     for (int j = 0; j < N; j++)
         for (int i = 0; i < M; i++)

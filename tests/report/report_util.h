@@ -248,6 +248,7 @@ static inline void point_free(point *p)
 
 static inline int load_point(const char *file, const char *param, double value, point *p)
 {
+    *p = (point){0}; /* point_free is safe on a point that failed to load */
     const char *names[1] = {param};
     char err[512] = "";
     eom_system *sys = NULL;
