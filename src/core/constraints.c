@@ -116,7 +116,10 @@ static int warn_ill_conditioned(const eomi_model *m, const eomi_eqs *e)
         return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory");
     double ratio = 1.0;
     int n = near_dependent(m, e, dep, &ratio);
-    int st = n < 0 ? eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory") : EOM_OK;
+    int st = n == EOM_ERR_NOMEM ? eomi_error(m->sys, n, "out of memory")
+             : n < 0 ? eomi_error(m->sys, n, "a linear-algebra routine failed while judging "
+                                  "nearly redundant constraints")
+                     : EOM_OK;
     if (n > 0) {
         char list[800];
         size_t used = 0;
