@@ -504,7 +504,7 @@ int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep)
         for (int i = 0; i < r; i++)
             big = fmax(big, fabs(w[i]));
         for (int i = 0; i < r; i++)
-            if (fabs(w[i]) > 1e-8 * fmax(1.0, big))
+            if (fabs(w[i]) > LA_COMBINE_RTOL * fmax(1.0, big))
                 dep[f->perm[i]] = 1;
     }
     eomi_free(al, w);
@@ -543,7 +543,7 @@ int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double r
         for (int i = 0; i < k; i++)
             big = fmax(big, fabs(w[i]));
         for (int i = 0; i < k; i++)
-            if (fabs(w[i]) > 1e-8 * fmax(1.0, big))
+            if (fabs(w[i]) > LA_COMBINE_RTOL * fmax(1.0, big))
                 dep[f->perm[i]] = 1;
     }
     eomi_free(al, w);

@@ -13,6 +13,11 @@
 
 #include "base/alloc.h"
 
+/* A row (column) takes part in a dependence when its coefficient in the
+ * combination is above this fraction of the largest (or of 1): the one
+ * significance rule of the dense and the structured screens. */
+#define LA_COMBINE_RTOL 1e-8
+
 /* C = alpha op(A) op(B) + beta C, op = 'N' or 'T' (dgemm). */
 void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
              const double *B, int ldb, double beta, double *C, int ldc);

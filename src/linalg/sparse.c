@@ -8,6 +8,7 @@
 #include <SuiteSparseQR_C.h>
 
 #include "eom/eom.h"
+#include "linalg/la.h"
 #include "linalg/sparse.h"
 
 _Static_assert(sizeof(la_index) == sizeof(SuiteSparse_long), "la_index is SuiteSparse_long");
@@ -639,7 +640,7 @@ int la_sqr_near_dependent_cols(const eomi_allocator *al, const la_sqr *f, double
             wmax = fmax(wmax, fabs(w[i]));
         /* the same significance rule as la_qr_near_dependent_rows */
         for (int i = 0; i < k; i++)
-            if (fabs(w[i]) > 1e-8 * fmax(1.0, wmax))
+            if (fabs(w[i]) > LA_COMBINE_RTOL * fmax(1.0, wmax))
                 dep[f->E ? f->E[i] : i] = 1;
     }
     eomi_free(al, w);
