@@ -151,3 +151,17 @@ void eomi_point_radii(const eomi_model *m, citem *ci, const double loc[3])
         v3_sub(ci->loc[b], c, ci->r[b]);
     }
 }
+
+/* Checks a direction field: given, finite (checked already), non-zero. */
+int eomi_unit_axis(eomi_model *m, citem *ci, const char *field, const double a[3], double u[3])
+{
+    if (isnan(a[0]))
+        return eomi_field_error(m, ci, EOM_ERR_AXIS, field,
+                                "an axis is needed when forces or moments is 1 or 2");
+    double n = v3_norm(a);
+    if (n == 0.0)
+        return eomi_field_error(m, ci, EOM_ERR_AXIS, field, "the axis has zero length");
+    for (int i = 0; i < 3; i++)
+        u[i] = a[i] / n;
+    return EOM_OK;
+}

@@ -11,20 +11,6 @@
 
 #include "core/model.h"
 
-/* Checks a direction field: given, finite (checked already), non-zero. */
-static int unit_axis(eomi_model *m, citem *ci, const char *field, const double a[3], double u[3])
-{
-    if (isnan(a[0]))
-        return eomi_field_error(m, ci, EOM_ERR_AXIS, field,
-                                "an axis is needed when forces or moments is 1 or 2");
-    double n = v3_norm(a);
-    if (n == 0.0)
-        return eomi_field_error(m, ci, EOM_ERR_AXIS, field, "the axis has zero length");
-    for (int i = 0; i < 3; i++)
-        u[i] = a[i] / n;
-    return EOM_OK;
-}
-
 static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d, int has_rolling)
 {
     int st = eomi_find_body(m, ci, "body1", d->body1, &ci->body[0]);
@@ -46,7 +32,7 @@ static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d
     ci->nm = d->moments;
     int needs_axis = ci->nf == 1 || ci->nf == 2 || ci->nm == 1 || ci->nm == 2;
     if (needs_axis) {
-        st = unit_axis(m, ci, "axis", d->axis, ci->u);
+        st = eomi_unit_axis(m, ci, "axis", d->axis, ci->u);
         if (st)
             return st;
         normal_basis(ci->u, ci->nu);
@@ -58,7 +44,7 @@ static int compile_point(eomi_model *m, citem *ci, const eom_rigid_point_desc *d
         normal_basis(ci->u, ci->nu);
     }
     if (has_rolling && !isnan(d->rolling_axis[0])) {
-        st = unit_axis(m, ci, "rolling_axis", d->rolling_axis, ci->ur);
+        st = eomi_unit_axis(m, ci, "rolling_axis", d->rolling_axis, ci->ur);
         if (st)
             return st;
         ci->rolling = 1;

@@ -53,13 +53,10 @@ static int tyre_fields(eomi_model *m, citem *ci, const eom_tyre_desc *d)
     if (!(d->relaxation_length >= 0))
         return eomi_field_error(m, ci, EOM_ERR_INVALID_VALUE, "relaxation_length",
                                 "must not be negative (%g)", d->relaxation_length);
-    double n = v3_norm(d->axis);
-    if (n == 0.0)
-        return eomi_field_error(m, ci, EOM_ERR_AXIS, "axis", "the axis has zero length");
-    for (int i = 0; i < 3; i++)
-        ci->u[i] = d->axis[i] / n;
-    normal_basis(ci->u, ci->nu);
-    return EOM_OK;
+    int st = eomi_unit_axis(m, ci, "axis", d->axis, ci->u); /* required: never NaN */
+    if (!st)
+        normal_basis(ci->u, ci->nu);
+    return st;
 }
 
 static int compile_tyre(eomi_model *m, citem *ci)

@@ -188,6 +188,11 @@ int selection_rows(int k, const double u[3], const double nu[2][3], double rows[
  * sign2 * G_2 for body 1 (sign2 = -1 for most items). */
 void point_line_rows(citem *ci, double sign2);
 
+/* u = the unit vector along the direction field a: an error naming the
+ * field when it is not given (NaN: needed when forces or moments is 1 or
+ * 2) or has zero length. */
+int eomi_unit_axis(eomi_model *m, citem *ci, const char *field, const double a[3], double u[3]);
+
 /* Resolves a body name to an index (ground = m->nbody); reports an error
  * naming the field otherwise. */
 int eomi_find_body(eomi_model *m, const citem *ci, const char *field, const char *name, int *index);
