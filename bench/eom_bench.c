@@ -32,6 +32,7 @@
 #include "eom/eom.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
+#include "peer_mujoco.h"
 
 #ifndef EOM_BENCH_DATA
 #define EOM_BENCH_DATA "tests/data"
@@ -61,6 +62,22 @@ typedef struct result_line {
     int ok;
 } result_line;
 
+/* The chain cases' links: length, mass, hinge stiffness (chain_build), and
+ * the weights' g (a weight's default, docs/model-format.md), which the
+ * MuJoCo peer must match. */
+#define CHAIN_L 0.5
+#define CHAIN_M 1.0
+#define CHAIN_K 1000.0
+#define CHAIN_G 9.81
+
+/* What the peer child reports for one chain (mj: MuJoCo). */
+typedef struct peer_line {
+    int runs, states, ok;
+    double median, minimum; /* mjd_transitionFD */
+    double eig_rel;         /* largest |lambda_mj - lambda_eom| / |lambda_eom|; < 0: not compared */
+    double residual;        /* net force at MuJoCo's reference state / spring torque */
+} peer_line;
+
 static eomi_path g_path = EOMI_PATH_AUTO;
 static double g_budget = 1.0;
 static int g_max_analysis = 700;
@@ -76,43 +93,78 @@ static int one_call(eom_system *s, int what, eom_result **r)
     return eomi_linearise_path(s, g_path, r);
 }
 
-/* Median of repeated calls, at least 1 run, up to budget seconds (at
- * least 3 runs when they are quick). */
-static int time_it(eom_system *s, int what, int *states, int *runs, double *median,
-                   double *minimum)
+/* Median and minimum of repeated calls of call(ctx), at least 1 run, up to
+ * budget seconds (at least 3 runs when they are quick); after(ctx), when
+ * given, runs after each call outside the timing (frees its result). */
+static int time_calls(int (*call)(void *), void (*after)(void *), void *ctx, int *runs,
+                      double *median, double *minimum)
 {
-    int cap = 100000, n = 0, analyse = what == TIME_ANALYSIS;
+    int cap = 100000, n = 0;
     double *t = malloc(sizeof *t * (size_t)cap);
     double start = now();
     int st = 0;
-    eom_result *kept = NULL;
     while (n < cap && (n < 1 || (n < 3 && now() - start < 10 * g_budget) || now() - start < g_budget)) {
-        eom_result *r = what == TIME_INTO ? kept : NULL;
         double t0 = now();
-        st = one_call(s, what, &r);
-        if (!st && analyse) {
-            eom_analysis *an = NULL;
-            st = eom_analyse_result(r, NULL, &an);
-            eom_analysis_free(an);
-        }
+        st = call(ctx);
         t[n++] = now() - t0;
-        if (st) {
-            fprintf(stderr, "eom-bench: %s\n", eom_errmsg(s));
-            eom_result_free(r);
+        if (st)
             break;
-        }
-        *states = eom_result_dimension(r, EOM_DIM_STATES);
-        if (what == TIME_INTO)
-            kept = r;
-        else
-            eom_result_free(r);
+        if (after)
+            after(ctx);
     }
-    eom_result_free(kept);
     qsort(t, (size_t)n, sizeof *t, cmp_double);
     *runs = n;
     *median = t[n / 2];
     *minimum = t[0];
     free(t);
+    return st;
+}
+
+/* One libeom call being timed: the system, what is timed, the result
+ * (kept across calls for TIME_INTO) and its state count. */
+typedef struct eom_call {
+    eom_system *s;
+    int what, states;
+    eom_result *r;
+} eom_call;
+
+static int eom_timed(void *ctx)
+{
+    eom_call *c = ctx;
+    if (c->what != TIME_INTO) {
+        eom_result_free(c->r);
+        c->r = NULL;
+    }
+    int st = one_call(c->s, c->what, &c->r);
+    if (!st && c->what == TIME_ANALYSIS) {
+        eom_analysis *an = NULL;
+        st = eom_analyse_result(c->r, NULL, &an);
+        eom_analysis_free(an);
+    }
+    if (st)
+        fprintf(stderr, "eom-bench: %s\n", eom_errmsg(c->s));
+    return st;
+}
+
+/* Outside the timing: the state count, and the result freed unless reused. */
+static void eom_timed_after(void *ctx)
+{
+    eom_call *c = ctx;
+    c->states = eom_result_dimension(c->r, EOM_DIM_STATES);
+    if (c->what != TIME_INTO) {
+        eom_result_free(c->r);
+        c->r = NULL;
+    }
+}
+
+static int time_it(eom_system *s, int what, int *states, int *runs, double *median,
+                   double *minimum)
+{
+    eom_call c = {s, what, 0, NULL};
+    int st = time_calls(eom_timed, eom_timed_after, &c, runs, median, minimum);
+    eom_result_free(c.r);
+    if (!st)
+        *states = c.states;
     return st;
 }
 
@@ -135,7 +187,7 @@ static eom_system *build_case(const char *name)
     if (sscanf(name, "cook_%d", &n) == 1)
         return cook_build(n, 5);
     if (sscanf(name, "chain_%d", &n) == 1)
-        return chain_build(n, 0.5, 1.0, 1000.0);
+        return chain_build(n, CHAIN_L, CHAIN_M, CHAIN_K);
     return NULL;
 }
 
@@ -161,7 +213,10 @@ static void run_child(const char *name, int fd)
     _exit(0);
 }
 
-static int run_case(const char *name, result_line *out)
+/* Runs child(name, fd) in a forked process that writes size bytes to fd
+ * into out; the child's peak RSS into *rss (bytes).  0 when it did. */
+static int run_forked(void (*child)(const char *, int), const char *name, void *out,
+                      size_t size, long *rss)
 {
     int p[2];
     if (pipe(p))
@@ -170,23 +225,190 @@ static int run_case(const char *name, result_line *out)
     pid_t pid = fork();
     if (pid == 0) {
         close(p[0]);
-        run_child(name, p[1]);
+        child(name, p[1]);
     }
     close(p[1]);
-    memset(out, 0, sizeof *out);
-    ssize_t got = read(p[0], out, sizeof *out);
+    memset(out, 0, size);
+    ssize_t got = read(p[0], out, size);
     close(p[0]);
     int status = 0;
     struct rusage ru;
-    if (pid < 0 || wait4(pid, &status, 0, &ru) < 0 || got != (ssize_t)sizeof *out || !out->ok)
+    if (pid < 0 || wait4(pid, &status, 0, &ru) < 0 || got != (ssize_t)size)
         return 1;
-    out->rss = ru.ru_maxrss * 1024L;
+    *rss = ru.ru_maxrss * 1024L;
     return 0;
+}
+
+static int run_case(const char *name, result_line *out)
+{
+    return run_forked(run_child, name, out, sizeof *out, &out->rss) || !out->ok;
+}
+
+/* ---- peers (--peers): the chains in MuJoCo, bench/peer_mujoco.c ---- */
+
+static int g_peer_max_bodies = 640;
+
+/* The peer must agree with libeom to this (relative, per eigenvalue), and
+ * its reference state be at rest to this fraction of the spring torque. */
+#define PEER_EIG_TOL 1e-6
+#define PEER_REST_TOL 1e-12
+
+static int peer_timed(void *ctx)
+{
+    peer_chain_transition(ctx);
+    return 0;
+}
+
+/* Largest distance from an eigenvalue of a to the nearest not yet matched
+ * one of b, relative to the modulus of a's (count of each: n). */
+static double eigen_disagreement(const double *a, const double *b, int n)
+{
+    char *used = calloc((size_t)n, 1);
+    if (!used)
+        return NAN;
+    double worst = 0;
+    for (int i = 0; i < n; i++) {
+        int best = -1;
+        double dbest = INFINITY;
+        for (int j = 0; j < n; j++) {
+            double d = hypot(a[2 * i] - b[2 * j], a[2 * i + 1] - b[2 * j + 1]);
+            if (!used[j] && d < dbest) {
+                dbest = d;
+                best = j;
+            }
+        }
+        used[best] = 1;
+        worst = fmax(worst, dbest / hypot(a[2 * i], a[2 * i + 1]));
+    }
+    free(used);
+    return worst;
+}
+
+/* libeom's eigenvalues of chain n into *eig (2 * count doubles, malloc);
+ * returns the count, -1 on failure. */
+static int eom_chain_eigenvalues(int n, double **eig)
+{
+    eom_system *s = chain_build(n, CHAIN_L, CHAIN_M, CHAIN_K);
+    eom_result *r = NULL;
+    eom_analysis *an = NULL;
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0; /* eigenvalues only */
+    int count = -1;
+    if (s && !eom_linearise(s, &r) && !eom_analyse_result(r, &o, &an)) {
+        count = eom_analysis_eigen_count(an);
+        *eig = malloc(sizeof **eig * 2 * (size_t)(count ? count : 1));
+        if (*eig)
+            memcpy(*eig, eom_analysis_eigenvalues(an), sizeof **eig * 2 * (size_t)count);
+        else
+            count = -1;
+    }
+    eom_analysis_free(an);
+    eom_result_free(r);
+    eom_system_free(s);
+    return count;
+}
+
+/* The peer's eigenvalues against libeom's (chains up to
+ * --max-analysis-states states): out->eig_rel, or 0 when they cannot be
+ * compared. */
+static int compare_eigenvalues(peer_chain *c, int n, peer_line *out)
+{
+    double *mine = NULL, *theirs = malloc(sizeof *theirs * 2 * (size_t)out->states);
+    char err[256] = "";
+    int count = eom_chain_eigenvalues(n, &mine);
+    int got = theirs ? peer_chain_eigenvalues(c, theirs, err, sizeof err) : -1;
+    int ok = count == out->states && got == count;
+    if (ok)
+        out->eig_rel = eigen_disagreement(mine, theirs, count);
+    else
+        fprintf(stderr, "eom-bench: chain_%d: eigenvalues not compared (libeom %d, MuJoCo %d%s%s)\n",
+                n, count, got, *err ? ": " : "", err);
+    free(mine);
+    free(theirs);
+    return ok;
+}
+
+/* In the child: builds chain `name` in MuJoCo, times mjd_transitionFD and
+ * compares the eigenvalues; writes one peer_line to fd. */
+static void run_peer_child(const char *name, int fd)
+{
+    peer_line r = {0};
+    r.eig_rel = -1;
+    int n = 0;
+    sscanf(name, "chain_%d", &n);
+    peer_chain_params p = {n, CHAIN_L, CHAIN_M, CHAIN_K, CHAIN_G};
+    char err[1100] = "";
+    peer_chain *c = peer_chain_create(&p, err, sizeof err);
+    if (c) {
+        r.states = peer_chain_states(c);
+        r.residual = peer_chain_residual(c);
+        time_calls(peer_timed, NULL, c, &r.runs, &r.median, &r.minimum);
+        r.ok = r.states > g_max_analysis || compare_eigenvalues(c, n, &r);
+    } else
+        fprintf(stderr, "eom-bench: %s in MuJoCo: %s\n", name, err);
+    peer_chain_free(c);
+    if (write(fd, &r, sizeof r) != (ssize_t)sizeof r)
+        _exit(1);
+    _exit(0);
+}
+
+static int run_peer(const char *name, peer_line *out)
+{
+    long rss;
+    return run_forked(run_peer_child, name, out, sizeof *out, &rss) || !out->ok;
+}
+
+/* The peer's verdict: its reference state must be an equilibrium and its
+ * eigenvalues libeom's (PEER_EIG_TOL); 1 (and a message) when not. */
+static int peer_check(const char *name, const peer_line *p, const result_line *r)
+{
+    int bad = 0;
+    if (p->states != r->states) {
+        fprintf(stderr, "eom-bench: %s: MuJoCo has %d states, libeom %d\n", name, p->states,
+                r->states);
+        bad = 1;
+    }
+    if (!(p->residual <= PEER_REST_TOL)) {
+        fprintf(stderr, "eom-bench: %s: MuJoCo's reference state is not at rest (net force "
+                        "%.3g of the spring torque)\n", name, p->residual);
+        bad = 1;
+    }
+    if (p->eig_rel >= 0 && !(p->eig_rel <= PEER_EIG_TOL)) {
+        fprintf(stderr, "eom-bench: %s: MuJoCo's eigenvalues differ from libeom's by %.3g\n",
+                name, p->eig_rel);
+        bad = 1;
+    }
+    return bad;
+}
+
+static void print_peer_row(const peer_line *p, const result_line *r)
+{
+    char agree[64] = "";
+    if (p->eig_rel >= 0)
+        snprintf(agree, sizeof agree, ", eigenvalues to %.2g", p->eig_rel);
+    printf("  %-10s %7d %6d %11.4g ms   libeom/MuJoCo %.3g%s\n", "MuJoCo FD", p->states,
+           p->runs, 1e3 * p->median, r->lin / p->median, agree);
+}
+
+static void print_peer_json(const peer_line *p)
+{
+    if (!p) {
+        printf(", \"mujoco_median_s\": null");
+        return;
+    }
+    printf(", \"mujoco_median_s\": %.6e, \"mujoco_min_s\": %.6e, \"mujoco_runs\": %d, "
+           "\"mujoco_eigen_rel_diff\": ",
+           p->median, p->minimum, p->runs);
+    if (p->eig_rel >= 0)
+        printf("%.3e", p->eig_rel);
+    else
+        printf("null");
 }
 
 int main(int argc, char **argv)
 {
-    int json = 0, max_bodies = 1000, threads = 0;
+    int json = 0, max_bodies = 1000, threads = 0, peers = 0;
     const char *only = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0)
@@ -205,16 +427,23 @@ int main(int argc, char **argv)
             threads = atoi(argv[++i]);
         else if (strcmp(argv[i], "--case") == 0 && i + 1 < argc)
             only = argv[++i];
+        else if (strcmp(argv[i], "--peers") == 0)
+            peers = 1;
+        else if (strcmp(argv[i], "--peers-max-bodies") == 0 && i + 1 < argc)
+            g_peer_max_bodies = atoi(argv[++i]);
         else if (strcmp(argv[i], "--help") == 0) {
             printf("usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]\n"
                    "                 [--max-analysis-states N] [--max-bodies N] [--threads N]\n"
-                   "                 [--case NAME]\n"
+                   "                 [--case NAME] [--peers] [--peers-max-bodies N]\n"
                    "Times eom_linearise and eom_linearise + eom_analyse_result on the bicycle,\n"
                    "the full car, Cook's membrane (4, 8, 16) and chains of 10 ... 1000 links;\n"
                    "prints medians, peak memory and the growth exponent over the chains.\n"
                    "The analysis is not timed above N states (default 700).  --threads sets\n"
                    "OpenBLAS's thread count for this process (default: OpenBLAS's own).\n"
-                   "--case runs one case only (for profiling).\n");
+                   "--case runs one case only (for profiling).  --peers also times MuJoCo's\n"
+                   "mjd_transitionFD (centred) on each chain of up to N bodies (default 640),\n"
+                   "prints libeom/MuJoCo and checks the eigenvalues against libeom's (fails\n"
+                   "above 1e-6); it needs eom-bench built with libmujoco-dev.\n");
             return 0;
         } else if (strcmp(argv[i], "--version") == 0) {
             printf("eom-bench %s\n", eom_version_string());
@@ -224,6 +453,11 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if (peers && !peer_mujoco_built()) {
+        fprintf(stderr, "eom-bench: --peers: MuJoCo was not found at build time "
+                        "(install libmujoco-dev and configure again)\n");
+        return 2;
+    }
     if (threads > 0)
         openblas_set_num_threads(threads);
     const char *names[] = {"bicycle", "full_car", "cook_4", "cook_8", "cook_16", "chain_10",
@@ -231,7 +465,8 @@ int main(int argc, char **argv)
     const int nbodies[] = {4, 0, 25, 81, 289, 10, 40, 160, 640, 1000};
     int nc = (int)(sizeof names / sizeof names[0]);
     result_line res[16];
-    int done[16] = {0}, fail = 0, header = 0;
+    peer_line peer[16];
+    int done[16] = {0}, peered[16] = {0}, fail = 0, header = 0;
     for (int i = 0; i < nc; i++) {
         if (nbodies[i] > max_bodies || (only && strcmp(only, names[i]) != 0))
             continue;
@@ -241,6 +476,16 @@ int main(int argc, char **argv)
             continue;
         }
         done[i] = 1;
+        int is_chain = strncmp(names[i], "chain_", 6) == 0;
+        if (peers && is_chain && nbodies[i] <= g_peer_max_bodies) {
+            if (run_peer(names[i], &peer[i])) {
+                fprintf(stderr, "eom-bench: case %s in MuJoCo failed\n", names[i]);
+                fail = 1;
+            } else {
+                peered[i] = 1;
+                fail |= peer_check(names[i], &peer[i], &res[i]);
+            }
+        }
         if (!json) {
             if (!header++)
                 printf("%-12s %7s %6s %14s %14s %16s %10s\n", "case", "states", "runs",
@@ -251,6 +496,8 @@ int main(int argc, char **argv)
             printf("%-12s %7d %6d %11.4g ms %11.4g ms %16s %7.1f MiB\n", names[i],
                    res[i].states, res[i].runs, 1e3 * res[i].lin, 1e3 * res[i].into, an,
                    res[i].rss / 1048576.0);
+            if (peered[i])
+                print_peer_row(&peer[i], &res[i]);
         }
     }
     /* growth exponent of the linearise time over the chains */
@@ -267,8 +514,12 @@ int main(int argc, char **argv)
         }
     double slope = k >= 2 ? (k * sxy - sx * sy) / (k * sxx - sx * sx) : NAN;
     if (json) {
-        printf("{\"path\": \"%s\", \"cases\": [",
+        printf("{\"path\": \"%s\", ",
                g_path == EOMI_PATH_DENSE ? "dense" : g_path == EOMI_PATH_SPARSE ? "sparse" : "auto");
+        if (peers)
+            printf("\"mujoco_version\": %d, \"mujoco_fd_eps\": %g, ", peer_mujoco_version(),
+                   PEER_FD_EPS);
+        printf("\"cases\": [");
         int first = 1;
         for (int i = 0; i < nc; i++) {
             if (!done[i])
@@ -282,7 +533,10 @@ int main(int argc, char **argv)
                 printf("%.6e", res[i].amed);
             else
                 printf("null");
-            printf(", \"peak_rss_bytes\": %ld}", res[i].rss);
+            printf(", \"peak_rss_bytes\": %ld", res[i].rss);
+            if (peers && strncmp(names[i], "chain_", 6) == 0)
+                print_peer_json(peered[i] ? &peer[i] : NULL);
+            printf("}");
             first = 0;
         }
         printf("], \"chain_growth_exponent\": ");
