@@ -247,6 +247,7 @@ static int run_case(const char *name, result_line *out)
 /* ---- peers (--peers): the chains in MuJoCo, bench/peer_mujoco.c ---- */
 
 static int g_peer_max_bodies = 640;
+static double g_peer_eps = PEER_FD_EPS;
 
 /* The peer must agree with libeom to this (relative, per eigenvalue), and
  * its reference state be at rest to this fraction of the spring torque. */
@@ -255,7 +256,7 @@ static int g_peer_max_bodies = 640;
 
 static int peer_timed(void *ctx)
 {
-    peer_chain_transition(ctx);
+    peer_chain_transition(ctx, g_peer_eps);
     return 0;
 }
 
@@ -398,8 +399,8 @@ static void print_peer_json(const peer_line *p)
         return;
     }
     printf(", \"mujoco_median_s\": %.6e, \"mujoco_min_s\": %.6e, \"mujoco_runs\": %d, "
-           "\"mujoco_eigen_rel_diff\": ",
-           p->median, p->minimum, p->runs);
+           "\"mujoco_rest_residual\": %.3e, \"mujoco_eigen_rel_diff\": ",
+           p->median, p->minimum, p->runs, p->residual);
     if (p->eig_rel >= 0)
         printf("%.3e", p->eig_rel);
     else
@@ -431,19 +432,23 @@ int main(int argc, char **argv)
             peers = 1;
         else if (strcmp(argv[i], "--peers-max-bodies") == 0 && i + 1 < argc)
             g_peer_max_bodies = atoi(argv[++i]);
+        else if (strcmp(argv[i], "--peers-eps") == 0 && i + 1 < argc)
+            g_peer_eps = atof(argv[++i]);
         else if (strcmp(argv[i], "--help") == 0) {
             printf("usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]\n"
                    "                 [--max-analysis-states N] [--max-bodies N] [--threads N]\n"
                    "                 [--case NAME] [--peers] [--peers-max-bodies N]\n"
+                   "                 [--peers-eps E]\n"
                    "Times eom_linearise and eom_linearise + eom_analyse_result on the bicycle,\n"
                    "the full car, Cook's membrane (4, 8, 16) and chains of 10 ... 1000 links;\n"
                    "prints medians, peak memory and the growth exponent over the chains.\n"
                    "The analysis is not timed above N states (default 700).  --threads sets\n"
                    "OpenBLAS's thread count for this process (default: OpenBLAS's own).\n"
                    "--case runs one case only (for profiling).  --peers also times MuJoCo's\n"
-                   "mjd_transitionFD (centred) on each chain of up to N bodies (default 640),\n"
-                   "prints libeom/MuJoCo and checks the eigenvalues against libeom's (fails\n"
-                   "above 1e-6); it needs eom-bench built with libmujoco-dev.\n");
+                   "mjd_transitionFD (centred, step E, default 1e-6) on each chain of up to N\n"
+                   "bodies (default 640), prints libeom/MuJoCo and checks MuJoCo's eigenvalues\n"
+                   "against libeom's (fails above 1e-6); it needs eom-bench built with\n"
+                   "libmujoco-dev.\n");
             return 0;
         } else if (strcmp(argv[i], "--version") == 0) {
             printf("eom-bench %s\n", eom_version_string());
@@ -498,6 +503,9 @@ int main(int argc, char **argv)
                    res[i].rss / 1048576.0);
             if (peered[i])
                 print_peer_row(&peer[i], &res[i]);
+            else if (peers && is_chain)
+                printf("  %-10s (not timed above %d bodies: --peers-max-bodies)\n", "MuJoCo FD",
+                       g_peer_max_bodies);
         }
     }
     /* growth exponent of the linearise time over the chains */
@@ -518,7 +526,7 @@ int main(int argc, char **argv)
                g_path == EOMI_PATH_DENSE ? "dense" : g_path == EOMI_PATH_SPARSE ? "sparse" : "auto");
         if (peers)
             printf("\"mujoco_version\": %d, \"mujoco_fd_eps\": %g, ", peer_mujoco_version(),
-                   PEER_FD_EPS);
+                   g_peer_eps);
         printf("\"cases\": [");
         int first = 1;
         for (int i = 0; i < nc; i++) {

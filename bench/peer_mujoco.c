@@ -18,7 +18,7 @@ peer_chain *peer_chain_create(const peer_chain_params *p, char *err, size_t errs
 }
 
 void peer_chain_free(peer_chain *c) {}
-void peer_chain_transition(peer_chain *c) {}
+void peer_chain_transition(peer_chain *c, double eps) {}
 
 int peer_chain_eigenvalues(peer_chain *c, double *eig, char *err, size_t errsz)
 {
@@ -209,9 +209,9 @@ void peer_chain_free(peer_chain *c)
     free(c);
 }
 
-void peer_chain_transition(peer_chain *c)
+void peer_chain_transition(peer_chain *c, double eps)
 {
-    mjd_transitionFD(c->model, c->data, PEER_FD_EPS, 1, c->a, NULL, NULL, NULL);
+    mjd_transitionFD(c->model, c->data, eps, 1, c->a, NULL, NULL, NULL);
 }
 
 int peer_chain_states(const peer_chain *c) { return c->nx; }

@@ -30,9 +30,9 @@ int peer_mujoco_version(void);
 peer_chain *peer_chain_create(const peer_chain_params *p, char *err, size_t errsz);
 void peer_chain_free(peer_chain *c);
 
-/* One mjd_transitionFD (centred differences, PEER_FD_EPS) at the reference
+/* One mjd_transitionFD (centred differences of step eps) at the reference
  * state: what the benchmark times. */
-void peer_chain_transition(peer_chain *c);
+void peer_chain_transition(peer_chain *c, double eps);
 
 /* The continuous-time eigenvalues of the last transition's A: 2 * states
  * doubles (re, im) into eig; returns the count, or -1 with err set. */
@@ -46,6 +46,7 @@ int peer_chain_states(const peer_chain *c);
  * round-off in equilibrium, so it checks the springs' reference angles. */
 double peer_chain_residual(const peer_chain *c);
 
+/* The default step of the differences (eom-bench --peers-eps). */
 #define PEER_FD_EPS 1e-6
 
 #endif
