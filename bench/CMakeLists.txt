@@ -26,12 +26,13 @@ message(STATUS "eom-bench --peers (MuJoCo): ${EOM_BENCH_HAVE_MUJOCO}")
 
 # The peer's physics checked against libeom where MuJoCo is installed (not
 # in CI, which does not install it): eom-bench --peers fails when MuJoCo's
-# eigenvalues of the chain differ from libeom's by more than 1e-6 or its
-# reference state is not at rest.  chain_160 spans three MJCF files.
+# eigenvalues of the chain differ from libeom's by more than 1e-6 (each
+# relative to its own modulus) or its reference state is not at rest.
+# chain_160 spans three MJCF files; its step 1e-7 keeps MuJoCo's truncation
+# error (3.7e-7 at the default 1e-6) well below the bound: 2.2e-8.
 if(EOM_BUILD_TESTS AND EOM_BENCH_HAVE_MUJOCO)
   enable_testing()
-  foreach(links 10 160)
-    add_test(NAME bench_peers_chain_${links}
-             COMMAND eom_bench --peers --quick --case chain_${links})
-  endforeach()
+  add_test(NAME bench_peers_chain_10 COMMAND eom_bench --peers --quick --case chain_10)
+  add_test(NAME bench_peers_chain_160
+           COMMAND eom_bench --peers --quick --case chain_160 --peers-eps 1e-7)
 endif()

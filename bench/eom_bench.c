@@ -75,6 +75,7 @@ typedef struct peer_line {
     int runs, states, ok;
     double median, minimum; /* mjd_transitionFD */
     double eig_rel;         /* largest |lambda_mj - lambda_eom| / |lambda_eom|; < 0: not compared */
+    double eig_of_max;      /* largest |lambda_mj - lambda_eom| / max |lambda_eom| */
     double residual;        /* net force at MuJoCo's reference state / spring torque */
 } peer_line;
 
@@ -260,17 +261,20 @@ static int peer_timed(void *ctx)
     return 0;
 }
 
-/* Largest distance from an eigenvalue of a to the nearest not yet matched
- * one of b, relative to the modulus of a's (count of each: n). */
-static double eigen_disagreement(const double *a, const double *b, int n)
+/* Matches each eigenvalue of a to the nearest not yet matched one of b
+ * (count of each: n); the largest distance relative to the modulus of a's
+ * into *own, and relative to the largest modulus of a into *of_max.  0
+ * when done. */
+static int eigen_disagreement(const double *a, const double *b, int n, double *own,
+                              double *of_max)
 {
     char *used = calloc((size_t)n, 1);
     if (!used)
-        return NAN;
-    double worst = 0;
+        return 1;
+    double worst = 0, dmax = 0, amax = 0;
     for (int i = 0; i < n; i++) {
         int best = -1;
-        double dbest = INFINITY;
+        double dbest = INFINITY, mod = hypot(a[2 * i], a[2 * i + 1]);
         for (int j = 0; j < n; j++) {
             double d = hypot(a[2 * i] - b[2 * j], a[2 * i + 1] - b[2 * j + 1]);
             if (!used[j] && d < dbest) {
@@ -279,10 +283,14 @@ static double eigen_disagreement(const double *a, const double *b, int n)
             }
         }
         used[best] = 1;
-        worst = fmax(worst, dbest / hypot(a[2 * i], a[2 * i + 1]));
+        worst = fmax(worst, mod > 0 ? dbest / mod : dbest > 0 ? INFINITY : 0);
+        dmax = fmax(dmax, dbest);
+        amax = fmax(amax, mod);
     }
     free(used);
-    return worst;
+    *own = worst;
+    *of_max = amax > 0 ? dmax / amax : dmax;
+    return 0;
 }
 
 /* libeom's eigenvalues of chain n into *eig (2 * count doubles, malloc);
@@ -311,20 +319,21 @@ static int eom_chain_eigenvalues(int n, double **eig)
 }
 
 /* The peer's eigenvalues against libeom's (chains up to
- * --max-analysis-states states): out->eig_rel, or 0 when they cannot be
- * compared. */
+ * --max-analysis-states states): out->eig_rel and eig_of_max, or 0 when
+ * they cannot be compared. */
 static int compare_eigenvalues(peer_chain *c, int n, peer_line *out)
 {
     double *mine = NULL, *theirs = malloc(sizeof *theirs * 2 * (size_t)out->states);
     char err[256] = "";
     int count = eom_chain_eigenvalues(n, &mine);
     int got = theirs ? peer_chain_eigenvalues(c, theirs, err, sizeof err) : -1;
-    int ok = count == out->states && got == count;
-    if (ok)
-        out->eig_rel = eigen_disagreement(mine, theirs, count);
-    else
+    int ok = count == out->states && got == count &&
+             !eigen_disagreement(mine, theirs, count, &out->eig_rel, &out->eig_of_max);
+    if (!ok) {
+        out->eig_rel = -1;
         fprintf(stderr, "eom-bench: chain_%d: eigenvalues not compared (libeom %d, MuJoCo %d%s%s)\n",
                 n, count, got, *err ? ": " : "", err);
+    }
     free(mine);
     free(theirs);
     return ok;
@@ -387,7 +396,8 @@ static void print_peer_row(const peer_line *p, const result_line *r)
 {
     char agree[64] = "";
     if (p->eig_rel >= 0)
-        snprintf(agree, sizeof agree, ", eigenvalues to %.2g", p->eig_rel);
+        snprintf(agree, sizeof agree, ", eigenvalues to %.2g (%.2g of the largest)", p->eig_rel,
+                 p->eig_of_max);
     printf("  %-10s %7d %6d %11.4g ms   libeom/MuJoCo %.3g%s\n", "MuJoCo FD", p->states,
            p->runs, 1e3 * p->median, r->lin / p->median, agree);
 }
@@ -402,9 +412,9 @@ static void print_peer_json(const peer_line *p)
            "\"mujoco_rest_residual\": %.3e, \"mujoco_eigen_rel_diff\": ",
            p->median, p->minimum, p->runs, p->residual);
     if (p->eig_rel >= 0)
-        printf("%.3e", p->eig_rel);
+        printf("%.3e, \"mujoco_eigen_diff_of_max\": %.3e", p->eig_rel, p->eig_of_max);
     else
-        printf("null");
+        printf("null, \"mujoco_eigen_diff_of_max\": null");
 }
 
 int main(int argc, char **argv)
