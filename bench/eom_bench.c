@@ -3,7 +3,7 @@
  *
  * Usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]
  *                  [--max-analysis-states N] [--max-bodies N] [--threads N]
- *                  [--case NAME]
+ *                  [--case NAME] [--peers] [--peers-max-bodies N] [--peers-eps E]
  *
  * Cases: the benchmark bicycle, the full car (tests/data/models), Cook's
  * membrane (triangle_5, 4, 8, 16 elements a side) and chains of 10 ... 1000
@@ -12,7 +12,9 @@
  * runs, the median time of one eom_linearise (the system is built once),
  * of one eom_linearise_into reusing the last result, the median time of eom_linearise + eom_analyse_result (all parts), and
  * the peak RSS; then the growth exponent of the chain times (least squares
- * of log t against log N).  docs/performance.md has the figures.
+ * of log t against log N).  --peers times MuJoCo's mjd_transitionFD on the
+ * chains as well (bench/peer_mujoco.c) and checks its eigenvalues against
+ * libeom's.  docs/performance.md has the figures.
  */
 #define _DEFAULT_SOURCE
 #include <math.h>
@@ -131,11 +133,7 @@ typedef struct eom_call {
 
 static int eom_timed(void *ctx)
 {
-    eom_call *c = ctx;
-    if (c->what != TIME_INTO) {
-        eom_result_free(c->r);
-        c->r = NULL;
-    }
+    eom_call *c = ctx; /* c->r: NULL, or the result to reuse (TIME_INTO) */
     int st = one_call(c->s, c->what, &c->r);
     if (!st && c->what == TIME_ANALYSIS) {
         eom_analysis *an = NULL;
@@ -319,8 +317,8 @@ static int eom_chain_eigenvalues(int n, double **eig)
 }
 
 /* The peer's eigenvalues against libeom's (chains up to
- * --max-analysis-states states): out->eig_rel and eig_of_max, or 0 when
- * they cannot be compared. */
+ * --max-analysis-states states): 1 with out->eig_rel and eig_of_max set,
+ * 0 (and a message) when they cannot be compared. */
 static int compare_eigenvalues(peer_chain *c, int n, peer_line *out)
 {
     double *mine = NULL, *theirs = malloc(sizeof *theirs * 2 * (size_t)out->states);
@@ -394,7 +392,7 @@ static int peer_check(const char *name, const peer_line *p, const result_line *r
 
 static void print_peer_row(const peer_line *p, const result_line *r)
 {
-    char agree[64] = "";
+    char agree[96] = "";
     if (p->eig_rel >= 0)
         snprintf(agree, sizeof agree, ", eigenvalues to %.2g (%.2g of the largest)", p->eig_rel,
                  p->eig_of_max);
