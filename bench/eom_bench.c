@@ -329,8 +329,9 @@ static int compare_eigenvalues(peer_chain *c, int n, peer_line *out)
              !eigen_disagreement(mine, theirs, count, &out->eig_rel, &out->eig_of_max);
     if (!ok) {
         out->eig_rel = -1;
-        fprintf(stderr, "eom-bench: chain_%d: eigenvalues not compared (libeom %d, MuJoCo %d%s%s)\n",
-                n, count, got, *err ? ": " : "", err);
+        fprintf(stderr,
+                "eom-bench: chain_%d: eigenvalues not compared (libeom %d, MuJoCo %d%s%s)\n", n,
+                count, got, *err ? ": " : "", err);
     }
     free(mine);
     free(theirs);

@@ -60,7 +60,8 @@ static void put(text *t, const char *fmt, ...)
     for (;;) {
         va_list ap;
         va_start(ap, fmt);
-        int n = t->failed ? 0 : vsnprintf(t->s + t->len, t->cap - t->len, fmt, ap);
+        char *end = t->s ? t->s + t->len : NULL; /* no offset on a null pointer */
+        int n = t->failed ? 0 : vsnprintf(end, t->cap - t->len, fmt, ap);
         va_end(ap);
         if (t->failed || n < 0) {
             t->failed = 1;
@@ -81,11 +82,11 @@ static void put(text *t, const char *fmt, ...)
     }
 }
 
-/* Spring reference angle of hinge j: the hinge carries the weight of
- * links j ... n-1 at rest, k (q_ref - 0) = -(torque of gravity about +y),
- * and a weight m g at distance d outboard (+x) turns the chain about +y
- * by m g d.  chain_model.h puts link i's mass centre at (i + 1/2) l and
- * hinge j at j l. */
+/* Spring reference angle of hinge j: straight (q = 0) and at rest, the
+ * spring's torque -k (0 - q_ref) must cancel gravity's on links j ... n-1,
+ * and a weight m g at distance d outboard (+x) turns the chain about +y by
+ * m g d; so q_ref = -(sum of m g d) / k.  chain_model.h puts link i's mass
+ * centre at (i + 1/2) l and hinge j at j l. */
 static double spring_reference(const peer_chain_params *p, int j)
 {
     double moment = 0;
