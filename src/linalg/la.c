@@ -116,27 +116,60 @@ static double *lapack_work(const eomi_allocator *al, double query, lapack_int *l
     return la_scratch(al, (size_t)*lw);
 }
 
-/* QR with column pivoting of the transpose of A (m x n) into the n x m work
- * array W (ld n); returns the rank.  tau has min(m, n) entries. */
+/* dgeqp3 of the n x m matrix W (ld n), perm 0-based (m entries). */
+static int dgeqp3_pivoted(const eomi_allocator *al, int n, int m, double *W, int *perm,
+                          double *tau)
+{
+    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt); /* zeroed: all free */
+    double query;
+    lapack_int lw;
+    int st = EOM_ERR_NOMEM;
+    if (!jpvt)
+        return st;
+    st = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, &query, -1) != 0)
+        goto done;
+    st = EOM_ERR_NOMEM;
+    double *work = lapack_work(al, query, &lw);
+    if (!work)
+        goto done;
+    lapack_int info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, work, lw);
+    eomi_free(al, work);
+    st = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+    for (int j = 0; j < m && !st; j++)
+        perm[j] = (int)jpvt[j] - 1;
+done:
+    eomi_free(al, jpvt);
+    return st;
+}
+
+/* QR with column pivoting of the transpose of A (m x n, m > 0) into the
+ * n x m work array W (ld n); returns the rank.  tau has min(m, n)
+ * entries, perm m (0-based, may be NULL).  Small ones by la_qrp (dgeqp3's
+ * numbers without its per-call costs), larger ones by dgeqp3 (blocked). */
 static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
-                         double *W, lapack_int *jpvt, double *tau, int *rank)
+                         double *W, int *perm, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
             W[j + (size_t)i * n] = A[i + (size_t)j * lda];
-    memset(jpvt, 0, (size_t)m * sizeof *jpvt);
-    double query;
-    lapack_int lw;
-    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, &query, -1) != 0)
-        return EOM_ERR_NUMERICAL;
-    double *work = lapack_work(al, query, &lw);
-    if (!work)
+    int kmin = m < n ? m : n, st;
+    int *p = perm ? perm : eomi_alloc(al, (size_t)m * sizeof *p);
+    if (!p)
         return EOM_ERR_NOMEM;
-    lapack_int info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, work, lw);
-    eomi_free(al, work);
-    if (info != 0)
-        return EOM_ERR_NUMERICAL;
-    int kmin = m < n ? m : n;
+    if (kmin <= LA_QRP_MAX) {
+        double *work = la_scratch(al, (size_t)3 * m);
+        st = work ? EOM_OK : EOM_ERR_NOMEM;
+        if (work)
+            la_qrp(n, m, W, n, p, tau, work);
+        eomi_free(al, work);
+    } else {
+        st = dgeqp3_pivoted(al, n, m, W, p, tau);
+    }
+    if (p != perm)
+        eomi_free(al, p);
+    if (st)
+        return st;
     double r00 = kmin > 0 ? fabs(W[0]) : 0.0;
     double tol = (m > n ? m : n) * DBL_EPSILON * r00;
     int r = 0;
@@ -216,12 +249,11 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
     *k = 0;
     double *W = eomi_dalloc(al, (size_t)n * m + 1);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
     double *B = NULL;
     int r = 0, status = EOM_ERR_NOMEM;
-    if (!W || !tau || !jpvt)
+    if (!W || !tau)
         goto done;
-    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, &r)))
+    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, &r)))
         goto done;
     status = EOM_ERR_NOMEM;
     if (!(B = eomi_dalloc(al, (size_t)n * (n - r) + 1)))
@@ -237,7 +269,6 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
 done:
     eomi_free(al, W);
     eomi_free(al, tau);
-    eomi_free(al, jpvt);
     return status;
 }
 
@@ -249,13 +280,11 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
     /* rank(A) = rank(A^T): factor A^T, as la_null does. */
     double *W = eomi_dalloc(al, (size_t)n * m);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
     int status = EOM_ERR_NOMEM;
-    if (W && tau && jpvt)
-        status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, rank);
+    if (W && tau)
+        status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, rank);
     eomi_free(al, W);
     eomi_free(al, tau);
-    eomi_free(al, jpvt);
     return status;
 }
 
@@ -379,20 +408,16 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
     f->F = eomi_dalloc(al, (size_t)n * (m > 0 ? m : 1));
     f->tau = eomi_dalloc(al, (size_t)kmin + 1);
     f->perm = eomi_alloc(al, (size_t)(m + 1) * sizeof *f->perm);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
     int st = EOM_ERR_NOMEM;
-    if (!f->F || !f->tau || !f->perm || !jpvt)
+    if (!f->F || !f->tau || !f->perm)
         goto done;
-    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, jpvt, f->tau, &f->rank)))
+    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, f->perm, f->tau, &f->rank)))
         goto done;
-    for (int j = 0; j < m; j++)
-        f->perm[j] = (int)jpvt[j] - 1;
     st = EOM_ERR_NOMEM;
     if (!(f->N = eomi_dalloc(al, (size_t)n * (n - f->rank) + 1)))
         goto done;
     st = null_columns(al, n, kmin, f->F, f->tau, f->rank, f->N);
 done:
-    eomi_free(al, jpvt);
     if (st)
         la_qr_free(al, f);
     return st;

@@ -83,6 +83,19 @@ void la_negate(int m, int n, double *A, int lda);
 int la_is_zero(int m, int n, const double *A, int lda);
 
 
+/* ---- column-pivoted QR of small matrices (qrp.c) ---- */
+
+/* Up to this min(m, n), dgeqp3 factors without blocking (LAPACK's
+ * crossover for DGEQRF), and la_qrp gives its very numbers. */
+#define LA_QRP_MAX 128
+
+/* A P = Q R (m x n, ld lda) in LAPACK's form: R on and above the diagonal,
+ * the reflectors' tails below it, tau (min(m, n)); perm (n, 0-based):
+ * column j of A P is column perm[j] of A.  work: 3 n doubles.  dgeqp3's
+ * algorithm and BLAS calls for min(m, n) <= LA_QRP_MAX without its
+ * per-call costs (tests/perf/test_qrp.c: the same bits). */
+void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *work);
+
 /* ---- QR with column pivoting of A^T, kept for reuse ----
  *
  * For an m x n matrix A (the rows of a constraint set), A^T P = Q R with Q

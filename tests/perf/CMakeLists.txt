@@ -13,3 +13,4 @@ endfunction()
 
 eom_add_static_test(perf_paths test_paths.c)
 eom_add_static_test(perf_sqr test_sqr.c)
+eom_add_static_test(perf_qrp test_qrp.c)
