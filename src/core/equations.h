@@ -66,6 +66,24 @@ typedef struct eomi_eqs {
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
 } eomi_eqs;
 
+/* The dense path's constraint factorisation (fJ, fN, N2 and their sizes),
+ * kept by a result for the next eom_linearise_into on it: that call takes
+ * it instead of factoring again when its n6, J and J_nh are bit for bit
+ * the ones it was made from (the factorisation is a function of them
+ * alone), so a sweep over a parameter that leaves the geometry alone
+ * (speed, stiffness, mass) factors once.  storage_dense.c. */
+typedef struct eomi_factor_cache {
+    eomi_allocator al; /* what its blocks (and it) were allocated with */
+    int n6, q, t;
+    double *J, *Jnh; /* the inputs it was made from */
+    la_qr fJ, fN;
+    double *N2;
+    int k1, k2;
+    long reuses; /* calls that took a kept one, over the result's life */
+} eomi_factor_cache;
+
+void eomi_factor_cache_free(eomi_factor_cache *c);
+
 /* Dense or triplet target of 3 x 3 blocks (mass, loads, tangent). */
 typedef struct eomi_sink {
     double *D;          /* dense n6 x n6, or NULL */

@@ -337,10 +337,16 @@ static int linearise(eom_system *sys, eomi_path path, eom_result **out, int *use
     if (!sys || (!out && !reuse))
         return eomi_error(sys, EOM_ERR_ARGUMENT, "eom_linearise: NULL argument");
     sys->errmsg[0] = 0;
+    /* the kept factorisation stays aside while res is emptied */
+    struct eomi_factor_cache *factors = reuse ? reuse->factors : NULL;
+    if (reuse)
+        reuse->factors = NULL;
     int st = pool_begin(sys);
     if (reuse && recycle_result(sys, reuse) && !st)
         st = eomi_error(sys, EOM_ERR_NOMEM, "out of memory (the system's memory pool)");
     if (st) {
+        if (reuse)
+            reuse->factors = factors;
         pool_end(sys);
         return st;
     }
@@ -348,6 +354,8 @@ static int linearise(eom_system *sys, eomi_path path, eom_result **out, int *use
     eomi_warnings_begin(sys);
     eomi_model m;
     st = eomi_model_compile(sys, &m);
+    m.factors = reuse ? &factors : NULL;
+    m.factors_al = caller_allocator(sys);
     if (!st)
         st = pair_sensors(&m);
     if (!st)
@@ -381,6 +389,8 @@ static int linearise(eom_system *sys, eomi_path path, eom_result **out, int *use
     } else if (out) {
         *out = fresh;
     }
+    if (reuse)
+        reuse->factors = factors;
     pool_end(sys);
     return st;
 }

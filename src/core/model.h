@@ -67,6 +67,11 @@ typedef struct eomi_model {
     citem *items;
     int rows[ROW_SET_COUNT];  /* row count of each matrix */
     int *by_name;             /* body indices sorted by name */
+    /* eom_linearise_into: where the dense constraint factorisation is kept
+     * for the next call (equations.h, eomi_factor_cache), and the
+     * allocator to keep it with; NULL for eom_linearise. */
+    struct eomi_factor_cache **factors;
+    const eomi_allocator *factors_al;
 } eomi_model;
 
 /* Compiles sys into m (validating every item).  On failure the message is

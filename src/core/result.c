@@ -3,6 +3,7 @@
  */
 #include <string.h>
 
+#include "core/equations.h"
 #include "core/model.h"
 #include "core/result.h"
 
@@ -79,8 +80,14 @@ void eomi_result_free_with(eom_result *r, const eomi_allocator *a)
     if (!r)
         return;
     eomi_allocator keep = *a; /* a may live in r */
+    eomi_factor_cache_free(r->factors);
     eomi_result_release(r, give_to_allocator, &keep);
     eomi_free(&keep, r);
+}
+
+long eomi_result_factor_reuses(const eom_result *r)
+{
+    return r && r->factors ? r->factors->reuses : 0;
 }
 
 void eom_result_free(eom_result *r)

@@ -30,6 +30,10 @@ struct eom_result {
     int pooled;
     size_t mat_bytes[6];
     int preload_slots; /* entries allocated for preloads and their names */
+    /* The dense constraint factorisation kept for the next
+     * eom_linearise_into on this result (equations.h), or NULL; owns its
+     * allocator, and is not among the blocks eomi_result_release gives. */
+    struct eomi_factor_cache *factors;
 };
 
 /* A zeroed result whose blocks are allocated by work and freed by owner
@@ -44,5 +48,10 @@ void eomi_result_release(eom_result *r, void (*give)(void *ctx, void *block, siz
 /* Frees r and its blocks with a (the allocator that made them: the
  * system's pool while a linearisation runs). */
 void eomi_result_free_with(eom_result *r, const eomi_allocator *a);
+
+/* How many eom_linearise_into calls on r took its kept constraint
+ * factorisation instead of factoring (tests: a sweep reuses it, a change
+ * of geometry does not). */
+long eomi_result_factor_reuses(const eom_result *r);
 
 #endif

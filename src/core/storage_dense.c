@@ -298,7 +298,7 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
 /* ---- constraints ---- */
 
 /* QR of J^T (N1 = its null space), of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
-static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
+static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
@@ -322,6 +322,88 @@ static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     la_gemm('N', 'N', n6, e->k2, e->k1, 1.0, e->N1, n6, la_qr_null(&e->fN), e->k1, 0.0, e->N2, n6);
     return EOM_OK;
+}
+
+/* ---- the factorisation kept for eom_linearise_into (eomi_factor_cache) ---- */
+
+void eomi_factor_cache_free(eomi_factor_cache *c)
+{
+    if (!c)
+        return;
+    eomi_allocator al = c->al;
+    eomi_free(&al, c->J);
+    eomi_free(&al, c->Jnh);
+    la_qr_free(&al, &c->fJ);
+    la_qr_free(&al, &c->fN);
+    eomi_free(&al, c->N2);
+    eomi_free(&al, c);
+}
+
+/* The factorisation depends on n6, J and J_nh only: equal bits, equal
+ * factors.  (Bits, not values: -0 and 0, or two NaN, are not taken as the
+ * same.) */
+static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    return c->n6 == n6 && c->q == q && c->t == t &&
+           memcmp(c->J, e->rows[ROWS_CONSTRAINT], (size_t)q * n6 * sizeof(double)) == 0 &&
+           memcmp(c->Jnh, e->rows[ROWS_NH], (size_t)t * n6 * sizeof(double)) == 0;
+}
+
+/* e's factors from c, in blocks of al (the sizes factor_afresh asks for). */
+static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e)
+{
+    if (la_qr_copy(al, &c->fJ, &e->fJ) || la_qr_copy(al, &c->fN, &e->fN) ||
+        !(e->N2 = la_dup(al, c->N2, (size_t)e->n6 * c->k2 + 1)))
+        return EOM_ERR_NOMEM;
+    e->rankJ = e->fJ.rank;
+    e->k1 = c->k1;
+    e->k2 = c->k2;
+    e->N1 = la_qr_null(&e->fJ);
+    c->reuses++;
+    return EOM_OK;
+}
+
+/* A new cache of e's factors in blocks of al, or NULL (out of memory). */
+static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
+    eomi_factor_cache *c = eomi_alloc(al, sizeof *c);
+    if (!c)
+        return NULL;
+    c->al = *al;
+    c->n6 = n6;
+    c->q = q;
+    c->t = t;
+    c->k1 = e->k1;
+    c->k2 = e->k2;
+    c->J = la_dup(al, e->rows[ROWS_CONSTRAINT], (size_t)q * n6);
+    c->Jnh = la_dup(al, e->rows[ROWS_NH], (size_t)t * n6);
+    c->N2 = la_dup(al, e->N2, (size_t)n6 * e->k2 + 1);
+    if (!c->J || !c->Jnh || !c->N2 || la_qr_copy(al, &e->fJ, &c->fJ) ||
+        la_qr_copy(al, &e->fN, &c->fN)) {
+        eomi_factor_cache_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* The factors from the kept cache when it fits; else afresh, and kept
+ * (replacing the old cache) when the caller keeps one. */
+static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    eomi_factor_cache **keep = m->factors;
+    if (keep && *keep && cache_fits(*keep, e))
+        return take_cached(m->al, *keep, e);
+    int st = factor_afresh(m, e);
+    if (!st && keep) {
+        long reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
+        eomi_factor_cache_free(*keep);
+        if (!(*keep = make_cache(m->factors_al, e)))
+            return EOM_ERR_NOMEM; /* as any allocation of the call */
+        (*keep)->reuses = reuses;
+    }
+    return st;
 }
 
 static int dense_redundant_rows(const eomi_allocator *al, const eomi_eqs *e, int *dep)

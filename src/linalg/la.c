@@ -432,6 +432,36 @@ void la_qr_free(const eomi_allocator *al, la_qr *f)
     memset(f, 0, sizeof *f);
 }
 
+static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes)
+{
+    void *q = eomi_realloc(al, NULL, bytes);
+    if (q)
+        memcpy(q, p, bytes);
+    return q;
+}
+
+double *la_dup(const eomi_allocator *al, const double *x, size_t n)
+{
+    double *y = eomi_realloc(al, NULL, (n ? n : 1) * sizeof *y);
+    if (y && n)
+        memcpy(y, x, n * sizeof *y);
+    return y;
+}
+
+int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst)
+{
+    int m = src->m, n = src->n, kmin = m < n ? m : n;
+    *dst = *src;
+    dst->F = copy_block(al, src->F, (size_t)n * (m > 0 ? m : 1) * sizeof(double));
+    dst->tau = copy_block(al, src->tau, ((size_t)kmin + 1) * sizeof(double));
+    dst->perm = copy_block(al, src->perm, (size_t)(m + 1) * sizeof(int));
+    dst->N = copy_block(al, src->N, ((size_t)n * (n - src->rank) + 1) * sizeof(double));
+    if (dst->F && dst->tau && dst->perm && dst->N)
+        return EOM_OK;
+    la_qr_free(al, dst);
+    return EOM_ERR_NOMEM;
+}
+
 const double *la_qr_null(const la_qr *f) { return f->N; }
 
 /* The Householder products sum v^T x over entries that may be near the

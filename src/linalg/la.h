@@ -53,6 +53,8 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
 double *la_scratch(const eomi_allocator *al, size_t n);
 /* The same, zeroed: for the large dense results. */
 double *la_zalloc(const eomi_allocator *al, size_t n);
+/* A copy of the n doubles at x (a block of one at least), or NULL. */
+double *la_dup(const eomi_allocator *al, const double *x, size_t n);
 
 /* ---- independent rows in order (pick.c) ---- */
 
@@ -114,6 +116,8 @@ typedef struct la_qr {
 
 int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f);
 void la_qr_free(const eomi_allocator *al, la_qr *f);
+/* *dst = a copy of src in blocks of al (the sizes la_qr_factor asks for). */
+int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst);
 /* Columns r..n-1 of Q: the null space of A (borrowed, n x (n - r), ld n). */
 const double *la_qr_null(const la_qr *f);
 /* x (n x nrhs, ld n) = minimum-norm solution of A x = b (b m x nrhs, ld m),
