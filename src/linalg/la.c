@@ -97,12 +97,24 @@ void la_negate(int m, int n, double *A, int lda)
             A[i + (size_t)j * lda] = -A[i + (size_t)j * lda];
 }
 
+/* A column at a time, the bits of its entries ORed without their signs:
+ * zero exactly when every entry is +0 or -0 (a NaN has bits left).  A
+ * branch-free loop the compiler vectorises: the dense path scans its
+ * n6 x n6 V and C, which are usually zero, so the whole matrix is read. */
 int la_is_zero(int m, int n, const double *A, int lda)
 {
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < m; i++)
-            if (A[i + (size_t)j * lda] != 0.0)
-                return 0;
+    const uint64_t magnitude = ~((uint64_t)1 << 63);
+    for (int j = 0; j < n; j++) {
+        const double *a = A + (size_t)j * lda;
+        uint64_t bits = 0;
+        for (int i = 0; i < m; i++) {
+            uint64_t b;
+            memcpy(&b, a + i, sizeof b);
+            bits |= b & magnitude;
+        }
+        if (bits)
+            return 0;
+    }
     return 1;
 }
 
