@@ -322,6 +322,31 @@ static double triangle_cond(int r, const double *T, int ldt)
     return small > 0 ? big / small : INFINITY;
 }
 
+/* la_qrp_lstsq on Aw, Bw (copies of A, B): EOM_OK with *rank = n when
+ * it solved, 1 when dgelsy must (Aw and Bw copied afresh), or
+ * EOM_ERR_NOMEM.  For the small systems of the dense path dgelsy's own
+ * costs (two calls for the workspace, ilaenv, the Fortran layers) were
+ * most of the solve. */
+static int small_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
+                       const double *B, int ldb, double *Aw, double *Bw, int ldw, double rcond,
+                       lapack_int *rank)
+{
+    if ((m < n ? m : n) > LA_QRP_LSTSQ_MAX || n > m)
+        return 1;
+    double *work = la_scratch(al, (size_t)6 * n + nrhs);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    int solved = la_qrp_lstsq(m, n, nrhs, Aw, m, Bw, ldw, rcond, work);
+    eomi_free(al, work);
+    if (solved) {
+        *rank = n;
+        return EOM_OK;
+    }
+    la_copy(m, n, A, lda, Aw, m);
+    la_copy(m, nrhs, B, ldb, Bw, ldw);
+    return 1;
+}
+
 int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
                   const double *B, int ldb, double *X, int *rank, double *cond)
 {
@@ -347,6 +372,8 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
         memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
     lapack_int rk = 0;
     double rcond = (m > n ? m : n) * DBL_EPSILON;
+    if ((status = small_lstsq(al, m, n, nrhs, A, lda, B, ldb, Aw, Bw, ldw, rcond, &rk)) != 1)
+        goto solved;
     double query;
     lapack_int lw;
     status = EOM_ERR_NUMERICAL;
@@ -360,8 +387,9 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
     lapack_int info = LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond,
                                           &rk, work, lw);
     eomi_free(al, work);
-    status = EOM_ERR_NUMERICAL;
-    if (info != 0)
+    status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+solved:
+    if (status)
         goto done;
     for (int j = 0; j < nrhs; j++)
         memcpy(X + (size_t)j * n, Bw + (size_t)j * ldw, (size_t)n * sizeof(double));

@@ -98,6 +98,19 @@ int la_is_zero(int m, int n, const double *A, int lda);
  * per-call costs (tests/perf/test_qrp.c: the same bits). */
 void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *work);
 
+/* Up to this min(m, n), dgelsy applies Q^T reflector by reflector
+ * (dormqr's block size). */
+#define LA_QRP_LSTSQ_MAX 32
+
+/* dgelsy's least-squares solution of A X = B (A m x n, B m x nrhs, ld
+ * lda, ldb >= n) with rank tolerance rcond, computed with dgelsy's very
+ * calls when dgelsy would find A of full column rank n, min(m, n) <=
+ * LA_QRP_LSTSQ_MAX and no scaling: then X is in B's first n rows, A holds
+ * dgelsy's R, and 1 is returned.  Otherwise 0, with A and B changed: the
+ * caller calls dgelsy on fresh copies.  work: 6 n + nrhs doubles. */
+int la_qrp_lstsq(int m, int n, int nrhs, double *A, int lda, double *B, int ldb, double rcond,
+                 double *work);
+
 /* ---- QR with column pivoting of A^T, kept for reuse ----
  *
  * For an m x n matrix A (the rows of a constraint set), A^T P = Q R with Q

@@ -168,3 +168,82 @@ void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *wo
         update_norms(m, n, A, lda, i, vn1, vn2);
     }
 }
+
+/* ---- dgelsy's least squares for a small matrix of full column rank ---- */
+
+/* LAPACK's incremental condition estimator (no LAPACKE interface): the
+ * very routine dgelsy calls, so that its rank decision is dgelsy's. */
+extern void dlaic1_(const int *job, const int *j, const double *x, const double *sest,
+                    const double *w, const double *gamma, double *sestpr, double *s, double *c);
+
+/* dgelsy's rank of the factored A (m x n, R on and above the diagonal):
+ * the leading triangles whose estimated condition stays below 1 / rcond.
+ * xmin, xmax: room for min(m, n) doubles each. */
+static int condition_rank(int m, int n, const double *A, int lda, double rcond, double *xmin,
+                          double *xmax)
+{
+    const int largest = 1, smallest = 2;
+    int mn = m < n ? m : n, rank = 1;
+    double smax = fabs(A[0]), smin = smax;
+    xmin[0] = xmax[0] = 1.0;
+    while (rank < mn) {
+        const double *col = A + (size_t)rank * lda, *diag = col + rank;
+        double sminpr, smaxpr, s1, c1, s2, c2;
+        dlaic1_(&smallest, &rank, xmin, &smin, col, diag, &sminpr, &s1, &c1);
+        dlaic1_(&largest, &rank, xmax, &smax, col, diag, &smaxpr, &s2, &c2);
+        if (!(smaxpr * rcond <= sminpr))
+            break;
+        for (int i = 0; i < rank; i++) {
+            xmin[i] *= s1;
+            xmax[i] *= s2;
+        }
+        xmin[rank] = c1;
+        xmax[rank] = c2;
+        smin = sminpr;
+        smax = smaxpr;
+        rank++;
+    }
+    return rank;
+}
+
+/* dgelsy's scaling range: it rescales A or B whose largest entry is
+ * outside it (then the caller lets dgelsy do it all). */
+static int needs_scaling(int m, int n, const double *A, int lda)
+{
+    const double small = DBL_MIN / DBL_EPSILON, big = 1.0 / small;
+    double a = la_maxabs(m, n, A, lda);
+    return (a > 0.0 && a < small) || a > big;
+}
+
+int la_qrp_lstsq(int m, int n, int nrhs, double *A, int lda, double *B, int ldb, double rcond,
+                 double *work)
+{
+    int mn = m < n ? m : n;
+    if (mn == 0 || mn > LA_QRP_LSTSQ_MAX || n > m || nrhs == 0 || la_maxabs(m, n, A, lda) == 0.0 ||
+        needs_scaling(m, n, A, lda) || needs_scaling(m, nrhs, B, ldb))
+        return 0;
+    int *perm = (int *)(work + 5 * (size_t)n + nrhs);
+    double *tau = work, *qrp_work = work + n, *xmin = qrp_work, *xmax = qrp_work + n;
+    double *w = work + 4 * (size_t)n, *x = work + 4 * (size_t)n + nrhs;
+    la_qrp(m, n, A, lda, perm, tau, qrp_work);
+    if (condition_rank(m, n, A, lda, rcond, xmin, xmax) < n)
+        return 0;
+    /* B := Q^T B, reflector by reflector (dgelsy's dormqr below its block
+     * size is dorm2r: dlarf per reflector) */
+    for (int i = 0; i < mn; i++) {
+        double *v = A + i + (size_t)i * lda, diag = *v;
+        *v = 1.0;
+        apply_reflector(m - i, nrhs, v, tau[i], B + i, ldb, w);
+        *v = diag;
+    }
+    cblas_dtrsm(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, n, nrhs, 1.0, A,
+                lda, B, ldb);
+    for (int j = 0; j < nrhs; j++) {
+        double *b = B + (size_t)j * ldb;
+        for (int i = 0; i < n; i++)
+            x[perm[i]] = b[i];
+        for (int i = 0; i < n; i++)
+            b[i] = x[i];
+    }
+    return 1;
+}

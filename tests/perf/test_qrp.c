@@ -7,7 +7,9 @@
  * ones (repeated and scaled columns, zero columns), exact ties (columns
  * that are permutations of integers, whose norms are exact, so the first
  * of the tied columns must be the pivot), tiny ones (the rescaled
- * reflector below the safe minimum) and huge ones.
+ * reflector below the safe minimum) and huge ones.  And la_qrp_lstsq
+ * against dgelsy: the same bits of the solution and of R where it solves
+ * (full column rank), declined where dgelsy finds a lower rank.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -158,6 +160,44 @@ static void tied_matrix_has_ties(void)
     CHECK(ties == n / 2);
 }
 
+/* la_qrp_lstsq against dgelsy: the same bits of X and of R when it
+ * solves; it declines (0) a rank-deficient, too large or wide matrix. */
+static void compare_lstsq(int m, int n, int nrhs, kind k, double scale)
+{
+    size_t mn = (size_t)m * n + 1, ldb = m > n ? m : n;
+    double *A = calloc(mn, sizeof *A), *F = calloc(mn, sizeof *F), *G = calloc(mn, sizeof *G);
+    double *B = calloc(ldb * nrhs + 1, sizeof *B), *X = calloc(ldb * nrhs + 1, sizeof *X);
+    double *work = calloc((size_t)6 * n + nrhs + 1, sizeof *work);
+    lapack_int *jpvt = calloc((size_t)n + 1, sizeof *jpvt), rank = 0;
+    fill(m, n, k, scale, A);
+    for (size_t i = 0; i < ldb * nrhs; i++)
+        B[i] = i % ldb < (size_t)m ? uniform() : 0.0;
+    memcpy(F, A, (mn - 1) * sizeof *A);
+    memcpy(G, A, (mn - 1) * sizeof *A);
+    memcpy(X, B, ldb * nrhs * sizeof *B);
+    double rcond = (m > n ? m : n) * 2.220446049250313e-16;
+    int solved = la_qrp_lstsq(m, n, nrhs, F, m, X, (int)ldb, rcond, work);
+    CHECK(LAPACKE_dgelsy(LAPACK_COL_MAJOR, m, n, nrhs, G, m, B, (lapack_int)ldb, jpvt, rcond,
+                         &rank) == 0);
+    /* (dgelsy rescales entries outside [2^-970, 2^970]: those are left to it) */
+    int expect = rank == n && n <= m && (m < n ? m : n) <= LA_QRP_LSTSQ_MAX && scale == 1.0;
+    CHECK_MSG(solved == expect, "%d x %d kind %d scale %g: la_qrp_lstsq %s (dgelsy's rank %d)", m,
+              n, k, scale, solved ? "solved" : "declined", (int)rank);
+    if (solved) {
+        int same = memcmp(F, G, (mn - 1) * sizeof *F) == 0;
+        for (int j = 0; j < nrhs; j++)
+            same &= memcmp(X + (size_t)j * ldb, B + (size_t)j * ldb, (size_t)n * sizeof *X) == 0;
+        CHECK_MSG(same, "%d x %d kind %d scale %g: X or R differs from dgelsy's", m, n, k, scale);
+    }
+    free(A);
+    free(F);
+    free(G);
+    free(B);
+    free(X);
+    free(work);
+    free(jpvt);
+}
+
 int main(void)
 {
     static const int shapes[][2] = {{24, 20}, {20, 24}, {7, 7},    {1, 5},    {5, 1},  {1, 1},
@@ -170,5 +210,12 @@ int main(void)
             for (size_t c = 0; c < sizeof scales / sizeof *scales; c++)
                 for (int rep = 0; rep < 3; rep++)
                     compare(shapes[s][0], shapes[s][1], (kind)k, scales[c]);
+    static const int ls_shapes[][2] = {{10, 10}, {60, 10}, {24, 7}, {7, 7}, {1, 1}, {32, 32},
+                                       {40, 32}, {40, 33}, {5, 8}, {3, 1}};
+    for (size_t s = 0; s < sizeof ls_shapes / sizeof *ls_shapes; s++)
+        for (int k = RANDOM; k <= ZERO_COLUMNS; k++)
+            for (int nrhs = 1; nrhs <= 3; nrhs++)
+                for (size_t c = 0; c < sizeof scales / sizeof *scales; c++)
+                    compare_lstsq(ls_shapes[s][0], ls_shapes[s][1], nrhs, (kind)k, scales[c]);
     return test_summary("perf_qrp");
 }
