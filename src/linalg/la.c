@@ -97,12 +97,24 @@ void la_negate(int m, int n, double *A, int lda)
             A[i + (size_t)j * lda] = -A[i + (size_t)j * lda];
 }
 
+/* A column at a time, the bits of its entries ORed without their signs:
+ * zero exactly when every entry is +0 or -0 (a NaN has bits left).  A
+ * branch-free loop the compiler vectorises: the dense path scans its
+ * n6 x n6 V and C, which are usually zero, so the whole matrix is read. */
 int la_is_zero(int m, int n, const double *A, int lda)
 {
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < m; i++)
-            if (A[i + (size_t)j * lda] != 0.0)
-                return 0;
+    const uint64_t magnitude = ~((uint64_t)1 << 63);
+    for (int j = 0; j < n; j++) {
+        const double *a = A + (size_t)j * lda;
+        uint64_t bits = 0;
+        for (int i = 0; i < m; i++) {
+            uint64_t b;
+            memcpy(&b, a + i, sizeof b);
+            bits |= b & magnitude;
+        }
+        if (bits)
+            return 0;
+    }
     return 1;
 }
 
@@ -116,27 +128,60 @@ static double *lapack_work(const eomi_allocator *al, double query, lapack_int *l
     return la_scratch(al, (size_t)*lw);
 }
 
-/* QR with column pivoting of the transpose of A (m x n) into the n x m work
- * array W (ld n); returns the rank.  tau has min(m, n) entries. */
+/* dgeqp3 of the n x m matrix W (ld n), perm 0-based (m entries). */
+static int dgeqp3_pivoted(const eomi_allocator *al, int n, int m, double *W, int *perm,
+                          double *tau)
+{
+    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt); /* zeroed: all free */
+    double query;
+    lapack_int lw;
+    int st = EOM_ERR_NOMEM;
+    if (!jpvt)
+        return st;
+    st = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, &query, -1) != 0)
+        goto done;
+    st = EOM_ERR_NOMEM;
+    double *work = lapack_work(al, query, &lw);
+    if (!work)
+        goto done;
+    lapack_int info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, work, lw);
+    eomi_free(al, work);
+    st = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+    for (int j = 0; j < m && !st; j++)
+        perm[j] = (int)jpvt[j] - 1;
+done:
+    eomi_free(al, jpvt);
+    return st;
+}
+
+/* QR with column pivoting of the transpose of A (m x n, m > 0) into the
+ * n x m work array W (ld n); returns the rank.  tau has min(m, n)
+ * entries, perm m (0-based, may be NULL).  Small ones by la_qrp (dgeqp3's
+ * numbers without its per-call costs), larger ones by dgeqp3 (blocked). */
 static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
-                         double *W, lapack_int *jpvt, double *tau, int *rank)
+                         double *W, int *perm, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
             W[j + (size_t)i * n] = A[i + (size_t)j * lda];
-    memset(jpvt, 0, (size_t)m * sizeof *jpvt);
-    double query;
-    lapack_int lw;
-    if (LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, &query, -1) != 0)
-        return EOM_ERR_NUMERICAL;
-    double *work = lapack_work(al, query, &lw);
-    if (!work)
+    int kmin = m < n ? m : n, st;
+    int *p = perm ? perm : eomi_alloc(al, (size_t)m * sizeof *p);
+    if (!p)
         return EOM_ERR_NOMEM;
-    lapack_int info = LAPACKE_dgeqp3_work(LAPACK_COL_MAJOR, n, m, W, n, jpvt, tau, work, lw);
-    eomi_free(al, work);
-    if (info != 0)
-        return EOM_ERR_NUMERICAL;
-    int kmin = m < n ? m : n;
+    if (kmin <= LA_QRP_MAX) {
+        double *work = la_scratch(al, (size_t)3 * m);
+        st = work ? EOM_OK : EOM_ERR_NOMEM;
+        if (work)
+            la_qrp(n, m, W, n, p, tau, work);
+        eomi_free(al, work);
+    } else {
+        st = dgeqp3_pivoted(al, n, m, W, p, tau);
+    }
+    if (p != perm)
+        eomi_free(al, p);
+    if (st)
+        return st;
     double r00 = kmin > 0 ? fabs(W[0]) : 0.0;
     double tol = (m > n ? m : n) * DBL_EPSILON * r00;
     int r = 0;
@@ -216,12 +261,11 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
     *k = 0;
     double *W = eomi_dalloc(al, (size_t)n * m + 1);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
     double *B = NULL;
     int r = 0, status = EOM_ERR_NOMEM;
-    if (!W || !tau || !jpvt)
+    if (!W || !tau)
         goto done;
-    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, &r)))
+    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, &r)))
         goto done;
     status = EOM_ERR_NOMEM;
     if (!(B = eomi_dalloc(al, (size_t)n * (n - r) + 1)))
@@ -237,7 +281,6 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
 done:
     eomi_free(al, W);
     eomi_free(al, tau);
-    eomi_free(al, jpvt);
     return status;
 }
 
@@ -249,13 +292,11 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
     /* rank(A) = rank(A^T): factor A^T, as la_null does. */
     double *W = eomi_dalloc(al, (size_t)n * m);
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)m * sizeof *jpvt);
     int status = EOM_ERR_NOMEM;
-    if (W && tau && jpvt)
-        status = qrp_transpose(al, m, n, A, lda, W, jpvt, tau, rank);
+    if (W && tau)
+        status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, rank);
     eomi_free(al, W);
     eomi_free(al, tau);
-    eomi_free(al, jpvt);
     return status;
 }
 
@@ -279,6 +320,31 @@ static double triangle_cond(int r, const double *T, int ldt)
     if (r == 0)
         return 1.0;
     return small > 0 ? big / small : INFINITY;
+}
+
+/* la_qrp_lstsq on Aw, Bw (copies of A, B): EOM_OK with *rank = n when
+ * it solved, 1 when dgelsy must (Aw and Bw copied afresh), or
+ * EOM_ERR_NOMEM.  For the small systems of the dense path dgelsy's own
+ * costs (two calls for the workspace, ilaenv, the Fortran layers) were
+ * most of the solve. */
+static int small_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
+                       const double *B, int ldb, double *Aw, double *Bw, int ldw, double rcond,
+                       lapack_int *rank)
+{
+    if ((m < n ? m : n) > LA_QRP_LSTSQ_MAX || n > m)
+        return 1;
+    double *work = la_scratch(al, (size_t)6 * n + nrhs);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    int solved = la_qrp_lstsq(m, n, nrhs, Aw, m, Bw, ldw, rcond, work);
+    eomi_free(al, work);
+    if (solved) {
+        *rank = n;
+        return EOM_OK;
+    }
+    la_copy(m, n, A, lda, Aw, m);
+    la_copy(m, nrhs, B, ldb, Bw, ldw);
+    return 1;
 }
 
 int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
@@ -306,6 +372,8 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
         memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
     lapack_int rk = 0;
     double rcond = (m > n ? m : n) * DBL_EPSILON;
+    if ((status = small_lstsq(al, m, n, nrhs, A, lda, B, ldb, Aw, Bw, ldw, rcond, &rk)) != 1)
+        goto solved;
     double query;
     lapack_int lw;
     status = EOM_ERR_NUMERICAL;
@@ -319,8 +387,9 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
     lapack_int info = LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, m, n, nrhs, Aw, m, Bw, ldw, jpvt, rcond,
                                           &rk, work, lw);
     eomi_free(al, work);
-    status = EOM_ERR_NUMERICAL;
-    if (info != 0)
+    status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+solved:
+    if (status)
         goto done;
     for (int j = 0; j < nrhs; j++)
         memcpy(X + (size_t)j * n, Bw + (size_t)j * ldw, (size_t)n * sizeof(double));
@@ -379,20 +448,16 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
     f->F = eomi_dalloc(al, (size_t)n * (m > 0 ? m : 1));
     f->tau = eomi_dalloc(al, (size_t)kmin + 1);
     f->perm = eomi_alloc(al, (size_t)(m + 1) * sizeof *f->perm);
-    lapack_int *jpvt = eomi_alloc(al, (size_t)(m + 1) * sizeof *jpvt);
     int st = EOM_ERR_NOMEM;
-    if (!f->F || !f->tau || !f->perm || !jpvt)
+    if (!f->F || !f->tau || !f->perm)
         goto done;
-    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, jpvt, f->tau, &f->rank)))
+    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, f->perm, f->tau, &f->rank)))
         goto done;
-    for (int j = 0; j < m; j++)
-        f->perm[j] = (int)jpvt[j] - 1;
     st = EOM_ERR_NOMEM;
     if (!(f->N = eomi_dalloc(al, (size_t)n * (n - f->rank) + 1)))
         goto done;
     st = null_columns(al, n, kmin, f->F, f->tau, f->rank, f->N);
 done:
-    eomi_free(al, jpvt);
     if (st)
         la_qr_free(al, f);
     return st;
@@ -405,6 +470,36 @@ void la_qr_free(const eomi_allocator *al, la_qr *f)
     eomi_free(al, f->tau);
     eomi_free(al, f->perm);
     memset(f, 0, sizeof *f);
+}
+
+static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes)
+{
+    void *q = eomi_realloc(al, NULL, bytes);
+    if (q)
+        memcpy(q, p, bytes);
+    return q;
+}
+
+double *la_dup(const eomi_allocator *al, const double *x, size_t n)
+{
+    double *y = eomi_realloc(al, NULL, (n ? n : 1) * sizeof *y);
+    if (y && n)
+        memcpy(y, x, n * sizeof *y);
+    return y;
+}
+
+int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst)
+{
+    int m = src->m, n = src->n, kmin = m < n ? m : n;
+    *dst = *src;
+    dst->F = copy_block(al, src->F, (size_t)n * (m > 0 ? m : 1) * sizeof(double));
+    dst->tau = copy_block(al, src->tau, ((size_t)kmin + 1) * sizeof(double));
+    dst->perm = copy_block(al, src->perm, (size_t)(m + 1) * sizeof(int));
+    dst->N = copy_block(al, src->N, ((size_t)n * (n - src->rank) + 1) * sizeof(double));
+    if (dst->F && dst->tau && dst->perm && dst->N)
+        return EOM_OK;
+    la_qr_free(al, dst);
+    return EOM_ERR_NOMEM;
 }
 
 const double *la_qr_null(const la_qr *f) { return f->N; }

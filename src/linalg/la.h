@@ -53,6 +53,8 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
 double *la_scratch(const eomi_allocator *al, size_t n);
 /* The same, zeroed: for the large dense results. */
 double *la_zalloc(const eomi_allocator *al, size_t n);
+/* A copy of the n doubles at x (a block of one at least), or NULL. */
+double *la_dup(const eomi_allocator *al, const double *x, size_t n);
 
 /* ---- independent rows in order (pick.c) ---- */
 
@@ -83,6 +85,32 @@ void la_negate(int m, int n, double *A, int lda);
 int la_is_zero(int m, int n, const double *A, int lda);
 
 
+/* ---- column-pivoted QR of small matrices (qrp.c) ---- */
+
+/* Up to this min(m, n), dgeqp3 factors without blocking (LAPACK's
+ * crossover for DGEQRF), and la_qrp gives its very numbers. */
+#define LA_QRP_MAX 128
+
+/* A P = Q R (m x n, ld lda) in LAPACK's form: R on and above the diagonal,
+ * the reflectors' tails below it, tau (min(m, n)); perm (n, 0-based):
+ * column j of A P is column perm[j] of A.  work: 3 n doubles.  dgeqp3's
+ * algorithm and BLAS calls for min(m, n) <= LA_QRP_MAX without its
+ * per-call costs (tests/perf/test_qrp.c: the same bits). */
+void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *work);
+
+/* Up to this min(m, n), dgelsy applies Q^T reflector by reflector
+ * (dormqr's block size). */
+#define LA_QRP_LSTSQ_MAX 32
+
+/* dgelsy's least-squares solution of A X = B (A m x n, B m x nrhs, ld
+ * lda, ldb >= n) with rank tolerance rcond, computed with dgelsy's very
+ * calls when dgelsy would find A of full column rank n, min(m, n) <=
+ * LA_QRP_LSTSQ_MAX and no scaling: then X is in B's first n rows, A holds
+ * dgelsy's R, and 1 is returned.  Otherwise 0, with A and B changed: the
+ * caller calls dgelsy on fresh copies.  work: 6 n + nrhs doubles. */
+int la_qrp_lstsq(int m, int n, int nrhs, double *A, int lda, double *B, int ldb, double rcond,
+                 double *work);
+
 /* ---- QR with column pivoting of A^T, kept for reuse ----
  *
  * For an m x n matrix A (the rows of a constraint set), A^T P = Q R with Q
@@ -101,6 +129,8 @@ typedef struct la_qr {
 
 int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f);
 void la_qr_free(const eomi_allocator *al, la_qr *f);
+/* *dst = a copy of src in blocks of al (the sizes la_qr_factor asks for). */
+int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst);
 /* Columns r..n-1 of Q: the null space of A (borrowed, n x (n - r), ld n). */
 const double *la_qr_null(const la_qr *f);
 /* x (n x nrhs, ld n) = minimum-norm solution of A x = b (b m x nrhs, ld m),
