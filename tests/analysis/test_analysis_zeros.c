@@ -79,22 +79,66 @@ static int rosenbrock_zeros(int n, int m, const double *A, const double *B, cons
     return k;
 }
 
-/* Every zero of the analysis has a partner in ref within rtol of its
- * modulus, and the counts agree. */
+/* Matches the nz zeros z (times scale) one to one with the nref zeros
+ * ref: each takes the nearest reference not yet taken, which must lie
+ * within rtol of its modulus.  Returns the index of the first zero left
+ * without a partner (a doubled zero finds its reference taken), -1 when
+ * every zero has one; *gap is that zero's distance to its nearest free
+ * reference. */
+static int unmatched_zero(const double *z, int nz, const double *ref, int nref, double rtol,
+                          double scale, double *gap)
+{
+    char taken[MAXN] = {0};
+    if (nref > MAXN)
+        return nz > 0 ? 0 : -1;
+    for (int k = 0; k < nz; k++) {
+        int nearest = -1;
+        double best = INFINITY;
+        for (int i = 0; i < nref; i++) {
+            double d = hypot(z[2 * k] * scale - ref[2 * i], z[2 * k + 1] * scale - ref[2 * i + 1]);
+            if (!taken[i] && d < best) {
+                best = d;
+                nearest = i;
+            }
+        }
+        double mod = hypot(z[2 * k], z[2 * k + 1]) * scale;
+        *gap = best;
+        if (nearest < 0 || !(best <= rtol * fmax(mod, 1e-300)))
+            return k;
+        taken[nearest] = 1;
+    }
+    return -1;
+}
+
+/* The zeros of the analysis and ref are the same list: counts equal and
+ * a one to one matching within rtol. */
 static void check_same_zeros(const eom_analysis *an, const double *ref, int nref, double rtol,
                              double scale)
 {
     int nz = eom_analysis_zero_count(an);
     const double *z = eom_analysis_zeros(an);
     CHECK_MSG(nz == nref, "%d zeros, expected %d", nz, nref);
-    for (int k = 0; k < nz && k < nref; k++) {
-        double best = INFINITY;
-        for (int i = 0; i < nref; i++)
-            best = fmin(best, hypot(z[2 * k] * scale - ref[2 * i], z[2 * k + 1] * scale - ref[2 * i + 1]));
-        double mod = hypot(z[2 * k], z[2 * k + 1]) * scale;
-        CHECK_MSG(best <= rtol * fmax(mod, 1e-300), "zero %.17g%+.17gi: nearest reference %.3g away",
-                  z[2 * k] * scale, z[2 * k + 1] * scale, best);
-    }
+    CHECK(nref <= MAXN);
+    double gap = 0.0;
+    int k = unmatched_zero(z, nz, ref, nref, rtol, scale, &gap);
+    CHECK_MSG(k < 0, "zero %.17g%+.17gi: nearest free reference %.3g away", z[2 * k] * scale,
+              z[2 * k + 1] * scale, gap);
+}
+
+/* The matching itself can fail: a doubled zero against two distinct
+ * references, a zero matched to a reference far away, and the exact
+ * list (in another order) matches. */
+static void matching_is_one_to_one(void)
+{
+    const double ref[6] = {-1.0, 2.0, -1.0, -2.0, -3.0, 0.0};
+    const double shuffled[6] = {-3.0, 0.0, -1.0, -2.0, -1.0, 2.0};
+    const double doubled[6] = {-1.0, 2.0, -1.0, 2.0, -3.0, 0.0};
+    const double moved[6] = {-1.0, 2.0, -1.0, -2.0, -3.0, 1e-6};
+    double gap = 0.0;
+    CHECK(unmatched_zero(shuffled, 3, ref, 3, 1e-12, 1.0, &gap) == -1);
+    CHECK(unmatched_zero(doubled, 3, ref, 3, 1e-12, 1.0, &gap) == 1);
+    CHECK(unmatched_zero(moved, 3, ref, 3, 1e-12, 1.0, &gap) == 2);
+    CHECK(unmatched_zero(ref, 3, ref, 2, 1e-12, 1.0, &gap) == 2); /* a reference missing */
 }
 
 /* Pairs listed once: Im > 0 first, the next exactly its conjugate, no
@@ -304,6 +348,7 @@ static void full_car_units(const eom_ss *ex, double ft)
 
 int main(void)
 {
+    matching_is_one_to_one();
     small_square_systems();
     two_masses();
     double lmax = 0.0;
