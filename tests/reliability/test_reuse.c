@@ -162,37 +162,56 @@ static void failing_call(const eom_result *any)
     CHECK(a.live == 0);
 }
 
-/* The k-th allocation of a first eom_linearise_into fails, for every k:
- * EOM_ERR_NOMEM, then a retry gives the reference. */
-static void allocation_failures(const char *path, const eom_result *ref)
+/* The k-th allocation of an eom_linearise_into fails, for every k: the
+ * result reused is of another shape (other's, so that the call has to
+ * grow or shrink every part of it), EOM_ERR_NOMEM, then a retry gives the
+ * reference.  At least one failure is walked, or the test proves
+ * nothing. */
+static void allocation_failures(const char *path, const eom_result *ref, const char *other)
 {
     long k;
     for (k = 1; k < 100000; k++) {
         rel_alloc a = {0};
-        loaded l;
+        loaded l, o;
         eom_result *res = NULL;
         CHECK(load(path, &a, &l));
-        CHECK_STATUS(eom_linearise(l.sys, &res), EOM_OK);
-        eom_system *twin = NULL;
-        CHECK_STATUS(eom_json_model_build(l.model, &twin), EOM_OK);
+        CHECK(load(other, &a, &o));
+        CHECK_STATUS(eom_linearise(o.sys, &res), EOM_OK);
+        unload(&o);
+        CHECK(!same_result(res, ref));
         a.fail_at = a.calls + k;
-        int st = eom_linearise_into(twin, res);
+        int st = eom_linearise_into(l.sys, res);
         int failed = a.failed > 0;
         a.fail_at = 0;
         if (failed) {
             CHECK_MSG(st == EOM_ERR_NOMEM, "k=%ld: %s", k, rel_status_name(st));
             CHECK(eom_result_dimension(res, EOM_DIM_STATES) == 0);
-            CHECK_STATUS(eom_linearise_into(twin, res), EOM_OK);
+            CHECK_STATUS(eom_linearise_into(l.sys, res), EOM_OK);
         }
         CHECK_MSG(same_result(res, ref), "k=%ld: the result differs after a failure", k);
         eom_result_free(res);
-        eom_system_free(twin);
         unload(&l);
         CHECK_MSG(a.live == 0, "k=%ld: %ld blocks leaked", k, a.live);
         if (!failed)
             break;
     }
-    printf("%s: %ld allocation failures in eom_linearise_into walked\n", path, k - 1);
+    CHECK_MSG(k > 1, "%s: no allocation failure walked", path);
+    printf("%s (from a result of %s): %ld allocation failures in eom_linearise_into walked\n",
+           path, other, k - 1);
+}
+
+/* The first model after paths[0] whose result has another number of
+ * states than ref, or NULL. */
+static const char *other_shape(int n, const eom_result *ref)
+{
+    for (int i = 1; i < n; i++) {
+        eom_result *r = reference(paths[i]);
+        int states = r ? eom_result_dimension(r, EOM_DIM_STATES) : -1;
+        eom_result_free(r);
+        if (states >= 0 && states != eom_result_dimension(ref, EOM_DIM_STATES))
+            return paths[i];
+    }
+    return NULL;
 }
 
 int main(void)
@@ -213,11 +232,15 @@ int main(void)
     eom_result_free(carry);
     CHECK_MSG(shared.live == 0, "%ld blocks leaked", shared.live);
     CHECK(checked > 10);
-    eom_result *bike = reference(paths[0]);
-    CHECK(bike != NULL);
-    failing_call(bike);
-    allocation_failures(paths[0], bike);
-    eom_result_free(bike);
+    eom_result *first = reference(paths[0]);
+    CHECK(first != NULL);
+    const char *other = first ? other_shape(n, first) : NULL;
+    CHECK(other != NULL);
+    if (first)
+        failing_call(first);
+    if (first && other)
+        allocation_failures(paths[0], first, other);
+    eom_result_free(first);
     printf("%d models linearised repeatedly into one result\n", checked);
     return test_summary("reliability_reuse");
 }
