@@ -76,6 +76,8 @@ static inline void membrane_name(const membrane_opts *o, int node, char *buf, si
 
 static inline eom_system *membrane_build(const membrane_opts *o)
 {
+    if (o->nx < 1 || o->ny < 1)
+        return NULL;
     eom_system *s = eom_system_create("membrane");
     if (!s)
         return NULL;
@@ -180,7 +182,10 @@ static inline eom_system *membrane_build(const membrane_opts *o)
         eom_add_rigid_point(s, &r);
     }
     if (o->load_right[0] != 0 || o->load_right[1] != 0) {
-        double len = 0, *share = calloc((size_t)o->ny + 1, sizeof *share);
+        /* ny >= 1 (checked above), but the compiler cannot see it
+         * through the calls since: a size it can bound */
+        size_t nshare = (size_t)(o->ny > 0 ? o->ny : 0) + 1;
+        double len = 0, *share = calloc(nshare, sizeof *share);
         if (share) {
             for (int j = 0; j < o->ny; j++) {
                 const double *a = xy[membrane_node(o, o->nx, j)], *b = xy[membrane_node(o, o->nx, j + 1)];
