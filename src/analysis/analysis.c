@@ -385,26 +385,9 @@ static int freq_pencil(eom_analysis *an, const eom_ss *ss)
         eomi_free(al, piv);
         return EOM_ERR_NOMEM;
     }
-    lapack_complex_double *X = W + (size_t)n * n;
-    for (int f = 0; f < an->nfreq; f++) {
-        double om = two_pi * an->freq[f];
-        for (size_t i = 0; i < (size_t)n * n; i++)
-            W[i] = I * om * ss->E[i] - ss->A[i];
-        for (size_t i = 0; i < (size_t)n * m; i++)
-            X[i] = ss->B[i];
-        int singular = n > 0 && LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, m, W, n, piv, X, n) != 0;
-        double *g = an->fresp + 2 * pm * f;
-        for (int j = 0; j < m; j++)
-            for (int i = 0; i < p; i++) {
-                double complex s = ss->D[i + (size_t)j * p];
-                for (int l = 0; l < n; l++)
-                    s += ss->C[i + (size_t)l * p] * X[l + (size_t)j * n];
-                if (singular)
-                    s = NAN;
-                g[2 * (i + (size_t)j * p)] = creal(s);
-                g[2 * (i + (size_t)j * p) + 1] = cimag(s);
-            }
-    }
+    for (int f = 0; f < an->nfreq; f++)
+        eoma_freq_point(ss, two_pi * an->freq[f], W, W + (size_t)n * n, piv,
+                        an->fresp + 2 * pm * f);
     eomi_free(al, W);
     eomi_free(al, piv);
     return EOM_OK;

@@ -14,18 +14,9 @@
 #include <lapacke.h>
 
 #include "analysis/internal.h"
+#include "analysis/slicot.h"
 #include "base/text.h"
 #include "linalg/la.h"
-
-typedef int f_int; /* Fortran INTEGER of the Debian SLICOT build */
-
-/* SLICOT MB05ND: F = exp(A delta) and H = int_0^delta exp(A s) ds (Pade
- * with scaling and squaring).  Declared here rather than in slicot.c,
- * which another part of the analysis owns; it has no CHARACTER argument. */
-extern void mb05nd_(const f_int *n, const double *delta, const double *a, const f_int *lda,
-                    double *ex, const f_int *ldex, double *exint, const f_int *ldexin,
-                    const double *tol, f_int *iwork, double *dwork, const f_int *ldwork,
-                    f_int *info);
 
 /* The message of a failure into errbuf (when given); returns status. */
 static int fail(char *errbuf, size_t errsize, int status, const char *fmt, ...)
@@ -38,32 +29,6 @@ static int fail(char *errbuf, size_t errsize, int status, const char *fmt, ...)
         eomb_vsnprintf(errbuf, errsize, fmt, ap);
         va_end(ap);
     }
-    return status;
-}
-
-/* exp(A delta) into F and (when H is not NULL) its integral into H, both
- * n x n.  MB05ND's TOL is the relative accuracy it aims at for the Pade
- * approximant: eps, so that the result is exact to round-off. */
-static int expm_integral(const eomi_allocator *al, int n, double delta, const double *A,
-                         double *F, double *H)
-{
-    if (n == 0)
-        return EOM_OK;
-    f_int nn = n, ld = n, info = 0;
-    f_int ldwork = n * (n + 1) > 1 ? n * (n + 1) : 1;
-    double tol = DBL_EPSILON;
-    f_int *iwork = eomi_alloc(al, (size_t)n * sizeof *iwork);
-    double *dwork = eomi_dalloc(al, (size_t)ldwork);
-    double *Hw = H ? H : eomi_dalloc(al, (size_t)n * n);
-    int status = EOM_ERR_NOMEM;
-    if (iwork && dwork && Hw) {
-        mb05nd_(&nn, &delta, A, &ld, F, &ld, Hw, &ld, &tol, iwork, dwork, &ldwork, &info);
-        status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
-    }
-    if (!H)
-        eomi_free(al, Hw);
-    eomi_free(al, iwork);
-    eomi_free(al, dwork);
     return status;
 }
 
@@ -95,7 +60,7 @@ static int zoh(eom_ss *d, double dt)
     if (!w)
         return EOM_ERR_NOMEM;
     double *F = w, *H = w + nn;
-    int status = expm_integral(al, n, dt, d->A, F, H);
+    int status = eoma_mb05nd(al, n, dt, d->A, F, H);
     if (!status) {
         memcpy(d->A, F, nn * sizeof *F);
         if (n > 0 && m > 0)
@@ -210,7 +175,7 @@ static int foh_build(const eomi_allocator *al, const eom_ss *ex, foh_step *s, do
     for (int i = 0; i < m; i++)
         s->Ma[(n + i) + (size_t)(n + m + i) * na] = 1.0 / h;
     s->h = h;
-    return expm_integral(al, na, h, s->Ma, s->Fa, NULL);
+    return eoma_mb05nd(al, na, h, s->Ma, s->Fa, NULL);
 }
 
 /* x1 = P x0 + (G1 - G2) u0 + G2 u1 */
@@ -353,9 +318,11 @@ int eom_ss_simulate(const eom_ss *ss, int nt, const double *t, const double *u,
 
 /* ---- frequency response -------------------------------------------------- */
 
-/* G at one angular frequency: X = (j w E - A)^-1 B by ZGESV, G = C X + D. */
-static void freqresp_at(const eom_ss *ss, double w, lapack_complex_double *M,
-                        lapack_complex_double *X, lapack_int *piv, double *G)
+/* X = (j w E - A)^-1 B by ZGESV, G = C X + D; NaN (both parts) where
+ * the pencil is exactly singular.  Shared with the analysis's frequency
+ * response of a system without an explicit form (analysis.c). */
+void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
+                     lapack_complex_double *X, lapack_int *piv, double *G)
 {
     int n = ss->n, m = ss->m, p = ss->p;
     for (size_t i = 0; i < (size_t)n * n; i++)
@@ -396,7 +363,7 @@ int eom_ss_freqresp(const eom_ss *ss, int nw, const double *w, double *G, char *
     if (!M || !piv)
         status = fail(errbuf, errsize, EOM_ERR_NOMEM, "%s: out of memory", fn);
     for (int k = 0; k < nw && !status && p > 0 && m > 0; k++)
-        freqresp_at(ss, w[k], M, M + (size_t)n * n, piv, G + 2 * (size_t)k * p * m);
+        eoma_freq_point(ss, w[k], M, M + (size_t)n * n, piv, G + 2 * (size_t)k * p * m);
     eomi_free(al, M);
     eomi_free(al, piv);
     return status;

@@ -112,6 +112,13 @@ void eoma_sort_complex_idx(double *z, int *idx, int n);
  * (PHI only if ncoord > 0), E zero. */
 eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
 
+/* G(j w) = C (j w E - A)^-1 B + D of ss at the angular frequency w by
+ * one dense factorisation (discrete.c): M (n x n) and X (n x m) are
+ * workspace, piv n; G gets 2 p m doubles (column-major, interleaved), NaN
+ * where j w E - A is exactly singular. */
+void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
+                     lapack_complex_double *X, lapack_int *piv, double *G);
+
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
  * Pade), into X. */
 int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);

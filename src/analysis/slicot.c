@@ -41,6 +41,12 @@ extern double ab13ax_(const char *dico, const f_int *n, const f_int *m, const f_
                       const double *c, const f_int *ldc, double *hsv, double *dwork,
                       const f_int *ldwork, f_int *info, size_t);
 
+/* no CHARACTER argument */
+extern void mb05nd_(const f_int *n, const double *delta, const double *a, const f_int *lda,
+                    double *ex, const f_int *ldex, double *exint, const f_int *ldexin,
+                    const double *tol, f_int *iwork, double *dwork, const f_int *ldwork,
+                    f_int *info);
+
 static int imax(int a, int b) { return a > b ? a : b; }
 static int imin(int a, int b) { return a < b ? a : b; }
 
@@ -254,5 +260,30 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
     status = EOM_OK;
 done:
     eomi_free(al, w);
+    return status;
+}
+
+int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
+                double *H)
+{
+    if (n == 0)
+        return EOM_OK;
+    f_int nn = n, ld = n, info = 0;
+    f_int ldwork = imax(1, n * (n + 1));
+    /* TOL is the relative accuracy aimed at for the Pade approximant: eps,
+     * so that the result is exact to round-off */
+    double tol = DBL_EPSILON;
+    f_int *iwork = eomi_alloc(al, (size_t)n * sizeof *iwork);
+    double *dwork = eomi_dalloc(al, (size_t)ldwork);
+    double *Hw = H ? H : eomi_dalloc(al, (size_t)n * n);
+    int status = EOM_ERR_NOMEM;
+    if (iwork && dwork && Hw) {
+        mb05nd_(&nn, &delta, A, &ld, F, &ld, Hw, &ld, &tol, iwork, dwork, &ldwork, &info);
+        status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+    }
+    if (!H)
+        eomi_free(al, Hw);
+    eomi_free(al, iwork);
+    eomi_free(al, dwork);
     return status;
 }

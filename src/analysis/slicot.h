@@ -43,4 +43,10 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
                 const double *B, const double *C, double alpha, double *hsv, int *ns,
                 int *info);
 
+/* MB05ND: F = exp(A delta) and (when H is not NULL) H = int_0^delta
+ * exp(A s) ds, both n x n (ld n), by Pade with scaling and squaring to
+ * the accuracy eps. */
+int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
+                double *H);
+
 #endif

@@ -705,10 +705,13 @@ static void test_not_requested(void)
  * of the pencil): a damped oscillator x'' + 0.4 x' + 4 x = 0 beside the
  * nilpotent block N z' = z, turned by plane rotations from both sides.
  * Its pair -0.2 +- i sqrt(3.96) is stored as exact conjugates, Im > 0
- * first, as on the explicit path (DGGEV's two betas of a pair differ). */
+ * first, as on the explicit path (DGGEV's two betas of a pair differ).
+ * With u into v' and 0 = z2 + u, and y = x + z1 (so z1 = -u'), the
+ * frequency response on the pencil is G(s) = 1/(s^2 + 0.4 s + 4) - s
+ * (B turned by the left rotations, C by the right ones). */
 static void test_pencil_pair(void)
 {
-    double A[16] = {0}, E[16] = {0};
+    double A[16] = {0}, E[16] = {0}, B[4] = {0, 1.0, 0, 1.0}, C[4] = {1.0, 0, 1.0, 0};
     A[0 + 1 * 4] = 1.0;
     A[1 + 0 * 4] = -4.0;
     A[1 + 1 * 4] = -0.4;
@@ -725,6 +728,10 @@ static void test_pencil_pair(void)
                 X[r + j * 4] = cl * a + sl * b;
                 X[r + 1 + j * 4] = -sl * a + cl * b;
             }
+            double *v = k ? B : C; /* B once from the left, C once from the right */
+            double va = v[r], vb = v[r + 1];
+            v[r] = k ? cl * va + sl * vb : cr * va + sr * vb;
+            v[r + 1] = k ? -sl * va + cl * vb : -sr * va + cr * vb;
             for (int i = 0; i < 4; i++) {
                 double a = X[i + r * 4], b = X[i + (r + 1) * 4];
                 X[i + r * 4] = cr * a + sr * b;
@@ -732,7 +739,7 @@ static void test_pencil_pair(void)
             }
         }
     eom_ss *ss = NULL;
-    CHECK_STATUS(eom_ss_from_matrices(4, 0, 0, A, NULL, NULL, NULL, E, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(eom_ss_from_matrices(4, 1, 1, A, B, C, NULL, E, 0, NULL, &ss), EOM_OK);
     eom_analysis *an = NULL;
     CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
     CHECK(eom_analysis_explicit(an) == NULL);
@@ -742,6 +749,14 @@ static void test_pencil_pair(void)
         CHECK_CLOSE(e[0], -0.2, 1e-13, 0);
         CHECK_CLOSE(e[1], sqrt(3.96), 1e-13, 0);
         CHECK(e[2] == e[0] && e[3] == -e[1]);
+    }
+    int nf = eom_analysis_freq_count(an);
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    CHECK(nf > 0 && f && G);
+    for (int k = 0; k < nf && f && G; k++) {
+        double complex s = 2.0 * PI * f[k] * I, g = 1.0 / (s * s + 0.4 * s + 4.0) - s;
+        CHECK_CLOSE(G[2 * k], creal(g), 0, 1e-12 * cabs(g));
+        CHECK_CLOSE(G[2 * k + 1], cimag(g), 0, 1e-12 * cabs(g));
     }
     eom_analysis_free(an);
     eom_ss_free(ss);
