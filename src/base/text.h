@@ -63,4 +63,15 @@ int eomb_utf8_char(const unsigned char *s, size_t n);
 /* The text of errno value err (thread-safe, always NUL-terminated). */
 void eomb_strerror(int err, char *buf, size_t size);
 
+/* The same for a message's argument: returns buf.  EOMB_ERRNO_TEXT(err)
+ * gives each use a buffer of its own (a compound literal, alive to the
+ * end of the enclosing block), so that a message needs no array of its
+ * own. */
+static inline const char *eomb_errno_text(int err, char *buf, size_t size)
+{
+    eomb_strerror(err, buf, size);
+    return buf;
+}
+#define EOMB_ERRNO_TEXT(err) eomb_errno_text((err), (char[128]){0}, 128)
+
 #endif

@@ -107,9 +107,7 @@ static int write_variables(mat_t *mat, const eom_result *res)
 
 static int cannot_write(const char *path, int err)
 {
-    char msg[256];
-    eomb_strerror(err, msg, sizeof msg);
-    fprintf(stderr, "eom linearise: cannot write %s: %s\n", path, msg);
+    fprintf(stderr, "eom linearise: cannot write %s: %s\n", path, EOMB_ERRNO_TEXT(err));
     return EOMCLI_FAILED;
 }
 

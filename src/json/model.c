@@ -168,9 +168,7 @@ int eom_json_model_load_string(eom_json_model *model, const char *json, const ch
 
 static int io_error(eom_json_model *model, const char *what, int err)
 {
-    char text[256];
-    eomb_strerror(err, text, sizeof text); /* strerror is not thread-safe */
-    return eomj_fail(model, EOM_ERR_IO, "%s: %s", what, text);
+    return eomj_fail(model, EOM_ERR_IO, "%s: %s", what, EOMB_ERRNO_TEXT(err));
 }
 
 /* Reads the whole file into a NUL-terminated buffer (*len excludes the
@@ -229,8 +227,8 @@ int eom_json_model_load_file(eom_json_model *model, const char *path, int flags)
     int status = set_source(model, path);
     if (status)
         return status;
-    char *json;
-    size_t len;
+    char *json = NULL;
+    size_t len = 0;
     status = read_file(model, path, &json, &len);
     if (status)
         return status;

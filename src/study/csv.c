@@ -101,7 +101,7 @@ int eom_study_load_samples(eom_study *st, const char *path)
     FILE *fp = fopen(path, "r");
     if (!fp)
         return study_fail(st->msg, sizeof st->msg, EOM_ERR_IO, "%s: cannot read: %s", path,
-                          STUDY_ERRNO_TEXT());
+                          EOMB_ERRNO_TEXT(errno));
     csv c = {.path = path, .msg = st->msg, .msgsize = sizeof st->msg};
     char *header = NULL, *line = NULL;
     size_t hcap = 0, lcap = 0;

@@ -137,7 +137,7 @@ static int scan_journal(eom_study_file *f)
     f->end = at;
     if (ftruncate(f->fd, at) != 0)
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot cut its torn last record: %s", f->part,
-                         STUDY_ERRNO_TEXT());
+                         EOMB_ERRNO_TEXT(errno));
     return EOM_OK;
 }
 
@@ -155,7 +155,7 @@ static int continue_journal(eom_study_file *f)
 {
     journal_header want = make_header(f->st), got;
     if ((f->fd = open(f->part, O_RDWR)) < 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, STUDY_ERRNO_TEXT());
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, EOMB_ERRNO_TEXT(errno));
     if (torn_header(f->fd, &want)) { /* killed while writing the header: start again */
         close(f->fd);
         return new_journal(f, 1);
@@ -176,9 +176,9 @@ static int new_journal(eom_study_file *f, int replace)
     journal_header h = make_header(f->st);
     f->fd = open(f->part, O_RDWR | O_CREAT | (replace ? O_TRUNC : O_EXCL), 0666);
     if (f->fd < 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create: %s", f->part, STUDY_ERRNO_TEXT());
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create: %s", f->part, EOMB_ERRNO_TEXT(errno));
     if (write_all(f->fd, &h, sizeof h, 0))
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, STUDY_ERRNO_TEXT());
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, EOMB_ERRNO_TEXT(errno));
     f->end = sizeof h;
     return EOM_OK;
 }
@@ -278,7 +278,7 @@ static int append_locked(eom_study_file *f, const eom_study_chunk *c)
     off_t at = f->end;
     if (write_all(f->fd, &rh, sizeof rh, at) || write_all(f->fd, bytes, size, at + (off_t)sizeof rh) ||
         write_all(f->fd, &check, sizeof check, at + (off_t)(sizeof rh + size)))
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, STUDY_ERRNO_TEXT());
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, EOMB_ERRNO_TEXT(errno));
     f->offset[k] = at;
     f->end = at + (off_t)(sizeof rh + size + sizeof check);
     f->missing--;
@@ -311,7 +311,7 @@ int eom_study_file_finish(eom_study_file *f)
     if (e) {
         errno = e;
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create its temporary file: %s", f->path,
-                         STUDY_ERRNO_TEXT());
+                         EOMB_ERRNO_TEXT(errno));
     }
     int status = study_h5_write(f, out.tmp);
     if (status) {
@@ -321,7 +321,7 @@ int eom_study_file_finish(eom_study_file *f)
     if ((e = eomb_tmpname_commit(&out)) != 0) {
         errno = e;
         return FILE_FAIL(f, EOM_ERR_IO, "cannot rename the finished file to %s: %s", f->path,
-                         STUDY_ERRNO_TEXT());
+                         EOMB_ERRNO_TEXT(errno));
     }
     close(f->fd);
     f->fd = -1;

@@ -96,13 +96,4 @@ int64_t study_chunk_points(const eom_study *st, int64_t c);
 /* 1 for the int32 fields. */
 int study_field_is_int(eom_study_field f);
 
-/* The text of errno for a message, thread-safe (strerror is not): a
- * compound literal gives each call its own buffer, alive for the call. */
-#define STUDY_ERRNO_TEXT() eomb_errno_text((char[128]){0}, 128)
-static inline const char *eomb_errno_text(char *buf, size_t size)
-{
-    eomb_strerror(errno, buf, size);
-    return buf;
-}
-
 #endif

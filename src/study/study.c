@@ -46,7 +46,8 @@ static int read_text(const char *path, char **text, char *errbuf, size_t errsize
 {
     FILE *fp = fopen(path, "rb");
     if (!fp)
-        return study_fail(errbuf, errsize, EOM_ERR_IO, "%s: cannot read: %s", path, STUDY_ERRNO_TEXT());
+        return study_fail(errbuf, errsize, EOM_ERR_IO, "%s: cannot read: %s", path,
+                          EOMB_ERRNO_TEXT(errno));
     size_t cap = 4096, n = 0;
     char *buf = malloc(cap);
     for (size_t got = 1; buf && got;) {
