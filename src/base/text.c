@@ -243,9 +243,9 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
         return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
     char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
     int neg = signbit(x) != 0;
-    if (eomb_snprintf(e17, sizeof e17, "%.16e", fabs(x)) < 21)
-        return shortest_by_printf(buf, size, x);
-    /* "d.dddddddddddddddde[+-]XX" */
+    /* finite, nonzero, C locale: always "d.dddddddddddddddde[+-]XX[X]"
+     * (22 or 23 characters), so no fallback is needed to read it */
+    eomb_snprintf(e17, sizeof e17, "%.16e", fabs(x));
     d17[0] = e17[0];
     memcpy(d17 + 1, e17 + 2, 16);
     d17[17] = '\0';
