@@ -139,6 +139,19 @@ static int take_flag(study_options *o, const char *a)
     return EOMCLI_OK;
 }
 
+/* Every --set a number: an expression needs the model's parameters, which
+ * a study varies per point; said before the model is read. */
+static int numbers_only(const eomcli_args *a)
+{
+    for (int i = 0; i < a->nsets; i++)
+        if (!a->sets[i].is_number) {
+            char arg[256];
+            snprintf(arg, sizeof arg, "%s=%s", a->sets[i].name, a->sets[i].text);
+            return usage_error("--set %s: a study takes a number", arg);
+        }
+    return EOMCLI_OK;
+}
+
 /* EOMCLI_OK, EOMCLI_USAGE, EOMCLI_FAILED, or -1 when --help was shown. */
 static int parse_args(int argc, char **argv, study_options *o)
 {
@@ -168,6 +181,8 @@ static int parse_args(int argc, char **argv, study_options *o)
         st = usage_error("%s", "--out FILE.h5 is required");
     if (!st && o->count && !o->nrandoms)
         st = usage_error("%s", "--count goes with --random");
+    if (!st)
+        st = numbers_only(&o->base);
     return st;
 }
 
@@ -242,15 +257,8 @@ static int make_study(const study_options *o, eom_study **out)
         return EOMCLI_FAILED;
     }
     eom_study *st = *out;
-    for (int i = 0; i < o->base.nsets && !status; i++) {
-        if (!o->base.sets[i].is_number) {
-            fprintf(stderr, "eom study: --set %s=%s: a study takes a number\n",
-                    o->base.sets[i].name, o->base.sets[i].text);
-            status = EOM_ERR_ARGUMENT;
-            break;
-        }
+    for (int i = 0; i < o->base.nsets && !status; i++)
         status = eom_study_set(st, o->base.sets[i].name, o->base.sets[i].value);
-    }
     for (int i = 0; i < o->ngrids && !status; i++)
         status = eom_study_add_grid_text(st, o->grids[i]);
     if (!status && o->samples)

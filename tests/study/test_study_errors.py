@@ -27,6 +27,13 @@ fails("cannot create", SMD, "--grid", "k=1,2", "--out", "/nonexistent-dir/x.h5")
 fails("--out FILE.h5 is required", SMD, "--grid", "k=1,2", code=2)
 fails("unknown option '--bogus'", SMD, "--grid", "k=1,2", "--out", out, "--bogus", code=2)
 fails("--count goes with --random", SMD, "--grid", "k=1,2", "--count", "3", "--out", out, code=2)
+# a --set that is not a number is refused before the model is read (the
+# model here does not exist: its error must not come first)
+r = run_study(path("no-such-model.json"), "--set", "k=2*m", "--grid", "c=1,2", "--out", out,
+              check=False)
+assert r.returncode == 2, r.stderr
+assert r.stderr.startswith("eom study: --set k=2*m: a study takes a number"), r.stderr
+assert "no-such-model" not in r.stderr, r.stderr
 assert not os.path.exists(out) and not os.path.exists(out + ".part")
 
 # an existing file is kept; a partial file of another study is not resumed
