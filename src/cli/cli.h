@@ -53,15 +53,12 @@ typedef struct eomcli_args {
     const char *usage_text; /* printed after usage errors and by --help */
     const char *help_text;  /* printed by --help after the usage */
     const char *model;
-    int flags;              /* EOM_JSON_LENIENT, EOMCLI_PHYSICAL */
+    int flags;              /* the loader's: EOM_JSON_LENIENT */
+    eom_coordinates coordinates; /* --coordinates; EOM_COORDINATES_DEFAULT without it */
     eomcli_setting *sets;
     int nsets;
     int only_files;         /* after "--" */
 } eomcli_args;
-
-/* --coordinates physical, among the loader flags of eomcli_args and
- * eomcli_build (a bit the loader does not use). */
-#define EOMCLI_PHYSICAL 0x10000
 
 /* Room for argc settings; EOMCLI_FAILED (reported) when memory runs out. */
 int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,
@@ -80,10 +77,10 @@ const char *eomcli_option_value(const char *name, int argc, char **argv, int *i,
 /* After the loop: EOMCLI_OK, or a usage error when no model was given. */
 int eomcli_args_done(const eomcli_args *a);
 
-/* Loads path, applies the settings and builds a system.  On failure
- * reports the error and returns EOMCLI_FAILED with *model and *sys NULL. */
-int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
-                 eom_json_model **model, eom_system **sys);
+/* Loads a's model with a's flags and coordinates, applies a's settings
+ * and builds a system.  On failure reports the error and returns
+ * EOMCLI_FAILED with *model and *sys NULL. */
+int eomcli_build(const eomcli_args *a, eom_json_model **model, eom_system **sys);
 
 /* "NAME = VALUE UNITS" (the units of the model's parameter name, if any;
  * VALUE in the shortest round-trip form) into buf; "" when name is NULL. */

@@ -283,7 +283,7 @@ static int linearise(const eomcli_args *o, const char *output, int mat, int want
 {
     eom_json_model *model;
     eom_system *sys;
-    int code = eomcli_build(o->model, o->flags, o->sets, o->nsets, &model, &sys);
+    int code = eomcli_build(o, &model, &sys);
     if (code)
         return code;
     eom_result *res = NULL;

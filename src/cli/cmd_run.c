@@ -885,7 +885,7 @@ int eomcli_cmd_run(int argc, char **argv)
     eom_system *sys = NULL;
     eom_sweep *sw = NULL;
     double *params = NULL;
-    status = eomcli_build(o.base.model, o.base.flags, o.base.sets, o.base.nsets, &b.model, &sys);
+    status = eomcli_build(&o.base, &b.model, &sys);
     eom_system_free(sys); /* the load is checked; the sweep builds its own */
     if (status)
         goto done;

@@ -85,21 +85,20 @@ static int load_model(eom_json_model *model, const char *path, int flags)
     return status;
 }
 
-int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
-                 eom_json_model **model, eom_system **sys)
+int eomcli_build(const eomcli_args *a, eom_json_model **model, eom_system **sys)
 {
+    const char *path = a->model;
+    const eomcli_setting *s = a->sets;
     *sys = NULL;
     *model = eom_json_model_create();
     if (!*model) {
         eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
-    int status = eom_json_model_set_coordinates(*model, flags & EOMCLI_PHYSICAL
-                                                            ? EOM_COORDINATES_PHYSICAL
-                                                            : EOM_COORDINATES_DEFAULT);
+    int status = eom_json_model_set_coordinates(*model, a->coordinates);
     if (!status)
-        status = load_model(*model, path, flags & ~EOMCLI_PHYSICAL);
-    for (int i = 0; i < n && !status; i++)
+        status = load_model(*model, path, a->flags);
+    for (int i = 0; i < a->nsets && !status; i++)
         status = s[i].is_number ? eom_json_model_set_parameter(*model, s[i].name, s[i].value)
                                 : eom_json_model_set_parameter_text(*model, s[i].name, s[i].text);
     if (!status)
@@ -284,6 +283,7 @@ int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text
     a->command = command;
     a->usage_text = usage_text;
     a->help_text = help_text;
+    a->coordinates = EOM_COORDINATES_DEFAULT;
     a->sets = calloc((size_t)argc + 1, sizeof *a->sets);
     if (!a->sets) {
         fprintf(stderr, "eom %s: out of memory\n", command);
@@ -345,8 +345,8 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
     int missing = 0;
     const char *coords = eomcli_option_value("--coordinates", argc, argv, i, &missing);
     if (coords && (strcmp(coords, "physical") == 0 || strcmp(coords, "orthonormal") == 0)) {
-        a->flags = strcmp(coords, "physical") == 0 ? a->flags | EOMCLI_PHYSICAL
-                                                   : a->flags & ~EOMCLI_PHYSICAL;
+        a->coordinates = strcmp(coords, "physical") == 0 ? EOM_COORDINATES_PHYSICAL
+                                                         : EOM_COORDINATES_ORTHONORMAL;
         return 1;
     }
     if (coords || missing)

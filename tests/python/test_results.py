@@ -130,6 +130,10 @@ class PhysicalStates(unittest.TestCase):
             self.assertEqual(c["state_names"], ss.state_names)
             assert_same_matrix(self, c["A"], ss.A, "smd A")
             self.assertEqual(system.linearise().state_names, ["q1", "w1", "f"])
+            # whatever the default: orthonormal asked for, and the last one given wins
+            for args in (["orthonormal"], ["physical", "--coordinates", "orthonormal"]):
+                co = cli_json("linearise", data("smd.json"), "--coordinates", *args)
+                self.assertEqual(co["state_names"], ["q1", "w1", "f"], args)
             ce = cli_json("linearise", data("smd.json"), "--coordinates", "physical", "--explicit")
             self.assertEqual(ce["state_names"], ["block.z", "block.z'"])
             self.assertEqual(ce["E"], [[1, 0], [0, 1]])
