@@ -222,24 +222,35 @@ static int index_bodies(eomi_model *m)
     return st;
 }
 
+int eomi_unique_name(eomi_model *m, const citem *ci, int n, const char *name,
+                     const char *(*name_of)(const citem *), const char *what)
+{
+    for (int j = 0; j < n; j++) {
+        const citem *other = &m->items[j];
+        const char *other_name = other->type == ci->type ? name_of(other) : NULL;
+        if (other_name && strcmp(name, other_name) == 0)
+            return eomi_field_error(m, ci, EOM_ERR_DUPLICATE_NAME, "name",
+                                    "the %s name '%s' is used already by item #%d", what, name,
+                                    other->item);
+    }
+    return EOM_OK;
+}
+
+static const char *actuator_name(const citem *ci)
+{
+    return ((const eom_actuator_desc *)ci->desc)->name;
+}
+
 /* Inputs are known by their actuators' names (results, sensor pairing):
  * two actuators may not share one. */
 static int check_actuator_names(eomi_model *m)
 {
     for (int i = 0; i < m->nitems; i++) {
         const citem *a = &m->items[i];
-        const char *name = a->type == EOM_ITEM_ACTUATOR ? ((const eom_actuator_desc *)a->desc)->name : NULL;
-        if (!name || !*name)
-            continue;
-        for (int j = 0; j < i; j++) {
-            const citem *b = &m->items[j];
-            const char *other =
-                b->type == EOM_ITEM_ACTUATOR ? ((const eom_actuator_desc *)b->desc)->name : NULL;
-            if (other && strcmp(name, other) == 0)
-                return eomi_field_error(m, a, EOM_ERR_DUPLICATE_NAME, "name",
-                                        "the actuator name '%s' is used already by item #%d",
-                                        name, b->item);
-        }
+        const char *name = a->type == EOM_ITEM_ACTUATOR ? actuator_name(a) : NULL;
+        int st = name && *name ? eomi_unique_name(m, a, i, name, actuator_name, "actuator") : 0;
+        if (st)
+            return st;
     }
     return EOM_OK;
 }

@@ -6,8 +6,6 @@
  * line item).  It adds nothing to the equations: coordinates.c turns the
  * reduced state space into these coordinates after the elimination.
  */
-#include <string.h>
-
 #include "core/model.h"
 
 static const char *coordinate_name(const citem *ci)
@@ -23,14 +21,7 @@ static int check_name(eomi_model *m, const citem *ci)
     if (!name || !*name)
         return eomi_field_error(m, ci, EOM_ERR_MISSING_FIELD, "name",
                                 "a coordinate needs a name (it names a state)");
-    for (int j = 0; j < m->nitems; j++) {
-        const citem *other = &m->items[j];
-        if (other->type == EOM_ITEM_COORDINATE && strcmp(coordinate_name(other), name) == 0)
-            return eomi_field_error(m, ci, EOM_ERR_DUPLICATE_NAME, "name",
-                                    "the coordinate name '%s' is used already by item #%d",
-                                    name, other->item);
-    }
-    return EOM_OK;
+    return eomi_unique_name(m, ci, m->nitems, name, coordinate_name, "coordinate");
 }
 
 static int compile_coordinate(eomi_model *m, citem *ci)

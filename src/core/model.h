@@ -211,6 +211,12 @@ int eomi_line_geometry(eomi_model *m, citem *ci, const char *b1, const char *b2,
 int eomi_compile_line(eomi_model *m, citem *ci, int twist);
 /* The states an item owns (its rules' states hook; 0 without one). */
 int eomi_item_states(const citem *ci, eomi_state_law *law);
+/* EOM_ERR_DUPLICATE_NAME on ci's field "name" when one of the first n
+ * items of m has ci's type and name_of gives it the same name (name_of
+ * may give NULL: no name); what names the kind in the message
+ * ("coordinate": "the coordinate name 'x' is used already by item #3"). */
+int eomi_unique_name(eomi_model *m, const citem *ci, int n, const char *name,
+                     const char *(*name_of)(const citem *), const char *what);
 /* Error helper: "item ...: field 'F': message". */
 int eomi_field_error(eomi_model *m, const citem *ci, int status, const char *field,
                      const char *fmt, ...) __attribute__((format(printf, 5, 6)));
