@@ -9,6 +9,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -102,6 +103,23 @@ static inline const eom_preload *p_preload(const eom_result *r, const char *name
             return p;
     }
     return NULL;
+}
+
+/* Warnings that would mean a wrong model: a best-guess preload (singular
+ * static problem) or redundant constraints.  (That the membrane's
+ * preloads follow from its stiffness - statically indeterminate - is
+ * expected and only informative.) */
+static inline int p_bad_warnings(const eom_result *r)
+{
+    int n = 0;
+    for (int i = 0; i < eom_result_warning_count(r); i++) {
+        const char *w = eom_result_warning(r, i);
+        if (strstr(w, "best guess") || strstr(w, "redundant")) {
+            fprintf(stderr, "warning: %s\n", w);
+            n++;
+        }
+    }
+    return n;
 }
 
 /* G(jw) = C (jw E - A)^{-1} B + D, ny x nu column-major into G; returns 0

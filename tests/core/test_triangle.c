@@ -19,23 +19,6 @@
 #include "eig_util.h"
 #include "phys_util.h"
 
-/* Warnings that would mean a wrong model: a best-guess preload (singular
- * static problem) or redundant constraints.  (That the membrane's
- * preloads follow from its stiffness - statically indeterminate - is
- * expected and only informative.) */
-static inline int bad_warnings(const eom_result *r)
-{
-    int n = 0;
-    for (int i = 0; i < eom_result_warning_count(r); i++) {
-        const char *w = eom_result_warning(r, i);
-        if (strstr(w, "best guess") || strstr(w, "redundant")) {
-            fprintf(stderr, "warning: %s\n", w);
-            n++;
-        }
-    }
-    return n;
-}
-
 static eom_system *sys_new(void) { return eom_system_create("triangle test"); }
 
 static void tri_add(eom_system *s, int type, const char *name, const char *b1, const char *b2,
@@ -392,7 +375,7 @@ static void check_patch(int type, const double Q[3][3], const double o[3], const
         eom_system_free(s);
         return;
     }
-    CHECK(bad_warnings(r) == 0);
+    CHECK(p_bad_warnings(r) == 0);
     /* stresses in the element axes */
     double u[3], nu1[3], nu2[3];
     memcpy(u, en, sizeof u);
@@ -522,7 +505,7 @@ static void check_stretch(int type, double E, double nu, double t, double Pload,
         eom_system_free(s);
         return;
     }
-    CHECK(bad_warnings(r) == 0);
+    CHECK(p_bad_warnings(r) == 0);
     double sx = Pload / t, ex = sx * (1 - nu * nu) / E;
     for (int e = 0; e < 4; e++) {
         const eom_preload *p = p_preload(r, tn[e]);

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 
 #include "cook_model.h"
+#include "phys_util.h"
 #include "test_util.h"
 
 /* Plain CST: k_e = t A B^T D B with B from the derivatives of the linear
@@ -103,23 +104,6 @@ static double cst_reference(const membrane_opts *o)
     return v;
 }
 
-/* Warnings that would mean a wrong model: a best-guess preload (singular
- * static problem) or redundant constraints.  (That the membrane's
- * preloads follow from its stiffness - statically indeterminate - is
- * expected and only informative.) */
-static inline int bad_warnings(const eom_result *r)
-{
-    int n = 0;
-    for (int i = 0; i < eom_result_warning_count(r); i++) {
-        const char *w = eom_result_warning(r, i);
-        if (strstr(w, "best guess") || strstr(w, "redundant")) {
-            fprintf(stderr, "warning: %s\n", w);
-            n++;
-        }
-    }
-    return n;
-}
-
 static double eom_tip(int n, int type, double *ux)
 {
     eom_system *s = cook_build(n, type);
@@ -132,7 +116,7 @@ static double eom_tip(int n, int type, double *ux)
         v = d[1];
         if (ux)
             *ux = d[0];
-        CHECK_MSG(bad_warnings(r) == 0, "N=%d type %d", n, type);
+        CHECK_MSG(p_bad_warnings(r) == 0, "N=%d type %d", n, type);
         /* the tip body: out-of-plane motions are held */
         CHECK(fabs(d[2]) < 1e-12 && fabs(d[3]) < 1e-12 && fabs(d[4]) < 1e-12);
     }
