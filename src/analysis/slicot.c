@@ -266,8 +266,8 @@ done:
 int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
                 double *H)
 {
-    if (n == 0)
-        return EOM_OK;
+    if (n <= 0)
+        return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
     f_int nn = n, ld = n, info = 0;
     f_int ldwork = imax(1, n * (n + 1));
     /* TOL is the relative accuracy aimed at for the Pade approximant: eps,
