@@ -9,6 +9,7 @@
 #include <lapacke.h>
 
 #include "eom/eom_analysis.h"
+#include "bicycle_benchmark.h"
 #include "test_util.h"
 
 static const double PI = 3.14159265358979323846;
@@ -413,20 +414,6 @@ static int build_bike(void *user, double v, eom_ss **out)
     return eom_ss_from_matrices(6, 1, 2, A2, B2, C2, NULL, E2, 0, NULL, out);
 }
 
-static const double table[11][8] = {
-    {-5.530943717654, 0, -3.131643247907, 0, 3.131643247907, 0, 5.530943717654, 0},
-    {-7.110080146374, 0, -3.134231250666, 0, 3.526961709901, 0.807740275199, 3.526961709901, -0.807740275199},
-    {-8.673879848317, 0, -3.071586456415, 0, 2.682345175127, 1.680662965907, 2.682345175127, -1.680662965907},
-    {-10.351014672459, 0, -2.633661372537, 0, 1.706756056640, 2.315824473843, 1.706756056640, -2.315824473843},
-    {-12.158614265764, 0, -1.429444273613, 0, 0.413253315211, 3.079108186032, 0.413253315211, -3.079108186032},
-    {-14.078389692798, 0, -0.775341882196, 4.464867713788, -0.775341882196, -4.464867713788, -0.322866429004, 0},
-    {-16.085371230980, 0, -1.526444865841, 5.876730605987, -1.526444865841, -5.876730605987, -0.004066900770, 0},
-    {-18.157884661252, 0, -2.138756442584, 7.195259133298, -2.138756442584, -7.195259133298, 0.102681705748, 0},
-    {-20.279408943945, 0, -2.693486835811, 8.460379713969, -2.693486835811, -8.460379713969, 0.143278797657, 0},
-    {-22.437885590408, 0, -3.216754022525, 9.693773515318, -3.216754022525, -9.693773515318, 0.157901840309, 0},
-    {-24.624596350174, 0, -3.720168404373, 10.906811394763, -3.720168404373, -10.906811394763, 0.161053386532, 0},
-};
-
 static void test_bicycle(void)
 {
     bike bk;
@@ -454,7 +441,7 @@ static void test_bicycle(void)
         CHECK_MSG(eom_analysis_structural_zeros(an) == 2, "v=%d: %d structural", v,
                   eom_analysis_structural_zeros(an));
         for (int j = 0; j < 4; j++) {
-            double re = table[v][2 * j], im = table[v][2 * j + 1];
+            double re = bicycle_benchmark[v][j][0], im = bicycle_benchmark[v][j][1];
             int k = find_eig(an, re, im, 1e-9);
             CHECK_MSG(k >= 0, "v=%d: eigenvalue %.12f%+.12fi not found", v, re, im);
         }
@@ -705,10 +692,13 @@ static void test_not_requested(void)
  * of the pencil): a damped oscillator x'' + 0.4 x' + 4 x = 0 beside the
  * nilpotent block N z' = z, turned by plane rotations from both sides.
  * Its pair -0.2 +- i sqrt(3.96) is stored as exact conjugates, Im > 0
- * first, as on the explicit path (DGGEV's two betas of a pair differ). */
+ * first, as on the explicit path (DGGEV's two betas of a pair differ).
+ * With u into v' and 0 = z2 + u, and y = x + z1 (so z1 = -u'), the
+ * frequency response on the pencil is G(s) = 1/(s^2 + 0.4 s + 4) - s
+ * (B turned by the left rotations, C by the right ones). */
 static void test_pencil_pair(void)
 {
-    double A[16] = {0}, E[16] = {0};
+    double A[16] = {0}, E[16] = {0}, B[4] = {0, 1.0, 0, 1.0}, C[4] = {1.0, 0, 1.0, 0};
     A[0 + 1 * 4] = 1.0;
     A[1 + 0 * 4] = -4.0;
     A[1 + 1 * 4] = -0.4;
@@ -725,6 +715,10 @@ static void test_pencil_pair(void)
                 X[r + j * 4] = cl * a + sl * b;
                 X[r + 1 + j * 4] = -sl * a + cl * b;
             }
+            double *v = k ? B : C; /* B once from the left, C once from the right */
+            double va = v[r], vb = v[r + 1];
+            v[r] = k ? cl * va + sl * vb : cr * va + sr * vb;
+            v[r + 1] = k ? -sl * va + cl * vb : -sr * va + cr * vb;
             for (int i = 0; i < 4; i++) {
                 double a = X[i + r * 4], b = X[i + (r + 1) * 4];
                 X[i + r * 4] = cr * a + sr * b;
@@ -732,7 +726,7 @@ static void test_pencil_pair(void)
             }
         }
     eom_ss *ss = NULL;
-    CHECK_STATUS(eom_ss_from_matrices(4, 0, 0, A, NULL, NULL, NULL, E, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(eom_ss_from_matrices(4, 1, 1, A, B, C, NULL, E, 0, NULL, &ss), EOM_OK);
     eom_analysis *an = NULL;
     CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
     CHECK(eom_analysis_explicit(an) == NULL);
@@ -742,6 +736,14 @@ static void test_pencil_pair(void)
         CHECK_CLOSE(e[0], -0.2, 1e-13, 0);
         CHECK_CLOSE(e[1], sqrt(3.96), 1e-13, 0);
         CHECK(e[2] == e[0] && e[3] == -e[1]);
+    }
+    int nf = eom_analysis_freq_count(an);
+    const double *f = eom_analysis_frequencies(an), *G = eom_analysis_freq_response(an);
+    CHECK(nf > 0 && f && G);
+    for (int k = 0; k < nf && f && G; k++) {
+        double complex s = 2.0 * PI * f[k] * I, g = 1.0 / (s * s + 0.4 * s + 4.0) - s;
+        CHECK_CLOSE(G[2 * k], creal(g), 0, 1e-12 * cabs(g));
+        CHECK_CLOSE(G[2 * k + 1], cimag(g), 0, 1e-12 * cabs(g));
     }
     eom_analysis_free(an);
     eom_ss_free(ss);
