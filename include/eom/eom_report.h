@@ -58,8 +58,11 @@ typedef struct eom_report_options {
                                1..17) */
     int max_bode;           /* at most this many input/output pairs plotted,
                                inputs outer (0: all, the default) */
-    char *errbuf;           /* receives the message of a failure, or NULL */
-    size_t errsize;
+    /* Reserved (were errbuf, errsize before the message moved to the
+     * per-call errbuf, errsize arguments of the writers: an options struct
+     * is const in the call, docs/api.md); ignored, same layout. */
+    void *reserved_ptr;
+    size_t reserved_size;
     const char *animated;   /* the point the animations show ("v = 5 m/s"),
                                named in the sweep section; NULL: none */
 } eom_report_options;
@@ -67,7 +70,8 @@ typedef struct eom_report_options {
 /* Defaults; sets struct_size to the caller's sizeof *opts, with the rule
  * of eom_analysis_options_init (eom_analysis.h): a shorter struct gets the
  * defaults for the fields it lacks, a longer one must be zero past this
- * library's layout, else EOM_ERR_ARGUMENT with the message in errbuf. */
+ * library's layout, else EOM_ERR_ARGUMENT (the writers name the struct in
+ * their errbuf). */
 EOM_API int eom_report_options_init_size(eom_report_options *opts, size_t size);
 EOM_API void (eom_report_options_init)(eom_report_options *opts);
 #define eom_report_options_init(opts) EOM__INIT_SIZED(eom_report_options_init, opts)
@@ -80,9 +84,11 @@ EOM_API void (eom_report_options_init)(eom_report_options *opts);
  * res, an or dir, an an that is not an analysis of res (other inputs,
  * outputs or body coordinates: eom_analysis_dimension), or a bad
  * struct_size; EOM_ERR_IO when a file cannot be
- * written; EOM_ERR_NOMEM.  The message goes to opts->errbuf. */
+ * written; EOM_ERR_NOMEM.  errbuf (may be NULL) receives the message of
+ * a failure, truncated to errsize bytes, and "" on success. */
 EOM_API int eom_report_write(const char *dir, const eom_system *sys, const eom_result *res,
-                             const eom_analysis *an, const eom_report_options *opts);
+                             const eom_analysis *an, const eom_report_options *opts,
+                             char *errbuf, size_t errsize);
 
 /* The report of a sweep (eom_sweep_run): the system tables of sys (the
  * system at one of the values, or NULL), the item preloads and the size of
@@ -91,7 +97,8 @@ EOM_API int eom_report_write(const char *dir, const eom_system *sys, const eom_r
  * parameter, and the stability boundaries.  Files and errors as
  * eom_report_write. */
 EOM_API int eom_report_write_sweep(const char *dir, const eom_system *sys, const eom_sweep *sw,
-                                   const eom_report_options *opts);
+                                   const eom_report_options *opts, char *errbuf,
+                                   size_t errsize);
 
 /* How the report prints a number in its tables, as plain text: "%.*g" with
  * digits significant digits, "inf", "-inf" or "nan" for the others (the

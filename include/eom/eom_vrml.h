@@ -65,8 +65,11 @@ typedef struct eom_vrml_options {
     double up[3];        /* the model's "up" direction; EOM_UNSET (default):
                             opposite to the sum of the weights' gravity
                             vectors, +z when there are no weights */
-    char *errbuf;        /* receives the message of a failure, or NULL */
-    size_t errsize;      /* size of errbuf (message truncated to fit) */
+    /* Reserved (were errbuf, errsize before the message moved to the
+     * per-call errbuf, errsize arguments of the writers: an options struct
+     * is const in the call, docs/api.md); ignored, same layout. */
+    void *reserved_ptr;
+    size_t reserved_size;
     const char *caption; /* appended in parentheses to the system name in
                             every title ("v = 5 m/s": the point of a sweep
                             drawn), or NULL (default) */
@@ -75,7 +78,8 @@ typedef struct eom_vrml_options {
 /* Defaults; sets struct_size to the caller's sizeof *opts, with the rule
  * of eom_analysis_options_init (eom_analysis.h): a shorter struct gets the
  * defaults for the fields it lacks, a longer one must be zero past this
- * library's layout, else EOM_ERR_ARGUMENT with the message in errbuf. */
+ * library's layout, else EOM_ERR_ARGUMENT (the writers name the struct in
+ * their errbuf). */
 EOM_API int eom_vrml_options_init_size(eom_vrml_options *opts, size_t size);
 EOM_API void (eom_vrml_options_init)(eom_vrml_options *opts);
 #define eom_vrml_options_init(opts) EOM__INIT_SIZED(eom_vrml_options_init, opts)
@@ -84,10 +88,12 @@ EOM_API void (eom_vrml_options_init)(eom_vrml_options *opts);
  * res must be a linearisation of sys (its bodies are matched by name);
  * opts may be NULL for the defaults.  Returns EOM_OK, EOM_ERR_ARGUMENT
  * (NULL argument, bad struct_size, res not from sys), EOM_ERR_EMPTY (no
- * bodies), EOM_ERR_IO (path not writable) or EOM_ERR_NOMEM; the message
- * goes to opts->errbuf. */
+ * bodies), EOM_ERR_IO (path not writable) or EOM_ERR_NOMEM.
+ * errbuf (may be NULL) receives the message of a failure, truncated to
+ * errsize bytes, and "" on success (every writer here). */
 EOM_API int eom_vrml_write_system(const eom_system *sys, const eom_result *res,
-                                  const char *path, const eom_vrml_options *opts);
+                                  const char *path, const eom_vrml_options *opts,
+                                  char *errbuf, size_t errsize);
 
 /* Writes the animation of mode k of an (0 <= k < eom_analysis_eigen_count)
  * to path.  an must be an analysis of res with EOM_ANALYSE_MODES
@@ -101,7 +107,7 @@ EOM_API int eom_vrml_write_system(const eom_system *sys, const eom_result *res,
  * of the rotation vector, about the mass centre). */
 EOM_API int eom_vrml_write_mode(const eom_system *sys, const eom_result *res,
                                 const eom_analysis *an, int k, const char *path,
-                                const eom_vrml_options *opts);
+                                const eom_vrml_options *opts, char *errbuf, size_t errsize);
 
 /* 1 when mode k of an moves some body (its shape has a non-zero entry), is
  * not a structural zero (k < eom_analysis_structural_zeros: a free
@@ -118,7 +124,8 @@ EOM_API int eom_vrml_mode_is_drawn(const eom_analysis *an, int k);
  * receives the number of files written, also on failure. */
 EOM_API int eom_vrml_write_all(const eom_system *sys, const eom_result *res,
                                const eom_analysis *an, const char *dir,
-                               const eom_vrml_options *opts, int *written);
+                               const eom_vrml_options *opts, int *written, char *errbuf,
+                               size_t errsize);
 
 #ifdef __cplusplus
 }

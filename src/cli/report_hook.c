@@ -345,8 +345,6 @@ int eomcli_write_report(const char *dir, eom_json_model *model, const char *swee
     char err[1024] = "";
     eom_report_options o;
     eom_report_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     o.parameter = sweep_name;
     o.parameter_units = eom_json_model_parameter_units(
         model, eom_json_model_parameter_index(model, sweep_name));
@@ -354,9 +352,9 @@ int eomcli_write_report(const char *dir, eom_json_model *model, const char *swee
     eomcli_point_caption(model, sweep_name, animated >= 0 ? values[animated] : 0.0, shown,
                          sizeof shown);
     o.animated = animated >= 0 ? shown : NULL;
-    int st = sweep_name ? eom_report_write_sweep(texdir, sys, sw, &o)
+    int st = sweep_name ? eom_report_write_sweep(texdir, sys, sw, &o, err, sizeof err)
                         : eom_report_write(texdir, sys, eom_sweep_result(sw, 0),
-                                           eom_sweep_analysis(sw, 0), &o);
+                                           eom_sweep_analysis(sw, 0), &o, err, sizeof err);
     eom_system_free(sys);
     if (st) {
         fprintf(stderr, "eom run: the report could not be written: %s\n",

@@ -37,10 +37,8 @@ int eomcli_write_vrml(const char *dir, eom_json_model *model, const char *sweep_
     snprintf(path, sizeof path, "%s/vrml", dir);
     eom_vrml_options o;
     eom_vrml_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     o.caption = caption;
-    st = eom_vrml_write_all(sys, res, an, path, &o, NULL);
+    st = eom_vrml_write_all(sys, res, an, path, &o, NULL, err, sizeof err);
     eom_system_free(sys);
     if (st != EOM_OK) {
         fprintf(stderr, "eom run: animation: %s\n", err[0] ? err : eom_strerror(st));

@@ -25,9 +25,8 @@ void rep_fail(rep *r, int status, const char *fmt, const char *a, const char *b)
     if (r->status)
         return;
     r->status = status;
-    if (r->o.errbuf && r->o.errsize) {
-        snprintf(r->o.errbuf, r->o.errsize, fmt, a ? a : "", b ? b : "");
-    }
+    if (r->errbuf && r->errsize)
+        snprintf(r->errbuf, r->errsize, fmt, a ? a : "", b ? b : "");
 }
 
 /* EOM_ERR_IO naming path and the system's reason. */
@@ -377,26 +376,29 @@ static void eom_report_options_defaults(eom_report_options *opts)
     opts->digits = 6;
 }
 
-EOMI_DEFINE_OPTIONS_INIT(eom_report_options, eom_report_options, sections, errsize)
+EOMI_DEFINE_OPTIONS_INIT(eom_report_options, eom_report_options, sections, reserved_size)
 
-int rep_start(rep *r, const char *dir, const eom_system *sys, const eom_report_options *opts)
+int rep_start(rep *r, const char *dir, const eom_system *sys, const eom_report_options *opts,
+              char *errbuf, size_t errsize)
 {
     memset(r, 0, sizeof *r);
+    r->errbuf = errbuf;
+    r->errsize = errsize;
+    if (errbuf && errsize)
+        errbuf[0] = '\0';
     eom_report_options_defaults(&r->o);
+    tb_init(&r->tex); /* the callers free it also when the start fails */
     char why[256];
     if (opts && eomi_struct_read(&r->o, sizeof r->o, opts,
                                  EOMI_SIZE_THROUGH(eom_report_options, sections),
                                  "eom_report_options", why, sizeof why)) {
-        rep_fail(r, EOM_ERR_ARGUMENT, "%s%s", why, NULL); /* an errbuf the caller's struct has */
+        rep_fail(r, EOM_ERR_ARGUMENT, "%s%s", why, NULL);
         return r->status;
     }
-    if (r->o.errbuf && r->o.errsize)
-        r->o.errbuf[0] = '\0';
     if (r->o.digits < 1 || r->o.digits > 17)
         r->o.digits = 6;
     r->dir = dir;
     r->sys = sys;
-    tb_init(&r->tex);
     if (!dir || !dir[0]) {
         rep_fail(r, EOM_ERR_ARGUMENT, "no output folder given%s%s", NULL, NULL);
         return r->status;

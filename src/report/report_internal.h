@@ -20,6 +20,8 @@ typedef struct rep {
     const char *dir;
     const eom_system *sys;
     eom_report_options o;
+    char *errbuf; /* the caller's per-call buffer (may be NULL) */
+    size_t errsize;
     texbuf tex;
     int status;
     int nfiles; /* data files written, for unique names */
@@ -59,7 +61,8 @@ void rep_eigen_number(rep *r, const double *e, int k);
 
 /* the document */
 void rep_preamble(rep *r, const char *name, const char *subtitle);
-int rep_start(rep *r, const char *dir, const eom_system *sys, const eom_report_options *opts);
+int rep_start(rep *r, const char *dir, const eom_system *sys, const eom_report_options *opts,
+              char *errbuf, size_t errsize);
 int rep_finish(rep *r);
 int rep_check_analysis_of(rep *r, const eom_result *res, const eom_analysis *an);
 

@@ -592,10 +592,11 @@ static void hsv_section(rep *r, const eom_analysis *an)
 }
 
 int eom_report_write(const char *dir, const eom_system *sys, const eom_result *res,
-                     const eom_analysis *an, const eom_report_options *opts)
+                     const eom_analysis *an, const eom_report_options *opts, char *errbuf,
+                     size_t errsize)
 {
     rep r;
-    int st = rep_start(&r, dir, sys, opts);
+    int st = rep_start(&r, dir, sys, opts, errbuf, errsize);
     if (st) {
         tb_free(&r.tex);
         return st;

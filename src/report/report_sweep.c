@@ -725,10 +725,10 @@ static void sweep_section(rep *r, const eom_sweep *sw)
 }
 
 int eom_report_write_sweep(const char *dir, const eom_system *sys, const eom_sweep *sw,
-                           const eom_report_options *opts)
+                           const eom_report_options *opts, char *errbuf, size_t errsize)
 {
     rep r;
-    int st = rep_start(&r, dir, sys, opts);
+    int st = rep_start(&r, dir, sys, opts, errbuf, errsize);
     if (st) {
         tb_free(&r.tex);
         return st;

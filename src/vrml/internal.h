@@ -63,8 +63,16 @@ typedef struct vr_tri {
     double p[3][3];
 } vr_tri;
 
+/* Where a writer's message goes: the caller's per-call errbuf, errsize
+ * (buf may be NULL). */
+typedef struct vr_msg {
+    char *buf;
+    size_t size;
+} vr_msg;
+
 typedef struct vr_scene {
     eom_vrml_options o;
+    vr_msg msg;
     char title[168]; /* the system name, with the caption of the options */
     int nb, nc, np, nt, na;
     vr_body *bodies;
@@ -96,20 +104,23 @@ void vr_num(vr_out *o, double x);
 void vr_vec(vr_out *o, const double v[3]);
 void vr_string(vr_out *o, const char *s); /* quoted, escaped */
 
-/* Message into the caller's errbuf. */
-int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
+/* Message into the caller's errbuf; returns status. */
+int vr_fail(const vr_msg *m, int status, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
-/* Reads opts (NULL: defaults) into *dst; EOM_ERR_ARGUMENT for a bad
- * struct_size. */
-int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst);
+/* The start of every writer: *m is the caller's errbuf, errsize, emptied;
+ * reads opts (NULL: defaults) into *dst; EOM_ERR_ARGUMENT for a bad
+ * struct_size or option, the message in *m. */
+int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst, char *errbuf, size_t errsize,
+               vr_msg *m);
 
-/* Builds the scene of sys; res must be its linearisation. */
+/* Builds the scene of sys; res must be its linearisation.  Failures go
+ * to *m, which the scene keeps for the writer's. */
 int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_options *o,
-                   vr_scene *sc);
+                   const vr_msg *m, vr_scene *sc);
 void vr_scene_free(vr_scene *sc);
 
 /* Small vector algebra. */

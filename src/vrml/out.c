@@ -25,39 +25,43 @@ static void eom_vrml_options_defaults(eom_vrml_options *opts)
     opts->up[0] = opts->up[1] = opts->up[2] = EOM_UNSET;
 }
 
-EOMI_DEFINE_OPTIONS_INIT(eom_vrml_options, eom_vrml_options, flags, errsize)
+EOMI_DEFINE_OPTIONS_INIT(eom_vrml_options, eom_vrml_options, flags, reserved_size)
 
-int vr_fail(const eom_vrml_options *o, int status, const char *fmt, ...)
+int vr_fail(const vr_msg *m, int status, const char *fmt, ...)
 {
-    if (o && o->errbuf && o->errsize > 0) {
+    if (m->buf && m->size > 0) {
         va_list ap;
         va_start(ap, fmt);
-        eomb_vsnprintf(o->errbuf, o->errsize, fmt, ap);
+        eomb_vsnprintf(m->buf, m->size, fmt, ap);
         va_end(ap);
     }
     return status;
 }
 
-int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst)
+int vr_options(const eom_vrml_options *opts, eom_vrml_options *dst, char *errbuf, size_t errsize,
+               vr_msg *m)
 {
+    m->buf = errbuf;
+    m->size = errsize;
+    if (errbuf && errsize)
+        errbuf[0] = '\0';
     eom_vrml_options_defaults(dst);
     if (!opts)
         return EOM_OK;
-    /* The errbuf of a caller's options is usable even if the rest is bad. */
     char why[256];
     if (eomi_struct_read(dst, sizeof *dst, opts, EOMI_SIZE_THROUGH(eom_vrml_options, flags),
                          "eom_vrml_options", why, sizeof why))
-        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: %s", why);
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: %s", why);
     if (!(dst->period > 0) || !isfinite(dst->period))
-        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: period must be positive (got %g)",
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: period must be positive (got %g)",
                        dst->period);
     if (dst->keys < 2 || dst->keys > 100000)
-        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: keys must be 2..100000 (got %d)", dst->keys);
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: keys must be 2..100000 (got %d)", dst->keys);
     if (!(dst->amplitude > 0) || !isfinite(dst->amplitude))
-        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: amplitude must be positive (got %g)",
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: amplitude must be positive (got %g)",
                        dst->amplitude);
     if (!(dst->max_rotation > 0) || !isfinite(dst->max_rotation))
-        return vr_fail(dst, EOM_ERR_ARGUMENT, "vrml: max_rotation must be positive (got %g)",
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: max_rotation must be positive (got %g)",
                        dst->max_rotation);
     return EOM_OK;
 }

@@ -317,12 +317,12 @@ static void find_wheels(vr_scene *sc, const eom_system *sys)
 #define NOMEM()                                                                \
     do {                                                                       \
         vr_scene_free(sc);                                                     \
-        return vr_fail(o, EOM_ERR_NOMEM, "vrml: out of memory");               \
+        return vr_fail(m, EOM_ERR_NOMEM, "vrml: out of memory");               \
     } while (0)
 
-static int bad_body(const eom_vrml_options *o, int item, const char *name)
+static int bad_body(const vr_msg *m, int item, const char *name)
 {
-    return vr_fail(o, EOM_ERR_ARGUMENT,
+    return vr_fail(m, EOM_ERR_ARGUMENT,
                    "vrml: item %d names body '%s', which is not in the result", item + 1,
                    name ? name : "(null)");
 }
@@ -351,10 +351,11 @@ static void scene_title(vr_scene *sc, const char *name, const char *caption)
 }
 
 int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_options *o,
-                   vr_scene *sc)
+                   const vr_msg *m, vr_scene *sc)
 {
     memset(sc, 0, sizeof *sc);
     sc->o = *o;
+    sc->msg = *m;
     scene_title(sc, eom_system_name(sys), o->caption);
     int nitems = eom_system_item_count(sys);
     int nres = eom_result_dimension(res, EOM_DIM_BODIES);
@@ -372,7 +373,7 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
         if (sc->nb >= nres || !d->name || !eom_result_body_name(res, sc->nb) ||
             strcmp(eom_result_body_name(res, sc->nb), d->name) != 0) {
             vr_scene_free(sc);
-            return vr_fail(o, EOM_ERR_ARGUMENT,
+            return vr_fail(m, EOM_ERR_ARGUMENT,
                            "vrml: the result does not belong to the system (body %d '%s')",
                            sc->nb + 1, d->name ? d->name : "(null)");
         }
@@ -391,13 +392,13 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
     }
     if (sc->nb != nres) {
         vr_scene_free(sc);
-        return vr_fail(o, EOM_ERR_ARGUMENT,
+        return vr_fail(m, EOM_ERR_ARGUMENT,
                        "vrml: the result does not belong to the system (%d bodies, not %d)",
                        nres, sc->nb);
     }
     if (sc->nb == 0) {
         vr_scene_free(sc);
-        return vr_fail(o, EOM_ERR_EMPTY, "vrml: the system has no bodies");
+        return vr_fail(m, EOM_ERR_EMPTY, "vrml: the system has no bodies");
     }
 
     for (int i = 0; i < nitems; i++) {
@@ -424,7 +425,7 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
             c.b2 = body_index(sc, b2);
             if (c.b1 == -2 || c.b2 == -2) {
                 vr_scene_free(sc);
-                return bad_body(o, i, c.b1 == -2 ? b1 : b2);
+                return bad_body(m, i, c.b1 == -2 ? b1 : b2);
             }
             memcpy(c.p1, l1, sizeof c.p1);
             memcpy(c.p2, l2, sizeof c.p2);
@@ -454,7 +455,7 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
             int i1 = body_index(sc, b1), i2 = body_index(sc, b2);
             if (i1 == -2 || i2 == -2) {
                 vr_scene_free(sc);
-                return bad_body(o, i, i1 == -2 ? b1 : b2);
+                return bad_body(m, i, i1 == -2 ? b1 : b2);
             }
             p.body = i1 != VR_GROUND ? i1 : i2;
             memcpy(p.p, loc, sizeof p.p);
@@ -489,7 +490,7 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
                 t.b[c] = body_index(sc, bn[c]);
                 if (t.b[c] == -2) {
                     vr_scene_free(sc);
-                    return bad_body(o, i, bn[c]);
+                    return bad_body(m, i, bn[c]);
                 }
                 if (!finite3(l[c]))
                     ok = 0;

@@ -959,7 +959,7 @@ static int fail_io(const vr_scene *sc, const char *path, int err)
 {
     char msg[128];
     eomb_strerror(err, msg, sizeof msg);
-    return vr_fail(&sc->o, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, msg);
+    return vr_fail(&sc->msg, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, msg);
 }
 
 static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
@@ -969,7 +969,7 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     vr_file file;
     int e = vr_file_open(&file, path);
     if (e)
-        return e == ENOMEM ? vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory")
+        return e == ENOMEM ? vr_fail(&sc->msg, EOM_ERR_NOMEM, "vrml: out of memory")
                            : fail_io(sc, path, e);
     vr_ctx c;
     memset(&c, 0, sizeof c);
@@ -983,7 +983,7 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
     fit.p = malloc((size_t)(sc->nb + 10) * sizeof *fit.p);
     if (!fit.p) {
         vr_file_close(&file, ENOMEM);
-        return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
+        return vr_fail(&sc->msg, EOM_ERR_NOMEM, "vrml: out of memory");
     }
     for (int k = 0; k < 8; k++) {
         double *p = fit.p[fit.n++];
@@ -1066,28 +1066,29 @@ static int write_scene(const vr_scene *sc, const vr_anim *an, const char *path,
         interpolators(&c);
     e = vr_file_close(&file, c.out.err); /* no half-written scene left behind */
     if (e == ENOMEM)
-        return vr_fail(&sc->o, EOM_ERR_NOMEM, "vrml: out of memory");
+        return vr_fail(&sc->msg, EOM_ERR_NOMEM, "vrml: out of memory");
     return e ? fail_io(sc, path, e) : EOM_OK;
 }
 
+/* The scene of a writer whose options o are read. */
 static int begin(const eom_system *sys, const eom_result *res, const char *path,
-                 const eom_vrml_options *opts, eom_vrml_options *o, vr_scene *sc)
+                 const eom_vrml_options *o, const vr_msg *m, vr_scene *sc)
 {
-    int st = vr_options(opts, o);
-    if (st != EOM_OK)
-        return st;
     if (!sys || !res || !path)
-        return vr_fail(o, EOM_ERR_ARGUMENT, "vrml: NULL %s",
+        return vr_fail(m, EOM_ERR_ARGUMENT, "vrml: NULL %s",
                        !sys ? "system" : !res ? "result" : "path");
-    return vr_scene_build(sys, res, o, sc);
+    return vr_scene_build(sys, res, o, m, sc);
 }
 
 int eom_vrml_write_system(const eom_system *sys, const eom_result *res, const char *path,
-                          const eom_vrml_options *opts)
+                          const eom_vrml_options *opts, char *errbuf, size_t errsize)
 {
     eom_vrml_options o;
+    vr_msg msg;
     vr_scene sc;
-    int st = begin(sys, res, path, opts, &o, &sc);
+    int st = vr_options(opts, &o, errbuf, errsize, &msg);
+    if (st == EOM_OK)
+        st = begin(sys, res, path, &o, &msg, &sc);
     if (st != EOM_OK)
         return st;
     char line[3][200];
@@ -1124,29 +1125,31 @@ int eom_vrml_mode_is_drawn(const eom_analysis *an, int k)
 }
 
 int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_analysis *an,
-                        int k, const char *path, const eom_vrml_options *opts)
+                        int k, const char *path, const eom_vrml_options *opts, char *errbuf,
+                        size_t errsize)
 {
     eom_vrml_options o;
+    vr_msg msg;
     vr_scene sc;
-    int st = vr_options(opts, &o);
+    int st = vr_options(opts, &o, errbuf, errsize, &msg);
     if (st != EOM_OK)
         return st;
     if (!an)
-        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: NULL analysis");
+        return vr_fail(&msg, EOM_ERR_ARGUMENT, "vrml: NULL analysis");
     if (k < 0 || k >= eom_analysis_eigen_count(an))
-        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: mode %d out of range (%d modes)", k,
+        return vr_fail(&msg, EOM_ERR_ARGUMENT, "vrml: mode %d out of range (%d modes)", k,
                        eom_analysis_eigen_count(an));
     const double *v = eom_analysis_mode(an, k);
     if (!v)
-        return vr_fail(&o, EOM_ERR_UNSUPPORTED,
+        return vr_fail(&msg, EOM_ERR_UNSUPPORTED,
                        "vrml: the analysis has no mode shapes (EOM_ANALYSE_MODES, body motions)");
-    st = begin(sys, res, path, opts, &o, &sc);
+    st = begin(sys, res, path, &o, &msg, &sc);
     if (st != EOM_OK)
         return st;
     int ncoord = eom_analysis_dimension(an, EOM_DIM_COORDINATES);
     if (ncoord != 6 * sc.nb) {
         /* the message before the scene is freed (it reads sc.nb) */
-        st = vr_fail(&o, EOM_ERR_ARGUMENT,
+        st = vr_fail(&msg, EOM_ERR_ARGUMENT,
                      "vrml: the analysis does not belong to the result (%d body coordinates, "
                      "not %d)", ncoord, 6 * sc.nb);
         vr_scene_free(&sc);
@@ -1164,13 +1167,13 @@ int eom_vrml_write_mode(const eom_system *sys, const eom_result *res, const eom_
     a.mot = malloc((size_t)(a.K + 1) * (size_t)sc.nb * 6 * sizeof *a.mot);
     if (!a.mot) {
         vr_scene_free(&sc);
-        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
+        return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
     }
     double *rot = malloc((size_t)sc.nb * sizeof *rot);
     if (!rot) {
         free(a.mot);
         vr_scene_free(&sc);
-        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
+        return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
     }
     int osc = a.im != 0;
     double s;
@@ -1260,30 +1263,59 @@ static char *join(const char *dir, const char *name)
     return p;
 }
 
+/* The number of decimal digits of n > 0. */
+static int decimal_digits(int n)
+{
+    int d = 1;
+    for (; n >= 10; n /= 10)
+        d++;
+    return d;
+}
+
+/* dir/mode_NN.wrl for mode k, NN = k + 1 padded with zeros to width
+ * digits (at most those of INT_MAX); the buffer is sized from the digits
+ * written, so the name always fits.  NULL when out of memory. */
+static char *mode_path(const char *dir, int width, int k)
+{
+    static const char zeros[] = "0000000000";
+    char num[16]; /* any int */
+    int len = snprintf(num, sizeof num, "%d", k + 1);
+    int pad = width > len ? width - len : 0;
+    if (pad > (int)sizeof zeros - 1)
+        pad = (int)sizeof zeros - 1;
+    size_t n = strlen(dir) + sizeof "/mode_.wrl" + (size_t)pad + strlen(num);
+    char *p = malloc(n);
+    if (p)
+        snprintf(p, n, "%s/mode_%.*s%s.wrl", dir, pad, zeros, num);
+    return p;
+}
+
 int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_analysis *an,
-                       const char *dir, const eom_vrml_options *opts, int *written)
+                       const char *dir, const eom_vrml_options *opts, int *written,
+                       char *errbuf, size_t errsize)
 {
     eom_vrml_options o;
+    vr_msg msg;
     if (written)
         *written = 0;
-    int st = vr_options(opts, &o);
+    int st = vr_options(opts, &o, errbuf, errsize, &msg);
     if (st != EOM_OK)
         return st;
     if (!dir)
-        return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: NULL folder");
+        return vr_fail(&msg, EOM_ERR_ARGUMENT, "vrml: NULL folder");
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
     {
-        char msg[128];
-        eomb_strerror(errno, msg, sizeof msg);
-        return vr_fail(&o, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir, msg);
+        char why[128];
+        eomb_strerror(errno, why, sizeof why);
+        return vr_fail(&msg, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir, why);
     }
     struct stat sb;
     if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
-        return vr_fail(&o, EOM_ERR_IO, "vrml: '%s' is not a folder", dir);
+        return vr_fail(&msg, EOM_ERR_IO, "vrml: '%s' is not a folder", dir);
     char *path = join(dir, "system.wrl");
     if (!path)
-        return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
-    st = eom_vrml_write_system(sys, res, path, opts);
+        return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
+    st = eom_vrml_write_system(sys, res, path, opts, errbuf, errsize);
     free(path);
     if (st != EOM_OK)
         return st;
@@ -1291,20 +1323,16 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
         (*written)++;
     if (!an)
         return EOM_OK;
-    int n = eom_analysis_eigen_count(an), width = 2;
-    for (int m = n; m >= 100; m /= 10)
-        width++;
+    int n = eom_analysis_eigen_count(an), width = n > 0 ? decimal_digits(n) : 1;
+    if (width < 2)
+        width = 2;
     for (int k = 0; k < n; k++) {
         if (!eom_vrml_mode_is_drawn(an, k))
             continue;
-        char name[48];
-        int len = snprintf(name, sizeof name, "mode_%0*d.wrl", width, k + 1);
-        if (len < 0 || (size_t)len >= sizeof name)
-            return vr_fail(&o, EOM_ERR_ARGUMENT, "vrml: mode file name too long");
-        path = join(dir, name);
+        path = mode_path(dir, width, k);
         if (!path)
-            return vr_fail(&o, EOM_ERR_NOMEM, "vrml: out of memory");
-        st = eom_vrml_write_mode(sys, res, an, k, path, opts);
+            return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
+        st = eom_vrml_write_mode(sys, res, an, k, path, opts, errbuf, errsize);
         free(path);
         if (st != EOM_OK)
             return st;

@@ -118,29 +118,33 @@ static void test_init(void)
     CHECK(a.struct_size == sizeof a && a.flags == EOM_ANALYSE_ALL && a.max_structural == -1);
 }
 
-/* The read rule through a reader with an errbuf: CALL(o) runs it on the
- * options pointer o.  An older layout followed by garbage works; a newer
- * one works with a zero tail and is refused, naming T in errbuf, with a
- * non-zero one; a struct_size below the first field is refused. */
+/* The read rule through a writer with a per-call errbuf: CALL(o, e, n)
+ * runs it on the options pointer o with the buffer e of n bytes.  An older
+ * layout followed by garbage works; a newer one works with a zero tail and
+ * is refused, naming T in e, with a non-zero one; a struct_size below the
+ * first field is refused, with a message too (the buffer is the call's,
+ * not the struct's). */
 #define CHECK_READ(T, OLD, CALL)                                               \
     {                                                                          \
         OLD_BUFFER(OLD) old_;                                                  \
         memset(&old_, GARBAGE, sizeof old_);                                   \
         T##_init_size((T *)(void *)&old_.d, sizeof old_.d);                    \
-        CHECK_STATUS(CALL((const T *)(const void *)&old_.d), EOM_OK);          \
         char err_[512] = "";                                                   \
+        CHECK_STATUS(CALL((const T *)(const void *)&old_.d, err_, sizeof err_), \
+                     EOM_OK);                                                  \
         NEW_BUFFER(T) big_;                                                    \
         T##_init_size(&big_.d, sizeof big_);                                   \
-        big_.d.errbuf = err_;                                                  \
-        big_.d.errsize = sizeof err_;                                          \
-        CHECK_STATUS(CALL(&big_.d), EOM_OK);                                   \
+        CHECK_STATUS(CALL(&big_.d, err_, sizeof err_), EOM_OK);                \
         big_.newer[1] = 1;                                                     \
-        CHECK_STATUS(CALL(&big_.d), EOM_ERR_ARGUMENT);                         \
+        CHECK_STATUS(CALL(&big_.d, err_, sizeof err_), EOM_ERR_ARGUMENT);      \
         CHECK_CONTAINS(err_, #T);                                              \
         CHECK_CONTAINS(err_, "struct_size");                                   \
+        CHECK_STATUS(CALL(&big_.d, NULL, 0), EOM_ERR_ARGUMENT);                \
         big_.newer[1] = 0;                                                     \
         big_.d.struct_size = 3;                                                \
-        CHECK_STATUS(CALL(&big_.d), EOM_ERR_ARGUMENT);                         \
+        err_[0] = '\0';                                                        \
+        CHECK_STATUS(CALL(&big_.d, err_, sizeof err_), EOM_ERR_ARGUMENT);      \
+        CHECK_CONTAINS(err_, #T);                                              \
     }
 
 /* x' = -x + u, y = x: one state, stable. */
@@ -233,7 +237,7 @@ static void test_sweep(void)
 }
 
 #ifdef EOM_TEST_REPORT
-typedef struct report_options_v0 { /* without max_bode and errbuf */
+typedef struct report_options_v0 { /* without max_bode and the reserved pair */
     size_t struct_size;
     unsigned sections;
     const char *title, *author, *date, *parameter, *parameter_units;
@@ -245,14 +249,14 @@ _Static_assert(sizeof(report_options_v0) == offsetof(eom_report_options, max_bod
 static void test_report(const eom_system *sys, const eom_result *res, const eom_analysis *an)
 {
     CHECK_INIT(eom_report_options, report_options_v0, 80);
-#define REPORT(o) eom_report_write(ABI_WORK, sys, res, an, o)
+#define REPORT(o, e, n) eom_report_write(ABI_WORK, sys, res, an, o, e, n)
     CHECK_READ(eom_report_options, report_options_v0, REPORT);
 #undef REPORT
 }
 #endif
 
 #ifdef EOM_TEST_VRML
-typedef struct vrml_options_v0 { /* without up and errbuf */
+typedef struct vrml_options_v0 { /* without up and the reserved pair */
     size_t struct_size;
     unsigned flags;
     double period;
@@ -264,7 +268,7 @@ _Static_assert(sizeof(vrml_options_v0) == offsetof(eom_vrml_options, up), "prefi
 static void test_vrml(const eom_system *sys, const eom_result *res)
 {
     CHECK_INIT(eom_vrml_options, vrml_options_v0, 88);
-#define VRML(o) eom_vrml_write_system(sys, res, ABI_WORK "/abi.wrl", o)
+#define VRML(o, e, n) eom_vrml_write_system(sys, res, ABI_WORK "/abi.wrl", o, e, n)
     CHECK_READ(eom_vrml_options, vrml_options_v0, VRML);
 #undef VRML
 }

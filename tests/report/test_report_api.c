@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 
 #include "eom/eom_analysis.h"
@@ -134,8 +135,6 @@ static void test_write(void)
     eom_report_options o;
     eom_report_options_init(&o);
     CHECK(o.struct_size == sizeof o && o.sections == EOM_REPORT_ALL && o.digits == 6);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     eom_system *sys = NULL;
     char msg[256];
     int st = eom_json_load_file(EOM_TEST_DATA "/smd.json", 0, 0, NULL, NULL, &sys, msg, sizeof msg);
@@ -146,18 +145,61 @@ static void test_write(void)
     eom_analysis *an = NULL;
     CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
     CHECK_STATUS(eom_analyse_result(res, NULL, &an), EOM_OK);
-    CHECK_STATUS(eom_report_write(NULL, sys, res, an, &o), EOM_ERR_ARGUMENT);
-    CHECK(err[0] != '\0');
-    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, NULL, an, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o), EOM_ERR_IO);
+    /* every message reaches the per-call buffer */
+    CHECK_STATUS(eom_report_write(NULL, sys, res, an, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "no output folder");
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, NULL, an, &o, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "no result");
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o, err, sizeof err),
+                 EOM_ERR_IO);
     CHECK_CONTAINS(err, "no/such/folder");
+    /* truncated to errsize, NUL-terminated */
+    char small[8];
+    memset(small, 'x', sizeof small);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o, small,
+                                  sizeof small), EOM_ERR_IO);
+    CHECK(strlen(small) == sizeof small - 1);
+    /* a bad struct_size still has its message, naming the struct: a
+     * never-initialised one (too small) and a newer one with a field this
+     * library does not know set */
     eom_report_options bad = o;
     bad.struct_size = 3;
-    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, res, an, &bad), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_report_write_sweep(REPORT_WORK, sys, NULL, &o), EOM_ERR_ARGUMENT);
+    err[0] = '\0';
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, res, an, &bad, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_report_options");
+    struct {
+        eom_report_options o;
+        double newer;
+    } longer;
+    memset(&longer, 0, sizeof longer);
+    eom_report_options_init_size(&longer.o, sizeof longer);
+    longer.newer = 1.0;
+    err[0] = '\0';
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, res, an, &longer.o, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_report_options");
+    CHECK_STATUS(eom_report_write_sweep(REPORT_WORK, sys, NULL, &o, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "no sweep");
+    /* a NULL buffer (or size 0) is fine: the status alone */
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o, NULL, 0),
+                 EOM_ERR_IO);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/no/such/folder", sys, res, an, &o, err, 0),
+                 EOM_ERR_IO);
+    CHECK_STATUS(eom_report_write(REPORT_WORK, sys, res, an, &bad, NULL, 0), EOM_ERR_ARGUMENT);
+    /* the reserved fields (the old errbuf, errsize) are ignored */
+    eom_report_options old = o;
+    old.reserved_ptr = small;
+    old.reserved_size = 1;
 
     mkdir(REPORT_WORK "/api", 0777);
-    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", sys, res, an, NULL), EOM_OK);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", sys, res, an, NULL, NULL, 0), EOM_OK);
+    strcpy(err, "stale");
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", sys, res, an, &old, err, sizeof err),
+                 EOM_OK);
+    CHECK(err[0] == '\0'); /* "" on success */
     FILE *fp = fopen(REPORT_WORK "/api/report.tex", "r");
     CHECK(fp != NULL);
     if (fp) {
@@ -184,7 +226,7 @@ static void test_write(void)
     }
     /* no system: the item tables are left out, the rest is written */
     o.sections = EOM_REPORT_ALL & ~EOM_REPORT_FREQUENCY;
-    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", NULL, res, an, &o), EOM_OK);
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/api", NULL, res, an, &o, NULL, 0), EOM_OK);
     eom_analysis_free(an);
     eom_result_free(res);
     eom_system_free(sys);

@@ -21,11 +21,9 @@ static int write_report(const char *dir, const point *p, const eom_analysis *an,
 {
     eom_report_options o;
     eom_report_options_init(&o);
-    o.errbuf = err;
-    o.errsize = errsize;
     o.date = "1 January 2026";
     mkdir(dir, 0777);
-    return eom_report_write(dir, p->sys, p->res, an, &o);
+    return eom_report_write(dir, p->sys, p->res, an, &o, err, errsize);
 }
 
 /* The smd with the bicycle's analysis (other inputs, outputs and bodies),

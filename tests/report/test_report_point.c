@@ -17,12 +17,10 @@ static char *report_sections(const point *p, const char *dir, unsigned sections)
     char err[256] = "";
     eom_report_options o;
     eom_report_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     o.date = "1 January 2026";
     if (sections)
         o.sections = sections;
-    int st = eom_report_write(dir, p->sys, p->res, p->an, &o);
+    int st = eom_report_write(dir, p->sys, p->res, p->an, &o, err, sizeof err);
     CHECK_MSG(st == EOM_OK, "eom_report_write: %s", err);
     if (st)
         return NULL;

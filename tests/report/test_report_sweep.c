@@ -108,9 +108,7 @@ int main(void)
         eom_report_options_init(&o);
         o.parameter = "v";
         o.parameter_units = "m/s";
-        o.errbuf = err;
-        o.errsize = sizeof err;
-        st = eom_report_write_sweep(dir, sys, sw, &o);
+        st = eom_report_write_sweep(dir, sys, sw, &o, err, sizeof err);
         CHECK_MSG(st == EOM_OK, "eom_report_write_sweep: %s", err);
         if (!st)
             st = compile_report(dir);

@@ -447,10 +447,9 @@ static int check_model(vm_model *m, const char *outdir)
     snprintf(dir, sizeof dir, "%s/%s", outdir, m->tag);
     eom_vrml_options o;
     eom_vrml_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     int written = -1;
-    CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written, err, sizeof err),
+                 EOM_OK);
     CHECK_MSG(err[0] == 0, "%s", err);
     int n = eom_analysis_eigen_count(m->an), drawn = 0, capped_modes = 0;
     for (int k = 0; k < n; k++)
@@ -641,20 +640,18 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     eom_vrml_options_init(&o);
     CHECK(o.struct_size == sizeof o && o.keys == 32 && o.period == 2 && o.amplitude == 0.1);
     CHECK(o.flags == EOM_VRML_DEFAULT_FLAGS && isnan(o.up[0]));
-    o.errbuf = err;
-    o.errsize = sizeof err;
     snprintf(path, sizeof path, "%s/err.wrl", outdir);
 
-    CHECK_STATUS(eom_vrml_write_system(NULL, a->res, path, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, NULL, path, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, NULL, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_system(NULL, a->res, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, NULL, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, NULL, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, NULL, NULL, 0), EOM_OK);
     /* A result of another system. */
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, b->res, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, b->res, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "does not belong");
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "does not belong");
     /* the message counts the scene's coordinates (it read them after the
      * scene was freed, and said "not 0") */
@@ -664,32 +661,47 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     /* Bad options. */
     eom_vrml_options bad = o;
     bad.keys = 1;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "keys");
     bad = o;
     bad.period = -1;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
+    /* a bad struct_size has its message in the per-call buffer */
     bad = o;
     bad.struct_size = 0;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_vrml_options");
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, outdir, &bad, NULL, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_vrml_options");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, NULL, 0), EOM_ERR_ARGUMENT);
+    /* the reserved fields (the old errbuf, errsize) are ignored; success
+     * empties the buffer */
+    bad = o;
+    bad.reserved_ptr = err;
+    bad.reserved_size = 1;
+    strcpy(err, "stale");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_OK);
+    CHECK(err[0] == 0);
     /* An older, shorter struct: the fields it lacks take their defaults. */
     bad = o;
     bad.struct_size = offsetof(eom_vrml_options, keys) + sizeof bad.keys;
-    bad.errbuf = NULL;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, NULL, 0), EOM_OK);
     /* Mode index, missing modes, unwritable path. */
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, -1, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, -1, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, eom_analysis_eigen_count(a->an),
-                                     path, &o),
+                                     path, &o, err, sizeof err),
                  EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, NULL, 0, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, NULL, 0, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     eom_analysis_options ao;
     eom_analysis_options_init(&ao);
     ao.flags = 0;
     eom_analysis *plain;
     CHECK_STATUS(eom_analyse_result(a->res, &ao, &plain), EOM_OK);
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, plain, 0, path, &o), EOM_ERR_UNSUPPORTED);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, plain, 0, path, &o, err, sizeof err), EOM_ERR_UNSUPPORTED);
     CHECK_CONTAINS(err, "mode shapes");
     CHECK(!eom_vrml_mode_is_drawn(plain, 0));
     eom_analysis_free(plain);
@@ -697,23 +709,25 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     CHECK(!eom_vrml_mode_is_drawn(a->an, -1));
     err[0] = 0;
     snprintf(path, sizeof path, "%s/no/such/folder/x.wrl", outdir);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o, err, sizeof err), EOM_ERR_IO);
     CHECK_CONTAINS(err, "no/such/folder");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o, NULL, 0), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, 0, path, NULL, NULL, 0), EOM_ERR_IO);
     /* A device that fills up: the failure is seen, and the device stays. */
     struct stat sb;
     if (stat("/dev/full", &sb) == 0) {
         err[0] = 0;
-        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, "/dev/full", &o), EOM_ERR_IO);
+        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, "/dev/full", &o, err, sizeof err), EOM_ERR_IO);
         CHECK_CONTAINS(err, "/dev/full");
         CHECK(stat("/dev/full", &sb) == 0);
     }
     int written = -1;
     snprintf(path, sizeof path, "%s/no/such", outdir);
-    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written, err, sizeof err), EOM_ERR_IO);
     CHECK(written == 0);
     /* Without an analysis, only the system. */
     snprintf(path, sizeof path, "%s/only_system", outdir);
-    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, NULL, path, &o, &written), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, NULL, path, &o, &written, err, sizeof err), EOM_OK);
     CHECK(written == 1);
     /* The conjugate of a drawn pair is not drawn. */
     const double *ev = eom_analysis_eigenvalues(a->an);
@@ -730,11 +744,11 @@ static void check_locale(vm_model *m, const char *outdir)
     char p1[1100], p2[1100], num[16];
     snprintf(p1, sizeof p1, "%s/locale_c.wrl", outdir);
     snprintf(p2, sizeof p2, "%s/locale_comma.wrl", outdir);
-    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL, NULL, 0), EOM_OK);
     CHECK_MSG(setlocale(LC_ALL, "de_DE.UTF-8") != NULL, "the de_DE.UTF-8 locale is missing");
     snprintf(num, sizeof num, "%.1f", 0.5);
     CHECK_MSG(strcmp(num, "0,5") == 0, "the locale is not in force: printf wrote %s", num);
-    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL, NULL, 0), EOM_OK);
     setlocale(LC_ALL, "C");
     char *a = slurp(p1), *b = slurp(p2);
     CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in de_DE.UTF-8");
@@ -753,9 +767,7 @@ static int write_limited(vm_model *m, const char *path)
     char err[512] = "";
     eom_vrml_options o;
     eom_vrml_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
-    int st = eom_vrml_write_mode(m->sys, m->res, m->an, 0, path, &o);
+    int st = eom_vrml_write_mode(m->sys, m->res, m->an, 0, path, &o, err, sizeof err);
     if (st != EOM_ERR_IO || !strstr(err, path) || !strstr(err, "File too large")) {
         fprintf(stderr, "status %d, message '%s'\n", st, err);
         return 1;
@@ -803,7 +815,7 @@ int main(void)
     if (vm_load(&platform, "platform_wheel", "models/ex_16.json", NULL, 0) == 0) {
         char dir[1100];
         snprintf(dir, sizeof dir, "%s/%s", outdir, platform.tag);
-        CHECK_STATUS(eom_vrml_write_all(platform.sys, platform.res, NULL, dir, NULL, NULL),
+        CHECK_STATUS(eom_vrml_write_all(platform.sys, platform.res, NULL, dir, NULL, NULL, NULL, 0),
                      EOM_OK);
         check_wheels(&platform, outdir, 1);
     } else {

@@ -198,7 +198,7 @@ int main(int argc, char **argv)
         char dir[1100], path[2200];
         snprintf(dir, sizeof dir, "%s/%s", outdir, m.tag);
         int written = 0;
-        CHECK_STATUS(eom_vrml_write_all(m.sys, m.res, m.an, dir, NULL, &written), EOM_OK);
+        CHECK_STATUS(eom_vrml_write_all(m.sys, m.res, m.an, dir, NULL, &written, NULL, 0), EOM_OK);
         int nf;
         char **files = list_wrl(dir, &nf);
         CHECK_MSG(nf == written, "%s: %d files listed, %d written", dir, nf, written);
