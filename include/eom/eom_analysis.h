@@ -217,6 +217,17 @@ EOM_API const eom_ss *eom_analysis_minimal(const eom_analysis *an);
 EOM_API int eom_analysis_eigen_count(const eom_analysis *an);
 EOM_API const double *eom_analysis_eigenvalues(const eom_analysis *an);
 EOM_API int eom_analysis_structural_zeros(const eom_analysis *an);
+/* The stability verdict of the eigenvalues, counted once for every caller
+ * (eom run's results.json, the report, the study): of the roots that are
+ * not structural zeros, *unstable (Re > 0), *marginal (Re = 0: undamped,
+ * or a zero root, after the analysis' own round-off snapping, docs/
+ * analysis.md "Round-off bounds and marginal roots") and *stable (Re < 0);
+ * any pointer may be NULL.  Returns EOM_OK (all 0 when no eigenvalues were
+ * computed) or EOM_ERR_ARGUMENT for a NULL an (counts 0).  The system is
+ * asymptotically stable when unstable and marginal are 0, marginally
+ * stable when unstable is 0 and marginal is not. */
+EOM_API int eom_analysis_root_counts(const eom_analysis *an, int *unstable, int *marginal,
+                                     int *stable);
 
 typedef enum eom_eigen_property {
     EOM_NATURAL_FREQUENCY_HZ, /* |l| / 2 pi; 0 for a zero root */

@@ -743,6 +743,26 @@ int eom_analysis_eigen_count(const eom_analysis *an) { return an ? an->neig : 0;
 const double *eom_analysis_eigenvalues(const eom_analysis *an) { return an ? an->eig : NULL; }
 int eom_analysis_structural_zeros(const eom_analysis *an) { return an ? an->nstruct : 0; }
 
+int eom_analysis_root_counts(const eom_analysis *an, int *unstable, int *marginal, int *stable)
+{
+    int count[3] = {0, 0, 0}; /* Re > 0, Re = 0, Re < 0 */
+    /* the structural zeros come first (eom_analysis_eigenvalues); the
+     * real parts are already snapped to 0 within their round-off bound,
+     * so an exact comparison is the analysis' own verdict */
+    for (int k = an ? an->nstruct : 0; an && k < an->neig; k++) {
+        double re = an->eig[2 * k];
+        if (!isnan(re)) /* a NaN real part counts nowhere */
+            count[re > 0.0 ? 0 : re == 0.0 ? 1 : 2]++;
+    }
+    if (unstable)
+        *unstable = count[0];
+    if (marginal)
+        *marginal = count[1];
+    if (stable)
+        *stable = count[2];
+    return an ? EOM_OK : EOM_ERR_ARGUMENT;
+}
+
 const double *eom_analysis_eigen_property(const eom_analysis *an, eom_eigen_property which)
 {
     if (!an || (int)which < 0 || (int)which >= EOMA_NPROP)

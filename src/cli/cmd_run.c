@@ -333,12 +333,8 @@ static double *point_parameters(eom_json_model *model, const char *name, const d
  * of the second. */
 static void write_stability_counts(FILE *fp, const eom_analysis *an)
 {
-    const double *e = eom_analysis_eigenvalues(an);
-    int n = eom_analysis_eigen_count(an), unstable = 0, marginal = 0;
-    for (int k = 0; k < n; k++) {
-        unstable += e[2 * k] > 0.0;
-        marginal += k >= eom_analysis_structural_zeros(an) && e[2 * k] == 0.0;
-    }
+    int unstable, marginal;
+    eom_analysis_root_counts(an, &unstable, &marginal, NULL);
     fprintf(fp, ",\n      \"unstable_roots\": %d,\n      \"marginal_roots\": %d", unstable,
             marginal);
     fprintf(fp, ",\n      \"marginally_stable\": %s",

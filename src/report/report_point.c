@@ -28,18 +28,13 @@ static void root_cells(rep *r, const double *e, int k)
 
 static void eigen_table(rep *r, const eom_analysis *an)
 {
-    int n = eom_analysis_eigen_count(an), unstable = 0;
+    int n = eom_analysis_eigen_count(an), unstable, marginal;
     const double *e = eom_analysis_eigenvalues(an);
     const double *fn = eom_analysis_eigen_property(an, EOM_NATURAL_FREQUENCY_HZ);
     const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
     const double *tau = eom_analysis_eigen_property(an, EOM_TIME_CONSTANT);
     const double *lam = eom_analysis_eigen_property(an, EOM_WAVELENGTH);
-    int nstruct = eom_analysis_structural_zeros(an), marginal = 0;
-    for (int k = 0; k < n; k++) {
-        unstable += e[2 * k] > 0.0;
-        /* real part 0: within round-off of zero (docs/analysis.md) */
-        marginal += k >= nstruct && e[2 * k] == 0.0;
-    }
+    eom_analysis_root_counts(an, &unstable, &marginal, NULL);
     tb_printf(&r->tex, "The system has %d finite eigenvalues", n);
     if (eom_analysis_structural_zeros(an))
         tb_printf(&r->tex, ", of which %d are structural zeros (free rigid-body motions, "

@@ -125,11 +125,8 @@ static int cmp_double(const void *a, const void *b)
  * zeros left out). */
 static int unstable_roots(const eom_sweep *sw, int i)
 {
-    const eom_analysis *an = eom_sweep_analysis(sw, i);
-    const double *e = eom_analysis_eigenvalues(an);
-    int u = 0;
-    for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++)
-        u += e[2 * k] > 0.0;
+    int u;
+    eom_analysis_root_counts(eom_sweep_analysis(sw, i), &u, NULL, NULL);
     return u;
 }
 

@@ -167,13 +167,12 @@ static void store_eigen(eom_study_chunk *c, int64_t k, const eom_analysis *an, i
 {
     const double *lam = eom_analysis_eigenvalues(an);
     const double *zeta = eom_analysis_eigen_property(an, EOM_DAMPING_RATIO);
-    const double *tau = eom_analysis_eigen_property(an, EOM_TIME_CONSTANT);
-    int structural = eom_analysis_structural_zeros(an), unstable = 0;
+    int structural = eom_analysis_structural_zeros(an), unstable;
+    eom_analysis_root_counts(an, &unstable, NULL, NULL);
     double max_real = NAN, min_damping = NAN;
     for (int i = 0; i < n; i++) {
         dfield(c, EOM_STUDY_EIG_RE, k)[i] = lam[2 * i];
         dfield(c, EOM_STUDY_EIG_IM, k)[i] = lam[2 * i + 1];
-        unstable += tau[i] < 0.0; /* the analysis' own verdict: negative when Re > 0 */
         if (i >= structural && !(lam[2 * i] <= max_real)) /* the zeros come first */
             max_real = lam[2 * i];
         if (lam[2 * i + 1] != 0.0 && !(zeta[i] >= min_damping))

@@ -574,6 +574,11 @@ static void test_marginal(void)
         CHECK(z[i] == 0.0);
         CHECK(b[i] > 0.0 && b[i] < 1e-10 * hypot(e[2 * i], e[2 * i + 1]));
     }
+    /* the verdict counts them all marginal, none unstable for round-off */
+    int unstable = -1, marginal = -1, stable = -1;
+    CHECK_STATUS(eom_analysis_root_counts(an, &unstable, &marginal, &stable), EOM_OK);
+    CHECK_MSG(unstable == 0 && marginal == 12 && stable == 0, "undamped chain: %d %d %d",
+              unstable, marginal, stable);
     eom_analysis_free(an);
     eom_ss_free(ss);
     /* a damping far above round-off but small is kept: -c/2 exactly in
@@ -584,6 +589,10 @@ static void test_marginal(void)
     e = an ? eom_analysis_eigenvalues(an) : NULL;
     for (int i = 0; e && i < eom_analysis_eigen_count(an); i++)
         CHECK_CLOSE(e[2 * i], -c / 2, 1e-4, 0);
+    /* and counted stable: small is not marginal */
+    CHECK_STATUS(eom_analysis_root_counts(an, &unstable, &marginal, &stable), EOM_OK);
+    CHECK_MSG(unstable == 0 && marginal == 0 && stable == 12, "damped chain: %d %d %d", unstable,
+              marginal, stable);
     eom_analysis_free(an);
     eom_ss_free(ss);
 }

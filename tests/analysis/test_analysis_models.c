@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cook_model.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "test_util.h"
@@ -104,6 +105,17 @@ static eom_analysis *linearise_and_analyse(eom_system *s)
     return an;
 }
 
+/* eom_analysis_root_counts against counts known independently. */
+static void check_counts(const char *what, const eom_analysis *an, int unstable, int marginal,
+                         int stable)
+{
+    int u = -1, m = -1, s = -1;
+    CHECK_STATUS(eom_analysis_root_counts(an, &u, &m, &s), EOM_OK);
+    CHECK_MSG(u == unstable && m == marginal && s == stable,
+              "%s: %d unstable, %d marginal, %d stable roots; expected %d, %d, %d", what, u, m, s,
+              unstable, marginal, stable);
+}
+
 static void test_smd(void)
 {
     double m = 2.0, k = 50.0, c = 0.8;
@@ -148,6 +160,41 @@ static void test_smd(void)
     for (int i = 0; i < nt; i++)
         ierr = fmax(ierr, fabs(h[i] - exp(-z * wn * t[i]) * sin(wd * t[i]) / (m * wd)));
     CHECK_MSG(ierr < 1e-10 / (m * wd), "impulse error %g", ierr);
+    check_counts("smd", an, 0, 0, 2); /* -zeta wn < 0 */
+    eom_analysis_free(an);
+}
+
+/* Without damping every root is on the imaginary axis: all marginal,
+ * whatever the round-off of the eigen solver (the undamped spring-mass and
+ * Cook's membrane, an undamped finite-element model of 2 x 20 in-plane
+ * coordinates); NULL pointers are fine. */
+static void test_root_counts_undamped(void)
+{
+    eom_system *s = eom_system_create("smd, undamped");
+    add_body(s, "block", 2.0, 1.0);
+    add_slider(s, "block", 1.0);
+    add_flex(s, "block", "ground", 0.5, 50.0, 0.0);
+    add_io(s, "block", 1.0);
+    eom_analysis *an = linearise_and_analyse(s);
+    eom_system_free(s);
+    if (an)
+        check_counts("undamped smd", an, 0, 2, 0);
+    int u = -1;
+    CHECK_STATUS(eom_analysis_root_counts(an, &u, NULL, NULL), EOM_OK);
+    CHECK(u == 0);
+    eom_analysis_free(an);
+    CHECK_STATUS(eom_analysis_root_counts(NULL, &u, NULL, NULL), EOM_ERR_ARGUMENT);
+    CHECK(u == 0);
+
+    s = cook_build(4, 3);
+    an = linearise_and_analyse(s);
+    eom_system_free(s);
+    if (an) {
+        /* 4 x 4 cells: 20 free nodes of 2 in-plane coordinates, 80 roots */
+        int n = eom_analysis_eigen_count(an) - eom_analysis_structural_zeros(an);
+        CHECK_MSG(n == 80, "Cook membrane: %d roots", n);
+        check_counts("Cook membrane", an, 0, n, 0);
+    }
     eom_analysis_free(an);
 }
 
@@ -244,11 +291,18 @@ static void test_bicycle(void)
             const eom_analysis *an = eom_sweep_analysis(s1, 5 * v);
             int n = eom_analysis_eigen_count(an), ns = eom_analysis_structural_zeros(an);
             CHECK_MSG(n - ns == 4, "v=%d: %d eigenvalues, %d structural", v, n, ns);
+            int unstable = 0;
             for (int j = 0; j < 4; j++) {
                 double re = table[v][2 * j], im = table[v][2 * j + 1];
                 CHECK_MSG(find_eig(an, re, im, 1e-9) >= 0, "v=%d: %.12f%+.12fi not found", v,
                           re, im);
+                unstable += re > 0;
             }
+            /* the benchmark's own roots: 2 unstable below the weave speed
+             * (4.29 m/s), none up to capsize (6.02 m/s), 1 above */
+            char what[32];
+            snprintf(what, sizeof what, "bicycle v=%d", v);
+            check_counts(what, an, unstable, 0, 4 - unstable);
         }
         int nb = eom_sweep_boundary_count(s1);
         CHECK_MSG(nb == 2, "%d boundaries", nb);
@@ -281,6 +335,7 @@ static void test_bicycle(void)
 int main(void)
 {
     test_smd();
+    test_root_counts_undamped();
     test_massless();
     test_bicycle();
     return test_summary("analysis_models");

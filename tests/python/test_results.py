@@ -77,6 +77,10 @@ class AnalyseEqualsCli(unittest.TestCase):
         assert_same_numbers(self, point["time_constant_s"], an.time_constants, "time constant")
         assert_same_numbers(self, point["wavelength_s"], an.wavelengths, "wavelength")
         self.assertEqual(point["structural_zeros"], an.structural_zeros)
+        self.assertEqual(point["unstable_roots"], an.unstable_roots)
+        self.assertEqual(point["marginal_roots"], an.marginal_roots)
+        self.assertEqual(an.unstable_roots + an.marginal_roots + an.stable_roots,
+                         len(an.eigenvalues) - an.structural_zeros)
         self.assertEqual(point["minimal_states"], an.minimal_states)
         zs = [x for pair in point["zeros"] for x in pair]
         assert_same_numbers(self, zs, np.column_stack([an.zeros.real, an.zeros.imag]), "zeros")

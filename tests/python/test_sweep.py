@@ -37,6 +37,11 @@ class Sweep(unittest.TestCase):
         stable = [p.stable for p in self.one.points]
         v = self.values
         self.assertEqual(stable, [bool(WEAVE < x < CAPSIZE) for x in v])
+        # The benchmark's unstable roots: the weave pair (or two real
+        # roots) below the weave speed, the capsize root above its speed.
+        expect = [2 if x < WEAVE else 1 if x > CAPSIZE else 0 for x in v]
+        self.assertEqual([p.unstable_roots for p in self.one.points], expect)
+        self.assertEqual([p.marginal_roots for p in self.one.points], [0] * len(v))
         # A point equals a single analysis at that speed (same eigenvalues).
         single = eom.load(data("bicycle.json"), v=v[25]).linearise().analyse()
         self.assertTrue(same_array_bits(single.eigenvalues, self.one.points[25].eigenvalues))

@@ -731,6 +731,8 @@ class Analysis:
     numpy arrays (no native handle is kept).
 
     eigenvalues (complex, sorted as in eom_analysis.h), structural_zeros,
+    unstable_roots, marginal_roots, stable_roots (the roots other than the
+    structural zeros with Re > 0, Re = 0, Re < 0: eom_analysis_root_counts),
     natural_frequencies (Hz), damping_ratios, time_constants (s),
     wavelengths (s) (same order); modes (complex, eigenvalues x 6 per body,
     or None); centres (eigenvalues x bodies x 6: radius to the instantaneous
@@ -742,7 +744,8 @@ class Analysis:
     time_response (TimeResponse or None); minimal_states (-1: not computed);
     status (part name -> Status); warnings (of the linearisation)."""
 
-    __slots__ = ("eigenvalues", "structural_zeros", "natural_frequencies", "damping_ratios",
+    __slots__ = ("eigenvalues", "structural_zeros", "unstable_roots", "marginal_roots",
+                 "stable_roots", "natural_frequencies", "damping_ratios",
                  "time_constants", "wavelengths", "modes", "centres", "zeros",
                  "zeros_dropped", "zeros_infinite",
                  "steady_state_gain", "hankel_singular_values", "frequency_response",
@@ -757,6 +760,9 @@ class Analysis:
         n = lib.eom_analysis_eigen_count(an)
         self.eigenvalues = _copy_complex(lib.eom_analysis_eigenvalues(an), n)
         self.structural_zeros = lib.eom_analysis_structural_zeros(an)
+        counts = [ctypes.c_int() for _ in range(3)]
+        lib.eom_analysis_root_counts(an, *(ctypes.byref(c) for c in counts))
+        self.unstable_roots, self.marginal_roots, self.stable_roots = (c.value for c in counts)
         prop = lambda k: _copy(lib.eom_analysis_eigen_property(an, k), n)  # noqa: E731
         self.natural_frequencies, self.damping_ratios = prop(0), prop(1)
         self.time_constants, self.wavelengths = prop(2), prop(3)
@@ -801,9 +807,7 @@ class Analysis:
     def stable(self):
         """True when every eigenvalue but the structural zeros (free
         rigid-body motions, exact zeros) has a negative real part."""
-        ev = self.eigenvalues
-        rest = ev[ev != 0] if self.structural_zeros else ev
-        return bool(np.all(rest.real < 0)) and rest.size + self.structural_zeros >= ev.size
+        return self.unstable_roots == 0 and self.marginal_roots == 0
 
     def __repr__(self):
         return "<eom.Analysis: %d eigenvalues>" % len(self.eigenvalues)

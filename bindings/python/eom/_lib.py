@@ -191,6 +191,7 @@ _PROTOTYPES = {
     "eom_analysis_eigen_count": (_I, [_P]),
     "eom_analysis_eigenvalues": (c_double_p, [_P]),
     "eom_analysis_structural_zeros": (_I, [_P]),
+    "eom_analysis_root_counts": (_I, [_P, c_int_p, c_int_p, c_int_p]),
     "eom_analysis_eigen_property": (c_double_p, [_P, _I]),
     "eom_analysis_mode": (c_double_p, [_P, _I]),
     "eom_analysis_centre": (c_double_p, [_P, _I, _I]),
