@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "base/file.h"
+#include "base/text.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -39,12 +40,11 @@ static int open_tmp(eomb_tmpname *t, size_t len)
 int eomb_tmpname_reserve(eomb_tmpname *t, const char *path, int *fd)
 {
     t->path = t->tmp = NULL;
-    /* The rename would replace whatever stands at path: never a device, a
-     * FIFO, a folder or a link such as /dev/stdout (a caller that means to
-     * write into a device opens it itself, as the VRML writer does). */
+    /* The rename would replace whatever stands at path: never a link, a
+     * folder, a device or a FIFO (file.h: the rule). */
     struct stat sb;
     if (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
-        return S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
+        return S_ISLNK(sb.st_mode) ? ELOOP : S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
     size_t n = strlen(path), len = n + 48;
     t->path = malloc(n + 1);
     t->tmp = malloc(len);
@@ -127,4 +127,17 @@ void eomb_afile_abort(eomb_afile *f)
 const char *eomb_afile_tmpname(const eomb_afile *f)
 {
     return f->fp ? f->name.tmp : NULL;
+}
+
+void eomb_file_strerror(int err, char *buf, size_t size)
+{
+    const char *rule = err == ELOOP    ? "it is a symbolic link (libeom never writes through a "
+                                         "link nor replaces one: name the file itself)"
+                       : err == EISDIR ? "it is a folder"
+                       : err == EEXIST ? "it exists and is not a regular file (never replaced)"
+                                       : NULL;
+    if (!rule)
+        eomb_strerror(err, buf, size);
+    else if (buf && size)
+        snprintf(buf, size, "%s", rule);
 }

@@ -8,6 +8,15 @@
  * complete; the temporary name is removed on failure.  A process killed
  * by a signal may leave a ".part-" file behind, never a finished-looking
  * one.
+ *
+ * The one rule for what stands at NAME already: a regular file is
+ * replaced; a symbolic link is refused (ELOOP), never written through nor
+ * replaced, whichever writer (report, VRML, CLI, study), since replacing
+ * it would silently cut the link and writing through it would put a file
+ * where the caller did not name one; a folder is refused (EISDIR); a
+ * device or FIFO is refused here (EEXIST) and only the VRML writer opens
+ * one by its own name to write into it in place.  eomb_file_strerror says
+ * so in words.
  */
 #ifndef EOM_BASE_FILE_H
 #define EOM_BASE_FILE_H
@@ -26,8 +35,9 @@ typedef struct eomb_tmpname {
 /* Creates the temporary file (empty, O_EXCL, mode 0666 less the umask)
  * and keeps its name in t; *fd receives its open descriptor (fd NULL: it
  * is closed).  Returns 0, or an errno value (t is then empty and needs no
- * abort): EISDIR or EEXIST when path exists and is not a regular file (a
- * device, FIFO or link is never replaced by the rename). */
+ * abort): ELOOP when path is a symbolic link, EISDIR a folder, EEXIST
+ * another file that is not regular (a device or FIFO is never replaced by
+ * the rename). */
 int eomb_tmpname_reserve(eomb_tmpname *t, const char *path, int *fd);
 
 /* Renames the temporary file onto the final name (0, or the errno value;
@@ -45,8 +55,7 @@ typedef struct eomb_afile {
 
 /* Opens a temporary file beside path for writing ("w" semantics, mode 0666
  * less the umask).  Returns 0, or an errno value (f is then empty and
- * needs no abort): EISDIR or EEXIST when path exists and is not a regular
- * file (a device, FIFO or link is never replaced by the rename). */
+ * needs no abort): ELOOP, EISDIR or EEXIST as eomb_tmpname_reserve. */
 int eomb_afile_open(eomb_afile *f, const char *path);
 
 /* Flushes and closes the stream and renames the temporary file onto the
@@ -62,5 +71,11 @@ void eomb_afile_abort(eomb_afile *f);
 /* The temporary name of an open file (for a caller that removes it from a
  * signal handler), or NULL. */
 const char *eomb_afile_tmpname(const eomb_afile *f);
+
+/* The text of an errno value returned by these functions, for a message
+ * "cannot write PATH: TEXT": the rule above in words for ELOOP, EISDIR
+ * and EEXIST, eomb_strerror's text for the others.  NUL-terminated in buf
+ * (truncated to size). */
+void eomb_file_strerror(int err, char *buf, size_t size);
 
 #endif

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/file.h"
 #include "base/text.h"
 #include "cli.h"
 
@@ -108,7 +109,7 @@ static int write_variables(mat_t *mat, const eom_result *res)
 static int cannot_write(const char *path, int err)
 {
     char msg[256];
-    eomb_strerror(err, msg, sizeof msg);
+    eomb_file_strerror(err, msg, sizeof msg);
     fprintf(stderr, "eom linearise: cannot write %s: %s\n", path, msg);
     return EOMCLI_FAILED;
 }

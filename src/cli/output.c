@@ -183,7 +183,7 @@ int eomcli_write_file(const char *command, const char *path, eomcli_writer w, co
         err = eomcli_file_commit(&f);
     if (err) {
         char msg[256];
-        eomb_strerror(err, msg, sizeof msg);
+        eomb_file_strerror(err, msg, sizeof msg);
         fprintf(stderr, "eom %s: cannot write %s: %s\n", command, path, msg);
         return -1;
     }

@@ -33,7 +33,7 @@ void rep_fail(rep *r, int status, const char *fmt, const char *a, const char *b)
 void rep_fail_io(rep *r, const char *path, int err)
 {
     char msg[128];
-    eomb_strerror(err, msg, sizeof msg);
+    eomb_file_strerror(err, msg, sizeof msg);
     rep_fail(r, EOM_ERR_IO, "cannot write %s: %s", path, msg);
 }
 

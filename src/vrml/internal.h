@@ -14,6 +14,7 @@
 
 typedef struct vr_body {
     const char *name;
+    const eom_body_desc *desc; /* the system's own (borrowed) */
     double c[3];    /* mass centre */
     double semi[3]; /* semi-axes of the drawn ellipsoid */
     double axes[9]; /* its principal axes, column j = axis j (model frame) */
@@ -76,6 +77,7 @@ typedef struct vr_scene {
     char title[168]; /* the system name, with the caption of the options */
     int nb, nc, np, nt, na;
     vr_body *bodies;
+    const vr_body **by_name; /* the bodies sorted by name, for body_index */
     vr_anchor *anchors;
     vr_conn *conns;
     vr_point *points;

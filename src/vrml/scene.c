@@ -10,14 +10,39 @@
 #include "base/item_field.h"
 #include "internal.h"
 
+static int by_name_order(const void *a, const void *b)
+{
+    return strcmp((*(const vr_body *const *)a)->name, (*(const vr_body *const *)b)->name);
+}
+
+static int name_vs_body(const void *key, const void *elem)
+{
+    return strcmp(key, (*(const vr_body *const *)elem)->name);
+}
+
+/* Sorts the bodies by name (their names are unique: the system
+ * linearised), so that every item finds its bodies in log time and the
+ * scene is built in O(items log bodies).  0, or -1 when out of memory. */
+static int index_bodies(vr_scene *sc)
+{
+    sc->by_name = malloc((size_t)sc->nb * sizeof *sc->by_name);
+    if (!sc->by_name)
+        return -1;
+    for (int i = 0; i < sc->nb; i++)
+        sc->by_name[i] = &sc->bodies[i];
+    qsort(sc->by_name, (size_t)sc->nb, sizeof *sc->by_name, by_name_order);
+    return 0;
+}
+
+/* The index of the body called name, VR_GROUND for the ground (or no
+ * name), -2 for none. */
 static int body_index(const vr_scene *sc, const char *name)
 {
     if (!name || strcmp(name, "ground") == 0)
         return VR_GROUND;
-    for (int i = 0; i < sc->nb; i++)
-        if (strcmp(sc->bodies[i].name, name) == 0)
-            return i;
-    return -2;
+    const vr_body *const *hit =
+        bsearch(name, sc->by_name, (size_t)sc->nb, sizeof *sc->by_name, name_vs_body);
+    return hit ? (int)(*hit - sc->bodies) : -2;
 }
 
 static int finite3(const double v[3])
@@ -185,6 +210,7 @@ static void choose_frame(vr_scene *sc, const eom_system *sys)
 void vr_scene_free(vr_scene *sc)
 {
     free(sc->bodies);
+    free(sc->by_name);
     free(sc->anchors);
     free(sc->conns);
     free(sc->points);
@@ -240,17 +266,6 @@ static int collect_anchors(vr_scene *sc, const eom_system *sys)
 
 /* ---- Wheels ------------------------------------------------------------- */
 
-static const double *body_desc_field(const eom_system *sys, int b, const char *name)
-{
-    int n = eom_system_item_count(sys), seen = 0;
-    for (int i = 0; i < n; i++) {
-        int type;
-        const void *it = eom_system_item(sys, i, &type);
-        if (type == EOM_ITEM_BODY && seen++ == b)
-            return eomb_item_field(it, type, name, EOM_FIELD_VEC3);
-    }
-    return NULL;
-}
 
 /* The unit vector of v into out; 0 when v is zero or not finite. */
 static int unit(const double *v, double out[3])
@@ -268,14 +283,14 @@ static int unit(const double *v, double out[3])
  * velocity, else the nh_point's axis, taken only when normal to the
  * radius r (a lateral no-slip direction).  0 when the item is no rolling
  * contact. */
-static int contact_axle(const eom_system *sys, int b, const void *it, int type, const double r[3],
+static int contact_axle(const vr_body *b, const void *it, int type, const double r[3],
                         double axle[3])
 {
     if (type == EOM_ITEM_RIGID_POINT || type == EOM_ITEM_FLEX_POINT)
         return unit(eomb_item_field(it, type, "rolling_axis", EOM_FIELD_VEC3), axle);
     if (type != EOM_ITEM_NH_POINT)
         return 0;
-    if (!unit(body_desc_field(sys, b, "angular_velocity"), axle) &&
+    if (!unit(b->desc->angular_velocity, axle) &&
         !unit(eomb_item_field(it, type, "axis", EOM_FIELD_VEC3), axle))
         return 0;
     return fabs(vr_dot(axle, r)) <= 1e-6 * vr_norm(r);
@@ -300,7 +315,7 @@ static void find_wheels(vr_scene *sc, const eom_system *sys)
             continue;
         vr_body *w = &sc->bodies[b];
         double r[3] = {loc[0] - w->c[0], loc[1] - w->c[1], loc[2] - w->c[2]}, axle[3];
-        if (!contact_axle(sys, b, it, type, r, axle))
+        if (!contact_axle(w, it, type, r, axle))
             continue;
         double along = vr_dot(r, axle), radial[3];
         for (int j = 0; j < 3; j++)
@@ -384,6 +399,7 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
         vr_body *b = &bodies[sc->nb++];
         memset(b, 0, sizeof *b);
         b->name = d->name;
+        b->desc = d;
         memcpy(b->c, d->location, sizeof b->c);
         if (!finite3(b->c))
             b->c[0] = b->c[1] = b->c[2] = 0;
@@ -400,6 +416,8 @@ int vr_scene_build(const eom_system *sys, const eom_result *res, const eom_vrml_
         vr_scene_free(sc);
         return vr_fail(m, EOM_ERR_EMPTY, "vrml: the system has no bodies");
     }
+    if (index_bodies(sc))
+        NOMEM();
 
     for (int i = 0; i < nitems; i++) {
         int type;

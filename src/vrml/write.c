@@ -4,11 +4,13 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include "base/file.h"
 #include "base/text.h"
@@ -912,9 +914,10 @@ static int mode_scales(const vr_scene *sc, const double *v, int osc, int K, doub
 /* ---- Whole files -------------------------------------------------------- */
 
 /* The output file: written under a temporary name and renamed when
- * complete (base/file.h), except an existing file that is not a regular
- * one (a device such as /dev/full or /dev/stdout, a FIFO), which cannot be
- * replaced and is written in place. */
+ * complete (base/file.h), except an existing device or FIFO named by its
+ * own path (/dev/full, not the link /dev/stdout), which cannot be replaced
+ * and is written in place.  A symbolic link is refused as base/file.h
+ * refuses it (ELOOP), whatever it points to. */
 typedef struct vr_file {
     eomb_afile af;
     FILE *direct;
@@ -924,11 +927,16 @@ static int vr_file_open(vr_file *f, const char *path)
 {
     struct stat sb;
     memset(f, 0, sizeof *f);
-    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
-        f->direct = fopen(path, "w");
+    if (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISLNK(sb.st_mode) &&
+        !S_ISDIR(sb.st_mode)) {
+        /* O_NOFOLLOW: a link put there since the lstat is refused too */
+        int fd = open(path, O_WRONLY | O_TRUNC | O_NOFOLLOW | O_CLOEXEC);
+        f->direct = fd >= 0 ? fdopen(fd, "w") : NULL;
+        if (!f->direct && fd >= 0)
+            close(fd);
         return f->direct ? 0 : errno;
     }
-    return eomb_afile_open(&f->af, path);
+    return eomb_afile_open(&f->af, path); /* ELOOP, EISDIR for a link, folder */
 }
 
 static FILE *vr_file_stream(const vr_file *f)
@@ -958,7 +966,7 @@ static int vr_file_close(vr_file *f, int err)
 static int fail_io(const vr_scene *sc, const char *path, int err)
 {
     char msg[128];
-    eomb_strerror(err, msg, sizeof msg);
+    eomb_file_strerror(err, msg, sizeof msg);
     return vr_fail(&sc->msg, EOM_ERR_IO, "vrml: cannot write '%s': %s", path, msg);
 }
 

@@ -246,9 +246,24 @@ static void test_afile(const char *top)
     char link[4300];
     snprintf(link, sizeof link, "%s/link", dir);
     CHECK(symlink("/dev/null", link) == 0);
-    CHECK(eomb_afile_open(&f, link) == EEXIST);
+    CHECK(eomb_afile_open(&f, link) == ELOOP); /* a link: refused as a link */
+    CHECK(unlink(link) == 0);
+    CHECK(symlink(path, link) == 0); /* also to a regular file */
+    CHECK(eomb_afile_open(&f, link) == ELOOP);
     CHECK(unlink(link) == 0);
     CHECK(eomb_afile_open(&f, dir) == EISDIR);
+    /* the refusals in words, the rest as strerror */
+    char why[160];
+    eomb_file_strerror(ELOOP, why, sizeof why);
+    CHECK(strstr(why, "symbolic link") != NULL);
+    eomb_file_strerror(EEXIST, why, sizeof why);
+    CHECK(strstr(why, "not a regular file") != NULL);
+    eomb_file_strerror(EISDIR, why, sizeof why);
+    CHECK(strstr(why, "folder") != NULL);
+    char plain[160];
+    eomb_file_strerror(ENOENT, why, sizeof why);
+    eomb_strerror(ENOENT, plain, sizeof plain);
+    CHECK(why[0] && strcmp(why, plain) == 0);
 
     /* a folder that does not exist is an errno, not a crash */
     char missing[4300];

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
@@ -224,6 +225,31 @@ static void test_write(void)
         CHECK_CONTAINS(head, "f m1 p1 m2 p2 m3 p3");
         fclose(fp);
     }
+    /* a report.tex that is a symbolic link is refused (base/file.h's
+     * rule), naming the path; the link and its target stay */
+    mkdir(REPORT_WORK "/link", 0777);
+    fp = fopen(REPORT_WORK "/link/target.txt", "w");
+    if (fp) {
+        fputs("untouched\n", fp);
+        fclose(fp);
+    }
+    unlink(REPORT_WORK "/link/report.tex");
+    CHECK(symlink("target.txt", REPORT_WORK "/link/report.tex") == 0);
+    o.sections = EOM_REPORT_EIGEN;
+    err[0] = '\0';
+    CHECK_STATUS(eom_report_write(REPORT_WORK "/link", sys, res, an, &o, err, sizeof err),
+                 EOM_ERR_IO);
+    CHECK_CONTAINS(err, REPORT_WORK "/link/report.tex");
+    CHECK_CONTAINS(err, "symbolic link");
+    struct stat lst;
+    CHECK(lstat(REPORT_WORK "/link/report.tex", &lst) == 0 && S_ISLNK(lst.st_mode));
+    char back[32] = "";
+    fp = fopen(REPORT_WORK "/link/target.txt", "r");
+    if (fp) {
+        CHECK(fgets(back, sizeof back, fp) != NULL);
+        fclose(fp);
+    }
+    CHECK(strcmp(back, "untouched\n") == 0);
     /* no system: the item tables are left out, the rest is written */
     o.sections = EOM_REPORT_ALL & ~EOM_REPORT_FREQUENCY;
     CHECK_STATUS(eom_report_write(REPORT_WORK "/api", NULL, res, an, &o, NULL, 0), EOM_OK);

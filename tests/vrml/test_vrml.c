@@ -633,6 +633,40 @@ static void check_tyres(const vm_model *m, const char *outdir)
     free(text);
 }
 
+/* A symbolic link is refused as base/file.h refuses it, whatever it
+ * points to (a regular file, a device, nothing): EOM_ERR_IO naming the
+ * path and saying why; the link and its target stay as they were. */
+static void check_links(vm_model *a, const char *outdir)
+{
+    char target[1100], link[1100], err[512], got[1100];
+    snprintf(target, sizeof target, "%s/link_target.wrl", outdir);
+    snprintf(link, sizeof link, "%s/link.wrl", outdir);
+    FILE *fp = fopen(target, "w");
+    CHECK(fp != NULL);
+    if (!fp)
+        return;
+    fputs("untouched\n", fp);
+    fclose(fp);
+    const char *to[3] = {target, "/dev/null", "no_such_target"};
+    for (int i = 0; i < 3; i++) {
+        unlink(link);
+        CHECK(symlink(to[i], link) == 0);
+        err[0] = 0;
+        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, link, NULL, err, sizeof err),
+                     EOM_ERR_IO);
+        CHECK_CONTAINS(err, link);
+        CHECK_CONTAINS(err, "symbolic link");
+        ssize_t n = readlink(link, got, sizeof got - 1);
+        CHECK_MSG(n > 0 && (size_t)n == strlen(to[i]) && memcmp(got, to[i], (size_t)n) == 0,
+                  "the link to %s was replaced", to[i]);
+    }
+    char *text = slurp(target);
+    CHECK_MSG(text && strcmp(text, "untouched\n") == 0, "the link's target was written");
+    free(text);
+    unlink(link);
+    unlink(target);
+}
+
 static void check_errors(vm_model *a, vm_model *b, const char *outdir)
 {
     char err[256], path[1100];
@@ -721,6 +755,7 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
         CHECK_CONTAINS(err, "/dev/full");
         CHECK(stat("/dev/full", &sb) == 0);
     }
+    check_links(a, outdir);
     int written = -1;
     snprintf(path, sizeof path, "%s/no/such", outdir);
     CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written, err, sizeof err), EOM_ERR_IO);
