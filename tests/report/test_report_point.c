@@ -101,6 +101,53 @@ static int table_has(const char *text, const char *anchor, const char *needle)
     return 0;
 }
 
+/* The table captioned caption in tex (report.tex): its header row (the
+ * text between \toprule and the first \midrule) and its body (between
+ * \endfoot and \end{longtable}) must be head and body exactly, so that
+ * every entry is checked at its row and column. */
+static void check_tex_table(const char *tex, const char *caption, const char *head,
+                            const char *body)
+{
+    const char *c = tex ? strstr(tex, caption) : NULL;
+    CHECK_MSG(c != NULL, "report.tex: no table '%s'", caption);
+    if (!c)
+        return;
+    const char *h = strstr(c, "\\toprule\n"), *hm = h ? strstr(h, "\\midrule") : NULL;
+    const char *b = strstr(c, "\\endfoot\n"), *be = b ? strstr(b, "\\end{longtable}") : NULL;
+    CHECK_MSG(h && hm && b && be, "report.tex: table '%s' not laid out as expected", caption);
+    if (!h || !hm || !b || !be)
+        return;
+    h += strlen("\\toprule\n");
+    b += strlen("\\endfoot\n");
+    CHECK_MSG(strlen(head) == (size_t)(hm - h) && memcmp(h, head, strlen(head)) == 0,
+              "'%s': header '%.*s', not '%s'", caption, (int)(hm - h), h, head);
+    CHECK_MSG(strlen(body) == (size_t)(be - b) && memcmp(b, body, strlen(body)) == 0,
+              "'%s': rows '%.*s', not '%s'", caption, (int)(be - b), b, body);
+}
+
+/* The smd's second-order matrices in the appendix: m = 1, c = 0.1 and
+ * k = 10 (the model's parameters, not the library's matrices), rows by
+ * the velocity state w, columns by w (M, C) and by the coordinate q (K). */
+static void check_smd_matrices(const char *dir, const point *p)
+{
+    char path[1200], head[64], row[3][64];
+    snprintf(path, sizeof path, "%s/report.tex", dir);
+    char *tex = test_read_text(path);
+    const char *q = eom_result_state_name(p->res, 0), *w = eom_result_state_name(p->res, 1);
+    CHECK(q && w); /* one coordinate: q then w (then the actuator state) */
+    if (q && w) {
+        const char *value[3] = {"1", "0.1", "10"};
+        for (int i = 0; i < 3; i++)
+            snprintf(row[i], sizeof row[i], "%s & %s\\\\\n", w, value[i]);
+        snprintf(head, sizeof head, " & %s\\\\\n", w);
+        check_tex_table(tex, "\\caption{Mass matrix $M$}", head, row[0]);
+        check_tex_table(tex, "\\caption{Damping matrix $C$}", head, row[1]);
+        snprintf(head, sizeof head, " & %s\\\\\n", q);
+        check_tex_table(tex, "\\caption{Stiffness matrix $K$}", head, row[2]);
+    }
+    free(tex);
+}
+
 /* The smd's layout: lists of figures and tables, the Bode legend, the
  * complex plane's ticks, and the appendix with its matrices. */
 static void check_smd_layout(const char *t, const point *p)
@@ -115,10 +162,8 @@ static void check_smd_layout(const char *t, const point *p)
               page_has(t, NULL, ": Eigenvalues in the complex plane", "-0.05"),
               "complex plane: no ticks 0.00 and -0.05 on its page");
     CHECK_CONTAINS(t, "Matrices of the equations");
-    /* M, C, K of the smd are m = 1, c = 0.1, k = 10 (the model's numbers) */
-    CHECK_MSG(table_has(t, ": Mass matrix M", "1"), "no mass 1 in the appendix");
-    CHECK_MSG(table_has(t, ": Damping matrix C", "0.1"), "no damping 0.1 in the appendix");
-    CHECK_MSG(table_has(t, ": Stiffness matrix K", "10"), "no stiffness 10 in the appendix");
+    /* M, C, K: check_smd_matrices, on report.tex, entry by entry */
+    CHECK_CONTAINS(t, ": Stiffness matrix K"); /* the last of the three, typeset */
     /* the states are labelled by their names (eom_result_state_name) */
     for (int i = 0; i < eom_result_dimension(p->res, EOM_DIM_STATES); i++)
         CHECK_MSG(table_has(t, ": Matrix A", eom_result_state_name(p->res, i)),
@@ -151,6 +196,7 @@ static void test_smd(void)
             CHECK_CONTAINS(t, "0.1");
             check_plot_page(REPORT_WORK "/smd", t, "Phase (deg)");
             check_smd_layout(t, &p);
+            check_smd_matrices(REPORT_WORK "/smd", &p);
             free(t);
         }
     }

@@ -352,10 +352,25 @@ static void check_mode_file(const vm_model *m, int mode, const char *path, const
         CHECK_MSG(fabs(shown - AMPLITUDE * D) <= 1e-7 * D,
                   "%s: largest body-point displacement %.9g, not %g of D = %g", path, shown,
                   AMPLITUDE, D);
-    else
-        CHECK_MSG(shown <= AMPLITUDE * D * (1 + 1e-7) && s > MAX_ROTATION / turn,
-                  "%s: displacement %g (D %g), scale %g: translations flattened by the cap",
-                  path, shown, D, s);
+    else {
+        /* The translations keep the law's scale, above the one the cap
+         * alone would give (MAX_ROTATION / turn): measured on the file's
+         * keys (largest mass-centre translation over the unit shape's)
+         * and as its text states it ("scaled by S", 6 digits). */
+        double tf = 0, tu = 0;
+        for (size_t i = 0; i < (size_t)mo.nk * nb; i++)
+            for (int j = 0; j < 3; j++) {
+                tf = fmax(tf, fabs(mo.d[6 * i + j]));
+                tu = fmax(tu, fabs(ex[6 * i + j]));
+            }
+        const char *at = strstr(text, "scaled by ");
+        double s_file = tu > 0 ? tf / tu : 0, s_text = at ? strtod(at + 10, NULL) : 0;
+        CHECK_MSG(shown <= AMPLITUDE * D * (1 + 1e-7) && s_file > MAX_ROTATION / turn * (1 + 1e-6) &&
+                      fabs(s_text - s_file) <= 1e-5 * s_file,
+                  "%s: displacement %g (D %g), scale %g in the keys, %g in the text, the cap's "
+                  "%g: translations flattened by the cap",
+                  path, shown, D, s_file, s_text, MAX_ROTATION / turn);
+    }
     char want[64];
     snprintf(want, sizeof want, "rotations of %d bodies capped", capped);
     CHECK_CONTAINS(text, want);
