@@ -39,8 +39,9 @@ int eomi_struct_init(void *dst, size_t size, const void *defaults, size_t own, s
  * bytes, holding the defaults): copies min(src's struct_size, own) bytes
  * and sets dst's struct_size to own.  EOM_ERR_ARGUMENT when struct_size
  * is below min (dst untouched) or above own with a non-zero byte past own
- * (dst then holds the known part, so that its errbuf, if any, can take
- * the message).  On failure msg (msgsize bytes) says why, naming what. */
+ * (dst then holds the known part).  On failure msg (msgsize bytes) says
+ * why, naming what; no struct read here carries a message buffer of its
+ * own (docs/api.md: the caller's handle or per-call errbuf takes it). */
 int eomi_struct_read(void *dst, size_t own, const void *src, size_t min, const char *what,
                      char *msg, size_t msgsize);
 
