@@ -125,11 +125,8 @@ static int cmp_double(const void *a, const void *b)
  * zeros left out). */
 static int unstable_roots(const eom_sweep *sw, int i)
 {
-    const eom_analysis *an = eom_sweep_analysis(sw, i);
-    const double *e = eom_analysis_eigenvalues(an);
-    int u = 0;
-    for (int k = eom_analysis_structural_zeros(an); k < eom_analysis_eigen_count(an); k++)
-        u += e[2 * k] > 0.0;
+    int u;
+    eom_analysis_root_counts(eom_sweep_analysis(sw, i), &u, NULL, NULL);
     return u;
 }
 
@@ -725,10 +722,10 @@ static void sweep_section(rep *r, const eom_sweep *sw)
 }
 
 int eom_report_write_sweep(const char *dir, const eom_system *sys, const eom_sweep *sw,
-                           const eom_report_options *opts)
+                           const eom_report_options *opts, char *errbuf, size_t errsize)
 {
     rep r;
-    int st = rep_start(&r, dir, sys, opts);
+    int st = rep_start(&r, dir, sys, opts, errbuf, errsize);
     if (st) {
         tb_free(&r.tex);
         return st;

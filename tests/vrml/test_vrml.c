@@ -352,10 +352,25 @@ static void check_mode_file(const vm_model *m, int mode, const char *path, const
         CHECK_MSG(fabs(shown - AMPLITUDE * D) <= 1e-7 * D,
                   "%s: largest body-point displacement %.9g, not %g of D = %g", path, shown,
                   AMPLITUDE, D);
-    else
-        CHECK_MSG(shown <= AMPLITUDE * D * (1 + 1e-7) && s > MAX_ROTATION / turn,
-                  "%s: displacement %g (D %g), scale %g: translations flattened by the cap",
-                  path, shown, D, s);
+    else {
+        /* The translations keep the law's scale, above the one the cap
+         * alone would give (MAX_ROTATION / turn): measured on the file's
+         * keys (largest mass-centre translation over the unit shape's)
+         * and as its text states it ("scaled by S", 6 digits). */
+        double tf = 0, tu = 0;
+        for (size_t i = 0; i < (size_t)mo.nk * nb; i++)
+            for (int j = 0; j < 3; j++) {
+                tf = fmax(tf, fabs(mo.d[6 * i + j]));
+                tu = fmax(tu, fabs(ex[6 * i + j]));
+            }
+        const char *at = strstr(text, "scaled by ");
+        double s_file = tu > 0 ? tf / tu : 0, s_text = at ? strtod(at + 10, NULL) : 0;
+        CHECK_MSG(shown <= AMPLITUDE * D * (1 + 1e-7) && s_file > MAX_ROTATION / turn * (1 + 1e-6) &&
+                      fabs(s_text - s_file) <= 1e-5 * s_file,
+                  "%s: displacement %g (D %g), scale %g in the keys, %g in the text, the cap's "
+                  "%g: translations flattened by the cap",
+                  path, shown, D, s_file, s_text, MAX_ROTATION / turn);
+    }
     char want[64];
     snprintf(want, sizeof want, "rotations of %d bodies capped", capped);
     CHECK_CONTAINS(text, want);
@@ -447,10 +462,9 @@ static int check_model(vm_model *m, const char *outdir)
     snprintf(dir, sizeof dir, "%s/%s", outdir, m->tag);
     eom_vrml_options o;
     eom_vrml_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
     int written = -1;
-    CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_all(m->sys, m->res, m->an, dir, &o, &written, err, sizeof err),
+                 EOM_OK);
     CHECK_MSG(err[0] == 0, "%s", err);
     int n = eom_analysis_eigen_count(m->an), drawn = 0, capped_modes = 0;
     for (int k = 0; k < n; k++)
@@ -634,6 +648,40 @@ static void check_tyres(const vm_model *m, const char *outdir)
     free(text);
 }
 
+/* A symbolic link is refused as base/file.h refuses it, whatever it
+ * points to (a regular file, a device, nothing): EOM_ERR_IO naming the
+ * path and saying why; the link and its target stay as they were. */
+static void check_links(vm_model *a, const char *outdir)
+{
+    char target[1100], link[1100], err[512], got[1100];
+    snprintf(target, sizeof target, "%s/link_target.wrl", outdir);
+    snprintf(link, sizeof link, "%s/link.wrl", outdir);
+    FILE *fp = fopen(target, "w");
+    CHECK(fp != NULL);
+    if (!fp)
+        return;
+    fputs("untouched\n", fp);
+    fclose(fp);
+    const char *to[3] = {target, "/dev/null", "no_such_target"};
+    for (int i = 0; i < 3; i++) {
+        unlink(link);
+        CHECK(symlink(to[i], link) == 0);
+        err[0] = 0;
+        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, link, NULL, err, sizeof err),
+                     EOM_ERR_IO);
+        CHECK_CONTAINS(err, link);
+        CHECK_CONTAINS(err, "symbolic link");
+        ssize_t n = readlink(link, got, sizeof got - 1);
+        CHECK_MSG(n > 0 && (size_t)n == strlen(to[i]) && memcmp(got, to[i], (size_t)n) == 0,
+                  "the link to %s was replaced", to[i]);
+    }
+    char *text = slurp(target);
+    CHECK_MSG(text && strcmp(text, "untouched\n") == 0, "the link's target was written");
+    free(text);
+    unlink(link);
+    unlink(target);
+}
+
 static void check_errors(vm_model *a, vm_model *b, const char *outdir)
 {
     char err[256], path[1100];
@@ -641,20 +689,18 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     eom_vrml_options_init(&o);
     CHECK(o.struct_size == sizeof o && o.keys == 32 && o.period == 2 && o.amplitude == 0.1);
     CHECK(o.flags == EOM_VRML_DEFAULT_FLAGS && isnan(o.up[0]));
-    o.errbuf = err;
-    o.errsize = sizeof err;
     snprintf(path, sizeof path, "%s/err.wrl", outdir);
 
-    CHECK_STATUS(eom_vrml_write_system(NULL, a->res, path, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, NULL, path, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, NULL, &o), EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_system(NULL, a->res, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, NULL, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, NULL, &o, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, NULL, NULL, 0), EOM_OK);
     /* A result of another system. */
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, b->res, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, b->res, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "does not belong");
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, b->an, 0, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "does not belong");
     /* the message counts the scene's coordinates (it read them after the
      * scene was freed, and said "not 0") */
@@ -664,32 +710,47 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     /* Bad options. */
     eom_vrml_options bad = o;
     bad.keys = 1;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_CONTAINS(err, "keys");
     bad = o;
     bad.period = -1;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
+    /* a bad struct_size has its message in the per-call buffer */
     bad = o;
     bad.struct_size = 0;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_ERR_ARGUMENT);
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_vrml_options");
+    err[0] = 0;
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, outdir, &bad, NULL, err, sizeof err),
+                 EOM_ERR_ARGUMENT);
+    CHECK_CONTAINS(err, "eom_vrml_options");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, NULL, 0), EOM_ERR_ARGUMENT);
+    /* the reserved fields (the old errbuf, errsize) are ignored; success
+     * empties the buffer */
+    bad = o;
+    bad.reserved_ptr = err;
+    bad.reserved_size = 1;
+    strcpy(err, "stale");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_OK);
+    CHECK(err[0] == 0);
     /* An older, shorter struct: the fields it lacks take their defaults. */
     bad = o;
     bad.struct_size = offsetof(eom_vrml_options, keys) + sizeof bad.keys;
-    bad.errbuf = NULL;
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, NULL, 0), EOM_OK);
     /* Mode index, missing modes, unwritable path. */
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, -1, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, -1, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, eom_analysis_eigen_count(a->an),
-                                     path, &o),
+                                     path, &o, err, sizeof err),
                  EOM_ERR_ARGUMENT);
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, NULL, 0, path, &o), EOM_ERR_ARGUMENT);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, NULL, 0, path, &o, err, sizeof err), EOM_ERR_ARGUMENT);
     eom_analysis_options ao;
     eom_analysis_options_init(&ao);
     ao.flags = 0;
     eom_analysis *plain;
     CHECK_STATUS(eom_analyse_result(a->res, &ao, &plain), EOM_OK);
     err[0] = 0;
-    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, plain, 0, path, &o), EOM_ERR_UNSUPPORTED);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, plain, 0, path, &o, err, sizeof err), EOM_ERR_UNSUPPORTED);
     CHECK_CONTAINS(err, "mode shapes");
     CHECK(!eom_vrml_mode_is_drawn(plain, 0));
     eom_analysis_free(plain);
@@ -697,23 +758,26 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     CHECK(!eom_vrml_mode_is_drawn(a->an, -1));
     err[0] = 0;
     snprintf(path, sizeof path, "%s/no/such/folder/x.wrl", outdir);
-    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o, err, sizeof err), EOM_ERR_IO);
     CHECK_CONTAINS(err, "no/such/folder");
+    CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &o, NULL, 0), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_mode(a->sys, a->res, a->an, 0, path, NULL, NULL, 0), EOM_ERR_IO);
     /* A device that fills up: the failure is seen, and the device stays. */
     struct stat sb;
     if (stat("/dev/full", &sb) == 0) {
         err[0] = 0;
-        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, "/dev/full", &o), EOM_ERR_IO);
+        CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, "/dev/full", &o, err, sizeof err), EOM_ERR_IO);
         CHECK_CONTAINS(err, "/dev/full");
         CHECK(stat("/dev/full", &sb) == 0);
     }
+    check_links(a, outdir);
     int written = -1;
     snprintf(path, sizeof path, "%s/no/such", outdir);
-    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written), EOM_ERR_IO);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, a->an, path, &o, &written, err, sizeof err), EOM_ERR_IO);
     CHECK(written == 0);
     /* Without an analysis, only the system. */
     snprintf(path, sizeof path, "%s/only_system", outdir);
-    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, NULL, path, &o, &written), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_all(a->sys, a->res, NULL, path, &o, &written, err, sizeof err), EOM_OK);
     CHECK(written == 1);
     /* The conjugate of a drawn pair is not drawn. */
     const double *ev = eom_analysis_eigenvalues(a->an);
@@ -730,11 +794,11 @@ static void check_locale(vm_model *m, const char *outdir)
     char p1[1100], p2[1100], num[16];
     snprintf(p1, sizeof p1, "%s/locale_c.wrl", outdir);
     snprintf(p2, sizeof p2, "%s/locale_comma.wrl", outdir);
-    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p1, NULL, NULL, 0), EOM_OK);
     CHECK_MSG(setlocale(LC_ALL, "de_DE.UTF-8") != NULL, "the de_DE.UTF-8 locale is missing");
     snprintf(num, sizeof num, "%.1f", 0.5);
     CHECK_MSG(strcmp(num, "0,5") == 0, "the locale is not in force: printf wrote %s", num);
-    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL), EOM_OK);
+    CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL, NULL, 0), EOM_OK);
     setlocale(LC_ALL, "C");
     char *a = slurp(p1), *b = slurp(p2);
     CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in de_DE.UTF-8");
@@ -753,9 +817,7 @@ static int write_limited(vm_model *m, const char *path)
     char err[512] = "";
     eom_vrml_options o;
     eom_vrml_options_init(&o);
-    o.errbuf = err;
-    o.errsize = sizeof err;
-    int st = eom_vrml_write_mode(m->sys, m->res, m->an, 0, path, &o);
+    int st = eom_vrml_write_mode(m->sys, m->res, m->an, 0, path, &o, err, sizeof err);
     if (st != EOM_ERR_IO || !strstr(err, path) || !strstr(err, "File too large")) {
         fprintf(stderr, "status %d, message '%s'\n", st, err);
         return 1;
@@ -803,7 +865,7 @@ int main(void)
     if (vm_load(&platform, "platform_wheel", "models/ex_16.json", NULL, 0) == 0) {
         char dir[1100];
         snprintf(dir, sizeof dir, "%s/%s", outdir, platform.tag);
-        CHECK_STATUS(eom_vrml_write_all(platform.sys, platform.res, NULL, dir, NULL, NULL),
+        CHECK_STATUS(eom_vrml_write_all(platform.sys, platform.res, NULL, dir, NULL, NULL, NULL, 0),
                      EOM_OK);
         check_wheels(&platform, outdir, 1);
     } else {
