@@ -13,6 +13,7 @@
 #include <locale.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -67,7 +68,7 @@ int eomb_fprintf(FILE *fp, const char *fmt, ...)
     return n;
 }
 
-int eomb_fmt_double(char *buf, size_t size, double x, int digits)
+static int printf_digits(char *buf, size_t size, double x, int digits)
 {
     return eomb_snprintf(buf, size, "%.*g", digits, x);
 }
@@ -144,11 +145,11 @@ static int shortest_by_printf(char *buf, size_t size, double x)
 {
     char tmp[EOMB_NUMBER_MAX];
     for (int digits = 15; digits < 17; digits++) {
-        int n = eomb_fmt_double(tmp, sizeof tmp, x, digits);
+        int n = printf_digits(tmp, sizeof tmp, x, digits);
         if (n > 0 && (size_t)n < sizeof tmp && eomb_strtod(tmp, NULL) == x)
             return eomb_snprintf(buf, size, "%s", tmp);
     }
-    return eomb_fmt_double(buf, size, x, 17);
+    return printf_digits(buf, size, x, 17);
 }
 
 /* Rounds the 17 significant digits d (value 0.d17 x 10^(*e + 1)) to p
@@ -229,6 +230,189 @@ static int copy_out(char *buf, size_t size, const char *s, int n)
     return n;
 }
 
+/* ---- exact decimal rounding without printf --------------------------------
+ *
+ * A normal double is x = m 2^e2 (m < 2^53), so x 10^k = m 5^k 2^(e2 + k)
+ * is, for 0 <= k <= 32, an integer (m 5^k < 2^128) divided by a power of
+ * two: its integer part and remainder are exact in 128-bit arithmetic.
+ * That rounds x to p digits exactly as printf does (the correctly rounded
+ * decimal), and tells exactly whether those digits read back as x (the
+ * distance to x against half the gap to x's neighbours, which is what a
+ * correctly rounding strtod decides), so most numbers need neither printf
+ * nor strtod (they were most of `eom run`'s time).  An exact tie between
+ * two p-digit decimals, and x outside 10^(p-33) <= x < 10^p, go to
+ * printf: the callers fall back whenever exact_round says no. */
+#ifdef __SIZEOF_INT128__
+typedef unsigned __int128 u128;
+
+/* x = m 2^e2, and the rounding of x 10^k to an integer. */
+typedef struct exact_round {
+    uint64_t m;
+    int e2;
+    int k, s;      /* x 10^k = N / 2^s */
+    u128 rem;      /* N mod 2^s */
+    uint64_t d;    /* x 10^k rounded to nearest: p digits, or 10^p after a carry */
+    int up;        /* d = floor + 1 */
+} exact_round;
+
+static const uint64_t pow5_u64[28] = {
+    1u, 5u, 25u, 125u, 625u, 3125u, 15625u, 78125u, 390625u, 1953125u, 9765625u, 48828125u,
+    244140625u, 1220703125u, 6103515625u, 30517578125u, 152587890625u, 762939453125u,
+    3814697265625u, 19073486328125u, 95367431640625u, 476837158203125u, 2384185791015625u,
+    11920928955078125u, 59604644775390625u, 298023223876953125u, 1490116119384765625u,
+    7450580596923828125u};
+
+/* 5^k, 0 <= k <= 32 (5^27 is the last below 2^64) */
+static u128 pow5(int k)
+{
+    return k <= 27 ? (u128)pow5_u64[k] : (u128)pow5_u64[27] * pow5_u64[k - 27];
+}
+
+static const uint64_t pow10_u64[19] = {
+    1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u, 100000000u,
+    1000000000u, 10000000000u, 100000000000u, 1000000000000u, 10000000000000u,
+    100000000000000u, 1000000000000000u, 10000000000000000u, 100000000000000000u,
+    1000000000000000000u};
+
+/* floor(x 10^k) and the remainder into r; 0 when out of the exact range. */
+static int scaled_floor(exact_round *r, int k, uint64_t *q)
+{
+    if (k < 0 || k > 32)
+        return 0;
+    u128 n = (u128)r->m * pow5(k);
+    int t = r->e2 + k;
+    if (t >= 0) {
+        /* x 10^k >= m >= 2^52: only small k and t give fewer than 19 digits */
+        if (t > 10 || n >> 64)
+            return 0;
+        n <<= t;
+        r->s = 0;
+        r->rem = 0;
+    } else {
+        if (-t > 120)
+            return 0;
+        r->s = -t;
+        r->rem = n & (((u128)1 << r->s) - 1);
+        n >>= r->s;
+    }
+    if (n >= (u128)pow10_u64[18])
+        return 0;
+    r->k = k;
+    *q = (uint64_t)n;
+    return 1;
+}
+
+/* x (> 0, finite) rounded to p (1 to 17) significant digits: r->d, with
+ * the decimal exponent of x rounded in *e.  0: printf must decide. */
+static int round_exact(exact_round *r, double x, int p, int *e)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int be = (int)(bits >> 52 & 0x7ff);
+    if (be == 0 || be == 0x7ff)
+        return 0; /* subnormal (far out of range anyway), inf, nan */
+    r->m = (bits & ((UINT64_C(1) << 52) - 1)) | UINT64_C(1) << 52;
+    r->e2 = be - 1075;
+    /* floor(log10 x) is E0 or E0 + 1 (x lies in [2^(e2+52), 2^(e2+53))) */
+    int E = (int)floor((r->e2 + 52) * 0.30102999566398120);
+    uint64_t q;
+    if (!scaled_floor(r, p - 1 - E, &q))
+        return 0;
+    if (q >= pow10_u64[p]) {
+        E++;
+        if (!scaled_floor(r, p - 1 - E, &q))
+            return 0;
+    }
+    r->up = 0;
+    if (r->s > 0) {
+        u128 half = (u128)1 << (r->s - 1);
+        if (r->rem == half)
+            return 0; /* a tie: printf's rounding mode decides */
+        r->up = r->rem > half;
+    }
+    r->d = q + (uint64_t)r->up;
+    *e = E;
+    return 1;
+}
+
+/* Does the decimal r->d / 10^k read back as x?  Its distance to x against
+ * half the gap to the neighbour on its side (the gap below a power of two
+ * is half the one above), in units of 2^-s of x 10^k.  The gap is odd
+ * there and twice the distance even, so no decimal lies exactly halfway
+ * (where strtod would round half to even). */
+static int reads_back(const exact_round *r)
+{
+    if (r->s == 0 || (r->rem == 0 && !r->up))
+        return 1; /* the decimal is x itself */
+    u128 dist = r->up ? ((u128)1 << r->s) - r->rem : r->rem;
+    u128 gap = pow5(r->k); /* 2^e2 10^k = 5^k 2^(e2 + k), and e2 + k = -s */
+    u128 twice = 2 * dist;
+    if (!r->up && r->m == UINT64_C(1) << 52)
+        twice *= 2; /* below a power of two */
+    return twice < gap;
+}
+
+/* %.*g of sign, the p digits of d and exponent e (d = 10^p: a carry). */
+static int format_rounded(char *out, int neg, uint64_t d, int p, int e)
+{
+    char dig[18];
+    if (d == pow10_u64[p]) {
+        d = pow10_u64[p - 1];
+        e++;
+    }
+    for (int i = p - 1; i >= 0; i--) {
+        dig[i] = (char)('0' + d % 10);
+        d /= 10;
+    }
+    return format_g(out, neg, dig, p, e);
+}
+
+/* %.*g of x with p (1 to 17) digits, exactly; -1: printf must. */
+static int exact_digits(char *out, double x, int p)
+{
+    exact_round r;
+    int e;
+    if (!round_exact(&r, fabs(x), p, &e))
+        return -1;
+    return format_rounded(out, signbit(x) != 0, r.d, p, e);
+}
+
+/* The first of 15, 16, 17 digits that reads back, exactly; -1: printf
+ * must. */
+static int exact_shortest(char *out, double x)
+{
+    for (int p = 15; p <= 17; p++) {
+        exact_round r;
+        int e;
+        if (!round_exact(&r, fabs(x), p, &e))
+            return -1;
+        if (p == 17 || reads_back(&r))
+            return format_rounded(out, signbit(x) != 0, r.d, p, e);
+    }
+    return -1;
+}
+#else
+static int exact_digits(char *out, double x, int p)
+{
+    (void)out, (void)x, (void)p;
+    return -1;
+}
+static int exact_shortest(char *out, double x)
+{
+    (void)out, (void)x;
+    return -1;
+}
+#endif
+
+int eomb_fmt_double(char *buf, size_t size, double x, int digits)
+{
+    char out[EOMB_NUMBER_MAX];
+    int n = -1;
+    if (digits >= 1 && digits <= 17 && isfinite(x) && x != 0.0)
+        n = exact_digits(out, x, digits);
+    return n >= 0 ? copy_out(buf, size, out, n) : printf_digits(buf, size, x, digits);
+}
+
 /* One %.17g gives the digits %.15g and %.16g would round from: 1 printf
  * and at most 2 reads instead of 3 printfs (a third of `eom run`'s time
  * was here).  Rounding the 17 digits again gives x's own rounding except
@@ -242,6 +426,9 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
     if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
         return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
     char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
+    int n = exact_shortest(out, x);
+    if (n >= 0)
+        return copy_out(buf, size, out, n);
     int neg = signbit(x) != 0;
     if (eomb_snprintf(e17, sizeof e17, "%.16e", fabs(x)) < 21)
         return shortest_by_printf(buf, size, x);
@@ -255,7 +442,7 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
         memcpy(d, d17, sizeof d);
         if (!round_digits(d, p, &e))
             return shortest_by_printf(buf, size, x);
-        int n = format_g(out, neg, d, p, e);
+        n = format_g(out, neg, d, p, e);
         if (eomb_strtod(out, NULL) == x)
             return copy_out(buf, size, out, n);
     }

@@ -540,6 +540,14 @@ static void response_header(FILE *fp, const run_data *d, const char *first,
     fputc('\n', fp);
 }
 
+/* x with digits significant digits (%.*g, C locale). */
+static void digits_number(FILE *fp, double x, int digits)
+{
+    char buf[EOMB_NUMBER_MAX];
+    eomb_fmt_double(buf, sizeof buf, x, digits);
+    fputs(buf, fp);
+}
+
 /* Rows of a response table of point d->point: its key, x[k], then the
  * pairs (a, b) of every input/output pair q, with digits significant
  * digits (0: the shortest round-trip form), x[k] too. */
@@ -551,7 +559,7 @@ static void response_rows(FILE *fp, int nrows, const double *x, size_t pairs,
         eomcli_tsv_number(fp, point_key(d, d->point));
         fputc('\t', fp);
         if (digits > 0)
-            eomb_fprintf(fp, "%.*g", digits, x[k]);
+            digits_number(fp, x[k], digits);
         else
             eomcli_tsv_number(fp, x[k]);
         for (size_t q = 0; q < pairs; q++) {
@@ -560,7 +568,7 @@ static void response_rows(FILE *fp, int nrows, const double *x, size_t pairs,
             for (int c = 0; c < 2; c++) {
                 fputc('\t', fp);
                 if (digits > 0 && isfinite(ab[c]))
-                    eomb_fprintf(fp, "%.*g", digits, ab[c] + 0.0);
+                    digits_number(fp, ab[c] + 0.0, digits);
                 else
                     eomcli_tsv_number(fp, ab[c]);
             }

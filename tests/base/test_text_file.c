@@ -181,6 +181,12 @@ static void test_shortest_same_bytes(void)
         bad += differs_from_reference(x) + differs_from_reference(-x);
         bad += differs_from_reference(nextafter(x, 2 * x));
     }
+    /* powers of two: the gap below is half the gap above */
+    for (int e = -70; e <= 70; e++, tried += 3) {
+        double x = ldexp(1.0, e);
+        bad += differs_from_reference(x) + differs_from_reference(nextafter(x, 0)) +
+               differs_from_reference(3.0 * x);
+    }
     /* every 17-digit neighbour of numbers whose 16th or 15th digit ends a
      * tie: the fallback and both roundings around it */
     for (int k = 0; k < 2000; k++, tried += 3) {
@@ -195,6 +201,48 @@ static void test_shortest_same_bytes(void)
     CHECK(eomb_fmt_shortest(small, sizeof small, 0.6000000000000001) == 18);
     CHECK(strcmp(small, "0.600") == 0);
     CHECK(eomb_fmt_shortest(NULL, 0, 1.0 / 3.0) == 18);
+}
+
+/* eomb_fmt_double rounds exactly, without printf, where it can: the same
+ * bytes as printf's %.*g for every digit count on random bit patterns,
+ * numbers of a few digits at any scale, the ends of the exact range
+ * (10^(p-33) and 10^p), powers of two (the gap below is half the gap
+ * above) and ties of the last digit kept (which go to printf). */
+static int digits_differ(double x, int digits)
+{
+    char got[EOMB_NUMBER_MAX], want[64];
+    eomb_fmt_double(got, sizeof got, x, digits);
+    snprintf(want, sizeof want, "%.*g", digits, x);
+    if (strcmp(got, want) == 0)
+        return 0;
+    fprintf(stderr, "%a, %d digits: %s, expected %s\n", x, digits, got, want);
+    return 1;
+}
+
+static void test_digits_same_bytes(void)
+{
+    uint64_t s = 0x2545F4914F6CDD1Du;
+    int bad = 0, tried = 0;
+    for (int i = 0; i < 100000; i++) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        int digits = 1 + (int)(s % 17);
+        double x;
+        memcpy(&x, &s, sizeof x);
+        double scale = pow(10.0, (int)(s % 50) - 30);
+        double y[4] = {x, (double)(s % 100000) * scale, (double)(s >> 11) * scale,
+                       ldexp(1.0, (int)(s % 200) - 100)};
+        for (int j = 0; j < 4; j++, tried += 2)
+            bad += digits_differ(y[j], digits) + digits_differ(-y[j], digits);
+    }
+    for (int p = 1; p <= 17; p++)
+        for (int e = -40; e <= 20; e++, tried += 4) {
+            double x = pow(10.0, e);
+            bad += digits_differ(x, p) + digits_differ(nextafter(x, 0), p) +
+                   digits_differ(nextafter(x, 2 * x), p) + digits_differ(2.5 * x, p);
+        }
+    CHECK_MSG(bad == 0, "%d of %d numbers formatted differently from printf", bad, tried);
+    char small[4];
+    CHECK(eomb_fmt_double(small, sizeof small, 3.14159, 5) == 6 && strcmp(small, "3.1") == 0);
 }
 
 static int count_entries(const char *dir)
@@ -324,6 +372,7 @@ int main(int argc, char **argv)
     test_shortest();
     test_values();
     test_shortest_same_bytes();
+    test_digits_same_bytes();
     test_afile(argc > 1 ? argv[1] : ".");
     test_tmpname(argc > 1 ? argv[1] : ".");
     test_strerror();
