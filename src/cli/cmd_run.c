@@ -908,8 +908,16 @@ int eomcli_cmd_run(int argc, char **argv)
     b.name = o.sweep_name;
     pthread_mutex_init(&b.lock, NULL);
     double single = 0.0;
+    /* time responses only for time_response.tsv: nothing else of the run
+     * (results.json, the tables, the report) uses them, and they were a
+     * fifth of an analysis point */
+    eom_analysis_options ao;
+    eom_analysis_options_init(&ao);
+    if (!o.time_response)
+        ao.flags &= ~(unsigned)EOM_ANALYSE_TIME;
     eom_sweep_options so;
     eom_sweep_options_init(&so);
+    so.analysis = &ao;
     so.jobs = o.jobs;
     so.boundaries = o.sweep_name != NULL;
     if (o.sweep_name && !o.quiet && isatty(2)) {
