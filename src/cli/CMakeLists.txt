@@ -10,10 +10,15 @@ foreach(module report vrml)
     list(APPEND EOM_CLI_SOURCES ${module}_hook_stub.c)
   endif()
 endforeach()
-add_executable(eom_cli ${EOM_CLI_SOURCES} ${EOM_BASE_IO_SOURCES})
-target_include_directories(eom_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+function(eom_cli_program target)
+  add_executable(${target} ${EOM_CLI_SOURCES} ${EOM_BASE_IO_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE eom ${EOM_CLI_MODULE_LIBS} m Threads::Threads)
+endfunction()
+eom_cli_program(eom_cli)
 set_target_properties(eom_cli PROPERTIES OUTPUT_NAME eom)
-target_link_libraries(eom_cli PRIVATE eom ${EOM_CLI_MODULE_LIBS} m)
+install(TARGETS eom_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 # eom linearise --format mat: with libmatio when found (EOM_WITH_MATIO,
 # default on); without it the option says it was not built.
 option(EOM_WITH_MATIO "eom linearise --format mat through libmatio when found" ON)
@@ -23,26 +28,52 @@ if(EOM_WITH_MATIO)
     pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio)
   endif()
 endif()
-if(MATIO_FOUND)
-  target_compile_definitions(eom_cli PRIVATE EOM_HAVE_MATIO)
-  target_link_libraries(eom_cli PRIVATE PkgConfig::MATIO)
-endif()
 message(STATUS "eom linearise --format mat (libmatio): ${MATIO_FOUND}")
-install(TARGETS eom_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(NOT MATIO_FOUND AND NOT TARGET eom_study)
+  return()
+endif()
+
+# eom study and eom linearise --format mat write through HDF5 (libeom-study,
+# libmatio, MPI): with them eom loaded 68 libraries instead of 26, and its
+# start-up took two thirds of a 51-point `eom run`.  They run in a second
+# program, eom-hdf5 (the same sources with those libraries, installed in
+# LIBEXECDIR/eom), which eom executes in its own place for those commands
+# only (docs/cli.md, docs/performance.md).  The build tree has the installed
+# layout, so one relative path finds it in both.
+file(RELATIVE_PATH EOM_BIN_TO_HELPER ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBEXECDIR}/eom)
+eom_cli_program(eom_cli_hdf5)
+set_target_properties(eom_cli_hdf5 PROPERTIES OUTPUT_NAME eom-hdf5
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${EOM_BIN_TO_HELPER})
+if(CMAKE_INSTALL_RPATH)
+  file(RELATIVE_PATH EOM_HELPER_TO_LIB ${CMAKE_INSTALL_FULL_LIBEXECDIR}/eom
+       ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(eom_cli_hdf5 PROPERTIES INSTALL_RPATH "$ORIGIN/${EOM_HELPER_TO_LIB}")
+endif()
+install(TARGETS eom_cli_hdf5 RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/eom)
+target_compile_definitions(eom_cli PRIVATE
+  EOM_HDF5_HELPER="${EOM_BIN_TO_HELPER}/eom-hdf5")
+add_dependencies(eom_cli eom_cli_hdf5)
+if(MATIO_FOUND)
+  target_compile_definitions(eom_cli_hdf5 PRIVATE EOM_HAVE_MATIO)
+  target_compile_definitions(eom_cli PRIVATE EOM_HELPER_MATIO)
+  target_link_libraries(eom_cli_hdf5 PRIVATE PkgConfig::MATIO)
+endif()
 
 # eom study (cmd_study.c, study_mpi.c): with libeom-study (HDF5), and MPI
 # when found (EOM_WITH_MPI, default on): `mpirun -n K eom study ...`.
 if(TARGET eom_study)
-  target_sources(eom_cli PRIVATE cmd_study.c study_mpi.c)
-  target_compile_definitions(eom_cli PRIVATE EOM_HAVE_STUDY)
-  target_link_libraries(eom_cli PRIVATE eom_study Threads::Threads)
+  target_sources(eom_cli_hdf5 PRIVATE cmd_study.c study_mpi.c)
+  target_compile_definitions(eom_cli_hdf5 PRIVATE EOM_HAVE_STUDY)
+  target_compile_definitions(eom_cli PRIVATE EOM_HELPER_STUDY)
+  target_link_libraries(eom_cli_hdf5 PRIVATE eom_study Threads::Threads)
   option(EOM_WITH_MPI "eom study over MPI ranks when MPI is found" ON)
   if(EOM_WITH_MPI)
     find_package(MPI COMPONENTS C QUIET)
   endif()
   if(MPI_C_FOUND)
-    target_compile_definitions(eom_cli PRIVATE EOM_HAVE_MPI)
-    target_link_libraries(eom_cli PRIVATE MPI::MPI_C)
+    target_compile_definitions(eom_cli_hdf5 PRIVATE EOM_HAVE_MPI)
+    target_link_libraries(eom_cli_hdf5 PRIVATE MPI::MPI_C)
   endif()
   message(STATUS "eom study: MPI ${MPI_C_FOUND}")
 endif()

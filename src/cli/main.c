@@ -2,11 +2,69 @@
  * its own file (cmd_*.c) and gets argv from its own name on.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#define _DEFAULT_SOURCE /* readlink */
+
+#include <errno.h>
+#include <limits.h>
 #include <locale.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+
+#ifdef EOM_HDF5_HELPER
+/* eom study and eom linearise --format mat run in the program
+ * EOM_HDF5_HELPER (relative to this one; src/cli/CMakeLists.txt says why),
+ * which replaces this process: the same pid, arguments, standard streams
+ * and exit status, so mpirun and the caller see no difference.  argv: from
+ * the command's name on. */
+static int run_in_helper(int argc, char **argv)
+{
+    char path[PATH_MAX + sizeof EOM_HDF5_HELPER + 1];
+    ssize_t n = readlink("/proc/self/exe", path, PATH_MAX);
+    if (n > 0 && n < PATH_MAX)
+        path[n] = '\0';
+    char *slash = n > 0 && n < PATH_MAX ? strrchr(path, '/') : NULL;
+    char **args = malloc(((size_t)argc + 2) * sizeof *args);
+    if (slash && args) {
+        strcpy(slash + 1, EOM_HDF5_HELPER);
+        args[0] = "eom";
+        memcpy(args + 1, argv, (size_t)argc * sizeof *args);
+        args[argc + 1] = NULL;
+        execv(path, args);
+    }
+    int err = !slash ? (n < 0 ? errno : ENAMETOOLONG) : args ? errno : ENOMEM;
+    char msg[256];
+    eomb_strerror(err, msg, sizeof msg);
+    fprintf(stderr, "eom %s: cannot run %s: %s\n", argv[0],
+            slash ? path : "this program's eom-hdf5", msg);
+    free(args);
+    return EOMCLI_FAILED;
+}
+
+#ifdef EOM_HELPER_MATIO
+/* --format mat (or --format=mat) among the arguments */
+static int wants_mat(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--format=mat") == 0 ||
+            (strcmp(argv[i], "--format") == 0 && i + 1 < argc && strcmp(argv[i + 1], "mat") == 0))
+            return 1;
+    return 0;
+}
+
+static int linearise(int argc, char **argv)
+{
+    return wants_mat(argc, argv) ? run_in_helper(argc, argv) : eomcli_cmd_linearise(argc, argv);
+}
+#define EOMCLI_LINEARISE linearise
+#endif
+#endif
+#ifndef EOMCLI_LINEARISE
+#define EOMCLI_LINEARISE eomcli_cmd_linearise
+#endif
 
 typedef struct command {
     const char *name;
@@ -15,11 +73,14 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
-    {"linearise", eomcli_cmd_linearise, "print the linear equations of motion of a model as JSON"},
-    {"linearize", eomcli_cmd_linearise, NULL},
+    {"linearise", EOMCLI_LINEARISE, "print the linear equations of motion of a model as JSON"},
+    {"linearize", EOMCLI_LINEARISE, NULL},
     {"run", eomcli_cmd_run, "analyse a model (eigenvalues, modes, responses; sweeps), write the results"},
-#ifdef EOM_HAVE_STUDY
-    {"study", eomcli_cmd_study, "a design study over many points into one HDF5 file (MPI too)"},
+#define STUDY_SUMMARY "a design study over many points into one HDF5 file (MPI too)"
+#if defined(EOM_HELPER_STUDY)
+    {"study", run_in_helper, STUDY_SUMMARY},
+#elif defined(EOM_HAVE_STUDY)
+    {"study", eomcli_cmd_study, STUDY_SUMMARY},
 #endif
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))

@@ -44,7 +44,14 @@ endif()
 # Built without libmatio (EOM_WITH_MATIO=OFF or not found): --format mat
 # says so.
 get_target_property(EOM_CLI_DEFS eom_cli COMPILE_DEFINITIONS)
-if(NOT "EOM_HAVE_MATIO" IN_LIST EOM_CLI_DEFS)
+if(NOT "EOM_HELPER_MATIO" IN_LIST EOM_CLI_DEFS)
   add_test(NAME cli_no_matio COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_matio.sh
            $<TARGET_FILE:eom_cli> ${EOM_TEST_DATA}/smd.json)
+endif()
+# eom itself loads none of HDF5, matio and MPI (eom study and --format mat
+# run in eom-hdf5, src/cli/CMakeLists.txt): its start-up stays short.
+if(TARGET eom_cli_hdf5 AND NOT EOM_SANITIZE)
+  add_test(NAME cli_lean_startup COMMAND sh -c
+    "ldd \"$0\" > /dev/null && ! ldd \"$0\" | grep -E 'libhdf5|libmatio|libmpi'"
+    $<TARGET_FILE:eom_cli>)
 endif()

@@ -96,6 +96,13 @@ out=$(env -u LD_LIBRARY_PATH "$prefix/bin/eom" --version) || fail "eom --version
 printf '%s\n' "$out" | grep -q '^  cJSON ' || fail "eom --version names no cJSON: '$out'"
 env -u LD_LIBRARY_PATH "$prefix/bin/eom" linearise "$docdir/examples/models/smd.json" > "$tmp/smd.out" \
   || fail "eom linearise smd.json"
+# eom study and --format mat run in the installed helper (src/cli/CMakeLists.txt)
+helper=$(find "$prefix" -path '*/eom/eom-hdf5' | head -n 1)
+if [ -n "$helper" ]; then
+  env -u LD_LIBRARY_PATH "$prefix/bin/eom" linearise "$docdir/examples/models/smd.json" \
+    --format mat --output "$tmp/smd.mat" && [ -s "$tmp/smd.mat" ] \
+    || fail "eom linearise --format mat through $helper"
+fi
 # The libeom.so a program loads (symbolic links and .. resolved).
 loaded_libeom() { f=$(ldd "$1" | awk '$1 ~ /^libeom\.so/ { print $3; exit }'); [ -n "$f" ] && readlink -f "$f"; }
 want=$(readlink -f "$libdir/libeom.so.$major")

@@ -12,7 +12,9 @@ include(${PROJECT_SOURCE_DIR}/bindings/python/EomPython.cmake)
 if(NOT EOM_PYTHON_EXECUTABLE)
   return()
 endif()
-get_target_property(cli_defs eom_cli COMPILE_DEFINITIONS)
+# eom study runs in eom-hdf5 (src/cli/CMakeLists.txt): its definitions say
+# whether MPI is in
+get_target_property(cli_defs eom_cli_hdf5 COMPILE_DEFINITIONS)
 set(EOM_STUDY_MPI 0)
 if("EOM_HAVE_MPI" IN_LIST cli_defs)
   set(EOM_STUDY_MPI 1)
