@@ -1,6 +1,7 @@
 # The eom command line.  A module switched off (EOM_DISABLE_MODULES) is
 # replaced by its stub, which says in one line that it was not built.
-set(EOM_CLI_SOURCES main.c common.c output.c cmd_linearise.c cmd_run.c mat_out.c versions.c)
+set(EOM_CLI_SOURCES main.c common.c output.c cmd_linearise.c cmd_run.c point_text.c mat_out.c
+    versions.c)
 set(EOM_CLI_MODULE_LIBS)
 foreach(module report vrml)
   if(TARGET eom_${module})

@@ -158,6 +158,13 @@ void eomcli_file_abort(eomcli_file *f);
 typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
 
+/* text(fp, i, ctx) for the points i = 0 .. n-1, in order, into fp; with
+ * jobs > 1 formatted by jobs threads a chunk at a time and written by the
+ * calling thread: the same bytes (point_text.c).  text must be safe to call
+ * from several threads at once. */
+typedef void (*eomcli_point_text)(FILE *fp, int point, const void *ctx);
+void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx);
+
 /* eom linearise --format mat (mat_out.c): A, B, C, D, E and the state,
  * input and output names of res into the MAT-file path (level 5, written
  * atomically).  EOMCLI_OK, or EOMCLI_FAILED having said why on stderr

@@ -407,6 +407,14 @@ static void write_point(FILE *fp, const eom_json_model *model, const double *par
     fprintf(fp, ",\n      \"minimal_states\": %d\n    }", mn ? eom_ss_dimension(mn, EOM_DIM_STATES) : -1);
 }
 
+static void results_point(FILE *fp, int i, const void *ctx)
+{
+    const run_data *d = ctx;
+    write_point(fp, d->model, d->params + (size_t)i * d->np, eom_sweep_result(d->sw, i),
+                eom_sweep_analysis(d->sw, i));
+    fputs(i + 1 < eom_sweep_count(d->sw) ? ",\n" : "\n", fp);
+}
+
 static void write_results(FILE *fp, const run_data *d)
 {
     const options *o = d->o;
@@ -439,11 +447,7 @@ static void write_results(FILE *fp, const run_data *d)
         fputc('}', fp);
     }
     fputs("},\n  \"points\": [\n", fp);
-    for (int i = 0; i < n; i++) {
-        write_point(fp, d->model, d->params + (size_t)i * d->np, eom_sweep_result(d->sw, i),
-                    eom_sweep_analysis(d->sw, i));
-        fputs(i + 1 < n ? ",\n" : "\n", fp);
-    }
+    eomcli_write_points(fp, n, o->jobs, results_point, d);
     fputs("  ],\n  \"stability_boundaries\": [", fp);
     int nb = eom_sweep_boundary_count(d->sw);
     for (int i = 0; i < nb; i++) {
@@ -477,6 +481,16 @@ static void key_header(FILE *fp, const run_data *d)
     eomcli_tsv_text(fp, d->o->sweep_name ? d->o->sweep_name : "point");
 }
 
+static void statespace_point(FILE *fp, int i, const void *ctx)
+{
+    const run_data *d = ctx;
+    fputs(i ? ",\n{\n\"value\": " : "{\n\"value\": ", fp);
+    eomcli_json_number(fp, point_key(d, i));
+    fputs(",\n", fp);
+    eomcli_json_state_space(fp, eom_sweep_result(d->sw, i), "\n");
+    fputs("}", fp);
+}
+
 /* The state spaces of all points in one file: {"points": [{"parameter":
  * value, "A": ...}, ...]}. */
 static void write_statespaces(FILE *fp, const run_data *d)
@@ -487,36 +501,34 @@ static void write_statespaces(FILE *fp, const run_data *d)
     else
         fputs("null", fp);
     fputs(",\n  \"points\": [\n", fp);
-    for (int i = 0; i < eom_sweep_count(d->sw); i++) {
-        fputs(i ? ",\n{\n\"value\": " : "{\n\"value\": ", fp);
-        eomcli_json_number(fp, point_key(d, i));
-        fputs(",\n", fp);
-        eomcli_json_state_space(fp, eom_sweep_result(d->sw, i), "\n");
-        fputs("}", fp);
-    }
+    eomcli_write_points(fp, eom_sweep_count(d->sw), d->o->jobs, statespace_point, d);
     fputs("\n  ]\n}\n", fp);
+}
+
+static void eigen_point(FILE *fp, int i, const void *ctx)
+{
+    const run_data *d = ctx;
+    const eom_analysis *an = eom_sweep_analysis(d->sw, i);
+    const double *e = eom_analysis_eigenvalues(an);
+    for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
+        eomcli_tsv_number(fp, point_key(d, i));
+        fprintf(fp, "\t%d", k);
+        double row[6] = {e[2 * k], e[2 * k + 1]};
+        for (int q = 0; q < 4; q++)
+            row[2 + q] = eom_analysis_eigen_property(an, (eom_eigen_property)q)[k];
+        for (int c = 0; c < 6; c++) {
+            fputc('\t', fp);
+            eomcli_tsv_number(fp, row[c]);
+        }
+        fputc('\n', fp);
+    }
 }
 
 static void write_eigenvalues(FILE *fp, const run_data *d)
 {
     key_header(fp, d);
     fputs("\tindex\tre\tim\tnatural_frequency_hz\tdamping_ratio\ttime_constant_s\twavelength_s\n", fp);
-    for (int i = 0; i < eom_sweep_count(d->sw); i++) {
-        const eom_analysis *an = eom_sweep_analysis(d->sw, i);
-        const double *e = eom_analysis_eigenvalues(an);
-        for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-            eomcli_tsv_number(fp, point_key(d, i));
-            fprintf(fp, "\t%d", k);
-            double row[6] = {e[2 * k], e[2 * k + 1]};
-            for (int q = 0; q < 4; q++)
-                row[2 + q] = eom_analysis_eigen_property(an, (eom_eigen_property)q)[k];
-            for (int c = 0; c < 6; c++) {
-                fputc('\t', fp);
-                eomcli_tsv_number(fp, row[c]);
-            }
-            fputc('\n', fp);
-        }
-    }
+    eomcli_write_points(fp, eom_sweep_count(d->sw), d->o->jobs, eigen_point, d);
 }
 
 /* The header of a response table: first, then for each input j and
@@ -597,16 +609,19 @@ static void bode_pair(const run_data *d, int k, size_t q, double ab[2])
     ab[1] = atan2(im, re) * 180.0 / 3.14159265358979323846;
 }
 
+static void frequency_point(FILE *fp, int i, const void *ctx)
+{
+    run_data p = *(const run_data *)ctx;
+    p.point = i;
+    const eom_analysis *an = eom_sweep_analysis(p.sw, i);
+    response_rows(fp, eom_analysis_freq_count(an), eom_analysis_frequencies(an),
+                  io_pairs(eom_sweep_result(p.sw, i)), bode_pair, &p, BODE_DIGITS);
+}
+
 static void write_frequency_response(FILE *fp, const run_data *d)
 {
-    run_data p = *d;
     response_header(fp, d, "\tfrequency_hz", (const char *const[]){"\t|", "| dB", "\tphase ", " deg"});
-    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++) {
-        const eom_analysis *an = eom_sweep_analysis(d->sw, p.point);
-        response_rows(fp, eom_analysis_freq_count(an), eom_analysis_frequencies(an),
-                      io_pairs(eom_sweep_result(d->sw, p.point)), bode_pair, &p,
-                      BODE_DIGITS);
-    }
+    eomcli_write_points(fp, eom_sweep_count(d->sw), d->o->jobs, frequency_point, d);
 }
 
 static void time_pair(const run_data *d, int k, size_t q, double ab[2])
@@ -617,21 +632,26 @@ static void time_pair(const run_data *d, int k, size_t q, double ab[2])
     ab[1] = eom_analysis_step(an)[q + pm * k];
 }
 
-static void write_time_response(FILE *fp, const run_data *d)
+static void time_point(FILE *fp, int i, const void *ctx)
 {
-    run_data p = *d;
-    response_header(fp, d, "\ttime_s", (const char *const[]){"\timpulse ", "", "\tstep ", ""});
-    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++) {
-        const eom_analysis *an = eom_sweep_analysis(d->sw, p.point);
-        response_rows(fp, eom_analysis_time_count(an), eom_analysis_times(an),
-                      io_pairs(eom_sweep_result(d->sw, p.point)), time_pair, &p, 0);
-    }
+    run_data p = *(const run_data *)ctx;
+    p.point = i;
+    const eom_analysis *an = eom_sweep_analysis(p.sw, i);
+    response_rows(fp, eom_analysis_time_count(an), eom_analysis_times(an),
+                  io_pairs(eom_sweep_result(p.sw, i)), time_pair, &p, 0);
 }
 
-static void point_modes(FILE *fp, const run_data *d)
+static void write_time_response(FILE *fp, const run_data *d)
 {
-    const eom_result *res = eom_sweep_result(d->sw, d->point);
-    const eom_analysis *an = eom_sweep_analysis(d->sw, d->point);
+    response_header(fp, d, "\ttime_s", (const char *const[]){"\timpulse ", "", "\tstep ", ""});
+    eomcli_write_points(fp, eom_sweep_count(d->sw), d->o->jobs, time_point, d);
+}
+
+static void point_modes(FILE *fp, int point, const void *ctx)
+{
+    const run_data *d = ctx;
+    const eom_result *res = eom_sweep_result(d->sw, point);
+    const eom_analysis *an = eom_sweep_analysis(d->sw, point);
     if (!eom_analysis_mode(an, 0))
         return;
     const double *e = eom_analysis_eigenvalues(an);
@@ -639,7 +659,7 @@ static void point_modes(FILE *fp, const run_data *d)
     for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
         const double *md = eom_analysis_mode(an, k);
         for (int b = 0; b < nb; b++) {
-            eomcli_tsv_number(fp, point_key(d, d->point));
+            eomcli_tsv_number(fp, point_key(d, point));
             fprintf(fp, "\t%d\t", k + 1);
             eomcli_tsv_number(fp, e[2 * k]);
             fputc('\t', fp);
@@ -660,13 +680,11 @@ static void point_modes(FILE *fp, const run_data *d)
  * VRML file names and the eigenvalue list of results.json. */
 static void write_modes(FILE *fp, const run_data *d)
 {
-    run_data p = *d;
     key_header(fp, d);
     fputs("\tmode\teigen_re\teigen_im\tbody\tx_re\tx_im\ty_re\ty_im\tz_re\tz_im\t"
           "rx_re\trx_im\try_re\try_im\trz_re\trz_im\tcentre_x\tcentre_y\tcentre_z\t"
           "axis_x\taxis_y\taxis_z\n", fp);
-    for (p.point = 0; p.point < eom_sweep_count(d->sw); p.point++)
-        point_modes(fp, &p);
+    eomcli_write_points(fp, eom_sweep_count(d->sw), d->o->jobs, point_modes, d);
 }
 
 /* What each file holds (README.txt); the tables that are written. */

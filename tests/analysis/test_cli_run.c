@@ -1,5 +1,5 @@
 /* eom run: the bicycle sweep through the command line; --jobs 2 writes a
- * byte-identical results.json.
+ * byte-identical results.json and tables.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #define _POSIX_C_SOURCE 200809L
@@ -122,6 +122,19 @@ int main(void)
     }
     free(r1);
     free(r2);
+    /* every table too: --jobs 2 formats them in two threads, 32 points a
+     * chunk (src/cli/point_text.c), and must write the same bytes */
+    static const char *const tables[] = {"eigenvalues.tsv", "frequency_response.tsv",
+                                         "modes.tsv", "statespaces.json"};
+    for (size_t t = 0; t < sizeof tables / sizeof tables[0]; t++) {
+        snprintf(p1, sizeof p1, "%s/%s", d1, tables[t]);
+        snprintf(p2, sizeof p2, "%s/%s", d2, tables[t]);
+        char *t1 = slurp(p1), *t2 = slurp(p2);
+        CHECK_MSG(t1 && t2 && strcmp(t1, t2) == 0, "%s differs between --jobs 1 and --jobs 2",
+                  tables[t]);
+        free(t1);
+        free(t2);
+    }
     /* single model: eigenvalue table and files; damped, no marginal root
      * (issue 13, item 3) */
     static const char *const damped[] = {
