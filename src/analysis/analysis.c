@@ -444,6 +444,50 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
     *nt = n;
 }
 
+/* y = C x (impulse) and D + C x (step) for every input.  Plain loops
+ * here and below: the matrices are small and BLAS calls would cost more
+ * than the arithmetic. */
+static void response_outputs(const eom_ss *s, const double *Xi, const double *Xs, double *yi,
+                             double *ys)
+{
+    int n = s->n, m = s->m, p = s->p;
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < p; i++) {
+            double si = 0.0, ss = s->D[i + (size_t)j * p];
+            for (int l = 0; l < n; l++) {
+                double c = s->C[i + (size_t)l * p];
+                si += c * Xi[l + (size_t)j * n];
+                ss += c * Xs[l + (size_t)j * n];
+            }
+            yi[i + (size_t)j * p] = si;
+            ys[i + (size_t)j * p] = ss;
+        }
+}
+
+/* Ti = Ad Xi and Ts = Bd + Ad Xs (Ad: the first n columns of Ex, leading
+ * dimension na), both in one pass over Ad's columns; each sum runs over l
+ * in the same order as when they were two passes, so the responses are
+ * the same bits. */
+static void step_states(int n, int m, const double *Ex, int na, const double *Bd,
+                        const double *Xi, const double *Xs, double *Ti, double *Ts)
+{
+    for (int j = 0; j < m; j++) {
+        double *ti = Ti + (size_t)j * n, *ts = Ts + (size_t)j * n;
+        for (int i = 0; i < n; i++) {
+            ti[i] = 0.0;
+            ts[i] = Bd[i + (size_t)j * n];
+        }
+        for (int l = 0; l < n; l++) {
+            double xi = Xi[l + (size_t)j * n], xs = Xs[l + (size_t)j * n];
+            const double *col = Ex + (size_t)l * na;
+            for (int i = 0; i < n; i++) {
+                ti[i] += col[i] * xi;
+                ts[i] += col[i] * xs;
+            }
+        }
+    }
+}
+
 static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_options *o)
 {
     const eomi_allocator *al = &an->alloc;
@@ -463,12 +507,13 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
         an->times[k] = k * dt;
     if (pm == 0)
         return EOM_OK;
-    size_t nn = (size_t)na * na;
-    double *w = eomi_dalloc(al, 2 * nn + 4 * (size_t)n * m + 1);
+    size_t nn = (size_t)na * na, nm = (size_t)n * m;
+    double *w = eomi_dalloc(al, 2 * nn + 5 * nm + 1);
     if (!w)
         return EOM_ERR_NOMEM;
-    double *Mx = w, *Ex = Mx + nn, *Xi = Ex + nn, *Xs = Xi + (size_t)n * m,
-           *T = Xs + (size_t)n * m, *Bd = T + (size_t)n * m;
+    double *Mx = w, *Ex = Mx + nn, *Bd = Ex + nn;
+    /* the states of the impulse and step responses, and their next values */
+    double *Xi = Bd + nm, *Xs = Xi + nm, *Ti = Xs + nm, *Ts = Ti + nm;
     /* exp([A B; 0 0] dt) = [Ad Bd; 0 I] */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
@@ -482,49 +527,19 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
         return status;
     }
     la_copy(n, m, Ex + (size_t)n * na, na, Bd, n);
-    memcpy(Xi, s->B, (size_t)n * m * sizeof *Xi);
-    memset(Xs, 0, (size_t)n * m * sizeof *Xs);
-    /* plain loops: the matrices are small and BLAS calls would cost more
-     * than the arithmetic */
-    const double *Cm = s->C;
+    memcpy(Xi, s->B, nm * sizeof *Xi);
+    memset(Xs, 0, nm * sizeof *Xs);
     for (int k = 0; k < nt; k++) {
-        double *yi = an->impulse + pm * k, *ys = an->step + pm * k;
-        for (int j = 0; j < m; j++)
-            for (int i = 0; i < p; i++) {
-                double si = 0.0, ss = s->D[i + (size_t)j * p];
-                for (int l = 0; l < n; l++) {
-                    double c = Cm[i + (size_t)l * p];
-                    si += c * Xi[l + (size_t)j * n];
-                    ss += c * Xs[l + (size_t)j * n];
-                }
-                yi[i + (size_t)j * p] = si;
-                ys[i + (size_t)j * p] = ss;
-            }
+        response_outputs(s, Xi, Xs, an->impulse + pm * k, an->step + pm * k);
         if (k + 1 == nt)
             break;
-        for (int j = 0; j < m; j++) {
-            double *ti = T + (size_t)j * n;
-            for (int i = 0; i < n; i++)
-                ti[i] = 0.0;
-            for (int l = 0; l < n; l++) {
-                double x = Xi[l + (size_t)j * n];
-                const double *col = Ex + (size_t)l * na;
-                for (int i = 0; i < n; i++)
-                    ti[i] += col[i] * x;
-            }
-        }
-        memcpy(Xi, T, (size_t)n * m * sizeof *Xi);
-        for (int j = 0; j < m; j++) {
-            double *ti = T + (size_t)j * n;
-            memcpy(ti, Bd + (size_t)j * n, (size_t)n * sizeof *ti);
-            for (int l = 0; l < n; l++) {
-                double x = Xs[l + (size_t)j * n];
-                const double *col = Ex + (size_t)l * na;
-                for (int i = 0; i < n; i++)
-                    ti[i] += col[i] * x;
-            }
-        }
-        memcpy(Xs, T, (size_t)n * m * sizeof *Xs);
+        step_states(n, m, Ex, na, Bd, Xi, Xs, Ti, Ts);
+        double *t = Xi;
+        Xi = Ti;
+        Ti = t;
+        t = Xs;
+        Xs = Ts;
+        Ts = t;
     }
     eomi_free(al, w);
     return EOM_OK;
