@@ -233,24 +233,30 @@ static int copy_out(char *buf, size_t size, const char *s, int n)
 /* ---- exact decimal rounding without printf --------------------------------
  *
  * A normal double is x = m 2^e2 (m < 2^53), so x 10^k = m 5^k 2^(e2 + k)
- * is, for 0 <= k <= 32, an integer (m 5^k < 2^128) divided by a power of
- * two: its integer part and remainder are exact in 128-bit arithmetic.
+ * is, for 0 <= k <= 54, an integer (m 5^k < 2^179) divided by a power of
+ * two: its integer part and remainder are exact in 192-bit arithmetic.
  * That rounds x to p digits exactly as printf does (the correctly rounded
  * decimal), and tells exactly whether those digits read back as x (the
  * distance to x against half the gap to x's neighbours, which is what a
  * correctly rounding strtod decides), so most numbers need neither printf
  * nor strtod (they were most of `eom run`'s time).  An exact tie between
- * two p-digit decimals, and x outside 10^(p-33) <= x < 10^p, go to
+ * two p-digit decimals, and x outside 10^(p-55) <= x < 10^p, go to
  * printf: the callers fall back whenever exact_round says no. */
 #ifdef __SIZEOF_INT128__
 typedef unsigned __int128 u128;
+
+/* hi 2^128 + lo */
+typedef struct wide {
+    u128 lo;
+    uint64_t hi;
+} wide;
 
 /* x = m 2^e2, and the rounding of x 10^k to an integer. */
 typedef struct exact_round {
     uint64_t m;
     int e2;
     int k, s;      /* x 10^k = N / 2^s */
-    u128 rem;      /* N mod 2^s */
+    wide rem;      /* N mod 2^s */
     uint64_t d;    /* x 10^k rounded to nearest: p digits, or 10^p after a carry */
     int up;        /* d = floor + 1 */
 } exact_round;
@@ -262,10 +268,67 @@ static const uint64_t pow5_u64[28] = {
     11920928955078125u, 59604644775390625u, 298023223876953125u, 1490116119384765625u,
     7450580596923828125u};
 
-/* 5^k, 0 <= k <= 32 (5^27 is the last below 2^64) */
+/* 5^k, 0 <= k <= 54 (5^27 is the last below 2^64, 5^54 < 2^126) */
 static u128 pow5(int k)
 {
     return k <= 27 ? (u128)pow5_u64[k] : (u128)pow5_u64[27] * pow5_u64[k - 27];
+}
+
+/* m 5^k (m < 2^53, k <= 54): 5^k = 5^(k-b) 5^b with 5^(k-b) m < 2^128 */
+static wide times_pow5(uint64_t m, int k)
+{
+    int b = k > 27 ? k - 27 : 0;
+    u128 a = (u128)m * pow5_u64[k - b];
+    u128 p0 = (u128)(uint64_t)a * pow5_u64[b];
+    u128 p1 = (a >> 64) * pow5_u64[b] + (p0 >> 64);
+    wide w = {.lo = p1 << 64 | (uint64_t)p0, .hi = (uint64_t)(p1 >> 64)};
+    return w;
+}
+
+/* n mod 2^s and floor(n / 2^s) (0 < s < 192); 0 when the quotient has
+ * 64 bits or more */
+static int split_at(wide n, int s, wide *rem, uint64_t *q)
+{
+    if (s >= 128) {
+        rem->lo = n.lo;
+        rem->hi = s - 128 ? n.hi & ((UINT64_C(1) << (s - 128)) - 1) : 0;
+        *q = s - 128 ? n.hi >> (s - 128) : n.hi;
+        return 1;
+    }
+    if (s <= 64 ? n.hi != 0 : n.hi >> (s - 64) != 0)
+        return 0;
+    u128 quot = n.lo >> s | (u128)n.hi << (128 - s);
+    rem->lo = n.lo & (((u128)1 << s) - 1);
+    rem->hi = 0;
+    if (quot >> 64)
+        return 0;
+    *q = (uint64_t)quot;
+    return 1;
+}
+
+/* 2^s, 0 <= s < 192 */
+static wide power_of_two(int s)
+{
+    wide h = {0, 0};
+    if (s >= 128)
+        h.hi = UINT64_C(1) << (s - 128);
+    else
+        h.lo = (u128)1 << s;
+    return h;
+}
+
+static int wide_cmp(wide a, wide b)
+{
+    if (a.hi != b.hi)
+        return a.hi < b.hi ? -1 : 1;
+    return a.lo < b.lo ? -1 : a.lo > b.lo;
+}
+
+/* a - b, a >= b */
+static wide wide_sub(wide a, wide b)
+{
+    wide d = {.lo = a.lo - b.lo, .hi = a.hi - b.hi - (a.lo < b.lo)};
+    return d;
 }
 
 static const uint64_t pow10_u64[19] = {
@@ -277,28 +340,26 @@ static const uint64_t pow10_u64[19] = {
 /* floor(x 10^k) and the remainder into r; 0 when out of the exact range. */
 static int scaled_floor(exact_round *r, int k, uint64_t *q)
 {
-    if (k < 0 || k > 32)
+    if (k < 0 || k > 54)
         return 0;
-    u128 n = (u128)r->m * pow5(k);
+    wide n = times_pow5(r->m, k);
     int t = r->e2 + k;
     if (t >= 0) {
         /* x 10^k >= m >= 2^52: only small k and t give fewer than 19 digits */
-        if (t > 10 || n >> 64)
+        if (t > 10 || n.hi || n.lo >> 64)
             return 0;
-        n <<= t;
+        *q = (uint64_t)n.lo << t;
         r->s = 0;
-        r->rem = 0;
+        r->rem.lo = 0;
+        r->rem.hi = 0;
     } else {
-        if (-t > 120)
+        if (-t >= 192 || !split_at(n, -t, &r->rem, q))
             return 0;
         r->s = -t;
-        r->rem = n & (((u128)1 << r->s) - 1);
-        n >>= r->s;
     }
-    if (n >= (u128)pow10_u64[18])
+    if (*q >= pow10_u64[18])
         return 0;
     r->k = k;
-    *q = (uint64_t)n;
     return 1;
 }
 
@@ -325,10 +386,10 @@ static int round_exact(exact_round *r, double x, int p, int *e)
     }
     r->up = 0;
     if (r->s > 0) {
-        u128 half = (u128)1 << (r->s - 1);
-        if (r->rem == half)
+        int c = wide_cmp(r->rem, power_of_two(r->s - 1)); /* half a unit */
+        if (c == 0)
             return 0; /* a tie: printf's rounding mode decides */
-        r->up = r->rem > half;
+        r->up = c > 0;
     }
     r->d = q + (uint64_t)r->up;
     *e = E;
@@ -342,11 +403,13 @@ static int round_exact(exact_round *r, double x, int p, int *e)
  * (where strtod would round half to even). */
 static int reads_back(const exact_round *r)
 {
-    if (r->s == 0 || (r->rem == 0 && !r->up))
+    if (r->s == 0 || (r->rem.lo == 0 && r->rem.hi == 0 && !r->up))
         return 1; /* the decimal is x itself */
-    u128 dist = r->up ? ((u128)1 << r->s) - r->rem : r->rem;
+    wide dist = r->up ? wide_sub(power_of_two(r->s), r->rem) : r->rem;
     u128 gap = pow5(r->k); /* 2^e2 10^k = 5^k 2^(e2 + k), and e2 + k = -s */
-    u128 twice = 2 * dist;
+    if (dist.hi || dist.lo >> 126)
+        return 0; /* twice the distance >= 2^127 > 5^54 */
+    u128 twice = 2 * dist.lo;
     if (!r->up && r->m == UINT64_C(1) << 52)
         twice *= 2; /* below a power of two */
     return twice < gap;
@@ -421,10 +484,13 @@ int eomb_fmt_double(char *buf, size_t size, double x, int digits)
  * numbers). */
 int eomb_fmt_shortest(char *buf, size_t size, double x)
 {
+    const char *word = NULL; /* copied, not printed: zeros fill the tables */
     if (!isfinite(x))
-        return eomb_snprintf(buf, size, "%s", isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
-    if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
-        return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
+        word = isnan(x) ? "nan" : x > 0 ? "inf" : "-inf";
+    else if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
+        word = signbit(x) ? "-0" : "0";
+    if (word)
+        return copy_out(buf, size, word, (int)strlen(word));
     char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
     int n = exact_shortest(out, x);
     if (n >= 0)

@@ -181,8 +181,14 @@ static void test_shortest_same_bytes(void)
         bad += differs_from_reference(x) + differs_from_reference(-x);
         bad += differs_from_reference(nextafter(x, 2 * x));
     }
+    /* 10^-41 .. 10^-14 (round-off in tables): past 128 bits, m 5^k needs 192 */
+    for (int i = 0; i < 100000; i++, tried += 2) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        double x = (double)(s >> 11) * pow(10.0, -30 - (int)(s % 27));
+        bad += differs_from_reference(x) + differs_from_reference(nextafter(x, 0));
+    }
     /* powers of two: the gap below is half the gap above */
-    for (int e = -70; e <= 70; e++, tried += 3) {
+    for (int e = -140; e <= 70; e++, tried += 3) {
         double x = ldexp(1.0, e);
         bad += differs_from_reference(x) + differs_from_reference(nextafter(x, 0)) +
                differs_from_reference(3.0 * x);
