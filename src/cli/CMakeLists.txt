@@ -39,13 +39,12 @@ endif()
 # start-up took two thirds of a 51-point `eom run`.  They run in a second
 # program, eom-hdf5 (the same sources with those libraries, installed in
 # LIBEXECDIR/eom), which eom executes in its own place for those commands
-# only (docs/cli.md, docs/performance.md).  The build tree has the installed
-# layout, so one relative path finds it in both.
+# only (docs/cli.md, docs/performance.md): at its installed place relative
+# to eom, else beside eom (where the build tree has it).
 file(RELATIVE_PATH EOM_BIN_TO_HELPER ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBEXECDIR}/eom)
 eom_cli_program(eom_cli_hdf5)
-set_target_properties(eom_cli_hdf5 PROPERTIES OUTPUT_NAME eom-hdf5
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${EOM_BIN_TO_HELPER})
+set_target_properties(eom_cli_hdf5 PROPERTIES OUTPUT_NAME eom-hdf5)
 if(CMAKE_INSTALL_RPATH)
   file(RELATIVE_PATH EOM_HELPER_TO_LIB ${CMAKE_INSTALL_FULL_LIBEXECDIR}/eom
        ${CMAKE_INSTALL_FULL_LIBDIR})

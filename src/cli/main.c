@@ -15,11 +15,12 @@
 #include "cli.h"
 
 #ifdef EOM_HDF5_HELPER
-/* eom study and eom linearise --format mat run in the program
- * EOM_HDF5_HELPER (relative to this one; src/cli/CMakeLists.txt says why),
- * which replaces this process: the same pid, arguments, standard streams
- * and exit status, so mpirun and the caller see no difference.  argv: from
- * the command's name on. */
+/* eom study and eom linearise --format mat run in the program eom-hdf5
+ * (src/cli/CMakeLists.txt says why), which replaces this process: the
+ * same pid, arguments, standard streams and exit status, so mpirun and
+ * the caller see no difference.  It is looked for at EOM_HDF5_HELPER
+ * relative to this program (the installed layout), then beside it (the
+ * build tree).  argv: from the command's name on. */
 static int run_in_helper(int argc, char **argv)
 {
     char path[PATH_MAX + sizeof EOM_HDF5_HELPER + 1];
@@ -28,18 +29,21 @@ static int run_in_helper(int argc, char **argv)
         path[n] = '\0';
     char *slash = n > 0 && n < PATH_MAX ? strrchr(path, '/') : NULL;
     char **args = malloc(((size_t)argc + 2) * sizeof *args);
+    int err = !slash ? (n < 0 ? errno : ENAMETOOLONG) : ENOMEM;
     if (slash && args) {
-        strcpy(slash + 1, EOM_HDF5_HELPER);
         args[0] = "eom";
         memcpy(args + 1, argv, (size_t)argc * sizeof *args);
         args[argc + 1] = NULL;
+        strcpy(slash + 1, EOM_HDF5_HELPER);
         execv(path, args);
+        strcpy(slash + 1, "eom-hdf5");
+        execv(path, args);
+        err = errno;
     }
-    int err = !slash ? (n < 0 ? errno : ENAMETOOLONG) : args ? errno : ENOMEM;
     char msg[256];
     eomb_strerror(err, msg, sizeof msg);
     fprintf(stderr, "eom %s: cannot run %s: %s\n", argv[0],
-            slash ? path : "this program's eom-hdf5", msg);
+            slash ? EOM_HDF5_HELPER " or eom-hdf5 beside eom" : "eom-hdf5", msg);
     free(args);
     return EOMCLI_FAILED;
 }
