@@ -475,6 +475,13 @@ static double point_key(const run_data *d, int i)
     return d->o->sweep_name ? d->o->values[i] : (double)i;
 }
 
+/* The text of point i's key in a table (eomcli_tsv_number's), made once
+ * for all the rows of the point. */
+static void key_text(char buf[EOMB_NUMBER_MAX], const run_data *d, int i)
+{
+    eomb_fmt_shortest(buf, EOMB_NUMBER_MAX, point_key(d, i) + 0.0); /* no "-0" */
+}
+
 static void key_header(FILE *fp, const run_data *d)
 {
     fputs("# ", fp);
@@ -510,8 +517,10 @@ static void eigen_point(FILE *fp, int i, const void *ctx)
     const run_data *d = ctx;
     const eom_analysis *an = eom_sweep_analysis(d->sw, i);
     const double *e = eom_analysis_eigenvalues(an);
+    char key[EOMB_NUMBER_MAX];
+    key_text(key, d, i);
     for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
-        eomcli_tsv_number(fp, point_key(d, i));
+        fputs(key, fp);
         fprintf(fp, "\t%d", k);
         double row[6] = {e[2 * k], e[2 * k + 1]};
         for (int q = 0; q < 4; q++)
@@ -567,8 +576,10 @@ static void response_rows(FILE *fp, int nrows, const double *x, size_t pairs,
                           void (*pair)(const run_data *d, int k, size_t q, double ab[2]),
                           const run_data *d, int digits)
 {
+    char key[EOMB_NUMBER_MAX];
+    key_text(key, d, d->point);
     for (int k = 0; k < nrows; k++) {
-        eomcli_tsv_number(fp, point_key(d, d->point));
+        fputs(key, fp);
         fputc('\t', fp);
         if (digits > 0)
             digits_number(fp, x[k], digits);
@@ -656,10 +667,12 @@ static void point_modes(FILE *fp, int point, const void *ctx)
         return;
     const double *e = eom_analysis_eigenvalues(an);
     int nb = eom_result_dimension(res, EOM_DIM_BODIES);
+    char key[EOMB_NUMBER_MAX];
+    key_text(key, d, point);
     for (int k = 0; k < eom_analysis_eigen_count(an); k++) {
         const double *md = eom_analysis_mode(an, k);
         for (int b = 0; b < nb; b++) {
-            eomcli_tsv_number(fp, point_key(d, point));
+            fputs(key, fp);
             fprintf(fp, "\t%d\t", k + 1);
             eomcli_tsv_number(fp, e[2 * k]);
             fputc('\t', fp);
