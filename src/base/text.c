@@ -345,8 +345,9 @@ static int scaled_floor(exact_round *r, int k, uint64_t *q)
     wide n = times_pow5(r->m, k);
     int t = r->e2 + k;
     if (t >= 0) {
-        /* x 10^k >= m >= 2^52: only small k and t give fewer than 19 digits */
-        if (t > 10 || n.hi || n.lo >> 64)
+        /* x 10^k >= m >= 2^52: only small k and t give fewer than 19
+         * digits; and the shift must not overflow 64 bits */
+        if (t > 10 || n.hi || n.lo >> (64 - t))
             return 0;
         *q = (uint64_t)n.lo << t;
         r->s = 0;
