@@ -13,6 +13,7 @@
 #include <locale.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -67,7 +68,7 @@ int eomb_fprintf(FILE *fp, const char *fmt, ...)
     return n;
 }
 
-int eomb_fmt_double(char *buf, size_t size, double x, int digits)
+static int printf_digits(char *buf, size_t size, double x, int digits)
 {
     return eomb_snprintf(buf, size, "%.*g", digits, x);
 }
@@ -144,11 +145,11 @@ static int shortest_by_printf(char *buf, size_t size, double x)
 {
     char tmp[EOMB_NUMBER_MAX];
     for (int digits = 15; digits < 17; digits++) {
-        int n = eomb_fmt_double(tmp, sizeof tmp, x, digits);
+        int n = printf_digits(tmp, sizeof tmp, x, digits);
         if (n > 0 && (size_t)n < sizeof tmp && eomb_strtod(tmp, NULL) == x)
             return eomb_snprintf(buf, size, "%s", tmp);
     }
-    return eomb_fmt_double(buf, size, x, 17);
+    return printf_digits(buf, size, x, 17);
 }
 
 /* Rounds the 17 significant digits d (value 0.d17 x 10^(*e + 1)) to p
@@ -229,6 +230,253 @@ static int copy_out(char *buf, size_t size, const char *s, int n)
     return n;
 }
 
+/* ---- exact decimal rounding without printf --------------------------------
+ *
+ * A normal double is x = m 2^e2 (m < 2^53), so x 10^k = m 5^k 2^(e2 + k)
+ * is, for 0 <= k <= 54, an integer (m 5^k < 2^179) divided by a power of
+ * two: its integer part and remainder are exact in 192-bit arithmetic.
+ * That rounds x to p digits exactly as printf does (the correctly rounded
+ * decimal), and tells exactly whether those digits read back as x (the
+ * distance to x against half the gap to x's neighbours, which is what a
+ * correctly rounding strtod decides), so most numbers need neither printf
+ * nor strtod (they were most of `eom run`'s time).  An exact tie between
+ * two p-digit decimals, and x outside 10^(p-55) <= x < 10^p, go to
+ * printf: the callers fall back whenever exact_round says no. */
+#ifdef __SIZEOF_INT128__
+typedef unsigned __int128 u128;
+
+/* hi 2^128 + lo */
+typedef struct wide {
+    u128 lo;
+    uint64_t hi;
+} wide;
+
+/* x = m 2^e2, and the rounding of x 10^k to an integer. */
+typedef struct exact_round {
+    uint64_t m;
+    int e2;
+    int k, s;      /* x 10^k = N / 2^s */
+    wide rem;      /* N mod 2^s */
+    uint64_t d;    /* x 10^k rounded to nearest: p digits, or 10^p after a carry */
+    int up;        /* d = floor + 1 */
+} exact_round;
+
+static const uint64_t pow5_u64[28] = {
+    1u, 5u, 25u, 125u, 625u, 3125u, 15625u, 78125u, 390625u, 1953125u, 9765625u, 48828125u,
+    244140625u, 1220703125u, 6103515625u, 30517578125u, 152587890625u, 762939453125u,
+    3814697265625u, 19073486328125u, 95367431640625u, 476837158203125u, 2384185791015625u,
+    11920928955078125u, 59604644775390625u, 298023223876953125u, 1490116119384765625u,
+    7450580596923828125u};
+
+/* 5^k, 0 <= k <= 54 (5^27 is the last below 2^64, 5^54 < 2^126) */
+static u128 pow5(int k)
+{
+    return k <= 27 ? (u128)pow5_u64[k] : (u128)pow5_u64[27] * pow5_u64[k - 27];
+}
+
+/* m 5^k (m < 2^53, k <= 54): 5^k = 5^(k-b) 5^b with 5^(k-b) m < 2^128 */
+static wide times_pow5(uint64_t m, int k)
+{
+    int b = k > 27 ? k - 27 : 0;
+    u128 a = (u128)m * pow5_u64[k - b];
+    u128 p0 = (u128)(uint64_t)a * pow5_u64[b];
+    u128 p1 = (a >> 64) * pow5_u64[b] + (p0 >> 64);
+    wide w = {.lo = p1 << 64 | (uint64_t)p0, .hi = (uint64_t)(p1 >> 64)};
+    return w;
+}
+
+/* n mod 2^s and floor(n / 2^s) (0 < s < 192); 0 when the quotient has
+ * 64 bits or more */
+static int split_at(wide n, int s, wide *rem, uint64_t *q)
+{
+    if (s >= 128) {
+        rem->lo = n.lo;
+        rem->hi = s - 128 ? n.hi & ((UINT64_C(1) << (s - 128)) - 1) : 0;
+        *q = s - 128 ? n.hi >> (s - 128) : n.hi;
+        return 1;
+    }
+    if (s <= 64 ? n.hi != 0 : n.hi >> (s - 64) != 0)
+        return 0;
+    u128 quot = n.lo >> s | (u128)n.hi << (128 - s);
+    rem->lo = n.lo & (((u128)1 << s) - 1);
+    rem->hi = 0;
+    if (quot >> 64)
+        return 0;
+    *q = (uint64_t)quot;
+    return 1;
+}
+
+/* 2^s, 0 <= s < 192 */
+static wide power_of_two(int s)
+{
+    wide h = {0, 0};
+    if (s >= 128)
+        h.hi = UINT64_C(1) << (s - 128);
+    else
+        h.lo = (u128)1 << s;
+    return h;
+}
+
+static int wide_cmp(wide a, wide b)
+{
+    if (a.hi != b.hi)
+        return a.hi < b.hi ? -1 : 1;
+    return a.lo < b.lo ? -1 : a.lo > b.lo;
+}
+
+/* a - b, a >= b */
+static wide wide_sub(wide a, wide b)
+{
+    wide d = {.lo = a.lo - b.lo, .hi = a.hi - b.hi - (a.lo < b.lo)};
+    return d;
+}
+
+static const uint64_t pow10_u64[19] = {
+    1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u, 100000000u,
+    1000000000u, 10000000000u, 100000000000u, 1000000000000u, 10000000000000u,
+    100000000000000u, 1000000000000000u, 10000000000000000u, 100000000000000000u,
+    1000000000000000000u};
+
+/* floor(x 10^k) and the remainder into r; 0 when out of the exact range. */
+static int scaled_floor(exact_round *r, int k, uint64_t *q)
+{
+    if (k < 0 || k > 54)
+        return 0;
+    wide n = times_pow5(r->m, k);
+    int t = r->e2 + k;
+    if (t >= 0) {
+        /* x 10^k >= m >= 2^52: only small k and t give fewer than 19
+         * digits; and the shift must not overflow 64 bits */
+        if (t > 10 || n.hi || n.lo >> (64 - t))
+            return 0;
+        *q = (uint64_t)n.lo << t;
+        r->s = 0;
+        r->rem.lo = 0;
+        r->rem.hi = 0;
+    } else {
+        if (-t >= 192 || !split_at(n, -t, &r->rem, q))
+            return 0;
+        r->s = -t;
+    }
+    if (*q >= pow10_u64[18])
+        return 0;
+    r->k = k;
+    return 1;
+}
+
+/* x (> 0, finite) rounded to p (1 to 17) significant digits: r->d, with
+ * the decimal exponent of x rounded in *e.  0: printf must decide. */
+static int round_exact(exact_round *r, double x, int p, int *e)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int be = (int)(bits >> 52 & 0x7ff);
+    if (be == 0 || be == 0x7ff)
+        return 0; /* subnormal (far out of range anyway), inf, nan */
+    r->m = (bits & ((UINT64_C(1) << 52) - 1)) | UINT64_C(1) << 52;
+    r->e2 = be - 1075;
+    /* floor(log10 x) is E0 or E0 + 1 (x lies in [2^(e2+52), 2^(e2+53))) */
+    int E = (int)floor((r->e2 + 52) * 0.30102999566398120);
+    uint64_t q;
+    if (!scaled_floor(r, p - 1 - E, &q))
+        return 0;
+    if (q >= pow10_u64[p]) {
+        E++;
+        if (!scaled_floor(r, p - 1 - E, &q))
+            return 0;
+    }
+    r->up = 0;
+    if (r->s > 0) {
+        int c = wide_cmp(r->rem, power_of_two(r->s - 1)); /* half a unit */
+        if (c == 0)
+            return 0; /* a tie: printf's rounding mode decides */
+        r->up = c > 0;
+    }
+    r->d = q + (uint64_t)r->up;
+    *e = E;
+    return 1;
+}
+
+/* Does the decimal r->d / 10^k read back as x?  Its distance to x against
+ * half the gap to the neighbour on its side (the gap below a power of two
+ * is half the one above), in units of 2^-s of x 10^k.  The gap is odd
+ * there and twice the distance even, so no decimal lies exactly halfway
+ * (where strtod would round half to even). */
+static int reads_back(const exact_round *r)
+{
+    if (r->s == 0 || (r->rem.lo == 0 && r->rem.hi == 0 && !r->up))
+        return 1; /* the decimal is x itself */
+    wide dist = r->up ? wide_sub(power_of_two(r->s), r->rem) : r->rem;
+    u128 gap = pow5(r->k); /* 2^e2 10^k = 5^k 2^(e2 + k), and e2 + k = -s */
+    if (dist.hi || dist.lo >> 126)
+        return 0; /* twice the distance >= 2^127 > 5^54 */
+    u128 twice = 2 * dist.lo;
+    if (!r->up && r->m == UINT64_C(1) << 52)
+        twice *= 2; /* below a power of two */
+    return twice < gap;
+}
+
+/* %.*g of sign, the p digits of d and exponent e (d = 10^p: a carry). */
+static int format_rounded(char *out, int neg, uint64_t d, int p, int e)
+{
+    char dig[18];
+    if (d == pow10_u64[p]) {
+        d = pow10_u64[p - 1];
+        e++;
+    }
+    for (int i = p - 1; i >= 0; i--) {
+        dig[i] = (char)('0' + d % 10);
+        d /= 10;
+    }
+    return format_g(out, neg, dig, p, e);
+}
+
+/* %.*g of x with p (1 to 17) digits, exactly; -1: printf must. */
+static int exact_digits(char *out, double x, int p)
+{
+    exact_round r;
+    int e;
+    if (!round_exact(&r, fabs(x), p, &e))
+        return -1;
+    return format_rounded(out, signbit(x) != 0, r.d, p, e);
+}
+
+/* The first of 15, 16, 17 digits that reads back, exactly; -1: printf
+ * must. */
+static int exact_shortest(char *out, double x)
+{
+    for (int p = 15; p <= 17; p++) {
+        exact_round r;
+        int e;
+        if (!round_exact(&r, fabs(x), p, &e))
+            return -1;
+        if (p == 17 || reads_back(&r))
+            return format_rounded(out, signbit(x) != 0, r.d, p, e);
+    }
+    return -1;
+}
+#else
+static int exact_digits(char *out, double x, int p)
+{
+    (void)out, (void)x, (void)p;
+    return -1;
+}
+static int exact_shortest(char *out, double x)
+{
+    (void)out, (void)x;
+    return -1;
+}
+#endif
+
+int eomb_fmt_double(char *buf, size_t size, double x, int digits)
+{
+    char out[EOMB_NUMBER_MAX];
+    int n = -1;
+    if (digits >= 1 && digits <= 17 && isfinite(x) && x != 0.0)
+        n = exact_digits(out, x, digits);
+    return n >= 0 ? copy_out(buf, size, out, n) : printf_digits(buf, size, x, digits);
+}
+
 /* One %.17g gives the digits %.15g and %.16g would round from: 1 printf
  * and at most 2 reads instead of 3 printfs (a third of `eom run`'s time
  * was here).  Rounding the 17 digits again gives x's own rounding except
@@ -237,11 +485,17 @@ static int copy_out(char *buf, size_t size, const char *s, int n)
  * numbers). */
 int eomb_fmt_shortest(char *buf, size_t size, double x)
 {
+    const char *word = NULL; /* copied, not printed: zeros fill the tables */
     if (!isfinite(x))
-        return eomb_snprintf(buf, size, "%s", isnan(x) ? "nan" : x > 0 ? "inf" : "-inf");
-    if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
-        return eomb_snprintf(buf, size, "%s", signbit(x) ? "-0" : "0");
+        word = isnan(x) ? "nan" : x > 0 ? "inf" : "-inf";
+    else if (x == 0.0) /* "0", and "-0" would read back as -0.0: keep its sign */
+        word = signbit(x) ? "-0" : "0";
+    if (word)
+        return copy_out(buf, size, word, (int)strlen(word));
     char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
+    int n = exact_shortest(out, x);
+    if (n >= 0)
+        return copy_out(buf, size, out, n);
     int neg = signbit(x) != 0;
     /* finite, nonzero, C locale: always "d.dddddddddddddddde[+-]XX[X]"
      * (22 or 23 characters), so no fallback is needed to read it */
@@ -255,7 +509,7 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
         memcpy(d, d17, sizeof d);
         if (!round_digits(d, p, &e))
             return shortest_by_printf(buf, size, x);
-        int n = format_g(out, neg, d, p, e);
+        n = format_g(out, neg, d, p, e);
         if (eomb_strtod(out, NULL) == x)
             return copy_out(buf, size, out, n);
     }
