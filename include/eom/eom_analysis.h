@@ -61,16 +61,18 @@ EOM_API int eom_ss_is_explicit(const eom_ss *ss);
 EOM_API const char *eom_ss_state_name(const eom_ss *ss, int index);
 
 /* The explicit state space x1' = A x1 + B u, y = C x1 + D u of a descriptor
- * system: orthogonal reduction of E (SLICOT TG01FD) and elimination of the
- * algebraic states, which must be determined by the equations (index 1:
- * the massless bodies and the input states of EoM).  PHI follows (body
- * motions per explicit state).  tol: relative rank tolerance for E and the
- * algebraic block, 0 for the default (n^2 eps).  EOM_ERR_UNSUPPORTED for a
- * pencil of index above 1 (algebraic states not determined).  When the
- * states are named and r of them that do not depend on u determine the
- * explicit states, those become its states (the similarity Ts Ae Ts^-1,
- * docs/analysis.md), named as before: the positions and velocities of a
- * linearised model, its input states eliminated. */
+ * system: orthogonal reduction of E (SLICOT TG01FD, on the pencil
+ * equilibrated by powers of 2 so that units do not matter) and elimination
+ * of the algebraic states, which must be determined by the equations
+ * (index 1: the massless bodies and the input states of EoM).  PHI follows
+ * (body motions per explicit state).  tol: relative rank tolerance for E
+ * and the algebraic block (of the equilibrated pencil), 0 for the default
+ * (n^2 eps).  EOM_ERR_UNSUPPORTED for a pencil of index above 1 (algebraic
+ * states not determined).  When the states are named and r of them that
+ * do not depend on u determine the explicit states, those become its
+ * states (the similarity Ts Ae Ts^-1, docs/analysis.md), named as before:
+ * the positions and velocities of a linearised model, its input states
+ * eliminated. */
 EOM_API int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out);
 
 /* A minimal (controllable and observable) realisation of the explicit form

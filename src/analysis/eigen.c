@@ -285,19 +285,25 @@ static void line_scale(int n, double *A, double *E, int i, int row, double f)
  * row and column scalings for A and E are an equivalence of the pencil
  * (eigenvalues and null-space dimensions unchanged); the result does not
  * depend on the units of the states or of the equations.  DGGBAL's
- * scaling is not used: on a long chain it produced entries of 1e-214. */
-static void equilibrate_pencil(int n, double *A, double *E)
+ * scaling is not used: on a long chain it produced entries of 1e-214.
+ * The factors applied to each row and column multiply rows and cols (n
+ * each, either may be NULL). */
+void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols)
 {
     for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++)
-        for (int row = 1; row >= 0; row--)
+        for (int row = 1; row >= 0; row--) {
+            double *factor = row ? rows : cols;
             for (int i = 0; i < n; i++) {
                 double m = line_max(n, A, E, i, row);
                 int e;
                 if (m > 0.0 && isfinite(m)) {
                     frexp(1.0 / sqrt(m), &e);
                     line_scale(n, A, E, i, row, ldexp(1.0, e - 1));
+                    if (factor)
+                        factor[i] = ldexp(factor[i], e - 1);
                 }
             }
+        }
 }
 
 /* S = [A, -E W] (n x (n + k)). */
@@ -386,7 +392,7 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     } else {
         memcpy(E, ss->E, nn * sizeof *E);
     }
-    equilibrate_pencil(n, A, E);
+    eoma_equilibrate_pencil(n, A, E, NULL, NULL);
     int status = EOM_OK, k = 0;
     for (int prev = -1; !status && k > prev && k < n;) {
         prev = k;

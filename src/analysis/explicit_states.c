@@ -1,12 +1,15 @@
 /* libeom analysis: the explicit form in the descriptor's own states.
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
- * eom_ss_explicit reduces E orthogonally (TG01FD): its states x1 mix the
- * descriptor's, x = T x1 + U u.  When r of the descriptor's states that
+ * eom_ss_explicit reduces E orthogonally (TG01FD) after equilibrating the
+ * pencil: its states x1 mix the descriptor's, x = D T x1 + U u, D the
+ * (power-of-2) column scaling.  When r of the descriptor's states that
  * do not depend on u (U's row zero) determine x1 (T's rows independent),
- * they become the states: x_s = Ts x1 with Ts those rows of T, so
- * A_s = Ts Ae Ts^-1, B_s = Ts Be, C_s = Ce Ts^-1, PHI_s = PHIe Ts^-1, and
- * they keep their names (docs/analysis.md "Explicit form").
+ * they become the states: x_s = Ds Ts x1 with Ts those rows of T, so
+ * A_s = Ds Ts Ae Ts^-1 Ds^-1, B_s = Ds Ts Be, C_s = Ce Ts^-1 Ds^-1,
+ * PHI_s = PHIe Ts^-1 Ds^-1, and they keep their names (docs/analysis.md
+ * "Explicit form").  Ts is inverted without D: D Ts is as ill-conditioned
+ * as the units are far apart, Ts is not, and D is applied exactly.
  */
 #include <float.h>
 #include <string.h>
@@ -67,9 +70,27 @@ static int right_solve(const eomi_allocator *al, int r, const double *Ts, int ro
     return st;
 }
 
+/* x_s = Ds x~_s: A_s = Ds A~ Ds^-1, B_s = Ds B~, C_s = C~ Ds^-1 and
+ * PHI_s = PHI~ Ds^-1, exact (Ds holds powers of 2). */
+static void unscale_states(eom_ss *ex, const double *D, const int *pick)
+{
+    int r = ex->n, m = ex->m, p = ex->p, nc = ex->PHI ? ex->ncoord : 0;
+    for (int j = 0; j < r; j++) {
+        double dj = D[pick[j]];
+        for (int i = 0; i < r; i++)
+            ex->A[i + (size_t)j * r] *= D[pick[i]] / dj;
+        for (int i = 0; i < p; i++)
+            ex->C[i + (size_t)j * p] /= dj;
+        for (int i = 0; i < nc; i++)
+            ex->PHI[i + (size_t)j * nc] /= dj;
+        for (int k = 0; k < m; k++)
+            ex->B[j + (size_t)k * r] *= dj;
+    }
+}
+
 /* Ts = rows pick of T; ex's matrices into the picked states. */
 static int change_states(const eomi_allocator *al, eom_ss *ex, int n, const double *T,
-                         const int *pick)
+                         const double *D, const int *pick)
 {
     int r = ex->n, m = ex->m, p = ex->p, nc = ex->PHI ? ex->ncoord : 0, rows = r + p + nc;
     double *Ts = eomi_dalloc(al, (size_t)r * r + 1), *Y = eomi_dalloc(al, (size_t)rows * r + 1);
@@ -95,6 +116,7 @@ static int change_states(const eomi_allocator *al, eom_ss *ex, int n, const doub
         la_gemm('N', 'N', r, m, r, 1.0, Ts, r, ex->B, r, 0.0, B, r);
         la_copy(r, m, B, r, ex->B, r);
     }
+    unscale_states(ex, D, pick);
 done:
     eomi_free(al, Ts);
     eomi_free(al, Y);
@@ -102,7 +124,8 @@ done:
     return st;
 }
 
-int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double *U)
+int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double *D,
+                     const double *U)
 {
     const eomi_allocator *al = &ex->alloc;
     int r = ex->n;
@@ -112,7 +135,7 @@ int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double
     if (!pick)
         return EOM_ERR_NOMEM;
     int np = pick_states(al, ss, r, T, U, pick), st = np < 0 ? EOM_ERR_NOMEM : EOM_OK;
-    if (np == r && (st = change_states(al, ex, ss->n, T, pick)) == EOM_ERR_NUMERICAL) {
+    if (np == r && (st = change_states(al, ex, ss->n, T, D, pick)) == EOM_ERR_NUMERICAL) {
         st = EOM_OK; /* Ts singular after all: the reduction's states stay */
         np = 0;
     }

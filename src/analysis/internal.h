@@ -20,10 +20,16 @@ struct eom_ss {
     char **state_names; /* NULL or n strings */
 };
 
-/* The explicit form ex of ss (x = T x1 + U u, T n x r, U n x m) in r of
- * ss's own named states when they determine it (explicit_states.c);
- * ex is left as it is (no state names) otherwise. */
-int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double *U);
+/* The explicit form ex of ss (x = diag(D) T x1 + U u, T n x r, D n
+ * powers of 2, U n x m) in r of ss's own named states when they determine
+ * it (explicit_states.c); ex is left as it is (no state names) otherwise. */
+int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double *D,
+                     const double *U);
+
+/* Joint row and column equilibration of the pencil (A, E) (n x n) by
+ * powers of 2 (eigen.c): (A, E) := diag(f) (A, E) diag(g); rows and cols,
+ * when not NULL, are multiplied by f and g. */
+void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols);
 
 /* eom_eigen_property values */
 #define EOMA_NPROP 5

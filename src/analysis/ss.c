@@ -430,6 +430,52 @@ static int ss_copy(const eom_ss *s, eom_ss **out)
     return EOM_OK;
 }
 
+/* Row i of the n x k matrix X times f[i] (divided by it when inverse). */
+static void scale_rows(int n, int k, double *X, const double *f, int inverse)
+{
+    for (int i = 0; i < n; i++)
+        cblas_dscal(k, inverse ? 1.0 / f[i] : f[i], X + i, n);
+}
+
+/* A, E, B, C of the descriptor system ss with its pencil equilibrated:
+ * 2^k diag(rows) A diag(cols), diag(rows) E diag(cols), 2^k diag(rows) B,
+ * C diag(cols): the same system in the states x~ = diag(cols)^-1 x and
+ * the time 2^-k t.  The rows and columns are equilibrated (Ruiz), then
+ * the time scaled so that A and E have about the same Frobenius norm
+ * (Ruiz balances rows and columns of A and E together, and cannot see
+ * the smaller of the two), then equilibrated again.  TG01FD's orthogonal
+ * transformations have a backward error of eps times the norm of the
+ * whole pencil; unequilibrated, that is large against the rows and
+ * columns of small units (the bicycle in mm/g/ms: the kinematic rows
+ * against mass rows 1e5 larger lost 9 digits of the capsize root).
+ * Returns k. */
+static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, double *C,
+                             double *rows, double *cols)
+{
+    int n = ss->n, m = ss->m, p = ss->p, k = 0;
+    memcpy(A, ss->A, (size_t)n * n * sizeof *A);
+    memcpy(E, ss->E, (size_t)n * n * sizeof *E);
+    memcpy(B, ss->B, (size_t)n * m * sizeof *B);
+    memcpy(C, ss->C, (size_t)p * n * sizeof *C);
+    for (int i = 0; i < n; i++)
+        rows[i] = cols[i] = 1.0;
+    eoma_equilibrate_pencil(n, A, E, rows, cols);
+    double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
+    double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
+    if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
+        frexp(ne / na, &k);
+        for (size_t i = 0; i < (size_t)n * n; i++)
+            A[i] = ldexp(A[i], k);
+        eoma_equilibrate_pencil(n, A, E, rows, cols);
+    }
+    for (size_t i = 0; i < (size_t)n * m; i++)
+        B[i] = ldexp(B[i], k);
+    scale_rows(n, m, B, rows, 0);
+    for (int i = 0; i < n; i++)
+        cblas_dscal(p, cols[i], C + (size_t)i * p, 1);
+    return k;
+}
+
 int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
 {
     if (!out)
@@ -442,14 +488,12 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     const eomi_allocator *al = &ss->alloc;
     int n = ss->n, m = ss->m, p = ss->p;
     size_t nn = (size_t)n * n;
-    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n);
+    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n + 2 * (size_t)n);
     if (!w)
         return EOM_ERR_NOMEM;
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
-    memcpy(A, ss->A, nn * sizeof *A);
-    memcpy(E, ss->E, nn * sizeof *E);
-    memcpy(B, ss->B, (size_t)n * m * sizeof *B);
-    memcpy(C, ss->C, (size_t)p * n * sizeof *C);
+    double *rows = C + (size_t)p * n, *cols = rows + n;
+    int k = equilibrated_copy(ss, A, E, B, C, rows, cols);
     int r, r22, status;
     double t = tol > 0.0 ? tol : (double)n * n * DBL_EPSILON;
     status = eoma_tg01fd(al, n, m, p, A, E, B, C, Z, t, &r, &r22);
@@ -502,6 +546,11 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         la_gemm('N', 'N', p, r, n2, -1.0, C + (size_t)r * p, p, X, n2, 1.0, ex->C, p);
         la_gemm('N', 'N', p, m, n2, -1.0, C + (size_t)r * p, p, Y, n2, 1.0, ex->D, p);
     }
+    /* back to the time t: x1' = 2^-k (Ae x1 + Be u) */
+    for (size_t i = 0; i < (size_t)r * r; i++)
+        ex->A[i] = ldexp(ex->A[i], -k);
+    for (size_t i = 0; i < (size_t)r * m; i++)
+        ex->B[i] = ldexp(ex->B[i], -k);
     set_identity(ex->E, r);
     ex->is_explicit = 1;
     /* x = Z [I; -X] x1 - Z [0; Y] u = T x1 + U u */
@@ -511,10 +560,17 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         if (m > 0)
             la_gemm('N', 'N', n, m, n2, -1.0, Z + (size_t)r * n, n, Y, n2, 0.0, U, n);
     }
-    if (ss->PHI && r > 0)
+    /* x~ = T x1 + U~ u in the equilibrated states, x = diag(cols) x~:
+     * PHIe = PHI diag(cols) T, with T's rows scaled there and back (exact,
+     * powers of 2); T itself goes on unscaled (eoma_keep_states) */
+    scale_rows(n, m, U, cols, 0);
+    if (ss->PHI && r > 0) {
+        scale_rows(n, r, T, cols, 0);
         la_gemm('N', 'N', ss->ncoord, r, n, 1.0, ss->PHI, ss->ncoord, T, n, 0.0, ex->PHI,
                 ss->ncoord);
-    status = eoma_keep_states(ss, ex, T, U);
+        scale_rows(n, r, T, cols, 1);
+    }
+    status = eoma_keep_states(ss, ex, T, cols, U);
     eomi_free(al, X);
     eomi_free(al, T);
     eomi_free(al, U);

@@ -3,8 +3,8 @@
  *   masses x 1e3, times x 1e3, every derived quantity converted with
  *   them) has the same eigenvalues after conversion (lambda_SI =
  *   1e3 lambda_mm), to 1e-10 of the largest modulus, for a stiff
- *   oscillator and a compound pendulum; the benchmark bicycle (the same
- *   number of structural zeros) to 3e-10 for now (docs/analysis.md);
+ *   oscillator, a compound pendulum and the benchmark bicycle (with the
+ *   same number of structural zeros), the bicycle also in m/g/ks;
  * - a chain of 640 hinged bodies keeps its lowest pair (no structural
  *   zero: it is a cantilever), equal to the smallest finite generalised
  *   eigenvalue of its own (A, E) by LAPACKE_dggevx in the test, within
@@ -174,12 +174,12 @@ static eom_analysis *analyse(eom_system *s)
     return an;
 }
 
-/* The model in SI and in mm/g/ms: the same eigenvalues after conversion,
- * 1e-10 relative to the largest modulus (the sorted lists match one to
- * one; the sort is by modulus and conversion preserves it). */
-static void check_scaling(const char *name, eom_system *(*build)(const units *), double rtol)
+/* The model in SI and in the units mm (mm/g/ms, for instance): the same
+ * eigenvalues after conversion, to rtol of the largest modulus. */
+static void check_scaling(const char *name, eom_system *(*build)(const units *), const units *to,
+                          double rtol)
 {
-    const units si = {1, 1, 1}, mm = {1e3, 1e3, 1e3};
+    const units si = {1, 1, 1}, mm = *to;
     eom_analysis *a = analyse(build(&si)), *b = analyse(build(&mm));
     CHECK(a && b);
     if (!a || !b)
@@ -202,8 +202,9 @@ static void check_scaling(const char *name, eom_system *(*build)(const units *),
             near = fmin(near, hypot(la[2 * j] - mm.t * lb[2 * i], la[2 * j + 1] - mm.t * lb[2 * i + 1]));
         worst = fmax(worst, near);
     }
-    CHECK_MSG(big > 0.0 && worst <= rtol * big, "%s: eigenvalues differ by %.3g of %.3g", name,
-              worst, big);
+    CHECK_MSG(big > 0.0 && worst <= rtol * big,
+              "%s in units (%g, %g, %g): eigenvalues differ by %.3g of %.3g", name, mm.l, mm.m,
+              mm.t, worst, big);
 done:
     eom_analysis_free(a);
     eom_analysis_free(b);
@@ -269,12 +270,14 @@ static void test_chain(void)
 
 int main(void)
 {
-    check_scaling("stiff oscillator", stiff_oscillator, 1e-10);
-    check_scaling("compound pendulum", compound_pendulum, 1e-10);
-    /* known limit (docs/analysis.md): the bicycle differs by 1.6e-10 of
-     * its largest root (5e-9 of the capsize root), so the issue's 1e-10 is
-     * not met yet; this guards the measured level */
-    check_scaling("bicycle", bicycle, 3e-10);
+    const units mm_g_ms = {1e3, 1e3, 1e3}, m_g_ks = {1, 1e3, 1e-3};
+    check_scaling("stiff oscillator", stiff_oscillator, &mm_g_ms, 1e-10);
+    check_scaling("compound pendulum", compound_pendulum, &mm_g_ms, 1e-10);
+    /* measured 2e-12 (1.6e-10 before the explicit form equilibrated its
+     * pencil, docs/analysis.md); in m/g/ks the explicit form lost a
+     * state before (roots wrong by 3.5, 0.34 of the largest) */
+    check_scaling("bicycle", bicycle, &mm_g_ms, 1e-10);
+    check_scaling("bicycle", bicycle, &m_g_ks, 1e-10);
     test_chain();
     return test_summary("analysis_scaling");
 }

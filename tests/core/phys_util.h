@@ -105,7 +105,10 @@ static inline const eom_preload *p_preload(const eom_result *r, const char *name
 }
 
 /* G(jw) = C (jw E - A)^{-1} B + D, ny x nu column-major into G; returns 0
- * on success. */
+ * on success.  The solve equilibrates and refines (zgesvx): a plain LU of
+ * the full car's jw E - A near 1.7 times its largest root was 1e-10 off
+ * (against the same solve in 30 digits), the level at which
+ * test_coordinates compares two linearisations. */
 static inline int p_freq_response(const eom_result *r, double w, double complex *G)
 {
     int n, nu, ny;
@@ -116,14 +119,21 @@ static inline int p_freq_response(const eom_result *r, double w, double complex 
     const double *D = eom_result_matrix(r, EOM_D, NULL, NULL);
     if (n <= 0 || nu <= 0 || ny <= 0)
         return -1;
-    lapack_complex_double *M = malloc(sizeof *M * (size_t)n * n);
-    lapack_complex_double *X = malloc(sizeof *X * (size_t)n * nu);
+    size_t nn = (size_t)n * n;
+    lapack_complex_double *M = malloc(sizeof *M * (2 * nn + 2 * (size_t)n * nu));
+    lapack_complex_double *F = M + nn, *Bc = F + nn, *X = Bc + (size_t)n * nu;
+    double *rs = malloc(sizeof *rs * (2 * (size_t)n + 2 * (size_t)nu)), *cs = rs + n;
+    double *ferr = cs + n, *berr = ferr + nu, rcond, growth;
     lapack_int *piv = malloc(sizeof *piv * (size_t)n);
-    for (int i = 0; i < n * n; i++)
+    char equed = 'N';
+    for (size_t i = 0; i < nn; i++)
         M[i] = I * w * E[i] - A[i];
     for (int i = 0; i < n * nu; i++)
-        X[i] = B[i];
-    int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, n, nu, M, n, piv, X, n);
+        Bc[i] = B[i];
+    int info = LAPACKE_zgesvx(LAPACK_COL_MAJOR, 'E', 'N', n, nu, M, n, F, n, piv, &equed, rs, cs,
+                              Bc, n, X, n, &rcond, ferr, berr, &growth);
+    if (info == n + 1)
+        info = 0; /* rcond below eps: the solution is still computed */
     if (info == 0)
         for (int j = 0; j < nu; j++)
             for (int i = 0; i < ny; i++) {
@@ -133,7 +143,7 @@ static inline int p_freq_response(const eom_result *r, double w, double complex 
                 G[i + j * ny] = g;
             }
     free(M);
-    free(X);
+    free(rs);
     free(piv);
     return info;
 }
