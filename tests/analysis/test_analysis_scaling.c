@@ -4,7 +4,9 @@
  *   them) has the same eigenvalues after conversion (lambda_SI =
  *   1e3 lambda_mm), to 1e-10 of the largest modulus, for a stiff
  *   oscillator, a compound pendulum and the benchmark bicycle (with the
- *   same number of structural zeros), the bicycle also in m/g/ks;
+ *   same number of structural zeros), the bicycle also in m/g/ks; and
+ *   the bicycle in 27 unit systems against its closed form (Meijaard et
+ *   al.'s M, C1, K0, K2 from their formulas, computed in the test);
  * - a chain of 640 hinged bodies keeps its lowest pair (no structural
  *   zero: it is a cantilever), equal to the smallest finite generalised
  *   eigenvalue of its own (A, E) by LAPACKE_dggevx in the test, within
@@ -210,6 +212,73 @@ done:
     eom_analysis_free(b);
 }
 
+/* The bicycle's four roots in closed form (SI): the linearised Whipple
+ * model M q'' + v C1 q' + (g K0 + v^2 K2 + diag(0, k)) q = 0 in roll and
+ * steer, its matrices from the benchmark's formulas (Meijaard et al.
+ * 2007, appendix A) for the parameters of bicycle() above, k the steer
+ * spring; the 4 x 4 first-order matrix by LAPACKE_dgeev into re, im. */
+static void bicycle_closed_form(double v, double k, double re[4], double im[4])
+{
+    const double w = 1.02, c = 0.08, lam = 3.14159265358979323846 / 10, g = 9.81;
+    const double rR = 0.3, mR = 2, IRxx = 0.0603, IRyy = 0.12, rF = 0.35, mF = 3,
+                 IFxx = 0.1405, IFyy = 0.28;
+    const double xB = 0.3, zB = -0.9, mB = 85, IBxx = 9.2, IBzz = 2.8, IBxz = 2.4;
+    const double xH = 0.9, zH = -0.7, mH = 4, IHxx = 0.05892, IHzz = 0.00708, IHxz = -0.00756;
+    double sl = sin(lam), cl = cos(lam), mT = mR + mB + mH + mF;
+    double xT = (xB * mB + xH * mH + w * mF) / mT, zT = (-rR * mR + zB * mB + zH * mH - rF * mF) / mT;
+    double ITxx = IRxx + IBxx + IHxx + IFxx + mR * rR * rR + mB * zB * zB + mH * zH * zH +
+                  mF * rF * rF;
+    double ITxz = IBxz + IHxz - mB * xB * zB - mH * xH * zH + mF * w * rF;
+    double ITzz = IRxx + IBzz + IHzz + IFxx + mB * xB * xB + mH * xH * xH + mF * w * w;
+    double mA = mH + mF, xA = (xH * mH + w * mF) / mA, zA = (zH * mH - rF * mF) / mA;
+    double IAxx = IHxx + IFxx + mH * (zH - zA) * (zH - zA) + mF * (rF + zA) * (rF + zA);
+    double IAxz = IHxz - mH * (xH - xA) * (zH - zA) + mF * (w - xA) * (rF + zA);
+    double IAzz = IHzz + IFxx + mH * (xH - xA) * (xH - xA) + mF * (w - xA) * (w - xA);
+    double uA = (xA - w - c) * cl - zA * sl, mu = c / w * cl;
+    double IAll = mA * uA * uA + IAxx * sl * sl + 2 * IAxz * sl * cl + IAzz * cl * cl;
+    double IAlx = -mA * uA * zA + IAxx * sl + IAxz * cl, IAlz = mA * uA * xA + IAxz * sl + IAzz * cl;
+    double SF = IFyy / rF, ST = IRyy / rR + SF, SA = mA * uA + mu * mT * xT;
+    double M[2][2] = {{ITxx, IAlx + mu * ITxz}, {IAlx + mu * ITxz, IAll + 2 * mu * IAlz + mu * mu * ITzz}};
+    double K[2][2] = {{g * mT * zT, -g * SA + v * v * (ST - mT * zT) * cl / w},
+                      {-g * SA, -g * SA * sl + v * v * (SA + SF * sl) * cl / w + k}};
+    double C[2][2] = {{0, v * (mu * ST + SF * cl + ITxz * cl / w - mu * mT * zT)},
+                      {-v * (mu * ST + SF * cl), v * (IAlz * cl / w + mu * (SA + ITzz * cl / w))}};
+    double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    double Mi[2][2] = {{M[1][1] / det, -M[0][1] / det}, {-M[1][0] / det, M[0][0] / det}};
+    double S[16] = {0}; /* column-major [[0, I], [-Mi K, -Mi C]] */
+    S[0 + 2 * 4] = S[1 + 3 * 4] = 1.0;
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++)
+            for (int l = 0; l < 2; l++) {
+                S[2 + i + j * 4] -= Mi[i][l] * K[l][j];
+                S[2 + i + (2 + j) * 4] -= Mi[i][l] * C[l][j];
+            }
+    CHECK(LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, S, 4, re, im, NULL, 1, NULL, 1) == 0);
+}
+
+/* The bicycle in units u against its closed form: each closed-form root
+ * (converted) has an analysed root within rtol of the largest modulus. */
+static void check_bicycle_closed_form(const units *u, double rtol)
+{
+    double re[4], im[4], big = 0.0, worst = 0.0;
+    bicycle_closed_form(4.0, 5.0, re, im);
+    eom_analysis *an = analyse(bicycle(u));
+    int n = eom_analysis_eigen_count(an);
+    const double *l = eom_analysis_eigenvalues(an);
+    CHECK(an && n == 6);
+    for (int i = 0; i < 4; i++)
+        big = fmax(big, hypot(re[i], im[i]));
+    for (int i = 0; i < 4 && l; i++) {
+        double near = INFINITY;
+        for (int j = 0; j < n; j++)
+            near = fmin(near, hypot(u->t * l[2 * j] - re[i], u->t * l[2 * j + 1] - im[i]));
+        worst = fmax(worst, near);
+    }
+    CHECK_MSG(worst <= rtol * big, "bicycle in units (%g, %g, %g): %.3g of %.3g from the closed form",
+              u->l, u->m, u->t, worst, big);
+    eom_analysis_free(an);
+}
+
 /* Smallest-modulus finite generalised eigenvalue of (A, E) by dggevx (no
  * balancing), its |Im| in *im and LAPACK's error bound of it,
  * eps ||(A, E)||_F / rconde, in *bound. */
@@ -278,6 +347,15 @@ int main(void)
      * state before (roots wrong by 3.5, 0.34 of the largest) */
     check_scaling("bicycle", bicycle, &mm_g_ms, 1e-10);
     check_scaling("bicycle", bicycle, &m_g_ks, 1e-10);
+    /* and against its closed form with each of length, mass and time in
+     * units of 1e-3, 1 or 1e3 of SI: measured 5.0e-15 of the largest root
+     * in SI, 1.8e-12 in mm/g/ms, at most 3.6e-12 (mm/g/ks); before the
+     * equilibration 1.6e-10 in mm/g/ms and up to 0.35 */
+    const double f[3] = {1e-3, 1, 1e3};
+    for (int i = 0; i < 27; i++) {
+        const units u = {f[i / 9], f[i / 3 % 3], f[i % 3]};
+        check_bicycle_closed_form(&u, 1e-10);
+    }
     test_chain();
     return test_summary("analysis_scaling");
 }
