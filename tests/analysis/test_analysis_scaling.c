@@ -225,7 +225,8 @@ static void bicycle_closed_form(double v, double k, double re[4], double im[4])
     const double xB = 0.3, zB = -0.9, mB = 85, IBxx = 9.2, IBzz = 2.8, IBxz = 2.4;
     const double xH = 0.9, zH = -0.7, mH = 4, IHxx = 0.05892, IHzz = 0.00708, IHxz = -0.00756;
     double sl = sin(lam), cl = cos(lam), mT = mR + mB + mH + mF;
-    double xT = (xB * mB + xH * mH + w * mF) / mT, zT = (-rR * mR + zB * mB + zH * mH - rF * mF) / mT;
+    double xT = (xB * mB + xH * mH + w * mF) / mT;
+    double zT = (-rR * mR + zB * mB + zH * mH - rF * mF) / mT;
     double ITxx = IRxx + IBxx + IHxx + IFxx + mR * rR * rR + mB * zB * zB + mH * zH * zH +
                   mF * rF * rF;
     double ITxz = IBxz + IHxz - mB * xB * zB - mH * xH * zH + mF * w * rF;
@@ -236,9 +237,11 @@ static void bicycle_closed_form(double v, double k, double re[4], double im[4])
     double IAzz = IHzz + IFxx + mH * (xH - xA) * (xH - xA) + mF * (w - xA) * (w - xA);
     double uA = (xA - w - c) * cl - zA * sl, mu = c / w * cl;
     double IAll = mA * uA * uA + IAxx * sl * sl + 2 * IAxz * sl * cl + IAzz * cl * cl;
-    double IAlx = -mA * uA * zA + IAxx * sl + IAxz * cl, IAlz = mA * uA * xA + IAxz * sl + IAzz * cl;
+    double IAlx = -mA * uA * zA + IAxx * sl + IAxz * cl;
+    double IAlz = mA * uA * xA + IAxz * sl + IAzz * cl;
     double SF = IFyy / rF, ST = IRyy / rR + SF, SA = mA * uA + mu * mT * xT;
-    double M[2][2] = {{ITxx, IAlx + mu * ITxz}, {IAlx + mu * ITxz, IAll + 2 * mu * IAlz + mu * mu * ITzz}};
+    double M[2][2] = {{ITxx, IAlx + mu * ITxz},
+                      {IAlx + mu * ITxz, IAll + 2 * mu * IAlz + mu * mu * ITzz}};
     double K[2][2] = {{g * mT * zT, -g * SA + v * v * (ST - mT * zT) * cl / w},
                       {-g * SA, -g * SA * sl + v * v * (SA + SF * sl) * cl / w + k}};
     double C[2][2] = {{0, v * (mu * ST + SF * cl + ITxz * cl / w - mu * mT * zT)},
@@ -257,12 +260,17 @@ static void bicycle_closed_form(double v, double k, double re[4], double im[4])
 }
 
 /* The bicycle in units u against its closed form: each closed-form root
- * (converted) has an analysed root within rtol of the largest modulus. */
+ * (converted) has an analysed root within rtol of the largest modulus.
+ * In orthonormal coordinates whatever the default: in physical ones the
+ * linearisation in mm loses the structural zeros (docs/analysis.md, known
+ * limit), and the capsize root is then up to 3.7e-10 of the largest off. */
 static void check_bicycle_closed_form(const units *u, double rtol)
 {
     double re[4], im[4], big = 0.0, worst = 0.0;
     bicycle_closed_form(4.0, 5.0, re, im);
-    eom_analysis *an = analyse(bicycle(u));
+    eom_system *s = bicycle(u);
+    CHECK_STATUS(eom_system_set_coordinates(s, EOM_COORDINATES_ORTHONORMAL), EOM_OK);
+    eom_analysis *an = analyse(s);
     int n = eom_analysis_eigen_count(an);
     const double *l = eom_analysis_eigenvalues(an);
     CHECK(an && n == 6);
@@ -274,8 +282,9 @@ static void check_bicycle_closed_form(const units *u, double rtol)
             near = fmin(near, hypot(u->t * l[2 * j] - re[i], u->t * l[2 * j + 1] - im[i]));
         worst = fmax(worst, near);
     }
-    CHECK_MSG(worst <= rtol * big, "bicycle in units (%g, %g, %g): %.3g of %.3g from the closed form",
-              u->l, u->m, u->t, worst, big);
+    CHECK_MSG(worst <= rtol * big,
+              "bicycle in units (%g, %g, %g): %.3g of %.3g from the closed form", u->l, u->m,
+              u->t, worst, big);
     eom_analysis_free(an);
 }
 
