@@ -258,25 +258,61 @@ static int svd(const eomi_allocator *al, int m, int c, double *S, double *sv, do
     return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
-/* Largest modulus of row (step 1, stride ld) or column (stride 1) i of A
- * and E together. */
-static double line_max(int n, const double *A, const double *E, int i, int row)
+/* The Ruiz factor of a line whose largest modulus is m: 1/sqrt(m)
+ * rounded to a power of 2 (1 for a zero or non-finite line). */
+static double ruiz_factor(double m)
 {
-    size_t at = row ? (size_t)i : (size_t)i * n, step = row ? (size_t)n : 1;
-    double m = 0.0;
-    for (int j = 0; j < n; j++, at += step)
-        m = fmax(m, fmax(fabs(A[at]), fabs(E[at])));
-    return m;
+    int e;
+    if (!(m > 0.0 && isfinite(m)))
+        return 1.0;
+    frexp(1.0 / sqrt(m), &e);
+    return ldexp(1.0, e - 1);
 }
 
-/* Scales row or column i of A and E by f. */
-static void line_scale(int n, double *A, double *E, int i, int row, double f)
+/* One Ruiz pass over the rows of A and E (column by column, for the cache:
+ * the maxima into f first); returns whether a factor differed from 1. */
+static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
 {
-    size_t at = row ? (size_t)i : (size_t)i * n, step = row ? (size_t)n : 1;
-    for (int j = 0; j < n; j++, at += step) {
-        A[at] *= f;
-        E[at] *= f;
+    int changed = 0;
+    for (int i = 0; i < n; i++)
+        f[i] = 0.0;
+    for (size_t j = 0; j < (size_t)n; j++)
+        for (int i = 0; i < n; i++)
+            f[i] = fmax(f[i], fmax(fabs(A[i + j * n]), fabs(E[i + j * n])));
+    for (int i = 0; i < n; i++) {
+        f[i] = ruiz_factor(f[i]);
+        changed |= f[i] != 1.0;
+        if (rows)
+            rows[i] *= f[i];
     }
+    for (size_t j = 0; changed && j < (size_t)n; j++)
+        for (int i = 0; i < n; i++) {
+            A[i + j * n] *= f[i];
+            E[i + j * n] *= f[i];
+        }
+    return changed;
+}
+
+/* The same over the columns. */
+static int ruiz_columns(int n, double *A, double *E, double *cols)
+{
+    int changed = 0;
+    for (size_t j = 0; j < (size_t)n; j++) {
+        double m = 0.0, *a = A + j * n, *e = E + j * n;
+        for (int i = 0; i < n; i++)
+            m = fmax(m, fmax(fabs(a[i]), fabs(e[i])));
+        double f = ruiz_factor(m);
+        if (f == 1.0)
+            continue;
+        changed = 1;
+        if (cols)
+            cols[j] *= f;
+        for (int i = 0; i < n; i++) {
+            a[i] *= f;
+            e[i] *= f;
+        }
+    }
+    return changed;
 }
 
 /* Equilibrates the rows and columns of [A; E] jointly (Ruiz's iteration:
@@ -287,23 +323,16 @@ static void line_scale(int n, double *A, double *E, int i, int row, double f)
  * depend on the units of the states or of the equations.  DGGBAL's
  * scaling is not used: on a long chain it produced entries of 1e-214.
  * The factors applied to each row and column multiply rows and cols (n
- * each, either may be NULL). */
-void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols)
+ * each, either may be NULL); work holds n doubles.  A sweep that changes
+ * nothing ends it (the next ones would change nothing either). */
+void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols,
+                             double *work)
 {
-    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++)
-        for (int row = 1; row >= 0; row--) {
-            double *factor = row ? rows : cols;
-            for (int i = 0; i < n; i++) {
-                double m = line_max(n, A, E, i, row);
-                int e;
-                if (m > 0.0 && isfinite(m)) {
-                    frexp(1.0 / sqrt(m), &e);
-                    line_scale(n, A, E, i, row, ldexp(1.0, e - 1));
-                    if (factor)
-                        factor[i] = ldexp(factor[i], e - 1);
-                }
-            }
-        }
+    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++) {
+        int changed = ruiz_rows(n, A, E, work, rows);
+        if (!(ruiz_columns(n, A, E, cols) | changed))
+            break;
+    }
 }
 
 /* S = [A, -E W] (n x (n + k)). */
@@ -392,7 +421,7 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     } else {
         memcpy(E, ss->E, nn * sizeof *E);
     }
-    eoma_equilibrate_pencil(n, A, E, NULL, NULL);
+    eoma_equilibrate_pencil(n, A, E, NULL, NULL, W); /* W: scratch until the Wong steps */
     int status = EOM_OK, k = 0;
     for (int prev = -1; !status && k > prev && k < n;) {
         prev = k;

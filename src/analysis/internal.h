@@ -28,8 +28,9 @@ int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double
 
 /* Joint row and column equilibration of the pencil (A, E) (n x n) by
  * powers of 2 (eigen.c): (A, E) := diag(f) (A, E) diag(g); rows and cols,
- * when not NULL, are multiplied by f and g. */
-void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols);
+ * when not NULL, are multiplied by f and g; work holds n doubles. */
+void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols,
+                             double *work);
 
 /* eom_eigen_property values */
 #define EOMA_NPROP 5

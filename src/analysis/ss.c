@@ -448,9 +448,9 @@ static void scale_rows(int n, int k, double *X, const double *f, int inverse)
  * whole pencil; unequilibrated, that is large against the rows and
  * columns of small units (the bicycle in mm/g/ms: the kinematic rows
  * against mass rows 1e5 larger lost 9 digits of the capsize root).
- * Returns k. */
+ * work: n doubles of scratch.  Returns k. */
 static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, double *C,
-                             double *rows, double *cols)
+                             double *rows, double *cols, double *work)
 {
     int n = ss->n, m = ss->m, p = ss->p, k = 0;
     memcpy(A, ss->A, (size_t)n * n * sizeof *A);
@@ -459,14 +459,14 @@ static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, 
     memcpy(C, ss->C, (size_t)p * n * sizeof *C);
     for (int i = 0; i < n; i++)
         rows[i] = cols[i] = 1.0;
-    eoma_equilibrate_pencil(n, A, E, rows, cols);
+    eoma_equilibrate_pencil(n, A, E, rows, cols, work);
     double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
     double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
     if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
         frexp(ne / na, &k);
         for (size_t i = 0; i < (size_t)n * n; i++)
             A[i] = ldexp(A[i], k);
-        eoma_equilibrate_pencil(n, A, E, rows, cols);
+        eoma_equilibrate_pencil(n, A, E, rows, cols, work);
     }
     for (size_t i = 0; i < (size_t)n * m; i++)
         B[i] = ldexp(B[i], k);
@@ -493,7 +493,7 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         return EOM_ERR_NOMEM;
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
     double *rows = C + (size_t)p * n, *cols = rows + n;
-    int k = equilibrated_copy(ss, A, E, B, C, rows, cols);
+    int k = equilibrated_copy(ss, A, E, B, C, rows, cols, Z); /* Z: scratch until TG01FD */
     int r, r22, status;
     double t = tol > 0.0 ? tol : (double)n * n * DBL_EPSILON;
     status = eoma_tg01fd(al, n, m, p, A, E, B, C, Z, t, &r, &r22);
