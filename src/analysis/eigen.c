@@ -204,9 +204,10 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
         int d = 0;
         while (d < md && sv[md - 1 - d] <= tol * smax)
             d++;
-        d = d < budget ? d : budget;
-        if (d == 0)
-            break;
+        /* the pencil counted budget more zeros: where tol sees none (a
+         * change of states or of units rounds the explicit A above it),
+         * the smallest singular value is the next one */
+        d = d == 0 ? 1 : d < budget ? d : budget;
         /* P = [V(:, md-d:md), V(:, 0:md-d)], V = VT' */
         for (int j = 0; j < md; j++) {
             int src = j < d ? md - d + j : j - d;
@@ -279,23 +280,25 @@ static void line_scale(int n, double *A, double *E, int i, int row, double f)
     }
 }
 
-/* Equilibrates the rows and columns of [A; E] jointly (Ruiz's iteration:
- * each row and column divided by the square root of its largest entry,
- * rounded to a power of 2 so that the scaling itself is exact).  The same
- * row and column scalings for A and E are an equivalence of the pencil
- * (eigenvalues and null-space dimensions unchanged); the result does not
- * depend on the units of the states or of the equations.  DGGBAL's
- * scaling is not used: on a long chain it produced entries of 1e-214. */
-static void equilibrate_pencil(int n, double *A, double *E)
+/* Ruiz equilibration of (A, E) with its factors (internal.h). */
+void eoma_equilibrate_pencil(int n, double *A, double *E, double *dr, double *dc)
 {
+    for (int i = 0; i < n; i++) {
+        if (dr)
+            dr[i] = 1.0;
+        if (dc)
+            dc[i] = 1.0;
+    }
     for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++)
         for (int row = 1; row >= 0; row--)
             for (int i = 0; i < n; i++) {
-                double m = line_max(n, A, E, i, row);
+                double m = line_max(n, A, E, i, row), *d = row ? dr : dc;
                 int e;
                 if (m > 0.0 && isfinite(m)) {
                     frexp(1.0 / sqrt(m), &e);
                     line_scale(n, A, E, i, row, ldexp(1.0, e - 1));
+                    if (d)
+                        d[i] = ldexp(d[i], e - 1);
                 }
             }
 }
@@ -386,7 +389,7 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     } else {
         memcpy(E, ss->E, nn * sizeof *E);
     }
-    equilibrate_pencil(n, A, E);
+    eoma_equilibrate_pencil(n, A, E, NULL, NULL);
     int status = EOM_OK, k = 0;
     for (int prev = -1; !status && k > prev && k < n;) {
         prev = k;

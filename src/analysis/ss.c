@@ -430,6 +430,29 @@ static int ss_copy(const eom_ss *s, eom_ss **out)
     return EOM_OK;
 }
 
+/* X (n x c) := diag(d) X. */
+static void scale_rows(int n, int c, double *X, const double *d)
+{
+    for (int j = 0; j < c; j++)
+        for (int i = 0; i < n; i++)
+            X[i + (size_t)j * n] *= d[i];
+}
+
+/* (A, E, B, C) := (Dr A Dc, Dr E Dc, Dr B, C Dc), the pencil equilibrated
+ * (eoma_equilibrate_pencil): the same system in the states x_s = Dc^-1 x
+ * and the equations scaled by Dr, so that TG01FD's orthogonal reduction
+ * and rank decision do not depend on the units of the states (a
+ * descriptor E = [I 0; 0 M] in mm and g mixes entries 1 and 1e9). */
+static void equilibrate(int n, int m, int p, double *A, double *E, double *B, double *C,
+                        double *dr, double *dc)
+{
+    eoma_equilibrate_pencil(n, A, E, dr, dc);
+    scale_rows(n, m, B, dr);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < p; i++)
+            C[i + (size_t)j * p] *= dc[j];
+}
+
 int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
 {
     if (!out)
@@ -442,14 +465,16 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     const eomi_allocator *al = &ss->alloc;
     int n = ss->n, m = ss->m, p = ss->p;
     size_t nn = (size_t)n * n;
-    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n);
+    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n + 2 * (size_t)n);
     if (!w)
         return EOM_ERR_NOMEM;
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
+    double *dr = C + (size_t)p * n, *dc = dr + n;
     memcpy(A, ss->A, nn * sizeof *A);
     memcpy(E, ss->E, nn * sizeof *E);
     memcpy(B, ss->B, (size_t)n * m * sizeof *B);
     memcpy(C, ss->C, (size_t)p * n * sizeof *C);
+    equilibrate(n, m, p, A, E, B, C, dr, dc);
     int r, r22, status;
     double t = tol > 0.0 ? tol : (double)n * n * DBL_EPSILON;
     status = eoma_tg01fd(al, n, m, p, A, E, B, C, Z, t, &r, &r22);
@@ -511,6 +536,8 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         if (m > 0)
             la_gemm('N', 'N', n, m, n2, -1.0, Z + (size_t)r * n, n, Y, n2, 0.0, U, n);
     }
+    scale_rows(n, r, T, dc);
+    scale_rows(n, m, U, dc);
     if (ss->PHI && r > 0)
         la_gemm('N', 'N', ss->ncoord, r, n, 1.0, ss->PHI, ss->ncoord, T, n, 0.0, ex->PHI,
                 ss->ncoord);
