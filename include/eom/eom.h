@@ -292,15 +292,13 @@ EOM_API const void *eom_system_item(const eom_system *sys, int index, int *type)
  *   ORTHONORMAL  the null-space coordinates of EoM (q1 .., w1 ..), as the
  *                original EoM gives them.
  * Eigenvalues and transfer functions are the same either way.  The
- * default, EOM_COORDINATES_DEFAULT, is ORTHONORMAL for now: the analysis'
- * count of structural zero eigenvalues (docs/analysis.md) is a rank
- * decision at a few eps that the transformation's round-off can upset in
- * some models (the bicycle in mm), so physical coordinates are asked for. */
+ * default, EOM_COORDINATES_DEFAULT, is PHYSICAL; ORTHONORMAL gives results
+ * comparable to EoM's own. */
 typedef enum eom_coordinates {
     EOM_COORDINATES_PHYSICAL = 0,
     EOM_COORDINATES_ORTHONORMAL = 1
 } eom_coordinates;
-#define EOM_COORDINATES_DEFAULT EOM_COORDINATES_ORTHONORMAL
+#define EOM_COORDINATES_DEFAULT EOM_COORDINATES_PHYSICAL
 /* Sets (EOM_OK; EOM_ERR_ARGUMENT for an unknown value) or returns the
  * choice of sys (EOM_COORDINATES_DEFAULT for a NULL sys or unless set). */
 EOM_API int eom_system_set_coordinates(eom_system *sys, int which);

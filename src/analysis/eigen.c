@@ -260,13 +260,13 @@ static int svd(const eomi_allocator *al, int m, int c, double *S, double *sv, do
 }
 
 /* Largest modulus of row (step 1, stride ld) or column (stride 1) i of A
- * and E together. */
+ * (unless NULL) and E together. */
 static double line_max(int n, const double *A, const double *E, int i, int row)
 {
     size_t at = row ? (size_t)i : (size_t)i * n, step = row ? (size_t)n : 1;
     double m = 0.0;
     for (int j = 0; j < n; j++, at += step)
-        m = fmax(m, fmax(fabs(A[at]), fabs(E[at])));
+        m = fmax(m, fmax(A ? fabs(A[at]) : 0.0, fabs(E[at])));
     return m;
 }
 
@@ -281,7 +281,7 @@ static void line_scale(int n, double *A, double *E, int i, int row, double f)
 }
 
 /* Ruiz equilibration of (A, E) with its factors (internal.h). */
-void eoma_equilibrate_pencil(int n, double *A, double *E, double *dr, double *dc)
+void eoma_equilibrate_pencil(int n, double *A, double *E, int by_e, double *dr, double *dc)
 {
     for (int i = 0; i < n; i++) {
         if (dr)
@@ -292,7 +292,7 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *dr, double *dc
     for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++)
         for (int row = 1; row >= 0; row--)
             for (int i = 0; i < n; i++) {
-                double m = line_max(n, A, E, i, row), *d = row ? dr : dc;
+                double m = line_max(n, by_e ? NULL : A, E, i, row), *d = row ? dr : dc;
                 int e;
                 if (m > 0.0 && isfinite(m)) {
                     frexp(1.0 / sqrt(m), &e);
@@ -389,7 +389,7 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     } else {
         memcpy(E, ss->E, nn * sizeof *E);
     }
-    eoma_equilibrate_pencil(n, A, E, NULL, NULL);
+    eoma_equilibrate_pencil(n, A, E, 0, NULL, NULL);
     int status = EOM_OK, k = 0;
     for (int prev = -1; !status && k > prev && k < n;) {
         prev = k;

@@ -118,13 +118,13 @@ int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);
 
 /* Equilibrates the rows and columns of the n x n pencil (A, E) jointly
  * (Ruiz's iteration: each row and column divided by the square root of its
- * largest entry, rounded to a power of 2 so that the scaling itself is
- * exact): A := Dr A Dc, E := Dr E Dc, the factors into dr and dc (n each)
- * unless NULL.  An equivalence of the pencil (eigenvalues and null-space
+ * largest entry, in A and E, or in E alone when by_e, rounded to a power
+ * of 2 so that the scaling itself is exact): A := Dr A Dc, E := Dr E Dc,
+ * the factors into dr and dc (n each) unless NULL.  An equivalence of the pencil (eigenvalues and null-space
  * dimensions unchanged) that divides out the units of each state and of
  * each equation.  DGGBAL's scaling is not used: on a long chain it
  * produced entries of 1e-214 (docs/analysis.md). */
-void eoma_equilibrate_pencil(int n, double *A, double *E, double *dr, double *dc);
+void eoma_equilibrate_pencil(int n, double *A, double *E, int by_e, double *dr, double *dc);
 
 /* Eigen part of eom_analyse (eigen.c): fills eig, prop, modes, centres,
  * track from the explicit state space ex; the number of structural zeros

@@ -438,15 +438,17 @@ static void scale_rows(int n, int c, double *X, const double *d)
             X[i + (size_t)j * n] *= d[i];
 }
 
-/* (A, E, B, C) := (Dr A Dc, Dr E Dc, Dr B, C Dc), the pencil equilibrated
- * (eoma_equilibrate_pencil): the same system in the states x_s = Dc^-1 x
- * and the equations scaled by Dr, so that TG01FD's orthogonal reduction
- * and rank decision do not depend on the units of the states (a
- * descriptor E = [I 0; 0 M] in mm and g mixes entries 1 and 1e9). */
+/* (A, E, B, C) := (Dr A Dc, Dr E Dc, Dr B, C Dc), E equilibrated
+ * (eoma_equilibrate_pencil by E's entries alone): the same system in the
+ * states x_s = Dc^-1 x and the equations scaled by Dr, so that TG01FD's
+ * orthogonal reduction and rank decision do not depend on the units of
+ * the states (a descriptor E = [I 0; 0 M] in mm and g mixes entries 1 and
+ * 1e9).  A's entries do not steer it: scaled by them, the mass block of a
+ * long chain (stiffness 1e3, masses 1) lost digits in the reduction. */
 static void equilibrate(int n, int m, int p, double *A, double *E, double *B, double *C,
                         double *dr, double *dc)
 {
-    eoma_equilibrate_pencil(n, A, E, dr, dc);
+    eoma_equilibrate_pencil(n, A, E, 1, dr, dc);
     scale_rows(n, m, B, dr);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < p; i++)

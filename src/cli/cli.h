@@ -53,15 +53,16 @@ typedef struct eomcli_args {
     const char *usage_text; /* printed after usage errors and by --help */
     const char *help_text;  /* printed by --help after the usage */
     const char *model;
-    int flags;              /* EOM_JSON_LENIENT, EOMCLI_PHYSICAL */
+    int flags;              /* EOM_JSON_LENIENT, EOMCLI_ORTHONORMAL */
     eomcli_setting *sets;
     int nsets;
     int only_files;         /* after "--" */
 } eomcli_args;
 
-/* --coordinates physical, among the loader flags of eomcli_args and
- * eomcli_build (a bit the loader does not use). */
-#define EOMCLI_PHYSICAL 0x10000
+/* --coordinates orthonormal, among the loader flags of eomcli_args and
+ * eomcli_build (a bit the loader does not use); without it the library's
+ * default, EOM_COORDINATES_DEFAULT (physical). */
+#define EOMCLI_ORTHONORMAL 0x10000
 
 /* Room for argc settings; EOMCLI_FAILED (reported) when memory runs out. */
 int eomcli_args_init(eomcli_args *a, const char *command, const char *usage_text,
@@ -159,10 +160,11 @@ typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
 
 /* eom linearise --format mat (mat_out.c): A, B, C, D, E and the state,
- * input and output names of res into the MAT-file path (level 5, written
- * atomically).  EOMCLI_OK, or EOMCLI_FAILED having said why on stderr
- * (also when eom was built without libmatio). */
-int eomcli_write_mat(const char *path, const eom_result *res);
+ * input and output names of res, or of its explicit form ex when not NULL
+ * (--explicit; the same inputs and outputs), into the MAT-file path
+ * (level 5, written atomically).  EOMCLI_OK, or EOMCLI_FAILED having said
+ * why on stderr (also when eom was built without libmatio). */
+int eomcli_write_mat(const char *path, const eom_result *res, const struct eom_ss *ex);
 
 /* Flushes standard output: EOMCLI_OK, or EOMCLI_FAILED with a message on
  * stderr when anything written to it was lost (a full disk, a closed

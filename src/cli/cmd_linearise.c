@@ -26,10 +26,10 @@ static const char help_text[] =
     "                    the --output FILE\n"
     "  --explicit        the explicit form x' = A x + B u (E = I): the algebraic\n"
     "                    states (inputs, massless motions) eliminated, the\n"
-    "                    others kept with their names (JSON only)\n"
-    "  --coordinates physical  named physical states (coordinate items, body\n"
-    "                    motions, their rates) instead of the orthonormal ones of\n"
-    "                    EoM, q1 .., w1 .. (the default)\n"
+    "                    others kept with their names\n"
+    "  --coordinates orthonormal  the orthonormal states of EoM, q1 .., w1 ..,\n"
+    "                    instead of the named physical ones (coordinate items,\n"
+    "                    body motions, their rates: the default)\n"
     "  --help            show this text\n"
     "\n"
     "Exit status: 0 success, 1 the model could not be loaded or linearised,\n"
@@ -71,8 +71,6 @@ static int parse_args(int argc, char **argv, eomcli_args *o, const char **output
     }
     if (!st && *mat && !*output)
         return eomcli_usage_error(o, "%s needs --output FILE", "--format mat");
-    if (!st && *mat && *explicit_form)
-        return eomcli_usage_error(o, "%s is for the JSON output only", "--explicit");
     return st ? st : eomcli_args_done(o);
 }
 
@@ -298,7 +296,7 @@ static int linearise(const eomcli_args *o, const char *output, int mat, int want
         eom_ss *ex = NULL;
         code = want_explicit ? explicit_form(o->model, res, &ex) : EOMCLI_OK;
         if (!code)
-            code = mat ? eomcli_write_mat(output, res) : write_result(output, model, sys, res, ex);
+            code = mat ? eomcli_write_mat(output, res, ex) : write_result(output, model, sys, res, ex);
         eom_ss_free(ex);
     }
     eom_result_free(res);

@@ -235,7 +235,7 @@ static int make_study(const study_options *o, eom_study **out)
 {
     char msg[1024];
     /* eigenvalues and responses do not depend on the coordinates */
-    int status = eom_study_create(o->base.model, o->base.flags & ~EOMCLI_PHYSICAL, out, msg,
+    int status = eom_study_create(o->base.model, o->base.flags & ~EOMCLI_ORTHONORMAL, out, msg,
                                   sizeof msg);
     if (status) {
         eomcli_report(o->base.model, status, msg);

@@ -94,11 +94,11 @@ int eomcli_build(const char *path, int flags, const eomcli_setting *s, int n,
         eomcli_report(path, EOM_ERR_NOMEM, "out of memory");
         return EOMCLI_FAILED;
     }
-    int status = eom_json_model_set_coordinates(*model, flags & EOMCLI_PHYSICAL
-                                                            ? EOM_COORDINATES_PHYSICAL
+    int status = eom_json_model_set_coordinates(*model, flags & EOMCLI_ORTHONORMAL
+                                                            ? EOM_COORDINATES_ORTHONORMAL
                                                             : EOM_COORDINATES_DEFAULT);
     if (!status)
-        status = load_model(*model, path, flags & ~EOMCLI_PHYSICAL);
+        status = load_model(*model, path, flags & ~EOMCLI_ORTHONORMAL);
     for (int i = 0; i < n && !status; i++)
         status = s[i].is_number ? eom_json_model_set_parameter(*model, s[i].name, s[i].value)
                                 : eom_json_model_set_parameter_text(*model, s[i].name, s[i].text);
@@ -345,8 +345,8 @@ int eomcli_take_arg(eomcli_args *a, int argc, char **argv, int *i)
     int missing = 0;
     const char *coords = eomcli_option_value("--coordinates", argc, argv, i, &missing);
     if (coords && (strcmp(coords, "physical") == 0 || strcmp(coords, "orthonormal") == 0)) {
-        a->flags = strcmp(coords, "physical") == 0 ? a->flags | EOMCLI_PHYSICAL
-                                                   : a->flags & ~EOMCLI_PHYSICAL;
+        a->flags = strcmp(coords, "orthonormal") == 0 ? a->flags | EOMCLI_ORTHONORMAL
+                                                      : a->flags & ~EOMCLI_ORTHONORMAL;
         return 1;
     }
     if (coords || missing)

@@ -12,13 +12,15 @@
 
 #include "base/text.h"
 #include "cli.h"
+#include "eom/eom_analysis.h"
 
 #ifndef EOM_HAVE_MATIO
 
-int eomcli_write_mat(const char *path, const eom_result *res)
+int eomcli_write_mat(const char *path, const eom_result *res, const eom_ss *ex)
 {
     (void)path;
     (void)res;
+    (void)ex;
     fputs("eom linearise: --format mat: this eom was built without libmatio "
           "(Debian: libmatio-dev)\n", stderr);
     return EOMCLI_FAILED;
@@ -81,7 +83,21 @@ static int write_name_list(mat_t *mat, const char *var, const eom_result *res, i
     return err;
 }
 
-static int write_variables(mat_t *mat, const eom_result *res)
+/* The states' names of the explicit form ex ("" where it has none). */
+static int write_ss_state_names(mat_t *mat, const eom_ss *ex)
+{
+    int n = eom_ss_dimension(ex, EOM_DIM_STATES);
+    const char **names = malloc(((size_t)n + 1) * sizeof *names);
+    for (int i = 0; names && i < n; i++)
+        names[i] = eom_ss_state_name(ex, i);
+    int err = !names || write_names(mat, "state_names", names, n);
+    free(names);
+    return err;
+}
+
+/* The matrices and names of res, or of its explicit form ex (not NULL):
+ * the inputs and outputs are the same. */
+static int write_variables(mat_t *mat, const eom_result *res, const eom_ss *ex)
 {
     static const struct {
         const char *name;
@@ -90,12 +106,16 @@ static int write_variables(mat_t *mat, const eom_result *res)
     int err = 0;
     for (size_t k = 0; k < sizeof mats / sizeof mats[0] && !err; k++) {
         int rows = 0, cols = 0;
-        const double *m = eom_result_matrix(res, mats[k].which, &rows, &cols);
+        const double *m = ex ? eom_ss_matrix(ex, mats[k].which, &rows, &cols)
+                             : eom_result_matrix(res, mats[k].which, &rows, &cols);
         err = write_matrix(mat, mats[k].name, m, rows, cols);
     }
-    err = err || write_name_list(mat, "state_names", res,
-                                 eom_result_dimension(res, EOM_DIM_STATES),
-                                 eom_result_state_name);
+    if (ex)
+        err = err || write_ss_state_names(mat, ex);
+    else
+        err = err || write_name_list(mat, "state_names", res,
+                                     eom_result_dimension(res, EOM_DIM_STATES),
+                                     eom_result_state_name);
     err = err || write_name_list(mat, "input_names", res,
                                  eom_result_dimension(res, EOM_DIM_INPUTS),
                                  eom_result_input_name);
@@ -116,14 +136,14 @@ static int cannot_write(const char *path, int err)
 /* matio writes by path: it writes the temporary name eomcli_file reserves
  * (which the signal handler removes), and commit renames it onto path, so
  * a complete file appears under path or none. */
-int eomcli_write_mat(const char *path, const eom_result *res)
+int eomcli_write_mat(const char *path, const eom_result *res, const eom_ss *ex)
 {
     eomcli_file f;
     const char *tmp = eomcli_file_reserve(&f, path);
     if (!tmp)
         return cannot_write(path, errno);
     mat_t *mat = Mat_CreateVer(tmp, "libeom: eom linearise", MAT_FT_MAT5);
-    int err = !mat || write_variables(mat, res);
+    int err = !mat || write_variables(mat, res, ex);
     if (mat && Mat_Close(mat) != 0)
         err = 1;
     if (err) {

@@ -380,6 +380,8 @@ static void escape_ascii(texbuf *b, unsigned char c)
     case '>': tb_puts(b, "\\eomgt{}"); break;
     case '|': tb_puts(b, "\\eombar{}"); break;
     case '"': tb_puts(b, "\\eomquote{}"); break;
+    /* a straight quote, not TeX's closing one (a rate state: "x'") */
+    case '\'': tb_puts(b, "\\textquotesingle{}"); break;
     case '-': tb_puts(b, "-{}"); break; /* no -- or --- ligatures */
     default:
         tb_putc(b, c < 0x20 || c == 0x7f ? ' ' : (char)c); /* no \par, no tabs */

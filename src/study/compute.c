@@ -126,12 +126,9 @@ int eom_study_worker_create(const eom_study *st, eom_study_worker **out)
     for (int k = 0; k < st->nfreq; k++)
         w->freq_hz[k] = st->freq[k] / (2.0 * M_PI);
     /* A study stores only what the states' choice leaves unchanged
-     * (eigenvalues, responses, gains): it linearises in the orthonormal
-     * coordinates, in which the analysis' structural-zero decisions hold
-     * best (docs/method.md "Coordinates"). */
-    int status = eom_json_model_set_coordinates(w->model, EOM_COORDINATES_ORTHONORMAL);
-    if (!status)
-        status = eom_json_model_load_string(w->model, st->model_text, st->source, st->json_flags);
+     * (eigenvalues, responses, gains): it linearises in the library's
+     * default coordinates (docs/method.md "Coordinates"). */
+    int status = eom_json_model_load_string(w->model, st->model_text, st->source, st->json_flags);
     for (int i = 0; i < st->nsets && !status; i++)
         status = eom_json_model_set_parameter(w->model, st->sets[i].name, st->sets[i].value);
     if (status) {

@@ -102,10 +102,8 @@ int eom_study_create_from_string(const char *json, const char *source, int json_
     }
     st->json_flags = json_flags;
     st->chunk_size = 1024;
-    /* orthonormal coordinates, as every point's (compute.c) */
-    int status = eom_json_model_set_coordinates(st->nominal, EOM_COORDINATES_ORTHONORMAL);
-    if (!status)
-        status = eom_json_model_load_string(st->nominal, json, st->source, json_flags);
+    /* the default coordinates, as every point's (compute.c) */
+    int status = eom_json_model_load_string(st->nominal, json, st->source, json_flags);
     if (status) {
         study_fail(errbuf, errsize, status, "%s", eom_json_errmsg(st->nominal));
         eom_study_free(st);

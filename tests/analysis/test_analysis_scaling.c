@@ -8,7 +8,9 @@
  * - a chain of 640 hinged bodies keeps its lowest pair (no structural
  *   zero: it is a cantilever), equal to the smallest finite generalised
  *   eigenvalue of its own (A, E) by LAPACKE_dggevx in the test, within
- *   that solver's own error bound.
+ *   that solver's own error bound;
+ * - each in the physical and in the orthonormal coordinates (issue 15),
+ *   with the same number of structural zeros in both.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <float.h>
@@ -158,10 +160,16 @@ static eom_system *bicycle(const units *u)
     return s;
 }
 
-static eom_analysis *analyse(eom_system *s)
+/* The states of every run (eom_system_set_coordinates): the checks hold
+ * in both. */
+static const int coordinates[2] = {EOM_COORDINATES_PHYSICAL, EOM_COORDINATES_ORTHONORMAL};
+static const char *const coordinates_name[2] = {"physical", "orthonormal"};
+
+static eom_analysis *analyse(eom_system *s, int which)
 {
     eom_result *res = NULL;
     eom_analysis *an = NULL;
+    CHECK_STATUS(eom_system_set_coordinates(s, which), EOM_OK);
     int st = eom_linearise(s, &res);
     CHECK_MSG(st == EOM_OK, "eom_linearise: %s", eom_errmsg(s));
     eom_analysis_options o;
@@ -177,10 +185,12 @@ static eom_analysis *analyse(eom_system *s)
 /* The model in SI and in mm/g/ms: the same eigenvalues after conversion,
  * 1e-10 relative to the largest modulus (the sorted lists match one to
  * one; the sort is by modulus and conversion preserves it). */
-static void check_scaling(const char *name, eom_system *(*build)(const units *), double rtol)
+static int check_scaling_in(const char *name, eom_system *(*build)(const units *), double rtol,
+                            int which)
 {
+    int nstruct = -1;
     const units si = {1, 1, 1}, mm = {1e3, 1e3, 1e3};
-    eom_analysis *a = analyse(build(&si)), *b = analyse(build(&mm));
+    eom_analysis *a = analyse(build(&si), which), *b = analyse(build(&mm), which);
     CHECK(a && b);
     if (!a || !b)
         goto done;
@@ -204,9 +214,24 @@ static void check_scaling(const char *name, eom_system *(*build)(const units *),
     }
     CHECK_MSG(big > 0.0 && worst <= rtol * big, "%s: eigenvalues differ by %.3g of %.3g", name,
               worst, big);
+    nstruct = eom_analysis_structural_zeros(a);
 done:
     eom_analysis_free(a);
     eom_analysis_free(b);
+    return nstruct;
+}
+
+/* check_scaling_in in both coordinates, with the same structural zeros. */
+static void check_scaling(const char *name, eom_system *(*build)(const units *), double rtol)
+{
+    int nstruct[2];
+    for (int c = 0; c < 2; c++) {
+        char label[128];
+        snprintf(label, sizeof label, "%s (%s)", name, coordinates_name[c]);
+        nstruct[c] = check_scaling_in(label, build, rtol, coordinates[c]);
+    }
+    CHECK_MSG(nstruct[0] == nstruct[1] && nstruct[0] >= 0, "%s: %d structural zeros (physical), "
+              "%d (orthonormal)", name, nstruct[0], nstruct[1]);
 }
 
 /* Smallest-modulus finite generalised eigenvalue of (A, E) by dggevx (no
@@ -238,10 +263,11 @@ static double lowest_pencil_root(const eom_result *res, double *im, double *boun
     return best;
 }
 
-static void test_chain(void)
+static void test_chain(int which)
 {
     eom_system *s = chain_build(640, 0.5, 1.0, 1000.0);
     eom_result *res = NULL;
+    CHECK_STATUS(eom_system_set_coordinates(s, which), EOM_OK);
     CHECK_STATUS(eom_linearise(s, &res), EOM_OK);
     eom_analysis_options o;
     eom_analysis_options_init(&o);
@@ -275,6 +301,7 @@ int main(void)
      * its largest root (5e-9 of the capsize root), so the issue's 1e-10 is
      * not met yet; this guards the measured level */
     check_scaling("bicycle", bicycle, 3e-10);
-    test_chain();
+    for (int c = 0; c < 2; c++)
+        test_chain(coordinates[c]);
     return test_summary("analysis_scaling");
 }

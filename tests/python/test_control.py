@@ -102,9 +102,10 @@ class Control(unittest.TestCase):
         with self.assertRaises(TypeError):
             ss.to_mat(3.5)
 
-    def check_mat(self, vars_, model):
-        """MAT variables equal bit for bit to the JSON of eom linearise."""
-        js = cli_json("linearise", model)
+    def check_mat(self, vars_, model, *options):
+        """MAT variables equal bit for bit to the JSON of eom linearise
+        (with the same options)."""
+        js = cli_json("linearise", model, *options)
         for name in "ABCDE":
             assert_same_numbers(self, [v for row in js[name] for v in row],
                                 np.asarray(vars_[name]), name)
@@ -116,23 +117,28 @@ class Control(unittest.TestCase):
 
     def test_cli_mat(self):
         with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as scratch:
-            for model in (os.path.join(MODELS, "bicycle.json"), data("smd.json")):
+            # the explicit form too: the smd's input state is eliminated
+            for model, options in ((os.path.join(MODELS, "bicycle.json"), ()),
+                                   (data("smd.json"), ()), (data("smd.json"), ("--explicit",))):
                 out = os.path.join(d, "ss.mat")
                 run = subprocess.run([eomtest.CLI, "linearise", model, "--format", "mat",
-                                      "--output", out], stderr=subprocess.PIPE)
+                                      "--output", out] + list(options), stderr=subprocess.PIPE)
                 if run.returncode == 1 and b"built without libmatio" in run.stderr:
                     self.skipTest("eom is built without libmatio (cli_no_matio checks it)")
                 self.assertEqual(run.returncode, 0, run.stderr)
                 self.assertEqual(sorted(os.listdir(d)), ["ss.mat"])  # no temporary left
-                self.check_mat(scipy.io.loadmat(out), model)
+                self.check_mat(scipy.io.loadmat(out), model, *options)
+                if options:
+                    full = cli_json("linearise", model)
+                    self.assertLess(len(scipy.io.loadmat(out)["A"]), len(full["A"]))
                 if shutil.which("octave"):
-                    self.check_octave(out, model, scratch)
+                    self.check_octave(out, model, scratch, *options)
             bad = subprocess.run([eomtest.CLI, "linearise", data("smd.json"), "--format", "mat"],
                                  stderr=subprocess.PIPE)
             self.assertEqual(bad.returncode, 2)
             self.assertIn(b"--output", bad.stderr)
 
-    def check_octave(self, mat, model, folder):
+    def check_octave(self, mat, model, folder, *options):
         """Octave's load, written back as %.17g text: the same numbers."""
         txt = os.path.join(folder, "octave.txt")
         script = ("load('%s'); f = fopen('%s', 'w'); for v = {A, B, C, D, E}, "
@@ -142,7 +148,7 @@ class Control(unittest.TestCase):
         subprocess.run(["octave", "--no-gui", "--no-window-system", "-q", "--eval", script],
                        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         lines = open(txt, encoding="utf-8").read().splitlines()
-        js = cli_json("linearise", model)
+        js = cli_json("linearise", model, *options)
         k = 0
         for name in "ABCDE":
             col_major = np.asarray(js[name], dtype=float).T.ravel() if js[name] else []

@@ -61,7 +61,7 @@ class Memory(unittest.TestCase):
         self.assertTrue(ss.closed)
         for _ in range(1000):  # reuse the freed memory
             eom.load(data("bicycle.json")).linearise()
-        np.testing.assert_array_equal(A, [[0, 1, 0], [-10, -0.1, -1], [0, 0, -1]])
+        np.testing.assert_array_equal(A, [[0, 1, 0], [-10, -0.1, 1], [0, 0, -1]])
         np.testing.assert_array_equal(gain, [[0.1], [0], [1]])
         self.assertEqual(ev.size, 2)
         for arr in (A, gain, ev, ss.B, ss.phys, ss.preloads["spring"], ss.deflections["block"]):

@@ -114,9 +114,10 @@ class AnalyseEqualsCli(unittest.TestCase):
 
 
 class PhysicalStates(unittest.TestCase):
-    """--coordinates physical: the spring-mass-damper's states are the
-    block's height, its rate and the force (m z'' = -k z - c z' + f, closed
-    form), named; the CLI gives the same; explicit() keeps the names."""
+    """Physical coordinates (the default): the spring-mass-damper's states
+    are the block's height, its rate and the force (m z'' = -k z - c z' +
+    f, closed form), named; the CLI gives the same; explicit() keeps the
+    names; "orthonormal" gives EoM's q1, w1."""
 
     def test_smd(self):
         with eom.load(data("smd.json")) as system:
@@ -129,7 +130,11 @@ class PhysicalStates(unittest.TestCase):
             c = cli_json("linearise", data("smd.json"), "--coordinates", "physical")
             self.assertEqual(c["state_names"], ss.state_names)
             assert_same_matrix(self, c["A"], ss.A, "smd A")
-            self.assertEqual(system.linearise().state_names, ["q1", "w1", "f"])
+            self.assertEqual(system.linearise().state_names, ss.state_names)
+            assert_same_matrix(self, cli_json("linearise", data("smd.json"))["A"], ss.A,
+                               "smd A in the default coordinates")
+            self.assertEqual(system.linearise(coordinates="orthonormal").state_names,
+                             ["q1", "w1", "f"])
             ce = cli_json("linearise", data("smd.json"), "--coordinates", "physical", "--explicit")
             self.assertEqual(ce["state_names"], ["block.z", "block.z'"])
             self.assertEqual(ce["E"], [[1, 0], [0, 1]])

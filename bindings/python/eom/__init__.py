@@ -327,11 +327,11 @@ class System(_Handle):
         """All items as (type name, fields) pairs."""
         return [self.item(i) for i in range(len(self))]
 
-    def linearise(self, coordinates="orthonormal"):
+    def linearise(self, coordinates="physical"):
         """Linearises the system about its reference state (eom_linearise);
-        returns a StateSpace.  coordinates: "orthonormal" (EoM's states, the
-        default) or "physical" (the coordinate items and bodies' own
-        motions, named: ss.state_names).  Raises EomError naming the item
+        returns a StateSpace.  coordinates: "physical" (the coordinate items
+        and bodies' own motions, named: ss.state_names; the default) or
+        "orthonormal" (EoM's states q1 .., w1 ..).  Raises EomError naming the item
         and field at fault; warnings go through the warnings module
         (EomWarning)."""
         h = self._handle()
