@@ -30,7 +30,7 @@ typedef struct kept_block {
 struct eomi_pool {
     eomi_allocator raw;
     lent_slot *lent;
-    size_t lent_cap, lent_count;
+    size_t lent_cap, lent_count, lent_peak; /* peak: most lent at once this call */
     size_slot *sizes;
     size_t size_cap, size_count;
     size_t kept, stale; /* kept blocks; those stamped by an earlier call */
@@ -169,6 +169,7 @@ static void *lend(eomi_pool *p, size_t size, int zero)
     }
     p->lent[lent_find(p, ptr)] = (lent_slot){ptr, size};
     p->lent_count++;
+    p->lent_peak = p->lent_count > p->lent_peak ? p->lent_count : p->lent_peak;
     return ptr;
 }
 
@@ -271,6 +272,14 @@ void eomi_pool_end(eomi_pool *p)
             p->size_count--;
         }
     }
+    /* After a change of shape (sizes were pruned), the next call of this
+     * shape adopts the blocks still lent out (the result's, with sizes the
+     * table may not hold: state names) and lends as many as this one:
+     * room for both now, so that it asks for nothing.  Failing, that call
+     * grows the table itself. */
+    if (slots)
+        (void)grow_sizes(p, p->size_count + p->lent_count + p->lent_peak);
+    p->lent_peak = 0;
     if (p->lent_count)
         memset(p->lent, 0, p->lent_cap * sizeof *p->lent);
     p->lent_count = 0;
