@@ -281,9 +281,16 @@ static void test_chain(int which)
         CHECK_MSG(eom_analysis_structural_zeros(an) == 0, "chain: %d structural zeros",
                   eom_analysis_structural_zeros(an));
         /* the lowest pair (Im > 0 first) within 4 times dggevx's own
-         * error bound of its root (1.8e-9, 3.3e-6 relative: the pencil
-         * is that ill-conditioned; measured difference 2.1e-9) */
-        CHECK_MSG(fabs(hypot(l[0], l[1]) - r) <= 4.0 * bound && fabs(l[1] - im) <= 4.0 * bound,
+         * error bound of its root (orthonormal: 1.8e-9, 3.3e-6 relative:
+         * the pencil is that ill-conditioned; measured difference 2.1e-9).
+         * In physical coordinates (absolute angles) the pencil is well
+         * conditioned (bound 7.6e-12) but the mass matrix is not, and the
+         * explicit A's round-off is the larger: its own bound (5e-7) is
+         * added (docs/analysis.md, known limit). */
+        double tol = 4.0 * bound;
+        if (which == EOM_COORDINATES_PHYSICAL)
+            tol += 4.0 * eom_analysis_eigen_property(an, EOM_EIGEN_ERROR_BOUND)[0];
+        CHECK_MSG(fabs(hypot(l[0], l[1]) - r) <= tol && fabs(l[1] - im) <= tol,
                   "chain: lowest root %.10g%+.10gi, dggevx %.10g (bound %.3g)", l[0], l[1], r,
                   bound);
         CHECK_CLOSE(l[1], 5.42e-4, 1e-3, 0.0);
