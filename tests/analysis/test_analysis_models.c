@@ -278,10 +278,49 @@ static void test_bicycle(void)
     eom_json_model_free(b.model);
 }
 
+/* The pencil decides how many zeros are structural, the explicit A's
+ * deflation only where (docs/analysis.md): with a deflation tolerance
+ * that no singular value meets, the bicycle at 4 m/s still has its 2
+ * structural zeros (lateral position and yaw) and the published roots. */
+static void test_pencil_count(void)
+{
+    eom_json_model *m = eom_json_model_create();
+    eom_system *s = NULL;
+    int st = eom_json_model_load_file(m, EOM_TEST_DATA "/bicycle.json", 0);
+    if (!st)
+        st = eom_json_model_set_parameter(m, "v", 4.0);
+    if (!st)
+        st = eom_json_model_build(m, &s);
+    CHECK_MSG(st == EOM_OK, "%s", eom_json_errmsg(m));
+    eom_result *res = NULL;
+    eom_analysis *an = NULL;
+    if (s)
+        CHECK_STATUS(eom_linearise(s, &res), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0;
+    o.deflation_tol = 1e-300;
+    if (res)
+        CHECK_STATUS(eom_analyse_result(res, &o, &an), EOM_OK);
+    if (an) {
+        CHECK_MSG(eom_analysis_structural_zeros(an) == 2, "%d structural zeros",
+                  eom_analysis_structural_zeros(an));
+        CHECK(eom_analysis_eigen_count(an) == 6);
+        for (int j = 0; j < 4; j++)
+            CHECK_MSG(find_eig(an, table[4][2 * j], table[4][2 * j + 1], 1e-9) >= 0,
+                      "v=4: %.12f%+.12fi not found", table[4][2 * j], table[4][2 * j + 1]);
+    }
+    eom_analysis_free(an);
+    eom_result_free(res);
+    eom_system_free(s);
+    eom_json_model_free(m);
+}
+
 int main(void)
 {
     test_smd();
     test_massless();
     test_bicycle();
+    test_pencil_count();
     return test_summary("analysis_models");
 }
