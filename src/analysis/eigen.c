@@ -204,9 +204,10 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
         int d = 0;
         while (d < md && sv[md - 1 - d] <= tol * smax)
             d++;
-        d = d < budget ? d : budget;
-        if (d == 0)
-            break;
+        /* the pencil counted budget more zeros: where tol sees none (a
+         * change of states or of units rounds the explicit A above it),
+         * the smallest singular value is the next one */
+        d = d == 0 ? 1 : d < budget ? d : budget;
         /* P = [V(:, md-d:md), V(:, 0:md-d)], V = VT' */
         for (int j = 0; j < md; j++) {
             int src = j < d ? md - d + j : j - d;

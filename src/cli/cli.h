@@ -163,10 +163,11 @@ typedef void (*eomcli_point_text)(FILE *fp, int point, const void *ctx);
 void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx);
 
 /* eom linearise --format mat (mat_out.c): A, B, C, D, E and the state,
- * input and output names of res into the MAT-file path (level 5, written
- * atomically).  EOMCLI_OK, or EOMCLI_FAILED having said why on stderr
- * (also when eom was built without libmatio). */
-int eomcli_write_mat(const char *path, const eom_result *res);
+ * input and output names of res, or of its explicit form ex when not NULL
+ * (--explicit; the same inputs and outputs), into the MAT-file path
+ * (level 5, written atomically).  EOMCLI_OK, or EOMCLI_FAILED having said
+ * why on stderr (also when eom was built without libmatio). */
+int eomcli_write_mat(const char *path, const eom_result *res, const struct eom_ss *ex);
 
 /* Flushes standard output: EOMCLI_OK, or EOMCLI_FAILED with a message on
  * stderr when anything written to it was lost (a full disk, a closed

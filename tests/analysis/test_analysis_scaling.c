@@ -10,7 +10,9 @@
  * - a chain of 640 hinged bodies keeps its lowest pair (no structural
  *   zero: it is a cantilever), equal to the smallest finite generalised
  *   eigenvalue of its own (A, E) by LAPACKE_dggevx in the test, within
- *   that solver's own error bound.
+ *   that solver's own error bound;
+ * - each in the physical and in the orthonormal coordinates (issue 15),
+ *   with the same number of structural zeros in both.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <float.h>
@@ -160,10 +162,16 @@ static eom_system *bicycle(const units *u)
     return s;
 }
 
-static eom_analysis *analyse(eom_system *s)
+/* The states of every run (eom_system_set_coordinates): the checks hold
+ * in both. */
+static const int coordinates[2] = {EOM_COORDINATES_PHYSICAL, EOM_COORDINATES_ORTHONORMAL};
+static const char *const coordinates_name[2] = {"physical", "orthonormal"};
+
+static eom_analysis *analyse(eom_system *s, int which)
 {
     eom_result *res = NULL;
     eom_analysis *an = NULL;
+    CHECK_STATUS(eom_system_set_coordinates(s, which), EOM_OK);
     int st = eom_linearise(s, &res);
     CHECK_MSG(st == EOM_OK, "eom_linearise: %s", eom_errmsg(s));
     eom_analysis_options o;
@@ -176,13 +184,16 @@ static eom_analysis *analyse(eom_system *s)
     return an;
 }
 
-/* The model in SI and in the units mm (mm/g/ms, for instance): the same
- * eigenvalues after conversion, to rtol of the largest modulus. */
-static void check_scaling(const char *name, eom_system *(*build)(const units *), const units *to,
-                          double rtol)
+/* The model in SI and in the units mm (mm/g/ms, for instance), states
+ * chosen by which: the same eigenvalues after conversion, to rtol of the
+ * largest modulus.  Returns the number of structural zeros (-1 on
+ * failure). */
+static int check_scaling_in(const char *name, eom_system *(*build)(const units *), const units *to,
+                            double rtol, int which)
 {
+    int nstruct = -1;
     const units si = {1, 1, 1}, mm = *to;
-    eom_analysis *a = analyse(build(&si)), *b = analyse(build(&mm));
+    eom_analysis *a = analyse(build(&si), which), *b = analyse(build(&mm), which);
     CHECK(a && b);
     if (!a || !b)
         goto done;
@@ -207,9 +218,25 @@ static void check_scaling(const char *name, eom_system *(*build)(const units *),
     CHECK_MSG(big > 0.0 && worst <= rtol * big,
               "%s in units (%g, %g, %g): eigenvalues differ by %.3g of %.3g", name, mm.l, mm.m,
               mm.t, worst, big);
+    nstruct = eom_analysis_structural_zeros(a);
 done:
     eom_analysis_free(a);
     eom_analysis_free(b);
+    return nstruct;
+}
+
+/* check_scaling_in in both coordinates, with the same structural zeros. */
+static void check_scaling(const char *name, eom_system *(*build)(const units *), const units *to,
+                          double rtol)
+{
+    int nstruct[2];
+    for (int c = 0; c < 2; c++) {
+        char label[128];
+        snprintf(label, sizeof label, "%s (%s)", name, coordinates_name[c]);
+        nstruct[c] = check_scaling_in(label, build, to, rtol, coordinates[c]);
+    }
+    CHECK_MSG(nstruct[0] == nstruct[1] && nstruct[0] >= 0, "%s: %d structural zeros (physical), "
+              "%d (orthonormal)", name, nstruct[0], nstruct[1]);
 }
 
 /* The bicycle's four roots in closed form (SI): the linearised Whipple
@@ -259,18 +286,14 @@ static void bicycle_closed_form(double v, double k, double re[4], double im[4])
     CHECK(LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, S, 4, re, im, NULL, 1, NULL, 1) == 0);
 }
 
-/* The bicycle in units u against its closed form: each closed-form root
- * (converted) has an analysed root within rtol of the largest modulus.
- * In orthonormal coordinates whatever the default: in physical ones the
- * linearisation in mm loses the structural zeros (docs/analysis.md, known
- * limit), and the capsize root is then up to 3.7e-10 of the largest off. */
-static void check_bicycle_closed_form(const units *u, double rtol)
+/* The bicycle in units u, states chosen by which, against its closed
+ * form: each closed-form root (converted) has an analysed root within rtol
+ * of the largest modulus. */
+static void check_bicycle_closed_form(const units *u, double rtol, int which)
 {
     double re[4], im[4], big = 0.0, worst = 0.0;
     bicycle_closed_form(4.0, 5.0, re, im);
-    eom_system *s = bicycle(u);
-    CHECK_STATUS(eom_system_set_coordinates(s, EOM_COORDINATES_ORTHONORMAL), EOM_OK);
-    eom_analysis *an = analyse(s);
+    eom_analysis *an = analyse(bicycle(u), which);
     int n = eom_analysis_eigen_count(an);
     const double *l = eom_analysis_eigenvalues(an);
     CHECK(an && n == 6);
@@ -283,8 +306,9 @@ static void check_bicycle_closed_form(const units *u, double rtol)
         worst = fmax(worst, near);
     }
     CHECK_MSG(worst <= rtol * big,
-              "bicycle in units (%g, %g, %g): %.3g of %.3g from the closed form", u->l, u->m,
-              u->t, worst, big);
+              "bicycle in units (%g, %g, %g), %s: %.3g of %.3g from the closed form", u->l,
+              u->m, u->t, which == EOM_COORDINATES_PHYSICAL ? "physical" : "orthonormal", worst,
+              big);
     eom_analysis_free(an);
 }
 
@@ -317,10 +341,11 @@ static double lowest_pencil_root(const eom_result *res, double *im, double *boun
     return best;
 }
 
-static void test_chain(void)
+static void test_chain(int which)
 {
     eom_system *s = chain_build(640, 0.5, 1.0, 1000.0);
     eom_result *res = NULL;
+    CHECK_STATUS(eom_system_set_coordinates(s, which), EOM_OK);
     CHECK_STATUS(eom_linearise(s, &res), EOM_OK);
     eom_analysis_options o;
     eom_analysis_options_init(&o);
@@ -334,9 +359,16 @@ static void test_chain(void)
         CHECK_MSG(eom_analysis_structural_zeros(an) == 0, "chain: %d structural zeros",
                   eom_analysis_structural_zeros(an));
         /* the lowest pair (Im > 0 first) within 4 times dggevx's own
-         * error bound of its root (1.8e-9, 3.3e-6 relative: the pencil
-         * is that ill-conditioned; measured difference 2.1e-9) */
-        CHECK_MSG(fabs(hypot(l[0], l[1]) - r) <= 4.0 * bound && fabs(l[1] - im) <= 4.0 * bound,
+         * error bound of its root (orthonormal: 1.8e-9, 3.3e-6 relative:
+         * the pencil is that ill-conditioned; measured difference 2.1e-9).
+         * In physical coordinates (absolute angles) the pencil is well
+         * conditioned (bound 7.6e-12) but the mass matrix is not, and the
+         * explicit A's round-off is the larger: its own bound (5e-7) is
+         * added (docs/analysis.md, known limit). */
+        double tol = 4.0 * bound;
+        if (which == EOM_COORDINATES_PHYSICAL)
+            tol += 4.0 * eom_analysis_eigen_property(an, EOM_EIGEN_ERROR_BOUND)[0];
+        CHECK_MSG(fabs(hypot(l[0], l[1]) - r) <= tol && fabs(l[1] - im) <= tol,
                   "chain: lowest root %.10g%+.10gi, dggevx %.10g (bound %.3g)", l[0], l[1], r,
                   bound);
         CHECK_CLOSE(l[1], 5.42e-4, 1e-3, 0.0);
@@ -363,8 +395,15 @@ int main(void)
     const double f[3] = {1e-3, 1, 1e3};
     for (int i = 0; i < 27; i++) {
         const units u = {f[i / 9], f[i / 3 % 3], f[i % 3]};
-        check_bicycle_closed_form(&u, 1e-10);
+        /* known limit (docs/analysis.md): in physical coordinates with
+         * lengths in mm and time in s or ks the pencil's structural null
+         * vectors are not told from round-off (measured up to 4.25e-9 of
+         * the largest root); this guards that level */
+        int mm_limit = u.l == 1e3 && u.t <= 1.0;
+        check_bicycle_closed_form(&u, 1e-10, EOM_COORDINATES_ORTHONORMAL);
+        check_bicycle_closed_form(&u, mm_limit ? 5e-9 : 1e-10, EOM_COORDINATES_PHYSICAL);
     }
-    test_chain();
+    for (int c = 0; c < 2; c++)
+        test_chain(coordinates[c]);
     return test_summary("analysis_scaling");
 }

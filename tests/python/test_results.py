@@ -118,9 +118,10 @@ class AnalyseEqualsCli(unittest.TestCase):
 
 
 class PhysicalStates(unittest.TestCase):
-    """--coordinates physical: the spring-mass-damper's states are the
-    block's height, its rate and the force (m z'' = -k z - c z' + f, closed
-    form), named; the CLI gives the same; explicit() keeps the names."""
+    """Physical coordinates (the default): the spring-mass-damper's states
+    are the block's height, its rate and the force (m z'' = -k z - c z' +
+    f, closed form), named; the CLI gives the same; explicit() keeps the
+    names; "orthonormal" gives EoM's q1, w1."""
 
     def test_smd(self):
         with eom.load(data("smd.json")) as system:
@@ -133,7 +134,11 @@ class PhysicalStates(unittest.TestCase):
             c = cli_json("linearise", data("smd.json"), "--coordinates", "physical")
             self.assertEqual(c["state_names"], ss.state_names)
             assert_same_matrix(self, c["A"], ss.A, "smd A")
-            self.assertEqual(system.linearise().state_names, ["q1", "w1", "f"])
+            self.assertEqual(system.linearise().state_names, ss.state_names)
+            assert_same_matrix(self, cli_json("linearise", data("smd.json"))["A"], ss.A,
+                               "smd A in the default coordinates")
+            self.assertEqual(system.linearise(coordinates="orthonormal").state_names,
+                             ["q1", "w1", "f"])
             # whatever the default: orthonormal asked for, and the last one given wins
             for args in (["orthonormal"], ["physical", "--coordinates", "orthonormal"]):
                 co = cli_json("linearise", data("smd.json"), "--coordinates", *args)
