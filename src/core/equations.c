@@ -345,7 +345,8 @@ void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e)
         la_sp_free(al, sp[i]);
     la_trip_free(al, &e->tKe);
     la_trip_free(al, &e->tK);
-    la_sqr_free(al, &e->qJ);
+    if (!e->qJ_borrowed)
+        la_sqr_free(al, &e->qJ);
     eomi_free(al, e->N1own);
     if (e->n2_alias)
         e->N2 = NULL;

@@ -64,25 +64,45 @@ typedef struct eomi_eqs {
     double *N1own;              /* N1 = Q(:, q:) (n6 x k1), room for n1_cols columns */
     int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
+    int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
 } eomi_eqs;
 
-/* The dense path's constraint factorisation (fJ, fN, N2 and their sizes),
- * kept by a result for the next eom_linearise_into on it: that call takes
- * it instead of factoring again when its n6, J and J_nh are bit for bit
- * the ones it was made from (the factorisation is a function of them
- * alone), so a sweep over a parameter that leaves the geometry alone
- * (speed, stiffness, mass) factors once.  storage_dense.c. */
+/* A path's constraint factorisation, kept by a result for the next
+ * eom_linearise_into on it: that call takes it instead of factoring again
+ * when its n6, J and J_nh are bit for bit the ones it was made from (the
+ * factorisation is a function of them alone), so a sweep over a parameter
+ * that leaves the geometry alone (speed, stiffness, mass) factors once.
+ * The dense path (storage_dense.c) keeps fJ, fN, N2; the structured one
+ * (storage_sparse.c, sparse = 1) the sparse QR qJ, N1 = Q [0; I] and, with
+ * nonholonomic rows, fN and N2.  A cache of the other path never fits. */
 typedef struct eomi_factor_cache {
     eomi_allocator al; /* what its blocks (and it) were allocated with */
+    int sparse;        /* made by the structured path */
     int n6, q, t;
-    double *J, *Jnh; /* the inputs it was made from */
+    double *J, *Jnh; /* the dense path's inputs */
     la_qr fJ, fN;
     double *N2;
     int k1, k2;
+    la_sp sJ, sJnh; /* the structured path's inputs */
+    la_sqr qJ;
+    double *N1; /* n6 x k1 (structured) */
     long reuses; /* calls that took a kept one, over the result's life */
 } eomi_factor_cache;
 
 void eomi_factor_cache_free(eomi_factor_cache *c);
+/* A path's way with its cache: whether one fits e, e's factors taken from
+ * one (a reuse), factored afresh, and a new cache of e's (NULL: out of
+ * memory). */
+typedef struct eomi_factor_ops {
+    int (*fits)(const eomi_factor_cache *c, const eomi_eqs *e);
+    int (*take)(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e);
+    int (*afresh)(const eomi_model *m, eomi_eqs *e);
+    eomi_factor_cache *(*make)(const eomi_allocator *al, const eomi_eqs *e);
+} eomi_factor_ops;
+/* e's factors from the kept cache (m->factors) when it fits; else afresh,
+ * and kept (replacing the old cache, whose count of reuses carries over)
+ * when the caller keeps one. */
+int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops);
 
 /* Dense or triplet target of 3 x 3 blocks (mass, loads, tangent). */
 typedef struct eomi_sink {

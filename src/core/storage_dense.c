@@ -336,7 +336,28 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     la_qr_free(&al, &c->fJ);
     la_qr_free(&al, &c->fN);
     eomi_free(&al, c->N2);
+    la_sp_free(&al, &c->sJ);
+    la_sp_free(&al, &c->sJnh);
+    la_sqr_free(&al, &c->qJ);
+    eomi_free(&al, c->N1);
     eomi_free(&al, c);
+}
+
+int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops)
+{
+    eomi_factor_cache **keep = m->factors;
+    if (keep && *keep && ops->fits(*keep, e))
+        return ops->take(m->al, *keep, e);
+    int st = ops->afresh(m, e);
+    if (st || !keep)
+        return st;
+    eomi_factor_cache *made = ops->make(m->factors_al, e);
+    if (!made)
+        return EOM_ERR_NOMEM; /* as any allocation of the call */
+    made->reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
+    eomi_factor_cache_free(*keep);
+    *keep = made;
+    return EOM_OK;
 }
 
 /* The factorisation depends on n6, J and J_nh only: equal bits, equal
@@ -345,7 +366,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
 static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    return c->n6 == n6 && c->q == q && c->t == t &&
+    return !c->sparse && c->n6 == n6 && c->q == q && c->t == t &&
            memcmp(c->J, e->rows[ROWS_CONSTRAINT], (size_t)q * n6 * sizeof(double)) == 0 &&
            memcmp(c->Jnh, e->rows[ROWS_NH], (size_t)t * n6 * sizeof(double)) == 0;
 }
@@ -388,22 +409,10 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
     return c;
 }
 
-/* The factors from the kept cache when it fits; else afresh, and kept
- * (replacing the old cache) when the caller keeps one. */
 static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
 {
-    eomi_factor_cache **keep = m->factors;
-    if (keep && *keep && cache_fits(*keep, e))
-        return take_cached(m->al, *keep, e);
-    int st = factor_afresh(m, e);
-    if (!st && keep) {
-        long reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
-        eomi_factor_cache_free(*keep);
-        if (!(*keep = make_cache(m->factors_al, e)))
-            return EOM_ERR_NOMEM; /* as any allocation of the call */
-        (*keep)->reuses = reuses;
-    }
-    return st;
+    static const eomi_factor_ops ops = {cache_fits, take_cached, factor_afresh, make_cache};
+    return eomi_factor_kept(m, e, &ops);
 }
 
 static int dense_redundant_rows(const eomi_allocator *al, const eomi_eqs *e, int *dep)

@@ -77,6 +77,16 @@ static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double 
     return la_sqr_near_dependent_cols(al, &e->qJ, rtol, dep);
 }
 
+/* N1's storage, with room for Phi = [N1 0] (k2 <= k1 columns of N2, one
+ * per input), which takes it over: pages not touched cost nothing. */
+static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
+{
+    e->n1_cols = 2 * e->k1 + e->nrow[ROWS_ACTUATOR];
+    e->N1own = la_scratch(al, (size_t)e->n6 * e->n1_cols);
+    e->N1 = e->N1own;
+    return e->N1own ? EOM_OK : EOM_ERR_NOMEM;
+}
+
 /* The structured path: one sparse QR of J^T, A E = Q R, gives
  * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
  * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
@@ -84,7 +94,7 @@ static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double 
  * path: the preload solves here need J of full row rank.  Redundant rows
  * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
  * rank), as on the dense path, which names them the same way. */
-static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
@@ -100,17 +110,13 @@ static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
     if (e->rankJ < q)
         return EOMI_FALLBACK;
     int k1 = e->k1 = n6 - q;
-    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
-     * takes this storage over: pages not touched cost nothing */
-    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
-    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
+    if (alloc_n1(al, e))
         return EOM_ERR_NOMEM;
     memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
     for (int j = 0; j < k1; j++)
         e->N1own[q + j + (size_t)j * n6] = 1.0;
     if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
         return st;
-    e->N1 = e->N1own;
     if (t == 0) {
         e->k2 = k1;
         e->N2 = e->N1own;
@@ -130,6 +136,72 @@ static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
     return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+}
+
+/* ---- the factorisation kept for eom_linearise_into (eomi_factor_cache) ----
+ *
+ * It depends on n6, J and J_nh only (their patterns and bits).  A kept one
+ * is lent to the call (qJ is only read) rather than copied; N1, fN and N2
+ * are copied, since the call changes or hands them over (N1 becomes Phi). */
+
+static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
+{
+    return c->sparse && c->n6 == e->n6 && c->q == e->nrow[ROWS_CONSTRAINT] &&
+           c->t == e->nrow[ROWS_NH] && la_sp_same(&c->sJ, &e->sJ) &&
+           la_sp_same(&c->sJnh, &e->sJnh);
+}
+
+static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e)
+{
+    int n6 = e->n6;
+    e->qJ = c->qJ;
+    e->qJ.al = al;
+    e->qJ_borrowed = 1;
+    e->rankJ = c->qJ.rank;
+    e->k1 = c->k1;
+    e->k2 = c->k2;
+    if (alloc_n1(al, e))
+        return EOM_ERR_NOMEM;
+    memcpy(e->N1own, c->N1, (size_t)n6 * c->k1 * sizeof *c->N1);
+    if (c->t == 0) {
+        e->N2 = e->N1own;
+        e->n2_alias = 1;
+    } else if (la_qr_copy(al, &c->fN, &e->fN) ||
+               !(e->N2 = la_dup(al, c->N2, (size_t)n6 * c->k2 + 1)))
+        return EOM_ERR_NOMEM;
+    c->reuses++;
+    return EOM_OK;
+}
+
+/* A new cache of e's factors in blocks of al, or NULL (out of memory). */
+static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e)
+{
+    int n6 = e->n6, t = e->nrow[ROWS_NH];
+    eomi_factor_cache *c = eomi_alloc(al, sizeof *c);
+    if (!c)
+        return NULL;
+    c->al = *al;
+    c->sparse = 1;
+    c->n6 = n6;
+    c->q = e->nrow[ROWS_CONSTRAINT];
+    c->t = t;
+    c->k1 = e->k1;
+    c->k2 = e->k2;
+    c->N1 = la_dup(al, e->N1, (size_t)n6 * e->k1);
+    if (!c->N1 || la_sp_copy(al, &e->sJ, &c->sJ) || la_sp_copy(al, &e->sJnh, &c->sJnh) ||
+        la_sqr_copy(al, &e->qJ, &c->qJ) ||
+        (t && (la_qr_copy(al, &e->fN, &c->fN) ||
+               !(c->N2 = la_dup(al, e->N2, (size_t)n6 * e->k2 + 1))))) {
+        eomi_factor_cache_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    static const eomi_factor_ops ops = {cache_fits, take_cached, factor_afresh, make_cache};
+    return eomi_factor_kept(m, e, &ops);
 }
 
 /* ---- preloads ----

@@ -109,6 +109,36 @@ void la_sp_free(const eomi_allocator *al, la_sp *A)
     memset(A, 0, sizeof *A);
 }
 
+int la_sp_copy(const eomi_allocator *al, const la_sp *A, la_sp *B)
+{
+    size_t nz = A->p ? (size_t)A->p[A->n] : 0;
+    if (sp_alloc(al, B, A->m, A->n, nz))
+        return EOM_ERR_NOMEM;
+    if (A->p) {
+        memcpy(B->p, A->p, (size_t)(A->n + 1) * sizeof *B->p);
+        memcpy(B->i, A->i, nz * sizeof *B->i);
+        memcpy(B->x, A->x, nz * sizeof *B->x);
+    } else
+        memset(B->p, 0, (size_t)(A->n + 1) * sizeof *B->p);
+    return EOM_OK;
+}
+
+/* Bits, not values: -0 and 0 differ, and an explicitly stored zero is
+ * not the same as an absent entry. */
+int la_sp_same(const la_sp *A, const la_sp *B)
+{
+    if (A->m != B->m || A->n != B->n)
+        return 0;
+    size_t nza = A->p ? (size_t)A->p[A->n] : 0, nzb = B->p ? (size_t)B->p[B->n] : 0;
+    if (nza != nzb)
+        return 0;
+    if (!A->p || !B->p)
+        return nza == 0;
+    return memcmp(A->p, B->p, (size_t)(A->n + 1) * sizeof *A->p) == 0 &&
+           memcmp(A->i, B->i, nza * sizeof *A->i) == 0 &&
+           memcmp(A->x, B->x, nza * sizeof *A->x) == 0;
+}
+
 /* Counting sort by column, then by row within each column (a second pass
  * through the transpose order), duplicates summed. */
 int la_sp_from_trips(const eomi_allocator *al, const la_trip *t, int nt, la_sp *A)
@@ -385,6 +415,26 @@ void la_sqr_free(const eomi_allocator *al, la_sqr *f)
     eomi_free(al, f->hpinv);
     eomi_free(al, f->E);
     memset(f, 0, sizeof *f);
+}
+
+int la_sqr_copy(const eomi_allocator *al, const la_sqr *f, la_sqr *g)
+{
+    memset(g, 0, sizeof *g);
+    g->m = f->m;
+    g->n = f->n;
+    g->rank = f->rank;
+    g->al = al;
+    if (!f->tau)
+        return EOM_OK; /* an empty A: nothing was stored */
+    int nh = f->H.n;
+    if (la_sp_copy(al, &f->R, &g->R) || la_sp_copy(al, &f->H, &g->H) ||
+        !(g->tau = la_dup(al, f->tau, (size_t)nh + 1)) ||
+        !(g->hpinv = copy_index(al, f->hpinv, (size_t)f->m)) ||
+        (f->E && !(g->E = copy_index(al, f->E, (size_t)f->n)))) {
+        la_sqr_free(al, g);
+        return EOM_ERR_NOMEM;
+    }
+    return EOM_OK;
 }
 
 /* Columns of X are applied QBLOCK at a time, gathered into a row-major

@@ -44,6 +44,10 @@ void la_trip_free(const eomi_allocator *al, la_trip *t);
 int la_sp_from_trips(const eomi_allocator *al, const la_trip *t, int nt, la_sp *A);
 int la_sp_transpose(const eomi_allocator *al, const la_sp *A, la_sp *At);
 void la_sp_free(const eomi_allocator *al, la_sp *A);
+/* B = a copy of A in blocks of al. */
+int la_sp_copy(const eomi_allocator *al, const la_sp *A, la_sp *B);
+/* 1 when A and B have the same pattern and the same bits. */
+int la_sp_same(const la_sp *A, const la_sp *B);
 /* Y = alpha op(A) X + beta Y for X with ncols columns (op 'N' or 'T'). */
 void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X, int ldx,
                double beta, double *Y, int ldy);
@@ -71,6 +75,8 @@ typedef struct la_sqr {
 
 int la_sqr_factor(const eomi_allocator *al, const la_sp *A, la_sqr *f);
 void la_sqr_free(const eomi_allocator *al, la_sqr *f);
+/* g = a copy of f in blocks of al (g->al = al). */
+int la_sqr_copy(const eomi_allocator *al, const la_sqr *f, la_sqr *g);
 /* X (m x ncols, ld ldx) := Q^T X (trans 'T') or Q X (trans 'N'), in column
  * blocks. */
 int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);

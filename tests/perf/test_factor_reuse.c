@@ -5,14 +5,16 @@
  * takes the kept factorisation at every point after the first; a change
  * of the rake (the steering head's geometry: J changes) is detected and
  * factored afresh, and so is a change back.  Every result is bit for bit
- * that of eom_linearise on a fresh system.  The structured path (chain of
- * 30 bodies) keeps nothing and reuses nothing.
+ * that of eom_linearise on a fresh system.  The same on the structured
+ * path (a chain of 30 bodies, with and without a nonholonomic row): the
+ * springs and masses reuse, the link length and J_nh do not.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "chain_model.h"
+#include "core/equations.h"
 #include "core/result.h"
 #include "eom/eom.h"
 #include "eom/eom_json.h"
@@ -54,21 +56,32 @@ static eom_system *bicycle_at(eom_json_model *model, const char *name, double va
     return sys;
 }
 
-/* One point: eom_linearise_into res on a fresh system at name = value,
- * against eom_linearise on another; returns how many reuses it added. */
-static long point(eom_json_model *model, const char *name, double value, eom_result *res)
+/* eom_linearise_into res on sys against eom_linearise on other (the same
+ * model built again; both freed); returns how many reuses it added and
+ * sets *sparse (may be NULL) to whether the fresh result is the
+ * structured path's. */
+static long compare_into(eom_system *sys, eom_system *other, eom_result *res, const char *what,
+                         int *sparse)
 {
     long before = eomi_result_factor_reuses(res);
-    eom_system *sys = bicycle_at(model, name, value), *other = bicycle_at(model, name, value);
     eom_result *fresh = NULL;
     CHECK_STATUS(eom_linearise_into(sys, res), EOM_OK);
-    CHECK_STATUS(eom_linearise(other, &fresh), EOM_OK);
+    CHECK_STATUS(eomi_linearise_used(other, EOMI_PATH_AUTO, &fresh, sparse), EOM_OK);
     CHECK_MSG(fresh && same_numbers(res, fresh),
-              "%s = %g: eom_linearise_into differs from a fresh eom_linearise", name, value);
+              "%s: eom_linearise_into differs from a fresh eom_linearise", what);
     eom_result_free(fresh);
     eom_system_free(sys);
     eom_system_free(other);
     return eomi_result_factor_reuses(res) - before;
+}
+
+/* One point: a fresh system at name = value (twice). */
+static long point(eom_json_model *model, const char *name, double value, eom_result *res)
+{
+    char what[64];
+    snprintf(what, sizeof what, "%s = %g", name, value);
+    return compare_into(bicycle_at(model, name, value), bicycle_at(model, name, value), res, what,
+                        NULL);
 }
 
 static void bicycle_sweeps(void)
@@ -97,22 +110,75 @@ static void bicycle_sweeps(void)
     eom_json_model_free(model);
 }
 
-/* The structured path (24 bodies and more) keeps no dense factorisation. */
-static void structured_path_keeps_nothing(void)
+/* A chain on the structured path (24 bodies and more), with a
+ * nonholonomic point at its tip when nh (vertical velocity held: one row
+ * of J_nh, so fN and N2 are kept too). */
+static eom_system *chain_at(int n, double l, double m, double k, int nh)
 {
-    eom_system *sys = chain_build(30, 0.5, 1.0, 1000.0);
+    eom_system *sys = chain_build(n, l, m, k);
+    if (nh) {
+        char tip[32];
+        snprintf(tip, sizeof tip, "link%d", n - 1);
+        eom_nh_point_desc d;
+        eom_nh_point_init(&d);
+        d.body1 = tip;
+        d.body2 = "ground";
+        d.location[0] = n * l;
+        d.location[1] = d.location[2] = 0;
+        d.forces = 1;
+        d.axis[0] = d.axis[1] = 0;
+        d.axis[2] = 1;
+        CHECK_STATUS(eom_add_nh_point(sys, &d), EOM_OK);
+    }
+    return sys;
+}
+
+/* One structured point: as point() for the bicycle, and the fresh result
+ * must come from the structured path (no fallback). */
+static long chain_point(double l, double m, double k, int nh, eom_result *res)
+{
+    char what[96];
+    int sparse = 0;
+    snprintf(what, sizeof what, "chain (l %.17g, m %g, k %g, nh %d)", l, m, k, nh);
+    long reuses = compare_into(chain_at(30, l, m, k, nh), chain_at(30, l, m, k, nh), res, what,
+                               &sparse);
+    CHECK_MSG(sparse, "%s: not on the structured path", what);
+    CHECK(eom_result_dimension(res, EOM_DIM_NH_CONSTRAINTS) == nh);
+    return reuses;
+}
+
+/* The structured path keeps its sparse QR of J^T, N1 (and fN, N2): a
+ * change of the springs or the masses reuses it, a change of the link
+ * length (J) or of the nonholonomic rows does not; a dense cache (the
+ * bicycle's) is not taken for a structured model, nor the reverse. */
+static void structured_sweeps(void)
+{
+    eom_json_model *model = eom_json_model_create();
+    CHECK_STATUS(eom_json_model_load_file(model, bicycle_path, 0), EOM_OK);
     eom_result *res = NULL;
+    eom_system *sys = chain_at(30, 0.5, 1.0, 1000.0, 0);
     CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
-    for (int i = 0; i < 3; i++)
-        CHECK_STATUS(eom_linearise_into(sys, res), EOM_OK);
-    CHECK(eomi_result_factor_reuses(res) == 0);
-    eom_result_free(res);
     eom_system_free(sys);
+    CHECK(point(model, "v", 1.0, res) == 0); /* the dense path: kept */
+    CHECK(point(model, "v", 2.0, res) == 1);
+    CHECK(chain_point(0.5, 1.0, 1000.0, 0, res) == 0); /* the dense cache does not fit */
+    CHECK(chain_point(0.5, 1.0, 2000.0, 0, res) == 1);
+    CHECK(chain_point(0.5, 3.0, 2000.0, 0, res) == 1);
+    CHECK(chain_point(0.5 + 1e-15, 3.0, 2000.0, 0, res) == 0); /* J differs */
+    CHECK(chain_point(0.5 + 1e-15, 1.0, 1000.0, 0, res) == 1);
+    CHECK(chain_point(0.5 + 1e-15, 1.0, 1000.0, 1, res) == 0); /* J_nh differs */
+    CHECK(chain_point(0.5 + 1e-15, 1.0, 500.0, 1, res) == 1);
+    CHECK(chain_point(0.5 + 1e-15, 2.0, 500.0, 1, res) == 1);
+    CHECK(chain_point(0.5, 2.0, 500.0, 1, res) == 0);
+    CHECK(point(model, "v", 2.0, res) == 0); /* the structured cache does not fit */
+    CHECK(eomi_result_factor_reuses(res) == 6);
+    eom_result_free(res);
+    eom_json_model_free(model);
 }
 
 int main(void)
 {
     bicycle_sweeps();
-    structured_path_keeps_nothing();
+    structured_sweeps();
     return test_summary("perf_factor_reuse");
 }
