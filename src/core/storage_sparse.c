@@ -589,6 +589,35 @@ static void n1t_n2(const eomi_eqs *e, double *A, int nl)
         la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
 }
 
+/* Zeroes the entries of column col (nl) outside [lo, hi). */
+static void clear_outside(double *col, int nl, int lo, int hi)
+{
+    memset(col, 0, (size_t)lo * sizeof *col);
+    memset(col + hi, 0, (size_t)(nl - hi) * sizeof *col);
+}
+
+/* Clears what assemble_sparse does not overwrite of A and E (nl x ns,
+ * allocated unzeroed), so that they end as in a zeroed allocation: of a
+ * column, left_project writes rows [0, k1) of A (V Rq - Rw, when formed)
+ * and rows [k1, k1 + k2) of A (K Rq + C Rw) and of E (M Rw) when formed,
+ * and always for the input columns (from nr on); the rest is cleared
+ * (a third to a half of these two largest matrices on a chain). */
+static void clear_unwritten(const eomi_eqs *e, const bases *b, eomi_ss *ss)
+{
+    int k1 = b->k1, mid = b->k1 + b->k2, nr = b->nr, nl = ss->nl;
+    for (int part = 0; part < 3; part++) { /* Rq's first k1 columns, the k2 after, inputs */
+        int input = part == 2;
+        int top = part == 0 && !zero_columns(e, b, COLS_V, 0);
+        int kc = input || !zero_columns(e, b, COLS_KC, part);
+        int m = input || !zero_columns(e, b, COLS_M, part);
+        int c0 = part == 0 ? 0 : part == 1 ? k1 : nr, c1 = part == 0 ? k1 : part == 1 ? nr : ss->nr;
+        for (int c = c0; c < c1; c++) {
+            clear_outside(ss->A + (size_t)c * nl, nl, top ? 0 : k1, kc ? mid : k1);
+            clear_outside(ss->E + (size_t)c * nl, nl, k1, m ? mid : k1);
+        }
+    }
+}
+
 /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
  * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I]. */
 static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
@@ -622,8 +651,8 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
     eomi_ss_set_sizes(b, nin, nx, ss);
     int nl = ss->nl, ns = ss->nr;
-    ss->E = la_zalloc(al, (size_t)nl * ns);
-    ss->A = la_zalloc(al, (size_t)nl * ns);
+    ss->E = la_scratch(al, (size_t)nl * ns); /* cleared by clear_unwritten */
+    ss->A = la_scratch(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
     double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
     int st = EOM_ERR_NOMEM;
@@ -633,6 +662,7 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     b->N2 = e->N2;
     b->Rq = ss->Phi;
     b->rq_borrowed = 1;
+    clear_unwritten(e, b, ss);
     if ((st = project_blocks(al, e, b, ss, X)))
         goto done;
     for (int i = 0; i < nin + nx; i++) {
