@@ -13,6 +13,9 @@ typedef struct eomi_ss {
     int nx;                /* states the items own, the last nx (rules hook states) */
     double *A, *B, *C, *D, *E, *Phi;
     int dof;               /* k1: configuration degrees of freedom */
+    int phi_finite;        /* Phi known finite (a structured reuse: N1 was checked when
+                            * kept), so the result's finiteness scan skips it; whatever
+                            * rewrites Phi clears it */
 } eomi_ss;
 
 /* Eliminates the constraints of e and forms A, B, C, D, E and Phi.  On the

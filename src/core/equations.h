@@ -65,6 +65,7 @@ typedef struct eomi_eqs {
     int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
     int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
+    int n1_finite;              /* N1 is a kept cache's, checked finite when kept */
 } eomi_eqs;
 
 /* A path's constraint factorisation, kept by a result for the next
@@ -86,6 +87,7 @@ typedef struct eomi_factor_cache {
     la_sp sJ, sJnh; /* the structured path's inputs */
     la_sqr qJ;
     double *N1; /* n6 x k1 (structured) */
+    int n1_finite; /* every entry of N1 is finite */
     long reuses; /* calls that took a kept one, over the result's life */
 } eomi_factor_cache;
 

@@ -139,20 +139,19 @@ static void take_matrix(const eom_system *sys, eom_result *r, eom_matrix which, 
     r->cols[which] = cols;
 }
 
-/* Numerical honesty: no NaN or Inf leaves the library without an error. */
-static int result_is_finite(const eom_result *r)
+/* Numerical honesty: no NaN or Inf leaves the library without an error.
+ * Phi is skipped when the pipeline already knows it finite
+ * (eomi_ss.phi_finite). */
+static int result_is_finite(const eom_result *r, int phi_finite)
 {
-    for (int k = 0; k <= EOM_PHI; k++)
-        for (size_t i = 0; i < (size_t)r->rows[k] * r->cols[k]; i++)
-            if (!isfinite(r->mat[k][i]))
-                return 0;
-    for (int i = 0; i < 6 * r->dims[EOM_DIM_BODIES]; i++)
-        if (!isfinite(r->deflections[i]))
+    for (int k = 0; k <= (phi_finite ? EOM_E : EOM_PHI); k++)
+        if (!la_all_finite((size_t)r->rows[k] * r->cols[k], r->mat[k]))
             return 0;
+    if (!la_all_finite((size_t)6 * r->dims[EOM_DIM_BODIES], r->deflections))
+        return 0;
     for (int p = 0; p < r->npreloads; p++)
-        for (int i = 0; i < r->preloads[p].count; i++)
-            if (!isfinite(r->preloads[p].values[i]))
-                return 0;
+        if (!la_all_finite((size_t)r->preloads[p].count, r->preloads[p].values))
+            return 0;
     return 1;
 }
 
@@ -204,7 +203,7 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
     if (fill_names(m, r) || fill_preloads(m, e, r) || fill_state_names(m, co, r))
         goto fail;
-    if (!result_is_finite(r)) {
+    if (!result_is_finite(r, ss->phi_finite)) {
         st = eomi_error(sys, EOM_ERR_NUMERICAL,
                         "the linearised equations contain a number that is not finite "
                         "(overflow in the model's magnitudes?)");

@@ -163,6 +163,7 @@ static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs 
     if (alloc_n1(al, e))
         return EOM_ERR_NOMEM;
     memcpy(e->N1own, c->N1, (size_t)n6 * c->k1 * sizeof *c->N1);
+    e->n1_finite = c->n1_finite;
     if (c->t == 0) {
         e->N2 = e->N1own;
         e->n2_alias = 1;
@@ -195,6 +196,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
         eomi_factor_cache_free(c);
         return NULL;
     }
+    c->n1_finite = la_all_finite((size_t)n6 * e->k1, c->N1); /* once, for every reuse */
     return c;
 }
 
@@ -573,6 +575,7 @@ static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *s
         e->N2 = Phi;
     memset(Phi + (size_t)n6 * k1, 0, (size_t)n6 * (ns - k1) * sizeof *Phi);
     ss->Phi = Phi;
+    ss->phi_finite = e->n1_finite; /* a kept N1's copy, and zeros */
     return EOM_OK;
 }
 

@@ -81,6 +81,8 @@ void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 double la_maxabs(int m, int n, const double *A, int lda);
 /* A = -A (m x n). */
 void la_negate(int m, int n, double *A, int lda);
+/* 1 when none of the n entries of x is an infinity or a NaN. */
+int la_all_finite(size_t n, const double *x);
 /* 1 when every entry of the m x n matrix A is exactly zero (a NaN is not). */
 int la_is_zero(int m, int n, const double *A, int lda);
 
