@@ -196,6 +196,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
         eomi_factor_cache_free(c);
         return NULL;
     }
+    c->qJ.al = NULL; /* each call lends it its own workspace allocator (take_cached) */
     c->n1_finite = la_all_finite((size_t)n6 * e->k1, c->N1); /* once, for every reuse */
     return c;
 }

@@ -5,7 +5,8 @@
  * below), and every result is bit-identical to the first linearisation of
  * a fresh system.  A result of another shape (another model's) is
  * reused too and gives the same numbers; a failing call leaves an empty
- * result; an allocation failure inside eom_linearise_into gives
+ * result; an allocation failure inside eom_linearise_into (of the bicycle,
+ * and of cook_2, on the structured path) gives
  * EOM_ERR_NOMEM; nothing leaks.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
@@ -218,6 +219,20 @@ int main(void)
     failing_call(bike);
     allocation_failures(paths[0], bike);
     eom_result_free(bike);
+    /* a model of the structured path, whose first eom_linearise_into keeps
+     * the sparse factorisation (storage_sparse.c, make_cache) */
+    int walked_structured = 0;
+    for (int i = 0; i < n && !walked_structured; i++) {
+        if (!strstr(paths[i], "/cook_2.json"))
+            continue;
+        eom_result *cook = reference(paths[i]);
+        CHECK(cook != NULL);
+        if (cook)
+            allocation_failures(paths[i], cook);
+        eom_result_free(cook);
+        walked_structured = 1;
+    }
+    CHECK(walked_structured);
     printf("%d models linearised repeatedly into one result\n", checked);
     return test_summary("reliability_reuse");
 }
