@@ -77,6 +77,16 @@ static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double 
     return la_sqr_near_dependent_cols(al, &e->qJ, rtol, dep);
 }
 
+/* N1's storage, with room for Phi = [N1 0] (k2 <= k1 columns of N2, one
+ * per input), which takes it over: pages not touched cost nothing. */
+static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
+{
+    e->n1_cols = 2 * e->k1 + e->nrow[ROWS_ACTUATOR];
+    e->N1own = la_scratch(al, (size_t)e->n6 * e->n1_cols);
+    e->N1 = e->N1own;
+    return e->N1own ? EOM_OK : EOM_ERR_NOMEM;
+}
+
 /* The structured path: one sparse QR of J^T, A E = Q R, gives
  * N1 = Q [0; I] (formed by applying Q to the last k1 unit vectors);
  * null(J_nh N1) comes from a dense QR of the small (J_nh N1)^T, and
@@ -84,7 +94,7 @@ static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double 
  * path: the preload solves here need J of full row rank.  Redundant rows
  * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
  * rank), as on the dense path, which names them the same way. */
-static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
@@ -100,17 +110,13 @@ static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
     if (e->rankJ < q)
         return EOMI_FALLBACK;
     int k1 = e->k1 = n6 - q;
-    /* room for Phi = [N1 0] (k2 <= k1 columns of N2, one per input), which
-     * takes this storage over: pages not touched cost nothing */
-    e->n1_cols = 2 * k1 + e->nrow[ROWS_ACTUATOR];
-    if (!(e->N1own = la_scratch(al, (size_t)n6 * e->n1_cols)))
+    if (alloc_n1(al, e))
         return EOM_ERR_NOMEM;
     memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
     for (int j = 0; j < k1; j++)
         e->N1own[q + j + (size_t)j * n6] = 1.0;
     if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
         return st;
-    e->N1 = e->N1own;
     if (t == 0) {
         e->k2 = k1;
         e->N2 = e->N1own;
@@ -130,6 +136,75 @@ static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
     return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+}
+
+/* ---- the factorisation kept for eom_linearise_into (eomi_factor_cache) ----
+ *
+ * It depends on n6, J and J_nh only (their patterns and bits).  A kept one
+ * is lent to the call (qJ is only read) rather than copied; N1, fN and N2
+ * are copied, since the call changes or hands them over (N1 becomes Phi). */
+
+static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
+{
+    return c->sparse && c->n6 == e->n6 && c->q == e->nrow[ROWS_CONSTRAINT] &&
+           c->t == e->nrow[ROWS_NH] && la_sp_same(&c->sJ, &e->sJ) &&
+           la_sp_same(&c->sJnh, &e->sJnh);
+}
+
+static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e)
+{
+    int n6 = e->n6;
+    e->qJ = c->qJ;
+    e->qJ.al = al;
+    e->qJ_borrowed = 1;
+    e->rankJ = c->qJ.rank;
+    e->k1 = c->k1;
+    e->k2 = c->k2;
+    if (alloc_n1(al, e))
+        return EOM_ERR_NOMEM;
+    memcpy(e->N1own, c->N1, (size_t)n6 * c->k1 * sizeof *c->N1);
+    e->n1_finite = c->n1_finite;
+    if (c->t == 0) {
+        e->N2 = e->N1own;
+        e->n2_alias = 1;
+    } else if (la_qr_copy(al, &c->fN, &e->fN) ||
+               !(e->N2 = la_dup(al, c->N2, (size_t)n6 * c->k2 + 1)))
+        return EOM_ERR_NOMEM;
+    c->reuses++;
+    return EOM_OK;
+}
+
+/* A new cache of e's factors in blocks of al, or NULL (out of memory). */
+static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e)
+{
+    int n6 = e->n6, t = e->nrow[ROWS_NH];
+    eomi_factor_cache *c = eomi_alloc(al, sizeof *c);
+    if (!c)
+        return NULL;
+    c->al = *al;
+    c->sparse = 1;
+    c->n6 = n6;
+    c->q = e->nrow[ROWS_CONSTRAINT];
+    c->t = t;
+    c->k1 = e->k1;
+    c->k2 = e->k2;
+    c->N1 = la_dup(al, e->N1, (size_t)n6 * e->k1);
+    if (!c->N1 || la_sp_copy(al, &e->sJ, &c->sJ) || la_sp_copy(al, &e->sJnh, &c->sJnh) ||
+        la_sqr_copy(al, &e->qJ, &c->qJ) ||
+        (t && (la_qr_copy(al, &e->fN, &c->fN) ||
+               !(c->N2 = la_dup(al, e->N2, (size_t)n6 * e->k2 + 1))))) {
+        eomi_factor_cache_free(c);
+        return NULL;
+    }
+    c->qJ.al = NULL; /* each call lends it its own workspace allocator (take_cached) */
+    c->n1_finite = la_all_finite((size_t)n6 * e->k1, c->N1); /* once, for every reuse */
+    return c;
+}
+
+static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
+{
+    static const eomi_factor_ops ops = {cache_fits, take_cached, factor_afresh, make_cache};
+    return eomi_factor_kept(m, e, &ops);
 }
 
 /* ---- preloads ----
@@ -501,6 +576,7 @@ static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *s
         e->N2 = Phi;
     memset(Phi + (size_t)n6 * k1, 0, (size_t)n6 * (ns - k1) * sizeof *Phi);
     ss->Phi = Phi;
+    ss->phi_finite = e->n1_finite; /* a kept N1's copy, and zeros */
     return EOM_OK;
 }
 
@@ -515,6 +591,35 @@ static void n1t_n2(const eomi_eqs *e, double *A, int nl)
             dst[i + (size_t)i * nl] = 1.0;
     else
         la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+}
+
+/* Zeroes the entries of column col (nl) outside [lo, hi). */
+static void clear_outside(double *col, int nl, int lo, int hi)
+{
+    memset(col, 0, (size_t)lo * sizeof *col);
+    memset(col + hi, 0, (size_t)(nl - hi) * sizeof *col);
+}
+
+/* Clears what assemble_sparse does not overwrite of A and E (nl x ns,
+ * allocated unzeroed), so that they end as in a zeroed allocation: of a
+ * column, left_project writes rows [0, k1) of A (V Rq - Rw, when formed)
+ * and rows [k1, k1 + k2) of A (K Rq + C Rw) and of E (M Rw) when formed,
+ * and always for the input columns (from nr on); the rest is cleared
+ * (a third to a half of these two largest matrices on a chain). */
+static void clear_unwritten(const eomi_eqs *e, const bases *b, eomi_ss *ss)
+{
+    int k1 = b->k1, mid = b->k1 + b->k2, nr = b->nr, nl = ss->nl;
+    for (int part = 0; part < 3; part++) { /* Rq's first k1 columns, the k2 after, inputs */
+        int input = part == 2;
+        int top = part == 0 && !zero_columns(e, b, COLS_V, 0);
+        int kc = input || !zero_columns(e, b, COLS_KC, part);
+        int m = input || !zero_columns(e, b, COLS_M, part);
+        int c0 = part == 0 ? 0 : part == 1 ? k1 : nr, c1 = part == 0 ? k1 : part == 1 ? nr : ss->nr;
+        for (int c = c0; c < c1; c++) {
+            clear_outside(ss->A + (size_t)c * nl, nl, top ? 0 : k1, kc ? mid : k1);
+            clear_outside(ss->E + (size_t)c * nl, nl, k1, m ? mid : k1);
+        }
+    }
 }
 
 /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
@@ -550,8 +655,8 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
     eomi_ss_set_sizes(b, nin, nx, ss);
     int nl = ss->nl, ns = ss->nr;
-    ss->E = la_zalloc(al, (size_t)nl * ns);
-    ss->A = la_zalloc(al, (size_t)nl * ns);
+    ss->E = la_scratch(al, (size_t)nl * ns); /* cleared by clear_unwritten */
+    ss->A = la_scratch(al, (size_t)nl * ns);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
     double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
     int st = EOM_ERR_NOMEM;
@@ -561,6 +666,7 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     b->N2 = e->N2;
     b->Rq = ss->Phi;
     b->rq_borrowed = 1;
+    clear_unwritten(e, b, ss);
     if ((st = project_blocks(al, e, b, ss, X)))
         goto done;
     for (int i = 0; i < nin + nx; i++) {
