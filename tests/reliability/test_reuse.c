@@ -181,10 +181,15 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
         unload(&o);
         CHECK(!same_result(res, ref));
         a.fail_at = a.calls + k;
+        long fail_at = a.fail_at;
         int st = eom_linearise_into(l.sys, res);
         int failed = a.failed > 0;
         a.fail_at = 0;
-        if (failed) {
+        /* the one allocation whose failure is harmless: the pool's room for
+         * the next call after a change of shape (pool.c, eomi_pool_end),
+         * the last of the call; the result is checked below all the same */
+        int harmless = failed && st == EOM_OK && a.calls == fail_at;
+        if (failed && !harmless) {
             CHECK_MSG(st == EOM_ERR_NOMEM, "k=%ld: %s", k, rel_status_name(st));
             CHECK(eom_result_dimension(res, EOM_DIM_STATES) == 0);
             CHECK_STATUS(eom_linearise_into(l.sys, res), EOM_OK);
