@@ -130,12 +130,16 @@ static void check_tex_table(const char *tex, const char *caption, const char *he
  * the velocity state w, columns by w (M, C) and by the coordinate q (K). */
 static void check_smd_matrices(const char *dir, const point *p)
 {
-    char path[1200], head[64], row[3][64];
+    char path[1200], head[160], row[3][160];
     snprintf(path, sizeof path, "%s/report.tex", dir);
     char *tex = test_read_text(path);
-    const char *q = eom_result_state_name(p->res, 0), *w = eom_result_state_name(p->res, 1);
-    CHECK(q && w); /* one coordinate: q then w (then the actuator state) */
-    if (q && w) {
+    const char *qn = eom_result_state_name(p->res, 0), *wn = eom_result_state_name(p->res, 1);
+    CHECK(qn && wn); /* one coordinate: q then w (then the actuator state) */
+    char q[64], w[64]; /* as the report writes them (block.z' has a quote) */
+    if (qn && wn)
+        CHECK(eom_report_escape(qn, q, sizeof q) < sizeof q &&
+              eom_report_escape(wn, w, sizeof w) < sizeof w);
+    if (qn && wn) {
         const char *value[3] = {"1", "0.1", "10"};
         for (int i = 0; i < 3; i++)
             snprintf(row[i], sizeof row[i], "%s & %s\\\\\n", w, value[i]);
