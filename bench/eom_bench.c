@@ -82,6 +82,10 @@ typedef struct peer_line {
 } peer_line;
 
 static eomi_path g_path = EOMI_PATH_AUTO;
+/* --coordinates: the states every case is linearised in (the library's
+ * default unless given; orthonormal ones are EoM's, without the change
+ * of states of docs/method.md "Coordinates") */
+static int g_coords = EOM_COORDINATES_DEFAULT;
 static double g_budget = 1.0;
 static int g_max_analysis = 700;
 
@@ -91,6 +95,7 @@ enum { TIME_LINEARISE, TIME_ANALYSIS, TIME_INTO };
  * *r reused (eom_linearise_into: auto path). */
 static int one_call(eom_system *s, int what, eom_result **r)
 {
+    eom_system_set_coordinates(s, g_coords);
     if (what == TIME_INTO)
         return *r ? eom_linearise_into(s, *r) : eom_linearise(s, r);
     return eomi_linearise_path(s, g_path, r);
@@ -429,6 +434,14 @@ int main(int argc, char **argv)
             const char *p = argv[++i];
             g_path = strcmp(p, "dense") == 0 ? EOMI_PATH_DENSE
                      : strcmp(p, "sparse") == 0 ? EOMI_PATH_SPARSE : EOMI_PATH_AUTO;
+        } else if (strcmp(argv[i], "--coordinates") == 0 && i + 1 < argc) {
+            const char *c = argv[++i];
+            if (strcmp(c, "physical") != 0 && strcmp(c, "orthonormal") != 0) {
+                fprintf(stderr, "eom-bench: --coordinates takes physical or orthonormal\n");
+                return 2;
+            }
+            g_coords = strcmp(c, "physical") == 0 ? EOM_COORDINATES_PHYSICAL
+                                                  : EOM_COORDINATES_ORTHONORMAL;
         } else if (strcmp(argv[i], "--max-analysis-states") == 0 && i + 1 < argc)
             g_max_analysis = atoi(argv[++i]);
         else if (strcmp(argv[i], "--max-bodies") == 0 && i + 1 < argc)
@@ -445,6 +458,7 @@ int main(int argc, char **argv)
             g_peer_eps = atof(argv[++i]);
         else if (strcmp(argv[i], "--help") == 0) {
             printf("usage: eom-bench [--json] [--quick] [--path auto|dense|sparse]\n"
+                   "                 [--coordinates physical|orthonormal]\n"
                    "                 [--max-analysis-states N] [--max-bodies N] [--threads N]\n"
                    "                 [--case NAME] [--peers] [--peers-max-bodies N]\n"
                    "                 [--peers-eps E]\n"
@@ -457,7 +471,8 @@ int main(int argc, char **argv)
                    "mjd_transitionFD (centred, step E, default 1e-6) on each chain of up to N\n"
                    "bodies (default 640), prints libeom/MuJoCo and checks MuJoCo's eigenvalues\n"
                    "against libeom's (fails above 1e-6); it needs eom-bench built with\n"
-                   "libmujoco-dev.\n");
+                   "libmujoco-dev.  --coordinates: the states of every case (default: the\n"
+                   "library's, physical).\n");
             return 0;
         } else if (strcmp(argv[i], "--version") == 0) {
             printf("eom-bench %s\n", eom_version_string());
@@ -531,8 +546,9 @@ int main(int argc, char **argv)
         }
     double slope = k >= 2 ? (k * sxy - sx * sy) / (k * sxx - sx * sx) : NAN;
     if (json) {
-        printf("{\"path\": \"%s\", ",
-               g_path == EOMI_PATH_DENSE ? "dense" : g_path == EOMI_PATH_SPARSE ? "sparse" : "auto");
+        printf("{\"path\": \"%s\", \"coordinates\": \"%s\", ",
+               g_path == EOMI_PATH_DENSE ? "dense" : g_path == EOMI_PATH_SPARSE ? "sparse" : "auto",
+               g_coords == EOM_COORDINATES_PHYSICAL ? "physical" : "orthonormal");
         if (peers)
             printf("\"mujoco_version\": %d, \"mujoco_fd_eps\": %g, ", peer_mujoco_version(),
                    g_peer_eps);
