@@ -8,10 +8,48 @@
  * reveal name the redundant items.  The warnings are raised here, once for
  * both storages.
  */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "core/storage.h"
+
+/* The model's length L: the largest distance of a mass centre or an
+ * attachment point from the mass centres' centroid (1 when all coincide),
+ * rounded down to a power of 2 so that weighting by it is exact.  It
+ * scales with the length unit, so J D (translation columns times L, the
+ * rotation columns' lever arms unchanged) has columns of like size in any
+ * units, and the null space computed from it loses no digits to them. */
+static double model_length(const eomi_model *m)
+{
+    double c[3] = {0, 0, 0}, len = 0, d[3];
+    for (int b = 0; b < m->nbody; b++)
+        for (int i = 0; i < 3; i++)
+            c[i] += m->bodies[b].loc[i] / m->nbody;
+    for (int b = 0; b < m->nbody; b++) {
+        v3_sub(m->bodies[b].loc, c, d);
+        len = fmax(len, v3_norm(d));
+    }
+    for (int i = 0; i < m->nitems; i++)
+        for (int b = 0; b < m->items[i].nb; b++) {
+            v3_sub(m->items[i].loc[b], c, d);
+            len = fmax(len, v3_norm(d));
+        }
+    if (!(len > 0) || !isfinite(len))
+        return 1.0;
+    int ex;
+    (void)frexp(len, &ex); /* len = f 2^ex, 1/2 <= f < 1 */
+    return ldexp(1.0, ex - 1);
+}
+
+void eomi_null_weights(const eomi_model *m, double *w)
+{
+    /* translations are weighted up only: weighting them down (lengths in
+     * km) measured the bicycle's roots 7.4e-11 off, against 2e-12 unweighted */
+    double len = fmax(model_length(m), 1.0);
+    for (int j = 0; j < 6 * m->nbody; j++)
+        w[j] = j % 6 < 3 ? len : 1.0;
+}
 
 /* Redundant rows of J, and rows of J_nh that repeat constraints already
  * imposed: a warning naming the items involved.  (The structured storage

@@ -51,7 +51,7 @@ typedef struct eomi_eqs {
      * the elimination. */
     la_qr fJ, fN;
     int k1, k2;                 /* dimensions of null(J) and null([J; J_nh]) */
-    const double *N1;           /* null(J), n6 x k1 (borrowed from fJ) */
+    const double *N1;           /* null(J), n6 x k1, orthonormal (N1own's) */
     double *N2;                 /* null([J; J_nh]) = N1 null(J_nh N1), n6 x k2 */
     int rankJ;                  /* rank of J */
     /* ---- the structured path ---- */
@@ -61,7 +61,8 @@ typedef struct eomi_eqs {
     la_sp sM, sKe, sK, sC, sV;  /* M0 + M_e, K_e, K, C, V */
     la_trip tKe, tK;            /* K_e and the load + tangent stiffness, until K is formed */
     la_sqr qJ;                  /* A E = Q R for A = J^T */
-    double *N1own;              /* N1 = Q(:, q:) (n6 x k1), room for n1_cols columns */
+    double *N1own;              /* N1's storage: dense orthonormalise(D null(J D));
+                                 * structured Q(:, q:), room for n1_cols columns */
     int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
     int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
@@ -73,7 +74,7 @@ typedef struct eomi_eqs {
  * when its n6, J and J_nh are bit for bit the ones it was made from (the
  * factorisation is a function of them alone), so a sweep over a parameter
  * that leaves the geometry alone (speed, stiffness, mass) factors once.
- * The dense path (storage_dense.c) keeps fJ, fN, N2; the structured one
+ * The dense path (storage_dense.c) keeps fJ, fN, N1, N2; the structured one
  * (storage_sparse.c, sparse = 1) the sparse QR qJ, N1 = Q [0; I] and, with
  * nonholonomic rows, fN and N2.  A cache of the other path never fits. */
 typedef struct eomi_factor_cache {
@@ -86,7 +87,7 @@ typedef struct eomi_factor_cache {
     int k1, k2;
     la_sp sJ, sJnh; /* the structured path's inputs */
     la_sqr qJ;
-    double *N1; /* n6 x k1 (structured) */
+    double *N1; /* n6 x k1 */
     int n1_finite; /* every entry of N1 is finite */
     long reuses; /* calls that took a kept one, over the result's life */
 } eomi_factor_cache;

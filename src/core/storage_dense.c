@@ -297,7 +297,62 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
 
 /* ---- constraints ---- */
 
-/* QR of J^T (N1 = its null space), of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
+/* e->N1own := orthonormalise(D null(J D)) for the column weights w, and
+ * *taken = 1; *taken = 0 (N1own untouched) should the weighted rank
+ * differ from J's (a decision at the tolerance). */
+static int weighted_null(const eomi_allocator *al, const eomi_eqs *e, const double *w, int *taken)
+{
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], k1 = e->k1;
+    const double *J = e->rows[ROWS_CONSTRAINT];
+    double *JW = eomi_dalloc(al, (size_t)q * n6 + 1);
+    if (!JW)
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < n6; j++)
+        for (int i = 0; i < q; i++)
+            JW[i + (size_t)j * q] = J[i + (size_t)j * q] * w[j];
+    la_qr f;
+    int st = la_qr_factor(al, q, n6, JW, q, &f);
+    eomi_free(al, JW);
+    if (st)
+        return st;
+    *taken = n6 - f.rank == k1;
+    if (*taken) {
+        la_copy(n6, k1, la_qr_null(&f), n6, e->N1own, n6);
+        for (int j = 0; j < k1; j++)
+            for (int i = 0; i < n6; i++)
+                e->N1own[i + (size_t)j * n6] *= w[i];
+        st = la_orthonormalise(al, n6, k1, e->N1own, n6);
+    }
+    la_qr_free(al, &f);
+    return st;
+}
+
+/* N1, orthonormal, from the null space of J with its columns weighted to
+ * like size (method.md, constraint elimination).  With D = I (the model's
+ * length 1), or should the weighted rank differ, it is fJ's null space as
+ * it is. */
+static int factor_n1(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, k1 = e->k1, weighted = 0, taken = 0;
+    double *w = eomi_dalloc(al, (size_t)n6 + 1);
+    e->N1 = e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1);
+    if (!w || !e->N1own) {
+        eomi_free(al, w);
+        return EOM_ERR_NOMEM;
+    }
+    eomi_null_weights(m, w);
+    for (int j = 0; j < n6; j++)
+        weighted |= w[j] != 1.0;
+    int st = weighted ? weighted_null(al, e, w, &taken) : EOM_OK;
+    if (!st && !taken)
+        la_copy(n6, k1, la_qr_null(&e->fJ), n6, e->N1own, n6);
+    eomi_free(al, w);
+    return st;
+}
+
+/* QR of J^T (its rank, the multipliers, the dependences), N1 (above), the
+ * QR of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
@@ -307,7 +362,8 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
         return st;
     e->rankJ = e->fJ.rank;
     e->k1 = n6 - e->fJ.rank;
-    e->N1 = la_qr_null(&e->fJ);
+    if ((st = factor_n1(m, e)))
+        return st;
     double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
     if (!JN)
         return EOM_ERR_NOMEM;
@@ -380,7 +436,8 @@ static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs 
     e->rankJ = e->fJ.rank;
     e->k1 = c->k1;
     e->k2 = c->k2;
-    e->N1 = la_qr_null(&e->fJ);
+    if (!(e->N1 = e->N1own = la_dup(al, c->N1, (size_t)e->n6 * c->k1 + 1)))
+        return EOM_ERR_NOMEM;
     c->reuses++;
     return EOM_OK;
 }
@@ -401,7 +458,8 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
     c->J = la_dup(al, e->rows[ROWS_CONSTRAINT], (size_t)q * n6);
     c->Jnh = la_dup(al, e->rows[ROWS_NH], (size_t)t * n6);
     c->N2 = la_dup(al, e->N2, (size_t)n6 * e->k2 + 1);
-    if (!c->J || !c->Jnh || !c->N2 || la_qr_copy(al, &e->fJ, &c->fJ) ||
+    c->N1 = la_dup(al, e->N1, (size_t)n6 * e->k1 + 1);
+    if (!c->J || !c->Jnh || !c->N2 || !c->N1 || la_qr_copy(al, &e->fJ, &c->fJ) ||
         la_qr_copy(al, &e->fN, &c->fN)) {
         eomi_factor_cache_free(c);
         return NULL;

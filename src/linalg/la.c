@@ -275,6 +275,43 @@ static int null_columns(const eomi_allocator *al, int n, int k, const double *F,
     return apply_q(al, 'N', n, c, k, F, tau, N, n);
 }
 
+int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx)
+{
+    if (k == 0)
+        return EOM_OK;
+    double *F = eomi_dalloc(al, (size_t)n * k), *tau = eomi_dalloc(al, (size_t)k);
+    double query, *work = NULL;
+    lapack_int lw;
+    int st = EOM_ERR_NOMEM;
+    if (!F || !tau)
+        goto done;
+    la_copy(n, k, X, ldx, F, n);
+    st = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, k, F, n, tau, &query, -1) != 0)
+        goto done;
+    st = EOM_ERR_NOMEM;
+    if (!(work = lapack_work(al, query, &lw)))
+        goto done;
+    st = EOM_ERR_NUMERICAL;
+    if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, k, F, n, tau, work, lw) != 0)
+        goto done;
+    for (int j = 0; j < k; j++) {
+        memset(X + (size_t)j * ldx, 0, (size_t)n * sizeof *X);
+        X[j + (size_t)j * ldx] = 1.0;
+    }
+    st = apply_q(al, 'N', n, k, k, F, tau, X, ldx);
+    /* R's diagonal made positive: for orthonormal columns X stays X */
+    for (int j = 0; j < k && !st; j++)
+        if (F[j + (size_t)j * n] < 0)
+            for (int i = 0; i < n; i++)
+                X[i + (size_t)j * ldx] = -X[i + (size_t)j * ldx];
+done:
+    eomi_free(al, work);
+    eomi_free(al, F);
+    eomi_free(al, tau);
+    return st;
+}
+
 int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, double **N,
             int *k, int *rank)
 {

@@ -58,6 +58,10 @@ double *la_dup(const eomi_allocator *al, const double *x, size_t n);
 
 /* ---- independent rows in order (pick.c) ---- */
 
+/* X (n x k, ld ldx, k <= n, full column rank) := Q of its Householder QR
+ * X = Q R (unpivoted, R's diagonal made positive): an orthonormal basis of
+ * its span, column j in the span of its first j + 1 columns. */
+int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx);
 /* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
  * matrix with leading dimension ld, or a vector with ld 1). */
 double la_row_norm(int k, const double *r, int ld);

@@ -389,19 +389,16 @@ int main(void)
     check_scaling("bicycle", bicycle, &mm_g_ms, 1e-10);
     check_scaling("bicycle", bicycle, &m_g_ks, 1e-10);
     /* and against its closed form with each of length, mass and time in
-     * units of 1e-3, 1 or 1e3 of SI: measured 5.0e-15 of the largest root
-     * in SI, 1.8e-12 in mm/g/ms, at most 3.6e-12 (mm/g/ks); before the
-     * equilibration 1.6e-10 in mm/g/ms and up to 0.35 */
+     * units of 1e-3, 1 or 1e3 of SI: measured at most 1.7e-13 of the
+     * largest root in metres, 5.0e-12 in km, 2.4e-14 (orthonormal) and
+     * 2.0e-11 (physical, mm/kg/s) in mm; before the weighted null space
+     * (method.md, constraint elimination) up to 4.1e-10 in mm, physical;
+     * before the equilibration 1.6e-10 in mm/g/ms and up to 0.35 */
     const double f[3] = {1e-3, 1, 1e3};
     for (int i = 0; i < 27; i++) {
         const units u = {f[i / 9], f[i / 3 % 3], f[i % 3]};
-        /* known limit (docs/analysis.md): in physical coordinates with
-         * lengths in mm and time in s or ks the pencil's structural null
-         * vectors are not told from round-off (measured up to 4.25e-9 of
-         * the largest root); this guards that level */
-        int mm_limit = u.l == 1e3 && u.t <= 1.0;
         check_bicycle_closed_form(&u, 1e-10, EOM_COORDINATES_ORTHONORMAL);
-        check_bicycle_closed_form(&u, mm_limit ? 5e-9 : 1e-10, EOM_COORDINATES_PHYSICAL);
+        check_bicycle_closed_form(&u, 1e-10, EOM_COORDINATES_PHYSICAL);
     }
     for (int c = 0; c < 2; c++)
         test_chain(coordinates[c]);
