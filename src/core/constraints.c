@@ -42,12 +42,16 @@ static double model_length(const eomi_model *m)
     return ldexp(1.0, ex - 1);
 }
 
-void eomi_null_weights(const eomi_model *m, double *w)
+double eomi_null_length(const eomi_model *m)
 {
     /* translations are weighted up only: weighting them down (lengths in
      * km) measured the bicycle's roots 7.4e-11 off, against 2e-12 unweighted */
-    double len = fmax(model_length(m), 1.0);
-    for (int j = 0; j < 6 * m->nbody; j++)
+    return fmax(model_length(m), 1.0);
+}
+
+void eomi_null_weights(double len, int n6, double *w)
+{
+    for (int j = 0; j < n6; j++)
         w[j] = j % 6 < 3 ? len : 1.0;
 }
 

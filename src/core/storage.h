@@ -114,9 +114,10 @@ extern const eomi_storage eomi_storage_sparse;
 /* Records the condition estimate of a determinate equilibrium solve
  * (preload.c). */
 void eomi_note_preload_cond(eomi_eqs *e, double cond);
-/* w (n6): the column weights of J behind N1 (constraints.c): a body's
- * translations by the model's length L, its rotations by 1. */
-void eomi_null_weights(const eomi_model *m, double *w);
+/* The model's length L behind N1's column weights (constraints.c), and
+ * the weights w (n6): a body's translations by L, its rotations by 1. */
+double eomi_null_length(const eomi_model *m);
+void eomi_null_weights(double len, int n6, double *w);
 /* The sizes of the reduced system (eliminate.c). */
 void eomi_ss_set_sizes(const bases *b, int nin, int nx, eomi_ss *ss);
 

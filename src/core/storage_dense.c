@@ -331,9 +331,8 @@ static int weighted_null(const eomi_allocator *al, const eomi_eqs *e, const doub
  * like size (method.md, constraint elimination).  With D = I (the model's
  * length 1), or should the weighted rank differ, it is fJ's null space as
  * it is. */
-static int factor_n1(const eomi_model *m, eomi_eqs *e)
+static int factor_n1(const eomi_allocator *al, eomi_eqs *e)
 {
-    const eomi_allocator *al = m->al;
     int n6 = e->n6, k1 = e->k1, weighted = 0, taken = 0;
     double *w = eomi_dalloc(al, (size_t)n6 + 1);
     e->N1 = e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1);
@@ -341,7 +340,7 @@ static int factor_n1(const eomi_model *m, eomi_eqs *e)
         eomi_free(al, w);
         return EOM_ERR_NOMEM;
     }
-    eomi_null_weights(m, w);
+    eomi_null_weights(e->null_len, n6, w);
     for (int j = 0; j < n6; j++)
         weighted |= w[j] != 1.0;
     int st = weighted ? weighted_null(al, e, w, &taken) : EOM_OK;
@@ -362,7 +361,7 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
         return st;
     e->rankJ = e->fJ.rank;
     e->k1 = n6 - e->fJ.rank;
-    if ((st = factor_n1(m, e)))
+    if ((st = factor_n1(al, e)))
         return st;
     double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
     if (!JN)
@@ -416,13 +415,14 @@ int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *op
     return EOM_OK;
 }
 
-/* The factorisation depends on n6, J and J_nh only: equal bits, equal
- * factors.  (Bits, not values: -0 and 0, or two NaN, are not taken as the
- * same.) */
+/* The factorisation depends on n6, J, J_nh and N1's weights only: equal
+ * bits, equal factors.  (Bits, not values: -0 and 0, or two NaN, are not
+ * taken as the same.)  The model's length is compared too: a load moved
+ * far can change it and leave J as it was. */
 static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    return !c->sparse && c->n6 == n6 && c->q == q && c->t == t &&
+    return !c->sparse && c->n6 == n6 && c->q == q && c->t == t && c->null_len == e->null_len &&
            memcmp(c->J, e->rows[ROWS_CONSTRAINT], (size_t)q * n6 * sizeof(double)) == 0 &&
            memcmp(c->Jnh, e->rows[ROWS_NH], (size_t)t * n6 * sizeof(double)) == 0;
 }
@@ -455,6 +455,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
     c->t = t;
     c->k1 = e->k1;
     c->k2 = e->k2;
+    c->null_len = e->null_len;
     c->J = la_dup(al, e->rows[ROWS_CONSTRAINT], (size_t)q * n6);
     c->Jnh = la_dup(al, e->rows[ROWS_NH], (size_t)t * n6);
     c->N2 = la_dup(al, e->N2, (size_t)n6 * e->k2 + 1);
@@ -470,6 +471,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
 static int dense_factor_constraints(const eomi_model *m, eomi_eqs *e)
 {
     static const eomi_factor_ops ops = {cache_fits, take_cached, factor_afresh, make_cache};
+    e->null_len = eomi_null_length(m);
     return eomi_factor_kept(m, e, &ops);
 }
 
