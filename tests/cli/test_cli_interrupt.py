@@ -29,6 +29,10 @@ BIKE = os.path.join(os.environ["EOM_TEST_DATA"], "bicycle.json")
 NPOINTS = 501
 ARGS = ["run", BIKE, "--sweep", "v=0:0.02:10", "--jobs", "2", "--noreport", "--noanimate",
         "--quiet"]
+# The kill "while computing" needs a sweep that outlasts its 0.3 s wait on a
+# quiet machine: 501 points take about 0.2 s since the sweep got faster
+# (issue 20), 10001 points several seconds.
+LONG_ARGS = [a if a != "v=0:0.02:10" else "v=0:0.001:10" for a in ARGS]
 FINISHED = re.compile(r"^\d\d-\d\d-\d\d(-\d+)?$")
 TEMP_FILE = re.compile(r"\.part-\d+-\d+$")
 failures = []
@@ -44,8 +48,8 @@ def folders(out):
     return [d for d in glob.glob(os.path.join(out, "*", "*")) if os.path.isdir(d)]
 
 
-def start(out):
-    return subprocess.Popen([EOM] + ARGS + ["--out", out], stdout=subprocess.DEVNULL,
+def start(out, args=ARGS):
+    return subprocess.Popen([EOM] + args + ["--out", out], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE)
 
 
@@ -104,7 +108,7 @@ def main():
     try:
         # While computing: no folder yet.
         out = tempfile.mkdtemp(dir=work)
-        p = start(out)
+        p = start(out, LONG_ARGS)
         time.sleep(0.3)
         p.send_signal(signal.SIGTERM)
         p.communicate()
