@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "bicycle_model.h"
+#include "match_util.h"
 #include "chain_model.h"
 #include "cook_model.h"
 #include "core/equations.h"
@@ -271,26 +272,19 @@ static int peer_timed(void *ctx)
 static int eigen_disagreement(const double *a, const double *b, int n, double *own,
                               double *of_max)
 {
-    char *used = calloc((size_t)n, 1);
-    if (!used)
+    double *dist = malloc(((size_t)n + 1) * sizeof *dist);
+    if (!dist || test_match_nearest(n, a, b, dist)) {
+        free(dist);
         return 1;
+    }
     double worst = 0, dmax = 0, amax = 0;
     for (int i = 0; i < n; i++) {
-        int best = -1;
-        double dbest = INFINITY, mod = hypot(a[2 * i], a[2 * i + 1]);
-        for (int j = 0; j < n; j++) {
-            double d = hypot(a[2 * i] - b[2 * j], a[2 * i + 1] - b[2 * j + 1]);
-            if (!used[j] && d < dbest) {
-                dbest = d;
-                best = j;
-            }
-        }
-        used[best] = 1;
+        double dbest = dist[i], mod = hypot(a[2 * i], a[2 * i + 1]);
         worst = fmax(worst, mod > 0 ? dbest / mod : dbest > 0 ? INFINITY : 0);
         dmax = fmax(dmax, dbest);
         amax = fmax(amax, mod);
     }
-    free(used);
+    free(dist);
     *own = worst;
     *of_max = amax > 0 ? dmax / amax : dmax;
     return 0;

@@ -25,6 +25,7 @@
 #include "eom/eom.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
+#include "../core/match_util.h"
 #include "test_util.h"
 
 #define RTOL 1e-12
@@ -168,22 +169,14 @@ static void compare_analysis(const char *name, const eom_result *a, const eom_re
     double raw_big = big;
     if (emax > 0)
         big = fmax(big, amax / emax);
-    int *used = calloc((size_t)n + 1, sizeof *used);
-    for (int i = 0; i < n; i++) {
-        int best = -1;
-        double bd = INFINITY;
-        for (int j = 0; j < n; j++) {
-            double d = hypot(ex[2 * i] - ey[2 * j], ex[2 * i + 1] - ey[2 * j + 1]);
-            if (!used[j] && d < bd) {
-                bd = d;
-                best = j;
-            }
-        }
-        used[best] = 1;
+    double *dist = malloc(((size_t)n + 1) * sizeof *dist);
+    CHECK(dist && test_match_nearest(n, ex, ey, dist) == 0);
+    for (int i = 0; dist && i < n; i++) {
+        double bd = dist[i];
         err = fmax(err, bd / fmax(big, 1e-300));
         worst_analysis_raw = fmax(worst_analysis_raw, bd / fmax(raw_big, 1e-300));
     }
-    free(used);
+    free(dist);
     if (getenv("EOM_TEST_VERBOSE"))
         printf("  %s analysis eigenvalues %.3g\n", name, err);
     worst_analysis = fmax(worst_analysis, err);
