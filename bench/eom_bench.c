@@ -273,7 +273,7 @@ static int eigen_disagreement(const double *a, const double *b, int n, double *o
                               double *of_max)
 {
     double *dist = malloc(((size_t)n + 1) * sizeof *dist);
-    if (!dist || test_match_nearest(n, a, b, dist)) {
+    if (!dist || test_match_nearest(n, a, b, dist, NULL)) {
         free(dist);
         return 1;
     }

@@ -8,9 +8,11 @@
 #include <stdlib.h>
 
 /* For each a[i] in order (n values, re/im interleaved), the nearest b[j]
- * not taken by an earlier i; its distance into dist[i].  Returns 0, or -1
- * when out of memory. */
-static inline int test_match_nearest(int n, const double *a, const double *b, double *dist)
+ * not taken by an earlier i; its distance into dist[i] and, when match is
+ * not NULL, j into match[i] (-1: none).  Returns 0, or -1 when out of
+ * memory. */
+static inline int test_match_nearest(int n, const double *a, const double *b, double *dist,
+                                     int *match)
 {
     char *used = calloc((size_t)n + 1, 1);
     if (!used)
@@ -28,6 +30,8 @@ static inline int test_match_nearest(int n, const double *a, const double *b, do
         if (best >= 0)
             used[best] = 1;
         dist[i] = dbest;
+        if (match)
+            match[i] = best;
     }
     free(used);
     return 0;

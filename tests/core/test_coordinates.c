@@ -12,6 +12,7 @@
 
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
+#include "match_util.h"
 #include "phys_util.h"
 
 /* A coordinate on the line l1 -> l2 between b1 and b2. */
@@ -234,23 +235,15 @@ static double compare_eigenvalues(const char *name, const eom_result *p, const e
     double big = 0;
     for (int i = 0; i < no; i++)
         big = fmax(big, hypot(eo[2 * i], eo[2 * i + 1]));
-    int used[1024] = {0};
-    for (int i = 0; i < no && np == no && no <= 1024; i++) {
-        int best = -1;
-        double bd = INFINITY;
-        for (int j = 0; j < np; j++) {
-            double d = hypot(ep[2 * j] - eo[2 * i], ep[2 * j + 1] - eo[2 * i + 1]);
-            if (!used[j] && d < bd) {
-                bd = d;
-                best = j;
-            }
-        }
-        CHECK_MSG(bd <= 1e-10 * big, "%s: eigenvalue %.15g%+.15gi, physical %.15g%+.15gi", name,
-                  eo[2 * i], eo[2 * i + 1], best >= 0 ? ep[2 * best] : NAN,
-                  best >= 0 ? ep[2 * best + 1] : NAN);
-        if (best >= 0)
-            used[best] = 1;
-    }
+    double *dist = malloc(((size_t)no + 1) * sizeof *dist);
+    int *best = malloc(((size_t)no + 1) * sizeof *best);
+    CHECK(dist && best && (np != no || test_match_nearest(no, eo, ep, dist, best) == 0));
+    for (int i = 0; dist && best && i < no && np == no; i++)
+        CHECK_MSG(dist[i] <= 1e-10 * big, "%s: eigenvalue %.15g%+.15gi, physical %.15g%+.15gi",
+                  name, eo[2 * i], eo[2 * i + 1], best[i] >= 0 ? ep[2 * best[i]] : NAN,
+                  best[i] >= 0 ? ep[2 * best[i] + 1] : NAN);
+    free(dist);
+    free(best);
     eom_analysis_free(ap);
     eom_analysis_free(ao);
     return big;

@@ -170,7 +170,7 @@ static void compare_analysis(const char *name, const eom_result *a, const eom_re
     if (emax > 0)
         big = fmax(big, amax / emax);
     double *dist = malloc(((size_t)n + 1) * sizeof *dist);
-    CHECK(dist && test_match_nearest(n, ex, ey, dist) == 0);
+    CHECK(dist && test_match_nearest(n, ex, ey, dist, NULL) == 0);
     for (int i = 0; dist && i < n; i++) {
         double bd = dist[i];
         err = fmax(err, bd / fmax(big, 1e-300));
