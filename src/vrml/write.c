@@ -1314,7 +1314,7 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
     {
         char why[128];
-        eomb_strerror(errno, why, sizeof why);
+        eomb_file_strerror(errno, why, sizeof why);
         return vr_fail(&msg, EOM_ERR_IO, "vrml: cannot create the folder '%s': %s", dir, why);
     }
     struct stat sb;

@@ -728,12 +728,13 @@ static void check_errors(vm_model *a, vm_model *b, const char *outdir)
     CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, NULL, 0), EOM_ERR_ARGUMENT);
     /* the reserved fields (the old errbuf, errsize) are ignored; success
      * empties the buffer */
+    char old[8] = "stale";
     bad = o;
-    bad.reserved_ptr = err;
-    bad.reserved_size = 1;
+    bad.reserved_ptr = old;
+    bad.reserved_size = sizeof old;
     strcpy(err, "stale");
     CHECK_STATUS(eom_vrml_write_system(a->sys, a->res, path, &bad, err, sizeof err), EOM_OK);
-    CHECK(err[0] == 0);
+    CHECK(err[0] == 0 && strcmp(old, "stale") == 0);
     /* An older, shorter struct: the fields it lacks take their defaults. */
     bad = o;
     bad.struct_size = offsetof(eom_vrml_options, keys) + sizeof bad.keys;

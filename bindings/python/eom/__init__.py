@@ -806,8 +806,9 @@ class Analysis:
     @property
     def stable(self):
         """True when every eigenvalue but the structural zeros (free
-        rigid-body motions, exact zeros) has a negative real part."""
-        return self.unstable_roots == 0 and self.marginal_roots == 0
+        rigid-body motions, exact zeros) has a negative real part (a NaN
+        root, counted by none of the three, is not stable)."""
+        return self.stable_roots == len(self.eigenvalues) - self.structural_zeros
 
     def __repr__(self):
         return "<eom.Analysis: %d eigenvalues>" % len(self.eigenvalues)
