@@ -206,7 +206,11 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
             d++;
         /* the pencil counted budget more zeros: where tol sees none (a
          * change of states or of units rounds the explicit A above it),
-         * the smallest singular value is the next one */
+         * the smallest singular value is the next one, unless it is of a
+         * size no round-off reaches (sqrt(eps) of the largest: a genuine
+         * root then, and the count is not trusted over it) */
+        if (d == 0 && sv[md - 1] > sqrt(DBL_EPSILON) * smax)
+            break;
         d = d == 0 ? 1 : d < budget ? d : budget;
         /* P = [V(:, md-d:md), V(:, 0:md-d)], V = VT' */
         for (int j = 0; j < md; j++) {
