@@ -33,7 +33,9 @@ static int open_tmp(eomb_tmpname *t, size_t len)
         if (fd >= 0 || errno != EEXIST)
             return fd;
     }
-    errno = EEXIST;
+    /* not EEXIST: that one says the target itself is refused
+     * (eomb_file_strerror) */
+    errno = EAGAIN;
     return -1;
 }
 

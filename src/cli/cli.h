@@ -115,6 +115,8 @@ void eomcli_json_ss(FILE *fp, const struct eom_ss *ss, const char *after);
  * "inf" and "-inf" for the non-finite. */
 void eomcli_tsv_text(FILE *fp, const char *s);
 void eomcli_tsv_number(FILE *fp, double x);
+/* The text eomcli_tsv_number writes, into buf. */
+void eomcli_tsv_number_text(char buf[EOMB_NUMBER_MAX], double x);
 
 /* ---- output that never looks complete when it is not (output.c) ---- */
 

@@ -475,7 +475,7 @@ static double point_key(const run_data *d, int i)
  * for all the rows of the point. */
 static void key_text(char buf[EOMB_NUMBER_MAX], const run_data *d, int i)
 {
-    eomb_fmt_shortest(buf, EOMB_NUMBER_MAX, point_key(d, i) + 0.0); /* no "-0" */
+    eomcli_tsv_number_text(buf, point_key(d, i));
 }
 
 static void key_header(FILE *fp, const run_data *d)

@@ -153,12 +153,17 @@ void eomcli_json_number(FILE *fp, double x)
         fputs("null", fp);
 }
 
+void eomcli_tsv_number_text(char buf[EOMB_NUMBER_MAX], double x)
+{
+    /* + 0.0: tables print "0", not "-0" (a sign a reader takes for a
+     * meaning; JSON keeps the bits); "nan", "inf", "-inf" too */
+    eomb_fmt_shortest(buf, EOMB_NUMBER_MAX, x + 0.0);
+}
+
 void eomcli_tsv_number(FILE *fp, double x)
 {
     char buf[EOMB_NUMBER_MAX];
-    /* + 0.0: tables print "0", not "-0" (a sign a reader takes for a
-     * meaning; JSON keeps the bits); "nan", "inf", "-inf" too */
-    eomb_fmt_shortest(buf, sizeof buf, x + 0.0);
+    eomcli_tsv_number_text(buf, x);
     fputs(buf, fp);
 }
 

@@ -36,9 +36,11 @@ static int run_in_helper(int argc, char **argv)
         args[argc + 1] = NULL;
         strcpy(slash + 1, EOM_HDF5_HELPER);
         execv(path, args);
+        err = errno; /* the installed one's reason, unless it is not there */
         strcpy(slash + 1, "eom-hdf5");
         execv(path, args);
-        err = errno;
+        if (err == ENOENT)
+            err = errno;
     }
     char msg[256];
     eomb_strerror(err, msg, sizeof msg);

@@ -109,20 +109,6 @@ void la_sp_free(const eomi_allocator *al, la_sp *A)
     memset(A, 0, sizeof *A);
 }
 
-int la_sp_copy(const eomi_allocator *al, const la_sp *A, la_sp *B)
-{
-    size_t nz = A->p ? (size_t)A->p[A->n] : 0;
-    if (sp_alloc(al, B, A->m, A->n, nz))
-        return EOM_ERR_NOMEM;
-    if (A->p) {
-        memcpy(B->p, A->p, (size_t)(A->n + 1) * sizeof *B->p);
-        memcpy(B->i, A->i, nz * sizeof *B->i);
-        memcpy(B->x, A->x, nz * sizeof *B->x);
-    } else
-        memset(B->p, 0, (size_t)(A->n + 1) * sizeof *B->p);
-    return EOM_OK;
-}
-
 /* Bits, not values: -0 and 0 differ, and an explicitly stored zero is
  * not the same as an absent entry. */
 int la_sp_same(const la_sp *A, const la_sp *B)
@@ -341,6 +327,18 @@ static int copy_sparse(const eomi_allocator *al, const cholmod_sparse *S, la_sp 
     memcpy(A->p, p, (S->ncol + 1) * sizeof *A->p);
     memcpy(A->i, S->i, nz * sizeof *A->i);
     memcpy(A->x, S->x, nz * sizeof *A->x);
+    return EOM_OK;
+}
+
+int la_sp_copy(const eomi_allocator *al, const la_sp *A, la_sp *B)
+{
+    if (A->p) {
+        cholmod_sparse s = sp_view(A);
+        return copy_sparse(al, &s, B);
+    }
+    if (sp_alloc(al, B, A->m, A->n, 0))
+        return EOM_ERR_NOMEM;
+    memset(B->p, 0, (size_t)(A->n + 1) * sizeof *B->p);
     return EOM_OK;
 }
 
