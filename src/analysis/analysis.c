@@ -2,7 +2,6 @@
  * gains, Hankel singular values, frequency and time responses).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -216,157 +215,6 @@ static void choose_grid(const eom_analysis *an, const eom_analysis_options *o, d
         h = l + 1.0;
     *lo = l;
     *hi = h;
-}
-
-/* 1 when |a| > |b|.  The squared moduli decide (no hypot in the loop)
- * where neither square can overflow or lose digits to underflow; that
- * gives the choice cabs gave on every example model (bit-identical
- * responses), which |re| + |im| (LAPACK's izamax) did not: on mac_strut
- * and rotor the other pivot moved G by up to 4e-12 of its size. */
-static double larger(double x, double y) { return x > y ? x : y; } /* inline, unlike fmax */
-
-static int larger_modulus(double complex a, double complex b)
-{
-    /* a NaN part either leaves m NaN (cabs decides) or compares false in
-     * both forms */
-    double m = larger(larger(fabs(creal(a)), fabs(cimag(a))),
-                      larger(fabs(creal(b)), fabs(cimag(b))));
-    if (!(m < 1e150 && m > 1e-140))
-        return cabs(a) > cabs(b);
-    return creal(a) * creal(a) + cimag(a) * cimag(a) > creal(b) * creal(b) + cimag(b) * cimag(b);
-}
-
-/* re + i im without arithmetic (an inf or NaN part stays where it is);
- * C11's CMPLX is missing from glibc's <complex.h> under clang 14, which
- * builds the fuzzer.  C11 6.2.5: a complex has the layout of double[2]. */
-static double complex make_complex(double re, double im)
-{
-    union {
-        double complex z;
-        double part[2];
-    } u = {.part = {re, im}};
-    return u.z;
-}
-
-/* a / b by Smith's method (the ratio of b's parts first, so no square of
- * a part overflows), inline: the C library's __divdc3 rescales by logb and
- * checks every special case, and was a tenth of an analysis point.  b is
- * a nonzero pivot here. */
-static double complex cdiv(double complex a, double complex b)
-{
-    double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
-    if (fabs(br) >= fabs(bi)) {
-        double r = bi / br, d = br + bi * r;
-        return make_complex((ar + ai * r) / d, (ai - ar * r) / d);
-    }
-    double r = br / bi, d = bi + br * r;
-    return make_complex((ar * r + ai) / d, (ai * r - ar) / d);
-}
-
-/* G(jw) on the grid, from the explicit system through its Hessenberg form. */
-static int freq_explicit(eom_analysis *an, const eom_ss *ex)
-{
-    const eomi_allocator *al = &an->alloc;
-    int n = ex->n, m = ex->m, p = ex->p, nf = an->nfreq;
-    size_t pm = (size_t)p * m;
-    if (pm == 0)
-        return EOM_OK;
-    /* workspace of the blocked Hessenberg routines: 64 columns' worth */
-    size_t lwork = 64 * (size_t)(n > m ? (n > p ? n : p) : (m > p ? m : p)) + 1;
-    double *w = eomi_dalloc(al, (size_t)n * n + (size_t)n * m + (size_t)p * n + n + 1 + lwork);
-    double complex *W = eomi_alloc(al, ((size_t)n * n + (size_t)n * m + 1) * sizeof *W);
-    int status = EOM_ERR_NOMEM;
-    if (!w || !W)
-        goto done;
-    double *H = w, *Bt = H + (size_t)n * n, *Ct = Bt + (size_t)n * m, *tau = Ct + (size_t)p * n;
-    memcpy(H, ex->A, (size_t)n * n * sizeof *H);
-    memcpy(Bt, ex->B, (size_t)n * m * sizeof *Bt);
-    memcpy(Ct, ex->C, (size_t)p * n * sizeof *Ct);
-    status = EOM_ERR_NUMERICAL;
-    if (n > 1) {
-        double *work = tau + n + 1;
-        lapack_int lw = (lapack_int)lwork;
-        if (LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, n, 1, n, H, n, tau, work, lw) != 0)
-            goto done;
-        if (m > 0 && LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'T', n, m, 1, n, H, n, tau, Bt,
-                                         n, work, lw))
-            goto done;
-        if (p > 0 && LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', p, n, 1, n, H, n, tau, Ct,
-                                         p, work, lw))
-            goto done;
-        for (int j = 0; j < n; j++)
-            for (int i = j + 2; i < n; i++)
-                H[i + (size_t)j * n] = 0.0;
-    }
-    double complex *X = W + (size_t)n * n;
-    for (int f = 0; f < nf; f++) {
-        double om = two_pi * an->freq[f];
-        for (int j = 0; j < n; j++) {
-            int last = j + 2 < n ? j + 2 : n;
-            for (int i = 0; i < last; i++)
-                W[i + (size_t)j * n] = -H[i + (size_t)j * n];
-        }
-        for (int i = 0; i < n; i++)
-            W[i + (size_t)i * n] += I * om;
-        for (size_t i = 0; i < (size_t)n * m; i++)
-            X[i] = Bt[i];
-        int singular = 0;
-        for (int k = 0; k + 1 < n; k++) {
-            if (larger_modulus(W[k + 1 + (size_t)k * n], W[k + (size_t)k * n])) {
-                for (int j = k; j < n; j++) {
-                    double complex t = W[k + (size_t)j * n];
-                    W[k + (size_t)j * n] = W[k + 1 + (size_t)j * n];
-                    W[k + 1 + (size_t)j * n] = t;
-                }
-                for (int j = 0; j < m; j++) {
-                    double complex t = X[k + (size_t)j * n];
-                    X[k + (size_t)j * n] = X[k + 1 + (size_t)j * n];
-                    X[k + 1 + (size_t)j * n] = t;
-                }
-            }
-            double complex piv = W[k + (size_t)k * n];
-            if (piv == 0.0) {
-                singular = 1;
-                break;
-            }
-            double complex l = cdiv(W[k + 1 + (size_t)k * n], piv);
-            if (l != 0.0) {
-                for (int j = k + 1; j < n; j++)
-                    W[k + 1 + (size_t)j * n] -= l * W[k + (size_t)j * n];
-                for (int j = 0; j < m; j++)
-                    X[k + 1 + (size_t)j * n] -= l * X[k + (size_t)j * n];
-            }
-        }
-        for (int k = n - 1; k >= 0 && !singular; k--) {
-            double complex piv = W[k + (size_t)k * n];
-            if (piv == 0.0) {
-                singular = 1;
-                break;
-            }
-            for (int j = 0; j < m; j++) {
-                double complex s = X[k + (size_t)j * n];
-                for (int l = k + 1; l < n; l++)
-                    s -= W[k + (size_t)l * n] * X[l + (size_t)j * n];
-                X[k + (size_t)j * n] = cdiv(s, piv);
-            }
-        }
-        double *g = an->fresp + 2 * pm * f;
-        for (int j = 0; j < m; j++)
-            for (int i = 0; i < p; i++) {
-                double complex s = ex->D[i + (size_t)j * p];
-                for (int l = 0; l < n; l++)
-                    s += Ct[i + (size_t)l * p] * X[l + (size_t)j * n];
-                if (singular)
-                    s = NAN;
-                g[2 * (i + (size_t)j * p)] = creal(s);
-                g[2 * (i + (size_t)j * p) + 1] = cimag(s);
-            }
-    }
-    status = EOM_OK;
-done:
-    eomi_free(al, w);
-    eomi_free(al, W);
-    return status;
 }
 
 /* G(jw) straight from the pencil (no explicit form exists). */
@@ -672,7 +520,8 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = EOM_ERR_NOMEM;
             goto fail;
         }
-        int st = an->expl ? freq_explicit(an, an->expl) : freq_pencil(an, ss);
+        int st = an->expl ? eoma_freq_explicit(al, an->expl, nf, an->freq, an->fresp)
+                          : freq_pencil(an, ss);
         if (st == EOM_ERR_NOMEM) {
             status = st;
             goto fail;

@@ -126,6 +126,14 @@ eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
 void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
                      lapack_complex_double *X, lapack_int *piv, double *G);
 
+/* G(j 2 pi f) = D + C (j 2 pi f I - A)^-1 B of the explicit system ex at
+ * the nf frequencies freq (Hz) into fresp (2 p m doubles each, complex
+ * p x m column-major; NaN in both parts where the matrix is exactly
+ * singular), through the Hessenberg form of A (freq.c).  EOM_OK,
+ * EOM_ERR_NOMEM or EOM_ERR_NUMERICAL (the reduction failed). */
+int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const double *freq,
+                       double *fresp);
+
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
  * Pade), into X. */
 int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);
