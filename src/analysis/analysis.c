@@ -298,23 +298,48 @@ static void response_outputs(const eom_ss *s, const double *Xi, const double *Xs
 /* Ti = Ad Xi and Ts = Bd + Ad Xs (Ad: the first n columns of Ex, leading
  * dimension na), both in one pass over Ad's columns; each sum runs over l
  * in the same order as when they were two passes, so the responses are
- * the same bits. */
+ * the same bits.  Four rows at a time keep their eight sums in registers:
+ * summed in memory, each step waited on a store and a load per l. */
 static void step_states(int n, int m, const double *Ex, int na, const double *Bd,
                         const double *Xi, const double *Xs, double *Ti, double *Ts)
 {
     for (int j = 0; j < m; j++) {
+        const double *xi = Xi + (size_t)j * n, *xs = Xs + (size_t)j * n, *bd = Bd + (size_t)j * n;
         double *ti = Ti + (size_t)j * n, *ts = Ts + (size_t)j * n;
-        for (int i = 0; i < n; i++) {
-            ti[i] = 0.0;
-            ts[i] = Bd[i + (size_t)j * n];
-        }
-        for (int l = 0; l < n; l++) {
-            double xi = Xi[l + (size_t)j * n], xs = Xs[l + (size_t)j * n];
-            const double *col = Ex + (size_t)l * na;
-            for (int i = 0; i < n; i++) {
-                ti[i] += col[i] * xi;
-                ts[i] += col[i] * xs;
+        int i = 0;
+        for (; i + 4 <= n; i += 4) {
+            double i0 = 0.0, i1 = 0.0, i2 = 0.0, i3 = 0.0;
+            double s0 = bd[i], s1 = bd[i + 1], s2 = bd[i + 2], s3 = bd[i + 3];
+            for (int l = 0; l < n; l++) {
+                const double *c = Ex + (size_t)l * na + i;
+                double a = xi[l], b = xs[l];
+                i0 += c[0] * a;
+                i1 += c[1] * a;
+                i2 += c[2] * a;
+                i3 += c[3] * a;
+                s0 += c[0] * b;
+                s1 += c[1] * b;
+                s2 += c[2] * b;
+                s3 += c[3] * b;
             }
+            ti[i] = i0;
+            ti[i + 1] = i1;
+            ti[i + 2] = i2;
+            ti[i + 3] = i3;
+            ts[i] = s0;
+            ts[i + 1] = s1;
+            ts[i + 2] = s2;
+            ts[i + 3] = s3;
+        }
+        for (; i < n; i++) {
+            double si = 0.0, ss = bd[i];
+            for (int l = 0; l < n; l++) {
+                double c = Ex[i + (size_t)l * na];
+                si += c * xi[l];
+                ss += c * xs[l];
+            }
+            ti[i] = si;
+            ts[i] = ss;
         }
     }
 }
