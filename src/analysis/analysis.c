@@ -545,7 +545,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = EOM_ERR_NOMEM;
             goto fail;
         }
-        int st = an->expl ? eoma_freq_explicit(al, an->expl, nf, an->freq, an->fresp)
+        int st = an->expl ? eoma_freq_explicit(al, an->expl, nf, an->freq, an->fresp, 1)
                           : freq_pencil(an, ss);
         if (st == EOM_ERR_NOMEM) {
             status = st;

@@ -237,11 +237,6 @@ static void lanes_eliminate(int n, int m, int k, lanes *L)
 /* Back substitution in every lane. */
 static void lanes_back(int n, int m, lanes *L)
 {
-    size_t last = ((size_t)n * n - 1) * FREQ_LANES;
-    for (int b = 0; b < FREQ_LANES; b++) { /* the one pivot no step compared */
-        double r = L->wr[last + b], i = L->wi[last + b];
-        L->ok[b] &= (r != 0.0 || i != 0.0) && 0.0 * r + 0.0 * i == 0.0;
-    }
     for (int k = n - 1; k >= 0; k--) {
         size_t dk = (k + (size_t)k * n) * FREQ_LANES;
         for (int j = 0; j < m; j++) {
@@ -267,9 +262,11 @@ static void lanes_back(int n, int m, lanes *L)
 /* Clears ok[b] where lane b's X is not finite.  A lane whose X is finite
  * had every intermediate finite: a non-finite entry of W or X stays
  * non-finite through the updates and through the back substitution
- * (every entry of W's upper triangle multiplies an entry of X there, and
- * the pivots are finite and nonzero, |l| <= 1), so the C compiler's
- * complex products took their plain formulas, as sub_product does. */
+ * (every entry of W's upper triangle multiplies an entry of X there, the
+ * pivots compared are finite and nonzero, |l| <= 1, and the last pivot,
+ * compared by no step, gives NaN when it is 0), so the C compiler's
+ * complex products took their plain formulas, as sub_product does (an
+ * infinite last pivot is divided by as solve_one divides by it). */
 static void lanes_check(int n, int m, lanes *L)
 {
     double acc[FREQ_LANES] = {0.0}; /* 0 * x is 0 for finite x, NaN otherwise */
@@ -318,7 +315,7 @@ static int hessenberg(int n, int m, int p, double *H, double *Bt, double *Ct, do
 }
 
 int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const double *freq,
-                       double *fresp)
+                       double *fresp, int side_by_side)
 {
     static const double two_pi = 6.283185307179586476925286766559;
     int n = ex->n, m = ex->m, p = ex->p;
@@ -347,7 +344,7 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
         double om[FREQ_LANES];
         for (int b = 0; b < FREQ_LANES; b++) { /* a short last batch repeats its last */
             om[b] = two_pi * freq[f0 + b < nf ? f0 + b : nf - 1];
-            L.ok[b] = 1;
+            L.ok[b] = side_by_side != 0; /* 0: the reference, all by solve_one */
         }
         lanes_start(n, m, H, Bt, om, &L);
         for (int k = 0; k + 1 < n; k++)

@@ -128,11 +128,13 @@ void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
 
 /* G(j 2 pi f) = D + C (j 2 pi f I - A)^-1 B of the explicit system ex at
  * the nf frequencies freq (Hz) into fresp (2 p m doubles each, complex
- * p x m column-major; NaN in both parts where the matrix is exactly
- * singular), through the Hessenberg form of A (freq.c).  EOM_OK,
- * EOM_ERR_NOMEM or EOM_ERR_NUMERICAL (the reduction failed). */
+ * p x m column-major; NaN where the matrix is exactly singular),
+ * through the Hessenberg form of A (freq.c), side_by_side 1
+ * (0: one frequency at a time, the reference of tests/perf/
+ * test_freq_lanes.c; the same bits).  EOM_OK, EOM_ERR_NOMEM or
+ * EOM_ERR_NUMERICAL (the reduction failed). */
 int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const double *freq,
-                       double *fresp);
+                       double *fresp, int side_by_side);
 
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
  * Pade), into X. */
