@@ -353,9 +353,10 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
     int n = s->n, m = s->m, p = s->p, na = n + m;
     size_t pm = (size_t)p * m;
     an->ntime = nt;
-    an->times = eomi_dalloc(al, (size_t)nt);
-    an->impulse = eomi_dalloc(al, pm * nt);
-    an->step = eomi_dalloc(al, pm * nt);
+    /* written whole below (not zeroed first) */
+    an->times = la_scratch(al, (size_t)nt);
+    an->impulse = la_scratch(al, pm * nt);
+    an->step = la_scratch(al, pm * nt);
     if (!an->times || !an->impulse || !an->step)
         return EOM_ERR_NOMEM;
     double dt = tmax / (nt - 1);
@@ -540,7 +541,8 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             memcpy(an->freq, o.freq_hz, (size_t)nf * sizeof(double));
         }
         an->nfreq = nf;
-        an->fresp = eomi_dalloc(al, 2 * (size_t)ss->p * ss->m * nf);
+        /* written whole by either route (not zeroed first) */
+        an->fresp = la_scratch(al, 2 * (size_t)ss->p * ss->m * nf);
         if (!an->fresp) {
             status = EOM_ERR_NOMEM;
             goto fail;

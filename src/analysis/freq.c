@@ -9,6 +9,7 @@
 #include <lapacke.h>
 
 #include "analysis/internal.h"
+#include "linalg/la.h"
 
 /* Frequencies solved side by side.  Each solve of (jw I - H) x = B is a
  * chain of dependent divisions (the pivots, Smith's ratios), so one
@@ -325,8 +326,10 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
     /* workspace of the blocked Hessenberg routines: 64 columns' worth */
     size_t lwork = 64 * (size_t)(n > m ? (n > p ? n : p) : (m > p ? m : p)) + 1;
     size_t lane_size = 2 * (nn + nm) * FREQ_LANES;
-    double *w = eomi_dalloc(al, nn + nm + (size_t)p * n + n + 1 + lwork + lane_size);
-    double complex *W = eomi_alloc(al, (nn + nm + 1) * sizeof *W);
+    /* not zeroed: every entry is written before it is read (H's below its
+     * subdiagonal by hessenberg, W's and the lanes' above it by each solve) */
+    double *w = la_scratch(al, nn + nm + (size_t)p * n + n + 1 + lwork + lane_size);
+    double complex *W = eomi_realloc(al, NULL, (nn + nm + 1) * sizeof *W);
     int status = EOM_ERR_NOMEM;
     if (!w || !W)
         goto done;
