@@ -139,8 +139,8 @@ int eomb_parse_values(const char *spec, double max_steps, double **values, int *
                              : list_values(spec, values, n);
 }
 
-/* The old way, kept for the cases the digits of one %.17g cannot decide:
- * the first of %.15g, %.16g that reads back, else %.17g. */
+/* The rule itself, for the numbers exact_shortest cannot decide: the
+ * first of %.15g, %.16g that reads back, else %.17g. */
 static int shortest_by_printf(char *buf, size_t size, double x)
 {
     char tmp[EOMB_NUMBER_MAX];
@@ -150,31 +150,6 @@ static int shortest_by_printf(char *buf, size_t size, double x)
             return eomb_snprintf(buf, size, "%s", tmp);
     }
     return printf_digits(buf, size, x, 17);
-}
-
-/* Rounds the 17 significant digits d (value 0.d17 x 10^(*e + 1)) to p
- * digits in place, as %.*g rounds x itself.  Returns 0 when the digits
- * cut off are exactly half a unit: x may lie on either side of that
- * midpoint (d is x rounded), so only printf can say. */
-static int round_digits(char *d, int p, int *e)
-{
-    int half = 1;
-    for (int i = p; i < 17; i++)
-        half = half && d[i] == (i == p ? '5' : '0');
-    if (half)
-        return 0;
-    if (d[p] >= '5') { /* above the midpoint: up, carrying */
-        int i = p - 1;
-        while (i >= 0 && d[i] == '9')
-            d[i--] = '0';
-        if (i >= 0) {
-            d[i]++;
-        } else {
-            d[0] = '1'; /* 99..9 -> 100..0 */
-            ++*e;
-        }
-    }
-    return 1;
 }
 
 /* %.*g of the p digits d (trailing zeros dropped), exponent e, into out. */
@@ -477,12 +452,10 @@ int eomb_fmt_double(char *buf, size_t size, double x, int digits)
     return n >= 0 ? copy_out(buf, size, out, n) : printf_digits(buf, size, x, digits);
 }
 
-/* One %.17g gives the digits %.15g and %.16g would round from: 1 printf
- * and at most 2 reads instead of 3 printfs (a third of `eom run`'s time
- * was here).  Rounding the 17 digits again gives x's own rounding except
- * when the digits cut off are exactly 5 or 50, which go to printf
- * (tests/base/test_text_file.c compares with shortest_by_printf on 10^6
- * numbers). */
+/* Exact integer rounding (exact_shortest) for most numbers; the rest
+ * (exact ties, subnormals, |x| outside 10^(p-55) <= |x| < 10^p) by the
+ * rule itself, shortest_by_printf (tests/base/test_text_file.c compares
+ * with the rule by printf on 1.4 10^6 numbers). */
 int eomb_fmt_shortest(char *buf, size_t size, double x)
 {
     const char *word = NULL; /* copied, not printed: zeros fill the tables */
@@ -492,28 +465,9 @@ int eomb_fmt_shortest(char *buf, size_t size, double x)
         word = signbit(x) ? "-0" : "0";
     if (word)
         return copy_out(buf, size, word, (int)strlen(word));
-    char e17[EOMB_NUMBER_MAX], d17[18], d[18], out[EOMB_NUMBER_MAX];
+    char out[EOMB_NUMBER_MAX];
     int n = exact_shortest(out, x);
-    if (n >= 0)
-        return copy_out(buf, size, out, n);
-    int neg = signbit(x) != 0;
-    /* finite, nonzero, C locale: always "d.dddddddddddddddde[+-]XX[X]"
-     * (22 or 23 characters), so no fallback is needed to read it */
-    eomb_snprintf(e17, sizeof e17, "%.16e", fabs(x));
-    d17[0] = e17[0];
-    memcpy(d17 + 1, e17 + 2, 16);
-    d17[17] = '\0';
-    int e17x = atoi(e17 + 19);
-    for (int p = 15; p <= 16; p++) {
-        int e = e17x;
-        memcpy(d, d17, sizeof d);
-        if (!round_digits(d, p, &e))
-            return shortest_by_printf(buf, size, x);
-        n = format_g(out, neg, d, p, e);
-        if (eomb_strtod(out, NULL) == x)
-            return copy_out(buf, size, out, n);
-    }
-    return copy_out(buf, size, out, format_g(out, neg, d17, 17, e17x));
+    return n >= 0 ? copy_out(buf, size, out, n) : shortest_by_printf(buf, size, x);
 }
 
 void eomb_strerror(int err, char *buf, size_t size)

@@ -149,10 +149,11 @@ static int differs_from_reference(double x)
     return 1;
 }
 
-/* eomb_fmt_shortest derives %.15g and %.16g from one %.17g: the same bytes
- * as the rule on random bit patterns, short decimals, integers, carries
- * (9.99...), digits cut off at exactly 5 and 50, subnormals, the range
- * ends, and truncation into a short buffer. */
+/* eomb_fmt_shortest rounds exactly where it can and applies the rule by
+ * printf elsewhere: the same bytes as the rule on random bit patterns,
+ * short decimals, integers, carries (9.99...), digits cut off at exactly
+ * 5 and 50, subnormals, the range ends, and truncation into a short
+ * buffer. */
 static void test_shortest_same_bytes(void)
 {
     uint64_t s = 0x9E3779B97F4A7C15u;
