@@ -108,6 +108,22 @@ void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
 struct eom_ss;
 void eomcli_json_ss(FILE *fp, const struct eom_ss *ss, const char *after);
 
+/* A state space read through accessors of one signature, whether a result
+ * of eom_linearise or an eom_ss (its explicit form), so that the JSON and
+ * MAT-file writers have one code for both. */
+typedef const char *(*eomcli_name_of)(const void *src, int index);
+typedef struct eomcli_ss_source {
+    const void *src; /* the eom_result or eom_ss */
+    int states;
+    const double *(*matrix)(const void *src, eom_matrix which, int *rows, int *cols);
+    eomcli_name_of state_name;
+} eomcli_ss_source;
+eomcli_ss_source eomcli_result_source(const eom_result *res);
+eomcli_ss_source eomcli_ss_source_of(const struct eom_ss *ss);
+/* eom_result_input_name and eom_result_output_name as eomcli_name_of. */
+const char *eomcli_result_input_name(const void *res, int index);
+const char *eomcli_result_output_name(const void *res, int index);
+
 /* Table output (tab-separated): text with '\\', tab, newline, CR, '#' and
  * the other control characters written as \\, \t, \n, \r, \x23 and
  * \xHH, so that a name never splits a column or a line nor starts a

@@ -206,15 +206,7 @@ void eomcli_json_names(FILE *fp, const eom_result *res, int n,
     fputc(']', fp);
 }
 
-/* The members of eomcli_json_state_space from src through its accessors. */
-typedef struct ss_source {
-    const void *src;
-    int states;
-    const double *(*matrix)(const void *src, eom_matrix which, int *rows, int *cols);
-    const char *(*state_name)(const void *src, int index);
-} ss_source;
-
-static void json_state_space(FILE *fp, const ss_source *s, const char *after)
+static void json_state_space(FILE *fp, const eomcli_ss_source *s, const char *after)
 {
     static const struct {
         const char *key;
@@ -237,6 +229,8 @@ static void json_state_space(FILE *fp, const ss_source *s, const char *after)
     }
 }
 
+/* The accessors of eom.h and eom_analysis.h in the one signature of
+ * eomcli_ss_source. */
 static const double *result_matrix(const void *src, eom_matrix which, int *rows, int *cols)
 {
     return eom_result_matrix(src, which, rows, cols);
@@ -247,16 +241,37 @@ static const double *ss_matrix(const void *src, eom_matrix which, int *rows, int
     return eom_ss_matrix(src, which, rows, cols);
 }
 static const char *ss_state(const void *src, int i) { return eom_ss_state_name(src, i); }
+const char *eomcli_result_input_name(const void *res, int i)
+{
+    return eom_result_input_name(res, i);
+}
+const char *eomcli_result_output_name(const void *res, int i)
+{
+    return eom_result_output_name(res, i);
+}
+
+eomcli_ss_source eomcli_result_source(const eom_result *res)
+{
+    eomcli_ss_source s = {res, eom_result_dimension(res, EOM_DIM_STATES), result_matrix,
+                          result_state};
+    return s;
+}
+
+eomcli_ss_source eomcli_ss_source_of(const eom_ss *ss)
+{
+    eomcli_ss_source s = {ss, eom_ss_dimension(ss, EOM_DIM_STATES), ss_matrix, ss_state};
+    return s;
+}
 
 void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
 {
-    ss_source s = {res, eom_result_dimension(res, EOM_DIM_STATES), result_matrix, result_state};
+    eomcli_ss_source s = eomcli_result_source(res);
     json_state_space(fp, &s, after);
 }
 
 void eomcli_json_ss(FILE *fp, const eom_ss *ss, const char *after)
 {
-    ss_source s = {ss, eom_ss_dimension(ss, EOM_DIM_STATES), ss_matrix, ss_state};
+    eomcli_ss_source s = eomcli_ss_source_of(ss);
     json_state_space(fp, &s, after);
 }
 

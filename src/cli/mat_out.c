@@ -44,14 +44,16 @@ static int write_matrix(mat_t *mat, const char *name, const double *m, int rows,
     return err;
 }
 
-/* A k x 1 cell array of char row vectors (UTF-8). */
-static int write_names(mat_t *mat, const char *name, const char *const *names, int k)
+/* A k x 1 cell array of char row vectors (UTF-8): the names get(src, i),
+ * "" for a NULL one. */
+static int write_names(mat_t *mat, const char *name, const void *src, int k, eomcli_name_of get)
 {
     size_t dims[2] = {(size_t)k, 1};
     matvar_t *cell = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
     int err = !cell;
     for (int i = 0; i < k && !err; i++) {
-        const char *s = names[i] ? names[i] : "";
+        const char *s = get(src, i);
+        s = s ? s : "";
         size_t sdims[2] = {1, strlen(s)};
         matvar_t *str = Mat_VarCreate(NULL, MAT_C_CHAR, MAT_T_UTF8, 2, sdims, (void *)s,
                                       MAT_F_DONT_COPY_DATA);
@@ -64,65 +66,27 @@ static int write_names(mat_t *mat, const char *name, const char *const *names, i
     return err;
 }
 
-typedef const char *(*name_fn)(const eom_result *, int);
-
-/* The k names of res by get; NULL when memory runs out. */
-static const char **names_of(const eom_result *res, int k, name_fn get)
-{
-    const char **t = malloc(((size_t)k + 1) * sizeof *t);
-    for (int i = 0; t && i < k; i++)
-        t[i] = get(res, i);
-    return t;
-}
-
-static int write_name_list(mat_t *mat, const char *var, const eom_result *res, int k,
-                           name_fn get)
-{
-    const char **names = names_of(res, k, get);
-    int err = !names || write_names(mat, var, names, k);
-    free(names);
-    return err;
-}
-
-/* The states' names of the explicit form ex ("" where it has none). */
-static int write_ss_state_names(mat_t *mat, const eom_ss *ex)
-{
-    int n = eom_ss_dimension(ex, EOM_DIM_STATES);
-    const char **names = malloc(((size_t)n + 1) * sizeof *names);
-    for (int i = 0; names && i < n; i++)
-        names[i] = eom_ss_state_name(ex, i);
-    int err = !names || write_names(mat, "state_names", names, n);
-    free(names);
-    return err;
-}
-
-/* The matrices and names of res, or of its explicit form ex (not NULL):
- * the inputs and outputs are the same. */
+/* The matrices and state names of res, or of its explicit form ex (not
+ * NULL); the inputs and outputs are the same. */
 static int write_variables(mat_t *mat, const eom_result *res, const eom_ss *ex)
 {
     static const struct {
         const char *name;
         eom_matrix which;
     } mats[] = {{"A", EOM_A}, {"B", EOM_B}, {"C", EOM_C}, {"D", EOM_D}, {"E", EOM_E}};
+    eomcli_ss_source s = ex ? eomcli_ss_source_of(ex) : eomcli_result_source(res);
     int err = 0;
     for (size_t k = 0; k < sizeof mats / sizeof mats[0] && !err; k++) {
         int rows = 0, cols = 0;
-        const double *m = ex ? eom_ss_matrix(ex, mats[k].which, &rows, &cols)
-                             : eom_result_matrix(res, mats[k].which, &rows, &cols);
+        const double *m = s.matrix(s.src, mats[k].which, &rows, &cols);
         err = write_matrix(mat, mats[k].name, m, rows, cols);
     }
-    if (ex)
-        err = err || write_ss_state_names(mat, ex);
-    else
-        err = err || write_name_list(mat, "state_names", res,
-                                     eom_result_dimension(res, EOM_DIM_STATES),
-                                     eom_result_state_name);
-    err = err || write_name_list(mat, "input_names", res,
-                                 eom_result_dimension(res, EOM_DIM_INPUTS),
-                                 eom_result_input_name);
-    err = err || write_name_list(mat, "output_names", res,
-                                 eom_result_dimension(res, EOM_DIM_OUTPUTS),
-                                 eom_result_output_name);
+    err = err || write_names(mat, "state_names", s.src, s.states, s.state_name);
+    err = err || write_names(mat, "input_names", res, eom_result_dimension(res, EOM_DIM_INPUTS),
+                             eomcli_result_input_name);
+    err = err || write_names(mat, "output_names", res,
+                             eom_result_dimension(res, EOM_DIM_OUTPUTS),
+                             eomcli_result_output_name);
     return err;
 }
 
