@@ -18,6 +18,10 @@ enum { EOMCLI_OK = 0, EOMCLI_FAILED = 1, EOMCLI_USAGE = 2 };
 int eomcli_cmd_linearise(int argc, char **argv);
 int eomcli_cmd_run(int argc, char **argv);
 int eomcli_cmd_study(int argc, char **argv); /* with libeom-study */
+/* eom built without HDF5 and libmatio (EOM_HDF5_HELPER, main.c): runs the
+ * subcommand argv in the program eom-hdf5 instead (execv); returns only
+ * when that fails, EOMCLI_FAILED having said why. */
+int eomcli_run_in_helper(int argc, char **argv);
 
 /* eom --version: the library's version, then its dependencies' as linked
  * (versions.c). */

@@ -311,6 +311,13 @@ int eomcli_cmd_linearise(int argc, char **argv)
     const char *output;
     int mat, want_explicit;
     int code = parse_args(argc, argv, &o, &output, &mat, &want_explicit);
+#ifdef EOM_HELPER_MATIO
+    /* --format mat as these arguments mean it: libmatio is in eom-hdf5 */
+    if (code == EOMCLI_OK && mat) {
+        eomcli_args_free(&o);
+        return eomcli_run_in_helper(argc, argv);
+    }
+#endif
     if (code == EOMCLI_OK)
         code = linearise(&o, output, mat, want_explicit);
     else if (code < 0)

@@ -21,7 +21,7 @@
  * the caller see no difference.  It is looked for at EOM_HDF5_HELPER
  * relative to this program (the installed layout), then beside it (the
  * build tree).  argv: from the command's name on. */
-static int run_in_helper(int argc, char **argv)
+int eomcli_run_in_helper(int argc, char **argv)
 {
     char path[PATH_MAX + sizeof EOM_HDF5_HELPER + 1];
     ssize_t n = readlink("/proc/self/exe", path, PATH_MAX);
@@ -50,26 +50,6 @@ static int run_in_helper(int argc, char **argv)
     return EOMCLI_FAILED;
 }
 
-#ifdef EOM_HELPER_MATIO
-/* --format mat (or --format=mat) among the arguments */
-static int wants_mat(int argc, char **argv)
-{
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--format=mat") == 0 ||
-            (strcmp(argv[i], "--format") == 0 && i + 1 < argc && strcmp(argv[i + 1], "mat") == 0))
-            return 1;
-    return 0;
-}
-
-static int linearise(int argc, char **argv)
-{
-    return wants_mat(argc, argv) ? run_in_helper(argc, argv) : eomcli_cmd_linearise(argc, argv);
-}
-#define EOMCLI_LINEARISE linearise
-#endif
-#endif
-#ifndef EOMCLI_LINEARISE
-#define EOMCLI_LINEARISE eomcli_cmd_linearise
 #endif
 
 typedef struct command {
@@ -79,12 +59,12 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
-    {"linearise", EOMCLI_LINEARISE, "print the linear equations of motion of a model as JSON"},
-    {"linearize", EOMCLI_LINEARISE, NULL},
+    {"linearise", eomcli_cmd_linearise, "print the linear equations of motion of a model as JSON"},
+    {"linearize", eomcli_cmd_linearise, NULL},
     {"run", eomcli_cmd_run, "analyse a model (eigenvalues, modes, responses; sweeps), write the results"},
 #define STUDY_SUMMARY "a design study over many points into one HDF5 file (MPI too)"
 #if defined(EOM_HELPER_STUDY)
-    {"study", run_in_helper, STUDY_SUMMARY},
+    {"study", eomcli_run_in_helper, STUDY_SUMMARY},
 #elif defined(EOM_HAVE_STUDY)
     {"study", eomcli_cmd_study, STUDY_SUMMARY},
 #endif

@@ -47,6 +47,9 @@ get_target_property(EOM_CLI_DEFS eom_cli COMPILE_DEFINITIONS)
 if(NOT "EOM_HELPER_MATIO" IN_LIST EOM_CLI_DEFS)
   add_test(NAME cli_no_matio COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_matio.sh
            $<TARGET_FILE:eom_cli> ${EOM_TEST_DATA}/smd.json)
+else() # in eom-hdf5: eom hands --format mat over as its own parser reads it
+  add_test(NAME cli_mat_helper COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mat_helper.sh
+           $<TARGET_FILE:eom_cli> ${EOM_TEST_DATA}/smd.json)
 endif()
 # eom itself loads none of HDF5, matio and MPI (eom study and --format mat
 # run in eom-hdf5, src/cli/CMakeLists.txt): its start-up stays short.
