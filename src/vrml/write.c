@@ -1271,31 +1271,15 @@ static char *join(const char *dir, const char *name)
     return p;
 }
 
-/* The number of decimal digits of n > 0. */
-static int decimal_digits(int n)
+/* dir/mode_NN.wrl for mode k of n, NN = k + 1 padded with zeros to the
+ * digits of n, two at least (so that the names sort in mode order).  NULL
+ * when out of memory. */
+static char *mode_path(const char *dir, int n, int k)
 {
-    int d = 1;
-    for (; n >= 10; n /= 10)
-        d++;
-    return d;
-}
-
-/* dir/mode_NN.wrl for mode k, NN = k + 1 padded with zeros to width
- * digits (at most those of INT_MAX); the buffer is sized from the digits
- * written, so the name always fits.  NULL when out of memory. */
-static char *mode_path(const char *dir, int width, int k)
-{
-    static const char zeros[] = "0000000000";
-    char num[16]; /* any int */
-    int len = snprintf(num, sizeof num, "%d", k + 1);
-    int pad = width > len ? width - len : 0;
-    if (pad > (int)sizeof zeros - 1)
-        pad = (int)sizeof zeros - 1;
-    size_t n = strlen(dir) + sizeof "/mode_.wrl" + (size_t)pad + strlen(num);
-    char *p = malloc(n);
-    if (p)
-        snprintf(p, n, "%s/mode_%.*s%s.wrl", dir, pad, zeros, num);
-    return p;
+    char name[32]; /* "mode_", at most 10 digits of an int, ".wrl" */
+    int width = snprintf(name, sizeof name, "%d", n);
+    int len = snprintf(name, sizeof name, "mode_%0*d.wrl", width < 2 ? 2 : width, k + 1);
+    return len > 0 && (size_t)len < sizeof name ? join(dir, name) : NULL;
 }
 
 int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_analysis *an,
@@ -1331,13 +1315,11 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
         (*written)++;
     if (!an)
         return EOM_OK;
-    int n = eom_analysis_eigen_count(an), width = n > 0 ? decimal_digits(n) : 1;
-    if (width < 2)
-        width = 2;
+    int n = eom_analysis_eigen_count(an);
     for (int k = 0; k < n; k++) {
         if (!eom_vrml_mode_is_drawn(an, k))
             continue;
-        path = mode_path(dir, width, k);
+        path = mode_path(dir, n, k);
         if (!path)
             return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
         st = eom_vrml_write_mode(sys, res, an, k, path, opts, errbuf, errsize);

@@ -843,6 +843,37 @@ static void check_write_error(vm_model *m, const char *outdir)
     CHECK_MSG(system(cmd) != 0, "%s or a temporary file of it was left behind", path);
 }
 
+/* A model of 100 modes or more (cook_2: 120 states): the names carry
+ * three digits, mode_001.wrl .. (so that they sort in mode order), one
+ * for each mode drawn and no other, and no two-digit name is written. */
+static void check_wide_names(const char *outdir)
+{
+    vm_model m;
+    if (vm_load(&m, "cook_2", "models/cook_2.json", NULL, 0) != 0 || !m.an) {
+        CHECK_MSG(0, "%s", "cook_2 did not load");
+        vm_free(&m);
+        return;
+    }
+    char dir[1100], path[1200];
+    snprintf(dir, sizeof dir, "%s/%s", outdir, m.tag);
+    snprintf(path, sizeof path, "rm -rf '%s'", dir); /* nothing of an earlier run */
+    CHECK(system(path) == 0);
+    int n = eom_analysis_eigen_count(m.an), written = -1, drawn = 0;
+    CHECK_MSG(n >= 100, "cook_2 has %d modes, not 100 or more", n);
+    CHECK_STATUS(eom_vrml_write_all(m.sys, m.res, m.an, dir, NULL, &written, NULL, 0), EOM_OK);
+    struct stat sb;
+    for (int k = 0; k < n; k++) {
+        int want = eom_vrml_mode_is_drawn(m.an, k);
+        drawn += want;
+        snprintf(path, sizeof path, "%s/mode_%03d.wrl", dir, k + 1);
+        CHECK_MSG((stat(path, &sb) == 0) == want, "%s: %s", path, want ? "missing" : "not drawn");
+        snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
+        CHECK_MSG(k + 1 >= 100 || stat(path, &sb) != 0, "%s written", path);
+    }
+    CHECK_MSG(drawn > 0 && written == 1 + drawn, "cook_2: %d files for %d modes", written, drawn);
+    vm_free(&m);
+}
+
 int main(void)
 {
     const char *outdir = VRML_OUT;
@@ -873,6 +904,7 @@ int main(void)
         CHECK_MSG(0, "%s", "ex_16 did not load");
     }
     vm_free(&platform);
+    check_wide_names(outdir);
     if (m[VM_TYRES].an)
         check_tyres(&m[VM_TYRES], outdir);
     if (m[0].an && m[1].an) {
