@@ -297,6 +297,16 @@ int study_file_chunk(eom_study_file *f, int64_t k, eom_study_chunk **out)
     return status ? FILE_FAIL(f, status, "%s: chunk %lld is damaged", f->part, (long long)k) : EOM_OK;
 }
 
+/* "cannot write PATH: TEXT" as the other writers say it, with the rule
+ * of base/file.h in words (a symbolic link, a folder or another file at
+ * PATH is refused). */
+static int cannot_write(eom_study_file *f, int err)
+{
+    char why[128];
+    eomb_file_strerror(err, why, sizeof why);
+    return FILE_FAIL(f, EOM_ERR_IO, "cannot write %s: %s", f->path, why);
+}
+
 int eom_study_file_finish(eom_study_file *f)
 {
     if (!f)
@@ -308,21 +318,15 @@ int eom_study_file_finish(eom_study_file *f)
                          (long long)f->missing);
     eomb_tmpname out;
     int e = eomb_tmpname_reserve(&out, f->path, NULL);
-    if (e) {
-        errno = e;
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create its temporary file: %s", f->path,
-                         EOMB_ERRNO_TEXT(errno));
-    }
+    if (e)
+        return cannot_write(f, e);
     int status = study_h5_write(f, out.tmp);
     if (status) {
         eomb_tmpname_abort(&out);
         return status;
     }
-    if ((e = eomb_tmpname_commit(&out)) != 0) {
-        errno = e;
-        return FILE_FAIL(f, EOM_ERR_IO, "cannot rename the finished file to %s: %s", f->path,
-                         EOMB_ERRNO_TEXT(errno));
-    }
+    if ((e = eomb_tmpname_commit(&out)) != 0)
+        return cannot_write(f, e);
     close(f->fd);
     f->fd = -1;
     unlink(f->part);

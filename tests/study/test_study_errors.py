@@ -55,4 +55,16 @@ with open(out + ".part", "wb") as fp:
     fp.write(b"x" * 200)
 fails("not the partial file of a study", SMD, "--grid", "k=1,2", "--out", out, "--resume")
 assert open(out + ".part", "rb").read() == b"x" * 200
+os.remove(out + ".part")
+# a symbolic link at the output is refused as every writer refuses it
+# (base/file.h), in the same words: neither replaced nor written through
+target = path("target.h5")
+with open(target, "wb") as fp:
+    fp.write(b"kept")
+os.symlink(target, out)
+fails("cannot write %s: it is a symbolic link" % out, SMD, "--grid", "k=1,2", "--out", out,
+      "--force")
+assert os.path.islink(out) and os.readlink(out) == target
+assert open(target, "rb").read() == b"kept"
+assert not [n for n in os.listdir(WORK) if n.startswith("x.h5.part-")], os.listdir(WORK)
 done()
