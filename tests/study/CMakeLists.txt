@@ -27,3 +27,6 @@ foreach(name identity mpi dask resume errors boundary memory)
     ENVIRONMENT "${EOM_PYTHON_BUILD_ENV};EOM_STUDY_LIBRARY=$<TARGET_FILE:eom_study>;EOM_CLI=$<TARGET_FILE:eom_cli>;EOM_TEST_DATA=${EOM_TEST_DATA};EOM_STUDY_MPI=${EOM_STUDY_MPI}"
     SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS study)
 endforeach()
+if(TEST study_dask) # two worker processes started and stopped: minutes on a loaded machine
+  set_tests_properties(study_dask PROPERTIES TIMEOUT 600)
+endif()
