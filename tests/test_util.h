@@ -72,21 +72,40 @@ static inline int test_summary(const char *name)
     return test_failures ? 1 : 0;
 }
 
-/* The whole file as a NUL-terminated string (malloc'd), or NULL. */
+/* The whole file as a NUL-terminated string (malloc'd), its length without
+ * the NUL in *len (len may be NULL); NULL when it cannot be opened or
+ * memory runs out.  Read to its end, so a file that is not seekable (a
+ * FIFO, /dev/stdin) reads too.  The one reader of the tests. */
 #include <stdlib.h>
+static inline char *test_read_file(const char *path, size_t *len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return NULL;
+    size_t cap = 1 << 16, n = 0, k;
+    char *p = malloc(cap + 1);
+    while (p && (k = fread(p + n, 1, cap - n, fp)) > 0) {
+        n += k;
+        if (n == cap) {
+            char *q = realloc(p, 2 * cap + 1);
+            if (!q)
+                free(p);
+            p = q;
+            cap *= 2;
+        }
+    }
+    fclose(fp);
+    if (p) {
+        p[n] = '\0';
+        if (len)
+            *len = n;
+    }
+    return p;
+}
+
 static inline char *test_read_text(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (s)
-        s[fread(s, 1, (size_t)n, f)] = 0;
-    fclose(f);
-    return s;
+    return test_read_file(path, NULL);
 }
 
 #endif

@@ -11,27 +11,16 @@
 #include <string.h>
 #include <sys/wait.h>
 
+#include "test_util.h"
+
 /* Standard output and error of the last cli_run (malloc'd). */
 static char *cli_out, *cli_err;
 
+/* The file as text, "" when it cannot be read (test_read_text). */
 static inline char *slurp(const char *path)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return calloc(1, 1);
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    for (;;) {
-        if (n + 1 == cap)
-            buf = realloc(buf, cap *= 2);
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
-        if (got == 0)
-            break;
-        n += got;
-    }
-    buf[n] = '\0';
-    fclose(fp);
-    return buf;
+    char *s = test_read_text(path);
+    return s ? s : calloc(1, 1);
 }
 
 /* A file of tests/data, in a static buffer. */

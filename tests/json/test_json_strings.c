@@ -144,17 +144,10 @@ static void *failing_malloc(size_t n)
 
 static void cjson_nomem(void)
 {
-    char *text = NULL;
-    FILE *fp = fopen(data_path("bicycle.json"), "rb");
-    CHECK(fp != NULL);
-    if (!fp)
+    char *text = test_read_text(data_path("bicycle.json"));
+    CHECK(text != NULL);
+    if (!text)
         return;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    text = calloc((size_t)n + 1, 1);
-    CHECK(fread(text, 1, (size_t)n, fp) == (size_t)n);
-    fclose(fp);
     cJSON_Hooks hooks = {failing_malloc, free};
     cJSON_InitHooks(&hooks);
     long walked = 0;

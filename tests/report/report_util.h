@@ -58,36 +58,6 @@ static inline void make_dir(const char *dir)
     run(cmd);
 }
 
-static inline char *read_all(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *p = malloc(cap + 1);
-    size_t k;
-    while (p && (k = fread(p + n, 1, cap - n, fp)) > 0) {
-        n += k;
-        if (n == cap) {
-            char *q = realloc(p, 2 * cap + 1);
-            if (!q) {
-                free(p);
-                p = NULL;
-                break;
-            }
-            p = q;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (p) {
-        p[n] = '\0';
-        if (len)
-            *len = n;
-    }
-    return p;
-}
-
 /* Compiles dir/report.tex once; on failure prints the first "! " line of the
  * log.  Returns 0 on success. */
 static inline int compile_report(const char *dir)
@@ -99,7 +69,7 @@ static inline int compile_report(const char *dir)
     int rc = run(cmd);
     char path[4200];
     snprintf(path, sizeof path, "%s/report.log", dir);
-    char *log = read_all(path, NULL);
+    char *log = test_read_file(path, NULL);
     if (rc != 0) {
         const char *e = log ? strstr(log, "\n! ") : NULL;
         if (e) {
@@ -124,7 +94,7 @@ static inline char *report_text(const char *dir)
     if (run(cmd) != 0)
         return NULL;
     snprintf(path, sizeof path, "%s/report.txt", dir);
-    char *t = read_all(path, NULL);
+    char *t = test_read_file(path, NULL);
     if (!t)
         return NULL;
     char *w = t;
@@ -187,7 +157,7 @@ static inline int page_pixels(const char *dir, int page, long *dark, long *blue)
         return -1;
     snprintf(path, sizeof path, "%s/page.ppm", dir);
     size_t n = 0;
-    char *img = read_all(path, &n);
+    char *img = test_read_file(path, &n);
     if (!img)
         return -1;
     /* P6 header: magic, width, height, maxval, each after whitespace */

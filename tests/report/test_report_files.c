@@ -54,7 +54,7 @@ static int compare_dirs(const char *a, const char *b, const char *why)
         char pa[1024], pb[1024];
         snprintf(pa, sizeof pa, "%s/%s", a, e->d_name);
         snprintf(pb, sizeof pb, "%s/%s", b, e->d_name);
-        char *ta = read_all(pa, NULL), *tb = read_all(pb, NULL);
+        char *ta = test_read_file(pa, NULL), *tb = test_read_file(pb, NULL);
         CHECK_MSG(ta && tb && strcmp(ta, tb) == 0, "%s/%s (%s) differs from %s", a, e->d_name,
                   why, pb);
         free(ta);

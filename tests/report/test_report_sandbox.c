@@ -73,7 +73,7 @@ static int gone(long pid)
     if (kill((pid_t)pid, 0) != 0)
         return 1;
     snprintf(path, sizeof path, "/proc/%ld/stat", pid);
-    stat = read_all(path, NULL);
+    stat = test_read_file(path, NULL);
     const char *close = stat ? strrchr(stat, ')') : NULL;
     int zombie = close && close[1] == ' ' && close[2] == 'Z';
     free(stat);
@@ -82,7 +82,7 @@ static int gone(long pid)
 
 static long read_pid(const char *path)
 {
-    char *t = read_all(path, NULL);
+    char *t = test_read_file(path, NULL);
     long pid = t ? strtol(t, NULL, 10) : 0;
     free(t);
     return pid;
@@ -98,7 +98,7 @@ static char *pdf_text(const char *pdf)
     snprintf(cmd, sizeof cmd, "pdftotext -enc UTF-8 '%s' '%s'", pdf, txt);
     if (run(cmd) != 0)
         return NULL;
-    char *t = read_all(txt, NULL);
+    char *t = test_read_file(txt, NULL);
     if (!t)
         return NULL;
     char *w = t;
@@ -213,7 +213,7 @@ static void test_payloads(void)
     /* results.json untouched by TeX */
     snprintf(path, sizeof path, "%s/results.json", dir);
     snprintf(path2, sizeof path2, "%s/results.json", plain);
-    char *a = read_all(path, NULL), *b = read_all(path2, NULL);
+    char *a = test_read_file(path, NULL), *b = test_read_file(path2, NULL);
     CHECK_MSG(a && b && strcmp(a, b) == 0, "%s differs from a run without report", path);
     free(a);
     free(b);
@@ -292,7 +292,7 @@ static char *record_of(const char *tag)
 {
     char path[512];
     snprintf(path, sizeof path, WORK "/%s.rec", tag);
-    char *t = read_all(path, NULL);
+    char *t = test_read_file(path, NULL);
     return t ? t : calloc(1, 1);
 }
 
@@ -343,7 +343,7 @@ static void test_writes(void)
     int rc = run(cmd);
     CHECK_MSG(rc == 1, "a refused write must fail the --pdf run (exit %d)", rc);
     CHECK_MSG(!exists(WORK "/pwned_abs.txt"), "TeX wrote an absolute path");
-    char *err = read_all(WORK "/writes.err", NULL);
+    char *err = test_read_file(WORK "/writes.err", NULL);
     CHECK_MSG(err && strstr(err, "I can't write on file"), "stderr: %s", err ? err : "");
     free(err);
 }
@@ -411,7 +411,7 @@ static void test_loop_timeout(void)
     CHECK_MSG(WIFEXITED(ws) && WEXITSTATUS(ws) == 1, "a stopped pdflatex must fail --pdf (%d)",
               ws);
     CHECK_MSG(t < 30.0, "eom took %.1f s with a limit of 1 s", t);
-    char *err = read_all(WORK "/loop.err", NULL);
+    char *err = test_read_file(WORK "/loop.err", NULL);
     CHECK_MSG(err && strstr(err, "pdflatex was stopped after 1 s"), "stderr: %s", err ? err : "");
     free(err);
     check_stopped("loop");

@@ -23,25 +23,6 @@
 
 static const double PI = 3.14159265358979323846;
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[n] = 0;
-    fclose(f);
-    return s;
-}
-
 /* Numbers of the array that starts after "field [" at or after p (before
  * the end of the node); *n of them, malloc'd. */
 static double *array_after(const char *p, const char *field, int *n)
@@ -483,7 +464,7 @@ static int check_model(vm_model *m, const char *outdir)
             snprintf(path, sizeof path, "%s/system.wrl", dir);
         else
             snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
-        char *text = slurp(path);
+        char *text = test_read_text(path);
         CHECK_MSG(text != NULL, "%s not written", path);
         if (!text)
             continue;
@@ -552,7 +533,7 @@ static void check_wheels(const vm_model *m, const char *outdir, int wheels_want)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
-    char *text = slurp(path);
+    char *text = test_read_text(path);
     CHECK_MSG(text != NULL, "%s not written", path);
     if (!text)
         return;
@@ -613,7 +594,7 @@ static void check_tyres(const vm_model *m, const char *outdir)
 {
     char path[1200], pat[160];
     snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
-    char *text = slurp(path);
+    char *text = test_read_text(path);
     CHECK_MSG(text != NULL, "%s not written", path);
     if (!text)
         return;
@@ -675,7 +656,7 @@ static void check_links(vm_model *a, const char *outdir)
         CHECK_MSG(n > 0 && (size_t)n == strlen(to[i]) && memcmp(got, to[i], (size_t)n) == 0,
                   "the link to %s was replaced", to[i]);
     }
-    char *text = slurp(target);
+    char *text = test_read_text(target);
     CHECK_MSG(text && strcmp(text, "untouched\n") == 0, "the link's target was written");
     free(text);
     unlink(link);
@@ -801,7 +782,7 @@ static void check_locale(vm_model *m, const char *outdir)
     CHECK_MSG(strcmp(num, "0,5") == 0, "the locale is not in force: printf wrote %s", num);
     CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL, NULL, 0), EOM_OK);
     setlocale(LC_ALL, "C");
-    char *a = slurp(p1), *b = slurp(p2);
+    char *a = test_read_text(p1), *b = test_read_text(p2);
     CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in de_DE.UTF-8");
     free(a), free(b);
 }

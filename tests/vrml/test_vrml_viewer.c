@@ -35,25 +35,6 @@ static long file_size(const char *path)
     return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
 }
 
-static char *slurp(const char *path, long *n)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    *n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)*n + 1);
-    if (s && fread(s, 1, (size_t)*n, f) != (size_t)*n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[*n] = 0;
-    fclose(f);
-    return s;
-}
-
 static int cmp_name(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
@@ -86,8 +67,8 @@ static void parse_file(const char *path)
     snprintf(errpath, sizeof errpath, "%s.stderr", path);
     snprintf(cmd, sizeof cmd, "tovrmlx3d '%s' >/dev/null 2>'%s'", path, errpath);
     int rc = system(cmd);
-    long n = 0;
-    char *err = slurp(errpath, &n);
+    size_t n = 0;
+    char *err = test_read_file(errpath, &n);
     CHECK_MSG(rc == 0 && err && n == 0, "tovrmlx3d %s: status %d, stderr: %s", path, rc,
               err ? err : "(none)");
     free(err);
@@ -100,8 +81,8 @@ static void parse_file(const char *path)
  * the file is not such a BMP. */
 static long count_drawn(const char *bmp, const int bg[3], long *total, long *coloured)
 {
-    long n;
-    unsigned char *s = (unsigned char *)slurp(bmp, &n);
+    size_t n;
+    unsigned char *s = (unsigned char *)test_read_file(bmp, &n);
     if (!s || n < 54 || s[0] != 'B' || s[1] != 'M') {
         free(s);
         return -1;
@@ -115,7 +96,7 @@ static long count_drawn(const char *bmp, const int bg[3], long *total, long *col
         return -1;
     }
     long stride = ((w * (bpp / 8)) + 3) / 4 * 4, count = 0;
-    if (off + stride * h > n) {
+    if (off + stride * h > (long)n) {
         free(s);
         return -1;
     }
@@ -137,8 +118,7 @@ static long count_drawn(const char *bmp, const int bg[3], long *total, long *col
 
 static void screenshot(const char *wrl)
 {
-    long n;
-    char *text = slurp(wrl, &n);
+    char *text = test_read_text(wrl);
     double c[3] = {-1, -1, -1};
     const char *b = text ? strstr(text, "Background { skyColor [ ") : NULL;
     CHECK_MSG(b && sscanf(b, "Background { skyColor [ %lf %lf %lf", &c[0], &c[1], &c[2]) == 3,
