@@ -358,10 +358,28 @@ static void header(vr_ctx *c, const char *title, const char *const *info, int ni
     }
 }
 
+/* The ends of the ground's lines at a = i sp along `along` (i from i0 to
+ * i1), each from b = lo to hi along `across`, on the floor: points n on. */
+static void grid_lines(vr_ctx *c, const double along[3], const double across[3], int i0,
+                       int i1, double sp, double lo, double hi, int *n)
+{
+    const vr_scene *sc = c->sc;
+    const double *up = sc->W + 3;
+    for (int i = i0; i <= i1; i++)
+        for (int e = 0; e < 2; e++) {
+            double a = i * sp, b = e ? hi : lo, p[3];
+            for (int k = 0; k < 3; k++)
+                p[k] = a * along[k] + b * across[k] + sc->floor * up[k];
+            P(c, *n % 4 ? ", " : "\n    ");
+            vec(c, p);
+            ++*n;
+        }
+}
+
 static void grid(vr_ctx *c)
 {
     const vr_scene *sc = c->sc;
-    const double *e1 = sc->W, *up = sc->W + 3, *e3 = sc->W + 6;
+    const double *e1 = sc->W, *e3 = sc->W + 6;
     double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
     for (int k = 0; k < 8; k++) {
         double p[3] = {(k & 1) ? sc->hi[0] : sc->lo[0], (k & 2) ? sc->hi[1] : sc->lo[1],
@@ -393,24 +411,8 @@ static void grid(vr_ctx *c)
     material(c, grey, 0, 1);
     P(c, "\n  geometry IndexedLineSet { coord Coordinate { point [");
     int n = 0;
-    for (int i = i0; i <= i1; i++)
-        for (int e = 0; e < 2; e++) {
-            double u = i * sp, v = e ? vmax : vmin, p[3];
-            for (int k = 0; k < 3; k++)
-                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
-            P(c, n % 4 ? ", " : "\n    ");
-            vec(c, p);
-            n++;
-        }
-    for (int j = j0; j <= j1; j++)
-        for (int e = 0; e < 2; e++) {
-            double v = j * sp, u = e ? umax : umin, p[3];
-            for (int k = 0; k < 3; k++)
-                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
-            P(c, n % 4 ? ", " : "\n    ");
-            vec(c, p);
-            n++;
-        }
+    grid_lines(c, e1, e3, i0, i1, sp, vmin, vmax, &n);
+    grid_lines(c, e3, e1, j0, j1, sp, umin, umax, &n);
     P(c, " ] }\n    coordIndex [");
     for (int i = 0; i < n; i += 2)
         vr_printf(&c->out, "%s%d %d -1", i % 16 ? " " : "\n     ", i, i + 1);

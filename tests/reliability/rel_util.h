@@ -132,35 +132,6 @@ static inline int rel_status_from_name(const char *name, int *code)
     return 0;
 }
 
-/* The whole file, NUL-terminated (its length in *len), or NULL. */
-static inline char *rel_read_file(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, got;
-    char *s = malloc(cap);
-    while (s && (got = fread(s + n, 1, cap - n - 1, fp)) > 0) {
-        n += got;
-        if (cap - n < 2) {
-            char *t = realloc(s, 2 * cap);
-            if (!t) {
-                free(s);
-                s = NULL;
-                break;
-            }
-            s = t;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (s)
-        s[n] = '\0';
-    if (len)
-        *len = n;
-    return s;
-}
-
 /* Index of the first non-finite entry of an r x c matrix, or -1. */
 static inline long rel_first_nonfinite(const double *x, long count)
 {
