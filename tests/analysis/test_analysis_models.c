@@ -12,6 +12,7 @@
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "bicycle_benchmark.h"
+#include "bicycle_sweep.h"
 #include "test_util.h"
 
 static const double PI = 3.14159265358979323846;
@@ -235,25 +236,9 @@ static void test_massless(void)
 
 /* ---- benchmark bicycle from tests/data/bicycle.json --------------------- */
 
-typedef struct bike_ctx {
-    eom_json_model *model;
-    pthread_mutex_t lock;
-} bike_ctx;
-
-static int build_bike(void *user, double v, eom_system **out)
-{
-    bike_ctx *b = user;
-    pthread_mutex_lock(&b->lock);
-    int st = eom_json_model_set_parameter(b->model, "v", v);
-    if (!st)
-        st = eom_json_model_build(b->model, out);
-    pthread_mutex_unlock(&b->lock);
-    return st;
-}
-
 static void test_bicycle(void)
 {
-    bike_ctx b;
+    bicycle_sweep b;
     b.model = eom_json_model_create();
     pthread_mutex_init(&b.lock, NULL);
     int st = eom_json_model_load_file(b.model, EOM_TEST_DATA "/bicycle.json", 0);
@@ -268,10 +253,10 @@ static void test_bicycle(void)
     eom_sweep_options so;
     eom_sweep_options_init(&so);
     eom_sweep *s1 = NULL, *s2 = NULL;
-    st = eom_sweep_run(build_bike, &b, 51, values, &so, &s1);
+    st = eom_sweep_run(bicycle_sweep_build, &b, 51, values, &so, &s1);
     CHECK_MSG(st == EOM_OK, "sweep: %s", eom_sweep_errmsg(s1));
     so.jobs = 2;
-    st = eom_sweep_run(build_bike, &b, 51, values, &so, &s2);
+    st = eom_sweep_run(bicycle_sweep_build, &b, 51, values, &so, &s2);
     CHECK_MSG(st == EOM_OK, "sweep --jobs 2: %s", eom_sweep_errmsg(s2));
     if (eom_sweep_count(s1) == 51 && eom_sweep_count(s2) == 51) {
         for (int v = 0; v <= 10; v++) {

@@ -10,22 +10,7 @@
 
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
-
-typedef struct bike {
-    eom_json_model *model;
-    pthread_mutex_t lock;
-} bike;
-
-static int build(void *user, double v, eom_system **out)
-{
-    bike *b = user;
-    pthread_mutex_lock(&b->lock);
-    int st = eom_json_model_set_parameter(b->model, "v", v);
-    if (!st)
-        st = eom_json_model_build(b->model, out);
-    pthread_mutex_unlock(&b->lock);
-    return st;
-}
+#include "bicycle_sweep.h"
 
 /* The branches of report_sweep_eigenvalues.dat (p re im fn zeta branch):
  * along every branch the root moves by at most a tenth of the largest
@@ -80,7 +65,7 @@ int main(void)
 {
     if (report_tools_missing())
         return REPORT_SKIP;
-    bike b;
+    bicycle_sweep b;
     b.model = eom_json_model_create();
     pthread_mutex_init(&b.lock, NULL);
     int st = eom_json_model_load_file(b.model, EOM_TEST_DATA "/bicycle.json", 0);
@@ -95,11 +80,11 @@ int main(void)
         eom_sweep_options so;
         eom_sweep_options_init(&so);
         so.jobs = 2;
-        st = eom_sweep_run(build, &b, 51, values, &so, &sw);
+        st = eom_sweep_run(bicycle_sweep_build, &b, 51, values, &so, &sw);
         CHECK_MSG(st == EOM_OK, "sweep: %s", eom_sweep_errmsg(sw));
     }
     if (!st)
-        st = build(&b, values[0], &sys);
+        st = bicycle_sweep_build(&b, values[0], &sys);
     if (!st) {
         CHECK(eom_sweep_boundary_count(sw) == 2);
         const char *dir = REPORT_WORK "/sweep";
