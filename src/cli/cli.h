@@ -18,6 +18,10 @@ enum { EOMCLI_OK = 0, EOMCLI_FAILED = 1, EOMCLI_USAGE = 2 };
 int eomcli_cmd_linearise(int argc, char **argv);
 int eomcli_cmd_run(int argc, char **argv);
 int eomcli_cmd_study(int argc, char **argv); /* with libeom-study */
+/* eom built without HDF5 and libmatio (EOM_HDF5_HELPER, main.c): runs the
+ * subcommand argv in the program eom-hdf5 instead (execv); returns only
+ * when that fails, EOMCLI_FAILED having said why. */
+int eomcli_run_in_helper(int argc, char **argv);
 
 /* eom --version: the library's version, then its dependencies' as linked
  * (versions.c). */
@@ -107,6 +111,22 @@ void eomcli_json_state_space(FILE *fp, const eom_result *res, const char *after)
  * a name is written as "". */
 struct eom_ss;
 void eomcli_json_ss(FILE *fp, const struct eom_ss *ss, const char *after);
+
+/* A state space read through accessors of one signature, whether a result
+ * of eom_linearise or an eom_ss (its explicit form), so that the JSON and
+ * MAT-file writers have one code for both. */
+typedef const char *(*eomcli_name_of)(const void *src, int index);
+typedef struct eomcli_ss_source {
+    const void *src; /* the eom_result or eom_ss */
+    int states;
+    const double *(*matrix)(const void *src, eom_matrix which, int *rows, int *cols);
+    eomcli_name_of state_name;
+} eomcli_ss_source;
+eomcli_ss_source eomcli_result_source(const eom_result *res);
+eomcli_ss_source eomcli_ss_source_of(const struct eom_ss *ss);
+/* eom_result_input_name and eom_result_output_name as eomcli_name_of. */
+const char *eomcli_result_input_name(const void *res, int index);
+const char *eomcli_result_output_name(const void *res, int index);
 
 /* Table output (tab-separated): text with '\\', tab, newline, CR, '#' and
  * the other control characters written as \\, \t, \n, \r, \x23 and

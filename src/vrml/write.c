@@ -358,10 +358,28 @@ static void header(vr_ctx *c, const char *title, const char *const *info, int ni
     }
 }
 
+/* The ends of the ground's lines at a = i sp along `along` (i from i0 to
+ * i1), each from b = lo to hi along `across`, on the floor: points n on. */
+static void grid_lines(vr_ctx *c, const double along[3], const double across[3], int i0,
+                       int i1, double sp, double lo, double hi, int *n)
+{
+    const vr_scene *sc = c->sc;
+    const double *up = sc->W + 3;
+    for (int i = i0; i <= i1; i++)
+        for (int e = 0; e < 2; e++) {
+            double a = i * sp, b = e ? hi : lo, p[3];
+            for (int k = 0; k < 3; k++)
+                p[k] = a * along[k] + b * across[k] + sc->floor * up[k];
+            P(c, *n % 4 ? ", " : "\n    ");
+            vec(c, p);
+            ++*n;
+        }
+}
+
 static void grid(vr_ctx *c)
 {
     const vr_scene *sc = c->sc;
-    const double *e1 = sc->W, *up = sc->W + 3, *e3 = sc->W + 6;
+    const double *e1 = sc->W, *e3 = sc->W + 6;
     double umin = INFINITY, umax = -INFINITY, vmin = INFINITY, vmax = -INFINITY;
     for (int k = 0; k < 8; k++) {
         double p[3] = {(k & 1) ? sc->hi[0] : sc->lo[0], (k & 2) ? sc->hi[1] : sc->lo[1],
@@ -393,24 +411,8 @@ static void grid(vr_ctx *c)
     material(c, grey, 0, 1);
     P(c, "\n  geometry IndexedLineSet { coord Coordinate { point [");
     int n = 0;
-    for (int i = i0; i <= i1; i++)
-        for (int e = 0; e < 2; e++) {
-            double u = i * sp, v = e ? vmax : vmin, p[3];
-            for (int k = 0; k < 3; k++)
-                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
-            P(c, n % 4 ? ", " : "\n    ");
-            vec(c, p);
-            n++;
-        }
-    for (int j = j0; j <= j1; j++)
-        for (int e = 0; e < 2; e++) {
-            double v = j * sp, u = e ? umax : umin, p[3];
-            for (int k = 0; k < 3; k++)
-                p[k] = u * e1[k] + v * e3[k] + sc->floor * up[k];
-            P(c, n % 4 ? ", " : "\n    ");
-            vec(c, p);
-            n++;
-        }
+    grid_lines(c, e1, e3, i0, i1, sp, vmin, vmax, &n);
+    grid_lines(c, e3, e1, j0, j1, sp, umin, umax, &n);
     P(c, " ] }\n    coordIndex [");
     for (int i = 0; i < n; i += 2)
         vr_printf(&c->out, "%s%d %d -1", i % 16 ? " " : "\n     ", i, i + 1);
@@ -1271,31 +1273,15 @@ static char *join(const char *dir, const char *name)
     return p;
 }
 
-/* The number of decimal digits of n > 0. */
-static int decimal_digits(int n)
+/* dir/mode_NN.wrl for mode k of n, NN = k + 1 padded with zeros to the
+ * digits of n, two at least (so that the names sort in mode order).  NULL
+ * when out of memory. */
+static char *mode_path(const char *dir, int n, int k)
 {
-    int d = 1;
-    for (; n >= 10; n /= 10)
-        d++;
-    return d;
-}
-
-/* dir/mode_NN.wrl for mode k, NN = k + 1 padded with zeros to width
- * digits (at most those of INT_MAX); the buffer is sized from the digits
- * written, so the name always fits.  NULL when out of memory. */
-static char *mode_path(const char *dir, int width, int k)
-{
-    static const char zeros[] = "0000000000";
-    char num[16]; /* any int */
-    int len = snprintf(num, sizeof num, "%d", k + 1);
-    int pad = width > len ? width - len : 0;
-    if (pad > (int)sizeof zeros - 1)
-        pad = (int)sizeof zeros - 1;
-    size_t n = strlen(dir) + sizeof "/mode_.wrl" + (size_t)pad + strlen(num);
-    char *p = malloc(n);
-    if (p)
-        snprintf(p, n, "%s/mode_%.*s%s.wrl", dir, pad, zeros, num);
-    return p;
+    char name[32]; /* "mode_", at most 10 digits of an int, ".wrl" */
+    int width = snprintf(name, sizeof name, "%d", n);
+    int len = snprintf(name, sizeof name, "mode_%0*d.wrl", width < 2 ? 2 : width, k + 1);
+    return len > 0 && (size_t)len < sizeof name ? join(dir, name) : NULL;
 }
 
 int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_analysis *an,
@@ -1331,13 +1317,11 @@ int eom_vrml_write_all(const eom_system *sys, const eom_result *res, const eom_a
         (*written)++;
     if (!an)
         return EOM_OK;
-    int n = eom_analysis_eigen_count(an), width = n > 0 ? decimal_digits(n) : 1;
-    if (width < 2)
-        width = 2;
+    int n = eom_analysis_eigen_count(an);
     for (int k = 0; k < n; k++) {
         if (!eom_vrml_mode_is_drawn(an, k))
             continue;
-        path = mode_path(dir, width, k);
+        path = mode_path(dir, n, k);
         if (!path)
             return vr_fail(&msg, EOM_ERR_NOMEM, "vrml: out of memory");
         st = eom_vrml_write_mode(sys, res, an, k, path, opts, errbuf, errsize);

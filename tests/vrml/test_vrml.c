@@ -23,25 +23,6 @@
 
 static const double PI = 3.14159265358979323846;
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
-        free(s);
-        s = NULL;
-    }
-    if (s)
-        s[n] = 0;
-    fclose(f);
-    return s;
-}
-
 /* Numbers of the array that starts after "field [" at or after p (before
  * the end of the node); *n of them, malloc'd. */
 static double *array_after(const char *p, const char *field, int *n)
@@ -483,7 +464,7 @@ static int check_model(vm_model *m, const char *outdir)
             snprintf(path, sizeof path, "%s/system.wrl", dir);
         else
             snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
-        char *text = slurp(path);
+        char *text = test_read_text(path);
         CHECK_MSG(text != NULL, "%s not written", path);
         if (!text)
             continue;
@@ -552,7 +533,7 @@ static void check_wheels(const vm_model *m, const char *outdir, int wheels_want)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
-    char *text = slurp(path);
+    char *text = test_read_text(path);
     CHECK_MSG(text != NULL, "%s not written", path);
     if (!text)
         return;
@@ -613,7 +594,7 @@ static void check_tyres(const vm_model *m, const char *outdir)
 {
     char path[1200], pat[160];
     snprintf(path, sizeof path, "%s/%s/system.wrl", outdir, m->tag);
-    char *text = slurp(path);
+    char *text = test_read_text(path);
     CHECK_MSG(text != NULL, "%s not written", path);
     if (!text)
         return;
@@ -675,7 +656,7 @@ static void check_links(vm_model *a, const char *outdir)
         CHECK_MSG(n > 0 && (size_t)n == strlen(to[i]) && memcmp(got, to[i], (size_t)n) == 0,
                   "the link to %s was replaced", to[i]);
     }
-    char *text = slurp(target);
+    char *text = test_read_text(target);
     CHECK_MSG(text && strcmp(text, "untouched\n") == 0, "the link's target was written");
     free(text);
     unlink(link);
@@ -801,7 +782,7 @@ static void check_locale(vm_model *m, const char *outdir)
     CHECK_MSG(strcmp(num, "0,5") == 0, "the locale is not in force: printf wrote %s", num);
     CHECK_STATUS(eom_vrml_write_mode(m->sys, m->res, m->an, 0, p2, NULL, NULL, 0), EOM_OK);
     setlocale(LC_ALL, "C");
-    char *a = slurp(p1), *b = slurp(p2);
+    char *a = test_read_text(p1), *b = test_read_text(p2);
     CHECK_MSG(a && b && strcmp(a, b) == 0, "output differs in de_DE.UTF-8");
     free(a), free(b);
 }
@@ -843,6 +824,37 @@ static void check_write_error(vm_model *m, const char *outdir)
     CHECK_MSG(system(cmd) != 0, "%s or a temporary file of it was left behind", path);
 }
 
+/* A model of 100 modes or more (cook_2: 120 states): the names carry
+ * three digits, mode_001.wrl .. (so that they sort in mode order), one
+ * for each mode drawn and no other, and no two-digit name is written. */
+static void check_wide_names(const char *outdir)
+{
+    vm_model m;
+    if (vm_load(&m, "cook_2", "models/cook_2.json", NULL, 0) != 0 || !m.an) {
+        CHECK_MSG(0, "%s", "cook_2 did not load");
+        vm_free(&m);
+        return;
+    }
+    char dir[1100], path[1200];
+    snprintf(dir, sizeof dir, "%s/%s", outdir, m.tag);
+    snprintf(path, sizeof path, "rm -rf '%s'", dir); /* nothing of an earlier run */
+    CHECK(system(path) == 0);
+    int n = eom_analysis_eigen_count(m.an), written = -1, drawn = 0;
+    CHECK_MSG(n >= 100, "cook_2 has %d modes, not 100 or more", n);
+    CHECK_STATUS(eom_vrml_write_all(m.sys, m.res, m.an, dir, NULL, &written, NULL, 0), EOM_OK);
+    struct stat sb;
+    for (int k = 0; k < n; k++) {
+        int want = eom_vrml_mode_is_drawn(m.an, k);
+        drawn += want;
+        snprintf(path, sizeof path, "%s/mode_%03d.wrl", dir, k + 1);
+        CHECK_MSG((stat(path, &sb) == 0) == want, "%s: %s", path, want ? "missing" : "not drawn");
+        snprintf(path, sizeof path, "%s/mode_%02d.wrl", dir, k + 1);
+        CHECK_MSG(k + 1 >= 100 || stat(path, &sb) != 0, "%s written", path);
+    }
+    CHECK_MSG(drawn > 0 && written == 1 + drawn, "cook_2: %d files for %d modes", written, drawn);
+    vm_free(&m);
+}
+
 int main(void)
 {
     const char *outdir = VRML_OUT;
@@ -873,6 +885,7 @@ int main(void)
         CHECK_MSG(0, "%s", "ex_16 did not load");
     }
     vm_free(&platform);
+    check_wide_names(outdir);
     if (m[VM_TYRES].an)
         check_tyres(&m[VM_TYRES], outdir);
     if (m[0].an && m[1].an) {
