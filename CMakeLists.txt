@@ -81,6 +81,9 @@ add_subdirectory(src/base)
 set(EOM_BASE_IO_SOURCES ${PROJECT_SOURCE_DIR}/src/base/text.c ${PROJECT_SOURCE_DIR}/src/base/file.c)
 set(EOM_BASE_MODULE_SOURCES ${EOM_BASE_IO_SOURCES} ${PROJECT_SOURCE_DIR}/src/base/struct_size.c
     ${PROJECT_SOURCE_DIR}/src/base/item_field.c)
+# The start and join of worker threads: in every library and program that
+# runs them (libeom's sweep, libeom-study, eom run).
+set(EOM_BASE_THREAD_SOURCES ${PROJECT_SOURCE_DIR}/src/base/threads.c)
 add_subdirectory(src/linalg)
 add_subdirectory(src/core)
 add_subdirectory(src/analysis)

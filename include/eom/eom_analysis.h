@@ -312,7 +312,7 @@ typedef void (*eom_progress_fn)(void *user, int done, int total);
 
 typedef struct eom_sweep_options {
     size_t struct_size;
-    int jobs;                 /* threads (default 1; <= 0: 1) */
+    int jobs;                 /* threads (default 1; <= 0: 1; at most 64) */
     int boundaries;           /* find stability boundaries (default 1) */
     double boundary_tol;      /* on the parameter (default 1e-10) */
     const eom_analysis_options *analysis; /* NULL: defaults */

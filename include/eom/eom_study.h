@@ -201,7 +201,7 @@ typedef int (*eom_study_sink_fn)(void *user, const eom_study_chunk *c);
 
 typedef struct eom_study_run_options {
     size_t struct_size;
-    int jobs;                       /* threads (default 1) */
+    int jobs;                       /* threads (default 1; at most 64) */
     eom_study_progress_fn progress; /* chunks done of chunks to do; may be NULL */
     void *progress_user;
     int64_t stride, offset;         /* only chunks k with k % stride == offset

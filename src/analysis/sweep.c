@@ -12,6 +12,7 @@
 #include "analysis/internal.h"
 #include "base/struct_size.h"
 #include "base/text.h" /* numbers in messages: locale-proof */
+#include "base/threads.h"
 
 struct eom_sweep {
     eomi_allocator alloc;
@@ -468,21 +469,7 @@ static int sweep_run(sweep_ctx *cx, int nvalues, const double *values,
     ps.sw = sw;
     ps.so = &so;
     pthread_mutex_init(&ps.lock, NULL);
-    int jobs = so.jobs > 0 ? so.jobs : 1;
-    if (jobs > nvalues)
-        jobs = nvalues > 0 ? nvalues : 1;
-    pthread_t th[64];
-    if (jobs > 64)
-        jobs = 64;
-    int started = 0;
-    for (int j = 1; j < jobs; j++) {
-        if (pthread_create(&th[started], NULL, worker, &ps) != 0)
-            break; /* fewer threads: the results are the same */
-        started++;
-    }
-    worker(&ps);
-    for (int j = 0; j < started; j++)
-        pthread_join(th[j], NULL);
+    eomb_threads_run(so.jobs < nvalues ? so.jobs : nvalues, worker, &ps);
     pthread_mutex_destroy(&ps.lock);
     status = EOM_OK;
     for (int i = 0; i < nvalues; i++)

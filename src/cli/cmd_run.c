@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "base/threads.h"
 #include "cli.h"
 #include "report_hook.h"
 #include "vrml_hook.h"
@@ -113,7 +114,7 @@ static int take_jobs(options *o, const char *val)
 {
     char *e;
     long j = strtol(val, &e, 10);
-    if (*e || j < 1 || j > 64)
+    if (*e || j < 1 || j > EOMB_THREADS_MAX)
         return usage_error("--jobs %s: expected a number of threads, 1 to 64", val);
     o->jobs = (int)j;
     return EOMCLI_OK;

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "base/threads.h"
 #include "cli.h"
 #include "study_cli.h"
 
@@ -107,7 +108,7 @@ static int take_valued(study_options *o, const char *name, const char *value)
         return (st = take_number(name, value, 0, (long long)(~0ULL >> 1), &n)) ? st
                                                                       : (o->seed = (uint64_t)n, EOMCLI_OK);
     if (!strcmp(name, "--jobs"))
-        return (st = take_number(name, value, 1, 256, &n)) ? st : (o->jobs = (int)n, EOMCLI_OK);
+        return (st = take_number(name, value, 1, EOMB_THREADS_MAX, &n)) ? st : (o->jobs = (int)n, EOMCLI_OK);
     if (!strcmp(name, "--chunk"))
         return (st = take_number(name, value, 1, 1 << 20, &n)) ? st : (o->chunk = (int)n, EOMCLI_OK);
     return -1;

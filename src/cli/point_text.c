@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "base/threads.h"
 #include "cli.h"
 
 #define POINTS_PER_JOB 16 /* a chunk: enough to share, small in memory */
@@ -64,15 +65,8 @@ static void *format_points(void *arg)
  * them to fp in order. */
 static void write_chunk(FILE *fp, chunk *c, int jobs)
 {
-    pthread_t th[64];
-    int started = 0;
     c->next = 0;
-    for (int j = 1; j < jobs && j < c->count && started < 64; j++)
-        if (pthread_create(&th[started], NULL, format_points, c) == 0)
-            started++; /* fewer threads: the same text */
-    format_points(c);
-    for (int j = 0; j < started; j++)
-        pthread_join(th[j], NULL);
+    eomb_threads_run(jobs < c->count ? jobs : c->count, format_points, c);
     for (int i = 0; i < c->count; i++) {
         if (c->buf[i])
             fwrite(c->buf[i], 1, c->len[i], fp);

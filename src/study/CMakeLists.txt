@@ -13,7 +13,7 @@ endif()
 message(STATUS "libeom-study: HDF5 ${HDF5_SERIAL_VERSION} (${HDF5_SERIAL_MODULE_NAME})")
 
 eom_add_module(study MAP ${CMAKE_CURRENT_SOURCE_DIR}/eom-study.map SHARED_ONLY
-  SOURCES study.c csv.c compute.c run.c file.c h5.c
+  SOURCES study.c csv.c compute.c run.c file.c h5.c ${EOM_BASE_THREAD_SOURCES}
   LIBS PkgConfig::HDF5_SERIAL Threads::Threads DEFINITIONS _DEFAULT_SOURCE)
 # For eom-study.pc (cmake/eomInstall.cmake).
 set(EOM_STUDY_PC_REQUIRES_PRIVATE "${HDF5_SERIAL_MODULE_NAME}" PARENT_SCOPE)

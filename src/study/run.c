@@ -6,9 +6,9 @@
  */
 #include <pthread.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
+#include "base/threads.h"
 #include "file.h"
 
 void eom_study_run_options_init(eom_study_run_options *o)
@@ -95,22 +95,12 @@ int eom_study_run(const eom_study *st, eom_study_file *f, const eom_study_run_op
     if (!st || !st->prepared || (!f && !p.o.sink) || (f && f->st != st) || p.o.stride < 1 ||
         p.o.offset < 0 || p.o.offset >= p.o.stride)
         return EOM_ERR_ARGUMENT;
-    int jobs = p.o.jobs < 1 ? 1 : p.o.jobs > 256 ? 256 : p.o.jobs;
     for (int64_t k = 0; k < st->nchunks; k++)
         p.total += wanted(&p, k);
     if (p.total == 0)
         return EOM_OK;
     pthread_mutex_init(&p.lock, NULL);
-    pthread_t *threads = calloc((size_t)jobs, sizeof *threads);
-    int started = 0;
-    if (threads)
-        for (; started < jobs - 1; started++)
-            if (pthread_create(&threads[started], NULL, work, &p) != 0)
-                break;
-    work(&p); /* the calling thread is one of the workers */
-    for (int i = 0; i < started; i++)
-        pthread_join(threads[i], NULL);
-    free(threads);
+    eomb_threads_run(p.o.jobs, work, &p);
     pthread_mutex_destroy(&p.lock);
     if (p.status && f && p.msg[0])
         snprintf(f->msg, sizeof f->msg, "%s", p.msg);
