@@ -82,6 +82,13 @@ int eomcli_args_done(const eomcli_args *a);
  * EOMCLI_FAILED with *model and *sys NULL. */
 int eomcli_build(const eomcli_args *a, eom_json_model **model, eom_system **sys);
 
+/* OpenBLAS's own threads only cost time on a model's small matrices, and
+ * eom run and eom study have threads of their own: one BLAS thread, and
+ * OpenBLAS's idle server threads stopped, when the library is OpenBLAS
+ * (docs/performance.md).  A process-wide setting, so the command line
+ * makes it, never libeom. */
+void eomcli_single_threaded_blas(void);
+
 /* "NAME = VALUE UNITS" (the units of the model's parameter name, if any;
  * VALUE in the shortest round-trip form) into buf; "" when name is NULL. */
 void eomcli_point_caption(const eom_json_model *model, const char *name, double value,

@@ -2,9 +2,8 @@
  * write the results into a new folder (docs/results-json.md).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _GNU_SOURCE /* renameat2 (RENAME_NOREPLACE), RTLD_DEFAULT */
+#define _GNU_SOURCE /* renameat2 (RENAME_NOREPLACE) */
 
-#include <dlfcn.h>
 #include <errno.h>
 #include <fcntl.h> /* AT_FDCWD */
 #include <math.h>
@@ -893,16 +892,6 @@ static int write_run(const options *o, run_data *data, eom_json_model *model)
     return EOMCLI_OK;
 }
 
-/* OpenBLAS's own threads only cost time on these small matrices (and the
- * sweep has threads of its own): one thread, when the library is OpenBLAS.
- * A process-wide setting, so the command line makes it, not libeom. */
-static void single_threaded_blas(void)
-{
-    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set)
-        set(1);
-}
-
 int eomcli_cmd_run(int argc, char **argv)
 {
     options o;
@@ -914,7 +903,7 @@ int eomcli_cmd_run(int argc, char **argv)
         free(o.sweep_name);
         return status < 0 ? EOMCLI_OK : status;
     }
-    single_threaded_blas();
+    eomcli_single_threaded_blas();
     decimal_values(o.values, o.nvalues);
     builder b;
     memset(&b, 0, sizeof b);

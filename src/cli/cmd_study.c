@@ -6,7 +6,6 @@
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE
 
-#include <dlfcn.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -391,10 +390,7 @@ int eomcli_cmd_study(int argc, char **argv)
         free_options(&o);
         return rc < 0 ? EOMCLI_OK : rc;
     }
-    /* A study parallelises over its points: one OpenBLAS thread each. */
-    void (*set_threads)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set_threads)
-        set_threads(1);
+    eomcli_single_threaded_blas(); /* a study parallelises over its points */
     eom_study *st = NULL;
     int ranks = eomcli_study_mpi_size();
     if (ranks < 1)

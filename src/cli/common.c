@@ -1,6 +1,9 @@
 /* eom command line: error reports, --set, loading, JSON output.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#define _GNU_SOURCE /* RTLD_DEFAULT */
+
+#include <dlfcn.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -401,4 +404,19 @@ void eomcli_point_caption(const eom_json_model *model, const char *name, double 
     const char *units = eom_json_model_parameter_units(
         model, eom_json_model_parameter_index(model, name));
     snprintf(buf, size, "%s = %s%s%s", name, num, units && units[0] ? " " : "", units ? units : "");
+}
+
+void eomcli_single_threaded_blas(void)
+{
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    /* OpenBLAS's own call before a fork: it joins the server threads, which
+     * otherwise spin (sched_yield) on a core of their own for the first
+     * 2^28 cycles of the process, about 0.13 s here, against the caller's
+     * threads; a later threaded call would start them again. */
+    int (*stop_servers)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
+    if (!set)
+        return;
+    set(1);
+    if (stop_servers)
+        stop_servers();
 }

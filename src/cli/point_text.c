@@ -4,13 +4,17 @@
  *
  * Formatting the numbers was most of the serial part of a long sweep, so
  * `--jobs N` gained little (docs/performance.md).  Here N threads (the
- * caller's among them) format a chunk of points each into its own memory
- * stream; the caller's thread then writes the chunk's texts in point
- * order.  Every point's text is what text() writes to the file itself, so
- * the file is byte for byte the one a single thread writes; a point whose
- * memory stream cannot be had (out of memory) is formatted straight into
- * the file when its turn comes.  One chunk at a time: memory stays
- * bounded by the chunk, not the sweep.
+ * caller's among them) run one loop for the whole file: a thread writes
+ * the next point in order when its text is ready and no other thread is
+ * writing, and otherwise formats the next point not yet taken into its
+ * own memory stream.  So the writing overlaps the formatting, no thread
+ * waits for a batch to finish, and the threads are started once per file.
+ * Every point's text is what text() writes to the file itself, so the file
+ * is byte for byte the one a single thread writes; a point whose memory
+ * stream cannot be had (out of memory) is formatted straight into the
+ * file when its turn comes.  At most a window of points is formatted
+ * ahead of the writing: memory stays bounded by the window, not the
+ * sweep.
  */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 
@@ -21,82 +25,107 @@
 #include "base/threads.h"
 #include "cli.h"
 
-#define POINTS_PER_JOB 16 /* a chunk: enough to share, small in memory */
+#define POINTS_AHEAD 16 /* per thread: enough to share, small in memory */
 
-typedef struct chunk {
+typedef struct slot {
+    char *buf; /* the point's text, or NULL: format it when written */
+    size_t len;
+    int ready;
+} slot;
+
+typedef struct queue {
+    FILE *fp;
     eomcli_point_text text;
     const void *ctx;
-    int first, count;
-    char **buf; /* a point's text, or NULL: format it when written */
-    size_t *len;
+    int n, window;
+    slot *slots; /* point i in slots[i % window] */
     pthread_mutex_t lock;
-    int next;
-} chunk;
+    pthread_cond_t changed; /* a point written, or the next one to write ready */
+    int next;               /* the first point no thread has taken */
+    int written;            /* points written */
+    int writing;            /* a thread is writing point `written` */
+} queue;
 
-static void format_one(chunk *c, int i)
+static void format_one(queue *q, int i)
 {
-    c->buf[i] = NULL;
-    FILE *m = open_memstream(&c->buf[i], &c->len[i]);
+    slot *s = &q->slots[i % q->window];
+    s->buf = NULL;
+    FILE *m = open_memstream(&s->buf, &s->len);
     if (!m) {
-        c->buf[i] = NULL;
+        s->buf = NULL;
         return;
     }
-    c->text(m, c->first + i, c->ctx);
+    q->text(m, i, q->ctx);
     if (fclose(m) != 0) {
-        free(c->buf[i]);
-        c->buf[i] = NULL;
+        free(s->buf);
+        s->buf = NULL;
     }
 }
 
-static void *format_points(void *arg)
+static void write_one(queue *q, int i)
 {
-    chunk *c = arg;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        int i = c->next++;
-        pthread_mutex_unlock(&c->lock);
-        if (i >= c->count)
-            return NULL;
-        format_one(c, i);
-    }
+    slot *s = &q->slots[i % q->window];
+    if (s->buf)
+        fwrite(s->buf, 1, s->len, q->fp);
+    else
+        q->text(q->fp, i, q->ctx);
+    free(s->buf);
+    s->buf = NULL;
 }
 
-/* Formats c's points in jobs threads (this one among them), then writes
- * them to fp in order. */
-static void write_chunk(FILE *fp, chunk *c, int jobs)
+/* The loop of every thread (under the lock but while formatting or
+ * writing).  Writing comes first: it is the one serial part, and it makes
+ * room in the window. */
+static void *write_points_in_turn(void *arg)
 {
-    c->next = 0;
-    eomb_threads_run(jobs < c->count ? jobs : c->count, format_points, c);
-    for (int i = 0; i < c->count; i++) {
-        if (c->buf[i])
-            fwrite(c->buf[i], 1, c->len[i], fp);
-        else
-            c->text(fp, c->first + i, c->ctx);
-        free(c->buf[i]);
+    queue *q = arg;
+    pthread_mutex_lock(&q->lock);
+    while (q->written < q->n) {
+        int i;
+        if (!q->writing && q->slots[q->written % q->window].ready) {
+            i = q->written;
+            q->writing = 1;
+            pthread_mutex_unlock(&q->lock);
+            write_one(q, i);
+            pthread_mutex_lock(&q->lock);
+            q->slots[i % q->window].ready = 0;
+            q->written++;
+            q->writing = 0;
+            pthread_cond_broadcast(&q->changed);
+        } else if (q->next < q->n && q->next < q->written + q->window) {
+            i = q->next++; /* its slot held point i - window, written */
+            pthread_mutex_unlock(&q->lock);
+            format_one(q, i);
+            pthread_mutex_lock(&q->lock);
+            q->slots[i % q->window].ready = 1;
+            if (i == q->written)
+                pthread_cond_broadcast(&q->changed);
+        } else {
+            pthread_cond_wait(&q->changed, &q->lock);
+        }
     }
+    pthread_mutex_unlock(&q->lock);
+    return NULL;
 }
 
 void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx)
 {
-    int size = jobs * POINTS_PER_JOB;
-    chunk c = {.text = text, .ctx = ctx};
-    if (jobs > 1 && n > 1) {
-        c.buf = malloc((size_t)size * sizeof *c.buf);
-        c.len = malloc((size_t)size * sizeof *c.len);
-    }
-    if (!c.buf || !c.len) { /* one thread, or no memory for the chunk */
-        free(c.buf);
-        free(c.len);
+    if (jobs > n)
+        jobs = n;
+    if (jobs > EOMB_THREADS_MAX)
+        jobs = EOMB_THREADS_MAX;
+    queue q = {.fp = fp, .text = text, .ctx = ctx, .n = n, .window = jobs * POINTS_AHEAD};
+    if (jobs > 1)
+        q.slots = calloc((size_t)q.window, sizeof *q.slots);
+    if (!q.slots) { /* one thread, or no memory for the window */
         for (int i = 0; i < n; i++)
             text(fp, i, ctx);
         return;
     }
-    pthread_mutex_init(&c.lock, NULL);
-    for (c.first = 0; c.first < n; c.first += size) {
-        c.count = n - c.first < size ? n - c.first : size;
-        write_chunk(fp, &c, jobs);
-    }
-    pthread_mutex_destroy(&c.lock);
-    free(c.buf);
-    free(c.len);
+    pthread_mutex_init(&q.lock, NULL);
+    pthread_cond_init(&q.changed, NULL);
+    eomb_threads_run(jobs, write_points_in_turn, &q);
+    pthread_cond_destroy(&q.changed);
+    pthread_mutex_destroy(&q.lock);
+    free(q.slots);
 }

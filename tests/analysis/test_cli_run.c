@@ -93,6 +93,26 @@ static void check_results(const char *args, char *dir, size_t size, const char *
     free(text);
 }
 
+/* Every file of run folder d1 is in d2, byte for byte (what: how d2 was
+ * run); time_response.tsv is in both when timed. */
+static void same_tables(const char *d1, const char *d2, const char *what, int timed)
+{
+    static const char *const files[] = {"results.json", "eigenvalues.tsv", "frequency_response.tsv",
+                                        "modes.tsv", "statespaces.json", "time_response.tsv",
+                                        "README.txt"};
+    char p1[1200], p2[1200];
+    for (size_t t = 0; t < sizeof files / sizeof files[0]; t++) {
+        snprintf(p1, sizeof p1, "%s/%s", d1, files[t]);
+        snprintf(p2, sizeof p2, "%s/%s", d2, files[t]);
+        char *t1 = slurp(p1), *t2 = slurp(p2);
+        int wanted = timed || strcmp(files[t], "time_response.tsv") != 0;
+        CHECK_MSG(wanted ? t1 && t2 && strcmp(t1, t2) == 0 : !t1 && !t2,
+                  "%s differs between --jobs 1 and %s", files[t], what);
+        free(t1);
+        free(t2);
+    }
+}
+
 int main(void)
 {
     char cmd[1024], d1[1024], d2[1024], args[2048];
@@ -122,19 +142,26 @@ int main(void)
     }
     free(r1);
     free(r2);
-    /* every table too: --jobs 2 formats them in two threads, 32 points a
-     * chunk (src/cli/point_text.c), and must write the same bytes */
-    static const char *const tables[] = {"eigenvalues.tsv", "frequency_response.tsv",
-                                         "modes.tsv", "statespaces.json"};
-    for (size_t t = 0; t < sizeof tables / sizeof tables[0]; t++) {
-        snprintf(p1, sizeof p1, "%s/%s", d1, tables[t]);
-        snprintf(p2, sizeof p2, "%s/%s", d2, tables[t]);
-        char *t1 = slurp(p1), *t2 = slurp(p2);
-        CHECK_MSG(t1 && t2 && strcmp(t1, t2) == 0, "%s differs between --jobs 1 and --jobs 2",
-                  tables[t]);
-        free(t1);
-        free(t2);
-    }
+    /* every table too: --jobs 2 formats them in two threads, at most 32
+     * points ahead of the writing (src/cli/point_text.c), and must write
+     * the same bytes */
+    same_tables(d1, d2, "--jobs 2", 0);
+    /* three threads (48 points ahead: the window wraps), the time
+     * responses; and more threads than points */
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 1 "
+             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 0);
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 3 "
+             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d2, sizeof d2) == 0);
+    same_tables(d1, d2, "--jobs 3", 1);
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=1,5 --out '%s/out' --jobs 1 "
+             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d1, sizeof d1) == 0);
+    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=1,5 --out '%s/out' --jobs 5 "
+             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
+    CHECK(run(args, d2, sizeof d2) == 0);
+    same_tables(d1, d2, "--jobs 5, two points", 1);
     /* single model: eigenvalue table and files; damped, no marginal root
      * (issue 13, item 3) */
     static const char *const damped[] = {
