@@ -113,6 +113,21 @@ static void same_tables(const char *d1, const char *d2, const char *what, int ti
     }
 }
 
+/* The bicycle swept over sweep with --jobs 1 and --jobs jobs, with time
+ * responses: the same files. */
+static void same_with_jobs(const char *sweep, int jobs)
+{
+    char args[2048], d[2][1024], what[64];
+    for (int k = 0; k < 2; k++) {
+        snprintf(args, sizeof args, "'%s/bicycle.json' --sweep %s --out '%s/out' --jobs %d "
+                 "--time-response --no-report --no-animate", EOM_TEST_DATA, sweep, EOM_TEST_OUT,
+                 k ? jobs : 1);
+        CHECK(run(args, d[k], sizeof d[k]) == 0);
+    }
+    snprintf(what, sizeof what, "--jobs %d (--sweep %s)", jobs, sweep);
+    same_tables(d[0], d[1], what, 1);
+}
+
 int main(void)
 {
     char cmd[1024], d1[1024], d2[1024], args[2048];
@@ -148,20 +163,8 @@ int main(void)
     same_tables(d1, d2, "--jobs 2", 0);
     /* three threads (48 points ahead: the window wraps), the time
      * responses; and more threads than points */
-    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 1 "
-             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
-    CHECK(run(args, d1, sizeof d1) == 0);
-    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=0:0.2:10 --out '%s/out' --jobs 3 "
-             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
-    CHECK(run(args, d2, sizeof d2) == 0);
-    same_tables(d1, d2, "--jobs 3", 1);
-    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=1,5 --out '%s/out' --jobs 1 "
-             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
-    CHECK(run(args, d1, sizeof d1) == 0);
-    snprintf(args, sizeof args, "'%s/bicycle.json' --sweep v=1,5 --out '%s/out' --jobs 5 "
-             "--time-response --no-report --no-animate", EOM_TEST_DATA, EOM_TEST_OUT);
-    CHECK(run(args, d2, sizeof d2) == 0);
-    same_tables(d1, d2, "--jobs 5, two points", 1);
+    same_with_jobs("v=0:0.2:10", 3);
+    same_with_jobs("v=1,5", 5);
     /* single model: eigenvalue table and files; damped, no marginal root
      * (issue 13, item 3) */
     static const char *const damped[] = {
