@@ -14,7 +14,10 @@
  * stream cannot be had (out of memory) is formatted straight into the
  * file when its turn comes.  At most a window of points is formatted
  * ahead of the writing: memory stays bounded by the window, not the
- * sweep.
+ * sweep.  Each place of the window keeps its memory stream for the whole
+ * file, rewound for every point it holds, so its buffer is allocated and
+ * grown once, not once a point (opening, growing and freeing a stream a
+ * point was 5% of the formatting).
  */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 
@@ -28,8 +31,10 @@
 #define POINTS_AHEAD 16 /* per thread: enough to share, small in memory */
 
 typedef struct slot {
-    char *buf; /* the point's text, or NULL: format it when written */
+    FILE *m;   /* a memory stream over buf, or NULL */
+    char *buf; /* the point's text (len bytes) */
     size_t len;
+    int direct; /* no text in buf: format the point when it is written */
     int ready;
 } slot;
 
@@ -49,28 +54,28 @@ typedef struct queue {
 static void format_one(queue *q, int i)
 {
     slot *s = &q->slots[i % q->window];
-    s->buf = NULL;
-    FILE *m = open_memstream(&s->buf, &s->len);
-    if (!m) {
-        s->buf = NULL;
+    s->direct = 1;
+    if (!s->m && !(s->m = open_memstream(&s->buf, &s->len)))
         return;
-    }
-    q->text(m, i, q->ctx);
-    if (fclose(m) != 0) {
+    rewind(s->m);
+    q->text(s->m, i, q->ctx);
+    if (fflush(s->m) == 0 && !ferror(s->m)) {
+        s->direct = 0;
+    } else { /* a failed stream is not reused */
+        fclose(s->m);
         free(s->buf);
+        s->m = NULL;
         s->buf = NULL;
     }
 }
 
 static void write_one(queue *q, int i)
 {
-    slot *s = &q->slots[i % q->window];
-    if (s->buf)
-        fwrite(s->buf, 1, s->len, q->fp);
-    else
+    const slot *s = &q->slots[i % q->window];
+    if (s->direct)
         q->text(q->fp, i, q->ctx);
-    free(s->buf);
-    s->buf = NULL;
+    else
+        fwrite(s->buf, 1, s->len, q->fp);
 }
 
 /* The loop of every thread (under the lock but while formatting or
@@ -127,5 +132,10 @@ void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, cons
     eomb_threads_run(jobs, write_points_in_turn, &q);
     pthread_cond_destroy(&q.changed);
     pthread_mutex_destroy(&q.lock);
+    for (int k = 0; k < q.window; k++)
+        if (q.slots[k].m) {
+            fclose(q.slots[k].m);
+            free(q.slots[k].buf);
+        }
     free(q.slots);
 }
