@@ -6,8 +6,8 @@
  * `--jobs N` gained little (docs/performance.md).  Here N threads (the
  * caller's among them) run one loop for the whole file: a thread writes
  * the next point in order when its text is ready and no other thread is
- * writing, and otherwise formats the next point not yet taken into its
- * own memory stream.  So the writing overlaps the formatting, no thread
+ * writing, and otherwise formats the next point not yet taken into a
+ * memory stream.  So the writing overlaps the formatting, no thread
  * waits for a batch to finish, and the threads are started once per file.
  * Every point's text is what text() writes to the file itself, so the file
  * is byte for byte the one a single thread writes; a point whose memory
@@ -16,8 +16,8 @@
  * ahead of the writing: memory stays bounded by the window, not the
  * sweep.  Each place of the window keeps its memory stream for the whole
  * file, rewound for every point it holds, so its buffer is allocated and
- * grown once, not once a point (opening, growing and freeing a stream a
- * point was 5% of the formatting).
+ * grown once, not once a point (a stream a point cost 2.5% more
+ * instructions than formatting straight into the file).
  */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 

@@ -55,3 +55,11 @@ if(TARGET eom_cli_hdf5 AND NOT EOM_SANITIZE)
     "ldd \"$0\" > /dev/null && ! ldd \"$0\" | grep -E 'libhdf5|libmatio|libmpi'"
     $<TARGET_FILE:eom_cli>)
 endif()
+
+# eom run's formatting in threads, compiled into the test with
+# open_memstream wrapped (to refuse some streams).
+add_executable(cli_point_text test_point_text.c ${PROJECT_SOURCE_DIR}/src/cli/point_text.c
+               ${EOM_BASE_THREAD_SOURCES})
+target_include_directories(cli_point_text PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(cli_point_text PRIVATE eom_testutil Threads::Threads "-Wl,--wrap=open_memstream")
+add_test(NAME cli_point_text COMMAND cli_point_text)
