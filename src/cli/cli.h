@@ -147,8 +147,12 @@ void eomcli_on_signal_kill_group(pid_t pgid);
  * removed); abort removes it. */
 typedef struct eomcli_file {
     eomb_afile af;
-    int slot; /* in the handler's table, or -1 */
+    int slot;  /* in the handler's table, or -1 */
+    char *buf; /* the stream's buffer (EOMCLI_FILE_BUFFER bytes), or NULL */
 } eomcli_file;
+/* The streams' buffer: a run folder is tens of MB, written 4 KiB a system
+ * call with the C library's default (docs/performance.md). */
+#define EOMCLI_FILE_BUFFER (64 * 1024)
 FILE *eomcli_file_open(eomcli_file *f, const char *path);
 /* For a library that creates its file by name (libmatio): the temporary
  * name to give it (the file exists there, empty), or NULL with errno

@@ -13,6 +13,7 @@
 #include <errno.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -129,9 +130,16 @@ FILE *eomcli_file_open(eomcli_file *f, const char *path)
     int err = eomb_afile_open(&f->af, path);
     f->slot = err ? -1 : slot_take(eomb_afile_tmpname(&f->af));
     leave_section();
+    f->buf = NULL;
     if (err) {
         errno = err;
         return NULL;
+    }
+    /* no buffer of its own (out of memory): the default one, the same bytes */
+    f->buf = malloc(EOMCLI_FILE_BUFFER);
+    if (f->buf && setvbuf(f->af.fp, f->buf, _IOFBF, EOMCLI_FILE_BUFFER) != 0) {
+        free(f->buf);
+        f->buf = NULL;
     }
     return f->af.fp;
 }
@@ -140,6 +148,7 @@ const char *eomcli_file_reserve(eomcli_file *f, const char *path)
 {
     enter_section();
     f->af.fp = NULL;
+    f->buf = NULL;
     int err = eomb_tmpname_reserve(&f->af.name, path, NULL);
     f->slot = err ? -1 : slot_take(f->af.name.tmp);
     leave_section();
@@ -158,6 +167,8 @@ int eomcli_file_commit(eomcli_file *f)
     slot_release(f->slot);
     f->slot = -1;
     leave_section();
+    free(f->buf); /* after the stream is closed */
+    f->buf = NULL;
     return err;
 }
 
@@ -168,6 +179,8 @@ void eomcli_file_abort(eomcli_file *f)
     slot_release(f->slot);
     f->slot = -1;
     leave_section();
+    free(f->buf);
+    f->buf = NULL;
 }
 
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx)
