@@ -4,3 +4,10 @@ add_executable(base_text_file test_text_file.c ${EOM_BASE_IO_SOURCES})
 target_include_directories(base_text_file PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(base_text_file PRIVATE eom_testutil m)
 add_test(NAME base_text_file COMMAND base_text_file ${CMAKE_CURRENT_BINARY_DIR})
+
+# The start and join of worker threads, pthread_create wrapped (to refuse
+# some threads).
+add_executable(base_threads test_threads.c ${EOM_BASE_THREAD_SOURCES})
+target_include_directories(base_threads PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(base_threads PRIVATE eom_testutil Threads::Threads "-Wl,--wrap=pthread_create")
+add_test(NAME base_threads COMMAND base_threads)
