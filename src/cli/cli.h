@@ -169,9 +169,10 @@ typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
 
 /* text(fp, i, ctx) for the points i = 0 .. n-1, in order, into fp; with
- * jobs > 1 formatted by jobs threads a chunk at a time and written by the
- * calling thread: the same bytes (point_text.c).  text must be safe to call
- * from several threads at once. */
+ * jobs > 1 formatted by jobs threads (the caller's among them) a few
+ * points ahead and written in order by whichever of them is free: the
+ * same bytes (point_text.c).  text must be safe to call from several
+ * threads at once, and fp is written from any of them, one at a time. */
 typedef void (*eomcli_point_text)(FILE *fp, int point, const void *ctx);
 void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx);
 
