@@ -86,6 +86,13 @@ int eomcli_args_done(const eomcli_args *a);
  * EOMCLI_FAILED with *model and *sys NULL. */
 int eomcli_build(const eomcli_args *a, eom_json_model **model, eom_system **sys);
 
+/* OpenBLAS's own threads only cost time on a model's small matrices, and
+ * eom run and eom study have threads of their own: one BLAS thread, and
+ * OpenBLAS's idle server threads stopped, when the library is OpenBLAS
+ * (docs/performance.md).  A process-wide setting, so the command line
+ * makes it, never libeom. */
+void eomcli_single_threaded_blas(void);
+
 /* "NAME = VALUE UNITS" (the units of the model's parameter name, if any;
  * VALUE in the shortest round-trip form) into buf; "" when name is NULL. */
 void eomcli_point_caption(const eom_json_model *model, const char *name, double value,
@@ -160,8 +167,12 @@ void eomcli_on_signal_kill_group(pid_t pgid);
  * removed); abort removes it. */
 typedef struct eomcli_file {
     eomb_afile af;
-    int slot; /* in the handler's table, or -1 */
+    int slot;  /* in the handler's table, or -1 */
+    char *buf; /* the stream's buffer (EOMCLI_FILE_BUFFER bytes), or NULL */
 } eomcli_file;
+/* The streams' buffer: a run folder is tens of MB, written 4 KiB a system
+ * call with the C library's default (docs/performance.md). */
+#define EOMCLI_FILE_BUFFER (64 * 1024)
 FILE *eomcli_file_open(eomcli_file *f, const char *path);
 /* For a library that creates its file by name (libmatio): the temporary
  * name to give it (the file exists there, empty), or NULL with errno
@@ -178,9 +189,10 @@ typedef int (*eomcli_writer)(FILE *fp, const void *ctx);
 int eomcli_write_file(const char *command, const char *path, eomcli_writer w, const void *ctx);
 
 /* text(fp, i, ctx) for the points i = 0 .. n-1, in order, into fp; with
- * jobs > 1 formatted by jobs threads a chunk at a time and written by the
- * calling thread: the same bytes (point_text.c).  text must be safe to call
- * from several threads at once. */
+ * jobs > 1 formatted by jobs threads (the caller's among them) a few
+ * points ahead and written in order by whichever of them is free: the
+ * same bytes (point_text.c).  text must be safe to call from several
+ * threads at once, and fp is written from any of them, one at a time. */
 typedef void (*eomcli_point_text)(FILE *fp, int point, const void *ctx);
 void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx);
 

@@ -6,12 +6,12 @@
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE
 
-#include <dlfcn.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "base/threads.h"
 #include "cli.h"
 #include "study_cli.h"
 
@@ -107,7 +107,7 @@ static int take_valued(study_options *o, const char *name, const char *value)
         return (st = take_number(name, value, 0, (long long)(~0ULL >> 1), &n)) ? st
                                                                       : (o->seed = (uint64_t)n, EOMCLI_OK);
     if (!strcmp(name, "--jobs"))
-        return (st = take_number(name, value, 1, 256, &n)) ? st : (o->jobs = (int)n, EOMCLI_OK);
+        return (st = take_number(name, value, 1, EOMB_THREADS_MAX, &n)) ? st : (o->jobs = (int)n, EOMCLI_OK);
     if (!strcmp(name, "--chunk"))
         return (st = take_number(name, value, 1, 1 << 20, &n)) ? st : (o->chunk = (int)n, EOMCLI_OK);
     return -1;
@@ -390,10 +390,7 @@ int eomcli_cmd_study(int argc, char **argv)
         free_options(&o);
         return rc < 0 ? EOMCLI_OK : rc;
     }
-    /* A study parallelises over its points: one OpenBLAS thread each. */
-    void (*set_threads)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set_threads)
-        set_threads(1);
+    eomcli_single_threaded_blas(); /* a study parallelises over its points */
     eom_study *st = NULL;
     int ranks = eomcli_study_mpi_size();
     if (ranks < 1)

@@ -4,13 +4,20 @@
  *
  * Formatting the numbers was most of the serial part of a long sweep, so
  * `--jobs N` gained little (docs/performance.md).  Here N threads (the
- * caller's among them) format a chunk of points each into its own memory
- * stream; the caller's thread then writes the chunk's texts in point
- * order.  Every point's text is what text() writes to the file itself, so
- * the file is byte for byte the one a single thread writes; a point whose
- * memory stream cannot be had (out of memory) is formatted straight into
- * the file when its turn comes.  One chunk at a time: memory stays
- * bounded by the chunk, not the sweep.
+ * caller's among them) run one loop for the whole file: a thread writes
+ * the next point in order when its text is ready and no other thread is
+ * writing, and otherwise formats the next point not yet taken into a
+ * memory stream.  So the writing overlaps the formatting, no thread
+ * waits for a batch to finish, and the threads are started once per file.
+ * Every point's text is what text() writes to the file itself, so the file
+ * is byte for byte the one a single thread writes; a point whose memory
+ * stream cannot be had (out of memory) is formatted straight into the
+ * file when its turn comes.  At most a window of points is formatted
+ * ahead of the writing: memory stays bounded by the window, not the
+ * sweep.  Each place of the window keeps its memory stream for the whole
+ * file, rewound for every point it holds, so its buffer is allocated and
+ * grown once, not once a point (a stream a point cost 2.5% more
+ * instructions than formatting straight into the file).
  */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 
@@ -18,91 +25,117 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "base/threads.h"
 #include "cli.h"
 
-#define POINTS_PER_JOB 16 /* a chunk: enough to share, small in memory */
+#define POINTS_AHEAD 16 /* per thread: enough to share, small in memory */
 
-typedef struct chunk {
+typedef struct slot {
+    FILE *m;   /* a memory stream over buf, or NULL */
+    char *buf; /* the point's text (len bytes) */
+    size_t len;
+    int direct; /* no text in buf: format the point when it is written */
+    int ready;
+} slot;
+
+typedef struct queue {
+    FILE *fp;
     eomcli_point_text text;
     const void *ctx;
-    int first, count;
-    char **buf; /* a point's text, or NULL: format it when written */
-    size_t *len;
+    int n, window;
+    slot *slots; /* point i in slots[i % window] */
     pthread_mutex_t lock;
-    int next;
-} chunk;
+    pthread_cond_t changed; /* a point written, or the next one to write ready */
+    int next;               /* the first point no thread has taken */
+    int written;            /* points written */
+    int writing;            /* a thread is writing point `written` */
+} queue;
 
-static void format_one(chunk *c, int i)
+static void format_one(queue *q, int i)
 {
-    c->buf[i] = NULL;
-    FILE *m = open_memstream(&c->buf[i], &c->len[i]);
-    if (!m) {
-        c->buf[i] = NULL;
+    slot *s = &q->slots[i % q->window];
+    s->direct = 1;
+    if (!s->m && !(s->m = open_memstream(&s->buf, &s->len)))
         return;
-    }
-    c->text(m, c->first + i, c->ctx);
-    if (fclose(m) != 0) {
-        free(c->buf[i]);
-        c->buf[i] = NULL;
-    }
-}
-
-static void *format_points(void *arg)
-{
-    chunk *c = arg;
-    for (;;) {
-        pthread_mutex_lock(&c->lock);
-        int i = c->next++;
-        pthread_mutex_unlock(&c->lock);
-        if (i >= c->count)
-            return NULL;
-        format_one(c, i);
+    rewind(s->m);
+    q->text(s->m, i, q->ctx);
+    if (fflush(s->m) == 0 && !ferror(s->m)) {
+        s->direct = 0;
+    } else { /* a failed stream is not reused */
+        fclose(s->m);
+        free(s->buf);
+        s->m = NULL;
+        s->buf = NULL;
     }
 }
 
-/* Formats c's points in jobs threads (this one among them), then writes
- * them to fp in order. */
-static void write_chunk(FILE *fp, chunk *c, int jobs)
+static void write_one(queue *q, int i)
 {
-    pthread_t th[64];
-    int started = 0;
-    c->next = 0;
-    for (int j = 1; j < jobs && j < c->count && started < 64; j++)
-        if (pthread_create(&th[started], NULL, format_points, c) == 0)
-            started++; /* fewer threads: the same text */
-    format_points(c);
-    for (int j = 0; j < started; j++)
-        pthread_join(th[j], NULL);
-    for (int i = 0; i < c->count; i++) {
-        if (c->buf[i])
-            fwrite(c->buf[i], 1, c->len[i], fp);
-        else
-            c->text(fp, c->first + i, c->ctx);
-        free(c->buf[i]);
+    const slot *s = &q->slots[i % q->window];
+    if (s->direct)
+        q->text(q->fp, i, q->ctx);
+    else
+        fwrite(s->buf, 1, s->len, q->fp);
+}
+
+/* The loop of every thread (under the lock but while formatting or
+ * writing).  Writing comes first: it is the one serial part, and it makes
+ * room in the window. */
+static void *write_points_in_turn(void *arg)
+{
+    queue *q = arg;
+    pthread_mutex_lock(&q->lock);
+    while (q->written < q->n) {
+        int i;
+        if (!q->writing && q->slots[q->written % q->window].ready) {
+            i = q->written;
+            q->writing = 1;
+            pthread_mutex_unlock(&q->lock);
+            write_one(q, i);
+            pthread_mutex_lock(&q->lock);
+            q->slots[i % q->window].ready = 0;
+            q->written++;
+            q->writing = 0;
+            pthread_cond_broadcast(&q->changed);
+        } else if (q->next < q->n && q->next < q->written + q->window) {
+            i = q->next++; /* its slot held point i - window, written */
+            pthread_mutex_unlock(&q->lock);
+            format_one(q, i);
+            pthread_mutex_lock(&q->lock);
+            q->slots[i % q->window].ready = 1;
+            if (i == q->written)
+                pthread_cond_broadcast(&q->changed);
+        } else {
+            pthread_cond_wait(&q->changed, &q->lock);
+        }
     }
+    pthread_mutex_unlock(&q->lock);
+    return NULL;
 }
 
 void eomcli_write_points(FILE *fp, int n, int jobs, eomcli_point_text text, const void *ctx)
 {
-    int size = jobs * POINTS_PER_JOB;
-    chunk c = {.text = text, .ctx = ctx};
-    if (jobs > 1 && n > 1) {
-        c.buf = malloc((size_t)size * sizeof *c.buf);
-        c.len = malloc((size_t)size * sizeof *c.len);
-    }
-    if (!c.buf || !c.len) { /* one thread, or no memory for the chunk */
-        free(c.buf);
-        free(c.len);
+    if (jobs > n)
+        jobs = n;
+    if (jobs > EOMB_THREADS_MAX)
+        jobs = EOMB_THREADS_MAX;
+    queue q = {.fp = fp, .text = text, .ctx = ctx, .n = n, .window = jobs * POINTS_AHEAD};
+    if (jobs > 1)
+        q.slots = calloc((size_t)q.window, sizeof *q.slots);
+    if (!q.slots) { /* one thread, or no memory for the window */
         for (int i = 0; i < n; i++)
             text(fp, i, ctx);
         return;
     }
-    pthread_mutex_init(&c.lock, NULL);
-    for (c.first = 0; c.first < n; c.first += size) {
-        c.count = n - c.first < size ? n - c.first : size;
-        write_chunk(fp, &c, jobs);
-    }
-    pthread_mutex_destroy(&c.lock);
-    free(c.buf);
-    free(c.len);
+    pthread_mutex_init(&q.lock, NULL);
+    pthread_cond_init(&q.changed, NULL);
+    eomb_threads_run(jobs, write_points_in_turn, &q);
+    pthread_cond_destroy(&q.changed);
+    pthread_mutex_destroy(&q.lock);
+    for (int k = 0; k < q.window; k++)
+        if (q.slots[k].m) {
+            fclose(q.slots[k].m);
+            free(q.slots[k].buf);
+        }
+    free(q.slots);
 }
