@@ -49,10 +49,23 @@ double eomi_null_length(const eomi_model *m)
     return fmax(model_length(m), 1.0);
 }
 
-void eomi_null_weights(double len, int n6, double *w)
+/* A body's coordinates are x, y, z, then three rotations: D weights the
+ * first three by len. */
+static int is_translation(int j) { return j % 6 < 3; }
+
+void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx)
 {
-    for (int j = 0; j < n6; j++)
-        w[j] = j % 6 < 3 ? len : 1.0;
+    for (int j = 0; len != 1.0 && j < ncols; j++)
+        for (int i = 0; i < n6; i++)
+            if (is_translation(i))
+                X[i + (size_t)j * ldx] *= len;
+}
+
+void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
+{
+    for (int j = 0; len != 1.0 && j < n6; j++)
+        for (int i = 0; is_translation(j) && i < m; i++)
+            X[i + (size_t)j * ldx] *= len;
 }
 
 /* Redundant rows of J, and rows of J_nh that repeat constraints already

@@ -114,10 +114,13 @@ extern const eomi_storage eomi_storage_sparse;
 /* Records the condition estimate of a determinate equilibrium solve
  * (preload.c). */
 void eomi_note_preload_cond(eomi_eqs *e, double cond);
-/* The model's length L behind N1's column weights (constraints.c), and
- * the weights w (n6): a body's translations by L, its rotations by 1. */
+/* The model's length L behind the constraint factor's weights D
+ * (constraints.c; D: a body's translations by L, its rotations by 1), and
+ * X := D X for X with n6 rows, X := X D for X with n6 columns (exact: L
+ * is a power of 2). */
 double eomi_null_length(const eomi_model *m);
-void eomi_null_weights(double len, int n6, double *w);
+void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx);
+void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
 /* The sizes of the reduced system (eliminate.c). */
 void eomi_ss_set_sizes(const bases *b, int nin, int nx, eomi_ss *ss);
 

@@ -54,7 +54,9 @@ static void given_columns(const eomi_eqs *e, const given_preloads *g, double *HS
 }
 
 /* lambda_J = the solution of J^T lambda_J = -F - extra (extra n6, may be
- * NULL), exact when J has full row rank. */
+ * NULL), exact when J has full row rank; otherwise the least-squares one
+ * in the weighted norm |D r| (forces times L: moments, like the rotation
+ * rows), the basic solution of fJ's pivots on redundant rows. */
 static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *extra)
 {
     int n6 = e->n6;
@@ -63,6 +65,8 @@ static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *ext
         return EOM_ERR_NOMEM;
     for (int i = 0; i < n6; i++)
         c[i] = -e->F[i] - (extra ? extra[i] : 0.0);
+    /* fJ factors (J D)^T: (J D)^T lambda_J = D c (exact: D is a power of 2) */
+    eomi_null_scale_rows(e->null_len, n6, 1, c, n6);
     int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, e->fJ.m);
     eomi_free(m->al, c);
     return st;
@@ -297,71 +301,48 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
 
 /* ---- constraints ---- */
 
-/* e->N1own := orthonormalise(D null(J D)) for the column weights w, and
- * *taken = 1; *taken = 0 (N1own untouched) should the weighted rank
- * differ from J's (a decision at the tolerance). */
-static int weighted_null(const eomi_allocator *al, const eomi_eqs *e, const double *w, int *taken)
+/* The QR of (J D)^T (D = eomi_null_scale_*'s weights: J's columns of like
+ * size in any units, method.md "Weighted null space"), and from it N1 =
+ * orthonormalise(D null(J D)).  D is a power of 2 per column, so J D is
+ * exact and the pivoted QR decides the rank, the dependences and their
+ * pivots relative to the weighted columns; the multipliers and W are
+ * solved through the same factor (constraint_forces, dense_minnorm_J).
+ * With D = I (the model's length 1) N1 is the factor's null space as it
+ * is. */
+static int factor_j(const eomi_allocator *al, eomi_eqs *e)
 {
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], k1 = e->k1;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], weighted = e->null_len != 1.0;
     const double *J = e->rows[ROWS_CONSTRAINT];
-    double *JW = eomi_dalloc(al, (size_t)q * n6 + 1);
-    if (!JW)
-        return EOM_ERR_NOMEM;
-    for (int j = 0; j < n6; j++)
-        for (int i = 0; i < q; i++)
-            JW[i + (size_t)j * q] = J[i + (size_t)j * q] * w[j];
-    la_qr f;
-    int st = la_qr_factor(al, q, n6, JW, q, &f);
-    eomi_free(al, JW);
-    if (st)
-        return st;
-    *taken = n6 - f.rank == k1;
-    if (*taken) {
-        la_copy(n6, k1, la_qr_null(&f), n6, e->N1own, n6);
-        for (int j = 0; j < k1; j++)
-            for (int i = 0; i < n6; i++)
-                e->N1own[i + (size_t)j * n6] *= w[i];
-        st = la_orthonormalise(al, n6, k1, e->N1own, n6);
+    double *JD = NULL;
+    if (weighted) {
+        if (!(JD = la_scratch(al, (size_t)q * n6 + 1)))
+            return EOM_ERR_NOMEM;
+        la_copy(q, n6, J, q, JD, q);
+        eomi_null_scale_cols(e->null_len, q, n6, JD, q);
     }
-    la_qr_free(al, &f);
-    return st;
-}
-
-/* N1, orthonormal, from the null space of J with its columns weighted to
- * like size (method.md, constraint elimination).  With D = I (the model's
- * length 1), or should the weighted rank differ, it is fJ's null space as
- * it is. */
-static int factor_n1(const eomi_allocator *al, eomi_eqs *e)
-{
-    int n6 = e->n6, k1 = e->k1, weighted = 0, taken = 0;
-    double *w = eomi_dalloc(al, (size_t)n6 + 1);
-    e->N1 = e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1);
-    if (!w || !e->N1own) {
-        eomi_free(al, w);
-        return EOM_ERR_NOMEM;
-    }
-    eomi_null_weights(e->null_len, n6, w);
-    for (int j = 0; j < n6; j++)
-        weighted |= w[j] != 1.0;
-    int st = weighted ? weighted_null(al, e, w, &taken) : EOM_OK;
-    if (!st && !taken)
-        la_copy(n6, k1, la_qr_null(&e->fJ), n6, e->N1own, n6);
-    eomi_free(al, w);
-    return st;
-}
-
-/* QR of J^T (its rank, the multipliers, the dependences), N1 (above), the
- * QR of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
-static int factor_afresh(const eomi_model *m, eomi_eqs *e)
-{
-    const eomi_allocator *al = m->al;
-    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
-    int st = la_qr_factor(al, q, n6, e->rows[ROWS_CONSTRAINT], q, &e->fJ);
+    int st = la_qr_factor(al, q, n6, weighted ? JD : J, q, &e->fJ);
+    eomi_free(al, JD);
     if (st)
         return st;
     e->rankJ = e->fJ.rank;
-    e->k1 = n6 - e->fJ.rank;
-    if ((st = factor_n1(al, e)))
+    int k1 = e->k1 = n6 - e->fJ.rank;
+    if (!(e->N1 = e->N1own = eomi_dalloc(al, (size_t)n6 * k1 + 1)))
+        return EOM_ERR_NOMEM;
+    la_copy(n6, k1, la_qr_null(&e->fJ), n6, e->N1own, n6);
+    if (!weighted)
+        return EOM_OK;
+    eomi_null_scale_rows(e->null_len, n6, k1, e->N1own, n6);
+    return la_orthonormalise(al, n6, k1, e->N1own, n6);
+}
+
+/* QR of (J D)^T (its rank, the multipliers, the dependences), N1 (above),
+ * the QR of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
+static int factor_afresh(const eomi_model *m, eomi_eqs *e)
+{
+    const eomi_allocator *al = m->al;
+    int n6 = e->n6, t = e->nrow[ROWS_NH];
+    int st = factor_j(al, e);
+    if (st)
         return st;
     double *JN = eomi_dalloc(al, (size_t)t * e->k1 + 1);
     if (!JN)
@@ -664,10 +645,26 @@ static void dense_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y
     la_gemm('N', 'N', e->n6, ncols, e->n6, 1.0, e->V, e->n6, X, e->n6, 0.0, Y, e->n6);
 }
 
+/* The minimum-norm solution W of J W = B through fJ, the factor of
+ * (J D)^T: D Z, Z the minimum-norm solution of (J D) Z = B, solves J W = B;
+ * its part along null(J), N1 N1^T D Z, is then removed (N1 orthonormal),
+ * so that W is the same solution as without weights (the raw matrices of
+ * orthonormal states stay those of an unweighted factor). */
 static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                            const double *B, int ldb, double *W, int ldw)
 {
-    return la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
+    int n6 = e->n6, k1 = e->k1;
+    int st = la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
+    if (st || e->null_len == 1.0 || k1 == 0)
+        return st;
+    eomi_null_scale_rows(e->null_len, n6, ncols, W, ldw);
+    double *T = la_scratch(al, (size_t)k1 * ncols + 1);
+    if (!T)
+        return EOM_ERR_NOMEM;
+    la_gemm('T', 'N', k1, ncols, n6, 1.0, e->N1, n6, W, ldw, 0.0, T, k1);
+    la_gemm('N', 'N', n6, ncols, k1, -1.0, e->N1, n6, T, k1, 1.0, W, ldw);
+    eomi_free(al, T);
+    return EOM_OK;
 }
 
 static int dense_add_n1_nh(const eomi_allocator *al, const eomi_eqs *e, int ncols,
