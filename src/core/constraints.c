@@ -68,6 +68,42 @@ void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
             X[i + (size_t)j * ldx] *= len;
 }
 
+/* ---- the factorisation kept for eom_linearise_into, either storage's ---- */
+
+void eomi_factor_cache_free(eomi_factor_cache *c)
+{
+    if (!c)
+        return;
+    eomi_allocator al = c->al;
+    eomi_free(&al, c->J);
+    eomi_free(&al, c->Jnh);
+    la_qr_free(&al, &c->fJ);
+    la_qr_free(&al, &c->fN);
+    eomi_free(&al, c->N2);
+    la_sp_free(&al, &c->sJ);
+    la_sp_free(&al, &c->sJnh);
+    la_sqr_free(&al, &c->qJ);
+    eomi_free(&al, c->N1);
+    eomi_free(&al, c);
+}
+
+int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops)
+{
+    eomi_factor_cache **keep = m->factors;
+    if (keep && *keep && ops->fits(*keep, e))
+        return ops->take(m->al, *keep, e);
+    int st = ops->afresh(m, e);
+    if (st || !keep)
+        return st;
+    eomi_factor_cache *made = ops->make(m->factors_al, e);
+    if (!made)
+        return EOM_ERR_NOMEM; /* as any allocation of the call */
+    made->reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
+    eomi_factor_cache_free(*keep);
+    *keep = made;
+    return EOM_OK;
+}
+
 /* Redundant rows of J, and rows of J_nh that repeat constraints already
  * imposed: a warning naming the items involved.  (The structured storage
  * hands rank J < q over to the dense one, so redundant_rows is asked only

@@ -94,6 +94,7 @@ typedef struct eomi_factor_cache {
     long reuses; /* calls that took a kept one, over the result's life */
 } eomi_factor_cache;
 
+/* constraints.c: the cache and the keep-or-factor rule serve both storages. */
 void eomi_factor_cache_free(eomi_factor_cache *c);
 /* A path's way with its cache: whether one fits e, e's factors taken from
  * one (a reuse), factored afresh, and a new cache of e's (NULL: out of

@@ -381,27 +381,26 @@ static double triangle_cond(int r, const double *T, int ldt)
 }
 
 /* la_qrp_lstsq on Aw, Bw (copies of A, B): EOM_OK with *rank = n when
- * it solved, 1 when dgelsy must (Aw and Bw copied afresh), or
- * EOM_ERR_NOMEM.  For the small systems of the dense path dgelsy's own
- * costs (two calls for the workspace, ilaenv, the Fortran layers) were
- * most of the solve. */
+ * it solved, 1 when dgelsy must (Aw copied afresh if la_qrp_lstsq had
+ * factored it; Bw is untouched), or EOM_ERR_NOMEM.  For the small systems
+ * of the dense path dgelsy's own costs (two calls for the workspace,
+ * ilaenv, the Fortran layers) were most of the solve. */
 static int small_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
-                       const double *B, int ldb, double *Aw, double *Bw, int ldw, double rcond,
-                       lapack_int *rank)
+                       double *Aw, double *Bw, int ldw, double rcond, lapack_int *rank)
 {
-    if ((m < n ? m : n) > LA_QRP_LSTSQ_MAX || n > m)
+    if (!la_qrp_lstsq_shape(m, n))
         return 1;
     double *work = la_scratch(al, (size_t)6 * n + nrhs);
     if (!work)
         return EOM_ERR_NOMEM;
     int solved = la_qrp_lstsq(m, n, nrhs, Aw, m, Bw, ldw, rcond, work);
     eomi_free(al, work);
-    if (solved) {
+    if (solved == 1) {
         *rank = n;
         return EOM_OK;
     }
-    la_copy(m, n, A, lda, Aw, m);
-    la_copy(m, nrhs, B, ldb, Bw, ldw);
+    if (solved < 0)
+        la_copy(m, n, A, lda, Aw, m);
     return 1;
 }
 
@@ -430,7 +429,7 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
         memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
     lapack_int rk = 0;
     double rcond = (m > n ? m : n) * DBL_EPSILON;
-    if ((status = small_lstsq(al, m, n, nrhs, A, lda, B, ldb, Aw, Bw, ldw, rcond, &rk)) != 1)
+    if ((status = small_lstsq(al, m, n, nrhs, A, lda, Aw, Bw, ldw, rcond, &rk)) != 1)
         goto solved;
     double query;
     lapack_int lw;
@@ -530,30 +529,31 @@ void la_qr_free(const eomi_allocator *al, la_qr *f)
     memset(f, 0, sizeof *f);
 }
 
-static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes)
+/* A block of bytes from al holding the first used bytes of p. */
+static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes, size_t used)
 {
     void *q = eomi_realloc(al, NULL, bytes);
-    if (q)
-        memcpy(q, p, bytes);
+    if (q && used)
+        memcpy(q, p, used);
     return q;
 }
 
 double *la_dup(const eomi_allocator *al, const double *x, size_t n)
 {
-    double *y = eomi_realloc(al, NULL, (n ? n : 1) * sizeof *y);
-    if (y && n)
-        memcpy(y, x, n * sizeof *y);
-    return y;
+    return copy_block(al, x, (n ? n : 1) * sizeof *x, n * sizeof *x);
 }
 
 int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst)
 {
     int m = src->m, n = src->n, kmin = m < n ? m : n;
+    size_t fb = (size_t)n * (m > 0 ? m : 1) * sizeof(double);
+    size_t tb = ((size_t)kmin + 1) * sizeof(double), pb = (size_t)(m + 1) * sizeof(int);
+    size_t nb = ((size_t)n * (n - src->rank) + 1) * sizeof(double);
     *dst = *src;
-    dst->F = copy_block(al, src->F, (size_t)n * (m > 0 ? m : 1) * sizeof(double));
-    dst->tau = copy_block(al, src->tau, ((size_t)kmin + 1) * sizeof(double));
-    dst->perm = copy_block(al, src->perm, (size_t)(m + 1) * sizeof(int));
-    dst->N = copy_block(al, src->N, ((size_t)n * (n - src->rank) + 1) * sizeof(double));
+    dst->F = copy_block(al, src->F, fb, fb);
+    dst->tau = copy_block(al, src->tau, tb, tb);
+    dst->perm = copy_block(al, src->perm, pb, pb);
+    dst->N = copy_block(al, src->N, nb, nb);
     if (dst->F && dst->tau && dst->perm && dst->N)
         return EOM_OK;
     la_qr_free(al, dst);

@@ -112,10 +112,17 @@ void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *wo
  * lda, ldb >= n) with rank tolerance rcond, computed with dgelsy's very
  * calls when dgelsy would find A of full column rank n, min(m, n) <=
  * LA_QRP_LSTSQ_MAX and no scaling: then X is in B's first n rows, A holds
- * dgelsy's R, and 1 is returned.  Otherwise 0, with A and B changed: the
- * caller calls dgelsy on fresh copies.  work: 6 n + nrhs doubles. */
+ * dgelsy's R, and 1 is returned.  Otherwise B is untouched, and A too when
+ * 0 is returned (too large, wide, all zero or in need of scaling: the
+ * caller's copies go to dgelsy as they are); -1 when A was factored and
+ * found of lower rank (dgelsy needs a fresh copy of A).  work: 6 n + nrhs
+ * doubles. */
 int la_qrp_lstsq(int m, int n, int nrhs, double *A, int lda, double *B, int ldb, double rcond,
                  double *work);
+/* 1 when la_qrp_lstsq takes an m x n A by its shape (tall or square,
+ * 0 < min(m, n) <= LA_QRP_LSTSQ_MAX): a caller asks before it allocates
+ * la_qrp_lstsq's work. */
+int la_qrp_lstsq_shape(int m, int n);
 
 /* ---- QR with column pivoting of A^T, kept for reuse ----
  *

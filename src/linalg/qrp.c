@@ -215,19 +215,25 @@ static int needs_scaling(int m, int n, const double *A, int lda)
     return (a > 0.0 && a < small) || a > big;
 }
 
+int la_qrp_lstsq_shape(int m, int n)
+{
+    int mn = m < n ? m : n;
+    return mn > 0 && mn <= LA_QRP_LSTSQ_MAX && n <= m;
+}
+
 int la_qrp_lstsq(int m, int n, int nrhs, double *A, int lda, double *B, int ldb, double rcond,
                  double *work)
 {
     int mn = m < n ? m : n;
-    if (mn == 0 || mn > LA_QRP_LSTSQ_MAX || n > m || nrhs == 0 || la_maxabs(m, n, A, lda) == 0.0 ||
+    if (!la_qrp_lstsq_shape(m, n) || nrhs == 0 || la_maxabs(m, n, A, lda) == 0.0 ||
         needs_scaling(m, n, A, lda) || needs_scaling(m, nrhs, B, ldb))
-        return 0;
+        return 0; /* A and B untouched */
     int *perm = (int *)(work + 5 * (size_t)n + nrhs);
     double *tau = work, *qrp_work = work + n, *xmin = qrp_work, *xmax = qrp_work + n;
     double *w = work + 4 * (size_t)n, *x = work + 4 * (size_t)n + nrhs;
     la_qrp(m, n, A, lda, perm, tau, qrp_work);
     if (condition_rank(m, n, A, lda, rcond, xmin, xmax) < n)
-        return 0;
+        return -1; /* A factored, B untouched */
     /* B := Q^T B, reflector by reflector (dgelsy's dormqr below its block
      * size is dorm2r: dlarf per reflector) */
     for (int i = 0; i < mn; i++) {
