@@ -355,8 +355,10 @@ void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e)
     double *all[] = {e->Ks, e->Cs, e->Is, e->M, e->K, e->Ke, e->C, e->V, e->F, e->lambda, e->defl};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         eomi_free(al, all[i]);
-    la_qr_free(al, &e->fJ);
-    la_qr_free(al, &e->fN);
-    eomi_free(al, e->N2);
+    if (!e->factors_borrowed) {
+        la_qr_free(al, &e->fJ);
+        la_qr_free(al, &e->fN);
+        eomi_free(al, e->N2);
+    }
     memset(e, 0, sizeof *e);
 }

@@ -67,6 +67,7 @@ typedef struct eomi_eqs {
     int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
     int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
+    int factors_borrowed;       /* dense: fJ, fN, N1, N2 are a kept cache's (not freed) */
     int n1_finite;              /* N1 is a kept cache's, checked finite when kept */
 } eomi_eqs;
 

@@ -375,17 +375,22 @@ static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
            memcmp(c->Jnh, e->rows[ROWS_NH], (size_t)t * n6 * sizeof(double)) == 0;
 }
 
-/* e's factors from c, in blocks of al (the sizes factor_afresh asks for). */
+/* e's factors lent from c: they are only read (the call's N1 is never
+ * written on the dense path), and c outlives e (the cache is replaced only
+ * by the factorisation of a later attempt, after e is freed), so nothing
+ * is copied; factors_borrowed keeps eomi_eqs_free off them. */
 static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e)
 {
-    if (la_qr_copy(al, &c->fJ, &e->fJ) || la_qr_copy(al, &c->fN, &e->fN) ||
-        !(e->N2 = la_dup(al, c->N2, (size_t)e->n6 * c->k2 + 1)))
-        return EOM_ERR_NOMEM;
+    (void)al;
+    e->fJ = c->fJ;
+    e->fN = c->fN;
+    e->N2 = c->N2;
+    e->N1 = c->N1;
+    e->N1own = NULL;
+    e->factors_borrowed = 1;
     e->rankJ = e->fJ.rank;
     e->k1 = c->k1;
     e->k2 = c->k2;
-    if (!(e->N1 = e->N1own = la_dup(al, c->N1, (size_t)e->n6 * c->k1 + 1)))
-        return EOM_ERR_NOMEM;
     c->reuses++;
     return EOM_OK;
 }
