@@ -212,22 +212,56 @@ static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A
     return EOM_OK;
 }
 
+/* x := H_i x for one column (below). */
+static void reflect_one(int n, const double *v, double tau, int i, double *x)
+{
+    double w = x[i];
+    for (int l = i + 1; l < n; l++)
+        w += v[l] * x[l];
+    w *= tau;
+    x[i] -= w;
+    for (int l = i + 1; l < n; l++)
+        x[l] -= w * v[l];
+}
+
 /* X := H_i X for the reflector H_i = I - tau_i v v^T, v = [1; F(i+1:n, i)]
- * (LAPACK's Householder form), on the rows i..n-1 of the ncols columns. */
+ * (LAPACK's Householder form), on the rows i..n-1 of the ncols columns.
+ * Four columns at a time: four independent sums, each in the order of
+ * reflect_one (so the same bits), instead of one chain of dependent adds. */
 static void reflect(int n, int ncols, const double *F, const double *tau, int i, double *X,
                     int ldx)
 {
     const double *v = F + (size_t)i * n;
-    for (int j = 0; j < ncols; j++) {
-        double *x = X + (size_t)j * ldx;
-        double w = x[i];
-        for (int l = i + 1; l < n; l++)
-            w += v[l] * x[l];
-        w *= tau[i];
-        x[i] -= w;
-        for (int l = i + 1; l < n; l++)
-            x[l] -= w * v[l];
+    double t = tau[i];
+    int j = 0;
+    for (; j + 4 <= ncols; j += 4) {
+        double *x0 = X + (size_t)j * ldx, *x1 = x0 + ldx, *x2 = x1 + ldx, *x3 = x2 + ldx;
+        double w0 = x0[i], w1 = x1[i], w2 = x2[i], w3 = x3[i];
+        for (int l = i + 1; l < n; l++) {
+            double vl = v[l];
+            w0 += vl * x0[l];
+            w1 += vl * x1[l];
+            w2 += vl * x2[l];
+            w3 += vl * x3[l];
+        }
+        w0 *= t;
+        w1 *= t;
+        w2 *= t;
+        w3 *= t;
+        x0[i] -= w0;
+        x1[i] -= w1;
+        x2[i] -= w2;
+        x3[i] -= w3;
+        for (int l = i + 1; l < n; l++) {
+            double vl = v[l];
+            x0[l] -= w0 * vl;
+            x1[l] -= w1 * vl;
+            x2[l] -= w2 * vl;
+            x3[l] -= w3 * vl;
+        }
     }
+    for (; j < ncols; j++)
+        reflect_one(n, v, t, i, X + (size_t)j * ldx);
 }
 
 /* Below this many multiply-adds the reflectors are applied by plain loops:
