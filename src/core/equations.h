@@ -46,7 +46,8 @@ typedef struct eomi_eqs {
     double *lambda;             /* preloads: q of J, then s of H */
     double *defl;               /* static deflection, -x (n6) */
     double preload_cond;        /* largest condition estimate of the preload solves */
-    /* The constraint bases (constraints.c): one factorisation of J^T and
+    /* The constraint bases (constraints.c): one factorisation of J^T (on
+     * the dense path of (J D)^T, D = eomi_null_scale_cols's weights) and
      * one of (J_nh N1)^T serve the preloads, the redundancy warnings and
      * the elimination. */
     la_qr fJ, fN;

@@ -37,6 +37,7 @@ typedef struct bases {
     /* The structured storage keeps Rw = [W N2] in its parts (Rw NULL); W
      * is NULL when it is exactly zero (no reference motion, V = 0). */
     double *W;
+    int v_zero; /* dense: V is exactly zero (scanned once, by init_bases) */
 } bases;
 
 typedef struct eomi_storage {

@@ -590,7 +590,7 @@ static int dense_assemble(const eomi_allocator *al, eomi_eqs *e, bases *b, const
     /* V and C are often exactly zero (no reference motion, no dampers):
      * their products are then skipped, V Rq - Rw is -Rw. */
     la_copy(n6, nr, b->Rw, n6, T1, n6);
-    if (la_is_zero(n6, n6, e->V, n6))
+    if (b->v_zero)
         la_negate(n6, nr, T1, n6);
     else
         la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
@@ -662,7 +662,8 @@ static int dense_init_bases(const eomi_allocator *al, const eomi_eqs *e, bases *
     int n6 = e->n6, k1 = b->k1, nr = b->nr;
     b->Rq = eomi_dalloc(al, (size_t)n6 * nr + 1);
     b->Rw = eomi_dalloc(al, (size_t)n6 * nr + 1);
-    *W = la_is_zero(n6, n6, e->V, n6) ? NULL : b->Rw;
+    b->v_zero = la_is_zero(n6, n6, e->V, n6);
+    *W = b->v_zero ? NULL : b->Rw;
     if (!b->Rq || !b->Rw)
         return EOM_ERR_NOMEM;
     la_copy(n6, k1, e->N1, n6, b->Rq, n6);
