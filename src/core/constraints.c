@@ -49,10 +49,59 @@ double eomi_null_length(const eomi_model *m)
     return fmax(model_length(m), 1.0);
 }
 
-void eomi_null_weights(double len, int n6, double *w)
+/* A body's coordinates are x, y, z, then three rotations: D weights the
+ * first three by len. */
+static int is_translation(int j) { return j % 6 < 3; }
+
+void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx)
 {
-    for (int j = 0; j < n6; j++)
-        w[j] = j % 6 < 3 ? len : 1.0;
+    for (int j = 0; len != 1.0 && j < ncols; j++)
+        for (int i = 0; i < n6; i++)
+            if (is_translation(i))
+                X[i + (size_t)j * ldx] *= len;
+}
+
+void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
+{
+    for (int j = 0; len != 1.0 && j < n6; j++)
+        for (int i = 0; is_translation(j) && i < m; i++)
+            X[i + (size_t)j * ldx] *= len;
+}
+
+/* ---- the factorisation kept for eom_linearise_into, either storage's ---- */
+
+void eomi_factor_cache_free(eomi_factor_cache *c)
+{
+    if (!c)
+        return;
+    eomi_allocator al = c->al;
+    eomi_free(&al, c->J);
+    eomi_free(&al, c->Jnh);
+    la_qr_free(&al, &c->fJ);
+    la_qr_free(&al, &c->fN);
+    eomi_free(&al, c->N2);
+    la_sp_free(&al, &c->sJ);
+    la_sp_free(&al, &c->sJnh);
+    la_sqr_free(&al, &c->qJ);
+    eomi_free(&al, c->N1);
+    eomi_free(&al, c);
+}
+
+int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops)
+{
+    eomi_factor_cache **keep = m->factors;
+    if (keep && *keep && ops->fits(*keep, e))
+        return ops->take(m->al, *keep, e);
+    int st = ops->afresh(m, e);
+    if (st || !keep)
+        return st;
+    eomi_factor_cache *made = ops->make(m->factors_al, e);
+    if (!made)
+        return EOM_ERR_NOMEM; /* as any allocation of the call */
+    made->reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
+    eomi_factor_cache_free(*keep);
+    *keep = made;
+    return EOM_OK;
 }
 
 /* Redundant rows of J, and rows of J_nh that repeat constraints already

@@ -46,7 +46,8 @@ typedef struct eomi_eqs {
     double *lambda;             /* preloads: q of J, then s of H */
     double *defl;               /* static deflection, -x (n6) */
     double preload_cond;        /* largest condition estimate of the preload solves */
-    /* The constraint bases (constraints.c): one factorisation of J^T and
+    /* The constraint bases (constraints.c): one factorisation of J^T (on
+     * the dense path of (J D)^T, D = eomi_null_scale_cols's weights) and
      * one of (J_nh N1)^T serve the preloads, the redundancy warnings and
      * the elimination. */
     la_qr fJ, fN;
@@ -67,6 +68,7 @@ typedef struct eomi_eqs {
     int n1_cols;
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
     int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
+    int factors_borrowed;       /* dense: fJ, fN, N1, N2 are a kept cache's (not freed) */
     int n1_finite;              /* N1 is a kept cache's, checked finite when kept */
 } eomi_eqs;
 
@@ -94,6 +96,7 @@ typedef struct eomi_factor_cache {
     long reuses; /* calls that took a kept one, over the result's life */
 } eomi_factor_cache;
 
+/* constraints.c: the cache and the keep-or-factor rule serve both storages. */
 void eomi_factor_cache_free(eomi_factor_cache *c);
 /* A path's way with its cache: whether one fits e, e's factors taken from
  * one (a reuse), factored afresh, and a new cache of e's (NULL: out of

@@ -212,22 +212,56 @@ static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A
     return EOM_OK;
 }
 
+/* x := H_i x for one column (below). */
+static void reflect_one(int n, const double *v, double tau, int i, double *x)
+{
+    double w = x[i];
+    for (int l = i + 1; l < n; l++)
+        w += v[l] * x[l];
+    w *= tau;
+    x[i] -= w;
+    for (int l = i + 1; l < n; l++)
+        x[l] -= w * v[l];
+}
+
 /* X := H_i X for the reflector H_i = I - tau_i v v^T, v = [1; F(i+1:n, i)]
- * (LAPACK's Householder form), on the rows i..n-1 of the ncols columns. */
+ * (LAPACK's Householder form), on the rows i..n-1 of the ncols columns.
+ * Four columns at a time: four independent sums, each in the order of
+ * reflect_one (so the same bits), instead of one chain of dependent adds. */
 static void reflect(int n, int ncols, const double *F, const double *tau, int i, double *X,
                     int ldx)
 {
     const double *v = F + (size_t)i * n;
-    for (int j = 0; j < ncols; j++) {
-        double *x = X + (size_t)j * ldx;
-        double w = x[i];
-        for (int l = i + 1; l < n; l++)
-            w += v[l] * x[l];
-        w *= tau[i];
-        x[i] -= w;
-        for (int l = i + 1; l < n; l++)
-            x[l] -= w * v[l];
+    double t = tau[i];
+    int j = 0;
+    for (; j + 4 <= ncols; j += 4) {
+        double *x0 = X + (size_t)j * ldx, *x1 = x0 + ldx, *x2 = x1 + ldx, *x3 = x2 + ldx;
+        double w0 = x0[i], w1 = x1[i], w2 = x2[i], w3 = x3[i];
+        for (int l = i + 1; l < n; l++) {
+            double vl = v[l];
+            w0 += vl * x0[l];
+            w1 += vl * x1[l];
+            w2 += vl * x2[l];
+            w3 += vl * x3[l];
+        }
+        w0 *= t;
+        w1 *= t;
+        w2 *= t;
+        w3 *= t;
+        x0[i] -= w0;
+        x1[i] -= w1;
+        x2[i] -= w2;
+        x3[i] -= w3;
+        for (int l = i + 1; l < n; l++) {
+            double vl = v[l];
+            x0[l] -= w0 * vl;
+            x1[l] -= w1 * vl;
+            x2[l] -= w2 * vl;
+            x3[l] -= w3 * vl;
+        }
     }
+    for (; j < ncols; j++)
+        reflect_one(n, v, t, i, X + (size_t)j * ldx);
 }
 
 /* Below this many multiply-adds the reflectors are applied by plain loops:
@@ -381,27 +415,26 @@ static double triangle_cond(int r, const double *T, int ldt)
 }
 
 /* la_qrp_lstsq on Aw, Bw (copies of A, B): EOM_OK with *rank = n when
- * it solved, 1 when dgelsy must (Aw and Bw copied afresh), or
- * EOM_ERR_NOMEM.  For the small systems of the dense path dgelsy's own
- * costs (two calls for the workspace, ilaenv, the Fortran layers) were
- * most of the solve. */
+ * it solved, 1 when dgelsy must (Aw copied afresh if la_qrp_lstsq had
+ * factored it; Bw is untouched), or EOM_ERR_NOMEM.  For the small systems
+ * of the dense path dgelsy's own costs (two calls for the workspace,
+ * ilaenv, the Fortran layers) were most of the solve. */
 static int small_lstsq(const eomi_allocator *al, int m, int n, int nrhs, const double *A, int lda,
-                       const double *B, int ldb, double *Aw, double *Bw, int ldw, double rcond,
-                       lapack_int *rank)
+                       double *Aw, double *Bw, int ldw, double rcond, lapack_int *rank)
 {
-    if ((m < n ? m : n) > LA_QRP_LSTSQ_MAX || n > m)
+    if (!la_qrp_lstsq_shape(m, n))
         return 1;
     double *work = la_scratch(al, (size_t)6 * n + nrhs);
     if (!work)
         return EOM_ERR_NOMEM;
     int solved = la_qrp_lstsq(m, n, nrhs, Aw, m, Bw, ldw, rcond, work);
     eomi_free(al, work);
-    if (solved) {
+    if (solved == 1) {
         *rank = n;
         return EOM_OK;
     }
-    la_copy(m, n, A, lda, Aw, m);
-    la_copy(m, nrhs, B, ldb, Bw, ldw);
+    if (solved < 0)
+        la_copy(m, n, A, lda, Aw, m);
     return 1;
 }
 
@@ -430,7 +463,7 @@ int la_lstsq_cond(const eomi_allocator *al, int m, int n, int nrhs, const double
         memcpy(Bw + (size_t)j * ldw, B + (size_t)j * ldb, (size_t)m * sizeof(double));
     lapack_int rk = 0;
     double rcond = (m > n ? m : n) * DBL_EPSILON;
-    if ((status = small_lstsq(al, m, n, nrhs, A, lda, B, ldb, Aw, Bw, ldw, rcond, &rk)) != 1)
+    if ((status = small_lstsq(al, m, n, nrhs, A, lda, Aw, Bw, ldw, rcond, &rk)) != 1)
         goto solved;
     double query;
     lapack_int lw;
@@ -530,30 +563,31 @@ void la_qr_free(const eomi_allocator *al, la_qr *f)
     memset(f, 0, sizeof *f);
 }
 
-static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes)
+/* A block of bytes from al holding the first used bytes of p. */
+static void *copy_block(const eomi_allocator *al, const void *p, size_t bytes, size_t used)
 {
     void *q = eomi_realloc(al, NULL, bytes);
-    if (q)
-        memcpy(q, p, bytes);
+    if (q && used)
+        memcpy(q, p, used);
     return q;
 }
 
 double *la_dup(const eomi_allocator *al, const double *x, size_t n)
 {
-    double *y = eomi_realloc(al, NULL, (n ? n : 1) * sizeof *y);
-    if (y && n)
-        memcpy(y, x, n * sizeof *y);
-    return y;
+    return copy_block(al, x, (n ? n : 1) * sizeof *x, n * sizeof *x);
 }
 
 int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst)
 {
     int m = src->m, n = src->n, kmin = m < n ? m : n;
+    size_t fb = (size_t)n * (m > 0 ? m : 1) * sizeof(double);
+    size_t tb = ((size_t)kmin + 1) * sizeof(double), pb = (size_t)(m + 1) * sizeof(int);
+    size_t nb = ((size_t)n * (n - src->rank) + 1) * sizeof(double);
     *dst = *src;
-    dst->F = copy_block(al, src->F, (size_t)n * (m > 0 ? m : 1) * sizeof(double));
-    dst->tau = copy_block(al, src->tau, ((size_t)kmin + 1) * sizeof(double));
-    dst->perm = copy_block(al, src->perm, (size_t)(m + 1) * sizeof(int));
-    dst->N = copy_block(al, src->N, ((size_t)n * (n - src->rank) + 1) * sizeof(double));
+    dst->F = copy_block(al, src->F, fb, fb);
+    dst->tau = copy_block(al, src->tau, tb, tb);
+    dst->perm = copy_block(al, src->perm, pb, pb);
+    dst->N = copy_block(al, src->N, nb, nb);
     if (dst->F && dst->tau && dst->perm && dst->N)
         return EOM_OK;
     la_qr_free(al, dst);
