@@ -22,6 +22,14 @@ void *eomi_realloc(const eomi_allocator *a, void *p, size_t size)
     return a->realloc_fn(a->user, p, size ? size : 1);
 }
 
+void *eomi_alloc_lazy(const eomi_allocator *a, size_t size, int *zeroed)
+{
+    if (a->lazy_fn)
+        return a->lazy_fn(a->user, size ? size : 1, zeroed);
+    *zeroed = a->zalloc_fn != NULL;
+    return *zeroed ? a->zalloc_fn(a->user, size ? size : 1) : eomi_realloc(a, NULL, size);
+}
+
 void eomi_free(const eomi_allocator *a, void *p)
 {
     if (p)
@@ -90,7 +98,7 @@ static void *default_zalloc(void *user, size_t n)
 }
 
 static const eomi_allocator default_allocator = {default_realloc, default_free, NULL,
-                                                 default_zalloc};
+                                                 default_zalloc, NULL};
 
 const eomi_allocator *eomi_default_allocator(void) { return &default_allocator; }
 
@@ -99,6 +107,6 @@ int eomi_allocator_choose(eom_realloc_fn realloc_fn, eom_free_fn free_fn, void *
 {
     if (!realloc_fn != !free_fn)
         return -1;
-    *out = realloc_fn ? (eomi_allocator){realloc_fn, free_fn, user, NULL} : default_allocator;
+    *out = realloc_fn ? (eomi_allocator){realloc_fn, free_fn, user, NULL, NULL} : default_allocator;
     return 0;
 }

@@ -19,6 +19,10 @@ typedef struct eomi_allocator {
      * library's calloc gets large blocks as fresh pages from the kernel,
      * already zero, so they cost no memset and no page touched twice. */
     void *(*zalloc_fn)(void *user, size_t size);
+    /* Optional: a block that is zeroed when that costs nothing (*zeroed 1:
+     * a fresh block from zalloc_fn), else as it comes (*zeroed 0: a block
+     * kept for reuse).  NULL: eomi_alloc_lazy decides from zalloc_fn. */
+    void *(*lazy_fn)(void *user, size_t size, int *zeroed);
 } eomi_allocator;
 
 /* The C library's malloc family (read-only, shared). */
@@ -31,6 +35,12 @@ int eomi_allocator_choose(eom_realloc_fn realloc_fn, eom_free_fn free_fn, void *
 
 void *eomi_alloc(const eomi_allocator *a, size_t size);   /* zeroed */
 void *eomi_realloc(const eomi_allocator *a, void *p, size_t size);
+/* A block zeroed only where that is free (*zeroed says which): with the C
+ * library's calloc behind it, a large block is fresh pages from the kernel,
+ * so the caller clears nothing and the pages it never writes are never
+ * touched; a block kept for reuse, or an allocator without zalloc_fn,
+ * comes as it is (*zeroed 0) and the caller clears what it needs. */
+void *eomi_alloc_lazy(const eomi_allocator *a, size_t size, int *zeroed);
 void eomi_free(const eomi_allocator *a, void *p);
 char *eomi_strdup(const eomi_allocator *a, const char *s); /* NULL -> NULL */
 /* Allocates n doubles, zeroed; n == 0 returns a valid unique pointer. */

@@ -146,14 +146,20 @@ static void keep(eomi_pool *p, void *ptr, size_t size, unsigned long call)
     p->stale += call != p->call;
 }
 
-/* A block of size bytes (zeroed when zero), lent out. */
-static void *lend(eomi_pool *p, size_t size, int zero)
+/* How lend prepares a block: as it comes, zeroed, or zeroed only when
+ * fresh from the caller's zalloc_fn (lazy: *zeroed tells). */
+enum { LEND_RAW, LEND_ZERO, LEND_LAZY };
+
+/* A block of size bytes prepared as how says, lent out; *zeroed (may be
+ * NULL unless LEND_LAZY) is 1 when it is zeroed. */
+static void *lend(eomi_pool *p, size_t size, int how, int *zeroed)
 {
     /* room for this block, and for a new size when it comes back */
     if (grow_lent(p, p->lent_count + 1) || grow_sizes(p, p->size_count + p->lent_count + 1))
         return NULL;
     size_t i = size_find(p, size);
     void *ptr = p->sizes[i].head;
+    int zero = how == LEND_ZERO;
     if (ptr) {
         const kept_block *k = ptr;
         p->sizes[i].head = k->next;
@@ -163,10 +169,15 @@ static void *lend(eomi_pool *p, size_t size, int zero)
             memset(ptr, 0, size);
     } else {
         size_t bytes = size < EOMI_POOL_MIN ? EOMI_POOL_MIN : size;
-        ptr = zero ? eomi_alloc(&p->raw, bytes) : eomi_realloc(&p->raw, NULL, bytes);
+        if (how == LEND_LAZY)
+            ptr = eomi_alloc_lazy(&p->raw, bytes, &zero);
+        else
+            ptr = zero ? eomi_alloc(&p->raw, bytes) : eomi_realloc(&p->raw, NULL, bytes);
         if (!ptr)
             return NULL;
     }
+    if (zeroed)
+        *zeroed = zero;
     p->lent[lent_find(p, ptr)] = (lent_slot){ptr, size};
     p->lent_count++;
     p->lent_peak = p->lent_count > p->lent_peak ? p->lent_count : p->lent_peak;
@@ -188,7 +199,12 @@ static size_t take_back(eomi_pool *p, void *ptr)
     return size;
 }
 
-static void *pool_zalloc(void *user, size_t size) { return lend(user, size, 1); }
+static void *pool_zalloc(void *user, size_t size) { return lend(user, size, LEND_ZERO, NULL); }
+
+static void *pool_lazy(void *user, size_t size, int *zeroed)
+{
+    return lend(user, size, LEND_LAZY, zeroed);
+}
 
 static void pool_free(void *user, void *ptr)
 {
@@ -201,11 +217,11 @@ static void *pool_realloc(void *user, void *ptr, size_t size)
 {
     eomi_pool *p = user;
     if (!ptr)
-        return lend(p, size, 0);
+        return lend(p, size, LEND_RAW, NULL);
     size_t old = eomi_pool_size(p, ptr);
     if (!old)
         return eomi_realloc(&p->raw, ptr, size);
-    void *moved = lend(p, size, 0);
+    void *moved = lend(p, size, LEND_RAW, NULL);
     if (!moved)
         return NULL;
     memcpy(moved, ptr, old < size ? old : size);
@@ -253,7 +269,7 @@ void eomi_pool_begin(eomi_pool *p, eomi_allocator *out)
 {
     p->call++;
     p->stale = p->kept;
-    *out = (eomi_allocator){pool_realloc, pool_free, p, pool_zalloc};
+    *out = (eomi_allocator){pool_realloc, pool_free, p, pool_zalloc, pool_lazy};
 }
 
 void eomi_pool_end(eomi_pool *p)

@@ -393,7 +393,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, nr);
     if (!st)
         st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, nr);
-    ss->phi_finite = 0; /* new numbers: the result's scan checks them */
+    ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
         st = apply(al, 'L', nl, ns, ss->E, nl, w->L, nr);
     if (!st)

@@ -16,6 +16,9 @@ typedef struct eomi_ss {
     int phi_finite;        /* Phi known finite (a structured reuse: N1 was checked when
                             * kept), so the result's finiteness scan skips it; whatever
                             * rewrites Phi clears it */
+    int ae_finite;         /* A and E known finite (the structured path checks each
+                            * entry as it writes it), so the scan skips them too;
+                            * whatever rewrites them clears it */
 } eomi_ss;
 
 /* Eliminates the constraints of e and forms A, B, C, D, E and Phi.  On the

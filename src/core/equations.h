@@ -65,9 +65,12 @@ typedef struct eomi_eqs {
     double *N1own;              /* N1's storage: dense orthonormalise(D null(J D));
                                  * structured Q(:, q:), room for n1_cols columns */
     int n1_cols;
+    int n1_zeroed;              /* N1own came zeroed (fresh pages): what is not
+                                 * written of it is zero already */
     int n2_alias;               /* N2 is N1 (no nonholonomic rows) */
     int qJ_borrowed;            /* qJ is a kept factor cache's (not freed with e) */
-    int n1_finite;              /* N1 is a kept cache's, checked finite when kept */
+    int n1_finite;              /* every entry of N1 is finite (checked where
+                                 * formed; a kept cache's when it was kept) */
 } eomi_eqs;
 
 /* A path's constraint factorisation, kept by a result for the next

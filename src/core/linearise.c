@@ -140,13 +140,15 @@ static void take_matrix(const eom_system *sys, eom_result *r, eom_matrix which, 
 }
 
 /* Numerical honesty: no NaN or Inf leaves the library without an error.
- * Phi is skipped when the pipeline already knows it finite
- * (eomi_ss.phi_finite). */
-static int result_is_finite(const eom_result *r, int phi_finite)
+ * A, E and Phi are skipped when the pipeline already knows them finite
+ * (eomi_ss.ae_finite, phi_finite). */
+static int result_is_finite(const eom_result *r, const eomi_ss *ss)
 {
-    for (int k = 0; k <= (phi_finite ? EOM_E : EOM_PHI); k++)
-        if (!la_all_finite((size_t)r->rows[k] * r->cols[k], r->mat[k]))
+    for (int k = 0; k <= EOM_PHI; k++) {
+        int known = k == EOM_PHI ? ss->phi_finite : (k == EOM_A || k == EOM_E) && ss->ae_finite;
+        if (!known && !la_all_finite((size_t)r->rows[k] * r->cols[k], r->mat[k]))
             return 0;
+    }
     if (!la_all_finite((size_t)6 * r->dims[EOM_DIM_BODIES], r->deflections))
         return 0;
     for (int p = 0; p < r->npreloads; p++)
@@ -203,7 +205,7 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     memcpy(r->deflections, e->defl, (size_t)e->n6 * sizeof(double));
     if (fill_names(m, r) || fill_preloads(m, e, r) || fill_state_names(m, co, r))
         goto fail;
-    if (!result_is_finite(r, ss->phi_finite)) {
+    if (!result_is_finite(r, ss)) {
         st = eomi_error(sys, EOM_ERR_NUMERICAL,
                         "the linearised equations contain a number that is not finite "
                         "(overflow in the model's magnitudes?)");

@@ -78,11 +78,12 @@ static int sparse_near_rows(const eomi_allocator *al, const eomi_eqs *e, double 
 }
 
 /* N1's storage, with room for Phi = [N1 0] (k2 <= k1 columns of N2, one
- * per input), which takes it over: pages not touched cost nothing. */
+ * per input), which takes it over: pages not touched cost nothing, and
+ * fresh ones (n1_zeroed) need no clearing. */
 static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
 {
     e->n1_cols = 2 * e->k1 + e->nrow[ROWS_ACTUATOR];
-    e->N1own = la_scratch(al, (size_t)e->n6 * e->n1_cols);
+    e->N1own = la_lazy(al, (size_t)e->n6 * e->n1_cols, &e->n1_zeroed);
     e->N1 = e->N1own;
     return e->N1own ? EOM_OK : EOM_ERR_NOMEM;
 }
@@ -112,10 +113,9 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     int k1 = e->k1 = n6 - q;
     if (alloc_n1(al, e))
         return EOM_ERR_NOMEM;
-    memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
-    for (int j = 0; j < k1; j++)
-        e->N1own[q + j + (size_t)j * n6] = 1.0;
-    if ((st = la_sqr_qmult(&e->qJ, 'N', k1, e->N1own, n6)))
+    if (!e->n1_zeroed)
+        memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
+    if ((st = la_sqr_q_unit(&e->qJ, q, k1, e->N1own, n6, &e->n1_finite)))
         return st;
     if (t == 0) {
         e->k2 = k1;
@@ -197,7 +197,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
         return NULL;
     }
     c->qJ.al = NULL; /* each call lends it its own workspace allocator (take_cached) */
-    c->n1_finite = la_all_finite((size_t)n6 * e->k1, c->N1); /* once, for every reuse */
+    c->n1_finite = e->n1_finite; /* checked where N1 was formed, for every reuse */
     return c;
 }
 
@@ -445,14 +445,74 @@ static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
  * small dense QR of (J_nh N1)^T).  The products with M, K, C, V are sparse
  * times dense, and the columns are treated in blocks of PROJECT_BLOCK. */
 
-#define PROJECT_BLOCK 256
+#define PROJECT_BLOCK 32
+
+/* What the projections of one assembly share.  N1^T X is rows [q, n6) of
+ * Q^T X, which depend on the rows `only` of X alone (a third of them on a
+ * chain: the rows Q's reflectors touch, and those).  Without nonholonomic
+ * rows every projection is such a one, and the products M Rw, K Rq, ...
+ * are formed on those rows only, through the transposes (rows_only). */
+typedef struct projector {
+    int *only, nonly;
+    int rows_only;
+    int finite; /* every entry written to A and E so far is finite */
+    la_sp Vt, Kt, Ct, Mt; /* the transposes of the non-zero ones (rows_only) */
+} projector;
+
+static void projector_free(const eomi_allocator *al, projector *pr)
+{
+    eomi_free(al, pr->only);
+    la_sp_free(al, &pr->Vt);
+    la_sp_free(al, &pr->Kt);
+    la_sp_free(al, &pr->Ct);
+    la_sp_free(al, &pr->Mt);
+}
+
+static int sp_zero(const la_sp *A)
+{
+    return A->p[A->n] == 0;
+}
+
+static int transpose_used(const eomi_allocator *al, const la_sp *A, la_sp *At)
+{
+    return sp_zero(A) ? EOM_OK : la_sp_transpose(al, A, At);
+}
+
+static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector *pr)
+{
+    memset(pr, 0, sizeof *pr);
+    pr->finite = 1;
+    int q = e->nrow[ROWS_CONSTRAINT];
+    if ((pr->nonly = la_sqr_rows_reaching(&e->qJ, q, e->k1, &pr->only)) < 0)
+        return EOM_ERR_NOMEM;
+    pr->rows_only = e->n2_alias;
+    if (pr->rows_only &&
+        (transpose_used(al, &e->sV, &pr->Vt) || transpose_used(al, &e->sK, &pr->Kt) ||
+         transpose_used(al, &e->sC, &pr->Ct) || transpose_used(al, &e->sM, &pr->Mt)))
+        return EOM_ERR_NOMEM;
+    return EOM_OK;
+}
+
+/* Y (n6 x nc) = A X + beta Y, on the rows the projection reads. */
+static void product(const eomi_eqs *e, const projector *pr, const la_sp *A, const la_sp *At,
+                    int nc, const double *X, double beta, double *Y)
+{
+    if (pr->rows_only)
+        la_sp_mul_rows(At, 1.0, nc, X, e->n6, beta, Y, e->n6, pr->only, pr->nonly);
+    else
+        la_sp_mul('N', 1.0, A, nc, X, e->n6, beta, Y, e->n6);
+}
 
 /* dst (ld) = alpha B^T X for the left basis B = N1 (level 1) or N2
- * (level 2); X (n6 x ncols) is overwritten. */
-static int left_project(const eomi_allocator *al, const eomi_eqs *e, int level, int ncols,
-                        double *X, double alpha, double *dst, int ld)
+ * (level 2); X (n6 x ncols) may be overwritten.  Where B is N1 the rows
+ * of Q^T X are written to dst straight from the reflection. */
+static int left_project(const eomi_allocator *al, const eomi_eqs *e, projector *pr, int level,
+                        int ncols, double *X, double alpha, double *dst, int ld)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], off = q, rows = e->k1;
+    if (level == 1 || e->n2_alias)
+        return la_sqr_qt_rows(&e->qJ, ncols, X, n6, q, e->k1, alpha, dst, ld, pr->only,
+                              pr->nonly, &pr->finite);
     int st = la_sqr_qmult(&e->qJ, 'T', ncols, X, n6);
     if (!st && level == 2 && !e->n2_alias) {
         st = la_qr_apply_qt(al, &e->fN, ncols, X + q, n6);
@@ -461,15 +521,12 @@ static int left_project(const eomi_allocator *al, const eomi_eqs *e, int level, 
     }
     if (st)
         return st;
-    for (int j = 0; j < ncols; j++)
+    for (int j = 0; j < ncols; j++) {
         for (int i = 0; i < rows; i++)
             dst[i + (size_t)j * ld] = alpha * X[off + i + (size_t)j * n6];
+        pr->finite &= la_all_finite((size_t)rows, dst + (size_t)j * ld); /* still in cache */
+    }
     return EOM_OK;
-}
-
-static int sp_zero(const la_sp *A)
-{
-    return A->p[A->n] == 0;
 }
 
 /* Rw = [W N2] is kept in its parts; without reference motion (V = 0) W
@@ -539,7 +596,24 @@ static int zero_columns(const eomi_eqs *e, const bases *b, int kind, int part)
     return w0 || sp_zero(&e->sM);
 }
 
-static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, int nc, double *X)
+/* Whether the block of kind over the columns of part (0: Rq's first k1,
+ * 1: the k2 after) is formed, and where it goes: rows [*r0, *r0 + *rows)
+ * of A (*in_e 0) or E (1).  project_blocks writes by it and
+ * clear_unwritten clears the rest by it. */
+static int block_place(const eomi_eqs *e, const bases *b, int kind, int part, int *in_e, int *r0,
+                       int *rows)
+{
+    *in_e = kind == COLS_M;
+    *r0 = kind == COLS_V ? 0 : b->k1;
+    *rows = kind == COLS_V ? b->k1 : b->k2;
+    return !(kind == COLS_V && part == 1) && !zero_columns(e, b, kind, part);
+}
+
+/* The block of columns [j0, j0 + nc) of kind (X is n6 x nc), on the rows
+ * the projection reads.  Where Rw is zero, K Rq is formed with beta 0: the
+ * same bits as adding it to zeros. */
+static void block_columns(const eomi_eqs *e, const projector *pr, const bases *b, int kind,
+                          int j0, int nc, double *X)
 {
     int n6 = e->n6, k1 = b->k1, part0 = j0 < k1;
     size_t len = (size_t)n6 * nc;
@@ -547,17 +621,21 @@ static void block_columns(const eomi_eqs *e, const bases *b, int kind, int j0, i
     const double *Rw = !part0 ? b->N2 + (size_t)(j0 - k1) * n6
                        : b->W ? b->W + (size_t)j0 * n6 : NULL;
     if (kind == COLS_V) {
-        la_sp_mul('N', 1.0, &e->sV, nc, N1, n6, 0.0, X, n6);
-        for (size_t i = 0; Rw && i < len; i++)
-            X[i] -= Rw[i];
+        product(e, pr, &e->sV, &pr->Vt, nc, N1, 0.0, X);
+        for (int j = 0; Rw && j < nc; j++)
+            for (int r = 0; r < (pr->rows_only ? pr->nonly : n6); r++) {
+                size_t i = (size_t)(pr->rows_only ? pr->only[r] : r) + (size_t)j * n6;
+                X[i] -= Rw[i];
+            }
         return;
     }
     if (Rw)
-        la_sp_mul('N', 1.0, kind == COLS_KC ? &e->sC : &e->sM, nc, Rw, n6, 0.0, X, n6);
-    else
+        product(e, pr, kind == COLS_KC ? &e->sC : &e->sM, kind == COLS_KC ? &pr->Ct : &pr->Mt,
+                nc, Rw, 0.0, X);
+    else if (!(kind == COLS_KC && part0))
         memset(X, 0, len * sizeof *X);
     if (kind == COLS_KC && part0)
-        la_sp_mul('N', 1.0, &e->sK, nc, N1, n6, 1.0, X, n6);
+        product(e, pr, &e->sK, &pr->Kt, nc, N1, Rw ? 1.0 : 0.0, X);
 }
 
 /* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
@@ -568,29 +646,34 @@ static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *s
 {
     int n6 = e->n6, k1 = e->k1;
     double *Phi = e->N1own;
+    /* the columns from zero0 on are not known to be zero */
+    int zero0 = e->n1_zeroed ? (ns > e->n1_cols ? e->n1_cols : ns) : k1;
     if (ns > e->n1_cols && !(Phi = eomi_realloc(al, Phi, (size_t)n6 * ns * sizeof *Phi)))
         return EOM_ERR_NOMEM;
     e->N1own = NULL;
     e->N1 = Phi;
     if (e->n2_alias)
         e->N2 = Phi;
-    memset(Phi + (size_t)n6 * k1, 0, (size_t)n6 * (ns - k1) * sizeof *Phi);
+    memset(Phi + (size_t)n6 * zero0, 0, (size_t)n6 * (ns - zero0) * sizeof *Phi);
     ss->Phi = Phi;
     ss->phi_finite = e->n1_finite; /* a kept N1's copy, and zeros */
     return EOM_OK;
 }
 
 /* A(1:k1, k1+1:nr) = N1^T N2, known without a product: I when N2 is N1,
- * else null(J_nh N1) (N2 = N1 null(J_nh N1), N1^T N1 = I). */
-static void n1t_n2(const eomi_eqs *e, double *A, int nl)
+ * else null(J_nh N1) (N2 = N1 null(J_nh N1), N1^T N1 = I).  Returns 1
+ * when what it wrote is finite. */
+static int n1t_n2(const eomi_eqs *e, double *A, int nl)
 {
     int k1 = e->k1, k2 = e->k2;
     double *dst = A + (size_t)k1 * nl;
-    if (e->n2_alias)
+    if (e->n2_alias) {
         for (int i = 0; i < k1; i++)
             dst[i + (size_t)i * nl] = 1.0;
-    else
-        la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+        return 1;
+    }
+    la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+    return la_all_finite((size_t)k1 * k2, la_qr_null(&e->fN));
 }
 
 /* Zeroes the entries of column col (nl) outside [lo, hi). */
@@ -601,46 +684,54 @@ static void clear_outside(double *col, int nl, int lo, int hi)
 }
 
 /* Clears what assemble_sparse does not overwrite of A and E (nl x ns,
- * allocated unzeroed), so that they end as in a zeroed allocation: of a
- * column, left_project writes rows [0, k1) of A (V Rq - Rw, when formed)
- * and rows [k1, k1 + k2) of A (K Rq + C Rw) and of E (M Rw) when formed,
- * and always for the input columns (from nr on); the rest is cleared
- * (a third to a half of these two largest matrices on a chain). */
-static void clear_unwritten(const eomi_eqs *e, const bases *b, eomi_ss *ss)
+ * those of them that did not come zeroed: clear[0] for A, clear[1] for E),
+ * so that they end as in a zeroed allocation.  Of a column of Rq's, the
+ * blocks project_blocks forms (block_place) write one range of rows
+ * ([0, k1) and [k1, k1 + k2) meet); of an input column, rows [k1, k1 + k2)
+ * of both are written.  The rest is cleared (a third to a half of these
+ * two largest matrices on a chain). */
+static void clear_unwritten(const eomi_eqs *e, const bases *b, eomi_ss *ss, const int clear[2])
 {
     int k1 = b->k1, mid = b->k1 + b->k2, nr = b->nr, nl = ss->nl;
     for (int part = 0; part < 3; part++) { /* Rq's first k1 columns, the k2 after, inputs */
-        int input = part == 2;
-        int top = part == 0 && !zero_columns(e, b, COLS_V, 0);
-        int kc = input || !zero_columns(e, b, COLS_KC, part);
-        int m = input || !zero_columns(e, b, COLS_M, part);
         int c0 = part == 0 ? 0 : part == 1 ? k1 : nr, c1 = part == 0 ? k1 : part == 1 ? nr : ss->nr;
-        for (int c = c0; c < c1; c++) {
-            clear_outside(ss->A + (size_t)c * nl, nl, top ? 0 : k1, kc ? mid : k1);
-            clear_outside(ss->E + (size_t)c * nl, nl, k1, m ? mid : k1);
+        int lo[2] = {k1, k1}, hi[2] = {k1, k1}; /* written rows of A, E: none yet */
+        for (int kind = COLS_V; part < 2 && kind <= COLS_M; kind++) {
+            int in_e, r0, rows;
+            if (!block_place(e, b, kind, part, &in_e, &r0, &rows))
+                continue;
+            lo[in_e] = r0 < lo[in_e] ? r0 : lo[in_e];
+            hi[in_e] = r0 + rows > hi[in_e] ? r0 + rows : hi[in_e];
+        }
+        for (int m = 0; m < 2; m++) {
+            if (part == 2)
+                hi[m] = mid;
+            for (int c = c0; clear[m] && c < c1; c++)
+                clear_outside((m ? ss->E : ss->A) + (size_t)c * nl, nl, lo[m], hi[m]);
         }
     }
 }
 
 /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] with N1^T Rq = [I 0];
  * A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I]. */
-static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, const bases *b,
-                          eomi_ss *ss, double *X)
+static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, projector *pr,
+                          const bases *b, eomi_ss *ss, double *X)
 {
     int k1 = b->k1, nr = b->nr, nl = ss->nl;
     for (int i = 0; i < k1; i++)
         ss->E[i + (size_t)i * nl] = 1.0;
-    n1t_n2(e, ss->A, nl);
+    pr->finite &= n1t_n2(e, ss->A, nl);
     for (int kind = COLS_V; kind <= COLS_M; kind++)
-        for (int part = 0; part < (kind == COLS_V ? 1 : 2); part++) {
-            if (zero_columns(e, b, kind, part))
+        for (int part = 0; part < 2; part++) {
+            int in_e, r0, rows;
+            if (!block_place(e, b, kind, part, &in_e, &r0, &rows))
                 continue;
             int lo = part ? k1 : 0, hi = part ? nr : k1;
-            double *dst = kind == COLS_V ? ss->A : kind == COLS_KC ? ss->A + k1 : ss->E + k1;
+            double *dst = (in_e ? ss->E : ss->A) + r0; /* left_project writes rows of them */
             for (int j0 = lo; j0 < hi; j0 += PROJECT_BLOCK) {
                 int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
-                block_columns(e, b, kind, j0, nc, X);
-                int st = left_project(al, e, kind == COLS_V ? 1 : 2, nc, X,
+                block_columns(e, pr, b, kind, j0, nc, X);
+                int st = left_project(al, e, pr, kind == COLS_V ? 1 : 2, nc, X,
                                       kind == COLS_M ? 1.0 : -1.0, dst + (size_t)j0 * nl, nl);
                 if (st)
                     return st;
@@ -655,10 +746,13 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     int n6 = e->n6, k1 = b->k1, k2 = b->k2, nr = b->nr;
     eomi_ss_set_sizes(b, nin, nx, ss);
     int nl = ss->nl, ns = ss->nr;
-    ss->E = la_scratch(al, (size_t)nl * ns); /* cleared by clear_unwritten */
-    ss->A = la_scratch(al, (size_t)nl * ns);
+    int e_zeroed, a_zeroed; /* else cleared by clear_unwritten */
+    ss->E = la_lazy(al, (size_t)nl * ns, &e_zeroed);
+    ss->A = la_lazy(al, (size_t)nl * ns, &a_zeroed);
     ss->B = eomi_dalloc(al, (size_t)nl * nin);
     double *X = la_scratch(al, (size_t)n6 * PROJECT_BLOCK);
+    projector pr;
+    memset(&pr, 0, sizeof pr);
     int st = EOM_ERR_NOMEM;
     if (!ss->E || !ss->A || !ss->B || !X || phi_from_n1(al, e, ns, ss))
         goto done;
@@ -666,22 +760,28 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     b->N2 = e->N2;
     b->Rq = ss->Phi;
     b->rq_borrowed = 1;
-    clear_unwritten(e, b, ss);
-    if ((st = project_blocks(al, e, b, ss, X)))
+    clear_unwritten(e, b, ss, (const int[2]){!a_zeroed, !e_zeroed});
+    if ((st = projector_init(al, e, &pr)) || (st = project_blocks(al, e, &pr, b, ss, X)))
         goto done;
     for (int i = 0; i < nin + nx; i++) {
         memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
         memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
-        if ((st = left_project(al, e, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl, nl)) ||
-            (st = left_project(al, e, 2, 1, X + n6, 1.0, ss->A + k1 + (size_t)(nr + i) * nl, nl)))
+        if ((st = left_project(al, e, &pr, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl,
+                               nl)) ||
+            (st = left_project(al, e, &pr, 2, 1, X + n6, 1.0,
+                               ss->A + k1 + (size_t)(nr + i) * nl, nl)))
             goto done;
         if (i >= nin)
             continue;
         ss->A[k1 + k2 + i + (size_t)(nr + i) * nl] = -1.0;
         ss->B[k1 + k2 + i + (size_t)i * nl] = 1.0;
     }
+    /* every entry of A and E is now a zero, a one or one checked as it
+     * was written; the item states' rows come after (state_equations) */
+    ss->ae_finite = pr.finite && nx == 0;
     st = EOM_OK;
 done:
+    projector_free(al, &pr);
     eomi_free(al, X);
     return st;
 }

@@ -229,7 +229,7 @@ int eom_system_set_allocator(eom_system *sys, eom_realloc_fn realloc_fn, eom_fre
         return eomi_error(sys, EOM_ERR_ARGUMENT,
                           "eom_system_set_allocator: the system already holds items");
     /* The name was allocated by the old allocator: move it to the new one. */
-    eomi_allocator na = {realloc_fn, free_fn, user, NULL};
+    eomi_allocator na = {realloc_fn, free_fn, user, NULL, NULL};
     char *name = eomi_strdup(&na, sys->name);
     if (!name)
         return eomi_error(sys, EOM_ERR_NOMEM, "out of memory");

@@ -64,6 +64,14 @@ double *la_scratch(const eomi_allocator *al, size_t n)
     return p;
 }
 
+double *la_lazy(const eomi_allocator *al, size_t n, int *zeroed)
+{
+    size_t bytes = (n ? n : 1) * sizeof(double);
+    double *p = eomi_alloc_lazy(al, bytes, zeroed);
+    advise_huge(p, bytes);
+    return p;
+}
+
 double *la_zalloc(const eomi_allocator *al, size_t n)
 {
     double *p = la_scratch(al, n);

@@ -51,6 +51,10 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
  * before they are read, so that large temporaries cost no memset.  Large
  * ones are advised for transparent huge pages before the first touch. */
 double *la_scratch(const eomi_allocator *al, size_t n);
+/* n doubles zeroed only where that is free (eomi_alloc_lazy: *zeroed
+ * says whether they are), advised as la_scratch's: for large results
+ * whose zero parts are then neither cleared nor touched. */
+double *la_lazy(const eomi_allocator *al, size_t n, int *zeroed);
 /* The same, zeroed: for the large dense results. */
 double *la_zalloc(const eomi_allocator *al, size_t n);
 /* A copy of the n doubles at x (a block of one at least), or NULL. */

@@ -3,6 +3,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include <SuiteSparseQR_C.h>
@@ -261,6 +262,42 @@ void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X
     }
 }
 
+/* Row i of A X is column i of At against X: the products of row i in the
+ * order of A's columns, as la_sp_mul adds them (so the same bits), zero
+ * entries of alpha x skipped as there (a select, not a branch).  Four
+ * columns of X at a time: four independent sums in flight. */
+#define ROW_COLS 4
+
+static void mul_rows_block(const la_sp *At, double alpha, int nc, const double *X, int ldx,
+                           double beta, double *Y, int ldy, const int *only, int nonly)
+{
+    for (int r = 0; r < nonly; r++) {
+        int i = only[r];
+        double s[ROW_COLS];
+        for (int j = 0; j < nc; j++) {
+            double y = Y[i + (size_t)j * ldy];
+            s[j] = beta == 0.0 ? 0.0 : beta == 1.0 ? y : y * beta;
+        }
+        for (la_index k = At->p[i]; k < At->p[i + 1]; k++) {
+            const double a = At->x[k], *x = X + At->i[k];
+            for (int j = 0; j < nc; j++) {
+                double xs = alpha * x[(size_t)j * ldx];
+                s[j] = xs != 0.0 ? s[j] + a * xs : s[j];
+            }
+        }
+        for (int j = 0; j < nc; j++)
+            Y[i + (size_t)j * ldy] = s[j];
+    }
+}
+
+void la_sp_mul_rows(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
+                    double beta, double *Y, int ldy, const int *only, int nonly)
+{
+    for (int j0 = 0; j0 < ncols; j0 += ROW_COLS)
+        mul_rows_block(At, alpha, ncols - j0 < ROW_COLS ? ncols - j0 : ROW_COLS,
+                       X + (size_t)j0 * ldx, ldx, beta, Y + (size_t)j0 * ldy, ldy, only, nonly);
+}
+
 double *la_sp_dense(const eomi_allocator *al, const la_sp *A)
 {
     double *D = eomi_dalloc(al, (size_t)A->m * A->n);
@@ -440,6 +477,23 @@ int la_sqr_copy(const eomi_allocator *al, const la_sqr *f, la_sqr *g)
  * W, and its dot products and updates run over contiguous columns. */
 #define QBLOCK 16
 
+/* A reflector's sums over a row of W run in pairs of columns (GCC's and
+ * clang's vector types; the compiler did not vectorise the plain loops):
+ * each column keeps its own sum in the order of the reflector's entries,
+ * and a vector multiply or add is the scalar one in each lane, so the
+ * bits are those of the scalar loops. */
+typedef double vec __attribute__((vector_size(2 * sizeof(double))));
+#define QVECS (QBLOCK / 2)
+
+static inline vec vec_load(const double *p)
+{
+    vec v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void vec_store(double *p, vec v) { memcpy(p, &v, sizeof v); }
+
 /* W := H_k W for the reflectors k in the order Q^T (forward) or Q needs.
  * With live (one flag per row of W) the rows known to be zero are
  * tracked: a reflector that meets none of the live rows leaves W as it is
@@ -463,19 +517,78 @@ static void reflect_block(const la_sqr *f, int forward, double *W, unsigned char
             for (p = Hp[k]; p < Hp[k + 1]; p++)
                 live[Hi[p]] = 1;
         }
-        double s[QBLOCK] = {0};
+        vec s[QVECS] = {{0}};
         for (la_index p = Hp[k]; p < Hp[k + 1]; p++) {
+            const vec h = {Hx[p], Hx[p]};
             const double *w = W + (size_t)Hi[p] * QBLOCK;
-            for (int j = 0; j < QBLOCK; j++)
-                s[j] += Hx[p] * w[j];
+            for (int v = 0; v < QVECS; v++)
+                s[v] += h * vec_load(w + 2 * v);
         }
-        for (int j = 0; j < QBLOCK; j++)
-            s[j] *= f->tau[k];
+        const vec tau = {f->tau[k], f->tau[k]};
+        for (int v = 0; v < QVECS; v++)
+            s[v] *= tau;
         for (la_index p = Hp[k]; p < Hp[k + 1]; p++) {
+            const vec h = {Hx[p], Hx[p]};
             double *w = W + (size_t)Hi[p] * QBLOCK;
-            for (int j = 0; j < QBLOCK; j++)
-                w[j] -= Hx[p] * s[j];
+            for (int v = 0; v < QVECS; v++)
+                vec_store(w + 2 * v, vec_load(w + 2 * v) - h * s[v]);
         }
+    }
+}
+
+/* la_all_finite's test on one entry as it is written: bit 63 is set when
+ * its exponent is all ones (an infinity or a NaN).  ORed over a block, the
+ * results need no second pass over it. */
+static inline uint64_t nonfinite_bits(double v)
+{
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    return (b & ((uint64_t)0x7ff << 52)) + ((uint64_t)1 << 52);
+}
+
+/* The workspace of a Q application: the row-major block and its live rows. */
+typedef struct qblock {
+    double *W;           /* m x QBLOCK, row-major */
+    unsigned char *live; /* m */
+} qblock;
+
+static void qblock_free(const la_sqr *f, qblock *b)
+{
+    eomi_free(f->al, b->W);
+    eomi_free(f->al, b->live);
+    b->W = NULL;
+    b->live = NULL;
+}
+
+/* EOM_OK, or EOM_ERR_NOMEM with nothing left allocated. */
+static int qblock_alloc(const la_sqr *f, qblock *b)
+{
+    b->W = la_scratch(f->al, (size_t)f->m * QBLOCK); /* rows written before they are read */
+    b->live = eomi_alloc(f->al, (size_t)f->m + 1);
+    if (b->W && b->live)
+        return EOM_OK;
+    qblock_free(f, b);
+    return EOM_ERR_NOMEM;
+}
+
+/* Row i of Xb (m x nb, nb <= QBLOCK) into row at[i] of W (at NULL: i),
+ * the columns from nb on zero; live marks the rows with a non-zero.  Only
+ * the rows i = only[0..nonly) when only is given (the other rows of W
+ * are left as they are). */
+static void gather(const la_sqr *f, int nb, const double *Xb, int ldx, const la_index *at,
+                   const int *only, int nonly, qblock *b)
+{
+    int n = only ? nonly : f->m;
+    for (int r = 0; r < n; r++) {
+        int i = only ? only[r] : r;
+        size_t row = at ? (size_t)at[i] : (size_t)i;
+        double *w = b->W + row * QBLOCK;
+        unsigned char nz = 0;
+        for (int j = 0; j < nb; j++)
+            nz |= (w[j] = Xb[i + (size_t)j * ldx]) != 0.0;
+        for (int j = nb; j < QBLOCK; j++)
+            w[j] = 0.0;
+        b->live[row] = nz;
     }
 }
 
@@ -487,32 +600,123 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx)
     if (!f->H.p || ncols == 0)
         return EOM_OK; /* Q = I when A has no columns */
     int m = f->m, qt = trans == 'T';
-    double *W = eomi_dalloc(f->al, (size_t)m * QBLOCK);
-    unsigned char *live = eomi_alloc(f->al, (size_t)m + 1);
-    if (!W || !live) {
-        eomi_free(f->al, W);
-        eomi_free(f->al, live);
+    qblock b;
+    if (qblock_alloc(f, &b))
         return EOM_ERR_NOMEM;
-    }
     for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
         int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
         double *Xb = X + (size_t)j0 * ldx;
+        gather(f, nb, Xb, ldx, qt ? f->hpinv : NULL, NULL, 0, &b);
+        reflect_block(f, qt, b.W, b.live);
         for (int i = 0; i < m; i++) {
-            size_t row = qt ? (size_t)f->hpinv[i] : (size_t)i;
-            double *w = W + row * QBLOCK;
-            live[row] = 0;
-            for (int j = 0; j < nb; j++)
-                live[row] |= (w[j] = Xb[i + (size_t)j * ldx]) != 0.0;
-        }
-        reflect_block(f, qt, W, live);
-        for (int i = 0; i < m; i++) {
-            const double *w = W + (size_t)(qt ? i : f->hpinv[i]) * QBLOCK;
+            const double *w = b.W + (size_t)(qt ? i : f->hpinv[i]) * QBLOCK;
             for (int j = 0; j < nb; j++)
                 Xb[i + (size_t)j * ldx] = w[j];
         }
     }
-    eomi_free(f->al, W);
-    eomi_free(f->al, live);
+    qblock_free(f, &b);
+    return EOM_OK;
+}
+
+/* Those that some reflector touches (H's rows; the rest pass through Q^T
+ * unchanged, permuted) and those that land in the range: a chain's
+ * reflectors touch a third of the rows. */
+int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only)
+{
+    int m = f->m, n = 0;
+    *only = eomi_alloc(f->al, (size_t)m * sizeof **only);
+    unsigned char *mark = eomi_alloc(f->al, (size_t)m + 1);
+    if (!*only || !mark) {
+        eomi_free(f->al, *only);
+        eomi_free(f->al, mark);
+        *only = NULL;
+        return -1;
+    }
+    for (la_index p = 0; f->H.p && p < f->H.p[f->H.n]; p++)
+        mark[f->H.i[p]] = 1;
+    memset(mark + r0, 1, (size_t)nrows);
+    for (int i = 0; i < m; i++)
+        if (mark[f->H.p ? f->hpinv[i] : i])
+            (*only)[n++] = i;
+    eomi_free(f->al, mark);
+    return n;
+}
+
+/* Of Q's columns only the rows that a reflector touches or that hold the
+ * unit entry can be non-zero (la_sqr_rows_reaching's rows, through the
+ * permutation): only those are formed and written. */
+int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *finite)
+{
+    *finite = 1;
+    if (!f->H.p) { /* Q = I */
+        for (int j = 0; j < ncols; j++)
+            X[r0 + j + (size_t)j * ldx] = 1.0;
+        return EOM_OK;
+    }
+    int *out = NULL, nout = la_sqr_rows_reaching(f, r0, ncols, &out);
+    qblock b;
+    if (nout < 0 || qblock_alloc(f, &b)) {
+        eomi_free(f->al, out);
+        return EOM_ERR_NOMEM;
+    }
+    uint64_t bad = 0;
+    for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
+        int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
+        for (int r = 0; r < nout; r++) {
+            la_index row = f->hpinv[out[r]];
+            memset(b.W + (size_t)row * QBLOCK, 0, QBLOCK * sizeof *b.W);
+            b.live[row] = 0;
+        }
+        for (int j = 0; j < nb; j++) {
+            b.W[(size_t)(r0 + j0 + j) * QBLOCK + j] = 1.0;
+            b.live[r0 + j0 + j] = 1;
+        }
+        reflect_block(f, 0, b.W, b.live);
+        double *Xb = X + (size_t)j0 * ldx;
+        for (int r = 0; r < nout; r++) {
+            const double *w = b.W + (size_t)f->hpinv[out[r]] * QBLOCK;
+            for (int j = 0; j < nb; j++)
+                bad |= nonfinite_bits(Xb[out[r] + (size_t)j * ldx] = w[j]);
+        }
+    }
+    *finite = !(bad >> 63);
+    eomi_free(f->al, out);
+    qblock_free(f, &b);
+    return EOM_OK;
+}
+
+/* Only the rows asked for leave W, scaled on the way: X is neither written
+ * back nor copied again by the caller, and only the rows of X that reach
+ * them (la_sqr_rows_reaching) are gathered. */
+int la_sqr_qt_rows(const la_sqr *f, int ncols, const double *X, int ldx, int r0, int nrows,
+                   double alpha, double *dst, int ldd, const int *only, int nonly, int *finite)
+{
+    uint64_t bad = 0;
+    if (!f->H.p || ncols == 0) { /* Q = I */
+        for (int j = 0; j < ncols; j++)
+            for (int i = 0; i < nrows; i++) {
+                double v = dst[i + (size_t)j * ldd] = alpha * X[r0 + i + (size_t)j * ldx];
+                bad |= nonfinite_bits(v);
+            }
+        *finite &= !(bad >> 63);
+        return EOM_OK;
+    }
+    qblock b;
+    if (qblock_alloc(f, &b))
+        return EOM_ERR_NOMEM;
+    for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
+        int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
+        gather(f, nb, X + (size_t)j0 * ldx, ldx, f->hpinv, only, nonly, &b);
+        reflect_block(f, 1, b.W, b.live);
+        double *d = dst + (size_t)j0 * ldd;
+        for (int i = 0; i < nrows; i++) {
+            const double *w = b.W + (size_t)(r0 + i) * QBLOCK;
+            for (int j = 0; j < nb; j++)
+                bad |= nonfinite_bits(d[i + (size_t)j * ldd] = alpha * w[j]);
+        }
+    }
+    *finite &= !(bad >> 63);
+    qblock_free(f, &b);
     return EOM_OK;
 }
 
@@ -520,9 +724,10 @@ int la_sqr_null_rows(const la_sqr *f, double tol, int *dep)
 {
     int m = f->m, r = f->rank;
     memset(dep, 0, (size_t)m * sizeof *dep);
-    double *W = eomi_dalloc(f->al, (size_t)m * QBLOCK);
-    unsigned char *live = eomi_alloc(f->al, (size_t)m + 1);
-    int st = W && live ? EOM_OK : EOM_ERR_NOMEM;
+    qblock b;
+    int st = qblock_alloc(f, &b);
+    double *W = b.W;
+    unsigned char *live = b.live;
     for (int j0 = r; !st && j0 < m; j0 += QBLOCK) {
         int nb = m - j0 < QBLOCK ? m - j0 : QBLOCK;
         memset(W, 0, (size_t)m * QBLOCK * sizeof *W);
@@ -540,8 +745,7 @@ int la_sqr_null_rows(const la_sqr *f, double tol, int *dep)
                     dep[i] = 1;
         }
     }
-    eomi_free(f->al, W);
-    eomi_free(f->al, live);
+    qblock_free(f, &b);
     return st;
 }
 

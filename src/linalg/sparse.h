@@ -51,6 +51,11 @@ int la_sp_same(const la_sp *A, const la_sp *B);
 /* Y = alpha op(A) X + beta Y for X with ncols columns (op 'N' or 'T'). */
 void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X, int ldx,
                double beta, double *Y, int ldy);
+/* Y(i, :) = alpha A(i, :) X + beta Y(i, :) for the rows i = only[0 ..
+ * nonly) only, given At = A^T: the same numbers as la_sp_mul('N') gives
+ * on those rows; the other rows of Y are not touched. */
+void la_sp_mul_rows(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
+                    double beta, double *Y, int ldy, const int *only, int nonly);
 /* The dense copy (m x n, ld m) of A, allocated. */
 double *la_sp_dense(const eomi_allocator *al, const la_sp *A);
 /* Largest 2-norm of a column. */
@@ -80,6 +85,19 @@ int la_sqr_copy(const eomi_allocator *al, const la_sqr *f, la_sqr *g);
 /* X (m x ncols, ld ldx) := Q^T X (trans 'T') or Q X (trans 'N'), in column
  * blocks. */
 int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
+/* The rows i of X (m x ncols) on which rows [r0, r0 + nrows) of Q^T X
+ * depend: *only gets them ascending (in f->al's blocks).  Returns their
+ * count, or -1 when out of memory. */
+int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only);
+/* X (m x ncols, ld ldx, zero on entry) := Q(:, r0 : r0 + ncols), Q applied
+ * to those unit vectors; *finite = 1 when every entry is finite. */
+int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *finite);
+/* dst (nrows x ncols, ld ldd) = alpha (Q^T X)(r0 : r0 + nrows, :) for X
+ * m x ncols, which is not changed and of which only the rows only[0 ..
+ * nonly) (la_sqr_rows_reaching of the same r0, nrows) are read.  *finite
+ * becomes 0 when an entry of dst is not finite (else it is left). */
+int la_sqr_qt_rows(const la_sqr *f, int ncols, const double *X, int ldx, int r0, int nrows,
+                   double alpha, double *dst, int ldd, const int *only, int nonly, int *finite);
 /* dep[i] = 1 for the rows i of A where some column of Q(:, rank:) (the
  * left null space of A) has an entry above tol in magnitude.  Works in
  * blocks of columns: Q(:, rank:) is never stored. */

@@ -9,7 +9,6 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
-#include <dirent.h>
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
@@ -26,6 +25,7 @@
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "../core/match_util.h"
+#include "model_files.h"
 #include "test_util.h"
 
 #define RTOL 1e-12
@@ -350,27 +350,12 @@ static int compare(const char *name, eom_system *sys)
     return used;
 }
 
-static int by_name(const void *x, const void *y)
-{
-    return strcmp(*(char *const *)x, *(char *const *)y);
-}
-
 /* Compares every model file *.json of dir (sorted by name); the count. */
 static int compare_dir(const char *label, const char *dir)
 {
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
     char *names[256];
-    int nn = 0;
-    struct dirent *de;
-    while (d && (de = readdir(d)) && nn < 256) {
-        size_t l = strlen(de->d_name);
-        if (l > 5 && strcmp(de->d_name + l - 5, ".json") == 0)
-            names[nn++] = strdup(de->d_name);
-    }
-    if (d)
-        closedir(d);
-    qsort(names, (size_t)nn, sizeof names[0], by_name);
+    int nn = model_files(dir, names, 256);
+    CHECK_MSG(nn >= 0, "cannot open %s", dir);
     for (int i = 0; i < nn; i++) {
         char path[4096], name[300];
         snprintf(path, sizeof path, "%s/%s", dir, names[i]);
