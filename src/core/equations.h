@@ -94,7 +94,14 @@ typedef struct eomi_factor_cache {
     la_sqr qJ;
     double *N1; /* n6 x k1 */
     int n1_finite; /* every entry of N1 is finite */
+    int fallback;  /* structured: rank J < q for these inputs, nothing factored:
+                    * the path falls back at once (the dense cache does the work) */
     long reuses; /* calls that took a kept one, over the result's life */
+    /* The other path's cache, kept beside this one (at most one of each
+     * path): a structured model that falls back to the dense path takes
+     * both, and a result used for a dense and a structured model in turn
+     * keeps each one's. */
+    struct eomi_factor_cache *other;
 } eomi_factor_cache;
 
 void eomi_factor_cache_free(eomi_factor_cache *c);
@@ -107,9 +114,11 @@ typedef struct eomi_factor_ops {
     int (*afresh)(const eomi_model *m, eomi_eqs *e);
     eomi_factor_cache *(*make)(const eomi_allocator *al, const eomi_eqs *e);
 } eomi_factor_ops;
-/* e's factors from the kept cache (m->factors) when it fits; else afresh,
- * and kept (replacing the old cache, whose count of reuses carries over)
- * when the caller keeps one. */
+/* e's factors from a kept cache (m->factors and its other) when one fits;
+ * else afresh, and kept when the caller keeps them (replacing the cache of
+ * the same path, whose count of reuses carries over; a structured
+ * fallback for rank J < q is kept as such).  A copy that runs out of
+ * memory is not kept and the call goes on (the cache is optional). */
 int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops);
 
 /* Dense or triplet target of 3 x 3 blocks (mass, loads, tangent). */

@@ -87,7 +87,10 @@ void eomi_result_free_with(eom_result *r, const eomi_allocator *a)
 
 long eomi_result_factor_reuses(const eom_result *r)
 {
-    return r && r->factors ? r->factors->reuses : 0;
+    long n = 0;
+    for (const eomi_factor_cache *c = r ? r->factors : NULL; c; c = c->other)
+        n += c->reuses;
+    return n;
 }
 
 void eom_result_free(eom_result *r)

@@ -385,6 +385,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
 {
     if (!c)
         return;
+    eomi_factor_cache_free(c->other);
     eomi_allocator al = c->al;
     eomi_free(&al, c->J);
     eomi_free(&al, c->Jnh);
@@ -398,21 +399,41 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     eomi_free(&al, c);
 }
 
+/* made in place of the cache of its path in *keep (whose count of reuses
+ * it carries on), beside the other path's. */
+static void keep_cache(eomi_factor_cache **keep, eomi_factor_cache *made)
+{
+    eomi_factor_cache *same = NULL, *other = NULL;
+    for (eomi_factor_cache *c = *keep; c; c = c->other) {
+        if (c->sparse == made->sparse)
+            same = c;
+        else
+            other = c;
+    }
+    if (same) {
+        made->reuses = same->reuses;
+        same->other = NULL;
+        eomi_factor_cache_free(same);
+    }
+    if (other)
+        other->other = NULL;
+    made->other = other;
+    *keep = made;
+}
+
 int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops)
 {
     eomi_factor_cache **keep = m->factors;
-    if (keep && *keep && ops->fits(*keep, e))
-        return ops->take(m->al, *keep, e);
+    for (eomi_factor_cache *c = keep ? *keep : NULL; c; c = c->other)
+        if (ops->fits(c, e))
+            return ops->take(m->al, c, e);
     int st = ops->afresh(m, e);
-    if (st || !keep)
+    if (!keep || (st && st != EOMI_FALLBACK))
         return st;
     eomi_factor_cache *made = ops->make(m->factors_al, e);
-    if (!made)
-        return EOM_ERR_NOMEM; /* as any allocation of the call */
-    made->reuses = *keep ? (*keep)->reuses : 0; /* a count over the result's life */
-    eomi_factor_cache_free(*keep);
-    *keep = made;
-    return EOM_OK;
+    if (made) /* else the call goes on without keeping it: it is optional */
+        keep_cache(keep, made);
+    return st;
 }
 
 /* The factorisation depends on n6, J, J_nh and N1's weights only: equal

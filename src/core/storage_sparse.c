@@ -154,6 +154,10 @@ static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
 static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs *e)
 {
     int n6 = e->n6;
+    if (c->fallback) { /* rank J < q for this J: the dense path's (make_cache) */
+        c->reuses++;
+        return EOMI_FALLBACK;
+    }
     e->qJ = c->qJ;
     e->qJ.al = al;
     e->qJ_borrowed = 1;
@@ -174,7 +178,9 @@ static int take_cached(const eomi_allocator *al, eomi_factor_cache *c, eomi_eqs 
     return EOM_OK;
 }
 
-/* A new cache of e's factors in blocks of al, or NULL (out of memory). */
+/* A new cache of e's factors in blocks of al, or NULL (out of memory).
+ * When J has rank below q (factor_afresh fell back) it holds J and J_nh
+ * only, so that the same inputs fall back without the sparse QR. */
 static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e)
 {
     int n6 = e->n6, t = e->nrow[ROWS_NH];
@@ -186,6 +192,14 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
     c->n6 = n6;
     c->q = e->nrow[ROWS_CONSTRAINT];
     c->t = t;
+    if (e->rankJ < c->q) {
+        c->fallback = 1;
+        if (la_sp_copy(al, &e->sJ, &c->sJ) || la_sp_copy(al, &e->sJnh, &c->sJnh)) {
+            eomi_factor_cache_free(c);
+            return NULL;
+        }
+        return c;
+    }
     c->k1 = e->k1;
     c->k2 = e->k2;
     c->N1 = la_dup(al, e->N1, (size_t)n6 * e->k1);

@@ -150,7 +150,8 @@ static long chain_point(double l, double m, double k, int nh, eom_result *res)
 /* The structured path keeps its sparse QR of J^T, N1 (and fN, N2): a
  * change of the springs or the masses reuses it, a change of the link
  * length (J) or of the nonholonomic rows does not; a dense cache (the
- * bicycle's) is not taken for a structured model, nor the reverse. */
+ * bicycle's) is not taken for a structured model, nor the reverse, but
+ * each is kept beside the other's (a result keeps one of each path). */
 static void structured_sweeps(void)
 {
     eom_json_model *model = eom_json_model_create();
@@ -170,15 +171,61 @@ static void structured_sweeps(void)
     CHECK(chain_point(0.5 + 1e-15, 1.0, 500.0, 1, res) == 1);
     CHECK(chain_point(0.5 + 1e-15, 2.0, 500.0, 1, res) == 1);
     CHECK(chain_point(0.5, 2.0, 500.0, 1, res) == 0);
-    CHECK(point(model, "v", 2.0, res) == 0); /* the structured cache does not fit */
-    CHECK(eomi_result_factor_reuses(res) == 6);
+    CHECK(point(model, "v", 2.0, res) == 1); /* the dense cache, kept beside the structured */
+    CHECK(chain_point(0.5, 2.0, 500.0, 1, res) == 1); /* and the structured beside it */
+    CHECK(eomi_result_factor_reuses(res) == 8);
     eom_result_free(res);
     eom_json_model_free(model);
+}
+
+/* A chain of 30 links (the structured path's size) that falls back to the
+ * dense path: with a second hinge at the root, rank J < q (before any
+ * factorisation is kept); without stiffness, a rank-deficient deflection
+ * system (after the sparse QR).  Reused, each call takes a kept cache of
+ * both paths (the structured one, or its record of the fallback, and the
+ * dense one): two reuses a call, and the numbers of a fresh eom_linearise. */
+static eom_system *falling_back(int redundant)
+{
+    eom_system *sys = chain_build(30, 0.5, 1.0, redundant ? 1000.0 : 0.0);
+    if (redundant) {
+        eom_rigid_point_desc h;
+        eom_rigid_point_init(&h);
+        h.body1 = "link0";
+        h.body2 = "ground";
+        h.location[0] = h.location[1] = h.location[2] = 0;
+        h.forces = 3;
+        h.moments = 2;
+        h.axis[0] = h.axis[2] = 0;
+        h.axis[1] = 1;
+        CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
+    }
+    return sys;
+}
+
+static void fallback_sweeps(void)
+{
+    for (int redundant = 0; redundant < 2; redundant++) {
+        eom_result *res = NULL;
+        eom_system *sys = falling_back(redundant);
+        CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+        eom_system_free(sys);
+        for (int i = 0; i < 4; i++) {
+            int sparse = 1;
+            char what[64];
+            snprintf(what, sizeof what, "falling back (redundant %d), call %d", redundant, i);
+            long reuses = compare_into(falling_back(redundant), falling_back(redundant), res, what,
+                                       &sparse);
+            CHECK_MSG(!sparse, "%s: did not fall back", what);
+            CHECK_MSG(reuses == (i ? 2 : 0), "%s: %ld reuses", what, reuses);
+        }
+        eom_result_free(res);
+    }
 }
 
 int main(void)
 {
     bicycle_sweeps();
     structured_sweeps();
+    fallback_sweeps();
     return test_summary("perf_factor_reuse");
 }

@@ -6,8 +6,9 @@
  * a fresh system.  A result of another shape (another model's) is
  * reused too and gives the same numbers; a failing call leaves an empty
  * result; an allocation failure inside eom_linearise_into (of the bicycle,
- * and of cook_2, on the structured path) gives
- * EOM_ERR_NOMEM; nothing leaks.
+ * and of cook_2, on the structured path) gives EOM_ERR_NOMEM, except in
+ * the optional copy of the kept factorisation, which is then not kept
+ * (the result is the reference all the same); nothing leaks.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
@@ -170,7 +171,7 @@ static void failing_call(const eom_result *any)
  * nothing. */
 static void allocation_failures(const char *path, const eom_result *ref, const char *other)
 {
-    long k;
+    long k, optional = 0; /* harmless failures before the last allocation */
     for (k = 1; k < 100000; k++) {
         rel_alloc a = {0};
         loaded l, o;
@@ -185,10 +186,13 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
         int st = eom_linearise_into(l.sys, res);
         int failed = a.failed > 0;
         a.fail_at = 0;
-        /* the one allocation whose failure is harmless: the pool's room for
+        /* the allocations whose failure is harmless: the pool's room for
          * the next call after a change of shape (pool.c, eomi_pool_end),
-         * the last of the call; the result is checked below all the same */
-        int harmless = failed && st == EOM_OK && a.calls == fail_at;
+         * the last of the call, and the copies of the kept constraint
+         * factorisation (optional: not kept then; storage_dense.c,
+         * eomi_factor_kept); the result is checked below all the same */
+        int harmless = failed && st == EOM_OK;
+        optional += harmless && a.calls != fail_at;
         if (failed && !harmless) {
             CHECK_MSG(st == EOM_ERR_NOMEM, "k=%ld: %s", k, rel_status_name(st));
             CHECK(eom_result_dimension(res, EOM_DIM_STATES) == 0);
@@ -202,8 +206,12 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
             break;
     }
     CHECK_MSG(k > 1, "%s: no allocation failure walked", path);
-    printf("%s (from a result of %s): %ld allocation failures in eom_linearise_into walked\n",
-           path, other, k - 1);
+    /* the first eom_linearise_into keeps a factorisation, whose copy's
+     * failures must leave the call successful */
+    CHECK_MSG(optional > 0, "%s: no failure of the kept factorisation's copy walked", path);
+    printf("%s (from a result of %s): %ld allocation failures in eom_linearise_into walked, "
+           "%ld of them harmless (the kept factorisation)\n",
+           path, other, k - 1, optional);
 }
 
 /* The first model after paths[0] whose result has another number of
