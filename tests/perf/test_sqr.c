@@ -5,7 +5,9 @@
  * rank-deficient and singleton-rich matrices; column counts that are not
  * multiples of the internal block; a leading dimension above m.  And
  * la_sqr_near_dependent_cols against a near dependence built in, and
- * against the dense la_qr_near_dependent_rows of the same matrix.
+ * against the dense la_qr_near_dependent_rows of the same matrix.  And
+ * the row-restricted forms of the structured path (la_sqr_q_unit,
+ * la_sqr_qt_rows, la_sp_mul_rows) bit for bit against the full ones.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -60,6 +62,79 @@ static double max_dev_identity(int n, const double *G)
         for (int i = 0; i < n; i++)
             d = fmax(d, fabs(G[i + (size_t)j * n] - (i == j)));
     return d;
+}
+
+/* The row-restricted forms of the structured path give the bits of the
+ * full ones: la_sqr_q_unit against la_sqr_qmult of unit vectors,
+ * la_sqr_qt_rows against la_sqr_qmult('T') and a copy (reading only the
+ * rows la_sqr_rows_reaching lists: the others are NaN here), and
+ * la_sp_mul_rows against la_sp_mul on those rows (X with exact zeros,
+ * beta 0, 1 and 0.5; the other rows of Y untouched). */
+static void restricted_forms(const char *name, const la_sp *A, const la_sqr *f)
+{
+    const eomi_allocator *al = eomi_default_allocator();
+    int m = A->m, r0 = m / 3, k = m - r0, ld = m + 2, nc = 21;
+    double *full = calloc((size_t)ld * k, sizeof *full), *part = calloc((size_t)ld * k, sizeof *part);
+    for (int j = 0; j < k; j++)
+        full[r0 + j + (size_t)j * ld] = 1.0;
+    CHECK_STATUS(la_sqr_qmult(f, 'N', k, full, ld), EOM_OK);
+    int finite = 0;
+    CHECK_STATUS(la_sqr_q_unit(f, r0, k, part, ld, &finite), EOM_OK);
+    CHECK_MSG(finite && memcmp(full, part, sizeof *full * (size_t)ld * k) == 0,
+              "%s: la_sqr_q_unit differs from la_sqr_qmult", name);
+    int *only = NULL, nonly = la_sqr_rows_reaching(f, r0, k, &only);
+    CHECK(nonly >= k && nonly <= m);
+    double *X = malloc(sizeof *X * (size_t)ld * nc), *Xq = malloc(sizeof *Xq * (size_t)ld * nc);
+    double *dst = malloc(sizeof *dst * (size_t)k * nc);
+    for (int i = 0; i < ld * nc; i++)
+        X[i] = uniform();
+    memcpy(Xq, X, sizeof *X * (size_t)ld * nc);
+    CHECK_STATUS(la_sqr_qmult(f, 'T', nc, Xq, ld), EOM_OK);
+    unsigned char *read = calloc((size_t)m, 1);
+    for (int r = 0; r < nonly; r++)
+        read[only[r]] = 1;
+    for (int j = 0; j < nc; j++)
+        for (int i = 0; i < m; i++)
+            if (!read[i])
+                X[i + (size_t)j * ld] = NAN;
+    finite = 1;
+    CHECK_STATUS(la_sqr_qt_rows(f, nc, X, ld, r0, k, -1.0, dst, k, only, nonly, &finite), EOM_OK);
+    int same = finite;
+    for (int j = 0; j < nc; j++)
+        for (int i = 0; i < k; i++)
+            same &= memcmp(&dst[i + (size_t)j * k], &(double){-Xq[r0 + i + (size_t)j * ld]},
+                           sizeof(double)) == 0;
+    CHECK_MSG(same, "%s: la_sqr_qt_rows differs from la_sqr_qmult('T')", name);
+    /* A x on the listed rows: x of n entries, a third of them zero */
+    la_sp At;
+    CHECK_STATUS(la_sp_transpose(al, A, &At), EOM_OK);
+    int n = A->n;
+    double *x = malloc(sizeof *x * (size_t)n * nc), *y1 = malloc(sizeof *y1 * (size_t)m * nc);
+    double *y2 = malloc(sizeof *y2 * (size_t)m * nc), *y0 = malloc(sizeof *y0 * (size_t)m * nc);
+    for (int i = 0; i < n * nc; i++)
+        x[i] = i % 3 ? uniform() : 0.0;
+    const double betas[] = {0.0, 1.0, 0.5};
+    for (int b = 0; b < 3; b++) {
+        for (int i = 0; i < m * nc; i++)
+            y0[i] = y1[i] = y2[i] = uniform();
+        la_sp_mul('N', 0.75, A, nc, x, n, betas[b], y1, m);
+        la_sp_mul_rows(&At, 0.75, nc, x, n, betas[b], y2, m, only, nonly);
+        int rows_same = 1, others = 1;
+        for (int j = 0; j < nc; j++)
+            for (int i = 0; i < m; i++) {
+                size_t at = i + (size_t)j * m;
+                if (read[i])
+                    rows_same &= memcmp(&y1[at], &y2[at], sizeof *y1) == 0;
+                else
+                    others &= memcmp(&y2[at], &y0[at], sizeof *y2) == 0;
+            }
+        CHECK_MSG(rows_same, "%s: la_sp_mul_rows differs from la_sp_mul (beta %g)", name,
+                  betas[b]);
+        CHECK_MSG(others, "%s: la_sp_mul_rows wrote rows not listed", name);
+    }
+    la_sp_free(al, &At);
+    free(full), free(part), free(X), free(Xq), free(dst), free(read), free(x), free(y0), free(y1), free(y2);
+    eomi_free(al, only);
 }
 
 static void check_case(const char *name, int m, int n, double density, int dup, int diag)
@@ -144,6 +219,7 @@ static void check_case(const char *name, int m, int n, double density, int dup, 
         free(x);
     }
     free(Q), free(G), free(AtN), free(dep);
+    restricted_forms(name, &A, &f);
     eomi_free(al, D);
     la_sqr_free(al, &f);
     la_sp_free(al, &A);
