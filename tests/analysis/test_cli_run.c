@@ -10,21 +10,6 @@
 
 #include "test_util.h"
 
-static char *slurp(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    size_t got = fread(b, 1, (size_t)n, fp);
-    b[got] = '\0';
-    fclose(fp);
-    return b;
-}
-
 /* Runs eom run with args; returns the exit status and the results folder
  * (from the "results: DIR" line) in dir. */
 static int run(const char *args, char *dir, size_t size)
@@ -36,7 +21,7 @@ static int run(const char *args, char *dir, size_t size)
     rc = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     char path[1024];
     snprintf(path, sizeof path, "%s/stdout.txt", EOM_TEST_OUT);
-    char *out = slurp(path);
+    char *out = test_read_text(path);
     dir[0] = '\0';
     const char *r = out ? strstr(out, "results: ") : NULL;
     if (r) {
@@ -49,7 +34,7 @@ static int run(const char *args, char *dir, size_t size)
     }
     if (rc != 0) {
         snprintf(path, sizeof path, "%s/stderr.txt", EOM_TEST_OUT);
-        char *err = slurp(path);
+        char *err = test_read_text(path);
         fprintf(stderr, "eom run %s: exit %d: %s\n", args, rc, err ? err : "");
         free(err);
     }
@@ -86,7 +71,7 @@ static void check_results(const char *args, char *dir, size_t size, const char *
     char path[1200];
     CHECK(run(args, dir, size) == 0);
     snprintf(path, sizeof path, "%s/results.json", dir);
-    char *text = dir[0] ? slurp(path) : NULL;
+    char *text = dir[0] ? test_read_text(path) : NULL;
     CHECK(text != NULL);
     for (int i = 0; text && expect[i]; i++)
         CHECK_CONTAINS(text, expect[i]);
@@ -104,7 +89,7 @@ static void same_tables(const char *d1, const char *d2, const char *what, int ti
     for (size_t t = 0; t < sizeof files / sizeof files[0]; t++) {
         snprintf(p1, sizeof p1, "%s/%s", d1, files[t]);
         snprintf(p2, sizeof p2, "%s/%s", d2, files[t]);
-        char *t1 = slurp(p1), *t2 = slurp(p2);
+        char *t1 = test_read_text(p1), *t2 = test_read_text(p2);
         int wanted = timed || strcmp(files[t], "time_response.tsv") != 0;
         CHECK_MSG(wanted ? t1 && t2 && strcmp(t1, t2) == 0 : !t1 && !t2,
                   "%s differs between --jobs 1 and %s", files[t], what);
@@ -143,7 +128,7 @@ int main(void)
     char p1[1200], p2[1200];
     snprintf(p1, sizeof p1, "%s/results.json", d1);
     snprintf(p2, sizeof p2, "%s/results.json", d2);
-    char *r1 = slurp(p1), *r2 = slurp(p2);
+    char *r1 = test_read_text(p1), *r2 = test_read_text(p2);
     CHECK(r1 && r2);
     if (r1 && r2) {
         CHECK_MSG(strcmp(r1, r2) == 0, "results.json differ between --jobs 1 and --jobs 2");
@@ -181,7 +166,7 @@ int main(void)
              EOM_TEST_DATA, EOM_TEST_OUT);
     check_results(args, d1, sizeof d1, undamped);
     snprintf(p1, sizeof p1, "%s/frequency_response.tsv", d1);
-    r1 = slurp(p1);
+    r1 = test_read_text(p1);
     CHECK(r1 != NULL);
     free(r1);
     /* bad arguments */

@@ -4,6 +4,7 @@
  * --wrap) in the threads it has, the caller's among them.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <errno.h>
 #include <pthread.h>
 #include <stdio.h>
 
@@ -18,7 +19,7 @@ static int allowed = -1; /* threads pthread_create may still create; -1: any */
 int __wrap_pthread_create(pthread_t *t, const pthread_attr_t *a, void *(*fn)(void *), void *arg)
 {
     if (allowed == 0)
-        return 11; /* EAGAIN */
+        return EAGAIN;
     if (allowed > 0)
         allowed--;
     return __real_pthread_create(t, a, fn, arg);

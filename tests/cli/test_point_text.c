@@ -18,12 +18,14 @@ FILE *__wrap_open_memstream(char **buf, size_t *len);
 
 static int refuse_every; /* 0: none refused; k: every k-th call */
 static int opened;
+static int refused; /* calls refused: the fallback ran */
 static pthread_mutex_t count_lock = PTHREAD_MUTEX_INITIALIZER;
 
 FILE *__wrap_open_memstream(char **buf, size_t *len)
 {
     pthread_mutex_lock(&count_lock);
     int refuse = refuse_every > 0 && ++opened % refuse_every == 0;
+    refused += refuse;
     pthread_mutex_unlock(&count_lock);
     return refuse ? NULL : __real_open_memstream(buf, len);
 }
@@ -82,6 +84,6 @@ int main(void)
             free(one);
         }
     }
-    CHECK(opened > 0); /* the refusals were tried */
+    CHECK(refused > 0); /* the refusals happened: the direct fallback ran */
     return test_summary("cli_point_text");
 }

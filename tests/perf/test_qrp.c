@@ -176,12 +176,12 @@ static void compare_lstsq(int m, int n, int nrhs, kind k, double scale)
     memcpy(G, A, (mn - 1) * sizeof *A);
     memcpy(X, B, ldb * nrhs * sizeof *B);
     double rcond = (m > n ? m : n) * 2.220446049250313e-16;
-    int declined = la_qrp_lstsq(m, n, nrhs, F, m, X, (int)ldb, rcond, work), solved = declined == 1;
+    int rc = la_qrp_lstsq(m, n, nrhs, F, m, X, (int)ldb, rcond, work), solved = rc == 1;
     /* a decline leaves B alone, and A too unless it was factored (-1) */
     CHECK_MSG(solved || (memcmp(X, B, ldb * nrhs * sizeof *X) == 0 &&
-                         (declined < 0 || memcmp(F, A, (mn - 1) * sizeof *F) == 0)),
+                         (rc < 0 || memcmp(F, A, (mn - 1) * sizeof *F) == 0)),
               "%d x %d kind %d scale %g: la_qrp_lstsq declined (%d) but changed its inputs", m, n,
-              k, scale, declined);
+              k, scale, rc);
     CHECK(LAPACKE_dgelsy(LAPACK_COL_MAJOR, m, n, nrhs, G, m, B, (lapack_int)ldb, jpvt, rcond,
                          &rank) == 0);
     /* (dgelsy rescales entries outside [2^-970, 2^970]: those are left to it) */

@@ -92,6 +92,8 @@ static void describe(int st, const eom_result *r, char **text, size_t *len)
     append(text, len, "\n");
 }
 
+static int linearised; /* models linearised with the poisoning allocator */
+
 /* The structured path forced, then the automatic one and two reuses. */
 static char *linearise_all(const char *path, int poison)
 {
@@ -114,6 +116,7 @@ static char *linearise_all(const char *path, int poison)
     r = NULL;
     st = eom_linearise(sys, &r);
     describe(st, r, &text, &len);
+    linearised += poison && st == EOM_OK;
     for (int i = 0; !st && i < 2; i++) {
         st = eom_linearise_into(sys, r);
         describe(st, r, &text, &len);
@@ -149,7 +152,9 @@ int main(void)
     snprintf(path, sizeof path, "%s/models", dir);
     int n = check_dir(path) + check_dir(dir) + check_dir(EOM_EXAMPLE_MODELS);
     CHECK(n > 50);
+    CHECK_MSG(linearised > 50, "%d models linearised: the comparison proves little", linearised);
     CHECK(poisoned_bytes > 0); /* the allocator was used, or the test proves nothing */
-    printf("%d model files, %zu bytes handed out NaN-filled\n", n, poisoned_bytes);
+    printf("%d model files (%d linearised), %zu bytes handed out NaN-filled\n", n, linearised,
+           poisoned_bytes);
     return test_summary("perf_unzeroed");
 }

@@ -172,6 +172,8 @@ static void failing_call(const eom_result *any)
 static void allocation_failures(const char *path, const eom_result *ref, const char *other)
 {
     long k, optional = 0; /* harmless failures before the last allocation */
+    long runs = 0;        /* ... in runs of consecutive k: one per kept copy */
+    int was_optional = 0;
     for (k = 1; k < 100000; k++) {
         rel_alloc a = {0};
         loaded l, o;
@@ -192,7 +194,10 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
          * factorisation (optional: not kept then; storage_dense.c,
          * eomi_factor_kept); the result is checked below all the same */
         int harmless = failed && st == EOM_OK;
-        optional += harmless && a.calls != fail_at;
+        int is_optional = harmless && a.calls != fail_at;
+        optional += is_optional;
+        runs += is_optional && !was_optional;
+        was_optional = is_optional;
         if (failed && !harmless) {
             CHECK_MSG(st == EOM_ERR_NOMEM, "k=%ld: %s", k, rel_status_name(st));
             CHECK(eom_result_dimension(res, EOM_DIM_STATES) == 0);
@@ -209,9 +214,13 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
     /* the first eom_linearise_into keeps a factorisation, whose copy's
      * failures must leave the call successful */
     CHECK_MSG(optional > 0, "%s: no failure of the kept factorisation's copy walked", path);
+    /* the copy's allocations follow one another: a harmless failure
+     * anywhere else would be a swallowed out-of-memory error */
+    CHECK_MSG(runs == 1, "%s: harmless failures in %ld separate runs, not the copy's one", path,
+              runs);
     printf("%s (from a result of %s): %ld allocation failures in eom_linearise_into walked, "
-           "%ld of them harmless (the kept factorisation)\n",
-           path, other, k - 1, optional);
+           "%ld of them harmless (the kept factorisation), in %ld run\n",
+           path, other, k - 1, optional, runs);
 }
 
 /* The first model after paths[0] whose result has another number of
