@@ -17,6 +17,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <lapacke.h>
+
 #include "core/coordinates.h"
 
 /* A row counts as independent of the rows picked before it when its part
@@ -27,6 +29,19 @@
  * constrained ones (round-off) and never picked. */
 #define EOMI_PICK_RTOL 1.5e-8
 #define EOMI_MOTION_RTOL 1e-10
+
+/* norm[i] = the 2-norm of row i of X (m x n, ld): la_row_norm's sums,
+ * formed column by column (contiguous). */
+static void row_norms(int m, int n, const double *X, int ld, double *norm)
+{
+    for (int i = 0; i < m; i++)
+        norm[i] = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            norm[i] += X[i + (size_t)j * ld] * X[i + (size_t)j * ld];
+    for (int i = 0; i < m; i++)
+        norm[i] = sqrt(norm[i]);
+}
 
 typedef struct picker {
     int n, k;        /* candidate rows of R (n x k, ld) */
@@ -43,38 +58,61 @@ typedef struct picker {
 /* The rest: column-pivoted QR (through la_qr_factor) of the other rows'
  * parts normal to the rows picked, each scaled by its weight: body
  * translations by 1 / (the model's length), rotations by 1, so that the
- * choice does not depend on the units (lengths in m or mm). */
+ * choice does not depend on the units (lengths in m or mm).  Rows below
+ * EOMI_MOTION_RTOL are zero columns of the QR, which it never pivots on;
+ * above EOMI_PICK_FULL_QR candidates' length k (most rows are then fixed
+ * by the constraints) they are left out, which changes only how exact
+ * ties are broken (docs/method.md "Physical coordinates"). */
+#define EOMI_PICK_FULL_QR LA_QRP_MAX
 static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 {
-    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np;
+    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
     if (want <= 0)
         return EOM_OK;
-    double *X = eomi_dalloc(al, (size_t)nc * k + 1), big = 0;
-    if (!X)
+    int *row = eomi_alloc(al, (size_t)(nc + 1) * sizeof *row); /* -1 - i: a zero column */
+    if (!row)
         return EOM_ERR_NOMEM;
-    for (int i = 0; i < nc; i++)
-        big = fmax(big, p->weight[i] * la_row_norm(k, p->R + p->nfirst + i, p->ld));
-    for (int i = 0; i < nc; i++) {
-        const double *r = p->R + p->nfirst + i;
-        double len = p->weight[i] * la_row_norm(k, r, p->ld);
-        if (!(len > EOMI_MOTION_RTOL * big))
-            continue;
-        for (int j = 0; j < k; j++)
-            v[j] = p->weight[i] * r[(size_t)j * p->ld];
-        la_orthogonalise(k, p->np, p->Q, v);
-        for (int j = 0; j < k; j++)
-            X[i + (size_t)j * nc] = v[j];
+    double big = 0, *len = la_scratch(al, (size_t)nc + 1);
+    if (!len) {
+        eomi_free(al, row);
+        return EOM_ERR_NOMEM;
     }
-    la_qr f;
-    int st = la_qr_factor(al, nc, k, X, nc, &f);
+    row_norms(nc, k, p->R + p->nfirst, p->ld, len);
+    for (int i = 0; i < nc; i++)
+        big = fmax(big, len[i] *= p->weight[i]);
+    for (int i = 0; i < nc; i++) {
+        if (len[i] > EOMI_MOTION_RTOL * big)
+            row[nx++] = i;
+        else if (k <= EOMI_PICK_FULL_QR)
+            row[nx++] = -1 - i;
+    }
+    eomi_free(al, len);
+    double *X = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
+    int st = nx < want ? EOM_ERR_NUMERICAL : X ? EOM_OK : EOM_ERR_NOMEM;
+    for (int i = 0; i < nx && !st; i++) {
+        memset(v, 0, (size_t)k * sizeof *v);
+        if (row[i] >= 0) {
+            const double *r = p->R + p->nfirst + row[i];
+            for (int j = 0; j < k; j++)
+                v[j] = p->weight[row[i]] * r[(size_t)j * p->ld];
+            la_orthogonalise(k, p->np, p->Q, v);
+        }
+        for (int j = 0; j < k; j++)
+            X[i + (size_t)j * nx] = v[j];
+    }
+    la_qr f = {0};
+    if (!st)
+        st = la_qr_factor(al, nx, k, X, nx, &f);
     eomi_free(al, X);
-    if (st)
-        return st;
-    if (f.rank < want)
-        st = EOM_ERR_NUMERICAL;
+    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(f.F[0]));
     for (int j = 0; j < want && !st; j++)
-        p->pick[p->np++] = p->nfirst + f.perm[j];
-    la_qr_free(al, &f);
+        if (fabs(f.F[j + (size_t)j * k]) > tol)
+            p->pick[p->np++] = p->nfirst + row[f.perm[j]];
+        else
+            st = EOM_ERR_NUMERICAL;
+    if (f.F)
+        la_qr_free(al, &f);
+    eomi_free(al, row);
     return st;
 }
 
@@ -234,6 +272,84 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
     return EOM_OK;
 }
 
+/* Entries of a product that are not above the round-off of their dot
+ * product are zero: |(X Y)_ij| <= ROUNDOFF(k) |X(i,:)| |Y(:,j)| (2-norms,
+ * the Cauchy-Schwarz bound; k the inner dimension, doubled for the error
+ * X and Y carry already).  Such an entry has no correct digit; zeroing it
+ * keeps the exact zeros of the model (columns of ignorable coordinates,
+ * decoupled blocks) exact, so that the analysis finds the same structural
+ * zeros in either form (docs/analysis.md). */
+#define ROUNDOFF(k) (2.0 * ((k) + 2) * DBL_EPSILON)
+
+/* Zeroes the entries of P (m x n, ld) that are not above the round-off of
+ * their dot product over k terms: rn (m) and cn (n) the norms of the
+ * factors' rows and columns. */
+static void clean(int m, int n, int k, double *P, int ld, const double *rn, const double *cn)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++)
+            if (fabs(P[i + (size_t)j * ld]) <= ROUNDOFF(k) * rn[i] * cn[j])
+                P[i + (size_t)j * ld] = 0.0;
+}
+
+/* The change of states acts on the first nr states in two parts, the
+ * positions 0:k1 and the velocities k1:nr.  Many blocks of the products
+ * are exact zeros: G and L are block lower triangular (block diagonal
+ * without a reference motion), the kinematic rows of E and A and the
+ * velocity columns of Phi are zero.  A product forms, for each group of
+ * rows (columns) of M with the same zero parts, only the terms whose two
+ * factors are not exactly zero: a dropped term adds exact zeros, so each
+ * entry is the full product's sum (docs/performance.md "Physical states
+ * on large models"), and the round-off test is the full product's. */
+typedef struct parts {
+    int k1, nr;
+    int zero[2][2]; /* block (row part, column part) of G or L is all zero */
+} parts;
+
+static void find_zero_parts(const double *X, int nr, int k1, parts *pt)
+{
+    int size[2] = {k1, nr - k1}, at[2] = {0, k1};
+    pt->k1 = k1;
+    pt->nr = nr;
+    for (int r = 0; r < 2; r++)
+        for (int c = 0; c < 2; c++)
+            pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
+}
+
+/* P (m x n, ldp) = the sum over the parts kb with use[kb] of
+ * X(:, kb) Y(kb, :) (X m x nr, Y nr x n); with both parts, one product
+ * over all nr terms, as the full product sums them. */
+static void part_product(const parts *pt, int m, int n, const int use[2], const double *X,
+                         int ldx, const double *Y, int ldy, double *P, int ldp)
+{
+    int k1 = pt->k1, nr = pt->nr;
+    if (use[0] && use[1])
+        la_gemm('N', 'N', m, n, nr, 1.0, X, ldx, Y, ldy, 0.0, P, ldp);
+    else if (use[1])
+        la_gemm('N', 'N', m, n, nr - k1, 1.0, X + (size_t)k1 * ldx, ldx, Y + k1, ldy, 0.0, P,
+                ldp);
+    else
+        la_gemm('N', 'N', m, n, use[0] ? k1 : 0, 1.0, X, ldx, Y, ldy, 0.0, P, ldp);
+}
+
+/* P (m x n, ldp) = alpha op(X) Y (op(X) m x k), written as exact zeros
+ * without a product when a factor is all zero (without a reference
+ * motion the blocks X of the kinematic rows, P T X and Z are). */
+static void product(char tx, int m, int n, int k, double alpha, const double *X, int ldx,
+                    const double *Y, int ldy, double *P, int ldp)
+{
+    int zero = tx == 'T' ? la_is_zero(k, m, X, ldx) : la_is_zero(m, k, X, ldx);
+    zero = zero || la_is_zero(k, n, Y, ldy);
+    la_gemm(tx, 'N', m, n, zero ? 0 : k, alpha, X, ldx, Y, ldy, 0.0, P, ldp);
+}
+
+/* The m x n block at X (ld) := 0 (G, Gi and L are not zeroed when made). */
+static void zero_block(int m, int n, double *X, int ld)
+{
+    for (int j = 0; j < n; j++)
+        memset(X + (size_t)j * ld, 0, (size_t)m * sizeof *X);
+}
+
 /* Velocities: the rates c' = T (X a + Y b) of the first positions whose
  * velocity parts T Y are independent, then the best conditioned; fills
  * Gi = [T 0; P T X, P T Y]. */
@@ -244,7 +360,8 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     int st = EOM_ERR_NOMEM;
     if (!R)
         return st;
-    la_gemm('N', 'N', k1, nr, k1, 1.0, w->T, k1, ss->A, nl, 0.0, R, k1);
+    product('N', k1, k1, k1, 1.0, w->T, k1, ss->A, nl, R, k1);
+    product('N', k1, k2, k1, 1.0, w->T, k1, ss->A + (size_t)k1 * nl, nl, R + (size_t)k1 * k1, k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
     double *weight = w->cand; /* free now: the weights of the completed positions */
     for (int i = w->ng; i < k1; i++)
@@ -254,6 +371,7 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     if ((st = pick_rows(m->al, &p)))
         goto done;
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
+    zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
     for (int j = 0; j < k2; j++) {
         co->vel[j] = w->pick[j];
         for (int c = 0; c < nr; c++)
@@ -264,26 +382,46 @@ done:
     return st;
 }
 
-/* inv (n x n, ld) = X^-1 for X n x n (ldx); EOM_ERR_NUMERICAL when X is
- * singular (the picks make it well conditioned). */
+/* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
+ * of X with each row scaled by a power of two to about unit length (exact,
+ * undone on inv's columns; the test below then does not depend on the
+ * units of the rows): EOM_ERR_NUMERICAL when the reciprocal condition
+ * number (LAPACK's 1-norm estimate) is not above n eps (the picks make X
+ * well conditioned). */
 static int inverse(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
 {
-    double *I = eomi_dalloc(al, (size_t)n * n + 1), *Xc = eomi_dalloc(al, (size_t)n * n + 1);
-    double *out = eomi_dalloc(al, (size_t)n * n + 1);
-    int rank = 0, st = EOM_ERR_NOMEM;
-    if (I && Xc && out) {
-        for (int i = 0; i < n; i++)
-            I[i + (size_t)i * n] = 1.0;
-        la_copy(n, n, X, ldx, Xc, n);
-        st = la_lstsq(al, n, n, n, Xc, n, I, n, out, &rank);
-        if (!st && rank < n)
-            st = EOM_ERR_NUMERICAL;
-        if (!st)
-            la_copy(n, n, out, n, inv, ld);
+    lapack_int lwork = (lapack_int)n * 64;
+    double *buf = la_scratch(al, (size_t)lwork + (size_t)n + 1);
+    lapack_int *piv = eomi_alloc(al, ((size_t)2 * n + 1) * sizeof *piv);
+    int st = buf && piv ? EOM_OK : EOM_ERR_NOMEM;
+    if (st)
+        goto done;
+    double *scale = buf + lwork, anorm = 0, rcond = 0;
+    for (int i = 0; i < n; i++) {
+        int e;
+        frexp(la_row_norm(n, X + i, ldx), &e);
+        scale[i] = ldexp(1.0, -e);
     }
-    eomi_free(al, I);
-    eomi_free(al, Xc);
-    eomi_free(al, out);
+    for (int j = 0; j < n; j++) {
+        double sum = 0;
+        for (int i = 0; i < n; i++)
+            sum += fabs(inv[i + (size_t)j * ld] = scale[i] * X[i + (size_t)j * ldx]);
+        anorm = fmax(anorm, sum);
+    }
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, inv, ld, piv) != 0 ||
+        LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, inv, ld, anorm, &rcond, buf, piv + n) !=
+            0 ||
+        !(rcond > n * DBL_EPSILON) ||
+        LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, inv, ld, piv, buf, lwork) != 0) {
+        st = EOM_ERR_NUMERICAL;
+        goto done;
+    }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            inv[i + (size_t)j * ld] *= scale[j];
+done:
+    eomi_free(al, buf);
+    eomi_free(al, piv);
     return st;
 }
 
@@ -301,12 +439,18 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     if ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)) ||
         (st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi, nr)))
         goto done;
-    la_gemm('N', 'N', k2, k1, k1, 1.0, w->Gi + k1, nr, Ti, nr, 0.0, Z, k2);
-    la_gemm('N', 'N', k2, k1, k2, -1.0, Lbi, nr, Z, k2, 0.0, w->G + k1, nr);
-    la_gemm('N', 'N', k2, k1, nr, 1.0, ss->E + k1, nl, w->G, nr, 0.0, Z, k2);
-    la_gemm('N', 'N', k2, k1, k1, 1.0, Z, k2, w->T, k1, 0.0, ZT, k2);
+    zero_block(k1, k2, w->G + (size_t)k1 * nr, nr);
+    zero_block(k1, k2, w->L + (size_t)k1 * nr, nr);
+    product('N', k2, k1, k1, 1.0, w->Gi + k1, nr, Ti, nr, Z, k2);
+    product('N', k2, k1, k2, -1.0, Lbi, nr, Z, k2, w->G + k1, nr);
+    parts pt = {.k1 = k1, .nr = nr};
+    int use[2] = {!la_is_zero(k2, k1, ss->E + k1, nl),
+                  !la_is_zero(k2, k2, ss->E + k1 + (size_t)k1 * nl, nl) &&
+                      !la_is_zero(k2, k1, w->G + k1, nr)};
+    part_product(&pt, k2, k1, use, ss->E + k1, nl, w->G, nr, Z, k2);
+    product('N', k2, k1, k1, 1.0, Z, k2, w->T, k1, ZT, k2);
     la_copy(k1, k1, w->T, k1, w->L, nr);
-    la_gemm('T', 'N', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, 0.0, w->L + k1, nr);
+    product('T', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, w->L + k1, nr);
     for (int i = 0; i < k2; i++)
         for (int j = 0; j < k2; j++)
             w->L[k1 + i + (size_t)(k1 + j) * nr] = Lbi[j + (size_t)i * nr];
@@ -317,50 +461,149 @@ done:
     return st;
 }
 
-/* Entries of a product that are not above the round-off of their dot
- * product are zero: |(X Y)_ij| <= ROUNDOFF(k) |X(i,:)| |Y(:,j)| (2-norms,
- * the Cauchy-Schwarz bound; k the inner dimension, doubled for the error
- * X and Y carry already).  Such an entry has no correct digit; zeroing it
- * keeps the exact zeros of the model (columns of ignorable coordinates,
- * decoupled blocks) exact, so that the analysis finds the same structural
- * zeros in either form (docs/analysis.md). */
-#define ROUNDOFF(k) (2.0 * ((k) + 2) * DBL_EPSILON)
-
-/* P (m x n, ld) = X Y with X m x k (ldx), Y k x n (ldy), its round-off
- * zeroed; rn (m) and cn (n): room for the norms. */
-static void clean_product(int m, int n, int k, const double *X, int ldx, const double *Y,
-                          int ldy, double *P, int ld, double *rn, double *cn)
+/* What exact_form leaves of E' = L E G: rows nr.. of E G, and rows
+ * k1:nr, columns k1.. of L (E G). */
+static int wanted(char side, int e_form, int index, const parts *pt)
 {
-    la_gemm('N', 'N', m, n, k, 1.0, X, ldx, Y, ldy, 0.0, P, ld);
-    for (int i = 0; i < m; i++)
-        rn[i] = la_row_norm(k, X + i, ldx);
-    for (int j = 0; j < n; j++)
-        cn[j] = la_row_norm(k, Y + (size_t)j * ldy, 1);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < m; i++)
-            if (fabs(P[i + (size_t)j * ld]) <= ROUNDOFF(k) * rn[i] * cn[j])
-                P[i + (size_t)j * ld] = 0.0;
+    if (!e_form)
+        return 3;
+    if (side == 'R')
+        return index < pt->nr ? 2 : 3;
+    return index < pt->k1 ? 0 : 2;
+}
+
+/* The key of each row ('R') or column ('L') of M (rows x cols, ld) over
+ * the nr states: bit 0 its position part is not all zero, bit 1 its
+ * velocity part; bits 2, 3 which parts of the result are wanted. */
+static void part_keys(char side, int e_form, const parts *pt, int count, const double *M, int ld,
+                      int *key)
+{
+    size_t row = side == 'R' ? 1 : (size_t)ld, col = side == 'R' ? (size_t)ld : 1;
+    for (int i = 0; i < count; i++)
+        key[i] = wanted(side, e_form, i, pt) << 2;
+    for (int a = 0; a < (side == 'R' ? pt->nr : count); a++) /* in memory order */
+        for (int b = 0; b < (side == 'R' ? count : pt->nr); b++) {
+            int i = side == 'R' ? b : a, c = side == 'R' ? a : b;
+            if (M[i * row + c * col] != 0)
+                key[i] |= c < pt->k1 ? 1 : 2;
+        }
+}
+
+typedef struct group {
+    int n, *index; /* the rows ('R') or columns ('L') of M in the group */
+    double *X, *P, *norm;
+} group;
+
+/* use[b][kb]: the part b of the result (columns for 'R', rows for 'L')
+ * takes the term kb: it is wanted, M's part kb is not all zero, nor is
+ * the block of G or L; 0 when no part takes any term. */
+static int uses(char side, const parts *pt, int key, int use[2][2])
+{
+    int any = 0;
+    for (int b = 0; b < 2; b++)
+        for (int kb = 0; kb < 2; kb++) {
+            int zero = side == 'R' ? pt->zero[kb][b] : pt->zero[b][kb];
+            use[b][kb] = key >> 2 & 1 << b && key & 1 << kb && !zero;
+            any |= use[b][kb];
+        }
+    return any;
+}
+
+/* One group of rows: M(rows, 0:nr) := M(rows, 0:nr) G, part by part. */
+static void right_group(const parts *pt, int key, group *g, double *M, int ld, const double *G,
+                        const double *cn)
+{
+    int nr = pt->nr, at[2] = {0, pt->k1}, size[2] = {pt->k1, nr - pt->k1}, use[2][2];
+    int any = uses('R', pt, key, use);
+    if (any) {
+        for (int c = 0; c < nr; c++)
+            for (int i = 0; i < g->n; i++)
+                g->X[i + (size_t)c * g->n] = M[g->index[i] + (size_t)c * ld];
+        row_norms(g->n, nr, g->X, g->n, g->norm);
+    }
+    for (int cb = 0; cb < 2; cb++) {
+        if (!(key >> 2 & 1 << cb))
+            continue;
+        double *out = M + (size_t)at[cb] * ld;
+        if (!use[cb][0] && !use[cb][1]) { /* exact zeros, as the full product's */
+            for (int c = 0; c < size[cb]; c++)
+                for (int i = 0; i < g->n; i++)
+                    out[g->index[i] + (size_t)c * ld] = 0.0;
+            continue;
+        }
+        part_product(pt, g->n, size[cb], use[cb], g->X, g->n, G + (size_t)at[cb] * nr, nr,
+                     g->P, g->n);
+        clean(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        for (int c = 0; c < size[cb]; c++)
+            for (int i = 0; i < g->n; i++)
+                out[g->index[i] + (size_t)c * ld] = g->P[i + (size_t)c * g->n];
+    }
+}
+
+/* One group of columns: M(0:nr, cols) := L M(0:nr, cols), part by part. */
+static void left_group(const parts *pt, int key, group *g, double *M, int ld, const double *L,
+                       const double *rn)
+{
+    int nr = pt->nr, at[2] = {0, pt->k1}, size[2] = {pt->k1, nr - pt->k1}, use[2][2];
+    int any = uses('L', pt, key, use);
+    for (int j = 0; j < g->n && any; j++) {
+        memcpy(g->X + (size_t)j * nr, M + (size_t)g->index[j] * ld, (size_t)nr * sizeof *M);
+        g->norm[j] = la_row_norm(nr, g->X + (size_t)j * nr, 1);
+    }
+    for (int rb = 0; rb < 2; rb++) {
+        if (!(key >> 2 & 1 << rb))
+            continue;
+        if (!use[rb][0] && !use[rb][1]) { /* exact zeros, as the full product's */
+            for (int j = 0; j < g->n; j++)
+                memset(M + at[rb] + (size_t)g->index[j] * ld, 0, (size_t)size[rb] * sizeof *M);
+            continue;
+        }
+        part_product(pt, size[rb], g->n, use[rb], L + at[rb], nr, g->X, nr, g->P, size[rb]);
+        clean(size[rb], g->n, nr, g->P, size[rb], rn + at[rb], g->norm);
+        for (int j = 0; j < g->n; j++)
+            memcpy(M + at[rb] + (size_t)g->index[j] * ld, g->P + (size_t)j * size[rb],
+                   (size_t)size[rb] * sizeof *M);
+    }
 }
 
 /* The first nr columns (side 'R': := themselves times X) or rows ('L':
- * := X times them) of M (rows x cols, ld), X nr x nr. */
+ * := X times them) of M (rows x cols, ld), X nr x nr, group by group;
+ * e_form: M is E, of which only what exact_form keeps is formed. */
 static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
-                 const double *X, int nr)
+                 const double *X, const parts *pt, int e_form)
 {
-    int m = side == 'R' ? rows : nr, n = side == 'R' ? nr : cols;
-    if (m == 0 || n == 0 || nr == 0)
+    int nr = pt->nr, count = side == 'R' ? rows : cols;
+    if (rows == 0 || cols == 0 || nr == 0)
         return EOM_OK;
-    double *t = eomi_dalloc(al, (size_t)m * n + m + n);
-    if (!t)
-        return EOM_ERR_NOMEM;
-    double *rn = t + (size_t)m * n, *cn = rn + m;
-    la_copy(m, n, M, ld, t, m);
+    double *t = la_scratch(al, (size_t)2 * count * nr + count + nr);
+    int *key = eomi_alloc(al, (size_t)2 * count * sizeof *key);
+    int st = t && key ? EOM_OK : EOM_ERR_NOMEM;
+    if (st)
+        goto done;
+    double *xn = t + (size_t)2 * count * nr; /* norms of X's columns ('R') or rows */
     if (side == 'R')
-        clean_product(m, n, nr, t, m, X, nr, M, ld, rn, cn);
+        for (int j = 0; j < nr; j++)
+            xn[j] = la_row_norm(nr, X + (size_t)j * nr, 1);
     else
-        clean_product(m, n, nr, X, nr, t, m, M, ld, rn, cn);
+        row_norms(nr, nr, X, nr, xn);
+    part_keys(side, e_form, pt, count, M, ld, key);
+    for (int k = 4; k < 16; k++) {
+        group g = {.n = 0, .index = key + count, .X = t, .norm = xn + nr};
+        for (int i = 0; i < count; i++)
+            if (key[i] == k)
+                g.index[g.n++] = i;
+        if (!g.n)
+            continue;
+        g.P = t + (size_t)g.n * nr;
+        if (side == 'R')
+            right_group(pt, k, &g, M, ld, X, xn);
+        else
+            left_group(pt, k, &g, M, ld, X, xn);
+    }
+done:
     eomi_free(al, t);
-    return EOM_OK;
+    eomi_free(al, key);
+    return st;
 }
 
 /* E' = [I 0; 0 M'] on the motion states holds exactly in exact
@@ -385,23 +628,26 @@ static void exact_form(eomi_ss *ss, int k1, int nr)
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
-    int nr = w->nr, nl = ss->nl, ns = ss->nr;
-    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, nr);
+    int nl = ss->nl, ns = ss->nr;
+    parts g, l;
+    find_zero_parts(w->G, w->nr, w->k1, &g);
+    find_zero_parts(w->L, w->nr, w->k1, &l);
+    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, 1);
     if (!st)
-        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, nr);
+        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, 0);
     if (!st)
-        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, nr);
+        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, 0);
     if (!st)
-        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, nr);
+        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, 0);
     ss->phi_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, nr);
+        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, &l, 1);
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, nr);
+        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, &l, 0);
     if (!st)
-        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, nr);
+        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, &l, 0);
     if (!st)
-        exact_form(ss, w->k1, nr);
+        exact_form(ss, w->k1, w->nr);
     return st;
 }
 
@@ -426,11 +672,11 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     w.which = eomi_alloc(al, (size_t)(n + 1) * sizeof *w.which);
     w.dep = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.dep);
     w.pick = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.pick);
-    w.cand = eomi_dalloc(al, (size_t)nc * k1 + 1);
-    w.T = eomi_dalloc(al, (size_t)k1 * k1 + 1);
-    w.Gi = eomi_dalloc(al, (size_t)nr * nr + 1);
-    w.G = eomi_dalloc(al, (size_t)nr * nr + 1);
-    w.L = eomi_dalloc(al, (size_t)nr * nr + 1);
+    w.cand = la_scratch(al, (size_t)nc * k1 + 1);
+    w.T = la_scratch(al, (size_t)k1 * k1 + 1);
+    w.Gi = la_scratch(al, (size_t)nr * nr + 1);
+    w.G = la_scratch(al, (size_t)nr * nr + 1);
+    w.L = la_scratch(al, (size_t)nr * nr + 1);
     w.weight = eomi_dalloc(al, (size_t)w.n6 + 1);
     int st = EOM_ERR_NOMEM;
     if (!w.which || !w.dep || !w.pick || !w.cand || !w.T || !w.Gi || !w.G || !w.L || !w.weight)
