@@ -213,6 +213,7 @@ typedef struct work {
     double *Gi, *G, *L; /* nr x nr */
     double *weight;     /* n6: 1 / length for translations, 1 for rotations */
     int *which, *dep, *pick;
+    int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
 } work;
 
 static void free_work(const eomi_allocator *al, work *w)
@@ -350,6 +351,16 @@ static void zero_block(int m, int n, double *X, int ld)
         memset(X + (size_t)j * ld, 0, (size_t)m * sizeof *X);
 }
 
+/* 1 when the n x n block at X (ld) is exactly the identity. */
+static int is_identity(int n, const double *X, int ld)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            if (X[i + (size_t)j * ld] != (i == j))
+                return 0;
+    return 1;
+}
+
 /* Velocities: the rates c' = T (X a + Y b) of the first positions whose
  * velocity parts T Y are independent, then the best conditioned; fills
  * Gi = [T 0; P T X, P T Y]. */
@@ -361,7 +372,12 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     if (!R)
         return st;
     product('N', k1, k1, k1, 1.0, w->T, k1, ss->A, nl, R, k1);
-    product('N', k1, k2, k1, 1.0, w->T, k1, ss->A + (size_t)k1 * nl, nl, R + (size_t)k1 * k1, k1);
+    w->unit = k1 == k2 && la_is_zero(k1, k1, ss->A, nl) && is_identity(k1, ss->A + (size_t)k1 * nl, nl);
+    if (w->unit) /* T Y = T, as the product gives it */
+        la_copy(k1, k1, w->T, k1, R + (size_t)k1 * k1, k1);
+    else
+        product('N', k1, k2, k1, 1.0, w->T, k1, ss->A + (size_t)k1 * nl, nl, R + (size_t)k1 * k1,
+                k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
     double *weight = w->cand; /* free now: the weights of the completed positions */
     for (int i = w->ng; i < k1; i++)
@@ -436,8 +452,12 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     if (!Z || !ZT)
         goto done;
     double *Ti = w->G, *Lbi = w->G + k1 + (size_t)k1 * nr; /* T^-1, Lb^-1 (ld nr) */
-    if ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)) ||
-        (st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi, nr)))
+    if ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)))
+        goto done;
+    if (w->unit) /* Lb = P T: Lb^-1 = T^-1 P^T */
+        for (int j = 0; j < k2; j++)
+            memcpy(Lbi + (size_t)j * nr, Ti + (size_t)w->pick[j] * nr, (size_t)k1 * sizeof *Ti);
+    else if ((st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi, nr)))
         goto done;
     zero_block(k1, k2, w->G + (size_t)k1 * nr, nr);
     zero_block(k1, k2, w->L + (size_t)k1 * nr, nr);
@@ -461,26 +481,29 @@ done:
     return st;
 }
 
-/* What exact_form leaves of E' = L E G: rows nr.. of E G, and rows
- * k1:nr, columns k1.. of L (E G). */
-static int wanted(char side, int e_form, int index, const parts *pt)
+/* What a product forms of M: all of it; of E (FORM_E) what exact_form
+ * leaves of E' = L E G: rows nr.. of E G, and rows k1:nr, columns k1.. of
+ * L (E G); of A with unit kinematic rows (FORM_KINEMATIC) all but the
+ * rows 0:k1, columns 0:nr of L (A G), which kinematic_form writes. */
+enum { FORM_ALL, FORM_E, FORM_KINEMATIC };
+static int wanted(char side, int form, int index, const parts *pt)
 {
-    if (!e_form)
-        return 3;
-    if (side == 'R')
+    if (form == FORM_E)
+        return side == 'R' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 2;
+    if (form == FORM_KINEMATIC && side == 'L')
         return index < pt->nr ? 2 : 3;
-    return index < pt->k1 ? 0 : 2;
+    return 3;
 }
 
 /* The key of each row ('R') or column ('L') of M (rows x cols, ld) over
  * the nr states: bit 0 its position part is not all zero, bit 1 its
  * velocity part; bits 2, 3 which parts of the result are wanted. */
-static void part_keys(char side, int e_form, const parts *pt, int count, const double *M, int ld,
+static void part_keys(char side, int form, const parts *pt, int count, const double *M, int ld,
                       int *key)
 {
     size_t row = side == 'R' ? 1 : (size_t)ld, col = side == 'R' ? (size_t)ld : 1;
     for (int i = 0; i < count; i++)
-        key[i] = wanted(side, e_form, i, pt) << 2;
+        key[i] = wanted(side, form, i, pt) << 2;
     for (int a = 0; a < (side == 'R' ? pt->nr : count); a++) /* in memory order */
         for (int b = 0; b < (side == 'R' ? count : pt->nr); b++) {
             int i = side == 'R' ? b : a, c = side == 'R' ? a : b;
@@ -568,9 +591,9 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
 
 /* The first nr columns (side 'R': := themselves times X) or rows ('L':
  * := X times them) of M (rows x cols, ld), X nr x nr, group by group;
- * e_form: M is E, of which only what exact_form keeps is formed. */
+ * form: what of M is formed (FORM_*). */
 static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
-                 const double *X, const parts *pt, int e_form)
+                 const double *X, const parts *pt, int form)
 {
     int nr = pt->nr, count = side == 'R' ? rows : cols;
     if (rows == 0 || cols == 0 || nr == 0)
@@ -586,7 +609,7 @@ static int apply(const eomi_allocator *al, char side, int rows, int cols, double
             xn[j] = la_row_norm(nr, X + (size_t)j * nr, 1);
     else
         row_norms(nr, nr, X, nr, xn);
-    part_keys(side, e_form, pt, count, M, ld, key);
+    part_keys(side, form, pt, count, M, ld, key);
     for (int k = 4; k < 16; k++) {
         group g = {.n = 0, .index = key + count, .X = t, .norm = xn + nr};
         for (int i = 0; i < count; i++)
@@ -625,6 +648,17 @@ static void exact_form(eomi_ss *ss, int k1, int nr)
         }
 }
 
+/* With unit kinematic rows (a' = b) the kinematic rows of A' = L A G
+ * are T Y Lb^-1 = T T^-1 P^T = [0 P^T] exactly: c' is the velocity state
+ * of each coordinate. */
+static void kinematic_form(eomi_ss *ss, const work *w)
+{
+    for (int c = 0; c < w->nr; c++)
+        memset(ss->A + (size_t)c * ss->nl, 0, (size_t)w->k1 * sizeof *ss->A);
+    for (int j = 0; j < w->k2; j++)
+        ss->A[w->pick[j] + (size_t)(w->k1 + j) * ss->nl] = 1.0;
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
@@ -632,22 +666,25 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     parts g, l;
     find_zero_parts(w->G, w->nr, w->k1, &g);
     find_zero_parts(w->L, w->nr, w->k1, &l);
-    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, 1);
+    int kinematic = w->unit ? FORM_KINEMATIC : FORM_ALL;
+    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
-        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, 0);
+        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, FORM_ALL);
     if (!st)
-        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, 0);
+        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
     if (!st)
-        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, 0);
+        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, FORM_ALL);
     ss->phi_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, &l, 1);
+        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, &l, 0);
+        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
     if (!st)
-        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, &l, 0);
+        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
     if (!st)
         exact_form(ss, w->k1, w->nr);
+    if (!st && kinematic)
+        kinematic_form(ss, w);
     return st;
 }
 
