@@ -372,7 +372,8 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     if (!R)
         return st;
     product('N', k1, k1, k1, 1.0, w->T, k1, ss->A, nl, R, k1);
-    w->unit = k1 == k2 && la_is_zero(k1, k1, ss->A, nl) && is_identity(k1, ss->A + (size_t)k1 * nl, nl);
+    w->unit = k1 == k2 && la_is_zero(k1, k1, ss->A, nl) &&
+              is_identity(k1, ss->A + (size_t)k1 * nl, nl);
     if (w->unit) /* T Y = T, as the product gives it */
         la_copy(k1, k1, w->T, k1, R + (size_t)k1 * k1, k1);
     else
@@ -384,7 +385,11 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
     picker p = {.n = k1, .k = k2, .R = R + (size_t)k1 * k1, .ld = k1, .nfirst = w->ng,
                 .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
-    if ((st = pick_rows(m->al, &p)))
+    st = EOM_OK;
+    if (w->unit) /* T Y = T: the picks would be the positions' own, in order */
+        for (int j = 0; j < k2; j++)
+            w->pick[j] = j;
+    else if ((st = pick_rows(m->al, &p)))
         goto done;
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
     zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
@@ -501,15 +506,25 @@ static int wanted(char side, int form, int index, const parts *pt)
 static void part_keys(char side, int form, const parts *pt, int count, const double *M, int ld,
                       int *key)
 {
-    size_t row = side == 'R' ? 1 : (size_t)ld, col = side == 'R' ? (size_t)ld : 1;
     for (int i = 0; i < count; i++)
         key[i] = wanted(side, form, i, pt) << 2;
-    for (int a = 0; a < (side == 'R' ? pt->nr : count); a++) /* in memory order */
-        for (int b = 0; b < (side == 'R' ? count : pt->nr); b++) {
-            int i = side == 'R' ? b : a, c = side == 'R' ? a : b;
-            if (M[i * row + c * col] != 0)
-                key[i] |= c < pt->k1 ? 1 : 2;
+    if (side == 'R') { /* column by column, in memory order */
+        for (int c = 0; c < pt->nr; c++) {
+            const double *col = M + (size_t)c * ld;
+            int bit = c < pt->k1 ? 1 : 2;
+            for (int i = 0; i < count; i++)
+                key[i] |= col[i] != 0 ? bit : 0;
         }
+        return;
+    }
+    for (int i = 0; i < count; i++) {
+        const double *col = M + (size_t)i * ld;
+        for (int c = 0; c < pt->nr; c++)
+            if (col[c] != 0) {
+                key[i] |= c < pt->k1 ? 1 : 2;
+                c = c < pt->k1 ? pt->k1 - 1 : pt->nr; /* on to the next part */
+            }
+    }
 }
 
 typedef struct group {

@@ -4,13 +4,14 @@
  * dependent and excess coordinate sets (an error naming them), names;
  * every example model: eigenvalues and G(jw) the same with physical and
  * orthonormal coordinates; the benchmark bicycle in roll and steer equal
- * to Meijaard et al.'s matrices.
+ * to Meijaard et al.'s matrices; a 160-link chain in its link rotations.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
 #include <dirent.h>
 
 #include "eom/eom_analysis.h"
+#include "chain_model.h"
 #include "eom/eom_json.h"
 #include "match_util.h"
 #include "phys_util.h"
@@ -403,6 +404,65 @@ static void benchmark_bicycle(void)
     eom_json_model_free(model);
 }
 
+/* ---- a long chain (docs/performance.md "Physical states on large
+ * models") ----
+ *
+ * chain_build(160): more than 128 degrees of freedom (the positions' QR
+ * without the rows the constraints fix), holonomic without a reference
+ * motion (unit kinematic rows).  The positions are the 160 link rotations
+ * link*.ry, each once, the velocities their rates in the same order; the
+ * kinematic rows are exactly [0 I] (the full products left 1 +- 1 ulp);
+ * E = [I 0; 0 M'] with M' symmetric; Phi is the chain's kinematics in
+ * absolute angles, from the geometry alone: link b's centre, (b + 1/2) l
+ * along x, moves along z by -l (theta_0 + .. + theta_{b-1}) - l/2
+ * theta_b and turns about y by theta_b. */
+static double chain_motion(int row, int link, double l)
+{
+    int b = row / 6, axis = row % 6;
+    if (axis == 2)
+        return link < b ? -l : link == b ? -0.5 * l : 0.0;
+    return axis == 4 && link == b ? 1.0 : 0.0;
+}
+
+static void long_chain(void)
+{
+    const int n = 160;
+    const double l = 0.5;
+    eom_system *s = chain_build(n, l, 1.0, 1000.0);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_OK);
+    int ns = r ? eom_result_dimension(r, EOM_DIM_STATES) : 0, rows = 0;
+    CHECK_MSG(ns == 2 * n, "chain: %d states", ns);
+    const double *A = r ? eom_result_matrix(r, EOM_A, NULL, NULL) : NULL;
+    const double *E = r ? eom_result_matrix(r, EOM_E, NULL, NULL) : NULL;
+    const double *Phi = r ? eom_result_matrix(r, EOM_PHI, &rows, NULL) : NULL;
+    int link[160], seen[160] = {0}, kinematic = 1, form = 1, far = 0;
+    for (int i = 0; i < n && ns == 2 * n; i++) {
+        const char *name = eom_result_state_name(r, i);
+        char rate[64];
+        int ok = sscanf(name, "link%d.ry", &link[i]) == 1 && link[i] >= 0 && link[i] < n;
+        CHECK_MSG(ok && !seen[link[i]]++, "chain: position %d is '%s'", i, name);
+        link[i] = ok ? link[i] : 0;
+        snprintf(rate, sizeof rate, "%s'", name);
+        CHECK_MSG(strcmp(eom_result_state_name(r, n + i), rate) == 0,
+                  "chain: velocity %d is '%s', not '%s'", i, eom_result_state_name(r, n + i), rate);
+        for (int j = 0; j < ns; j++) {
+            kinematic &= M_AT(A, ns, i, j) == (j == n + i);
+            form &= M_AT(E, ns, i, j) == (i == j) && M_AT(E, ns, j, i) == (i == j);
+            form &= j < n || M_AT(E, ns, n + i, j) == M_AT(E, ns, j, n + i);
+        }
+        for (int row = 0; row < rows; row++)
+            far += fabs(M_AT(Phi, rows, row, i) - chain_motion(row, link[i], l)) > 1e-12 ||
+                   M_AT(Phi, rows, row, n + i) != 0;
+    }
+    CHECK_MSG(kinematic, "chain: the kinematic rows of A are not exactly [0 I]");
+    CHECK_MSG(form, "chain: E is not [I 0; 0 M'] with M' symmetric");
+    CHECK_MSG(rows == 6 * n && far == 0, "chain: %d entries of Phi off the chain's kinematics",
+              far);
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
 int main(void)
 {
     pendulum_closed_form(2.0, 0.0, 1.0, 9.81);
@@ -412,5 +472,6 @@ int main(void)
     bad_sets();
     example_models();
     benchmark_bicycle();
+    long_chain();
     return test_summary("coordinates");
 }
