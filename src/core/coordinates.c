@@ -519,7 +519,7 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
     }
     for (int i = 0; i < count; i++) {
         const double *col = M + (size_t)i * ld;
-        for (int c = 0; c < pt->nr; c++)
+        for (int c = 0; c < pt->nr && key[i]; c++) /* unwanted columns are not read */
             if (col[c] != 0) {
                 key[i] |= c < pt->k1 ? 1 : 2;
                 c = c < pt->k1 ? pt->k1 - 1 : pt->nr; /* on to the next part */
@@ -610,29 +610,36 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
 static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
                  const double *X, const parts *pt, int form)
 {
-    int nr = pt->nr, count = side == 'R' ? rows : cols;
+    int nr = pt->nr, count = side == 'R' ? rows : cols, size[16] = {0}, most = 0, use[2][2];
     if (rows == 0 || cols == 0 || nr == 0)
         return EOM_OK;
-    double *t = la_scratch(al, (size_t)2 * count * nr + count + nr);
     int *key = eomi_alloc(al, (size_t)2 * count * sizeof *key);
-    int st = t && key ? EOM_OK : EOM_ERR_NOMEM;
+    if (!key)
+        return EOM_ERR_NOMEM;
+    part_keys(side, form, pt, count, M, ld, key);
+    for (int i = 0; i < count; i++)
+        size[key[i]]++;
+    for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
+        if (size[k] > most && uses(side, pt, k, use))
+            most = size[k];
+    double *t = la_scratch(al, (size_t)2 * most * nr + most + nr);
+    int st = t ? EOM_OK : EOM_ERR_NOMEM;
     if (st)
         goto done;
-    double *xn = t + (size_t)2 * count * nr; /* norms of X's columns ('R') or rows */
+    double *xn = t + (size_t)2 * most * nr; /* norms of X's columns ('R') or rows */
     if (side == 'R')
         for (int j = 0; j < nr; j++)
             xn[j] = la_row_norm(nr, X + (size_t)j * nr, 1);
     else
         row_norms(nr, nr, X, nr, xn);
-    part_keys(side, form, pt, count, M, ld, key);
     for (int k = 4; k < 16; k++) {
         group g = {.n = 0, .index = key + count, .X = t, .norm = xn + nr};
-        for (int i = 0; i < count; i++)
+        for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
         if (!g.n)
             continue;
-        g.P = t + (size_t)g.n * nr;
+        g.P = t + (size_t)(g.n <= most ? g.n : 0) * nr; /* larger: a group of zeros */
         if (side == 'R')
             right_group(pt, k, &g, M, ld, X, xn);
         else
