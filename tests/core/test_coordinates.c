@@ -10,8 +10,8 @@
 #include <complex.h>
 #include <dirent.h>
 
-#include "eom/eom_analysis.h"
 #include "chain_model.h"
+#include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "match_util.h"
 #include "phys_util.h"
