@@ -327,7 +327,11 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
         return EOM_OK;
     /* workspace of the blocked Hessenberg routines: 64 columns' worth */
     size_t lwork = 64 * (size_t)(n > m ? (n > p ? n : p) : (m > p ? m : p)) + 1;
-    size_t lane_size = 2 * (nn + nm) * FREQ_LANES;
+    /* the lanes hold 4 copies of the system: worth it while they stay in
+     * cache (n up to about 250), and not to be 4 times the memory of a
+     * large one, which one frequency at a time solves with the same bits */
+    int use_lanes = side_by_side && 2 * (nn + nm) * FREQ_LANES * sizeof(double) <= (4u << 20);
+    size_t lane_size = use_lanes ? 2 * (nn + nm) * FREQ_LANES : 0;
     /* not zeroed: every entry is written before it is read (H's below its
      * subdiagonal by hessenberg, W's and the lanes' above it by each solve) */
     double *w = la_scratch(al, nn + nm + (size_t)p * n + n + 1 + lwork + lane_size);
@@ -345,11 +349,14 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
     status = hessenberg(n, m, p, H, Bt, Ct, tau, work, (lapack_int)lwork);
     if (status)
         goto done;
-    for (int f0 = 0; f0 < nf; f0 += FREQ_LANES) {
+    for (int f = 0; !use_lanes && f < nf; f++)
+        solve_one(n, m, p, H, Bt, Ct, ex->D, two_pi * freq[f], W, W + nn,
+                  fresp + 2 * pm * (size_t)f);
+    for (int f0 = 0; use_lanes && f0 < nf; f0 += FREQ_LANES) {
         double om[FREQ_LANES];
         for (int b = 0; b < FREQ_LANES; b++) { /* a short last batch repeats its last */
             om[b] = two_pi * freq[f0 + b < nf ? f0 + b : nf - 1];
-            L.ok[b] = side_by_side != 0; /* 0: the reference, all by solve_one */
+            L.ok[b] = 1;
         }
         lanes_start(n, m, H, Bt, om, &L);
         for (int k = 0; k + 1 < n; k++)

@@ -129,9 +129,10 @@ void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
 /* G(j 2 pi f) = D + C (j 2 pi f I - A)^-1 B of the explicit system ex at
  * the nf frequencies freq (Hz) into fresp (2 p m doubles each, complex
  * p x m column-major; NaN where the matrix is exactly singular),
- * through the Hessenberg form of A (freq.c), side_by_side 1
- * (0: one frequency at a time, the reference of tests/perf/
- * test_freq_lanes.c; the same bits).  EOM_OK, EOM_ERR_NOMEM or
+ * through the Hessenberg form of A (freq.c), side_by_side 1: four
+ * frequencies at a time while the four copies take at most 4 MiB (0, or
+ * a larger system: one frequency at a time, the reference of
+ * tests/perf/test_freq_lanes.c; the same bits).  EOM_OK, EOM_ERR_NOMEM or
  * EOM_ERR_NUMERICAL (the reduction failed). */
 int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const double *freq,
                        double *fresp, int side_by_side);

@@ -109,6 +109,8 @@ static int parse_sweep(options *o, const char *arg)
     return EOMCLI_OK;
 }
 
+_Static_assert(EOMB_THREADS_MAX == 64, "take_jobs' message says 1 to 64");
+
 static int take_jobs(options *o, const char *val)
 {
     char *e;

@@ -424,14 +424,16 @@ void eomcli_point_caption(const eom_json_model *model, const char *name, double 
 void eomcli_single_threaded_blas(void)
 {
     void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    /* OpenBLAS's own call before a fork: it joins the server threads, which
-     * otherwise spin (sched_yield) on a core of their own for the first
-     * 2^28 cycles of the process, about 0.13 s here, against the caller's
-     * threads; a later threaded call would start them again. */
-    int (*stop_servers)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
     if (!set)
         return;
     set(1);
+    /* OpenBLAS's own call before a fork: it joins the server threads, which
+     * otherwise spin (sched_yield) on a core of their own for the first
+     * 2^28 cycles of the process, about 0.13 s here, against the caller's
+     * threads; a later threaded call would start them again.  Exported by
+     * libopenblas but declared in no header: optional (without it, only
+     * speed is lost). */
+    int (*stop_servers)(void) = (int (*)(void))dlsym(RTLD_DEFAULT, "blas_thread_shutdown_");
     if (stop_servers)
         stop_servers();
 }

@@ -32,8 +32,9 @@
 
 typedef struct slot {
     FILE *m;   /* a memory stream over buf, or NULL */
-    char *buf; /* the point's text (len bytes) */
-    size_t len;
+    char *buf; /* the point's text (the first end bytes) */
+    size_t len; /* the stream's own size, which a rewind need not update */
+    off_t end;
     int direct; /* no text in buf: format the point when it is written */
     int ready;
 } slot;
@@ -59,7 +60,9 @@ static void format_one(queue *q, int i)
         return;
     rewind(s->m);
     q->text(s->m, i, q->ctx);
-    if (fflush(s->m) == 0 && !ferror(s->m)) {
+    /* the position, not len: POSIX leaves len after a rewind to the
+     * library (glibc updates it at every flush, musl need not) */
+    if (fflush(s->m) == 0 && !ferror(s->m) && (s->end = ftello(s->m)) >= 0) {
         s->direct = 0;
     } else { /* a failed stream is not reused */
         fclose(s->m);
@@ -72,10 +75,12 @@ static void format_one(queue *q, int i)
 static void write_one(queue *q, int i)
 {
     const slot *s = &q->slots[i % q->window];
+    if (ferror(q->fp)) /* the file is lost already: its commit reports it */
+        return;
     if (s->direct)
         q->text(q->fp, i, q->ctx);
     else
-        fwrite(s->buf, 1, s->len, q->fp);
+        fwrite(s->buf, 1, (size_t)s->end, q->fp);
 }
 
 /* The loop of every thread (under the lock but while formatting or

@@ -627,9 +627,11 @@ static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncol
 {
     int n6 = e->n6, k1 = e->k1;
     int st = la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
-    if (st || e->null_len == 1.0 || k1 == 0)
+    if (st || e->null_len == 1.0)
         return st;
     eomi_null_scale_rows(e->null_len, n6, ncols, W, ldw);
+    if (k1 == 0) /* null(J) = {0}: D Z is the only solution */
+        return EOM_OK;
     double *T = la_scratch(al, (size_t)k1 * ncols + 1);
     if (!T)
         return EOM_ERR_NOMEM;

@@ -487,11 +487,6 @@ static int sp_zero(const la_sp *A)
     return A->p[A->n] == 0;
 }
 
-static int transpose_used(const eomi_allocator *al, const la_sp *A, la_sp *At)
-{
-    return sp_zero(A) ? EOM_OK : la_sp_transpose(al, A, At);
-}
-
 static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector *pr)
 {
     memset(pr, 0, sizeof *pr);
@@ -501,8 +496,10 @@ static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector
         return EOM_ERR_NOMEM;
     pr->rows_only = e->n2_alias;
     if (pr->rows_only &&
-        (transpose_used(al, &e->sV, &pr->Vt) || transpose_used(al, &e->sK, &pr->Kt) ||
-         transpose_used(al, &e->sC, &pr->Ct) || transpose_used(al, &e->sM, &pr->Mt)))
+        /* every transpose, an empty one too (O(rows)): a product may still
+         * be asked of an empty K or C beside a nonzero term */
+        (la_sp_transpose(al, &e->sV, &pr->Vt) || la_sp_transpose(al, &e->sK, &pr->Kt) ||
+         la_sp_transpose(al, &e->sC, &pr->Ct) || la_sp_transpose(al, &e->sM, &pr->Mt)))
         return EOM_ERR_NOMEM;
     return EOM_OK;
 }
