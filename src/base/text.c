@@ -455,7 +455,9 @@ int eomb_fmt_double(char *buf, size_t size, double x, int digits)
 /* Exact integer rounding (exact_shortest) for most numbers; the rest
  * (exact ties, subnormals, |x| outside 10^(p-55) <= |x| < 10^p) by the
  * rule itself, shortest_by_printf (tests/base/test_text_file.c compares
- * with the rule by printf on 1.4 10^6 numbers). */
+ * with the rule by printf on 1.4 10^6 numbers).  Without __int128 (32-bit
+ * targets) exact_shortest declines and every number takes the printf
+ * route: the same text, up to three printfs a number. */
 int eomb_fmt_shortest(char *buf, size_t size, double x)
 {
     const char *word = NULL; /* copied, not printed: zeros fill the tables */
