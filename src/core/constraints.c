@@ -85,6 +85,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     la_sp_free(&al, &c->sJnh);
     la_sqr_free(&al, &c->qJ);
     eomi_free(&al, c->N1);
+    eomi_free(&al, c->picks.block);
     eomi_free(&al, c);
 }
 
@@ -101,6 +102,7 @@ static void keep_cache(eomi_factor_cache **keep, eomi_factor_cache *made)
     }
     if (same) {
         made->reuses = same->reuses;
+        made->picks.reuses = same->picks.reuses;
         same->other = NULL;
         eomi_factor_cache_free(same);
     }
@@ -110,18 +112,48 @@ static void keep_cache(eomi_factor_cache **keep, eomi_factor_cache *made)
     *keep = made;
 }
 
+/* Room beside a new cache for the physical coordinates' picks made with
+ * its N1 (coordinates.c fills it), allocated right after the copy: it is
+ * as optional (out of memory, the picks are not kept) and its failures
+ * come with the copy's. */
+static void pick_room(const eomi_model *m, eomi_factor_cache *c)
+{
+    eomi_kept_picks *kp = &c->picks;
+    int ng = 0, k1 = c->k1, k2 = c->k2;
+    if (c->fallback || m->sys->coordinates == EOM_COORDINATES_ORTHONORMAL)
+        return;
+    for (int i = 0; i < m->nitems; i++)
+        ng += m->items[i].type == EOM_ITEM_COORDINATE;
+    size_t nd = (size_t)ng * k1 + (size_t)k1 * k2, ni = (size_t)k1 + k2;
+    double *d = eomi_alloc(&c->al, nd * sizeof *d + ni * sizeof(int) + 1);
+    if (!d)
+        return;
+    kp->block = d;
+    kp->ng_room = ng;
+    kp->rows = d;
+    kp->ty = d + (size_t)ng * k1;
+    kp->pos = (int *)(d + nd);
+    kp->vel = kp->pos + k1;
+}
+
 int eomi_factor_kept(const eomi_model *m, eomi_eqs *e, const eomi_factor_ops *ops)
 {
     eomi_factor_cache **keep = m->factors;
     for (eomi_factor_cache *c = keep ? *keep : NULL; c; c = c->other)
-        if (ops->fits(c, e))
-            return ops->take(m->al, c, e);
+        if (ops->fits(c, e)) {
+            int st = ops->take(m->al, c, e);
+            e->kept = st ? NULL : c;
+            return st;
+        }
     int st = ops->afresh(m, e);
     if (!keep || (st && st != EOMI_FALLBACK))
         return st;
     eomi_factor_cache *made = ops->make(m->factors_al, e);
-    if (made) /* else the call goes on without keeping it: it is optional */
+    if (made) { /* else the call goes on without keeping it: it is optional */
+        pick_room(m, made);
         keep_cache(keep, made);
+    }
+    e->kept = st ? NULL : made;
     return st;
 }
 

@@ -214,6 +214,8 @@ typedef struct work {
     double *weight;     /* n6: 1 / length for translations, 1 for rotations */
     int *which, *dep, *pick;
     int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
+    eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
+    int kept_pos;              /* kept->pos are this call's positions */
 } work;
 
 static void free_work(const eomi_allocator *al, work *w)
@@ -243,8 +245,66 @@ static void motion_weights(const eomi_model *m, double *weight)
         weight[j] = j % 6 < 3 ? 1.0 / len : 1.0;
 }
 
-/* Positions: the coordinate items, completed from the body motions. */
-static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
+/* ---- the picks kept beside a kept factorisation (equations.h) ----
+ * The positions are a function of the candidates [S_g N1; N1] and the
+ * weights: N1 has the kept factorisation's bits, so the key is the rows
+ * S_g N1 and the translations' weight.  The velocities are a function of
+ * T Y and the completed positions' weights (the positions' own, then).
+ * Picks that cannot be kept (out of memory) are not: they are optional. */
+
+/* 1 when the kept positions were picked from candidates with w's bits. */
+static int positions_fit(const work *w)
+{
+    const eomi_kept_picks *kp = w->kept;
+    int ng = w->ng, nc = ng + w->n6;
+    if (!kp || !kp->valid || kp->ng != ng || memcmp(&kp->weight, w->weight, sizeof *w->weight))
+        return 0;
+    for (int j = 0; j < w->k1; j++)
+        if (memcmp(w->cand + (size_t)j * nc, kp->rows + (size_t)j * ng, (size_t)ng * sizeof *w->cand))
+            return 0;
+    return 1;
+}
+
+/* Keeps w's positions and their key (the velocities' part follows). */
+static void keep_positions(work *w)
+{
+    eomi_kept_picks *kp = w->kept;
+    int ng = w->ng, k1 = w->k1;
+    if (!kp || !kp->block || ng > kp->ng_room)
+        return;
+    kp->valid = 0;
+    kp->ng = ng;
+    kp->weight = w->weight[0];
+    la_copy(ng, k1, w->cand, ng + w->n6, kp->rows, ng);
+    memcpy(kp->pos, w->pick, (size_t)k1 * sizeof *w->pick);
+    w->kept_pos = 1;
+}
+
+/* 1 when the kept velocities were picked from T Y (R, k1 x k2) with the
+ * same bits, for the kept positions. */
+static int velocities_fit(const work *w, const double *R)
+{
+    const eomi_kept_picks *kp = w->kept;
+    if (!w->kept_pos || !kp->valid || kp->unit != w->unit)
+        return 0;
+    return w->unit || !memcmp(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
+}
+
+static void keep_velocities(work *w, const double *R)
+{
+    eomi_kept_picks *kp = w->kept;
+    if (!w->kept_pos)
+        return;
+    if (!w->unit)
+        memcpy(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
+    kp->unit = w->unit;
+    memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
+    kp->valid = 1;
+}
+
+/* The candidate rows S_g N1 (the first ng of cand) and, unless the kept
+ * positions fit, N1's rows below them and the picks. */
+static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
     double *row = eomi_dalloc(m->al, (size_t)n6 + 1);
@@ -255,20 +315,38 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
         la_gemm('N', 'N', 1, k1, n6, 1.0, row, 1, ss->Phi, n6, 0.0, w->cand + i, nc);
     }
     eomi_free(m->al, row);
+    if (positions_fit(w)) {
+        memcpy(w->pick, w->kept->pos, (size_t)k1 * sizeof *w->pick);
+        memset(w->dep, 0, (size_t)ng * sizeof *w->dep);
+        w->kept_pos = 1;
+        return EOM_OK;
+    }
     la_copy(n6, k1, ss->Phi, n6, w->cand + ng, nc);
     picker p = {.n = nc, .k = k1, .R = w->cand, .ld = nc, .nfirst = ng, .need = k1,
                 .pick = w->pick, .dep = w->dep, .weight = w->weight};
     int st = pick_rows(m->al, &p);
-    if (st)
-        return st;
-    for (int i = 0; i < ng; i++)
+    for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
             return dependent(m, w->which, w->dep, ng);
-    for (int i = 0; i < k1; i++) {
+    if (!st)
+        keep_positions(w);
+    return st;
+}
+
+/* Positions: the coordinate items, completed from the body motions. */
+static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
+{
+    int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
+    int st = pick_positions(m, ss, w);
+    if (st)
+        return st;
+    for (int i = 0; i < k1; i++) { /* N1's rows from Phi: cand may not hold them */
         int r = w->pick[i];
+        const double *from = r < ng ? w->cand + r : ss->Phi + (r - ng);
+        int ld = r < ng ? nc : n6;
         co->pos[i] = r < ng ? w->which[r] : -1 - (r - ng);
         for (int j = 0; j < k1; j++)
-            w->T[i + (size_t)j * k1] = w->cand[r + (size_t)j * nc];
+            w->T[i + (size_t)j * k1] = from[(size_t)j * ld];
     }
     return EOM_OK;
 }
@@ -386,11 +464,22 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     picker p = {.n = k1, .k = k2, .R = R + (size_t)k1 * k1, .ld = k1, .nfirst = w->ng,
                 .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
     st = EOM_OK;
-    if (w->unit) /* T Y = T: the picks would be the positions' own, in order */
+    int fit = velocities_fit(w, p.R);
+    if (fit)
+        memcpy(w->pick, w->kept->vel, (size_t)k2 * sizeof *w->pick);
+    else if (w->unit) /* T Y = T: the picks would be the positions' own, in order */
         for (int j = 0; j < k2; j++)
             w->pick[j] = j;
-    else if ((st = pick_rows(m->al, &p)))
-        goto done;
+    else {
+        if (w->kept_pos) /* new velocities for the kept positions */
+            w->kept->valid = 0;
+        if ((st = pick_rows(m->al, &p)))
+            goto done;
+    }
+    if (fit)
+        w->kept->reuses++;
+    else
+        keep_velocities(w, p.R);
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
     zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
     for (int j = 0; j < k2; j++) {
@@ -723,7 +812,9 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
 static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_coords *co)
 {
     const eomi_allocator *al = m->al;
-    work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2};
+    const eomi_factor_cache *c = e->kept; /* its picks are of its k1, k2 */
+    work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2,
+              .kept = c && c->k1 == co->k1 && c->k2 == co->k2 ? &e->kept->picks : NULL};
     int n = 0, k1 = w.k1, nr = w.nr, nc;
     for (int i = 0; i < m->nitems; i++)
         n += m->items[i].type == EOM_ITEM_COORDINATE;

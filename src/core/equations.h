@@ -73,7 +73,28 @@ typedef struct eomi_eqs {
     int factors_borrowed;       /* dense: fJ, fN, N1, N2 are a kept cache's (not freed) */
     int n1_finite;              /* every entry of N1 is finite (checked where
                                  * formed; a kept cache's when it was kept) */
+    struct eomi_factor_cache *kept; /* the cache this call's N1 was taken from
+                                     * or kept in (eomi_factor_kept), or NULL */
 } eomi_eqs;
+
+/* The physical coordinates' picks (coordinates.c) made with a kept
+ * factorisation's N1, beside it: they are a function of the candidates
+ * [S_g N1; N1] and the motion weights (positions) and of T Y (velocities),
+ * so a call that takes the factorisation takes them too when the rest of
+ * that key has the same bits (docs/api.md "Repeated linearisation"). */
+typedef struct eomi_kept_picks {
+    void *block;    /* one allocation for what follows, made with the
+                     * cache (constraints.c); NULL: none are kept */
+    int ng_room;    /* coordinate items rows has room for */
+    int valid;      /* pos and vel hold picks for the key below */
+    int ng;         /* coordinate items */
+    double weight;  /* the translations' weight (1 / the model's length) */
+    double *rows;   /* ng x k1: the coordinate rows S_g N1 */
+    int unit;       /* unit kinematic rows: the velocity picks are 0 .. k2-1 */
+    double *ty;     /* k1 x k2: T Y, when not unit */
+    int *pos, *vel; /* k1 candidate rows; k2 rows of T Y */
+    long reuses;    /* calls that took them */
+} eomi_kept_picks;
 
 /* A path's constraint factorisation, kept by a result for the next
  * eom_linearise_into on it: that call takes it instead of factoring again
@@ -99,6 +120,7 @@ typedef struct eomi_factor_cache {
     int fallback;  /* structured: rank J < q for these inputs, nothing factored:
                     * the path falls back at once (the dense cache does the work) */
     long reuses; /* calls that took a kept one, over the result's life */
+    eomi_kept_picks picks; /* dropped with the factorisation */
     /* The other path's cache, kept beside this one (at most one of each
      * path): a structured model that falls back to the dense path takes
      * both, and a result used for a dense and a structured model in turn

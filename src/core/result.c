@@ -93,6 +93,14 @@ long eomi_result_factor_reuses(const eom_result *r)
     return n;
 }
 
+long eomi_result_pick_reuses(const eom_result *r)
+{
+    long n = 0;
+    for (const eomi_factor_cache *c = r ? r->factors : NULL; c; c = c->other)
+        n += c->picks.reuses;
+    return n;
+}
+
 void eom_result_free(eom_result *r)
 {
     if (r)

@@ -53,5 +53,8 @@ void eomi_result_free_with(eom_result *r, const eomi_allocator *a);
  * factorisation instead of factoring (tests: a sweep reuses it, a change
  * of geometry does not). */
 long eomi_result_factor_reuses(const eom_result *r);
+/* How many took the physical coordinates' picks kept beside it
+ * (equations.h, eomi_kept_picks). */
+long eomi_result_pick_reuses(const eom_result *r);
 
 #endif

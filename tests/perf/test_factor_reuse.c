@@ -7,7 +7,10 @@
  * factored afresh, and so is a change back.  Every result is bit for bit
  * that of eom_linearise on a fresh system.  The same on the structured
  * path (a chain of 30 bodies, with and without a nonholonomic row): the
- * springs and masses reuse, the link length and J_nh do not.
+ * springs and masses reuse, the link length and J_nh do not.  The
+ * physical coordinates' picks kept beside the factorisation are taken with
+ * it while the coordinate items' rows are the same, and picked afresh when
+ * a coordinate moves to another body.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
@@ -98,6 +101,7 @@ static void bicycle_sweeps(void)
     for (int i = 2; i <= 50; i++)
         CHECK_MSG(point(model, "v", 0.2 * i, res) == 1, "v = %g: not reused", 0.2 * i);
     CHECK(eomi_result_factor_reuses(res) == 49);
+    CHECK(eomi_result_pick_reuses(res) == 49); /* and the coordinates' picks */
     CHECK(point(model, "g", -9.7, res) == 1); /* loads, not geometry */
     CHECK(point(model, "g", -9.81, res) == 1);
     /* the rake moves the head joint and tilts its axis: J differs */
@@ -106,6 +110,7 @@ static void bicycle_sweeps(void)
     CHECK(point(model, "rake", 0.3 + 1e-15, res) == 0);
     CHECK(point(model, "rake", 3.14159265358979323846 / 10, res) == 0);
     CHECK(point(model, "v", 5.0, res) == 1);
+    CHECK(eomi_result_pick_reuses(res) == 49 + 4); /* g twice, rake 0.3 again, v 5 */
     eom_result_free(res);
     eom_json_model_free(model);
 }
@@ -222,10 +227,72 @@ static void fallback_sweeps(void)
     }
 }
 
+/* A chain of n links with a coordinate: the rotation about y of link
+ * `on` at its hinge. */
+static eom_system *coordinate_chain(int n, double k, int nh, int on)
+{
+    const double l = 0.5;
+    eom_system *sys = chain_at(n, l, 1.0, k, nh);
+    char body[32];
+    snprintf(body, sizeof body, "link%d", on);
+    eom_coordinate_desc d;
+    eom_coordinate_init(&d);
+    d.name = "turn";
+    d.body1 = body;
+    d.body2 = "ground";
+    const double at[3] = {on * l, 0, 0}, along[3] = {on * l, 1, 0}; /* y */
+    memcpy(d.location1, at, sizeof at);
+    memcpy(d.location2, along, sizeof along);
+    d.twist = 1;
+    CHECK_STATUS(eom_add_coordinate(sys, &d), EOM_OK);
+    return sys;
+}
+
+/* One call: as compare_into, and *picks the pick reuses it added. */
+static long coordinate_point(int n, double k, int nh, int on, eom_result *res, long *picks)
+{
+    char what[96];
+    snprintf(what, sizeof what, "chain %d (k %g, nh %d, coordinate on link %d)", n, k, nh, on);
+    long before = eomi_result_pick_reuses(res);
+    long reuses = compare_into(coordinate_chain(n, k, nh, on), coordinate_chain(n, k, nh, on), res,
+                               what, NULL);
+    *picks = eomi_result_pick_reuses(res) - before;
+    CHECK_MSG(eom_result_state_name(res, 0) && !strcmp(eom_result_state_name(res, 0), "turn"),
+              "%s: the first state is not the coordinate", what);
+    return reuses;
+}
+
+/* Dense (10 links) and structured (30), with and without a nonholonomic
+ * row (the velocity picks then come from T Y, not the positions' order):
+ * a change of stiffness takes the kept picks; the coordinate on another
+ * link (its row S_g differs, N1 does not) picks again. */
+static void coordinate_sweeps(void)
+{
+    for (int c = 0; c < 4; c++) {
+        int n = c & 1 ? 30 : 10, nh = c >> 1;
+        long picks;
+        eom_result *res = NULL;
+        eom_system *sys = coordinate_chain(n, 1000.0, nh, 3);
+        CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+        eom_system_free(sys);
+        CHECK(coordinate_point(n, 1000.0, nh, 3, res, &picks) == 0 && picks == 0);
+        CHECK(coordinate_point(n, 2000.0, nh, 3, res, &picks) == 1 && picks == 1);
+        CHECK(coordinate_point(n, 500.0, nh, 3, res, &picks) == 1 && picks == 1);
+        CHECK(coordinate_point(n, 500.0, nh, 5, res, &picks) == 1 && picks == 0); /* moved */
+        CHECK(coordinate_point(n, 800.0, nh, 5, res, &picks) == 1 && picks == 1);
+        CHECK(coordinate_point(n, 800.0, nh, 3, res, &picks) == 1 && picks == 0); /* back */
+        CHECK(coordinate_point(n, 900.0, nh, 3, res, &picks) == 1 && picks == 1);
+        CHECK_MSG(eomi_result_pick_reuses(res) == 4, "chain %d, nh %d: %ld pick reuses", n, nh,
+                  eomi_result_pick_reuses(res));
+        eom_result_free(res);
+    }
+}
+
 int main(void)
 {
     bicycle_sweeps();
     structured_sweeps();
     fallback_sweeps();
+    coordinate_sweeps();
     return test_summary("perf_factor_reuse");
 }
