@@ -124,7 +124,7 @@ static void pick_room(const eomi_model *m, eomi_factor_cache *c)
         return;
     for (int i = 0; i < m->nitems; i++)
         ng += m->items[i].type == EOM_ITEM_COORDINATE;
-    size_t nd = (size_t)ng * k1 + (size_t)k1 * k2, ni = (size_t)k1 + k2;
+    size_t nd = (size_t)(ng + k2 + k1) * k1 + (size_t)k2 * k2, ni = (size_t)k1 + k2;
     double *d = eomi_alloc(&c->al, nd * sizeof *d + ni * sizeof(int) + 1);
     if (!d)
         return;
@@ -132,6 +132,8 @@ static void pick_room(const eomi_model *m, eomi_factor_cache *c)
     kp->ng_room = ng;
     kp->rows = d;
     kp->ty = d + (size_t)ng * k1;
+    kp->tinv = kp->ty + (size_t)k1 * k2;
+    kp->lbinv = kp->tinv + (size_t)k1 * k1;
     kp->pos = (int *)(d + nd);
     kp->vel = kp->pos + k1;
 }

@@ -272,7 +272,7 @@ static void keep_positions(work *w)
     int ng = w->ng, k1 = w->k1;
     if (!kp || !kp->block || ng > kp->ng_room)
         return;
-    kp->valid = 0;
+    kp->valid = kp->inv_valid = 0;
     kp->ng = ng;
     kp->weight = w->weight[0];
     la_copy(ng, k1, w->cand, ng + w->n6, kp->rows, ng);
@@ -300,6 +300,7 @@ static void keep_velocities(work *w, const double *R)
     kp->unit = w->unit;
     memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
     kp->valid = 1;
+    kp->inv_valid = 0; /* new picks: combination keeps their inverses */
 }
 
 /* The candidate rows S_g N1 (the first ng of cand) and, unless the kept
@@ -535,6 +536,31 @@ done:
     return st;
 }
 
+/* T^-1 and Lb^-1 (G's blocks at Ti and Lbi, ld nr) from the kept picks'
+ * when they are this call's picks (their inverses then have the same
+ * bits); 0 when none are kept. */
+static int inverses_kept(const work *w, double *Ti, double *Lbi)
+{
+    const eomi_kept_picks *kp = w->kept;
+    if (!w->kept_pos || !kp->valid || !kp->inv_valid)
+        return 0;
+    la_copy(w->k1, w->k1, kp->tinv, w->k1, Ti, w->nr);
+    if (!w->unit)
+        la_copy(w->k2, w->k2, kp->lbinv, w->k2, Lbi, w->nr);
+    return 1;
+}
+
+static void keep_inverses(const work *w, const double *Ti, const double *Lbi)
+{
+    eomi_kept_picks *kp = w->kept;
+    if (!w->kept_pos || !kp->valid)
+        return;
+    la_copy(w->k1, w->k1, Ti, w->nr, kp->tinv, w->k1);
+    if (!w->unit)
+        la_copy(w->k2, w->k2, Lbi, w->nr, kp->lbinv, w->k2);
+    kp->inv_valid = 1;
+}
+
 /* G = Gi^-1 = [T^-1 0; -Lb^-1 (P T X) T^-1, Lb^-1] (its zero block exact);
  * L = [T 0; -Lb^-T Z T, Lb^-T] with Z = E(k1:nr, 0:nr) G(:, 0:k1). */
 static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
@@ -546,13 +572,16 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     if (!Z || !ZT)
         goto done;
     double *Ti = w->G, *Lbi = w->G + k1 + (size_t)k1 * nr; /* T^-1, Lb^-1 (ld nr) */
-    if ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)))
+    int kept = inverses_kept(w, Ti, Lbi);
+    if (!kept && ((st = inverse(m->al, k1, w->Gi, nr, Ti, nr)) ||
+                  (!w->unit && (st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi,
+                                             nr)))))
         goto done;
+    if (!kept)
+        keep_inverses(w, Ti, Lbi);
     if (w->unit) /* Lb = P T: Lb^-1 = T^-1 P^T */
         for (int j = 0; j < k2; j++)
             memcpy(Lbi + (size_t)j * nr, Ti + (size_t)w->pick[j] * nr, (size_t)k1 * sizeof *Ti);
-    else if ((st = inverse(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr, Lbi, nr)))
-        goto done;
     zero_block(k1, k2, w->G + (size_t)k1 * nr, nr);
     zero_block(k1, k2, w->L + (size_t)k1 * nr, nr);
     product('N', k2, k1, k1, 1.0, w->Gi + k1, nr, Ti, nr, Z, k2);

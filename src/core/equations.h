@@ -80,8 +80,8 @@ typedef struct eomi_eqs {
 /* The physical coordinates' picks (coordinates.c) made with a kept
  * factorisation's N1, beside it: they are a function of the candidates
  * [S_g N1; N1] and the motion weights (positions) and of T Y (velocities),
- * so a call that takes the factorisation takes them too when the rest of
- * that key has the same bits (docs/api.md "Repeated linearisation"). */
+ * and so are the inverses of T and Lb, so a call that takes the
+ * factorisation takes them too when the rest of that key has the same bits (docs/api.md "Repeated linearisation"). */
 typedef struct eomi_kept_picks {
     void *block;    /* one allocation for what follows, made with the
                      * cache (constraints.c); NULL: none are kept */
@@ -93,6 +93,9 @@ typedef struct eomi_kept_picks {
     int unit;       /* unit kinematic rows: the velocity picks are 0 .. k2-1 */
     double *ty;     /* k1 x k2: T Y, when not unit */
     int *pos, *vel; /* k1 candidate rows; k2 rows of T Y */
+    int inv_valid;  /* tinv and lbinv are the inverses for these picks */
+    double *tinv;   /* k1 x k1: T^-1 (T = S N1) */
+    double *lbinv;  /* k2 x k2: Lb^-1 (Lb = P T Y), when not unit */
     long reuses;    /* calls that took them */
 } eomi_kept_picks;
 
