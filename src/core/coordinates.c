@@ -259,8 +259,9 @@ static int positions_fit(const work *w)
     int ng = w->ng, nc = ng + w->n6;
     if (!kp || !kp->valid || kp->ng != ng || memcmp(&kp->weight, w->weight, sizeof *w->weight))
         return 0;
+    size_t row_bytes = (size_t)ng * sizeof *w->cand;
     for (int j = 0; j < w->k1; j++)
-        if (memcmp(w->cand + (size_t)j * nc, kp->rows + (size_t)j * ng, (size_t)ng * sizeof *w->cand))
+        if (memcmp(w->cand + (size_t)j * nc, kp->rows + (size_t)j * ng, row_bytes))
             return 0;
     return 1;
 }

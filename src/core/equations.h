@@ -81,7 +81,8 @@ typedef struct eomi_eqs {
  * factorisation's N1, beside it: they are a function of the candidates
  * [S_g N1; N1] and the motion weights (positions) and of T Y (velocities),
  * and so are the inverses of T and Lb, so a call that takes the
- * factorisation takes them too when the rest of that key has the same bits (docs/api.md "Repeated linearisation"). */
+ * factorisation takes them too when the rest of that key has the same bits
+ * (docs/api.md "Repeated linearisation"). */
 typedef struct eomi_kept_picks {
     void *block;    /* one allocation for what follows, made with the
                      * cache (constraints.c); NULL: none are kept */
