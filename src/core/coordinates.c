@@ -842,9 +842,11 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
 static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_coords *co)
 {
     const eomi_allocator *al = m->al;
-    const eomi_factor_cache *c = e->kept; /* its picks are of its k1, k2 */
+    /* the kept picks are keyed on N1's bits: they apply while Phi is N1's
+     * (not the basis of the whole J_r an inconsistent W falls back on,
+     * which depends on V, in no key) */
     work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2,
-              .kept = c && c->k1 == co->k1 && c->k2 == co->k2 ? &e->kept->picks : NULL};
+              .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL};
     int n = 0, k1 = w.k1, nr = w.nr, nc;
     for (int i = 0; i < m->nitems; i++)
         n += m->items[i].type == EOM_ITEM_COORDINATE;

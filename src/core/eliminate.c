@@ -91,6 +91,7 @@ static int find_bases(const eomi_allocator *al, const eomi_eqs *e, bases *b)
     int st = e->store->init_bases(al, e, b, &W);
     if (!st && W)
         st = solve_w(al, e, W, &consistent);
+    b->from_n1 = consistent;
     if (!st && !consistent)
         st = e->store->inconsistent_w(al, e, b);
     return st;
@@ -363,6 +364,7 @@ int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
     input_matrix(m, e, 1, Fr);
     state_forces(m, &os, n6, nin, Fu);
     st = e->store->assemble(al, e, &b, Fu, Fr, nin, nx, ss);
+    ss->phi_n1 = b.from_n1;
     if (!st)
         st = state_equations(m, &os, &b, ss);
     if (!st)

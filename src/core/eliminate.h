@@ -19,6 +19,8 @@ typedef struct eomi_ss {
     int ae_finite;         /* A and E known finite (the structured path checks each
                             * entry as it writes it), so the scan skips them too;
                             * whatever rewrites them clears it */
+    int phi_n1;            /* Phi's first k1 columns are e->N1 (W was consistent): the
+                            * coordinate picks kept with N1's factorisation apply */
 } eomi_ss;
 
 /* Eliminates the constraints of e and forms A, B, C, D, E and Phi.  On the

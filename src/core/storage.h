@@ -38,6 +38,7 @@ typedef struct bases {
      * is NULL when it is exactly zero (no reference motion, V = 0). */
     double *W;
     int v_zero; /* dense: V is exactly zero (scanned once, by init_bases) */
+    int from_n1; /* the bases are N1's and N2's (W consistent), not inconsistent_w's */
 } bases;
 
 typedef struct eomi_storage {
