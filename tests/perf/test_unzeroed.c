@@ -10,7 +10,7 @@
  * error or other bits).  Both must give the same status and the same bits.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _POSIX_C_SOURCE 200809L /* strdup (model_files.h) */
+#define _POSIX_C_SOURCE 200809L /* strdup (model_files.h), open_memstream */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,20 +52,19 @@ static void poison_free(void *user, void *p)
         free((char *)p - HEADER);
 }
 
-/* The numbers of r (or its absence) as one text of hex floats. */
-static void append(char **text, size_t *len, const char *piece)
+/* The numbers of r (or its absence) as one text of hex floats, in a
+ * memory stream (growing it piece by piece with realloc was quadratic
+ * under AddressSanitizer, whose realloc always moves). */
+static void append(FILE *text, const char *piece)
 {
-    size_t n = strlen(piece);
-    *text = realloc(*text, *len + n + 1);
-    memcpy(*text + *len, piece, n + 1);
-    *len += n;
+    fputs(piece, text);
 }
 
-static void describe(int st, const eom_result *r, char **text, size_t *len)
+static void describe(int st, const eom_result *r, FILE *text)
 {
     char buf[64];
     snprintf(buf, sizeof buf, "status %d\n", st);
-    append(text, len, buf);
+    append(text, buf);
     if (st)
         return;
     for (int k = EOM_A; k <= EOM_PHI; k++) {
@@ -73,23 +72,23 @@ static void describe(int st, const eom_result *r, char **text, size_t *len)
         const double *M = eom_result_matrix(r, k, &rows, &cols);
         for (long i = 0; M && i < (long)rows * cols; i++) {
             snprintf(buf, sizeof buf, " %a", M[i]);
-            append(text, len, buf);
+            append(text, buf);
         }
-        append(text, len, "\n");
+        append(text, "\n");
     }
     for (int b = 0; b < eom_result_dimension(r, EOM_DIM_BODIES); b++)
         for (int i = 0; i < 6; i++) {
             snprintf(buf, sizeof buf, " %a", eom_result_deflection(r, b)[i]);
-            append(text, len, buf);
+            append(text, buf);
         }
     for (int p = 0; p < eom_result_preload_count(r); p++) {
         const eom_preload *pl = eom_result_preload(r, p);
         for (int i = 0; i < pl->count; i++) {
             snprintf(buf, sizeof buf, " %a", pl->values[i]);
-            append(text, len, buf);
+            append(text, buf);
         }
     }
-    append(text, len, "\n");
+    append(text, "\n");
 }
 
 static int linearised; /* models linearised with the poisoning allocator */
@@ -103,27 +102,34 @@ static char *linearise_all(const char *path, int poison)
     eom_system *sys = NULL;
     char *text = NULL;
     size_t len = 0;
-    append(&text, &len, "");
+    FILE *out = open_memstream(&text, &len);
+    CHECK(out != NULL);
+    if (!out) {
+        eom_json_model_free(jm);
+        return strdup("no memory stream");
+    }
     if (eom_json_model_load_file(jm, path, 0) || eom_json_model_build(jm, &sys)) {
-        append(&text, &len, "not built");
+        append(out, "not built");
+        fclose(out);
         eom_json_model_free(jm);
         return text;
     }
     eom_result *r = NULL;
     int st = eomi_linearise_path(sys, EOMI_PATH_SPARSE, &r);
-    describe(st, r, &text, &len);
+    describe(st, r, out);
     eom_result_free(r);
     r = NULL;
     st = eom_linearise(sys, &r);
-    describe(st, r, &text, &len);
+    describe(st, r, out);
     linearised += poison && st == EOM_OK;
     for (int i = 0; !st && i < 2; i++) {
         st = eom_linearise_into(sys, r);
-        describe(st, r, &text, &len);
+        describe(st, r, out);
     }
     eom_result_free(r);
     eom_system_free(sys);
     eom_json_model_free(jm);
+    fclose(out);
     return text;
 }
 
