@@ -105,21 +105,15 @@ void la_negate(int m, int n, double *A, int lda)
             A[i + (size_t)j * lda] = -A[i + (size_t)j * lda];
 }
 
-/* An entry is not finite when its exponent bits are all ones, that is
- * when (bits & exponent) + 2^52 reaches 2^63: the top bits of those sums
- * are ORed, branch-free (the compiler vectorises it), over chunks, so a
- * bad entry stops the scan within one chunk. */
+/* la_nonfinite_bits ORed over chunks, so a bad entry stops the scan
+ * within one chunk. */
 int la_all_finite(size_t n, const double *x)
 {
-    const uint64_t exponent = (uint64_t)0x7ff << 52, unit = (uint64_t)1 << 52;
     for (size_t c = 0; c < n; c += 4096) {
         size_t end = n - c < 4096 ? n : c + 4096;
         uint64_t bad = 0;
-        for (size_t i = c; i < end; i++) {
-            uint64_t b;
-            memcpy(&b, x + i, sizeof b);
-            bad |= (b & exponent) + unit;
-        }
+        for (size_t i = c; i < end; i++)
+            bad |= la_nonfinite_bits(x[i]);
         if (bad >> 63)
             return 0;
     }

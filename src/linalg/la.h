@@ -11,6 +11,9 @@
 #ifndef EOM_LINALG_LA_H
 #define EOM_LINALG_LA_H
 
+#include <stdint.h>
+#include <string.h>
+
 #include "base/alloc.h"
 
 /* A row (column) takes part in a dependence when its coefficient in the
@@ -91,6 +94,16 @@ double la_maxabs(int m, int n, const double *A, int lda);
 void la_negate(int m, int n, double *A, int lda);
 /* 1 when none of the n entries of x is an infinity or a NaN. */
 int la_all_finite(size_t n, const double *x);
+/* The test on one entry: bit 63 is set when v's exponent bits are all
+ * ones (an infinity or a NaN), that is when (bits & exponent) + 2^52
+ * reaches 2^63.  ORed over many entries, branch-free (it vectorises), one
+ * shift at the end answers for all. */
+static inline uint64_t la_nonfinite_bits(double v)
+{
+    uint64_t b;
+    memcpy(&b, &v, sizeof b);
+    return (b & ((uint64_t)0x7ff << 52)) + ((uint64_t)1 << 52);
+}
 /* 1 when every entry of the m x n matrix A is exactly zero (a NaN is not). */
 int la_is_zero(int m, int n, const double *A, int lda);
 

@@ -536,16 +536,6 @@ static void reflect_block(const la_sqr *f, int forward, double *W, unsigned char
     }
 }
 
-/* la_all_finite's test on one entry as it is written: bit 63 is set when
- * its exponent is all ones (an infinity or a NaN).  ORed over a block, the
- * results need no second pass over it. */
-static inline uint64_t nonfinite_bits(double v)
-{
-    uint64_t b;
-    memcpy(&b, &v, sizeof b);
-    return (b & ((uint64_t)0x7ff << 52)) + ((uint64_t)1 << 52);
-}
-
 /* The workspace of a Q application: the row-major block and its live rows. */
 typedef struct qblock {
     double *W;           /* m x QBLOCK, row-major */
@@ -676,7 +666,7 @@ int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *f
         for (int r = 0; r < nout; r++) {
             const double *w = b.W + (size_t)f->hpinv[out[r]] * QBLOCK;
             for (int j = 0; j < nb; j++)
-                bad |= nonfinite_bits(Xb[out[r] + (size_t)j * ldx] = w[j]);
+                bad |= la_nonfinite_bits(Xb[out[r] + (size_t)j * ldx] = w[j]);
         }
     }
     *finite = !(bad >> 63);
@@ -696,7 +686,7 @@ int la_sqr_qt_rows(const la_sqr *f, int ncols, const double *X, int ldx, int r0,
         for (int j = 0; j < ncols; j++)
             for (int i = 0; i < nrows; i++) {
                 double v = dst[i + (size_t)j * ldd] = alpha * X[r0 + i + (size_t)j * ldx];
-                bad |= nonfinite_bits(v);
+                bad |= la_nonfinite_bits(v);
             }
         *finite &= !(bad >> 63);
         return EOM_OK;
@@ -712,7 +702,7 @@ int la_sqr_qt_rows(const la_sqr *f, int ncols, const double *X, int ldx, int r0,
         for (int i = 0; i < nrows; i++) {
             const double *w = b.W + (size_t)(r0 + i) * QBLOCK;
             for (int j = 0; j < nb; j++)
-                bad |= nonfinite_bits(d[i + (size_t)j * ldd] = alpha * w[j]);
+                bad |= la_nonfinite_bits(d[i + (size_t)j * ldd] = alpha * w[j]);
         }
     }
     *finite &= !(bad >> 63);
