@@ -632,6 +632,18 @@ int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only)
     return n;
 }
 
+/* Q's columns c0 .. c0 + nb - 1 in the block b, whose rows those columns
+ * can reach the caller has cleared: unit vectors, then the reflectors. */
+static void q_units(const la_sqr *f, int c0, int nb, qblock *b)
+{
+    for (int j = 0; j < nb; j++) {
+        b->W[(size_t)(c0 + j) * QBLOCK + j] = 1.0;
+        b->live[c0 + j] = 1;
+    }
+    if (f->H.p)
+        reflect_block(f, 0, b->W, b->live);
+}
+
 /* Of Q's columns only the rows that a reflector touches or that hold the
  * unit entry can be non-zero (la_sqr_rows_reaching's rows, through the
  * permutation): only those are formed and written. */
@@ -657,11 +669,7 @@ int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *f
             memset(b.W + (size_t)row * QBLOCK, 0, QBLOCK * sizeof *b.W);
             b.live[row] = 0;
         }
-        for (int j = 0; j < nb; j++) {
-            b.W[(size_t)(r0 + j0 + j) * QBLOCK + j] = 1.0;
-            b.live[r0 + j0 + j] = 1;
-        }
-        reflect_block(f, 0, b.W, b.live);
+        q_units(f, r0 + j0, nb, &b);
         double *Xb = X + (size_t)j0 * ldx;
         for (int r = 0; r < nout; r++) {
             const double *w = b.W + (size_t)f->hpinv[out[r]] * QBLOCK;
@@ -722,12 +730,7 @@ int la_sqr_null_rows(const la_sqr *f, double tol, int *dep)
         int nb = m - j0 < QBLOCK ? m - j0 : QBLOCK;
         memset(W, 0, (size_t)m * QBLOCK * sizeof *W);
         memset(live, 0, (size_t)m);
-        for (int j = 0; j < nb; j++) {
-            W[(size_t)(j0 + j) * QBLOCK + j] = 1.0;
-            live[j0 + j] = 1;
-        }
-        if (f->H.p)
-            reflect_block(f, 0, W, live);
+        q_units(f, j0, nb, &b);
         for (int i = 0; i < m; i++) {
             const double *w = W + (size_t)(f->H.p ? f->hpinv[i] : i) * QBLOCK;
             for (int j = 0; j < nb; j++)
