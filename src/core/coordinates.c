@@ -102,6 +102,9 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     if (!st)
         st = la_qr_factor(al, nx, k, X, nx, &f);
     eomi_free(al, X);
+    /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
+     * pivots wanted, with all nc candidates' m: the full QR's tolerance
+     * also when the fixed rows are left out */
     double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(f.F[0]));
     for (int j = 0; j < want && !st; j++)
         if (fabs(f.F[j + (size_t)j * k]) > tol)
