@@ -163,7 +163,9 @@ typedef struct eom_study_file eom_study_file;
  * journal PATH.part is created, or with EOM_STUDY_RESUME continued (a
  * journal or a finished PATH of another study is refused; a torn last
  * record is dropped).  Without FORCE an existing PATH or PATH.part is
- * refused.  command is stored in the file.  On failure *out is NULL and
+ * refused.  A symbolic link, a folder or another non-regular file at PATH
+ * or PATH.part is refused here, whatever the flags, before any point is
+ * computed (docs/study.md).  command is stored in the file.  On failure *out is NULL and
  * errbuf says why; nothing is written. */
 EOM_API int eom_study_file_open(const eom_study *st, const char *path, int flags,
                                 const char *command, eom_study_file **out, char *errbuf,

@@ -39,14 +39,22 @@ static int open_tmp(eomb_tmpname *t, size_t len)
     return -1;
 }
 
+int eomb_file_refusal(const char *path)
+{
+    struct stat sb;
+    if (lstat(path, &sb) != 0 || S_ISREG(sb.st_mode))
+        return 0;
+    return S_ISLNK(sb.st_mode) ? ELOOP : S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
+}
+
 int eomb_tmpname_reserve(eomb_tmpname *t, const char *path, int *fd)
 {
     t->path = t->tmp = NULL;
     /* The rename would replace whatever stands at path: never a link, a
      * folder, a device or a FIFO (file.h: the rule). */
-    struct stat sb;
-    if (lstat(path, &sb) == 0 && !S_ISREG(sb.st_mode))
-        return S_ISLNK(sb.st_mode) ? ELOOP : S_ISDIR(sb.st_mode) ? EISDIR : EEXIST;
+    int refused = eomb_file_refusal(path);
+    if (refused)
+        return refused;
     size_t n = strlen(path), len = n + 48;
     t->path = malloc(n + 1);
     t->tmp = malloc(len);

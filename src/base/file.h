@@ -32,6 +32,14 @@ typedef struct eomb_tmpname {
     char *tmp;  /* the temporary name, "PATH.part-PID-N" */
 } eomb_tmpname;
 
+/* What the rule above says of what stands at path: 0 when nothing or a
+ * regular file does (it may be written), else the errno value of the
+ * refusal: ELOOP a symbolic link, EISDIR a folder, EEXIST another file.
+ * For a writer that must refuse before it starts working (a study, which
+ * writes its file after hours of points), and the one check
+ * eomb_tmpname_reserve makes. */
+int eomb_file_refusal(const char *path);
+
 /* Creates the temporary file (empty, O_EXCL, mode 0666 less the umask)
  * and keeps its name in t; *fd receives its open descriptor (fd NULL: it
  * is closed).  Returns 0, or an errno value (t is then empty and needs no

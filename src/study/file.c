@@ -141,6 +141,16 @@ static int scan_journal(eom_study_file *f)
     return EOM_OK;
 }
 
+/* "cannot write NAME: TEXT" as the other writers say it, with the rule
+ * of base/file.h in words (a symbolic link, a folder or another file at
+ * NAME is refused). */
+static int cannot_write(eom_study_file *f, const char *name, int err)
+{
+    char why[128];
+    eomb_file_strerror(err, why, sizeof why);
+    return FILE_FAIL(f, EOM_ERR_IO, "cannot write %s: %s", name, why);
+}
+
 static int new_journal(eom_study_file *f, int replace);
 
 /* 1 when the file is shorter than a header and is the start of want. */
@@ -154,8 +164,11 @@ static int torn_header(int fd, const journal_header *want)
 static int continue_journal(eom_study_file *f)
 {
     journal_header want = make_header(f->st), got;
-    if ((f->fd = open(f->part, O_RDWR)) < 0)
-        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, EOMB_ERRNO_TEXT(errno));
+    /* never through a link (one planted since refuse_targets looked) */
+    if ((f->fd = open(f->part, O_RDWR | O_NOFOLLOW | O_CLOEXEC)) < 0)
+        return errno == ELOOP ? cannot_write(f, f->part, ELOOP)
+                              : FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part,
+                                          EOMB_ERRNO_TEXT(errno));
     if (torn_header(f->fd, &want)) { /* killed while writing the header: start again */
         close(f->fd);
         return new_journal(f, 1);
@@ -174,12 +187,34 @@ static int continue_journal(eom_study_file *f)
 static int new_journal(eom_study_file *f, int replace)
 {
     journal_header h = make_header(f->st);
-    f->fd = open(f->part, O_RDWR | O_CREAT | (replace ? O_TRUNC : O_EXCL), 0666);
+    /* A journal replaced is removed first and the new one created O_EXCL:
+     * a link planted at PATH.part since refuse_targets looked makes the
+     * open fail instead of redirecting the write (O_TRUNC would follow
+     * it and truncate its target); unlink removes the name, never what a
+     * link names. */
+    if (replace && unlink(f->part) != 0 && errno != ENOENT)
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot replace: %s", f->part, EOMB_ERRNO_TEXT(errno));
+    f->fd = open(f->part, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (f->fd < 0)
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot create: %s", f->part, EOMB_ERRNO_TEXT(errno));
     if (write_all(f->fd, &h, sizeof h, 0))
         return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot write: %s", f->part, EOMB_ERRNO_TEXT(errno));
     f->end = sizeof h;
+    return EOM_OK;
+}
+
+/* The rule of base/file.h for PATH and PATH.part, applied when the file
+ * is opened, before any point is computed: a symbolic link, a folder or
+ * another file that is not regular at either is refused now, whatever the
+ * flags, in the words the HDF5 file's rename would use hours later. */
+static int refuse_targets(eom_study_file *f)
+{
+    const char *const names[] = {f->path, f->part};
+    for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
+        int e = eomb_file_refusal(names[i]);
+        if (e)
+            return cannot_write(f, names[i], e);
+    }
     return EOM_OK;
 }
 
@@ -229,7 +264,9 @@ int eom_study_file_open(const eom_study *st, const char *path, int flags, const 
     f->missing = st->nchunks;
     for (int64_t k = 0; k < st->nchunks; k++)
         f->offset[k] = -1;
-    int status = check_existing(f, flags);
+    int status = refuse_targets(f);
+    if (!status)
+        status = check_existing(f, flags);
     if (!status && f->complete)
         status = study_h5_read_summary(f);
     else if (!status)
@@ -297,16 +334,6 @@ int study_file_chunk(eom_study_file *f, int64_t k, eom_study_chunk **out)
     return status ? FILE_FAIL(f, status, "%s: chunk %lld is damaged", f->part, (long long)k) : EOM_OK;
 }
 
-/* "cannot write PATH: TEXT" as the other writers say it, with the rule
- * of base/file.h in words (a symbolic link, a folder or another file at
- * PATH is refused). */
-static int cannot_write(eom_study_file *f, int err)
-{
-    char why[128];
-    eomb_file_strerror(err, why, sizeof why);
-    return FILE_FAIL(f, EOM_ERR_IO, "cannot write %s: %s", f->path, why);
-}
-
 int eom_study_file_finish(eom_study_file *f)
 {
     if (!f)
@@ -319,14 +346,14 @@ int eom_study_file_finish(eom_study_file *f)
     eomb_tmpname out;
     int e = eomb_tmpname_reserve(&out, f->path, NULL);
     if (e)
-        return cannot_write(f, e);
+        return cannot_write(f, f->path, e);
     int status = study_h5_write(f, out.tmp);
     if (status) {
         eomb_tmpname_abort(&out);
         return status;
     }
     if ((e = eomb_tmpname_commit(&out)) != 0)
-        return cannot_write(f, e);
+        return cannot_write(f, f->path, e);
     close(f->fd);
     f->fd = -1;
     unlink(f->part);

@@ -67,4 +67,24 @@ fails("cannot write %s: it is a symbolic link" % out, SMD, "--grid", "k=1,2", "-
 assert os.path.islink(out) and os.readlink(out) == target
 assert open(target, "rb").read() == b"kept"
 assert not [n for n in os.listdir(WORK) if n.startswith("x.h5.part-")], os.listdir(WORK)
+# ... refused when the file is opened, before any point is computed: no
+# journal was written for a file that could never be finished
+assert not os.path.lexists(out + ".part"), "the points were computed before the refusal"
+os.remove(out)
+# a symbolic link at the journal is refused the same way and never written
+# through: --force does not truncate what it names, --resume does not
+# append to it (even a journal of this very study)
+os.symlink(target, out + ".part")
+fails("cannot write %s.part: it is a symbolic link" % out, SMD, "--grid", "k=1,2", "--out",
+      out, "--force")
+assert open(target, "rb").read() == b"kept"
+os.remove(out + ".part")
+eom._study._File(eom._study._Study(spec), out, 0, "").close()
+os.rename(out + ".part", target)
+journal = open(target, "rb").read()
+os.symlink(target, out + ".part")
+fails("cannot write %s.part: it is a symbolic link" % out, SMD, "--grid", "k=1,3", "--out",
+      out, "--resume")
+assert open(target, "rb").read() == journal
+assert os.path.islink(out + ".part") and not os.path.lexists(out)
 done()
