@@ -79,7 +79,10 @@ fails("cannot write %s.part: it is a symbolic link" % out, SMD, "--grid", "k=1,2
       out, "--force")
 assert open(target, "rb").read() == b"kept"
 os.remove(out + ".part")
-eom._study._File(eom._study._Study(spec), out, 0, "").close()
+same = eom._study._spec(SMD, {"k": [1, 3]}, None, None, None, 0, None, 1024, True, {})
+study = eom._study._Study(same)
+assert study.id in run_study(SMD, "--grid", "k=1,3", "--out", path("same.h5")).stdout
+eom._study._File(study, out, 0, "").close()
 os.rename(out + ".part", target)
 journal = open(target, "rb").read()
 os.symlink(target, out + ".part")
