@@ -21,7 +21,9 @@
 #include <stddef.h>
 
 /* 1 when text (len bytes, a NUL at text[len]) is one JSON value that
- * cJSON_ParseWithLengthOpts(text, len + 1, &end, 1) accepts, else 0. */
+ * cJSON_ParseWithLengthOpts(text, len + 1, &end, 1) accepts, else 0; the
+ * one exception, a \u escape without four hex digits, is refused here
+ * (the loader refuses it before, eomj_scan_escapes). */
 int eomj_json_valid(const char *text, size_t len);
 
 /* Scans the strings of text.  Returns 0 and counts the "\u0000" escapes in

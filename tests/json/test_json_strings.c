@@ -13,11 +13,11 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <cjson/cJSON.h>
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dir_files.h"
 #include "json/syntax.h"
 #include "json_helpers.h"
 #include "test_util.h"
@@ -176,7 +176,7 @@ static void cjson_nomem(void)
 
 /* ---- eomj_json_valid against cJSON ---- */
 
-static long compared, disagreed;
+static long compared, disagreed, bad_escapes;
 
 static void compare(const char *text, size_t len, const char *what)
 {
@@ -185,6 +185,15 @@ static void compare(const char *text, size_t len, const char *what)
     int theirs = root != NULL, ours = eomj_json_valid(text, len);
     cJSON_Delete(root);
     compared++;
+    /* The one difference by design: a \u escape without four hex digits,
+     * which cJSON reads as U+0000, is refused by the check (the loader
+     * refuses such text before cJSON parses it, eomj_scan_escapes, so the
+     * check is never asked about it) */
+    size_t nuls, bad;
+    if (theirs && !ours && eomj_scan_escapes(text, len, &nuls, &bad) != 0) {
+        bad_escapes++;
+        return;
+    }
     if (theirs != ours && disagreed++ < 10)
         CHECK_MSG(0, "%s: cJSON %s, eomj_json_valid %s: '%.80s'", what,
                   theirs ? "accepts" : "refuses", ours ? "accepts" : "refuses", text);
@@ -221,6 +230,14 @@ static void crafted(void)
         "-1234567890123456789012345678901234567890123456789012345678901.55"};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
         compare_str(cases[k]);
+    /* the difference by design (compare): cJSON reads "\u12zz" as U+0000,
+     * the check refuses it (were cJSON to refuse it too, the excuse in
+     * compare would be moot and this fails) */
+    const char *bad_hex = "[\"a\\u12zz\"]";
+    cJSON *lenient = cJSON_Parse(bad_hex);
+    CHECK_MSG(lenient != NULL, "cJSON refuses %s", bad_hex);
+    cJSON_Delete(lenient);
+    CHECK(!eomj_json_valid(bad_hex, strlen(bad_hex)));
     nested(999);
     nested(1000);
     nested(1001);
@@ -265,16 +282,12 @@ static void mutations(void)
 {
     char folder[4096];
     snprintf(folder, sizeof folder, "%s", data_path("models"));
-    DIR *d = opendir(folder);
-    CHECK(d != NULL);
-    if (!d)
-        return;
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        if (!strstr(e->d_name, ".json"))
-            continue;
+    char *names[256];
+    int nn = test_dir_files(folder, ".json", names, 256);
+    CHECK(nn > 0);
+    for (int i = 0; i < nn; i++) {
         char path[8192];
-        snprintf(path, sizeof path, "%s/%s", folder, e->d_name);
+        snprintf(path, sizeof path, "%s/%s", folder, names[i]);
         FILE *fp = fopen(path, "rb");
         if (!fp)
             continue;
@@ -282,12 +295,13 @@ static void mutations(void)
         size_t n = fread(text, 1, sizeof text - 1, fp);
         fclose(fp);
         text[n] = '\0';
-        compare(text, n, e->d_name);
+        compare(text, n, names[i]);
         mutate(text, n);
     }
-    closedir(d);
-    printf("syntax check compared with cJSON on %ld texts, %ld disagreements\n", compared,
-           disagreed);
+    test_dir_files_free(names, nn);
+    printf("syntax check compared with cJSON on %ld texts, %ld disagreements, %ld \\u escapes "
+           "without four hex digits (refused by the check only, by design)\n",
+           compared, disagreed, bad_escapes);
 }
 
 int main(void)

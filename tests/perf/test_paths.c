@@ -25,7 +25,7 @@
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "../core/match_util.h"
-#include "model_files.h"
+#include "dir_files.h"
 #include "test_util.h"
 
 #define RTOL 1e-12
@@ -354,7 +354,7 @@ static int compare(const char *name, eom_system *sys)
 static int compare_dir(const char *label, const char *dir)
 {
     char *names[256];
-    int nn = model_files(dir, names, 256);
+    int nn = test_dir_files(dir, ".json", names, 256);
     CHECK_MSG(nn >= 0, "cannot open %s", dir);
     for (int i = 0; i < nn; i++) {
         char path[4096], name[300];

@@ -10,7 +10,7 @@
  * error or other bits).  Both must give the same status and the same bits.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#define _POSIX_C_SOURCE 200809L /* strdup (model_files.h), open_memstream */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,7 +18,7 @@
 #include "core/equations.h"
 #include "eom/eom.h"
 #include "eom/eom_json.h"
-#include "model_files.h"
+#include "dir_files.h"
 #include "test_util.h"
 
 /* A block's size is kept before it, so that a grown block's new bytes are
@@ -136,7 +136,7 @@ static char *linearise_all(const char *path, int poison)
 static int check_dir(const char *dir)
 {
     char *names[256];
-    int nn = model_files(dir, names, 256);
+    int nn = test_dir_files(dir, ".json", names, 256);
     CHECK_MSG(nn >= 0, "cannot open %s", dir);
     for (int i = 0; i < nn; i++) {
         char path[4096];

@@ -8,11 +8,11 @@
  * 1e-4 max(1, max |lambda|) are counted, since round-off scatters them.
  */
 #include <cjson/cJSON.h>
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dir_files.h"
 #include "eig_util.h"
 #include "eom/eom_json.h"
 #include "test_util.h"
@@ -77,14 +77,13 @@ int main(void)
     const char *data = getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA") : EOM_TEST_DATA;
     char dir[1024], path[2048];
     snprintf(dir, sizeof dir, "%s/eom_reference", data);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
+    char *names[256];
+    int nn = test_dir_files(dir, ".json", names, 256);
+    CHECK_MSG(nn >= 0, "cannot open %s", dir);
     int files = 0;
-    struct dirent *de;
-    while (d && (de = readdir(d))) {
-        if (!strstr(de->d_name, ".json"))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, de->d_name);
+    for (int i = 0; i < nn; i++) {
+        const char *name = names[i];
+        snprintf(path, sizeof path, "%s/%s", dir, name);
         char *text = test_read_text(path);
         cJSON *ref = cJSON_Parse(text);
         free(text);
@@ -92,18 +91,17 @@ int main(void)
         snprintf(path, sizeof path, "%s/models/%s", data, model_name ? model_name : "?");
         eom_json_model *model = eom_json_model_create();
         if (eom_json_model_load_file(model, path, 0) != EOM_OK) {
-            CHECK_MSG(0, "%s: %s", de->d_name, eom_json_errmsg(model));
+            CHECK_MSG(0, "%s: %s", name, eom_json_errmsg(model));
         } else {
             const cJSON *point;
             cJSON_ArrayForEach(point, cJSON_GetObjectItem(ref, "points"))
-                check_point(de->d_name, model, point);
+                check_point(name, model, point);
         }
         files++;
         eom_json_model_free(model);
         cJSON_Delete(ref);
     }
-    if (d)
-        closedir(d);
+    test_dir_files_free(names, nn);
     CHECK_MSG(files >= 30, "only %d reference files", files);
     return test_summary("eom_reference");
 }

@@ -6,13 +6,13 @@
 #ifndef EOM_REL_UTIL_H
 #define EOM_REL_UTIL_H
 
-#include <dirent.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dir_files.h"
 #include "eom/eom.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
@@ -142,28 +142,22 @@ static inline long rel_first_nonfinite(const double *x, long count)
 }
 
 /* The example models: the .json files of tests/data/models
- * (EOM_TEST_DATA from the environment, else the compiled-in folder),
- * sorted, at most max.  Their number, or -1 when the folder cannot be
- * read. */
+ * (EOM_TEST_DATA from the environment, else the compiled-in folder) as
+ * paths, sorted (dir_files.h), at most max.  Their number, or -1 when the
+ * folder cannot be read. */
 #define REL_PATH_MAX 1536
-static inline int rel_cmp_paths(const void *a, const void *b) { return strcmp(a, b); }
 static inline int rel_find_models(char (*paths)[REL_PATH_MAX], int max)
 {
     const char *dir = getenv("EOM_TEST_DATA");
     char folder[1024];
     snprintf(folder, sizeof folder, "%s/models", dir && *dir ? dir : EOM_TEST_DATA);
-    DIR *d = opendir(folder);
-    if (!d)
-        return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)) && n < max) {
-        size_t len = strlen(e->d_name);
-        if (len > 5 && strcmp(e->d_name + len - 5, ".json") == 0)
-            snprintf(paths[n++], REL_PATH_MAX, "%s/%s", folder, e->d_name);
-    }
-    closedir(d);
-    qsort(paths, (size_t)n, REL_PATH_MAX, rel_cmp_paths);
+    char **names = malloc((size_t)(max > 0 ? max : 1) * sizeof *names);
+    int n = names ? test_dir_files(folder, ".json", names, max) : -1;
+    for (int i = 0; i < n; i++)
+        snprintf(paths[i], REL_PATH_MAX, "%s/%s", folder, names[i]);
+    if (n > 0)
+        test_dir_files_free(names, n);
+    free(names);
     return n;
 }
 

@@ -6,7 +6,6 @@
  * test: the core does not warn about it yet).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,16 +82,13 @@ static void every_model_finite(void)
 {
     char folder[1024];
     snprintf(folder, sizeof folder, "%s/models", data_dir());
-    DIR *d = opendir(folder);
-    CHECK(d != NULL);
+    char *names[256];
+    int nn = test_dir_files(folder, ".json", names, 256);
+    CHECK(nn > 0);
     int count = 0;
-    struct dirent *e;
-    while (d && (e = readdir(d))) {
-        size_t n = strlen(e->d_name);
-        if (n < 6 || strcmp(e->d_name + n - 5, ".json") != 0)
-            continue;
+    for (int i = 0; i < nn; i++) {
         char file[512];
-        snprintf(file, sizeof file, "models/%s", e->d_name);
+        snprintf(file, sizeof file, "models/%s", names[i]);
         eom_system *sys;
         int st;
         eom_result *res = linearise(file, NULL, &sys, &st);
@@ -110,8 +106,7 @@ static void every_model_finite(void)
         eom_result_free(res);
         eom_system_free(sys);
     }
-    if (d)
-        closedir(d);
+    test_dir_files_free(names, nn);
     CHECK(count >= 30);
 }
 

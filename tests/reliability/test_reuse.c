@@ -140,13 +140,13 @@ static void repeat_model(const char *path, const eom_result *ref, rel_alloc *a,
     unload(&l);
 }
 
-/* A failing linearisation empties the reused result. */
-static void failing_call(const eom_result *any)
+/* A failing linearisation empties the reused result (any: path's). */
+static void failing_call(const char *path, const eom_result *any)
 {
     rel_alloc a = {0};
     loaded l;
     eom_result *res = NULL;
-    CHECK(load(paths[0], &a, &l));
+    CHECK(load(path, &a, &l));
     CHECK_STATUS(eom_linearise(l.sys, &res), EOM_OK);
     eom_system *empty = eom_system_create_with_allocator("empty", rel_realloc, rel_free, &a);
     CHECK(eom_linearise_into(empty, res) != EOM_OK);
@@ -223,11 +223,11 @@ static void allocation_failures(const char *path, const eom_result *ref, const c
            path, other, k - 1, optional, runs);
 }
 
-/* The first model after paths[0] whose result has another number of
- * states than ref, or NULL. */
+/* The first model whose result has another number of states than ref,
+ * or NULL. */
 static const char *other_shape(int n, const eom_result *ref)
 {
-    for (int i = 1; i < n; i++) {
+    for (int i = 0; i < n; i++) {
         eom_result *r = reference(paths[i]);
         int states = r ? eom_result_dimension(r, EOM_DIM_STATES) : -1;
         eom_result_free(r);
@@ -235,6 +235,30 @@ static const char *other_shape(int n, const eom_result *ref)
             return paths[i];
     }
     return NULL;
+}
+
+/* The allocation failures of the model file named file (and with
+ * failing, the failing call), into a result of another model's shape.
+ * The model is named, not taken from the list's order, so that what is
+ * walked stays the same when a model file is added. */
+static void walk_failures(int n, const char *file, int failing)
+{
+    const char *path = NULL;
+    for (int i = 0; i < n && !path; i++) {
+        const char *slash = strrchr(paths[i], '/');
+        if (strcmp(slash ? slash + 1 : paths[i], file) == 0)
+            path = paths[i];
+    }
+    CHECK_MSG(path != NULL, "%s is not among the models", file);
+    eom_result *ref = path ? reference(path) : NULL;
+    CHECK(ref != NULL);
+    const char *other = ref ? other_shape(n, ref) : NULL;
+    CHECK(other != NULL);
+    if (ref && failing)
+        failing_call(path, ref);
+    if (ref && other)
+        allocation_failures(path, ref, other);
+    eom_result_free(ref);
 }
 
 int main(void)
@@ -255,31 +279,11 @@ int main(void)
     eom_result_free(carry);
     CHECK_MSG(shared.live == 0, "%ld blocks leaked", shared.live);
     CHECK(checked > 10);
-    eom_result *first = reference(paths[0]);
-    CHECK(first != NULL);
-    const char *other = first ? other_shape(n, first) : NULL;
-    CHECK(other != NULL);
-    if (first)
-        failing_call(first);
-    if (first && other)
-        allocation_failures(paths[0], first, other);
-    eom_result_free(first);
-    /* a model of the structured path, whose first eom_linearise_into keeps
-     * the sparse factorisation (storage_sparse.c, make_cache) */
-    int walked_structured = 0;
-    for (int i = 0; i < n && !walked_structured; i++) {
-        if (!strstr(paths[i], "/cook_2.json"))
-            continue;
-        eom_result *cook = reference(paths[i]);
-        CHECK(cook != NULL);
-        const char *from = cook ? other_shape(n, cook) : NULL;
-        CHECK(from != NULL);
-        if (cook && from)
-            allocation_failures(paths[i], cook, from);
-        eom_result_free(cook);
-        walked_structured = 1;
-    }
-    CHECK(walked_structured);
+    /* the bicycle on the dense path, and cook_2 on the structured path,
+     * whose first eom_linearise_into keeps the sparse factorisation
+     * (storage_sparse.c, make_cache) */
+    walk_failures(n, "bicycle.json", 1);
+    walk_failures(n, "cook_2.json", 0);
     printf("%d models linearised repeatedly into one result\n", checked);
     return test_summary("reliability_reuse");
 }

@@ -11,12 +11,12 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include "dir_files.h"
 #include "test_util.h"
 #include "vrml_models.h"
 
@@ -33,32 +33,6 @@ static long file_size(const char *path)
 {
     struct stat sb;
     return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
-}
-
-static int cmp_name(const void *a, const void *b)
-{
-    return strcmp(*(char *const *)a, *(char *const *)b);
-}
-
-/* The .wrl files of dir, sorted; *n of them. */
-static char **list_wrl(const char *dir, int *n)
-{
-    DIR *d = opendir(dir);
-    char **v = NULL;
-    *n = 0;
-    if (!d)
-        return NULL;
-    struct dirent *e;
-    while ((e = readdir(d))) {
-        size_t l = strlen(e->d_name);
-        if (l < 5 || strcmp(e->d_name + l - 4, ".wrl") != 0)
-            continue;
-        v = realloc(v, (size_t)(*n + 1) * sizeof *v);
-        v[(*n)++] = strdup(e->d_name);
-    }
-    closedir(d);
-    qsort(v, (size_t)*n, sizeof *v, cmp_name);
-    return v;
 }
 
 static void parse_file(const char *path)
@@ -179,8 +153,8 @@ int main(int argc, char **argv)
         snprintf(dir, sizeof dir, "%s/%s", outdir, m.tag);
         int written = 0;
         CHECK_STATUS(eom_vrml_write_all(m.sys, m.res, m.an, dir, NULL, &written, NULL, 0), EOM_OK);
-        int nf;
-        char **files = list_wrl(dir, &nf);
+        char *files[512]; /* a model's views and modes (at most 512: more fail the count) */
+        int nf = test_dir_files(dir, ".wrl", files, 512);
         CHECK_MSG(nf == written, "%s: %d files listed, %d written", dir, nf, written);
         if (!shots) {
             for (int f = 0; f < nf; f++) {
@@ -205,9 +179,7 @@ int main(int argc, char **argv)
                 screenshot(path);
             }
         }
-        for (int f = 0; f < nf; f++)
-            free(files[f]);
-        free(files);
+        test_dir_files_free(files, nf);
         vm_free(&m);
     }
     return test_summary(shots ? "vrml_screenshot" : "vrml_viewer");
