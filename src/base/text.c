@@ -216,14 +216,34 @@ static int copy_out(char *buf, size_t size, const char *s, int n)
  * correctly rounding strtod decides), so most numbers need neither printf
  * nor strtod (they were most of `eom run`'s time).  An exact tie between
  * two p-digit decimals, and x outside 10^(p-55) <= x < 10^p, go to
- * printf: the callers fall back whenever exact_round says no. */
-#ifdef __SIZEOF_INT128__
-typedef unsigned __int128 u128;
+ * printf: the callers fall back whenever exact_round says no.  The
+ * 192-bit numbers are three 64-bit limbs (wide). */
 
-/* hi 2^128 + lo */
+/* a b = *hi 2^64 + the value returned: the one operation wider than 64
+ * bits.  Compilers with __int128 (64-bit targets) do it in one
+ * instruction; elsewhere (32-bit targets) it is made of four 32 x 32-bit
+ * products, the same number exactly, so both give the same text
+ * (tests/base: base_text_portable builds this file without __int128). */
+static uint64_t mul64(uint64_t a, uint64_t b, uint64_t *hi)
+{
+#ifdef __SIZEOF_INT128__
+    __extension__ typedef unsigned __int128 u128; /* not ISO C: said so */
+    u128 p = (u128)a * b;
+    *hi = (uint64_t)(p >> 64);
+    return (uint64_t)p;
+#else
+    const uint64_t low32 = 0xffffffffu;
+    uint64_t a0 = a & low32, a1 = a >> 32, b0 = b & low32, b1 = b >> 32;
+    uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0;
+    uint64_t mid = (p00 >> 32) + (p01 & low32) + (p10 & low32); /* < 2^34 */
+    *hi = a1 * b1 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    return mid << 32 | (p00 & low32);
+#endif
+}
+
+/* w[0] + w[1] 2^64 + w[2] 2^128 */
 typedef struct wide {
-    u128 lo;
-    uint64_t hi;
+    uint64_t w[3];
 } wide;
 
 /* x = m 2^e2, and the rounding of x 10^k to an integer. */
@@ -243,67 +263,89 @@ static const uint64_t pow5_u64[28] = {
     11920928955078125u, 59604644775390625u, 298023223876953125u, 1490116119384765625u,
     7450580596923828125u};
 
-/* 5^k, 0 <= k <= 54 (5^27 is the last below 2^64, 5^54 < 2^126) */
-static u128 pow5(int k)
+/* 5^k, 0 <= k <= 54 (below 2^126): 5^27 is the last power below 2^64 */
+static wide pow5(int k)
 {
-    return k <= 27 ? (u128)pow5_u64[k] : (u128)pow5_u64[27] * pow5_u64[k - 27];
-}
-
-/* m 5^k (m < 2^53, k <= 54): 5^k = 5^(k-b) 5^b with 5^(k-b) m < 2^128 */
-static wide times_pow5(uint64_t m, int k)
-{
-    int b = k > 27 ? k - 27 : 0;
-    u128 a = (u128)m * pow5_u64[k - b];
-    u128 p0 = (u128)(uint64_t)a * pow5_u64[b];
-    u128 p1 = (a >> 64) * pow5_u64[b] + (p0 >> 64);
-    wide w = {.lo = p1 << 64 | (uint64_t)p0, .hi = (uint64_t)(p1 >> 64)};
+    wide w = {{0, 0, 0}};
+    w.w[0] = mul64(pow5_u64[k <= 27 ? k : 27], k <= 27 ? 1 : pow5_u64[k - 27], &w.w[1]);
     return w;
 }
 
-/* n mod 2^s and floor(n / 2^s) (0 < s < 192); 0 when the quotient has
- * 64 bits or more */
-static int split_at(wide n, int s, wide *rem, uint64_t *q)
+/* m 5^k (m < 2^53, k <= 54: below 2^179) as (m 5^(k-b)) 5^b, each
+ * factor below 2^64 */
+static wide times_pow5(uint64_t m, int k)
 {
-    if (s >= 128) {
-        rem->lo = n.lo;
-        rem->hi = s - 128 ? n.hi & ((UINT64_C(1) << (s - 128)) - 1) : 0;
-        *q = s - 128 ? n.hi >> (s - 128) : n.hi;
-        return 1;
+    int b = k > 27 ? k - 27 : 0;
+    wide w = {{0, 0, 0}};
+    w.w[0] = mul64(m, pow5_u64[k - b], &w.w[1]); /* below 2^117 */
+    if (b) {
+        uint64_t carry, top, low = mul64(w.w[1], pow5_u64[b], &top);
+        w.w[0] = mul64(w.w[0], pow5_u64[b], &carry);
+        w.w[1] = low + carry;
+        w.w[2] = top + (w.w[1] < low); /* top <= 2^64 - 2: no overflow */
     }
-    if (s <= 64 ? n.hi != 0 : n.hi >> (s - 64) != 0)
-        return 0;
-    u128 quot = n.lo >> s | (u128)n.hi << (128 - s);
-    rem->lo = n.lo & (((u128)1 << s) - 1);
-    rem->hi = 0;
-    if (quot >> 64)
-        return 0;
-    *q = (uint64_t)quot;
-    return 1;
+    return w;
 }
 
 /* 2^s, 0 <= s < 192 */
 static wide power_of_two(int s)
 {
-    wide h = {0, 0};
-    if (s >= 128)
-        h.hi = UINT64_C(1) << (s - 128);
-    else
-        h.lo = (u128)1 << s;
+    uint64_t one = UINT64_C(1) << (s % 64);
+    wide h = {{s < 64 ? one : 0, s >= 64 && s < 128 ? one : 0, s >= 128 ? one : 0}};
     return h;
+}
+
+static int wide_is_zero(wide a)
+{
+    return (a.w[0] | a.w[1] | a.w[2]) == 0;
 }
 
 static int wide_cmp(wide a, wide b)
 {
-    if (a.hi != b.hi)
-        return a.hi < b.hi ? -1 : 1;
-    return a.lo < b.lo ? -1 : a.lo > b.lo;
+    for (int i = 2; i >= 0; i--)
+        if (a.w[i] != b.w[i])
+            return a.w[i] < b.w[i] ? -1 : 1;
+    return 0;
 }
 
 /* a - b, a >= b */
 static wide wide_sub(wide a, wide b)
 {
-    wide d = {.lo = a.lo - b.lo, .hi = a.hi - b.hi - (a.lo < b.lo)};
+    wide d;
+    uint64_t borrow = 0;
+    for (int i = 0; i < 3; i++) {
+        d.w[i] = a.w[i] - b.w[i] - borrow;
+        borrow = a.w[i] < b.w[i] || (a.w[i] == b.w[i] && borrow);
+    }
     return d;
+}
+
+/* n mod 2^s and floor(n / 2^s) (0 < s < 192); 0 when the quotient has
+ * 64 bits or more.  By the limb s falls in (constant indices keep the
+ * limbs in registers). */
+static int split_at(wide n, int s, wide *rem, uint64_t *q)
+{
+    int bit = s % 64;
+    uint64_t low = (UINT64_C(1) << bit) - 1; /* the bits below s in its limb */
+    wide r = n;
+    if (s >= 128) {
+        *q = n.w[2] >> bit;
+        r.w[2] &= low;
+    } else if (s >= 64) {
+        if (n.w[2] >> bit)
+            return 0;
+        *q = n.w[1] >> bit | (bit ? n.w[2] << (64 - bit) : 0);
+        r.w[1] &= low;
+        r.w[2] = 0;
+    } else {
+        if (n.w[2] || n.w[1] >> bit) /* 0 < bit = s < 64 */
+            return 0;
+        *q = n.w[0] >> bit | n.w[1] << (64 - bit);
+        r.w[0] &= low;
+        r.w[1] = r.w[2] = 0;
+    }
+    *rem = r;
+    return 1;
 }
 
 static const uint64_t pow10_u64[19] = {
@@ -322,12 +364,11 @@ static int scaled_floor(exact_round *r, int k, uint64_t *q)
     if (t >= 0) {
         /* x 10^k >= m >= 2^52: only small k and t give fewer than 19
          * digits; and the shift must not overflow 64 bits */
-        if (t > 10 || n.hi || n.lo >> (64 - t))
+        if (t > 10 || n.w[1] || n.w[2] || (t && n.w[0] >> (64 - t)))
             return 0;
-        *q = (uint64_t)n.lo << t;
+        *q = n.w[0] << t;
         r->s = 0;
-        r->rem.lo = 0;
-        r->rem.hi = 0;
+        r->rem = (wide){{0, 0, 0}};
     } else {
         if (-t >= 192 || !split_at(n, -t, &r->rem, q))
             return 0;
@@ -337,6 +378,19 @@ static int scaled_floor(exact_round *r, int k, uint64_t *q)
         return 0;
     r->k = k;
     return 1;
+}
+
+/* rem (< 2^s, 0 < s < 192) against half a unit, 2^(s-1): -1, 0 or 1.
+ * The limb that holds bit s - 1 decides, or when it equals that bit
+ * alone, the limbs below. */
+static int against_half(const wide *rem, int s)
+{
+    int limb = (s - 1) / 64;
+    uint64_t half = UINT64_C(1) << ((s - 1) % 64);
+    uint64_t top = limb == 0 ? rem->w[0] : limb == 1 ? rem->w[1] : rem->w[2];
+    if (top != half)
+        return top < half ? -1 : 1;
+    return ((limb > 0 ? rem->w[0] : 0) | (limb > 1 ? rem->w[1] : 0)) != 0;
 }
 
 /* x (> 0, finite) rounded to p (1 to 17) significant digits: r->d, with
@@ -362,7 +416,7 @@ static int round_exact(exact_round *r, double x, int p, int *e)
     }
     r->up = 0;
     if (r->s > 0) {
-        int c = wide_cmp(r->rem, power_of_two(r->s - 1)); /* half a unit */
+        int c = against_half(&r->rem, r->s);
         if (c == 0)
             return 0; /* a tie: printf's rounding mode decides */
         r->up = c > 0;
@@ -379,16 +433,16 @@ static int round_exact(exact_round *r, double x, int p, int *e)
  * (where strtod would round half to even). */
 static int reads_back(const exact_round *r)
 {
-    if (r->s == 0 || (r->rem.lo == 0 && r->rem.hi == 0 && !r->up))
+    if (r->s == 0 || (wide_is_zero(r->rem) && !r->up))
         return 1; /* the decimal is x itself */
     wide dist = r->up ? wide_sub(power_of_two(r->s), r->rem) : r->rem;
-    u128 gap = pow5(r->k); /* 2^e2 10^k = 5^k 2^(e2 + k), and e2 + k = -s */
-    if (dist.hi || dist.lo >> 126)
+    wide gap = pow5(r->k); /* 2^e2 10^k = 5^k 2^(e2 + k), and e2 + k = -s */
+    if (dist.w[2] || dist.w[1] >> 62)
         return 0; /* twice the distance >= 2^127 > 5^54 */
-    u128 twice = 2 * dist.lo;
-    if (!r->up && r->m == UINT64_C(1) << 52)
-        twice *= 2; /* below a power of two */
-    return twice < gap;
+    /* twice (four times below a power of two) the distance: < 2^128 */
+    int times = !r->up && r->m == UINT64_C(1) << 52 ? 2 : 1;
+    wide twice = {{dist.w[0] << times, dist.w[1] << times | dist.w[0] >> (64 - times), 0}};
+    return wide_cmp(twice, gap) < 0;
 }
 
 /* %.*g of sign, the p digits of d and exponent e (d = 10^p: a carry). */
@@ -430,18 +484,6 @@ static int exact_shortest(char *out, double x)
     }
     return -1;
 }
-#else
-static int exact_digits(char *out, double x, int p)
-{
-    (void)out, (void)x, (void)p;
-    return -1;
-}
-static int exact_shortest(char *out, double x)
-{
-    (void)out, (void)x;
-    return -1;
-}
-#endif
 
 int eomb_fmt_double(char *buf, size_t size, double x, int digits)
 {
@@ -455,9 +497,8 @@ int eomb_fmt_double(char *buf, size_t size, double x, int digits)
 /* Exact integer rounding (exact_shortest) for most numbers; the rest
  * (exact ties, subnormals, |x| outside 10^(p-55) <= |x| < 10^p) by the
  * rule itself, shortest_by_printf (tests/base/test_text_file.c compares
- * with the rule by printf on 1.4 10^6 numbers).  Without __int128 (32-bit
- * targets) exact_shortest declines and every number takes the printf
- * route: the same text, up to three printfs a number. */
+ * with the rule by printf on 1.4 10^6 numbers, with and without
+ * __int128: mul64). */
 int eomb_fmt_shortest(char *buf, size_t size, double x)
 {
     const char *word = NULL; /* copied, not printed: zeros fill the tables */

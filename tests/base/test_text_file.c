@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <locale.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -210,6 +211,43 @@ static void test_shortest_same_bytes(void)
     CHECK(eomb_fmt_shortest(NULL, 0, 1.0 / 3.0) == 18);
 }
 
+/* The base layer's printf calls: the tests link with --wrap=vsnprintf
+ * (text.c's printf is vsnprintf; the test's own snprintf is not
+ * counted). */
+static long printf_calls;
+int __real_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap);
+int __wrap_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap);
+int __wrap_vsnprintf(char *buf, size_t size, const char *fmt, va_list ap)
+{
+    printf_calls++;
+    return __real_vsnprintf(buf, size, fmt, ap);
+}
+
+/* The exact route is the one in force, also without __int128
+ * (base_text_portable): numbers inside its range are formatted without a
+ * single printf.  (A build where it declines passes the comparisons with
+ * the rule all the same, by printf.) */
+static void test_exact_route(void)
+{
+    char buf[EOMB_NUMBER_MAX];
+    long before = printf_calls;
+    eomb_fmt_shortest(buf, sizeof buf, 5e-324); /* subnormal: printf's */
+    CHECK_MSG(printf_calls > before, "the printf calls are not counted");
+    uint64_t s = 0x2545F4914F6CDD1Du;
+    before = printf_calls;
+    for (int i = 0; i < 20000; i++) {
+        s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+        /* 53 random bits at 10^-21 .. 10^5: inside the range of 6 digits
+         * too (x < 10^6), and no exact ties */
+        double x = ldexp((double)(s >> 11), -53) * pow(10.0, (int)(s % 26) - 20);
+        eomb_fmt_shortest(buf, sizeof buf, (s & 1) ? -x : x);
+        eomb_fmt_double(buf, sizeof buf, x, 6);
+        eomb_fmt_double(buf, sizeof buf, x, 17);
+    }
+    CHECK_MSG(printf_calls == before, "%ld printf calls for 60000 numbers of the exact range",
+              printf_calls - before);
+}
+
 /* eomb_fmt_double rounds exactly, without printf, where it can: the same
  * bytes as printf's %.*g for every digit count on random bit patterns,
  * numbers of a few digits at any scale, the ends of the exact range
@@ -395,6 +433,7 @@ int main(int argc, char **argv)
     test_values();
     test_shortest_same_bytes();
     test_digits_same_bytes();
+    test_exact_route();
     test_afile(argc > 1 ? argv[1] : ".");
     test_tmpname(argc > 1 ? argv[1] : ".");
     test_strerror();
