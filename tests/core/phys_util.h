@@ -9,6 +9,7 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,27 @@
 #include "eig_util.h"
 #include "eom/eom.h"
 #include "test_util.h"
+
+/* eom_linearise(s) with its status checked: the result, or NULL when it
+ * failed (a failed check, said with what, printf-style, and eom_errmsg)
+ * and then s is freed, so that the caller only returns. */
+__attribute__((format(printf, 2, 3))) static inline eom_result *p_linearised(eom_system *s,
+                                                                            const char *what, ...)
+{
+    eom_result *r = NULL;
+    int st = eom_linearise(s, &r);
+    char where[256] = "";
+    if (st != EOM_OK) {
+        va_list ap;
+        va_start(ap, what);
+        vsnprintf(where, sizeof where, what, ap);
+        va_end(ap);
+    }
+    CHECK_MSG(st == EOM_OK, "%s: %s", where, eom_errmsg(s));
+    if (st != EOM_OK)
+        eom_system_free(s);
+    return st == EOM_OK ? r : NULL;
+}
 
 static inline void pv3(double d[3], double x, double y, double z)
 {

@@ -38,13 +38,9 @@ static void cantilever(double L, double EI, double P, double Q, double Ty, doubl
     pv3(ld.force, 0, Q, -P);
     pv3(ld.moment, 0, Ty, 0);
     eom_add_load(s, &ld);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "cantilever: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "cantilever");
+    if (!r)
         return;
-    }
     /* end deflection, then carried to the mass centre: + theta x (offset,0,0) */
     double z = -P * L * L * L / (3 * EI) - Ty * L * L / (2 * EI);
     double ty = P * L * L / (2 * EI) + Ty * L / EI;

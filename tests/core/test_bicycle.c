@@ -5,6 +5,7 @@
 #include "bicycle_benchmark.h"
 #include "bicycle_model.h"
 #include "eig_util.h"
+#include "phys_util.h"
 #include "test_util.h"
 
 
@@ -12,13 +13,9 @@ int main(void)
 {
     for (int v = 0; v <= 10; v++) {
         eom_system *s = bicycle_build(v);
-        eom_result *r = NULL;
-        int st = eom_linearise(s, &r);
-        CHECK_MSG(st == EOM_OK, "v=%d: %s", v, eom_errmsg(s));
-        if (st) {
-            eom_system_free(s);
+        eom_result *r = p_linearised(s, "v=%d", v);
+        if (!r)
             continue;
-        }
         /* yaw and lateral position: a (defective) double zero, deflated
          * exactly; at v = 0 four zeros (the two pairs decouple) */
         test_eig ev;

@@ -21,13 +21,9 @@ static void compound(double m, double Ih, double l, double g, const double c[3],
     p_rigid(s, "hinge a", "bob", "ground", c[0], c[1], hz, 3, 2, ax, ay, 0);
     if (twice)
         p_rigid(s, "hinge b", "bob", "ground", c[0], c[1], hz, 3, 2, ax, ay, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "compound pendulum: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "compound pendulum");
+    if (!r)
         return;
-    }
     CHECK(eom_result_dimension(r, EOM_DIM_DOF) == 1);
     double w2 = m * g * l / (Ih + m * l * l);
     test_eig ev;
@@ -92,13 +88,9 @@ static void link_pendulum(double m, double l, double g)
     pv3(k.location2, c[0], c[1], c[2] + l);
     eom_add_link(s, &k);
     p_rigid(s, "guide", "bob", "ground", c[0], c[1], c[2], 1, 3, 0, 1, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "link pendulum: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "link pendulum");
+    if (!r)
         return;
-    }
     test_eig ev;
     test_eigenvalues(r, 0, &ev);
     CHECK_MSG(ev.n == 2, "%d eigenvalues", ev.n);

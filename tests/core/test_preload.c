@@ -49,13 +49,9 @@ static void single_spring(double m, double k, int above)
     eom_system *s = block_on_slider(m);
     const double l1[3] = {0, 0, 0}, l2[3] = {0, 0, above ? 1.0 : -1.0};
     p_spring(s, "spring", "block", l1, "ground", l2, k, 0, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "single spring: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "single spring");
+    if (!r)
         return;
-    }
     const eom_preload *p = p_preload(r, "spring");
     CHECK(p && p->kind == EOM_PRELOAD_TENSION && p->count == 1);
     /* a positive preload is tension: the hanging spring pulls the block up
@@ -87,13 +83,9 @@ static void parallel_springs(double m, double k1, double k2)
     const double b1[3] = {0.3, 0.1, 0}, b2[3] = {0.3, 0.1, 0.8};
     p_spring(s, "left", "block", a1, "ground", a2, k1, 0, 0);
     p_spring(s, "right", "block", b1, "ground", b2, k2, 0, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "parallel springs: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "parallel springs");
+    if (!r)
         return;
-    }
     const eom_preload *p1 = p_preload(r, "left"), *p2 = p_preload(r, "right");
     CHECK(p1 && p2);
     if (p1 && p2) {
@@ -148,13 +140,9 @@ static void given_preload(double m, double k1, double k2, double P0, double k3)
         const double l3[3] = {-0.1, 0.2, 0}, l4[3] = {-0.1, 0.2, -0.7};
         p_spring(s, "below 2", "block", l3, "ground", l4, k3, 0, 0);
     }
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "given preload: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "given preload");
+    if (!r)
         return;
-    }
     const eom_preload *p1 = p_preload(r, "given"), *p2 = p_preload(r, "below");
     CHECK(p1 && p2);
     if (p1 && p2) {

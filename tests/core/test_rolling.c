@@ -165,13 +165,9 @@ static void top_case(double m, double Ia, double It, double l, double w)
     eom_add_body(s, &b);
     p_weight(s, "top", 0, 0, -g0);
     p_rigid(s, "pivot", "top", "ground", 0, 0, 0, 3, 0, 0, 0, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "top w=%g: %s", w, eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "top w=%g", w);
+    if (!r)
         return;
-    }
     test_eig ev;
     double maxre = p_max_real(r, &ev);
     double J = It + m * l * l, disc = Ia * Ia * w * w - 4 * J * m * g0 * l;

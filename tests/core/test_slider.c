@@ -27,13 +27,9 @@ static void bead_on_arm(double m_a, double L_a, double I_a, double m_b, double L
     p_rigid(s, "slider", "bead", "arm", L, 0, 0, 2, 3, 1, 0, 0);
     double b1[3] = {L, 0, 0}, b2[3] = {L + 0.3, 0, 0};
     p_spring(s, "holder", "bead", b1, "arm", b2, k_s, 0, 0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "bead on arm: %s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "bead on arm");
+    if (!r)
         return;
-    }
     CHECK(eom_result_dimension(r, EOM_DIM_DOF) == 2);
     double J = I_a + m_a * L_a * L_a + I_b + m_b * L * L;
     /* det(K - w^2 M) = 0: J m_b w^4 - (k_t m_b + k_s J) w^2 + k_t k_s - (m_b g)^2 = 0 */

@@ -69,13 +69,9 @@ static void check_smd(double m, double k, double c, double rategain)
 {
     smd_opts o = {m, k, c, rategain, 1, 1};
     eom_system *s = smd_build(&o);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "m=%g k=%g c=%g: %s", m, k, c, eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "m=%g k=%g c=%g", m, k, c);
+    if (!r)
         return;
-    }
     CHECK(eom_result_dimension(r, EOM_DIM_INPUTS) == 1);
     CHECK(eom_result_dimension(r, EOM_DIM_OUTPUTS) == 3);
     CHECK(eom_result_dimension(r, EOM_DIM_DOF) == 1);

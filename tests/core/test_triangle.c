@@ -158,13 +158,9 @@ static void check_free_triangle(int type)
         p_body(s, names[b], 1.0 + 0.3 * b, mc[b][0], mc[b][1], mc[b][2], 0.5, 0.6 + 0.1 * b, 0.7);
     }
     tri_add(s, type, "tri", "A", "B", "C", corner[0], corner[1], corner[2], 2.0, 0.3, 0.5);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "free triangle_%d", type);
+    if (!r)
         return;
-    }
     CHECK(eom_result_dimension(r, EOM_DIM_STATES) == 36);
     double *Z;
     int k = zero_modes(r, &Z);
@@ -237,13 +233,9 @@ static void check_inplane_count(int type)
                 0, 0, 1);
     }
     tri_add(s, type, "tri", "A", "B", "C", corner[0], corner[1], corner[2], 1.0, 0.25, 1.0);
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "in-plane triangle_%d", type);
+    if (!r)
         return;
-    }
     int dof = eom_result_dimension(r, EOM_DIM_DOF);
     CHECK(dof == (type == 5 ? 9 : 6));
     double *Z;
@@ -368,13 +360,9 @@ static void check_patch(int type, const double Q[3][3], const double o[3], const
         }
         load_add(s, names[k], P[k], F, M);
     }
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "patch, triangle_%d", type);
+    if (!r)
         return;
-    }
     CHECK(p_bad_warnings(r) == 0);
     /* stresses in the element axes */
     double u[3], nu1[3], nu2[3];
@@ -498,13 +486,9 @@ static void check_stretch(int type, double E, double nu, double t, double Pload,
         double at[3] = {xy[k][0], xy[k][1], 0}, f[3] = {Pload / 2, 0, 0}, m[3] = {0, 0, 0};
         load_add(s, names[k], at, f, m);
     }
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s", eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "stretch, triangle_%d", type);
+    if (!r)
         return;
-    }
     CHECK(p_bad_warnings(r) == 0);
     double sx = Pload / t, ex = sx * (1 - nu * nu) / E;
     for (int e = 0; e < 4; e++) {

@@ -159,13 +159,9 @@ static void check_case(int twist, double pre, double k, double T0)
         l2.force[0] = -T0;
         eom_add_load(s, &l2);
     }
-    eom_result *r = NULL;
-    int st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "twist %d pre %g k %g T0 %g: %s", twist, pre, k, T0, eom_errmsg(s));
-    if (st) {
-        eom_system_free(s);
+    eom_result *r = p_linearised(s, "twist %d pre %g k %g T0 %g", twist, pre, k, T0);
+    if (!r)
         return;
-    }
     const eom_preload *pl = p_preload(r, "spring");
     CHECK(pl && fabs(pl->values[0] - pre) <= 1e-12 * fabs(pre));
     int n, np;
