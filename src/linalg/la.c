@@ -36,10 +36,29 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
  * before their first touch (the whole 2 MiB pages inside the buffer only).
  * On a virtual machine a 4 KiB page fault costs about 10 us: touching the
  * 160 MB of results of chain_1000 took 0.4 s, against 20 ms with huge
- * pages (docs/performance.md).  A hint: it changes no contents, and a
- * refusal (THP disabled, a mapping that cannot have them) changes nothing. */
+ * pages (docs/performance.md).  The ends that cannot be huge (less than
+ * 2 MiB each, the block being aligned as its allocator likes) are made
+ * present at once (MADV_POPULATE_WRITE, Linux 5.14): one call instead of
+ * up to 511 faults each.  Hints: they change no contents, and a refusal
+ * (THP disabled, an older kernel, a mapping that cannot have them) changes
+ * nothing. */
 #define HUGE_PAGE ((uintptr_t)2 << 20)
 #define HUGE_MIN ((size_t)8 << 20)
+#define SMALL_PAGE ((uintptr_t)4096)
+
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+static void populate(uintptr_t from, uintptr_t to)
+{
+#if defined(MADV_POPULATE_WRITE)
+    from &= ~(SMALL_PAGE - 1);
+    if (to > from)
+        (void)madvise((void *)from, to - from, MADV_POPULATE_WRITE);
+#else
+    (void)from;
+    (void)to;
+#endif
+}
+#endif
 
 static void advise_huge(void *p, size_t bytes)
 {
@@ -50,6 +69,8 @@ static void advise_huge(void *p, size_t bytes)
     uintptr_t e = ((uintptr_t)p + bytes) & ~(HUGE_PAGE - 1);
     if (e > a)
         (void)madvise((void *)a, e - a, MADV_HUGEPAGE);
+    populate((uintptr_t)p, a);
+    populate(e, (uintptr_t)p + bytes);
 #else
     (void)p;
     (void)bytes;
