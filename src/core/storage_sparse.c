@@ -115,7 +115,10 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     if (!e->n1_zeroed)
         memset(e->N1own, 0, (size_t)n6 * k1 * sizeof *e->N1own);
-    if ((st = la_sqr_q_unit(&e->qJ, q, k1, e->N1own, n6, &e->n1_finite)))
+    if (la_sqr_reach_null(&e->qJ))
+        return EOM_ERR_NOMEM;
+    if ((st = la_sqr_q_unit(&e->qJ, q, k1, e->N1own, n6, e->qJ.reach, e->qJ.nreach,
+                            &e->n1_finite)))
         return st;
     if (t == 0) {
         e->k2 = k1;
@@ -463,11 +466,13 @@ static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
 
 /* What the projections of one assembly share.  N1^T X is rows [q, n6) of
  * Q^T X, which depend on the rows `only` of X alone (a third of them on a
- * chain: the rows Q's reflectors touch, and those).  Without nonholonomic
+ * chain: the rows Q's reflectors touch, and those; qJ's reach, formed
+ * with N1 and kept with the factorisation).  Without nonholonomic
  * rows every projection is such a one, and the products M Rw, K Rq, ...
  * are formed on those rows only, through the transposes (rows_only). */
 typedef struct projector {
-    int *only, nonly;
+    const int *only; /* qJ's */
+    int nonly;
     int rows_only;
     int finite; /* every entry written to A and E so far is finite */
     la_sp Vt, Kt, Ct, Mt; /* the transposes of the non-zero ones (rows_only) */
@@ -475,7 +480,6 @@ typedef struct projector {
 
 static void projector_free(const eomi_allocator *al, projector *pr)
 {
-    eomi_free(al, pr->only);
     la_sp_free(al, &pr->Vt);
     la_sp_free(al, &pr->Kt);
     la_sp_free(al, &pr->Ct);
@@ -491,9 +495,8 @@ static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector
 {
     memset(pr, 0, sizeof *pr);
     pr->finite = 1;
-    int q = e->nrow[ROWS_CONSTRAINT];
-    if ((pr->nonly = la_sqr_rows_reaching(&e->qJ, q, e->k1, &pr->only)) < 0)
-        return EOM_ERR_NOMEM;
+    pr->only = e->qJ.reach; /* la_sqr_reach_null's, formed with N1 (factor_afresh) */
+    pr->nonly = e->qJ.nreach;
     pr->rows_only = e->n2_alias;
     if (pr->rows_only &&
         /* every transpose, an empty one too (O(rows)): a product may still

@@ -449,6 +449,7 @@ void la_sqr_free(const eomi_allocator *al, la_sqr *f)
     eomi_free(al, f->tau);
     eomi_free(al, f->hpinv);
     eomi_free(al, f->E);
+    eomi_free(al, f->reach);
     memset(f, 0, sizeof *f);
 }
 
@@ -459,8 +460,14 @@ int la_sqr_copy(const eomi_allocator *al, const la_sqr *f, la_sqr *g)
     g->n = f->n;
     g->rank = f->rank;
     g->al = al;
+    if (f->reach) {
+        if (!(g->reach = eomi_alloc(al, (size_t)f->nreach * sizeof *g->reach)))
+            return EOM_ERR_NOMEM;
+        memcpy(g->reach, f->reach, (size_t)f->nreach * sizeof *g->reach);
+        g->nreach = f->nreach;
+    }
     if (!f->tau)
-        return EOM_OK; /* an empty A: nothing was stored */
+        return EOM_OK; /* an empty A: nothing else was stored */
     int nh = f->H.n;
     if (la_sp_copy(al, &f->R, &g->R) || la_sp_copy(al, &f->H, &g->H) ||
         !(g->tau = la_dup(al, f->tau, (size_t)nh + 1)) ||
@@ -632,6 +639,15 @@ int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only)
     return n;
 }
 
+int la_sqr_reach_null(la_sqr *f)
+{
+    if (f->reach)
+        return EOM_OK;
+    int n = la_sqr_rows_reaching(f, f->n, f->m - f->n, &f->reach);
+    f->nreach = n < 0 ? 0 : n;
+    return n < 0 ? EOM_ERR_NOMEM : EOM_OK;
+}
+
 /* Q's columns c0 .. c0 + nb - 1 in the block b, whose rows those columns
  * can reach the caller has cleared: unit vectors, then the reflectors. */
 static void q_units(const la_sqr *f, int c0, int nb, qblock *b)
@@ -646,8 +662,10 @@ static void q_units(const la_sqr *f, int c0, int nb, qblock *b)
 
 /* Of Q's columns only the rows that a reflector touches or that hold the
  * unit entry can be non-zero (la_sqr_rows_reaching's rows, through the
- * permutation): only those are formed and written. */
-int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *finite)
+ * permutation, which the caller has formed once for its projections too):
+ * only those are formed and written. */
+int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, const int *out,
+                  int nout, int *finite)
 {
     *finite = 1;
     if (!f->H.p) { /* Q = I */
@@ -655,12 +673,9 @@ int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *f
             X[r0 + j + (size_t)j * ldx] = 1.0;
         return EOM_OK;
     }
-    int *out = NULL, nout = la_sqr_rows_reaching(f, r0, ncols, &out);
     qblock b;
-    if (nout < 0 || qblock_alloc(f, &b)) {
-        eomi_free(f->al, out);
+    if (qblock_alloc(f, &b))
         return EOM_ERR_NOMEM;
-    }
     uint64_t bad = 0;
     for (int j0 = 0; j0 < ncols; j0 += QBLOCK) {
         int nb = ncols - j0 < QBLOCK ? ncols - j0 : QBLOCK;
@@ -678,7 +693,6 @@ int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *f
         }
     }
     *finite = !(bad >> 63);
-    eomi_free(f->al, out);
     qblock_free(f, &b);
     return EOM_OK;
 }

@@ -75,6 +75,7 @@ typedef struct la_sqr {
     la_index *hpinv;     /* row i of A is row hpinv[i] of the factored matrix */
     la_sp R;             /* rank x n, upper triangular */
     la_index *E;         /* A(:, E[k]) is column k of A E; NULL: identity */
+    int *reach, nreach;  /* la_sqr_reach_null's rows (NULL until it runs) */
     const eomi_allocator *al; /* workspace of the solves and products */
 } la_sqr;
 
@@ -89,9 +90,17 @@ int la_sqr_qmult(const la_sqr *f, char trans, int ncols, double *X, int ldx);
  * depend: *only gets them ascending (in f->al's blocks).  Returns their
  * count, or -1 when out of memory. */
 int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only);
+/* f->reach, f->nreach = la_sqr_rows_reaching(f, n, m - n): the rows of X
+ * that the rows of Q^T X beyond A's columns (its left null space's
+ * projections) depend on, formed once (nothing done when formed) and
+ * copied and freed with f.  EOM_OK or EOM_ERR_NOMEM. */
+int la_sqr_reach_null(la_sqr *f);
 /* X (m x ncols, ld ldx, zero on entry) := Q(:, r0 : r0 + ncols), Q applied
- * to those unit vectors; *finite = 1 when every entry is finite. */
-int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, int *finite);
+ * to those unit vectors, given only[0 .. nonly) = la_sqr_rows_reaching of
+ * the same r0, ncols (the rows that can be non-zero; the others are not
+ * written); *finite = 1 when every entry is finite. */
+int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, const int *only,
+                  int nonly, int *finite);
 /* dst (nrows x ncols, ld ldd) = alpha (Q^T X)(r0 : r0 + nrows, :) for X
  * m x ncols, which is not changed and of which only the rows only[0 ..
  * nonly) (la_sqr_rows_reaching of the same r0, nrows) are read.  *finite

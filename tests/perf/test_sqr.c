@@ -79,11 +79,11 @@ static void restricted_forms(const char *name, const la_sp *A, const la_sqr *f)
         full[r0 + j + (size_t)j * ld] = 1.0;
     CHECK_STATUS(la_sqr_qmult(f, 'N', k, full, ld), EOM_OK);
     int finite = 0;
-    CHECK_STATUS(la_sqr_q_unit(f, r0, k, part, ld, &finite), EOM_OK);
-    CHECK_MSG(finite && memcmp(full, part, sizeof *full * (size_t)ld * k) == 0,
-              "%s: la_sqr_q_unit differs from la_sqr_qmult", name);
     int *only = NULL, nonly = la_sqr_rows_reaching(f, r0, k, &only);
     CHECK(nonly >= k && nonly <= m);
+    CHECK_STATUS(la_sqr_q_unit(f, r0, k, part, ld, only, nonly, &finite), EOM_OK);
+    CHECK_MSG(finite && memcmp(full, part, sizeof *full * (size_t)ld * k) == 0,
+              "%s: la_sqr_q_unit differs from la_sqr_qmult", name);
     double *X = malloc(sizeof *X * (size_t)ld * nc), *Xq = malloc(sizeof *Xq * (size_t)ld * nc);
     double *dst = malloc(sizeof *dst * (size_t)k * nc);
     for (int i = 0; i < ld * nc; i++)
