@@ -96,11 +96,11 @@ int la_sqr_rows_reaching(const la_sqr *f, int r0, int nrows, int **only);
  * copied and freed with f.  EOM_OK or EOM_ERR_NOMEM. */
 int la_sqr_reach_null(la_sqr *f);
 /* X (m x ncols, ld ldx, zero on entry) := Q(:, r0 : r0 + ncols), Q applied
- * to those unit vectors, given only[0 .. nonly) = la_sqr_rows_reaching of
+ * to those unit vectors, given out[0 .. nout) = la_sqr_rows_reaching of
  * the same r0, ncols (the rows that can be non-zero; the others are not
  * written); *finite = 1 when every entry is finite. */
-int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, const int *only,
-                  int nonly, int *finite);
+int la_sqr_q_unit(const la_sqr *f, int r0, int ncols, double *X, int ldx, const int *out,
+                  int nout, int *finite);
 /* dst (nrows x ncols, ld ldd) = alpha (Q^T X)(r0 : r0 + nrows, :) for X
  * m x ncols, which is not changed and of which only the rows only[0 ..
  * nonly) (la_sqr_rows_reaching of the same r0, nrows) are read.  *finite
