@@ -373,29 +373,42 @@ static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const dou
     return EOM_OK;
 }
 
+/* Up to this pencil order a Wong step computes its SVD with the right
+ * vectors at once: LAPACK's values-only SVD followed, when the nullity
+ * grows, by a second one with vectors costs more than the one with
+ * vectors there (vectors against values only, callgrind: 1.26x the
+ * instructions at n = 6, 1.38x at 8, 1.67x at 12, 2.0x at 24); a system
+ * without structural zeros then pays that ratio for its single step.
+ * Above it the values come first, so that a large system without
+ * structural zeros pays one values-only SVD. */
+#define WONG_VECTORS_FIRST_MAX 12
+
 /* One step of the Wong sequence: from the orthonormal W (n x k) the
  * orthonormal basis of {x : A x in E W} into W, its dimension in *k (for
  * a regular pencil E is injective on W, so it is the nullity of
- * [A, -E W]).  A zero pencil block counts as all structural. */
+ * [A, -E W]).  A zero pencil block counts as all structural.  Only the
+ * count leaves the sequence: W's bits never reach a result. */
 static int wong_step(const eomi_allocator *al, int n, const double *A, const double *E,
                      double tol, double *W, int *k)
 {
-    int c = n + *k;
+    int c = n + *k, vectors_first = n <= WONG_VECTORS_FIRST_MAX;
     size_t nc = (size_t)n * c, cc = (size_t)c * c;
     double *buf = la_scratch(al, nc + cc + nc + (size_t)c);
     if (!buf)
         return EOM_ERR_NOMEM;
     double *S = buf, *VT = S + nc, *U = VT + cc, *sv = U + nc;
     wong_matrix(n, A, E, W, *k, S);
-    int status = svd(al, n, c, S, sv, NULL), rank = 0;
+    int status = svd(al, n, c, S, sv, vectors_first ? VT : NULL), rank = 0;
     while (!status && rank < n && sv[rank] > tol * sv[0])
         rank++;
     int d = c - rank;
     if (!status && sv[0] == 0.0)
         *k = n;
     else if (!status && d > *k) {
-        wong_matrix(n, A, E, W, *k, S);
-        status = svd(al, n, c, S, sv, VT);
+        if (!vectors_first) {
+            wong_matrix(n, A, E, W, *k, S);
+            status = svd(al, n, c, S, sv, VT);
+        }
         if (!status)
             status = null_x_basis(al, n, c, d, VT, S, U, sv, W);
         if (!status)
