@@ -349,27 +349,26 @@ static void wong_matrix(int n, const double *A, const double *E, const double *W
 }
 
 /* Orthonormal basis of the x parts of the last d right singular vectors
- * (VT c x c) into W (n x d); S holds n d doubles, U n d, sv d. */
-static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const double *VT,
-                        double *S, double *U, double *sv, double *W)
+ * (VT c x c) into W (n x d), by Gram-Schmidt run twice per column (twice
+ * is enough for orthogonality to round-off; the entries of VT are at most
+ * 1, so the plain norm cannot overflow).  d, the nullity, is a few
+ * columns, whose SVD took LAPACK 9 k instructions, mostly per-call work.
+ * W enters only the rank decisions of the next step, which see its span.
+ * For a regular pencil the x parts are independent (E is injective on W):
+ * a column that vanishes is a numerical failure. */
+static int null_x_basis(int n, int c, int d, const double *VT, double *W)
 {
-    for (int j = 0; j < d; j++)
+    for (int j = 0; j < d; j++) {
+        double *w = W + (size_t)j * n;
         for (int i = 0; i < n; i++)
-            S[i + (size_t)j * n] = VT[c - d + j + (size_t)i * c];
-    double query, dummy = 0.0;
-    lapack_int lw;
-    if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n, &dummy, 1, &query,
-                            -1) != 0)
-        return EOM_ERR_NUMERICAL;
-    double *work = eoma_work(al, query, &lw);
-    if (!work)
-        return EOM_ERR_NOMEM;
-    lapack_int info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n,
-                                          &dummy, 1, work, lw);
-    eomi_free(al, work);
-    if (info != 0)
-        return EOM_ERR_NUMERICAL;
-    la_copy(n, d, U, n, W, n);
+            w[i] = VT[c - d + j + (size_t)i * c];
+        la_orthogonalise(n, j, W, w);
+        double norm = la_row_norm(n, w, 1);
+        if (!(norm > 0.0) || !isfinite(norm))
+            return EOM_ERR_NUMERICAL;
+        for (int i = 0; i < n; i++)
+            w[i] /= norm;
+    }
     return EOM_OK;
 }
 
@@ -393,10 +392,10 @@ static int wong_step(const eomi_allocator *al, int n, const double *A, const dou
 {
     int c = n + *k, vectors_first = n <= WONG_VECTORS_FIRST_MAX;
     size_t nc = (size_t)n * c, cc = (size_t)c * c;
-    double *buf = la_scratch(al, nc + cc + nc + (size_t)c);
+    double *buf = la_scratch(al, nc + cc + (size_t)c);
     if (!buf)
         return EOM_ERR_NOMEM;
-    double *S = buf, *VT = S + nc, *U = VT + cc, *sv = U + nc;
+    double *S = buf, *VT = S + nc, *sv = VT + cc;
     wong_matrix(n, A, E, W, *k, S);
     int status = svd(al, n, c, S, sv, vectors_first ? VT : NULL), rank = 0;
     while (!status && rank < n && sv[rank] > tol * sv[0])
@@ -410,7 +409,7 @@ static int wong_step(const eomi_allocator *al, int n, const double *A, const dou
             status = svd(al, n, c, S, sv, VT);
         }
         if (!status)
-            status = null_x_basis(al, n, c, d, VT, S, U, sv, W);
+            status = null_x_basis(n, c, d, VT, W);
         if (!status)
             *k = d;
     }
