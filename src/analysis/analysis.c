@@ -277,22 +277,42 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
 
 /* y = C x (impulse) and D + C x (step) for every input.  Plain loops
  * here and below: the matrices are small and BLAS calls would cost more
- * than the arithmetic. */
+ * than the arithmetic.  Two outputs at a time share the loads of x and
+ * the loop (each sum runs over l in order, as one output at a time). */
 static void response_outputs(const eom_ss *s, const double *Xi, const double *Xs, double *yi,
                              double *ys)
 {
     int n = s->n, m = s->m, p = s->p;
-    for (int j = 0; j < m; j++)
-        for (int i = 0; i < p; i++) {
-            double si = 0.0, ss = s->D[i + (size_t)j * p];
+    const double *C = s->C;
+    for (int j = 0; j < m; j++) {
+        const double *xi = Xi + (size_t)j * n, *xs = Xs + (size_t)j * n, *d = s->D + (size_t)j * p;
+        double *oi = yi + (size_t)j * p, *os = ys + (size_t)j * p;
+        int i = 0;
+        for (; i + 2 <= p; i += 2) {
+            double i0 = 0.0, i1 = 0.0, s0 = d[i], s1 = d[i + 1];
             for (int l = 0; l < n; l++) {
-                double c = s->C[i + (size_t)l * p];
-                si += c * Xi[l + (size_t)j * n];
-                ss += c * Xs[l + (size_t)j * n];
+                double c0 = C[i + (size_t)l * p], c1 = C[i + 1 + (size_t)l * p];
+                i0 += c0 * xi[l];
+                i1 += c1 * xi[l];
+                s0 += c0 * xs[l];
+                s1 += c1 * xs[l];
             }
-            yi[i + (size_t)j * p] = si;
-            ys[i + (size_t)j * p] = ss;
+            oi[i] = i0;
+            oi[i + 1] = i1;
+            os[i] = s0;
+            os[i + 1] = s1;
         }
+        for (; i < p; i++) {
+            double si = 0.0, ss = d[i];
+            for (int l = 0; l < n; l++) {
+                double c = C[i + (size_t)l * p];
+                si += c * xi[l];
+                ss += c * xs[l];
+            }
+            oi[i] = si;
+            os[i] = ss;
+        }
+    }
 }
 
 /* Ti = Ad Xi and Ts = Bd + Ad Xs (Ad: the first n columns of Ex, leading
