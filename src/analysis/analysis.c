@@ -119,12 +119,9 @@ static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *
     memcpy(LU, A, (size_t)n * n * sizeof *LU);
     /* _work variants, workspace from al: LAPACKE's own allocations would
      * bypass the caller's allocator (and print when they fail). */
-    double *work = X + (size_t)n * m, rcond = 0.0;
+    double *work = X + (size_t)n * m;
     double anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, A, n, NULL);
-    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, LU, n, piv) != 0)
-        goto done;
-    if (LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, LU, n, anorm, &rcond, work, piv + n) != 0 ||
-        !(rcond > 1e3 * n * DBL_EPSILON))
+    if (la_lu_conditioned(n, LU, n, piv, anorm, 1e3 * n * DBL_EPSILON, work, piv + n))
         goto done;
     memcpy(X, B, (size_t)n * m * sizeof *X);
     if (m > 0 && LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)

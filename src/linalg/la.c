@@ -739,6 +739,19 @@ int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double r
     return count;
 }
 
+_Static_assert(sizeof(lapack_int) == sizeof(int), "la.h passes LAPACK's pivots as int");
+
+int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double min_rcond,
+                      double *work, int *iwork)
+{
+    double rcond = 0;
+    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, LU, ld, piv) != 0 ||
+        LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, LU, ld, anorm, &rcond, work, iwork) != 0 ||
+        !(rcond > min_rcond))
+        return EOM_ERR_NUMERICAL;
+    return EOM_OK;
+}
+
 /* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
  * of X with each row scaled by a power of two to about unit length (exact,
  * undone on inv's columns; the test below then does not depend on the
@@ -753,7 +766,7 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
     int st = buf && piv ? EOM_OK : EOM_ERR_NOMEM;
     if (st)
         goto done;
-    double *scale = buf + lwork, anorm = 0, rcond = 0;
+    double *scale = buf + lwork, anorm = 0;
     for (int i = 0; i < n; i++) {
         int e;
         frexp(la_row_norm(n, X + i, ldx), &e);
@@ -765,10 +778,7 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
             sum += fabs(inv[i + (size_t)j * ld] = scale[i] * X[i + (size_t)j * ldx]);
         anorm = fmax(anorm, sum);
     }
-    if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, inv, ld, piv) != 0 ||
-        LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, inv, ld, anorm, &rcond, buf, piv + n) !=
-            0 ||
-        !(rcond > n * DBL_EPSILON) ||
+    if (la_lu_conditioned(n, inv, ld, piv, anorm, n * DBL_EPSILON, buf, piv + n) ||
         LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, inv, ld, piv, buf, lwork) != 0) {
         st = EOM_ERR_NUMERICAL;
         goto done;

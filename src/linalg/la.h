@@ -183,6 +183,13 @@ int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double r
  * number of dependences (m - r), or EOM_ERR_NOMEM. */
 int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);
 
+/* LU with partial pivoting of the n x n matrix LU (ld; overwritten, the
+ * pivots into piv, n) and the test of its reciprocal condition number
+ * (LAPACK's 1-norm estimate, anorm the 1-norm of the matrix factorised):
+ * EOM_OK when it is above min_rcond, EOM_ERR_NUMERICAL when it is not or
+ * a pivot is exactly zero.  work: 4 n doubles, iwork: n ints. */
+int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double min_rcond,
+                      double *work, int *iwork);
 /* inv (n x n, ld) = X^-1 (n x n, ldx) by LU of X with its rows scaled by
  * powers of two: EOM_ERR_NUMERICAL when the estimated reciprocal
  * condition number of the scaled X is not above n eps (a unit-invariant
