@@ -7,8 +7,10 @@
  * frequency 0: NaN), entries whose squares underflow or overflow (the
  * pivot is then chosen by cabs), entries near DBL_MAX (the elimination
  * overflows) and an upper corner that overflows the back substitution,
- * n = 1 and 2, and frequency counts that do not fill the last group of
- * four.  (The finiteness guard of the lanes, lanes_check, is kept for the
+ * n = 1 and 2, one state at scales in and out of the range where a
+ * pivot takes its reciprocal (also against the closed form: removing the
+ * lanes' test of the last pivot fails 16 checks, solve_one's 36), and
+ * frequency counts that do not fill the last group of four.  (The finiteness guard of the lanes, lanes_check, is kept for the
  * C library's complex-product special cases, whose results differ from
  * the plain formulas only for non-finite intermediates; these systems do
  * not reach such a case, so removing the guard alone would not fail
@@ -17,6 +19,7 @@
  * calculation) to 1e-12 of the response's size.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -223,6 +226,36 @@ static void extreme_scales(void)
     }
 }
 
+/* One state: no elimination step, so the last pivot alone decides
+ * between its reciprocal and Smith's division (freq.c, pivot_recip and
+ * lanes_back's range test), at scales inside and outside (1e-140, 1e150);
+ * also against the closed form c b / (jw + a) (the C library's complex
+ * division), which a reciprocal out of range (1 / 1e-310 = inf) misses. */
+static void one_state(void)
+{
+    const double scales[] = {1.0, 1e-130, 1e-200, 1e-300, 1e-310, 1e140, 1e200, 1e300};
+    for (size_t s = 0; s < sizeof scales / sizeof *scales; s++)
+        for (int trial = 0; trial < 4; trial++) {
+            double a = scales[s] * (1.0 + 0.5 * uniform()), b = scales[s] * (1.0 + 0.5 * uniform());
+            double A[1] = {-a}, B[1] = {b}, C[1] = {2.0 + uniform()}, D[1] = {0.0}, f[9];
+            eom_ss *ss = NULL;
+            CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, A, B, C, D, NULL, 0, NULL, &ss), EOM_OK);
+            grid(9, 0.1 * a / two_pi, 10.0 * a / two_pi, f);
+            int nan_points = -1;
+            double *G = ss ? compare("one state", ss, 9, f, &nan_points) : NULL;
+            /* subnormal entries carry fewer digits */
+            double tol = scales[s] < 1e-300 ? 1e-9 : 1e-14;
+            for (int k = 0; G && k < 9; k++) {
+                double complex ref = C[0] * b / (a + I * (two_pi * f[k]));
+                double complex g = G[2 * k] + I * G[2 * k + 1];
+                CHECK_MSG(cabs(g - ref) <= tol * cabs(ref), "one state, scale %g, f %g: %g%+gi",
+                          scales[s], f[k], G[2 * k], G[2 * k + 1]);
+            }
+            free(G);
+            eom_ss_free(ss);
+        }
+}
+
 /* An upper triangular A whose corner overflows the back substitution
  * (x1 = (b1 + 1e300 x3) / (s + 1)) while every pivot is in range. */
 static void overflow_back(void)
@@ -242,6 +275,7 @@ int main(void)
     signed_zeros();
     singular_points();
     extreme_scales();
+    one_state();
     overflow_back();
     return test_summary("perf_freq_lanes");
 }
