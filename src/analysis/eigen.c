@@ -274,6 +274,11 @@ static double ruiz_factor(double m)
     return ldexp(1.0, e - 1);
 }
 
+/* m raised to the modulus v where v is larger: a NaN v leaves m, as
+ * fmax(m, v) does for the m >= 0 of the loops below, where libm's fmax,
+ * a call, took 2.5% of an analysis point's time. */
+static double raise_to(double m, double v) { return v > m ? v : m; }
+
 /* One Ruiz pass over the rows of A and E (column by column, for the cache:
  * the maxima into f first); returns whether a factor differed from 1. */
 static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
@@ -283,7 +288,7 @@ static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
         f[i] = 0.0;
     for (size_t j = 0; j < (size_t)n; j++)
         for (int i = 0; i < n; i++)
-            f[i] = fmax(f[i], fmax(fabs(A[i + j * n]), fabs(E[i + j * n])));
+            f[i] = raise_to(raise_to(f[i], fabs(A[i + j * n])), fabs(E[i + j * n]));
     for (int i = 0; i < n; i++) {
         f[i] = ruiz_factor(f[i]);
         changed |= f[i] != 1.0;
@@ -305,7 +310,7 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
     for (size_t j = 0; j < (size_t)n; j++) {
         double m = 0.0, *a = A + j * n, *e = E + j * n;
         for (int i = 0; i < n; i++)
-            m = fmax(m, fmax(fabs(a[i]), fabs(e[i])));
+            m = raise_to(raise_to(m, fabs(a[i])), fabs(e[i]));
         double f = ruiz_factor(m);
         if (f == 1.0)
             continue;
@@ -349,55 +354,67 @@ static void wong_matrix(int n, const double *A, const double *E, const double *W
 }
 
 /* Orthonormal basis of the x parts of the last d right singular vectors
- * (VT c x c) into W (n x d); S holds n d doubles, U n d, sv d. */
-static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const double *VT,
-                        double *S, double *U, double *sv, double *W)
+ * (VT c x c) into W (n x d), by Gram-Schmidt run twice per column (twice
+ * is enough for orthogonality to round-off; the entries of VT are at most
+ * 1, so the plain norm cannot overflow).  d, the nullity, is a few
+ * columns, whose SVD took LAPACK 9 k instructions, mostly per-call work.
+ * W enters only the rank decisions of the next step, which see its span.
+ * For a regular pencil the x parts are independent (E is injective on W):
+ * a column that vanishes is a numerical failure. */
+static int null_x_basis(int n, int c, int d, const double *VT, double *W)
 {
-    for (int j = 0; j < d; j++)
+    for (int j = 0; j < d; j++) {
+        double *w = W + (size_t)j * n;
         for (int i = 0; i < n; i++)
-            S[i + (size_t)j * n] = VT[c - d + j + (size_t)i * c];
-    double query, dummy = 0.0;
-    lapack_int lw;
-    if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n, &dummy, 1, &query,
-                            -1) != 0)
-        return EOM_ERR_NUMERICAL;
-    double *work = eoma_work(al, query, &lw);
-    if (!work)
-        return EOM_ERR_NOMEM;
-    lapack_int info = LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'S', 'N', n, d, S, n, sv, U, n,
-                                          &dummy, 1, work, lw);
-    eomi_free(al, work);
-    if (info != 0)
-        return EOM_ERR_NUMERICAL;
-    la_copy(n, d, U, n, W, n);
+            w[i] = VT[c - d + j + (size_t)i * c];
+        la_orthogonalise(n, j, W, w);
+        double norm = la_row_norm(n, w, 1);
+        if (!(norm > 0.0) || !isfinite(norm))
+            return EOM_ERR_NUMERICAL;
+        for (int i = 0; i < n; i++)
+            w[i] /= norm;
+    }
     return EOM_OK;
 }
+
+/* Up to this pencil order a Wong step computes its SVD with the right
+ * vectors at once: LAPACK's values-only SVD followed, when the nullity
+ * grows, by a second one with vectors costs more than the one with
+ * vectors there (vectors against values only, callgrind: 1.26x the
+ * instructions at n = 6, 1.38x at 8, 1.67x at 12, 2.0x at 24); a system
+ * without structural zeros then pays that ratio for its single step.
+ * Above it the values come first, so that a large system without
+ * structural zeros pays one values-only SVD. */
+#define WONG_VECTORS_FIRST_MAX 12
 
 /* One step of the Wong sequence: from the orthonormal W (n x k) the
  * orthonormal basis of {x : A x in E W} into W, its dimension in *k (for
  * a regular pencil E is injective on W, so it is the nullity of
- * [A, -E W]).  A zero pencil block counts as all structural. */
+ * [A, -E W]).  A zero pencil block counts as all structural.  Only the
+ * count leaves the sequence: W's bits never reach a result. */
 static int wong_step(const eomi_allocator *al, int n, const double *A, const double *E,
                      double tol, double *W, int *k)
 {
-    int c = n + *k;
+    int c = n + *k, vectors_first = n <= WONG_VECTORS_FIRST_MAX;
     size_t nc = (size_t)n * c, cc = (size_t)c * c;
-    double *buf = la_scratch(al, nc + cc + nc + (size_t)c);
+    double *buf = la_scratch(al, nc + cc + (size_t)c);
     if (!buf)
         return EOM_ERR_NOMEM;
-    double *S = buf, *VT = S + nc, *U = VT + cc, *sv = U + nc;
+    double *S = buf, *VT = S + nc, *sv = VT + cc;
     wong_matrix(n, A, E, W, *k, S);
-    int status = svd(al, n, c, S, sv, NULL), rank = 0;
+    int status = svd(al, n, c, S, sv, vectors_first ? VT : NULL), rank = 0;
     while (!status && rank < n && sv[rank] > tol * sv[0])
         rank++;
     int d = c - rank;
     if (!status && sv[0] == 0.0)
         *k = n;
     else if (!status && d > *k) {
-        wong_matrix(n, A, E, W, *k, S);
-        status = svd(al, n, c, S, sv, VT);
+        if (!vectors_first) {
+            wong_matrix(n, A, E, W, *k, S);
+            status = svd(al, n, c, S, sv, VT);
+        }
         if (!status)
-            status = null_x_basis(al, n, c, d, VT, S, U, sv, W);
+            status = null_x_basis(n, c, d, VT, W);
         if (!status)
             *k = d;
     }
