@@ -76,47 +76,14 @@ static double complex cdiv(double complex a, double complex b)
     return make_complex(qr, qi);
 }
 
-/* 1 / (br + i bi) by Smith's method: two divisions, where a quotient by
- * b takes three.  Each pivot's reciprocal serves its elimination step
- * and its row of the back substitution (products instead of quotients):
- * the divisions were the chains the lanes below wait on.  Used where b's
- * parts lie in (1e-140, 1e150) (squares_safe), so that 1 / b is in range. */
-static void smith_recip(double br, double bi, double *qr, double *qi)
-{
-    int real_larger = fabs(br) >= fabs(bi);
-    double big = real_larger ? br : bi, small = real_larger ? bi : br;
-    double r = small / big, t = 1.0 / (big + small * r);
-    *qr = real_larger ? t : r * t;
-    *qi = real_larger ? -(r * t) : -t;
-}
-
-static double complex crecip(double complex b)
-{
-    double qr, qi;
-    smith_recip(creal(b), cimag(b), &qr, &qi);
-    return make_complex(qr, qi);
-}
-
-/* Does pivot k (of the Hessenberg solve, n x n W) take the reciprocal?
- * The pair compared at step k (or the last pivot alone) within the range
- * of squares_safe: then |pivot| is at least the largest part of the pair
- * and 1 / pivot is in range; elsewhere the pivot divides (Smith). */
-static int pivot_recip(int n, int k, const double complex *W)
-{
-    double complex piv = W[k + (size_t)k * n], other = k + 1 < n ? W[k + 1 + (size_t)k * n] : 0.0;
-    return squares_safe(creal(piv), cimag(piv), creal(other), cimag(other));
-}
-
 /* G(jw) for one angular frequency om: (jw I - H) X = Bt by Gaussian
  * elimination with partial pivoting on the Hessenberg form, G = D + Ct X.
  * NaN in both parts when a pivot is exactly zero.  The reference for the
- * lanes below, and what they fall back to.  W holds n n + n complex (the
- * pivots' reciprocals after the matrix), X n m. */
+ * lanes below, and what they fall back to. */
 static void solve_one(int n, int m, int p, const double *H, const double *Bt, const double *Ct,
                       const double *D, double om, double complex *W, double complex *X,
                       double *g)
 {
-    double complex *R = W + (size_t)n * n;
     for (int j = 0; j < n; j++) {
         int last = j + 2 < n ? j + 2 : n;
         for (int i = 0; i < last; i++)
@@ -145,13 +112,7 @@ static void solve_one(int n, int m, int p, const double *H, const double *Bt, co
             singular = 1;
             break;
         }
-        double complex l;
-        if (pivot_recip(n, k, W)) {
-            R[k] = crecip(piv);
-            l = W[k + 1 + (size_t)k * n] * R[k];
-        } else {
-            l = cdiv(W[k + 1 + (size_t)k * n], piv);
-        }
+        double complex l = cdiv(W[k + 1 + (size_t)k * n], piv);
         if (l != 0.0) {
             for (int j = k + 1; j < n; j++)
                 W[k + 1 + (size_t)j * n] -= l * W[k + (size_t)j * n];
@@ -165,14 +126,11 @@ static void solve_one(int n, int m, int p, const double *H, const double *Bt, co
             singular = 1;
             break;
         }
-        int recip = pivot_recip(n, k, W);
-        if (recip && k == n - 1)
-            R[k] = crecip(piv);
         for (int j = 0; j < m; j++) {
             double complex s = X[k + (size_t)j * n];
             for (int l = k + 1; l < n; l++)
                 s -= W[k + (size_t)l * n] * X[l + (size_t)j * n];
-            X[k + (size_t)j * n] = recip ? s * R[k] : cdiv(s, piv);
+            X[k + (size_t)j * n] = cdiv(s, piv);
         }
     }
     for (int j = 0; j < m; j++)
@@ -193,7 +151,6 @@ static void solve_one(int n, int m, int p, const double *H, const double *Bt, co
  * [e * FREQ_LANES + b], real and imaginary parts apart. */
 typedef struct lanes {
     double *wr, *wi, *xr, *xi;
-    double *rr, *ri; /* the pivots' reciprocals (n), as solve_one's R */
     int ok[FREQ_LANES]; /* 0: the lane is solved again by solve_one */
 } lanes;
 
@@ -206,14 +163,6 @@ static void sub_product(double *ar, double *ai, double cr, double ci, double br,
     double pr = cr * br - ci * bi, pi = cr * bi + ci * br;
     *ar -= pr;
     *ai -= pi;
-}
-
-/* a b for complex a, b: the products and sums of the C compiler's
- * complex product (re: ar br - ai bi, im: ar bi + ai br), see sub_product. */
-static void product(double ar, double ai, double br, double bi, double *pr, double *pi)
-{
-    *pr = ar * br - ai * bi;
-    *pi = ar * bi + ai * br;
 }
 
 /* W = jw I - H and X = Bt in every lane, as solve_one writes them. */
@@ -271,11 +220,8 @@ static void lanes_eliminate(int n, int m, int k, lanes *L)
         swap[b] = ar * ar + ai * ai > cr * cr + ci * ci;
     }
     lanes_swap(n, m, k, swap, L);
-    for (int b = 0; b < FREQ_LANES; b++) {
-        size_t rk = (size_t)k * FREQ_LANES + b;
-        smith_recip(L->wr[dk + b], L->wi[dk + b], &L->rr[rk], &L->ri[rk]);
-        product(L->wr[sk + b], L->wi[sk + b], L->rr[rk], L->ri[rk], &lr[b], &li[b]);
-    }
+    for (int b = 0; b < FREQ_LANES; b++)
+        smith_div(L->wr[sk + b], L->wi[sk + b], L->wr[dk + b], L->wi[dk + b], &lr[b], &li[b]);
     for (int j = k + 1; j < n + m; j++) {
         double *re = j < n ? L->wr : L->xr, *im = j < n ? L->wi : L->xi;
         size_t col = j < n ? (size_t)j : (size_t)(j - n);
@@ -291,18 +237,11 @@ static void lanes_eliminate(int n, int m, int k, lanes *L)
     }
 }
 
-/* Back substitution in every lane; the last pivot, compared by no step,
- * takes its reciprocal here (within squares_safe's range, as solve_one's
- * pivot_recip asks). */
+/* Back substitution in every lane. */
 static void lanes_back(int n, int m, lanes *L)
 {
-    size_t dl = (n > 0 ? (size_t)(n - 1) * (n + 1) : 0) * FREQ_LANES;
-    for (int b = 0; n > 0 && b < FREQ_LANES; b++) {
-        size_t rk = (size_t)(n - 1) * FREQ_LANES + b;
-        L->ok[b] &= squares_safe(L->wr[dl + b], L->wi[dl + b], 0.0, 0.0);
-        smith_recip(L->wr[dl + b], L->wi[dl + b], &L->rr[rk], &L->ri[rk]);
-    }
     for (int k = n - 1; k >= 0; k--) {
+        size_t dk = (k + (size_t)k * n) * FREQ_LANES;
         for (int j = 0; j < m; j++) {
             size_t xk = (k + (size_t)j * n) * FREQ_LANES;
             double sr[FREQ_LANES], si[FREQ_LANES];
@@ -317,8 +256,8 @@ static void lanes_back(int n, int m, lanes *L)
                                 L->xi[x + b]);
             }
             for (int b = 0; b < FREQ_LANES; b++)
-                product(sr[b], si[b], L->rr[(size_t)k * FREQ_LANES + b],
-                        L->ri[(size_t)k * FREQ_LANES + b], &L->xr[xk + b], &L->xi[xk + b]);
+                smith_div(sr[b], si[b], L->wr[dk + b], L->wi[dk + b], &L->xr[xk + b],
+                          &L->xi[xk + b]);
         }
     }
 }
@@ -392,19 +331,18 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
      * cache (n up to about 250), and not to be 4 times the memory of a
      * large one, which one frequency at a time solves with the same bits */
     int use_lanes = side_by_side && 2 * (nn + nm) * FREQ_LANES * sizeof(double) <= (4u << 20);
-    size_t lane_size = use_lanes ? 2 * (nn + nm + (size_t)n) * FREQ_LANES : 0;
+    size_t lane_size = use_lanes ? 2 * (nn + nm) * FREQ_LANES : 0;
     /* not zeroed: every entry is written before it is read (H's below its
      * subdiagonal by hessenberg, W's and the lanes' above it by each solve) */
     double *w = la_scratch(al, nn + nm + (size_t)p * n + n + 1 + lwork + lane_size);
-    double complex *W = eomi_realloc(al, NULL, (nn + (size_t)n + nm + 1) * sizeof *W);
+    double complex *W = eomi_realloc(al, NULL, (nn + nm + 1) * sizeof *W);
     int status = EOM_ERR_NOMEM;
     if (!w || !W)
         goto done;
     double *H = w, *Bt = H + nn, *Ct = Bt + nm, *tau = Ct + (size_t)p * n, *work = tau + n + 1;
     double *lane_mem = work + lwork;
     lanes L = {lane_mem, lane_mem + nn * FREQ_LANES, lane_mem + 2 * nn * FREQ_LANES,
-               lane_mem + (2 * nn + nm) * FREQ_LANES, lane_mem + 2 * (nn + nm) * FREQ_LANES,
-               lane_mem + (2 * (nn + nm) + n) * FREQ_LANES, {0}};
+               lane_mem + (2 * nn + nm) * FREQ_LANES, {0}};
     memcpy(H, ex->A, nn * sizeof *H);
     memcpy(Bt, ex->B, nm * sizeof *Bt);
     memcpy(Ct, ex->C, (size_t)p * n * sizeof *Ct);
@@ -412,7 +350,7 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
     if (status)
         goto done;
     for (int f = 0; !use_lanes && f < nf; f++)
-        solve_one(n, m, p, H, Bt, Ct, ex->D, two_pi * freq[f], W, W + nn + n,
+        solve_one(n, m, p, H, Bt, Ct, ex->D, two_pi * freq[f], W, W + nn,
                   fresp + 2 * pm * (size_t)f);
     for (int f0 = 0; use_lanes && f0 < nf; f0 += FREQ_LANES) {
         double om[FREQ_LANES];
@@ -430,7 +368,7 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
             if (L.ok[b]) /* G's sums are solve_one's, whatever their values */
                 lane_output(n, m, p, Ct, ex->D, &L, b, g);
             else
-                solve_one(n, m, p, H, Bt, Ct, ex->D, om[b], W, W + nn + n, g);
+                solve_one(n, m, p, H, Bt, Ct, ex->D, om[b], W, W + nn, g);
         }
     }
     status = EOM_OK;

@@ -7,10 +7,8 @@
  * frequency 0: NaN), entries whose squares underflow or overflow (the
  * pivot is then chosen by cabs), entries near DBL_MAX (the elimination
  * overflows) and an upper corner that overflows the back substitution,
- * n = 1 and 2, one state at scales in and out of the range where a
- * pivot takes its reciprocal (also against the closed form: removing the
- * lanes' test of the last pivot fails 16 checks, solve_one's 36), and
- * frequency counts that do not fill the last group of four.  (The finiteness guard of the lanes, lanes_check, is kept for the
+ * n = 1 and 2, one state at scales from 1e-310 to 1e300 (also against
+ * the closed form c b / (jw + a)), and frequency counts that do not fill the last group of four.  (The finiteness guard of the lanes, lanes_check, is kept for the
  * C library's complex-product special cases, whose results differ from
  * the plain formulas only for non-finite intermediates; these systems do
  * not reach such a case, so removing the guard alone would not fail
@@ -226,11 +224,11 @@ static void extreme_scales(void)
     }
 }
 
-/* One state: no elimination step, so the last pivot alone decides
- * between its reciprocal and Smith's division (freq.c, pivot_recip and
- * lanes_back's range test), at scales inside and outside (1e-140, 1e150);
- * also against the closed form c b / (jw + a) (the C library's complex
- * division), which a reciprocal out of range (1 / 1e-310 = inf) misses. */
+/* One state: no elimination step, the last pivot alone, at scales inside
+ * and outside (1e-140, 1e150), where the pivot choice leaves the squared
+ * moduli; also against the closed form c b / (jw + a) (the C library's
+ * complex division), which a division by a reciprocal out of range
+ * (1 / 1e-310 = inf) would miss. */
 static void one_state(void)
 {
     const double scales[] = {1.0, 1e-130, 1e-200, 1e-300, 1e-310, 1e140, 1e200, 1e300};
