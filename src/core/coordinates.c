@@ -41,6 +41,30 @@ static void row_norms(int m, int n, const double *X, int ld, double *norm)
         norm[i] = sqrt(norm[i]);
 }
 
+/* norm[j] = the 2-norm of column j of X (m x n, ld), la_row_norm's sum
+ * for each (the same bits), four columns at a time: four independent
+ * chains of adds instead of one, whose latency bounds the loop. */
+static void column_norms(int m, int n, const double *X, int ld, double *norm)
+{
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const double *x0 = X + (size_t)j * ld, *x1 = x0 + ld, *x2 = x1 + ld, *x3 = x2 + ld;
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        for (int i = 0; i < m; i++) {
+            s0 += x0[i] * x0[i];
+            s1 += x1[i] * x1[i];
+            s2 += x2[i] * x2[i];
+            s3 += x3[i] * x3[i];
+        }
+        norm[j] = sqrt(s0);
+        norm[j + 1] = sqrt(s1);
+        norm[j + 2] = sqrt(s2);
+        norm[j + 3] = sqrt(s3);
+    }
+    for (; j < n; j++)
+        norm[j] = la_row_norm(m, X + (size_t)j * ld, 1);
+}
+
 typedef struct picker {
     int n, k;        /* candidate rows of R (n x k, ld) */
     const double *R;
@@ -386,13 +410,21 @@ static void clean(int m, int n, int k, double *P, int ld, const double *rn, cons
 typedef struct parts {
     int k1, nr;
     int zero[2][2]; /* block (row part, column part) of G or L is all zero */
+    const double *norm; /* apply: the norms of G's columns or L's rows */
 } parts;
 
-static void find_zero_parts(const double *X, int nr, int k1, parts *pt)
+/* pt: X's zero blocks and its norms (side 'R': of the columns, 'L': of
+ * the rows) into norm (nr), formed once for all the products with X. */
+static void find_parts(char side, const double *X, int nr, int k1, double *norm, parts *pt)
 {
     int size[2] = {k1, nr - k1}, at[2] = {0, k1};
     pt->k1 = k1;
     pt->nr = nr;
+    pt->norm = norm;
+    if (side == 'R')
+        column_norms(nr, nr, X, nr, norm);
+    else
+        row_norms(nr, nr, X, nr, norm);
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
             pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
@@ -566,14 +598,15 @@ done:
 /* What a product forms of M: all of it; of E (FORM_E) what exact_form
  * leaves of E' = L E G: rows nr.. of E G, and rows k1:nr, columns k1.. of
  * L (E G); of A with unit kinematic rows (FORM_KINEMATIC) all but the
- * rows 0:k1, columns 0:nr of L (A G), which kinematic_form writes. */
+ * rows 0:k1 of A G, which unit_rows writes, and all but the rows 0:k1,
+ * columns 0:nr of L (A G), which kinematic_form writes. */
 enum { FORM_ALL, FORM_E, FORM_KINEMATIC };
 static int wanted(char side, int form, int index, const parts *pt)
 {
     if (form == FORM_E)
         return side == 'R' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 2;
-    if (form == FORM_KINEMATIC && side == 'L')
-        return index < pt->nr ? 2 : 3;
+    if (form == FORM_KINEMATIC)
+        return side == 'L' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 3;
     return 3;
 }
 
@@ -661,10 +694,10 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
 {
     int nr = pt->nr, at[2] = {0, pt->k1}, size[2] = {pt->k1, nr - pt->k1}, use[2][2];
     int any = uses('L', pt, key, use);
-    for (int j = 0; j < g->n && any; j++) {
+    for (int j = 0; j < g->n && any; j++)
         memcpy(g->X + (size_t)j * nr, M + (size_t)g->index[j] * ld, (size_t)nr * sizeof *M);
-        g->norm[j] = la_row_norm(nr, g->X + (size_t)j * nr, 1);
-    }
+    if (any)
+        column_norms(nr, g->n, g->X, nr, g->norm);
     for (int rb = 0; rb < 2; rb++) {
         if (!(key >> 2 & 1 << rb))
             continue;
@@ -699,18 +732,13 @@ static int apply(const eomi_allocator *al, char side, int rows, int cols, double
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    double *t = la_scratch(al, (size_t)2 * most * nr + most + nr);
+    double *t = la_scratch(al, (size_t)2 * most * nr + most + 1);
     int st = t ? EOM_OK : EOM_ERR_NOMEM;
     if (st)
         goto done;
-    double *xn = t + (size_t)2 * most * nr; /* norms of X's columns ('R') or rows */
-    if (side == 'R')
-        for (int j = 0; j < nr; j++)
-            xn[j] = la_row_norm(nr, X + (size_t)j * nr, 1);
-    else
-        row_norms(nr, nr, X, nr, xn);
+    const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
-        group g = {.n = 0, .index = key + count, .X = t, .norm = xn + nr};
+        group g = {.n = 0, .index = key + count, .X = t, .norm = t + (size_t)2 * most * nr};
         for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
@@ -758,17 +786,40 @@ static void kinematic_form(eomi_ss *ss, const work *w)
         ss->A[w->pick[j] + (size_t)(w->k1 + j) * ss->nl] = 1.0;
 }
 
+/* With unit kinematic rows the rows 0:k1 of A G are [0 I] G = [0 Lb^-1]
+ * (G's block below T^-1 is exactly zero): written as the product gives
+ * them, each entry a sum of one term and exact zeros, with its round-off
+ * test (the row norms are 1, g->norm the columns'). */
+static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
+{
+    int k1 = w->k1, nr = w->nr, nl = ss->nl;
+    const double *Lbi = w->G + k1 + (size_t)k1 * nr;
+    for (int c = 0; c < k1; c++)
+        memset(ss->A + (size_t)c * nl, 0, (size_t)k1 * sizeof *ss->A);
+    for (int c = k1; c < nr; c++) {
+        double *to = ss->A + (size_t)c * nl, bound = ROUNDOFF(nr) * g->norm[c];
+        const double *from = Lbi + (size_t)(c - k1) * nr;
+        for (int r = 0; r < k1; r++)
+            to[r] = fabs(from[r]) <= bound ? 0.0 : from[r];
+    }
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
+    double *norm = la_scratch(al, (size_t)2 * w->nr + 1);
+    if (!norm)
+        return EOM_ERR_NOMEM;
     parts g, l;
-    find_zero_parts(w->G, w->nr, w->k1, &g);
-    find_zero_parts(w->L, w->nr, w->k1, &l);
+    find_parts('R', w->G, w->nr, w->k1, norm, &g);
+    find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
     int kinematic = w->unit ? FORM_KINEMATIC : FORM_ALL;
     int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
-        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, FORM_ALL);
+        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, kinematic);
+    if (!st && kinematic)
+        unit_rows(ss, w, &g);
     if (!st)
         st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
     if (!st)
@@ -784,6 +835,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic)
         kinematic_form(ss, w);
+    eomi_free(al, norm);
     return st;
 }
 
