@@ -144,8 +144,8 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 static int pick_rows(const eomi_allocator *al, picker *p)
 {
     p->np = 0;
-    p->Q = eomi_dalloc(al, (size_t)p->k * p->need + 1);
-    double *v = eomi_dalloc(al, (size_t)p->k + 1);
+    p->Q = la_scratch(al, (size_t)p->k * p->need + 1); /* columns written as picked */
+    double *v = la_scratch(al, (size_t)p->k + 1);
     int st = EOM_ERR_NOMEM;
     if (p->Q && v) {
         la_pick_rows(p->nfirst, p->k, p->R, p->ld, NULL, EOMI_PICK_RTOL, p->need, p->pick,
@@ -334,7 +334,7 @@ static void keep_velocities(work *w, const double *R)
 static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
-    double *row = eomi_dalloc(m->al, (size_t)n6 + 1);
+    double *row = la_scratch(m->al, (size_t)n6 + 1); /* coordinate_row writes it whole */
     if (!row)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < ng; i++) {
@@ -480,7 +480,7 @@ static int is_identity(int n, const double *X, int ld)
 static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
 {
     int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl;
-    double *R = eomi_dalloc(m->al, (size_t)k1 * nr + 1);
+    double *R = la_scratch(m->al, (size_t)k1 * nr + 1); /* written whole */
     int st = EOM_ERR_NOMEM;
     if (!R)
         return st;
@@ -517,14 +517,25 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         keep_velocities(w, p.R);
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
     zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
-    for (int j = 0; j < k2; j++) {
+    for (int j = 0; j < k2; j++)
         co->vel[j] = w->pick[j];
-        for (int c = 0; c < nr; c++)
+    for (int c = 0; c < nr; c++) /* column by column: contiguous writes */
+        for (int j = 0; j < k2; j++)
             w->Gi[k1 + j + (size_t)c * nr] = R[w->pick[j] + (size_t)c * k1];
-    }
 done:
     eomi_free(m->al, R);
     return st;
+}
+
+/* B (ld ldb) := A^T (A n x n, ld lda), in tiles that stay in the cache. */
+static void transpose(int n, const double *A, int lda, double *B, int ldb)
+{
+    enum { TILE = 16 };
+    for (int j0 = 0; j0 < n; j0 += TILE)
+        for (int i0 = 0; i0 < n; i0 += TILE)
+            for (int j = j0; j < n && j < j0 + TILE; j++)
+                for (int i = i0; i < n && i < i0 + TILE; i++)
+                    B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
 }
 
 /* T^-1 and Lb^-1 (G's blocks at Ti and Lbi, ld nr) from the kept picks'
@@ -557,8 +568,8 @@ static void keep_inverses(const work *w, const double *Ti, const double *Lbi)
 static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl;
-    double *Z = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
-    double *ZT = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
+    double *Z = la_scratch(m->al, (size_t)k2 * k1 + 1); /* written whole */
+    double *ZT = la_scratch(m->al, (size_t)k2 * k1 + 1);
     int st = EOM_ERR_NOMEM;
     if (!Z || !ZT)
         goto done;
@@ -585,9 +596,7 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     product('N', k2, k1, k1, 1.0, Z, k2, w->T, k1, ZT, k2);
     la_copy(k1, k1, w->T, k1, w->L, nr);
     product('T', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, w->L + k1, nr);
-    for (int i = 0; i < k2; i++)
-        for (int j = 0; j < k2; j++)
-            w->L[k1 + i + (size_t)(k1 + j) * nr] = Lbi[j + (size_t)i * nr];
+    transpose(k2, Lbi, nr, w->L + k1 + (size_t)k1 * nr, nr);
     st = EOM_OK;
 done:
     eomi_free(m->al, Z);
