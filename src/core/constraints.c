@@ -86,6 +86,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     la_sqr_free(&al, &c->qJ);
     eomi_free(&al, c->N1);
     eomi_free(&al, c->picks.block);
+    eomi_free(&al, c->picks.vblock);
     eomi_free(&al, c);
 }
 
@@ -115,7 +116,8 @@ static void keep_cache(eomi_factor_cache **keep, eomi_factor_cache *made)
 /* Room beside a new cache for the physical coordinates' picks made with
  * its N1 (coordinates.c fills it), allocated right after the copy: it is
  * as optional (out of memory, the picks are not kept) and its failures
- * come with the copy's. */
+ * come with the copy's.  T Y and Lb^-1, kept only without unit kinematic
+ * rows, get their room from coordinates.c when first kept (vblock). */
 static void pick_room(const eomi_model *m, eomi_factor_cache *c)
 {
     eomi_kept_picks *kp = &c->picks;
@@ -124,16 +126,14 @@ static void pick_room(const eomi_model *m, eomi_factor_cache *c)
         return;
     for (int i = 0; i < m->nitems; i++)
         ng += m->items[i].type == EOM_ITEM_COORDINATE;
-    size_t nd = (size_t)(ng + k2 + k1) * k1 + (size_t)k2 * k2, ni = (size_t)k1 + k2;
+    size_t nd = (size_t)(ng + k1) * k1, ni = (size_t)k1 + k2;
     double *d = eomi_alloc(&c->al, nd * sizeof *d + ni * sizeof(int) + 1);
     if (!d)
         return;
     kp->block = d;
     kp->ng_room = ng;
     kp->rows = d;
-    kp->ty = d + (size_t)ng * k1;
-    kp->tinv = kp->ty + (size_t)k1 * k2;
-    kp->lbinv = kp->tinv + (size_t)k1 * k1;
+    kp->tinv = d + (size_t)ng * k1;
     kp->pos = (int *)(d + nd);
     kp->vel = kp->pos + k1;
 }

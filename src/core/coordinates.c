@@ -240,6 +240,7 @@ typedef struct work {
     int *which, *dep, *pick;
     int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
+    const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
 } work;
 
@@ -316,17 +317,42 @@ static int velocities_fit(const work *w, const double *R)
     return w->unit || !memcmp(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
 }
 
-static void keep_velocities(work *w, const double *R)
+/* Room for T Y and Lb^-1 beside the kept picks, made once for the
+ * factorisation's sizes by the first call without unit kinematic rows
+ * (with them neither is kept, so a model that never needs them never
+ * reserves them).  Unlike the copy of the factorisation (constraints.c),
+ * whose failures leave the call successful, this one is an out-of-memory
+ * error of the call: an allocation failure that lets the call go on is
+ * the copy's alone (tests/reliability/test_reuse.c). */
+static int velocity_room(const work *w)
+{
+    eomi_kept_picks *kp = w->kept;
+    if (w->unit || kp->vblock)
+        return EOM_OK;
+    size_t nty = (size_t)w->k1 * w->k2;
+    double *d = eomi_alloc(w->kept_al, (nty + (size_t)w->k2 * w->k2 + 1) * sizeof *d);
+    if (!d)
+        return EOM_ERR_NOMEM;
+    kp->vblock = d;
+    kp->ty = d;
+    kp->lbinv = d + nty;
+    return EOM_OK;
+}
+
+static int keep_velocities(work *w, const double *R)
 {
     eomi_kept_picks *kp = w->kept;
     if (!w->kept_pos)
-        return;
+        return EOM_OK;
+    if (velocity_room(w))
+        return EOM_ERR_NOMEM;
     if (!w->unit)
         memcpy(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
     kp->unit = w->unit;
     memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
     kp->valid = 1;
     kp->inv_valid = 0; /* new picks: combination keeps their inverses */
+    return EOM_OK;
 }
 
 /* The candidate rows S_g N1 (the first ng of cand) and, unless the kept
@@ -513,8 +539,8 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     }
     if (fit)
         w->kept->reuses++;
-    else
-        keep_velocities(w, p.R);
+    else if ((st = keep_velocities(w, p.R)))
+        goto done;
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
     zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
     for (int j = 0; j < k2; j++)
@@ -865,7 +891,8 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
      * (not the basis of the whole J_r an inconsistent W falls back on,
      * which depends on V, in no key) */
     work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2,
-              .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL};
+              .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL,
+              .kept_al = e->kept ? &e->kept->al : NULL};
     int n = 0, k1 = w.k1, nr = w.nr, nc;
     for (int i = 0; i < m->nitems; i++)
         n += m->items[i].type == EOM_ITEM_COORDINATE;

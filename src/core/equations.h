@@ -84,8 +84,11 @@ typedef struct eomi_eqs {
  * factorisation takes them too when the rest of that key has the same bits
  * (docs/api.md "Repeated linearisation"). */
 typedef struct eomi_kept_picks {
-    void *block;    /* one allocation for what follows, made with the
-                     * cache (constraints.c); NULL: none are kept */
+    void *block;    /* one allocation for what follows but ty and lbinv,
+                     * made with the cache (constraints.c); NULL: none
+                     * are kept */
+    void *vblock;   /* ty and lbinv, made by coordinates.c when picks
+                     * without unit kinematic rows are first kept */
     int ng_room;    /* coordinate items rows has room for */
     int valid;      /* pos and vel hold picks for the key below */
     int ng;         /* coordinate items */

@@ -10,7 +10,10 @@
  * springs and masses reuse, the link length and J_nh do not.  The
  * physical coordinates' picks kept beside the factorisation are taken with
  * it while the coordinate items' rows are the same, and picked afresh when
- * a coordinate moves to another body.
+ * a coordinate moves to another body, when only the model's length (the
+ * translations' weight) changes, and when the kinematic rows turn from
+ * unit (a' = b) to not and back; T Y and Lb^-1 are reserved only by a
+ * factorisation whose picks need them.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
@@ -288,11 +291,112 @@ static void coordinate_sweeps(void)
     }
 }
 
+/* A body on a frictionless plane (free x, y and yaw), held by springs,
+ * gliding along x at v: J does not depend on v, the kinematic rows do
+ * (a' = b at v = 0 only). */
+static const char *glide_json =
+    "{ \"name\": \"glide\", \"parameters\": { \"v\": 0 }, \"items\": ["
+    "  { \"type\": \"body\", \"name\": \"sled\", \"mass\": 2,"
+    "    \"momentsofinertia\": [0.1, 0.1, 0.2], \"location\": [0, 0, 0],"
+    "    \"velocity\": [\"v\", 0, 0] },"
+    "  { \"type\": \"rigid_point\", \"name\": \"plane\", \"body1\": \"sled\","
+    "    \"body2\": \"ground\", \"location\": [0, 0, 0], \"forces\": 1, \"moments\": 2,"
+    "    \"axis\": [0, 0, 1] },"
+    "  { \"type\": \"flex_point\", \"name\": \"spring\", \"body1\": \"sled\","
+    "    \"body2\": \"ground\", \"location\": [0, 0, 0], \"forces\": 2, \"moments\": 1,"
+    "    \"axis\": [0, 0, 1], \"stiffness\": [100, 10], \"damping\": [1, 1] } ] }";
+
+static const eomi_kept_picks *dense_picks(const eom_result *res)
+{
+    for (const eomi_factor_cache *c = res->factors; c; c = c->other)
+        if (!c->sparse)
+            return &c->picks;
+    return NULL;
+}
+
+/* v = 0 (unit kinematic rows: the velocity picks are the positions'
+ * order, nothing of T Y kept) and v != 0 (picked from T Y) in turn on one
+ * result: the factorisation is taken at every call, the picks only when
+ * the call before had the same kind of kinematic rows and T Y. */
+static void unit_alternation(void)
+{
+    static const double v[] = {0, 0, 3, 0, 3, 3, 0, 0};
+    static const long picked[] = {0, 1, 0, 0, 0, 1, 0, 1}; /* pick reuses */
+    eom_json_model *model = eom_json_model_create();
+    CHECK_STATUS(eom_json_model_load_string(model, glide_json, "glide", 0), EOM_OK);
+    eom_system *sys = bicycle_at(model, "v", 0.0);
+    eom_result *res = NULL;
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    eom_system_free(sys);
+    for (int i = 0; i < (int)(sizeof v / sizeof *v); i++) {
+        long picks = eomi_result_pick_reuses(res);
+        CHECK_MSG(point(model, "v", v[i], res) == (i > 0), "glide call %d: factorisation", i);
+        picks = eomi_result_pick_reuses(res) - picks;
+        CHECK_MSG(picks == picked[i], "glide call %d (v = %g): %ld pick reuses", i, v[i], picks);
+        const eomi_kept_picks *kp = dense_picks(res);
+        CHECK_MSG(kp && kp->block && !kp->vblock == (i < 2),
+                  "glide call %d: T Y's room %s", i, kp && kp->vblock ? "made" : "not made");
+    }
+    eom_result_free(res);
+    eom_json_model_free(model);
+}
+
+/* The chain of 10 links (dense) with a body fixed to the ground at x:
+ * its rows of J do not depend on x, nor does the weighted null space's
+ * length (a power of 2), but the largest distance of a mass centre from
+ * their centroid, the translations' weight in the picks, does. */
+static eom_system *chain_and_far(double x)
+{
+    eom_system *sys = chain_build(10, 0.5, 1.0, 1000.0);
+    eom_body_desc b;
+    eom_body_init(&b);
+    b.name = "far";
+    b.mass = 1;
+    b.location[0] = x;
+    b.location[1] = b.location[2] = 0;
+    b.momentsofinertia[0] = b.momentsofinertia[1] = b.momentsofinertia[2] = 0.1;
+    CHECK_STATUS(eom_add_body(sys, &b), EOM_OK);
+    eom_rigid_point_desc h;
+    eom_rigid_point_init(&h);
+    h.body1 = "far";
+    h.body2 = "ground";
+    h.location[0] = x;
+    h.location[1] = h.location[2] = 0;
+    h.forces = 3;
+    h.moments = 3;
+    h.axis[0] = h.axis[1] = 0;
+    h.axis[2] = 1;
+    CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
+    return sys;
+}
+
+static void length_key(void)
+{
+    static const double x[] = {3.0, 3.0, 3.1, 3.1, 3.0};
+    static const long picked[] = {0, 1, 0, 1, 0};
+    eom_result *res = NULL;
+    eom_system *sys = chain_and_far(x[0]);
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    eom_system_free(sys);
+    for (int i = 0; i < (int)(sizeof x / sizeof *x); i++) {
+        char what[64];
+        snprintf(what, sizeof what, "chain and a body fixed at x = %g", x[i]);
+        long picks = eomi_result_pick_reuses(res);
+        long reuses = compare_into(chain_and_far(x[i]), chain_and_far(x[i]), res, what, NULL);
+        CHECK_MSG(reuses == (i > 0), "%s, call %d: %ld factorisation reuses", what, i, reuses);
+        picks = eomi_result_pick_reuses(res) - picks;
+        CHECK_MSG(picks == picked[i], "%s, call %d: %ld pick reuses", what, i, picks);
+    }
+    eom_result_free(res);
+}
+
 int main(void)
 {
     bicycle_sweeps();
     structured_sweeps();
     fallback_sweeps();
     coordinate_sweeps();
+    unit_alternation();
+    length_key();
     return test_summary("perf_factor_reuse");
 }
