@@ -13,13 +13,15 @@
  * a coordinate moves to another body, when only the model's length (the
  * translations' weight) changes, and when the kinematic rows turn from
  * unit (a' = b) to not and back; T Y and Lb^-1 are reserved only by a
- * factorisation whose picks need them.
+ * factorisation whose picks need them.  The picks are not taken when the
+ * elimination's Phi is not N1's (an inconsistent W's fallback).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "chain_model.h"
+#include "core/coordinates.h"
 #include "core/equations.h"
 #include "core/result.h"
 #include "eom/eom.h"
@@ -390,6 +392,60 @@ static void length_key(void)
     eom_result_free(res);
 }
 
+/* The stages of a linearisation of sys by hand, taking the factorisation
+ * kept in res, with the elimination's phi_n1 replaced: the pick reuses
+ * that eomi_coordinates then adds. */
+static long coordinates_by_hand(eom_system *sys, eom_result *res, int phi_n1)
+{
+    eomi_model m;
+    eomi_eqs e;
+    eomi_ss ss;
+    eomi_coords co;
+    memset(&ss, 0, sizeof ss);
+    memset(&co, 0, sizeof co);
+    CHECK_STATUS(eomi_model_compile(sys, &m), EOM_OK);
+    m.factors = &res->factors;
+    m.factors_al = &sys->alloc;
+    int st = eomi_eqs_build(&m, &e);
+    if (!st)
+        st = eomi_constraints(&m, &e);
+    if (!st)
+        st = eomi_preload(&m, &e);
+    if (!st)
+        st = eomi_tangent(&m, &e);
+    if (!st)
+        st = eomi_eliminate(&m, &e, &ss);
+    CHECK_STATUS(st, EOM_OK);
+    CHECK(e.kept != NULL && ss.phi_n1); /* the kept factorisation, N1's Phi */
+    long before = eomi_result_pick_reuses(res);
+    ss.phi_n1 = phi_n1;
+    CHECK_STATUS(eomi_coordinates(&m, &e, &ss, &co), EOM_OK);
+    CHECK(co.physical);
+    long taken = eomi_result_pick_reuses(res) - before;
+    eomi_coords_free(&sys->alloc, &co);
+    eomi_ss_free(&sys->alloc, &ss);
+    eomi_eqs_free(&sys->alloc, &e);
+    eomi_model_free(&m);
+    return taken;
+}
+
+/* Phi from the null space of the whole J_r (an inconsistent W's fallback,
+ * eliminate.c) depends on V, which no key holds: the kept picks are then
+ * not taken (eomi_ss.phi_n1).  No model of examples/ or tests/ reaches
+ * that fallback, so the flag is cleared by hand after the elimination. */
+static void fallback_picks(void)
+{
+    eom_system *sys = chain_build(10, 0.5, 1.0, 1000.0);
+    eom_result *res = NULL;
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    CHECK_STATUS(eom_linearise_into(sys, res), EOM_OK); /* keeps the picks */
+    CHECK_MSG(coordinates_by_hand(sys, res, 1) == 1, "Phi = N1: the kept picks not taken");
+    CHECK_MSG(coordinates_by_hand(sys, res, 0) == 0, "Phi not N1's: the kept picks taken");
+    CHECK_MSG(coordinates_by_hand(sys, res, 1) == 1, "the picks were dropped");
+    eom_result_free(res);
+    eom_system_free(sys);
+}
+
 int main(void)
 {
     bicycle_sweeps();
@@ -398,5 +454,6 @@ int main(void)
     coordinate_sweeps();
     unit_alternation();
     length_key();
+    fallback_picks();
     return test_summary("perf_factor_reuse");
 }
