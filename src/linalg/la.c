@@ -742,18 +742,19 @@ int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double r
 /* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
  * of X with each row scaled by a power of two to about unit length (exact,
  * undone on inv's columns; the test below then does not depend on the
- * units of the rows): EOM_ERR_NUMERICAL when the reciprocal condition
- * number (LAPACK's 1-norm estimate) is not above n eps (the picks make X
- * well conditioned: physical coordinates, src/core/coordinates.c). */
+ * units of the rows): EOM_ERR_NUMERICAL when the reciprocal 1-norm
+ * condition number (from the computed inverse) is not above n eps (the
+ * picks make X well conditioned: physical coordinates,
+ * src/core/coordinates.c). */
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
 {
     lapack_int lwork = (lapack_int)n * 64;
     double *buf = la_scratch(al, (size_t)lwork + (size_t)n + 1);
-    lapack_int *piv = eomi_alloc(al, ((size_t)2 * n + 1) * sizeof *piv);
+    lapack_int *piv = eomi_alloc(al, ((size_t)n + 1) * sizeof *piv);
     int st = buf && piv ? EOM_OK : EOM_ERR_NOMEM;
     if (st)
         goto done;
-    double *scale = buf + lwork, anorm = 0, rcond = 0;
+    double *scale = buf + lwork, anorm = 0, inorm = 0;
     for (int i = 0; i < n; i++) {
         int e;
         frexp(la_row_norm(n, X + i, ldx), &e);
@@ -766,10 +767,20 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
         anorm = fmax(anorm, sum);
     }
     if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, inv, ld, piv) != 0 ||
-        LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, inv, ld, anorm, &rcond, buf, piv + n) !=
-            0 ||
-        !(rcond > n * DBL_EPSILON) ||
         LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, inv, ld, piv, buf, lwork) != 0) {
+        st = EOM_ERR_NUMERICAL;
+        goto done;
+    }
+    /* the reciprocal condition number from the inverse itself (its 1-norm,
+     * exact up to round-off, where dgecon estimates it from below at a
+     * cost of several triangular solves: on the tiny T most of the call) */
+    for (int j = 0; j < n; j++) {
+        double sum = 0;
+        for (int i = 0; i < n; i++)
+            sum += fabs(inv[i + (size_t)j * ld]);
+        inorm = fmax(inorm, sum);
+    }
+    if (!(1.0 / (anorm * inorm) > n * DBL_EPSILON)) {
         st = EOM_ERR_NUMERICAL;
         goto done;
     }

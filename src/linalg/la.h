@@ -184,9 +184,9 @@ int la_qr_near_dependent_rows(const eomi_allocator *al, const la_qr *f, double r
 int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);
 
 /* inv (n x n, ld) = X^-1 (n x n, ldx) by LU of X with its rows scaled by
- * powers of two: EOM_ERR_NUMERICAL when the estimated reciprocal
- * condition number of the scaled X is not above n eps (a unit-invariant
- * test), EOM_ERR_NOMEM. */
+ * powers of two: EOM_ERR_NUMERICAL when the reciprocal 1-norm condition
+ * number of the scaled X (from the computed inverse's norm) is not above
+ * n eps (a unit-invariant test), EOM_ERR_NOMEM. */
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv,
                       int ld);
 
