@@ -86,15 +86,55 @@ typedef struct picker {
  * by the constraints) they are left out, which changes only how exact
  * ties are broken (docs/method.md "Physical coordinates"). */
 #define EOMI_PICK_FULL_QR LA_QRP_MAX
-static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
+
+/* The column-pivoted QR of W (k x nx: the candidates' vectors as columns)
+ * as la_qr_factor gives it for their rows (the same numbers: la_qrp up
+ * to LA_QRP_MAX, where la_qr_factor takes la_qrp too, without its copies
+ * and null space; above, la_qr_factor's dgeqp3): the pivots into perm
+ * (nx) and R's first `want` diagonal entries into rd. */
+static int pivoted_qr(const eomi_allocator *al, int k, int nx, double *W, int want, int *perm,
+                      double *rd)
+{
+    int kmin = k < nx ? k : nx;
+    if (kmin <= LA_QRP_MAX) {
+        double *t = la_scratch(al, (size_t)kmin + (size_t)3 * nx + 1); /* tau, work */
+        if (!t)
+            return EOM_ERR_NOMEM;
+        la_qrp(k, nx, W, k, perm, t, t + kmin);
+        for (int j = 0; j < want; j++)
+            rd[j] = W[j + (size_t)j * k];
+        eomi_free(al, t);
+        return EOM_OK;
+    }
+    double *X = la_scratch(al, (size_t)nx * k);
+    if (!X)
+        return EOM_ERR_NOMEM;
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < k; j++)
+            X[i + (size_t)j * nx] = W[j + (size_t)i * k];
+    la_qr f;
+    int st = la_qr_factor(al, nx, k, X, nx, &f);
+    eomi_free(al, X);
+    if (st)
+        return st;
+    for (int j = 0; j < want; j++) {
+        perm[j] = f.perm[j];
+        rd[j] = f.F[j + (size_t)j * k];
+    }
+    la_qr_free(al, &f);
+    return EOM_OK;
+}
+
+static int pick_pivoted(const eomi_allocator *al, picker *p)
 {
     int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
     if (want <= 0)
         return EOM_OK;
-    int *row = eomi_alloc(al, (size_t)(nc + 1) * sizeof *row); /* -1 - i: a zero column */
+    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
     if (!row)
         return EOM_ERR_NOMEM;
-    double big = 0, *len = la_scratch(al, (size_t)nc + 1);
+    int *perm = row + nc + 1;
+    double big = 0, *len = la_scratch(al, (size_t)nc + 1); /* then R's diagonal */
     if (!len) {
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
@@ -108,35 +148,31 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         else if (k <= EOMI_PICK_FULL_QR)
             row[nx++] = -1 - i;
     }
-    eomi_free(al, len);
-    double *X = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
-    int st = nx < want ? EOM_ERR_NUMERICAL : X ? EOM_OK : EOM_ERR_NOMEM;
+    double *W = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
+    int st = nx < want ? EOM_ERR_NUMERICAL : W ? EOM_OK : EOM_ERR_NOMEM;
     for (int i = 0; i < nx && !st; i++) {
-        memset(v, 0, (size_t)k * sizeof *v);
+        double *col = W + (size_t)i * k;
+        memset(col, 0, (size_t)k * sizeof *col);
         if (row[i] >= 0) {
             const double *r = p->R + p->nfirst + row[i];
             for (int j = 0; j < k; j++)
-                v[j] = p->weight[row[i]] * r[(size_t)j * p->ld];
-            la_orthogonalise(k, p->np, p->Q, v);
+                col[j] = p->weight[row[i]] * r[(size_t)j * p->ld];
+            la_orthogonalise(k, p->np, p->Q, col);
         }
-        for (int j = 0; j < k; j++)
-            X[i + (size_t)j * nx] = v[j];
     }
-    la_qr f = {0};
     if (!st)
-        st = la_qr_factor(al, nx, k, X, nx, &f);
-    eomi_free(al, X);
+        st = pivoted_qr(al, k, nx, W, want, perm, len);
+    eomi_free(al, W);
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
      * also when the fixed rows are left out */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(f.F[0]));
+    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(len[0]));
     for (int j = 0; j < want && !st; j++)
-        if (fabs(f.F[j + (size_t)j * k]) > tol)
-            p->pick[p->np++] = p->nfirst + row[f.perm[j]];
+        if (fabs(len[j]) > tol)
+            p->pick[p->np++] = p->nfirst + row[perm[j]];
         else
             st = EOM_ERR_NUMERICAL;
-    if (f.F)
-        la_qr_free(al, &f);
+    eomi_free(al, len);
     eomi_free(al, row);
     return st;
 }
@@ -150,7 +186,7 @@ static int pick_rows(const eomi_allocator *al, picker *p)
     if (p->Q && v) {
         la_pick_rows(p->nfirst, p->k, p->R, p->ld, NULL, EOMI_PICK_RTOL, p->need, p->pick,
                      &p->np, p->dep, p->Q, v);
-        st = pick_pivoted(al, p, v);
+        st = pick_pivoted(al, p);
     }
     eomi_free(al, p->Q);
     eomi_free(al, v);
