@@ -150,16 +150,21 @@ static int pick_pivoted(const eomi_allocator *al, picker *p)
     }
     double *W = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
     int st = nx < want ? EOM_ERR_NUMERICAL : W ? EOM_OK : EOM_ERR_NOMEM;
-    for (int i = 0; i < nx && !st; i++) {
-        double *col = W + (size_t)i * k;
-        memset(col, 0, (size_t)k * sizeof *col);
-        if (row[i] >= 0) {
-            const double *r = p->R + p->nfirst + row[i];
-            for (int j = 0; j < k; j++)
-                col[j] = p->weight[row[i]] * r[(size_t)j * p->ld];
-            la_orthogonalise(k, p->np, p->Q, col);
-        }
+    /* the weighted rows into W's columns, TILE rows at a time (the reads
+     * of a column of R then share cache lines), then their parts normal
+     * to the rows picked */
+    enum { TILE = 16 };
+    const double *R = p->R + p->nfirst;
+    for (int i0 = 0; i0 < nx && !st; i0 += TILE) {
+        int i1 = i0 + TILE < nx ? i0 + TILE : nx;
+        for (int j = 0; j < k; j++)
+            for (int i = i0; i < i1; i++)
+                W[j + (size_t)i * k] =
+                    row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld] : 0.0;
     }
+    for (int i = 0; i < nx && !st && p->np; i++)
+        if (row[i] >= 0)
+            la_orthogonalise(k, p->np, p->Q, W + (size_t)i * k);
     if (!st)
         st = pivoted_qr(al, k, nx, W, want, perm, len);
     eomi_free(al, W);
@@ -972,7 +977,10 @@ int eomi_coordinates(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_c
         return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory choosing the coordinates");
     if (m->sys->coordinates == EOM_COORDINATES_ORTHONORMAL)
         return EOM_OK;
-    if (!standard_form(e, ss, co->k1, co->k1 + co->k2))
+    /* Phi is N1's (phi_n1) in that form by construction (storage_dense.c
+     * and storage_sparse.c write its velocity columns as zeros): only the
+     * fallback's basis is scanned */
+    if (!ss->phi_n1 && !standard_form(e, ss, co->k1, co->k1 + co->k2))
         return eomi_warn(m->sys, "the constraints needed the null space of the whole "
                                  "velocity constraint set (nonholonomic rows that repeat "
                                  "holonomic ones while the reference state moves): the "
