@@ -285,11 +285,37 @@ typedef struct work {
     int kept_pos;              /* kept->pos are this call's positions */
 } work;
 
+/* The matrices of w in one block and its index lists in another (zeroed:
+ * dep is marked, not written whole), for n coordinate items: on the
+ * small models the calls of the allocator cost more than the arithmetic
+ * they serve. */
+static int alloc_work(const eomi_allocator *al, int n, work *w)
+{
+    int nc = n + w->n6, k1 = w->k1, nr = w->nr;
+    size_t sq = (size_t)nr * nr, nd = (size_t)nc * k1 + (size_t)k1 * k1 + 3 * sq + w->n6;
+    double *d = la_scratch(al, nd + 1);
+    int *ints = eomi_alloc(al, ((size_t)n + 2 * (size_t)nc + 3) * sizeof *ints);
+    if (!d || !ints) {
+        eomi_free(al, d);
+        eomi_free(al, ints);
+        return EOM_ERR_NOMEM;
+    }
+    w->cand = d;
+    w->T = w->cand + (size_t)nc * k1;
+    w->Gi = w->T + (size_t)k1 * k1;
+    w->G = w->Gi + sq;
+    w->L = w->G + sq;
+    w->weight = w->L + sq;
+    w->which = ints;
+    w->dep = w->which + n + 1;
+    w->pick = w->dep + nc + 1;
+    return EOM_OK;
+}
+
 static void free_work(const eomi_allocator *al, work *w)
 {
-    void *all[] = {w->cand, w->T, w->Gi, w->G, w->L, w->weight, w->which, w->dep, w->pick};
-    for (size_t i = 0; i < sizeof all / sizeof *all; i++)
-        eomi_free(al, all[i]);
+    eomi_free(al, w->cand);
+    eomi_free(al, w->which);
 }
 
 /* The weights of the body motions: a translation divided by the model's
@@ -790,28 +816,49 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
     }
 }
 
+/* The scratch the products of one change of states share (the keys and
+ * the groups' blocks), grown when a product needs more: one or two
+ * allocations a change of states instead of two a product. */
+typedef struct room {
+    const eomi_allocator *al;
+    void *key, *t;
+    size_t key_bytes, t_bytes;
+} room;
+
+/* *p has at least bytes (its contents are not kept). */
+static int grow(const eomi_allocator *al, void **p, size_t *have, size_t bytes)
+{
+    if (bytes <= *have)
+        return EOM_OK;
+    eomi_free(al, *p);
+    *have = 0;
+    if (!(*p = la_scratch(al, bytes / sizeof(double) + 1)))
+        return EOM_ERR_NOMEM;
+    *have = bytes;
+    return EOM_OK;
+}
+
 /* The first nr columns (side 'R': := themselves times X) or rows ('L':
  * := X times them) of M (rows x cols, ld), X nr x nr, group by group;
  * form: what of M is formed (FORM_*). */
-static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
-                 const double *X, const parts *pt, int form)
+static int apply(room *r, char side, int rows, int cols, double *M, int ld, const double *X,
+                 const parts *pt, int form)
 {
     int nr = pt->nr, count = side == 'R' ? rows : cols, size[16] = {0}, most = 0, use[2][2];
     if (rows == 0 || cols == 0 || nr == 0)
         return EOM_OK;
-    int *key = eomi_alloc(al, (size_t)2 * count * sizeof *key);
-    if (!key)
+    if (grow(r->al, &r->key, &r->key_bytes, (size_t)2 * count * sizeof(int)))
         return EOM_ERR_NOMEM;
+    int *key = r->key;
     part_keys(side, form, pt, count, M, ld, key);
     for (int i = 0; i < count; i++)
         size[key[i]]++;
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    double *t = la_scratch(al, (size_t)2 * most * nr + most + 1);
-    int st = t ? EOM_OK : EOM_ERR_NOMEM;
-    if (st)
-        goto done;
+    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + most + 1) * sizeof(double)))
+        return EOM_ERR_NOMEM;
+    double *t = r->t;
     const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
         group g = {.n = 0, .index = key + count, .X = t, .norm = t + (size_t)2 * most * nr};
@@ -826,10 +873,7 @@ static int apply(const eomi_allocator *al, char side, int rows, int cols, double
         else
             left_group(pt, k, &g, M, ld, X, xn);
     }
-done:
-    eomi_free(al, t);
-    eomi_free(al, key);
-    return st;
+    return EOM_OK;
 }
 
 /* E' = [I 0; 0 M'] on the motion states holds exactly in exact
@@ -891,26 +935,29 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     find_parts('R', w->G, w->nr, w->k1, norm, &g);
     find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
     int kinematic = w->unit ? FORM_KINEMATIC : FORM_ALL;
-    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
+    room r = {.al = al};
+    int st = apply(&r, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
-        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, kinematic);
+        st = apply(&r, 'R', nl, ns, ss->A, nl, w->G, &g, kinematic);
     if (!st && kinematic)
         unit_rows(ss, w, &g);
     if (!st)
-        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
     if (!st)
-        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, FORM_ALL);
     ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
+        st = apply(&r, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
+        st = apply(&r, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
     if (!st)
-        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
+        st = apply(&r, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
     if (!st)
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic)
         kinematic_form(ss, w);
+    eomi_free(al, r.key);
+    eomi_free(al, r.t);
     eomi_free(al, norm);
     return st;
 }
@@ -934,22 +981,12 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2,
               .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL,
               .kept_al = e->kept ? &e->kept->al : NULL};
-    int n = 0, k1 = w.k1, nr = w.nr, nc;
+    int n = 0, k1 = w.k1;
     for (int i = 0; i < m->nitems; i++)
         n += m->items[i].type == EOM_ITEM_COORDINATE;
-    nc = n + w.n6;
-    w.which = eomi_alloc(al, (size_t)(n + 1) * sizeof *w.which);
-    w.dep = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.dep);
-    w.pick = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.pick);
-    w.cand = la_scratch(al, (size_t)nc * k1 + 1);
-    w.T = la_scratch(al, (size_t)k1 * k1 + 1);
-    w.Gi = la_scratch(al, (size_t)nr * nr + 1);
-    w.G = la_scratch(al, (size_t)nr * nr + 1);
-    w.L = la_scratch(al, (size_t)nr * nr + 1);
-    w.weight = eomi_dalloc(al, (size_t)w.n6 + 1);
-    int st = EOM_ERR_NOMEM;
-    if (!w.which || !w.dep || !w.pick || !w.cand || !w.T || !w.Gi || !w.G || !w.L || !w.weight)
-        goto done;
+    int st = alloc_work(al, n, &w);
+    if (st)
+        return st;
     motion_weights(m, w.weight);
     w.ng = coordinate_items(m, w.which);
     if (w.ng > k1) {
