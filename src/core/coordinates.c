@@ -87,6 +87,18 @@ typedef struct picker {
  * ties are broken (docs/method.md "Physical coordinates"). */
 #define EOMI_PICK_FULL_QR LA_QRP_MAX
 
+/* B (n x m, ld ldb) := A^T (A m x n, ld lda), in tiles that stay in the
+ * cache. */
+static void transpose(int m, int n, const double *A, int lda, double *B, int ldb)
+{
+    enum { TILE = 16 };
+    for (int j0 = 0; j0 < n; j0 += TILE)
+        for (int i0 = 0; i0 < m; i0 += TILE)
+            for (int j = j0; j < n && j < j0 + TILE; j++)
+                for (int i = i0; i < m && i < i0 + TILE; i++)
+                    B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
+}
+
 /* The column-pivoted QR of W (k x nx: the candidates' vectors as columns)
  * as la_qr_factor gives it for their rows (the same numbers: la_qrp up
  * to LA_QRP_MAX, where la_qr_factor takes la_qrp too, without its copies
@@ -109,9 +121,7 @@ static int pivoted_qr(const eomi_allocator *al, int k, int nx, double *W, int wa
     double *X = la_scratch(al, (size_t)nx * k);
     if (!X)
         return EOM_ERR_NOMEM;
-    for (int i = 0; i < nx; i++)
-        for (int j = 0; j < k; j++)
-            X[i + (size_t)j * nx] = W[j + (size_t)i * k];
+    transpose(k, nx, W, k, X, nx);
     la_qr f;
     int st = la_qr_factor(al, nx, k, X, nx, &f);
     eomi_free(al, X);
@@ -620,17 +630,6 @@ done:
     return st;
 }
 
-/* B (ld ldb) := A^T (A n x n, ld lda), in tiles that stay in the cache. */
-static void transpose(int n, const double *A, int lda, double *B, int ldb)
-{
-    enum { TILE = 16 };
-    for (int j0 = 0; j0 < n; j0 += TILE)
-        for (int i0 = 0; i0 < n; i0 += TILE)
-            for (int j = j0; j < n && j < j0 + TILE; j++)
-                for (int i = i0; i < n && i < i0 + TILE; i++)
-                    B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
-}
-
 /* T^-1 and Lb^-1 (G's blocks at Ti and Lbi, ld nr) from the kept picks'
  * when they are this call's picks (their inverses then have the same
  * bits); 0 when none are kept. */
@@ -689,7 +688,7 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     product('N', k2, k1, k1, 1.0, Z, k2, w->T, k1, ZT, k2);
     la_copy(k1, k1, w->T, k1, w->L, nr);
     product('T', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, w->L + k1, nr);
-    transpose(k2, Lbi, nr, w->L + k1 + (size_t)k1 * nr, nr);
+    transpose(k2, k2, Lbi, nr, w->L + k1 + (size_t)k1 * nr, nr);
     st = EOM_OK;
 done:
     eomi_free(m->al, Z);

@@ -188,6 +188,23 @@ static void structured_sweeps(void)
     eom_json_model_free(model);
 }
 
+/* A rigid point holding body to the ground at (x, 0, 0): all three
+ * forces, `moments` moments about axis `axis` (0 x .. 2 z). */
+static void to_ground(eom_system *sys, const char *body, double x, int moments, int axis)
+{
+    eom_rigid_point_desc h;
+    eom_rigid_point_init(&h);
+    h.body1 = body;
+    h.body2 = "ground";
+    h.location[0] = x;
+    h.location[1] = h.location[2] = 0;
+    h.forces = 3;
+    h.moments = moments;
+    h.axis[0] = h.axis[1] = h.axis[2] = 0;
+    h.axis[axis] = 1;
+    CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
+}
+
 /* A chain of 30 links (the structured path's size) that falls back to the
  * dense path: with a second hinge at the root, rank J < q (before any
  * factorisation is kept); without stiffness, a rank-deficient deflection
@@ -197,18 +214,8 @@ static void structured_sweeps(void)
 static eom_system *falling_back(int redundant)
 {
     eom_system *sys = chain_build(30, 0.5, 1.0, redundant ? 1000.0 : 0.0);
-    if (redundant) {
-        eom_rigid_point_desc h;
-        eom_rigid_point_init(&h);
-        h.body1 = "link0";
-        h.body2 = "ground";
-        h.location[0] = h.location[1] = h.location[2] = 0;
-        h.forces = 3;
-        h.moments = 2;
-        h.axis[0] = h.axis[2] = 0;
-        h.axis[1] = 1;
-        CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
-    }
+    if (redundant)
+        to_ground(sys, "link0", 0.0, 2, 1);
     return sys;
 }
 
@@ -358,17 +365,7 @@ static eom_system *chain_and_far(double x)
     b.location[1] = b.location[2] = 0;
     b.momentsofinertia[0] = b.momentsofinertia[1] = b.momentsofinertia[2] = 0.1;
     CHECK_STATUS(eom_add_body(sys, &b), EOM_OK);
-    eom_rigid_point_desc h;
-    eom_rigid_point_init(&h);
-    h.body1 = "far";
-    h.body2 = "ground";
-    h.location[0] = x;
-    h.location[1] = h.location[2] = 0;
-    h.forces = 3;
-    h.moments = 3;
-    h.axis[0] = h.axis[1] = 0;
-    h.axis[2] = 1;
-    CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
+    to_ground(sys, "far", x, 3, 2);
     return sys;
 }
 
