@@ -99,32 +99,28 @@ static void transpose(int m, int n, const double *A, int lda, double *B, int ldb
                     B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
 }
 
-/* The column-pivoted QR of W (k x nx: the candidates' vectors as columns)
- * as la_qr_factor gives it for their rows (the same numbers: la_qrp up
- * to LA_QRP_MAX, where la_qr_factor takes la_qrp too, without its copies
- * and null space; above, la_qr_factor's dgeqp3): the pivots into perm
- * (nx) and R's first `want` diagonal entries into rd. */
-static int pivoted_qr(const eomi_allocator *al, int k, int nx, double *W, int want, int *perm,
-                      double *rd)
+/* The column-pivoted QR of the nx candidates (k long) in M as
+ * la_qr_factor gives it (the same numbers), the pivots into perm (nx) and
+ * R's first `want` diagonal entries into rd.  small: M holds them as
+ * columns (k x nx), factored by la_qrp as la_qr_factor does up to
+ * LA_QRP_MAX, without its copies and null space; else as rows (nx x k),
+ * for la_qr_factor's dgeqp3. */
+static int pivoted_qr(const eomi_allocator *al, int small, int nx, int k, double *M, int want,
+                      int *perm, double *rd)
 {
     int kmin = k < nx ? k : nx;
-    if (kmin <= LA_QRP_MAX) {
-        double *t = la_scratch(al, (size_t)kmin + (size_t)3 * nx + 1); /* tau, work */
-        if (!t)
+    if (small) {
+        double *tau = la_scratch(al, (size_t)kmin + (size_t)3 * nx + 1); /* and work */
+        if (!tau)
             return EOM_ERR_NOMEM;
-        la_qrp(k, nx, W, k, perm, t, t + kmin);
+        la_qrp(k, nx, M, k, perm, tau, tau + kmin);
         for (int j = 0; j < want; j++)
-            rd[j] = W[j + (size_t)j * k];
-        eomi_free(al, t);
+            rd[j] = M[j + (size_t)j * k];
+        eomi_free(al, tau);
         return EOM_OK;
     }
-    double *X = la_scratch(al, (size_t)nx * k);
-    if (!X)
-        return EOM_ERR_NOMEM;
-    transpose(k, nx, W, k, X, nx);
     la_qr f;
-    int st = la_qr_factor(al, nx, k, X, nx, &f);
-    eomi_free(al, X);
+    int st = la_qr_factor(al, nx, k, M, nx, &f);
     if (st)
         return st;
     for (int j = 0; j < want; j++) {
@@ -135,7 +131,7 @@ static int pivoted_qr(const eomi_allocator *al, int k, int nx, double *W, int wa
     return EOM_OK;
 }
 
-static int pick_pivoted(const eomi_allocator *al, picker *p)
+static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 {
     int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
     if (want <= 0)
@@ -158,26 +154,30 @@ static int pick_pivoted(const eomi_allocator *al, picker *p)
         else if (k <= EOMI_PICK_FULL_QR)
             row[nx++] = -1 - i;
     }
-    double *W = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
-    int st = nx < want ? EOM_ERR_NUMERICAL : W ? EOM_OK : EOM_ERR_NOMEM;
-    /* the weighted rows into W's columns, TILE rows at a time (the reads
-     * of a column of R then share cache lines), then their parts normal
-     * to the rows picked */
-    enum { TILE = 16 };
+    double *M = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
+    int st = nx < want ? EOM_ERR_NUMERICAL : M ? EOM_OK : EOM_ERR_NOMEM;
+    /* candidate i's entry j at M[i si + j sj]: the weighted rows read
+     * column by column (contiguous), then their parts normal to the rows
+     * picked */
+    int small = (k < nx ? k : nx) <= LA_QRP_MAX;
+    size_t si = small ? (size_t)k : 1, sj = small ? 1 : (size_t)nx;
     const double *R = p->R + p->nfirst;
-    for (int i0 = 0; i0 < nx && !st; i0 += TILE) {
-        int i1 = i0 + TILE < nx ? i0 + TILE : nx;
+    for (int j = 0; j < k && !st; j++)
+        for (int i = 0; i < nx; i++)
+            M[i * si + j * sj] =
+                row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld] : 0.0;
+    for (int i = 0; i < nx && !st && p->np; i++) {
+        if (row[i] < 0)
+            continue;
         for (int j = 0; j < k; j++)
-            for (int i = i0; i < i1; i++)
-                W[j + (size_t)i * k] =
-                    row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld] : 0.0;
+            v[j] = M[i * si + j * sj];
+        la_orthogonalise(k, p->np, p->Q, v);
+        for (int j = 0; j < k; j++)
+            M[i * si + j * sj] = v[j];
     }
-    for (int i = 0; i < nx && !st && p->np; i++)
-        if (row[i] >= 0)
-            la_orthogonalise(k, p->np, p->Q, W + (size_t)i * k);
     if (!st)
-        st = pivoted_qr(al, k, nx, W, want, perm, len);
-    eomi_free(al, W);
+        st = pivoted_qr(al, small, nx, k, M, want, perm, len);
+    eomi_free(al, M);
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
      * also when the fixed rows are left out */
@@ -201,7 +201,7 @@ static int pick_rows(const eomi_allocator *al, picker *p)
     if (p->Q && v) {
         la_pick_rows(p->nfirst, p->k, p->R, p->ld, NULL, EOMI_PICK_RTOL, p->need, p->pick,
                      &p->np, p->dep, p->Q, v);
-        st = pick_pivoted(al, p);
+        st = pick_pivoted(al, p, v);
     }
     eomi_free(al, p->Q);
     eomi_free(al, v);
@@ -470,14 +470,16 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
     int st = pick_positions(m, ss, w);
     if (st)
         return st;
-    for (int i = 0; i < k1; i++) { /* N1's rows from Phi: cand may not hold them */
+    for (int i = 0; i < k1; i++) {
         int r = w->pick[i];
-        const double *from = r < ng ? w->cand + r : ss->Phi + (r - ng);
-        int ld = r < ng ? nc : n6;
         co->pos[i] = r < ng ? w->which[r] : -1 - (r - ng);
-        for (int j = 0; j < k1; j++)
-            w->T[i + (size_t)j * k1] = from[(size_t)j * ld];
     }
+    for (int j = 0; j < k1; j++) /* N1's rows from Phi (cand may not hold them), column by column */
+        for (int i = 0; i < k1; i++) {
+            int r = w->pick[i];
+            w->T[i + (size_t)j * k1] =
+                r < ng ? w->cand[r + (size_t)j * nc] : ss->Phi[r - ng + (size_t)j * n6];
+        }
     return EOM_OK;
 }
 
