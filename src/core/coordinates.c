@@ -702,10 +702,15 @@ done:
  * leaves of E' = L E G: rows nr.. of E G, and rows k1:nr, columns k1.. of
  * L (E G); of A with unit kinematic rows (FORM_KINEMATIC) all but the
  * rows 0:k1 of A G, which unit_rows writes, and all but the rows 0:k1,
- * columns 0:nr of L (A G), which kinematic_form writes. */
-enum { FORM_ALL, FORM_E, FORM_KINEMATIC };
+ * columns 0:nr of L (A G), which kinematic_form writes; of Phi = [N1 0]
+ * as the elimination writes it (FORM_STANDARD: its velocity columns are
+ * zeros, +0, and so stay those of Phi G, G's block right of T^-1 being
+ * zero) the position columns of Phi G only, from its position part. */
+enum { FORM_ALL, FORM_E, FORM_KINEMATIC, FORM_STANDARD };
 static int wanted(char side, int form, int index, const parts *pt)
 {
+    if (form == FORM_STANDARD)
+        return 1;
     if (form == FORM_E)
         return side == 'R' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 2;
     if (form == FORM_KINEMATIC)
@@ -722,7 +727,7 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
     for (int i = 0; i < count; i++)
         key[i] = wanted(side, form, i, pt) << 2;
     if (side == 'R') { /* column by column, in memory order */
-        for (int c = 0; c < pt->nr; c++) {
+        for (int c = 0; c < (form == FORM_STANDARD ? pt->k1 : pt->nr); c++) {
             const double *col = M + (size_t)c * ld;
             int bit = c < pt->k1 ? 1 : 2;
             for (int i = 0; i < count; i++)
@@ -945,7 +950,8 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     if (!st)
         st = apply(&r, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
     if (!st)
-        st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g,
+                   ss->phi_n1 ? FORM_STANDARD : FORM_ALL);
     ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
         st = apply(&r, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
