@@ -66,9 +66,11 @@ static void column_norms(int m, int n, const double *X, int ld, double *norm)
 }
 
 typedef struct picker {
-    int n, k;        /* candidate rows of R (n x k, ld) */
-    const double *R;
+    int n, k;        /* candidate rows (n, each k long) */
+    const double *R; /* the first nfirst of them (ld) */
     int ld;
+    const double *rest; /* the others (ld_rest) */
+    int ld_rest;
     int nfirst;      /* rows taken in order, unless dependent */
     int need;
     int *pick, np;   /* the rows picked */
@@ -145,7 +147,7 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
     }
-    row_norms(nc, k, p->R + p->nfirst, p->ld, len);
+    row_norms(nc, k, p->rest, p->ld_rest, len);
     for (int i = 0; i < nc; i++)
         big = fmax(big, len[i] *= p->weight[i]);
     for (int i = 0; i < nc; i++) {
@@ -161,11 +163,11 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
      * picked */
     int small = (k < nx ? k : nx) <= LA_QRP_MAX;
     size_t si = small ? (size_t)k : 1, sj = small ? 1 : (size_t)nx;
-    const double *R = p->R + p->nfirst;
+    const double *R = p->rest;
     for (int j = 0; j < k && !st; j++)
         for (int i = 0; i < nx; i++)
             M[i * si + j * sj] =
-                row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld] : 0.0;
+                row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld_rest] : 0.0;
     for (int i = 0; i < nx && !st && p->np; i++) {
         if (row[i] < 0)
             continue;
@@ -284,10 +286,11 @@ static int dependent(const eomi_model *m, const int *which, const int *dep, int 
 /* The stage's working matrices. */
 typedef struct work {
     int n6, k1, k2, nr, ng;
-    double *cand; /* (ng + n6) x k1: coordinate rows S_g N1, then N1's rows */
+    double *cand; /* ng x k1: the coordinate rows S_g N1 (N1's rows are Phi's) */
     double *T;    /* k1 x k1 */
     double *Gi, *G, *L; /* nr x nr */
     double *weight;     /* n6: 1 / length for translations, 1 for rotations */
+    double *vweight;    /* k1: the completed positions' weights */
     int *which, *dep, *pick;
     int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
@@ -302,7 +305,7 @@ typedef struct work {
 static int alloc_work(const eomi_allocator *al, int n, work *w)
 {
     int nc = n + w->n6, k1 = w->k1, nr = w->nr;
-    size_t sq = (size_t)nr * nr, nd = (size_t)nc * k1 + (size_t)k1 * k1 + 3 * sq + w->n6;
+    size_t sq = (size_t)nr * nr, nd = (size_t)(n + k1) * k1 + 3 * sq + w->n6 + k1;
     double *d = la_scratch(al, nd + 1);
     int *ints = eomi_alloc(al, ((size_t)n + 2 * (size_t)nc + 3) * sizeof *ints);
     if (!d || !ints) {
@@ -311,11 +314,12 @@ static int alloc_work(const eomi_allocator *al, int n, work *w)
         return EOM_ERR_NOMEM;
     }
     w->cand = d;
-    w->T = w->cand + (size_t)nc * k1;
+    w->T = w->cand + (size_t)n * k1;
     w->Gi = w->T + (size_t)k1 * k1;
     w->G = w->Gi + sq;
     w->L = w->G + sq;
     w->weight = w->L + sq;
+    w->vweight = w->weight + w->n6;
     w->which = ints;
     w->dep = w->which + n + 1;
     w->pick = w->dep + nc + 1;
@@ -359,14 +363,10 @@ static void motion_weights(const eomi_model *m, double *weight)
 static int positions_fit(const work *w)
 {
     const eomi_kept_picks *kp = w->kept;
-    int ng = w->ng, nc = ng + w->n6;
+    int ng = w->ng;
     if (!kp || !kp->valid || kp->ng != ng || memcmp(&kp->weight, w->weight, sizeof *w->weight))
         return 0;
-    size_t row_bytes = (size_t)ng * sizeof *w->cand;
-    for (int j = 0; j < w->k1; j++)
-        if (memcmp(w->cand + (size_t)j * nc, kp->rows + (size_t)j * ng, row_bytes))
-            return 0;
-    return 1;
+    return !memcmp(w->cand, kp->rows, (size_t)ng * w->k1 * sizeof *w->cand);
 }
 
 /* Keeps w's positions and their key (the velocities' part follows). */
@@ -379,7 +379,7 @@ static void keep_positions(work *w)
     kp->valid = kp->inv_valid = 0;
     kp->ng = ng;
     kp->weight = w->weight[0];
-    la_copy(ng, k1, w->cand, ng + w->n6, kp->rows, ng);
+    memcpy(kp->rows, w->cand, (size_t)ng * k1 * sizeof *w->cand);
     memcpy(kp->pos, w->pick, (size_t)k1 * sizeof *w->pick);
     w->kept_pos = 1;
 }
@@ -432,8 +432,8 @@ static int keep_velocities(work *w, const double *R)
     return EOM_OK;
 }
 
-/* The candidate rows S_g N1 (the first ng of cand) and, unless the kept
- * positions fit, N1's rows below them and the picks. */
+/* The candidate rows S_g N1 (cand) and, unless the kept positions fit,
+ * the picks from them and N1's rows. */
 static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
@@ -442,7 +442,7 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < ng; i++) {
         coordinate_row(m, &m->items[w->which[i]], row, 1);
-        la_gemm('N', 'N', 1, k1, n6, 1.0, row, 1, ss->Phi, n6, 0.0, w->cand + i, nc);
+        la_gemm('N', 'N', 1, k1, n6, 1.0, row, 1, ss->Phi, n6, 0.0, w->cand + i, ng);
     }
     eomi_free(m->al, row);
     if (positions_fit(w)) {
@@ -451,9 +451,10 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
         w->kept_pos = 1;
         return EOM_OK;
     }
-    la_copy(n6, k1, ss->Phi, n6, w->cand + ng, nc);
-    picker p = {.n = nc, .k = k1, .R = w->cand, .ld = nc, .nfirst = ng, .need = k1,
-                .pick = w->pick, .dep = w->dep, .weight = w->weight};
+    /* the body motions' rows are read from Phi (= [N1 0]), not copied */
+    picker p = {.n = nc, .k = k1, .R = w->cand, .ld = ng > 0 ? ng : 1, .rest = ss->Phi,
+                .ld_rest = n6, .nfirst = ng, .need = k1, .pick = w->pick, .dep = w->dep,
+                .weight = w->weight};
     int st = pick_rows(m->al, &p);
     for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
@@ -466,7 +467,7 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 /* Positions: the coordinate items, completed from the body motions. */
 static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
 {
-    int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
+    int n6 = w->n6, k1 = w->k1, ng = w->ng;
     int st = pick_positions(m, ss, w);
     if (st)
         return st;
@@ -474,11 +475,11 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
         int r = w->pick[i];
         co->pos[i] = r < ng ? w->which[r] : -1 - (r - ng);
     }
-    for (int j = 0; j < k1; j++) /* N1's rows from Phi (cand may not hold them), column by column */
+    for (int j = 0; j < k1; j++) /* column by column; N1's rows from Phi */
         for (int i = 0; i < k1; i++) {
             int r = w->pick[i];
             w->T[i + (size_t)j * k1] =
-                r < ng ? w->cand[r + (size_t)j * nc] : ss->Phi[r - ng + (size_t)j * n6];
+                r < ng ? w->cand[r + (size_t)j * ng] : ss->Phi[r - ng + (size_t)j * n6];
         }
     return EOM_OK;
 }
@@ -598,11 +599,12 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         product('N', k1, k2, k1, 1.0, w->T, k1, ss->A + (size_t)k1 * nl, nl, R + (size_t)k1 * k1,
                 k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
-    double *weight = w->cand; /* free now: the weights of the completed positions */
+    double *weight = w->vweight; /* the completed positions' */
     for (int i = w->ng; i < k1; i++)
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
-    picker p = {.n = k1, .k = k2, .R = R + (size_t)k1 * k1, .ld = k1, .nfirst = w->ng,
-                .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
+    const double *ty = R + (size_t)k1 * k1;
+    picker p = {.n = k1, .k = k2, .R = ty, .ld = k1, .rest = ty + w->ng, .ld_rest = k1,
+                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
     st = EOM_OK;
     int fit = velocities_fit(w, p.R);
     if (fit)
