@@ -41,10 +41,36 @@ static void row_norms(int m, int n, const double *X, int ld, double *norm)
         norm[i] = sqrt(norm[i]);
 }
 
+/* norm[j] = the 2-norm of column j of X (m x n, ld), la_row_norm's sum
+ * for each (the same bits), four columns at a time: four independent
+ * chains of adds instead of one, whose latency bounds the loop. */
+static void column_norms(int m, int n, const double *X, int ld, double *norm)
+{
+    int j = 0;
+    for (; j + 4 <= n; j += 4) {
+        const double *x0 = X + (size_t)j * ld, *x1 = x0 + ld, *x2 = x1 + ld, *x3 = x2 + ld;
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        for (int i = 0; i < m; i++) {
+            s0 += x0[i] * x0[i];
+            s1 += x1[i] * x1[i];
+            s2 += x2[i] * x2[i];
+            s3 += x3[i] * x3[i];
+        }
+        norm[j] = sqrt(s0);
+        norm[j + 1] = sqrt(s1);
+        norm[j + 2] = sqrt(s2);
+        norm[j + 3] = sqrt(s3);
+    }
+    for (; j < n; j++)
+        norm[j] = la_row_norm(m, X + (size_t)j * ld, 1);
+}
+
 typedef struct picker {
-    int n, k;        /* candidate rows of R (n x k, ld) */
-    const double *R;
+    int n, k;        /* candidate rows (n, each k long) */
+    const double *R; /* the first nfirst of them (ld) */
     int ld;
+    const double *rest; /* the others (ld_rest) */
+    int ld_rest;
     int nfirst;      /* rows taken in order, unless dependent */
     int need;
     int *pick, np;   /* the rows picked */
@@ -62,20 +88,66 @@ typedef struct picker {
  * by the constraints) they are left out, which changes only how exact
  * ties are broken (docs/method.md "Physical coordinates"). */
 #define EOMI_PICK_FULL_QR LA_QRP_MAX
+
+/* B (n x m, ld ldb) := A^T (A m x n, ld lda), in tiles that stay in the
+ * cache. */
+static void transpose(int m, int n, const double *A, int lda, double *B, int ldb)
+{
+    enum { TILE = 16 };
+    for (int j0 = 0; j0 < n; j0 += TILE)
+        for (int i0 = 0; i0 < m; i0 += TILE)
+            for (int j = j0; j < n && j < j0 + TILE; j++)
+                for (int i = i0; i < m && i < i0 + TILE; i++)
+                    B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
+}
+
+/* The column-pivoted QR of the nx candidates (k long) in M as
+ * la_qr_factor gives it (the same numbers), the pivots into perm (nx) and
+ * R's first `want` diagonal entries into rd.  small: M holds them as
+ * columns (k x nx), factored by la_qrp as la_qr_factor does up to
+ * LA_QRP_MAX, without its copies and null space; else as rows (nx x k),
+ * for la_qr_factor's dgeqp3. */
+static int pivoted_qr(const eomi_allocator *al, int small, int nx, int k, double *M, int want,
+                      int *perm, double *rd)
+{
+    int kmin = k < nx ? k : nx;
+    if (small) {
+        double *tau = la_scratch(al, (size_t)kmin + (size_t)3 * nx + 1); /* and work */
+        if (!tau)
+            return EOM_ERR_NOMEM;
+        la_qrp(k, nx, M, k, perm, tau, tau + kmin);
+        for (int j = 0; j < want; j++)
+            rd[j] = M[j + (size_t)j * k];
+        eomi_free(al, tau);
+        return EOM_OK;
+    }
+    la_qr f;
+    int st = la_qr_factor(al, nx, k, M, nx, &f);
+    if (st)
+        return st;
+    for (int j = 0; j < want; j++) {
+        perm[j] = f.perm[j];
+        rd[j] = f.F[j + (size_t)j * k];
+    }
+    la_qr_free(al, &f);
+    return EOM_OK;
+}
+
 static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 {
     int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
     if (want <= 0)
         return EOM_OK;
-    int *row = eomi_alloc(al, (size_t)(nc + 1) * sizeof *row); /* -1 - i: a zero column */
+    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
     if (!row)
         return EOM_ERR_NOMEM;
-    double big = 0, *len = la_scratch(al, (size_t)nc + 1);
+    int *perm = row + nc + 1;
+    double big = 0, *len = la_scratch(al, (size_t)nc + 1); /* then R's diagonal */
     if (!len) {
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
     }
-    row_norms(nc, k, p->R + p->nfirst, p->ld, len);
+    row_norms(nc, k, p->rest, p->ld_rest, len);
     for (int i = 0; i < nc; i++)
         big = fmax(big, len[i] *= p->weight[i]);
     for (int i = 0; i < nc; i++) {
@@ -84,35 +156,40 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         else if (k <= EOMI_PICK_FULL_QR)
             row[nx++] = -1 - i;
     }
-    eomi_free(al, len);
-    double *X = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
-    int st = nx < want ? EOM_ERR_NUMERICAL : X ? EOM_OK : EOM_ERR_NOMEM;
-    for (int i = 0; i < nx && !st; i++) {
-        memset(v, 0, (size_t)k * sizeof *v);
-        if (row[i] >= 0) {
-            const double *r = p->R + p->nfirst + row[i];
-            for (int j = 0; j < k; j++)
-                v[j] = p->weight[row[i]] * r[(size_t)j * p->ld];
-            la_orthogonalise(k, p->np, p->Q, v);
-        }
+    double *M = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
+    int st = nx < want ? EOM_ERR_NUMERICAL : M ? EOM_OK : EOM_ERR_NOMEM;
+    /* candidate i's entry j at M[i si + j sj]: the weighted rows read
+     * column by column (contiguous), then their parts normal to the rows
+     * picked */
+    int small = (k < nx ? k : nx) <= LA_QRP_MAX;
+    size_t si = small ? (size_t)k : 1, sj = small ? 1 : (size_t)nx;
+    const double *R = p->rest;
+    for (int j = 0; j < k && !st; j++)
+        for (int i = 0; i < nx; i++)
+            M[i * si + j * sj] =
+                row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld_rest] : 0.0;
+    for (int i = 0; i < nx && !st && p->np; i++) {
+        if (row[i] < 0)
+            continue;
         for (int j = 0; j < k; j++)
-            X[i + (size_t)j * nx] = v[j];
+            v[j] = M[i * si + j * sj];
+        la_orthogonalise(k, p->np, p->Q, v);
+        for (int j = 0; j < k; j++)
+            M[i * si + j * sj] = v[j];
     }
-    la_qr f = {0};
     if (!st)
-        st = la_qr_factor(al, nx, k, X, nx, &f);
-    eomi_free(al, X);
+        st = pivoted_qr(al, small, nx, k, M, want, perm, len);
+    eomi_free(al, M);
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
      * also when the fixed rows are left out */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(f.F[0]));
+    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(len[0]));
     for (int j = 0; j < want && !st; j++)
-        if (fabs(f.F[j + (size_t)j * k]) > tol)
-            p->pick[p->np++] = p->nfirst + row[f.perm[j]];
+        if (fabs(len[j]) > tol)
+            p->pick[p->np++] = p->nfirst + row[perm[j]];
         else
             st = EOM_ERR_NUMERICAL;
-    if (f.F)
-        la_qr_free(al, &f);
+    eomi_free(al, len);
     eomi_free(al, row);
     return st;
 }
@@ -120,8 +197,8 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
 static int pick_rows(const eomi_allocator *al, picker *p)
 {
     p->np = 0;
-    p->Q = eomi_dalloc(al, (size_t)p->k * p->need + 1);
-    double *v = eomi_dalloc(al, (size_t)p->k + 1);
+    p->Q = la_scratch(al, (size_t)p->k * p->need + 1); /* columns written as picked */
+    double *v = la_scratch(al, (size_t)p->k + 1);
     int st = EOM_ERR_NOMEM;
     if (p->Q && v) {
         la_pick_rows(p->nfirst, p->k, p->R, p->ld, NULL, EOMI_PICK_RTOL, p->need, p->pick,
@@ -209,21 +286,50 @@ static int dependent(const eomi_model *m, const int *which, const int *dep, int 
 /* The stage's working matrices. */
 typedef struct work {
     int n6, k1, k2, nr, ng;
-    double *cand; /* (ng + n6) x k1: coordinate rows S_g N1, then N1's rows */
+    double *cand; /* ng x k1: the coordinate rows S_g N1 (N1's rows are Phi's) */
     double *T;    /* k1 x k1 */
     double *Gi, *G, *L; /* nr x nr */
     double *weight;     /* n6: 1 / length for translations, 1 for rotations */
+    double *vweight;    /* k1: the completed positions' weights */
     int *which, *dep, *pick;
     int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
+    const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
 } work;
 
+/* The matrices of w in one block and its index lists in another (zeroed:
+ * dep is marked, not written whole), for n coordinate items: on the
+ * small models the calls of the allocator cost more than the arithmetic
+ * they serve. */
+static int alloc_work(const eomi_allocator *al, int n, work *w)
+{
+    int nc = n + w->n6, k1 = w->k1, nr = w->nr;
+    size_t sq = (size_t)nr * nr, nd = (size_t)(n + k1) * k1 + 3 * sq + w->n6 + k1;
+    double *d = la_scratch(al, nd + 1);
+    int *ints = eomi_alloc(al, ((size_t)n + 2 * (size_t)nc + 3) * sizeof *ints);
+    if (!d || !ints) {
+        eomi_free(al, d);
+        eomi_free(al, ints);
+        return EOM_ERR_NOMEM;
+    }
+    w->cand = d;
+    w->T = w->cand + (size_t)n * k1;
+    w->Gi = w->T + (size_t)k1 * k1;
+    w->G = w->Gi + sq;
+    w->L = w->G + sq;
+    w->weight = w->L + sq;
+    w->vweight = w->weight + w->n6;
+    w->which = ints;
+    w->dep = w->which + n + 1;
+    w->pick = w->dep + nc + 1;
+    return EOM_OK;
+}
+
 static void free_work(const eomi_allocator *al, work *w)
 {
-    void *all[] = {w->cand, w->T, w->Gi, w->G, w->L, w->weight, w->which, w->dep, w->pick};
-    for (size_t i = 0; i < sizeof all / sizeof *all; i++)
-        eomi_free(al, all[i]);
+    eomi_free(al, w->cand);
+    eomi_free(al, w->which);
 }
 
 /* The weights of the body motions: a translation divided by the model's
@@ -257,14 +363,10 @@ static void motion_weights(const eomi_model *m, double *weight)
 static int positions_fit(const work *w)
 {
     const eomi_kept_picks *kp = w->kept;
-    int ng = w->ng, nc = ng + w->n6;
+    int ng = w->ng;
     if (!kp || !kp->valid || kp->ng != ng || memcmp(&kp->weight, w->weight, sizeof *w->weight))
         return 0;
-    size_t row_bytes = (size_t)ng * sizeof *w->cand;
-    for (int j = 0; j < w->k1; j++)
-        if (memcmp(w->cand + (size_t)j * nc, kp->rows + (size_t)j * ng, row_bytes))
-            return 0;
-    return 1;
+    return !memcmp(w->cand, kp->rows, (size_t)ng * w->k1 * sizeof *w->cand);
 }
 
 /* Keeps w's positions and their key (the velocities' part follows). */
@@ -277,7 +379,7 @@ static void keep_positions(work *w)
     kp->valid = kp->inv_valid = 0;
     kp->ng = ng;
     kp->weight = w->weight[0];
-    la_copy(ng, k1, w->cand, ng + w->n6, kp->rows, ng);
+    memcpy(kp->rows, w->cand, (size_t)ng * k1 * sizeof *w->cand);
     memcpy(kp->pos, w->pick, (size_t)k1 * sizeof *w->pick);
     w->kept_pos = 1;
 }
@@ -292,30 +394,55 @@ static int velocities_fit(const work *w, const double *R)
     return w->unit || !memcmp(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
 }
 
-static void keep_velocities(work *w, const double *R)
+/* Room for T Y and Lb^-1 beside the kept picks, made once for the
+ * factorisation's sizes by the first call without unit kinematic rows
+ * (with them neither is kept, so a model that never needs them never
+ * reserves them).  Unlike the copy of the factorisation (constraints.c),
+ * whose failures leave the call successful, this one is an out-of-memory
+ * error of the call: an allocation failure that lets the call go on is
+ * the copy's alone (tests/reliability/test_reuse.c). */
+static int velocity_room(const work *w)
+{
+    eomi_kept_picks *kp = w->kept;
+    if (w->unit || kp->vblock)
+        return EOM_OK;
+    size_t nty = (size_t)w->k1 * w->k2;
+    double *d = eomi_alloc(w->kept_al, (nty + (size_t)w->k2 * w->k2 + 1) * sizeof *d);
+    if (!d)
+        return EOM_ERR_NOMEM;
+    kp->vblock = d;
+    kp->ty = d;
+    kp->lbinv = d + nty;
+    return EOM_OK;
+}
+
+static int keep_velocities(work *w, const double *R)
 {
     eomi_kept_picks *kp = w->kept;
     if (!w->kept_pos)
-        return;
+        return EOM_OK;
+    if (velocity_room(w))
+        return EOM_ERR_NOMEM;
     if (!w->unit)
         memcpy(kp->ty, R, (size_t)w->k1 * w->k2 * sizeof *R);
     kp->unit = w->unit;
     memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
     kp->valid = 1;
     kp->inv_valid = 0; /* new picks: combination keeps their inverses */
+    return EOM_OK;
 }
 
-/* The candidate rows S_g N1 (the first ng of cand) and, unless the kept
- * positions fit, N1's rows below them and the picks. */
+/* The candidate rows S_g N1 (cand) and, unless the kept positions fit,
+ * the picks from them and N1's rows. */
 static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
-    double *row = eomi_dalloc(m->al, (size_t)n6 + 1);
+    double *row = la_scratch(m->al, (size_t)n6 + 1); /* coordinate_row writes it whole */
     if (!row)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < ng; i++) {
         coordinate_row(m, &m->items[w->which[i]], row, 1);
-        la_gemm('N', 'N', 1, k1, n6, 1.0, row, 1, ss->Phi, n6, 0.0, w->cand + i, nc);
+        la_gemm('N', 'N', 1, k1, n6, 1.0, row, 1, ss->Phi, n6, 0.0, w->cand + i, ng);
     }
     eomi_free(m->al, row);
     if (positions_fit(w)) {
@@ -324,9 +451,10 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
         w->kept_pos = 1;
         return EOM_OK;
     }
-    la_copy(n6, k1, ss->Phi, n6, w->cand + ng, nc);
-    picker p = {.n = nc, .k = k1, .R = w->cand, .ld = nc, .nfirst = ng, .need = k1,
-                .pick = w->pick, .dep = w->dep, .weight = w->weight};
+    /* the body motions' rows are read from Phi (= [N1 0]), not copied */
+    picker p = {.n = nc, .k = k1, .R = w->cand, .ld = ng > 0 ? ng : 1, .rest = ss->Phi,
+                .ld_rest = n6, .nfirst = ng, .need = k1, .pick = w->pick, .dep = w->dep,
+                .weight = w->weight};
     int st = pick_rows(m->al, &p);
     for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
@@ -339,18 +467,20 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
 /* Positions: the coordinate items, completed from the body motions. */
 static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
 {
-    int n6 = w->n6, k1 = w->k1, ng = w->ng, nc = ng + n6;
+    int n6 = w->n6, k1 = w->k1, ng = w->ng;
     int st = pick_positions(m, ss, w);
     if (st)
         return st;
-    for (int i = 0; i < k1; i++) { /* N1's rows from Phi: cand may not hold them */
+    for (int i = 0; i < k1; i++) {
         int r = w->pick[i];
-        const double *from = r < ng ? w->cand + r : ss->Phi + (r - ng);
-        int ld = r < ng ? nc : n6;
         co->pos[i] = r < ng ? w->which[r] : -1 - (r - ng);
-        for (int j = 0; j < k1; j++)
-            w->T[i + (size_t)j * k1] = from[(size_t)j * ld];
     }
+    for (int j = 0; j < k1; j++) /* column by column; N1's rows from Phi */
+        for (int i = 0; i < k1; i++) {
+            int r = w->pick[i];
+            w->T[i + (size_t)j * k1] =
+                r < ng ? w->cand[r + (size_t)j * ng] : ss->Phi[r - ng + (size_t)j * n6];
+        }
     return EOM_OK;
 }
 
@@ -386,13 +516,21 @@ static void clean(int m, int n, int k, double *P, int ld, const double *rn, cons
 typedef struct parts {
     int k1, nr;
     int zero[2][2]; /* block (row part, column part) of G or L is all zero */
+    const double *norm; /* apply: the norms of G's columns or L's rows */
 } parts;
 
-static void find_zero_parts(const double *X, int nr, int k1, parts *pt)
+/* pt: X's zero blocks and its norms (side 'R': of the columns, 'L': of
+ * the rows) into norm (nr), formed once for all the products with X. */
+static void find_parts(char side, const double *X, int nr, int k1, double *norm, parts *pt)
 {
     int size[2] = {k1, nr - k1}, at[2] = {0, k1};
     pt->k1 = k1;
     pt->nr = nr;
+    pt->norm = norm;
+    if (side == 'R')
+        column_norms(nr, nr, X, nr, norm);
+    else
+        row_norms(nr, nr, X, nr, norm);
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
             pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
@@ -448,7 +586,7 @@ static int is_identity(int n, const double *X, int ld)
 static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eomi_coords *co)
 {
     int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl;
-    double *R = eomi_dalloc(m->al, (size_t)k1 * nr + 1);
+    double *R = la_scratch(m->al, (size_t)k1 * nr + 1); /* written whole */
     int st = EOM_ERR_NOMEM;
     if (!R)
         return st;
@@ -461,11 +599,12 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         product('N', k1, k2, k1, 1.0, w->T, k1, ss->A + (size_t)k1 * nl, nl, R + (size_t)k1 * k1,
                 k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
-    double *weight = w->cand; /* free now: the weights of the completed positions */
+    double *weight = w->vweight; /* the completed positions' */
     for (int i = w->ng; i < k1; i++)
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
-    picker p = {.n = k1, .k = k2, .R = R + (size_t)k1 * k1, .ld = k1, .nfirst = w->ng,
-                .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
+    const double *ty = R + (size_t)k1 * k1;
+    picker p = {.n = k1, .k = k2, .R = ty, .ld = k1, .rest = ty + w->ng, .ld_rest = k1,
+                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
     st = EOM_OK;
     int fit = velocities_fit(w, p.R);
     if (fit)
@@ -481,15 +620,15 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
     }
     if (fit)
         w->kept->reuses++;
-    else
-        keep_velocities(w, p.R);
+    else if ((st = keep_velocities(w, p.R)))
+        goto done;
     la_copy(k1, k1, w->T, k1, w->Gi, nr);
     zero_block(k1, k2, w->Gi + (size_t)k1 * nr, nr);
-    for (int j = 0; j < k2; j++) {
+    for (int j = 0; j < k2; j++)
         co->vel[j] = w->pick[j];
-        for (int c = 0; c < nr; c++)
+    for (int c = 0; c < nr; c++) /* column by column: contiguous writes */
+        for (int j = 0; j < k2; j++)
             w->Gi[k1 + j + (size_t)c * nr] = R[w->pick[j] + (size_t)c * k1];
-    }
 done:
     eomi_free(m->al, R);
     return st;
@@ -525,8 +664,8 @@ static void keep_inverses(const work *w, const double *Ti, const double *Lbi)
 static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
 {
     int k1 = w->k1, k2 = w->k2, nr = w->nr, nl = ss->nl;
-    double *Z = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
-    double *ZT = eomi_dalloc(m->al, (size_t)k2 * k1 + 1);
+    double *Z = la_scratch(m->al, (size_t)k2 * k1 + 1); /* written whole */
+    double *ZT = la_scratch(m->al, (size_t)k2 * k1 + 1);
     int st = EOM_ERR_NOMEM;
     if (!Z || !ZT)
         goto done;
@@ -553,9 +692,7 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     product('N', k2, k1, k1, 1.0, Z, k2, w->T, k1, ZT, k2);
     la_copy(k1, k1, w->T, k1, w->L, nr);
     product('T', k2, k1, k2, -1.0, Lbi, nr, ZT, k2, w->L + k1, nr);
-    for (int i = 0; i < k2; i++)
-        for (int j = 0; j < k2; j++)
-            w->L[k1 + i + (size_t)(k1 + j) * nr] = Lbi[j + (size_t)i * nr];
+    transpose(k2, k2, Lbi, nr, w->L + k1 + (size_t)k1 * nr, nr);
     st = EOM_OK;
 done:
     eomi_free(m->al, Z);
@@ -566,14 +703,20 @@ done:
 /* What a product forms of M: all of it; of E (FORM_E) what exact_form
  * leaves of E' = L E G: rows nr.. of E G, and rows k1:nr, columns k1.. of
  * L (E G); of A with unit kinematic rows (FORM_KINEMATIC) all but the
- * rows 0:k1, columns 0:nr of L (A G), which kinematic_form writes. */
-enum { FORM_ALL, FORM_E, FORM_KINEMATIC };
+ * rows 0:k1 of A G, which unit_rows writes, and all but the rows 0:k1,
+ * columns 0:nr of L (A G), which kinematic_form writes; of Phi = [N1 0]
+ * as the elimination writes it (FORM_STANDARD: its velocity columns are
+ * zeros, +0, and so stay those of Phi G, G's block right of T^-1 being
+ * zero) the position columns of Phi G only, from its position part. */
+enum { FORM_ALL, FORM_E, FORM_KINEMATIC, FORM_STANDARD };
 static int wanted(char side, int form, int index, const parts *pt)
 {
+    if (form == FORM_STANDARD)
+        return 1;
     if (form == FORM_E)
         return side == 'R' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 2;
-    if (form == FORM_KINEMATIC && side == 'L')
-        return index < pt->nr ? 2 : 3;
+    if (form == FORM_KINEMATIC)
+        return side == 'L' ? index < pt->nr ? 2 : 3 : index < pt->k1 ? 0 : 3;
     return 3;
 }
 
@@ -586,7 +729,7 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
     for (int i = 0; i < count; i++)
         key[i] = wanted(side, form, i, pt) << 2;
     if (side == 'R') { /* column by column, in memory order */
-        for (int c = 0; c < pt->nr; c++) {
+        for (int c = 0; c < (form == FORM_STANDARD ? pt->k1 : pt->nr); c++) {
             const double *col = M + (size_t)c * ld;
             int bit = c < pt->k1 ? 1 : 2;
             for (int i = 0; i < count; i++)
@@ -661,10 +804,10 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
 {
     int nr = pt->nr, at[2] = {0, pt->k1}, size[2] = {pt->k1, nr - pt->k1}, use[2][2];
     int any = uses('L', pt, key, use);
-    for (int j = 0; j < g->n && any; j++) {
+    for (int j = 0; j < g->n && any; j++)
         memcpy(g->X + (size_t)j * nr, M + (size_t)g->index[j] * ld, (size_t)nr * sizeof *M);
-        g->norm[j] = la_row_norm(nr, g->X + (size_t)j * nr, 1);
-    }
+    if (any)
+        column_norms(nr, g->n, g->X, nr, g->norm);
     for (int rb = 0; rb < 2; rb++) {
         if (!(key >> 2 & 1 << rb))
             continue;
@@ -681,36 +824,52 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
     }
 }
 
+/* The scratch the products of one change of states share (the keys and
+ * the groups' blocks), grown when a product needs more: one or two
+ * allocations a change of states instead of two a product. */
+typedef struct room {
+    const eomi_allocator *al;
+    void *key, *t;
+    size_t key_bytes, t_bytes;
+} room;
+
+/* *p has at least bytes (its contents are not kept). */
+static int grow(const eomi_allocator *al, void **p, size_t *have, size_t bytes)
+{
+    if (bytes <= *have)
+        return EOM_OK;
+    eomi_free(al, *p);
+    *have = 0;
+    if (!(*p = la_scratch(al, bytes / sizeof(double) + 1)))
+        return EOM_ERR_NOMEM;
+    *have = bytes;
+    return EOM_OK;
+}
+
 /* The first nr columns (side 'R': := themselves times X) or rows ('L':
  * := X times them) of M (rows x cols, ld), X nr x nr, group by group;
  * form: what of M is formed (FORM_*). */
-static int apply(const eomi_allocator *al, char side, int rows, int cols, double *M, int ld,
-                 const double *X, const parts *pt, int form)
+static int apply(room *r, char side, int rows, int cols, double *M, int ld, const double *X,
+                 const parts *pt, int form)
 {
     int nr = pt->nr, count = side == 'R' ? rows : cols, size[16] = {0}, most = 0, use[2][2];
     if (rows == 0 || cols == 0 || nr == 0)
         return EOM_OK;
-    int *key = eomi_alloc(al, (size_t)2 * count * sizeof *key);
-    if (!key)
+    if (grow(r->al, &r->key, &r->key_bytes, (size_t)2 * count * sizeof(int)))
         return EOM_ERR_NOMEM;
+    int *key = r->key;
     part_keys(side, form, pt, count, M, ld, key);
     for (int i = 0; i < count; i++)
         size[key[i]]++;
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    double *t = la_scratch(al, (size_t)2 * most * nr + most + nr);
-    int st = t ? EOM_OK : EOM_ERR_NOMEM;
-    if (st)
-        goto done;
-    double *xn = t + (size_t)2 * most * nr; /* norms of X's columns ('R') or rows */
-    if (side == 'R')
-        for (int j = 0; j < nr; j++)
-            xn[j] = la_row_norm(nr, X + (size_t)j * nr, 1);
-    else
-        row_norms(nr, nr, X, nr, xn);
+    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + most + 1) * sizeof(double)))
+        return EOM_ERR_NOMEM;
+    double *t = r->t;
+    const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
-        group g = {.n = 0, .index = key + count, .X = t, .norm = xn + nr};
+        group g = {.n = 0, .index = key + count, .X = t, .norm = t + (size_t)2 * most * nr};
         for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
@@ -722,10 +881,7 @@ static int apply(const eomi_allocator *al, char side, int rows, int cols, double
         else
             left_group(pt, k, &g, M, ld, X, xn);
     }
-done:
-    eomi_free(al, t);
-    eomi_free(al, key);
-    return st;
+    return EOM_OK;
 }
 
 /* E' = [I 0; 0 M'] on the motion states holds exactly in exact
@@ -758,32 +914,60 @@ static void kinematic_form(eomi_ss *ss, const work *w)
         ss->A[w->pick[j] + (size_t)(w->k1 + j) * ss->nl] = 1.0;
 }
 
+/* With unit kinematic rows the rows 0:k1 of A G are [0 I] G = [0 Lb^-1]
+ * (G's block below T^-1 is exactly zero): written as the product gives
+ * them, each entry a sum of one term and exact zeros, with its round-off
+ * test (the row norms are 1, g->norm the columns'). */
+static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
+{
+    int k1 = w->k1, nr = w->nr, nl = ss->nl;
+    const double *Lbi = w->G + k1 + (size_t)k1 * nr;
+    for (int c = 0; c < k1; c++)
+        memset(ss->A + (size_t)c * nl, 0, (size_t)k1 * sizeof *ss->A);
+    for (int c = k1; c < nr; c++) {
+        double *to = ss->A + (size_t)c * nl, bound = ROUNDOFF(nr) * g->norm[c];
+        const double *from = Lbi + (size_t)(c - k1) * nr;
+        for (int r = 0; r < k1; r++)
+            to[r] = fabs(from[r]) <= bound ? 0.0 : from[r];
+    }
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
+    double *norm = la_scratch(al, (size_t)2 * w->nr + 1);
+    if (!norm)
+        return EOM_ERR_NOMEM;
     parts g, l;
-    find_zero_parts(w->G, w->nr, w->k1, &g);
-    find_zero_parts(w->L, w->nr, w->k1, &l);
+    find_parts('R', w->G, w->nr, w->k1, norm, &g);
+    find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
     int kinematic = w->unit ? FORM_KINEMATIC : FORM_ALL;
-    int st = apply(al, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
+    room r = {.al = al};
+    int st = apply(&r, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
-        st = apply(al, 'R', nl, ns, ss->A, nl, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', nl, ns, ss->A, nl, w->G, &g, kinematic);
+    if (!st && kinematic)
+        unit_rows(ss, w, &g);
     if (!st)
-        st = apply(al, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
     if (!st)
-        st = apply(al, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g, FORM_ALL);
+        st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g,
+                   ss->phi_n1 ? FORM_STANDARD : FORM_ALL);
     ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
+        st = apply(&r, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
     if (!st)
-        st = apply(al, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
+        st = apply(&r, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
     if (!st)
-        st = apply(al, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
+        st = apply(&r, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
     if (!st)
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic)
         kinematic_form(ss, w);
+    eomi_free(al, r.key);
+    eomi_free(al, r.t);
+    eomi_free(al, norm);
     return st;
 }
 
@@ -804,23 +988,14 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
      * (not the basis of the whole J_r an inconsistent W falls back on,
      * which depends on V, in no key) */
     work w = {.n6 = e->n6, .k1 = co->k1, .k2 = co->k2, .nr = co->k1 + co->k2,
-              .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL};
-    int n = 0, k1 = w.k1, nr = w.nr, nc;
+              .kept = e->kept && ss->phi_n1 ? &e->kept->picks : NULL,
+              .kept_al = e->kept ? &e->kept->al : NULL};
+    int n = 0, k1 = w.k1;
     for (int i = 0; i < m->nitems; i++)
         n += m->items[i].type == EOM_ITEM_COORDINATE;
-    nc = n + w.n6;
-    w.which = eomi_alloc(al, (size_t)(n + 1) * sizeof *w.which);
-    w.dep = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.dep);
-    w.pick = eomi_alloc(al, (size_t)(nc + 1) * sizeof *w.pick);
-    w.cand = la_scratch(al, (size_t)nc * k1 + 1);
-    w.T = la_scratch(al, (size_t)k1 * k1 + 1);
-    w.Gi = la_scratch(al, (size_t)nr * nr + 1);
-    w.G = la_scratch(al, (size_t)nr * nr + 1);
-    w.L = la_scratch(al, (size_t)nr * nr + 1);
-    w.weight = eomi_dalloc(al, (size_t)w.n6 + 1);
-    int st = EOM_ERR_NOMEM;
-    if (!w.which || !w.dep || !w.pick || !w.cand || !w.T || !w.Gi || !w.G || !w.L || !w.weight)
-        goto done;
+    int st = alloc_work(al, n, &w);
+    if (st)
+        return st;
     motion_weights(m, w.weight);
     w.ng = coordinate_items(m, w.which);
     if (w.ng > k1) {
@@ -848,7 +1023,10 @@ int eomi_coordinates(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_c
         return eomi_error(m->sys, EOM_ERR_NOMEM, "out of memory choosing the coordinates");
     if (m->sys->coordinates == EOM_COORDINATES_ORTHONORMAL)
         return EOM_OK;
-    if (!standard_form(e, ss, co->k1, co->k1 + co->k2))
+    /* Phi is N1's (phi_n1) in that form by construction (storage_dense.c
+     * and storage_sparse.c write its velocity columns as zeros): only the
+     * fallback's basis is scanned */
+    if (!ss->phi_n1 && !standard_form(e, ss, co->k1, co->k1 + co->k2))
         return eomi_warn(m->sys, "the constraints needed the null space of the whole "
                                  "velocity constraint set (nonholonomic rows that repeat "
                                  "holonomic ones while the reference state moves): the "

@@ -187,13 +187,14 @@ int la_qr_dependent_rows(const eomi_allocator *al, const la_qr *f, int *dep);
  * pivots into piv, n) and the test of its reciprocal condition number
  * (LAPACK's 1-norm estimate, anorm the 1-norm of the matrix factorised):
  * EOM_OK when it is above min_rcond, EOM_ERR_NUMERICAL when it is not or
- * a pivot is exactly zero.  work: 4 n doubles, iwork: n ints. */
+ * a pivot is exactly zero.  work: 4 n doubles, iwork: n ints.  (For the
+ * gain G(0), src/analysis/analysis.c, which solves with the factors.) */
 int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double min_rcond,
                       double *work, int *iwork);
 /* inv (n x n, ld) = X^-1 (n x n, ldx) by LU of X with its rows scaled by
- * powers of two: EOM_ERR_NUMERICAL when the estimated reciprocal
- * condition number of the scaled X is not above n eps (a unit-invariant
- * test), EOM_ERR_NOMEM. */
+ * powers of two: EOM_ERR_NUMERICAL when the reciprocal 1-norm condition
+ * number of the scaled X (from the computed inverse's norm) is not above
+ * n eps (a unit-invariant test), EOM_ERR_NOMEM. */
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv,
                       int ld);
 

@@ -10,13 +10,18 @@
  * springs and masses reuse, the link length and J_nh do not.  The
  * physical coordinates' picks kept beside the factorisation are taken with
  * it while the coordinate items' rows are the same, and picked afresh when
- * a coordinate moves to another body.
+ * a coordinate moves to another body, when only the model's length (the
+ * translations' weight) changes, and when the kinematic rows turn from
+ * unit (a' = b) to not and back; T Y and Lb^-1 are reserved only by a
+ * factorisation whose picks need them.  The picks are not taken when the
+ * elimination's Phi is not N1's (an inconsistent W's fallback).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "chain_model.h"
+#include "core/coordinates.h"
 #include "core/equations.h"
 #include "core/result.h"
 #include "eom/eom.h"
@@ -183,6 +188,23 @@ static void structured_sweeps(void)
     eom_json_model_free(model);
 }
 
+/* A rigid point holding body to the ground at (x, 0, 0): all three
+ * forces, `moments` moments about axis `axis` (0 x .. 2 z). */
+static void to_ground(eom_system *sys, const char *body, double x, int moments, int axis)
+{
+    eom_rigid_point_desc h;
+    eom_rigid_point_init(&h);
+    h.body1 = body;
+    h.body2 = "ground";
+    h.location[0] = x;
+    h.location[1] = h.location[2] = 0;
+    h.forces = 3;
+    h.moments = moments;
+    h.axis[0] = h.axis[1] = h.axis[2] = 0;
+    h.axis[axis] = 1;
+    CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
+}
+
 /* A chain of 30 links (the structured path's size) that falls back to the
  * dense path: with a second hinge at the root, rank J < q (before any
  * factorisation is kept); without stiffness, a rank-deficient deflection
@@ -192,18 +214,8 @@ static void structured_sweeps(void)
 static eom_system *falling_back(int redundant)
 {
     eom_system *sys = chain_build(30, 0.5, 1.0, redundant ? 1000.0 : 0.0);
-    if (redundant) {
-        eom_rigid_point_desc h;
-        eom_rigid_point_init(&h);
-        h.body1 = "link0";
-        h.body2 = "ground";
-        h.location[0] = h.location[1] = h.location[2] = 0;
-        h.forces = 3;
-        h.moments = 2;
-        h.axis[0] = h.axis[2] = 0;
-        h.axis[1] = 1;
-        CHECK_STATUS(eom_add_rigid_point(sys, &h), EOM_OK);
-    }
+    if (redundant)
+        to_ground(sys, "link0", 0.0, 2, 1);
     return sys;
 }
 
@@ -288,11 +300,157 @@ static void coordinate_sweeps(void)
     }
 }
 
+/* A body on a frictionless plane (free x, y and yaw), held by springs,
+ * gliding along x at v: J does not depend on v, the kinematic rows do
+ * (a' = b at v = 0 only). */
+static const char *glide_json =
+    "{ \"name\": \"glide\", \"parameters\": { \"v\": 0 }, \"items\": ["
+    "  { \"type\": \"body\", \"name\": \"sled\", \"mass\": 2,"
+    "    \"momentsofinertia\": [0.1, 0.1, 0.2], \"location\": [0, 0, 0],"
+    "    \"velocity\": [\"v\", 0, 0] },"
+    "  { \"type\": \"rigid_point\", \"name\": \"plane\", \"body1\": \"sled\","
+    "    \"body2\": \"ground\", \"location\": [0, 0, 0], \"forces\": 1, \"moments\": 2,"
+    "    \"axis\": [0, 0, 1] },"
+    "  { \"type\": \"flex_point\", \"name\": \"spring\", \"body1\": \"sled\","
+    "    \"body2\": \"ground\", \"location\": [0, 0, 0], \"forces\": 2, \"moments\": 1,"
+    "    \"axis\": [0, 0, 1], \"stiffness\": [100, 10], \"damping\": [1, 1] } ] }";
+
+static const eomi_kept_picks *dense_picks(const eom_result *res)
+{
+    for (const eomi_factor_cache *c = res->factors; c; c = c->other)
+        if (!c->sparse)
+            return &c->picks;
+    return NULL;
+}
+
+/* v = 0 (unit kinematic rows: the velocity picks are the positions'
+ * order, nothing of T Y kept) and v != 0 (picked from T Y) in turn on one
+ * result: the factorisation is taken at every call, the picks only when
+ * the call before had the same kind of kinematic rows and T Y. */
+static void unit_alternation(void)
+{
+    static const double v[] = {0, 0, 3, 0, 3, 3, 0, 0};
+    static const long picked[] = {0, 1, 0, 0, 0, 1, 0, 1}; /* pick reuses */
+    eom_json_model *model = eom_json_model_create();
+    CHECK_STATUS(eom_json_model_load_string(model, glide_json, "glide", 0), EOM_OK);
+    eom_system *sys = bicycle_at(model, "v", 0.0);
+    eom_result *res = NULL;
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    eom_system_free(sys);
+    for (int i = 0; i < (int)(sizeof v / sizeof *v); i++) {
+        long picks = eomi_result_pick_reuses(res);
+        CHECK_MSG(point(model, "v", v[i], res) == (i > 0), "glide call %d: factorisation", i);
+        picks = eomi_result_pick_reuses(res) - picks;
+        CHECK_MSG(picks == picked[i], "glide call %d (v = %g): %ld pick reuses", i, v[i], picks);
+        const eomi_kept_picks *kp = dense_picks(res);
+        CHECK_MSG(kp && kp->block && !kp->vblock == (i < 2),
+                  "glide call %d: T Y's room %s", i, kp && kp->vblock ? "made" : "not made");
+    }
+    eom_result_free(res);
+    eom_json_model_free(model);
+}
+
+/* The chain of 10 links (dense) with a body fixed to the ground at x:
+ * its rows of J do not depend on x, nor does the weighted null space's
+ * length (a power of 2), but the largest distance of a mass centre from
+ * their centroid, the translations' weight in the picks, does. */
+static eom_system *chain_and_far(double x)
+{
+    eom_system *sys = chain_build(10, 0.5, 1.0, 1000.0);
+    eom_body_desc b;
+    eom_body_init(&b);
+    b.name = "far";
+    b.mass = 1;
+    b.location[0] = x;
+    b.location[1] = b.location[2] = 0;
+    b.momentsofinertia[0] = b.momentsofinertia[1] = b.momentsofinertia[2] = 0.1;
+    CHECK_STATUS(eom_add_body(sys, &b), EOM_OK);
+    to_ground(sys, "far", x, 3, 2);
+    return sys;
+}
+
+static void length_key(void)
+{
+    static const double x[] = {3.0, 3.0, 3.1, 3.1, 3.0};
+    static const long picked[] = {0, 1, 0, 1, 0};
+    eom_result *res = NULL;
+    eom_system *sys = chain_and_far(x[0]);
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    eom_system_free(sys);
+    for (int i = 0; i < (int)(sizeof x / sizeof *x); i++) {
+        char what[64];
+        snprintf(what, sizeof what, "chain and a body fixed at x = %g", x[i]);
+        long picks = eomi_result_pick_reuses(res);
+        long reuses = compare_into(chain_and_far(x[i]), chain_and_far(x[i]), res, what, NULL);
+        CHECK_MSG(reuses == (i > 0), "%s, call %d: %ld factorisation reuses", what, i, reuses);
+        picks = eomi_result_pick_reuses(res) - picks;
+        CHECK_MSG(picks == picked[i], "%s, call %d: %ld pick reuses", what, i, picks);
+    }
+    eom_result_free(res);
+}
+
+/* The stages of a linearisation of sys by hand, taking the factorisation
+ * kept in res, with the elimination's phi_n1 replaced: the pick reuses
+ * that eomi_coordinates then adds. */
+static long coordinates_by_hand(eom_system *sys, eom_result *res, int phi_n1)
+{
+    eomi_model m;
+    eomi_eqs e;
+    eomi_ss ss;
+    eomi_coords co;
+    memset(&ss, 0, sizeof ss);
+    memset(&co, 0, sizeof co);
+    CHECK_STATUS(eomi_model_compile(sys, &m), EOM_OK);
+    m.factors = &res->factors;
+    m.factors_al = &sys->alloc;
+    int st = eomi_eqs_build(&m, &e);
+    if (!st)
+        st = eomi_constraints(&m, &e);
+    if (!st)
+        st = eomi_preload(&m, &e);
+    if (!st)
+        st = eomi_tangent(&m, &e);
+    if (!st)
+        st = eomi_eliminate(&m, &e, &ss);
+    CHECK_STATUS(st, EOM_OK);
+    CHECK(e.kept != NULL && ss.phi_n1); /* the kept factorisation, N1's Phi */
+    long before = eomi_result_pick_reuses(res);
+    ss.phi_n1 = phi_n1;
+    CHECK_STATUS(eomi_coordinates(&m, &e, &ss, &co), EOM_OK);
+    CHECK(co.physical);
+    long taken = eomi_result_pick_reuses(res) - before;
+    eomi_coords_free(&sys->alloc, &co);
+    eomi_ss_free(&sys->alloc, &ss);
+    eomi_eqs_free(&sys->alloc, &e);
+    eomi_model_free(&m);
+    return taken;
+}
+
+/* Phi from the null space of the whole J_r (an inconsistent W's fallback,
+ * eliminate.c) depends on V, which no key holds: the kept picks are then
+ * not taken (eomi_ss.phi_n1).  No model of examples/ or tests/ reaches
+ * that fallback, so the flag is cleared by hand after the elimination. */
+static void fallback_picks(void)
+{
+    eom_system *sys = chain_build(10, 0.5, 1.0, 1000.0);
+    eom_result *res = NULL;
+    CHECK_STATUS(eom_linearise(sys, &res), EOM_OK);
+    CHECK_STATUS(eom_linearise_into(sys, res), EOM_OK); /* keeps the picks */
+    CHECK_MSG(coordinates_by_hand(sys, res, 1) == 1, "Phi = N1: the kept picks not taken");
+    CHECK_MSG(coordinates_by_hand(sys, res, 0) == 0, "Phi not N1's: the kept picks taken");
+    CHECK_MSG(coordinates_by_hand(sys, res, 1) == 1, "the picks were dropped");
+    eom_result_free(res);
+    eom_system_free(sys);
+}
+
 int main(void)
 {
     bicycle_sweeps();
     structured_sweeps();
     fallback_sweeps();
     coordinate_sweeps();
+    unit_alternation();
+    length_key();
+    fallback_picks();
     return test_summary("perf_factor_reuse");
 }
