@@ -21,12 +21,15 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
 {
     if (m <= 0 || n <= 0)
         return;
-    if (k <= 0) {
+    if (k <= 0 || alpha == 0.0) {
+        /* OpenBLAS scales C by beta and stops there. */
         for (int j = 0; j < n; j++)
             for (int i = 0; i < m; i++)
                 C[i + (size_t)j * ldc] = beta == 0.0 ? 0.0 : beta * C[i + (size_t)j * ldc];
         return;
     }
+    if (la_gemm_small(ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc))
+        return;
     cblas_dgemm(CblasColMajor, ta == 'T' ? CblasTrans : CblasNoTrans,
                 tb == 'T' ? CblasTrans : CblasNoTrans, m, n, k, alpha, A, lda, B, ldb, beta, C,
                 ldc);

@@ -25,6 +25,18 @@
 void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
              const double *B, int ldb, double beta, double *C, int ldc);
 
+/* la_gemm's own products (gemm_small.c): op(A) op(B) with every
+ * dimension at most LA_GEMM_SMALL_MAX and m n k at most
+ * LA_GEMM_SMALL_WORK, made with OpenBLAS's sums where the CPU has FMA
+ * (1: done), else 0 (the caller calls BLAS; also for a transposed A of
+ * m k > 256 with n < 8, whose packing would cost more than BLAS's call).
+ * A transposed A is packed on the stack (LA_GEMM_SMALL_MAX^2 doubles,
+ * 32 KiB). */
+#define LA_GEMM_SMALL_MAX 64
+#define LA_GEMM_SMALL_WORK 80000
+int la_gemm_small(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
+                  const double *B, int ldb, double beta, double *C, int ldc);
+
 /* Orthonormal basis of the null space of the m x n matrix A: *N is n x *k.
  * With m == 0 the basis is the identity.  Found by QR with column pivoting
  * of A^T.  If rank is not NULL it receives the rank of A. */
