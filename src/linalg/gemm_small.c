@@ -1,5 +1,5 @@
-/* Small matrix products without BLAS's per-call costs, with OpenBLAS's
- * very sums.
+/* Small matrix products (and the rank-one update of la_qrp) without
+ * BLAS's per-call costs, with OpenBLAS's very sums.
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  * The dense path makes a few dozen products of 24 x 24 and smaller per
@@ -179,7 +179,39 @@ int la_gemm_small(char ta, char tb, int m, int n, int k, double alpha, const dou
     return 1;
 }
 
+/* OpenBLAS's dger (its daxpy kernel per column): t = alpha y_j, then
+ * rows in blocks of sixteen by fused multiply-adds, the rest of them as
+ * the product t x_i rounded and then added. */
+FMA_TARGET static void ger(int m, int n, double alpha, const double *x, const double *y, double *A,
+                           int lda)
+{
+    int m16 = m / 16 * 16;
+    for (int j = 0; j < n; j++) {
+        double t = alpha * y[j];
+        double *a = A + (size_t)j * lda;
+        __m256d tv = _mm256_set1_pd(t);
+        for (int i = 0; i < m16; i += 4)
+            _mm256_storeu_pd(a + i, _mm256_fmadd_pd(_mm256_loadu_pd(x + i), tv,
+                                                    _mm256_loadu_pd(a + i)));
+        for (int i = m16; i < m; i++)
+            a[i] += t * x[i];
+    }
+}
+
+int la_ger_small(int m, int n, double alpha, const double *x, const double *y, double *A, int lda)
+{
+    if (!have_fma())
+        return 0;
+    ger(m, n, alpha, x, y, A, lda);
+    return 1;
+}
+
 #else
+
+int la_ger_small(int m, int n, double alpha, const double *x, const double *y, double *A, int lda)
+{
+    return 0;
+}
 
 int la_gemm_small(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
                   const double *B, int ldb, double beta, double *C, int ldc)

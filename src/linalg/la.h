@@ -37,6 +37,10 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
 int la_gemm_small(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
                   const double *B, int ldb, double beta, double *C, int ldc);
 
+/* A += alpha x y^T (m x n, x and y of stride 1) with OpenBLAS's dger's
+ * sums where the CPU has FMA (1: done), else 0 (call cblas_dger). */
+int la_ger_small(int m, int n, double alpha, const double *x, const double *y, double *A, int lda);
+
 /* Orthonormal basis of the null space of the m x n matrix A: *N is n x *k.
  * With m == 0 the basis is the identity.  Found by QR with column pivoting
  * of A^T.  If rank is not NULL it receives the rank of A. */

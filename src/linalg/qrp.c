@@ -96,7 +96,8 @@ static void apply_reflector(int len, int cols, const double *v, double tau, doub
     if (rows == 0 || used == 0)
         return;
     cblas_dgemv(CblasColMajor, CblasTrans, rows, used, 1.0, C, ld, v, 1, 0.0, w, 1);
-    cblas_dger(CblasColMajor, rows, used, -tau, v, 1, w, 1, C, ld);
+    if (!la_ger_small(rows, used, -tau, v, w, C, ld))
+        cblas_dger(CblasColMajor, rows, used, -tau, v, 1, w, 1, C, ld);
 }
 
 /* Down-dates the remaining norms of columns i+1.. after step i: the part
