@@ -101,36 +101,19 @@ static void transpose(int m, int n, const double *A, int lda, double *B, int ldb
                     B[j + (size_t)i * ldb] = A[i + (size_t)j * lda];
 }
 
-/* The column-pivoted QR of the nx candidates (k long) in M as
- * la_qr_factor gives it (the same numbers), the pivots into perm (nx) and
- * R's first `want` diagonal entries into rd.  small: M holds them as
- * columns (k x nx), factored by la_qrp as la_qr_factor does up to
- * LA_QRP_MAX, without its copies and null space; else as rows (nx x k),
- * for la_qr_factor's dgeqp3. */
-static int pivoted_qr(const eomi_allocator *al, int small, int nx, int k, double *M, int want,
-                      int *perm, double *rd)
+/* The column-pivoted QR of the nx candidates (k long, the columns of M,
+ * k x nx) as la_qr_factor gives it (the same routine on the same
+ * layout), the pivots into perm (nx) and R's first `want` diagonal
+ * entries into rd. */
+static int pivoted_qr(const eomi_allocator *al, int nx, int k, double *M, int want, int *perm,
+                      double *rd)
 {
-    int kmin = k < nx ? k : nx;
-    if (small) {
-        double *tau = la_scratch(al, (size_t)kmin + (size_t)3 * nx + 1); /* and work */
-        if (!tau)
-            return EOM_ERR_NOMEM;
-        la_qrp(k, nx, M, k, perm, tau, tau + kmin);
-        for (int j = 0; j < want; j++)
-            rd[j] = M[j + (size_t)j * k];
-        eomi_free(al, tau);
-        return EOM_OK;
-    }
-    la_qr f;
-    int st = la_qr_factor(al, nx, k, M, nx, &f);
-    if (st)
-        return st;
-    for (int j = 0; j < want; j++) {
-        perm[j] = f.perm[j];
-        rd[j] = f.F[j + (size_t)j * k];
-    }
-    la_qr_free(al, &f);
-    return EOM_OK;
+    double *tau = la_scratch(al, (size_t)(k < nx ? k : nx) + 1);
+    int st = tau ? la_qr_pivots(al, k, nx, M, perm, tau) : EOM_ERR_NOMEM;
+    for (int j = 0; j < want && !st; j++)
+        rd[j] = M[j + (size_t)j * k];
+    eomi_free(al, tau);
+    return st;
 }
 
 static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
@@ -158,27 +141,24 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     }
     double *M = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
     int st = nx < want ? EOM_ERR_NUMERICAL : M ? EOM_OK : EOM_ERR_NOMEM;
-    /* candidate i's entry j at M[i si + j sj]: the weighted rows read
-     * column by column (contiguous), then their parts normal to the rows
-     * picked */
-    int small = (k < nx ? k : nx) <= LA_QRP_MAX;
-    size_t si = small ? (size_t)k : 1, sj = small ? 1 : (size_t)nx;
+    /* candidate i is M's column i: the weighted rows read column by
+     * column (contiguous), then their parts normal to the rows picked */
     const double *R = p->rest;
     for (int j = 0; j < k && !st; j++)
         for (int i = 0; i < nx; i++)
-            M[i * si + j * sj] =
+            M[j + (size_t)i * k] =
                 row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld_rest] : 0.0;
     for (int i = 0; i < nx && !st && p->np; i++) {
         if (row[i] < 0)
             continue;
         for (int j = 0; j < k; j++)
-            v[j] = M[i * si + j * sj];
+            v[j] = M[j + (size_t)i * k];
         la_orthogonalise(k, p->np, p->Q, v);
         for (int j = 0; j < k; j++)
-            M[i * si + j * sj] = v[j];
+            M[j + (size_t)i * k] = v[j];
     }
     if (!st)
-        st = pivoted_qr(al, small, nx, k, M, want, perm, len);
+        st = pivoted_qr(al, nx, k, M, want, perm, len);
     eomi_free(al, M);
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
@@ -942,12 +922,14 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     parts g, l;
     find_parts('R', w->G, w->nr, w->k1, norm, &g);
     find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
-    int kinematic = w->unit ? FORM_KINEMATIC : FORM_ALL;
+    /* unit_rows' shortcut needs G's block below T^-1 to be exactly zero:
+     * it is with unit kinematic rows (X = 0); tested, not assumed */
+    int kinematic = w->unit && g.zero[1][0] ? FORM_KINEMATIC : FORM_ALL;
     room r = {.al = al};
     int st = apply(&r, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
         st = apply(&r, 'R', nl, ns, ss->A, nl, w->G, &g, kinematic);
-    if (!st && kinematic)
+    if (!st && kinematic == FORM_KINEMATIC)
         unit_rows(ss, w, &g);
     if (!st)
         st = apply(&r, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
@@ -963,7 +945,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = apply(&r, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
     if (!st)
         exact_form(ss, w->k1, w->nr);
-    if (!st && kinematic)
+    if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
     eomi_free(al, r.key);
     eomi_free(al, r.t);

@@ -148,9 +148,9 @@ FMA_TARGET static void product(int m, int n, int k, double alpha, const double *
 
 static int have_fma(void)
 {
-    /* The compiler runtime's table of CPU features (filled once; the call
-     * below is idempotent): no state of our own. */
-    __builtin_cpu_init();
+    /* The compiler runtime's table of CPU features, filled by its own
+     * constructor when the library is loaded (so __builtin_cpu_init is
+     * not needed outside constructors): no state of our own. */
     return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 

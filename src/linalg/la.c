@@ -202,29 +202,35 @@ done:
     return st;
 }
 
+int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau)
+{
+    int kmin = m < n ? m : n, st;
+    if (kmin <= LA_QRP_MAX) {
+        double *work = la_scratch(al, (size_t)3 * m);
+        st = work ? EOM_OK : EOM_ERR_NOMEM;
+        if (work)
+            la_qrp(n, m, W, n, perm, tau, work);
+        eomi_free(al, work);
+    } else {
+        st = dgeqp3_pivoted(al, n, m, W, perm, tau);
+    }
+    return st;
+}
+
 /* QR with column pivoting of the transpose of A (m x n, m > 0) into the
  * n x m work array W (ld n); returns the rank.  tau has min(m, n)
- * entries, perm m (0-based, may be NULL).  Small ones by la_qrp (dgeqp3's
- * numbers without its per-call costs), larger ones by dgeqp3 (blocked). */
+ * entries, perm m (0-based, may be NULL). */
 static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
                          double *W, int *perm, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
             W[j + (size_t)i * n] = A[i + (size_t)j * lda];
-    int kmin = m < n ? m : n, st;
+    int kmin = m < n ? m : n;
     int *p = perm ? perm : eomi_alloc(al, (size_t)m * sizeof *p);
     if (!p)
         return EOM_ERR_NOMEM;
-    if (kmin <= LA_QRP_MAX) {
-        double *work = la_scratch(al, (size_t)3 * m);
-        st = work ? EOM_OK : EOM_ERR_NOMEM;
-        if (work)
-            la_qrp(n, m, W, n, p, tau, work);
-        eomi_free(al, work);
-    } else {
-        st = dgeqp3_pivoted(al, n, m, W, p, tau);
-    }
+    int st = la_qr_pivots(al, n, m, W, p, tau);
     if (p != perm)
         eomi_free(al, p);
     if (st)

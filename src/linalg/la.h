@@ -72,7 +72,10 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
 double *la_scratch(const eomi_allocator *al, size_t n);
 /* n doubles zeroed only where that is free (eomi_alloc_lazy: *zeroed
  * says whether they are), advised as la_scratch's: for large results
- * whose zero parts are then neither cleared nor touched. */
+ * whose zero parts are then neither cleared nor touched (but for the
+ * ends outside whole huge pages, made present at once as la_scratch's:
+ * on chain_1000 A's and E's ends are written anyway, and were most of its
+ * page faults, docs/performance.md round seven). */
 double *la_lazy(const eomi_allocator *al, size_t n, int *zeroed);
 /* The same, zeroed: for the large dense results. */
 double *la_zalloc(const eomi_allocator *al, size_t n);
@@ -136,6 +139,11 @@ int la_is_zero(int m, int n, const double *A, int lda);
  * algorithm and BLAS calls for min(m, n) <= LA_QRP_MAX without its
  * per-call costs (tests/perf/test_qrp.c: the same bits). */
 void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *work);
+/* QR with column pivoting of the n x m matrix W (ld n) in place: la_qrp
+ * when min(m, n) <= LA_QRP_MAX (dgeqp3's numbers without its per-call
+ * costs), dgeqp3 (blocked) above; perm (m, 0-based), tau (min(m, n)).
+ * EOM_ERR_NOMEM, EOM_ERR_NUMERICAL. */
+int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau);
 
 /* Up to this min(m, n), dgelsy applies Q^T reflector by reflector
  * (dormqr's block size). */
