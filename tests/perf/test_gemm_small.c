@@ -87,6 +87,9 @@ static void products(int bits)
 {
     const double alphas[] = {1.0, -1.0, 0.3}, betas[] = {0.0, 1.0, -1.0};
     int compared = 0, bit_diff = 0, bound_fail = 0, declined = 0, wrong_choice = 0;
+    fill(A, DIM * DIM);
+    fill(B, DIM * DIM);
+    fill(C0, DIM * DIM);
     for (int ta = 0; ta < 2; ta++)
         for (int tb = 0; tb < 2; tb++)
             for (int m = 1; m <= LA_GEMM_SMALL_MAX; m++)
@@ -95,13 +98,13 @@ static void products(int bits)
                         if ((size_t)m * n * k > LA_GEMM_SMALL_WORK)
                             continue;
                         int lda = (ta ? k : m) + 1, ldb = (tb ? n : k) + 2, ldc = m + 3;
-                        fill(A, DIM * DIM);
-                        fill(B, DIM * DIM);
-                        fill(C0, DIM * DIM);
                         int ab = (m + n + k) % 9;
                         double alpha = alphas[ab / 3], beta = betas[ab % 3];
-                        memcpy(C1, C0, sizeof C0);
-                        memcpy(C2, C0, sizeof C0);
+                        /* C's span: its n columns, the rows between them included
+                         * (neither product may write those) */
+                        size_t span = ((size_t)(n - 1) * ldc + m) * sizeof C0[0];
+                        memcpy(C1, C0, span);
+                        memcpy(C2, C0, span);
                         cblas_dgemm(CblasColMajor, ta ? CblasTrans : CblasNoTrans,
                                     tb ? CblasTrans : CblasNoTrans, m, n, k, alpha, A, lda, B,
                                     ldb, beta, C1, ldc);
@@ -116,7 +119,7 @@ static void products(int bits)
                             continue;
                         }
                         compared++;
-                        if (bits && memcmp(C1, C2, sizeof C1) != 0 && bit_diff++ < 5)
+                        if (bits && memcmp(C1, C2, span) != 0 && bit_diff++ < 5)
                             printf("  %c%c %d x %d x %d alpha %g beta %g: not cblas_dgemm's "
                                    "bits\n",
                                    ta ? 'T' : 'N', tb ? 'T' : 'N', m, n, k, alpha, beta);
