@@ -9,12 +9,12 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <cjson/cJSON.h>
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dir_files.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "test_util.h"
@@ -106,15 +106,13 @@ int main(void)
     const char *data = getenv("EOM_TEST_DATA") ? getenv("EOM_TEST_DATA") : EOM_TEST_DATA;
     char dir[1024];
     snprintf(dir, sizeof dir, "%s/eom_reference", data);
-    DIR *d = opendir(dir);
-    CHECK_MSG(d != NULL, "cannot open %s", dir);
+    char *names[256];
+    int nn = test_dir_files(dir, ".json", names, 256);
+    CHECK_MSG(nn >= 0, "cannot list %s", dir);
     int files = 0;
-    struct dirent *de;
-    while (d && (de = readdir(d)))
-        if (strstr(de->d_name, ".json"))
-            files += check_file(data, de->d_name);
-    if (d)
-        closedir(d);
+    for (int i = 0; i < nn; i++)
+        files += check_file(data, names[i]);
+    test_dir_files_free(names, nn);
     CHECK_MSG(files >= 36, "only %d reference files", files);
     return test_summary("analysis_reference");
 }

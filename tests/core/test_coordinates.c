@@ -8,9 +8,9 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
-#include <dirent.h>
 
 #include "chain_model.h"
+#include "dir_files.h"
 #include "eom/eom_analysis.h"
 #include "eom/eom_json.h"
 #include "match_util.h"
@@ -277,28 +277,24 @@ static void compare_responses(const char *name, const eom_result *p, const eom_r
 
 static void example_models(void)
 {
-    DIR *d = opendir(EOM_EXAMPLE_MODELS);
-    CHECK_MSG(d != NULL, "cannot open %s", EOM_EXAMPLE_MODELS);
-    struct dirent *de;
+    char *names[256];
+    int nn = test_dir_files(EOM_EXAMPLE_MODELS, ".json", names, 256);
+    CHECK_MSG(nn >= 0, "cannot list %s", EOM_EXAMPLE_MODELS);
     int files = 0;
     char path[2048];
-    while (d && (de = readdir(d))) {
-        size_t len = strlen(de->d_name);
-        if (len < 5 || strcmp(de->d_name + len - 5, ".json") != 0)
-            continue;
-        snprintf(path, sizeof path, "%s/%s", EOM_EXAMPLE_MODELS, de->d_name);
+    for (int i = 0; i < nn; i++) {
+        snprintf(path, sizeof path, "%s/%s", EOM_EXAMPLE_MODELS, names[i]);
         eom_result *p = linearise_model(path, EOM_COORDINATES_PHYSICAL);
         eom_result *o = linearise_model(path, EOM_COORDINATES_ORTHONORMAL);
         if (p && o) {
-            double big = compare_eigenvalues(de->d_name, p, o);
-            compare_responses(de->d_name, p, o, big);
+            double big = compare_eigenvalues(names[i], p, o);
+            compare_responses(names[i], p, o, big);
             files++;
         }
         eom_result_free(p);
         eom_result_free(o);
     }
-    if (d)
-        closedir(d);
+    test_dir_files_free(names, nn);
     CHECK_MSG(files >= 30, "only %d example models", files);
 }
 
