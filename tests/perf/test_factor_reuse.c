@@ -391,19 +391,23 @@ static void length_key(void)
 
 /* The stages of a linearisation of sys by hand, taking the factorisation
  * kept in res, with the elimination's phi_n1 replaced: the pick reuses
- * that eomi_coordinates then adds. */
+ * that eomi_coordinates then adds; -1 when a stage before it fails
+ * (eomi_coordinates is not run on half-built state). */
 static long coordinates_by_hand(eom_system *sys, eom_result *res, int phi_n1)
 {
     eomi_model m;
     eomi_eqs e;
     eomi_ss ss;
     eomi_coords co;
+    memset(&e, 0, sizeof e); /* freed whichever stage fails */
     memset(&ss, 0, sizeof ss);
     memset(&co, 0, sizeof co);
-    CHECK_STATUS(eomi_model_compile(sys, &m), EOM_OK);
+    int st = eomi_model_compile(sys, &m);
     m.factors = &res->factors;
     m.factors_al = &sys->alloc;
-    int st = eomi_eqs_build(&m, &e);
+    /* Keep in step with run_pipeline (src/core/linearise.c), dense path. */
+    if (!st)
+        st = eomi_eqs_build(&m, &e);
     if (!st)
         st = eomi_constraints(&m, &e);
     if (!st)
@@ -411,14 +415,19 @@ static long coordinates_by_hand(eom_system *sys, eom_result *res, int phi_n1)
     if (!st)
         st = eomi_tangent(&m, &e);
     if (!st)
+        st = eomi_check_massless_accuracy(&m, &e);
+    if (!st)
         st = eomi_eliminate(&m, &e, &ss);
     CHECK_STATUS(st, EOM_OK);
-    CHECK(e.kept != NULL && ss.phi_n1); /* the kept factorisation, N1's Phi */
-    long before = eomi_result_pick_reuses(res);
-    ss.phi_n1 = phi_n1;
-    CHECK_STATUS(eomi_coordinates(&m, &e, &ss, &co), EOM_OK);
-    CHECK(co.physical);
-    long taken = eomi_result_pick_reuses(res) - before;
+    long taken = -1;
+    if (st == EOM_OK) {
+        CHECK(e.kept != NULL && ss.phi_n1); /* the kept factorisation, N1's Phi */
+        long before = eomi_result_pick_reuses(res);
+        ss.phi_n1 = phi_n1;
+        CHECK_STATUS(eomi_coordinates(&m, &e, &ss, &co), EOM_OK);
+        CHECK(co.physical);
+        taken = eomi_result_pick_reuses(res) - before;
+    }
     eomi_coords_free(&sys->alloc, &co);
     eomi_ss_free(&sys->alloc, &ss);
     eomi_eqs_free(&sys->alloc, &e);
