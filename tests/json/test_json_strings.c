@@ -178,6 +178,33 @@ static void cjson_nomem(void)
 
 static long compared, disagreed, bad_escapes;
 
+/* The one difference by design: a \u escape without four hex digits,
+ * which cJSON reads as U+0000, is refused by the check (the loader
+ * refuses such text before cJSON parses it, eomj_scan_escapes, so the
+ * check is never asked about it).  Excused only when it is the whole
+ * difference: the text with the four characters after each such \u
+ * made "0000" (as cJSON reads them) must pass the check. */
+static int lax_escapes_only(const char *text, size_t len)
+{
+    size_t nuls, bad;
+    if (eomj_scan_escapes(text, len, &nuls, &bad) == 0)
+        return 0;
+    char *copy = malloc(len + 1);
+    if (!copy)
+        return 0;
+    memcpy(copy, text, len);
+    copy[len] = '\0';
+    int patched = 1; /* each patch moves the first bad \u further on */
+    while (patched && eomj_scan_escapes(copy, len, &nuls, &bad) != 0) {
+        patched = bad + 6 <= len;
+        if (patched)
+            memcpy(copy + bad + 2, "0000", 4);
+    }
+    int excused = patched && eomj_json_valid(copy, len);
+    free(copy);
+    return excused;
+}
+
 static void compare(const char *text, size_t len, const char *what)
 {
     const char *end = NULL;
@@ -185,12 +212,7 @@ static void compare(const char *text, size_t len, const char *what)
     int theirs = root != NULL, ours = eomj_json_valid(text, len);
     cJSON_Delete(root);
     compared++;
-    /* The one difference by design: a \u escape without four hex digits,
-     * which cJSON reads as U+0000, is refused by the check (the loader
-     * refuses such text before cJSON parses it, eomj_scan_escapes, so the
-     * check is never asked about it) */
-    size_t nuls, bad;
-    if (theirs && !ours && eomj_scan_escapes(text, len, &nuls, &bad) != 0) {
+    if (theirs && !ours && lax_escapes_only(text, len)) {
         bad_escapes++;
         return;
     }
