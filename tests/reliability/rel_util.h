@@ -143,8 +143,8 @@ static inline long rel_first_nonfinite(const double *x, long count)
 
 /* The example models: the .json files of tests/data/models
  * (EOM_TEST_DATA from the environment, else the compiled-in folder) as
- * paths, sorted (dir_files.h), at most max.  Their number, or -1 when the
- * folder cannot be read. */
+ * paths, sorted (dir_files.h).  Their number, or -1 when the folder
+ * cannot be read or holds more than max. */
 #define REL_PATH_MAX 1536
 static inline int rel_find_models(char (*paths)[REL_PATH_MAX], int max)
 {
@@ -155,8 +155,7 @@ static inline int rel_find_models(char (*paths)[REL_PATH_MAX], int max)
     int n = names ? test_dir_files(folder, ".json", names, max) : -1;
     for (int i = 0; i < n; i++)
         snprintf(paths[i], REL_PATH_MAX, "%s/%s", folder, names[i]);
-    if (n > 0)
-        test_dir_files_free(names, n);
+    test_dir_files_free(names, n);
     free(names);
     return n;
 }
