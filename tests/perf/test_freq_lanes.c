@@ -8,13 +8,15 @@
  * pivot is then chosen by cabs), entries near DBL_MAX (the elimination
  * overflows) and an upper corner that overflows the back substitution,
  * n = 1 and 2, one state at scales from 1e-310 to 1e300 (also against
- * the closed form c b / (jw + a)), and frequency counts that do not fill the last group of four.  (The finiteness guard of the lanes, lanes_check, is kept for the
- * C library's complex-product special cases, whose results differ from
- * the plain formulas only for non-finite intermediates; these systems do
- * not reach such a case, so removing the guard alone would not fail
- * here; removing the range test fails 3 checks, a changed product 25.)  The generic systems are also checked against
- * eom_ss_freqresp (a dense complex LU of the pencil: an independent
- * calculation) to 1e-12 of the response's size.
+ * the closed form c b / (jw + a)), and frequency counts that do not
+ * fill the last group of four.  (The finiteness guard of the lanes,
+ * lanes_check, is kept for the C library's complex-product special
+ * cases, whose results differ from the plain formulas only for
+ * non-finite intermediates; these systems do not reach such a case, so
+ * removing the guard alone would not fail here; removing the range test
+ * fails 3 checks, a changed product 25.)  The generic systems are also
+ * checked against eom_ss_freqresp (a dense complex LU of the pencil: an
+ * independent calculation) to 1e-12 of the response's size.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
