@@ -272,63 +272,31 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
     *nt = n;
 }
 
-/* y = C x (impulse) and D + C x (step) for every input.  Plain loops
- * here and below: the matrices are small and BLAS calls would cost more
- * than the arithmetic.  Two outputs at a time share the loads of x and
- * the loop (each sum runs over l in order, as one output at a time). */
-static void response_outputs(const eom_ss *s, const double *Xi, const double *Xs, double *yi,
-                             double *ys)
-{
-    int n = s->n, m = s->m, p = s->p;
-    const double *C = s->C;
-    for (int j = 0; j < m; j++) {
-        const double *xi = Xi + (size_t)j * n, *xs = Xs + (size_t)j * n, *d = s->D + (size_t)j * p;
-        double *oi = yi + (size_t)j * p, *os = ys + (size_t)j * p;
-        int i = 0;
-        for (; i + 2 <= p; i += 2) {
-            double i0 = 0.0, i1 = 0.0, s0 = d[i], s1 = d[i + 1];
-            for (int l = 0; l < n; l++) {
-                double c0 = C[i + (size_t)l * p], c1 = C[i + 1 + (size_t)l * p];
-                i0 += c0 * xi[l];
-                i1 += c1 * xi[l];
-                s0 += c0 * xs[l];
-                s1 += c1 * xs[l];
-            }
-            oi[i] = i0;
-            oi[i + 1] = i1;
-            os[i] = s0;
-            os[i + 1] = s1;
-        }
-        for (; i < p; i++) {
-            double si = 0.0, ss = d[i];
-            for (int l = 0; l < n; l++) {
-                double c = C[i + (size_t)l * p];
-                si += c * xi[l];
-                ss += c * xs[l];
-            }
-            oi[i] = si;
-            os[i] = ss;
-        }
-    }
-}
-
-/* Ti = Ad Xi and Ts = Bd + Ad Xs (Ad: the first n columns of Ex, leading
- * dimension na), both in one pass over Ad's columns; each sum runs over l
- * in the same order as when they were two passes, so the responses are
- * the same bits.  Four rows at a time keep their eight sums in registers:
- * summed in memory, each step waited on a store and a load per l. */
-static void step_states(int n, int m, const double *Ex, int na, const double *Bd,
-                        const double *Xi, const double *Xs, double *Ti, double *Ts)
+/* For every input column j: Ti = M Xi and Ts = B0 + M Xs, with M r x n
+ * (leading dimension ld), X n x m and B0, T r x m.  Used for the next
+ * states (M = Ad, the first n columns of Ex; B0 = Bd) and for the
+ * outputs (M = C, B0 = D).  Plain loops: the matrices are small and BLAS
+ * calls would cost more than the arithmetic.  Both products share one
+ * pass over M's columns; each sum runs over l in order (the blocking
+ * only decides which sums share the loads), so the responses are the
+ * same bits as one row at a time.  Four rows at a time keep their eight
+ * sums in registers: summed in memory, each step waited on a store and a
+ * load per l; then two rows (the outputs are often 2 or 3), then one.
+ * The bicycle's time responses against the two loops this replaced
+ * (callgrind): out of line without the two-row block +74 k instructions,
+ * inline without it +19 k, as here -5 k. */
+static inline void step_states(int r, int n, int m, const double *M, int ld, const double *B0,
+                               const double *Xi, const double *Xs, double *Ti, double *Ts)
 {
     for (int j = 0; j < m; j++) {
-        const double *xi = Xi + (size_t)j * n, *xs = Xs + (size_t)j * n, *bd = Bd + (size_t)j * n;
-        double *ti = Ti + (size_t)j * n, *ts = Ts + (size_t)j * n;
+        const double *xi = Xi + (size_t)j * n, *xs = Xs + (size_t)j * n, *b0 = B0 + (size_t)j * r;
+        double *ti = Ti + (size_t)j * r, *ts = Ts + (size_t)j * r;
         int i = 0;
-        for (; i + 4 <= n; i += 4) {
+        for (; i + 4 <= r; i += 4) {
             double i0 = 0.0, i1 = 0.0, i2 = 0.0, i3 = 0.0;
-            double s0 = bd[i], s1 = bd[i + 1], s2 = bd[i + 2], s3 = bd[i + 3];
+            double s0 = b0[i], s1 = b0[i + 1], s2 = b0[i + 2], s3 = b0[i + 3];
             for (int l = 0; l < n; l++) {
-                const double *c = Ex + (size_t)l * na + i;
+                const double *c = M + (size_t)l * ld + i;
                 double a = xi[l], b = xs[l];
                 i0 += c[0] * a;
                 i1 += c[1] * a;
@@ -348,10 +316,26 @@ static void step_states(int n, int m, const double *Ex, int na, const double *Bd
             ts[i + 2] = s2;
             ts[i + 3] = s3;
         }
-        for (; i < n; i++) {
-            double si = 0.0, ss = bd[i];
+        if (i + 2 <= r) {
+            double i0 = 0.0, i1 = 0.0, s0 = b0[i], s1 = b0[i + 1];
             for (int l = 0; l < n; l++) {
-                double c = Ex[i + (size_t)l * na];
+                const double *c = M + (size_t)l * ld + i;
+                double a = xi[l], b = xs[l];
+                i0 += c[0] * a;
+                i1 += c[1] * a;
+                s0 += c[0] * b;
+                s1 += c[1] * b;
+            }
+            ti[i] = i0;
+            ti[i + 1] = i1;
+            ts[i] = s0;
+            ts[i + 1] = s1;
+            i += 2;
+        }
+        for (; i < r; i++) {
+            double si = 0.0, ss = b0[i];
+            for (int l = 0; l < n; l++) {
+                double c = M[i + (size_t)l * ld];
                 si += c * xi[l];
                 ss += c * xs[l];
             }
@@ -404,10 +388,11 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
     memcpy(Xi, s->B, nm * sizeof *Xi);
     memset(Xs, 0, nm * sizeof *Xs);
     for (int k = 0; k < nt; k++) {
-        response_outputs(s, Xi, Xs, an->impulse + pm * k, an->step + pm * k);
+        /* y = C x (impulse) and D + C x (step) for every input */
+        step_states(p, n, m, s->C, p, s->D, Xi, Xs, an->impulse + pm * k, an->step + pm * k);
         if (k + 1 == nt)
             break;
-        step_states(n, m, Ex, na, Bd, Xi, Xs, Ti, Ts);
+        step_states(n, n, m, Ex, na, Bd, Xi, Xs, Ti, Ts);
         double *t = Xi;
         Xi = Ti;
         Ti = t;
