@@ -354,27 +354,24 @@ static void wong_matrix(int n, const double *A, const double *E, const double *W
 }
 
 /* Orthonormal basis of the x parts of the last d right singular vectors
- * (VT c x c) into W (n x d), by Gram-Schmidt run twice per column (twice
- * is enough for orthogonality to round-off; the entries of VT are at most
- * 1, so the plain norm cannot overflow).  d, the nullity, is a few
- * columns, whose SVD took LAPACK 9 k instructions, mostly per-call work.
- * W enters only the rank decisions of the next step, which see its span.
- * For a regular pencil the x parts are independent (E is injective on W):
- * a column that vanishes is a numerical failure. */
-static int null_x_basis(int n, int c, int d, const double *VT, double *W)
+ * (VT c x c) into W (n x d), by la_pick_rows's Gram-Schmidt (run twice
+ * per column: twice is enough for orthogonality to round-off; the
+ * entries of VT are at most 1, so the plain norm cannot overflow); v:
+ * room for n doubles.  d, the nullity, is a few columns, whose SVD took
+ * LAPACK 9 k instructions, mostly per-call work.  W enters only the rank
+ * decisions of the next step, which see its span.  For a regular pencil
+ * the x parts are independent (E is injective on W): a column that
+ * vanishes (rtol 0: only an exact zero or a NaN is refused) is a
+ * numerical failure. */
+static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const double *VT,
+                        double *W, double *v)
 {
-    for (int j = 0; j < d; j++) {
-        double *w = W + (size_t)j * n;
-        for (int i = 0; i < n; i++)
-            w[i] = VT[c - d + j + (size_t)i * c];
-        la_orthogonalise(n, j, W, w);
-        double norm = la_row_norm(n, w, 1);
-        if (!(norm > 0.0) || !isfinite(norm))
-            return EOM_ERR_NUMERICAL;
-        for (int i = 0; i < n; i++)
-            w[i] /= norm;
-    }
-    return EOM_OK;
+    int *pick = eomi_alloc(al, ((size_t)d + 1) * sizeof *pick), np = 0;
+    if (!pick)
+        return EOM_ERR_NOMEM;
+    la_pick_rows(d, n, VT + (c - d), c, NULL, 0.0, d, pick, &np, NULL, W, v);
+    eomi_free(al, pick);
+    return np == d ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
 /* Up to this pencil order a Wong step computes its SVD with the right
@@ -414,7 +411,7 @@ static int wong_step(const eomi_allocator *al, int n, const double *A, const dou
             status = svd(al, n, c, S, sv, VT);
         }
         if (!status)
-            status = null_x_basis(n, c, d, VT, W);
+            status = null_x_basis(al, n, c, d, VT, W, S); /* S: spent by the SVD */
         if (!status)
             *k = d;
     }
