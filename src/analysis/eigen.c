@@ -274,11 +274,6 @@ static double ruiz_factor(double m)
     return ldexp(1.0, e - 1);
 }
 
-/* m raised to the modulus v where v is larger: a NaN v leaves m, as
- * fmax(m, v) does for the m >= 0 of the loops below, where libm's fmax,
- * a call, took 2.5% of an analysis point's time. */
-static double raise_to(double m, double v) { return v > m ? v : m; }
-
 /* One Ruiz pass over the rows of A and E (column by column, for the cache:
  * the maxima into f first); returns whether a factor differed from 1. */
 static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
@@ -288,7 +283,7 @@ static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
         f[i] = 0.0;
     for (size_t j = 0; j < (size_t)n; j++)
         for (int i = 0; i < n; i++)
-            f[i] = raise_to(raise_to(f[i], fabs(A[i + j * n])), fabs(E[i + j * n]));
+            f[i] = eoma_larger(fabs(E[i + j * n]), eoma_larger(fabs(A[i + j * n]), f[i]));
     for (int i = 0; i < n; i++) {
         f[i] = ruiz_factor(f[i]);
         changed |= f[i] != 1.0;
@@ -310,7 +305,7 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
     for (size_t j = 0; j < (size_t)n; j++) {
         double m = 0.0, *a = A + j * n, *e = E + j * n;
         for (int i = 0; i < n; i++)
-            m = raise_to(raise_to(m, fabs(a[i])), fabs(e[i]));
+            m = eoma_larger(fabs(e[i]), eoma_larger(fabs(a[i]), m));
         double f = ruiz_factor(m);
         if (f == 1.0)
             continue;

@@ -17,15 +17,13 @@
  * the lanes interleaved, FREQ_LANES chains are in flight at once. */
 enum { FREQ_LANES = 4 };
 
-static double larger(double x, double y) { return x > y ? x : y; } /* inline, unlike fmax */
-
 /* max(|re a|, |im a|, |re b|, |im b|) lies where the squared moduli of a
  * and b neither overflow nor lose digits to underflow.  A NaN part either
  * leaves the maximum NaN (no) or is passed over; the comparison of the
  * squares is then false, as cabs's would be. */
 static int squares_safe(double ar, double ai, double br, double bi)
 {
-    double m = larger(larger(fabs(ar), fabs(ai)), larger(fabs(br), fabs(bi)));
+    double m = eoma_larger(eoma_larger(fabs(ar), fabs(ai)), eoma_larger(fabs(br), fabs(bi)));
     return m < 1e150 && m > 1e-140;
 }
 

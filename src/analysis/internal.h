@@ -65,6 +65,12 @@ struct eom_analysis {
     double *times, *impulse, *step;
 };
 
+/* The larger of x and y, inline: libm's fmax, a call, took 2.5% of an
+ * analysis point's time in the equilibration loops.  NaN convention: a
+ * NaN x is passed over (y is returned), a NaN y is returned; callers
+ * pass the value that may be NaN as x where it is to be ignored. */
+static inline double eoma_larger(double x, double y) { return x > y ? x : y; }
+
 /* Default reciprocal-condition bound of the minimal realisation (TB01PD):
  * also the relative accuracy assumed of its matrices by the zeros. */
 #define EOMA_MINIMAL_TOL 1e-10
