@@ -267,7 +267,10 @@ static const uint64_t pow5_u64[28] = {
 static wide pow5(int k)
 {
     wide w = {{0, 0, 0}};
-    w.w[0] = mul64(pow5_u64[k <= 27 ? k : 27], k <= 27 ? 1 : pow5_u64[k - 27], &w.w[1]);
+    if (k <= 27)
+        w.w[0] = pow5_u64[k];
+    else
+        w.w[0] = mul64(pow5_u64[27], pow5_u64[k - 27], &w.w[1]);
     return w;
 }
 
@@ -380,9 +383,12 @@ static int scaled_floor(exact_round *r, int k, uint64_t *q)
     return 1;
 }
 
-/* rem (< 2^s, 0 < s < 192) against half a unit, 2^(s-1): -1, 0 or 1.
- * The limb that holds bit s - 1 decides, or when it equals that bit
- * alone, the limbs below. */
+/* rem (< 2^s, 0 < s < 192) against half a unit, 2^(s-1): -1, 0 or 1,
+ * as wide_cmp(*rem, power_of_two(s - 1)) says it.  The limb that holds
+ * bit s - 1 decides, or when it equals that bit alone, the limbs below.
+ * Measured (callgrind, eom run --time-response, x86-64 gcc 12 -O3):
+ * the one-liner made round_exact 7% more instructions (bicycle 1.64 M
+ * -> 1.75 M, full_car 2.38 M -> 2.54 M). */
 static int against_half(const wide *rem, int s)
 {
     int limb = (s - 1) / 64;
