@@ -169,6 +169,12 @@ static int continue_journal(eom_study_file *f)
         return errno == ELOOP ? cannot_write(f, f->part, ELOOP)
                               : FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part,
                                           EOMB_ERRNO_TEXT(errno));
+    /* nor into a FIFO or device planted there since: refused in the rule's words */
+    struct stat sb;
+    if (fstat(f->fd, &sb) != 0)
+        return FILE_FAIL(f, EOM_ERR_IO, "%s: cannot open: %s", f->part, EOMB_ERRNO_TEXT(errno));
+    if (!S_ISREG(sb.st_mode))
+        return cannot_write(f, f->part, S_ISDIR(sb.st_mode) ? EISDIR : EEXIST);
     if (torn_header(f->fd, &want)) { /* killed while writing the header: start again */
         close(f->fd);
         return new_journal(f, 1);
