@@ -284,7 +284,8 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
  * load per l; then two rows (the outputs are often 2 or 3), then one.
  * The bicycle's time responses against the two loops this replaced
  * (callgrind): out of line without the two-row block +74 k instructions,
- * inline without it +19 k, as here -5 k. */
+ * inline without it +19 k, as here -5 k; one helper for the three block
+ * widths (sums in a 4-array, the width a constant) cost full_car +53 k. */
 static inline void step_states(int r, int n, int m, const double *M, int ld, const double *B0,
                                const double *Xi, const double *Xs, double *Ti, double *Ts)
 {
