@@ -148,8 +148,11 @@ static inline int p_bad_warnings(const eom_result *r)
  * on success.  The solve equilibrates and refines (zgesvx): a plain LU of
  * the full car's jw E - A near 1.7 times its largest root was 1e-10 off
  * (against the same solve in 30 digits), the level at which
- * test_coordinates compares two linearisations. */
-static inline int p_freq_response(const eom_result *r, double w, double complex *G)
+ * test_coordinates compares two linearisations.  rcond (or NULL): the
+ * solve's reciprocal condition number of the equilibrated jw E - A, for a
+ * comparison where the solve itself is only about eps / rcond accurate. */
+static inline int p_freq_response_cond(const eom_result *r, double w, double complex *G,
+                                       double *rcond_out)
 {
     int n, nu, ny;
     const double *A = eom_result_matrix(r, EOM_A, &n, NULL);
@@ -182,10 +185,17 @@ static inline int p_freq_response(const eom_result *r, double w, double complex 
                     g += C[i + k * ny] * X[k + j * n];
                 G[i + j * ny] = g;
             }
+    if (rcond_out)
+        *rcond_out = rcond;
     free(M);
     free(rs);
     free(piv);
     return info;
+}
+
+static inline int p_freq_response(const eom_result *r, double w, double complex *G)
+{
+    return p_freq_response_cond(r, w, G, NULL);
 }
 
 /* Largest real part of the finite eigenvalues of the result after exact

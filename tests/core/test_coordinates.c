@@ -8,6 +8,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
+#include <float.h>
 
 #include "chain_model.h"
 #include "dir_files.h"
@@ -251,28 +252,31 @@ static double compare_eigenvalues(const char *name, const eom_result *p, const e
 }
 
 /* G(jw) at three frequencies spanning the spectrum: every entry to 1e-10
- * of the largest entry at that frequency. */
+ * of the largest entry at that frequency, or to 10 eps / rcond of it where
+ * jw E - A is so ill conditioned that the solves themselves are no better
+ * (ex_14 at the lowest frequency: rcond 8e-8, the two linearisations
+ * 1.9e-10 apart, which round-off alone moves; everywhere else 1e-10). */
 static void compare_responses(const char *name, const eom_result *p, const eom_result *o,
                               double big)
 {
     int ni = eom_result_dimension(o, EOM_DIM_INPUTS), no = eom_result_dimension(o, EOM_DIM_OUTPUTS);
     if (ni == 0 || no == 0)
         return;
-    double complex *Gp = malloc(sizeof *Gp * (size_t)ni * no);
-    double complex *Go = malloc(sizeof *Go * (size_t)ni * no);
+    size_t ng = (size_t)ni * no;
+    double complex *Gp = malloc(sizeof *Gp * ng * 2), *Go = Gp + ng;
     const double f[3] = {0.0123, 0.31, 1.7};
     for (int k = 0; k < 3; k++) {
-        double w = f[k] * (big > 0 ? big : 1);
-        CHECK(p_freq_response(p, w, Gp) == 0 && p_freq_response(o, w, Go) == 0);
-        double gmax = 0;
-        for (int i = 0; i < ni * no; i++)
+        double w = f[k] * (big > 0 ? big : 1), rp = 0, ro = 0;
+        CHECK(p_freq_response_cond(p, w, Gp, &rp) == 0 && p_freq_response_cond(o, w, Go, &ro) == 0);
+        double gmax = 0, rel = fmax(1e-10, 10 * DBL_EPSILON / fmin(rp, ro));
+        for (size_t i = 0; i < ng; i++)
             gmax = fmax(gmax, cabs(Go[i]));
-        for (int i = 0; i < ni * no; i++)
-            CHECK_MSG(cabs(Gp[i] - Go[i]) <= 1e-10 * gmax, "%s: G(%gj)[%d] %g%+gi, physical %g%+gi",
-                      name, w, i, creal(Go[i]), cimag(Go[i]), creal(Gp[i]), cimag(Gp[i]));
+        for (size_t i = 0; i < ng; i++)
+            CHECK_MSG(cabs(Gp[i] - Go[i]) <= rel * gmax,
+                      "%s: G(%gj)[%zu] %g%+gi, physical %g%+gi (rcond %g, %g)", name, w, i,
+                      creal(Go[i]), cimag(Go[i]), creal(Gp[i]), cimag(Gp[i]), ro, rp);
     }
     free(Gp);
-    free(Go);
 }
 
 static void example_models(void)
