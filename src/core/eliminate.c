@@ -221,6 +221,31 @@ void eomi_ss_set_sizes(const bases *b, int nin, int nx, eomi_ss *ss)
     ss->dof = b->k1;
 }
 
+/* The kinematic rows on N1's bases [Rq; Rw] = [N1 0; W N2], known without
+ * a product since N1 is orthonormal (N1^T N1 = I): E's first k1 rows
+ * start with N1^T Rq = [I 0], A's with N1^T N2 over the last k2 state
+ * columns of Rq's (Rq's are zero there): I when N2 is N1, else
+ * null(J_nh N1) (N2 = N1 null(J_nh N1)).  Written as the mathematics gives
+ * them, on both storages: their products would give them to round-off
+ * only, and the physical coordinates' unit-rows shortcut
+ * (coordinates.c) reads them exactly.  The rest of those rows is the
+ * caller's; E and A are zero where this writes no one.  Returns 1 when
+ * what it wrote is finite. */
+int eomi_kinematic_rows(const eomi_eqs *e, eomi_ss *ss)
+{
+    int k1 = e->k1, k2 = e->k2, nl = ss->nl;
+    double *dst = ss->A + (size_t)k1 * nl;
+    for (int i = 0; i < k1; i++)
+        ss->E[i + (size_t)i * nl] = 1.0;
+    if (e->n2_alias) {
+        for (int i = 0; i < k1; i++)
+            dst[i + (size_t)i * nl] = 1.0;
+        return 1;
+    }
+    la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
+    return la_all_finite((size_t)k1 * k2, la_qr_null(&e->fN));
+}
+
 /* The largest |k E(:, c) - row(c)| over the state columns c0 <= c < c1. */
 static double accel_residual(const eomi_ss *ss, const double *row, const double *k, int c0, int c1)
 {

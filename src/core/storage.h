@@ -125,5 +125,8 @@ void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx);
 void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
 /* The sizes of the reduced system (eliminate.c). */
 void eomi_ss_set_sizes(const bases *b, int nin, int nx, eomi_ss *ss);
+/* E(0:k1, 0:nr) = [I 0] and A(0:k1, k1:nr) = N1^T N2, exactly, for the
+ * bases [N1 0; W N2] (eliminate.c); 1 when what it wrote is finite. */
+int eomi_kinematic_rows(const eomi_eqs *e, eomi_ss *ss);
 
 #endif

@@ -581,20 +581,30 @@ static int dense_assemble(const eomi_allocator *al, eomi_eqs *e, bases *b, const
     int st = EOM_ERR_NOMEM;
     if (!ss->E || !ss->A || !ss->B || !ss->Phi || !T1 || !T2)
         goto done;
+    /* On N1's bases the first k1 rows of E and A's last k2 columns of
+     * them are known exactly (eomi_kinematic_rows); on inconsistent_w's
+     * they are products. */
+    int kin = b->from_n1, cols = kin ? k1 : nr; /* the columns of V Rq - Rw formed */
     /* E = [N1^T Rq, 0; N2^T M Rw, -N2^T F_r; 0, 0] */
-    la_gemm('T', 'N', k1, nr, n6, 1.0, b->N1, n6, b->Rq, n6, 0.0, ss->E, nl);
+    if (kin)
+        eomi_kinematic_rows(e, ss); /* finite or not, A and E are scanned whole after */
+    else
+        la_gemm('T', 'N', k1, nr, n6, 1.0, b->N1, n6, b->Rq, n6, 0.0, ss->E, nl);
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->M, n6, b->Rw, n6, 0.0, T1, n6);
     la_gemm('T', 'N', k2, nr, n6, 1.0, b->N2, n6, T1, n6, 0.0, ss->E + k1, nl);
     la_gemm('T', 'N', k2, nf, n6, -1.0, b->N2, n6, Fr, n6, 0.0, ss->E + k1 + (size_t)nr * nl, nl);
     /* A = -[N1^T (V Rq - Rw), 0; N2^T (K Rq + C Rw), -N2^T F_u; 0, I] */
     /* V and C are often exactly zero (no reference motion, no dampers):
-     * their products are then skipped, V Rq - Rw is -Rw. */
-    la_copy(n6, nr, b->Rw, n6, T1, n6);
-    if (b->v_zero)
-        la_negate(n6, nr, T1, n6);
-    else
-        la_gemm('N', 'N', n6, nr, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
-    la_gemm('T', 'N', k1, nr, n6, -1.0, b->N1, n6, T1, n6, 0.0, ss->A, nl);
+     * their products are then skipped, V Rq - Rw is -Rw, and on N1's
+     * bases (W = 0) A's first k1 columns of the first k1 rows stay zero. */
+    if (!(kin && b->v_zero)) {
+        la_copy(n6, cols, b->Rw, n6, T1, n6);
+        if (b->v_zero)
+            la_negate(n6, cols, T1, n6);
+        else
+            la_gemm('N', 'N', n6, cols, n6, 1.0, e->V, n6, b->Rq, n6, -1.0, T1, n6);
+        la_gemm('T', 'N', k1, cols, n6, -1.0, b->N1, n6, T1, n6, 0.0, ss->A, nl);
+    }
     la_gemm('N', 'N', n6, nr, n6, 1.0, e->K, n6, b->Rq, n6, 0.0, T2, n6);
     if (!la_is_zero(n6, n6, e->C, n6))
         la_gemm('N', 'N', n6, nr, n6, 1.0, e->C, n6, b->Rw, n6, 1.0, T2, n6);

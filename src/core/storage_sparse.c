@@ -674,22 +674,6 @@ static int phi_from_n1(const eomi_allocator *al, eomi_eqs *e, int ns, eomi_ss *s
     return EOM_OK;
 }
 
-/* A(1:k1, k1+1:nr) = N1^T N2, known without a product: I when N2 is N1,
- * else null(J_nh N1) (N2 = N1 null(J_nh N1), N1^T N1 = I).  Returns 1
- * when what it wrote is finite. */
-static int n1t_n2(const eomi_eqs *e, double *A, int nl)
-{
-    int k1 = e->k1, k2 = e->k2;
-    double *dst = A + (size_t)k1 * nl;
-    if (e->n2_alias) {
-        for (int i = 0; i < k1; i++)
-            dst[i + (size_t)i * nl] = 1.0;
-        return 1;
-    }
-    la_copy(k1, k2, la_qr_null(&e->fN), k1, dst, nl);
-    return la_all_finite((size_t)k1 * k2, la_qr_null(&e->fN));
-}
-
 /* Zeroes the entries of column col (nl) outside [lo, hi). */
 static void clear_outside(double *col, int nl, int lo, int hi)
 {
@@ -732,9 +716,7 @@ static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, projector
                           const bases *b, eomi_ss *ss, double *X)
 {
     int k1 = b->k1, nr = b->nr, nl = ss->nl;
-    for (int i = 0; i < k1; i++)
-        ss->E[i + (size_t)i * nl] = 1.0;
-    pr->finite &= n1t_n2(e, ss->A, nl);
+    pr->finite &= eomi_kinematic_rows(e, ss);
     for (int kind = COLS_V; kind <= COLS_M; kind++)
         for (int part = 0; part < 2; part++) {
             int in_e, r0, rows;
