@@ -108,8 +108,9 @@ static void transpose(int m, int n, const double *A, int lda, double *B, int ldb
 static int pivoted_qr(const eomi_allocator *al, int nx, int k, double *M, int want, int *perm,
                       double *rd)
 {
-    double *tau = la_scratch(al, (size_t)(k < nx ? k : nx) + 1);
-    int st = tau ? la_qr_pivots(al, k, nx, M, perm, tau) : EOM_ERR_NOMEM;
+    size_t kmin = (size_t)(k < nx ? k : nx);
+    double *tau = la_scratch(al, kmin + (size_t)3 * nx + 1); /* and la_qrp's work */
+    int st = tau ? la_qr_pivots(al, k, nx, M, perm, tau, tau + kmin) : EOM_ERR_NOMEM;
     for (int j = 0; j < want && !st; j++)
         rd[j] = M[j + (size_t)j * k];
     eomi_free(al, tau);

@@ -202,15 +202,16 @@ done:
     return st;
 }
 
-int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau)
+int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau,
+                 double *work)
 {
     int kmin = m < n ? m : n, st;
     if (kmin <= LA_QRP_MAX) {
-        double *work = la_scratch(al, (size_t)3 * m);
-        st = work ? EOM_OK : EOM_ERR_NOMEM;
-        if (work)
-            la_qrp(n, m, W, n, perm, tau, work);
-        eomi_free(al, work);
+        double *own = work ? NULL : la_scratch(al, (size_t)3 * m);
+        st = work || own ? EOM_OK : EOM_ERR_NOMEM;
+        if (!st)
+            la_qrp(n, m, W, n, perm, tau, work ? work : own);
+        eomi_free(al, own);
     } else {
         st = dgeqp3_pivoted(al, n, m, W, perm, tau);
     }
@@ -230,7 +231,7 @@ static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A
     int *p = perm ? perm : eomi_alloc(al, (size_t)m * sizeof *p);
     if (!p)
         return EOM_ERR_NOMEM;
-    int st = la_qr_pivots(al, n, m, W, p, tau);
+    int st = la_qr_pivots(al, n, m, W, p, tau, NULL);
     if (p != perm)
         eomi_free(al, p);
     if (st)

@@ -141,9 +141,11 @@ int la_is_zero(int m, int n, const double *A, int lda);
 void la_qrp(int m, int n, double *A, int lda, int *perm, double *tau, double *work);
 /* QR with column pivoting of the n x m matrix W (ld n) in place: la_qrp
  * when min(m, n) <= LA_QRP_MAX (dgeqp3's numbers without its per-call
- * costs), dgeqp3 (blocked) above; perm (m, 0-based), tau (min(m, n)).
+ * costs), dgeqp3 (blocked) above; perm (m, 0-based), tau (min(m, n)),
+ * work (3 m doubles for la_qrp, or NULL: allocated then).
  * EOM_ERR_NOMEM, EOM_ERR_NUMERICAL. */
-int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau);
+int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, double *tau,
+                 double *work);
 
 /* Up to this min(m, n), dgelsy applies Q^T reflector by reflector
  * (dormqr's block size). */
