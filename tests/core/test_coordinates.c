@@ -269,6 +269,9 @@ static void compare_responses(const char *name, const eom_result *p, const eom_r
         double w = f[k] * (big > 0 ? big : 1), rp = 0, ro = 0;
         CHECK(p_freq_response_cond(p, w, Gp, &rp) == 0 && p_freq_response_cond(o, w, Go, &ro) == 0);
         double gmax = 0, rel = fmax(1e-10, 10 * DBL_EPSILON / fmin(rp, ro));
+        /* a solve too ill conditioned to compare fails, rather than
+         * widening the bound until nothing can fail (3.5e-8 at most now) */
+        CHECK_MSG(rel <= 1e-6, "%s: G(%gj): rcond %g, %g", name, w, ro, rp);
         for (size_t i = 0; i < ng; i++)
             gmax = fmax(gmax, cabs(Go[i]));
         for (size_t i = 0; i < ng; i++)
