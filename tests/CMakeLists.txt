@@ -15,6 +15,19 @@ function(eom_add_test name source)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
 endfunction()
 
+# eom_add_static_test(NAME SOURCE [LIBS...]): as eom_add_test, linked to
+# the static library and given src/ and tests/core/ as include folders, so
+# that it can test the internal functions of a layer.
+function(eom_add_static_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/core)
+  target_compile_definitions(${name} PRIVATE EOM_TEST_DATA="${EOM_TEST_DATA}"
+    EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
+endfunction()
+
 add_library(LAPACKE::LAPACKE INTERFACE IMPORTED)
 target_link_libraries(LAPACKE::LAPACKE INTERFACE PkgConfig::LAPACKE ${LAPACK_LIBRARIES} ${BLAS_LIBRARIES})
 

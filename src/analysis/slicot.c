@@ -114,6 +114,13 @@ int eoma_tb01id(const char *job, int n, int m, int p, double *A, double *B, doub
 {
     if (n == 0)
         return EOM_OK;
+    /* TB01ID's scaling loops never end on a NaN (a NaN norm fails every
+     * comparison that stops them): refuse what is not finite */
+    int finite = la_all_finite((size_t)n * n, A) && (m == 0 || la_all_finite((size_t)n * m, B));
+    for (int j = 0; finite && p > 0 && j < n; j++)
+        finite = la_all_finite((size_t)p, C + (size_t)j * imax(1, ldc));
+    if (!finite)
+        return EOM_ERR_NUMERICAL;
     f_int nn = n, mm = m, pp = p, lda = n, ldb = n, lc = imax(1, ldc), info = 0;
     double maxred = 0.0, dummyb = 0.0, dummyc = 0.0; /* 0: SLICOT's default bound 10 */
     tb01id_(job, &nn, &mm, &pp, &maxred, A, &lda, m > 0 ? B : &dummyb, &ldb,

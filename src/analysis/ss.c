@@ -238,15 +238,6 @@ static int copy_ss_names(eom_ss *dst, const eom_ss *src)
     return fail ? EOM_ERR_NOMEM : EOM_OK;
 }
 
-/* Are the len entries of M finite? */
-static int all_finite(size_t len, const double *M)
-{
-    for (size_t i = 0; i < len; i++)
-        if (!isfinite(M[i]))
-            return 0;
-    return 1;
-}
-
 static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const double *A,
                             const double *B, const double *C, const double *D, const double *E,
                             int ncoord, const double *PHI, eom_ss **out);
@@ -289,9 +280,9 @@ static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const
     if (PHI)
         memcpy(ss->PHI, PHI, (size_t)ncoord * n * d);
     ss->is_explicit = check_identity(ss->E, n);
-    if (!all_finite((size_t)n * n, ss->A) || !all_finite((size_t)n * n, ss->E) ||
-        !all_finite((size_t)n * m, ss->B) || !all_finite((size_t)p * n, ss->C) ||
-        !all_finite((size_t)p * m, ss->D)) {
+    if (!la_all_finite((size_t)n * n, ss->A) || !la_all_finite((size_t)n * n, ss->E) ||
+        !la_all_finite((size_t)n * m, ss->B) || !la_all_finite((size_t)p * n, ss->C) ||
+        !la_all_finite((size_t)p * m, ss->D)) {
         eom_ss_free(ss);
         return EOM_ERR_NOT_FINITE;
     }

@@ -33,7 +33,7 @@
 typedef struct zsys {
     int n, m, p;
     double *A, *B, *C, *D; /* lda = ldb = n, ldc = ldd = max(1, p) */
-    double w0;             /* time scale: the zeros are w0 times those of the copy */
+    int k2;                /* time scale: the zeros are 2^k2 times those of the copy */
 } zsys;
 
 static int imax(int a, int b) { return a > b ? a : b; }
@@ -46,19 +46,18 @@ static double pow2_inverse(double x)
     return ldexp(1.0, -(int)lround(log2(x)));
 }
 
-/* sum of squares of x(i0:i0+len, j) stepping by inc through column-major x */
-static double sumsq(int len, const double *x, size_t inc)
-{
-    double s = 0.0;
-    for (int i = 0; x && i < len; i++)
-        s += x[i * inc] * x[i * inc];
-    return s;
-}
-
 static void scale_vec(int len, double *x, size_t inc, double f)
 {
     for (int i = 0; x && i < len; i++)
         x[i * inc] *= f;
+}
+
+/* x 2^e, entry by entry: exact where a factor 2^e would itself leave the
+ * double range (|e| > 1023, a system whose ||A||_1 is subnormal) */
+static void scale_vec_pow2(int len, double *x, size_t inc, int e)
+{
+    for (int i = 0; x && i < len; i++)
+        x[i * inc] = ldexp(x[i * inc], e);
 }
 
 /* A / 4^k, B / 2^k, C / 2^k with 4^k nearest ||A||_1; returns k. */
@@ -73,11 +72,11 @@ static int scale_time(int n, int m, int p, double *A, double *B, double *C, int 
     }
     int k = na > 0.0 && isfinite(na) ? (int)lround(log2(na) / 2.0) : 0;
     for (int j = 0; j < n; j++) {
-        scale_vec(n, A + (size_t)j * n, 1, ldexp(1.0, -2 * k));
-        scale_vec(p, C + (size_t)j * ldc, 1, ldexp(1.0, -k));
+        scale_vec_pow2(n, A + (size_t)j * n, 1, -2 * k);
+        scale_vec_pow2(p, C + (size_t)j * ldc, 1, -k);
     }
     for (int j = 0; j < m; j++)
-        scale_vec(n, B + (size_t)j * n, 1, ldexp(1.0, -k));
+        scale_vec_pow2(n, B + (size_t)j * n, 1, -k);
     return k;
 }
 
@@ -88,14 +87,14 @@ static void scale_inputs_outputs(int n, int m, int p, double *B, double *C, int 
 {
     for (int j = 0; j < m; j++) {
         double *d = D ? D + (size_t)j * p : NULL;
-        double f = pow2_inverse(sqrt(sumsq(n, B + (size_t)j * n, 1) + sumsq(p, d, 1)));
+        double f = pow2_inverse(la_norm_pair(n, B + (size_t)j * n, 1, p, d, 1));
         scale_vec(n, B + (size_t)j * n, 1, f);
         scale_vec(p, d, 1, f);
         fin[j] *= f;
     }
     for (int i = 0; i < p; i++) {
         double *d = D ? D + i : NULL;
-        double f = pow2_inverse(sqrt(sumsq(n, C + i, (size_t)ldc) + sumsq(m, d, (size_t)p)));
+        double f = pow2_inverse(la_norm_pair(n, C + i, (size_t)ldc, m, d, (size_t)p));
         scale_vec(n, C + i, (size_t)ldc, f);
         scale_vec(m, d, (size_t)p, f);
         fout[i] *= f;
@@ -121,6 +120,8 @@ int eoma_scale_unitless(const eomi_allocator *al, int n, int m, int p, double *A
     if (!st) {
         *k = scale_time(n, m, p, A, B, C, ldc);
         scale_inputs_outputs(n, m, p, B, C, ldc, D, fin, fout);
+        /* B and C 2^-k can leave the double range when their scales and
+         * A's span more than it (the check of eoma_tb01id refuses that) */
         st = eoma_tb01id("A", n, m, p, A, B, C, ldc, dscale);
     }
     if (!st)
@@ -135,7 +136,7 @@ static int scale_system(const eomi_allocator *al, const eom_ss *mn, double *buf,
                         zsys *s)
 {
     int n = mn->n, m = mn->m, p = mn->p, k = 0;
-    *s = (zsys){n, m, p, buf, buf + (size_t)n * n, NULL, NULL, 1.0};
+    *s = (zsys){n, m, p, buf, buf + (size_t)n * n, NULL, NULL, 0};
     s->C = s->B + (size_t)n * m;
     s->D = s->C + (size_t)p * n;
     memcpy(s->A, mn->A, (size_t)n * n * sizeof *s->A);
@@ -143,7 +144,7 @@ static int scale_system(const eomi_allocator *al, const eom_ss *mn, double *buf,
     memcpy(s->C, mn->C, (size_t)p * n * sizeof *s->C);
     memcpy(s->D, mn->D, (size_t)p * m * sizeof *s->D);
     int st = eoma_scale_unitless(al, n, m, p, s->A, s->B, s->C, p, s->D, fio, fio + m, &k);
-    s->w0 = ldexp(1.0, 2 * k);
+    s->k2 = 2 * k;
     return st;
 }
 
@@ -193,10 +194,10 @@ static int well_determined(double ar, double ai, double be, double rc, double to
     return rc > 0.0 && isfinite(chord_inf) && tol * norm < chord_inf * rc;
 }
 
-/* The kept zeros of the reduced pencil into z (unscaled by w0), complex
+/* The kept zeros of the reduced pencil into z (unscaled by 2^k2), complex
  * pairs exactly conjugate and kept or dropped together. */
 static int select_zeros(int nu, const double *ar, const double *ai, const double *be,
-                        const double *rc, double tol, double norm, double w0, double *z)
+                        const double *rc, double tol, double norm, int k2, double *z)
 {
     int k = 0;
     for (int i = 0; i < nu; i++) {
@@ -205,8 +206,8 @@ static int select_zeros(int nu, const double *ar, const double *ai, const double
         if (pair)
             ok = ok && well_determined(ar[i + 1], ai[i + 1], be[i + 1], rc[i + 1], tol, norm);
         if (ok) {
-            z[2 * k] = w0 * (ar[i] / be[i]);
-            z[2 * k + 1] = w0 * (ai[i] / be[i]);
+            z[2 * k] = ldexp(ar[i] / be[i], k2);
+            z[2 * k + 1] = ldexp(ai[i] / be[i], k2);
             k++;
             if (pair) {
                 z[2 * k] = z[2 * k - 2];
@@ -256,7 +257,7 @@ int eoma_zeros(const eomi_allocator *al, const eom_ss *mn, double tol, double **
     *z = eomi_dalloc(al, 2 * (size_t)nu + 1);
     if (!*z)
         goto done;
-    *nz = select_zeros(nu, ar, ai, be, rc, tol, norm, s.w0, *z);
+    *nz = select_zeros(nu, ar, ai, be, rc, tol, norm, s.k2, *z);
     *ndropped = nu - *nz;
     eoma_sort_complex(*z, *nz);
     status = EOM_OK;

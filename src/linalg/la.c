@@ -787,9 +787,43 @@ int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double 
  * of X with each row scaled by a power of two to about unit length (exact,
  * undone on inv's columns; the test below then does not depend on the
  * units of the rows): EOM_ERR_NUMERICAL when the reciprocal 1-norm
- * condition number (from the computed inverse) is not above n eps (the
+ * condition number (from the computed inverse) is not above n eps, or
+ * when a row's norm is subnormal or the inverse overflows (the
  * picks make X well conditioned: physical coordinates,
  * src/core/coordinates.c). */
+static double sumsq_over(int k, const double *x, size_t inc, double big)
+{
+    double s = 0.0;
+    for (int i = 0; x && i < k; i++)
+        s += (x[i * inc] / big) * (x[i * inc] / big);
+    return s;
+}
+
+static double maxabs_strided(int k, const double *x, size_t inc)
+{
+    double big = 0.0;
+    for (int i = 0; x && i < k; i++)
+        big = fmax(big, fabs(x[i * inc]));
+    return big;
+}
+
+double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y, size_t incy)
+{
+    double s = 0.0, t = 0.0;
+    for (int i = 0; x && i < k; i++)
+        s += x[i * incx] * x[i * incx];
+    for (int i = 0; y && i < l; i++)
+        t += y[i * incy] * y[i * incy];
+    /* finite: nothing overflowed; above 2^-900, what underflowed is below
+     * 2^-120 of it */
+    if (isfinite(s + t) && s + t >= 0x1p-900)
+        return sqrt(s + t);
+    double big = fmax(maxabs_strided(k, x, incx), maxabs_strided(l, y, incy));
+    if (!(big > 0.0) || !isfinite(big))
+        return big;
+    return big * sqrt(sumsq_over(k, x, incx, big) + sumsq_over(l, y, incy, big));
+}
+
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
 {
     lapack_int lwork = (lapack_int)n * 64;
@@ -801,7 +835,13 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
     double *scale = buf + lwork, anorm = 0, inorm = 0;
     for (int i = 0; i < n; i++) {
         int e;
-        frexp(la_row_norm(n, X + i, ldx), &e);
+        frexp(la_norm_pair(n, X + i, (size_t)ldx, 0, NULL, 0), &e);
+        /* a row of subnormal norm r asks for a factor above DBL_MAX, and
+         * its inverse for a column of norm at least 1/r: out of range */
+        if (e < DBL_MIN_EXP) {
+            st = EOM_ERR_NUMERICAL;
+            goto done;
+        }
         scale[i] = ldexp(1.0, -e);
     }
     for (int j = 0; j < n; j++) {
@@ -828,9 +868,12 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
         st = EOM_ERR_NUMERICAL;
         goto done;
     }
+    uint64_t bad = 0; /* the unscaled inverse may still overflow */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
-            inv[i + (size_t)j * ld] *= scale[j];
+            bad |= la_nonfinite_bits(inv[i + (size_t)j * ld] *= scale[j]);
+    if (bad >> 63)
+        st = EOM_ERR_NUMERICAL;
 done:
     eomi_free(al, buf);
     eomi_free(al, piv);

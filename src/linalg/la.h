@@ -91,6 +91,12 @@ int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx
 /* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
  * matrix with leading dimension ld, or a vector with ld 1). */
 double la_row_norm(int k, const double *r, int ld);
+/* The 2-norm of x (k entries, incx apart) and y (l entries) together,
+ * either NULL when empty: sqrt of the plain sums of squares (x's, then
+ * y's: la_row_norm's bits for x alone) where they neither overflow nor
+ * underflow, else the sums over the entries divided by the largest
+ * modulus (a norm near DBL_MAX may then still round to infinity). */
+double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y, size_t incy);
 /* v (k) := v minus its part in the span of the np orthonormal columns of
  * Q (k x np): classical Gram-Schmidt, done twice for accuracy. */
 void la_orthogonalise(int k, int np, const double *Q, double *v);

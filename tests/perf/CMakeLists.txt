@@ -1,15 +1,6 @@
 # Performance-path tests: the structured (sparse) path of the core against
 # the dense one.  They call the internal eomi_linearise_path, so they link
 # the static library (its internal symbols are not exported by libeom.so).
-function(eom_add_static_test name source)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m ${ARGN})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/core)
-  target_compile_definitions(${name} PRIVATE EOM_TEST_DATA="${EOM_TEST_DATA}"
-    EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "EOM_TEST_DATA=${EOM_TEST_DATA}")
-endfunction()
 
 eom_add_static_test(perf_paths test_paths.c)
 eom_add_static_test(perf_sqr test_sqr.c)
