@@ -100,7 +100,10 @@ void eom_analysis_free(eom_analysis *an)
 
 /* ---- steady-state gain ---------------------------------------------------- */
 
-/* D - C A^-1 B when A is well conditioned: 1; 0 when singular. */
+/* D - C A^-1 B when A is well conditioned: 1; 0 when singular.  A and B
+ * far from unit size are solved as (2^-k A) X = 2^-k B (exact; the range
+ * rule, internal.h): the condition test and the LU then see a matrix of
+ * normal size.  A gain beyond the double range: 0 with EOM_ERR_NUMERICAL. */
 static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *A,
                    const double *B, const double *C, const double *D, double *G, int *st)
 {
@@ -116,18 +119,26 @@ static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *
         goto done;
     }
     double *X = LU + (size_t)n * n;
-    memcpy(LU, A, (size_t)n * n * sizeof *LU);
     /* _work variants, workspace from al: LAPACKE's own allocations would
      * bypass the caller's allocator (and print when they fail). */
     double *work = X + (size_t)n * m;
     double anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, A, n, NULL);
-    if (la_lu_conditioned(n, LU, n, piv, anorm, 1e3 * n * DBL_EPSILON, work, piv + n))
+    double small = eoma_min_nonzero(n, m, B, n, eoma_min_nonzero(n, n, A, n, INFINITY));
+    int k = eoma_range_exponent(anorm, small);
+    for (size_t i = 0; i < (size_t)n * n; i++)
+        LU[i] = ldexp(A[i], -k);
+    for (size_t i = 0; i < (size_t)n * m; i++)
+        X[i] = ldexp(B[i], -k);
+    if (la_lu_conditioned(n, LU, n, piv, ldexp(anorm, -k), 1e3 * n * DBL_EPSILON, work, piv + n))
         goto done;
-    memcpy(X, B, (size_t)n * m * sizeof *X);
     if (m > 0 && LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)
         goto done;
     la_gemm('N', 'N', p, m, n, -1.0, C, p, X, n, 1.0, G, p);
     ok = 1;
+    if (!la_all_finite((size_t)p * m, G) || !la_all_finite((size_t)n * m, X)) {
+        ok = 0;
+        *st = EOM_ERR_NUMERICAL;
+    }
 done:
     eomi_free(al, LU);
     eomi_free(al, piv);
@@ -240,8 +251,10 @@ static int freq_pencil(eom_analysis *an, const eom_ss *ss)
 
 /* ---- time responses -------------------------------------------------------- */
 
-static void choose_time(const eom_analysis *an, const eom_analysis_options *o, double *tmax,
-                        int *nt)
+/* EOM_ERR_NUMERICAL when the span the eigenvalues ask for (5 time
+ * constants of the slowest root) is beyond the double range. */
+static int choose_time(const eom_analysis *an, const eom_analysis_options *o, double *tmax,
+                       int *nt)
 {
     double t = 0.0, grow = 0.0, fmax = 0.0;
     for (int i = 0; i < an->neig; i++) {
@@ -258,7 +271,9 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
     }
     if (grow > 0.0 && 10.0 / grow < t)
         t = 10.0 / grow;
-    if (!(t > 0.0) || !isfinite(t))
+    if (isinf(t) && !(o->tmax > 0.0))
+        return EOM_ERR_NUMERICAL;
+    if (!(t > 0.0))
         t = 10.0;
     if (o->tmax > 0.0)
         t = o->tmax;
@@ -270,6 +285,7 @@ static void choose_time(const eom_analysis *an, const eom_analysis_options *o, d
     }
     *tmax = t;
     *nt = n;
+    return EOM_OK;
 }
 
 /* For every input column j: Ti = M Xi and Ts = B0 + M Xs, with M r x n
@@ -351,7 +367,8 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
     const eomi_allocator *al = &an->alloc;
     double tmax;
     int nt;
-    choose_time(an, o, &tmax, &nt);
+    if (choose_time(an, o, &tmax, &nt))
+        return EOM_ERR_NUMERICAL;
     int n = s->n, m = s->m, p = s->p, na = n + m;
     size_t pm = (size_t)p * m;
     an->ntime = nt;
@@ -373,19 +390,23 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
     double *Mx = w, *Ex = Mx + nn, *Bd = Ex + nn;
     /* the states of the impulse and step responses, and their next values */
     double *Xi = Bd + nm, *Xs = Xi + nm, *Ti = Xs + nm, *Ts = Ti + nm;
-    /* exp([A B; 0 0] dt) = [Ad Bd; 0 I] */
+    /* exp([A B; 0 0] dt) = [Ad Bd; 0 I], with B dt 2^-j when it dwarfs
+     * A dt (eoma_input_block_exponent) */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++)
             Mx[i + (size_t)j * na] = s->A[i + (size_t)j * n] * dt;
+    int jb = eoma_input_block_exponent(la_maxabs(n, n, Mx, na), la_maxabs(n, m, s->B, n) * dt);
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++)
-            Mx[i + (size_t)(n + j) * na] = s->B[i + (size_t)j * n] * dt;
+            Mx[i + (size_t)(n + j) * na] = ldexp(s->B[i + (size_t)j * n] * dt, -jb);
     int status = eoma_expm(al, na, Mx, Ex);
     if (status) {
         eomi_free(al, w);
         return status;
     }
     la_copy(n, m, Ex + (size_t)n * na, na, Bd, n);
+    for (size_t i = 0; jb && i < nm; i++)
+        Bd[i] = ldexp(Bd[i], jb);
     memcpy(Xi, s->B, nm * sizeof *Xi);
     memset(Xs, 0, nm * sizeof *Xs);
     for (int k = 0; k < nt; k++) {
@@ -406,6 +427,40 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
 }
 
 /* ---- the driver ------------------------------------------------------------ */
+
+/* A part whose values left the double range (a system beyond it, or an
+ * intermediate that overflowed) is not handed out: st, or
+ * EOM_ERR_NUMERICAL when one of the len values x is not finite. */
+static int finite_part(int st, size_t len, const double *x)
+{
+    return st == EOM_OK && !la_all_finite(len, x) ? EOM_ERR_NUMERICAL : st;
+}
+
+/* The same for the gain (+Inf is an integrator's channel: only a NaN is
+ * out of range) and for the frequency response (NaN in every entry of a
+ * point marks an exactly singular pencil there; any other non-finite value
+ * is an overflow). */
+static int finite_gain(int st, size_t len, const double *G)
+{
+    for (size_t i = 0; st == EOM_OK && i < len; i++)
+        if (isnan(G[i]))
+            st = EOM_ERR_NUMERICAL;
+    return st;
+}
+
+static int finite_freq(int st, int nf, size_t pm, const double *freq, const double *G)
+{
+    st = finite_part(st, (size_t)nf, freq);
+    for (int f = 0; st == EOM_OK && f < nf; f++) {
+        const double *g = G + 2 * pm * f;
+        size_t nan = 0;
+        for (size_t i = 0; i < 2 * pm; i++)
+            nan += isnan(g[i]) != 0;
+        if ((nan > 0 && nan < 2 * pm) || (nan == 0 && !la_all_finite(2 * pm, g)))
+            st = EOM_ERR_NUMERICAL;
+    }
+    return st;
+}
 
 /* An analysis holding nothing but its message: what eom_analyse hands
  * back on failure (NULL when even that cannot be allocated). */
@@ -466,10 +521,12 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
         status = eoma_eigen(an, an->expl, ss, &o);
     else if (status == EOM_ERR_UNSUPPORTED)
         status = eoma_eigen_pencil(an, ss, &o);
+    status = finite_part(status, 2 * (size_t)an->neig, an->eig);
     if (status)
         goto fail;
     if ((o.flags & EOM_ANALYSE_MODES) && an->modes)
-        an->status[bit(EOM_ANALYSE_MODES)] = EOM_OK;
+        an->status[bit(EOM_ANALYSE_MODES)] =
+            finite_part(EOM_OK, 2 * (size_t)an->ncoord * an->neig, an->modes);
 
     unsigned need_min = EOM_ANALYSE_MINIMAL | EOM_ANALYSE_ZEROS | EOM_ANALYSE_GAIN |
                         EOM_ANALYSE_HSV | EOM_ANALYSE_TIME;
@@ -492,7 +549,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = st;
             goto fail;
         }
-        an->status[bit(EOM_ANALYSE_ZEROS)] = st;
+        an->status[bit(EOM_ANALYSE_ZEROS)] = finite_part(st, 2 * (size_t)an->nzero, an->zeros);
     }
     if ((o.flags & EOM_ANALYSE_GAIN) && mn) {
         what = "the steady-state gain";
@@ -501,7 +558,8 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = st;
             goto fail;
         }
-        an->status[bit(EOM_ANALYSE_GAIN)] = st;
+        an->status[bit(EOM_ANALYSE_GAIN)] =
+            finite_gain(st, (size_t)an->gain_rows * an->gain_cols, an->gain);
     }
     if ((o.flags & EOM_ANALYSE_HSV) && mn) {
         what = "the Hankel singular values";
@@ -516,7 +574,7 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = st;
             goto fail;
         }
-        an->status[bit(EOM_ANALYSE_HSV)] = st;
+        an->status[bit(EOM_ANALYSE_HSV)] = finite_part(st, (size_t)an->nhsv, an->hsv);
     }
     if (o.flags & EOM_ANALYSE_FREQUENCY) {
         what = "the frequency response";
@@ -556,7 +614,8 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = st;
             goto fail;
         }
-        an->status[bit(EOM_ANALYSE_FREQUENCY)] = st;
+        an->status[bit(EOM_ANALYSE_FREQUENCY)] =
+            finite_freq(st, nf, (size_t)ss->p * ss->m, an->freq, an->fresp);
     }
     if ((o.flags & EOM_ANALYSE_TIME) && (mn || an->expl)) {
         what = "the time responses";
@@ -565,6 +624,9 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
             status = st;
             goto fail;
         }
+        size_t len = (size_t)an->ntime * an->sys_outputs * an->sys_inputs;
+        st = finite_part(st, (size_t)an->ntime, an->times);
+        st = finite_part(finite_part(st, len, an->impulse), len, an->step);
         an->status[bit(EOM_ANALYSE_TIME)] = st;
     }
     *out = an;

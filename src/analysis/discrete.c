@@ -140,6 +140,11 @@ int eom_ss_discretise(const eom_ss *ss, double dt, eom_discretisation method, eo
     if (status)
         return status;
     status = method == EOM_DISCRETE_ZOH ? zoh(d, dt) : tustin(d, dt);
+    if (!status && !eoma_ss_finite(d)) {
+        eom_ss_free(d);
+        return fail(errbuf, errsize, EOM_ERR_NUMERICAL, "%s: the discrete system (dt = %g) "
+                    "leaves the double range", fn, dt);
+    }
     if (status) {
         eom_ss_free(d);
         if (status == EOM_ERR_NOMEM)
@@ -170,12 +175,21 @@ static int foh_build(const eomi_allocator *al, const eom_ss *ex, foh_step *s, do
     int n = s->n, m = s->m, na = s->na;
     memset(s->Ma, 0, (size_t)na * na * sizeof *s->Ma);
     la_copy(n, n, ex->A, n, s->Ma, na);
-    if (m > 0)
-        la_copy(n, m, ex->B, n, s->Ma + (size_t)n * na, na);
+    /* B 2^-j when B h dwarfs A h (eoma_input_block_exponent); G1 and G2
+     * come back 2^-j times theirs */
+    int jb = eoma_input_block_exponent(la_maxabs(n, n, ex->A, n) * h,
+                                       la_maxabs(n, m, ex->B, n) * h);
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < n; i++)
+            s->Ma[i + (size_t)(n + j) * na] = ldexp(ex->B[i + (size_t)j * n], -jb);
     for (int i = 0; i < m; i++)
         s->Ma[(n + i) + (size_t)(n + m + i) * na] = 1.0 / h;
     s->h = h;
-    return eoma_mb05nd(al, na, h, s->Ma, s->Fa, NULL);
+    int status = eoma_mb05nd(al, na, h, s->Ma, s->Fa, NULL);
+    for (int j = n; jb && !status && j < na; j++)
+        for (int i = 0; i < n; i++)
+            s->Fa[i + (size_t)j * na] = ldexp(s->Fa[i + (size_t)j * na], jb);
+    return status;
 }
 
 /* x1 = P x0 + (G1 - G2) u0 + G2 u1 */
@@ -306,7 +320,11 @@ int eom_ss_simulate(const eom_ss *ss, int nt, const double *t, const double *u,
         else
             memset(xs, 0, (size_t)n * sizeof *xs);
         status = simulate(ex, nt, t, u, xs, y);
-        if (status)
+        if (!status && !(la_all_finite((size_t)n * nt, xs) &&
+                         la_all_finite((size_t)ex->p * nt, y)))
+            status = fail(errbuf, errsize, EOM_ERR_NUMERICAL, "%s: the response leaves the "
+                          "double range", fn);
+        else if (status)
             fail(errbuf, errsize, status, status == EOM_ERR_NOMEM ? "%s: out of memory"
                  : "%s: the matrix exponential of a step failed (a step too large for A)", fn);
     }
@@ -319,16 +337,26 @@ int eom_ss_simulate(const eom_ss *ss, int nt, const double *t, const double *u,
 /* ---- frequency response -------------------------------------------------- */
 
 /* X = (j w E - A)^-1 B by ZGESV, G = C X + D; NaN (both parts) where
- * the pencil is exactly singular.  Shared with the analysis's frequency
- * response of a system without an explicit form (analysis.c). */
-void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
-                     lapack_complex_double *X, lapack_int *piv, double *G)
+ * the pencil is exactly singular; EOM_ERR_NUMERICAL when G overflows.
+ * Shared with the analysis's frequency response of a system without an
+ * explicit form (analysis.c). */
+int eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
+                    lapack_complex_double *X, lapack_int *piv, double *G)
 {
     int n = ss->n, m = ss->m, p = ss->p;
+    /* j w E - A far from unit size (w E can overflow where G does not) is
+     * solved as 2^-k (j w E - A) X = 2^-k B: exact, the range rule */
+    double e = la_maxabs(n, n, ss->E, n), we = fabs(w) * e, a = la_maxabs(n, n, ss->A, n);
+    double small = eoma_min_nonzero(n, m, ss->B, n, eoma_min_nonzero(n, n, ss->A, n, INFINITY));
+    if (w != 0.0)
+        small = fmin(small, fabs(w) * eoma_min_nonzero(n, n, ss->E, n, INFINITY));
+    /* w E itself overflowing: its exponent (small entries may then flush) */
+    int s = isinf(we) ? ilogb(w) + ilogb(e) : eoma_range_exponent(we > a ? we : a, small);
+    double ws = ldexp(w, -s);
     for (size_t i = 0; i < (size_t)n * n; i++)
-        M[i] = lapack_make_complex_double(-ss->A[i], w * ss->E[i]);
+        M[i] = lapack_make_complex_double(-ldexp(ss->A[i], -s), ws * ss->E[i]);
     for (size_t i = 0; i < (size_t)n * m; i++)
-        X[i] = lapack_make_complex_double(ss->B[i], 0.0);
+        X[i] = lapack_make_complex_double(ldexp(ss->B[i], -s), 0.0);
     int singular = n > 0 && LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, m, M, n, piv, X, n) != 0;
     for (int j = 0; j < m; j++)
         for (int i = 0; i < p; i++) {
@@ -338,6 +366,9 @@ void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
             G[2 * (i + (size_t)j * p)] = singular ? NAN : creal(g);
             G[2 * (i + (size_t)j * p) + 1] = singular ? NAN : cimag(g);
         }
+    /* NaN throughout marks the singular pencil; any other value that is
+     * not finite overflowed */
+    return singular || la_all_finite(2 * (size_t)p * m, G) ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
 int eom_ss_freqresp(const eom_ss *ss, int nw, const double *w, double *G, char *errbuf,
@@ -362,8 +393,12 @@ int eom_ss_freqresp(const eom_ss *ss, int nw, const double *w, double *G, char *
     int status = EOM_OK;
     if (!M || !piv)
         status = fail(errbuf, errsize, EOM_ERR_NOMEM, "%s: out of memory", fn);
-    for (int k = 0; k < nw && !status && p > 0 && m > 0; k++)
-        eoma_freq_point(ss, w[k], M, M + (size_t)n * n, piv, G + 2 * (size_t)k * p * m);
+    for (int k = 0; k < nw && !status && p > 0 && m > 0; k++) {
+        double *g = G + 2 * (size_t)k * p * m;
+        if (eoma_freq_point(ss, w[k], M, M + (size_t)n * n, piv, g))
+            status = fail(errbuf, errsize, EOM_ERR_NUMERICAL, "%s: G(j w[%d]), w[%d] = %g, "
+                          "leaves the double range", fn, k, k, w[k]);
+    }
     eomi_free(al, M);
     eomi_free(al, piv);
     return status;

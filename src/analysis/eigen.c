@@ -45,12 +45,19 @@ static int alloc_eigen(eom_analysis *an, int neig, int ncoord)
     return EOM_OK;
 }
 
+/* The time constant and the wavelength are +Inf where they exceed DBL_MAX
+ * (a root below 1 / DBL_MAX); the damping ratio of a root far from unit
+ * size is formed on the root 2^-k (exact, the range rule): the modulus
+ * of a subnormal root rounds on the subnormal grid. */
 static void properties(eom_analysis *an)
 {
     for (int i = 0; i < an->neig; i++) {
         double re = an->eig[2 * i], im = an->eig[2 * i + 1], r = hypot(re, im);
+        int k = eoma_range_exponent(r, fmin(fabs(re) > 0.0 ? fabs(re) : INFINITY,
+                                            fabs(im) > 0.0 ? fabs(im) : INFINITY));
+        double rk = k ? hypot(ldexp(re, -k), ldexp(im, -k)) : r;
         an->prop[EOM_NATURAL_FREQUENCY_HZ][i] = r / two_pi;
-        an->prop[EOM_DAMPING_RATIO][i] = r > 0.0 ? -re / r : NAN;
+        an->prop[EOM_DAMPING_RATIO][i] = r > 0.0 ? -ldexp(re, -k) / rk : NAN;
         an->prop[EOM_TIME_CONSTANT][i] = re != 0.0 ? -1.0 / re : INFINITY;
         an->prop[EOM_WAVELENGTH][i] = im != 0.0 ? two_pi / fabs(im) : INFINITY;
     }
@@ -669,6 +676,12 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     status = balance(al, &w, ex->A, &lo, &hi);
     if (status)
         goto done;
+    /* the range rule (internal.h): far from unit size (A subnormal, whose
+     * Schur form would round on the subnormal grid, or near overflow) the
+     * roots are those of 2^-ts M, scaled back below (exact) */
+    int ts = eoma_range_exponent(la_maxabs(r, r, w.M, r), eoma_min_nonzero(r, r, w.M, r, INFINITY));
+    for (size_t i = 0; ts && i < rr; i++)
+        w.M[i] = ldexp(w.M[i], -ts);
     /* the pencil decides how many; the explicit A where they are */
     double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
     int budget;
@@ -693,6 +706,11 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
         status = error_bounds(al, &w, lo, hi, lo + k, bound);
     if (status)
         goto done;
+    for (int i = 0; ts && i < r; i++) {
+        w.wr[i] = ldexp(w.wr[i], ts);
+        w.wi[i] = ldexp(w.wi[i], ts);
+        bound[i] = ldexp(bound[i], ts);
+    }
     snap_real_parts(&w, bound);
     status = store_eigenvalues(an, &w, bound, nstruct, want_modes, ex->ncoord, idx);
     if (status)

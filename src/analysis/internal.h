@@ -88,11 +88,13 @@ int eoma_zeros(const eomi_allocator *al, const eom_ss *mn, double tol, double **
  * states, inputs, outputs and of time (zeros.c): TB01ID on A alone, time
  * scaled by 4^k nearest ||A||_1 (A / 4^k, B and C / 2^k), input columns of
  * [B; D] and output rows of [C D] to norm about 1, TB01ID on the whole,
- * inputs and outputs again.  Every factor is a power of 2.  The input j
- * was multiplied by fin[j] (m values), output i by fout[i] (p) on top of
- * the 2^-k of B and C.  docs/analysis.md, "Transmission zeros". */
+ * inputs and outputs again.  Every factor is a power of 2, applied entry
+ * by entry.  The input j was multiplied by 2^ein[j] (m exponents, held as
+ * doubles), output i by 2^eout[i] (p) on top of the 2^-k of B and C:
+ * exponents, since the factors of a subnormal column overflow.
+ * docs/analysis.md, "Transmission zeros". */
 int eoma_scale_unitless(const eomi_allocator *al, int n, int m, int p, double *A, double *B,
-                        double *C, int ldc, double *D, double *fin, double *fout, int *k);
+                        double *C, int ldc, double *D, double *ein, double *eout, int *k);
 
 /* The caller's analysis options in (NULL: the defaults) read into *o by
  * the rule of base/struct_size.h; EOM_ERR_ARGUMENT with msg saying why. */
@@ -121,6 +123,9 @@ void eoma_sort_complex(double *z, int n);
 /* Same, also permuting idx (n ints) alongside. */
 void eoma_sort_complex_idx(double *z, int *idx, int n);
 
+/* 1 when every entry of ss's A, B, C, D and E is finite. */
+int eoma_ss_finite(const eom_ss *ss);
+
 /* A new zeroed state space of the given sizes, all matrices allocated
  * (PHI only if ncoord > 0), E zero. */
 eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
@@ -128,9 +133,10 @@ eom_ss *eoma_ss_new(const eomi_allocator *al, int n, int m, int p, int ncoord);
 /* G(j w) = C (j w E - A)^-1 B + D of ss at the angular frequency w by
  * one dense factorisation (discrete.c): M (n x n) and X (n x m) are
  * workspace, piv n; G gets 2 p m doubles (column-major, interleaved), NaN
- * where j w E - A is exactly singular. */
-void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
-                     lapack_complex_double *X, lapack_int *piv, double *G);
+ * where j w E - A is exactly singular; EOM_ERR_NUMERICAL when G (not
+ * singular) is not finite, else EOM_OK. */
+int eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
+                    lapack_complex_double *X, lapack_int *piv, double *G);
 
 /* G(j 2 pi f) = D + C (j 2 pi f I - A)^-1 B of the explicit system ex at
  * the nf frequencies freq (Hz) into fresp (2 p m doubles each, complex
@@ -143,8 +149,29 @@ void eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
 int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const double *freq,
                        double *fresp, int side_by_side);
 
+/* The range rule of the layer (docs/analysis.md, "The edges of the double
+ * range"): a factor is a power of 2 applied entry by entry (ldexp), and
+ * only where the data leave the middle of the range.  The exponent k of
+ * the power of 2 nearest the size big (a largest modulus or a norm) when
+ * big lies outside [2^-500, 2^500], else 0 (on such data nothing is
+ * scaled and the results keep their bits); a k > 0 is capped so that
+ * small (the smallest nonzero modulus scaled, 0 for none) 2^-k stays
+ * normal (INFINITY: none): entries 2^-1000 next to 2^1000 are not
+ * flushed to zero. */
+int eoma_range_exponent(double big, double small);
+/* The smaller of small and the smallest nonzero modulus of the m x n
+ * matrix M (ld): chained from small = INFINITY. */
+double eoma_min_nonzero(int m, int n, const double *M, int ld, double small);
+
+/* The exponent j by which the input block of an augmented exponential
+ * exp([A B; 0 0] h) is scaled down (B h 2^-j, the block of the result
+ * 2^j times it, exact: a diagonal similarity), given amax = max |A h| and
+ * bmax = max |B h|: 0 unless bmax exceeds 2^30 max(amax, 1), where
+ * scaling and squaring would square exp(A h / 2^s), rounded to I, away. */
+int eoma_input_block_exponent(double amax, double bmax);
+
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
- * Pade), into X. */
+ * Pade), into X: EOM_ERR_NUMERICAL when A or X is not finite. */
 int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X);
 
 /* Eigen part of eom_analyse (eigen.c): fills eig, prop, modes, centres,

@@ -50,12 +50,33 @@ extern void mb05nd_(const f_int *n, const double *delta, const double *a, const 
 static int imax(int a, int b) { return a > b ? a : b; }
 static int imin(int a, int b) { return a < b ? a : b; }
 
+/* Are the matrices of (A, E, B, C, D) finite (any NULL or empty one
+ * passes; A and E n x n, B n x m, C p x n with leading dimension ldc, D
+ * p x m)?  The one check of every wrapper: on a NaN or an infinity
+ * TB01ID's and TB01PD's scaling loops never end (a NaN norm fails every
+ * comparison that stops them), LAPACK's DLASCL under AB13AD's Schur form
+ * prints through XERBLA, and TG01FD, AB08ND and MB05ND return INFO = 0
+ * with garbage; the wrappers refuse such input (EOM_ERR_NUMERICAL). */
+static int finite_system(int n, int m, int p, const double *A, const double *E,
+                         const double *B, const double *C, int ldc, const double *D)
+{
+    size_t nn = (size_t)n * n;
+    int finite = (!A || la_all_finite(nn, A)) && (!E || la_all_finite(nn, E)) &&
+                 (!B || la_all_finite((size_t)n * m, B)) &&
+                 (!D || la_all_finite((size_t)p * m, D));
+    for (int j = 0; finite && C && p > 0 && j < n; j++)
+        finite = la_all_finite((size_t)p, C + (size_t)j * imax(1, ldc));
+    return finite;
+}
+
 int eoma_tg01fd(const eomi_allocator *al, int n, int m, int p, double *A, double *E,
                 double *B, double *C, double *Z, double tol, int *ranke, int *rnka22)
 {
     *ranke = *rnka22 = 0;
     if (n == 0)
         return EOM_OK;
+    if (!finite_system(n, m, p, A, E, B, C, p, NULL))
+        return EOM_ERR_NUMERICAL;
     f_int l = n, nn = n, mm = m, pp = p, lda = n, lde = n, ldb = imax(1, n), ldc = imax(1, p);
     f_int ldq = 1, ldz = n, rk = 0, rk22 = 0, info = 0;
     f_int ldwork = imax(imax(1, n + p), n + imax(imax(3 * n - 1, m), n)) + 64 * n;
@@ -89,6 +110,8 @@ int eoma_tb01pd(const eomi_allocator *al, int n, int m, int p, double *A, double
     int mp = imax(m, p);
     if (ldb < imax(1, n) || ldc < imax(1, mp))
         return EOM_ERR_ARGUMENT;
+    if (!finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
+        return EOM_ERR_NUMERICAL;
     f_int nn = n, mm = m, pp = p, lda = n, lb = ldb, lc = ldc, r = 0, info = 0;
     f_int ldwork = imax(1, n + imax(n, 3 * mp)) + 64 * n;
     double t = tol > 0.0 ? tol : 0.0;
@@ -114,12 +137,7 @@ int eoma_tb01id(const char *job, int n, int m, int p, double *A, double *B, doub
 {
     if (n == 0)
         return EOM_OK;
-    /* TB01ID's scaling loops never end on a NaN (a NaN norm fails every
-     * comparison that stops them): refuse what is not finite */
-    int finite = la_all_finite((size_t)n * n, A) && (m == 0 || la_all_finite((size_t)n * m, B));
-    for (int j = 0; finite && p > 0 && j < n; j++)
-        finite = la_all_finite((size_t)p, C + (size_t)j * imax(1, ldc));
-    if (!finite)
+    if (!finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
         return EOM_ERR_NUMERICAL;
     f_int nn = n, mm = m, pp = p, lda = n, ldb = n, lc = imax(1, ldc), info = 0;
     double maxred = 0.0, dummyb = 0.0, dummyc = 0.0; /* 0: SLICOT's default bound 10 */
@@ -142,6 +160,11 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
     f_int *ibuf = eomi_alloc(al, ni * sizeof *ibuf);
     double *dwork = eomi_dalloc(al, (size_t)ldwork);
     *nu = *ninf = 0;
+    if (!finite_system(n, m, p, A, NULL, B, C, p, D)) {
+        eomi_free(al, ibuf);
+        eomi_free(al, dwork);
+        return EOM_ERR_NUMERICAL;
+    }
     if (!ibuf || !dwork) {
         eomi_free(al, ibuf);
         eomi_free(al, dwork);
@@ -163,6 +186,40 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
     *nu = nuf;
     *ninf = inf;
     return EOM_OK;
+}
+
+/* M (m x n, ld) times 2^e, entry by entry. */
+static void scale_pow2(int m, int n, double *M, int ld, int e)
+{
+    for (int j = 0; e && j < n; j++)
+        for (int i = 0; i < m; i++)
+            M[i + (size_t)j * ld] = ldexp(M[i + (size_t)j * ld], e);
+}
+
+/* AB13AX on the stable part S (ns x ns, ld lds), b (ns x mc, ld ns) and c
+ * (pc x ns, ld pc), under the range rule (internal.h): (S, b, c) and
+ * (2^-k S, 2^-k b, c) have the same Hankel singular values (time scaled
+ * by 2^k; AB13AX's Lyapunov solver fails on a stable part of norm 2^600),
+ * (S, 2^-kb b, 2^-kc c) 2^-(kb + kc) times them (its Gramians overflow
+ * for b and c of 2^535).  EOM_ERR_NUMERICAL when they leave the range. */
+static int hankel_values(int ns, int mc, int pc, double *S, int lds, double *b, double *c,
+                         double *hsv, double *dwork, int ldwork, int *info)
+{
+    double small = eoma_min_nonzero(ns, mc, b, ns, eoma_min_nonzero(ns, ns, S, lds, INFINITY));
+    int k = eoma_range_exponent(la_maxabs(ns, ns, S, lds), small);
+    scale_pow2(ns, ns, S, lds, -k);
+    scale_pow2(ns, mc, b, ns, -k);
+    int kb = eoma_range_exponent(la_maxabs(ns, mc, b, ns), eoma_min_nonzero(ns, mc, b, ns, INFINITY));
+    int kc = eoma_range_exponent(la_maxabs(pc, ns, c, pc), eoma_min_nonzero(pc, ns, c, pc, INFINITY));
+    scale_pow2(ns, mc, b, ns, -kb);
+    scale_pow2(pc, ns, c, pc, -kc);
+    f_int nsf = ns, mm = mc, pp = pc, lda = lds, ldb = ns, ldc = pc, inf = 0, lw = ldwork;
+    (void)ab13ax_("C", &nsf, &mm, &pp, S, &lda, b, &ldb, c, &ldc, hsv, dwork, &lw, &inf, 1);
+    *info = inf;
+    if (inf != 0)
+        return EOM_ERR_NUMERICAL;
+    scale_pow2(ns, 1, hsv, ns, kb + kc);
+    return la_all_finite((size_t)ns, hsv) ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
 /* Eigenvalues left of -sqrt(eps): the stable part. */
@@ -188,6 +245,8 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
         *info_out = 0;
     if (n == 0 || m == 0 || p == 0)
         return EOM_OK;
+    if (!finite_system(n, m, p, A, NULL, B, C, p, NULL))
+        return EOM_ERR_NUMERICAL;
     size_t nn = (size_t)n * n;
     int mp = imax(m, p);
     f_int ldwork = n * (imax(n, mp) + 5) + n * (n + 1) / 2 + 64 * n;
@@ -257,14 +316,13 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
             for (int i = 0; i < ns; i++)
                 Ct[i + (size_t)j * ns] = i <= j ? c[i + (size_t)j * p] : 0.0;
     }
-    f_int nsf = ns, mm = mc, pp = pc, lda = n, ldb = ns, ldc = pc, info = 0, lw = ldwork;
-    (void)ab13ax_("C", &nsf, &mm, &pp, S, &lda, b, &ldb, Ct, &ldc, hsv, dwork, &lw, &info, 1);
+    int info = 0;
+    status = hankel_values(ns, mc, pc, S, n, b, Ct, hsv, dwork, ldwork, &info);
     if (info_out)
         *info_out = info;
-    if (info != 0)
+    if (status)
         goto done;
     *ns_out = ns;
-    status = EOM_OK;
 done:
     eomi_free(al, w);
     return status;
@@ -275,6 +333,15 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
 {
     if (n <= 0)
         return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
+    if (!isfinite(delta) || !finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
+        return EOM_ERR_NUMERICAL;
+    /* exp(A delta) depends on the product alone: far from unit size (A
+     * subnormal, or near overflow) MB05ND gets A 2^-k and delta 2^k
+     * (exact), and its H = int_0^(delta 2^k) exp(A 2^-k s) ds is 2^k H */
+    int k = eoma_range_exponent(la_maxabs(n, n, A, n), eoma_min_nonzero(n, n, A, n, INFINITY));
+    double dk = ldexp(delta, k);
+    if (!isfinite(dk) || (dk == 0.0) != (delta == 0.0))
+        return EOM_ERR_NUMERICAL;
     f_int nn = n, ld = n, info = 0;
     f_int ldwork = imax(1, n * (n + 1));
     /* TOL is the relative accuracy aimed at for the Pade approximant: eps,
@@ -283,11 +350,22 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
     f_int *iwork = eomi_alloc(al, (size_t)n * sizeof *iwork);
     double *dwork = eomi_dalloc(al, (size_t)ldwork);
     double *Hw = H ? H : eomi_dalloc(al, (size_t)n * n);
+    double *As = k ? eomi_dalloc(al, (size_t)n * n) : NULL;
     int status = EOM_ERR_NOMEM;
-    if (iwork && dwork && Hw) {
-        mb05nd_(&nn, &delta, A, &ld, F, &ld, Hw, &ld, &tol, iwork, dwork, &ldwork, &info);
+    if (iwork && dwork && Hw && (As || !k)) {
+        if (As) {
+            memcpy(As, A, (size_t)n * n * sizeof *As);
+            scale_pow2(n, n, As, n, -k);
+        }
+        mb05nd_(&nn, &dk, As ? As : A, &ld, F, &ld, Hw, &ld, &tol, iwork, dwork, &ldwork, &info);
         status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+        if (!status)
+            scale_pow2(n, n, Hw, n, -k);
+        /* exp(A delta) beyond the double range */
+        if (!status && !finite_system(n, 0, 0, F, Hw, NULL, NULL, 0, NULL))
+            status = EOM_ERR_NUMERICAL;
     }
+    eomi_free(al, As);
     if (!H)
         eomi_free(al, Hw);
     eomi_free(al, iwork);

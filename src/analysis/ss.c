@@ -89,10 +89,44 @@ void eoma_sort_complex_idx(double *z, int *idx, int n)
 
 void eoma_sort_complex(double *z, int n) { eoma_sort_complex_idx(z, NULL, n); }
 
+int eoma_range_exponent(double big, double small)
+{
+    if (!(big > 0x1p500 || (big < 0x1p-500 && big > 0.0)) || !isfinite(big))
+        return 0;
+    int k = (int)lround(log2(big));
+    if (k > 0 && small > 0.0 && isfinite(small)) {
+        int cap = ilogb(small) - (DBL_MIN_EXP - 1);
+        k = k < cap ? k : cap > 0 ? cap : 0;
+    }
+    return k;
+}
+
+double eoma_min_nonzero(int m, int n, const double *M, int ld, double small)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            double a = fabs(M[i + (size_t)j * ld]);
+            if (a > 0.0 && a < small)
+                small = a;
+        }
+    return small;
+}
+
+int eoma_input_block_exponent(double amax, double bmax)
+{
+    double ref = amax > 1.0 ? amax : 1.0;
+    if (!(bmax > 0x1p30 * ref) || !isfinite(bmax))
+        return 0;
+    return ilogb(bmax) - ilogb(ref);
+}
+
 int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X)
 {
     if (n == 0)
         return EOM_OK;
+    /* an infinity would make the squaring count infinite, a NaN the result */
+    if (!la_all_finite((size_t)n * n, A))
+        return EOM_ERR_NUMERICAL;
     size_t nn = (size_t)n * n;
     double *w = eomi_dalloc(al, 5 * nn);
     lapack_int *piv = eomi_alloc(al, (size_t)n * sizeof *piv);
@@ -136,6 +170,8 @@ int eoma_expm(const eomi_allocator *al, int n, const double *A, double *X)
         la_gemm('N', 'N', n, n, n, 1.0, N, n, N, n, 0.0, T, n);
         memcpy(N, T, nn * sizeof *N);
     }
+    if (!status && !la_all_finite(nn, N)) /* the squarings overflowed */
+        status = EOM_ERR_NUMERICAL;
     if (!status)
         memcpy(X, N, nn * sizeof *X);
     eomi_free(al, w);
@@ -238,6 +274,14 @@ static int copy_ss_names(eom_ss *dst, const eom_ss *src)
     return fail ? EOM_ERR_NOMEM : EOM_OK;
 }
 
+int eoma_ss_finite(const eom_ss *ss)
+{
+    size_t n = (size_t)ss->n, m = (size_t)ss->m, p = (size_t)ss->p;
+    return la_all_finite(n * n, ss->A) && la_all_finite(n * n, ss->E) &&
+           la_all_finite(n * m, ss->B) && la_all_finite(p * n, ss->C) &&
+           la_all_finite(p * m, ss->D);
+}
+
 static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const double *A,
                             const double *B, const double *C, const double *D, const double *E,
                             int ncoord, const double *PHI, eom_ss **out);
@@ -280,9 +324,7 @@ static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const
     if (PHI)
         memcpy(ss->PHI, PHI, (size_t)ncoord * n * d);
     ss->is_explicit = check_identity(ss->E, n);
-    if (!la_all_finite((size_t)n * n, ss->A) || !la_all_finite((size_t)n * n, ss->E) ||
-        !la_all_finite((size_t)n * m, ss->B) || !la_all_finite((size_t)p * n, ss->C) ||
-        !la_all_finite((size_t)p * m, ss->D)) {
+    if (!eoma_ss_finite(ss)) {
         eom_ss_free(ss);
         return EOM_ERR_NOT_FINITE;
     }
@@ -570,23 +612,27 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         eom_ss_free(ex);
         return EOM_ERR_NOMEM;
     }
+    if (!eoma_ss_finite(ex)) { /* E^-1 A or E^-1 B beyond the double range */
+        eom_ss_free(ex);
+        return EOM_ERR_NUMERICAL;
+    }
     *out = ex;
     return EOM_OK;
 }
 
 /* Undo the time and input/output scaling of eoma_scale_unitless on the
  * minimal realisation (its state basis is its own: nothing to undo). */
-static void unscale_minimal(eom_ss *mn, int k, const double *fin, const double *fout)
+static void unscale_minimal(eom_ss *mn, int k, const double *ein, const double *eout)
 {
     int n = mn->n, m = mn->m, p = mn->p;
     for (size_t i = 0; i < (size_t)n * n; i++)
         mn->A[i] = ldexp(mn->A[i], 2 * k);
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++)
-            mn->B[i + (size_t)j * n] = ldexp(mn->B[i + (size_t)j * n], k) / fin[j];
+            mn->B[i + (size_t)j * n] = ldexp(mn->B[i + (size_t)j * n], k - (int)ein[j]);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < p; i++)
-            mn->C[i + (size_t)j * p] = ldexp(mn->C[i + (size_t)j * p], k) / fout[i];
+            mn->C[i + (size_t)j * p] = ldexp(mn->C[i + (size_t)j * p], k - (int)eout[i]);
 }
 
 int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
@@ -638,6 +684,11 @@ int eom_ss_minimal(const eom_ss *ss, double tol, eom_ss **out)
     mn->is_explicit = 1;
     if (copy_ss_names(mn, ss)) {
         eom_ss_free(mn);
+        goto done;
+    }
+    if (!eoma_ss_finite(mn)) { /* the unscaling left the double range */
+        eom_ss_free(mn);
+        status = EOM_ERR_NUMERICAL;
         goto done;
     }
     *out = mn;

@@ -38,18 +38,13 @@ typedef struct zsys {
 
 static int imax(int a, int b) { return a > b ? a : b; }
 
-/* 2^e with 2^e nearest 1/x in the logarithm (1 for 0 or a non-finite x). */
-static double pow2_inverse(double x)
+/* e with 2^e nearest 1/x in the logarithm (0 for 0 or a non-finite x):
+ * an exponent, not a factor, since 1/x of a subnormal x can overflow. */
+static int pow2_inverse_exponent(double x)
 {
     if (!(x > 0.0) || !isfinite(x))
-        return 1.0;
-    return ldexp(1.0, -(int)lround(log2(x)));
-}
-
-static void scale_vec(int len, double *x, size_t inc, double f)
-{
-    for (int i = 0; x && i < len; i++)
-        x[i * inc] *= f;
+        return 0;
+    return -(int)lround(log2(x));
 }
 
 /* x 2^e, entry by entry: exact where a factor 2^e would itself leave the
@@ -81,33 +76,33 @@ static int scale_time(int n, int m, int p, double *A, double *B, double *C, int 
 }
 
 /* Input columns of [B; D] and output rows of [C D] to norm about 1; the
- * factors applied multiply fin (m) and fout (p). */
+ * exponents of the factors applied add to ein (m) and eout (p). */
 static void scale_inputs_outputs(int n, int m, int p, double *B, double *C, int ldc, double *D,
-                                 double *fin, double *fout)
+                                 double *ein, double *eout)
 {
     for (int j = 0; j < m; j++) {
         double *d = D ? D + (size_t)j * p : NULL;
-        double f = pow2_inverse(la_norm_pair(n, B + (size_t)j * n, 1, p, d, 1));
-        scale_vec(n, B + (size_t)j * n, 1, f);
-        scale_vec(p, d, 1, f);
-        fin[j] *= f;
+        int e = pow2_inverse_exponent(la_norm_pair(n, B + (size_t)j * n, 1, p, d, 1));
+        scale_vec_pow2(n, B + (size_t)j * n, 1, e);
+        scale_vec_pow2(p, d, 1, e);
+        ein[j] += e;
     }
     for (int i = 0; i < p; i++) {
         double *d = D ? D + i : NULL;
-        double f = pow2_inverse(la_norm_pair(n, C + i, (size_t)ldc, m, d, (size_t)p));
-        scale_vec(n, C + i, (size_t)ldc, f);
-        scale_vec(m, d, (size_t)p, f);
-        fout[i] *= f;
+        int e = pow2_inverse_exponent(la_norm_pair(n, C + i, (size_t)ldc, m, d, (size_t)p));
+        scale_vec_pow2(n, C + i, (size_t)ldc, e);
+        scale_vec_pow2(m, d, (size_t)p, e);
+        eout[i] += e;
     }
 }
 
 int eoma_scale_unitless(const eomi_allocator *al, int n, int m, int p, double *A, double *B,
-                        double *C, int ldc, double *D, double *fin, double *fout, int *k)
+                        double *C, int ldc, double *D, double *ein, double *eout, int *k)
 {
     for (int j = 0; j < m; j++)
-        fin[j] = 1.0;
+        ein[j] = 0.0;
     for (int i = 0; i < p; i++)
-        fout[i] = 1.0;
+        eout[i] = 0.0;
     *k = 0;
     if (n == 0)
         return EOM_OK;
@@ -119,19 +114,19 @@ int eoma_scale_unitless(const eomi_allocator *al, int n, int m, int p, double *A
     int st = eoma_tb01id("N", n, m, p, A, B, C, ldc, dscale);
     if (!st) {
         *k = scale_time(n, m, p, A, B, C, ldc);
-        scale_inputs_outputs(n, m, p, B, C, ldc, D, fin, fout);
+        scale_inputs_outputs(n, m, p, B, C, ldc, D, ein, eout);
         /* B and C 2^-k can leave the double range when their scales and
          * A's span more than it (the check of eoma_tb01id refuses that) */
         st = eoma_tb01id("A", n, m, p, A, B, C, ldc, dscale);
     }
     if (!st)
-        scale_inputs_outputs(n, m, p, B, C, ldc, D, fin, fout);
+        scale_inputs_outputs(n, m, p, B, C, ldc, D, ein, eout);
     eomi_free(al, dscale);
     return st;
 }
 
-/* Scaled copy of mn into buf (n n + n m + p n + p m doubles); fin, fout
- * the m + p factors (not needed after). */
+/* Scaled copy of mn into buf (n n + n m + p n + p m doubles); fio gets
+ * the m + p exponents of the factors (not needed after). */
 static int scale_system(const eomi_allocator *al, const eom_ss *mn, double *buf, double *fio,
                         zsys *s)
 {
