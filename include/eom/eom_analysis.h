@@ -116,7 +116,8 @@ EOM_API int eom_ss_simulate(const eom_ss *ss, int nt, const double *t, const dou
  * may be singular).  G (caller-allocated, 2 * p * m * nw doubles) gets
  * entry (i, j) at w[k] as the complex number at index
  * 2 * (i + j * p + k * p * m), the layout of eom_analysis_freq_response;
- * NaN where j w E - A is exactly singular (a pole on the axis). */
+ * NaN where j w E - A is exactly singular (a pole on the axis);
+ * EOM_ERR_NUMERICAL when G leaves the double range. */
 EOM_API int eom_ss_freqresp(const eom_ss *ss, int nw, const double *w, double *G, char *errbuf,
                             size_t errsize);
 
@@ -235,8 +236,9 @@ typedef enum eom_eigen_property {
     EOM_NATURAL_FREQUENCY_HZ, /* |l| / 2 pi; 0 for a zero root */
     EOM_DAMPING_RATIO,        /* -Re l / |l|: +-1 for real roots, NaN for 0 */
     EOM_TIME_CONSTANT,        /* -1 / Re l (s): negative when unstable,
-                                 +Inf when Re l = 0 */
-    EOM_WAVELENGTH,           /* 2 pi / |Im l| (s): +Inf for real roots */
+                                 +Inf when Re l = 0 or beyond DBL_MAX */
+    EOM_WAVELENGTH,           /* 2 pi / |Im l| (s): +Inf for real roots
+                                 or beyond DBL_MAX */
     EOM_EIGEN_ERROR_BOUND     /* round-off bound on |l - exact l| (1/s, absolute):
                                  eps ||M||_F / s_l for the balanced matrix M
                                  and the reciprocal condition number s_l of

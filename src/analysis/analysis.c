@@ -241,12 +241,13 @@ static int freq_pencil(eom_analysis *an, const eom_ss *ss)
         eomi_free(al, piv);
         return EOM_ERR_NOMEM;
     }
-    for (int f = 0; f < an->nfreq; f++)
-        eoma_freq_point(ss, two_pi * an->freq[f], W, W + (size_t)n * n, piv,
-                        an->fresp + 2 * pm * f);
+    int status = EOM_OK;
+    for (int f = 0; f < an->nfreq && !status; f++)
+        status = eoma_freq_point(ss, two_pi * an->freq[f], W, W + (size_t)n * n, piv,
+                                 an->fresp + 2 * pm * f);
     eomi_free(al, W);
     eomi_free(al, piv);
-    return EOM_OK;
+    return status;
 }
 
 /* ---- time responses -------------------------------------------------------- */
@@ -517,9 +518,11 @@ int eom_analyse(const eom_ss *ss, const eom_analysis_options *opts, eom_analysis
 
     const char *what = "the eigenvalues"; /* the part under way, for the message */
     int status = eom_ss_explicit(ss, o.rank_tol, &an->expl);
+    /* no explicit form (index above 1), or one beyond the double range
+     * (E^-1 B of 2^1070): the eigenvalues from the pencil */
     if (status == EOM_OK)
         status = eoma_eigen(an, an->expl, ss, &o);
-    else if (status == EOM_ERR_UNSUPPORTED)
+    else if (status == EOM_ERR_UNSUPPORTED || status == EOM_ERR_NUMERICAL)
         status = eoma_eigen_pencil(an, ss, &o);
     status = finite_part(status, 2 * (size_t)an->neig, an->eig);
     if (status)

@@ -281,6 +281,19 @@ static double ruiz_factor(double m)
     return ldexp(1.0, e - 1);
 }
 
+/* The factor f (a power of 2) limited so that the accumulated factor acc
+ * (NULL: none kept) stays inside [2^-960, 2^960]: acc goes on to scale B
+ * or C (src/analysis/ss.c), and a row of A of 2^-1070 asks for 2^1070,
+ * beyond the double range (the range rule, internal.h: normal data never
+ * reach the cap). */
+static double capped_factor(const double *acc, double f)
+{
+    if (!acc)
+        return f;
+    int e = ilogb(*acc) + ilogb(f);
+    return e > 960 ? ldexp(f, 960 - e) : e < -960 ? ldexp(f, -960 - e) : f;
+}
+
 /* One Ruiz pass over the rows of A and E (column by column, for the cache:
  * the maxima into f first); returns whether a factor differed from 1. */
 static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
@@ -292,7 +305,7 @@ static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
         for (int i = 0; i < n; i++)
             f[i] = eoma_larger(fabs(E[i + j * n]), eoma_larger(fabs(A[i + j * n]), f[i]));
     for (int i = 0; i < n; i++) {
-        f[i] = ruiz_factor(f[i]);
+        f[i] = capped_factor(rows ? rows + i : NULL, ruiz_factor(f[i]));
         changed |= f[i] != 1.0;
         if (rows)
             rows[i] *= f[i];
@@ -313,7 +326,7 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
         double m = 0.0, *a = A + j * n, *e = E + j * n;
         for (int i = 0; i < n; i++)
             m = eoma_larger(fabs(e[i]), eoma_larger(fabs(a[i]), m));
-        double f = ruiz_factor(m);
+        double f = capped_factor(cols ? cols + j : NULL, ruiz_factor(m));
         if (f == 1.0)
             continue;
         changed = 1;
@@ -740,6 +753,14 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
     double *A = w, *E = A + nn, *VR = E + nn, *ar = VR + nn, *ai = ar + n, *be = ai + n;
     memcpy(A, ss->A, nn * sizeof *A);
     memcpy(E, ss->E, nn * sizeof *E);
+    /* the range rule (internal.h): A 2^-ka and E 2^-ke, the eigenvalues
+     * 2^(ka - ke) times theirs */
+    int ka = eoma_range_exponent(la_maxabs(n, n, A, n), eoma_min_nonzero(n, n, A, n, INFINITY));
+    int ke = eoma_range_exponent(la_maxabs(n, n, E, n), eoma_min_nonzero(n, n, E, n, INFINITY));
+    for (size_t i = 0; (ka || ke) && i < nn; i++) {
+        A[i] = ldexp(A[i], -ka);
+        E[i] = ldexp(E[i], -ke);
+    }
     double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, A, n, NULL);
     double ne = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, E, n, NULL);
     status = n > 0 ? eoma_dggev(al, n, want_modes, A, n, E, n, ar, ai, be, VR) : EOM_OK;
@@ -765,9 +786,10 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
             /* DGGEV's betas of a pair differ in the last bits: the second
              * member is made the exact conjugate of the first */
             int second = ai[i] < 0.0 && c > 0 && idx[c - 1] == i - 1;
-            an->eig[2 * c] = an->track[2 * c] = second ? an->eig[2 * c - 2] : ar[i] / be[i];
+            an->eig[2 * c] = an->track[2 * c] =
+                second ? an->eig[2 * c - 2] : ldexp(ar[i] / be[i], ka - ke);
             an->eig[2 * c + 1] = an->track[2 * c + 1] =
-                second ? -an->eig[2 * c - 1] : ai[i] / be[i];
+                second ? -an->eig[2 * c - 1] : ldexp(ai[i] / be[i], ka - ke);
             idx[c++] = i;
         }
     eoma_sort_complex_idx(an->eig, idx, cnt);

@@ -527,6 +527,48 @@ static void sweep(void)
         }
 }
 
+/* A pencil of index 2 (no explicit form: eigenvalues from DGGEV): E =
+ * diag(1, N) with N nilpotent, A = diag(-1, I) scaled by 2^ea, E by
+ * 2^ee: its one finite eigenvalue is -2^(ea - ee); beyond the double
+ * range (2^1070) the analysis fails with EOM_ERR_NUMERICAL. */
+static void index_two_pencil(void)
+{
+    static const int es[][2] = {{-1070, 0}, {-1030, 0}, {-600, 0}, {0, 0}, {600, 0},
+                                {1000, 0}, {0, -1000}, {0, -1070}, {0, 1000}, {-1000, -1000}};
+    for (size_t t = 0; t < sizeof es / sizeof es[0]; t++) {
+        int ea = es[t][0], ee = es[t][1];
+        double A[9] = {-1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0}, E[9] = {1.0, 0, 0, 0, 0, 0, 0, 1.0, 0};
+        double B[3] = {1.0, 0.5, 1.0}, C[3] = {1.0, 1.0, 0.5}, D[1] = {0.0};
+        for (int i = 0; i < 9; i++) {
+            A[i] = ldexp(A[i], ea);
+            E[i] = ldexp(E[i], ee);
+        }
+        snprintf(case_name, sizeof case_name, "index 2, A 2^%d E 2^%d", ea, ee);
+        eom_ss *ss = NULL;
+        CHECK_STATUS(eom_ss_from_matrices(3, 1, 1, A, B, C, D, E, 0, NULL, &ss), EOM_OK);
+        eom_analysis_options opt;
+        eom_analysis_options_init(&opt);
+        eom_analysis *an = NULL;
+        int beyond = ea - ee > DBL_MAX_EXP;
+        CHECK_STATUS(eom_analyse(ss, &opt, &an), beyond ? EOM_ERR_NUMERICAL : EOM_OK);
+        int n = eom_analysis_eigen_count(an);
+        CHECK_MSG(n == !beyond, "%s: %d eigenvalues", case_name, n);
+        if (n == 1) {
+            const double *l = eom_analysis_eigenvalues(an);
+            double exact = -ldexp(1.0, ea - ee);
+            CHECK_MSG(fabs(l[0] - exact) <= 1e-14 * fabs(exact) && l[1] == 0.0,
+                      "%s: eigenvalue %.17g, exact %.17g", case_name, l[0], exact);
+        }
+        if (an)
+            check_finite_parts(an);
+        measured o;
+        sys_case c = {3, 1, 1, 1, 0, 0, 0, 0};
+        measure_calls(&c, ss, &o);
+        eom_analysis_free(an);
+        eom_ss_free(ss);
+    }
+}
+
 /* Entries 2^-1000 next to 2^1000 in one matrix: the eigenvalues of the
  * triangular A are its diagonal; every output finite. */
 static void mixed_entries(void)
@@ -571,5 +613,6 @@ int main(void)
     wrappers_refuse_nonfinite();
     sweep();
     mixed_entries();
+    index_two_pencil();
     return test_summary("analysis_extremes");
 }
