@@ -527,14 +527,38 @@ static void sweep(void)
         }
 }
 
+/* ss (3 states, one input and output) analysed with the status st: its
+ * n eigenvalues real and equal to exact (sorted) to rtol, every part and
+ * call finite; ss is freed. */
+static void check_real_roots(eom_ss *ss, int st, int n, const double *exact, double rtol)
+{
+    eom_analysis_options opt;
+    eom_analysis_options_init(&opt);
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, &opt, &an), st);
+    CHECK_MSG(eom_analysis_eigen_count(an) == n, "%s: %d eigenvalues", case_name,
+              eom_analysis_eigen_count(an));
+    const double *l = eom_analysis_eigenvalues(an);
+    for (int i = 0; eom_analysis_eigen_count(an) == n && i < n; i++)
+        CHECK_MSG(fabs(l[2 * i] - exact[i]) <= rtol * fabs(exact[i]) && l[2 * i + 1] == 0.0,
+                  "%s: eigenvalue %d = %.17g, exact %.17g", case_name, i, l[2 * i], exact[i]);
+    if (an)
+        check_finite_parts(an);
+    measured o;
+    sys_case c = {3, 1, 1, !eom_ss_is_explicit(ss), 0, 0, 0, 0};
+    measure_calls(&c, ss, &o);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 /* A pencil of index 2 (no explicit form: eigenvalues from DGGEV): E =
  * diag(1, N) with N nilpotent, A = diag(-1, I) scaled by 2^ea, E by
  * 2^ee: its one finite eigenvalue is -2^(ea - ee); beyond the double
  * range (2^1070) the analysis fails with EOM_ERR_NUMERICAL. */
 static void index_two_pencil(void)
 {
-    static const int es[][2] = {{-1070, 0}, {-1030, 0}, {-600, 0}, {0, 0}, {600, 0},
-                                {1000, 0}, {0, -1000}, {0, -1070}, {0, 1000}, {-1000, -1000}};
+    static const int es[][2] = {{-1070, 0}, {-1030, 0}, {-600, 0}, {0, 0},    {600, 0},
+                                {1000, 0},  {0, -1000}, {0, -1070}, {0, 1000}, {-1000, -1000}};
     for (size_t t = 0; t < sizeof es / sizeof es[0]; t++) {
         int ea = es[t][0], ee = es[t][1];
         double A[9] = {-1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0}, E[9] = {1.0, 0, 0, 0, 0, 0, 0, 1.0, 0};
@@ -546,26 +570,10 @@ static void index_two_pencil(void)
         snprintf(case_name, sizeof case_name, "index 2, A 2^%d E 2^%d", ea, ee);
         eom_ss *ss = NULL;
         CHECK_STATUS(eom_ss_from_matrices(3, 1, 1, A, B, C, D, E, 0, NULL, &ss), EOM_OK);
-        eom_analysis_options opt;
-        eom_analysis_options_init(&opt);
-        eom_analysis *an = NULL;
         int beyond = ea - ee > DBL_MAX_EXP;
-        CHECK_STATUS(eom_analyse(ss, &opt, &an), beyond ? EOM_ERR_NUMERICAL : EOM_OK);
-        int n = eom_analysis_eigen_count(an);
-        CHECK_MSG(n == !beyond, "%s: %d eigenvalues", case_name, n);
-        if (n == 1) {
-            const double *l = eom_analysis_eigenvalues(an);
-            double exact = -ldexp(1.0, ea - ee);
-            CHECK_MSG(fabs(l[0] - exact) <= 1e-14 * fabs(exact) && l[1] == 0.0,
-                      "%s: eigenvalue %.17g, exact %.17g", case_name, l[0], exact);
-        }
-        if (an)
-            check_finite_parts(an);
-        measured o;
-        sys_case c = {3, 1, 1, 1, 0, 0, 0, 0};
-        measure_calls(&c, ss, &o);
-        eom_analysis_free(an);
-        eom_ss_free(ss);
+        double exact = -ldexp(1.0, ea - ee);
+        if (ss)
+            check_real_roots(ss, beyond ? EOM_ERR_NUMERICAL : EOM_OK, !beyond, &exact, 1e-14);
     }
 }
 
@@ -580,22 +588,8 @@ static void mixed_entries(void)
     snprintf(case_name, sizeof case_name, "mixed 2^-1000 .. 2^1000");
     eom_ss *ss = NULL;
     CHECK_STATUS(eom_ss_from_matrices(3, 1, 1, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
-    eom_analysis_options opt;
-    eom_analysis_options_init(&opt);
-    eom_analysis *an = NULL;
-    CHECK_STATUS(eom_analyse(ss, &opt, &an), EOM_OK);
-    if (an && eom_analysis_eigen_count(an) == 3) {
-        const double *l = eom_analysis_eigenvalues(an);
-        for (int i = 0; i < 3; i++)
-            CHECK_MSG(fabs(l[2 * i] - exact[i]) <= 1e-12 * fabs(exact[i]) && l[2 * i + 1] == 0.0,
-                      "eigenvalue %d = %.17g, exact %.17g", i, l[2 * i], exact[i]);
-        check_finite_parts(an);
-    }
-    measured o;
-    sys_case c = {3, 1, 1, 0, 0, 0, 0, 0};
-    measure_calls(&c, ss, &o);
-    eom_analysis_free(an);
-    eom_ss_free(ss);
+    if (ss)
+        check_real_roots(ss, EOM_OK, 3, exact, 1e-12);
 }
 
 int main(void)
