@@ -45,12 +45,19 @@ static int alloc_eigen(eom_analysis *an, int neig, int ncoord)
     return EOM_OK;
 }
 
+/* The time constant and the wavelength are +Inf where they exceed DBL_MAX
+ * (a root below 1 / DBL_MAX); the damping ratio of a root far from unit
+ * size is formed on the root 2^-k (exact, the range rule): the modulus
+ * of a subnormal root rounds on the subnormal grid. */
 static void properties(eom_analysis *an)
 {
     for (int i = 0; i < an->neig; i++) {
         double re = an->eig[2 * i], im = an->eig[2 * i + 1], r = hypot(re, im);
+        int k = eoma_range_exponent(r, fmin(fabs(re) > 0.0 ? fabs(re) : INFINITY,
+                                            fabs(im) > 0.0 ? fabs(im) : INFINITY));
+        double rk = k ? hypot(ldexp(re, -k), ldexp(im, -k)) : r;
         an->prop[EOM_NATURAL_FREQUENCY_HZ][i] = r / two_pi;
-        an->prop[EOM_DAMPING_RATIO][i] = r > 0.0 ? -re / r : NAN;
+        an->prop[EOM_DAMPING_RATIO][i] = r > 0.0 ? -ldexp(re, -k) / rk : NAN;
         an->prop[EOM_TIME_CONSTANT][i] = re != 0.0 ? -1.0 / re : INFINITY;
         an->prop[EOM_WAVELENGTH][i] = im != 0.0 ? two_pi / fabs(im) : INFINITY;
     }
@@ -274,6 +281,19 @@ static double ruiz_factor(double m)
     return ldexp(1.0, e - 1);
 }
 
+/* The factor f (a power of 2) limited so that the accumulated factor acc
+ * (NULL: none kept) stays inside [2^-960, 2^960]: acc goes on to scale B
+ * or C (src/analysis/ss.c), and a row of A of 2^-1070 asks for 2^1070,
+ * beyond the double range (the range rule, internal.h: normal data never
+ * reach the cap). */
+static double capped_factor(const double *acc, double f)
+{
+    if (!acc)
+        return f;
+    int e = ilogb(*acc) + ilogb(f);
+    return e > 960 ? ldexp(f, 960 - e) : e < -960 ? ldexp(f, -960 - e) : f;
+}
+
 /* One Ruiz pass over the rows of A and E (column by column, for the cache:
  * the maxima into f first); returns whether a factor differed from 1. */
 static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
@@ -285,7 +305,7 @@ static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
         for (int i = 0; i < n; i++)
             f[i] = eoma_larger(fabs(E[i + j * n]), eoma_larger(fabs(A[i + j * n]), f[i]));
     for (int i = 0; i < n; i++) {
-        f[i] = ruiz_factor(f[i]);
+        f[i] = capped_factor(rows ? rows + i : NULL, ruiz_factor(f[i]));
         changed |= f[i] != 1.0;
         if (rows)
             rows[i] *= f[i];
@@ -306,7 +326,7 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
         double m = 0.0, *a = A + j * n, *e = E + j * n;
         for (int i = 0; i < n; i++)
             m = eoma_larger(fabs(e[i]), eoma_larger(fabs(a[i]), m));
-        double f = ruiz_factor(m);
+        double f = capped_factor(cols ? cols + j : NULL, ruiz_factor(m));
         if (f == 1.0)
             continue;
         changed = 1;
@@ -669,6 +689,12 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     status = balance(al, &w, ex->A, &lo, &hi);
     if (status)
         goto done;
+    /* the range rule (internal.h): far from unit size (A subnormal, whose
+     * Schur form would round on the subnormal grid, or near overflow) the
+     * roots are those of 2^-ts M, scaled back below (exact) */
+    int ts = eoma_range_exponent(la_maxabs(r, r, w.M, r), eoma_min_nonzero(r, r, w.M, r, INFINITY));
+    for (size_t i = 0; ts && i < rr; i++)
+        w.M[i] = ldexp(w.M[i], -ts);
     /* the pencil decides how many; the explicit A where they are */
     double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
     int budget;
@@ -693,6 +719,11 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
         status = error_bounds(al, &w, lo, hi, lo + k, bound);
     if (status)
         goto done;
+    for (int i = 0; ts && i < r; i++) {
+        w.wr[i] = ldexp(w.wr[i], ts);
+        w.wi[i] = ldexp(w.wi[i], ts);
+        bound[i] = ldexp(bound[i], ts);
+    }
     snap_real_parts(&w, bound);
     status = store_eigenvalues(an, &w, bound, nstruct, want_modes, ex->ncoord, idx);
     if (status)
@@ -722,6 +753,14 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
     double *A = w, *E = A + nn, *VR = E + nn, *ar = VR + nn, *ai = ar + n, *be = ai + n;
     memcpy(A, ss->A, nn * sizeof *A);
     memcpy(E, ss->E, nn * sizeof *E);
+    /* the range rule (internal.h): A 2^-ka and E 2^-ke, the eigenvalues
+     * 2^(ka - ke) times theirs */
+    int ka = eoma_range_exponent(la_maxabs(n, n, A, n), eoma_min_nonzero(n, n, A, n, INFINITY));
+    int ke = eoma_range_exponent(la_maxabs(n, n, E, n), eoma_min_nonzero(n, n, E, n, INFINITY));
+    for (size_t i = 0; (ka || ke) && i < nn; i++) {
+        A[i] = ldexp(A[i], -ka);
+        E[i] = ldexp(E[i], -ke);
+    }
     double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, A, n, NULL);
     double ne = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, E, n, NULL);
     status = n > 0 ? eoma_dggev(al, n, want_modes, A, n, E, n, ar, ai, be, VR) : EOM_OK;
@@ -747,9 +786,10 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
             /* DGGEV's betas of a pair differ in the last bits: the second
              * member is made the exact conjugate of the first */
             int second = ai[i] < 0.0 && c > 0 && idx[c - 1] == i - 1;
-            an->eig[2 * c] = an->track[2 * c] = second ? an->eig[2 * c - 2] : ar[i] / be[i];
+            an->eig[2 * c] = an->track[2 * c] =
+                second ? an->eig[2 * c - 2] : ldexp(ar[i] / be[i], ka - ke);
             an->eig[2 * c + 1] = an->track[2 * c + 1] =
-                second ? -an->eig[2 * c - 1] : ai[i] / be[i];
+                second ? -an->eig[2 * c - 1] : ldexp(ai[i] / be[i], ka - ke);
             idx[c++] = i;
         }
     eoma_sort_complex_idx(an->eig, idx, cnt);
