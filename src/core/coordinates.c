@@ -30,7 +30,7 @@
 
 /* norm[i] = the 2-norm of row i of X (m x n, ld): la_row_norm's sums,
  * formed column by column (contiguous). */
-static void row_norms(int m, int n, const double *X, int ld, double *norm)
+void eomi_row_norms(int m, int n, const double *X, int ld, double *norm)
 {
     for (int i = 0; i < m; i++)
         norm[i] = 0;
@@ -44,7 +44,7 @@ static void row_norms(int m, int n, const double *X, int ld, double *norm)
 /* norm[j] = the 2-norm of column j of X (m x n, ld), la_row_norm's sum
  * for each (the same bits), four columns at a time: four independent
  * chains of adds instead of one, whose latency bounds the loop. */
-static void column_norms(int m, int n, const double *X, int ld, double *norm)
+void eomi_column_norms(int m, int n, const double *X, int ld, double *norm)
 {
     int j = 0;
     for (; j + 4 <= n; j += 4) {
@@ -131,7 +131,7 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
     }
-    row_norms(nc, k, p->rest, p->ld_rest, len);
+    eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
     for (int i = 0; i < nc; i++)
         big = fmax(big, len[i] *= p->weight[i]);
     for (int i = 0; i < nc; i++) {
@@ -277,6 +277,7 @@ typedef struct work {
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
     const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
+    eomi_partition part;       /* the coordinate partitioning's route, when active */
 } work;
 
 /* The matrices of w in one block and its index lists in another (zeroed:
@@ -477,7 +478,8 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
 /* Zeroes the entries of P (m x n, ld) that are not above the round-off of
  * their dot product over k terms: rn (m) and cn (n) the norms of the
  * factors' rows and columns. */
-static void clean(int m, int n, int k, double *P, int ld, const double *rn, const double *cn)
+void eomi_clean_roundoff(int m, int n, int k, double *P, int ld, const double *rn,
+                         const double *cn)
 {
     for (int j = 0; j < n; j++)
         for (int i = 0; i < m; i++)
@@ -509,9 +511,9 @@ static void find_parts(char side, const double *X, int nr, int k1, double *norm,
     pt->nr = nr;
     pt->norm = norm;
     if (side == 'R')
-        column_norms(nr, nr, X, nr, norm);
+        eomi_column_norms(nr, nr, X, nr, norm);
     else
-        row_norms(nr, nr, X, nr, norm);
+        eomi_row_norms(nr, nr, X, nr, norm);
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
             pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
@@ -758,7 +760,7 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
         for (int c = 0; c < nr; c++)
             for (int i = 0; i < g->n; i++)
                 g->X[i + (size_t)c * g->n] = M[g->index[i] + (size_t)c * ld];
-        row_norms(g->n, nr, g->X, g->n, g->norm);
+        eomi_row_norms(g->n, nr, g->X, g->n, g->norm);
     }
     for (int cb = 0; cb < 2; cb++) {
         if (!(key >> 2 & 1 << cb))
@@ -772,7 +774,7 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
         }
         part_product(pt, g->n, size[cb], use[cb], g->X, g->n, G + (size_t)at[cb] * nr, nr,
                      g->P, g->n);
-        clean(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
         for (int c = 0; c < size[cb]; c++)
             for (int i = 0; i < g->n; i++)
                 out[g->index[i] + (size_t)c * ld] = g->P[i + (size_t)c * g->n];
@@ -788,7 +790,7 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
     for (int j = 0; j < g->n && any; j++)
         memcpy(g->X + (size_t)j * nr, M + (size_t)g->index[j] * ld, (size_t)nr * sizeof *M);
     if (any)
-        column_norms(nr, g->n, g->X, nr, g->norm);
+        eomi_column_norms(nr, g->n, g->X, nr, g->norm);
     for (int rb = 0; rb < 2; rb++) {
         if (!(key >> 2 & 1 << rb))
             continue;
@@ -798,7 +800,7 @@ static void left_group(const parts *pt, int key, group *g, double *M, int ld, co
             continue;
         }
         part_product(pt, size[rb], g->n, use[rb], L + at[rb], nr, g->X, nr, g->P, size[rb]);
-        clean(size[rb], g->n, nr, g->P, size[rb], rn + at[rb], g->norm);
+        eomi_clean_roundoff(size[rb], g->n, nr, g->P, size[rb], rn + at[rb], g->norm);
         for (int j = 0; j < g->n; j++)
             memcpy(M + at[rb] + (size_t)g->index[j] * ld, g->P + (size_t)j * size[rb],
                    (size_t)size[rb] * sizeof *M);
@@ -913,7 +915,7 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
     }
 }
 
-static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
+static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, work *w)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
@@ -926,6 +928,12 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     /* unit_rows' shortcut needs G's block below T^-1 to be exactly zero:
      * it is with unit kinematic rows (X = 0); tested, not assumed */
     int kinematic = w->unit && g.zero[1][0] ? FORM_KINEMATIC : FORM_ALL;
+    /* the partitioning's route (G and L block diagonal: tested, not
+     * assumed) forms Phi and the motion blocks at the end
+     * (coordinates_sparse.c), on the latter cleared now */
+    int part = w->part.active && g.zero[1][0] && l.zero[1][0];
+    if (part)
+        eomi_partition_clear(ss, w->k1, w->k2);
     room r = {.al = al};
     int st = apply(&r, 'R', nl, ns, ss->E, nl, w->G, &g, FORM_E);
     if (!st)
@@ -934,7 +942,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         unit_rows(ss, w, &g);
     if (!st)
         st = apply(&r, 'R', ss->nout, ns, ss->C, ss->nout, w->G, &g, FORM_ALL);
-    if (!st)
+    if (!st && !part)
         st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g,
                    ss->phi_n1 ? FORM_STANDARD : FORM_ALL);
     ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
@@ -944,6 +952,8 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = apply(&r, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
     if (!st)
         st = apply(&r, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
+    if (!st && part)
+        st = eomi_partition_end(al, e, ss, w->k1, w->G, w->nr, g.norm, &w->part);
     if (!st)
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
@@ -988,8 +998,11 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)) ||
         (st = combination(m, ss, &w)))
         goto done;
+    if ((st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part)) < 0)
+        goto done;
     st = transform(m, e, ss, &w);
 done:
+    eomi_partition_free(al, &w.part);
     free_work(al, &w);
     return st;
 }

@@ -27,4 +27,39 @@ void eomi_coords_free(const eomi_allocator *al, eomi_coords *co);
 int eomi_state_names(const eomi_model *m, const eomi_coords *co, const eomi_allocator *al,
                      char **names);
 
+/* ---- coordinates_sparse.c: the structured storage's unit case by
+ * coordinate partitioning (docs/performance.md, round eight) ---- */
+typedef struct eomi_partition {
+    int active;   /* the route is taken: the motion blocks were cleared */
+    int *rows;    /* N1's picked rows (the positions' order), then the
+                   * other rows it reaches */
+    int nrows, nd; /* their count; of the others */
+} eomi_partition;
+
+/* 1 (pp active) when the route applies to the change of states of co
+ * (positions all body motions: ng = 0 coordinate items; unit kinematic
+ * rows; the structured storage with Phi = [N1 0], no nonholonomic rows, no
+ * reference motion); 0 when it does not apply; < 0 an error. */
+int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi_ss *ss,
+                         const eomi_coords *co, int ng, int unit, eomi_partition *pp);
+/* Zeroes the motion blocks of A (rows k1:k1+k2, columns 0:k1+k2) and E
+ * (the same rows, columns k1:k1+k2), so that coordinates.c's products
+ * write exact zeros there and eomi_partition_end forms them. */
+void eomi_partition_clear(eomi_ss *ss, int k1, int k2);
+/* Writes Phi' = [N_P 0] and the motion blocks M', -N_P^T K N_P and
+ * -N_P^T C N_P, given T^-1 (Ti, ld nr) and the norms tn of its columns;
+ * frees pp. */
+int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
+                       const double *Ti, int nr, const double *tn, eomi_partition *pp);
+void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp);
+
+/* coordinates.c's helpers that coordinates_sparse.c shares: the 2-norms
+ * of the rows / columns of X (m x n, ld) into norm, and the round-off test
+ * of a product over k terms (rn, cn the norms of its factors' rows and
+ * columns): its entries not above it are set to zero. */
+void eomi_row_norms(int m, int n, const double *X, int ld, double *norm);
+void eomi_column_norms(int m, int n, const double *X, int ld, double *norm);
+void eomi_clean_roundoff(int m, int n, int k, double *P, int ld, const double *rn,
+                         const double *cn);
+
 #endif

@@ -269,13 +269,14 @@ void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X
 #define ROW_COLS 4
 
 static void mul_rows_block(const la_sp *At, double alpha, int nc, const double *X, int ldx,
-                           double beta, double *Y, int ldy, const int *only, int nonly)
+                           double beta, double *Y, int ldy, const int *only, int nonly,
+                           int packed)
 {
     for (int r = 0; r < nonly; r++) {
-        int i = only[r];
+        int i = only[r], y_row = packed ? r : i;
         double s[ROW_COLS];
         for (int j = 0; j < nc; j++) {
-            double y = Y[i + (size_t)j * ldy];
+            double y = Y[y_row + (size_t)j * ldy];
             s[j] = beta == 0.0 ? 0.0 : beta == 1.0 ? y : y * beta;
         }
         for (la_index k = At->p[i]; k < At->p[i + 1]; k++) {
@@ -286,16 +287,29 @@ static void mul_rows_block(const la_sp *At, double alpha, int nc, const double *
             }
         }
         for (int j = 0; j < nc; j++)
-            Y[i + (size_t)j * ldy] = s[j];
+            Y[y_row + (size_t)j * ldy] = s[j];
     }
+}
+
+static void mul_rows(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
+                     double beta, double *Y, int ldy, const int *only, int nonly, int packed)
+{
+    for (int j0 = 0; j0 < ncols; j0 += ROW_COLS)
+        mul_rows_block(At, alpha, ncols - j0 < ROW_COLS ? ncols - j0 : ROW_COLS,
+                       X + (size_t)j0 * ldx, ldx, beta, Y + (size_t)j0 * ldy, ldy, only, nonly,
+                       packed);
 }
 
 void la_sp_mul_rows(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
                     double beta, double *Y, int ldy, const int *only, int nonly)
 {
-    for (int j0 = 0; j0 < ncols; j0 += ROW_COLS)
-        mul_rows_block(At, alpha, ncols - j0 < ROW_COLS ? ncols - j0 : ROW_COLS,
-                       X + (size_t)j0 * ldx, ldx, beta, Y + (size_t)j0 * ldy, ldy, only, nonly);
+    mul_rows(At, alpha, ncols, X, ldx, beta, Y, ldy, only, nonly, 0);
+}
+
+void la_sp_mul_rows_packed(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
+                           double beta, double *Y, int ldy, const int *only, int nonly)
+{
+    mul_rows(At, alpha, ncols, X, ldx, beta, Y, ldy, only, nonly, 1);
 }
 
 double *la_sp_dense(const eomi_allocator *al, const la_sp *A)

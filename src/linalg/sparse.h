@@ -56,6 +56,10 @@ void la_sp_mul(char op, double alpha, const la_sp *A, int ncols, const double *X
  * on those rows; the other rows of Y are not touched. */
 void la_sp_mul_rows(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
                     double beta, double *Y, int ldy, const int *only, int nonly);
+/* The same rows, written packed: row only[r] of the product into row r of
+ * Y (nonly x ncols, ld ldy); only may list them in any order. */
+void la_sp_mul_rows_packed(const la_sp *At, double alpha, int ncols, const double *X, int ldx,
+                           double beta, double *Y, int ldy, const int *only, int nonly);
 /* The dense copy (m x n, ld m) of A, allocated. */
 double *la_sp_dense(const eomi_allocator *al, const la_sp *A);
 /* Largest 2-norm of a column. */

@@ -1,0 +1,168 @@
+/* libeom core: physical states by coordinate partitioning on the
+ * structured storage (docs/performance.md "Physical states by coordinate
+ * partitioning (issue 20, round eight)").
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ *
+ * With unit kinematic rows (holonomic constraints, no reference motion),
+ * positions that are all body motions (rows P of N1, T = N1(P, :)) and
+ * the velocities in the positions' order, the change of states is
+ * G = [T^-1 0; 0 T^-1], L = [T 0; 0 T^-T], and T^-1 enters the motion
+ * blocks only through N_P = N1 T^-1, the null-space basis of J that is the
+ * identity on the picked coordinates (N_P(P, :) = I, the rest of the
+ * coordinate partitioning of J):
+ *   Phi' = [N_P 0], M' = N_P^T M N_P, and the motion rows of A' are
+ *   -N_P^T [K C] N_P.
+ * N_P is zero outside the rows N1 reaches (qJ's reach) and the identity
+ * on P, so each of these products sums over the other reached rows D
+ * alone, after the picked rows' own terms; M, K and C are the sparse
+ * n6 x n6 matrices of the storage.  coordinates.c forms everything else
+ * (the input and item-state columns and rows, B, C, the exact forms) as
+ * before, on the motion blocks cleared here first. */
+#include <math.h>
+#include <string.h>
+
+#include "core/coordinates.h"
+#include "linalg/la.h"
+#include "linalg/sparse.h"
+
+/* The rows of N_P that products sum over: the picked ones in the
+ * positions' order, then the other rows N1 reaches (ascending); 0 when the
+ * route does not apply (then nothing is allocated). */
+static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eomi_coords *co,
+                          eomi_partition *pp)
+{
+    int n6 = e->n6, k1 = co->k1, nreach = e->qJ.nreach;
+    pp->rows = eomi_alloc(al, ((size_t)nreach + n6 + 1) * sizeof *pp->rows);
+    if (!pp->rows)
+        return EOM_ERR_NOMEM;
+    int *picked = pp->rows + nreach; /* per row of N1: its position, or -1 */
+    for (int r = 0; r < n6; r++)
+        picked[r] = -1;
+    for (int i = 0; i < k1; i++)
+        picked[-1 - co->pos[i]] = i;
+    int n = k1;
+    for (int t = 0; t < nreach; t++) {
+        int r = e->qJ.reach[t];
+        if (picked[r] >= 0)
+            pp->rows[picked[r]] = r;
+        else
+            pp->rows[n++] = r;
+    }
+    pp->nrows = n;
+    pp->nd = n - k1;
+    return n == nreach ? EOM_OK : EOMI_FALLBACK; /* a pick outside the reach: not N1's row */
+}
+
+int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi_ss *ss,
+                         const eomi_coords *co, int ng, int unit, eomi_partition *pp)
+{
+    int k1 = co->k1, nl = ss->nl;
+    memset(pp, 0, sizeof *pp);
+    if (!unit || !e->sparse || !e->n2_alias || !ss->phi_n1 || ng != 0 || !e->qJ.reach ||
+        e->sV.p[e->sV.n] != 0 || !la_is_zero(co->k2, k1, ss->E + k1, nl))
+        return 0;
+    for (int j = 0; j < co->k2; j++)
+        if (co->vel[j] != j)
+            return 0;
+    int st = partition_rows(al, e, co, pp);
+    if (st) {
+        eomi_free(al, pp->rows);
+        pp->rows = NULL;
+        return st == EOMI_FALLBACK ? 0 : st;
+    }
+    pp->active = 1;
+    return 1;
+}
+
+/* Phi' = [N_P 0]: N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, kept packed for
+ * the products), each entry with the round-off test of Phi G (the rows'
+ * norms, tn the norms of T^-1's columns, over nr terms), and
+ * N_P(P, :) = I exactly. */
+static void basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi, const double *Ti,
+                  const double *tn, double *ND, double *NPd, double *norm)
+{
+    int nd = pp->nd;
+    const int *D = pp->rows + k1;
+    for (int c = 0; c < k1; c++)
+        for (int t = 0; t < nd; t++)
+            ND[t + (size_t)c * nd] = Phi[D[t] + (size_t)c * n6];
+    eomi_row_norms(nd, k1, ND, nd, norm);
+    la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd > 0 ? nd : 1);
+    eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
+    for (int c = 0; c < k1; c++) {
+        double *col = Phi + (size_t)c * n6;
+        for (int i = 0; i < k1; i++)
+            col[pp->rows[i]] = i == c;
+        for (int t = 0; t < nd; t++)
+            col[D[t]] = NPd[t + (size_t)c * nd];
+    }
+}
+
+/* out (k1 x k1, ld) = alpha N_P^T S N_P: Y = S N_P on the partition's rows
+ * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
+ * NPd^T Y(k1:, :), with the round-off test of the whole product (over
+ * its nrows terms; pn the norms of N_P's columns). */
+static int motion_block(const eomi_allocator *al, const eomi_partition *pp, const la_sp *S,
+                        int n6, int k1, const double *NP, const double *NPd, const double *pn,
+                        double alpha, double *Y, double *yn, double *out, int ld)
+{
+    la_sp St;
+    if (la_sp_transpose(al, S, &St))
+        return EOM_ERR_NOMEM;
+    int n = pp->nrows, nd = pp->nd;
+    la_sp_mul_rows_packed(&St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
+    la_sp_free(al, &St);
+    eomi_column_norms(n, k1, Y, n, yn);
+    for (int c = 0; c < k1; c++)
+        for (int i = 0; i < k1; i++)
+            out[i + (size_t)c * ld] = alpha * Y[i + (size_t)c * n];
+    la_gemm('T', 'N', k1, k1, nd, alpha, NPd, nd > 0 ? nd : 1, Y + k1, n, 1.0, out, ld);
+    eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
+    return EOM_OK;
+}
+
+void eomi_partition_clear(eomi_ss *ss, int k1, int k2)
+{
+    int nl = ss->nl;
+    for (int c = 0; c < k1 + k2; c++) {
+        memset(ss->A + k1 + (size_t)c * nl, 0, (size_t)k2 * sizeof *ss->A);
+        if (c >= k1)
+            memset(ss->E + k1 + (size_t)c * nl, 0, (size_t)k2 * sizeof *ss->E);
+    }
+}
+
+int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
+                       const double *Ti, int nr, const double *tn, eomi_partition *pp)
+{
+    int n6 = e->n6, nl = ss->nl, n = pp->nrows, nd = pp->nd;
+    /* ND (nd x k1) and then Y (n x k1) share one block */
+    double *Y = la_scratch(al, (size_t)n * k1 + 1);
+    double *NPd = la_scratch(al, (size_t)nd * k1 + 3 * (size_t)(n + k1) + 1);
+    int st = EOM_ERR_NOMEM;
+    if (Y && NPd) {
+        double *norm = NPd + (size_t)nd * k1, *pn = norm + n + k1, *yn = pn + n + k1;
+        basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+        eomi_column_norms(nd, k1, NPd, nd > 0 ? nd : 1, pn);
+        for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
+            pn[c] = hypot(1.0, pn[c]);
+        st = motion_block(al, pp, &e->sM, n6, k1, ss->Phi, NPd, pn, 1.0, Y, yn,
+                          ss->E + k1 + (size_t)k1 * nl, nl);
+        if (!st)
+            st = motion_block(al, pp, &e->sK, n6, k1, ss->Phi, NPd, pn, -1.0, Y, yn,
+                              ss->A + k1, nl);
+        if (!st && e->sC.p[e->sC.n] != 0) /* else the cleared zeros are exact */
+            st = motion_block(al, pp, &e->sC, n6, k1, ss->Phi, NPd, pn, -1.0, Y, yn,
+                              ss->A + k1 + (size_t)k1 * nl, nl);
+    }
+    eomi_free(al, Y);
+    eomi_free(al, NPd);
+    eomi_partition_free(al, pp);
+    return st;
+}
+
+void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp)
+{
+    eomi_free(al, pp->rows);
+    pp->rows = NULL;
+    pp->active = 0;
+}
