@@ -3,6 +3,7 @@
 # the static library (its internal symbols are not exported by libeom.so).
 
 eom_add_static_test(perf_paths test_paths.c)
+eom_add_static_test(perf_partition test_partition.c)
 eom_add_static_test(perf_sqr test_sqr.c)
 eom_add_static_test(perf_qrp test_qrp.c)
 eom_add_static_test(perf_factor_reuse test_factor_reuse.c)
