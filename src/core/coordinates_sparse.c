@@ -98,13 +98,33 @@ static void basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi,
     }
 }
 
+/* The rows t of Y(k1:, :) (nd of them, ld n) that are not all zero into
+ * live; their count.  A zero row of S N_P (a row of S without entries, as
+ * K's and C's translation rows on a chain of hinges) adds only zeros. */
+static int live_rows(int n, int k1, int nd, const double *Y, int *live)
+{
+    int nl = 0;
+    for (int t = 0; t < nd; t++)
+        live[t] = 0;
+    for (int c = 0; c < k1; c++)
+        for (int t = 0; t < nd; t++)
+            live[t] |= Y[k1 + t + (size_t)c * n] != 0;
+    for (int t = 0; t < nd; t++)
+        if (live[t])
+            live[nl++] = t;
+    return nl;
+}
+
 /* out (k1 x k1, ld) = alpha N_P^T S N_P: Y = S N_P on the partition's rows
  * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
- * NPd^T Y(k1:, :), with the round-off test of the whole product (over
- * its nrows terms; pn the norms of N_P's columns). */
+ * NPd^T Y(k1:, :) over the rows of Y that are not zero (gathered into
+ * NPl and to the top of Y(k1:, :) when some are), with the round-off test
+ * of the whole product (over its nrows terms; pn the norms of N_P's
+ * columns). */
 static int motion_block(const eomi_allocator *al, const eomi_partition *pp, const la_sp *S,
                         int n6, int k1, const double *NP, const double *NPd, const double *pn,
-                        double alpha, double *Y, double *yn, double *out, int ld)
+                        double alpha, double *Y, double *NPl, int *live, double *yn, double *out,
+                        int ld)
 {
     la_sp St;
     if (la_sp_transpose(al, S, &St))
@@ -116,7 +136,18 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
     for (int c = 0; c < k1; c++)
         for (int i = 0; i < k1; i++)
             out[i + (size_t)c * ld] = alpha * Y[i + (size_t)c * n];
-    la_gemm('T', 'N', k1, k1, nd, alpha, NPd, nd > 0 ? nd : 1, Y + k1, n, 1.0, out, ld);
+    int nl = live_rows(n, k1, nd, Y, live);
+    const double *X = NPd;
+    if (nl < nd) { /* live[u] >= u: the rows move up in place */
+        for (int c = 0; c < k1; c++)
+            for (int u = 0; u < nl; u++) {
+                Y[k1 + u + (size_t)c * n] = Y[k1 + live[u] + (size_t)c * n];
+                NPl[u + (size_t)c * nl] = NPd[live[u] + (size_t)c * nd];
+            }
+        X = NPl;
+    }
+    if (nl > 0)
+        la_gemm('T', 'N', k1, k1, nl, alpha, X, nl, Y + k1, n, 1.0, out, ld);
     eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
     return EOM_OK;
 }
@@ -135,25 +166,28 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
                        const double *Ti, int nr, const double *tn, eomi_partition *pp)
 {
     int n6 = e->n6, nl = ss->nl, n = pp->nrows, nd = pp->nd;
-    /* ND (nd x k1) and then Y (n x k1) share one block */
+    /* ND (nd x k1) and then Y (n x k1) share one block; NPl the live rows
+     * of NPd */
     double *Y = la_scratch(al, (size_t)n * k1 + 1);
-    double *NPd = la_scratch(al, (size_t)nd * k1 + 3 * (size_t)(n + k1) + 1);
+    double *NPd = la_scratch(al, (size_t)2 * nd * k1 + 3 * (size_t)(n + k1) + 1);
+    int *live = eomi_alloc(al, ((size_t)nd + 1) * sizeof *live);
     int st = EOM_ERR_NOMEM;
-    if (Y && NPd) {
-        double *norm = NPd + (size_t)nd * k1, *pn = norm + n + k1, *yn = pn + n + k1;
+    if (Y && NPd && live) {
+        double *NPl = NPd + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
+        double *pn = norm + n + k1, *yn = pn + n + k1;
         basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
         eomi_column_norms(nd, k1, NPd, nd > 0 ? nd : 1, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);
-        st = motion_block(al, pp, &e->sM, n6, k1, ss->Phi, NPd, pn, 1.0, Y, yn,
-                          ss->E + k1 + (size_t)k1 * nl, nl);
-        if (!st)
-            st = motion_block(al, pp, &e->sK, n6, k1, ss->Phi, NPd, pn, -1.0, Y, yn,
-                              ss->A + k1, nl);
-        if (!st && e->sC.p[e->sC.n] != 0) /* else the cleared zeros are exact */
-            st = motion_block(al, pp, &e->sC, n6, k1, ss->Phi, NPd, pn, -1.0, Y, yn,
-                              ss->A + k1 + (size_t)k1 * nl, nl);
+        const la_sp *S[3] = {&e->sM, &e->sK, &e->sC};
+        double *to[3] = {ss->E + k1 + (size_t)k1 * nl, ss->A + k1, ss->A + k1 + (size_t)k1 * nl};
+        st = EOM_OK;
+        for (int b = 0; b < 3 && !st; b++)
+            if (S[b]->p[S[b]->n] != 0) /* else the cleared zeros are exact */
+                st = motion_block(al, pp, S[b], n6, k1, ss->Phi, NPd, pn, b ? -1.0 : 1.0, Y,
+                                  NPl, live, yn, to[b], nl);
     }
+    eomi_free(al, live);
     eomi_free(al, Y);
     eomi_free(al, NPd);
     eomi_partition_free(al, pp);
