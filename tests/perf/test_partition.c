@@ -10,9 +10,14 @@
  *   K'  = k tridiag(-1, 2, -1), its last diagonal entry k
  * (the weight adds no stiffness: its line of action moves to second
  * order along x only).  Phi' = [N_P 0] with N_P's rows z_i and ry_i = th_i,
- * E = [I 0; 0 M'], A = [0 I; -K' 0].  Each within 1e-13 of the matrix's
- * largest entry, fresh and after two eom_linearise_into (the kept
- * picks), the reused results bit-identical to the fresh ones.  The dense
+ * E = [I 0; 0 M'], A = [0 I; -K' 0].  With a torque actuator on the last
+ * link (its input state after the motion states) and two sensors, the
+ * last link's centre z and the middle link's centre z rate, the blocks the
+ * partitioning leaves to the products of coordinates.c: A's input column
+ * -e (the last link's rotation row), C's rows -dz/dth on the positions
+ * and on the velocities.  Each within 1e-13 of the matrix's largest entry,
+ * fresh and after two eom_linearise_into (the kept picks), the reused
+ * results bit-identical to the fresh ones.  The dense
  * products T^-T (N1^T K N1) T^-1 this route replaced left K' 1.1e-12 of
  * its largest entry off on chain_100 and 2.2e-12 on chain_160.
  * SPDX-License-Identifier: GPL-2.0-or-later
@@ -60,25 +65,30 @@ static double dz(int i, int j)
     return j < i ? -L_LINK : j == i ? -0.5 * L_LINK : 0.0;
 }
 
-/* The largest |X - closed form| of A, E, Phi, relative to each one's
- * largest entry, into err[3]. */
-static void errors(const eom_result *r, int n, const int *link, double err[3])
+/* The largest |X - closed form| of A, E, Phi and C (with the actuator
+ * and sensors: io), relative to each one's largest entry, into err[4]. */
+static void errors(const eom_result *r, int n, const int *link, int io, double err[4])
 {
-    int ns, n6;
+    int ns, n6, nout = 0;
     const double *A = eom_result_matrix(r, EOM_A, &ns, NULL);
     const double *E = eom_result_matrix(r, EOM_E, NULL, NULL);
     const double *Phi = eom_result_matrix(r, EOM_PHI, &n6, NULL);
-    double dA = 0, dE = 0, dP = 0;
+    const double *C = eom_result_matrix(r, EOM_C, &nout, NULL);
+    double dA = 0, dE = 0, dP = 0, dC = 0;
     for (int c = 0; c < ns; c++)
         for (int i = 0; i < ns; i++) {
             double a = 0, e = i == c && i < n;
             if (i < n && c == n + i)
                 a = 1;
-            if (i >= n && c < n) {
+            if (i >= n && i < 2 * n && c == 2 * n) /* the torque on the last link */
+                a = link[i - n] == n - 1 ? -1 : 0;
+            if (i == 2 * n && c == 2 * n) /* the input state's row: 0 = u - x_u */
+                a = -1;
+            if (i >= n && i < 2 * n && c < n) {
                 int li = link[i - n], lc = link[c];
                 a = li == lc ? -(li == n - 1 ? 1 : 2) * STIFF : abs(li - lc) == 1 ? STIFF : 0;
             }
-            if (i >= n && c >= n) {
+            if (i >= n && i < 2 * n && c >= n && c < 2 * n) {
                 int li = link[i - n], lc = link[c - n];
                 for (int b = 0; b < n; b++)
                     e += MASS * dz(b, li) * dz(b, lc);
@@ -93,9 +103,48 @@ static void errors(const eom_result *r, int n, const int *link, double err[3])
             double p = c >= n ? 0 : axis == 2 ? dz(b, link[c]) : axis == 4 ? b == link[c] : 0;
             dP = fmax(dP, fabs(Phi[row + (size_t)c * n6] - p));
         }
+    for (int c = 0; io && c < ns; c++) {
+        double tip = c < n ? -dz(n - 1, link[c]) : 0;
+        double rate = c >= n && c < 2 * n ? -dz(n / 2, link[c - n]) : 0;
+        dC = fmax(dC, fmax(fabs(C[(size_t)c * nout] - tip), fabs(C[1 + (size_t)c * nout] - rate)));
+    }
     err[0] = dA / max_abs(ns, ns, A);
     err[1] = dE / max_abs(ns, ns, E);
     err[2] = dP / max_abs(n6, ns, Phi);
+    err[3] = io ? dC / max_abs(nout, ns, C) : 0;
+}
+
+/* The torque on the last link (twist about y against the ground) and the
+ * two sensors (z of a link's centre against the ground). */
+static void add_io(eom_system *s, int n)
+{
+    char last[32], mid[32];
+    snprintf(last, sizeof last, "link%d", n - 1);
+    snprintf(mid, sizeof mid, "link%d", n / 2);
+    eom_actuator_desc a;
+    eom_actuator_init(&a);
+    a.name = "torque";
+    a.body1 = last;
+    a.body2 = "ground";
+    a.twist = 1;
+    a.location1[0] = a.location2[0] = (n - 1) * L_LINK;
+    a.location1[1] = a.location1[2] = a.location2[2] = 0;
+    a.location2[1] = 0.1 * L_LINK;
+    CHECK(eom_add_actuator(s, &a) == EOM_OK);
+    const char *body[2] = {last, mid};
+    int link[2] = {n - 1, n / 2};
+    for (int k = 0; k < 2; k++) {
+        eom_sensor_desc z;
+        eom_sensor_init(&z);
+        z.name = k ? "rate" : "tip";
+        z.body1 = body[k];
+        z.body2 = "ground";
+        z.order = k ? 2 : 1;
+        z.location1[0] = z.location2[0] = (link[k] + 0.5) * L_LINK;
+        z.location1[1] = z.location2[1] = z.location1[2] = 0;
+        z.location2[2] = 0.1 * L_LINK;
+        CHECK(eom_add_sensor(s, &z) == EOM_OK);
+    }
 }
 
 static int same(const eom_result *a, const eom_result *b, eom_matrix which)
@@ -106,21 +155,25 @@ static int same(const eom_result *a, const eom_result *b, eom_matrix which)
     return memcmp(x, y, sizeof *x * (size_t)m * n) == 0;
 }
 
-static void check_chain(int n)
+static void check_chain(int n, int io)
 {
     eom_system *s = chain_build(n, L_LINK, MASS, STIFF);
+    if (io)
+        add_io(s, n);
     eom_result *r = NULL, *again = NULL;
     CHECK(eom_linearise(s, &r) == EOM_OK);
     CHECK(eom_linearise(s, &again) == EOM_OK);
     int *link = malloc(sizeof *link * (size_t)n);
-    CHECK_MSG(r && eom_result_dimension(r, EOM_DIM_STATES) == 2 * n && links(r, n, link),
+    CHECK_MSG(r && eom_result_dimension(r, EOM_DIM_STATES) == 2 * n + io && links(r, n, link),
               "chain_%d: the states are not the link rotations and their rates", n);
-    double err[3];
-    errors(r, n, link, err);
-    printf("chain_%d: |A - closed form| %.2g, |E - ...| %.2g, |Phi - ...| %.2g of their largest\n",
-           n, err[0], err[1], err[2]);
-    CHECK_MSG(err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL,
-              "chain_%d: A %.3g, E %.3g, Phi %.3g above %g", n, err[0], err[1], err[2], RTOL);
+    double err[4];
+    errors(r, n, link, io, err);
+    printf("chain_%d%s: |A - closed form| %.2g, |E - ...| %.2g, |Phi - ...| %.2g, |C - ...| %.2g "
+           "of their largest\n",
+           n, io ? " with I/O" : "", err[0], err[1], err[2], err[3]);
+    CHECK_MSG(err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL && err[3] <= RTOL,
+              "chain_%d: A %.3g, E %.3g, Phi %.3g, C %.3g above %g", n, err[0], err[1], err[2],
+              err[3], RTOL);
     /* the kept factorisation and picks: the same bits */
     CHECK(eom_linearise_into(s, again) == EOM_OK && eom_linearise_into(s, again) == EOM_OK);
     CHECK_MSG(same(r, again, EOM_A) && same(r, again, EOM_E) && same(r, again, EOM_PHI) &&
@@ -137,6 +190,7 @@ int main(void)
     /* 24 bodies and more take the structured path (EOMI_SPARSE_MIN_BODIES) */
     const int chains[] = {24, 30, 100, 160};
     for (int i = 0; i < 4; i++)
-        check_chain(chains[i]);
+        for (int io = 0; io < 2; io++)
+            check_chain(chains[i], io);
     return test_summary("perf_partition");
 }
