@@ -34,6 +34,7 @@ typedef struct eomi_partition {
     int *rows;    /* N1's picked rows (the positions' order), then the
                    * other rows it reaches */
     int nrows, nd; /* their count; of the others */
+    int *mark;    /* per row of N1: its position (>= 0), -2 a row of D, -1 none */
 } eomi_partition;
 
 /* 1 (pp active) when the route applies to the change of states of co

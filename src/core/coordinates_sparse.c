@@ -35,7 +35,7 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
     pp->rows = eomi_alloc(al, ((size_t)nreach + n6 + 1) * sizeof *pp->rows);
     if (!pp->rows)
         return EOM_ERR_NOMEM;
-    int *picked = pp->rows + nreach; /* per row of N1: its position, or -1 */
+    int *picked = pp->rows + nreach; /* per row of N1: its position, -2 in D, else -1 */
     for (int r = 0; r < n6; r++)
         picked[r] = -1;
     for (int i = 0; i < k1; i++)
@@ -45,11 +45,14 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
         int r = e->qJ.reach[t];
         if (picked[r] >= 0)
             pp->rows[picked[r]] = r;
-        else
+        else {
             pp->rows[n++] = r;
+            picked[r] = -2;
+        }
     }
     pp->nrows = n;
     pp->nd = n - k1;
+    pp->mark = picked;
     return n == nreach ? EOM_OK : EOMI_FALLBACK; /* a pick outside the reach: not N1's row */
 }
 
@@ -115,12 +118,42 @@ static int live_rows(int n, int k1, int nd, const double *Y, int *live)
     return nl;
 }
 
+/* 1 when S couples no row of D to another row of P or D and its D rows'
+ * diagonal entries are not negative (a mass matrix whose D rows are the
+ * translations of bodies located at their mass centres): then
+ * N_P^T S N_P = S(P, P) + NPd^T diag(S(D, D)) NPd, a symmetric rank-k
+ * update of the exact S(P, P).  St = S^T (its columns are S's rows). */
+static int diagonal_on_d(const eomi_partition *pp, const la_sp *St)
+{
+    for (int t = 0; t < pp->nrows; t++) {
+        int r = pp->rows[t], in_d = t >= pp->nrows - pp->nd;
+        for (la_index k = St->p[r]; k < St->p[r + 1]; k++) {
+            int c = (int)St->i[k], c_mark = pp->mark[c];
+            if (St->x[k] == 0 || c_mark == -1) /* zero, or a row N_P is zero on */
+                continue;
+            if (in_d ? c != r || St->x[k] < 0 : c_mark == -2)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+/* S's diagonal entry of row r (St = S^T), 0 when none is stored. */
+static double diagonal(const la_sp *St, int r)
+{
+    for (la_index k = St->p[r]; k < St->p[r + 1]; k++)
+        if (St->i[k] == r)
+            return St->x[k];
+    return 0;
+}
+
 /* out (k1 x k1, ld) = alpha N_P^T S N_P: Y = S N_P on the partition's rows
  * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
  * NPd^T Y(k1:, :) over the rows of Y that are not zero (gathered into
- * NPl and to the top of Y(k1:, :) when some are), with the round-off test
- * of the whole product (over its nrows terms; pn the norms of N_P's
- * columns). */
+ * NPl and to the top of Y(k1:, :) when some are) -- or, where S is
+ * diagonal on D (diagonal_on_d), the lower triangle of the rank-k update
+ * of sqrt(S(r, r)) NPd(r, :) mirrored -- with the round-off test of the
+ * whole product (over its nrows terms; pn the norms of N_P's columns). */
 static int motion_block(const eomi_allocator *al, const eomi_partition *pp, const la_sp *S,
                         int n6, int k1, const double *NP, const double *NPd, const double *pn,
                         double alpha, double *Y, double *NPl, int *live, double *yn, double *out,
@@ -129,16 +162,22 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
     la_sp St;
     if (la_sp_transpose(al, S, &St))
         return EOM_ERR_NOMEM;
-    int n = pp->nrows, nd = pp->nd;
+    int n = pp->nrows, nd = pp->nd, sym = alpha > 0 && diagonal_on_d(pp, &St);
     la_sp_mul_rows_packed(&St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
-    la_sp_free(al, &St);
     eomi_column_norms(n, k1, Y, n, yn);
     for (int c = 0; c < k1; c++)
         for (int i = 0; i < k1; i++)
             out[i + (size_t)c * ld] = alpha * Y[i + (size_t)c * n];
     int nl = live_rows(n, k1, nd, Y, live);
     const double *X = NPd;
-    if (nl < nd) { /* live[u] >= u: the rows move up in place */
+    if (sym) { /* NPl = sqrt(S(r, r)) NPd(r, :) on the live rows */
+        for (int u = 0; u < nl; u++)
+            Y[u] = sqrt(diagonal(&St, pp->rows[k1 + live[u]])); /* Y itself is not read again */
+        for (int c = 0; c < k1; c++)
+            for (int u = 0; u < nl; u++)
+                NPl[u + (size_t)c * nl] = Y[u] * NPd[live[u] + (size_t)c * nd];
+        X = NPl;
+    } else if (nl < nd) { /* live[u] >= u: the rows move up in place */
         for (int c = 0; c < k1; c++)
             for (int u = 0; u < nl; u++) {
                 Y[k1 + u + (size_t)c * n] = Y[k1 + live[u] + (size_t)c * n];
@@ -146,7 +185,13 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
             }
         X = NPl;
     }
-    if (nl > 0)
+    la_sp_free(al, &St);
+    if (nl > 0 && sym) {
+        la_syrk_lower(k1, nl, alpha, X, nl, 1.0, out, ld);
+        for (int c = 0; c < k1; c++) /* the upper triangle: the lower's mirror */
+            for (int i = 0; i < c; i++)
+                out[i + (size_t)c * ld] = out[c + (size_t)i * ld];
+    } else if (nl > 0)
         la_gemm('T', 'N', k1, k1, nl, alpha, X, nl, Y + k1, n, 1.0, out, ld);
     eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
     return EOM_OK;

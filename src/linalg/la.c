@@ -35,6 +35,13 @@ void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *
                 ldc);
 }
 
+void la_syrk_lower(int n, int k, double alpha, const double *A, int lda, double beta, double *C,
+                   int ldc)
+{
+    if (n > 0)
+        cblas_dsyrk(CblasColMajor, CblasLower, CblasTrans, n, k, alpha, A, lda, beta, C, ldc);
+}
+
 /* Large buffers are offered to the kernel for transparent huge pages
  * before their first touch (the whole 2 MiB pages inside the buffer only).
  * On a virtual machine a 4 KiB page fault costs about 10 us: touching the

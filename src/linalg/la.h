@@ -25,6 +25,11 @@
 void la_gemm(char ta, char tb, int m, int n, int k, double alpha, const double *A, int lda,
              const double *B, int ldb, double beta, double *C, int ldc);
 
+/* The lower triangle of C (n x n) = alpha A^T A + beta C (A k x n; dsyrk);
+ * the strict upper triangle is not touched. */
+void la_syrk_lower(int n, int k, double alpha, const double *A, int lda, double beta, double *C,
+                   int ldc);
+
 /* la_gemm's own products (gemm_small.c): op(A) op(B) with every
  * dimension at most LA_GEMM_SMALL_MAX and m n k at most
  * LA_GEMM_SMALL_WORK, made with OpenBLAS's sums where the CPU has FMA
