@@ -26,8 +26,9 @@
 #include "linalg/sparse.h"
 
 /* The rows of N_P that products sum over: the picked ones in the
- * positions' order, then the other rows N1 reaches (ascending); 0 when the
- * route does not apply (then nothing is allocated). */
+ * positions' order, then the other rows N1 reaches (ascending), and each
+ * row's mark; EOMI_FALLBACK when a picked row is not one N1 reaches (the
+ * route then does not apply), EOM_ERR_NOMEM. */
 static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eomi_coords *co,
                           eomi_partition *pp)
 {
