@@ -1,7 +1,8 @@
 /* libFuzzer target: a model file (any bytes) through the JSON loader, the
  * build, eom_linearise and -- for small systems -- eom_analyse.  A crash,
- * a sanitizer report, a leak, or a NaN/Inf in a matrix returned without an
- * error is a finding (abort).  Built by fuzz/run.sh.
+ * a sanitizer report, a leak, a NaN/Inf in a matrix returned without an
+ * error, or a LAPACK call with an illegal argument (LAPACK would print) is
+ * a finding (abort).  Built by fuzz/run.sh.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -18,6 +19,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 /* Analysing is cheap below this many states. */
 #define ANALYSE_MAX_STATES 60
+
+/* Takes the place of LAPACK's xerbla_ (the program's symbol comes first):
+ * an illegal argument, which LAPACK reports by printing, is a finding. */
+void xerbla_(const char *name, const int *info, size_t len);
+void xerbla_(const char *name, const int *info, size_t len)
+{
+    fprintf(stderr, "fuzz_model: LAPACK's %.*s called with argument %d illegal\n", (int)len,
+            name, *info);
+    abort();
+}
 
 static void require_finite(const eom_result *res, eom_matrix w)
 {

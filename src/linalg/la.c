@@ -833,6 +833,8 @@ double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y,
 
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
 {
+    if (n == 0) /* nothing to invert (and dgetri refuses a workspace of 0) */
+        return EOM_OK;
     lapack_int lwork = (lapack_int)n * 64;
     double *buf = la_scratch(al, (size_t)lwork + (size_t)n + 1);
     lapack_int *piv = eomi_alloc(al, ((size_t)n + 1) * sizeof *piv);

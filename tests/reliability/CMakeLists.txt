@@ -6,6 +6,9 @@ set(EOM_CORPUS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 # The bad-input corpus (corpus/MANIFEST.tsv) and the generated extremes.
 eom_add_test(reliability_corpus test_corpus.c)
 target_compile_definitions(reliability_corpus PRIVATE EOM_CORPUS_DIR="${EOM_CORPUS_DIR}")
+# exported (-rdynamic), so that the test's xerbla_ takes the place of
+# LAPACK's: a call with an illegal argument is counted, not printed
+set_target_properties(reliability_corpus PROPERTIES ENABLE_EXPORTS ON)
 # corpus/KNOWN_BUGS.tsv holds cases the library gets wrong, run with
 # `reliability_corpus --manifest KNOWN_BUGS.tsv`; it is empty now (all
 # fixed), so no test runs it: a test of nothing could not fail.

@@ -26,6 +26,21 @@
 
 static int verbose;
 
+/* LAPACK reports an illegal argument through xerbla_, which prints: the
+ * library must never make such a call.  This definition takes the place
+ * of LAPACK's own (a symbol the program exports comes before the shared
+ * library's: default visibility, ENABLE_EXPORTS), so each such call is
+ * counted and fails the test. */
+static int lapack_illegal_calls;
+__attribute__((visibility("default"))) void xerbla_(const char *name, const int *info,
+                                                    size_t len);
+void xerbla_(const char *name, const int *info, size_t len)
+{
+    fprintf(stderr, "LAPACK's %.*s was called with argument %d illegal\n", (int)len, name,
+            *info);
+    lapack_illegal_calls++;
+}
+
 typedef struct outcome {
     int status;
     const char *stage;
@@ -484,5 +499,7 @@ int main(int argc, char **argv)
         ok_cases += status == EOM_OK;
     }
     printf("corpus: %d cases (%d expected to succeed)\n", cases, ok_cases);
+    CHECK_MSG(lapack_illegal_calls == 0, "%d calls of LAPACK with an illegal argument",
+              lapack_illegal_calls);
     return test_summary("reliability_corpus");
 }
