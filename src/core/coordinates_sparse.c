@@ -62,7 +62,7 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
 {
     int k1 = co->k1, nl = ss->nl;
     memset(pp, 0, sizeof *pp);
-    if (!unit || !e->sparse || !e->n2_alias || !ss->phi_n1 || ng != 0 || !e->qJ.reach ||
+    if (!unit || !e->sparse || !e->n2_alias || !e->sMt.p || !ss->phi_n1 || ng != 0 || !e->qJ.reach ||
         e->sV.p[e->sV.n] != 0 || !la_is_zero(co->k2, k1, ss->E + k1, nl))
         return 0;
     for (int j = 0; j < co->k2; j++)
@@ -148,23 +148,20 @@ static double diagonal(const la_sp *St, int r)
     return 0;
 }
 
-/* out (k1 x k1, ld) = alpha N_P^T S N_P: Y = S N_P on the partition's rows
+/* out (k1 x k1, ld) = alpha N_P^T S N_P, given St = S^T (the assembly's,
+ * eomi_eqs' sMt, sKt, sCt): Y = S N_P on the partition's rows
  * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
  * NPd^T Y(k1:, :) over the rows of Y that are not zero (gathered into
  * NPl and to the top of Y(k1:, :) when some are) -- or, where S is
  * diagonal on D (diagonal_on_d), the lower triangle of the rank-k update
  * of sqrt(S(r, r)) NPd(r, :) mirrored -- with the round-off test of the
  * whole product (over its nrows terms; pn the norms of N_P's columns). */
-static int motion_block(const eomi_allocator *al, const eomi_partition *pp, const la_sp *S,
-                        int n6, int k1, const double *NP, const double *NPd, const double *pn,
-                        double alpha, double *Y, double *NPl, int *live, double *yn, double *out,
-                        int ld)
+static void motion_block(const eomi_partition *pp, const la_sp *St, int n6, int k1,
+                         const double *NP, const double *NPd, const double *pn, double alpha,
+                         double *Y, double *NPl, int *live, double *yn, double *out, int ld)
 {
-    la_sp St;
-    if (la_sp_transpose(al, S, &St))
-        return EOM_ERR_NOMEM;
-    int n = pp->nrows, nd = pp->nd, sym = alpha > 0 && diagonal_on_d(pp, &St);
-    la_sp_mul_rows_packed(&St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
+    int n = pp->nrows, nd = pp->nd, sym = alpha > 0 && diagonal_on_d(pp, St);
+    la_sp_mul_rows_packed(St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
     eomi_column_norms(n, k1, Y, n, yn);
     for (int c = 0; c < k1; c++)
         for (int i = 0; i < k1; i++)
@@ -173,7 +170,7 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
     const double *X = NPd;
     if (sym) { /* NPl = sqrt(S(r, r)) NPd(r, :) on the live rows */
         for (int u = 0; u < nl; u++)
-            Y[u] = sqrt(diagonal(&St, pp->rows[k1 + live[u]])); /* Y itself is not read again */
+            Y[u] = sqrt(diagonal(St, pp->rows[k1 + live[u]])); /* Y itself is not read again */
         for (int c = 0; c < k1; c++)
             for (int u = 0; u < nl; u++)
                 NPl[u + (size_t)c * nl] = Y[u] * NPd[live[u] + (size_t)c * nd];
@@ -186,7 +183,6 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
             }
         X = NPl;
     }
-    la_sp_free(al, &St);
     if (nl > 0 && sym) {
         la_syrk_lower(k1, nl, alpha, X, nl, 1.0, out, ld);
         for (int c = 0; c < k1; c++) /* the upper triangle: the lower's mirror */
@@ -195,7 +191,6 @@ static int motion_block(const eomi_allocator *al, const eomi_partition *pp, cons
     } else if (nl > 0)
         la_gemm('T', 'N', k1, k1, nl, alpha, X, nl, Y + k1, n, 1.0, out, ld);
     eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
-    return EOM_OK;
 }
 
 void eomi_partition_clear(eomi_ss *ss, int k1, int k2)
@@ -225,13 +220,13 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
         eomi_column_norms(nd, k1, NPd, nd > 0 ? nd : 1, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);
-        const la_sp *S[3] = {&e->sM, &e->sK, &e->sC};
+        const la_sp *St[3] = {&e->sMt, &e->sKt, &e->sCt};
         double *to[3] = {ss->E + k1 + (size_t)k1 * nl, ss->A + k1, ss->A + k1 + (size_t)k1 * nl};
         st = EOM_OK;
-        for (int b = 0; b < 3 && !st; b++)
-            if (S[b]->p[S[b]->n] != 0) /* else the cleared zeros are exact */
-                st = motion_block(al, pp, S[b], n6, k1, ss->Phi, NPd, pn, b ? -1.0 : 1.0, Y,
-                                  NPl, live, yn, to[b], nl);
+        for (int b = 0; b < 3; b++)
+            if (St[b]->p[St[b]->n] != 0) /* else the cleared zeros are exact */
+                motion_block(pp, St[b], n6, k1, ss->Phi, NPd, pn, b ? -1.0 : 1.0, Y, NPl, live,
+                             yn, to[b], nl);
     }
     eomi_free(al, live);
     eomi_free(al, Y);

@@ -340,7 +340,8 @@ int eomi_eqs_build_sparse(const eomi_model *m, eomi_eqs *e)
 
 void eomi_eqs_free(const eomi_allocator *al, eomi_eqs *e)
 {
-    la_sp *sp[] = {&e->sJ, &e->sJnh, &e->sH, &e->sKs, &e->sM, &e->sKe, &e->sK, &e->sC, &e->sV};
+    la_sp *sp[] = {&e->sJ, &e->sJnh, &e->sH, &e->sKs, &e->sM, &e->sKe, &e->sK, &e->sC, &e->sV,
+                  &e->sMt, &e->sKt, &e->sCt};
     for (size_t i = 0; i < sizeof sp / sizeof sp[0]; i++)
         la_sp_free(al, sp[i]);
     la_trip_free(al, &e->tKe);

@@ -61,6 +61,9 @@ typedef struct eomi_eqs {
     la_sp sJ, sJnh, sH;         /* J, J_nh, H (rows[] of these sets stay NULL) */
     la_sp sKs;                  /* block-diagonal K_s */
     la_sp sM, sKe, sK, sC, sV;  /* M0 + M_e, K_e, K, C, V */
+    la_sp sMt, sKt, sCt;        /* M^T, K^T, C^T: formed by the assembly without
+                                 * nonholonomic rows (n2_alias), read again by
+                                 * coordinates_sparse.c; else empty */
     la_trip tKe, tK;            /* K_e and the load + tangent stiffness, until K is formed */
     la_sqr qJ;                  /* A E = Q R for A = J^T */
     double *N1own;              /* N1's storage: dense orthonormalise(D null(J D));

@@ -475,15 +475,12 @@ typedef struct projector {
     int nonly;
     int rows_only;
     int finite; /* every entry written to A and E so far is finite */
-    la_sp Vt, Kt, Ct, Mt; /* the transposes of the non-zero ones (rows_only) */
+    la_sp Vt; /* V's transpose (rows_only); K's, C's and M's are e's (sKt, ...) */
 } projector;
 
 static void projector_free(const eomi_allocator *al, projector *pr)
 {
     la_sp_free(al, &pr->Vt);
-    la_sp_free(al, &pr->Kt);
-    la_sp_free(al, &pr->Ct);
-    la_sp_free(al, &pr->Mt);
 }
 
 static int sp_zero(const la_sp *A)
@@ -491,7 +488,9 @@ static int sp_zero(const la_sp *A)
     return A->p[A->n] == 0;
 }
 
-static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector *pr)
+/* K's, C's and M's transposes go to e (freed with it): coordinates_sparse.c
+ * reads them again. */
+static int projector_init(const eomi_allocator *al, eomi_eqs *e, projector *pr)
 {
     memset(pr, 0, sizeof *pr);
     pr->finite = 1;
@@ -501,8 +500,8 @@ static int projector_init(const eomi_allocator *al, const eomi_eqs *e, projector
     if (pr->rows_only &&
         /* every transpose, an empty one too (O(rows)): a product may still
          * be asked of an empty K or C beside a nonzero term */
-        (la_sp_transpose(al, &e->sV, &pr->Vt) || la_sp_transpose(al, &e->sK, &pr->Kt) ||
-         la_sp_transpose(al, &e->sC, &pr->Ct) || la_sp_transpose(al, &e->sM, &pr->Mt)))
+        (la_sp_transpose(al, &e->sV, &pr->Vt) || la_sp_transpose(al, &e->sK, &e->sKt) ||
+         la_sp_transpose(al, &e->sC, &e->sCt) || la_sp_transpose(al, &e->sM, &e->sMt)))
         return EOM_ERR_NOMEM;
     return EOM_OK;
 }
@@ -644,12 +643,12 @@ static void block_columns(const eomi_eqs *e, const projector *pr, const bases *b
         return;
     }
     if (Rw)
-        product(e, pr, kind == COLS_KC ? &e->sC : &e->sM, kind == COLS_KC ? &pr->Ct : &pr->Mt,
+        product(e, pr, kind == COLS_KC ? &e->sC : &e->sM, kind == COLS_KC ? &e->sCt : &e->sMt,
                 nc, Rw, 0.0, X);
     else if (!(kind == COLS_KC && part0))
         memset(X, 0, len * sizeof *X);
     if (kind == COLS_KC && part0)
-        product(e, pr, &e->sK, &pr->Kt, nc, N1, Rw ? 1.0 : 0.0, X);
+        product(e, pr, &e->sK, &e->sKt, nc, N1, Rw ? 1.0 : 0.0, X);
 }
 
 /* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
