@@ -915,7 +915,7 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
     }
 }
 
-static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, work *w)
+static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
@@ -998,7 +998,7 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)) ||
         (st = combination(m, ss, &w)))
         goto done;
-    if ((st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part)) < 0)
+    if ((st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part)))
         goto done;
     st = transform(m, e, ss, &w);
 done:

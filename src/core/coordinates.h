@@ -35,12 +35,14 @@ typedef struct eomi_partition {
                    * other rows it reaches */
     int nrows, nd; /* their count; of the others */
     int *mark;    /* per row of N1: its position (>= 0), -2 a row of D, -1 none */
+    int *live;    /* eomi_partition_end's scratch (nd), in rows' block */
 } eomi_partition;
 
-/* 1 (pp active) when the route applies to the change of states of co
+/* Sets pp->active when the route applies to the change of states of co
  * (positions all body motions: ng = 0 coordinate items; unit kinematic
  * rows; the structured storage with Phi = [N1 0], no nonholonomic rows, no
- * reference motion); 0 when it does not apply; < 0 an error. */
+ * reference motion); EOM_OK, or an error (pp then holds nothing).  The
+ * caller frees pp (eomi_partition_free) either way. */
 int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi_ss *ss,
                          const eomi_coords *co, int ng, int unit, eomi_partition *pp);
 /* Zeroes the motion blocks of A (rows k1:k1+k2, columns 0:k1+k2) and E
@@ -48,10 +50,10 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
  * write exact zeros there and eomi_partition_end forms them. */
 void eomi_partition_clear(eomi_ss *ss, int k1, int k2);
 /* Writes Phi' = [N_P 0] and the motion blocks M', -N_P^T K N_P and
- * -N_P^T C N_P, given T^-1 (Ti, ld nr) and the norms tn of its columns;
- * frees pp. */
+ * -N_P^T C N_P, given T^-1 (Ti, ld nr) and the norms tn of its columns
+ * (pp's live is its scratch; pp stays the caller's to free). */
 int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
-                       const double *Ti, int nr, const double *tn, eomi_partition *pp);
+                       const double *Ti, int nr, const double *tn, const eomi_partition *pp);
 void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp);
 
 /* coordinates.c's helpers that coordinates_sparse.c shares: the 2-norms

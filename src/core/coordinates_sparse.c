@@ -33,10 +33,12 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
                           eomi_partition *pp)
 {
     int n6 = e->n6, k1 = co->k1, nreach = e->qJ.nreach;
-    pp->rows = eomi_alloc(al, ((size_t)nreach + n6 + 1) * sizeof *pp->rows);
+    /* rows (nreach), mark (n6), live (nd <= nreach) */
+    pp->rows = eomi_alloc(al, ((size_t)2 * nreach + n6 + 1) * sizeof *pp->rows);
     if (!pp->rows)
         return EOM_ERR_NOMEM;
     int *picked = pp->rows + nreach; /* per row of N1: its position, -2 in D, else -1 */
+    pp->live = picked + n6;
     for (int r = 0; r < n6; r++)
         picked[r] = -1;
     for (int i = 0; i < k1; i++)
@@ -57,25 +59,24 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
     return n == nreach ? EOM_OK : EOMI_FALLBACK; /* a pick outside the reach: not N1's row */
 }
 
+/* Two conditions of the route hold by the others and are not tested: the
+ * velocities are the positions' rates in their order (co->vel[j] = j:
+ * choose_velocities picks so with unit kinematic rows), and E(k1:, 0:k1)
+ * is zero (without reference motion, V = 0, W is exactly zero and that
+ * block is not formed: storage_sparse.c's zero_columns). */
 int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi_ss *ss,
                          const eomi_coords *co, int ng, int unit, eomi_partition *pp)
 {
-    int k1 = co->k1, nl = ss->nl;
     memset(pp, 0, sizeof *pp);
-    if (!unit || !e->sparse || !e->n2_alias || !e->sMt.p || !ss->phi_n1 || ng != 0 || !e->qJ.reach ||
-        e->sV.p[e->sV.n] != 0 || !la_is_zero(co->k2, k1, ss->E + k1, nl))
-        return 0;
-    for (int j = 0; j < co->k2; j++)
-        if (co->vel[j] != j)
-            return 0;
+    if (!unit || !e->sparse || !e->n2_alias || !e->sMt.p || !ss->phi_n1 || ng != 0 ||
+        !e->qJ.reach || e->sV.p[e->sV.n] != 0)
+        return EOM_OK;
     int st = partition_rows(al, e, co, pp);
-    if (st) {
-        eomi_free(al, pp->rows);
-        pp->rows = NULL;
-        return st == EOMI_FALLBACK ? 0 : st;
-    }
-    pp->active = 1;
-    return 1;
+    if (st)
+        eomi_partition_free(al, pp);
+    else
+        pp->active = 1;
+    return st == EOMI_FALLBACK ? EOM_OK : st;
 }
 
 /* Phi' = [N_P 0]: N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, kept packed for
@@ -91,7 +92,7 @@ static void basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi,
         for (int t = 0; t < nd; t++)
             ND[t + (size_t)c * nd] = Phi[D[t] + (size_t)c * n6];
     eomi_row_norms(nd, k1, ND, nd, norm);
-    la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd > 0 ? nd : 1);
+    la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
     for (int c = 0; c < k1; c++) {
         double *col = Phi + (size_t)c * n6;
@@ -123,7 +124,9 @@ static int live_rows(int n, int k1, int nd, const double *Y, int *live)
  * diagonal entries are not negative (a mass matrix whose D rows are the
  * translations of bodies located at their mass centres): then
  * N_P^T S N_P = S(P, P) + NPd^T diag(S(D, D)) NPd, a symmetric rank-k
- * update of the exact S(P, P).  St = S^T (its columns are S's rows). */
+ * update of the exact S(P, P).  S(P, P) is taken as symmetric (M is; only
+ * the lower triangle is formed and mirrored, and exact_form symmetrises M'
+ * afterwards).  St = S^T (its columns are S's rows). */
 static int diagonal_on_d(const eomi_partition *pp, const la_sp *St)
 {
     for (int t = 0; t < pp->nrows; t++) {
@@ -148,7 +151,7 @@ static double diagonal(const la_sp *St, int r)
     return 0;
 }
 
-/* out (k1 x k1, ld) = alpha N_P^T S N_P, given St = S^T (the assembly's,
+/* out (k1 x k1, ld) = N_P^T S N_P (S = M: is_mass) or -N_P^T S N_P, given St = S^T (the assembly's,
  * eomi_eqs' sMt, sKt, sCt): Y = S N_P on the partition's rows
  * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
  * NPd^T Y(k1:, :) over the rows of Y that are not zero (gathered into
@@ -156,11 +159,12 @@ static double diagonal(const la_sp *St, int r)
  * diagonal on D (diagonal_on_d), the lower triangle of the rank-k update
  * of sqrt(S(r, r)) NPd(r, :) mirrored -- with the round-off test of the
  * whole product (over its nrows terms; pn the norms of N_P's columns). */
-static void motion_block(const eomi_partition *pp, const la_sp *St, int n6, int k1,
-                         const double *NP, const double *NPd, const double *pn, double alpha,
-                         double *Y, double *NPl, int *live, double *yn, double *out, int ld)
+static void motion_block(const eomi_partition *pp, const la_sp *St, int is_mass, int n6, int k1,
+                         const double *NP, const double *NPd, const double *pn, double *Y,
+                         double *NPl, double *yn, double *out, int ld)
 {
-    int n = pp->nrows, nd = pp->nd, sym = alpha > 0 && diagonal_on_d(pp, St);
+    int n = pp->nrows, nd = pp->nd, *live = pp->live, sym = is_mass && diagonal_on_d(pp, St);
+    double alpha = is_mass ? 1.0 : -1.0;
     la_sp_mul_rows_packed(St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
     eomi_column_norms(n, k1, Y, n, yn);
     for (int c = 0; c < k1; c++)
@@ -204,20 +208,20 @@ void eomi_partition_clear(eomi_ss *ss, int k1, int k2)
 }
 
 int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
-                       const double *Ti, int nr, const double *tn, eomi_partition *pp)
+                       const double *Ti, int nr, const double *tn, const eomi_partition *pp)
 {
     int n6 = e->n6, nl = ss->nl, n = pp->nrows, nd = pp->nd;
-    /* ND (nd x k1) and then Y (n x k1) share one block; NPl the live rows
-     * of NPd */
-    double *Y = la_scratch(al, (size_t)n * k1 + 1);
-    double *NPd = la_scratch(al, (size_t)2 * nd * k1 + 3 * (size_t)(n + k1) + 1);
-    int *live = eomi_alloc(al, ((size_t)nd + 1) * sizeof *live);
+    /* ND (nd x k1) and then Y (n x k1) share one block; NPd, NPl (the
+     * live rows of NPd, nd x k1 at most) and the norms of ND's rows (nd),
+     * N_P's columns (pn, k1) and Y's (yn, k1) another */
+    double *Y = la_scratch(al, (size_t)n * k1);
+    double *NPd = la_scratch(al, (size_t)2 * nd * k1 + nd + 2 * (size_t)k1);
     int st = EOM_ERR_NOMEM;
-    if (Y && NPd && live) {
+    if (Y && NPd) {
         double *NPl = NPd + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
-        double *pn = norm + n + k1, *yn = pn + n + k1;
+        double *pn = norm + nd, *yn = pn + k1;
         basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
-        eomi_column_norms(nd, k1, NPd, nd > 0 ? nd : 1, pn);
+        eomi_column_norms(nd, k1, NPd, nd, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);
         const la_sp *St[3] = {&e->sMt, &e->sKt, &e->sCt};
@@ -225,19 +229,16 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
         st = EOM_OK;
         for (int b = 0; b < 3; b++)
             if (St[b]->p[St[b]->n] != 0) /* else the cleared zeros are exact */
-                motion_block(pp, St[b], n6, k1, ss->Phi, NPd, pn, b ? -1.0 : 1.0, Y, NPl, live,
-                             yn, to[b], nl);
+                motion_block(pp, St[b], b == 0, n6, k1, ss->Phi, NPd, pn, Y, NPl, yn, to[b], nl);
     }
-    eomi_free(al, live);
     eomi_free(al, Y);
     eomi_free(al, NPd);
-    eomi_partition_free(al, pp);
     return st;
 }
 
 void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp)
 {
     eomi_free(al, pp->rows);
-    pp->rows = NULL;
+    pp->rows = pp->mark = pp->live = NULL;
     pp->active = 0;
 }
