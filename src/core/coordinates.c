@@ -952,8 +952,10 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = apply(&r, 'L', nl, ns, ss->A, nl, w->L, &l, kinematic);
     if (!st)
         st = apply(&r, 'L', nl, ss->nin, ss->B, nl, w->L, &l, FORM_ALL);
-    if (!st && part)
+    if (!st && part) {
         st = eomi_partition_end(al, e, ss, w->k1, w->G, w->nr, g.norm, &w->part);
+        ss->partitioned = !st;
+    }
     if (!st)
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)

@@ -21,6 +21,8 @@ typedef struct eomi_ss {
                             * whatever rewrites them clears it */
     int phi_n1;            /* Phi's first k1 columns are e->N1 (W was consistent): the
                             * coordinate picks kept with N1's factorisation apply */
+    int partitioned;       /* the physical states took the coordinate partitioning's
+                            * route (coordinates_sparse.c): told to tests only */
 } eomi_ss;
 
 /* Eliminates the constraints of e and forms A, B, C, D, E and Phi.  On the

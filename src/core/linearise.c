@@ -190,6 +190,7 @@ static int make_result(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     r->dims[EOM_DIM_CONSTRAINTS] = e->nrow[ROWS_CONSTRAINT];
     r->dims[EOM_DIM_NH_CONSTRAINTS] = e->nrow[ROWS_NH];
     r->dims[EOM_DIM_DOF] = ss->dof;
+    r->partitioned = ss->partitioned;
     r->dims[EOM_DIM_ITEMS] = sys->item_count;
     take_matrix(sys, r, EOM_A, &ss->A, ns, ns);
     take_matrix(sys, r, EOM_B, &ss->B, ns, ni);

@@ -101,6 +101,11 @@ long eomi_result_pick_reuses(const eom_result *r)
     return n;
 }
 
+int eomi_result_partitioned(const eom_result *r)
+{
+    return r && r->partitioned;
+}
+
 void eom_result_free(eom_result *r)
 {
     if (r)

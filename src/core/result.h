@@ -34,6 +34,7 @@ struct eom_result {
      * eom_linearise_into on this result (equations.h), or NULL; owns its
      * allocator, and is not among the blocks eomi_result_release gives. */
     struct eomi_factor_cache *factors;
+    int partitioned; /* the physical states took the coordinate partitioning's route */
 };
 
 /* A zeroed result whose blocks are allocated by work and freed by owner
@@ -56,5 +57,8 @@ long eomi_result_factor_reuses(const eom_result *r);
 /* How many took the physical coordinates' picks kept beside it
  * (equations.h, eomi_kept_picks). */
 long eomi_result_pick_reuses(const eom_result *r);
+/* Whether r's physical states took the coordinate partitioning's route
+ * (coordinates_sparse.c; tests: which models take it). */
+int eomi_result_partitioned(const eom_result *r);
 
 #endif

@@ -20,6 +20,16 @@
  * results bit-identical to the fresh ones.  The dense
  * products T^-T (N1^T K N1) T^-1 this route replaced left K' 1.1e-12 of
  * its largest entry off on chain_100 and 2.2e-12 on chain_160.
+ * Each chain must take the route (the structured path, and the route
+ * itself: eomi_result_partitioned).  Beyond the chain (whose M is diagonal
+ * on the translations D, K has no live rows there and C is zero), three
+ * variants against the dense path (EOMI_PATH_DENSE, the products of
+ * coordinates.c alone) to 1e-12 of each matrix's largest entry, with the
+ * same state names: an inertance between two links (M couples D to D and
+ * to P: the dgemm branch of M'), vertical springs with dampers at some
+ * links' centres (K and C with live rows, 0 < nl < nd), both on the route,
+ * and a coordinate item, a link's rotation (off the route: its position is
+ * not one of the bodies' own motions).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -28,6 +38,8 @@
 #include <string.h>
 
 #include "chain_model.h"
+#include "core/equations.h"
+#include "core/result.h"
 #include "eom/eom.h"
 #include "test_util.h"
 
@@ -114,6 +126,14 @@ static void errors(const eom_result *r, int n, const int *link, int io, double e
     err[3] = io ? dC / max_abs(nout, ns, C) : 0;
 }
 
+/* An item's ends: (x, 0, 0) and (x, 0.1 l, 0), a line along y. */
+static void y_line(double x, double *location1, double *location2)
+{
+    location1[0] = location2[0] = x;
+    location1[1] = location1[2] = location2[2] = 0;
+    location2[1] = 0.1 * L_LINK;
+}
+
 /* The torque on the last link (twist about y against the ground) and the
  * two sensors (z of a link's centre against the ground). */
 static void add_io(eom_system *s, int n)
@@ -127,9 +147,7 @@ static void add_io(eom_system *s, int n)
     a.body1 = last;
     a.body2 = "ground";
     a.twist = 1;
-    a.location1[0] = a.location2[0] = (n - 1) * L_LINK;
-    a.location1[1] = a.location1[2] = a.location2[2] = 0;
-    a.location2[1] = 0.1 * L_LINK;
+    y_line((n - 1) * L_LINK, a.location1, a.location2);
     CHECK(eom_add_actuator(s, &a) == EOM_OK);
     const char *body[2] = {last, mid};
     int link[2] = {n - 1, n / 2};
@@ -161,8 +179,10 @@ static void check_chain(int n, int io)
     if (io)
         add_io(s, n);
     eom_result *r = NULL, *again = NULL;
-    CHECK(eom_linearise(s, &r) == EOM_OK);
+    int used = 0;
+    CHECK(eomi_linearise_used(s, EOMI_PATH_AUTO, &r, &used) == EOM_OK);
     CHECK(eom_linearise(s, &again) == EOM_OK);
+    CHECK_MSG(used && eomi_result_partitioned(r), "chain_%d: not on the partitioning's route", n);
     int *link = malloc(sizeof *link * (size_t)n);
     CHECK_MSG(r && eom_result_dimension(r, EOM_DIM_STATES) == 2 * n + io && links(r, n, link),
               "chain_%d: the states are not the link rotations and their rates", n);
@@ -177,11 +197,105 @@ static void check_chain(int n, int io)
     /* the kept factorisation and picks: the same bits */
     CHECK(eom_linearise_into(s, again) == EOM_OK && eom_linearise_into(s, again) == EOM_OK);
     CHECK_MSG(same(r, again, EOM_A) && same(r, again, EOM_E) && same(r, again, EOM_PHI) &&
-                  same(r, again, EOM_C),
+                  same(r, again, EOM_C) && eomi_result_partitioned(again),
               "chain_%d: the reused result differs from the fresh one", n);
     free(link);
     eom_result_free(r);
     eom_result_free(again);
+    eom_system_free(s);
+}
+
+/* A spring from (x, 0, 0) on body1 to (x, 0, dz) on body2 (along z). */
+static void add_spring(eom_system *s, const char *name, int link1, int link2, double x, double dz,
+                       double stiff, double damp, double inertia)
+{
+    char b1[32], b2[32];
+    snprintf(b1, sizeof b1, "link%d", link1);
+    snprintf(b2, sizeof b2, link2 < 0 ? "ground" : "link%d", link2);
+    eom_spring_desc d;
+    eom_spring_init(&d);
+    d.name = name;
+    d.body1 = b1;
+    d.body2 = b2;
+    d.location1[0] = d.location2[0] = x;
+    d.location1[1] = d.location1[2] = d.location2[1] = 0;
+    d.location2[2] = dz;
+    d.stiffness = stiff;
+    d.damping = damp;
+    d.inertia = inertia;
+    CHECK(eom_add_spring(s, &d) == EOM_OK);
+}
+
+/* The largest |X - Y| over X's largest entry. */
+static double rel_diff(const eom_result *a, const eom_result *b, eom_matrix which)
+{
+    int m, n, mb, nb;
+    const double *x = eom_result_matrix(a, which, &m, &n);
+    const double *y = eom_result_matrix(b, which, &mb, &nb);
+    if (m != mb || n != nb)
+        return INFINITY;
+    double d = 0;
+    for (size_t i = 0; i < (size_t)m * n; i++)
+        d = fmax(d, fabs(x[i] - y[i]));
+    return d / max_abs(m, n, x);
+}
+
+/* s on the structured path (taking the partitioning's route or not, as
+ * route says) against the dense path: the same state names, A, E and Phi
+ * to 1e-12 of each one's largest entry. */
+static void against_dense(eom_system *s, const char *what, int route)
+{
+    eom_result *sp = NULL, *de = NULL;
+    int used = 0;
+    CHECK(eomi_linearise_used(s, EOMI_PATH_SPARSE, &sp, &used) == EOM_OK && used);
+    CHECK(eomi_linearise_path(s, EOMI_PATH_DENSE, &de) == EOM_OK);
+    if (!sp || !de)
+        return;
+    CHECK_MSG(eomi_result_partitioned(sp) == route, "%s: the route %s", what,
+              route ? "not taken" : "taken");
+    int ns = eom_result_dimension(sp, EOM_DIM_STATES), names = 1;
+    CHECK(ns == eom_result_dimension(de, EOM_DIM_STATES));
+    for (int i = 0; i < ns && names; i++)
+        names = strcmp(eom_result_state_name(sp, i), eom_result_state_name(de, i)) == 0;
+    double dA = rel_diff(de, sp, EOM_A), dE = rel_diff(de, sp, EOM_E),
+           dP = rel_diff(de, sp, EOM_PHI);
+    printf("%s: against the dense path |A| %.2g, |E| %.2g, |Phi| %.2g of their largest\n", what, dA,
+           dE, dP);
+    CHECK_MSG(names && dA <= 1e-12 && dE <= 1e-12 && dP <= 1e-12,
+              "%s: names %d, A %.3g, E %.3g, Phi %.3g", what, names, dA, dE, dP);
+    eom_result_free(sp);
+    eom_result_free(de);
+}
+
+static void variants(int n)
+{
+    eom_system *s = chain_build(n, L_LINK, MASS, STIFF);
+    /* on link 3 at 3.5 l (its centre) to a point of link 4 (0.5 l from
+     * its centre): M couples z_3, z_4 and ry_4 */
+    add_spring(s, "inerter", 3, 4, 3.5 * L_LINK, 0.1 * L_LINK, 0, 0, 0.3 * MASS);
+    against_dense(s, "inertance", 1);
+    eom_system_free(s);
+    s = chain_build(n, L_LINK, MASS, STIFF);
+    for (int i = 2; i < n; i += 7) { /* at link centres: K and C live on a few z rows */
+        char name[32];
+        snprintf(name, sizeof name, "support%d", i);
+        add_spring(s, name, i, -1, (i + 0.5) * L_LINK, 0.1 * L_LINK, 50 * STIFF, 3.0, 0);
+    }
+    against_dense(s, "springs and dampers", 1);
+    eom_system_free(s);
+    s = chain_build(n, L_LINK, MASS, STIFF);
+    char mid[32];
+    snprintf(mid, sizeof mid, "link%d", n / 2);
+    eom_coordinate_desc c;
+    eom_coordinate_init(&c);
+    c.name = "th_mid";
+    c.body1 = mid;
+    c.body2 = "ground";
+    y_line((n / 2 + 0.5) * L_LINK, c.location1, c.location2);
+    c.twist = 1; /* the link's rotation: a pick without ties (a vertical stretch
+                  * leaves a tie between links that the two paths break apart) */
+    CHECK(eom_add_coordinate(s, &c) == EOM_OK);
+    against_dense(s, "coordinate item", 0);
     eom_system_free(s);
 }
 
@@ -192,5 +306,6 @@ int main(void)
     for (int i = 0; i < 4; i++)
         for (int io = 0; io < 2; io++)
             check_chain(chains[i], io);
+    variants(30);
     return test_summary("perf_partition");
 }
