@@ -328,6 +328,26 @@ done:
     return status;
 }
 
+/* exp(A delta) = I + A delta and int_0^delta exp(A s) ds = delta I +
+ * A delta^2 / 2 when |A delta| < 2^-500: the terms left out are below
+ * 2^-1000 of the norm.  MB05ND's integral there has a relative error
+ * near eps / |A delta| (all of it at |A delta| < eps), and no rescaling
+ * helps: A 2^-k and delta 2^k have the same product (ZOH of a = -1e-320
+ * at dt = 0.01 gave Bd = 0). */
+static void small_step(int n, double delta, const double *A, double *F, double *H)
+{
+    for (size_t i = 0; i < (size_t)n * n; i++) {
+        F[i] = A[i] * delta;
+        if (H)
+            H[i] = F[i] * (0.5 * delta);
+    }
+    for (int i = 0; i < n; i++) {
+        F[i + (size_t)i * n] += 1.0;
+        if (H)
+            H[i + (size_t)i * n] += delta;
+    }
+}
+
 int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
                 double *H)
 {
@@ -335,6 +355,10 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
         return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
     if (!isfinite(delta) || !finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
         return EOM_ERR_NUMERICAL;
+    if (la_maxabs(n, n, A, n) * fabs(delta) < 0x1p-500) {
+        small_step(n, delta, A, F, H);
+        return EOM_OK;
+    }
     /* exp(A delta) depends on the product alone: far from unit size (A
      * subnormal, or near overflow) MB05ND gets A 2^-k and delta 2^k
      * (exact), and its H = int_0^(delta 2^k) exp(A 2^-k s) ds is 2^k H */
