@@ -122,14 +122,17 @@ static int dc_gain(const eomi_allocator *al, int n, int m, int p, const double *
     /* _work variants, workspace from al: LAPACKE's own allocations would
      * bypass the caller's allocator (and print when they fail). */
     double *work = X + (size_t)n * m;
-    double anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, A, n, NULL);
+    /* k from the largest modulus: the 1-norm of entries near DBL_MAX
+     * overflows (nothing would be scaled); the norm of the condition test
+     * is taken on the scaled matrix (the same as A's at k = 0) */
     double small = eoma_min_nonzero(n, m, B, n, eoma_min_nonzero(n, n, A, n, INFINITY));
-    int k = eoma_range_exponent(anorm, small);
+    int k = eoma_range_exponent(la_maxabs(n, n, A, n), small);
     for (size_t i = 0; i < (size_t)n * n; i++)
         LU[i] = ldexp(A[i], -k);
     for (size_t i = 0; i < (size_t)n * m; i++)
         X[i] = ldexp(B[i], -k);
-    if (la_lu_conditioned(n, LU, n, piv, ldexp(anorm, -k), 1e3 * n * DBL_EPSILON, work, piv + n))
+    double anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, LU, n, NULL);
+    if (la_lu_conditioned(n, LU, n, piv, anorm, 1e3 * n * DBL_EPSILON, work, piv + n))
         goto done;
     if (m > 0 && LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, m, LU, n, piv, X, n) != 0)
         goto done;

@@ -55,17 +55,29 @@ static void scale_vec_pow2(int len, double *x, size_t inc, int e)
         x[i * inc] = ldexp(x[i * inc], e);
 }
 
-/* A / 4^k, B / 2^k, C / 2^k with 4^k nearest ||A||_1; returns k. */
-static int scale_time(int n, int m, int p, double *A, double *B, double *C, int ldc)
+/* ||A 2^-e||_1 of the n x n A */
+static double norm1_pow2(int n, const double *A, int e)
 {
     double na = 0.0;
     for (int j = 0; j < n; j++) {
         double c = 0.0;
         for (int i = 0; i < n; i++)
-            c += fabs(A[i + (size_t)j * n]);
+            c += ldexp(fabs(A[i + (size_t)j * n]), -e);
         na = fmax(na, c);
     }
-    int k = na > 0.0 && isfinite(na) ? (int)lround(log2(na) / 2.0) : 0;
+    return na;
+}
+
+/* A / 4^k, B / 2^k, C / 2^k with 4^k nearest ||A||_1; returns k.  A
+ * norm that overflows (entries near DBL_MAX) is taken on A 2^-64 (exact):
+ * left unscaled, such an A made TB01PD find no state at all. */
+static int scale_time(int n, int m, int p, double *A, double *B, double *C, int ldc)
+{
+    int e = 0;
+    double na = norm1_pow2(n, A, 0);
+    if (!isfinite(na))
+        na = norm1_pow2(n, A, e = 64);
+    int k = na > 0.0 && isfinite(na) ? (int)lround((log2(na) + e) / 2.0) : 0;
     for (int j = 0; j < n; j++) {
         scale_vec_pow2(n, A + (size_t)j * n, 1, -2 * k);
         scale_vec_pow2(p, C + (size_t)j * ldc, 1, -k);
