@@ -236,7 +236,8 @@ typedef enum eom_eigen_property {
     EOM_NATURAL_FREQUENCY_HZ, /* |l| / 2 pi; 0 for a zero root */
     EOM_DAMPING_RATIO,        /* -Re l / |l|: +-1 for real roots, NaN for 0 */
     EOM_TIME_CONSTANT,        /* -1 / Re l (s): negative when unstable,
-                                 +Inf when Re l = 0 or beyond DBL_MAX */
+                                 +Inf when Re l = 0, +-Inf (the sign of
+                                 -1 / Re l) beyond DBL_MAX */
     EOM_WAVELENGTH,           /* 2 pi / |Im l| (s): +Inf for real roots
                                  or beyond DBL_MAX */
     EOM_EIGEN_ERROR_BOUND     /* round-off bound on |l - exact l| (1/s, absolute):

@@ -45,8 +45,8 @@ static int alloc_eigen(eom_analysis *an, int neig, int ncoord)
     return EOM_OK;
 }
 
-/* The time constant and the wavelength are +Inf where they exceed DBL_MAX
- * (a root below 1 / DBL_MAX); the damping ratio of a root far from unit
+/* The time constant is +-Inf (the sign of -1 / Re l) and the wavelength
+ * +Inf where they exceed DBL_MAX (a root below 1 / DBL_MAX); the damping ratio of a root far from unit
  * size is formed on the root 2^-k (exact, the range rule): the modulus
  * of a subnormal root rounds on the subnormal grid. */
 static void properties(eom_analysis *an)
