@@ -17,14 +17,17 @@
  *   entries span 2^-1000 .. 2^1000, through eom_analyse (every part),
  *   eom_ss_minimal, eom_ss_explicit, eom_ss_freqresp, eom_ss_simulate and
  *   eom_ss_discretise.  G(s) = g G0(s / rho) (rho, g powers of 2): with
- *   EOM_OK every output is finite (but the documented +Inf of a time
- *   constant or wavelength beyond DBL_MAX), the eigenvalues are rho times
+ *   EOM_OK every output is finite (but the documented infinity of a time
+ *   constant, of the sign of -1 / Re l, or of a wavelength beyond DBL_MAX), the eigenvalues are rho times
  *   the closed form (block-triangular A), the damping ratios the same,
  *   and the zeros / rho, the gain, the Hankel singular values, the step
  *   response, G(j rho w), y(t / rho) and the Markov parameters of the
  *   discrete system at dt / rho, all over g, are those of the unit system;
  *   where they are representable, the parts must succeed;
- * - the SLICOT wrappers and the exponential refuse NaN and infinity.
+ * - the SLICOT wrappers and the exponential refuse NaN and infinity;
+ * - the zero-order hold of a = -1e-320 at dt = 0.01 and 1e-4 (Bd = dt b),
+ *   the gain 2 of a system whose A's 1-norm overflows (closed form), and
+ *   the time constant -Inf of an unstable root 1e-320.
  * An alarm fails the test if any of it hangs again.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
@@ -264,9 +267,12 @@ static void check_eigen(const sys_case *c, const eom_analysis *an)
         CHECK_MSG(fabs(zeta[i] + exact[2 * i] / r) <= 1e-12,
                   "%s: damping ratio %d: %.17g", case_name, i, zeta[i]);
         CHECK_MSG(isfinite(fn[i]) && isfinite(zeta[i]), "%s: property %d", case_name, i);
-        /* +Inf only where 1 / |Re l| or 2 pi / |Im l| exceeds DBL_MAX */
+        /* an infinity only where 1 / |Re l| or 2 pi / |Im l| exceeds
+         * DBL_MAX, of the sign of -1 / Re l */
         CHECK_MSG(isfinite(tc[i]) || fabs(l[2 * i]) < 1.0 / DBL_MAX, "%s: time constant %d",
                   case_name, i);
+        CHECK_MSG(isfinite(tc[i]) || tc[i] == (l[2 * i] > 0.0 ? -INFINITY : INFINITY),
+                  "%s: time constant %d = %g", case_name, i, tc[i]);
         CHECK_MSG(isfinite(wl[i]) || l[2 * i + 1] == 0.0 || fabs(l[2 * i + 1]) < 6.3 / DBL_MAX,
                   "%s: wavelength %d", case_name, i);
     }
@@ -448,6 +454,7 @@ static void compare(const sys_case *c, const measured *o, const measured *ref)
         CHECK_MSG(o->st_gain == EOM_OK, "%s: gain %d", case_name, o->st_gain);
         CHECK_MSG(o->st_zero == EOM_OK, "%s: zeros %d", case_name, o->st_zero);
         CHECK_MSG(o->st_time == EOM_OK, "%s: time responses %d", case_name, o->st_time);
+        CHECK_MSG(o->st_hsv == EOM_OK, "%s: hsv %d", case_name, o->st_hsv);
     }
     if (o->st_zero == EOM_OK && ref->st_zero == EOM_OK) {
         CHECK_MSG(o->nz == ref->nz, "%s: %d zeros, %d at unit scale", case_name, o->nz, ref->nz);
@@ -592,6 +599,76 @@ static void mixed_entries(void)
         check_real_roots(ss, EOM_OK, 3, exact, 1e-12);
 }
 
+/* A one-state unstable root of subnormal size: -1 / Re l is -Inf (the
+ * documented sign of the time constant), not +Inf. */
+static void unstable_subnormal_root(void)
+{
+    double a = 1e-320, b = 1.0, c = 1.0;
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &a, &b, &c, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0; /* the eigenvalues alone */
+    CHECK_STATUS(eom_analyse(ss, &o, &an), EOM_OK);
+    if (an && eom_analysis_eigen_count(an) == 1) {
+        const double *tc = eom_analysis_eigen_property(an, EOM_TIME_CONSTANT);
+        CHECK_MSG(eom_analysis_eigenvalues(an)[0] == a && tc[0] == -INFINITY,
+                  "unstable root %g: time constant %g", eom_analysis_eigenvalues(an)[0], tc[0]);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* Zero-order hold of x' = a x + b u with a = -1e-320 (not a power of 2)
+ * at an ordinary step: Bd = (e^(a dt) - 1) / a b = dt b (1 + a dt / 2 ..)
+ * and Ad = 1 to round-off.  MB05ND's rescaling must keep dt 2^k normal
+ * (a subnormal step kept a few bits; below dt = 5e-4 it was 0). */
+static void zoh_subnormal_a(double dt)
+{
+    double a = -1e-320, b = 3.0, c = 1.0;
+    eom_ss *ss = NULL, *d = NULL;
+    char err[256] = "";
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &a, &b, &c, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    int st = ss ? eom_ss_discretise(ss, dt, EOM_DISCRETE_ZOH, &d, err, sizeof err) : -1;
+    CHECK_MSG(st == EOM_OK, "ZOH of a = %g, dt = %g: %d (%s)", a, dt, st, err);
+    if (d) {
+        int r, k;
+        const double *Ad = eom_ss_matrix(d, EOM_A, &r, &k), *Bd = eom_ss_matrix(d, EOM_B, &r, &k);
+        CHECK_MSG(fabs(Bd[0] - dt * b) <= 1e-12 * dt * b && fabs(Ad[0] - 1.0) <= 1e-15,
+                  "ZOH of a = %g, dt = %g: Ad = %.17g, Bd = %.17g, dt b = %.17g", a, dt, Ad[0],
+                  Bd[0], dt * b);
+    }
+    eom_ss_free(d);
+    eom_ss_free(ss);
+}
+
+/* A nonsingular A whose entries are near DBL_MAX (its 1-norm overflows):
+ * x1' = -x x1 + x u, x2' = x x1 - x x2 / 2, y = x2 has the gain 2 at
+ * rest (x1 = u, x2 = 2 x1; closed form), not +Inf (the condition test
+ * on an infinite norm) nor 0 (the minimal realisation found no state). */
+static void gain_near_dbl_max(void)
+{
+    double x = 0.75 * DBL_MAX;
+    double A[4] = {-x, x, 0.0, -0.5 * x}, B[2] = {x, 0.0}, C[2] = {0.0, 1.0}, D[1] = {0.0};
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(2, 1, 1, A, B, C, D, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = EOM_ANALYSE_MINIMAL | EOM_ANALYSE_GAIN;
+    CHECK_STATUS(eom_analyse(ss, &o, &an), EOM_OK);
+    if (an) {
+        int r = 0, k = 0;
+        const double *g = eom_analysis_gain(an, &r, &k);
+        int st = eom_analysis_status(an, EOM_ANALYSE_GAIN);
+        CHECK_MSG(st == EOM_OK && r == 1 && k == 1 && g && fabs(g[0] - 2.0) <= 1e-12,
+                  "gain near DBL_MAX: status %d, %g", st, g && r == 1 && k == 1 ? g[0] : NAN);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
     alarm(120); /* a hang is a failure, not a stalled suite */
@@ -608,5 +685,9 @@ int main(void)
     sweep();
     mixed_entries();
     index_two_pencil();
+    unstable_subnormal_root();
+    zoh_subnormal_a(0.01);
+    zoh_subnormal_a(1e-4);
+    gain_near_dbl_max();
     return test_summary("analysis_extremes");
 }
