@@ -167,7 +167,10 @@ double eoma_min_nonzero(int m, int n, const double *M, int ld, double small);
  * exp([A B; 0 0] h) is scaled down (B h 2^-j, the block of the result
  * 2^j times it, exact: a diagonal similarity), given amax = max |A h| and
  * bmax = max |B h|: 0 unless bmax exceeds 2^30 max(amax, 1), where
- * scaling and squaring would square exp(A h / 2^s), rounded to I, away. */
+ * scaling and squaring would square exp(A h / 2^s), rounded to I, away.
+ * Inside [2^-500, 2^500] too, on purpose (not the range rule): MB05ND's
+ * error grows with the squarings B h asks for (exp([-1 1e10; 0 0]) came
+ * out 3e-9 off unscaled, to round-off scaled). */
 int eoma_input_block_exponent(double amax, double bmax);
 
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]
