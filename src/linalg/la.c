@@ -129,6 +129,13 @@ double la_maxabs(int m, int n, const double *A, int lda)
     return r;
 }
 
+void la_ldexp(int m, int n, double *M, int ld, int e)
+{
+    for (int j = 0; M && e && j < n; j++)
+        for (int i = 0; i < m; i++)
+            M[i + (size_t)j * ld] = ldexp(M[i + (size_t)j * ld], e);
+}
+
 void la_negate(int m, int n, double *A, int lda)
 {
     for (int j = 0; j < n; j++)
@@ -790,28 +797,12 @@ int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double 
     return EOM_OK;
 }
 
-/* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
- * of X with each row scaled by a power of two to about unit length (exact,
- * undone on inv's columns; the test below then does not depend on the
- * units of the rows): EOM_ERR_NUMERICAL when the reciprocal 1-norm
- * condition number (from the computed inverse) is not above n eps, or
- * when a row's norm is subnormal or the inverse overflows (the
- * picks make X well conditioned: physical coordinates,
- * src/core/coordinates.c). */
 static double sumsq_over(int k, const double *x, size_t inc, double big)
 {
     double s = 0.0;
     for (int i = 0; x && i < k; i++)
         s += (x[i * inc] / big) * (x[i * inc] / big);
     return s;
-}
-
-static double maxabs_strided(int k, const double *x, size_t inc)
-{
-    double big = 0.0;
-    for (int i = 0; x && i < k; i++)
-        big = fmax(big, fabs(x[i * inc]));
-    return big;
 }
 
 double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y, size_t incy)
@@ -825,12 +816,23 @@ double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y,
      * 2^-120 of it */
     if (isfinite(s + t) && s + t >= 0x1p-900)
         return sqrt(s + t);
-    double big = fmax(maxabs_strided(k, x, incx), maxabs_strided(l, y, incy));
+    /* la_maxabs over k "columns" of one row: the entries inc apart; x or
+     * y NULL with a count (a D not given) is empty */
+    double big = fmax(x ? la_maxabs(1, k, x, (int)incx) : 0.0,
+                      y ? la_maxabs(1, l, y, (int)incy) : 0.0);
     if (!(big > 0.0) || !isfinite(big))
         return big;
     return big * sqrt(sumsq_over(k, x, incx, big) + sumsq_over(l, y, incy, big));
 }
 
+/* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
+ * of X with each row scaled by a power of two to about unit length (exact,
+ * undone on inv's columns; the test below then does not depend on the
+ * units of the rows): EOM_ERR_NUMERICAL when the reciprocal 1-norm
+ * condition number (from the computed inverse) is not above n eps, or
+ * when a row's norm is subnormal or the inverse overflows (the
+ * picks make X well conditioned: physical coordinates,
+ * src/core/coordinates.c). */
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv, int ld)
 {
     lapack_int lwork = (lapack_int)n * 64;

@@ -100,7 +100,11 @@ double la_row_norm(int k, const double *r, int ld);
  * either NULL when empty: sqrt of the plain sums of squares (x's, then
  * y's: la_row_norm's bits for x alone) where they neither overflow nor
  * underflow, else the sums over the entries divided by the largest
- * modulus (a norm near DBL_MAX may then still round to infinity). */
+ * modulus (a norm near DBL_MAX may then still round to infinity).  The
+ * scaled path is taken when the plain sum overflows or falls below
+ * 2^-900 (norms below 2^-450): not the analysis layer's [2^-500, 2^500]
+ * range rule, only how the norm is computed, with the plain sum's bits
+ * wherever it is used. */
 double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y, size_t incy);
 /* v (k) := v minus its part in the span of the np orthonormal columns of
  * Q (k x np): classical Gram-Schmidt, done twice for accuracy. */
@@ -120,6 +124,11 @@ void la_copy(int m, int n, const double *A, int lda, double *B, int ldb);
 
 /* Largest absolute entry. */
 double la_maxabs(int m, int n, const double *A, int lda);
+/* M (m x n, ld) := M 2^e, entry by entry with ldexp: exact where a factor
+ * 2^e formed on its own would leave the double range (|e| > 1023); a
+ * vector x of len entries inc apart is the 1 x len matrix of ld inc.
+ * Nothing when M is NULL or e is 0. */
+void la_ldexp(int m, int n, double *M, int ld, int e);
 /* A = -A (m x n). */
 void la_negate(int m, int n, double *A, int lda);
 /* 1 when none of the n entries of x is an infinity or a NaN. */
