@@ -409,8 +409,7 @@ static int time_responses(eom_analysis *an, const eom_ss *s, const eom_analysis_
         return status;
     }
     la_copy(n, m, Ex + (size_t)n * na, na, Bd, n);
-    for (size_t i = 0; jb && i < nm; i++)
-        Bd[i] = ldexp(Bd[i], jb);
+    la_ldexp(n, m, Bd, n, jb);
     memcpy(Xi, s->B, nm * sizeof *Xi);
     memset(Xs, 0, nm * sizeof *Xs);
     for (int k = 0; k < nt; k++) {

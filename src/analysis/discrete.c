@@ -186,9 +186,8 @@ static int foh_build(const eomi_allocator *al, const eom_ss *ex, foh_step *s, do
         s->Ma[(n + i) + (size_t)(n + m + i) * na] = 1.0 / h;
     s->h = h;
     int status = eoma_mb05nd(al, na, h, s->Ma, s->Fa, NULL);
-    for (int j = n; jb && !status && j < na; j++)
-        for (int i = 0; i < n; i++)
-            s->Fa[i + (size_t)j * na] = ldexp(s->Fa[i + (size_t)j * na], jb);
+    if (!status)
+        la_ldexp(n, na - n, s->Fa + (size_t)n * na, na, jb);
     return status;
 }
 

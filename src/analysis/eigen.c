@@ -693,8 +693,7 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
      * Schur form would round on the subnormal grid, or near overflow) the
      * roots are those of 2^-ts M, scaled back below (exact) */
     int ts = eoma_range_exponent(la_maxabs(r, r, w.M, r), eoma_min_nonzero(r, r, w.M, r, INFINITY));
-    for (size_t i = 0; ts && i < rr; i++)
-        w.M[i] = ldexp(w.M[i], -ts);
+    la_ldexp(r, r, w.M, r, -ts);
     /* the pencil decides how many; the explicit A where they are */
     double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
     int budget;
@@ -719,11 +718,9 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
         status = error_bounds(al, &w, lo, hi, lo + k, bound);
     if (status)
         goto done;
-    for (int i = 0; ts && i < r; i++) {
-        w.wr[i] = ldexp(w.wr[i], ts);
-        w.wi[i] = ldexp(w.wi[i], ts);
-        bound[i] = ldexp(bound[i], ts);
-    }
+    la_ldexp(r, 1, w.wr, r, ts);
+    la_ldexp(r, 1, w.wi, r, ts);
+    la_ldexp(r, 1, bound, r, ts);
     snap_real_parts(&w, bound);
     status = store_eigenvalues(an, &w, bound, nstruct, want_modes, ex->ncoord, idx);
     if (status)
@@ -757,10 +754,8 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
      * 2^(ka - ke) times theirs */
     int ka = eoma_range_exponent(la_maxabs(n, n, A, n), eoma_min_nonzero(n, n, A, n, INFINITY));
     int ke = eoma_range_exponent(la_maxabs(n, n, E, n), eoma_min_nonzero(n, n, E, n, INFINITY));
-    for (size_t i = 0; (ka || ke) && i < nn; i++) {
-        A[i] = ldexp(A[i], -ka);
-        E[i] = ldexp(E[i], -ke);
-    }
+    la_ldexp(n, n, A, n, -ka);
+    la_ldexp(n, n, E, n, -ke);
     double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, A, n, NULL);
     double ne = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, E, n, NULL);
     status = n > 0 ? eoma_dggev(al, n, want_modes, A, n, E, n, ar, ai, be, VR) : EOM_OK;

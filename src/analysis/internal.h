@@ -123,6 +123,16 @@ void eoma_sort_complex(double *z, int n);
 /* Same, also permuting idx (n ints) alongside. */
 void eoma_sort_complex_idx(double *z, int *idx, int n);
 
+/* Are the matrices of (A, E, B, C, D) finite (any NULL or empty one
+ * passes; A and E n x n, B n x m, C p x n with leading dimension ldc, D
+ * p x m)?  The one check of every SLICOT wrapper (slicot.c): on a NaN or
+ * an infinity TB01ID's and TB01PD's scaling loops never end (a NaN norm
+ * fails every comparison that stops them), LAPACK's DLASCL under AB13AD's
+ * Schur form prints through XERBLA, and TG01FD, AB08ND and MB05ND return
+ * INFO = 0 with garbage; the wrappers refuse such input
+ * (EOM_ERR_NUMERICAL). */
+int eoma_finite_system(int n, int m, int p, const double *A, const double *E,
+                       const double *B, const double *C, int ldc, const double *D);
 /* 1 when every entry of ss's A, B, C, D and E is finite. */
 int eoma_ss_finite(const eom_ss *ss);
 

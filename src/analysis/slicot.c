@@ -50,32 +50,13 @@ extern void mb05nd_(const f_int *n, const double *delta, const double *a, const 
 static int imax(int a, int b) { return a > b ? a : b; }
 static int imin(int a, int b) { return a < b ? a : b; }
 
-/* Are the matrices of (A, E, B, C, D) finite (any NULL or empty one
- * passes; A and E n x n, B n x m, C p x n with leading dimension ldc, D
- * p x m)?  The one check of every wrapper: on a NaN or an infinity
- * TB01ID's and TB01PD's scaling loops never end (a NaN norm fails every
- * comparison that stops them), LAPACK's DLASCL under AB13AD's Schur form
- * prints through XERBLA, and TG01FD, AB08ND and MB05ND return INFO = 0
- * with garbage; the wrappers refuse such input (EOM_ERR_NUMERICAL). */
-static int finite_system(int n, int m, int p, const double *A, const double *E,
-                         const double *B, const double *C, int ldc, const double *D)
-{
-    size_t nn = (size_t)n * n;
-    int finite = (!A || la_all_finite(nn, A)) && (!E || la_all_finite(nn, E)) &&
-                 (!B || la_all_finite((size_t)n * m, B)) &&
-                 (!D || la_all_finite((size_t)p * m, D));
-    for (int j = 0; finite && C && p > 0 && j < n; j++)
-        finite = la_all_finite((size_t)p, C + (size_t)j * imax(1, ldc));
-    return finite;
-}
-
 int eoma_tg01fd(const eomi_allocator *al, int n, int m, int p, double *A, double *E,
                 double *B, double *C, double *Z, double tol, int *ranke, int *rnka22)
 {
     *ranke = *rnka22 = 0;
     if (n == 0)
         return EOM_OK;
-    if (!finite_system(n, m, p, A, E, B, C, p, NULL))
+    if (!eoma_finite_system(n, m, p, A, E, B, C, p, NULL))
         return EOM_ERR_NUMERICAL;
     f_int l = n, nn = n, mm = m, pp = p, lda = n, lde = n, ldb = imax(1, n), ldc = imax(1, p);
     f_int ldq = 1, ldz = n, rk = 0, rk22 = 0, info = 0;
@@ -110,7 +91,7 @@ int eoma_tb01pd(const eomi_allocator *al, int n, int m, int p, double *A, double
     int mp = imax(m, p);
     if (ldb < imax(1, n) || ldc < imax(1, mp))
         return EOM_ERR_ARGUMENT;
-    if (!finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
+    if (!eoma_finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
         return EOM_ERR_NUMERICAL;
     f_int nn = n, mm = m, pp = p, lda = n, lb = ldb, lc = ldc, r = 0, info = 0;
     f_int ldwork = imax(1, n + imax(n, 3 * mp)) + 64 * n;
@@ -137,7 +118,7 @@ int eoma_tb01id(const char *job, int n, int m, int p, double *A, double *B, doub
 {
     if (n == 0)
         return EOM_OK;
-    if (!finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
+    if (!eoma_finite_system(n, m, p, A, NULL, B, C, ldc, NULL))
         return EOM_ERR_NUMERICAL;
     f_int nn = n, mm = m, pp = p, lda = n, ldb = n, lc = imax(1, ldc), info = 0;
     double maxred = 0.0, dummyb = 0.0, dummyc = 0.0; /* 0: SLICOT's default bound 10 */
@@ -157,14 +138,11 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
     f_int ldwork = imax(1, imax(s, n) + imax(3 * s - 1, n + s)) + 64 * (n + s);
     size_t ni = (size_t)(n + 1) + (size_t)(imax(n, m) + 2) + (size_t)(imax(n, p) + 2) +
                 (size_t)(s + 1);
+    *nu = *ninf = 0;
+    if (!eoma_finite_system(n, m, p, A, NULL, B, C, p, D))
+        return EOM_ERR_NUMERICAL;
     f_int *ibuf = eomi_alloc(al, ni * sizeof *ibuf);
     double *dwork = eomi_dalloc(al, (size_t)ldwork);
-    *nu = *ninf = 0;
-    if (!finite_system(n, m, p, A, NULL, B, C, p, D)) {
-        eomi_free(al, ibuf);
-        eomi_free(al, dwork);
-        return EOM_ERR_NUMERICAL;
-    }
     if (!ibuf || !dwork) {
         eomi_free(al, ibuf);
         eomi_free(al, dwork);
@@ -188,14 +166,6 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
     return EOM_OK;
 }
 
-/* M (m x n, ld) times 2^e, entry by entry. */
-static void scale_pow2(int m, int n, double *M, int ld, int e)
-{
-    for (int j = 0; e && j < n; j++)
-        for (int i = 0; i < m; i++)
-            M[i + (size_t)j * ld] = ldexp(M[i + (size_t)j * ld], e);
-}
-
 /* AB13AX on the stable part S (ns x ns, ld lds), b (ns x mc, ld ns) and c
  * (pc x ns, ld pc), under the range rule (internal.h): (S, b, c) and
  * (2^-k S, 2^-k b, c) have the same Hankel singular values (time scaled
@@ -207,18 +177,18 @@ static int hankel_values(int ns, int mc, int pc, double *S, int lds, double *b, 
 {
     double small = eoma_min_nonzero(ns, mc, b, ns, eoma_min_nonzero(ns, ns, S, lds, INFINITY));
     int k = eoma_range_exponent(la_maxabs(ns, ns, S, lds), small);
-    scale_pow2(ns, ns, S, lds, -k);
-    scale_pow2(ns, mc, b, ns, -k);
+    la_ldexp(ns, ns, S, lds, -k);
+    la_ldexp(ns, mc, b, ns, -k);
     int kb = eoma_range_exponent(la_maxabs(ns, mc, b, ns), eoma_min_nonzero(ns, mc, b, ns, INFINITY));
     int kc = eoma_range_exponent(la_maxabs(pc, ns, c, pc), eoma_min_nonzero(pc, ns, c, pc, INFINITY));
-    scale_pow2(ns, mc, b, ns, -kb);
-    scale_pow2(pc, ns, c, pc, -kc);
+    la_ldexp(ns, mc, b, ns, -kb);
+    la_ldexp(pc, ns, c, pc, -kc);
     f_int nsf = ns, mm = mc, pp = pc, lda = lds, ldb = ns, ldc = pc, inf = 0, lw = ldwork;
     (void)ab13ax_("C", &nsf, &mm, &pp, S, &lda, b, &ldb, c, &ldc, hsv, dwork, &lw, &inf, 1);
     *info = inf;
     if (inf != 0)
         return EOM_ERR_NUMERICAL;
-    scale_pow2(ns, 1, hsv, ns, kb + kc);
+    la_ldexp(ns, 1, hsv, ns, kb + kc);
     return la_all_finite((size_t)ns, hsv) ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
@@ -245,7 +215,7 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
         *info_out = 0;
     if (n == 0 || m == 0 || p == 0)
         return EOM_OK;
-    if (!finite_system(n, m, p, A, NULL, B, C, p, NULL))
+    if (!eoma_finite_system(n, m, p, A, NULL, B, C, p, NULL))
         return EOM_ERR_NUMERICAL;
     size_t nn = (size_t)n * n;
     int mp = imax(m, p);
@@ -353,7 +323,7 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
 {
     if (n <= 0)
         return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
-    if (!isfinite(delta) || !finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
+    if (!isfinite(delta) || !eoma_finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
         return EOM_ERR_NUMERICAL;
     if (la_maxabs(n, n, A, n) * fabs(delta) < 0x1p-500) {
         small_step(n, delta, A, F, H);
@@ -379,14 +349,14 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
     if (iwork && dwork && Hw && (As || !k)) {
         if (As) {
             memcpy(As, A, (size_t)n * n * sizeof *As);
-            scale_pow2(n, n, As, n, -k);
+            la_ldexp(n, n, As, n, -k);
         }
         mb05nd_(&nn, &dk, As ? As : A, &ld, F, &ld, Hw, &ld, &tol, iwork, dwork, &ldwork, &info);
         status = info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
         if (!status)
-            scale_pow2(n, n, Hw, n, -k);
+            la_ldexp(n, n, Hw, n, -k);
         /* exp(A delta) beyond the double range */
-        if (!status && !finite_system(n, 0, 0, F, Hw, NULL, NULL, 0, NULL))
+        if (!status && !eoma_finite_system(n, 0, 0, F, Hw, NULL, NULL, 0, NULL))
             status = EOM_ERR_NUMERICAL;
     }
     eomi_free(al, As);

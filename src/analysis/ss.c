@@ -274,12 +274,21 @@ static int copy_ss_names(eom_ss *dst, const eom_ss *src)
     return fail ? EOM_ERR_NOMEM : EOM_OK;
 }
 
+int eoma_finite_system(int n, int m, int p, const double *A, const double *E,
+                       const double *B, const double *C, int ldc, const double *D)
+{
+    size_t nn = (size_t)n * n;
+    int finite = (!A || la_all_finite(nn, A)) && (!E || la_all_finite(nn, E)) &&
+                 (!B || la_all_finite((size_t)n * m, B)) &&
+                 (!D || la_all_finite((size_t)p * m, D));
+    for (int j = 0; finite && C && p > 0 && j < n; j++)
+        finite = la_all_finite((size_t)p, C + (size_t)j * (ldc > 1 ? ldc : 1));
+    return finite;
+}
+
 int eoma_ss_finite(const eom_ss *ss)
 {
-    size_t n = (size_t)ss->n, m = (size_t)ss->m, p = (size_t)ss->p;
-    return la_all_finite(n * n, ss->A) && la_all_finite(n * n, ss->E) &&
-           la_all_finite(n * m, ss->B) && la_all_finite(p * n, ss->C) &&
-           la_all_finite(p * m, ss->D);
+    return eoma_finite_system(ss->n, ss->m, ss->p, ss->A, ss->E, ss->B, ss->C, ss->p, ss->D);
 }
 
 static int ss_from_matrices(const eomi_allocator *al, int n, int m, int p, const double *A,
@@ -497,12 +506,10 @@ static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, 
     double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
     if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
         frexp(ne / na, &k);
-        for (size_t i = 0; i < (size_t)n * n; i++)
-            A[i] = ldexp(A[i], k);
+        la_ldexp(n, n, A, n, k);
         eoma_equilibrate_pencil(n, A, E, rows, cols, work);
     }
-    for (size_t i = 0; i < (size_t)n * m; i++)
-        B[i] = ldexp(B[i], k);
+    la_ldexp(n, m, B, n, k);
     scale_rows(n, m, B, rows, 0);
     for (int i = 0; i < n; i++)
         cblas_dscal(p, cols[i], C + (size_t)i * p, 1);
@@ -580,10 +587,8 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
         la_gemm('N', 'N', p, m, n2, -1.0, C + (size_t)r * p, p, Y, n2, 1.0, ex->D, p);
     }
     /* back to the time t: x1' = 2^-k (Ae x1 + Be u) */
-    for (size_t i = 0; i < (size_t)r * r; i++)
-        ex->A[i] = ldexp(ex->A[i], -k);
-    for (size_t i = 0; i < (size_t)r * m; i++)
-        ex->B[i] = ldexp(ex->B[i], -k);
+    la_ldexp(r, r, ex->A, r, -k);
+    la_ldexp(r, m, ex->B, r, -k);
     set_identity(ex->E, r);
     ex->is_explicit = 1;
     /* x = Z [I; -X] x1 - Z [0; Y] u = T x1 + U u */
@@ -625,8 +630,7 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
 static void unscale_minimal(eom_ss *mn, int k, const double *ein, const double *eout)
 {
     int n = mn->n, m = mn->m, p = mn->p;
-    for (size_t i = 0; i < (size_t)n * n; i++)
-        mn->A[i] = ldexp(mn->A[i], 2 * k);
+    la_ldexp(n, n, mn->A, n, 2 * k);
     for (int j = 0; j < m; j++)
         for (int i = 0; i < n; i++)
             mn->B[i + (size_t)j * n] = ldexp(mn->B[i + (size_t)j * n], k - (int)ein[j]);

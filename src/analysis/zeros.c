@@ -47,14 +47,6 @@ static int pow2_inverse_exponent(double x)
     return -(int)lround(log2(x));
 }
 
-/* x 2^e, entry by entry: exact where a factor 2^e would itself leave the
- * double range (|e| > 1023, a system whose ||A||_1 is subnormal) */
-static void scale_vec_pow2(int len, double *x, size_t inc, int e)
-{
-    for (int i = 0; x && i < len; i++)
-        x[i * inc] = ldexp(x[i * inc], e);
-}
-
 /* ||A 2^-e||_1 of the n x n A */
 static double norm1_pow2(int n, const double *A, int e)
 {
@@ -78,12 +70,10 @@ static int scale_time(int n, int m, int p, double *A, double *B, double *C, int 
     if (!isfinite(na))
         na = norm1_pow2(n, A, e = 64);
     int k = na > 0.0 && isfinite(na) ? (int)lround((log2(na) + e) / 2.0) : 0;
-    for (int j = 0; j < n; j++) {
-        scale_vec_pow2(n, A + (size_t)j * n, 1, -2 * k);
-        scale_vec_pow2(p, C + (size_t)j * ldc, 1, -k);
-    }
-    for (int j = 0; j < m; j++)
-        scale_vec_pow2(n, B + (size_t)j * n, 1, -k);
+    /* entry by entry (la_ldexp): 4^-k of a subnormal ||A||_1 overflows */
+    la_ldexp(n, n, A, n, -2 * k);
+    la_ldexp(p, n, C, ldc, -k);
+    la_ldexp(n, m, B, n, -k);
     return k;
 }
 
@@ -95,15 +85,15 @@ static void scale_inputs_outputs(int n, int m, int p, double *B, double *C, int 
     for (int j = 0; j < m; j++) {
         double *d = D ? D + (size_t)j * p : NULL;
         int e = pow2_inverse_exponent(la_norm_pair(n, B + (size_t)j * n, 1, p, d, 1));
-        scale_vec_pow2(n, B + (size_t)j * n, 1, e);
-        scale_vec_pow2(p, d, 1, e);
+        la_ldexp(n, 1, B + (size_t)j * n, n, e);
+        la_ldexp(p, 1, d, p, e);
         ein[j] += e;
     }
     for (int i = 0; i < p; i++) {
         double *d = D ? D + i : NULL;
         int e = pow2_inverse_exponent(la_norm_pair(n, C + i, (size_t)ldc, m, d, (size_t)p));
-        scale_vec_pow2(n, C + i, (size_t)ldc, e);
-        scale_vec_pow2(m, d, (size_t)p, e);
+        la_ldexp(1, n, C + i, ldc, e);
+        la_ldexp(1, m, d, p, e);
         eout[i] += e;
     }
 }
