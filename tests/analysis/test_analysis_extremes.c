@@ -228,14 +228,6 @@ typedef struct measured {
 
 static const double w0[NW] = {0.5, 1.0, 3.0}, t0[NSIM] = {0.0, 0.5, 1.5};
 
-static int all_finite(size_t len, const double *x)
-{
-    for (size_t i = 0; x && i < len; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
-}
-
 /* x / 2^e, entry by entry, in place */
 static void unscale(int len, double *x, int e)
 {
@@ -248,7 +240,7 @@ static void check_eigen(const sys_case *c, const eom_analysis *an)
     int n = eom_analysis_eigen_count(an), re = rho_exp(c);
     CHECK_MSG(n == c->n, "%s: %d eigenvalues", case_name, n);
     const double *l = eom_analysis_eigenvalues(an);
-    CHECK_MSG(all_finite(2 * (size_t)n, l), "%s: eigenvalues not finite", case_name);
+    CHECK_MSG(la_all_finite(2 * (size_t)n, l), "%s: eigenvalues not finite", case_name);
     double exact[2 * NMAX];
     closed_form_eigs(c->n, exact);
     /* rho l0, exact data: the subnormal grid (2^-1074) is the floor */
@@ -285,23 +277,23 @@ static void check_finite_parts(const eom_analysis *an)
     int r = 0, k = 0, nf = eom_analysis_freq_count(an), nt = eom_analysis_time_count(an);
     int pm = eom_analysis_dimension(an, EOM_DIM_INPUTS) * eom_analysis_dimension(an, EOM_DIM_OUTPUTS);
     const double *g = eom_analysis_gain(an, &r, &k);
-    CHECK_MSG(all_finite(2 * (size_t)eom_analysis_zero_count(an), eom_analysis_zeros(an)),
+    CHECK_MSG(la_all_finite(2 * (size_t)eom_analysis_zero_count(an), eom_analysis_zeros(an)),
               "%s: zeros", case_name);
     for (int i = 0; i < r * k; i++) /* +Inf: a channel with a pole at 0 */
         CHECK_MSG(!isnan(g[i]) && g[i] != -INFINITY, "%s: gain", case_name);
-    CHECK_MSG(all_finite((size_t)eom_analysis_hsv_count(an), eom_analysis_hsv(an)), "%s: hsv",
+    CHECK_MSG(la_all_finite((size_t)eom_analysis_hsv_count(an), eom_analysis_hsv(an)), "%s: hsv",
               case_name);
-    CHECK_MSG(all_finite((size_t)nf, eom_analysis_frequencies(an)) &&
-                  all_finite(2 * (size_t)pm * nf, eom_analysis_freq_response(an)),
+    CHECK_MSG(la_all_finite((size_t)nf, eom_analysis_frequencies(an)) &&
+                  la_all_finite(2 * (size_t)pm * nf, eom_analysis_freq_response(an)),
               "%s: frequency response", case_name);
-    CHECK_MSG(all_finite((size_t)nt, eom_analysis_times(an)) &&
-                  all_finite((size_t)pm * nt, eom_analysis_impulse(an)) &&
-                  all_finite((size_t)pm * nt, eom_analysis_step(an)),
+    CHECK_MSG(la_all_finite((size_t)nt, eom_analysis_times(an)) &&
+                  la_all_finite((size_t)pm * nt, eom_analysis_impulse(an)) &&
+                  la_all_finite((size_t)pm * nt, eom_analysis_step(an)),
               "%s: time responses", case_name);
     const eom_ss *mn = eom_analysis_minimal(an);
     for (int w = EOM_A; mn && w <= EOM_E; w++) {
         const double *M = eom_ss_matrix(mn, w, &r, &k);
-        CHECK_MSG(all_finite((size_t)r * k, M), "%s: minimal matrix %d", case_name, w);
+        CHECK_MSG(la_all_finite((size_t)r * k, M), "%s: minimal matrix %d", case_name, w);
     }
 }
 
@@ -396,7 +388,7 @@ static void measure_calls(const sys_case *c, const eom_ss *ss, measured *o)
         w[k] = ldexp(w0[k], re);
     o->st_fr = eom_ss_freqresp(ss, NW, w, o->fr, err, sizeof err);
     if (o->st_fr == EOM_OK) {
-        CHECK_MSG(all_finite(2 * (size_t)p * m * NW, o->fr), "%s: G(jw)", case_name);
+        CHECK_MSG(la_all_finite(2 * (size_t)p * m * NW, o->fr), "%s: G(jw)", case_name);
         unscale(2 * p * m * NW, o->fr, ge);
     }
     double t[NSIM], u[2 * NSIM], x[NMAX * NSIM];
@@ -408,7 +400,7 @@ static void measure_calls(const sys_case *c, const eom_ss *ss, measured *o)
                     ? eom_ss_simulate(ss, NSIM, t, m ? u : NULL, NULL, o->y, x, err, sizeof err)
                     : EOM_ERR_ARGUMENT;
     if (o->st_sim == EOM_OK) {
-        CHECK_MSG(all_finite((size_t)p * NSIM, o->y) && all_finite((size_t)c->n * NSIM, x),
+        CHECK_MSG(la_all_finite((size_t)p * NSIM, o->y) && la_all_finite((size_t)c->n * NSIM, x),
                   "%s: simulated y", case_name);
         unscale(p * NSIM, o->y, ge);
     }
