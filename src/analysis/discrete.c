@@ -351,9 +351,14 @@ int eoma_freq_point(const eom_ss *ss, double w, lapack_complex_double *M,
         small = fmin(small, fabs(w) * eoma_min_nonzero(n, n, ss->E, n, INFINITY));
     /* w E itself overflowing: its exponent (small entries may then flush) */
     int s = isinf(we) ? ilogb(w) + ilogb(e) : eoma_range_exponent(we > a ? we : a, small);
+    /* (w E) 2^-s where w E is finite: w 2^-s times E underflowed to 0 for
+     * a large s (the same bits at s = 0) */
     double ws = ldexp(w, -s);
-    for (size_t i = 0; i < (size_t)n * n; i++)
-        M[i] = lapack_make_complex_double(-ldexp(ss->A[i], -s), ws * ss->E[i]);
+    for (size_t i = 0; i < (size_t)n * n; i++) {
+        double wei = w * ss->E[i];
+        M[i] = lapack_make_complex_double(-ldexp(ss->A[i], -s),
+                                          isfinite(wei) ? ldexp(wei, -s) : ws * ss->E[i]);
+    }
     for (size_t i = 0; i < (size_t)n * m; i++)
         X[i] = lapack_make_complex_double(ldexp(ss->B[i], -s), 0.0);
     int singular = n > 0 && LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, m, M, n, piv, X, n) != 0;
