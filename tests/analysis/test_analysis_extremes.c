@@ -661,6 +661,23 @@ static void gain_near_dbl_max(void)
     eom_ss_free(ss);
 }
 
+/* G(j w) of 2^1000 / (j w 2^990 + 2^1000) = 1 / (1 + j w / 1024) at
+ * w = 3e-15: the pencil is solved at 2^-1000 times its size, where
+ * w 2^-1000 alone is subnormal (26 bits); (w E) 2^-1000 is exact. */
+static void freq_small_w_large_pencil(void)
+{
+    double A = -ldexp(1.0, 1000), E = ldexp(1.0, 990), B = ldexp(1.0, 1000), C = 1.0;
+    double w = 3e-15, G[2], r = w / 1024.0;
+    char err[256] = "";
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &A, &B, &C, NULL, &E, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(ss ? eom_ss_freqresp(ss, 1, &w, G, err, sizeof err) : -1, EOM_OK);
+    CHECK_MSG(fabs(G[0] - 1.0 / (1.0 + r * r)) <= 1e-15 &&
+                  fabs(G[1] + r / (1.0 + r * r)) <= 1e-12 * r,
+              "G(j w) = %.17g %+.17gj, closed form %.17g", G[0], G[1], -r / (1.0 + r * r));
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
     alarm(120); /* a hang is a failure, not a stalled suite */
@@ -681,5 +698,6 @@ int main(void)
     zoh_subnormal_a(0.01);
     zoh_subnormal_a(1e-4);
     gain_near_dbl_max();
+    freq_small_w_large_pencil();
     return test_summary("analysis_extremes");
 }
