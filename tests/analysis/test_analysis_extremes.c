@@ -27,7 +27,8 @@
  * - the SLICOT wrappers and the exponential refuse NaN and infinity;
  * - the zero-order hold of a = -1e-320 at dt = 0.01 and 1e-4 (Bd = dt b),
  *   the gain 2 of a system whose A's 1-norm overflows (closed form), and
- *   the time constant -Inf of an unstable root 1e-320.
+ *   the time constant -Inf of an unstable root 1e-320, and G(j w) of a
+ *   pencil at 2^1000 at w = 3e-15 (closed form).
  * An alarm fails the test if any of it hangs again.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
