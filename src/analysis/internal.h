@@ -123,6 +123,16 @@ void eoma_sort_complex(double *z, int n);
 /* Same, also permuting idx (n ints) alongside. */
 void eoma_sort_complex_idx(double *z, int *idx, int n);
 
+/* Are the matrices of (A, E, B, C, D) finite (any NULL or empty one
+ * passes; A and E n x n, B n x m, C p x n with leading dimension ldc, D
+ * p x m)?  The one check of every SLICOT wrapper (slicot.c): on a NaN or
+ * an infinity TB01ID's and TB01PD's scaling loops never end (a NaN norm
+ * fails every comparison that stops them), LAPACK's DLASCL under AB13AD's
+ * Schur form prints through XERBLA, and TG01FD, AB08ND and MB05ND return
+ * INFO = 0 with garbage; the wrappers refuse such input
+ * (EOM_ERR_NUMERICAL). */
+int eoma_finite_system(int n, int m, int p, const double *A, const double *E,
+                       const double *B, const double *C, int ldc, const double *D);
 /* 1 when every entry of ss's A, B, C, D and E is finite. */
 int eoma_ss_finite(const eom_ss *ss);
 
@@ -167,7 +177,10 @@ double eoma_min_nonzero(int m, int n, const double *M, int ld, double small);
  * exp([A B; 0 0] h) is scaled down (B h 2^-j, the block of the result
  * 2^j times it, exact: a diagonal similarity), given amax = max |A h| and
  * bmax = max |B h|: 0 unless bmax exceeds 2^30 max(amax, 1), where
- * scaling and squaring would square exp(A h / 2^s), rounded to I, away. */
+ * scaling and squaring would square exp(A h / 2^s), rounded to I, away.
+ * Inside [2^-500, 2^500] too, on purpose (not the range rule): MB05ND's
+ * error grows with the squarings B h asks for (exp([-1 1e10; 0 0]) came
+ * out 3e-9 off unscaled, to round-off scaled). */
 int eoma_input_block_exponent(double amax, double bmax);
 
 /* Matrix exponential of the n x n matrix A (scaling and squaring, [6/6]

@@ -17,14 +17,18 @@
  *   entries span 2^-1000 .. 2^1000, through eom_analyse (every part),
  *   eom_ss_minimal, eom_ss_explicit, eom_ss_freqresp, eom_ss_simulate and
  *   eom_ss_discretise.  G(s) = g G0(s / rho) (rho, g powers of 2): with
- *   EOM_OK every output is finite (but the documented +Inf of a time
- *   constant or wavelength beyond DBL_MAX), the eigenvalues are rho times
+ *   EOM_OK every output is finite (but the documented infinity of a time
+ *   constant, of the sign of -1 / Re l, or of a wavelength beyond DBL_MAX), the eigenvalues are rho times
  *   the closed form (block-triangular A), the damping ratios the same,
  *   and the zeros / rho, the gain, the Hankel singular values, the step
  *   response, G(j rho w), y(t / rho) and the Markov parameters of the
  *   discrete system at dt / rho, all over g, are those of the unit system;
  *   where they are representable, the parts must succeed;
- * - the SLICOT wrappers and the exponential refuse NaN and infinity.
+ * - the SLICOT wrappers and the exponential refuse NaN and infinity;
+ * - the zero-order hold of a = -1e-320 at dt = 0.01 and 1e-4 (Bd = dt b),
+ *   the gain 2 of a system whose A's 1-norm overflows (closed form), and
+ *   the time constant -Inf of an unstable root 1e-320, and G(j w) of a
+ *   pencil at 2^1000 at w = 3e-15 (closed form).
  * An alarm fails the test if any of it hangs again.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
@@ -225,14 +229,6 @@ typedef struct measured {
 
 static const double w0[NW] = {0.5, 1.0, 3.0}, t0[NSIM] = {0.0, 0.5, 1.5};
 
-static int all_finite(size_t len, const double *x)
-{
-    for (size_t i = 0; x && i < len; i++)
-        if (!isfinite(x[i]))
-            return 0;
-    return 1;
-}
-
 /* x / 2^e, entry by entry, in place */
 static void unscale(int len, double *x, int e)
 {
@@ -245,7 +241,7 @@ static void check_eigen(const sys_case *c, const eom_analysis *an)
     int n = eom_analysis_eigen_count(an), re = rho_exp(c);
     CHECK_MSG(n == c->n, "%s: %d eigenvalues", case_name, n);
     const double *l = eom_analysis_eigenvalues(an);
-    CHECK_MSG(all_finite(2 * (size_t)n, l), "%s: eigenvalues not finite", case_name);
+    CHECK_MSG(la_all_finite(2 * (size_t)n, l), "%s: eigenvalues not finite", case_name);
     double exact[2 * NMAX];
     closed_form_eigs(c->n, exact);
     /* rho l0, exact data: the subnormal grid (2^-1074) is the floor */
@@ -264,9 +260,12 @@ static void check_eigen(const sys_case *c, const eom_analysis *an)
         CHECK_MSG(fabs(zeta[i] + exact[2 * i] / r) <= 1e-12,
                   "%s: damping ratio %d: %.17g", case_name, i, zeta[i]);
         CHECK_MSG(isfinite(fn[i]) && isfinite(zeta[i]), "%s: property %d", case_name, i);
-        /* +Inf only where 1 / |Re l| or 2 pi / |Im l| exceeds DBL_MAX */
+        /* an infinity only where 1 / |Re l| or 2 pi / |Im l| exceeds
+         * DBL_MAX, of the sign of -1 / Re l */
         CHECK_MSG(isfinite(tc[i]) || fabs(l[2 * i]) < 1.0 / DBL_MAX, "%s: time constant %d",
                   case_name, i);
+        CHECK_MSG(isfinite(tc[i]) || tc[i] == (l[2 * i] > 0.0 ? -INFINITY : INFINITY),
+                  "%s: time constant %d = %g", case_name, i, tc[i]);
         CHECK_MSG(isfinite(wl[i]) || l[2 * i + 1] == 0.0 || fabs(l[2 * i + 1]) < 6.3 / DBL_MAX,
                   "%s: wavelength %d", case_name, i);
     }
@@ -279,23 +278,23 @@ static void check_finite_parts(const eom_analysis *an)
     int r = 0, k = 0, nf = eom_analysis_freq_count(an), nt = eom_analysis_time_count(an);
     int pm = eom_analysis_dimension(an, EOM_DIM_INPUTS) * eom_analysis_dimension(an, EOM_DIM_OUTPUTS);
     const double *g = eom_analysis_gain(an, &r, &k);
-    CHECK_MSG(all_finite(2 * (size_t)eom_analysis_zero_count(an), eom_analysis_zeros(an)),
+    CHECK_MSG(la_all_finite(2 * (size_t)eom_analysis_zero_count(an), eom_analysis_zeros(an)),
               "%s: zeros", case_name);
     for (int i = 0; i < r * k; i++) /* +Inf: a channel with a pole at 0 */
         CHECK_MSG(!isnan(g[i]) && g[i] != -INFINITY, "%s: gain", case_name);
-    CHECK_MSG(all_finite((size_t)eom_analysis_hsv_count(an), eom_analysis_hsv(an)), "%s: hsv",
+    CHECK_MSG(la_all_finite((size_t)eom_analysis_hsv_count(an), eom_analysis_hsv(an)), "%s: hsv",
               case_name);
-    CHECK_MSG(all_finite((size_t)nf, eom_analysis_frequencies(an)) &&
-                  all_finite(2 * (size_t)pm * nf, eom_analysis_freq_response(an)),
+    CHECK_MSG(la_all_finite((size_t)nf, eom_analysis_frequencies(an)) &&
+                  la_all_finite(2 * (size_t)pm * nf, eom_analysis_freq_response(an)),
               "%s: frequency response", case_name);
-    CHECK_MSG(all_finite((size_t)nt, eom_analysis_times(an)) &&
-                  all_finite((size_t)pm * nt, eom_analysis_impulse(an)) &&
-                  all_finite((size_t)pm * nt, eom_analysis_step(an)),
+    CHECK_MSG(la_all_finite((size_t)nt, eom_analysis_times(an)) &&
+                  la_all_finite((size_t)pm * nt, eom_analysis_impulse(an)) &&
+                  la_all_finite((size_t)pm * nt, eom_analysis_step(an)),
               "%s: time responses", case_name);
     const eom_ss *mn = eom_analysis_minimal(an);
     for (int w = EOM_A; mn && w <= EOM_E; w++) {
         const double *M = eom_ss_matrix(mn, w, &r, &k);
-        CHECK_MSG(all_finite((size_t)r * k, M), "%s: minimal matrix %d", case_name, w);
+        CHECK_MSG(la_all_finite((size_t)r * k, M), "%s: minimal matrix %d", case_name, w);
     }
 }
 
@@ -390,7 +389,7 @@ static void measure_calls(const sys_case *c, const eom_ss *ss, measured *o)
         w[k] = ldexp(w0[k], re);
     o->st_fr = eom_ss_freqresp(ss, NW, w, o->fr, err, sizeof err);
     if (o->st_fr == EOM_OK) {
-        CHECK_MSG(all_finite(2 * (size_t)p * m * NW, o->fr), "%s: G(jw)", case_name);
+        CHECK_MSG(la_all_finite(2 * (size_t)p * m * NW, o->fr), "%s: G(jw)", case_name);
         unscale(2 * p * m * NW, o->fr, ge);
     }
     double t[NSIM], u[2 * NSIM], x[NMAX * NSIM];
@@ -402,7 +401,7 @@ static void measure_calls(const sys_case *c, const eom_ss *ss, measured *o)
                     ? eom_ss_simulate(ss, NSIM, t, m ? u : NULL, NULL, o->y, x, err, sizeof err)
                     : EOM_ERR_ARGUMENT;
     if (o->st_sim == EOM_OK) {
-        CHECK_MSG(all_finite((size_t)p * NSIM, o->y) && all_finite((size_t)c->n * NSIM, x),
+        CHECK_MSG(la_all_finite((size_t)p * NSIM, o->y) && la_all_finite((size_t)c->n * NSIM, x),
                   "%s: simulated y", case_name);
         unscale(p * NSIM, o->y, ge);
     }
@@ -448,6 +447,7 @@ static void compare(const sys_case *c, const measured *o, const measured *ref)
         CHECK_MSG(o->st_gain == EOM_OK, "%s: gain %d", case_name, o->st_gain);
         CHECK_MSG(o->st_zero == EOM_OK, "%s: zeros %d", case_name, o->st_zero);
         CHECK_MSG(o->st_time == EOM_OK, "%s: time responses %d", case_name, o->st_time);
+        CHECK_MSG(o->st_hsv == EOM_OK, "%s: hsv %d", case_name, o->st_hsv);
     }
     if (o->st_zero == EOM_OK && ref->st_zero == EOM_OK) {
         CHECK_MSG(o->nz == ref->nz, "%s: %d zeros, %d at unit scale", case_name, o->nz, ref->nz);
@@ -592,6 +592,93 @@ static void mixed_entries(void)
         check_real_roots(ss, EOM_OK, 3, exact, 1e-12);
 }
 
+/* A one-state unstable root of subnormal size: -1 / Re l is -Inf (the
+ * documented sign of the time constant), not +Inf. */
+static void unstable_subnormal_root(void)
+{
+    double a = 1e-320, b = 1.0, c = 1.0;
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &a, &b, &c, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0; /* the eigenvalues alone */
+    CHECK_STATUS(eom_analyse(ss, &o, &an), EOM_OK);
+    if (an && eom_analysis_eigen_count(an) == 1) {
+        const double *tc = eom_analysis_eigen_property(an, EOM_TIME_CONSTANT);
+        CHECK_MSG(eom_analysis_eigenvalues(an)[0] == a && tc[0] == -INFINITY,
+                  "unstable root %g: time constant %g", eom_analysis_eigenvalues(an)[0], tc[0]);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* Zero-order hold of x' = a x + b u with a = -1e-320 (not a power of 2)
+ * at an ordinary step: Bd = (e^(a dt) - 1) / a b = dt b (1 + a dt / 2 ..)
+ * and Ad = 1 to round-off.  MB05ND's rescaling must keep dt 2^k normal
+ * (a subnormal step kept a few bits; below dt = 5e-4 it was 0). */
+static void zoh_subnormal_a(double dt)
+{
+    double a = -1e-320, b = 3.0, c = 1.0;
+    eom_ss *ss = NULL, *d = NULL;
+    char err[256] = "";
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &a, &b, &c, NULL, NULL, 0, NULL, &ss), EOM_OK);
+    int st = ss ? eom_ss_discretise(ss, dt, EOM_DISCRETE_ZOH, &d, err, sizeof err) : -1;
+    CHECK_MSG(st == EOM_OK, "ZOH of a = %g, dt = %g: %d (%s)", a, dt, st, err);
+    if (d) {
+        int r, k;
+        const double *Ad = eom_ss_matrix(d, EOM_A, &r, &k), *Bd = eom_ss_matrix(d, EOM_B, &r, &k);
+        CHECK_MSG(fabs(Bd[0] - dt * b) <= 1e-12 * dt * b && fabs(Ad[0] - 1.0) <= 1e-15,
+                  "ZOH of a = %g, dt = %g: Ad = %.17g, Bd = %.17g, dt b = %.17g", a, dt, Ad[0],
+                  Bd[0], dt * b);
+    }
+    eom_ss_free(d);
+    eom_ss_free(ss);
+}
+
+/* A nonsingular A whose entries are near DBL_MAX (its 1-norm overflows):
+ * x1' = -x x1 + x u, x2' = x x1 - x x2 / 2, y = x2 has the gain 2 at
+ * rest (x1 = u, x2 = 2 x1; closed form), not +Inf (the condition test
+ * on an infinite norm) nor 0 (the minimal realisation found no state). */
+static void gain_near_dbl_max(void)
+{
+    double x = 0.75 * DBL_MAX;
+    double A[4] = {-x, x, 0.0, -0.5 * x}, B[2] = {x, 0.0}, C[2] = {0.0, 1.0}, D[1] = {0.0};
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(2, 1, 1, A, B, C, D, NULL, 0, NULL, &ss), EOM_OK);
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = EOM_ANALYSE_MINIMAL | EOM_ANALYSE_GAIN;
+    CHECK_STATUS(eom_analyse(ss, &o, &an), EOM_OK);
+    if (an) {
+        int r = 0, k = 0;
+        const double *g = eom_analysis_gain(an, &r, &k);
+        int st = eom_analysis_status(an, EOM_ANALYSE_GAIN);
+        CHECK_MSG(st == EOM_OK && r == 1 && k == 1 && g && fabs(g[0] - 2.0) <= 1e-12,
+                  "gain near DBL_MAX: status %d, %g", st, g && r == 1 && k == 1 ? g[0] : NAN);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
+/* G(j w) of 2^1000 / (j w 2^990 + 2^1000) = 1 / (1 + j w / 1024) at
+ * w = 3e-15: the pencil is solved at 2^-1000 times its size, where
+ * w 2^-1000 alone is subnormal (26 bits); (w E) 2^-1000 is exact. */
+static void freq_small_w_large_pencil(void)
+{
+    double A = -ldexp(1.0, 1000), E = ldexp(1.0, 990), B = ldexp(1.0, 1000), C = 1.0;
+    double w = 3e-15, G[2], r = w / 1024.0;
+    char err[256] = "";
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &A, &B, &C, NULL, &E, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(ss ? eom_ss_freqresp(ss, 1, &w, G, err, sizeof err) : -1, EOM_OK);
+    CHECK_MSG(fabs(G[0] - 1.0 / (1.0 + r * r)) <= 1e-15 &&
+                  fabs(G[1] + r / (1.0 + r * r)) <= 1e-12 * r,
+              "G(j w) = %.17g %+.17gj, closed form %.17g", G[0], G[1], -r / (1.0 + r * r));
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
     alarm(120); /* a hang is a failure, not a stalled suite */
@@ -608,5 +695,10 @@ int main(void)
     sweep();
     mixed_entries();
     index_two_pencil();
+    unstable_subnormal_root();
+    zoh_subnormal_a(0.01);
+    zoh_subnormal_a(1e-4);
+    gain_near_dbl_max();
+    freq_small_w_large_pencil();
     return test_summary("analysis_extremes");
 }
