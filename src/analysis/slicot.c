@@ -298,24 +298,60 @@ done:
     return status;
 }
 
-/* exp(A delta) = I + A delta and int_0^delta exp(A s) ds = delta I +
- * A delta^2 / 2 when |A delta| < 2^-500: the terms left out are below
- * 2^-1000 of the norm.  MB05ND's integral there has a relative error
- * near eps / |A delta| (all of it at |A delta| < eps), and no rescaling
- * helps: A 2^-k and delta 2^k have the same product (ZOH of a = -1e-320
- * at dt = 0.01 gave Bd = 0). */
-static void small_step(int n, double delta, const double *A, double *F, double *H)
+/* ||A delta||_1 up to which short_step takes the place of MB05ND: there
+ * MB05ND's integral has a relative error near eps / ||A delta|| (64 eps
+ * at the bound, 1e-9 at 1e-8, all of it below eps: ZOH at small steps
+ * was silently off), and the series needs at most 8 products. */
+#define SHORT_STEP_NORM 0x1p-6
+
+static double norm1(int n, const double *X)
 {
-    for (size_t i = 0; i < (size_t)n * n; i++) {
-        F[i] = A[i] * delta;
-        if (H)
-            H[i] = F[i] * (0.5 * delta);
+    double big = 0.0;
+    for (int j = 0; j < n; j++) {
+        double c = 0.0;
+        for (int i = 0; i < n; i++)
+            c += fabs(X[i + (size_t)j * n]);
+        big = c > big ? c : big;
     }
-    for (int i = 0; i < n; i++) {
-        F[i + (size_t)i * n] += 1.0;
+    return big;
+}
+
+/* exp(X) = sum_k X^k / k! and int_0^delta exp(A s) ds = delta sum_k
+ * X^k / (k + 1)! for X = A delta with ||X||_1 <= SHORT_STEP_NORM, the
+ * terms summed until they fall below eps / 4 of the leading I (the term
+ * k is at most 2^-6k / k!): exact to round-off, for any size of A and
+ * delta (A 1e-320 at delta 0.01 too). */
+static int short_step(const eomi_allocator *al, int n, double delta, const double *A, double *F,
+                      double *H)
+{
+    size_t nn = (size_t)n * n;
+    double *T = eomi_dalloc(al, 3 * nn); /* the term X^k / k!, X, the next term */
+    if (!T)
+        return EOM_ERR_NOMEM;
+    double *X = T + nn, *next = X + nn;
+    for (size_t i = 0; i < nn; i++) {
+        X[i] = A[i] * delta;
+        T[i] = F[i] = 0.0;
         if (H)
-            H[i + (size_t)i * n] += delta;
+            H[i] = 0.0;
     }
+    for (int i = 0; i < n; i++)
+        T[i + (size_t)i * n] = 1.0;
+    for (int k = 0; k < 30; k++) {
+        for (size_t i = 0; i < nn; i++) {
+            F[i] += T[i];
+            if (H)
+                H[i] += T[i] / (k + 1);
+        }
+        if (norm1(n, T) <= 0.25 * DBL_EPSILON)
+            break;
+        la_gemm('N', 'N', n, n, n, 1.0 / (k + 1), T, n, X, n, 0.0, next, n);
+        memcpy(T, next, nn * sizeof *T);
+    }
+    for (size_t i = 0; H && i < nn; i++)
+        H[i] *= delta;
+    eomi_free(al, T);
+    return EOM_OK;
 }
 
 int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
@@ -325,10 +361,8 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
         return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
     if (!isfinite(delta) || !eoma_finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
         return EOM_ERR_NUMERICAL;
-    if (la_maxabs(n, n, A, n) * fabs(delta) < 0x1p-500) {
-        small_step(n, delta, A, F, H);
-        return EOM_OK;
-    }
+    if (norm1(n, A) * fabs(delta) <= SHORT_STEP_NORM)
+        return short_step(al, n, delta, A, F, H);
     /* exp(A delta) depends on the product alone: far from unit size (A
      * subnormal, or near overflow) MB05ND gets A 2^-k and delta 2^k
      * (exact), and its H = int_0^(delta 2^k) exp(A 2^-k s) ds is 2^k H */

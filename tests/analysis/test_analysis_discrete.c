@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -83,6 +84,33 @@ static void test_zoh(void)
     CHECK(eom_ss_is_explicit(d));
     eom_ss_free(d);
     eom_ss_free(ss);
+}
+
+/* ZOH at steps short against the system's rates (||A dt|| from 3e-3 to
+ * 3e-12), where MB05ND's integral had a relative error near eps / ||A
+ * dt|| (Bd of a = -1 was 1.6e-11 off at dt = 1e-6, 2.2e-5 at 1e-12): the
+ * one-state systems x' = -l x + u against Ad = e^{-l dt} and Bd =
+ * -expm1(-l dt) / l, each to 4 eps of itself. */
+static void test_zoh_short_steps(void)
+{
+    const double dts[] = {1e-3, 1e-6, 1e-9, 1e-12}, rates[] = {1.0, 3.0};
+    for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++)
+        for (int r = 0; r < 2; r++) {
+            double a = -rates[r], b = 1.0, c = 1.0, l = rates[r];
+            eom_ss *ss = NULL, *d = NULL;
+            CHECK_STATUS(eom_ss_from_matrices(1, 1, 1, &a, &b, &c, NULL, NULL, 0, NULL, &ss),
+                         EOM_OK);
+            CHECK_STATUS(eom_ss_discretise(ss, dts[k], EOM_DISCRETE_ZOH, &d, NULL, 0), EOM_OK);
+            const double *Ad = eom_ss_matrix(d, EOM_A, NULL, NULL);
+            const double *Bd = eom_ss_matrix(d, EOM_B, NULL, NULL);
+            double ad = exp(-l * dts[k]), bd = -expm1(-l * dts[k]) / l;
+            CHECK_MSG(Ad && fabs(Ad[0] - ad) <= 4 * DBL_EPSILON * ad, "dt %g, l %g: Ad = %.17g, "
+                      "want %.17g", dts[k], l, Ad ? Ad[0] : NAN, ad);
+            CHECK_MSG(Bd && fabs(Bd[0] - bd) <= 4 * DBL_EPSILON * bd, "dt %g, l %g: Bd = %.17g, "
+                      "want %.17g", dts[k], l, Bd ? Bd[0] : NAN, bd);
+            eom_ss_free(d);
+            eom_ss_free(ss);
+        }
 }
 
 static void test_tustin(void)
@@ -248,6 +276,7 @@ static void test_errors(void)
 int main(void)
 {
     test_zoh();
+    test_zoh_short_steps();
     test_tustin();
     test_simulate_ramp();
     test_simulate_descriptor();
