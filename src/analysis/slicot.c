@@ -306,14 +306,7 @@ done:
 
 static double norm1(int n, const double *X)
 {
-    double big = 0.0;
-    for (int j = 0; j < n; j++) {
-        double c = 0.0;
-        for (int i = 0; i < n; i++)
-            c += fabs(X[i + (size_t)j * n]);
-        big = c > big ? c : big;
-    }
-    return big;
+    return LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, X, n, NULL);
 }
 
 /* exp(X) = sum_k X^k / k! and int_0^delta exp(A s) ds = delta sum_k
@@ -325,16 +318,16 @@ static int short_step(const eomi_allocator *al, int n, double delta, const doubl
                       double *H)
 {
     size_t nn = (size_t)n * n;
-    double *T = eomi_dalloc(al, 3 * nn); /* the term X^k / k!, X, the next term */
-    if (!T)
+    double *block = eomi_dalloc(al, 3 * nn); /* the term X^k / k!, X, the next term */
+    if (!block)
         return EOM_ERR_NOMEM;
-    double *X = T + nn, *next = X + nn;
-    for (size_t i = 0; i < nn; i++) {
+    double *T = block, *X = T + nn, *next = X + nn;
+    for (size_t i = 0; i < nn; i++)
         X[i] = A[i] * delta;
-        T[i] = F[i] = 0.0;
-        if (H)
-            H[i] = 0.0;
-    }
+    memset(T, 0, nn * sizeof *T);
+    memset(F, 0, nn * sizeof *F);
+    if (H)
+        memset(H, 0, nn * sizeof *H);
     for (int i = 0; i < n; i++)
         T[i + (size_t)i * n] = 1.0;
     for (int k = 0; k < 30; k++) {
@@ -346,11 +339,13 @@ static int short_step(const eomi_allocator *al, int n, double delta, const doubl
         if (norm1(n, T) <= 0.25 * DBL_EPSILON)
             break;
         la_gemm('N', 'N', n, n, n, 1.0 / (k + 1), T, n, X, n, 0.0, next, n);
-        memcpy(T, next, nn * sizeof *T);
+        double *swap = T;
+        T = next;
+        next = swap;
     }
     for (size_t i = 0; H && i < nn; i++)
         H[i] *= delta;
-    eomi_free(al, T);
+    eomi_free(al, block);
     return EOM_OK;
 }
 
