@@ -44,10 +44,13 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
     for (int i = 0; i < k1; i++)
         picked[-1 - co->pos[i]] = i;
     int n = k1;
+    pp->mark = picked;
     for (int t = 0; t < nreach; t++) {
         int r = e->qJ.reach[t];
         if (picked[r] >= 0)
             pp->rows[picked[r]] = r;
+        else if (n == nreach) /* a pick outside the reach took a row's place */
+            return EOMI_FALLBACK;
         else {
             pp->rows[n++] = r;
             picked[r] = -2;
@@ -55,7 +58,6 @@ static int partition_rows(const eomi_allocator *al, const eomi_eqs *e, const eom
     }
     pp->nrows = n;
     pp->nd = n - k1;
-    pp->mark = picked;
     return n == nreach ? EOM_OK : EOMI_FALLBACK; /* a pick outside the reach: not N1's row */
 }
 
