@@ -169,6 +169,9 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
  * normal (INFINITY: none): entries 2^-1000 next to 2^1000 are not
  * flushed to zero. */
 int eoma_range_exponent(double big, double small);
+/* ||A 2^-e||_1 of the n x n A, each entry scaled (exact) before it is
+ * summed: with e = 64, the norm of an A whose own 1-norm overflows. */
+double eoma_norm1_pow2(int n, const double *A, int e);
 /* The smaller of small and the smallest nonzero modulus of the m x n
  * matrix M (ld): chained from small = INFINITY. */
 double eoma_min_nonzero(int m, int n, const double *M, int ld, double small);

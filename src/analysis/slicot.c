@@ -304,9 +304,14 @@ done:
  * was silently off), and the series needs at most 8 products. */
 #define SHORT_STEP_NORM 0x1p-6
 
-static double norm1(int n, const double *X)
+/* ||A delta||_1 <= SHORT_STEP_NORM, also where ||A||_1 overflows (A near
+ * DBL_MAX at a tiny step): then on A 2^-64 and delta 2^64 (exact). */
+static int short_enough(int n, const double *A, double delta)
 {
-    return LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', n, n, X, n, NULL);
+    double na = eoma_norm1_pow2(n, A, 0);
+    if (isfinite(na))
+        return na * fabs(delta) <= SHORT_STEP_NORM;
+    return eoma_norm1_pow2(n, A, 64) * ldexp(fabs(delta), 64) <= SHORT_STEP_NORM;
 }
 
 /* exp(X) = sum_k X^k / k! and int_0^delta exp(A s) ds = delta sum_k
@@ -336,7 +341,7 @@ static int short_step(const eomi_allocator *al, int n, double delta, const doubl
             if (H)
                 H[i] += T[i] / (k + 1);
         }
-        if (norm1(n, T) <= 0.25 * DBL_EPSILON)
+        if (eoma_norm1_pow2(n, T, 0) <= 0.25 * DBL_EPSILON)
             break;
         la_gemm('N', 'N', n, n, n, 1.0 / (k + 1), T, n, X, n, 0.0, next, n);
         double *swap = T;
@@ -356,7 +361,7 @@ int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, 
         return n == 0 ? EOM_OK : EOM_ERR_ARGUMENT;
     if (!isfinite(delta) || !eoma_finite_system(n, 0, 0, A, NULL, NULL, NULL, 0, NULL))
         return EOM_ERR_NUMERICAL;
-    if (norm1(n, A) * fabs(delta) <= SHORT_STEP_NORM)
+    if (short_enough(n, A, delta))
         return short_step(al, n, delta, A, F, H);
     /* exp(A delta) depends on the product alone: far from unit size (A
      * subnormal, or near overflow) MB05ND gets A 2^-k and delta 2^k

@@ -45,9 +45,9 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
 
 /* MB05ND: F = exp(A delta) and (when H is not NULL) H = int_0^delta
  * exp(A s) ds, both n x n (ld n), by Pade with scaling and squaring to
- * the accuracy eps; by I + A delta and delta I + A delta^2 / 2 (exact to
- * round-off) when max |A delta| < 2^-500, where MB05ND's integral loses
- * every bit. */
+ * the accuracy eps; by the Taylor series of both (exact to round-off)
+ * when ||A delta||_1 <= 2^-6, where MB05ND's integral has a relative
+ * error near eps / ||A delta|| (slicot.c, SHORT_STEP_NORM). */
 int eoma_mb05nd(const eomi_allocator *al, int n, double delta, const double *A, double *F,
                 double *H);
 

@@ -101,6 +101,18 @@ int eoma_range_exponent(double big, double small)
     return k;
 }
 
+double eoma_norm1_pow2(int n, const double *A, int e)
+{
+    double na = 0.0;
+    for (int j = 0; j < n; j++) {
+        double c = 0.0;
+        for (int i = 0; i < n; i++)
+            c += ldexp(fabs(A[i + (size_t)j * n]), -e);
+        na = fmax(na, c);
+    }
+    return na;
+}
+
 double eoma_min_nonzero(int m, int n, const double *M, int ld, double small)
 {
     for (int j = 0; j < n; j++)

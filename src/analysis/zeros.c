@@ -47,28 +47,15 @@ static int pow2_inverse_exponent(double x)
     return -(int)lround(log2(x));
 }
 
-/* ||A 2^-e||_1 of the n x n A */
-static double norm1_pow2(int n, const double *A, int e)
-{
-    double na = 0.0;
-    for (int j = 0; j < n; j++) {
-        double c = 0.0;
-        for (int i = 0; i < n; i++)
-            c += ldexp(fabs(A[i + (size_t)j * n]), -e);
-        na = fmax(na, c);
-    }
-    return na;
-}
-
 /* A / 4^k, B / 2^k, C / 2^k with 4^k nearest ||A||_1; returns k.  A
  * norm that overflows (entries near DBL_MAX) is taken on A 2^-64 (exact):
  * left unscaled, such an A made TB01PD find no state at all. */
 static int scale_time(int n, int m, int p, double *A, double *B, double *C, int ldc)
 {
     int e = 0;
-    double na = norm1_pow2(n, A, 0);
+    double na = eoma_norm1_pow2(n, A, 0);
     if (!isfinite(na))
-        na = norm1_pow2(n, A, e = 64);
+        na = eoma_norm1_pow2(n, A, e = 64);
     int k = na > 0.0 && isfinite(na) ? (int)lround((log2(na) + e) / 2.0) : 0;
     /* entry by entry (la_ldexp): 4^-k of a subnormal ||A||_1 overflows */
     la_ldexp(n, n, A, n, -2 * k);
