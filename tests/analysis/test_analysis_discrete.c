@@ -113,6 +113,36 @@ static void test_zoh_short_steps(void)
         }
 }
 
+/* The same on A = [-1 1; 0 -2], B = (0, 1) (non-normal: the series' term
+ * products and column norms matter), whose exp(A t) = [e1, -e1 expm1(-t);
+ * 0, e2] and Bd = (expm1(-t)^2 / 2, -expm1(-2 t) / 2) have no cancelling
+ * terms: to 8 eps of each entry at steps below the switch to MB05ND
+ * (||A t||_1 = 3 t <= 2^-6) and to 128 eps just above it, where MB05ND's
+ * error is near eps / ||A t||. */
+static void test_zoh_short_steps_triangular(void)
+{
+    double A[4] = {-1.0, 0.0, 1.0, -2.0}, B[2] = {0.0, 1.0}, C[2] = {1.0, 0.0};
+    const double dts[] = {1e-7, 0.005, 0.006};
+    for (size_t k = 0; k < sizeof dts / sizeof dts[0]; k++) {
+        double t = dts[k], tol = (3 * t <= 0x1p-6 ? 8 : 128) * DBL_EPSILON;
+        double want_a[4] = {exp(-t), 0.0, -exp(-t) * expm1(-t), exp(-2 * t)};
+        double want_b[2] = {expm1(-t) * expm1(-t) / 2, -expm1(-2 * t) / 2};
+        eom_ss *ss = NULL, *d = NULL;
+        CHECK_STATUS(eom_ss_from_matrices(2, 1, 1, A, B, C, NULL, NULL, 0, NULL, &ss), EOM_OK);
+        CHECK_STATUS(eom_ss_discretise(ss, t, EOM_DISCRETE_ZOH, &d, NULL, 0), EOM_OK);
+        const double *Ad = eom_ss_matrix(d, EOM_A, NULL, NULL);
+        const double *Bd = eom_ss_matrix(d, EOM_B, NULL, NULL);
+        for (int i = 0; Ad && i < 4; i++)
+            CHECK_MSG(fabs(Ad[i] - want_a[i]) <= tol * fabs(want_a[i]), "dt %g: Ad[%d] = %.17g, "
+                      "want %.17g", t, i, Ad[i], want_a[i]);
+        for (int i = 0; Bd && i < 2; i++)
+            CHECK_MSG(fabs(Bd[i] - want_b[i]) <= tol * want_b[i], "dt %g: Bd[%d] = %.17g, want "
+                      "%.17g", t, i, Bd[i], want_b[i]);
+        eom_ss_free(d);
+        eom_ss_free(ss);
+    }
+}
+
 static void test_tustin(void)
 {
     eom_ss *ss = smd_explicit(), *d = NULL;
@@ -277,6 +307,7 @@ int main(void)
 {
     test_zoh();
     test_zoh_short_steps();
+    test_zoh_short_steps_triangular();
     test_tustin();
     test_simulate_ramp();
     test_simulate_descriptor();

@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <lapacke.h>
+
 #include "rel_util.h"
 #include "test_util.h"
 
@@ -39,6 +41,18 @@ void xerbla_(const char *name, const int *info, size_t len)
     fprintf(stderr, "LAPACK's %.*s was called with argument %d illegal\n", (int)len, name,
             *info);
     lapack_illegal_calls++;
+}
+
+/* The trap works: one deliberately illegal call (DGETRI with a workspace
+ * of 0) is counted, not printed by LAPACK's own xerbla_. */
+static void check_trap(void)
+{
+    double a = 1.0, w = 0.0;
+    lapack_int piv = 1;
+    LAPACKE_dgetri_work(LAPACK_COL_MAJOR, 1, &a, 1, &piv, &w, 0);
+    CHECK_MSG(lapack_illegal_calls == 1, "the xerbla_ trap is not in place (%d calls counted)",
+              lapack_illegal_calls);
+    lapack_illegal_calls = 0;
 }
 
 typedef struct outcome {
@@ -439,6 +453,7 @@ static int split(char *line, char **f)
 
 int main(int argc, char **argv)
 {
+    check_trap();
     verbose = getenv("EOM_CORPUS_VERBOSE") && atoi(getenv("EOM_CORPUS_VERBOSE"));
     const char *skip_heavy = getenv("EOM_CORPUS_SKIP_GENERATED");
     const char *manifest = "MANIFEST.tsv";
