@@ -376,11 +376,14 @@ static void wong_matrix(int n, const double *A, const double *E, const double *W
  * LAPACK 9 k instructions, mostly per-call work.  W enters only the rank
  * decisions of the next step, which see its span.  For a regular pencil
  * the x parts are independent (E is injective on W): a column that
- * vanishes (rtol 0: only an exact zero or a NaN is refused) is a
- * numerical failure. */
+ * vanishes (rtol 0: only an exact zero or a NaN is refused), or more
+ * null vectors than states (E W round-off beside A at the rank
+ * tolerance: W has room for n columns), is a numerical failure. */
 static int null_x_basis(const eomi_allocator *al, int n, int c, int d, const double *VT,
                         double *W, double *v)
 {
+    if (d > n)
+        return EOM_ERR_NUMERICAL;
     int *pick = eomi_alloc(al, ((size_t)d + 1) * sizeof *pick), np = 0;
     if (!pick)
         return EOM_ERR_NOMEM;
@@ -698,6 +701,13 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     double tol = o->deflation_tol > 0.0 ? o->deflation_tol : DEFLATION_TOL(r);
     int budget;
     status = pencil_zero_count(al, ss, PENCIL_TOL(ss->n), &budget);
+    if (status == EOM_ERR_NUMERICAL) {
+        /* no count (E W is round-off beside A at the rank tolerance): no
+         * root is taken as structural, each keeps its Schur value and
+         * error bound */
+        budget = 0;
+        status = EOM_OK;
+    }
     if (status)
         goto done;
     if (o->max_structural >= 0 && o->max_structural < budget)

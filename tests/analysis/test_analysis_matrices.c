@@ -2,6 +2,7 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -758,8 +759,41 @@ static void test_pencil_pair(void)
     eom_ss_free(ss);
 }
 
+/* A pencil whose E is negligible beside A on A's null space: A = ones(3)
+ * (rank 1), E = 2^-50 I.  Exactly, its eigenvalues are 0, 0 and 3 2^50
+ * (det(s E - A) = (2^-50 s)^2 (2^-50 s - 3)); at the structural-zero
+ * count's rank tolerance E W is round-off beside A, so the Wong sequence
+ * would count a null space larger than the state space (it wrote past its
+ * basis: the fuzzer found this on a bicycle whose rear axle sat 4 m to its
+ * side).  The count stops there and the eigenvalues come from the pencil. */
+static void test_negligible_e(void)
+{
+    double A[9], E[9] = {0};
+    for (int i = 0; i < 9; i++)
+        A[i] = 1.0;
+    for (int i = 0; i < 3; i++)
+        E[i + 3 * i] = 0x1p-50;
+    eom_ss *ss = NULL;
+    CHECK_STATUS(eom_ss_from_matrices(3, 0, 0, A, NULL, NULL, NULL, E, 0, NULL, &ss), EOM_OK);
+    eom_analysis *an = NULL;
+    CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
+    int n = eom_analysis_eigen_count(an), zeros = 0, big = 0;
+    const double *e = eom_analysis_eigenvalues(an);
+    for (int i = 0; i < n; i++) {
+        double m = hypot(e[2 * i], e[2 * i + 1]);
+        zeros += m <= 16 * DBL_EPSILON * 0x1p50; /* round-off of the 3 2^50 root */
+        big += fabs(e[2 * i] - 3 * 0x1p50) <= 1e-12 * 3 * 0x1p50 && e[2 * i + 1] == 0.0;
+    }
+    CHECK_MSG(n == 3 && zeros == 2 && big == 1, "%d eigenvalues, %d at 0, %d at 3 2^50", n,
+              zeros, big);
+    CHECK(eom_analysis_structural_zeros(an) <= 2);
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
+    test_negligible_e();
     test_pencil_pair();
     test_not_requested();
     test_unchecked_inputs();
