@@ -197,19 +197,27 @@ static int compute_gain(eom_analysis *an, const eom_ss *mn)
 
 /* ---- frequency response --------------------------------------------------- */
 
+/* The grid spans the natural frequencies above sqrt(eps) of the largest:
+ * below it a root is not told from a zero one (a rigid-body pair that
+ * round-off split, as for the stable part of the Hankel singular values
+ * and the structural-zero count of eigen.c), and the bound follows the
+ * system's time scale, where an absolute floor did not.  A subnormal
+ * frequency places no grid (the default one then): there A's entries
+ * have lost their bits, and j w I - A rounds to exactly singular points. */
 static void choose_grid(const eom_analysis *an, const eom_analysis_options *o, double *lo,
                         double *hi)
 {
+    const double *freq = an->prop[EOM_NATURAL_FREQUENCY_HZ];
     double fmin = INFINITY, fmax = 0.0;
-    for (int i = 0; i < an->neig; i++) {
-        double f = an->prop[EOM_NATURAL_FREQUENCY_HZ][i];
-        if (f > 2e-5 && isfinite(f)) {
-            fmin = f < fmin ? f : fmin;
-            fmax = f > fmax ? f : fmax;
-        }
-    }
+    for (int i = 0; i < an->neig; i++)
+        if (isfinite(freq[i]))
+            fmax = freq[i] > fmax ? freq[i] : fmax;
+    double floor_hz = eoma_larger(sqrt(DBL_EPSILON) * fmax, DBL_MIN);
+    for (int i = 0; i < an->neig; i++)
+        if (freq[i] > floor_hz && isfinite(freq[i]))
+            fmin = freq[i] < fmin ? freq[i] : fmin;
     double l, h;
-    if (fmax > 0.0) {
+    if (fmin <= fmax) {
         l = floor(log10(0.5 * fmin));
         h = ceil(log10(2.0 * fmax));
     } else {

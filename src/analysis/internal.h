@@ -169,9 +169,16 @@ int eoma_freq_explicit(const eomi_allocator *al, const eom_ss *ex, int nf, const
  * normal (INFINITY: none): entries 2^-1000 next to 2^1000 are not
  * flushed to zero. */
 int eoma_range_exponent(double big, double small);
+/* k, capped as above (k > 0 only) so that small 2^-k stays normal: also
+ * the cap of a scaling applied inside the range (the stable part of the
+ * Hankel singular values, slicot.c). */
+int eoma_cap_exponent(int k, double small);
 /* ||A 2^-e||_1 of the n x n A, each entry scaled (exact) before it is
  * summed: with e = 64, the norm of an A whose own 1-norm overflows. */
 double eoma_norm1_pow2(int n, const double *A, int e);
+/* log2 ||A||_1 of the n x n A (-Inf for A = 0), also where the norm
+ * itself overflows (entries near DBL_MAX: summed on A 2^-64). */
+double eoma_norm1_log2(int n, const double *A);
 /* The smaller of small and the smallest nonzero modulus of the m x n
  * matrix M (ld): chained from small = INFINITY. */
 double eoma_min_nonzero(int m, int n, const double *M, int ld, double small);

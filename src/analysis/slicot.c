@@ -167,18 +167,13 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
 }
 
 /* AB13AX on the stable part S (ns x ns, ld lds), b (ns x mc, ld ns) and c
- * (pc x ns, ld pc), under the range rule (internal.h): (S, b, c) and
- * (2^-k S, 2^-k b, c) have the same Hankel singular values (time scaled
- * by 2^k; AB13AX's Lyapunov solver fails on a stable part of norm 2^600),
- * (S, 2^-kb b, 2^-kc c) 2^-(kb + kc) times them (its Gramians overflow
- * for b and c of 2^535).  EOM_ERR_NUMERICAL when they leave the range. */
+ * (pc x ns, ld pc), S already at the system's time scale (eoma_ab13ad),
+ * under the range rule (internal.h) for b and c: (S, 2^-kb b, 2^-kc c)
+ * has 2^-(kb + kc) times the values (AB13AX's Gramians overflow for b and
+ * c of 2^535).  EOM_ERR_NUMERICAL when they leave the range. */
 static int hankel_values(int ns, int mc, int pc, double *S, int lds, double *b, double *c,
                          double *hsv, double *dwork, int ldwork, int *info)
 {
-    double small = eoma_min_nonzero(ns, mc, b, ns, eoma_min_nonzero(ns, ns, S, lds, INFINITY));
-    int k = eoma_range_exponent(la_maxabs(ns, ns, S, lds), small);
-    la_ldexp(ns, ns, S, lds, -k);
-    la_ldexp(ns, mc, b, ns, -k);
     int kb = eoma_range_exponent(la_maxabs(ns, mc, b, ns), eoma_min_nonzero(ns, mc, b, ns, INFINITY));
     int kc = eoma_range_exponent(la_maxabs(pc, ns, c, pc), eoma_min_nonzero(pc, ns, c, pc, INFINITY));
     la_ldexp(ns, mc, b, ns, -kb);
@@ -192,11 +187,29 @@ static int hankel_values(int ns, int mc, int pc, double *S, int lds, double *b, 
     return la_all_finite((size_t)ns, hsv) ? EOM_OK : EOM_ERR_NUMERICAL;
 }
 
-/* Eigenvalues left of -sqrt(eps): the stable part. */
+/* Eigenvalues left of -sqrt(eps) of the Schur form of A 4^-j (time_scale):
+ * the stable part.  dgees' callback has no context, so the scale is put
+ * into the matrix rather than into the boundary. */
 static lapack_logical stable_root(const double *re, const double *im)
 {
     (void)im;
     return *re < -1.4901161193847656e-08;
+}
+
+/* The exponent j of the system's time scale 4^j, the power of 4 nearest
+ * ||A||_1 (capped so that the smallest nonzero entries of A 4^-j and of B
+ * and C 2^-j stay normal).  (A 4^-j, B 2^-j, C 2^-j) has the same
+ * Gramians as (A, B, C), so the same Hankel singular values, and its
+ * stable part's boundary -sqrt(eps) is -sqrt(eps) 4^j on A: round-off of
+ * eps ||A|| splits a double zero root (a free body's position and
+ * velocity) into +-sqrt(eps) ||A||, so a root that near zero is not told
+ * from a zero one, and the reordering and the Sylvester equation that
+ * separate the parts lose their accuracy there (docs/analysis.md). */
+static int time_scale(int n, int m, int p, const double *A, const double *B, const double *C)
+{
+    int j = (int)lround(eoma_norm1_log2(n, A) / 2.0);
+    j = eoma_cap_exponent(2 * j, eoma_min_nonzero(n, n, A, n, INFINITY)) / 2;
+    return eoma_cap_exponent(j, eoma_min_nonzero(n, m, B, n, eoma_min_nonzero(p, n, C, p, INFINITY)));
 }
 
 int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
@@ -230,12 +243,19 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
     int status = EOM_ERR_NUMERICAL;
     lapack_int sdim = 0;
     memcpy(S, A, nn * sizeof *S);
+    if (la_maxabs(n, n, A, n) == 0.0) {
+        status = EOM_OK; /* integrators only: no stable part */
+        goto done;
+    }
     /* _work variants: dwork (at least 64 n) is their workspace */
     lapack_logical *bwork = eomi_alloc(al, (size_t)n * sizeof *bwork);
     if (!bwork) {
         status = EOM_ERR_NOMEM;
         goto done;
     }
+    /* everything from here at the system's time scale */
+    int tj = time_scale(n, m, p, A, B, C);
+    la_ldexp(n, n, S, n, -2 * tj);
     lapack_int info_gees = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'S', stable_root, n, S, n,
                                               &sdim, wr, wi, U, n, dwork, ldwork, bwork);
     eomi_free(al, bwork);
@@ -249,6 +269,8 @@ int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
     /* Bt = U' B, Ct = C U */
     la_gemm('T', 'N', n, m, n, 1.0, U, n, B, n, 0.0, Bt, n);
     la_gemm('N', 'N', p, n, n, 1.0, C, p, U, n, 0.0, Ct, p);
+    la_ldexp(n, m, Bt, n, -tj);
+    la_ldexp(p, n, Ct, p, -tj);
     if (nu > 0) {
         /* S11 X - X S22 = -S12; then B1 <- B1 - X B2 (T = [I X; 0 I]) */
         double *X = U; /* U is no longer needed: X is ns x nu, ld ns */

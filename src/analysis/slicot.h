@@ -37,7 +37,8 @@ int eoma_ab08nd(const eomi_allocator *al, int n, int m, int p, const double *A, 
                 const double *C, const double *D, double tol, double *af, double *bf, int *nu,
                 int *ninf);
 
-/* Hankel singular values of the stable part (Re l < -sqrt(eps)) of
+/* Hankel singular values of the stable part (Re l < -sqrt(eps) 4^j, 4^j
+ * nearest ||A||_1: slicot.c, time_scale) of
  * (A, B, C) (copies taken); hsv has room for n values; *ns the count. */
 int eoma_ab13ad(const eomi_allocator *al, int n, int m, int p, const double *A,
                 const double *B, const double *C, double alpha, double *hsv, int *ns,

@@ -89,16 +89,20 @@ void eoma_sort_complex_idx(double *z, int *idx, int n)
 
 void eoma_sort_complex(double *z, int n) { eoma_sort_complex_idx(z, NULL, n); }
 
-int eoma_range_exponent(double big, double small)
+int eoma_cap_exponent(int k, double small)
 {
-    if (!(big > 0x1p500 || (big < 0x1p-500 && big > 0.0)) || !isfinite(big))
-        return 0;
-    int k = (int)lround(log2(big));
     if (k > 0 && small > 0.0 && isfinite(small)) {
         int cap = ilogb(small) - (DBL_MIN_EXP - 1);
         k = k < cap ? k : cap > 0 ? cap : 0;
     }
     return k;
+}
+
+int eoma_range_exponent(double big, double small)
+{
+    if (!(big > 0x1p500 || (big < 0x1p-500 && big > 0.0)) || !isfinite(big))
+        return 0;
+    return eoma_cap_exponent((int)lround(log2(big)), small);
 }
 
 double eoma_norm1_pow2(int n, const double *A, int e)
@@ -111,6 +115,14 @@ double eoma_norm1_pow2(int n, const double *A, int e)
         na = fmax(na, c);
     }
     return na;
+}
+
+double eoma_norm1_log2(int n, const double *A)
+{
+    double na = eoma_norm1_pow2(n, A, 0);
+    if (isfinite(na))
+        return log2(na);
+    return log2(eoma_norm1_pow2(n, A, 64)) + 64.0;
 }
 
 double eoma_min_nonzero(int m, int n, const double *M, int ld, double small)

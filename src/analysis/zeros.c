@@ -52,11 +52,8 @@ static int pow2_inverse_exponent(double x)
  * left unscaled, such an A made TB01PD find no state at all. */
 static int scale_time(int n, int m, int p, double *A, double *B, double *C, int ldc)
 {
-    int e = 0;
-    double na = eoma_norm1_pow2(n, A, 0);
-    if (!isfinite(na))
-        na = eoma_norm1_pow2(n, A, e = 64);
-    int k = na > 0.0 && isfinite(na) ? (int)lround((log2(na) + e) / 2.0) : 0;
+    double l2 = eoma_norm1_log2(n, A);
+    int k = isfinite(l2) ? (int)lround(l2 / 2.0) : 0;
     /* entry by entry (la_ldexp): 4^-k of a subnormal ||A||_1 overflows */
     la_ldexp(n, n, A, n, -2 * k);
     la_ldexp(p, n, C, ldc, -k);

@@ -458,9 +458,9 @@ static void compare(const sys_case *c, const measured *o, const measured *ref)
      * on the subnormal grid below 2^-1022: relative spacing 2^(-1074-re) */
     if (o->st_gain == EOM_OK)
         check_same("gain", pm, o->gain, ref->gain, ge, fmax(1e-9, ldexp(64.0, -1074 - re)));
-    /* the stable part is Re l < -sqrt(eps) (absolute): compared where the
-     * time scale keeps every root on the same side */
-    if (o->st_hsv == EOM_OK && re >= 0 && abs(ge) <= 1000) {
+    /* the stable part's boundary follows the time scale (-sqrt(eps) of
+     * the power of 2 nearest ||A||_1): compared at every rho */
+    if (o->st_hsv == EOM_OK && abs(re) <= 1000 && abs(ge) <= 1000) {
         CHECK_MSG(o->nhsv == ref->nhsv, "%s: %d hsv", case_name, o->nhsv);
         if (o->nhsv == ref->nhsv)
             check_same("hsv", o->nhsv, o->hsv, ref->hsv, ge, 1e-9);
