@@ -455,6 +455,12 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     } else {
         memcpy(E, ss->E, nn * sizeof *E);
     }
+    /* the range rule, A and E apart: (2^-ka A, 2^-ke E) has the same zero
+     * count (at 2^538 the SVD of a rotated double zero failed) */
+    la_ldexp(n, n, A, n, -eoma_range_exponent(la_maxabs(n, n, A, n),
+                                              eoma_min_nonzero(n, n, A, n, INFINITY)));
+    la_ldexp(n, n, E, n, -eoma_range_exponent(la_maxabs(n, n, E, n),
+                                              eoma_min_nonzero(n, n, E, n, INFINITY)));
     eoma_equilibrate_pencil(n, A, E, NULL, NULL, W); /* W: scratch until the Wong steps */
     int status = EOM_OK, k = 0;
     for (int prev = -1; !status && k > prev && k < n;) {

@@ -10,7 +10,7 @@
  *   of the system's scale: not separable from a zero root) and next to a
  *   double integrator (a free mass, position output: a double zero root
  *   that round-off splits by about sqrt(eps) ||A||): one value at every
- *   rho (the latter up to 2^500), |c1 b1| / (2 rho);
+ *   rho, |c1 b1| / (2 rho);
  * - integrators only (A = 0): no stable part, EOM_OK;
  * - the frequency grid of the first system at rho = 10^j follows the
  *   roots: its limits are 10^j times those at rho = 1 (same count).
@@ -142,16 +142,14 @@ static void stable_and_unstable(void)
 }
 
 /* One stable root -1 (b c = 1) next to a part that has no genuine stable
- * root: one value, 1 / (2 rho), at every rho (2^e up to 2^emax). */
-static void one_stable_next_to(const char *what, const modal *s, int emax)
+ * root: one value, 1 / (2 rho), at every rho. */
+static void one_stable_next_to(const char *what, const modal *s)
 {
     double hsv[NMAX];
     int wrong = 0;
     for (int i = 0; i < NRHO; i++) {
         int e;
         double rho = rho_at(i, &e);
-        if (i < 1201 && e > emax)
-            continue;
         int cnt = analyse(s, rho, hsv, NULL, NULL);
         int ok = cnt == 1 && fabs(hsv[0] * rho - 0.5) <= 1e-12 * 0.5;
         if (!ok && wrong++ < 5)
@@ -202,12 +200,11 @@ int main(void)
 {
     stable_and_unstable();
     modal slow = {2, {-1.0, 0, 0, -1e-10}, {1.0, 1.0}, {1.0, 1.0}};
-    one_stable_next_to("next to a root -1e-10", &slow, 600);
-    /* x2' = x3, x3' = u, y = x1 + x2 (1-based); up to 2^500: beyond
-     * 2^537 the eigenvalues of this rotated double zero fail
-     * (EOM_ERR_NUMERICAL, before this change too) */
+    one_stable_next_to("next to a root -1e-10", &slow);
+    /* x2' = x3, x3' = u, y = x1 + x2 (1-based); beyond 2^537 its
+     * eigenvalues failed (the structural-zero count's SVD, eigen.c) */
     modal mass = {3, {-1.0, 0, 0, 0, 0, 0, 0, 1.0, 0}, {1.0, 0.0, 1.0}, {1.0, 1.0, 0.0}};
-    one_stable_next_to("next to a double integrator", &mass, 500);
+    one_stable_next_to("next to a double integrator", &mass);
     integrators_only();
     grid_follows_roots();
     return test_summary("analysis_scale");
