@@ -14,6 +14,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -915,6 +916,26 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
     }
 }
 
+/* 1 when the entries of A and E that exact_form and kinematic_form (with
+ * kinematic) did not write are finite: those wrote zeros, ones and M''s
+ * symmetric mean, which is scanned.  The result's finiteness scan
+ * (linearise.c) then skips A and E: it read the whole of both, out of the
+ * cache, where this reads a half (A) and a quarter (E) on the chains. */
+static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
+{
+    int nl = ss->nl, ns = ss->nr;
+    uint64_t bad = 0;
+    for (int c = 0; c < ns; c++) {
+        const double *a = ss->A + (size_t)c * nl, *e = ss->E + (size_t)c * nl;
+        int a0 = kinematic && c < nr ? k1 : 0, e0 = c < k1 ? nr : k1;
+        for (int r = a0; r < nl; r++)
+            bad |= la_nonfinite_bits(a[r]);
+        for (int r = e0; r < nl; r++)
+            bad |= la_nonfinite_bits(e[r]);
+    }
+    return !(bad >> 63);
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
@@ -945,7 +966,9 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     if (!st && !part)
         st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g,
                    ss->phi_n1 ? FORM_STANDARD : FORM_ALL);
-    ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
+    /* new numbers: the result's scan checks them, unless formed_finite
+     * (A, E) or the partitioning (Phi) finds the formed entries finite */
+    ss->phi_finite = ss->ae_finite = 0;
     if (!st)
         st = apply(&r, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
     if (!st)
@@ -960,6 +983,8 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
+    if (!st)
+        ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
     eomi_free(al, r.key);
     eomi_free(al, r.t);
     eomi_free(al, norm);

@@ -51,7 +51,8 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
 void eomi_partition_clear(eomi_ss *ss, int k1, int k2);
 /* Writes Phi' = [N_P 0] and the motion blocks M', -N_P^T K N_P and
  * -N_P^T C N_P, given T^-1 (Ti, ld nr) and the norms tn of its columns
- * (pp's live is its scratch; pp stays the caller's to free). */
+ * (pp's live is its scratch; pp stays the caller's to free); sets
+ * ss->phi_finite when the entries of N_P it formed are finite. */
 int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
                        const double *Ti, int nr, const double *tn, const eomi_partition *pp);
 void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp);

@@ -19,6 +19,7 @@
  * (the input and item-state columns and rows, B, C, the exact forms) as
  * before, on the motion blocks cleared here first. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "core/coordinates.h"
@@ -84,8 +85,11 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
 /* Phi' = [N_P 0]: N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, kept packed for
  * the products), each entry with the round-off test of Phi G (the rows'
  * norms, tn the norms of T^-1's columns, over nr terms), and
- * N_P(P, :) = I exactly. */
-static void basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi, const double *Ti,
+ * N_P(P, :) = I exactly.  Returns 1 when NPd is finite: every other entry
+ * of Phi' is then an exact 0 or 1 (N1's rows outside its reach and Phi's
+ * columns from k1 on are zeros, phi_from_n1 in storage_sparse.c), so the
+ * result's scan of all n6 x ns entries is not needed. */
+static int basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi, const double *Ti,
                   const double *tn, double *ND, double *NPd, double *norm)
 {
     int nd = pp->nd;
@@ -96,13 +100,15 @@ static void basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi,
     eomi_row_norms(nd, k1, ND, nd, norm);
     la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
+    uint64_t bad = 0;
     for (int c = 0; c < k1; c++) {
         double *col = Phi + (size_t)c * n6;
         for (int i = 0; i < k1; i++)
             col[pp->rows[i]] = i == c;
         for (int t = 0; t < nd; t++)
-            col[D[t]] = NPd[t + (size_t)c * nd];
+            bad |= la_nonfinite_bits(col[D[t]] = NPd[t + (size_t)c * nd]);
     }
+    return !(bad >> 63);
 }
 
 /* The rows t of Y(k1:, :) (nd of them, ld n) that are not all zero into
@@ -222,7 +228,7 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
     if (Y && NPd) {
         double *NPl = NPd + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
         double *pn = norm + nd, *yn = pn + k1;
-        basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+        ss->phi_finite = basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
         eomi_column_norms(nd, k1, NPd, nd, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);

@@ -299,6 +299,29 @@ static void variants(int n)
     eom_system_free(s);
 }
 
+/* The result's finiteness scan skips A, E and Phi when the change of
+ * states found the entries it formed finite (coordinates.c formed_finite,
+ * coordinates_sparse.c basis; docs/performance.md "chain_160's fresh
+ * physical call (issue 20, round nine)").  Masses of 1e304 with springs of
+ * 1e300 on chain_30 leave 1800 entries of A not finite after the change
+ * of states (the assembly's A and E were finite): the call must fail,
+ * fresh and into a result (it returned them when formed_finite did not
+ * look, tried). */
+static void overflow(int n)
+{
+    eom_system *s = chain_build(n, L_LINK, 1e304, 1e300), *ok = chain_build(n, L_LINK, MASS, STIFF);
+    eom_result *r = NULL, *into = NULL;
+    int st = eom_linearise(s, &r);
+    CHECK(eom_linearise(ok, &into) == EOM_OK);
+    int st_into = eom_linearise_into(s, into);
+    CHECK_MSG(st == EOM_ERR_NUMERICAL && !r && st_into == EOM_ERR_NUMERICAL,
+              "chain_%d, masses 1e304: %d, %d where A overflows", n, st, st_into);
+    eom_result_free(r);
+    eom_result_free(into);
+    eom_system_free(ok);
+    eom_system_free(s);
+}
+
 int main(void)
 {
     /* 24 bodies and more take the structured path (EOMI_SPARSE_MIN_BODIES) */
@@ -307,5 +330,6 @@ int main(void)
         for (int io = 0; io < 2; io++)
             check_chain(chains[i], io);
     variants(30);
+    overflow(30);
     return test_summary("perf_partition");
 }
