@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/coordinates.h"
@@ -78,6 +79,7 @@ typedef struct picker {
     int *dep;        /* dep[i] = 1: row i < nfirst depends on those before */
     double *Q;       /* k x need: orthonormal basis of the picked rows */
     const double *weight; /* rows nfirst..: scale of each (unit invariance) */
+    int all;         /* the QR of all candidates, without the length cut (tests) */
 } picker;
 
 /* The rest: column-pivoted QR (through la_qr_factor) of the other rows'
@@ -118,39 +120,33 @@ static int pivoted_qr(const eomi_allocator *al, int nx, int k, double *M, int wa
     return st;
 }
 
-static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
+/* The candidates the QR runs on, in order, into row (their count): those
+ * whose weighted length len is above EOMI_MOTION_RTOL of the longest big,
+ * and up to EOMI_PICK_FULL_QR the shorter ones as zero columns (-1 - i);
+ * with cut > 0, only those of length at least cut. */
+static int candidate_rows(int nc, int k, const double *len, double big, double cut, int *row)
 {
-    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
-    if (want <= 0)
-        return EOM_OK;
-    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
-    if (!row)
-        return EOM_ERR_NOMEM;
-    int *perm = row + nc + 1;
-    double big = 0, *len = la_scratch(al, (size_t)nc + 1); /* then R's diagonal */
-    if (!len) {
-        eomi_free(al, row);
-        return EOM_ERR_NOMEM;
-    }
-    eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
-    for (int i = 0; i < nc; i++)
-        big = fmax(big, len[i] *= p->weight[i]);
+    int nx = 0;
     for (int i = 0; i < nc; i++) {
-        if (len[i] > EOMI_MOTION_RTOL * big)
+        if (len[i] > EOMI_MOTION_RTOL * big && len[i] >= cut)
             row[nx++] = i;
-        else if (k <= EOMI_PICK_FULL_QR)
+        else if (k <= EOMI_PICK_FULL_QR && cut == 0)
             row[nx++] = -1 - i;
     }
-    double *M = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
-    int st = nx < want ? EOM_ERR_NUMERICAL : M ? EOM_OK : EOM_ERR_NOMEM;
-    /* candidate i is M's column i: the weighted rows read column by
-     * column (contiguous), then their parts normal to the rows picked */
+    return nx;
+}
+
+/* Candidate i is M's column i (k x nx): the weighted rows read column by
+ * column (contiguous), then their parts normal to the rows picked. */
+static void candidate_columns(const picker *p, const int *row, int nx, double *M, double *v)
+{
+    int k = p->k;
     const double *R = p->rest;
-    for (int j = 0; j < k && !st; j++)
+    for (int j = 0; j < k; j++)
         for (int i = 0; i < nx; i++)
             M[j + (size_t)i * k] =
                 row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld_rest] : 0.0;
-    for (int i = 0; i < nx && !st && p->np; i++) {
+    for (int i = 0; i < nx && p->np; i++) {
         if (row[i] < 0)
             continue;
         for (int j = 0; j < k; j++)
@@ -159,15 +155,100 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         for (int j = 0; j < k; j++)
             M[j + (size_t)i * k] = v[j];
     }
-    if (!st)
-        st = pivoted_qr(al, nx, k, M, want, perm, len);
-    eomi_free(al, M);
+}
+
+static int descending(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x < y) - (x > y);
+}
+
+/* Above EOMI_PICK_FULL_QR, the length of the want-th longest candidate
+ * (the QR first runs on those at least that long: the cut) and into
+ * *next the longest one below it; 0 (no cut) when there are not more
+ * than want candidates or out of memory (the QR of all, as before). */
+static double length_cut(const eomi_allocator *al, const double *len, const int *row, int nx,
+                         int want, double *next)
+{
+    *next = 0;
+    if (want >= nx || want <= 0)
+        return 0;
+    double *sorted = la_scratch(al, (size_t)nx);
+    if (!sorted)
+        return 0;
+    for (int i = 0; i < nx; i++)
+        sorted[i] = len[row[i]];
+    qsort(sorted, (size_t)nx, sizeof *sorted, descending);
+    double cut = sorted[want - 1];
+    for (int i = want; i < nx && *next == 0; i++)
+        if (sorted[i] < cut)
+            *next = sorted[i];
+    eomi_free(al, sorted);
+    return *next > 0 ? cut : 0;
+}
+
+/* Whether no candidate left out by the cut can be a pivot of the QR of
+ * all: the part of a candidate normal to the pivots before is never
+ * longer than the candidate, and each pivot was the longest such part
+ * when taken (its R diagonal entry rd); the factor 2 covers the
+ * round-off of the lengths and of dgeqp3's downdated norms, which are
+ * relative errors far below 1/2. */
+static int cut_holds(double next, const double *rd, int want)
+{
+    double least = INFINITY;
+    for (int j = 0; j < want; j++)
+        least = fmin(least, fabs(rd[j]));
+    return 2 * next < least;
+}
+
+static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
+{
+    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np;
+    if (want <= 0)
+        return EOM_OK;
+    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
+    if (!row)
+        return EOM_ERR_NOMEM;
+    int *perm = row + nc + 1;
+    /* the candidates' weighted lengths, then R's diagonal (rd) */
+    double big = 0, *len = la_scratch(al, (size_t)2 * nc + 1), *rd = len + nc;
+    if (!len) {
+        eomi_free(al, row);
+        return EOM_ERR_NOMEM;
+    }
+    eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
+    for (int i = 0; i < nc; i++)
+        big = fmax(big, len[i] *= p->weight[i]);
+    int nx = candidate_rows(nc, k, len, big, 0, row);
+    double next = 0, cut = k > EOMI_PICK_FULL_QR && !p->all
+                               ? length_cut(al, len, row, nx, want, &next)
+                               : 0;
+    int st = nx < want ? EOM_ERR_NUMERICAL : EOM_OK;
+    /* above EOMI_PICK_FULL_QR the QR of the longest candidates first
+     * (docs/method.md "Physical coordinates"): the same picks, when
+     * cut_holds, from a smaller QR; else the QR of all */
+    for (int pass = cut > 0 ? 0 : 1; pass < 2 && !st; pass++) {
+        if (pass == 1 && cut > 0)
+            nx = candidate_rows(nc, k, len, big, 0, row);
+        else if (pass == 0)
+            nx = candidate_rows(nc, k, len, big, cut, row);
+        double *M = la_scratch(al, (size_t)nx * k);
+        if (!M) {
+            st = EOM_ERR_NOMEM;
+            break;
+        }
+        candidate_columns(p, row, nx, M, v);
+        st = pivoted_qr(al, nx, k, M, want, perm, rd);
+        eomi_free(al, M);
+        if (!st && pass == 0 && cut_holds(next, rd, want))
+            break;
+    }
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
      * also when the fixed rows are left out */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(len[0]));
+    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(rd[0]));
     for (int j = 0; j < want && !st; j++)
-        if (fabs(len[j]) > tol)
+        if (fabs(rd[j]) > tol)
             p->pick[p->np++] = p->nfirst + row[perm[j]];
         else
             st = EOM_ERR_NUMERICAL;
@@ -437,7 +518,7 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
     /* the body motions' rows are read from Phi (= [N1 0]), not copied */
     picker p = {.n = nc, .k = k1, .R = w->cand, .ld = ng > 0 ? ng : 1, .rest = ss->Phi,
                 .ld_rest = n6, .nfirst = ng, .need = k1, .pick = w->pick, .dep = w->dep,
-                .weight = w->weight};
+                .weight = w->weight, .all = m->sys->pick_all};
     int st = pick_rows(m->al, &p);
     for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
@@ -588,7 +669,8 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
     const double *ty = R + (size_t)k1 * k1;
     picker p = {.n = k1, .k = k2, .R = ty, .ld = k1, .rest = ty + w->ng, .ld_rest = k1,
-                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
+                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight,
+                .all = m->sys->pick_all};
     st = EOM_OK;
     int fit = velocities_fit(w, p.R);
     if (fit)

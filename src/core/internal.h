@@ -37,6 +37,8 @@ struct eom_system {
     void *warn_user;
     char errmsg[EOMI_ERRMSG_SIZE];
     int coordinates; /* eom_coordinates: which states eom_linearise returns */
+    int pick_all;    /* tests only: the picks' QR of all candidates, without the
+                      * length cut (coordinates.c pick_pivoted) */
 };
 
 /* Sets sys's error message (printf style) and returns status. */

@@ -32,6 +32,8 @@
  * not one of the bodies' own motions).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#define _GNU_SOURCE /* RTLD_DEFAULT */
+#include <dlfcn.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,6 +41,7 @@
 
 #include "chain_model.h"
 #include "core/equations.h"
+#include "core/internal.h"
 #include "core/result.h"
 #include "eom/eom.h"
 #include "test_util.h"
@@ -322,6 +325,72 @@ static void overflow(int n)
     eom_system_free(s);
 }
 
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* 1 when a and b name their states alike (order too when ordered), else 0. */
+static int same_states(const eom_result *a, const eom_result *b, int ordered)
+{
+    int n = eom_result_dimension(a, EOM_DIM_STATES), same = 1;
+    if (n != eom_result_dimension(b, EOM_DIM_STATES))
+        return 0;
+    const char **na = malloc(sizeof *na * (size_t)n), **nb = malloc(sizeof *nb * (size_t)n);
+    for (int i = 0; i < n; i++) {
+        na[i] = eom_result_state_name(a, i);
+        nb[i] = eom_result_state_name(b, i);
+    }
+    if (!ordered) {
+        qsort(na, (size_t)n, sizeof *na, by_name);
+        qsort(nb, (size_t)n, sizeof *nb, by_name);
+    }
+    for (int i = 0; i < n && same; i++)
+        same = strcmp(na[i], nb[i]) == 0;
+    free(na);
+    free(nb);
+    return same;
+}
+
+/* Above 128 degrees of freedom the picks' QR runs on the candidates at
+ * least as long as the k-th longest, when none left out can be a pivot
+ * (coordinates.c pick_pivoted; docs/method.md "Physical coordinates"):
+ * against the QR of all candidates (pick_all, the code before), the same
+ * states on chain_160, chain_200 and chain_300.  Their order breaks exact
+ * ties (mirror pairs of link rotations) by round-off: with one OpenBLAS
+ * thread (set here through dlsym, as src/cli/common.c does) chain_160 and
+ * chain_200 keep the order and every bit of A, E, Phi, C; chain_300's
+ * order differs (before this QR it already differed between one and two
+ * threads). */
+static void cut_against_all(void)
+{
+    void (*threads)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (threads)
+        threads(1);
+    const int chains[] = {160, 200, 300};
+    for (int i = 0; i < 3; i++) {
+        int n = chains[i];
+        eom_system *s = chain_build(n, L_LINK, MASS, STIFF);
+        eom_result *cut = NULL, *all = NULL;
+        CHECK(eom_linearise(s, &cut) == EOM_OK);
+        s->pick_all = 1;
+        CHECK(eom_linearise(s, &all) == EOM_OK);
+        CHECK_MSG(cut && all && same_states(cut, all, 0), "chain_%d: the cut QR picks other states",
+                  n);
+        if (cut && all && threads && n <= 200)
+            CHECK_MSG(same_states(cut, all, 1) && same(cut, all, EOM_A) && same(cut, all, EOM_E) &&
+                          same(cut, all, EOM_PHI) && same(cut, all, EOM_C),
+                      "chain_%d: the cut QR's order or bits differ from the QR of all's", n);
+        if (cut && all)
+            printf("chain_%d: the picks' QR on the longest candidates: the same states as the QR "
+                   "of all, %s order\n",
+                   n, same_states(cut, all, 1) ? "in the same" : "in another");
+        eom_result_free(cut);
+        eom_result_free(all);
+        eom_system_free(s);
+    }
+}
+
 int main(void)
 {
     /* 24 bodies and more take the structured path (EOMI_SPARSE_MIN_BODIES) */
@@ -331,5 +400,6 @@ int main(void)
             check_chain(chains[i], io);
     variants(30);
     overflow(30);
+    cut_against_all();
     return test_summary("perf_partition");
 }
