@@ -12,7 +12,9 @@
 
 /* names must hold n entries of 24 bytes; they must outlive the system only
  * until the items are added (descriptors are copied). */
-static inline eom_system *chain_build(int n, double l, double m, double k)
+/* The chain with each link's mass centre at `centre` times its middle's x
+ * (1: the middle; the links' inertia, hinges and springs as chain_build's). */
+static inline eom_system *chain_build_centres(int n, double l, double m, double k, double centre)
 {
     eom_system *s = eom_system_create("chain");
     char name[32], prev[32];
@@ -22,7 +24,7 @@ static inline eom_system *chain_build(int n, double l, double m, double k)
         eom_body_init(&b);
         b.name = name;
         b.mass = m;
-        b.location[0] = (i + 0.5) * l;
+        b.location[0] = centre * (i + 0.5) * l;
         b.location[1] = 0;
         b.location[2] = 0;
         b.momentsofinertia[0] = m * l * l / 100;
@@ -62,6 +64,11 @@ static inline eom_system *chain_build(int n, double l, double m, double k)
         snprintf(prev, sizeof prev, "%s", name);
     }
     return s;
+}
+
+static inline eom_system *chain_build(int n, double l, double m, double k)
+{
+    return chain_build_centres(n, l, m, k, 1.0);
 }
 
 #endif

@@ -367,24 +367,30 @@ static void cut_against_all(void)
     void (*threads)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
     if (threads)
         threads(1);
-    const int chains[] = {160, 200, 300};
-    for (int i = 0; i < 3; i++) {
+    /* the last: mass centres at 0.3 of the links' middles, so that the
+     * translations weigh more (the model's length is 0.3 of the chain's)
+     * and the 160th longest candidate and the next are within a factor 2:
+     * the QR of all decides (the cut's QR alone picks other states: this
+     * check fails when its picks are kept regardless) */
+    const int chains[] = {160, 200, 300, 160};
+    for (int i = 0; i < 4; i++) {
         int n = chains[i];
-        eom_system *s = chain_build(n, L_LINK, MASS, STIFF);
+        eom_system *s = chain_build_centres(n, L_LINK, MASS, STIFF, i < 3 ? 1.0 : 0.3);
         eom_result *cut = NULL, *all = NULL;
         CHECK(eom_linearise(s, &cut) == EOM_OK);
         s->pick_all = 1;
         CHECK(eom_linearise(s, &all) == EOM_OK);
         CHECK_MSG(cut && all && same_states(cut, all, 0), "chain_%d: the cut QR picks other states",
                   n);
-        if (cut && all && threads && n <= 200)
+        if (cut && all && threads && (n <= 200 || i == 3))
             CHECK_MSG(same_states(cut, all, 1) && same(cut, all, EOM_A) && same(cut, all, EOM_E) &&
                           same(cut, all, EOM_PHI) && same(cut, all, EOM_C),
                       "chain_%d: the cut QR's order or bits differ from the QR of all's", n);
         if (cut && all)
-            printf("chain_%d: the picks' QR on the longest candidates: the same states as the QR "
-                   "of all, %s order\n",
-                   n, same_states(cut, all, 1) ? "in the same" : "in another");
+            printf("chain_%d%s: the picks' QR on the longest candidates: the same states as the "
+                   "QR of all, %s order\n",
+                   n, i == 3 ? " (centres at 0.3)" : "",
+                   same_states(cut, all, 1) ? "in the same" : "in another");
         eom_result_free(cut);
         eom_result_free(all);
         eom_system_free(s);
