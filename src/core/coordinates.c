@@ -210,8 +210,8 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     if (!row)
         return EOM_ERR_NOMEM;
     int *perm = row + nc + 1;
-    /* the candidates' weighted lengths, then R's diagonal (rd) */
-    double big = 0, *len = la_scratch(al, (size_t)2 * nc + 1), *rd = len + nc;
+    /* the candidates' weighted lengths, then R's diagonal */
+    double big = 0, *len = la_scratch(al, (size_t)nc + 1), *rd = len;
     if (!len) {
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
@@ -219,19 +219,24 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
     for (int i = 0; i < nc; i++)
         big = fmax(big, len[i] *= p->weight[i]);
-    int nx = candidate_rows(nc, k, len, big, 0, row);
+    int nx = candidate_rows(nc, k, len, big, 0, row), nall = nx, *all = NULL;
     double next = 0, cut = k > EOMI_PICK_FULL_QR && !p->all
                                ? length_cut(al, len, row, nx, want, &next)
                                : 0;
+    /* the QR of the cut overwrites len: the list of all is kept aside */
+    if (cut > 0 && (all = eomi_alloc(al, (size_t)nall * sizeof *all)) != NULL) {
+        memcpy(all, row, (size_t)nall * sizeof *row);
+        nx = candidate_rows(nc, k, len, big, cut, row);
+    }
     int st = nx < want ? EOM_ERR_NUMERICAL : EOM_OK;
     /* above EOMI_PICK_FULL_QR the QR of the longest candidates first
      * (docs/method.md "Physical coordinates"): the same picks, when
      * cut_holds, from a smaller QR; else the QR of all */
-    for (int pass = cut > 0 ? 0 : 1; pass < 2 && !st; pass++) {
-        if (pass == 1 && cut > 0)
-            nx = candidate_rows(nc, k, len, big, 0, row);
-        else if (pass == 0)
-            nx = candidate_rows(nc, k, len, big, cut, row);
+    for (int pass = all ? 0 : 1; pass < 2 && !st; pass++) {
+        if (pass == 1 && all) {
+            nx = nall;
+            memcpy(row, all, (size_t)nall * sizeof *row);
+        }
         double *M = la_scratch(al, (size_t)nx * k);
         if (!M) {
             st = EOM_ERR_NOMEM;
@@ -252,6 +257,7 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
             p->pick[p->np++] = p->nfirst + row[perm[j]];
         else
             st = EOM_ERR_NUMERICAL;
+    eomi_free(al, all);
     eomi_free(al, len);
     eomi_free(al, row);
     return st;
@@ -998,6 +1004,10 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
     }
 }
 
+/* Matrices of up to this many entries (32 kB, in the first-level cache)
+ * are scanned whole. */
+#define FINITE_WHOLE 4096
+
 /* 1 when the entries of A and E that exact_form and kinematic_form (with
  * kinematic) did not write are finite: those wrote zeros, ones and M''s
  * symmetric mean, which is scanned.  The result's finiteness scan
@@ -1006,6 +1016,9 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
 static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
 {
     int nl = ss->nl, ns = ss->nr;
+    size_t all = (size_t)nl * ns;
+    if (all <= FINITE_WHOLE) /* a loop a column costs more than it skips */
+        return la_all_finite(all, ss->A) && la_all_finite(all, ss->E);
     uint64_t bad = 0;
     for (int c = 0; c < ns; c++) {
         const double *a = ss->A + (size_t)c * nl, *e = ss->E + (size_t)c * nl;
