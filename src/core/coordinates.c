@@ -14,7 +14,9 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/coordinates.h"
@@ -77,6 +79,7 @@ typedef struct picker {
     int *dep;        /* dep[i] = 1: row i < nfirst depends on those before */
     double *Q;       /* k x need: orthonormal basis of the picked rows */
     const double *weight; /* rows nfirst..: scale of each (unit invariance) */
+    int all;         /* the QR of all candidates, without the length cut (tests) */
 } picker;
 
 /* The rest: column-pivoted QR (through la_qr_factor) of the other rows'
@@ -117,39 +120,33 @@ static int pivoted_qr(const eomi_allocator *al, int nx, int k, double *M, int wa
     return st;
 }
 
-static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
+/* The candidates the QR runs on, in order, into row (their count): those
+ * whose weighted length len is above EOMI_MOTION_RTOL of the longest big,
+ * and up to EOMI_PICK_FULL_QR the shorter ones as zero columns (-1 - i);
+ * with cut > 0, only those of length at least cut. */
+static int candidate_rows(int nc, int k, const double *len, double big, double cut, int *row)
 {
-    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np, nx = 0;
-    if (want <= 0)
-        return EOM_OK;
-    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
-    if (!row)
-        return EOM_ERR_NOMEM;
-    int *perm = row + nc + 1;
-    double big = 0, *len = la_scratch(al, (size_t)nc + 1); /* then R's diagonal */
-    if (!len) {
-        eomi_free(al, row);
-        return EOM_ERR_NOMEM;
-    }
-    eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
-    for (int i = 0; i < nc; i++)
-        big = fmax(big, len[i] *= p->weight[i]);
+    int nx = 0;
     for (int i = 0; i < nc; i++) {
-        if (len[i] > EOMI_MOTION_RTOL * big)
+        if (len[i] > EOMI_MOTION_RTOL * big && len[i] >= cut)
             row[nx++] = i;
-        else if (k <= EOMI_PICK_FULL_QR)
+        else if (k <= EOMI_PICK_FULL_QR && cut == 0)
             row[nx++] = -1 - i;
     }
-    double *M = nx < want ? NULL : la_scratch(al, (size_t)nx * k);
-    int st = nx < want ? EOM_ERR_NUMERICAL : M ? EOM_OK : EOM_ERR_NOMEM;
-    /* candidate i is M's column i: the weighted rows read column by
-     * column (contiguous), then their parts normal to the rows picked */
+    return nx;
+}
+
+/* Candidate i is M's column i (k x nx): the weighted rows read column by
+ * column (contiguous), then their parts normal to the rows picked. */
+static void candidate_columns(const picker *p, const int *row, int nx, double *M, double *v)
+{
+    int k = p->k;
     const double *R = p->rest;
-    for (int j = 0; j < k && !st; j++)
+    for (int j = 0; j < k; j++)
         for (int i = 0; i < nx; i++)
             M[j + (size_t)i * k] =
                 row[i] >= 0 ? p->weight[row[i]] * R[row[i] + (size_t)j * p->ld_rest] : 0.0;
-    for (int i = 0; i < nx && !st && p->np; i++) {
+    for (int i = 0; i < nx && p->np; i++) {
         if (row[i] < 0)
             continue;
         for (int j = 0; j < k; j++)
@@ -158,18 +155,109 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         for (int j = 0; j < k; j++)
             M[j + (size_t)i * k] = v[j];
     }
-    if (!st)
-        st = pivoted_qr(al, nx, k, M, want, perm, len);
-    eomi_free(al, M);
+}
+
+static int descending(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x < y) - (x > y);
+}
+
+/* Above EOMI_PICK_FULL_QR, the length of the want-th longest candidate
+ * (the QR first runs on those at least that long: the cut) and into
+ * *next the longest one below it; 0 (no cut) when there are not more
+ * than want candidates or out of memory (the QR of all, as before). */
+static double length_cut(const eomi_allocator *al, const double *len, const int *row, int nx,
+                         int want, double *next)
+{
+    *next = 0;
+    if (want >= nx || want <= 0)
+        return 0;
+    double *sorted = la_scratch(al, (size_t)nx);
+    if (!sorted)
+        return 0;
+    for (int i = 0; i < nx; i++)
+        sorted[i] = len[row[i]];
+    qsort(sorted, (size_t)nx, sizeof *sorted, descending);
+    double cut = sorted[want - 1];
+    for (int i = want; i < nx && *next == 0; i++)
+        if (sorted[i] < cut)
+            *next = sorted[i];
+    eomi_free(al, sorted);
+    return *next > 0 ? cut : 0;
+}
+
+/* Whether no candidate left out by the cut can be a pivot of the QR of
+ * all: the part of a candidate normal to the pivots before is never
+ * longer than the candidate, and each pivot was the longest such part
+ * when taken (its R diagonal entry rd); the factor 2 covers the
+ * round-off of the lengths and of dgeqp3's downdated norms, which are
+ * relative errors far below 1/2. */
+static int cut_holds(double next, const double *rd, int want)
+{
+    double least = INFINITY;
+    for (int j = 0; j < want; j++)
+        least = fmin(least, fabs(rd[j]));
+    return 2 * next < least;
+}
+
+static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
+{
+    int nc = p->n - p->nfirst, k = p->k, want = p->need - p->np;
+    if (want <= 0)
+        return EOM_OK;
+    int *row = eomi_alloc(al, (size_t)2 * (nc + 1) * sizeof *row); /* -1 - i: a zero column */
+    if (!row)
+        return EOM_ERR_NOMEM;
+    int *perm = row + nc + 1;
+    /* the candidates' weighted lengths, then R's diagonal */
+    double big = 0, *len = la_scratch(al, (size_t)nc + 1), *rd = len;
+    if (!len) {
+        eomi_free(al, row);
+        return EOM_ERR_NOMEM;
+    }
+    eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
+    for (int i = 0; i < nc; i++)
+        big = fmax(big, len[i] *= p->weight[i]);
+    int nx = candidate_rows(nc, k, len, big, 0, row), nall = nx, *all = NULL;
+    double next = 0, cut = k > EOMI_PICK_FULL_QR && !p->all
+                               ? length_cut(al, len, row, nx, want, &next)
+                               : 0;
+    /* the QR of the cut overwrites len: the list of all is kept aside */
+    if (cut > 0 && (all = eomi_alloc(al, (size_t)nall * sizeof *all)) != NULL) {
+        memcpy(all, row, (size_t)nall * sizeof *row);
+        nx = candidate_rows(nc, k, len, big, cut, row);
+    }
+    int st = nx < want ? EOM_ERR_NUMERICAL : EOM_OK;
+    /* above EOMI_PICK_FULL_QR the QR of the longest candidates first
+     * (docs/method.md "Physical coordinates"): the same picks, when
+     * cut_holds, from a smaller QR; else the QR of all */
+    for (int pass = all ? 0 : 1; pass < 2 && !st; pass++) {
+        if (pass == 1 && all) {
+            nx = nall;
+            memcpy(row, all, (size_t)nall * sizeof *row);
+        }
+        double *M = la_scratch(al, (size_t)nx * k);
+        if (!M) {
+            st = EOM_ERR_NOMEM;
+            break;
+        }
+        candidate_columns(p, row, nx, M, v);
+        st = pivoted_qr(al, nx, k, M, want, perm, rd);
+        eomi_free(al, M);
+        if (!st && pass == 0 && cut_holds(next, rd, want))
+            break;
+    }
     /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
      * pivots wanted, with all nc candidates' m: the full QR's tolerance
      * also when the fixed rows are left out */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(len[0]));
+    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(rd[0]));
     for (int j = 0; j < want && !st; j++)
-        if (fabs(len[j]) > tol)
+        if (fabs(rd[j]) > tol)
             p->pick[p->np++] = p->nfirst + row[perm[j]];
         else
             st = EOM_ERR_NUMERICAL;
+    eomi_free(al, all);
     eomi_free(al, len);
     eomi_free(al, row);
     return st;
@@ -436,7 +524,7 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
     /* the body motions' rows are read from Phi (= [N1 0]), not copied */
     picker p = {.n = nc, .k = k1, .R = w->cand, .ld = ng > 0 ? ng : 1, .rest = ss->Phi,
                 .ld_rest = n6, .nfirst = ng, .need = k1, .pick = w->pick, .dep = w->dep,
-                .weight = w->weight};
+                .weight = w->weight, .all = m->sys->pick_all};
     int st = pick_rows(m->al, &p);
     for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
@@ -587,7 +675,8 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
     const double *ty = R + (size_t)k1 * k1;
     picker p = {.n = k1, .k = k2, .R = ty, .ld = k1, .rest = ty + w->ng, .ld_rest = k1,
-                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight};
+                .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight,
+                .all = m->sys->pick_all};
     st = EOM_OK;
     int fit = velocities_fit(w, p.R);
     if (fit)
@@ -915,6 +1004,33 @@ static void unit_rows(eomi_ss *ss, const work *w, const parts *g)
     }
 }
 
+/* Matrices of up to this many entries (32 kB, in the first-level cache)
+ * are scanned whole. */
+#define FINITE_WHOLE 4096
+
+/* 1 when the entries of A and E that exact_form and kinematic_form (with
+ * kinematic) did not write are finite: those wrote zeros, ones and M''s
+ * symmetric mean, which is scanned.  The result's finiteness scan
+ * (linearise.c) then skips A and E: it read the whole of both, out of the
+ * cache, where this reads a half (A) and a quarter (E) on the chains. */
+static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
+{
+    int nl = ss->nl, ns = ss->nr;
+    size_t all = (size_t)nl * ns;
+    if (all <= FINITE_WHOLE) /* a loop a column costs more than it skips */
+        return la_all_finite(all, ss->A) && la_all_finite(all, ss->E);
+    uint64_t bad = 0;
+    for (int c = 0; c < ns; c++) {
+        const double *a = ss->A + (size_t)c * nl, *e = ss->E + (size_t)c * nl;
+        int a0 = kinematic && c < nr ? k1 : 0, e0 = c < k1 ? nr : k1;
+        for (int r = a0; r < nl; r++)
+            bad |= la_nonfinite_bits(a[r]);
+        for (int r = e0; r < nl; r++)
+            bad |= la_nonfinite_bits(e[r]);
+    }
+    return !(bad >> 63);
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
@@ -945,7 +1061,9 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
     if (!st && !part)
         st = apply(&r, 'R', e->n6, ns, ss->Phi, e->n6, w->G, &g,
                    ss->phi_n1 ? FORM_STANDARD : FORM_ALL);
-    ss->phi_finite = ss->ae_finite = 0; /* new numbers: the result's scan checks them */
+    /* new numbers: the result's scan checks them, unless formed_finite
+     * (A, E) or the partitioning (Phi) finds the formed entries finite */
+    ss->phi_finite = ss->ae_finite = 0;
     if (!st)
         st = apply(&r, 'L', nl, ns, ss->E, nl, w->L, &l, FORM_E);
     if (!st)
@@ -960,6 +1078,8 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
+    if (!st)
+        ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
     eomi_free(al, r.key);
     eomi_free(al, r.t);
     eomi_free(al, norm);
