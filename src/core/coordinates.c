@@ -40,7 +40,8 @@ void eomi_row_norms(int m, int n, const double *X, int ld, double *norm)
         for (int i = 0; i < m; i++)
             norm[i] += X[i + (size_t)j * ld] * X[i + (size_t)j * ld];
     for (int i = 0; i < m; i++)
-        norm[i] = sqrt(norm[i]);
+        if (!la_norm_plain(norm[i] = sqrt(norm[i])))
+            norm[i] = la_row_norm(n, X + i, ld);
 }
 
 /* norm[j] = the 2-norm of column j of X (m x n, ld), la_row_norm's sum
@@ -58,10 +59,10 @@ void eomi_column_norms(int m, int n, const double *X, int ld, double *norm)
             s2 += x2[i] * x2[i];
             s3 += x3[i] * x3[i];
         }
-        norm[j] = sqrt(s0);
-        norm[j + 1] = sqrt(s1);
-        norm[j + 2] = sqrt(s2);
-        norm[j + 3] = sqrt(s3);
+        double s[4] = {s0, s1, s2, s3};
+        for (int c = 0; c < 4; c++)
+            if (!la_norm_plain(norm[j + c] = sqrt(s[c])))
+                norm[j + c] = la_row_norm(m, X + (size_t)(j + c) * ld, 1);
     }
     for (; j < n; j++)
         norm[j] = la_row_norm(m, X + (size_t)j * ld, 1);
@@ -566,12 +567,23 @@ static int choose_positions(const eomi_model *m, const eomi_ss *ss, work *w, eom
 /* Zeroes the entries of P (m x n, ld) that are not above the round-off of
  * their dot product over k terms: rn (m) and cn (n) the norms of the
  * factors' rows and columns. */
+/* |p| <= tol rn cn, also where tol rn cn overflows (norms of 1e200 whose
+ * product's entries are 1e300): then taken as |p| / rn <= tol cn (the
+ * product's own bits wherever it is finite). */
+static int below_roundoff(double p, double tol, double rn, double cn)
+{
+    double bound = tol * rn * cn;
+    if (bound <= DBL_MAX)
+        return fabs(p) <= bound;
+    return fabs(p) / rn <= tol * cn;
+}
+
 void eomi_clean_roundoff(int m, int n, int k, double *P, int ld, const double *rn,
                          const double *cn)
 {
     for (int j = 0; j < n; j++)
         for (int i = 0; i < m; i++)
-            if (fabs(P[i + (size_t)j * ld]) <= ROUNDOFF(k) * rn[i] * cn[j])
+            if (below_roundoff(P[i + (size_t)j * ld], ROUNDOFF(k), rn[i], cn[j]))
                 P[i + (size_t)j * ld] = 0.0;
 }
 

@@ -96,6 +96,12 @@ int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx
 /* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
  * matrix with leading dimension ld, or a vector with ld 1). */
 double la_row_norm(int k, const double *r, int ld);
+/* Whether a norm from a plain sum of squares (sqrt of it) is la_norm_pair's
+ * too: 0, or between 2^-450 and DBL_MAX (its sum neither overflowed nor
+ * fell below 2^-900).  Where not (a NaN included), la_row_norm forms it
+ * again: a norm that overflowed to infinity made every entry of a product
+ * pass a round-off test against it (masses of 1e155: M' of zeros). */
+int la_norm_plain(double norm);
 /* The 2-norm of x (k entries, incx apart) and y (l entries) together,
  * either NULL when empty: sqrt of the plain sums of squares (x's, then
  * y's: la_row_norm's bits for x alone) where they neither overflow nor

@@ -1,6 +1,7 @@
 /* libeom linear algebra: picking independent rows in order.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -8,11 +9,10 @@
 
 double la_row_norm(int k, const double *r, int ld)
 {
-    double s = 0;
-    for (int j = 0; j < k; j++)
-        s += r[(size_t)j * ld] * r[(size_t)j * ld];
-    return sqrt(s);
+    return la_norm_pair(k, r, (size_t)ld, 0, NULL, 0);
 }
+
+int la_norm_plain(double norm) { return norm == 0.0 || (norm >= 0x1p-450 && norm <= DBL_MAX); }
 
 void la_orthogonalise(int k, int np, const double *Q, double *v)
 {

@@ -397,8 +397,54 @@ static void cut_against_all(void)
     }
 }
 
+/* Masses and springs of 1e155 (and 1e-155): the round-off tests of the
+ * change of states compare each product's entries with the norms of its
+ * factors' rows and columns, which as plain sums of squares overflowed
+ * past 1e154 (underflowed below 1e-154): every entry then passed for
+ * round-off, and M' and K' came out as zeros with EOM_OK, on both paths.
+ * Scaling M and K by s scales the dynamic rows of E and A (n .. 2n - 1)
+ * by s and leaves the rest and Phi: against the unit chain to 1e-13 of
+ * each matrix's largest entry, with the same states. */
+static void scaled(int n, double s, eomi_path path)
+{
+    eom_system *big = chain_build(n, L_LINK, s * MASS, s * STIFF);
+    eom_system *unit = chain_build(n, L_LINK, MASS, STIFF);
+    eom_result *rb = NULL, *ru = NULL;
+    CHECK(eomi_linearise_path(big, path, &rb) == EOM_OK);
+    CHECK(eomi_linearise_path(unit, path, &ru) == EOM_OK);
+    int ns = rb ? eom_result_dimension(rb, EOM_DIM_STATES) : 0, names = ru != NULL;
+    for (int i = 0; i < ns && names; i++)
+        names = strcmp(eom_result_state_name(rb, i), eom_result_state_name(ru, i)) == 0;
+    double err[3] = {0, 0, 0};
+    const eom_matrix which[3] = {EOM_A, EOM_E, EOM_PHI};
+    for (int w = 0; w < 3 && names; w++) {
+        int m, c;
+        const double *x = eom_result_matrix(rb, which[w], &m, &c);
+        const double *y = eom_result_matrix(ru, which[w], NULL, NULL);
+        double d = 0;
+        for (int j = 0; j < c; j++)
+            for (int i = 0; i < m; i++) {
+                double f = which[w] != EOM_PHI && i >= n && i < 2 * n ? s : 1.0;
+                d = fmax(d, fabs(x[i + (size_t)j * m] / f - y[i + (size_t)j * m]));
+            }
+        err[w] = d / max_abs(m, c, y);
+    }
+    CHECK_MSG(names && err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL,
+              "chain_%d, masses and springs %g (%s path): names %d, A %.3g, E %.3g, Phi %.3g", n,
+              s, path == EOMI_PATH_DENSE ? "dense" : "structured", names, err[0], err[1], err[2]);
+    eom_result_free(rb);
+    eom_result_free(ru);
+    eom_system_free(big);
+    eom_system_free(unit);
+}
+
 int main(void)
 {
+    for (int p = 0; p < 2; p++) {
+        scaled(30, 1e155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
+        scaled(30, 1e-155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
+        scaled(30, 1e300, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
+    }
     /* 24 bodies and more take the structured path (EOMI_SPARSE_MIN_BODIES) */
     const int chains[] = {24, 30, 100, 160};
     for (int i = 0; i < 4; i++)
