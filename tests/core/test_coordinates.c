@@ -220,6 +220,27 @@ static eom_result *linearise_model(const char *path, int coords)
     return r;
 }
 
+/* path's model with its parameter s set, linearised in coords. */
+static eom_result *linearise_scaled(const char *path, int coords, double scale)
+{
+    eom_json_model *model = eom_json_model_create();
+    eom_system *s = NULL;
+    eom_result *r = NULL;
+    int st = eom_json_model_load_file(model, path, 0);
+    if (!st)
+        st = eom_json_model_set_coordinates(model, coords);
+    if (!st)
+        st = eom_json_model_set_parameter(model, "s", scale);
+    if (!st)
+        st = eom_json_model_build(model, &s);
+    if (!st)
+        st = eom_linearise(s, &r);
+    CHECK_MSG(st == EOM_OK, "%s (s = %g): %s", path, scale, s ? eom_errmsg(s) : eom_json_errmsg(model));
+    eom_system_free(s);
+    eom_json_model_free(model);
+    return r;
+}
+
 /* The eigenvalues of the analysis (structural zeros deflated exactly,
  * docs/analysis.md): the same number of structural zeros, and the others
  * one to one to 1e-10 of the largest modulus.  Returns that modulus. */
@@ -466,8 +487,41 @@ static void long_chain(void)
     eom_system_free(s);
 }
 
+/* ---- masses far from unit size ----
+ *
+ * tests/data/bicycle_mass_scale.json: the benchmark bicycle with every
+ * mass and moment of inertia times s (the weights too, so the eigenvalues
+ * do not depend on s).  In both states, the eigenvalues at s = 1e-12 ..
+ * 1e12 against s = 1.  Beyond that the physical stage's round-off tests,
+ * which compare each product entry with the norms of whole rows and
+ * columns mixing the kinematic and the dynamic parts, clear entries that
+ * are not round-off (s = 1e13: M' loses entries; docs/reliability.md
+ * "Observed, not fixed"), and at s = 1e-13 the orthonormal states lose an
+ * eigenvalue too: this is the range the library is known to hold. */
+static void mass_scale(void)
+{
+    char path[2048];
+    snprintf(path, sizeof path, "%s/bicycle_mass_scale.json", EOM_TEST_DATA);
+    const double scales[] = {1e12, 1e-12, 1e6, 1e-6};
+    for (int c = 0; c < 2; c++) {
+        int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL;
+        eom_result *unit = linearise_scaled(path, coords, 1.0);
+        for (int k = 0; k < 4 && unit; k++) {
+            char name[64];
+            snprintf(name, sizeof name, "bicycle, masses times %g%s", scales[k],
+                     c ? " (orthonormal)" : "");
+            eom_result *r = linearise_scaled(path, coords, scales[k]);
+            if (r)
+                compare_eigenvalues(name, r, unit);
+            eom_result_free(r);
+        }
+        eom_result_free(unit);
+    }
+}
+
 int main(void)
 {
+    mass_scale();
     pendulum_closed_form(2.0, 0.0, 1.0, 9.81);
     pendulum_closed_form(3.5, 0.07, 0.4, 9.81);
     pendulum_closed_form(3.5e3, 0.07e7, 400, 9.81e-3); /* other units */
