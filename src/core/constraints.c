@@ -8,6 +8,7 @@
  * reveal name the redundant items.  The warnings are raised here, once for
  * both storages.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -66,6 +67,33 @@ void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
     for (int j = 0; len != 1.0 && j < n6; j++)
         for (int i = 0; is_translation(j) && i < m; i++)
             X[i + (size_t)j * ldx] *= len;
+}
+
+double eomi_weighted_row_size(double len, int m, int n6, const double *X, int ldx)
+{
+    double big = 0;
+    for (int i = 0; i < m; i++) {
+        double ss = 0;
+        for (int j = 0; j < n6; j++) {
+            double x = X[i + (size_t)j * ldx] * (is_translation(j) ? len : 1.0);
+            ss += x * x;
+        }
+        big = fmax(big, sqrt(ss));
+    }
+    return big;
+}
+
+/* The rank rule of the small factor of (J_nh N1)^T alone, max(t, k1) eps
+ * of its largest pivot, judges J_nh N1 as if its entries were exact; they
+ * carry N1's error, which grows with cond(J), whereas the product's size
+ * shrinks when J_nh repeats J.  The bound is first order: N1 spans the
+ * null space of J + dJ, |dJ| <= max(q, n6) eps |J|, so a row c^T J of J_nh
+ * gives c^T dJ N1 on N1, |c| <= |row| / sigma_min(J). */
+double eomi_nh_rank_floor(int q, int n6, double cond_j, double nh_row)
+{
+    if (q == 0)
+        return 0.0; /* N1 = I, exact */
+    return (q > n6 ? q : n6) * DBL_EPSILON * cond_j * nh_row;
 }
 
 /* ---- the factorisation kept for eom_linearise_into, either storage's ---- */

@@ -360,6 +360,33 @@ done:
     return st;
 }
 
+/* The error for bases of another size than the equations: on the
+ * fallback of an inconsistent W, nonholonomic rows that repeat holonomic
+ * ones (the factor of J_nh N1 names them) while the reference motion
+ * moves them, so that their rates also fix positions. */
+static int degenerate(const eomi_model *m, const eomi_eqs *e, const bases *b)
+{
+    int t = e->nrow[ROWS_NH];
+    char list[800];
+    size_t used = 0;
+    list[0] = 0;
+    int *dep = eomi_alloc(m->al, (size_t)(t + 1) * sizeof *dep);
+    if (!dep)
+        return EOM_ERR_NOMEM;
+    if (t > e->fN.rank && la_qr_dependent_rows(m->al, &e->fN, dep) > 0)
+        eomi_list_items(m, ROWS_NH, dep, list, sizeof list, &used);
+    eomi_free(m->al, dep);
+    return eomi_error(m->sys, EOM_ERR_NUMERICAL,
+                      "the constraint set is degenerate: the constraints give %d independent "
+                      "states but %d independent equations%s%s%s",
+                      b->nr, b->k1 + b->k2,
+                      list[0] ? "; the nonholonomic constraints of " : "", list,
+                      list[0] ? " repeat holonomic ones while the reference motion moves them, "
+                                "so that their rates also fix positions (drop the repeated "
+                                "directions from one of the two)"
+                              : "");
+}
+
 int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
 {
     const eomi_allocator *al = m->al;
@@ -379,10 +406,7 @@ int eomi_eliminate(const eomi_model *m, eomi_eqs *e, eomi_ss *ss)
     if (st)
         goto done;
     if (b.nr != b.k1 + b.k2) {
-        st = eomi_error(m->sys, EOM_ERR_NUMERICAL,
-                        "the constraints give %d independent states but %d independent "
-                        "equations; the constraint set is degenerate",
-                        b.nr, b.k1 + b.k2);
+        st = degenerate(m, e, &b);
         goto done;
     }
     input_matrix(m, e, 0, Fu);

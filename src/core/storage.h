@@ -123,6 +123,16 @@ void eomi_note_preload_cond(eomi_eqs *e, double cond);
 double eomi_null_length(const eomi_model *m);
 void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx);
 void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
+/* The round-off floor of the pivots of (J_nh N1)^T (constraints.c,
+ * docs/method.md "Constraint elimination"): N1 is J's null space only to
+ * max(q, n6) eps cond(J), so a row of J_nh that repeats constraints of J
+ * (exactly zero on null(J)) comes out of J_nh N1 at up to that times its
+ * size.  cond_j is the factor's estimate of cond(J) (of J D when N1 is
+ * weighted), nh_row the largest 2-norm of J_nh's rows (of J_nh D). */
+double eomi_nh_rank_floor(int q, int n6, double cond_j, double nh_row);
+/* The largest 2-norm of the rows of X D (m x n6 dense, D the weights of
+ * len; eomi_null_scale_cols). */
+double eomi_weighted_row_size(double len, int m, int n6, const double *X, int ldx);
 /* The sizes of the reduced system (eliminate.c). */
 void eomi_ss_set_sizes(const bases *b, int nin, int nx, eomi_ss *ss);
 /* E(0:k1, 0:nr) = [I 0] and A(0:k1, k1:nr) = N1^T N2, exactly, for the

@@ -348,7 +348,10 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     if (!JN)
         return EOM_ERR_NOMEM;
     la_gemm('N', 'N', t, e->k1, n6, 1.0, e->rows[ROWS_NH], t, e->N1, n6, 0.0, JN, t);
-    st = la_qr_factor(al, t, e->k1, JN, t, &e->fN);
+    double floor = eomi_nh_rank_floor(
+        e->nrow[ROWS_CONSTRAINT], n6, la_qr_diag_cond(&e->fJ),
+        eomi_weighted_row_size(e->null_len, t, n6, e->rows[ROWS_NH], t));
+    st = la_qr_factor_floor(al, t, e->k1, JN, t, floor, &e->fN);
     eomi_free(al, JN);
     if (st)
         return st;

@@ -95,6 +95,20 @@ static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
  * path: the preload solves here need J of full row rank.  Redundant rows
  * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
  * rank), as on the dense path, which names them the same way. */
+/* The largest 2-norm of A's rows (unweighted: this storage's N1 is);
+ * work holds A->m doubles. */
+static double sparse_row_size(const la_sp *A, double *work)
+{
+    memset(work, 0, (size_t)A->m * sizeof *work);
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+            work[A->i[k]] += A->x[k] * A->x[k];
+    double big = 0;
+    for (int i = 0; i < A->m; i++)
+        big = fmax(big, work[i]);
+    return sqrt(big);
+}
+
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
     const eomi_allocator *al = m->al;
@@ -126,11 +140,14 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
         e->n2_alias = 1;
         return EOM_OK;
     }
-    double *JN = eomi_dalloc(al, (size_t)t * k1 + 1);
+    /* room for the row sizes too (t more) */
+    double *JN = eomi_dalloc(al, (size_t)t * (k1 + 1) + 1);
     if (!JN)
         return EOM_ERR_NOMEM;
+    double size = sparse_row_size(&e->sJnh, JN + (size_t)t * k1);
     la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
-    st = la_qr_factor(al, t, k1, JN, t, &e->fN);
+    double floor = eomi_nh_rank_floor(q, n6, la_sqr_diag_cond(&e->qJ), size);
+    st = la_qr_factor_floor(al, t, k1, JN, t, floor, &e->fN);
     eomi_free(al, JN);
     if (st)
         return st;

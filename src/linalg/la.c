@@ -233,10 +233,11 @@ int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, d
 }
 
 /* QR with column pivoting of the transpose of A (m x n, m > 0) into the
- * n x m work array W (ld n); returns the rank.  tau has min(m, n)
- * entries, perm m (0-based, may be NULL). */
+ * n x m work array W (ld n); returns the rank: the pivots above
+ * max(m, n) eps |R_00| and above floor.  tau has min(m, n) entries, perm
+ * m (0-based, may be NULL). */
 static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
-                         double *W, int *perm, double *tau, int *rank)
+                         double floor, double *W, int *perm, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
@@ -251,7 +252,7 @@ static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A
     if (st)
         return st;
     double r00 = kmin > 0 ? fabs(W[0]) : 0.0;
-    double tol = (m > n ? m : n) * DBL_EPSILON * r00;
+    double tol = fmax((m > n ? m : n) * DBL_EPSILON * r00, floor);
     int r = 0;
     while (r < kmin && fabs(W[r + (size_t)r * n]) > tol)
         r++;
@@ -404,7 +405,7 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
     int r = 0, status = EOM_ERR_NOMEM;
     if (!W || !tau)
         goto done;
-    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, &r)))
+    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, 0.0, W, NULL, tau, &r)))
         goto done;
     status = EOM_ERR_NOMEM;
     if (!(B = eomi_dalloc(al, (size_t)n * (n - r) + 1)))
@@ -433,7 +434,7 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
     int status = EOM_ERR_NOMEM;
     if (W && tau)
-        status = qrp_transpose(al, m, n, A, lda, W, NULL, tau, rank);
+        status = qrp_transpose(al, m, n, A, lda, 0.0, W, NULL, tau, rank);
     eomi_free(al, W);
     eomi_free(al, tau);
     return status;
@@ -579,6 +580,12 @@ int la_dependent_rows(const eomi_allocator *al, int m, int n, const double *A, i
 
 int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f)
 {
+    return la_qr_factor_floor(al, m, n, A, lda, 0.0, f);
+}
+
+int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                       double floor, la_qr *f)
+{
     memset(f, 0, sizeof *f);
     f->m = m;
     f->n = n;
@@ -589,7 +596,7 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
     int st = EOM_ERR_NOMEM;
     if (!f->F || !f->tau || !f->perm)
         goto done;
-    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, f->F, f->perm, f->tau, &f->rank)))
+    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, floor, f->F, f->perm, f->tau, &f->rank)))
         goto done;
     st = EOM_ERR_NOMEM;
     if (!(f->N = eomi_dalloc(al, (size_t)n * (n - f->rank) + 1)))
@@ -599,6 +606,15 @@ done:
     if (st)
         la_qr_free(al, f);
     return st;
+}
+
+double la_qr_diag_cond(const la_qr *f)
+{
+    int n = f->n, r = f->rank;
+    if (r == 0)
+        return 1.0;
+    double small = fabs(f->F[(r - 1) + (size_t)(r - 1) * n]);
+    return small > 0 ? fabs(f->F[0]) / small : INFINITY;
 }
 
 void la_qr_free(const eomi_allocator *al, la_qr *f)

@@ -204,6 +204,13 @@ typedef struct la_qr {
 } la_qr;
 
 int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda, la_qr *f);
+/* la_qr_factor, with the pivots at or below floor (an absolute size, the
+ * caller's bound on A's round-off) not counted in the rank either. */
+int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                       double floor, la_qr *f);
+/* |R_00| / |R_(r-1)(r-1)| of the factor's kept pivots (1 when the rank is
+ * 0): an estimate of A's condition on its range, like la_sqr_diag_cond. */
+double la_qr_diag_cond(const la_qr *f);
 void la_qr_free(const eomi_allocator *al, la_qr *f);
 /* *dst = a copy of src in blocks of al (the sizes la_qr_factor asks for). */
 int la_qr_copy(const eomi_allocator *al, const la_qr *src, la_qr *dst);
