@@ -36,3 +36,11 @@ add_test(NAME core_warnings COMMAND core_warnings)
 eom_add_test(core_coordinates test_coordinates.c)
 target_compile_definitions(core_coordinates PRIVATE
   EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")
+
+# A nonholonomic row repeating a holonomic one, on both storages (internal
+# eomi_linearise_used): linked from the static library.
+add_executable(core_repeated_nh test_repeated_nh.c)
+target_link_libraries(core_repeated_nh PRIVATE eom_static eom_testutil LAPACKE::LAPACKE m)
+target_include_directories(core_repeated_nh PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(core_repeated_nh PRIVATE EOM_TEST_DATA="${EOM_TEST_DATA}")
+add_test(NAME core_repeated_nh COMMAND core_repeated_nh)
