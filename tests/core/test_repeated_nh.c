@@ -1,5 +1,5 @@
 /* A nonholonomic row that repeats a holonomic one (docs/method.md
- * "Constraint elimination", docs/reliability.md finding 9): the fuzzer's
+ * "Constraint elimination", docs/reliability.md finding 10): the fuzzer's
  * bicycle whose "rear road" holds the rear contact in x, y and z while
  * the "rear tire" also stops its lateral velocity.  Counted by hand: J has
  * 21 independent rows on 24 coordinates (k1 = 3: lean, steer, yaw), the
@@ -33,7 +33,7 @@ static int linearise_at(const char *text, double v, eomi_path path, eom_system *
                         eom_result **r)
 {
     eom_json_model *model = eom_json_model_create();
-    int st = eom_json_model_load_string(model, text, "repeated_nh_bicycle.json", 0);
+    int st = eom_json_model_load_string(model, text, "degenerate/repeated_nh_bicycle.json", 0);
     CHECK_MSG(st == EOM_OK, "load: %s", eom_json_errmsg(model));
     if (!st)
         st = eom_json_model_set_parameter(model, "v", v);
@@ -81,7 +81,7 @@ static void test_moving(const char *text, double v, eomi_path path)
 
 int main(void)
 {
-    char *text = test_read_text(EOM_TEST_DATA "/repeated_nh_bicycle.json");
+    char *text = test_read_text(EOM_TEST_DATA "/degenerate/repeated_nh_bicycle.json");
     CHECK(text != NULL);
     if (!text)
         return test_summary("core_repeated_nh");
