@@ -367,6 +367,7 @@ typedef struct work {
     const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
     eomi_partition part;       /* the coordinate partitioning's route, when active */
+    int shift; /* the dynamic rows are worked on times 2^-shift (dynamic_shift) */
 } work;
 
 /* The matrices of w in one block and its index lists in another (zeroed:
@@ -1043,6 +1044,36 @@ static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
     return !(bad >> 63);
 }
 
+/* The dynamic rows k1:nr of E, A and B far from the size of the
+ * kinematic rows 0:k1 (masses of 1e13 or 1e-13 in the model's units)
+ * unbalance L's rows [-Lb^-T Z T, Lb^-T] (Z is of the masses' size, Lb of
+ * the kinematics'), whose norms then mix the two sizes and let the
+ * round-off tests clear entries that are not round-off.  Those rows are
+ * therefore worked on times 2^-shift, an exact left equivalence: shift is
+ * the exponent of the ratio of the largest dynamic to the largest
+ * kinematic entry of E when that ratio is outside [2^-EOMI_ROWS_RANGE,
+ * 2^EOMI_ROWS_RANGE], else 0 (so that models of ordinary sizes keep their
+ * bits). */
+#define EOMI_ROWS_RANGE 30
+static int dynamic_shift(const eomi_ss *ss, const work *w)
+{
+    double kin = la_maxabs(w->k1, ss->nr, ss->E, ss->nl);
+    double dyn = la_maxabs(w->k2, ss->nr, ss->E + w->k1, ss->nl);
+    if (kin == 0 || dyn == 0)
+        return 0;
+    int shift = ilogb(dyn) - ilogb(kin);
+    return abs(shift) > EOMI_ROWS_RANGE ? shift : 0;
+}
+
+/* The dynamic rows of E, A and B times 2^shift, exactly (entry by entry,
+ * la_ldexp). */
+static void scale_dynamic(eomi_ss *ss, const work *w, int shift)
+{
+    la_ldexp(w->k2, ss->nr, ss->E + w->k1, ss->nl, shift);
+    la_ldexp(w->k2, ss->nr, ss->A + w->k1, ss->nl, shift);
+    la_ldexp(w->k2, ss->nin, ss->B + w->k1, ss->nl, shift);
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
@@ -1090,6 +1121,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
+    scale_dynamic(ss, w, w->shift); /* back to the model's size */
     if (!st)
         ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
     eomi_free(al, r.key);
@@ -1129,10 +1161,16 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
         st = too_many(m, w.which, w.ng, k1);
         goto done;
     }
-    if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)) ||
-        (st = combination(m, ss, &w)))
+    if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
-    if ((st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part)))
+    /* the rows are scaled before Z is formed (combination) and back at
+     * the end of transform; the partitioning's route forms its blocks
+     * from the unscaled M, K, C, so it is not taken then (its own
+     * products' tests are per factor: it does not need the scaling) */
+    w.shift = dynamic_shift(ss, &w);
+    scale_dynamic(ss, &w, -w.shift);
+    if ((st = combination(m, ss, &w)) ||
+        (!w.shift && (st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part))))
         goto done;
     st = transform(m, e, ss, &w);
 done:

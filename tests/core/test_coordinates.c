@@ -491,27 +491,64 @@ static void long_chain(void)
  *
  * tests/data/bicycle_mass_scale.json: the benchmark bicycle with every
  * mass and moment of inertia times s (the weights too, so the eigenvalues
- * do not depend on s).  In both states, the eigenvalues at s = 1e-12 ..
- * 1e12 against s = 1.  Beyond that the physical stage's round-off tests,
- * which compare each product entry with the norms of whole rows and
- * columns mixing the kinematic and the dynamic parts, clear entries that
- * are not round-off (s = 1e13: M' loses entries; docs/reliability.md
- * "Observed, not fixed"), and at s = 1e-13 the orthonormal states lose an
- * eigenvalue too: this is the range the library is known to hold. */
+ * do not depend on s), and a steer torque actuator whose torque is not
+ * scaled.  Neither the physical nor the orthonormal states depend on the
+ * masses (the bases come from the constraints alone), so the result at s
+ * is the one at 1 with the dynamic rows (k1:nr) times s on the motion
+ * columns (0:nr), the actuator's column and every other row as they are:
+ * each entry to 1e-12 of its row's largest at s = 1 (old code: at 1e13
+ * the physical stage's round-off tests cleared entries of M' and of the
+ * kinematic rows, at 1e155 and 1e-155 all of M', docs/reliability.md
+ * finding 11). */
+static void compare_scaled(const char *name, const eom_result *r, const eom_result *unit,
+                           double scale)
+{
+    int ns = eom_result_dimension(unit, EOM_DIM_STATES), k1 = eom_result_dimension(unit, EOM_DIM_DOF);
+    int nr = ns - 1, far = 0; /* the last state is the actuator's */
+    CHECK_MSG(eom_result_dimension(r, EOM_DIM_STATES) == ns, "%s: %d states, %d at s = 1", name,
+              eom_result_dimension(r, EOM_DIM_STATES), ns);
+    for (int k = 0; k < 2 && eom_result_dimension(r, EOM_DIM_STATES) == ns; k++) {
+        const double *X = eom_result_matrix(r, k ? EOM_A : EOM_E, NULL, NULL);
+        const double *X1 = eom_result_matrix(unit, k ? EOM_A : EOM_E, NULL, NULL);
+        for (int i = 0; i < ns; i++) {
+            double big = 0;
+            for (int j = 0; j < ns; j++)
+                big = fmax(big, fabs(M_AT(X1, ns, i, j)));
+            for (int j = 0; j < ns; j++) {
+                double f = i >= k1 && i < nr && j < nr ? scale : 1.0;
+                double d = fabs(M_AT(X, ns, i, j) / f - M_AT(X1, ns, i, j));
+                if (!(d <= 1e-12 * big) && far++ < 4)
+                    CHECK_MSG(0, "%s: %s(%d,%d) = %.17g, %.17g times the scale at 1", name,
+                              k ? "A" : "E", i, j, M_AT(X, ns, i, j), M_AT(X1, ns, i, j));
+            }
+        }
+    }
+    CHECK_MSG(far == 0, "%s: %d entries of E and A off the ones at s = 1", name, far);
+}
+
+/* And the eigenvalues of the analysis against s = 1, where the analysis
+ * holds: at s = 1e-13 in orthonormal states and at 1e-155 in both, the
+ * actuator's column of size 1 next to mass rows of size s leaves the
+ * explicit form's equilibrated E with rank 5 or 4 (docs/reliability.md
+ * "Observed, not fixed"), a limit of the analysis, not of these
+ * matrices. */
 static void mass_scale(void)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/bicycle_mass_scale.json", EOM_TEST_DATA);
-    const double scales[] = {1e12, 1e-12, 1e6, 1e-6};
+    const double scales[] = {1e12, 1e-12, 1e6, 1e-6, 1e13, 1e-13, 1e155, 1e-155};
+    int nscales = (int)(sizeof scales / sizeof *scales);
     for (int c = 0; c < 2; c++) {
         int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL;
         eom_result *unit = linearise_scaled(path, coords, 1.0);
-        for (int k = 0; k < 4 && unit; k++) {
+        for (int k = 0; k < nscales && unit; k++) {
             char name[64];
             snprintf(name, sizeof name, "bicycle, masses times %g%s", scales[k],
                      c ? " (orthonormal)" : "");
             eom_result *r = linearise_scaled(path, coords, scales[k]);
             if (r)
+                compare_scaled(name, r, unit, scales[k]);
+            if (r && scales[k] > (c ? 1e-13 : 1e-14))
                 compare_eigenvalues(name, r, unit);
             eom_result_free(r);
         }
