@@ -601,19 +601,27 @@ typedef struct parts {
     int k1, nr;
     int zero[2][2]; /* block (row part, column part) of G or L is all zero */
     const double *norm; /* apply: the norms of G's columns or L's rows */
+    const double *part[2]; /* the same over the positions 0:k1 and the velocities k1:nr */
 } parts;
 
-/* pt: X's zero blocks and its norms (side 'R': of the columns, 'L': of
- * the rows) into norm (nr), formed once for all the products with X. */
+/* pt: X's zero blocks and its norms (side 'R': of the columns, whole
+ * and over the rows 0:k1 and k1:nr, into norm (3 nr); 'L': of the rows,
+ * whole, into norm (nr)), formed once for all the products with X. */
 static void find_parts(char side, const double *X, int nr, int k1, double *norm, parts *pt)
 {
     int size[2] = {k1, nr - k1}, at[2] = {0, k1};
     pt->k1 = k1;
     pt->nr = nr;
     pt->norm = norm;
-    if (side == 'R')
+    pt->part[0] = pt->part[1] = NULL;
+    if (side == 'R') {
+        double *part[2] = {norm + nr, norm + 2 * (size_t)nr};
         eomi_column_norms(nr, nr, X, nr, norm);
-    else
+        eomi_column_norms(k1, nr, X, nr, part[0]);
+        eomi_column_norms(nr - k1, nr, X + k1, nr, part[1]);
+        pt->part[0] = part[0];
+        pt->part[1] = part[1];
+    } else
         eomi_row_norms(nr, nr, X, nr, norm);
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
@@ -835,7 +843,43 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
 typedef struct group {
     int n, *index; /* the rows ('R') or columns ('L') of M in the group */
     double *X, *P, *norm;
+    double *part[2]; /* norm over the positions and over the velocities */
 } group;
+
+/* Beyond this factor between the round-off bound of whole rows and
+ * columns and the bound over the two parts (below), the parts' decides. */
+#define EOMI_PARTS_RANGE 0x1p30
+
+/* eomi_clean_roundoff's test of the product P (m x n, ld) over k terms,
+ * with the norms of the whole rows rn and columns cn, unless that bound
+ * is more than EOMI_PARTS_RANGE times the bound over the parts,
+ * tol (rp[0] cp[0] + rp[1] cp[1]) (the Cauchy-Schwarz bound of each
+ * part's dot product, summed: never above the whole one): then the
+ * parts' bound decides.  right_group uses it where one part of M enters
+ * (always the velocity columns of M G, G's block right of T^-1 being
+ * zero): a row of A whose stiffness part is 1e17 and damping part 1e3
+ * otherwise passes its damping's products for round-off of the
+ * stiffness, which they do not contain (the elimination forms those
+ * column blocks of E and A by products of their own, so the damping
+ * carries its own round-off only).  Within the range the whole bound
+ * decides, as before (the same bits).  Not on the left products nor
+ * where both parts enter: there the factors carry round-off of the
+ * other part (example 14 and 15 kept residues of 1e-16 where they had
+ * exact zeros; docs/method.md "Physical coordinates"). */
+static void clean_parts(int m, int n, int k, double *P, int ld, const double *rn,
+                        const double *cn, const double *const rp[2], const double *const cp[2])
+{
+    double tol = ROUNDOFF(k);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            double *p = &P[i + (size_t)j * ld];
+            double whole = tol * rn[i] * cn[j];
+            double part = tol * (rp[0][i] * cp[0][j] + rp[1][i] * cp[1][j]);
+            if (whole > EOMI_PARTS_RANGE * part ? fabs(*p) <= part
+                                                : below_roundoff(*p, tol, rn[i], cn[j]))
+                *p = 0.0;
+        }
+}
 
 /* use[b][kb]: the part b of the result (columns for 'R', rows for 'L')
  * takes the term kb: it is wanted, M's part kb is not all zero, nor is
@@ -863,6 +907,8 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
             for (int i = 0; i < g->n; i++)
                 g->X[i + (size_t)c * g->n] = M[g->index[i] + (size_t)c * ld];
         eomi_row_norms(g->n, nr, g->X, g->n, g->norm);
+        eomi_row_norms(g->n, pt->k1, g->X, g->n, g->part[0]);
+        eomi_row_norms(g->n, nr - pt->k1, g->X + (size_t)pt->k1 * g->n, g->n, g->part[1]);
     }
     for (int cb = 0; cb < 2; cb++) {
         if (!(key >> 2 & 1 << cb))
@@ -876,7 +922,12 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
         }
         part_product(pt, g->n, size[cb], use[cb], g->X, g->n, G + (size_t)at[cb] * nr, nr,
                      g->P, g->n);
-        eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        const double *cp[2] = {pt->part[0] + at[cb], pt->part[1] + at[cb]};
+        if (use[cb][0] && use[cb][1])
+            eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        else
+            clean_parts(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb],
+                        (const double *const *)g->part, cp);
         for (int c = 0; c < size[cb]; c++)
             for (int i = 0; i < g->n; i++)
                 out[g->index[i] + (size_t)c * ld] = g->P[i + (size_t)c * g->n];
@@ -949,12 +1000,15 @@ static int apply(room *r, char side, int rows, int cols, double *M, int ld, cons
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + most + 1) * sizeof(double)))
+    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + 3 * (size_t)most + 1) *
+                                            sizeof(double)))
         return EOM_ERR_NOMEM;
     double *t = r->t;
     const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
-        group g = {.n = 0, .index = key + count, .X = t, .norm = t + (size_t)2 * most * nr};
+        double *norm = t + (size_t)2 * most * nr;
+        group g = {.n = 0, .index = key + count, .X = t, .norm = norm,
+                   .part = {norm + most, norm + 2 * (size_t)most}};
         for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
@@ -1078,12 +1132,12 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
-    double *norm = la_scratch(al, (size_t)2 * w->nr + 1);
+    double *norm = la_scratch(al, (size_t)4 * w->nr + 1);
     if (!norm)
         return EOM_ERR_NOMEM;
     parts g, l;
     find_parts('R', w->G, w->nr, w->k1, norm, &g);
-    find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
+    find_parts('L', w->L, w->nr, w->k1, norm + (size_t)3 * w->nr, &l);
     /* unit_rows' shortcut needs G's block below T^-1 to be exactly zero:
      * it is with unit kinematic rows (X = 0); tested, not assumed */
     int kinematic = w->unit && g.zero[1][0] ? FORM_KINEMATIC : FORM_ALL;

@@ -556,9 +556,98 @@ static void mass_scale(void)
     }
 }
 
+/* ---- stiffnesses far from the dampings ----
+ *
+ * tests/data/full_car_stiffness_scale.json: the full car with every
+ * stiffness times F and every damping divided by G.  With lambda = sqrt(f)
+ * mu, det(lambda^2 M + lambda C + f K) = f det(mu^2 M + mu C / sqrt(f) +
+ * K): the model at F = f, G = 1 is the one at F = 1, G = sqrt(f) (of
+ * ordinary sizes) with time in units of 1/sqrt(f).  In physical states
+ * (the same names) its A has the mass rows' position columns times f and
+ * velocity columns times sqrt(f), everything else the same: each entry to
+ * 1e-12 of its row's largest in that block (old code, f >= 1e8: the
+ * round-off test of A G, over the whole rows, cleared the dampings beside
+ * stiffnesses 1e9 and more times larger, all of them from f = 1e12: the
+ * weakly damped modes came out undamped, docs/reliability.md finding
+ * 12).  And the eigenvalues to 1e-10 of the largest at f = 1e8, where
+ * the analysis holds: on these physical states it is 6.8e-10 off at 1e12
+ * and wrong at 1e14, while E^-1 A of the same matrices is within 5e-15 of
+ * the well-scaled model's and the orthonormal states' analysis within
+ * 1e-14 (docs/reliability.md "Observed, not fixed"). */
+static void stiff_car(void)
+{
+    char path[2048];
+    snprintf(path, sizeof path, "%s/full_car_stiffness_scale.json", EOM_TEST_DATA);
+    const double factor[] = {1e8, 1e12, 1e14}, root[] = {1e4, 1e6, 1e7};
+    for (int k = 0; k < 3; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "full car, stiffnesses times %g", factor[k]);
+        eom_result *r = NULL, *ref = NULL;
+        eom_json_model *model = eom_json_model_create();
+        eom_system *s = NULL, *sref = NULL;
+        CHECK_STATUS(eom_json_model_load_file(model, path, 0), EOM_OK);
+        CHECK_STATUS(eom_json_model_set_parameter(model, "F", factor[k]), EOM_OK);
+        CHECK_STATUS(eom_json_model_build(model, &s), EOM_OK);
+        CHECK_STATUS(eom_json_model_set_parameter(model, "F", 1.0), EOM_OK);
+        CHECK_STATUS(eom_json_model_set_parameter(model, "G", root[k]), EOM_OK);
+        CHECK_STATUS(eom_json_model_build(model, &sref), EOM_OK);
+        CHECK_STATUS(s ? eom_linearise(s, &r) : EOM_ERR_ARGUMENT, EOM_OK);
+        CHECK_STATUS(sref ? eom_linearise(sref, &ref) : EOM_ERR_ARGUMENT, EOM_OK);
+        int ns = r ? eom_result_dimension(r, EOM_DIM_STATES) : 0;
+        int k1 = r ? eom_result_dimension(r, EOM_DIM_DOF) : 0, nr = 2 * k1, far = 0;
+        CHECK_MSG(ref && ns == eom_result_dimension(ref, EOM_DIM_STATES) && ns > nr,
+                  "%s: %d states", name, ns);
+        for (int i = 0; i < ns && ref && ns == eom_result_dimension(ref, EOM_DIM_STATES); i++)
+            CHECK_MSG(strcmp(eom_result_state_name(r, i), eom_result_state_name(ref, i)) == 0,
+                      "%s: state %d is '%s', '%s' well scaled", name, i,
+                      eom_result_state_name(r, i), eom_result_state_name(ref, i));
+        const double *A = r ? eom_result_matrix(r, EOM_A, NULL, NULL) : NULL;
+        const double *A1 = ref ? eom_result_matrix(ref, EOM_A, NULL, NULL) : NULL;
+        for (int i = 0; A && A1 && ns > nr && i < ns; i++)
+            for (int b = 0; b < 3; b++) { /* positions, velocities, the rest */
+                int j0 = b ? b == 1 ? k1 : nr : 0, j1 = b ? b == 1 ? nr : ns : k1;
+                double f = i >= k1 && i < nr && b < 2 ? b ? root[k] : factor[k] : 1.0, big = 0;
+                for (int j = j0; j < j1; j++)
+                    big = fmax(big, fabs(M_AT(A1, ns, i, j)));
+                for (int j = j0; j < j1; j++)
+                    if (!(fabs(M_AT(A, ns, i, j) / f - M_AT(A1, ns, i, j)) <= 1e-12 * big) &&
+                        far++ < 4)
+                        CHECK_MSG(0, "%s: A(%d,%d) = %.17g, %.17g times %g well scaled", name, i,
+                                  j, M_AT(A, ns, i, j), M_AT(A1, ns, i, j), f);
+            }
+        CHECK_MSG(far == 0, "%s: %d entries of A off the well-scaled model's", name, far);
+        eom_analysis *an = NULL, *a1 = NULL;
+        if (r && ref && factor[k] < 1e10) {
+            CHECK_STATUS(eom_analyse_result(r, NULL, &an), EOM_OK);
+            CHECK_STATUS(eom_analyse_result(ref, NULL, &a1), EOM_OK);
+        }
+        int n = an ? eom_analysis_eigen_count(an) : 0;
+        CHECK_MSG(!an || (a1 && n == eom_analysis_eigen_count(a1)), "%s: %d eigenvalues", name, n);
+        double *mu = malloc((2 * (size_t)n + 1) * sizeof *mu), *dist = malloc((n + 1) * sizeof *dist);
+        double big = 0;
+        for (int i = 0; an && a1 && mu && i < 2 * n; i++)
+            big = fmax(big, fabs(mu[i] = eom_analysis_eigenvalues(a1)[i] * root[k]));
+        CHECK(!an || (mu && dist && test_match_nearest(n, mu, eom_analysis_eigenvalues(an), dist,
+                                                        NULL) == 0));
+        for (int i = 0; an && mu && dist && i < n; i++)
+            CHECK_MSG(dist[i] <= 1e-10 * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
+                      mu[2 * i], mu[2 * i + 1], dist[i]);
+        free(mu);
+        free(dist);
+        eom_analysis_free(an);
+        eom_analysis_free(a1);
+        eom_result_free(r);
+        eom_result_free(ref);
+        eom_system_free(s);
+        eom_system_free(sref);
+        eom_json_model_free(model);
+    }
+}
+
 int main(void)
 {
     mass_scale();
+    stiff_car();
     pendulum_closed_form(2.0, 0.0, 1.0, 9.81);
     pendulum_closed_form(3.5, 0.07, 0.4, 9.81);
     pendulum_closed_form(3.5e3, 0.07e7, 400, 9.81e-3); /* other units */
