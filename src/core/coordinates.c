@@ -606,7 +606,9 @@ typedef struct parts {
 
 /* pt: X's zero blocks and its norms (side 'R': of the columns, whole
  * and over the rows 0:k1 and k1:nr, into norm (3 nr); 'L': of the rows,
- * whole, into norm (nr)), formed once for all the products with X. */
+ * whole, into norm (nr)), formed once for all the products with X.  A
+ * column's norm over one part where the other part's block is exactly
+ * zero is the whole one (the same sums, plus exact zeros): copied. */
 static void find_parts(char side, const double *X, int nr, int k1, double *norm, parts *pt)
 {
     int size[2] = {k1, nr - k1}, at[2] = {0, k1};
@@ -614,18 +616,24 @@ static void find_parts(char side, const double *X, int nr, int k1, double *norm,
     pt->nr = nr;
     pt->norm = norm;
     pt->part[0] = pt->part[1] = NULL;
-    if (side == 'R') {
-        double *part[2] = {norm + nr, norm + 2 * (size_t)nr};
-        eomi_column_norms(nr, nr, X, nr, norm);
-        eomi_column_norms(k1, nr, X, nr, part[0]);
-        eomi_column_norms(nr - k1, nr, X + k1, nr, part[1]);
-        pt->part[0] = part[0];
-        pt->part[1] = part[1];
-    } else
-        eomi_row_norms(nr, nr, X, nr, norm);
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
             pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
+    if (side == 'L') {
+        eomi_row_norms(nr, nr, X, nr, norm);
+        return;
+    }
+    double *part[2] = {norm + nr, norm + 2 * (size_t)nr};
+    eomi_column_norms(nr, nr, X, nr, norm);
+    for (int r = 0; r < 2; r++) {
+        for (int c = 0; c < 2; c++)
+            if (pt->zero[1 - r][c])
+                memcpy(part[r] + at[c], norm + at[c], (size_t)size[c] * sizeof *norm);
+            else
+                eomi_column_norms(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr,
+                                  part[r] + at[c]);
+        pt->part[r] = part[r];
+    }
 }
 
 /* P (m x n, ldp) = the sum over the parts kb with use[kb] of
@@ -843,7 +851,7 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
 typedef struct group {
     int n, *index; /* the rows ('R') or columns ('L') of M in the group */
     double *X, *P, *norm;
-    double *part[2]; /* norm over the positions and over the velocities */
+    double *part; /* norm over the positions or over the velocities */
 } group;
 
 /* Beyond this factor between the round-off bound of whole rows and
@@ -852,10 +860,10 @@ typedef struct group {
 
 /* eomi_clean_roundoff's test of the product P (m x n, ld) over k terms,
  * with the norms of the whole rows rn and columns cn, unless that bound
- * is more than EOMI_PARTS_RANGE times the bound over the parts,
- * tol (rp[0] cp[0] + rp[1] cp[1]) (the Cauchy-Schwarz bound of each
- * part's dot product, summed: never above the whole one): then the
- * parts' bound decides.  right_group uses it where one part of M enters
+ * is more than EOMI_PARTS_RANGE times the bound over the one part of the
+ * terms that enters, tol rp cp (rp, cp the rows' and columns' norms over
+ * it: never above the whole one): then the part's bound decides.
+ * right_group uses it where one part of M enters
  * (always the velocity columns of M G, G's block right of T^-1 being
  * zero): a row of A whose stiffness part is 1e17 and damping part 1e3
  * otherwise passes its damping's products for round-off of the
@@ -867,14 +875,13 @@ typedef struct group {
  * other part (example 14 and 15 kept residues of 1e-16 where they had
  * exact zeros; docs/method.md "Physical coordinates"). */
 static void clean_parts(int m, int n, int k, double *P, int ld, const double *rn,
-                        const double *cn, const double *const rp[2], const double *const cp[2])
+                        const double *cn, const double *rp, const double *cp)
 {
     double tol = ROUNDOFF(k);
     for (int j = 0; j < n; j++)
         for (int i = 0; i < m; i++) {
             double *p = &P[i + (size_t)j * ld];
-            double whole = tol * rn[i] * cn[j];
-            double part = tol * (rp[0][i] * cp[0][j] + rp[1][i] * cp[1][j]);
+            double whole = tol * rn[i] * cn[j], part = tol * rp[i] * cp[j];
             if (whole > EOMI_PARTS_RANGE * part ? fabs(*p) <= part
                                                 : below_roundoff(*p, tol, rn[i], cn[j]))
                 *p = 0.0;
@@ -896,6 +903,18 @@ static int uses(char side, const parts *pt, int key, int use[2][2])
     return any;
 }
 
+/* The norms of the group's rows (in g->X) over the part kb: the whole
+ * rows' when their other part is exactly zero (key), else formed into
+ * g->part. */
+static const double *row_part(const parts *pt, int key, group *g, int kb)
+{
+    if (!(key & 1 << (1 - kb)))
+        return g->norm;
+    int k1 = pt->k1, at = kb ? k1 : 0, size = kb ? pt->nr - k1 : k1;
+    eomi_row_norms(g->n, size, g->X + (size_t)at * g->n, g->n, g->part);
+    return g->part;
+}
+
 /* One group of rows: M(rows, 0:nr) := M(rows, 0:nr) G, part by part. */
 static void right_group(const parts *pt, int key, group *g, double *M, int ld, const double *G,
                         const double *cn)
@@ -907,8 +926,6 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
             for (int i = 0; i < g->n; i++)
                 g->X[i + (size_t)c * g->n] = M[g->index[i] + (size_t)c * ld];
         eomi_row_norms(g->n, nr, g->X, g->n, g->norm);
-        eomi_row_norms(g->n, pt->k1, g->X, g->n, g->part[0]);
-        eomi_row_norms(g->n, nr - pt->k1, g->X + (size_t)pt->k1 * g->n, g->n, g->part[1]);
     }
     for (int cb = 0; cb < 2; cb++) {
         if (!(key >> 2 & 1 << cb))
@@ -922,12 +939,11 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
         }
         part_product(pt, g->n, size[cb], use[cb], g->X, g->n, G + (size_t)at[cb] * nr, nr,
                      g->P, g->n);
-        const double *cp[2] = {pt->part[0] + at[cb], pt->part[1] + at[cb]};
         if (use[cb][0] && use[cb][1])
             eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
         else
             clean_parts(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb],
-                        (const double *const *)g->part, cp);
+                        row_part(pt, key, g, use[cb][1]), pt->part[use[cb][1]] + at[cb]);
         for (int c = 0; c < size[cb]; c++)
             for (int i = 0; i < g->n; i++)
                 out[g->index[i] + (size_t)c * ld] = g->P[i + (size_t)c * g->n];
@@ -1000,15 +1016,14 @@ static int apply(room *r, char side, int rows, int cols, double *M, int ld, cons
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + 3 * (size_t)most + 1) *
+    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + 2 * (size_t)most + 1) *
                                             sizeof(double)))
         return EOM_ERR_NOMEM;
     double *t = r->t;
     const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
         double *norm = t + (size_t)2 * most * nr;
-        group g = {.n = 0, .index = key + count, .X = t, .norm = norm,
-                   .part = {norm + most, norm + 2 * (size_t)most}};
+        group g = {.n = 0, .index = key + count, .X = t, .norm = norm, .part = norm + most};
         for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
@@ -1098,21 +1113,33 @@ static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
     return !(bad >> 63);
 }
 
+/* The largest |diagonal entry| of the n x n block at X (ld). */
+static double max_diagonal(int n, const double *X, int ld)
+{
+    double big = 0;
+    for (int i = 0; i < n; i++)
+        big = fmax(big, fabs(X[i + (size_t)i * ld]));
+    return big;
+}
+
 /* The dynamic rows k1:nr of E, A and B far from the size of the
  * kinematic rows 0:k1 (masses of 1e13 or 1e-13 in the model's units)
  * unbalance L's rows [-Lb^-T Z T, Lb^-T] (Z is of the masses' size, Lb of
  * the kinematics'), whose norms then mix the two sizes and let the
  * round-off tests clear entries that are not round-off.  Those rows are
  * therefore worked on times 2^-shift, an exact left equivalence: shift is
- * the exponent of the ratio of the largest dynamic to the largest
- * kinematic entry of E when that ratio is outside [2^-EOMI_ROWS_RANGE,
- * 2^EOMI_ROWS_RANGE], else 0 (so that models of ordinary sizes keep their
- * bits). */
+ * the difference of the binary exponents of the dynamic and the
+ * kinematic rows' sizes when it is outside [-EOMI_ROWS_RANGE,
+ * EOMI_ROWS_RANGE], else 0 (so that models of ordinary sizes keep their
+ * bits).  The sizes are the largest diagonal entries of E's mass block
+ * M (the largest entry of a positive semidefinite matrix is on its
+ * diagonal) and of its kinematic block (1): k1 + k2 reads, where the
+ * whole rows cost 0.7 M instructions on chain_160. */
 #define EOMI_ROWS_RANGE 30
 static int dynamic_shift(const eomi_ss *ss, const work *w)
 {
-    double kin = la_maxabs(w->k1, ss->nr, ss->E, ss->nl);
-    double dyn = la_maxabs(w->k2, ss->nr, ss->E + w->k1, ss->nl);
+    double kin = max_diagonal(w->k1, ss->E, ss->nl);
+    double dyn = max_diagonal(w->k2, ss->E + w->k1 + (size_t)w->k1 * ss->nl, ss->nl);
     if (kin == 0 || dyn == 0)
         return 0;
     int shift = ilogb(dyn) - ilogb(kin);
