@@ -855,7 +855,8 @@ typedef struct group {
 } group;
 
 /* Beyond this factor between the round-off bound of whole rows and
- * columns and the bound over the two parts (below), the parts' decides. */
+ * columns and the bound over the part that enters (below), the part's
+ * decides. */
 #define EOMI_PARTS_RANGE 0x1p30
 
 /* eomi_clean_roundoff's test of the product P (m x n, ld) over k terms,
@@ -1140,7 +1141,7 @@ static int dynamic_shift(const eomi_ss *ss, const work *w)
 {
     double kin = max_diagonal(w->k1, ss->E, ss->nl);
     double dyn = max_diagonal(w->k2, ss->E + w->k1 + (size_t)w->k1 * ss->nl, ss->nl);
-    if (kin == 0 || dyn == 0)
+    if (!(kin > 0 && dyn > 0 && isfinite(kin) && isfinite(dyn))) /* the result's scan */
         return 0;
     int shift = ilogb(dyn) - ilogb(kin);
     return abs(shift) > EOMI_ROWS_RANGE ? shift : 0;
