@@ -527,16 +527,16 @@ static void compare_scaled(const char *name, const eom_result *r, const eom_resu
 }
 
 /* And the eigenvalues of the analysis against s = 1, where the analysis
- * holds: at s = 1e-13 in orthonormal states and at 1e-155 in both, the
- * actuator's column of size 1 next to mass rows of size s leaves the
- * explicit form's equilibrated E with rank 5 or 4 (docs/reliability.md
- * "Observed, not fixed"), a limit of the analysis, not of these
- * matrices. */
+ * holds: at s = 1e-13 in orthonormal states and at 1e-155 and 1e-300 in
+ * both, the actuator's column of size 1 next to mass rows of size s
+ * leaves the explicit form's equilibrated E with rank 5 or 4
+ * (docs/reliability.md "Observed, not fixed"), a limit of the analysis,
+ * not of these matrices. */
 static void mass_scale(void)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/bicycle_mass_scale.json", EOM_TEST_DATA);
-    const double scales[] = {1e12, 1e-12, 1e6, 1e-6, 1e13, 1e-13, 1e155, 1e-155};
+    const double scales[] = {1e12, 1e-12, 1e6, 1e-6, 1e13, 1e-13, 1e155, 1e-155, 1e300, 1e-300};
     int nscales = (int)(sizeof scales / sizeof *scales);
     for (int c = 0; c < 2; c++) {
         int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL;
