@@ -367,6 +367,7 @@ typedef struct work {
     const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
     eomi_partition part;       /* the coordinate partitioning's route, when active */
+    int shift; /* the dynamic rows are worked on times 2^-shift (dynamic_shift) */
 } work;
 
 /* The matrices of w in one block and its index lists in another (zeroed:
@@ -600,23 +601,39 @@ typedef struct parts {
     int k1, nr;
     int zero[2][2]; /* block (row part, column part) of G or L is all zero */
     const double *norm; /* apply: the norms of G's columns or L's rows */
+    const double *part[2]; /* the same over the positions 0:k1 and the velocities k1:nr */
 } parts;
 
-/* pt: X's zero blocks and its norms (side 'R': of the columns, 'L': of
- * the rows) into norm (nr), formed once for all the products with X. */
+/* pt: X's zero blocks and its norms (side 'R': of the columns, whole
+ * and over the rows 0:k1 and k1:nr, into norm (3 nr); 'L': of the rows,
+ * whole, into norm (nr)), formed once for all the products with X.  A
+ * column's norm over one part where the other part's block is exactly
+ * zero is the whole one (the same sums, plus exact zeros): copied. */
 static void find_parts(char side, const double *X, int nr, int k1, double *norm, parts *pt)
 {
     int size[2] = {k1, nr - k1}, at[2] = {0, k1};
     pt->k1 = k1;
     pt->nr = nr;
     pt->norm = norm;
-    if (side == 'R')
-        eomi_column_norms(nr, nr, X, nr, norm);
-    else
-        eomi_row_norms(nr, nr, X, nr, norm);
+    pt->part[0] = pt->part[1] = NULL;
     for (int r = 0; r < 2; r++)
         for (int c = 0; c < 2; c++)
             pt->zero[r][c] = la_is_zero(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr);
+    if (side == 'L') {
+        eomi_row_norms(nr, nr, X, nr, norm);
+        return;
+    }
+    double *part[2] = {norm + nr, norm + 2 * (size_t)nr};
+    eomi_column_norms(nr, nr, X, nr, norm);
+    for (int r = 0; r < 2; r++) {
+        for (int c = 0; c < 2; c++)
+            if (pt->zero[1 - r][c])
+                memcpy(part[r] + at[c], norm + at[c], (size_t)size[c] * sizeof *norm);
+            else
+                eomi_column_norms(size[r], size[c], X + at[r] + (size_t)at[c] * nr, nr,
+                                  part[r] + at[c]);
+        pt->part[r] = part[r];
+    }
 }
 
 /* P (m x n, ldp) = the sum over the parts kb with use[kb] of
@@ -834,7 +851,43 @@ static void part_keys(char side, int form, const parts *pt, int count, const dou
 typedef struct group {
     int n, *index; /* the rows ('R') or columns ('L') of M in the group */
     double *X, *P, *norm;
+    double *part; /* norm over the positions or over the velocities */
 } group;
+
+/* Beyond this factor between the round-off bound of whole rows and
+ * columns and the bound over the part that enters (below), the part's
+ * decides. */
+#define EOMI_PARTS_RANGE 0x1p30
+
+/* eomi_clean_roundoff's test of the product P (m x n, ld) over k terms,
+ * with the norms of the whole rows rn and columns cn, unless that bound
+ * is more than EOMI_PARTS_RANGE times the bound over the one part of the
+ * terms that enters, tol rp cp (rp, cp the rows' and columns' norms over
+ * it: never above the whole one): then the part's bound decides.
+ * right_group uses it where one part of M enters
+ * (always the velocity columns of M G, G's block right of T^-1 being
+ * zero): a row of A whose stiffness part is 1e17 and damping part 1e3
+ * otherwise passes its damping's products for round-off of the
+ * stiffness, which they do not contain (the elimination forms those
+ * column blocks of E and A by products of their own, so the damping
+ * carries its own round-off only).  Within the range the whole bound
+ * decides, as before (the same bits).  Not on the left products nor
+ * where both parts enter: there the factors carry round-off of the
+ * other part (example 14 and 15 kept residues of 1e-16 where they had
+ * exact zeros; docs/method.md "Physical coordinates"). */
+static void clean_parts(int m, int n, int k, double *P, int ld, const double *rn,
+                        const double *cn, const double *rp, const double *cp)
+{
+    double tol = ROUNDOFF(k);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            double *p = &P[i + (size_t)j * ld];
+            double whole = tol * rn[i] * cn[j], part = tol * rp[i] * cp[j];
+            if (whole > EOMI_PARTS_RANGE * part ? fabs(*p) <= part
+                                                : below_roundoff(*p, tol, rn[i], cn[j]))
+                *p = 0.0;
+        }
+}
 
 /* use[b][kb]: the part b of the result (columns for 'R', rows for 'L')
  * takes the term kb: it is wanted, M's part kb is not all zero, nor is
@@ -849,6 +902,18 @@ static int uses(char side, const parts *pt, int key, int use[2][2])
             any |= use[b][kb];
         }
     return any;
+}
+
+/* The norms of the group's rows (in g->X) over the part kb: the whole
+ * rows' when their other part is exactly zero (key), else formed into
+ * g->part. */
+static const double *row_part(const parts *pt, int key, group *g, int kb)
+{
+    if (!(key & 1 << (1 - kb)))
+        return g->norm;
+    int k1 = pt->k1, at = kb ? k1 : 0, size = kb ? pt->nr - k1 : k1;
+    eomi_row_norms(g->n, size, g->X + (size_t)at * g->n, g->n, g->part);
+    return g->part;
 }
 
 /* One group of rows: M(rows, 0:nr) := M(rows, 0:nr) G, part by part. */
@@ -875,7 +940,11 @@ static void right_group(const parts *pt, int key, group *g, double *M, int ld, c
         }
         part_product(pt, g->n, size[cb], use[cb], g->X, g->n, G + (size_t)at[cb] * nr, nr,
                      g->P, g->n);
-        eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        if (use[cb][0] && use[cb][1])
+            eomi_clean_roundoff(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb]);
+        else
+            clean_parts(g->n, size[cb], nr, g->P, g->n, g->norm, cn + at[cb],
+                        row_part(pt, key, g, use[cb][1]), pt->part[use[cb][1]] + at[cb]);
         for (int c = 0; c < size[cb]; c++)
             for (int i = 0; i < g->n; i++)
                 out[g->index[i] + (size_t)c * ld] = g->P[i + (size_t)c * g->n];
@@ -948,12 +1017,14 @@ static int apply(room *r, char side, int rows, int cols, double *M, int ld, cons
     for (int k = 4; k < 16; k++) /* room for the largest group that multiplies */
         if (size[k] > most && uses(side, pt, k, use))
             most = size[k];
-    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + most + 1) * sizeof(double)))
+    if (grow(r->al, &r->t, &r->t_bytes, ((size_t)2 * most * nr + 2 * (size_t)most + 1) *
+                                            sizeof(double)))
         return EOM_ERR_NOMEM;
     double *t = r->t;
     const double *xn = pt->norm; /* of X's columns ('R') or rows */
     for (int k = 4; k < 16; k++) {
-        group g = {.n = 0, .index = key + count, .X = t, .norm = t + (size_t)2 * most * nr};
+        double *norm = t + (size_t)2 * most * nr;
+        group g = {.n = 0, .index = key + count, .X = t, .norm = norm, .part = norm + most};
         for (int i = 0; i < count && size[k]; i++)
             if (key[i] == k)
                 g.index[g.n++] = i;
@@ -1043,16 +1114,58 @@ static int formed_finite(const eomi_ss *ss, int k1, int nr, int kinematic)
     return !(bad >> 63);
 }
 
+/* The largest |diagonal entry| of the n x n block at X (ld). */
+static double max_diagonal(int n, const double *X, int ld)
+{
+    double big = 0;
+    for (int i = 0; i < n; i++)
+        big = fmax(big, fabs(X[i + (size_t)i * ld]));
+    return big;
+}
+
+/* The dynamic rows k1:nr of E, A and B far from the size of the
+ * kinematic rows 0:k1 (masses of 1e13 or 1e-13 in the model's units)
+ * unbalance L's rows [-Lb^-T Z T, Lb^-T] (Z is of the masses' size, Lb of
+ * the kinematics'), whose norms then mix the two sizes and let the
+ * round-off tests clear entries that are not round-off.  Those rows are
+ * therefore worked on times 2^-shift, an exact left equivalence: shift is
+ * the difference of the binary exponents of the dynamic and the
+ * kinematic rows' sizes when it is outside [-EOMI_ROWS_RANGE,
+ * EOMI_ROWS_RANGE], else 0 (so that models of ordinary sizes keep their
+ * bits).  The sizes are the largest diagonal entries of E's mass block
+ * M (the largest entry of a positive semidefinite matrix is on its
+ * diagonal) and of its kinematic block (1): k1 + k2 reads, where the
+ * whole rows cost 0.7 M instructions on chain_160. */
+#define EOMI_ROWS_RANGE 30
+static int dynamic_shift(const eomi_ss *ss, const work *w)
+{
+    double kin = max_diagonal(w->k1, ss->E, ss->nl);
+    double dyn = max_diagonal(w->k2, ss->E + w->k1 + (size_t)w->k1 * ss->nl, ss->nl);
+    if (!(kin > 0 && dyn > 0 && isfinite(kin) && isfinite(dyn))) /* the result's scan */
+        return 0;
+    int shift = ilogb(dyn) - ilogb(kin);
+    return abs(shift) > EOMI_ROWS_RANGE ? shift : 0;
+}
+
+/* The dynamic rows of E, A and B times 2^shift, exactly (entry by entry,
+ * la_ldexp). */
+static void scale_dynamic(eomi_ss *ss, const work *w, int shift)
+{
+    la_ldexp(w->k2, ss->nr, ss->E + w->k1, ss->nl, shift);
+    la_ldexp(w->k2, ss->nr, ss->A + w->k1, ss->nl, shift);
+    la_ldexp(w->k2, ss->nin, ss->B + w->k1, ss->nl, shift);
+}
+
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
-    double *norm = la_scratch(al, (size_t)2 * w->nr + 1);
+    double *norm = la_scratch(al, (size_t)4 * w->nr + 1);
     if (!norm)
         return EOM_ERR_NOMEM;
     parts g, l;
     find_parts('R', w->G, w->nr, w->k1, norm, &g);
-    find_parts('L', w->L, w->nr, w->k1, norm + w->nr, &l);
+    find_parts('L', w->L, w->nr, w->k1, norm + (size_t)3 * w->nr, &l);
     /* unit_rows' shortcut needs G's block below T^-1 to be exactly zero:
      * it is with unit kinematic rows (X = 0); tested, not assumed */
     int kinematic = w->unit && g.zero[1][0] ? FORM_KINEMATIC : FORM_ALL;
@@ -1090,6 +1203,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
+    scale_dynamic(ss, w, w->shift); /* back to the model's size */
     if (!st)
         ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
     eomi_free(al, r.key);
@@ -1129,10 +1243,16 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
         st = too_many(m, w.which, w.ng, k1);
         goto done;
     }
-    if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)) ||
-        (st = combination(m, ss, &w)))
+    if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
-    if ((st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part)))
+    /* the rows are scaled before Z is formed (combination) and back at
+     * the end of transform; the partitioning's route forms its blocks
+     * from the unscaled M, K, C, so it is not taken then (its own
+     * products' tests are per factor: it does not need the scaling) */
+    w.shift = dynamic_shift(ss, &w);
+    scale_dynamic(ss, &w, -w.shift);
+    if ((st = combination(m, ss, &w)) ||
+        (!w.shift && (st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part))))
         goto done;
     st = transform(m, e, ss, &w);
 done:
