@@ -202,7 +202,9 @@ static void bad_sets(void)
 
 /* ---- every example model: physical and orthonormal agree ---- */
 
-static eom_result *linearise_model(const char *path, int coords)
+/* path's model linearised in coords, with its parameter param set to
+ * value unless param is NULL. */
+static eom_result *linearise_set(const char *path, int coords, const char *param, double value)
 {
     eom_json_model *model = eom_json_model_create();
     eom_system *s = NULL;
@@ -210,35 +212,27 @@ static eom_result *linearise_model(const char *path, int coords)
     int st = eom_json_model_load_file(model, path, 0);
     if (!st)
         st = eom_json_model_set_coordinates(model, coords);
+    if (!st && param)
+        st = eom_json_model_set_parameter(model, param, value);
     if (!st)
         st = eom_json_model_build(model, &s);
     if (!st)
         st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s: %s", path, s ? eom_errmsg(s) : eom_json_errmsg(model));
+    CHECK_MSG(st == EOM_OK, "%s (%s = %g): %s", path, param ? param : "-", value,
+              s ? eom_errmsg(s) : eom_json_errmsg(model));
     eom_system_free(s);
     eom_json_model_free(model);
     return r;
 }
 
-/* path's model with its parameter s set, linearised in coords. */
+static eom_result *linearise_model(const char *path, int coords)
+{
+    return linearise_set(path, coords, NULL, 0);
+}
+
 static eom_result *linearise_scaled(const char *path, int coords, double scale)
 {
-    eom_json_model *model = eom_json_model_create();
-    eom_system *s = NULL;
-    eom_result *r = NULL;
-    int st = eom_json_model_load_file(model, path, 0);
-    if (!st)
-        st = eom_json_model_set_coordinates(model, coords);
-    if (!st)
-        st = eom_json_model_set_parameter(model, "s", scale);
-    if (!st)
-        st = eom_json_model_build(model, &s);
-    if (!st)
-        st = eom_linearise(s, &r);
-    CHECK_MSG(st == EOM_OK, "%s (s = %g): %s", path, scale, s ? eom_errmsg(s) : eom_json_errmsg(model));
-    eom_system_free(s);
-    eom_json_model_free(model);
-    return r;
+    return linearise_set(path, coords, "s", scale);
 }
 
 /* The eigenvalues of the analysis (structural zeros deflated exactly,
