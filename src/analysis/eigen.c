@@ -294,16 +294,48 @@ static double capped_factor(const double *acc, double f)
     return e > 960 ? ldexp(f, 960 - e) : e < -960 ? ldexp(f, -960 - e) : f;
 }
 
-/* One Ruiz pass over the rows of A and E (column by column, for the cache:
- * the maxima into f first); returns whether a factor differed from 1. */
-static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
+/* Which entries a Ruiz pass balances: those of A and E together, those
+ * of E alone, or those of A on the lines where E is zero (the algebraic
+ * rows and columns; the other lines are left alone). */
+enum ruiz_view { RUIZ_JOINT, RUIZ_E, RUIZ_A_OFF_E };
+
+/* The largest modulus m of a line (ma of A, me of E) that the view
+ * balances: 0 (a factor of 1) for a line it leaves alone. */
+static double view_max(enum ruiz_view view, double ma, double me)
 {
-    int changed = 0;
+    if (view == RUIZ_JOINT)
+        return eoma_larger(me, ma);
+    if (view == RUIZ_E)
+        return me;
+    return me > 0.0 ? 0.0 : ma;
+}
+
+/* The largest moduli of the rows that the view balances into f (0 for a
+ * row it leaves alone), column by column for the cache. */
+static void row_maxima(int n, const double *A, const double *E, enum ruiz_view view, double *f)
+{
     for (int i = 0; i < n; i++)
         f[i] = 0.0;
     for (size_t j = 0; j < (size_t)n; j++)
         for (int i = 0; i < n; i++)
-            f[i] = eoma_larger(fabs(E[i + j * n]), eoma_larger(fabs(A[i + j * n]), f[i]));
+            f[i] = eoma_larger(fabs(E[i + j * n]),
+                               view == RUIZ_JOINT ? eoma_larger(fabs(A[i + j * n]), f[i]) : f[i]);
+    if (view != RUIZ_A_OFF_E)
+        return;
+    for (int i = 0; i < n; i++)
+        f[i] = f[i] > 0.0 ? -1.0 : 0.0; /* -1: a row of E, left alone */
+    for (size_t j = 0; j < (size_t)n; j++)
+        for (int i = 0; i < n; i++)
+            if (f[i] >= 0.0)
+                f[i] = eoma_larger(fabs(A[i + j * n]), f[i]);
+}
+
+/* One Ruiz pass over the rows of A and E; returns whether a factor
+ * differed from 1. */
+static int ruiz_rows(int n, double *A, double *E, enum ruiz_view view, double *f, double *rows)
+{
+    int changed = 0;
+    row_maxima(n, A, E, view, f);
     for (int i = 0; i < n; i++) {
         f[i] = capped_factor(rows ? rows + i : NULL, ruiz_factor(f[i]));
         changed |= f[i] != 1.0;
@@ -319,14 +351,16 @@ static int ruiz_rows(int n, double *A, double *E, double *f, double *rows)
 }
 
 /* The same over the columns. */
-static int ruiz_columns(int n, double *A, double *E, double *cols)
+static int ruiz_columns(int n, double *A, double *E, enum ruiz_view view, double *cols)
 {
     int changed = 0;
     for (size_t j = 0; j < (size_t)n; j++) {
-        double m = 0.0, *a = A + j * n, *e = E + j * n;
-        for (int i = 0; i < n; i++)
-            m = eoma_larger(fabs(e[i]), eoma_larger(fabs(a[i]), m));
-        double f = capped_factor(cols ? cols + j : NULL, ruiz_factor(m));
+        double ma = 0.0, me = 0.0, *a = A + j * n, *e = E + j * n;
+        for (int i = 0; i < n; i++) {
+            me = eoma_larger(fabs(e[i]), me);
+            ma = eoma_larger(fabs(a[i]), ma);
+        }
+        double f = capped_factor(cols ? cols + j : NULL, ruiz_factor(view_max(view, ma, me)));
         if (f == 1.0)
             continue;
         changed = 1;
@@ -340,6 +374,18 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
     return changed;
 }
 
+/* Ruiz sweeps of the view until one changes nothing (the next ones would
+ * change nothing either). */
+static void ruiz(int n, double *A, double *E, enum ruiz_view view, double *rows, double *cols,
+                 double *work)
+{
+    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++) {
+        int changed = ruiz_rows(n, A, E, view, work, rows);
+        if (!(ruiz_columns(n, A, E, view, cols) | changed))
+            break;
+    }
+}
+
 /* Equilibrates the rows and columns of [A; E] jointly (Ruiz's iteration:
  * each row and column divided by the square root of its largest entry,
  * rounded to a power of 2 so that the scaling itself is exact).  The same
@@ -348,16 +394,20 @@ static int ruiz_columns(int n, double *A, double *E, double *cols)
  * depend on the units of the states or of the equations.  DGGBAL's
  * scaling is not used: on a long chain it produced entries of 1e-214.
  * The factors applied to each row and column multiply rows and cols (n
- * each, either may be NULL); work holds n doubles.  A sweep that changes
- * nothing ends it (the next ones would change nothing either). */
+ * each, either may be NULL); work holds n doubles. */
 void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols,
                              double *work)
 {
-    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++) {
-        int changed = ruiz_rows(n, A, E, work, rows);
-        if (!(ruiz_columns(n, A, E, cols) | changed))
-            break;
-    }
+    ruiz(n, A, E, RUIZ_JOINT, rows, cols, work);
+}
+
+/* E's rows and columns equilibrated by E alone, then the rows and columns
+ * where E is zero by A (see internal.h). */
+void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
+                           double *work)
+{
+    ruiz(n, A, E, RUIZ_E, rows, cols, work);
+    ruiz(n, A, E, RUIZ_A_OFF_E, rows, cols, work);
 }
 
 /* S = [A, -E W] (n x (n + k)). */

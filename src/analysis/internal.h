@@ -32,6 +32,14 @@ int eoma_keep_states(const eom_ss *ss, eom_ss *ex, const double *T, const double
 void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *cols,
                              double *work);
 
+/* The same equivalence steered by E: E's rows and columns equilibrated by
+ * E alone, then the rows and columns where E is zero (the algebraic ones)
+ * by A.  E's rank is a property of E alone; this scaling lets the rank
+ * test of E see it where the joint one holds E's rows at the size of an
+ * algebraic column's entries (eom_ss_explicit, src/analysis/ss.c). */
+void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
+                           double *work);
+
 /* eom_eigen_property values */
 #define EOMA_NPROP 5
 

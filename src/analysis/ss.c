@@ -503,6 +503,10 @@ static void scale_rows(int n, int k, double *X, const double *f, int inverse)
         cblas_dscal(k, inverse ? 1.0 / f[i] : f[i], X + i, n);
 }
 
+/* How a pencil is equilibrated (src/analysis/eigen.c). */
+typedef void (*pencil_equilibrator)(int n, double *A, double *E, double *rows, double *cols,
+                                    double *work);
+
 /* A, E, B, C of the descriptor system ss with its pencil equilibrated:
  * 2^k diag(rows) A diag(cols), diag(rows) E diag(cols), 2^k diag(rows) B,
  * C diag(cols): the same system in the states x~ = diag(cols)^-1 x and
@@ -515,8 +519,9 @@ static void scale_rows(int n, int k, double *X, const double *f, int inverse)
  * columns of small units (the bicycle in mm/g/ms: the kinematic rows
  * against mass rows 1e5 larger lost 9 digits of the capsize root).
  * work: n doubles of scratch.  Returns k. */
-static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, double *C,
-                             double *rows, double *cols, double *work)
+static int equilibrated_copy(const eom_ss *ss, pencil_equilibrator equilibrate, double *A,
+                             double *E, double *B, double *C, double *rows, double *cols,
+                             double *work)
 {
     int n = ss->n, m = ss->m, p = ss->p, k = 0;
     memcpy(A, ss->A, (size_t)n * n * sizeof *A);
@@ -525,19 +530,71 @@ static int equilibrated_copy(const eom_ss *ss, double *A, double *E, double *B, 
     memcpy(C, ss->C, (size_t)p * n * sizeof *C);
     for (int i = 0; i < n; i++)
         rows[i] = cols[i] = 1.0;
-    eoma_equilibrate_pencil(n, A, E, rows, cols, work);
+    equilibrate(n, A, E, rows, cols, work);
     double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
     double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
     if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
         frexp(ne / na, &k);
         la_ldexp(n, n, A, n, k);
-        eoma_equilibrate_pencil(n, A, E, rows, cols, work);
+        equilibrate(n, A, E, rows, cols, work);
     }
     la_ldexp(n, m, B, n, k);
     scale_rows(n, m, B, rows, 0);
     for (int i = 0; i < n; i++)
         cblas_dscal(p, cols[i], C + (size_t)i * p, 1);
     return k;
+}
+
+/* The doubles of one reduction's workspace: A, E, Z (n x n), B, C, rows,
+ * cols, in this order. */
+static size_t reduction_size(const eom_ss *ss)
+{
+    size_t n = (size_t)ss->n;
+    return 3 * n * n + n * (size_t)ss->m + (size_t)ss->p * n + 2 * n;
+}
+
+/* The equilibrated copy of ss (by equilibrate) reduced by TG01FD with the
+ * rank tolerance t in the workspace w (reduction_size); its time scale in
+ * *k, the ranks of E and A22 in *r and *r22. */
+static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, double *w, int *k,
+                  int *r, int *r22)
+{
+    int n = ss->n, m = ss->m, p = ss->p;
+    size_t nn = (size_t)n * n;
+    double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
+    double *rows = C + (size_t)p * n, *cols = rows + n;
+    *k = equilibrated_copy(ss, equilibrate, A, E, B, C, rows, cols, Z); /* Z: scratch */
+    return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
+}
+
+/* The reduction of ss in *w (reduction_size), on the jointly equilibrated
+ * pencil, or on the one equilibrated by E (eoma_equilibrate_by_e) where
+ * that finds E of higher rank: E's rank is a property of E alone, and the
+ * joint equilibration can hold E's rows at the size of an algebraic
+ * column's entries, where the rank test takes E's small but exact
+ * singular values for zero (docs/analysis.md, "Explicit form").  An E of
+ * full rank is left as it is: the second equilibration could not raise
+ * it. */
+static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int *r22)
+{
+    const eomi_allocator *al = &ss->alloc;
+    int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22);
+    if (status || *r == ss->n)
+        return status;
+    double *w2 = eomi_dalloc(al, reduction_size(ss));
+    if (!w2)
+        return EOM_ERR_NOMEM;
+    int k2, r2, r22b;
+    if (reduce(ss, eoma_equilibrate_by_e, t, w2, &k2, &r2, &r22b) == EOM_OK && r2 > *r) {
+        double *joint = *w;
+        *w = w2;
+        w2 = joint;
+        *k = k2;
+        *r = r2;
+        *r22 = r22b;
+    }
+    eomi_free(al, w2);
+    return EOM_OK;
 }
 
 int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
@@ -552,19 +609,18 @@ int eom_ss_explicit(const eom_ss *ss, double tol, eom_ss **out)
     const eomi_allocator *al = &ss->alloc;
     int n = ss->n, m = ss->m, p = ss->p;
     size_t nn = (size_t)n * n;
-    double *w = eomi_dalloc(al, 3 * nn + (size_t)n * m + (size_t)p * n + 2 * (size_t)n);
+    double *w = eomi_dalloc(al, reduction_size(ss));
     if (!w)
         return EOM_ERR_NOMEM;
-    double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
-    double *rows = C + (size_t)p * n, *cols = rows + n;
-    int k = equilibrated_copy(ss, A, E, B, C, rows, cols, Z); /* Z: scratch until TG01FD */
-    int r, r22, status;
+    int k, r, r22;
     double t = tol > 0.0 ? tol : (double)n * n * DBL_EPSILON;
-    status = eoma_tg01fd(al, n, m, p, A, E, B, C, Z, t, &r, &r22);
+    int status = reduction(ss, t, &w, &k, &r, &r22);
     if (status) {
         eomi_free(al, w);
         return status;
     }
+    double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
+    double *cols = C + (size_t)p * n + n;
     int n2 = n - r;
     if (r22 < n2) {
         eomi_free(al, w);

@@ -236,9 +236,11 @@ static eom_result *linearise_scaled(const char *path, int coords, double scale)
 }
 
 /* The eigenvalues of the analysis (structural zeros deflated exactly,
- * docs/analysis.md): the same number of structural zeros, and the others
- * one to one to 1e-10 of the largest modulus.  Returns that modulus. */
-static double compare_eigenvalues(const char *name, const eom_result *p, const eom_result *o)
+ * docs/analysis.md): the same number of structural zeros (when
+ * structural), and the others one to one to 1e-10 of the largest
+ * modulus.  Returns that modulus. */
+static double compare_eigenvalues(const char *name, const eom_result *p, const eom_result *o,
+                                  int structural)
 {
     eom_analysis *ap = NULL, *ao = NULL;
     CHECK_STATUS(eom_analyse_result(p, NULL, &ap), EOM_OK);
@@ -246,7 +248,8 @@ static double compare_eigenvalues(const char *name, const eom_result *p, const e
     int np = eom_analysis_eigen_count(ap), no = eom_analysis_eigen_count(ao);
     const double *ep = eom_analysis_eigenvalues(ap), *eo = eom_analysis_eigenvalues(ao);
     CHECK_MSG(np == no, "%s: %d eigenvalues, orthonormal %d", name, np, no);
-    CHECK_MSG(eom_analysis_structural_zeros(ap) == eom_analysis_structural_zeros(ao),
+    CHECK_MSG(!structural ||
+                  eom_analysis_structural_zeros(ap) == eom_analysis_structural_zeros(ao),
               "%s: %d structural zeros, orthonormal %d", name, eom_analysis_structural_zeros(ap),
               eom_analysis_structural_zeros(ao));
     double big = 0;
@@ -309,7 +312,7 @@ static void example_models(void)
         eom_result *p = linearise_model(path, EOM_COORDINATES_PHYSICAL);
         eom_result *o = linearise_model(path, EOM_COORDINATES_ORTHONORMAL);
         if (p && o) {
-            double big = compare_eigenvalues(names[i], p, o);
+            double big = compare_eigenvalues(names[i], p, o, 1);
             compare_responses(names[i], p, o, big);
             files++;
         }
@@ -520,12 +523,15 @@ static void compare_scaled(const char *name, const eom_result *r, const eom_resu
     CHECK_MSG(far == 0, "%s: %d entries of E and A off the ones at s = 1", name, far);
 }
 
-/* And the eigenvalues of the analysis against s = 1, where the analysis
- * holds: at s = 1e-13 in orthonormal states and at 1e-155 and 1e-300 in
- * both, the actuator's column of size 1 next to mass rows of size s
- * leaves the explicit form's equilibrated E with rank 5 or 4
- * (docs/reliability.md "Observed, not fixed"), a limit of the analysis,
- * not of these matrices. */
+/* And the eigenvalues of the analysis against s = 1 at every s (old code:
+ * at s = 1e-13 in orthonormal states and at 1e-155 and 1e-300 in both,
+ * the actuator's column of size 1 next to mass rows of size s left the
+ * explicit form's jointly equilibrated E with rank 5 or 4, 5 or 4 of the
+ * 6 eigenvalues, docs/reliability.md finding 13).  The count of
+ * structural zeros is not compared in orthonormal states at 1e-155 and
+ * 1e-300: the pencil's count there is 0 instead of 2 (the two zero roots
+ * come out as finite ones, within the 1e-10; docs/reliability.md
+ * "Observed, not fixed"). */
 static void mass_scale(void)
 {
     char path[2048];
@@ -542,8 +548,8 @@ static void mass_scale(void)
             eom_result *r = linearise_scaled(path, coords, scales[k]);
             if (r)
                 compare_scaled(name, r, unit, scales[k]);
-            if (r && scales[k] > (c ? 1e-13 : 1e-14))
-                compare_eigenvalues(name, r, unit);
+            if (r)
+                compare_eigenvalues(name, r, unit, !(c && scales[k] < 1e-150));
             eom_result_free(r);
         }
         eom_result_free(unit);
@@ -573,6 +579,7 @@ static void stiff_car(void)
     char path[2048];
     snprintf(path, sizeof path, "%s/full_car_stiffness_scale.json", EOM_TEST_DATA);
     const double factor[] = {1e8, 1e12, 1e14}, root[] = {1e4, 1e6, 1e7};
+    const double tol[] = {1e-10, 0.0, 1e-7}; /* 0: not checked */
     for (int k = 0; k < 3; k++) {
         char name[64];
         snprintf(name, sizeof name, "full car, stiffnesses times %g", factor[k]);
@@ -611,7 +618,7 @@ static void stiff_car(void)
             }
         CHECK_MSG(far == 0, "%s: %d entries of A off the well-scaled model's", name, far);
         eom_analysis *an = NULL, *a1 = NULL;
-        if (r && ref && factor[k] < 1e10) {
+        if (r && ref && tol[k] > 0.0) {
             CHECK_STATUS(eom_analyse_result(r, NULL, &an), EOM_OK);
             CHECK_STATUS(eom_analyse_result(ref, NULL, &a1), EOM_OK);
         }
@@ -624,7 +631,7 @@ static void stiff_car(void)
         CHECK(!an || (mu && dist && test_match_nearest(n, mu, eom_analysis_eigenvalues(an), dist,
                                                         NULL) == 0));
         for (int i = 0; an && mu && dist && i < n; i++)
-            CHECK_MSG(dist[i] <= 1e-10 * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
+            CHECK_MSG(dist[i] <= tol[k] * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
                       mu[2 * i], mu[2 * i + 1], dist[i]);
         free(mu);
         free(dist);
