@@ -567,19 +567,37 @@ static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, d
     return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
 }
 
+/* The number of nonzero rows or of nonzero columns of the n x n E,
+ * whichever is smaller: a bound on its rank that no equilibration (which
+ * keeps exact zeros) and no rank test can exceed. */
+static int nonzero_lines(int n, const double *E)
+{
+    int rows = 0, cols = 0;
+    for (int i = 0; i < n; i++) {
+        int row = 0, col = 0;
+        for (int j = 0; j < n; j++) {
+            row |= E[i + (size_t)j * n] != 0.0;
+            col |= E[j + (size_t)i * n] != 0.0;
+        }
+        rows += row;
+        cols += col;
+    }
+    return rows < cols ? rows : cols;
+}
+
 /* The reduction of ss in *w (reduction_size), on the jointly equilibrated
  * pencil, or on the one equilibrated by E (eoma_equilibrate_by_e) where
  * that finds E of higher rank: E's rank is a property of E alone, and the
  * joint equilibration can hold E's rows at the size of an algebraic
  * column's entries, where the rank test takes E's small but exact
- * singular values for zero (docs/analysis.md, "Explicit form").  An E of
- * full rank is left as it is: the second equilibration could not raise
- * it. */
+ * singular values for zero (docs/analysis.md, "Explicit form").  A rank
+ * at E's count of nonzero rows or columns (full, or the algebraic rows
+ * exactly zero) is left as it is: the second could not raise it. */
 static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int *r22)
 {
     const eomi_allocator *al = &ss->alloc;
     int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22);
-    if (status || *r == ss->n)
+    if (status || *r >= nonzero_lines(ss->n, ss->E))
         return status;
     double *w2 = eomi_dalloc(al, reduction_size(ss));
     if (!w2)
