@@ -69,6 +69,20 @@ void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
             X[i + (size_t)j * ldx] *= len;
 }
 
+/* Row i of X D's 2-norm by sums scaled by its largest modulus, for rows
+ * whose plain sum overflowed or underflowed (la_norm_plain). */
+static double weighted_row_scaled(double len, int i, int n6, const double *X, int ldx)
+{
+    double top = 0, ss = 0;
+    for (int j = 0; j < n6; j++)
+        top = fmax(top, fabs(X[i + (size_t)j * ldx] * (is_translation(j) ? len : 1.0)));
+    for (int j = 0; top > 0 && top <= DBL_MAX && j < n6; j++) {
+        double x = X[i + (size_t)j * ldx] * (is_translation(j) ? len : 1.0) / top;
+        ss += x * x;
+    }
+    return top * sqrt(ss);
+}
+
 double eomi_weighted_row_size(double len, int m, int n6, const double *X, int ldx)
 {
     double big = 0;
@@ -78,7 +92,8 @@ double eomi_weighted_row_size(double len, int m, int n6, const double *X, int ld
             double x = X[i + (size_t)j * ldx] * (is_translation(j) ? len : 1.0);
             ss += x * x;
         }
-        big = fmax(big, sqrt(ss));
+        double size = sqrt(ss);
+        big = fmax(big, la_norm_plain(size) ? size : weighted_row_scaled(len, i, n6, X, ldx));
     }
     return big;
 }

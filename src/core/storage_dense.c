@@ -335,6 +335,35 @@ static int factor_j(const eomi_allocator *al, eomi_eqs *e)
     return la_orthonormalise(al, n6, k1, e->N1own, n6);
 }
 
+/* The QR of (J_nh N1)^T, its rank decided where that is invariant to
+ * units.  N1 = orthonormalise(D N1w) = D N1w R^-1 (factor_j; N1w the
+ * weighted factor's null space, R regular), so J_nh N1 has the rank of
+ * (J_nh D) N1w, whose rows, like J D's columns, are of like size in any
+ * units and whose round-off eomi_nh_rank_floor bounds from the weighted
+ * factor: the rank is decided there, against that floor, and JN is
+ * factored with it.  J_nh N1 itself is not comparable with the floor:
+ * R^-1 shrinks its rows by up to the weight (the bicycle with lengths in
+ * units of 1e-8 m had both nonholonomic rows under the floor).  Without
+ * weights the two matrices are one. */
+static int factor_nh(const eomi_allocator *al, eomi_eqs *e, const double *JN)
+{
+    int n6 = e->n6, t = e->nrow[ROWS_NH], k1 = e->k1;
+    const double *Jnh = e->rows[ROWS_NH];
+    double floor = eomi_nh_rank_floor(e->nrow[ROWS_CONSTRAINT], n6, la_qr_diag_cond(&e->fJ),
+                                      eomi_weighted_row_size(e->null_len, t, n6, Jnh, t));
+    if (e->null_len == 1.0 || t == 0)
+        return la_qr_factor_floor(al, t, k1, JN, t, floor, &e->fN);
+    double *JD = la_scratch(al, (size_t)t * (n6 + k1) + 1), *JNw = JD + (size_t)t * n6;
+    if (!JD)
+        return EOM_ERR_NOMEM;
+    la_copy(t, n6, Jnh, t, JD, t);
+    eomi_null_scale_cols(e->null_len, t, n6, JD, t);
+    la_gemm('N', 'N', t, k1, n6, 1.0, JD, t, la_qr_null(&e->fJ), n6, 0.0, JNw, t);
+    int rank = 0, st = la_rank_floor(al, t, k1, JNw, t, floor, &rank);
+    eomi_free(al, JD);
+    return st ? st : la_qr_factor_rank(al, t, k1, JN, t, rank, &e->fN);
+}
+
 /* QR of (J D)^T (its rank, the multipliers, the dependences), N1 (above),
  * the QR of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)
@@ -348,10 +377,7 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     if (!JN)
         return EOM_ERR_NOMEM;
     la_gemm('N', 'N', t, e->k1, n6, 1.0, e->rows[ROWS_NH], t, e->N1, n6, 0.0, JN, t);
-    double floor = eomi_nh_rank_floor(
-        e->nrow[ROWS_CONSTRAINT], n6, la_qr_diag_cond(&e->fJ),
-        eomi_weighted_row_size(e->null_len, t, n6, e->rows[ROWS_NH], t));
-    st = la_qr_factor_floor(al, t, e->k1, JN, t, floor, &e->fN);
+    st = factor_nh(al, e, JN);
     eomi_free(al, JN);
     if (st)
         return st;

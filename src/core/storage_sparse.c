@@ -97,16 +97,28 @@ static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
  * rank), as on the dense path, which names them the same way. */
 /* The largest 2-norm of A's rows (unweighted: this storage's N1 is);
  * work holds A->m doubles. */
-static double sparse_row_size(const la_sp *A, double *work)
+static double sparse_row_sums(const la_sp *A, double scale, double *work)
 {
     memset(work, 0, (size_t)A->m * sizeof *work);
     for (int c = 0; c < A->n; c++)
         for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
-            work[A->i[k]] += A->x[k] * A->x[k];
+            work[A->i[k]] += (A->x[k] / scale) * (A->x[k] / scale);
     double big = 0;
     for (int i = 0; i < A->m; i++)
         big = fmax(big, work[i]);
-    return sqrt(big);
+    return scale * sqrt(big);
+}
+
+/* The plain sums, or where they overflowed or underflowed (la_norm_plain)
+ * the sums of the entries over the largest modulus. */
+static double sparse_row_size(const la_sp *A, double *work)
+{
+    double size = sparse_row_sums(A, 1.0, work), top = 0;
+    if (la_norm_plain(size))
+        return size;
+    for (la_index k = 0; k < A->p[A->n]; k++)
+        top = fmax(top, fabs(A->x[k]));
+    return top > 0 && top <= DBL_MAX ? sparse_row_sums(A, top, work) : size;
 }
 
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)

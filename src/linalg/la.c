@@ -237,7 +237,7 @@ int la_qr_pivots(const eomi_allocator *al, int n, int m, double *W, int *perm, d
  * max(m, n) eps |R_00| and above floor.  tau has min(m, n) entries, perm
  * m (0-based, may be NULL). */
 static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A, int lda,
-                         double floor, double *W, int *perm, double *tau, int *rank)
+                         double floor, int forced, double *W, int *perm, double *tau, int *rank)
 {
     for (int i = 0; i < m; i++)
         for (int j = 0; j < n; j++)
@@ -251,6 +251,10 @@ static int qrp_transpose(const eomi_allocator *al, int m, int n, const double *A
         eomi_free(al, p);
     if (st)
         return st;
+    if (forced >= 0) {
+        *rank = forced < kmin ? forced : kmin;
+        return EOM_OK;
+    }
     double r00 = kmin > 0 ? fabs(W[0]) : 0.0;
     double tol = fmax((m > n ? m : n) * DBL_EPSILON * r00, floor);
     int r = 0;
@@ -405,7 +409,7 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
     int r = 0, status = EOM_ERR_NOMEM;
     if (!W || !tau)
         goto done;
-    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, 0.0, W, NULL, tau, &r)))
+    if (m > 0 && (status = qrp_transpose(al, m, n, A, lda, 0.0, -1, W, NULL, tau, &r)))
         goto done;
     status = EOM_ERR_NOMEM;
     if (!(B = eomi_dalloc(al, (size_t)n * (n - r) + 1)))
@@ -426,6 +430,12 @@ done:
 
 int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, int *rank)
 {
+    return la_rank_floor(al, m, n, A, lda, 0.0, rank);
+}
+
+int la_rank_floor(const eomi_allocator *al, int m, int n, const double *A, int lda, double floor,
+                  int *rank)
+{
     *rank = 0;
     if (m == 0 || n == 0)
         return EOM_OK;
@@ -434,7 +444,7 @@ int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, in
     double *tau = eomi_dalloc(al, (size_t)(m < n ? m : n) + 1);
     int status = EOM_ERR_NOMEM;
     if (W && tau)
-        status = qrp_transpose(al, m, n, A, lda, 0.0, W, NULL, tau, rank);
+        status = qrp_transpose(al, m, n, A, lda, floor, -1, W, NULL, tau, rank);
     eomi_free(al, W);
     eomi_free(al, tau);
     return status;
@@ -583,8 +593,10 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
     return la_qr_factor_floor(al, m, n, A, lda, 0.0, f);
 }
 
-int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, int lda,
-                       double floor, la_qr *f)
+/* The factor of A^T; its rank forced (>= 0) or decided by the pivots
+ * above max(m, n) eps |R_00| and floor. */
+static int qr_factor(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                     double floor, int forced, la_qr *f)
 {
     memset(f, 0, sizeof *f);
     f->m = m;
@@ -596,7 +608,7 @@ int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, 
     int st = EOM_ERR_NOMEM;
     if (!f->F || !f->tau || !f->perm)
         goto done;
-    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, floor, f->F, f->perm, f->tau, &f->rank)))
+    if (m > 0 && (st = qrp_transpose(al, m, n, A, lda, floor, forced, f->F, f->perm, f->tau, &f->rank)))
         goto done;
     st = EOM_ERR_NOMEM;
     if (!(f->N = eomi_dalloc(al, (size_t)n * (n - f->rank) + 1)))
@@ -606,6 +618,18 @@ done:
     if (st)
         la_qr_free(al, f);
     return st;
+}
+
+int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, int lda,
+                       double floor, la_qr *f)
+{
+    return qr_factor(al, m, n, A, lda, floor, -1, f);
+}
+
+int la_qr_factor_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, int rank,
+                      la_qr *f)
+{
+    return qr_factor(al, m, n, A, lda, 0.0, rank < 0 ? 0 : rank, f);
 }
 
 double la_qr_diag_cond(const la_qr *f)

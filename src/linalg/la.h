@@ -54,6 +54,10 @@ int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, do
 
 /* Numerical rank of A (QR with column pivoting). */
 int la_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, int *rank);
+/* la_rank, with the pivots at or below floor (an absolute size) not
+ * counted either (la_qr_factor_floor's rule). */
+int la_rank_floor(const eomi_allocator *al, int m, int n, const double *A, int lda, double floor,
+                  int *rank);
 
 /* Minimum-norm least-squares solution X (n x nrhs) of A X = B, A m x n,
  * B m x nrhs; the rank used is returned in *rank (may be NULL). */
@@ -214,6 +218,10 @@ int la_qr_factor(const eomi_allocator *al, int m, int n, const double *A, int ld
  * caller's bound on A's round-off) not counted in the rank either. */
 int la_qr_factor_floor(const eomi_allocator *al, int m, int n, const double *A, int lda,
                        double floor, la_qr *f);
+/* la_qr_factor with the rank given (decided on another matrix of the same
+ * rank, e.g. A times an invertible one): its first rank pivots are kept. */
+int la_qr_factor_rank(const eomi_allocator *al, int m, int n, const double *A, int lda, int rank,
+                      la_qr *f);
 /* |R_00| / |R_(r-1)(r-1)| of the factor's kept pivots (1 when the rank is
  * 0): an estimate of A's condition on its range, like la_sqr_diag_cond. */
 double la_qr_diag_cond(const la_qr *f);

@@ -1,0 +1,125 @@
+/* One model in other length units (docs/reliability.md finding 14): the
+ * verdicts and the numbers must not depend on them.
+ * - The benchmark bicycle with its lengths in units of 1/L metres
+ *   (tests/core/bicycle_model.h: lengths, velocities and g times L,
+ *   moments of inertia times L^2), on the dense path, has 7 states and the
+ *   eigenvalues of L = 1, to 1e-10 of the largest, for L from 1e-3 to 1e7
+ *   (1e-9 at 1e-5, measured 3.5e-10: the weights are not taken below 1);
+ *   at 1e8 and 1e10 its four roots that are not zero to 1e-8 (the zero pair
+ *   is off by 5e-5 there: docs/reliability.md "Observed, not fixed").  On
+ *   the old code L = 1e8 and 1e10 were refused as degenerate: the
+ *   nonholonomic rank floor, bounded on the weighted constraint factor,
+ *   was compared with J_nh N1, whose rows R^-1 shrinks by up to the
+ *   weight.
+ * - A block on a spring, lengths of 1e155 and 1e300 (orthonormal states):
+ *   the spring's length was infinite (its ends' sum of squares
+ *   overflowed), and so "zero", an error (at 1e-155 and 1e-300 the sum
+ *   underflowed to 0: zero again); now its roots are the closed form's
+ *   +-i sqrt(k/m) (and in physical states for lengths from 1e-8 to 1e8).
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include "bicycle_model.h"
+#include "eom/eom_analysis.h"
+#include "match_util.h"
+#include "phys_util.h"
+
+/* The eigenvalues (re, im pairs: *n of them, malloc'd) of s, or NULL. */
+static double *eigenvalues(eom_system *s, const char *name, int *n)
+{
+    eom_result *r = NULL;
+    eom_analysis *a = NULL;
+    double *lambda = NULL;
+    *n = 0;
+    int st = eom_linearise(s, &r);
+    CHECK_MSG(st == EOM_OK, "%s: %s", name, eom_errmsg(s));
+    if (!st) {
+        CHECK_MSG(eom_result_dimension(r, EOM_DIM_STATES) == 7 || strstr(name, "block"),
+                  "%s: %d states, 7 in metres", name, eom_result_dimension(r, EOM_DIM_STATES));
+        CHECK_STATUS(eom_analyse_result(r, NULL, &a), EOM_OK);
+    }
+    if (a && (lambda = malloc(2 * sizeof *lambda * ((size_t)eom_analysis_eigen_count(a) + 1)))) {
+        *n = eom_analysis_eigen_count(a);
+        memcpy(lambda, eom_analysis_eigenvalues(a), 2 * sizeof *lambda * (size_t)*n);
+    }
+    eom_analysis_free(a);
+    eom_result_free(r);
+    return lambda;
+}
+
+/* Each root of lambda (n) within tol of the largest of ref's nearest one,
+ * skipping the roots of ref of modulus below skip_below of the largest. */
+static void compare_roots(const char *name, int n, const double *lambda, int nref,
+                          const double *ref, double tol, double skip_below)
+{
+    CHECK_MSG(n == nref, "%s: %d eigenvalues, %d in metres", name, n, nref);
+    double big = 0, dist[16];
+    for (int i = 0; i < nref; i++)
+        big = fmax(big, hypot(ref[2 * i], ref[2 * i + 1]));
+    if (n != nref || n > 16 || test_match_nearest(n, ref, lambda, dist, NULL))
+        return;
+    for (int i = 0; i < n; i++)
+        if (hypot(ref[2 * i], ref[2 * i + 1]) >= skip_below * big)
+            CHECK_MSG(dist[i] <= tol * big, "%s: root %.15g%+.15gi off by %.3g of the largest",
+                      name, ref[2 * i], ref[2 * i + 1], dist[i] / big);
+}
+
+static void bicycle_units_sweep(void)
+{
+    int nref = 0;
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0});
+    double *ref = eigenvalues(s, "bicycle in metres", &nref);
+    eom_system_free(s);
+    const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10};
+    for (int k = 0; ref && k < (int)(sizeof L / sizeof *L); k++) {
+        char name[64];
+        snprintf(name, sizeof name, "bicycle, lengths times %g", L[k]);
+        int n = 0;
+        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0});
+        double *lambda = eigenvalues(s, name, &n);
+        if (lambda)
+            compare_roots(name, n, lambda, nref, ref, L[k] > 1e7 ? 1e-8 : L[k] < 1e-3 ? 1e-9 : 1e-10,
+                          L[k] > 1e7 ? 1e-3 : 0.0);
+        free(lambda);
+        eom_system_free(s);
+    }
+    free(ref);
+}
+
+/* A block of mass m held in x and y at its mass centre (rotations free),
+ * on a spring of stiffness k along z from the ground, lengths in units of
+ * 1/L metres (the block at z = L, the spring from 0 to 2 L). */
+static void block_units(double L, int coordinates)
+{
+    const double m = 2.0, k = 50.0;
+    char name[64];
+    snprintf(name, sizeof name, "block, lengths times %g%s", L,
+             coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
+    eom_system *s = eom_system_create("block on a spring");
+    eom_system_set_coordinates(s, coordinates);
+    p_body(s, "block", m, 0, 0, L, 1, 1, 1);
+    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
+    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
+    p_spring(s, "spring", "block", l1, "ground", l2, k, 0, 0);
+    int n = 0;
+    double *lambda = eigenvalues(s, name, &n);
+    int pairs = 0;
+    for (int i = 0; lambda && i < n; i++)
+        pairs += fabs(lambda[2 * i]) <= 1e-12 * sqrt(k / m) &&
+                 fabs(fabs(lambda[2 * i + 1]) - sqrt(k / m)) <= 1e-12 * sqrt(k / m);
+    CHECK_MSG(lambda && pairs == 2, "%s: %d of the roots +-i sqrt(k/m) among %d", name, pairs, n);
+    free(lambda);
+    eom_system_free(s);
+}
+
+int main(void)
+{
+    bicycle_units_sweep();
+    /* physical states: up to 1e8 (docs/reliability.md "Observed, not
+     * fixed": the picks' weighted lengths of a free body's translation) */
+    const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8}, far[] = {1e155, 1e-155, 1e300, 1e-300};
+    for (int k = 0; k < (int)(sizeof L / sizeof *L); k++)
+        block_units(L[k], EOM_COORDINATES_PHYSICAL);
+    for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
+        block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
+    return test_summary("core_units");
+}
