@@ -6,6 +6,7 @@
 #define EOM_TEST_BICYCLE_MODEL_H
 
 #include <math.h>
+#include <string.h>
 
 #include "eom/eom.h"
 
@@ -16,34 +17,73 @@ static inline void set3(double d[3], double x, double y, double z)
     d[2] = z;
 }
 
-/* Lengths are given in metres and multiplied by the length unit L (a model
- * in units of L metres reads them times L), masses by mu: velocities and
- * g scale by L, moments of inertia by mu L^2, spins not (the eigenvalues
- * do not change with the units).  L = mu = 1 is the benchmark itself,
- * bit for bit. */
+/* The bicycle in other units and another frame: lengths are given in
+ * metres and multiplied by the length unit L (a model in units of 1/L
+ * metres reads them times L), masses by mu: velocities and g scale by L,
+ * moments of inertia by mu L^2, spins not; and every position, direction
+ * and the inertia tensor turned by R (column-major 3 x 3, a rotation; NULL
+ * for none).  The eigenvalues change with neither.  L = mu = 1 and R =
+ * NULL is the benchmark itself, bit for bit. */
 typedef struct {
     double L, mu;
+    const double *R;
 } bicycle_units;
+
+/* d = R (x, y, z) scale (without R: each times scale). */
+static inline void bicycle_vec(bicycle_units u, double d[3], double x, double y, double z,
+                               double scale)
+{
+    const double *R = u.R;
+    if (!R) {
+        set3(d, x * scale, y * scale, z * scale);
+        return;
+    }
+    for (int i = 0; i < 3; i++)
+        d[i] = (R[i] * x + R[i + 3] * y + R[i + 6] * z) * scale;
+}
+
+/* The inertia of principal-frame moments ixx, iyy, izz and the zx product
+ * (the positive integral: -I_zx) times scale, turned by R into the body's
+ * moments and products. */
+static inline void bicycle_inertia(bicycle_units u, eom_body_desc *b, double ixx, double iyy,
+                                   double izz, double izx, double scale)
+{
+    if (!u.R) {
+        set3(b->momentsofinertia, ixx * scale, iyy * scale, izz * scale);
+        set3(b->productsofinertia, 0, 0, izx * scale);
+        return;
+    }
+    const double I[9] = {ixx, 0, -izx, 0, iyy, 0, -izx, 0, izz}, *R = u.R;
+    double Ir[9]; /* R I R^T */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double sum = 0;
+            for (int k = 0; k < 3; k++)
+                for (int l = 0; l < 3; l++)
+                    sum += R[i + 3 * k] * I[k + 3 * l] * R[j + 3 * l];
+            Ir[i + 3 * j] = sum * scale;
+        }
+    set3(b->momentsofinertia, Ir[0], Ir[4], Ir[8]);
+    set3(b->productsofinertia, -Ir[3], -Ir[7], -Ir[2]); /* xy, yz, zx */
+}
 
 static inline void bicycle_body(eom_system *s, bicycle_units u, const char *name, double m,
                                 double x, double z, double ixx, double iyy, double izz,
                                 double izx, double v, double spin)
 {
-    double inertia = u.mu * u.L * u.L;
     eom_body_desc b;
     eom_body_init(&b);
     b.name = name;
     b.mass = m * u.mu;
-    set3(b.location, x * u.L, 0, z * u.L);
-    set3(b.momentsofinertia, ixx * inertia, iyy * inertia, izz * inertia);
-    set3(b.productsofinertia, 0, 0, izx * inertia);
-    set3(b.velocity, v * u.L, 0, 0);
-    set3(b.angular_velocity, 0, spin, 0);
+    bicycle_vec(u, b.location, x, 0, z, u.L);
+    bicycle_inertia(u, &b, ixx, iyy, izz, izx, u.mu * u.L * u.L);
+    bicycle_vec(u, b.velocity, v, 0, 0, u.L);
+    bicycle_vec(u, b.angular_velocity, 0, spin, 0, 1.0);
     eom_add_body(s, &b);
     eom_weight_desc w;
     eom_weight_init(&w);
     w.body = name;
-    set3(w.g, 0, 0, 9.81 * u.L);
+    bicycle_vec(u, w.g, 0, 0, 9.81, u.L);
     eom_add_weight(s, &w);
 }
 
@@ -51,24 +91,22 @@ static inline void bicycle_point(eom_system *s, bicycle_units u, int nh, const c
                                  const char *b1, const char *b2, double x, double z, int f,
                                  int mo, double ax, double ay, double az)
 {
-    x *= u.L;
-    z *= u.L;
     eom_rigid_point_desc p;
     eom_rigid_point_init(&p);
     p.name = name;
     p.body1 = b1;
     p.body2 = b2;
-    set3(p.location, x, 0, z);
+    bicycle_vec(u, p.location, x, 0, z, u.L);
     p.forces = f;
     p.moments = mo;
-    set3(p.axis, ax, ay, az);
+    bicycle_vec(u, p.axis, ax, ay, az, 1.0);
     if (nh) {
         eom_nh_point_desc q;
         eom_nh_point_init(&q);
         q.name = name; q.body1 = b1; q.body2 = b2;
-        set3(q.location, x, 0, z);
+        memcpy(q.location, p.location, sizeof q.location);
         q.forces = f; q.moments = mo;
-        set3(q.axis, ax, ay, az);
+        memcpy(q.axis, p.axis, sizeof q.axis);
         eom_add_nh_point(s, &q);
     } else {
         eom_add_rigid_point(s, &p);
@@ -83,7 +121,8 @@ static inline eom_system *bicycle_build_units(double v, bicycle_units u)
     bicycle_body(s, u, "fork", 4, 0.9, -0.7, 0.05892, 0.06, 0.00708, 0.00756, v, 0);
     bicycle_body(s, u, "front-wheel", 3, 1.02, -0.35, 0.1405, 0.28, 0.1405, 0, v, -v / 0.35);
     bicycle_body(s, u, "rear-wheel", 2, 0, -0.3, 0.0603, 0.12, 0.0603, 0, v, -v / 0.3);
-    double hx = 1.1 - 0.8 * sin(rake), hz = -0.8 * cos(rake), L = u.L;
+    double hx = 1.1 - 0.8 * sin(rake), hz = -0.8 * cos(rake);
+    double sx = 1.1 - 0.55 * sin(rake), sz = -0.55 * cos(rake); /* on the steer axis */
     bicycle_point(s, u, 0, "head", "frame", "fork", hx, hz, 3, 2, sin(rake), 0,
                   cos(rake));
     bicycle_point(s, u, 0, "rear axle", "frame", "rear-wheel", 0, -0.3, 3, 2, 0, 1, 0);
@@ -96,27 +135,27 @@ static inline eom_system *bicycle_build_units(double v, bicycle_units u)
     eom_actuator_desc a;
     eom_actuator_init(&a);
     a.name = "steer torque"; a.body1 = "frame"; a.body2 = "fork"; a.twist = 1;
-    set3(a.location1, hx * L, 0, hz * L);
-    set3(a.location2, (1.1 - 0.55 * sin(rake)) * L, 0, -0.55 * cos(rake) * L);
+    bicycle_vec(u, a.location1, hx, 0, hz, u.L);
+    bicycle_vec(u, a.location2, sx, 0, sz, u.L);
     a.units = "N m";
     eom_add_actuator(s, &a);
     eom_sensor_desc r;
     eom_sensor_init(&r);
     r.name = "roll angle"; r.body1 = "frame"; r.body2 = "ground"; r.twist = 1;
-    set3(r.location1, 0.3 * L, 0, -0.9 * L);
-    set3(r.location2, 0.1 * L, 0, -0.9 * L);
+    bicycle_vec(u, r.location1, 0.3, 0, -0.9, u.L);
+    bicycle_vec(u, r.location2, 0.1, 0, -0.9, u.L);
     r.units = "rad";
     eom_add_sensor(s, &r);
     r.name = "steer angle"; r.body2 = "fork";
-    set3(r.location1, hx * L, 0, hz * L);
-    set3(r.location2, (1.1 - 0.55 * sin(rake)) * L, 0, -0.55 * cos(rake) * L);
+    bicycle_vec(u, r.location1, hx, 0, hz, u.L);
+    bicycle_vec(u, r.location2, sx, 0, sz, u.L);
     eom_add_sensor(s, &r);
     return s;
 }
 
 static inline eom_system *bicycle_build(double v)
 {
-    return bicycle_build_units(v, (bicycle_units){1.0, 1.0});
+    return bicycle_build_units(v, (bicycle_units){1.0, 1.0, NULL});
 }
 
 #endif

@@ -1,5 +1,9 @@
-/* One model in other length units (docs/reliability.md finding 14): the
- * verdicts and the numbers must not depend on them.
+/* One model in other length units and in another frame: the verdicts and
+ * the numbers must depend on neither.
+ * - The benchmark bicycle turned by a rotation R (every position,
+ *   direction, velocity, g and the inertia tensors: R I R^T, with products
+ *   of inertia), in both states: 6 eigenvalues within 1e-12 of the largest
+ *   of those unturned (measured 3e-15 .. 1e-14), in metres and in mm.
  * - The benchmark bicycle with its lengths in units of 1/L metres
  *   (tests/core/bicycle_model.h: lengths, velocities and g times L,
  *   moments of inertia times L^2), on the dense path, has 7 states and the
@@ -63,10 +67,60 @@ static void compare_roots(const char *name, int n, const double *lambda, int nre
                       name, ref[2 * i], ref[2 * i + 1], dist[i] / big);
 }
 
+/* R = Rz(a) Ry(b) Rx(c), column-major. */
+static void rotation(double a, double b, double c, double R[9])
+{
+    const double Rz[9] = {cos(a), sin(a), 0, -sin(a), cos(a), 0, 0, 0, 1};
+    const double Ry[9] = {cos(b), 0, -sin(b), 0, 1, 0, sin(b), 0, cos(b)};
+    const double Rx[9] = {1, 0, 0, 0, cos(c), sin(c), 0, -sin(c), cos(c)};
+    double T[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            T[i + 3 * j] = R[i + 3 * j] = 0;
+            for (int k = 0; k < 3; k++)
+                T[i + 3 * j] += Rz[i + 3 * k] * Ry[k + 3 * j];
+        }
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                R[i + 3 * j] += T[i + 3 * k] * Rx[k + 3 * j];
+}
+
+static void bicycle_turned(void)
+{
+    const double angles[][3] = {{1.0, 0, 0}, {0.5, 0.3, 0.2}, {-2.0, 1.1, -0.7}};
+    for (int c = 0; c < 2; c++)
+        for (int u = 0; u < 2; u++) {
+            double L = u ? 1e3 : 1.0;
+            int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL, nref = 0;
+            eom_system *s = bicycle_build_units(5.0, (bicycle_units){L, 1.0, NULL});
+            eom_system_set_coordinates(s, coords);
+            double *ref = eigenvalues(s, "bicycle unturned", &nref);
+            eom_system_free(s);
+            for (int k = 0; ref && k < (int)(sizeof angles / sizeof *angles); k++) {
+                double R[9];
+                char name[96];
+                rotation(angles[k][0], angles[k][1], angles[k][2], R);
+                snprintf(name, sizeof name, "bicycle turned by (%g, %g, %g)%s%s", angles[k][0],
+                         angles[k][1], angles[k][2], u ? " in mm" : "",
+                         c ? " (orthonormal)" : "");
+                s = bicycle_build_units(5.0, (bicycle_units){L, 1.0, R});
+                eom_system_set_coordinates(s, coords);
+                int n = 0;
+                double *lambda = eigenvalues(s, name, &n);
+                if (lambda)
+                    compare_roots(name, n, lambda, nref, ref, 1e-12, 0.0);
+                free(lambda);
+                eom_system_free(s);
+            }
+            free(ref);
+        }
+}
+
 static void bicycle_units_sweep(void)
 {
     int nref = 0;
-    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0});
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
     double *ref = eigenvalues(s, "bicycle in metres", &nref);
     eom_system_free(s);
     const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10};
@@ -74,7 +128,7 @@ static void bicycle_units_sweep(void)
         char name[64];
         snprintf(name, sizeof name, "bicycle, lengths times %g", L[k]);
         int n = 0;
-        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0});
+        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
         double *lambda = eigenvalues(s, name, &n);
         if (lambda)
             compare_roots(name, n, lambda, nref, ref, L[k] > 1e7 ? 1e-8 : L[k] < 1e-3 ? 1e-9 : 1e-10,
@@ -113,6 +167,7 @@ static void block_units(double L, int coordinates)
 
 int main(void)
 {
+    bicycle_turned();
     bicycle_units_sweep();
     /* physical states: up to 1e8 (docs/reliability.md "Observed, not
      * fixed": the picks' weighted lengths of a free body's translation) */
@@ -121,5 +176,5 @@ int main(void)
         block_units(L[k], EOM_COORDINATES_PHYSICAL);
     for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
         block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
-    return test_summary("core_units");
+    return test_summary("core_invariance");
 }
