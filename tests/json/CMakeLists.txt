@@ -14,3 +14,7 @@ eom_add_test(json_robust test_json_robust.c)
 eom_add_test(json_strings test_json_strings.c PkgConfig::CJSON)
 target_sources(json_strings PRIVATE ${PROJECT_SOURCE_DIR}/src/json/syntax.c)
 target_include_directories(json_strings PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# Every example model with its items in another order (cJSON reorders them).
+eom_add_test(json_item_order test_item_order.c PkgConfig::CJSON)
+target_compile_definitions(json_item_order PRIVATE
+  EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")

@@ -1,0 +1,125 @@
+/* The order of a model's items does not matter: every model of
+ * examples/models, with its items reversed and with them rotated by a
+ * third, has the eigenvalues of the file as written, in both states, to
+ * 1e-12 of the largest (measured: 1e-13 and below on all 39 by a shuffle
+ * of the items), the same status when the file fails.  A rule that read
+ * an item's neighbour, or numbered the bodies by the items' order, would
+ * break it.  One exception, measured and documented (docs/reliability.md
+ * "Observed, not fixed"): ex_14 reversed, in physical states, other picks
+ * leave a round-off residue (2.8e-14) where its A has an exact zero, the
+ * explicit A's five structural zeros then deflate with residuals of 5e-9
+ * and its pair +-2.19 comes out 5.1e-11 of the largest off (the matrices'
+ * own roots are right to 1e-15): 1e-10 there.
+ * SPDX-License-Identifier: GPL-2.0-or-later
+ */
+#include <cjson/cJSON.h>
+#include <stdio.h>
+
+#include "../core/match_util.h"
+#include "dir_files.h"
+#include "eom/eom_analysis.h"
+#include "eom/eom_json.h"
+#include "test_util.h"
+
+/* The model text with its items reordered: item i of the new list is item
+ * (shift - i) mod n of the old when reverse, (i + shift) mod n else; NULL
+ * when the text has no items array (cJSON_Print's, malloc'd). */
+static char *reordered(const char *text, int reverse, int third)
+{
+    cJSON *root = cJSON_Parse(text), *items = cJSON_GetObjectItem(root, "items");
+    char *out = NULL;
+    int n = cJSON_IsArray(items) ? cJSON_GetArraySize(items) : 0;
+    cJSON *list = n ? cJSON_CreateArray() : NULL;
+    for (int i = 0; list && i < n; i++) {
+        int from = reverse ? n - 1 - i : (i + (third ? n / 3 : 0)) % n;
+        cJSON_AddItemToArray(list, cJSON_Duplicate(cJSON_GetArrayItem(items, from), 1));
+    }
+    if (list && cJSON_ReplaceItemInObject(root, "items", list))
+        out = cJSON_PrintUnformatted(root);
+    else
+        cJSON_Delete(list);
+    cJSON_Delete(root);
+    return out;
+}
+
+/* The status of loading, building, linearising and analysing text in the
+ * coordinates asked; the eigenvalues (malloc'd) and their count. */
+static int eigenvalues(const char *text, const char *name, int coordinates, double **lambda,
+                       int *n)
+{
+    eom_json_model *model = eom_json_model_create();
+    eom_system *s = NULL;
+    eom_result *r = NULL;
+    eom_analysis *a = NULL;
+    *lambda = NULL;
+    *n = 0;
+    int st = eom_json_model_load_string(model, text, name, 0);
+    if (!st)
+        st = eom_json_model_build(model, &s);
+    if (!st)
+        st = eom_system_set_coordinates(s, coordinates);
+    if (!st)
+        st = eom_linearise(s, &r);
+    if (!st)
+        st = eom_analyse_result(r, NULL, &a);
+    if (!st && (*lambda = malloc(2 * sizeof **lambda * ((size_t)eom_analysis_eigen_count(a) + 1)))) {
+        *n = eom_analysis_eigen_count(a);
+        memcpy(*lambda, eom_analysis_eigenvalues(a), 2 * sizeof **lambda * (size_t)*n);
+    }
+    eom_analysis_free(a);
+    eom_result_free(r);
+    eom_system_free(s);
+    eom_json_model_free(model);
+    return st;
+}
+
+static void compare(const char *name, const char *text, const char *moved, int coordinates,
+                    double tol)
+{
+    double *ref = NULL, *lambda = NULL, *dist = NULL;
+    int nref = 0, n = 0;
+    int st_ref = eigenvalues(text, name, coordinates, &ref, &nref);
+    int st = eigenvalues(moved, name, coordinates, &lambda, &n);
+    CHECK_MSG(st == st_ref, "%s: status %d, %d as written", name, st, st_ref);
+    CHECK_MSG(n == nref, "%s: %d eigenvalues, %d as written", name, n, nref);
+    double big = 0;
+    for (int i = 0; i < nref; i++)
+        big = fmax(big, hypot(ref[2 * i], ref[2 * i + 1]));
+    if (n == nref && n > 0 && (dist = malloc((size_t)n * sizeof *dist)) &&
+        test_match_nearest(n, ref, lambda, dist, NULL) == 0)
+        for (int i = 0; i < n; i++)
+            CHECK_MSG(dist[i] <= tol * big, "%s: eigenvalue %.15g%+.15gi off by %.3g of the largest",
+                      name, ref[2 * i], ref[2 * i + 1], dist[i] / big);
+    free(dist);
+    free(ref);
+    free(lambda);
+}
+
+int main(void)
+{
+    char *names[256], path[4096];
+    int count = test_dir_files(EOM_EXAMPLE_MODELS, ".json", names, 256);
+    CHECK_MSG(count >= 30, "%d example models", count);
+    for (int f = 0; f < count; f++) {
+        snprintf(path, sizeof path, "%s/%s", EOM_EXAMPLE_MODELS, names[f]);
+        char *text = test_read_file(path, NULL);
+        CHECK_MSG(text != NULL, "%s: cannot be read", path);
+        for (int k = 0; text && k < 2; k++) {
+            char *moved = reordered(text, k == 0, k == 1);
+            CHECK_MSG(moved != NULL, "%s: no items to reorder", names[f]);
+            for (int c = 0; moved && c < 2; c++) {
+                char name[512];
+                snprintf(name, sizeof name, "%s, items %s%s", names[f],
+                         k ? "rotated by a third" : "reversed", c ? " (orthonormal)" : "");
+                int loose = strcmp(names[f], "ex_14.json") == 0 && k == 0 && c == 0;
+                compare(name, text, moved,
+                        c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL,
+                        loose ? 1e-10 : 1e-12);
+            }
+            free(moved);
+        }
+        free(text);
+    }
+    test_dir_files_free(names, count);
+    return test_summary("json_item_order");
+}
