@@ -32,8 +32,9 @@ double v3_norm(const double a[3])
     if (n >= 0x1p-450 && n <= DBL_MAX)
         return n;
     double top = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
-    if (!(top > 0 && top <= DBL_MAX))
-        return n; /* zero, or a NaN or an infinity: what it is */
+    if (!(top >= DBL_MIN && top <= DBL_MAX))
+        return n; /* zero, subnormal (too few digits for a direction: an
+                   * axis of 1e-320 stays "zero"), a NaN or an infinity */
     double b[3] = {a[0] / top, a[1] / top, a[2] / top};
     return top * sqrt(v3_dot(b, b));
 }

@@ -174,7 +174,9 @@ js("huge_stiffness.json", model([body(), slider(), spring(stiffness=1e308, dampi
 js("huge_mass.json", model([body(mass=1e308, momentsofinertia=[1e308, 1e308, 1e308]), slider(), spring()]), "EOM_OK", "")
 js("tiny_mass.json", model([body(mass=1e-300, momentsofinertia=[1e-300, 1e-300, 1e-300]), slider(), spring()]), "EOM_OK", "")
 js("huge_location.json", model([body(location=[1e200, 0, 1]), slider(location=[1e200, 0, 1]), spring(location1=[1e200, 0, 1], location2=[1e200, 0, 0])]), "EOM_ERR_ZERO_LENGTH", "item 'spring'|'location2'")
-js("huge_velocity.json", model([body(velocity=[1e300, 0, 0], angular_velocity=[0, 0, 1e300]), slider(), spring()]), "EOM_OK", "")
+# the slider holds x, y and every rotation: the reference motion breaks it
+# (until finding 14 the violation and its scale both overflowed to inf)
+js("huge_velocity.json", model([body(velocity=[1e300, 0, 0], angular_velocity=[0, 0, 1e300]), slider(), spring()]), "EOM_ERR_INVALID_VALUE", "item 'slider'|violates this constraint")
 # ---- expressions
 js("expr_trailing_operator.json", model([body(mass="2*")]), "EOM_ERR_EXPRESSION", "item 'block'|'mass'|2*")
 js("expr_unbalanced.json", model([body(mass="(1+2")]), "EOM_ERR_EXPRESSION", "item 'block'|'mass'")
