@@ -401,12 +401,82 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
     ruiz(n, A, E, RUIZ_JOINT, rows, cols, work);
 }
 
-/* E's rows and columns equilibrated by E alone, then the rows and columns
- * where E is zero by A (see internal.h). */
+/* Whether line i of E is an identity line: E(i, i) its only nonzero in
+ * row i and in column i.  A similarity scaling of line i (row i divided,
+ * column i multiplied by the same factor) leaves E exactly as it is. */
+static int identity_line(int n, const double *E, int i)
+{
+    if (E[i + (size_t)i * n] == 0.0)
+        return 0;
+    for (int j = 0; j < n; j++)
+        if (j != i && (E[i + (size_t)j * n] != 0.0 || E[j + (size_t)i * n] != 0.0))
+            return 0;
+    return 1;
+}
+
+/* The similarity factor of identity line i of A: a power of 2 near
+ * sqrt(r / c), r and c the largest moduli off the diagonal of row i and of
+ * column i, so that both come out alike (DGEBAL's rule, on the largest
+ * moduli as Ruiz's); 1 where either is zero (nothing to balance against)
+ * or where they are within a factor 4 (the rounding to a power of 2 would
+ * otherwise swing). */
+static double similarity_factor(int n, const double *A, int i)
+{
+    double r = 0.0, c = 0.0;
+    for (int j = 0; j < n; j++)
+        if (j != i) {
+            r = eoma_larger(fabs(A[i + (size_t)j * n]), r);
+            c = eoma_larger(fabs(A[j + (size_t)i * n]), c);
+        }
+    if (!(r > 0.0 && c > 0.0 && isfinite(r) && isfinite(c)))
+        return 1.0;
+    int e = ilogb(r) - ilogb(c);
+    return e >= -2 && e <= 2 ? 1.0 : ldexp(1.0, e / 2);
+}
+
+/* The identity lines of E balanced in A by a diagonal similarity (row i
+ * times 1/d, column i times d, powers of 2): E is unchanged, and so are
+ * the eigenvalues of E^-1 A.  Equilibrating E alone fixes each identity
+ * line only up to such a factor; the kinematic rows of physical states
+ * (E = I there, A's entries 1) beside stiffnesses of 1e19 in the
+ * positions' columns need it, or TG01FD's row mixing puts the
+ * stiffnesses' round-off into the kinematic rows (docs/analysis.md). */
+static void balance_identity_lines(int n, double *A, const double *E, double *rows,
+                                   double *cols)
+{
+    for (int it = 0; it < PENCIL_EQUIL_SWEEPS; it++) {
+        int changed = 0;
+        for (int i = 0; i < n; i++) {
+            if (!identity_line(n, E, i))
+                continue;
+            double d = capped_factor(cols ? cols + i : NULL, similarity_factor(n, A, i));
+            if (capped_factor(rows ? rows + i : NULL, 1.0 / d) != 1.0 / d)
+                d = 1.0; /* the row's accumulated factor is at its cap */
+            if (d == 1.0)
+                continue;
+            changed = 1;
+            if (rows)
+                rows[i] /= d;
+            if (cols)
+                cols[i] *= d;
+            for (int j = 0; j < n; j++) {
+                A[i + (size_t)j * n] /= d;
+                A[j + (size_t)i * n] *= d;
+            }
+        }
+        if (!changed)
+            break;
+    }
+}
+
+/* E's rows and columns equilibrated by E alone, its identity lines
+ * balanced in A by a similarity, then the rows and columns where E is
+ * zero by A (see internal.h). */
 void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
                            double *work)
 {
     ruiz(n, A, E, RUIZ_E, rows, cols, work);
+    balance_identity_lines(n, A, E, rows, cols);
     ruiz(n, A, E, RUIZ_A_OFF_E, rows, cols, work);
 }
 

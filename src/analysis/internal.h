@@ -33,10 +33,13 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
                              double *work);
 
 /* The same equivalence steered by E: E's rows and columns equilibrated by
- * E alone, then the rows and columns where E is zero (the algebraic ones)
- * by A.  E's rank is a property of E alone; this scaling lets the rank
- * test of E see it where the joint one holds E's rows at the size of an
- * algebraic column's entries (eom_ss_explicit, src/analysis/ss.c). */
+ * E alone, A balanced on E's identity lines (row and column i of E zero
+ * but for E(i, i)) by a similarity that keeps E, then the rows and
+ * columns where E is zero (the algebraic ones) by A.  E's rank is a
+ * property of E alone; this scaling lets the rank test of E see it where
+ * the joint one holds E's rows at the size of an algebraic column's
+ * entries, and keeps TG01FD's row mixing from putting stiffnesses'
+ * round-off into kinematic rows (eom_ss_explicit, src/analysis/ss.c). */
 void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
                            double *work);
 

@@ -13,7 +13,13 @@
  *   rho, |c1 b1| / (2 rho);
  * - integrators only (A = 0): no stable part, EOM_OK;
  * - the frequency grid of the first system at rho = 10^j follows the
- *   roots: its limits are 10^j times those at rho = 1 (same count).
+ *   roots: its limits are 10^j times those at rho = 1 (same count);
+ * - a stiff mass coupled by the mass matrix to a free one, in physical
+ *   form with an actuator's algebraic state (stiff_oscillator), k from
+ *   1e3 to 1e19 and c = 1: the double zero root structural and the pair
+ *   the closed form to 1e-13 of its modulus (old code: 3.5e-11 at k =
+ *   1e12, above 1e-13 up to 1e15: TG01FD's row mixing on the jointly
+ *   equilibrated pencil, docs/reliability.md finding 14).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -196,6 +202,50 @@ static void grid_follows_roots(void)
     }
 }
 
+/* A stiff mass coupled by its mass matrix to a free one, in physical
+ * form: x1, x2, x1', x2' and an actuator's force z on x1 (0 = -z + u),
+ * E = [I 0 0; 0 M 0; 0 0 0], M = [m1 mc; mc m2], A = [0 I 0; -K -C b;
+ * 0 0 -1], K = diag(k, 0), C = diag(c, 0).  det(l^2 M + l C + K) =
+ * l^2 (m2 (me l^2 + c l + k)), me = m1 - mc^2 / m2: a double zero root
+ * (the free motion, structural) and -c / (2 me) +- i sqrt(k / me - (c /
+ * (2 me))^2). */
+static void stiff_oscillator(double k, double c)
+{
+    enum { N = 5 };
+    const double m1 = 3.0, m2 = 2.0, mc = 1.0, me = m1 - mc * mc / m2;
+    double A[N * N] = {0}, E[N * N] = {0}, B[N] = {0, 0, 0, 0, 1.0}, C[N] = {1.0}, D = 0.0;
+    E[0] = E[1 + N] = 1.0;
+    E[2 + 2 * N] = m1;
+    E[3 + 3 * N] = m2;
+    E[2 + 3 * N] = E[3 + 2 * N] = mc;
+    A[2 * N] = A[1 + 3 * N] = 1.0;
+    A[2] = -k;
+    A[2 + 2 * N] = -c;
+    A[2 + 4 * N] = 1.0;
+    A[4 + 4 * N] = -1.0;
+    double re = -c / (2.0 * me), im = sqrt(k / me - re * re), big = hypot(re, im);
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0;
+    CHECK_STATUS(eom_ss_from_matrices(N, 1, 1, A, B, C, &D, E, 0, NULL, &ss), EOM_OK);
+    CHECK_STATUS(ss ? eom_analyse(ss, &o, &an) : EOM_ERR_ARGUMENT, EOM_OK);
+    int n = an ? eom_analysis_eigen_count(an) : 0;
+    CHECK_MSG(n == 4 && eom_analysis_structural_zeros(an) == 2,
+              "oscillator, k = %g: %d eigenvalues, %d structural zeros", k, n,
+              an ? eom_analysis_structural_zeros(an) : -1);
+    const double *l = n == 4 ? eom_analysis_eigenvalues(an) : NULL;
+    for (int i = 2; l && i < 4; i++) { /* after the structural zeros, Im > 0 first */
+        double d = hypot(l[2 * i] - re, l[2 * i + 1] - (i == 2 ? im : -im));
+        CHECK_MSG(d <= 1e-13 * big, "oscillator, k = %g: root %.17g%+.17gi, closed form "
+                  "%.17g%+.17gi (%.2g of the largest)", k, l[2 * i], l[2 * i + 1], re,
+                  i == 2 ? im : -im, d / big);
+    }
+    eom_analysis_free(an);
+    eom_ss_free(ss);
+}
+
 int main(void)
 {
     stable_and_unstable();
@@ -207,5 +257,7 @@ int main(void)
     one_stable_next_to("next to a double integrator", &mass);
     integrators_only();
     grid_follows_roots();
+    for (double k = 1e3; k <= 1e19; k *= 10.0)
+        stiff_oscillator(k, 1.0);
     return test_summary("analysis_scale");
 }

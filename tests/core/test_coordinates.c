@@ -569,17 +569,18 @@ static void mass_scale(void)
  * round-off test of A G, over the whole rows, cleared the dampings beside
  * stiffnesses 1e9 and more times larger, all of them from f = 1e12: the
  * weakly damped modes came out undamped, docs/reliability.md finding
- * 12).  And the eigenvalues to 1e-10 of the largest at f = 1e8, where
- * the analysis holds: on these physical states it is 6.8e-10 off at 1e12
- * and wrong at 1e14, while E^-1 A of the same matrices is within 5e-15 of
- * the well-scaled model's and the orthonormal states' analysis within
- * 1e-14 (docs/reliability.md "Observed, not fixed"). */
+ * 12).  And the analysis' eigenvalues to 1e-13 of the largest at every f
+ * (measured at most 6.0e-15; old code 9.3e-12 at 1e8, 6.8e-10 at 1e12,
+ * 4.0e-8 at 1e14: the explicit form's TG01FD mixed the kinematic rows with
+ * the stiffnesses' rows on a pencil whose E's rows the joint
+ * equilibration left 2^26 to 2^40 apart, docs/reliability.md finding
+ * 14). */
 static void stiff_car(void)
 {
     char path[2048];
     snprintf(path, sizeof path, "%s/full_car_stiffness_scale.json", EOM_TEST_DATA);
     const double factor[] = {1e8, 1e12, 1e14}, root[] = {1e4, 1e6, 1e7};
-    const double tol[] = {1e-10, 0.0, 1e-7}; /* 0: not checked */
+    const double tol = 1e-13;
     for (int k = 0; k < 3; k++) {
         char name[64];
         snprintf(name, sizeof name, "full car, stiffnesses times %g", factor[k]);
@@ -618,7 +619,7 @@ static void stiff_car(void)
             }
         CHECK_MSG(far == 0, "%s: %d entries of A off the well-scaled model's", name, far);
         eom_analysis *an = NULL, *a1 = NULL;
-        if (r && ref && tol[k] > 0.0) {
+        if (r && ref) {
             CHECK_STATUS(eom_analyse_result(r, NULL, &an), EOM_OK);
             CHECK_STATUS(eom_analyse_result(ref, NULL, &a1), EOM_OK);
         }
@@ -631,7 +632,7 @@ static void stiff_car(void)
         CHECK(!an || (mu && dist && test_match_nearest(n, mu, eom_analysis_eigenvalues(an), dist,
                                                         NULL) == 0));
         for (int i = 0; an && mu && dist && i < n; i++)
-            CHECK_MSG(dist[i] <= tol[k] * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
+            CHECK_MSG(dist[i] <= tol * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
                       mu[2 * i], mu[2 * i + 1], dist[i]);
         free(mu);
         free(dist);
