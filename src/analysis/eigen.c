@@ -4,6 +4,7 @@
  */
 #include <complex.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -247,9 +248,9 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
  * scaling.  The count is the dimension of the generalised null space, the
  * limit of the Wong sequence W_0 = 0, W_j = {x : A x in E W_(j-1)} (Jordan
  * chains: A x1 = 0, A x2 = E x1, ...), each step one rank decision on
- * [A, -E W] of the pencil balanced by DGGBAL (the same row and column
- * scalings for A and E: an equivalence, eigenvalues unchanged, and the
- * units of each state and each equation divided out). */
+ * [A, -E W] of the pencil equilibrated (the same row and column scalings
+ * for A and E: an equivalence, eigenvalues unchanged, and the units of
+ * each state and each equation divided out; count_equilibration). */
 
 /* Singular values of the m x c matrix S (overwritten) into sv and, when VT
  * is not NULL, all right singular vectors (VT c x c). */
@@ -480,6 +481,115 @@ void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *co
     ruiz(n, A, E, RUIZ_A_OFF_E, rows, cols, work);
 }
 
+int eoma_spread_exponent(int n, const double *E)
+{
+    int lo[2] = {INT_MAX, INT_MAX}, hi[2] = {INT_MIN, INT_MIN};
+    for (int i = 0; i < n; i++) {
+        double line[2] = {0.0, 0.0}; /* row i, column i */
+        for (int j = 0; j < n; j++) {
+            line[0] = eoma_larger(fabs(E[i + (size_t)j * n]), line[0]);
+            line[1] = eoma_larger(fabs(E[j + (size_t)i * n]), line[1]);
+        }
+        for (int s = 0; s < 2; s++)
+            if (line[s] > 0.0) {
+                int e = ilogb(line[s]);
+                lo[s] = e < lo[s] ? e : lo[s];
+                hi[s] = e > hi[s] ? e : hi[s];
+            }
+    }
+    int rows = hi[0] >= lo[0] ? hi[0] - lo[0] : 0, cols = hi[1] >= lo[1] ? hi[1] - lo[1] : 0;
+    return rows > cols ? rows : cols;
+}
+
+/* ---- the log-least-squares equilibration (Curtis and Reid's) ----------
+ *
+ * Integers r (rows), c (columns) and t (time) minimising the sum over the
+ * nonzero entries of (log2|A_ij| + r_i + c_j + t)^2 and of (log2|E_ij| +
+ * r_i + c_j)^2.  A Ruiz fixed point need not be unique (an actuator's
+ * column of entries 1 holds the mass rows of a model whose masses are
+ * 1e-20 at their size), the optimum of this fit is: scaling the pencil's
+ * rows and columns by powers of 2 (or its time) moves it by exactly those
+ * exponents, so the equilibrated pencil is the same, but for the rounding
+ * of the exponents.  The normal equations are a graph Laplacian's: each
+ * connected component of the pencil's nonzero pattern leaves one exponent
+ * free (r + a, c - a), fixed at 0 at the component's first line. */
+
+/* The root of line x in the union-find forest p. */
+static int find_root(int *p, int x)
+{
+    while (p[x] != x)
+        x = p[x] = p[p[x]];
+    return x;
+}
+
+/* The normal equations of the fit into M (q x q, q = 2n + 1: r, c, t)
+ * and g, each component's first line fixed at 0 (p: q ints of scratch). */
+static void log_ls_normal(int n, const double *A, const double *E, double *M, double *g, int *p)
+{
+    int q = 2 * n + 1, t = 2 * n;
+    for (int x = 0; x < q; x++)
+        p[x] = x;
+    for (int s = 0; s < 2; s++) {
+        const double *X = s ? E : A;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                double a = fabs(X[i + (size_t)j * n]);
+                if (a == 0.0)
+                    continue;
+                double l = -log2(a);
+                int v[3] = {i, n + j, t}, nv = s ? 2 : 3;
+                for (int u = 0; u < nv; u++) {
+                    g[v[u]] += l;
+                    for (int w = 0; w < nv; w++)
+                        M[v[u] + (size_t)v[w] * q] += 1.0;
+                }
+                int a0 = find_root(p, i), b0 = find_root(p, n + j);
+                p[a0 > b0 ? a0 : b0] = a0 < b0 ? a0 : b0;
+            }
+    }
+    for (int x = 0; x < 2 * n; x++)
+        if (find_root(p, x) == x) { /* the component's first line */
+            for (int y = 0; y < q; y++)
+                M[x + (size_t)y * q] = M[y + (size_t)x * q] = 0.0;
+            M[x + (size_t)x * q] = 1.0;
+            g[x] = 0.0;
+        }
+    if (M[t + (size_t)t * q] == 0.0) /* A is zero: no time scale */
+        M[t + (size_t)t * q] = 1.0;
+}
+
+/* (A, E) equilibrated by the fit: A_ij 2^(r_i + c_j + t), E_ij 2^(r_i +
+ * c_j), each entry scaled once (no factor formed on its own).
+ * EOM_ERR_NUMERICAL where the normal equations are singular (a time
+ * scale that the pattern does not fix) or an entry leaves the range. */
+static int equilibrate_log_ls(const eomi_allocator *al, int n, double *A, double *E)
+{
+    int q = 2 * n + 1;
+    double *M = eomi_dalloc(al, (size_t)q * q + q);
+    int *p = eomi_alloc(al, (size_t)q * sizeof *p);
+    if (!M || !p) {
+        eomi_free(al, M);
+        eomi_free(al, p);
+        return EOM_ERR_NOMEM;
+    }
+    double *g = M + (size_t)q * q;
+    memset(M, 0, ((size_t)q * q + q) * sizeof *M);
+    log_ls_normal(n, A, E, M, g, p);
+    int status = LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', q, 1, M, q, g, q) == 0 ? EOM_OK
+                                                                             : EOM_ERR_NUMERICAL;
+    for (int j = 0; !status && j < n; j++)
+        for (int i = 0; i < n; i++) {
+            int e = (int)lround(g[i]) + (int)lround(g[n + j]);
+            A[i + (size_t)j * n] = ldexp(A[i + (size_t)j * n], e + (int)lround(g[2 * n]));
+            E[i + (size_t)j * n] = ldexp(E[i + (size_t)j * n], e);
+        }
+    if (!status && !(la_all_finite((size_t)n * n, A) && la_all_finite((size_t)n * n, E)))
+        status = EOM_ERR_NUMERICAL;
+    eomi_free(al, M);
+    eomi_free(al, p);
+    return status;
+}
+
 /* S = [A, -E W] (n x (n + k)). */
 static void wong_matrix(int n, const double *A, const double *E, const double *W, int k,
                         double *S)
@@ -557,6 +667,50 @@ static int wong_step(const eomi_allocator *al, int n, const double *A, const dou
     return status;
 }
 
+/* The pencil (A, E) of ss into A and E (E = I for an explicit ss), each
+ * by the range rule, A and E apart: (2^-ka A, 2^-ke E) has the same zero
+ * count (at 2^538 the SVD of a rotated double zero failed). */
+static void pencil_copy(const eom_ss *ss, double *A, double *E)
+{
+    int n = ss->n;
+    size_t nn = (size_t)n * n;
+    memcpy(A, ss->A, nn * sizeof *A);
+    if (ss->is_explicit) {
+        memset(E, 0, nn * sizeof *E);
+        for (int i = 0; i < n; i++)
+            E[i + (size_t)i * n] = 1.0;
+    } else {
+        memcpy(E, ss->E, nn * sizeof *E);
+    }
+    la_ldexp(n, n, A, n, -eoma_range_exponent(la_maxabs(n, n, A, n),
+                                              eoma_min_nonzero(n, n, A, n, INFINITY)));
+    la_ldexp(n, n, E, n, -eoma_range_exponent(la_maxabs(n, n, E, n),
+                                              eoma_min_nonzero(n, n, E, n, INFINITY)));
+}
+
+/* The pencil of ss equilibrated for the count into A and E: jointly
+ * (Ruiz), or, where that leaves E's rows or columns spread beyond
+ * EOMA_JOINT_SPREAD_MAX, by the log-least-squares fit, whose result does
+ * not depend on the pencil's row and column scaling (docs/analysis.md,
+ * "Eigenvalues, structural zeros and modes"); W: n doubles of scratch. */
+static int count_equilibration(const eomi_allocator *al, const eom_ss *ss, double *A, double *E,
+                               double *W)
+{
+    int n = ss->n;
+    pencil_copy(ss, A, E);
+    eoma_equilibrate_pencil(n, A, E, NULL, NULL, W);
+    if (eoma_spread_exponent(n, E) <= EOMA_JOINT_SPREAD_MAX)
+        return EOM_OK;
+    pencil_copy(ss, A, E);
+    int status = equilibrate_log_ls(al, n, A, E);
+    if (status == EOM_ERR_NUMERICAL) { /* no fit: the joint one stands */
+        pencil_copy(ss, A, E);
+        eoma_equilibrate_pencil(n, A, E, NULL, NULL, W);
+        status = EOM_OK;
+    }
+    return status;
+}
+
 /* Number of structural zero eigenvalues of the pencil (A, E) of ss (the
  * dimension of its generalised null space), at rank tolerance tol. */
 static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double tol, int *count)
@@ -570,22 +724,7 @@ static int pencil_zero_count(const eomi_allocator *al, const eom_ss *ss, double 
     if (!buf)
         return EOM_ERR_NOMEM;
     double *A = buf, *E = A + nn, *W = E + nn;
-    memcpy(A, ss->A, nn * sizeof *A);
-    if (ss->is_explicit) {
-        memset(E, 0, nn * sizeof *E);
-        for (int i = 0; i < n; i++)
-            E[i + (size_t)i * n] = 1.0;
-    } else {
-        memcpy(E, ss->E, nn * sizeof *E);
-    }
-    /* the range rule, A and E apart: (2^-ka A, 2^-ke E) has the same zero
-     * count (at 2^538 the SVD of a rotated double zero failed) */
-    la_ldexp(n, n, A, n, -eoma_range_exponent(la_maxabs(n, n, A, n),
-                                              eoma_min_nonzero(n, n, A, n, INFINITY)));
-    la_ldexp(n, n, E, n, -eoma_range_exponent(la_maxabs(n, n, E, n),
-                                              eoma_min_nonzero(n, n, E, n, INFINITY)));
-    eoma_equilibrate_pencil(n, A, E, NULL, NULL, W); /* W: scratch until the Wong steps */
-    int status = EOM_OK, k = 0;
+    int status = count_equilibration(al, ss, A, E, W), k = 0; /* W: scratch until the Wong steps */
     for (int prev = -1; !status && k > prev && k < n;) {
         prev = k;
         status = wong_step(al, n, A, E, tol, W, &k);

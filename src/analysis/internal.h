@@ -43,6 +43,16 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
 void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
                            double *work);
 
+/* How many binary orders of magnitude the largest moduli of the n x n E's
+ * nonzero rows, or of its nonzero columns, span (whichever more; 0 for a
+ * zero E).  Above EOMA_JOINT_SPREAD_MAX after the joint equilibration,
+ * that equilibration is not trusted alone: TG01FD's backward error, eps
+ * times the norm of E, is then more than 2^16 eps of E's smallest rows,
+ * and the Wong steps' rank decisions see E's small rows as round-off
+ * (docs/analysis.md; the model files reach 2^8.8). */
+int eoma_spread_exponent(int n, const double *E);
+#define EOMA_JOINT_SPREAD_MAX 16
+
 /* eom_eigen_property values */
 #define EOMA_NPROP 5
 

@@ -2,7 +2,6 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <float.h>
-#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -554,33 +553,10 @@ static size_t reduction_size(const eom_ss *ss)
     return 3 * n * n + n * (size_t)ss->m + (size_t)ss->p * n + 2 * n;
 }
 
-/* How many binary orders of magnitude the largest moduli of E's nonzero
- * rows, or of its nonzero columns, span (whichever more): 0 for a zero E. */
-static int spread_exponent(int n, const double *E)
-{
-    int lo[2] = {INT_MAX, INT_MAX}, hi[2] = {INT_MIN, INT_MIN};
-    for (int i = 0; i < n; i++) {
-        double row = 0.0, col = 0.0;
-        for (int j = 0; j < n; j++) {
-            row = eoma_larger(fabs(E[i + (size_t)j * n]), row);
-            col = eoma_larger(fabs(E[j + (size_t)i * n]), col);
-        }
-        for (int s = 0; s < 2; s++) {
-            double x = s ? col : row;
-            if (x > 0.0) {
-                lo[s] = ilogb(x) < lo[s] ? ilogb(x) : lo[s];
-                hi[s] = ilogb(x) > hi[s] ? ilogb(x) : hi[s];
-            }
-        }
-    }
-    int rows = hi[0] >= lo[0] ? hi[0] - lo[0] : 0, cols = hi[1] >= lo[1] ? hi[1] - lo[1] : 0;
-    return rows > cols ? rows : cols;
-}
-
 /* The equilibrated copy of ss (by equilibrate) reduced by TG01FD with the
  * rank tolerance t in the workspace w (reduction_size); its time scale in
  * *k, the ranks of E and A22 in *r and *r22, and the spread of the
- * equilibrated E's rows and columns (spread_exponent) in *spread. */
+ * equilibrated E's rows and columns (eoma_spread_exponent) in *spread. */
 static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, double *w, int *k,
                   int *r, int *r22, int *spread)
 {
@@ -589,7 +565,7 @@ static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, d
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
     double *rows = C + (size_t)p * n, *cols = rows + n;
     *k = equilibrated_copy(ss, equilibrate, A, E, B, C, rows, cols, Z); /* Z: scratch */
-    *spread = spread_exponent(n, E);
+    *spread = eoma_spread_exponent(n, E);
     return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
 }
 
@@ -611,17 +587,10 @@ static int nonzero_lines(int n, const double *E)
     return rows < cols ? rows : cols;
 }
 
-/* Above this spread (binary orders of magnitude, spread_exponent) of the
- * jointly equilibrated E's rows or columns, the reduction on the pencil
- * equilibrated by E is tried as well: TG01FD's backward error, eps times
- * the norm of E, is then more than 2^16 eps of E's smallest rows
- * (docs/analysis.md, "Explicit form"; the model files reach 2^8). */
-#define JOINT_SPREAD_MAX 16
-
 /* The reduction of ss in *w (reduction_size), on the jointly equilibrated
  * pencil, or on the one equilibrated by E (eoma_equilibrate_by_e) where
  * that finds E of higher rank, or of the same rank where the joint one
- * left E's rows or columns spread beyond JOINT_SPREAD_MAX.  E's rank is a
+ * left E's rows or columns spread beyond EOMA_JOINT_SPREAD_MAX.  E's rank is a
  * property of E alone, and the joint equilibration can hold E's rows at
  * the size of an algebraic column's entries, where the rank test takes
  * E's small but exact singular values for zero, or at the size of
@@ -635,7 +604,7 @@ static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int
     const eomi_allocator *al = &ss->alloc;
     int spread, spread2;
     int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22, &spread);
-    int spread_out = spread > JOINT_SPREAD_MAX;
+    int spread_out = spread > EOMA_JOINT_SPREAD_MAX;
     if (status || (*r >= nonzero_lines(ss->n, ss->E) && !spread_out))
         return status;
     double *w2 = eomi_dalloc(al, reduction_size(ss));

@@ -236,11 +236,9 @@ static eom_result *linearise_scaled(const char *path, int coords, double scale)
 }
 
 /* The eigenvalues of the analysis (structural zeros deflated exactly,
- * docs/analysis.md): the same number of structural zeros (when
- * structural), and the others one to one to 1e-10 of the largest
- * modulus.  Returns that modulus. */
-static double compare_eigenvalues(const char *name, const eom_result *p, const eom_result *o,
-                                  int structural)
+ * docs/analysis.md): the same number of structural zeros, and the others
+ * one to one to 1e-10 of the largest modulus.  Returns that modulus. */
+static double compare_eigenvalues(const char *name, const eom_result *p, const eom_result *o)
 {
     eom_analysis *ap = NULL, *ao = NULL;
     CHECK_STATUS(eom_analyse_result(p, NULL, &ap), EOM_OK);
@@ -248,8 +246,7 @@ static double compare_eigenvalues(const char *name, const eom_result *p, const e
     int np = eom_analysis_eigen_count(ap), no = eom_analysis_eigen_count(ao);
     const double *ep = eom_analysis_eigenvalues(ap), *eo = eom_analysis_eigenvalues(ao);
     CHECK_MSG(np == no, "%s: %d eigenvalues, orthonormal %d", name, np, no);
-    CHECK_MSG(!structural ||
-                  eom_analysis_structural_zeros(ap) == eom_analysis_structural_zeros(ao),
+    CHECK_MSG(eom_analysis_structural_zeros(ap) == eom_analysis_structural_zeros(ao),
               "%s: %d structural zeros, orthonormal %d", name, eom_analysis_structural_zeros(ap),
               eom_analysis_structural_zeros(ao));
     double big = 0;
@@ -312,7 +309,7 @@ static void example_models(void)
         eom_result *p = linearise_model(path, EOM_COORDINATES_PHYSICAL);
         eom_result *o = linearise_model(path, EOM_COORDINATES_ORTHONORMAL);
         if (p && o) {
-            double big = compare_eigenvalues(names[i], p, o, 1);
+            double big = compare_eigenvalues(names[i], p, o);
             compare_responses(names[i], p, o, big);
             files++;
         }
@@ -527,11 +524,80 @@ static void compare_scaled(const char *name, const eom_result *r, const eom_resu
  * at s = 1e-13 in orthonormal states and at 1e-155 and 1e-300 in both,
  * the actuator's column of size 1 next to mass rows of size s left the
  * explicit form's jointly equilibrated E with rank 5 or 4, 5 or 4 of the
- * 6 eigenvalues, docs/reliability.md finding 13).  The count of
- * structural zeros is not compared in orthonormal states at 1e-155 and
- * 1e-300: the pencil's count there is 0 instead of 2 (the two zero roots
- * come out as finite ones, within the 1e-10; docs/reliability.md
- * "Observed, not fixed"). */
+ * 6 eigenvalues, docs/reliability.md finding 13), with the same count of
+ * structural zeros (old code: 0 instead of 2 in orthonormal states at
+ * 1e-155 and 1e-300, the same fixed point holding the count's pencil,
+ * finding 15). */
+/* The count is a property of the pencil (finding 15): the state space at
+ * s = 1 with its rows times 2^a_i and its columns times 2^b_j (an
+ * equivalence; B's rows and C's columns with them) keeps its structural
+ * zeros and eigenvalues (1e-10 of the largest), for the exponents of the
+ * mass scaling (the mass rows k1 .. nr - 1 and the actuator's row times
+ * 2^-e, its column times 2^e: e = 60, 200, 500, 1000) and for exponents
+ * that vary from line to line in -40 .. 40 (old code: 0 structural zeros
+ * in orthonormal states at every e, 4 of these checks failing). */
+static void count_invariance(const char *label, const eom_result *unit)
+{
+    eom_ss *ss = NULL;
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0;
+    CHECK_STATUS(eom_ss_from_result(unit, &ss), EOM_OK);
+    int n = eom_ss_dimension(ss, EOM_DIM_STATES), k1 = eom_result_dimension(unit, EOM_DIM_DOF);
+    int m = eom_ss_dimension(ss, EOM_DIM_INPUTS), p = eom_ss_dimension(ss, EOM_DIM_OUTPUTS);
+    const double *X[5] = {eom_ss_matrix(ss, EOM_A, NULL, NULL), eom_ss_matrix(ss, EOM_E, NULL, NULL),
+                          eom_ss_matrix(ss, EOM_B, NULL, NULL), eom_ss_matrix(ss, EOM_C, NULL, NULL),
+                          eom_ss_matrix(ss, EOM_D, NULL, NULL)};
+    size_t nn = (size_t)n * n;
+    double *w = malloc((2 * nn + (size_t)n * (m + p) + 1) * sizeof *w);
+    int *a = malloc(2 * ((size_t)n + 1) * sizeof *a), *b = a + n + 1;
+    eom_analysis *a1 = NULL;
+    CHECK_STATUS(eom_analyse(ss, &o, &a1), EOM_OK);
+    for (int q = 0; w && a && a1 && q < 6; q++) {
+        const int e[4] = {60, 200, 500, 1000};
+        for (int i = 0; i < n; i++) {
+            int mass = i >= k1 && i < n - 1;
+            a[i] = q < 4 ? (mass || i == n - 1 ? -e[q] : 0) : (i * 37 + q * 11) % 81 - 40;
+            b[i] = q < 4 ? (i == n - 1 ? e[q] : 0) : (i * 53 + q * 7) % 81 - 40;
+        }
+        double *A = w, *E = A + nn, *B = E + nn, *C = B + (size_t)n * m;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                A[i + j * n] = ldexp(X[0][i + j * n], a[i] + b[j]);
+                E[i + j * n] = ldexp(X[1][i + j * n], a[i] + b[j]);
+            }
+        for (int j = 0; j < m; j++)
+            for (int i = 0; i < n; i++)
+                B[i + j * n] = ldexp(X[2][i + j * n], a[i]);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < p; i++)
+                C[i + j * p] = ldexp(X[3][i + j * p], b[j]);
+        eom_ss *sc = NULL;
+        eom_analysis *an = NULL;
+        CHECK_STATUS(eom_ss_from_matrices(n, m, p, A, B, C, X[4], E, 0, NULL, &sc), EOM_OK);
+        CHECK_STATUS(sc ? eom_analyse(sc, &o, &an) : EOM_ERR_ARGUMENT, EOM_OK);
+        int ne = an ? eom_analysis_eigen_count(an) : -1, n1 = eom_analysis_eigen_count(a1);
+        CHECK_MSG(ne == n1 && eom_analysis_structural_zeros(an) == eom_analysis_structural_zeros(a1),
+                  "%s, lines scaled (pattern %d): %d eigenvalues, %d structural zeros; %d, %d "
+                  "unscaled", label, q, ne, an ? eom_analysis_structural_zeros(an) : -1, n1,
+                  eom_analysis_structural_zeros(a1));
+        const double *l = an ? eom_analysis_eigenvalues(an) : NULL, *l1 = eom_analysis_eigenvalues(a1);
+        double big = 0.0, dist[16];
+        for (int i = 0; i < n1; i++)
+            big = fmax(big, hypot(l1[2 * i], l1[2 * i + 1]));
+        CHECK(ne != n1 || n1 > 16 || test_match_nearest(n1, l1, l, dist, NULL) == 0);
+        for (int i = 0; ne == n1 && n1 <= 16 && i < n1; i++)
+            CHECK_MSG(dist[i] <= 1e-10 * big, "%s, lines scaled (pattern %d): eigenvalue "
+                      "%.15g%+.15gi off by %g", label, q, l1[2 * i], l1[2 * i + 1], dist[i]);
+        eom_analysis_free(an);
+        eom_ss_free(sc);
+    }
+    eom_analysis_free(a1);
+    eom_ss_free(ss);
+    free(w);
+    free(a);
+}
+
 static void mass_scale(void)
 {
     char path[2048];
@@ -541,6 +607,8 @@ static void mass_scale(void)
     for (int c = 0; c < 2; c++) {
         int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL;
         eom_result *unit = linearise_scaled(path, coords, 1.0);
+        if (unit)
+            count_invariance(c ? "bicycle (orthonormal)" : "bicycle", unit);
         for (int k = 0; k < nscales && unit; k++) {
             char name[64];
             snprintf(name, sizeof name, "bicycle, masses times %g%s", scales[k],
@@ -549,7 +617,7 @@ static void mass_scale(void)
             if (r)
                 compare_scaled(name, r, unit, scales[k]);
             if (r)
-                compare_eigenvalues(name, r, unit, !(c && scales[k] < 1e-150));
+                compare_eigenvalues(name, r, unit);
             eom_result_free(r);
         }
         eom_result_free(unit);
