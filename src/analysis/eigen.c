@@ -402,6 +402,23 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
     ruiz(n, A, E, RUIZ_JOINT, rows, cols, work);
 }
 
+int eoma_equilibrate_timed(int n, pencil_equilibrator equilibrate, double *A, double *E,
+                           double *rows, double *cols, double *work)
+{
+    int k = 0;
+    for (int i = 0; i < n; i++)
+        rows[i] = cols[i] = 1.0;
+    equilibrate(n, A, E, rows, cols, work);
+    double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
+    double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
+    if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
+        frexp(ne / na, &k);
+        la_ldexp(n, n, A, n, k);
+        equilibrate(n, A, E, rows, cols, work);
+    }
+    return k;
+}
+
 /* Whether line i of E is an identity line: E(i, i) its only nonzero in
  * row i and in column i.  A similarity scaling of line i (row i divided,
  * column i multiplied by the same factor) leaves E exactly as it is. */
@@ -1018,19 +1035,25 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
     int want_modes = (o->flags & EOM_ANALYSE_MODES) && ss->PHI && ss->ncoord > 0;
     size_t nn = (size_t)n * n;
     int status = EOM_ERR_NOMEM;
-    double *w = eomi_dalloc(al, 3 * nn + 3 * (size_t)n + 1);
+    double *w = eomi_dalloc(al, 3 * nn + 6 * (size_t)n + 1);
     int *idx = eomi_alloc(al, (size_t)(n + 1) * sizeof *idx);
     if (!w || !idx)
         goto done;
     double *A = w, *E = A + nn, *VR = E + nn, *ar = VR + nn, *ai = ar + n, *be = ai + n;
+    double *rows = be + n, *cols = rows + n;
     memcpy(A, ss->A, nn * sizeof *A);
     memcpy(E, ss->E, nn * sizeof *E);
-    /* the range rule (internal.h): A 2^-ka and E 2^-ke, the eigenvalues
-     * 2^(ka - ke) times theirs */
+    /* the range rule (internal.h): A 2^-ka and E 2^-ke; then the pencil
+     * equilibrated by E with its time scaled (2^kt: DGGEV's backward error
+     * is eps times the whole pencil, and unequilibrated the full car lost
+     * 3.5e-12 of its largest root, with stiffnesses times 1e8 its dampings,
+     * docs/analysis.md); the eigenvalues 2^(ka - ke - kt) times theirs, the
+     * eigenvectors diag(cols) times theirs */
     int ka = eoma_range_exponent(la_maxabs(n, n, A, n), eoma_min_nonzero(n, n, A, n, INFINITY));
     int ke = eoma_range_exponent(la_maxabs(n, n, E, n), eoma_min_nonzero(n, n, E, n, INFINITY));
     la_ldexp(n, n, A, n, -ka);
     la_ldexp(n, n, E, n, -ke);
+    int kt = eoma_equilibrate_timed(n, eoma_equilibrate_by_e, A, E, rows, cols, VR); /* VR: scratch */
     double na = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, A, n, NULL);
     double ne = LAPACKE_dlange_work(LAPACK_COL_MAJOR, 'F', n, n, E, n, NULL);
     status = n > 0 ? eoma_dggev(al, n, want_modes, A, n, E, n, ar, ai, be, VR) : EOM_OK;
@@ -1057,9 +1080,9 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
              * member is made the exact conjugate of the first */
             int second = ai[i] < 0.0 && c > 0 && idx[c - 1] == i - 1;
             an->eig[2 * c] = an->track[2 * c] =
-                second ? an->eig[2 * c - 2] : ldexp(ar[i] / be[i], ka - ke);
+                second ? an->eig[2 * c - 2] : ldexp(ar[i] / be[i], ka - ke - kt);
             an->eig[2 * c + 1] = an->track[2 * c + 1] =
-                second ? -an->eig[2 * c - 1] : ldexp(ai[i] / be[i], ka - ke);
+                second ? -an->eig[2 * c - 1] : ldexp(ai[i] / be[i], ka - ke - kt);
             idx[c++] = i;
         }
     eoma_sort_complex_idx(an->eig, idx, cnt);
@@ -1081,7 +1104,7 @@ int eoma_eigen_pencil(eom_analysis *an, const eom_ss *ss, const eom_analysis_opt
                         v = VR[j + (size_t)(i - 1) * n] - I * VR[j + (size_t)i * n];
                     else
                         v = VR[j + (size_t)i * n];
-                    s += ss->PHI[r + (size_t)j * nc] * v;
+                    s += ss->PHI[r + (size_t)j * nc] * cols[j] * v;
                 }
                 mode[r] = s;
             }

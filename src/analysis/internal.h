@@ -43,6 +43,20 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
 void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
                            double *work);
 
+/* How a pencil is equilibrated: one of the two above. */
+typedef void (*pencil_equilibrator)(int n, double *A, double *E, double *rows, double *cols,
+                                    double *work);
+
+/* (A, E) := (2^k diag(rows) A diag(cols), diag(rows) E diag(cols)): the
+ * rows and columns equilibrated, then the time scaled by 2^k so that A
+ * and E have about the same Frobenius norm (Ruiz balances rows and
+ * columns of A and E together, and cannot see the smaller of the two),
+ * then equilibrated again.  rows and cols (n each) get the factors
+ * (starting from 1); work holds n doubles.  Returns k: the pencil's
+ * eigenvalues are 2^k times those of the one given. */
+int eoma_equilibrate_timed(int n, pencil_equilibrator equilibrate, double *A, double *E,
+                           double *rows, double *cols, double *work);
+
 /* How many binary orders of magnitude the largest moduli of the n x n E's
  * nonzero rows, or of its nonzero columns, span (whichever more; 0 for a
  * zero E).  Above EOMA_JOINT_SPREAD_MAX after the joint equilibration,

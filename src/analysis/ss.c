@@ -503,17 +503,10 @@ static void scale_rows(int n, int k, double *X, const double *f, int inverse)
         cblas_dscal(k, inverse ? 1.0 / f[i] : f[i], X + i, n);
 }
 
-/* How a pencil is equilibrated (src/analysis/eigen.c). */
-typedef void (*pencil_equilibrator)(int n, double *A, double *E, double *rows, double *cols,
-                                    double *work);
-
-/* A, E, B, C of the descriptor system ss with its pencil equilibrated:
- * 2^k diag(rows) A diag(cols), diag(rows) E diag(cols), 2^k diag(rows) B,
- * C diag(cols): the same system in the states x~ = diag(cols)^-1 x and
- * the time 2^-k t.  The rows and columns are equilibrated (Ruiz), then
- * the time scaled so that A and E have about the same Frobenius norm
- * (Ruiz balances rows and columns of A and E together, and cannot see
- * the smaller of the two), then equilibrated again.  TG01FD's orthogonal
+/* A, E, B, C of the descriptor system ss with its pencil equilibrated
+ * (eoma_equilibrate_timed): 2^k diag(rows) A diag(cols), diag(rows) E
+ * diag(cols), 2^k diag(rows) B, C diag(cols): the same system in the
+ * states x~ = diag(cols)^-1 x and the time 2^-k t.  TG01FD's orthogonal
  * transformations have a backward error of eps times the norm of the
  * whole pencil; unequilibrated, that is large against the rows and
  * columns of small units (the bicycle in mm/g/ms: the kinematic rows
@@ -523,21 +516,12 @@ static int equilibrated_copy(const eom_ss *ss, pencil_equilibrator equilibrate, 
                              double *E, double *B, double *C, double *rows, double *cols,
                              double *work)
 {
-    int n = ss->n, m = ss->m, p = ss->p, k = 0;
+    int n = ss->n, m = ss->m, p = ss->p;
     memcpy(A, ss->A, (size_t)n * n * sizeof *A);
     memcpy(E, ss->E, (size_t)n * n * sizeof *E);
     memcpy(B, ss->B, (size_t)n * m * sizeof *B);
     memcpy(C, ss->C, (size_t)p * n * sizeof *C);
-    for (int i = 0; i < n; i++)
-        rows[i] = cols[i] = 1.0;
-    equilibrate(n, A, E, rows, cols, work);
-    double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
-    double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
-    if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
-        frexp(ne / na, &k);
-        la_ldexp(n, n, A, n, k);
-        equilibrate(n, A, E, rows, cols, work);
-    }
+    int k = eoma_equilibrate_timed(n, equilibrate, A, E, rows, cols, work);
     la_ldexp(n, m, B, n, k);
     scale_rows(n, m, B, rows, 0);
     for (int i = 0; i < n; i++)

@@ -19,7 +19,9 @@
  *   1e3 to 1e19 and c = 1: the double zero root structural and the pair
  *   the closed form to 1e-13 of its modulus (old code: 3.5e-11 at k =
  *   1e12, above 1e-13 up to 1e15: TG01FD's row mixing on the jointly
- *   equilibrated pencil, docs/reliability.md finding 14).
+ *   equilibrated pencil, docs/reliability.md finding 14); and with a
+ *   block of index 2 added, so that the roots come from the pencil
+ *   (DGGEV on the equilibrated pencil), the pair to the same 1e-13.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include <math.h>
@@ -208,12 +210,16 @@ static void grid_follows_roots(void)
  * 0 0 -1], K = diag(k, 0), C = diag(c, 0).  det(l^2 M + l C + K) =
  * l^2 (m2 (me l^2 + c l + k)), me = m1 - mc^2 / m2: a double zero root
  * (the free motion, structural) and -c / (2 me) +- i sqrt(k / me - (c /
- * (2 me))^2). */
-static void stiff_oscillator(double k, double c)
+ * (2 me))^2).  With index2, two more states with E = [0 1; 0 0] and A =
+ * I (x7 = 0, x6 = x7': infinite roots of index 2, no explicit form): the
+ * roots come from the pencil (DGGEV), the zero pair unstructured. */
+static void stiff_oscillator(double k, double c, int index2)
 {
-    enum { N = 5 };
+    enum { NM = 7 };
+    const int N = index2 ? 7 : 5;
     const double m1 = 3.0, m2 = 2.0, mc = 1.0, me = m1 - mc * mc / m2;
-    double A[N * N] = {0}, E[N * N] = {0}, B[N] = {0, 0, 0, 0, 1.0}, C[N] = {1.0}, D = 0.0;
+    double A[NM * NM] = {0}, E[NM * NM] = {0}, B[NM] = {0, 0, 0, 0, 1.0}, C[NM] = {1.0};
+    double D = 0.0;
     E[0] = E[1 + N] = 1.0;
     E[2 + 2 * N] = m1;
     E[3 + 3 * N] = m2;
@@ -223,6 +229,10 @@ static void stiff_oscillator(double k, double c)
     A[2 + 2 * N] = -c;
     A[2 + 4 * N] = 1.0;
     A[4 + 4 * N] = -1.0;
+    if (index2) {
+        E[5 + 6 * N] = 1.0;
+        A[5 + 5 * N] = A[6 + 6 * N] = 1.0;
+    }
     double re = -c / (2.0 * me), im = sqrt(k / me - re * re), big = hypot(re, im);
     eom_ss *ss = NULL;
     eom_analysis *an = NULL;
@@ -232,15 +242,16 @@ static void stiff_oscillator(double k, double c)
     CHECK_STATUS(eom_ss_from_matrices(N, 1, 1, A, B, C, &D, E, 0, NULL, &ss), EOM_OK);
     CHECK_STATUS(ss ? eom_analyse(ss, &o, &an) : EOM_ERR_ARGUMENT, EOM_OK);
     int n = an ? eom_analysis_eigen_count(an) : 0;
-    CHECK_MSG(n == 4 && eom_analysis_structural_zeros(an) == 2,
-              "oscillator, k = %g: %d eigenvalues, %d structural zeros", k, n,
-              an ? eom_analysis_structural_zeros(an) : -1);
+    CHECK_MSG(n == 4 && eom_analysis_structural_zeros(an) == (index2 ? 0 : 2),
+              "oscillator, k = %g%s: %d eigenvalues, %d structural zeros", k,
+              index2 ? " (pencil)" : "", n, an ? eom_analysis_structural_zeros(an) : -1);
     const double *l = n == 4 ? eom_analysis_eigenvalues(an) : NULL;
-    for (int i = 2; l && i < 4; i++) { /* after the structural zeros, Im > 0 first */
-        double d = hypot(l[2 * i] - re, l[2 * i + 1] - (i == 2 ? im : -im));
-        CHECK_MSG(d <= 1e-13 * big, "oscillator, k = %g: root %.17g%+.17gi, closed form "
-                  "%.17g%+.17gi (%.2g of the largest)", k, l[2 * i], l[2 * i + 1], re,
-                  i == 2 ? im : -im, d / big);
+    for (int i = 0; l && i < 2; i++) {
+        double d = INFINITY, want = i ? -im : im;
+        for (int j = 0; j < 4; j++)
+            d = fmin(d, hypot(l[2 * j] - re, l[2 * j + 1] - want));
+        CHECK_MSG(d <= 1e-13 * big, "oscillator, k = %g%s: root %.17g%+.17gi off by %.2g of "
+                  "its modulus", k, index2 ? " (pencil)" : "", re, want, d / big);
     }
     eom_analysis_free(an);
     eom_ss_free(ss);
@@ -258,6 +269,7 @@ int main(void)
     integrators_only();
     grid_follows_roots();
     for (double k = 1e3; k <= 1e19; k *= 10.0)
-        stiff_oscillator(k, 1.0);
+        for (int index2 = 0; index2 < 2; index2++)
+            stiff_oscillator(k, 1.0, index2);
     return test_summary("analysis_scale");
 }

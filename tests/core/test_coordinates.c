@@ -642,7 +642,73 @@ static void mass_scale(void)
  * 4.0e-8 at 1e14: the explicit form's TG01FD mixed the kinematic rows with
  * the stiffnesses' rows on a pencil whose E's rows the joint
  * equilibration left 2^26 to 2^40 apart, docs/reliability.md finding
- * 14). */
+ * 14); and the pencil's roots (pencil_roots: the state space with a block
+ * of index 2 added) to the same 1e-13 (old code, DGGEV on the raw pencil:
+ * 5.1e-4 at 1e8, wrong from 1e12). */
+/* The analysis of r's state space with two states of index 2 added (E =
+ * [0 1; 0 0], A = I beside it: no explicit form), whose eigenvalues come
+ * from the pencil (DGGEV); the caller frees it. */
+static eom_analysis *pencil_analysis(const eom_result *r)
+{
+    int n = eom_result_dimension(r, EOM_DIM_STATES), m = eom_result_dimension(r, EOM_DIM_INPUTS);
+    int p = eom_result_dimension(r, EOM_DIM_OUTPUTS), N = n + 2;
+    const double *X[4] = {eom_result_matrix(r, EOM_A, NULL, NULL),
+                          eom_result_matrix(r, EOM_E, NULL, NULL),
+                          eom_result_matrix(r, EOM_B, NULL, NULL),
+                          eom_result_matrix(r, EOM_C, NULL, NULL)};
+    double *w = calloc(2 * (size_t)N * N + (size_t)N * (m + p) + 1, sizeof *w);
+    double *A = w, *E = A + (size_t)N * N, *B = E + (size_t)N * N, *C = B + (size_t)N * m;
+    eom_ss *ss = NULL;
+    eom_analysis *an = NULL;
+    eom_analysis_options o;
+    eom_analysis_options_init(&o);
+    o.flags = 0;
+    for (int j = 0; w && j < n; j++) {
+        for (int i = 0; i < n; i++) {
+            A[i + j * N] = X[0][i + j * n];
+            E[i + j * N] = X[1][i + j * n];
+        }
+        for (int i = 0; i < p; i++)
+            C[i + j * p] = X[3][i + j * p];
+    }
+    for (int j = 0; w && j < m; j++)
+        for (int i = 0; i < n; i++)
+            B[i + j * N] = X[2][i + j * n];
+    if (w) {
+        E[n + (n + 1) * N] = 1.0;
+        A[n + n * N] = A[n + 1 + (n + 1) * N] = 1.0;
+    }
+    CHECK_STATUS(w ? eom_ss_from_matrices(N, m, p, A, B, C, eom_result_matrix(r, EOM_D, NULL, NULL),
+                                          E, 0, NULL, &ss)
+                   : EOM_ERR_NOMEM,
+                 EOM_OK);
+    CHECK_STATUS(ss ? eom_analyse(ss, &o, &an) : EOM_ERR_ARGUMENT, EOM_OK);
+    eom_ss_free(ss);
+    free(w);
+    return an;
+}
+
+/* Each nonzero root of mu (n) has one of the pencil's analysis of r within
+ * tol of big (the pencil's structural zeros are not deflated: they come
+ * out as round-off roots). */
+static void pencil_roots(const char *name, const eom_result *r, int n, const double *mu,
+                         double tol, double big)
+{
+    eom_analysis *an = pencil_analysis(r);
+    int np = an ? eom_analysis_eigen_count(an) : 0;
+    const double *l = an ? eom_analysis_eigenvalues(an) : NULL;
+    CHECK_MSG(np == n, "%s (pencil): %d eigenvalues, %d well scaled", name, np, n);
+    for (int i = 0; l && i < n; i++) {
+        int zero = mu[2 * i] == 0.0 && mu[2 * i + 1] == 0.0;
+        double d = INFINITY;
+        for (int j = 0; !zero && j < np; j++)
+            d = fmin(d, hypot(l[2 * j] - mu[2 * i], l[2 * j + 1] - mu[2 * i + 1]));
+        CHECK_MSG(zero || d <= tol * big, "%s (pencil): eigenvalue %.15g%+.15gi off by %g", name,
+                  mu[2 * i], mu[2 * i + 1], d);
+    }
+    eom_analysis_free(an);
+}
+
 static void stiff_car(void)
 {
     char path[2048];
@@ -702,6 +768,8 @@ static void stiff_car(void)
         for (int i = 0; an && mu && dist && i < n; i++)
             CHECK_MSG(dist[i] <= tol * big, "%s: eigenvalue %.15g%+.15gi off by %g", name,
                       mu[2 * i], mu[2 * i + 1], dist[i]);
+        if (an && mu)
+            pencil_roots(name, r, n, mu, tol, big);
         free(mu);
         free(dist);
         eom_analysis_free(an);
