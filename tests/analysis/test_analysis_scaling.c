@@ -389,9 +389,10 @@ int main(void)
     check_scaling("bicycle", bicycle, &mm_g_ms, 1e-10);
     check_scaling("bicycle", bicycle, &m_g_ks, 1e-10);
     /* and against its closed form with each of length, mass and time in
-     * units of 1e-3, 1 or 1e3 of SI: measured at most 1.7e-13 of the
-     * largest root in metres, 5.0e-12 in km, 2.4e-14 (orthonormal) and
-     * 2.0e-11 (physical, mm/kg/s) in mm; before the weighted null space
+     * units of 1e-3, 1 or 1e3 of SI: measured at most 1.3e-13 of the
+     * largest root in metres, 3.6e-12 in km (6.3e-12 before the explicit
+     * form's spread trigger, docs/reliability.md finding 14), 8.9e-14 in
+     * mm; before the weighted null space
      * (method.md, constraint elimination) up to 4.1e-10 in mm, physical;
      * before the equilibration 1.6e-10 in mm/g/ms and up to 0.35 */
     const double f[3] = {1e-3, 1, 1e3};
