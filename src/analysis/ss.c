@@ -540,7 +540,8 @@ static size_t reduction_size(const eom_ss *ss)
 /* The equilibrated copy of ss (by equilibrate) reduced by TG01FD with the
  * rank tolerance t in the workspace w (reduction_size); its time scale in
  * *k, the ranks of E and A22 in *r and *r22, and the spread of the
- * equilibrated E's rows and columns (eoma_spread_exponent) in *spread. */
+ * equilibrated E's rows and columns (eoma_spread_exponent) in *spread
+ * (when not NULL). */
 static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, double *w, int *k,
                   int *r, int *r22, int *spread)
 {
@@ -549,7 +550,8 @@ static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, d
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
     double *rows = C + (size_t)p * n, *cols = rows + n;
     *k = equilibrated_copy(ss, equilibrate, A, E, B, C, rows, cols, Z); /* Z: scratch */
-    *spread = eoma_spread_exponent(n, E);
+    if (spread)
+        *spread = eoma_spread_exponent(n, E);
     return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
 }
 
@@ -586,7 +588,7 @@ static int nonzero_lines(int n, const double *E)
 static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int *r22)
 {
     const eomi_allocator *al = &ss->alloc;
-    int spread, spread2;
+    int spread;
     int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22, &spread);
     int spread_out = spread > EOMA_JOINT_SPREAD_MAX;
     if (status || (*r >= nonzero_lines(ss->n, ss->E) && !spread_out))
@@ -595,7 +597,7 @@ static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int
     if (!w2)
         return EOM_ERR_NOMEM;
     int k2, r2, r22b;
-    if (reduce(ss, eoma_equilibrate_by_e, t, w2, &k2, &r2, &r22b, &spread2) == EOM_OK &&
+    if (reduce(ss, eoma_equilibrate_by_e, t, w2, &k2, &r2, &r22b, NULL) == EOM_OK &&
         (r2 > *r || (spread_out && r2 == *r))) {
         double *joint = *w;
         *w = w2;
