@@ -19,7 +19,7 @@
  *   1e3 to 1e19 and c = 1: the double zero root structural and the pair
  *   the closed form to 1e-13 of its modulus (old code: 3.5e-11 at k =
  *   1e12, above 1e-13 up to 1e15: TG01FD's row mixing on the jointly
- *   equilibrated pencil, docs/reliability.md finding 14); and with a
+ *   equilibrated pencil, docs/reliability.md finding 15); and with a
  *   block of index 2 added, so that the roots come from the pencil
  *   (DGGEV on the equilibrated pencil), the pair to the same 1e-13.
  * SPDX-License-Identifier: GPL-2.0-or-later

@@ -391,7 +391,7 @@ int main(void)
     /* and against its closed form with each of length, mass and time in
      * units of 1e-3, 1 or 1e3 of SI: measured at most 1.3e-13 of the
      * largest root in metres, 3.6e-12 in km (6.3e-12 before the explicit
-     * form's spread trigger, docs/reliability.md finding 14), 8.9e-14 in
+     * form's spread trigger, docs/reliability.md finding 15), 8.9e-14 in
      * mm; before the weighted null space
      * (method.md, constraint elimination) up to 4.1e-10 in mm, physical;
      * before the equilibration 1.6e-10 in mm/g/ms and up to 0.35 */

@@ -527,8 +527,8 @@ static void compare_scaled(const char *name, const eom_result *r, const eom_resu
  * 6 eigenvalues, docs/reliability.md finding 13), with the same count of
  * structural zeros (old code: 0 instead of 2 in orthonormal states at
  * 1e-155 and 1e-300, the same fixed point holding the count's pencil,
- * finding 15). */
-/* The count is a property of the pencil (finding 15): the state space at
+ * finding 16). */
+/* The count is a property of the pencil (finding 16): the state space at
  * s = 1 with its rows times 2^a_i and its columns times 2^b_j (an
  * equivalence; B's rows and C's columns with them) keeps its structural
  * zeros and eigenvalues (1e-10 of the largest), for the exponents of the
@@ -642,7 +642,7 @@ static void mass_scale(void)
  * 4.0e-8 at 1e14: the explicit form's TG01FD mixed the kinematic rows with
  * the stiffnesses' rows on a pencil whose E's rows the joint
  * equilibration left 2^26 to 2^40 apart, docs/reliability.md finding
- * 14); and the pencil's roots (pencil_roots: the state space with a block
+ * 15); and the pencil's roots (pencil_roots: the state space with a block
  * of index 2 added) to the same 1e-13 (old code, DGGEV on the raw pencil:
  * 5.1e-4 at 1e8, wrong from 1e12). */
 /* The analysis of r's state space with two states of index 2 added (E =
