@@ -33,12 +33,39 @@ void eoma_equilibrate_pencil(int n, double *A, double *E, double *rows, double *
                              double *work);
 
 /* The same equivalence steered by E: E's rows and columns equilibrated by
- * E alone, then the rows and columns where E is zero (the algebraic ones)
- * by A.  E's rank is a property of E alone; this scaling lets the rank
- * test of E see it where the joint one holds E's rows at the size of an
- * algebraic column's entries (eom_ss_explicit, src/analysis/ss.c). */
+ * E alone, A balanced on E's identity lines (row and column i of E zero
+ * but for E(i, i)) by a similarity that keeps E, then the rows and
+ * columns where E is zero (the algebraic ones) by A.  E's rank is a
+ * property of E alone; this scaling lets the rank test of E see it where
+ * the joint one holds E's rows at the size of an algebraic column's
+ * entries, and keeps TG01FD's row mixing from putting stiffnesses'
+ * round-off into kinematic rows (eom_ss_explicit, src/analysis/ss.c). */
 void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *cols,
                            double *work);
+
+/* How a pencil is equilibrated: one of the two above. */
+typedef void (*pencil_equilibrator)(int n, double *A, double *E, double *rows, double *cols,
+                                    double *work);
+
+/* (A, E) := (2^k diag(rows) A diag(cols), diag(rows) E diag(cols)): the
+ * rows and columns equilibrated, then the time scaled by 2^k so that A
+ * and E have about the same Frobenius norm (Ruiz balances rows and
+ * columns of A and E together, and cannot see the smaller of the two),
+ * then equilibrated again.  rows and cols (n each) get the factors
+ * (starting from 1); work holds n doubles.  Returns k: the pencil's
+ * eigenvalues are 2^k times those of the one given. */
+int eoma_equilibrate_timed(int n, pencil_equilibrator equilibrate, double *A, double *E,
+                           double *rows, double *cols, double *work);
+
+/* How many binary orders of magnitude the largest moduli of the n x n E's
+ * nonzero rows, or of its nonzero columns, span (whichever more; 0 for a
+ * zero E).  Above EOMA_JOINT_SPREAD_MAX after the joint equilibration,
+ * that equilibration is not trusted alone: TG01FD's backward error, eps
+ * times the norm of E, is then more than 2^16 eps of E's smallest rows,
+ * and the Wong steps' rank decisions see E's small rows as round-off
+ * (docs/analysis.md; the model files reach 2^8.8). */
+int eoma_spread_exponent(int n, const double *E);
+#define EOMA_JOINT_SPREAD_MAX 16
 
 /* eom_eigen_property values */
 #define EOMA_NPROP 5

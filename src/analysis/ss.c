@@ -503,17 +503,10 @@ static void scale_rows(int n, int k, double *X, const double *f, int inverse)
         cblas_dscal(k, inverse ? 1.0 / f[i] : f[i], X + i, n);
 }
 
-/* How a pencil is equilibrated (src/analysis/eigen.c). */
-typedef void (*pencil_equilibrator)(int n, double *A, double *E, double *rows, double *cols,
-                                    double *work);
-
-/* A, E, B, C of the descriptor system ss with its pencil equilibrated:
- * 2^k diag(rows) A diag(cols), diag(rows) E diag(cols), 2^k diag(rows) B,
- * C diag(cols): the same system in the states x~ = diag(cols)^-1 x and
- * the time 2^-k t.  The rows and columns are equilibrated (Ruiz), then
- * the time scaled so that A and E have about the same Frobenius norm
- * (Ruiz balances rows and columns of A and E together, and cannot see
- * the smaller of the two), then equilibrated again.  TG01FD's orthogonal
+/* A, E, B, C of the descriptor system ss with its pencil equilibrated
+ * (eoma_equilibrate_timed): 2^k diag(rows) A diag(cols), diag(rows) E
+ * diag(cols), 2^k diag(rows) B, C diag(cols): the same system in the
+ * states x~ = diag(cols)^-1 x and the time 2^-k t.  TG01FD's orthogonal
  * transformations have a backward error of eps times the norm of the
  * whole pencil; unequilibrated, that is large against the rows and
  * columns of small units (the bicycle in mm/g/ms: the kinematic rows
@@ -523,21 +516,12 @@ static int equilibrated_copy(const eom_ss *ss, pencil_equilibrator equilibrate, 
                              double *E, double *B, double *C, double *rows, double *cols,
                              double *work)
 {
-    int n = ss->n, m = ss->m, p = ss->p, k = 0;
+    int n = ss->n, m = ss->m, p = ss->p;
     memcpy(A, ss->A, (size_t)n * n * sizeof *A);
     memcpy(E, ss->E, (size_t)n * n * sizeof *E);
     memcpy(B, ss->B, (size_t)n * m * sizeof *B);
     memcpy(C, ss->C, (size_t)p * n * sizeof *C);
-    for (int i = 0; i < n; i++)
-        rows[i] = cols[i] = 1.0;
-    equilibrate(n, A, E, rows, cols, work);
-    double na = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, A, n);
-    double ne = LAPACKE_dlange(LAPACK_COL_MAJOR, 'F', n, n, E, n);
-    if (na > 0.0 && ne > 0.0 && isfinite(ne / na)) {
-        frexp(ne / na, &k);
-        la_ldexp(n, n, A, n, k);
-        equilibrate(n, A, E, rows, cols, work);
-    }
+    int k = eoma_equilibrate_timed(n, equilibrate, A, E, rows, cols, work);
     la_ldexp(n, m, B, n, k);
     scale_rows(n, m, B, rows, 0);
     for (int i = 0; i < n; i++)
@@ -555,15 +539,19 @@ static size_t reduction_size(const eom_ss *ss)
 
 /* The equilibrated copy of ss (by equilibrate) reduced by TG01FD with the
  * rank tolerance t in the workspace w (reduction_size); its time scale in
- * *k, the ranks of E and A22 in *r and *r22. */
+ * *k, the ranks of E and A22 in *r and *r22, and the spread of the
+ * equilibrated E's rows and columns (eoma_spread_exponent) in *spread
+ * (when not NULL). */
 static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, double *w, int *k,
-                  int *r, int *r22)
+                  int *r, int *r22, int *spread)
 {
     int n = ss->n, m = ss->m, p = ss->p;
     size_t nn = (size_t)n * n;
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
     double *rows = C + (size_t)p * n, *cols = rows + n;
     *k = equilibrated_copy(ss, equilibrate, A, E, B, C, rows, cols, Z); /* Z: scratch */
+    if (spread)
+        *spread = eoma_spread_exponent(n, E);
     return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
 }
 
@@ -587,23 +575,30 @@ static int nonzero_lines(int n, const double *E)
 
 /* The reduction of ss in *w (reduction_size), on the jointly equilibrated
  * pencil, or on the one equilibrated by E (eoma_equilibrate_by_e) where
- * that finds E of higher rank: E's rank is a property of E alone, and the
- * joint equilibration can hold E's rows at the size of an algebraic
- * column's entries, where the rank test takes E's small but exact
- * singular values for zero (docs/analysis.md, "Explicit form").  A rank
- * at E's count of nonzero rows or columns (full, or the algebraic rows
- * exactly zero) is left as it is: the second could not raise it. */
+ * that finds E of higher rank, or of the same rank where the joint one
+ * left E's rows or columns spread beyond EOMA_JOINT_SPREAD_MAX.  E's rank is a
+ * property of E alone, and the joint equilibration can hold E's rows at
+ * the size of an algebraic column's entries, where the rank test takes
+ * E's small but exact singular values for zero, or at the size of
+ * stiffnesses far larger than the masses, where TG01FD's row mixing puts
+ * their round-off into the kinematic rows (docs/analysis.md, "Explicit
+ * form").  A rank at E's count of nonzero rows or columns (full, or the
+ * algebraic rows exactly zero) with E's rows and columns within the
+ * spread is left as it is. */
 static int reduction(const eom_ss *ss, double t, double **w, int *k, int *r, int *r22)
 {
     const eomi_allocator *al = &ss->alloc;
-    int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22);
-    if (status || *r >= nonzero_lines(ss->n, ss->E))
+    int spread;
+    int status = reduce(ss, eoma_equilibrate_pencil, t, *w, k, r, r22, &spread);
+    int spread_out = spread > EOMA_JOINT_SPREAD_MAX;
+    if (status || (*r >= nonzero_lines(ss->n, ss->E) && !spread_out))
         return status;
     double *w2 = eomi_dalloc(al, reduction_size(ss));
     if (!w2)
         return EOM_ERR_NOMEM;
     int k2, r2, r22b;
-    if (reduce(ss, eoma_equilibrate_by_e, t, w2, &k2, &r2, &r22b) == EOM_OK && r2 > *r) {
+    if (reduce(ss, eoma_equilibrate_by_e, t, w2, &k2, &r2, &r22b, NULL) == EOM_OK &&
+        (r2 > *r || (spread_out && r2 == *r))) {
         double *joint = *w;
         *w = w2;
         w2 = joint;
