@@ -173,12 +173,15 @@ static void transform(eig_work *w, int c0, int md, const double *P, double *T)
  * in orthonormal coordinates [N Q] the block is [0 N'BQ; 0 Q'BQ]; go on
  * with Q'BQ (a Jordan chain takes several steps).  A singular value counts
  * as zero when it is at most tol times the largest of the block.  At most
- * budget zeros; their number in *k, at positions lo .. lo + k. */
+ * budget zeros; their number in *k, at positions lo .. lo + k.  *forced:
+ * the largest singular value taken as zero above tol (the pencil's count
+ * asking for it), 0 when none: the size of the residual dropped with it. */
 static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double tol,
-                   int budget, int *k)
+                   int budget, int *k, double *forced)
 {
     int r = w->r, nb = hi - lo, off = 0;
     *k = 0;
+    *forced = 0.0;
     if (nb <= 0 || budget <= 0)
         return EOM_OK;
     size_t bb = (size_t)nb * nb;
@@ -219,6 +222,8 @@ static int deflate(const eomi_allocator *al, eig_work *w, int lo, int hi, double
          * root then, and the count is not trusted over it) */
         if (d == 0 && sv[md - 1] > sqrt(DBL_EPSILON) * smax)
             break;
+        if (d == 0)
+            *forced = fmax(*forced, sv[md - 1]);
         d = d == 0 ? 1 : d < budget ? d : budget;
         /* P = [V(:, md-d:md), V(:, 0:md-d)], V = VT' */
         for (int j = 0; j < md; j++) {
@@ -949,6 +954,72 @@ static int store_eigenvalues(eom_analysis *an, const eig_work *w, const double *
     return EOM_OK;
 }
 
+/* The eigenvalues of the nb x nb matrix B (ld nb, overwritten) into re,
+ * im (DGEEV, values only). */
+static int block_values(const eomi_allocator *al, int nb, double *B, double *re, double *im)
+{
+    double query;
+    if (LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', nb, B, nb, re, im, NULL, 1, NULL, 1,
+                           &query, -1) != 0)
+        return EOM_ERR_NUMERICAL;
+    lapack_int lw;
+    double *work = eoma_work(al, query, &lw);
+    if (!work)
+        return EOM_ERR_NOMEM;
+    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', nb, B, nb, re, im, NULL, 1,
+                                         NULL, 1, work, lw);
+    eomi_free(al, work);
+    return info == 0 ? EOM_OK : EOM_ERR_NUMERICAL;
+}
+
+/* Where the deflation was forced to the pencil's count (deflate's
+ * *forced > 0), it dropped a residual of that size, and the roots of the
+ * deflated block move with it: a round-off residue where an exact zero
+ * belongs splits a Jordan chain of the structural zeros, whose later
+ * steps then drop 1e-9 of the block (ex_14 with its items reversed: its
+ * pair +-2.19 5e-11 off, docs/reliability.md finding 17).  The block B
+ * before the deflation (nb x nb, the balanced [lo, hi)) has them without
+ * that error: each root of the deflated positions [c0, hi) takes the
+ * nearest root of B not taken yet, when it lies within 16 times the
+ * residual dropped and has the same kind (real, or the same half plane);
+ * a conjugate pair only as a pair.  B's remaining roots are the split
+ * structural zeros, which stay exact zeros. */
+static int undo_forced_drop(const eomi_allocator *al, eig_work *w, double *B, int nb, int c0,
+                            int hi, double dropped)
+{
+    double *re = eomi_dalloc(al, 2 * (size_t)nb + 1), *im = re ? re + nb : NULL;
+    char *taken = eomi_alloc(al, (size_t)nb + 1);
+    int st = re && taken ? block_values(al, nb, B, re, im) : EOM_ERR_NOMEM;
+    int near[2];
+    if (taken)
+        memset(taken, 0, (size_t)nb);
+    for (int i = c0; !st && i < hi; i += w->wi[i] != 0.0 ? 2 : 1) {
+        int pair = w->wi[i] != 0.0 ? 2 : 1, ok = 1;
+        for (int h = 0; h < pair; h++) {
+            double best = 16.0 * dropped;
+            near[h] = -1;
+            for (int j = 0; j < nb; j++) {
+                double d = hypot(re[j] - w->wr[i + h], im[j] - w->wi[i + h]);
+                int kind = (im[j] > 0) - (im[j] < 0) == (w->wi[i + h] > 0) - (w->wi[i + h] < 0);
+                if (!taken[j] && kind && d <= best && (h == 0 || j != near[0])) {
+                    best = d;
+                    near[h] = j;
+                }
+            }
+            ok &= near[h] >= 0;
+        }
+        ok &= pair == 1 || (ok && re[near[0]] == re[near[1]] && im[near[0]] == -im[near[1]]);
+        for (int h = 0; ok && h < pair; h++) {
+            taken[near[h]] = 1;
+            w->wr[i + h] = re[near[h]];
+            w->wi[i + h] = im[near[h]];
+        }
+    }
+    eomi_free(al, re);
+    eomi_free(al, taken);
+    return st;
+}
+
 int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
                const eom_analysis_options *o)
 {
@@ -957,7 +1028,7 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     int want_modes = (o->flags & EOM_ANALYSE_MODES) && ex->PHI && ex->ncoord > 0;
     size_t rr = (size_t)r * r;
     eig_work w = {r, NULL, NULL, NULL, NULL, NULL, NULL};
-    double *buf = la_scratch(al, 3 * rr + 4 * (size_t)r + 1);
+    double *buf = la_scratch(al, 3 * rr + 4 * (size_t)r + 1), *before = NULL;
     int *idx = eomi_alloc(al, (size_t)(r + 1) * sizeof *idx);
     w.structural = eomi_alloc(al, (size_t)r + 1);
     double complex *cv = eomi_alloc(al, 2 * (size_t)(r + 1) * sizeof *cv);
@@ -994,8 +1065,16 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
         goto done;
     if (o->max_structural >= 0 && o->max_structural < budget)
         budget = o->max_structural;
-    int nstruct = isolated_zeros(&w, lo, hi, budget);
-    status = deflate(al, &w, lo, hi, tol, budget - nstruct, &k);
+    int nstruct = isolated_zeros(&w, lo, hi, budget), nb = hi - lo;
+    double forced = 0.0;
+    /* the block as it was, for undo_forced_drop */
+    if (budget > nstruct && nb > 0 && !(before = la_scratch(al, (size_t)nb * nb))) {
+        status = EOM_ERR_NOMEM;
+        goto done;
+    }
+    if (before)
+        la_copy(nb, nb, w.M + lo + (size_t)lo * r, r, before, nb);
+    status = deflate(al, &w, lo, hi, tol, budget - nstruct, &k, &forced);
     if (status)
         goto done;
     for (int i = lo; i < lo + k; i++) {
@@ -1004,6 +1083,8 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     }
     nstruct += k;
     status = schur_block(al, &w, lo + k, hi);
+    if (!status && forced > 0.0)
+        status = undo_forced_drop(al, &w, before, nb, lo + k, hi, forced);
     if (!status && want_modes && r > 0)
         status = eigenvectors(al, r, w.M, r, NULL, VR);
     if (!status)
@@ -1022,6 +1103,7 @@ int eoma_eigen(eom_analysis *an, const eom_ss *ex, const eom_ss *ss,
     status = EOM_OK;
 done:
     eomi_free(al, buf);
+    eomi_free(al, before);
     eomi_free(al, idx);
     eomi_free(al, w.structural);
     eomi_free(al, cv);

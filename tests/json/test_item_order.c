@@ -4,13 +4,10 @@
  * 1e-12 of the largest (measured: 1e-13 and below on all 39 by a shuffle
  * of the items), the same status when the file fails.  A rule that read
  * an item's neighbour, or numbered the bodies by the items' order, would
- * break it.  One exception, measured and documented (docs/reliability.md
- * "Observed, not fixed"): ex_14 reversed, in physical states, other picks
- * leave a round-off residue (2.8e-14) where its A has an exact zero, the
- * explicit A's five structural zeros then deflate with residuals of 5e-9
- * and its pair +-2.19 comes out 5.1e-11 of the largest off (the matrices'
- * own roots are right to 1e-15): 1e-10 there.
- * SPDX-License-Identifier: GPL-2.0-or-later
+ * break it.  It found one (docs/reliability.md finding 17): ex_14
+ * reversed, in physical states, whose pair +-2.19 came out 5.1e-11 of the
+ * largest off (the explicit A's deflation, forced to the pencil's count,
+ * dropped residuals of 5e-9).
  */
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -73,9 +70,9 @@ static int eigenvalues(const char *text, const char *name, int coordinates, doub
     return st;
 }
 
-static void compare(const char *name, const char *text, const char *moved, int coordinates,
-                    double tol)
+static void compare(const char *name, const char *text, const char *moved, int coordinates)
 {
+    const double tol = 1e-12;
     double *ref = NULL, *lambda = NULL, *dist = NULL;
     int nref = 0, n = 0;
     int st_ref = eigenvalues(text, name, coordinates, &ref, &nref);
@@ -111,10 +108,8 @@ int main(void)
                 char name[512];
                 snprintf(name, sizeof name, "%s, items %s%s", names[f],
                          k ? "rotated by a third" : "reversed", c ? " (orthonormal)" : "");
-                int loose = strcmp(names[f], "ex_14.json") == 0 && k == 0 && c == 0;
                 compare(name, text, moved,
-                        c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL,
-                        loose ? 1e-10 : 1e-12);
+                        c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
             }
             free(moved);
         }
