@@ -1156,7 +1156,10 @@ static void scale_dynamic(eomi_ss *ss, const work *w, int shift)
     la_ldexp(w->k2, ss->nin, ss->B + w->k1, ss->nl, shift);
 }
 
-static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
+/* The change of states proper, on the rows scaled_stage scales; *unit
+ * is 1 when the kinematic rows were written exactly (kinematic_form). */
+static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w,
+                     int *unit)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
@@ -1203,9 +1206,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         exact_form(ss, w->k1, w->nr);
     if (!st && kinematic == FORM_KINEMATIC)
         kinematic_form(ss, w);
-    scale_dynamic(ss, w, w->shift); /* back to the model's size */
-    if (!st)
-        ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
+    *unit = kinematic == FORM_KINEMATIC;
     eomi_free(al, r.key);
     eomi_free(al, r.t);
     eomi_free(al, norm);
@@ -1220,6 +1221,30 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
         if (ss->Phi[i] != 0)
             return 0;
     return 1;
+}
+
+/* The combination and the transformation on the dynamic rows scaled by
+ * 2^-shift (dynamic_shift), scaled back on every exit once scaled, before
+ * the finiteness of the formed entries is judged (the scaled-back entries
+ * are the ones returned).  The rows are scaled before Z is formed
+ * (combination); the partitioning's route forms its blocks from the
+ * unscaled M, K, C, so it is not taken when shift is not 0 (its own
+ * products' tests are per factor: it does not need the scaling). */
+static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
+                        const eomi_coords *co, work *w)
+{
+    int unit = 0;
+    w->shift = dynamic_shift(ss, w);
+    scale_dynamic(ss, w, -w->shift);
+    int st = combination(m, ss, w);
+    if (!st && !w->shift)
+        st = eomi_partition_begin(m->al, e, ss, co, w->ng, w->unit, &w->part);
+    if (!st)
+        st = transform(m, e, ss, w, &unit);
+    scale_dynamic(ss, w, w->shift); /* back to the model's size */
+    if (!st)
+        ss->ae_finite = formed_finite(ss, w->k1, w->nr, unit);
+    return st;
 }
 
 static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_coords *co)
@@ -1245,16 +1270,7 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     }
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
-    /* the rows are scaled before Z is formed (combination) and back at
-     * the end of transform; the partitioning's route forms its blocks
-     * from the unscaled M, K, C, so it is not taken then (its own
-     * products' tests are per factor: it does not need the scaling) */
-    w.shift = dynamic_shift(ss, &w);
-    scale_dynamic(ss, &w, -w.shift);
-    if ((st = combination(m, ss, &w)) ||
-        (!w.shift && (st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part))))
-        goto done;
-    st = transform(m, e, ss, &w);
+    st = scaled_stage(m, e, ss, co, &w);
 done:
     eomi_partition_free(al, &w.part);
     free_work(al, &w);
