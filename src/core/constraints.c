@@ -115,6 +115,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     eomi_free(&al, c->N1);
     eomi_free(&al, c->picks.block);
     eomi_free(&al, c->picks.vblock);
+    eomi_free(&al, c->picks.pblock);
     eomi_free(&al, c);
 }
 

@@ -366,6 +366,7 @@ typedef struct work {
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
     const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
+    int kept_inv;              /* the inverses were taken from kept */
     eomi_partition part;       /* the coordinate partitioning's route, when active */
     int shift; /* the dynamic rows are worked on times 2^-shift (dynamic_shift) */
 } work;
@@ -758,6 +759,7 @@ static void keep_inverses(const work *w, const double *Ti, const double *Lbi)
     if (!w->unit)
         la_copy(w->k2, w->k2, Lbi, w->nr, kp->lbinv, w->k2);
     kp->inv_valid = 1;
+    kp->npd_valid = 0; /* N_P(D, :) = N1(D, :) T^-1 follows them */
 }
 
 /* G = Gi^-1 = [T^-1 0; -Lb^-1 (P T X) T^-1, Lb^-1] (its zero block exact);
@@ -771,7 +773,7 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     if (!Z || !ZT)
         goto done;
     double *Ti = w->G, *Lbi = w->G + k1 + (size_t)k1 * nr; /* T^-1, Lb^-1 (ld nr) */
-    int kept = inverses_kept(w, Ti, Lbi);
+    int kept = w->kept_inv = inverses_kept(w, Ti, Lbi);
     if (!kept && ((st = la_inverse_scaled(m->al, k1, w->Gi, nr, Ti, nr)) ||
                   (!w->unit && (st = la_inverse_scaled(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr,
                                                        Lbi, nr)))))
@@ -1239,6 +1241,11 @@ static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     int st = combination(m, ss, w);
     if (!st && !w->shift)
         st = eomi_partition_begin(m->al, e, ss, co, w->ng, w->unit, &w->part);
+    if (!st && w->part.active && w->kept_pos && w->kept->valid && w->kept->inv_valid) {
+        w->part.kept = w->kept;
+        w->part.kept_al = w->kept_al;
+        w->part.reuse = w->kept_inv && w->kept->npd_valid;
+    }
     if (!st)
         st = transform(m, e, ss, w, &unit);
     scale_dynamic(ss, w, w->shift); /* back to the model's size */

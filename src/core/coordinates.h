@@ -36,6 +36,12 @@ typedef struct eomi_partition {
     int nrows, nd; /* their count; of the others */
     int *mark;    /* per row of N1: its position (>= 0), -2 a row of D, -1 none */
     int *live;    /* eomi_partition_end's scratch (nd), in rows' block */
+    /* the kept picks whose inverses this call uses (NULL: none), their
+     * allocator, and whether their N_P(D, :) is this call's (the
+     * inverses were taken from them: N_P = N1 T^-1 has the same bits) */
+    struct eomi_kept_picks *kept;
+    const eomi_allocator *kept_al;
+    int reuse;
 } eomi_partition;
 
 /* Sets pp->active when the route applies to the change of states of co

@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "core/coordinates.h"
+#include "core/equations.h"
 #include "linalg/la.h"
 #include "linalg/sparse.h"
 
@@ -82,15 +83,13 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
     return st == EOMI_FALLBACK ? EOM_OK : st;
 }
 
-/* Phi' = [N_P 0]: N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, kept packed for
- * the products), each entry with the round-off test of Phi G (the rows'
- * norms, tn the norms of T^-1's columns, over nr terms), and
- * N_P(P, :) = I exactly.  Returns 1 when NPd is finite: every other entry
- * of Phi' is then an exact 0 or 1 (N1's rows outside its reach and Phi's
- * columns from k1 on are zeros, phi_from_n1 in storage_sparse.c), so the
- * result's scan of all n6 x ns entries is not needed. */
-static int basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi, const double *Ti,
-                  const double *tn, double *ND, double *NPd, double *norm)
+/* N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, packed for the products)
+ * from Phi = [N1 0], each entry with the round-off test of Phi G (the
+ * rows' norms, tn the norms of T^-1's columns, over nr terms); ND and norm
+ * are scratch (nd x k1, nd). */
+static void partition_basis(const eomi_partition *pp, int n6, int k1, int nr, const double *Phi,
+                            const double *Ti, const double *tn, double *ND, double *NPd,
+                            double *norm)
 {
     int nd = pp->nd;
     const int *D = pp->rows + k1;
@@ -100,6 +99,17 @@ static int basis(const eomi_partition *pp, int n6, int k1, int nr, double *Phi, 
     eomi_row_norms(nd, k1, ND, nd, norm);
     la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
+}
+
+/* Phi' = [N_P 0]: NPd on D and N_P(P, :) = I exactly.  Returns 1 when
+ * NPd is finite: every other entry of Phi' is then an exact 0 or 1 (N1's
+ * rows outside its reach and Phi's columns from k1 on are zeros,
+ * phi_from_n1 in storage_sparse.c), so the result's scan of all n6 x ns
+ * entries is not needed. */
+static int basis(const eomi_partition *pp, int n6, int k1, double *Phi, const double *NPd)
+{
+    int nd = pp->nd;
+    const int *D = pp->rows + k1;
     uint64_t bad = 0;
     for (int c = 0; c < k1; c++) {
         double *col = Phi + (size_t)c * n6;
@@ -215,20 +225,46 @@ void eomi_partition_clear(eomi_ss *ss, int k1, int k2)
     }
 }
 
+/* Where N_P(D, :) goes: the kept picks' room (made on first use, nd x k1;
+ * NULL when out of memory, an error of the call as the room of T Y,
+ * coordinates.c's velocity_room) when picks are kept, else scratch. */
+static double *npd_room(const eomi_partition *pp, int k1, double *scratch)
+{
+    struct eomi_kept_picks *kp = pp->kept;
+    size_t need = (size_t)pp->nd * k1;
+    if (!kp)
+        return scratch;
+    if (!kp->pblock || kp->npd_room < need) {
+        eomi_free(pp->kept_al, kp->pblock);
+        kp->npd_room = 0;
+        kp->npd = kp->pblock = eomi_alloc(pp->kept_al, (need + 1) * sizeof *kp->npd);
+        if (!kp->pblock)
+            return NULL;
+        kp->npd_room = need;
+    }
+    return kp->npd;
+}
+
 int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
                        const double *Ti, int nr, const double *tn, const eomi_partition *pp)
 {
     int n6 = e->n6, nl = ss->nl, n = pp->nrows, nd = pp->nd;
-    /* ND (nd x k1) and then Y (n x k1) share one block; NPd, NPl (the
-     * live rows of NPd, nd x k1 at most) and the norms of ND's rows (nd),
-     * N_P's columns (pn, k1) and Y's (yn, k1) another */
+    /* ND (nd x k1) and then Y (n x k1) share one block; NPd (unless the
+     * kept picks hold it), NPl (the live rows of NPd, nd x k1 at most)
+     * and the norms of ND's rows (nd), N_P's columns (pn, k1) and Y's (yn,
+     * k1) another */
     double *Y = la_scratch(al, (size_t)n * k1);
-    double *NPd = la_scratch(al, (size_t)2 * nd * k1 + nd + 2 * (size_t)k1);
+    double *block = la_scratch(al, (size_t)2 * nd * k1 + nd + 2 * (size_t)k1);
     int st = EOM_ERR_NOMEM;
+    double *NPd = block ? npd_room(pp, k1, block) : NULL;
     if (Y && NPd) {
-        double *NPl = NPd + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
+        double *NPl = block + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
         double *pn = norm + nd, *yn = pn + k1;
-        ss->phi_finite = basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+        if (!pp->reuse) /* else the kept N_P(D, :) is this call's, bit for bit */
+            partition_basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+        if (pp->kept)
+            pp->kept->npd_valid = 1;
+        ss->phi_finite = basis(pp, n6, k1, ss->Phi, NPd);
         eomi_column_norms(nd, k1, NPd, nd, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);
@@ -240,7 +276,7 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
                 motion_block(pp, St[b], b == 0, n6, k1, ss->Phi, NPd, pn, Y, NPl, yn, to[b], nl);
     }
     eomi_free(al, Y);
-    eomi_free(al, NPd);
+    eomi_free(al, block);
     return st;
 }
 

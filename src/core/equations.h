@@ -103,6 +103,10 @@ typedef struct eomi_kept_picks {
     int inv_valid;  /* tinv and lbinv are the inverses for these picks */
     double *tinv;   /* k1 x k1: T^-1 (T = S N1) */
     double *lbinv;  /* k2 x k2: Lb^-1 (Lb = P T Y), when not unit */
+    void *pblock;   /* npd, made by coordinates_sparse.c when first kept */
+    size_t npd_room; /* doubles pblock holds */
+    int npd_valid;  /* npd is N_P(D, :) for these picks and inverses */
+    double *npd;    /* nd x k1: the coordinate partitioning's N_P(D, :) */
     long reuses;    /* calls that took them */
 } eomi_kept_picks;
 
