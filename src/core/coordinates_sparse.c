@@ -83,22 +83,113 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
     return st == EOMI_FALLBACK ? EOM_OK : st;
 }
 
-/* N_P(D, :) = N1(D, :) T^-1 (NPd, nd x k1, packed for the products)
- * from Phi = [N1 0], each entry with the round-off test of Phi G (the
- * rows' norms, tn the norms of T^-1's columns, over nr terms); ND and norm
- * are scratch (nd x k1, nd). */
-static void partition_basis(const eomi_partition *pp, int n6, int k1, int nr, const double *Phi,
-                            const double *Ti, const double *tn, double *ND, double *NPd,
-                            double *norm)
+/* J's rows with an entry in a column of D, numbered in ascending order
+ * into row (q; -1: none); their count. */
+static int d_rows(const la_sp *J, const int *D, int nd, int *row)
+{
+    int m = 0;
+    for (int r = 0; r < J->m; r++)
+        row[r] = -1;
+    for (int t = 0; t < nd; t++)
+        for (la_index k = J->p[D[t]]; k < J->p[D[t] + 1]; k++)
+            row[J->i[k]] = 0;
+    for (int r = 0; r < J->m; r++)
+        if (row[r] == 0 || row[r] > 0)
+            row[r] = m++;
+    return m;
+}
+
+/* A = J(rows, D) (m x nd; the numbering keeps each column's rows sorted)
+ * and B = -J(rows, P) (m x k1, zeroed on entry). */
+static int d_system(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
+                    const int *row, int m, la_sp *A, double *B)
+{
+    const int *P = pp->rows, *D = pp->rows + k1;
+    int nd = pp->nd;
+    la_index nz = 0;
+    for (int t = 0; t < nd; t++)
+        nz += J->p[D[t] + 1] - J->p[D[t]];
+    A->m = m;
+    A->n = nd;
+    A->p = eomi_alloc(al, ((size_t)nd + 1) * sizeof *A->p);
+    A->i = eomi_alloc(al, ((size_t)nz + 1) * sizeof *A->i);
+    A->x = eomi_alloc(al, ((size_t)nz + 1) * sizeof *A->x);
+    if (!A->p || !A->i || !A->x)
+        return EOM_ERR_NOMEM;
+    nz = 0;
+    for (int t = 0; t < nd; t++) {
+        for (la_index k = J->p[D[t]]; k < J->p[D[t] + 1]; k++) {
+            A->i[nz] = row[J->i[k]];
+            A->x[nz++] = J->x[k];
+        }
+        A->p[t + 1] = nz;
+    }
+    for (int c = 0; c < k1; c++)
+        for (la_index k = J->p[P[c]]; k < J->p[P[c] + 1]; k++)
+            if (row[J->i[k]] >= 0)
+                B[row[J->i[k]] + (size_t)c * m] = -J->x[k];
+    return EOM_OK;
+}
+
+/* N_P(D, :) = -J_D^+ J_P (NPd, nd x k1): the coordinate partitioning of
+ * J proper, by SuiteSparseQR of J_D = J(rows, D) over J's rows with an
+ * entry in D (the rows without one do not bear on N_P(D, :)), Q^T applied
+ * to -J(rows, P) and R's back-substitution.  J_D has full column rank
+ * exactly when T does (N1 is zero outside the rows it reaches, D and P);
+ * EOMI_FALLBACK when the QR's rank (la_sqr_factor's rule, relative to J_D's
+ * largest column) is below nd: the product N1(D, :) T^-1 then decides. */
+static int solve_basis(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
+                       double *NPd)
 {
     int nd = pp->nd;
+    int *row = eomi_alloc(al, ((size_t)J->m + 1) * sizeof *row);
+    if (!row)
+        return EOM_ERR_NOMEM;
+    int m = d_rows(J, pp->rows + k1, nd, row);
+    la_sp A = {0};
+    la_sqr f = {0};
+    double *B = m >= nd ? eomi_dalloc(al, (size_t)m * k1 + 1) : NULL;
+    int st = m < nd ? EOMI_FALLBACK : !B ? EOM_ERR_NOMEM : d_system(al, J, pp, k1, row, m, &A, B);
+    if (!st)
+        st = la_sqr_factor(al, &A, &f);
+    if (!st && f.rank < nd)
+        st = EOMI_FALLBACK;
+    if (!st)
+        st = la_sqr_qmult(&f, 'T', k1, B, m);
+    if (!st)
+        st = la_sqr_solve_r(&f, k1, B, m, NPd, nd);
+    la_sqr_free(al, &f);
+    eomi_free(al, A.p);
+    eomi_free(al, A.i);
+    eomi_free(al, A.x);
+    eomi_free(al, B);
+    eomi_free(al, row);
+    return st;
+}
+
+/* N_P(D, :) (NPd, nd x k1, packed for the products) by solve_basis, or
+ * where that falls back as N1(D, :) T^-1 from Phi = [N1 0]; each entry
+ * with the round-off test of Phi G either way (the rows' norms of
+ * N1(D, :), tn the norms of T^-1's columns, over nr terms: an entry the
+ * product would carry no digit of is zero on both routes).  ND and norm
+ * are scratch (nd x k1, nd). */
+static int partition_basis(const eomi_allocator *al, const eomi_eqs *e, const eomi_partition *pp,
+                           int k1, int nr, const double *Phi, const double *Ti, const double *tn,
+                           double *ND, double *NPd, double *norm)
+{
+    int nd = pp->nd, n6 = e->n6;
     const int *D = pp->rows + k1;
     for (int c = 0; c < k1; c++)
         for (int t = 0; t < nd; t++)
             ND[t + (size_t)c * nd] = Phi[D[t] + (size_t)c * n6];
     eomi_row_norms(nd, k1, ND, nd, norm);
-    la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
+    int st = nd > 0 ? solve_basis(al, &e->sJ, pp, k1, NPd) : EOMI_FALLBACK;
+    if (st == EOMI_FALLBACK)
+        la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
+    else if (st)
+        return st;
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
+    return EOM_OK;
 }
 
 /* Phi' = [N_P 0]: NPd on D and N_P(P, :) = I exactly.  Returns 1 when
@@ -255,22 +346,25 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
      * k1) another */
     double *Y = la_scratch(al, (size_t)n * k1);
     double *block = la_scratch(al, (size_t)2 * nd * k1 + nd + 2 * (size_t)k1);
-    int st = EOM_ERR_NOMEM;
     double *NPd = block ? npd_room(pp, k1, block) : NULL;
-    if (Y && NPd) {
-        double *NPl = block + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
-        double *pn = norm + nd, *yn = pn + k1;
-        if (!pp->reuse) /* else the kept N_P(D, :) is this call's, bit for bit */
-            partition_basis(pp, n6, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
-        if (pp->kept)
-            pp->kept->npd_valid = 1;
+    if (!Y || !NPd) {
+        eomi_free(al, Y);
+        eomi_free(al, block);
+        return EOM_ERR_NOMEM;
+    }
+    double *NPl = block + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
+    double *pn = norm + nd, *yn = pn + k1;
+    /* unless the kept N_P(D, :) is this call's, bit for bit */
+    int st = pp->reuse ? EOM_OK : partition_basis(al, e, pp, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+    if (pp->kept)
+        pp->kept->npd_valid = !st;
+    if (!st) {
         ss->phi_finite = basis(pp, n6, k1, ss->Phi, NPd);
         eomi_column_norms(nd, k1, NPd, nd, pn);
         for (int c = 0; c < k1; c++) /* with N_P(P, c) = e_c */
             pn[c] = hypot(1.0, pn[c]);
         const la_sp *St[3] = {&e->sMt, &e->sKt, &e->sCt};
         double *to[3] = {ss->E + k1 + (size_t)k1 * nl, ss->A + k1, ss->A + k1 + (size_t)k1 * nl};
-        st = EOM_OK;
         for (int b = 0; b < 3; b++)
             if (St[b]->p[St[b]->n] != 0) /* else the cleared zeros are exact */
                 motion_block(pp, St[b], b == 0, n6, k1, ss->Phi, NPd, pn, Y, NPl, yn, to[b], nl);

@@ -34,6 +34,7 @@
  */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <dlfcn.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,6 +51,7 @@
 #define MASS 1.0
 #define STIFF 1000.0
 #define RTOL 1e-13
+#define EXACT (4 * DBL_EPSILON)
 
 /* The link of each position state (LINK.ry), -1 when not such a name;
  * the velocities must be their rates in the same order. */
@@ -197,6 +199,14 @@ static void check_chain(int n, int io)
     CHECK_MSG(err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL && err[3] <= RTOL,
               "chain_%d: A %.3g, E %.3g, Phi %.3g, C %.3g above %g", n, err[0], err[1], err[2],
               err[3], RTOL);
+    /* N_P(D, :) by the sparse QR of J_D (the coordinate partitioning of J
+     * proper): on this chain J's entries are 1 and l / 2 = 1/4, the solve
+     * is exact, and so are Phi' and M' (4 eps of their largest entry
+     * covers the order of the sums of m l^2 / 12 here and there); the
+     * product N1(D, :) T^-1 of before left 2.6e-15 (chain_24) to 1.4e-14
+     * (chain_160) of E's largest entry and 1.8e-15 to 8.6e-15 of Phi's */
+    CHECK_MSG(err[1] <= EXACT && err[2] <= EXACT, "chain_%d: E %.3g, Phi %.3g above %g", n,
+              err[1], err[2], EXACT);
     /* the kept factorisation and picks: the same bits */
     CHECK(eom_linearise_into(s, again) == EOM_OK && eom_linearise_into(s, again) == EOM_OK);
     CHECK_MSG(same(r, again, EOM_A) && same(r, again, EOM_E) && same(r, again, EOM_PHI) &&
