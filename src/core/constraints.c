@@ -116,6 +116,7 @@ void eomi_factor_cache_free(eomi_factor_cache *c)
     eomi_free(&al, c->picks.block);
     eomi_free(&al, c->picks.vblock);
     eomi_free(&al, c->picks.pblock);
+    la_sqr_free(&al, &c->picks.jd);
     eomi_free(&al, c);
 }
 

@@ -83,6 +83,20 @@ int eomi_partition_begin(const eomi_allocator *al, const eomi_eqs *e, const eomi
     return st == EOMI_FALLBACK ? EOM_OK : st;
 }
 
+/* J_D = J(rows, D) over J's rows with an entry in a column of D (the
+ * rows without one do not bear on N_P(D, :)), factored by SuiteSparseQR,
+ * with B = -J(rows, P) (m x k1): solved for N_P(D, :), then scratch for
+ * the motion blocks' solves. */
+typedef struct jd_qr {
+    int ok;   /* qr is J_D's factor of full column rank */
+    int m;    /* J_D's rows */
+    int *row; /* per row of J: its row of J_D, -1 none */
+    la_sp A;  /* J_D (not formed when the kept factor serves) */
+    la_sqr f;
+    const la_sqr *qr; /* f, or the kept picks' factor */
+    double *B;
+} jd_qr;
+
 /* J's rows with an entry in a column of D, numbered in ascending order
  * into row (q; -1: none); their count. */
 static int d_rows(const la_sp *J, const int *D, int nd, int *row)
@@ -94,7 +108,7 @@ static int d_rows(const la_sp *J, const int *D, int nd, int *row)
         for (la_index k = J->p[D[t]]; k < J->p[D[t] + 1]; k++)
             row[J->i[k]] = 0;
     for (int r = 0; r < J->m; r++)
-        if (row[r] == 0 || row[r] > 0)
+        if (row[r] == 0)
             row[r] = m++;
     return m;
 }
@@ -102,10 +116,11 @@ static int d_rows(const la_sp *J, const int *D, int nd, int *row)
 /* A = J(rows, D) (m x nd; the numbering keeps each column's rows sorted)
  * and B = -J(rows, P) (m x k1, zeroed on entry). */
 static int d_system(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
-                    const int *row, int m, la_sp *A, double *B)
+                    jd_qr *jd)
 {
-    const int *P = pp->rows, *D = pp->rows + k1;
-    int nd = pp->nd;
+    const int *P = pp->rows, *D = pp->rows + k1, *row = jd->row;
+    int nd = pp->nd, m = jd->m;
+    la_sp *A = &jd->A;
     la_index nz = 0;
     for (int t = 0; t < nd; t++)
         nz += J->p[D[t] + 1] - J->p[D[t]];
@@ -127,66 +142,82 @@ static int d_system(const eomi_allocator *al, const la_sp *J, const eomi_partiti
     for (int c = 0; c < k1; c++)
         for (la_index k = J->p[P[c]]; k < J->p[P[c] + 1]; k++)
             if (row[J->i[k]] >= 0)
-                B[row[J->i[k]] + (size_t)c * m] = -J->x[k];
+                jd->B[row[J->i[k]] + (size_t)c * m] = -J->x[k];
     return EOM_OK;
 }
 
-/* N_P(D, :) = -J_D^+ J_P (NPd, nd x k1): the coordinate partitioning of
- * J proper, by SuiteSparseQR of J_D = J(rows, D) over J's rows with an
- * entry in D (the rows without one do not bear on N_P(D, :)), Q^T applied
- * to -J(rows, P) and R's back-substitution.  J_D has full column rank
- * exactly when T does (N1 is zero outside the rows it reaches, D and P);
- * EOMI_FALLBACK when the QR's rank (la_sqr_factor's rule, relative to J_D's
- * largest column) is below nd: the product N1(D, :) T^-1 then decides. */
-static int solve_basis(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
-                       double *NPd)
+/* The coordinate partitioning of J proper: N_P(D, :) = -J_D^+ J_P, J_D of
+ * full column rank exactly when T is (N1 is zero outside the rows it
+ * reaches, P and D).  jd->ok stays 0 (EOM_OK) when D is empty or the
+ * QR's rank (la_sqr_factor's rule, relative to J_D's largest column) is
+ * below nd: the products N1(D, :) T^-1 and NPd^T S N_P then decide. */
+static int jd_factor(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
+                     jd_qr *jd)
 {
     int nd = pp->nd;
-    int *row = eomi_alloc(al, ((size_t)J->m + 1) * sizeof *row);
-    if (!row)
+    memset(jd, 0, sizeof *jd);
+    if (nd == 0)
+        return EOM_OK;
+    jd->row = eomi_alloc(al, ((size_t)J->m + 1) * sizeof *jd->row);
+    if (!jd->row)
         return EOM_ERR_NOMEM;
-    int m = d_rows(J, pp->rows + k1, nd, row);
-    la_sp A = {0};
-    la_sqr f = {0};
-    double *B = m >= nd ? eomi_dalloc(al, (size_t)m * k1 + 1) : NULL;
-    int st = m < nd ? EOMI_FALLBACK : !B ? EOM_ERR_NOMEM : d_system(al, J, pp, k1, row, m, &A, B);
+    jd->m = d_rows(J, pp->rows + k1, nd, jd->row);
+    if (jd->m < nd)
+        return EOM_OK;
+    const la_sqr *kept = pp->reuse && pp->kept->jd.R.p ? &pp->kept->jd : NULL;
+    size_t nb = (size_t)jd->m * k1 + 1;
+    /* B is -J_P (its entries only: zeroed) unless the kept factor serves:
+     * then it is the solves' room, written whole */
+    jd->B = kept ? la_scratch(al, nb) : eomi_dalloc(al, nb);
+    if (!jd->B)
+        return EOM_ERR_NOMEM;
+    if (kept) { /* this call's N_P(D, :) is the kept one: so is J_D */
+        jd->qr = kept;
+        jd->ok = 1;
+        return EOM_OK;
+    }
+    if (pp->kept && !pp->reuse) /* a new N_P(D, :): the factor kept with it follows */
+        la_sqr_free(pp->kept_al, &pp->kept->jd);
+    int st = d_system(al, J, pp, k1, jd);
     if (!st)
-        st = la_sqr_factor(al, &A, &f);
-    if (!st && f.rank < nd)
-        st = EOMI_FALLBACK;
-    if (!st)
-        st = la_sqr_qmult(&f, 'T', k1, B, m);
-    if (!st)
-        st = la_sqr_solve_r(&f, k1, B, m, NPd, nd);
-    la_sqr_free(al, &f);
-    eomi_free(al, A.p);
-    eomi_free(al, A.i);
-    eomi_free(al, A.x);
-    eomi_free(al, B);
-    eomi_free(al, row);
+        st = la_sqr_factor(al, &jd->A, &jd->f);
+    jd->ok = !st && jd->f.rank == nd;
+    jd->qr = &jd->f;
+    if (jd->ok && pp->kept && !pp->reuse)
+        st = la_sqr_copy(pp->kept_al, &jd->f, &pp->kept->jd);
     return st;
 }
 
-/* N_P(D, :) (NPd, nd x k1, packed for the products) by solve_basis, or
- * where that falls back as N1(D, :) T^-1 from Phi = [N1 0]; each entry
- * with the round-off test of Phi G either way (the rows' norms of
- * N1(D, :), tn the norms of T^-1's columns, over nr terms: an entry the
- * product would carry no digit of is zero on both routes).  ND and norm
- * are scratch (nd x k1, nd). */
-static int partition_basis(const eomi_allocator *al, const eomi_eqs *e, const eomi_partition *pp,
-                           int k1, int nr, const double *Phi, const double *Ti, const double *tn,
+static void jd_free(const eomi_allocator *al, jd_qr *jd)
+{
+    la_sqr_free(al, &jd->f);
+    eomi_free(al, jd->A.p);
+    eomi_free(al, jd->A.i);
+    eomi_free(al, jd->A.x);
+    eomi_free(al, jd->B);
+    eomi_free(al, jd->row);
+}
+
+/* N_P(D, :) (NPd, nd x k1, packed for the products) by J_D's QR (Q^T
+ * applied to B = -J_P, R's back-substitution), or where jd is not ok as
+ * N1(D, :) T^-1 from Phi = [N1 0]; each entry with the round-off test of
+ * Phi G either way (the rows' norms of N1(D, :), tn the norms of T^-1's
+ * columns, over nr terms: an entry the product would carry no digit of is
+ * zero on both routes).  ND and norm are scratch (nd x k1, nd). */
+static int partition_basis(const eomi_eqs *e, const eomi_partition *pp, jd_qr *jd, int k1,
+                           int nr, const double *Phi, const double *Ti, const double *tn,
                            double *ND, double *NPd, double *norm)
 {
-    int nd = pp->nd, n6 = e->n6;
+    int nd = pp->nd, n6 = e->n6, st = EOM_OK;
     const int *D = pp->rows + k1;
     for (int c = 0; c < k1; c++)
         for (int t = 0; t < nd; t++)
             ND[t + (size_t)c * nd] = Phi[D[t] + (size_t)c * n6];
     eomi_row_norms(nd, k1, ND, nd, norm);
-    int st = nd > 0 ? solve_basis(al, &e->sJ, pp, k1, NPd) : EOMI_FALLBACK;
-    if (st == EOMI_FALLBACK)
+    if (!jd->ok)
         la_gemm('N', 'N', nd, k1, k1, 1.0, ND, nd, Ti, nr, 0.0, NPd, nd);
-    else if (st)
+    else if ((st = la_sqr_qmult(jd->qr, 'T', k1, jd->B, jd->m)) ||
+             (st = la_sqr_solve_r(jd->qr, k1, jd->B, jd->m, NPd, nd)))
         return st;
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
     return EOM_OK;
@@ -260,6 +291,33 @@ static double diagonal(const la_sp *St, int r)
     return 0;
 }
 
+/* out += alpha NPd^T Y(D, :) (Y: n x k1, its rows k1.. those of D) as
+ * -alpha J_P^T Z, Z = J_D^+T Y(D, :) = Q [R^-T E^T Y(D, :); 0] (jd->B
+ * its room, m x k1): NPd = -J_D^+ J_P, so NPd^T = -J_P^T J_D^+T, and the
+ * sums run over J_P's entries (two a column on a chain) in place of a
+ * product of nd terms an entry. */
+static int solved_terms(const eomi_partition *pp, const jd_qr *jd, const la_sp *J, int k1,
+                        double alpha, const double *Y, int n, double *out, int ld)
+{
+    int m = jd->m;
+    const int *P = pp->rows;
+    double *Z = jd->B;
+    int st = la_sqr_minnorm_t(jd->qr, k1, Y + k1, n, Z, m);
+    if (st)
+        return st;
+    for (int j = 0; j < k1; j++) {
+        const double *z = Z + (size_t)j * m;
+        for (int i = 0; i < k1; i++) {
+            double sum = 0;
+            for (la_index k = J->p[P[i]]; k < J->p[P[i] + 1]; k++)
+                if (jd->row[J->i[k]] >= 0)
+                    sum += J->x[k] * z[jd->row[J->i[k]]];
+            out[i + (size_t)j * ld] -= alpha * sum;
+        }
+    }
+    return EOM_OK;
+}
+
 /* out (k1 x k1, ld) = N_P^T S N_P (S = M: is_mass) or -N_P^T S N_P, given St = S^T (the assembly's,
  * eomi_eqs' sMt, sKt, sCt): Y = S N_P on the partition's rows
  * (packed), then the picked rows' terms Y(0:k1, :) and the other rows'
@@ -268,11 +326,11 @@ static double diagonal(const la_sp *St, int r)
  * diagonal on D (diagonal_on_d), the lower triangle of the rank-k update
  * of sqrt(S(r, r)) NPd(r, :) mirrored -- with the round-off test of the
  * whole product (over its nrows terms; pn the norms of N_P's columns). */
-static void motion_block(const eomi_partition *pp, const la_sp *St, int is_mass, int n6, int k1,
-                         const double *NP, const double *NPd, const double *pn, double *Y,
-                         double *NPl, double *yn, double *out, int ld)
+static int motion_block(const eomi_partition *pp, const jd_qr *jd, const la_sp *J, const la_sp *St,
+                        int is_mass, int n6, int k1, const double *NP, const double *NPd,
+                        const double *pn, double *Y, double *NPl, double *yn, double *out, int ld)
 {
-    int n = pp->nrows, nd = pp->nd, *live = pp->live, sym = is_mass && diagonal_on_d(pp, St);
+    int n = pp->nrows, nd = pp->nd, *live = pp->live;
     double alpha = is_mass ? 1.0 : -1.0;
     la_sp_mul_rows_packed(St, 1.0, k1, NP, n6, 0.0, Y, n, pp->rows, n);
     eomi_column_norms(n, k1, Y, n, yn);
@@ -280,6 +338,12 @@ static void motion_block(const eomi_partition *pp, const la_sp *St, int is_mass,
         for (int i = 0; i < k1; i++)
             out[i + (size_t)c * ld] = alpha * Y[i + (size_t)c * n];
     int nl = live_rows(n, k1, nd, Y, live);
+    if (nl > 0 && jd->ok) {
+        int st = solved_terms(pp, jd, J, k1, alpha, Y, n, out, ld);
+        eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
+        return st;
+    }
+    int sym = is_mass && diagonal_on_d(pp, St);
     const double *X = NPd;
     if (sym) { /* NPl = sqrt(S(r, r)) NPd(r, :) on the live rows */
         for (int u = 0; u < nl; u++)
@@ -304,6 +368,7 @@ static void motion_block(const eomi_partition *pp, const la_sp *St, int is_mass,
     } else if (nl > 0)
         la_gemm('T', 'N', k1, k1, nl, alpha, X, nl, Y + k1, n, 1.0, out, ld);
     eomi_clean_roundoff(k1, k1, n, out, ld, pn, yn);
+    return EOM_OK;
 }
 
 void eomi_partition_clear(eomi_ss *ss, int k1, int k2)
@@ -355,7 +420,10 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
     double *NPl = block + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
     double *pn = norm + nd, *yn = pn + k1;
     /* unless the kept N_P(D, :) is this call's, bit for bit */
-    int st = pp->reuse ? EOM_OK : partition_basis(al, e, pp, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+    jd_qr jd;
+    int st = jd_factor(al, &e->sJ, pp, k1, &jd);
+    if (!st && !pp->reuse)
+        st = partition_basis(e, pp, &jd, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
     if (pp->kept)
         pp->kept->npd_valid = !st;
     if (!st) {
@@ -365,10 +433,12 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
             pn[c] = hypot(1.0, pn[c]);
         const la_sp *St[3] = {&e->sMt, &e->sKt, &e->sCt};
         double *to[3] = {ss->E + k1 + (size_t)k1 * nl, ss->A + k1, ss->A + k1 + (size_t)k1 * nl};
-        for (int b = 0; b < 3; b++)
+        for (int b = 0; b < 3 && !st; b++)
             if (St[b]->p[St[b]->n] != 0) /* else the cleared zeros are exact */
-                motion_block(pp, St[b], b == 0, n6, k1, ss->Phi, NPd, pn, Y, NPl, yn, to[b], nl);
+                st = motion_block(pp, &jd, &e->sJ, St[b], b == 0, n6, k1, ss->Phi, NPd, pn, Y,
+                                  NPl, yn, to[b], nl);
     }
+    jd_free(al, &jd);
     eomi_free(al, Y);
     eomi_free(al, block);
     return st;

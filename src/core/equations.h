@@ -107,6 +107,8 @@ typedef struct eomi_kept_picks {
     size_t npd_room; /* doubles pblock holds */
     int npd_valid;  /* npd is N_P(D, :) for these picks and inverses */
     double *npd;    /* nd x k1: the coordinate partitioning's N_P(D, :) */
+    la_sqr jd;      /* its factor of J_D (coordinates_sparse.c), when npd_valid
+                     * and J_D has full column rank (jd.R.p not NULL) */
     long reuses;    /* calls that took them */
 } eomi_kept_picks;
 
