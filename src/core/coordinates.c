@@ -449,7 +449,7 @@ static void keep_positions(work *w)
     int ng = w->ng, k1 = w->k1;
     if (!kp || !kp->block || ng > kp->ng_room)
         return;
-    kp->valid = kp->inv_valid = 0;
+    kp->valid = kp->inv_valid = kp->npd_valid = 0;
     kp->ng = ng;
     kp->weight = w->weight[0];
     memcpy(kp->rows, w->cand, (size_t)ng * k1 * sizeof *w->cand);
@@ -501,7 +501,7 @@ static int keep_velocities(work *w, const double *R)
     kp->unit = w->unit;
     memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
     kp->valid = 1;
-    kp->inv_valid = 0; /* new picks: combination keeps their inverses */
+    kp->inv_valid = kp->npd_valid = 0; /* new picks: their inverses, N_P(D, :) follow */
     return EOM_OK;
 }
 
@@ -1225,6 +1225,53 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
     return 1;
 }
 
+/* The kept picks' N_P(D, :) for the partitioning's route of kind
+ * (eomi_partition's), when picks are kept (and, kind 1, their inverses:
+ * inverses_ok): it is this call's when marked with that kind (kind 1:
+ * and the inverses were taken, not formed: N_P = N1 T^-1 has their bits). */
+static void keep_partition(work *w, int kind, int inverses_ok)
+{
+    eomi_kept_picks *kp = w->kept;
+    eomi_partition *pp = &w->part;
+    pp->kept = NULL;
+    pp->reuse = 0;
+    pp->kind = kind;
+    if (!pp->active || !w->kept_pos || !kp->valid || (kind == 1 && !inverses_ok))
+        return;
+    pp->kept = kp;
+    pp->kept_al = w->kept_al;
+    pp->reuse = kp->npd_valid == kind && (kind == 2 || w->kept_inv);
+}
+
+/* The partitioning's route with nothing beside the motion states (no
+ * input or item states, no outputs): every block of A, E and Phi is the
+ * route's or an exact form, so T^-1 is not formed; T's regularity is
+ * la_inverse_scaled's verdict by LAPACK's estimate (la_regular_scaled),
+ * taken once for kept picks (their N_P(D, :) was kept after it).  *done
+ * stays 0 (EOM_OK, nothing written but the cleared motion blocks, which
+ * transform clears too) when J_D's QR cannot serve. */
+static int bare_transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, work *w, int *done)
+{
+    keep_partition(w, 2, 0);
+    int st = w->part.reuse ? EOM_OK : la_regular_scaled(m->al, w->k1, w->Gi, w->nr);
+    if (st)
+        return st;
+    ss->phi_finite = ss->ae_finite = 0;
+    eomi_partition_clear(ss, w->k1, w->k2);
+    st = eomi_partition_end(m->al, e, ss, w->k1, NULL, w->nr, NULL, &w->part);
+    if (st)
+        return st == EOMI_FALLBACK ? EOM_OK : st;
+    ss->partitioned = *done = 1;
+    exact_form(ss, w->k1, w->nr);
+    kinematic_form(ss, w);
+    return EOM_OK;
+}
+
+static int bare_shape(const eomi_ss *ss, const work *w)
+{
+    return ss->nr == w->nr && ss->nl == w->nr && ss->nout == 0;
+}
+
 /* The combination and the transformation on the dynamic rows scaled by
  * 2^-shift (dynamic_shift), scaled back on every exit once scaled, before
  * the finiteness of the formed entries is judged (the scaled-back entries
@@ -1235,19 +1282,19 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
 static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
                         const eomi_coords *co, work *w)
 {
-    int unit = 0;
+    int unit = 1, done = 0;
     w->shift = dynamic_shift(ss, w);
     scale_dynamic(ss, w, -w->shift);
-    int st = combination(m, ss, w);
-    if (!st && !w->shift)
-        st = eomi_partition_begin(m->al, e, ss, co, w->ng, w->unit, &w->part);
-    if (!st && w->part.active && w->kept_pos && w->kept->valid && w->kept->inv_valid) {
-        w->part.kept = w->kept;
-        w->part.kept_al = w->kept_al;
-        w->part.reuse = w->kept_inv && w->kept->npd_valid;
+    int st = w->shift ? EOM_OK : eomi_partition_begin(m->al, e, ss, co, w->ng, w->unit, &w->part);
+    if (!st && w->part.active && bare_shape(ss, w))
+        st = bare_transform(m, e, ss, w, &done);
+    if (!st && !done) {
+        st = combination(m, ss, w);
+        if (!st)
+            keep_partition(w, 1, w->kept_inv && w->kept->inv_valid);
+        if (!st)
+            st = transform(m, e, ss, w, &unit);
     }
-    if (!st)
-        st = transform(m, e, ss, w, &unit);
     scale_dynamic(ss, w, w->shift); /* back to the model's size */
     if (!st)
         ss->ae_finite = formed_finite(ss, w->k1, w->nr, unit);

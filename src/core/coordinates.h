@@ -42,6 +42,8 @@ typedef struct eomi_partition {
     struct eomi_kept_picks *kept;
     const eomi_allocator *kept_al;
     int reuse;
+    int kind; /* what the kept N_P(D, :) is marked with (npd_valid): 1 with
+               * T^-1's column norms in its round-off bound, 2 with N_P's */
 } eomi_partition;
 
 /* Sets pp->active when the route applies to the change of states of co
@@ -58,7 +60,10 @@ void eomi_partition_clear(eomi_ss *ss, int k1, int k2);
 /* Writes Phi' = [N_P 0] and the motion blocks M', -N_P^T K N_P and
  * -N_P^T C N_P, given T^-1 (Ti, ld nr) and the norms tn of its columns
  * (pp's live is its scratch; pp stays the caller's to free); sets
- * ss->phi_finite when the entries of N_P it formed are finite. */
+ * ss->phi_finite when the entries of N_P it formed are finite.  With Ti
+ * and tn NULL (no T^-1 formed) the norms of N_P's columns stand for tn
+ * (equal in exact arithmetic: N_P = N1 T^-1, N1 orthonormal), and
+ * EOMI_FALLBACK (nothing written) says that J_D's QR cannot give N_P(D, :). */
 int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss, int k1,
                        const double *Ti, int nr, const double *tn, const eomi_partition *pp);
 void eomi_partition_free(const eomi_allocator *al, eomi_partition *pp);

@@ -206,10 +206,12 @@ static void jd_free(const eomi_allocator *al, jd_qr *jd)
  * zero on both routes).  ND and norm are scratch (nd x k1, nd). */
 static int partition_basis(const eomi_eqs *e, const eomi_partition *pp, jd_qr *jd, int k1,
                            int nr, const double *Phi, const double *Ti, const double *tn,
-                           double *ND, double *NPd, double *norm)
+                           double *ND, double *NPd, double *norm, double *tn_room)
 {
     int nd = pp->nd, n6 = e->n6, st = EOM_OK;
     const int *D = pp->rows + k1;
+    if (!Ti && !jd->ok && nd > 0) /* no T^-1 for the product */
+        return EOMI_FALLBACK;
     for (int c = 0; c < k1; c++)
         for (int t = 0; t < nd; t++)
             ND[t + (size_t)c * nd] = Phi[D[t] + (size_t)c * n6];
@@ -219,6 +221,12 @@ static int partition_basis(const eomi_eqs *e, const eomi_partition *pp, jd_qr *j
     else if ((st = la_sqr_qmult(jd->qr, 'T', k1, jd->B, jd->m)) ||
              (st = la_sqr_solve_r(jd->qr, k1, jd->B, jd->m, NPd, nd)))
         return st;
+    if (!tn) { /* |T^-1(:, c)| = |N_P(:, c)|, N_P(P, c) = e_c */
+        eomi_column_norms(nd, k1, NPd, nd, tn_room);
+        for (int c = 0; c < k1; c++)
+            tn_room[c] = hypot(1.0, tn_room[c]);
+        tn = tn_room;
+    }
     eomi_clean_roundoff(nd, k1, nr, NPd, nd, norm, tn);
     return EOM_OK;
 }
@@ -423,9 +431,9 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
     jd_qr jd;
     int st = jd_factor(al, &e->sJ, pp, k1, &jd);
     if (!st && !pp->reuse)
-        st = partition_basis(e, pp, &jd, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm);
+        st = partition_basis(e, pp, &jd, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm, pn);
     if (pp->kept)
-        pp->kept->npd_valid = !st;
+        pp->kept->npd_valid = st ? 0 : pp->kind;
     if (!st) {
         ss->phi_finite = basis(pp, n6, k1, ss->Phi, NPd);
         eomi_column_norms(nd, k1, NPd, nd, pn);

@@ -105,7 +105,8 @@ typedef struct eomi_kept_picks {
     double *lbinv;  /* k2 x k2: Lb^-1 (Lb = P T Y), when not unit */
     void *pblock;   /* npd, made by coordinates_sparse.c when first kept */
     size_t npd_room; /* doubles pblock holds */
-    int npd_valid;  /* npd is N_P(D, :) for these picks and inverses */
+    int npd_valid;  /* npd is N_P(D, :) for these picks (its route's kind,
+                     * eomi_partition's; 0: not valid) */
     double *npd;    /* nd x k1: the coordinate partitioning's N_P(D, :) */
     la_sqr jd;      /* its factor of J_D (coordinates_sparse.c), when npd_valid
                      * and J_D has full column rank (jd.R.p not NULL) */

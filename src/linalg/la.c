@@ -841,6 +841,45 @@ double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y,
     return big * sqrt(sumsq_over(k, x, incx, big) + sumsq_over(l, y, incy, big));
 }
 
+/* S (n x n, ld) = X (ldx) with each row scaled by a power of two to about
+ * unit length (scale: the factors), and its 1-norm: EOM_ERR_NUMERICAL
+ * when a row's norm is subnormal (its factor would pass DBL_MAX, and an
+ * inverse would hold a column of norm at least 1 / that norm: out of
+ * range). */
+static int scaled_rows(int n, const double *X, int ldx, double *S, int ld, double *scale,
+                       double *anorm)
+{
+    for (int i = 0; i < n; i++) {
+        int e;
+        frexp(la_norm_pair(n, X + i, (size_t)ldx, 0, NULL, 0), &e);
+        if (e < DBL_MIN_EXP)
+            return EOM_ERR_NUMERICAL;
+        scale[i] = ldexp(1.0, -e);
+    }
+    *anorm = 0;
+    for (int j = 0; j < n; j++) {
+        double sum = 0;
+        for (int i = 0; i < n; i++)
+            sum += fabs(S[i + (size_t)j * ld] = scale[i] * X[i + (size_t)j * ldx]);
+        *anorm = fmax(*anorm, sum);
+    }
+    return EOM_OK;
+}
+
+int la_regular_scaled(const eomi_allocator *al, int n, const double *X, int ldx)
+{
+    if (n == 0)
+        return EOM_OK;
+    double *S = la_scratch(al, (size_t)n * n + 5 * (size_t)n + 1), anorm;
+    int *ints = eomi_alloc(al, 2 * ((size_t)n + 1) * sizeof *ints);
+    int st = S && ints ? scaled_rows(n, X, ldx, S, n, S + (size_t)n * n, &anorm) : EOM_ERR_NOMEM;
+    if (!st) /* the factors' room is free again for dgecon's 4 n */
+        st = la_lu_conditioned(n, S, n, ints, anorm, n * DBL_EPSILON, S + (size_t)n * n, ints + n + 1);
+    eomi_free(al, S);
+    eomi_free(al, ints);
+    return st;
+}
+
 /* inv (n x n, ld) = X^-1 for X n x n (ldx), by LU with partial pivoting
  * of X with each row scaled by a power of two to about unit length (exact,
  * undone on inv's columns; the test below then does not depend on the
@@ -860,23 +899,8 @@ int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx,
     if (st)
         goto done;
     double *scale = buf + lwork, anorm = 0, inorm = 0;
-    for (int i = 0; i < n; i++) {
-        int e;
-        frexp(la_norm_pair(n, X + i, (size_t)ldx, 0, NULL, 0), &e);
-        /* a row of subnormal norm r asks for a factor above DBL_MAX, and
-         * its inverse for a column of norm at least 1/r: out of range */
-        if (e < DBL_MIN_EXP) {
-            st = EOM_ERR_NUMERICAL;
-            goto done;
-        }
-        scale[i] = ldexp(1.0, -e);
-    }
-    for (int j = 0; j < n; j++) {
-        double sum = 0;
-        for (int i = 0; i < n; i++)
-            sum += fabs(inv[i + (size_t)j * ld] = scale[i] * X[i + (size_t)j * ldx]);
-        anorm = fmax(anorm, sum);
-    }
+    if ((st = scaled_rows(n, X, ldx, inv, ld, scale, &anorm)))
+        goto done;
     if (LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, n, n, inv, ld, piv) != 0 ||
         LAPACKE_dgetri_work(LAPACK_COL_MAJOR, n, inv, ld, piv, buf, lwork) != 0) {
         st = EOM_ERR_NUMERICAL;

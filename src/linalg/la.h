@@ -256,5 +256,10 @@ int la_lu_conditioned(int n, double *LU, int ld, int *piv, double anorm, double 
  * n eps (a unit-invariant test), EOM_ERR_NOMEM. */
 int la_inverse_scaled(const eomi_allocator *al, int n, const double *X, int ldx, double *inv,
                       int ld);
+/* la_inverse_scaled's verdict without the inverse: EOM_ERR_NUMERICAL when
+ * the reciprocal 1-norm condition number of X with its rows so scaled is
+ * not above n eps by LAPACK's estimate (dgetrf, dgecon: a lower bound of
+ * the condition number, within a small factor in practice), EOM_ERR_NOMEM. */
+int la_regular_scaled(const eomi_allocator *al, int n, const double *X, int ldx);
 
 #endif

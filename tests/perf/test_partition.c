@@ -44,6 +44,7 @@
 #include "core/equations.h"
 #include "core/internal.h"
 #include "core/result.h"
+#include "linalg/la.h"
 #include "eom/eom.h"
 #include "test_util.h"
 
@@ -448,8 +449,36 @@ static void scaled(int n, double s, eomi_path path)
     eom_system_free(unit);
 }
 
+/* la_regular_scaled (the verdict of the route without T^-1) against
+ * la_inverse_scaled's on Hilbert matrices (1-norm condition about 3.4e10
+ * at 8, 3.5e13 at 10, 4e18 at 13, against 1 / (n eps) = 5.6e14 .. 3.5e14),
+ * their rows scaled by 3 * 2^600 and 2^-600 (the verdict is the unit
+ * one's), and a singular matrix. */
+static void regular_verdict(void)
+{
+    const eomi_allocator *al = eomi_default_allocator();
+    const int sizes[] = {8, 10, 13};
+    const int want[] = {EOM_OK, EOM_OK, EOM_ERR_NUMERICAL};
+    double H[13 * 13], inv[13 * 13];
+    for (int k = 0; k < 3; k++)
+        for (int scaled = 0; scaled < 2; scaled++) {
+            int n = sizes[k];
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++)
+                    H[i + j * n] = (scaled ? (i % 2 ? 3 * 0x1p600 : 0x1p-600) : 1.0) / (i + j + 1);
+            int got = la_regular_scaled(al, n, H, n);
+            CHECK_MSG(got == want[k] && got == la_inverse_scaled(al, n, H, n, inv, n),
+                      "Hilbert %d%s: la_regular_scaled %d, la_inverse_scaled's verdict differs or "
+                      "is not %d",
+                      n, scaled ? " (rows scaled)" : "", got, want[k]);
+        }
+    double singular[4] = {1.0, 2.0, 2.0, 4.0};
+    CHECK(la_regular_scaled(al, 2, singular, 2) == EOM_ERR_NUMERICAL);
+}
+
 int main(void)
 {
+    regular_verdict();
     for (int p = 0; p < 2; p++) {
         scaled(30, 1e155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
         scaled(30, 1e-155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
