@@ -1047,15 +1047,16 @@ static int apply(room *r, char side, int rows, int cols, double *M, int ld, cons
 static void exact_form(eomi_ss *ss, int k1, int nr)
 {
     int nl = ss->nl, ns = ss->nr;
+    double *E = ss->E;
     for (int c = 0; c < ns; c++)
         for (int r = 0; r < k1; r++)
-            ss->E[r + (size_t)c * nl] = r == c;
+            E[r + (size_t)c * nl] = r == c;
     for (int c = 0; c < k1; c++)
         for (int r = k1; r < nr; r++)
-            ss->E[r + (size_t)c * nl] = 0;
+            E[r + (size_t)c * nl] = 0;
     for (int c = k1; c < nr; c++)
         for (int r = k1; r < c; r++) {
-            double *a = &ss->E[r + (size_t)c * nl], *b = &ss->E[c + (size_t)r * nl];
+            double *a = &E[r + (size_t)c * nl], *b = &E[c + (size_t)r * nl];
             *a = *b = 0.5 * (*a + *b);
         }
 }
@@ -1158,8 +1159,9 @@ static void scale_dynamic(eomi_ss *ss, const work *w, int shift)
     la_ldexp(w->k2, ss->nin, ss->B + w->k1, ss->nl, shift);
 }
 
-/* The change of states proper, on the rows scaled_stage scales; *unit
- * is 1 when the kinematic rows were written exactly (kinematic_form). */
+/* The change of states proper, on the rows scaled_stage scales (which
+ * writes the exact forms after it); *unit is 1 when the kinematic rows are
+ * to be written exactly (kinematic_form). */
 static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w,
                      int *unit)
 {
@@ -1204,10 +1206,6 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = eomi_partition_end(al, e, ss, w->k1, w->G, w->nr, g.norm, &w->part);
         ss->partitioned = !st;
     }
-    if (!st)
-        exact_form(ss, w->k1, w->nr);
-    if (!st && kinematic == FORM_KINEMATIC)
-        kinematic_form(ss, w);
     *unit = kinematic == FORM_KINEMATIC;
     eomi_free(al, r.key);
     eomi_free(al, r.t);
@@ -1262,8 +1260,6 @@ static int bare_transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, w
     if (st)
         return st == EOMI_FALLBACK ? EOM_OK : st;
     ss->partitioned = *done = 1;
-    exact_form(ss, w->k1, w->nr);
-    kinematic_form(ss, w);
     return EOM_OK;
 }
 
@@ -1295,6 +1291,10 @@ static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
         if (!st)
             st = transform(m, e, ss, w, &unit);
     }
+    if (!st) /* the exact forms of either route */
+        exact_form(ss, w->k1, w->nr);
+    if (!st && unit)
+        kinematic_form(ss, w);
     scale_dynamic(ss, w, w->shift); /* back to the model's size */
     if (!st)
         ss->ae_finite = formed_finite(ss, w->k1, w->nr, unit);

@@ -845,8 +845,9 @@ double la_norm_pair(int k, const double *x, size_t incx, int l, const double *y,
  * unit length (scale: the factors), and its 1-norm: EOM_ERR_NUMERICAL
  * when a row's norm is subnormal (its factor would pass DBL_MAX, and an
  * inverse would hold a column of norm at least 1 / that norm: out of
- * range). */
-static int scaled_rows(int n, const double *X, int ldx, double *S, int ld, double *scale,
+ * range).  Inlined: on the small T of most models a call costs what the
+ * loops do. */
+static inline __attribute__((always_inline)) int scaled_rows(int n, const double *X, int ldx, double *S, int ld, double *scale,
                        double *anorm)
 {
     for (int i = 0; i < n; i++) {
@@ -856,13 +857,14 @@ static int scaled_rows(int n, const double *X, int ldx, double *S, int ld, doubl
             return EOM_ERR_NUMERICAL;
         scale[i] = ldexp(1.0, -e);
     }
-    *anorm = 0;
+    double big = 0;
     for (int j = 0; j < n; j++) {
         double sum = 0;
         for (int i = 0; i < n; i++)
             sum += fabs(S[i + (size_t)j * ld] = scale[i] * X[i + (size_t)j * ldx]);
-        *anorm = fmax(*anorm, sum);
+        big = fmax(big, sum);
     }
+    *anorm = big;
     return EOM_OK;
 }
 
