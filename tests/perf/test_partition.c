@@ -476,6 +476,35 @@ static void regular_verdict(void)
     CHECK(la_regular_scaled(al, 2, singular, 2) == EOM_ERR_NUMERICAL);
 }
 
+/* One result refilled by a chain without inputs and outputs (no T^-1:
+ * the kept N_P(D, :) of kind 2) and by the same chain with a torque and
+ * sensors (the full route, kind 1), in turn: the same J, so the kept
+ * factorisation and picks serve both, and each refill must give the bits
+ * of that system's fresh result. */
+static void alternating_routes(int n)
+{
+    eom_system *s[2] = {chain_build(n, L_LINK, MASS, STIFF), chain_build(n, L_LINK, MASS, STIFF)};
+    add_io(s[1], n);
+    eom_result *fresh[2] = {NULL, NULL}, *r = NULL;
+    for (int k = 0; k < 2; k++)
+        CHECK(eom_linearise(s[k], &fresh[k]) == EOM_OK);
+    CHECK(eom_linearise(s[0], &r) == EOM_OK);
+    for (int call = 0; call < 6 && r && fresh[0] && fresh[1]; call++) {
+        int k = call == 0 || call == 3 || call == 4; /* with I/O, then without twice, ... */
+        CHECK(eom_linearise_into(s[k], r) == EOM_OK);
+        CHECK_MSG(same(r, fresh[k], EOM_A) && same(r, fresh[k], EOM_E) &&
+                      same(r, fresh[k], EOM_PHI) && same(r, fresh[k], EOM_C) &&
+                      eomi_result_partitioned(r),
+                  "chain_%d, call %d (%s): the refilled result differs from the fresh one", n,
+                  call, k ? "with I/O" : "without");
+    }
+    for (int k = 0; k < 2; k++) {
+        eom_result_free(fresh[k]);
+        eom_system_free(s[k]);
+    }
+    eom_result_free(r);
+}
+
 int main(void)
 {
     regular_verdict();
@@ -489,6 +518,7 @@ int main(void)
     for (int i = 0; i < 4; i++)
         for (int io = 0; io < 2; io++)
             check_chain(chains[i], io);
+    alternating_routes(30);
     variants(30);
     overflow(30);
     cut_against_all();
