@@ -1224,17 +1224,18 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
 }
 
 /* The kept picks' N_P(D, :) for the partitioning's route of kind
- * (eomi_partition's), when picks are kept (and, kind 1, their inverses:
- * inverses_ok): it is this call's when marked with that kind (kind 1:
- * and the inverses were taken, not formed: N_P = N1 T^-1 has their bits). */
-static void keep_partition(work *w, int kind, int inverses_ok)
+ * (eomi_partition's), when picks are kept (and, kind 1, their inverses,
+ * taken or just kept): it is this call's when marked with that kind (kind
+ * 1: and the inverses were taken, not formed: N_P = N1 T^-1 has their
+ * bits). */
+static void keep_partition(work *w, int kind)
 {
     eomi_kept_picks *kp = w->kept;
     eomi_partition *pp = &w->part;
     pp->kept = NULL;
     pp->reuse = 0;
     pp->kind = kind;
-    if (!pp->active || !w->kept_pos || !kp->valid || (kind == 1 && !inverses_ok))
+    if (!pp->active || !w->kept_pos || !kp->valid || (kind == 1 && !kp->inv_valid))
         return;
     pp->kept = kp;
     pp->kept_al = w->kept_al;
@@ -1250,7 +1251,7 @@ static void keep_partition(work *w, int kind, int inverses_ok)
  * transform clears too) when J_D's QR cannot serve. */
 static int bare_transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, work *w, int *done)
 {
-    keep_partition(w, 2, 0);
+    keep_partition(w, 2);
     int st = w->part.reuse ? EOM_OK : la_regular_scaled(m->al, w->k1, w->Gi, w->nr);
     if (st)
         return st;
@@ -1287,7 +1288,7 @@ static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     if (!st && !done) {
         st = combination(m, ss, w);
         if (!st)
-            keep_partition(w, 1, w->kept_inv && w->kept->inv_valid);
+            keep_partition(w, 1);
         if (!st)
             st = transform(m, e, ss, w, &unit);
     }

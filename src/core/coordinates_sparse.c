@@ -150,12 +150,17 @@ static int d_system(const eomi_allocator *al, const la_sp *J, const eomi_partiti
  * full column rank exactly when T is (N1 is zero outside the rows it
  * reaches, P and D).  jd->ok stays 0 (EOM_OK) when D is empty or the
  * QR's rank (la_sqr_factor's rule, relative to J_D's largest column) is
- * below nd: the products N1(D, :) T^-1 and NPd^T S N_P then decide. */
+ * below nd: the products N1(D, :) T^-1 and NPd^T S N_P then decide.  The
+ * kept picks' factor (pp->kept) goes with their N_P(D, :): taken when that
+ * is this call's (pp->reuse), else dropped and replaced by this call's
+ * when it is of full rank. */
 static int jd_factor(const eomi_allocator *al, const la_sp *J, const eomi_partition *pp, int k1,
                      jd_qr *jd)
 {
     int nd = pp->nd;
     memset(jd, 0, sizeof *jd);
+    if (pp->kept && !pp->reuse) /* a new N_P(D, :): the factor kept with it follows */
+        la_sqr_free(pp->kept_al, &pp->kept->jd);
     if (nd == 0)
         return EOM_OK;
     jd->row = eomi_alloc(al, ((size_t)J->m + 1) * sizeof *jd->row);
@@ -176,8 +181,6 @@ static int jd_factor(const eomi_allocator *al, const la_sp *J, const eomi_partit
         jd->ok = 1;
         return EOM_OK;
     }
-    if (pp->kept && !pp->reuse) /* a new N_P(D, :): the factor kept with it follows */
-        la_sqr_free(pp->kept_al, &pp->kept->jd);
     int st = d_system(al, J, pp, k1, jd);
     if (!st)
         st = la_sqr_factor(al, &jd->A, &jd->f);
@@ -427,10 +430,9 @@ int eomi_partition_end(const eomi_allocator *al, const eomi_eqs *e, eomi_ss *ss,
     }
     double *NPl = block + (size_t)nd * k1, *norm = NPl + (size_t)nd * k1;
     double *pn = norm + nd, *yn = pn + k1;
-    /* unless the kept N_P(D, :) is this call's, bit for bit */
     jd_qr jd;
     int st = jd_factor(al, &e->sJ, pp, k1, &jd);
-    if (!st && !pp->reuse)
+    if (!st && !pp->reuse) /* else the kept N_P(D, :) is this call's, bit for bit */
         st = partition_basis(e, pp, &jd, k1, nr, ss->Phi, Ti, tn, Y, NPd, norm, pn);
     if (pp->kept)
         pp->kept->npd_valid = st ? 0 : pp->kind;
