@@ -366,6 +366,7 @@ typedef struct work {
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
     const eomi_allocator *kept_al; /* the kept factorisation's */
     int kept_pos;              /* kept->pos are this call's positions */
+    int kept_inv;              /* the inverses were taken from kept */
     eomi_partition part;       /* the coordinate partitioning's route, when active */
     int shift; /* the dynamic rows are worked on times 2^-shift (dynamic_shift) */
 } work;
@@ -448,7 +449,7 @@ static void keep_positions(work *w)
     int ng = w->ng, k1 = w->k1;
     if (!kp || !kp->block || ng > kp->ng_room)
         return;
-    kp->valid = kp->inv_valid = 0;
+    kp->valid = kp->inv_valid = kp->npd_valid = 0;
     kp->ng = ng;
     kp->weight = w->weight[0];
     memcpy(kp->rows, w->cand, (size_t)ng * k1 * sizeof *w->cand);
@@ -500,7 +501,7 @@ static int keep_velocities(work *w, const double *R)
     kp->unit = w->unit;
     memcpy(kp->vel, w->pick, (size_t)w->k2 * sizeof *w->pick);
     kp->valid = 1;
-    kp->inv_valid = 0; /* new picks: combination keeps their inverses */
+    kp->inv_valid = kp->npd_valid = 0; /* new picks: their inverses, N_P(D, :) follow */
     return EOM_OK;
 }
 
@@ -758,6 +759,7 @@ static void keep_inverses(const work *w, const double *Ti, const double *Lbi)
     if (!w->unit)
         la_copy(w->k2, w->k2, Lbi, w->nr, kp->lbinv, w->k2);
     kp->inv_valid = 1;
+    kp->npd_valid = 0; /* N_P(D, :) = N1(D, :) T^-1 follows them */
 }
 
 /* G = Gi^-1 = [T^-1 0; -Lb^-1 (P T X) T^-1, Lb^-1] (its zero block exact);
@@ -771,7 +773,7 @@ static int combination(const eomi_model *m, const eomi_ss *ss, work *w)
     if (!Z || !ZT)
         goto done;
     double *Ti = w->G, *Lbi = w->G + k1 + (size_t)k1 * nr; /* T^-1, Lb^-1 (ld nr) */
-    int kept = inverses_kept(w, Ti, Lbi);
+    int kept = w->kept_inv = inverses_kept(w, Ti, Lbi);
     if (!kept && ((st = la_inverse_scaled(m->al, k1, w->Gi, nr, Ti, nr)) ||
                   (!w->unit && (st = la_inverse_scaled(m->al, k2, w->Gi + k1 + (size_t)k1 * nr, nr,
                                                        Lbi, nr)))))
@@ -1045,15 +1047,16 @@ static int apply(room *r, char side, int rows, int cols, double *M, int ld, cons
 static void exact_form(eomi_ss *ss, int k1, int nr)
 {
     int nl = ss->nl, ns = ss->nr;
+    double *E = ss->E;
     for (int c = 0; c < ns; c++)
         for (int r = 0; r < k1; r++)
-            ss->E[r + (size_t)c * nl] = r == c;
+            E[r + (size_t)c * nl] = r == c;
     for (int c = 0; c < k1; c++)
         for (int r = k1; r < nr; r++)
-            ss->E[r + (size_t)c * nl] = 0;
+            E[r + (size_t)c * nl] = 0;
     for (int c = k1; c < nr; c++)
         for (int r = k1; r < c; r++) {
-            double *a = &ss->E[r + (size_t)c * nl], *b = &ss->E[c + (size_t)r * nl];
+            double *a = &E[r + (size_t)c * nl], *b = &E[c + (size_t)r * nl];
             *a = *b = 0.5 * (*a + *b);
         }
 }
@@ -1156,7 +1159,11 @@ static void scale_dynamic(eomi_ss *ss, const work *w, int shift)
     la_ldexp(w->k2, ss->nin, ss->B + w->k1, ss->nl, shift);
 }
 
-static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w)
+/* The change of states proper, on the rows scaled_stage scales (which
+ * writes the exact forms after it); *unit is 1 when the kinematic rows are
+ * to be written exactly (kinematic_form). */
+static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const work *w,
+                     int *unit)
 {
     const eomi_allocator *al = m->al;
     int nl = ss->nl, ns = ss->nr;
@@ -1199,13 +1206,7 @@ static int transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, const 
         st = eomi_partition_end(al, e, ss, w->k1, w->G, w->nr, g.norm, &w->part);
         ss->partitioned = !st;
     }
-    if (!st)
-        exact_form(ss, w->k1, w->nr);
-    if (!st && kinematic == FORM_KINEMATIC)
-        kinematic_form(ss, w);
-    scale_dynamic(ss, w, w->shift); /* back to the model's size */
-    if (!st)
-        ss->ae_finite = formed_finite(ss, w->k1, w->nr, kinematic == FORM_KINEMATIC);
+    *unit = kinematic == FORM_KINEMATIC;
     eomi_free(al, r.key);
     eomi_free(al, r.t);
     eomi_free(al, norm);
@@ -1220,6 +1221,85 @@ static int standard_form(const eomi_eqs *e, const eomi_ss *ss, int k1, int nr)
         if (ss->Phi[i] != 0)
             return 0;
     return 1;
+}
+
+/* The kept picks' N_P(D, :) for the partitioning's route of kind
+ * (eomi_partition's), when picks are kept (and, kind 1, their inverses,
+ * taken or just kept): it is this call's when marked with that kind (kind
+ * 1: and the inverses were taken, not formed: N_P = N1 T^-1 has their
+ * bits). */
+static void keep_partition(work *w, int kind)
+{
+    eomi_kept_picks *kp = w->kept;
+    eomi_partition *pp = &w->part;
+    pp->kept = NULL;
+    pp->reuse = 0;
+    pp->kind = kind;
+    if (!pp->active || !w->kept_pos || !kp->valid || (kind == 1 && !kp->inv_valid))
+        return;
+    pp->kept = kp;
+    pp->kept_al = w->kept_al;
+    pp->reuse = kp->npd_valid == kind && (kind == 2 || w->kept_inv);
+}
+
+/* The partitioning's route with nothing beside the motion states (no
+ * input or item states, no outputs): every block of A, E and Phi is the
+ * route's or an exact form, so T^-1 is not formed; T's regularity is
+ * la_inverse_scaled's verdict by LAPACK's estimate (la_regular_scaled),
+ * taken once for kept picks (their N_P(D, :) was kept after it).  *done
+ * stays 0 (EOM_OK, nothing written but the cleared motion blocks, which
+ * transform clears too) when J_D's QR cannot serve. */
+static int bare_transform(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, work *w, int *done)
+{
+    keep_partition(w, 2);
+    int st = w->part.reuse ? EOM_OK : la_regular_scaled(m->al, w->k1, w->Gi, w->nr);
+    if (st)
+        return st;
+    ss->phi_finite = ss->ae_finite = 0;
+    eomi_partition_clear(ss, w->k1, w->k2);
+    st = eomi_partition_end(m->al, e, ss, w->k1, NULL, w->nr, NULL, &w->part);
+    if (st)
+        return st == EOMI_FALLBACK ? EOM_OK : st;
+    ss->partitioned = *done = 1;
+    return EOM_OK;
+}
+
+static int bare_shape(const eomi_ss *ss, const work *w)
+{
+    return ss->nr == w->nr && ss->nl == w->nr && ss->nout == 0;
+}
+
+/* The combination and the transformation on the dynamic rows scaled by
+ * 2^-shift (dynamic_shift), scaled back on every exit once scaled, before
+ * the finiteness of the formed entries is judged (the scaled-back entries
+ * are the ones returned).  The rows are scaled before Z is formed
+ * (combination); the partitioning's route forms its blocks from the
+ * unscaled M, K, C, so it is not taken when shift is not 0 (its own
+ * products' tests are per factor: it does not need the scaling). */
+static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
+                        const eomi_coords *co, work *w)
+{
+    int unit = 1, done = 0;
+    w->shift = dynamic_shift(ss, w);
+    scale_dynamic(ss, w, -w->shift);
+    int st = w->shift ? EOM_OK : eomi_partition_begin(m->al, e, ss, co, w->ng, w->unit, &w->part);
+    if (!st && w->part.active && bare_shape(ss, w))
+        st = bare_transform(m, e, ss, w, &done);
+    if (!st && !done) {
+        st = combination(m, ss, w);
+        if (!st)
+            keep_partition(w, 1);
+        if (!st)
+            st = transform(m, e, ss, w, &unit);
+    }
+    if (!st) /* the exact forms of either route */
+        exact_form(ss, w->k1, w->nr);
+    if (!st && unit)
+        kinematic_form(ss, w);
+    scale_dynamic(ss, w, w->shift); /* back to the model's size */
+    if (!st)
+        ss->ae_finite = formed_finite(ss, w->k1, w->nr, unit);
+    return st;
 }
 
 static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_coords *co)
@@ -1245,16 +1325,7 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     }
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
-    /* the rows are scaled before Z is formed (combination) and back at
-     * the end of transform; the partitioning's route forms its blocks
-     * from the unscaled M, K, C, so it is not taken then (its own
-     * products' tests are per factor: it does not need the scaling) */
-    w.shift = dynamic_shift(ss, &w);
-    scale_dynamic(ss, &w, -w.shift);
-    if ((st = combination(m, ss, &w)) ||
-        (!w.shift && (st = eomi_partition_begin(al, e, ss, co, w.ng, w.unit, &w.part))))
-        goto done;
-    st = transform(m, e, ss, &w);
+    st = scaled_stage(m, e, ss, co, &w);
 done:
     eomi_partition_free(al, &w.part);
     free_work(al, &w);

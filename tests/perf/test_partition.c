@@ -34,6 +34,7 @@
  */
 #define _GNU_SOURCE /* RTLD_DEFAULT */
 #include <dlfcn.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,6 +44,7 @@
 #include "core/equations.h"
 #include "core/internal.h"
 #include "core/result.h"
+#include "linalg/la.h"
 #include "eom/eom.h"
 #include "test_util.h"
 
@@ -50,6 +52,7 @@
 #define MASS 1.0
 #define STIFF 1000.0
 #define RTOL 1e-13
+#define EXACT (4 * DBL_EPSILON)
 
 /* The link of each position state (LINK.ry), -1 when not such a name;
  * the velocities must be their rates in the same order. */
@@ -197,6 +200,14 @@ static void check_chain(int n, int io)
     CHECK_MSG(err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL && err[3] <= RTOL,
               "chain_%d: A %.3g, E %.3g, Phi %.3g, C %.3g above %g", n, err[0], err[1], err[2],
               err[3], RTOL);
+    /* N_P(D, :) by the sparse QR of J_D (the coordinate partitioning of J
+     * proper): on this chain J's entries are 1 and l / 2 = 1/4, the solve
+     * is exact, and so are Phi' and M' (4 eps of their largest entry
+     * covers the order of the sums of m l^2 / 12 here and there); the
+     * product N1(D, :) T^-1 of before left 2.6e-15 (chain_24) to 1.4e-14
+     * (chain_160) of E's largest entry and 1.8e-15 to 8.6e-15 of Phi's */
+    CHECK_MSG(err[1] <= EXACT && err[2] <= EXACT, "chain_%d: E %.3g, Phi %.3g above %g", n,
+              err[1], err[2], EXACT);
     /* the kept factorisation and picks: the same bits */
     CHECK(eom_linearise_into(s, again) == EOM_OK && eom_linearise_into(s, again) == EOM_OK);
     CHECK_MSG(same(r, again, EOM_A) && same(r, again, EOM_E) && same(r, again, EOM_PHI) &&
@@ -438,8 +449,65 @@ static void scaled(int n, double s, eomi_path path)
     eom_system_free(unit);
 }
 
+/* la_regular_scaled (the verdict of the route without T^-1) against
+ * la_inverse_scaled's on Hilbert matrices (1-norm condition about 3.4e10
+ * at 8, 3.5e13 at 10, 4e18 at 13, against 1 / (n eps) = 5.6e14 .. 3.5e14),
+ * their rows scaled by 3 * 2^600 and 2^-600 (the verdict is the unit
+ * one's), and a singular matrix. */
+static void regular_verdict(void)
+{
+    const eomi_allocator *al = eomi_default_allocator();
+    const int sizes[] = {8, 10, 13};
+    const int want[] = {EOM_OK, EOM_OK, EOM_ERR_NUMERICAL};
+    double H[13 * 13], inv[13 * 13];
+    for (int k = 0; k < 3; k++)
+        for (int scaled = 0; scaled < 2; scaled++) {
+            int n = sizes[k];
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++)
+                    H[i + j * n] = (scaled ? (i % 2 ? 3 * 0x1p600 : 0x1p-600) : 1.0) / (i + j + 1);
+            int got = la_regular_scaled(al, n, H, n);
+            CHECK_MSG(got == want[k] && got == la_inverse_scaled(al, n, H, n, inv, n),
+                      "Hilbert %d%s: la_regular_scaled %d, la_inverse_scaled's verdict differs or "
+                      "is not %d",
+                      n, scaled ? " (rows scaled)" : "", got, want[k]);
+        }
+    double singular[4] = {1.0, 2.0, 2.0, 4.0};
+    CHECK(la_regular_scaled(al, 2, singular, 2) == EOM_ERR_NUMERICAL);
+}
+
+/* One result refilled by a chain without inputs and outputs (no T^-1:
+ * the kept N_P(D, :) of kind 2) and by the same chain with a torque and
+ * sensors (the full route, kind 1), in turn: the same J, so the kept
+ * factorisation and picks serve both, and each refill must give the bits
+ * of that system's fresh result. */
+static void alternating_routes(int n)
+{
+    eom_system *s[2] = {chain_build(n, L_LINK, MASS, STIFF), chain_build(n, L_LINK, MASS, STIFF)};
+    add_io(s[1], n);
+    eom_result *fresh[2] = {NULL, NULL}, *r = NULL;
+    for (int k = 0; k < 2; k++)
+        CHECK(eom_linearise(s[k], &fresh[k]) == EOM_OK);
+    CHECK(eom_linearise(s[0], &r) == EOM_OK);
+    for (int call = 0; call < 6 && r && fresh[0] && fresh[1]; call++) {
+        int k = call == 0 || call == 3 || call == 4; /* with I/O, then without twice, ... */
+        CHECK(eom_linearise_into(s[k], r) == EOM_OK);
+        CHECK_MSG(same(r, fresh[k], EOM_A) && same(r, fresh[k], EOM_E) &&
+                      same(r, fresh[k], EOM_PHI) && same(r, fresh[k], EOM_C) &&
+                      eomi_result_partitioned(r),
+                  "chain_%d, call %d (%s): the refilled result differs from the fresh one", n,
+                  call, k ? "with I/O" : "without");
+    }
+    for (int k = 0; k < 2; k++) {
+        eom_result_free(fresh[k]);
+        eom_system_free(s[k]);
+    }
+    eom_result_free(r);
+}
+
 int main(void)
 {
+    regular_verdict();
     for (int p = 0; p < 2; p++) {
         scaled(30, 1e155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
         scaled(30, 1e-155, p ? EOMI_PATH_DENSE : EOMI_PATH_AUTO);
@@ -450,6 +518,7 @@ int main(void)
     for (int i = 0; i < 4; i++)
         for (int io = 0; io < 2; io++)
             check_chain(chains[i], io);
+    alternating_routes(30);
     variants(30);
     overflow(30);
     cut_against_all();
