@@ -534,6 +534,15 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
             return dependent(m, w->which, w->dep, ng);
     if (!st)
         keep_positions(w);
+    if (st == EOM_ERR_NUMERICAL) /* the picks' rank rule or length cut */
+        return eomi_error(m->sys, st,
+                          "the physical coordinates could not be chosen: %d of the %d independent "
+                          "positions stand out from round-off among the bodies' translations and "
+                          "rotations (lengths very far from 1 in the model's unit, against "
+                          "rotations in radians?); the orthonormal coordinates "
+                          "(EOM_COORDINATES_ORTHONORMAL, --coordinates orthonormal) do not "
+                          "need them",
+                          p.np, k1);
     return st;
 }
 

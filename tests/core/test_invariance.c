@@ -165,6 +165,24 @@ static void block_units(double L, int coordinates)
     eom_system_free(s);
 }
 
+/* Beyond 1e10 the picks do not see the block's translation: an error
+ * that says what failed and what to do (it said "a linear-algebra routine
+ * failed choosing the coordinates"). */
+static void block_refused(double L)
+{
+    eom_system *s = eom_system_create("block on a spring");
+    p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
+    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
+    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
+    p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_ERR_NUMERICAL);
+    CHECK_CONTAINS(eom_errmsg(s), "the physical coordinates could not be chosen: 3 of the 4");
+    CHECK_CONTAINS(eom_errmsg(s), "EOM_COORDINATES_ORTHONORMAL");
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
 int main(void)
 {
     bicycle_turned();
@@ -176,5 +194,6 @@ int main(void)
         block_units(L[k], EOM_COORDINATES_PHYSICAL);
     for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
         block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
+    block_refused(1e12);
     return test_summary("core_invariance");
 }
