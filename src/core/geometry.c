@@ -22,21 +22,29 @@ void v3_cross(const double a[3], const double b[3], double out[3])
 
 double v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+/* |a| by the sum over its largest modulus, for v3_norm. */
+static double v3_norm_scaled(const double a[3], double plain)
+{
+    double top = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+    if (!(top >= DBL_MIN && top <= DBL_MAX))
+        return plain; /* zero, subnormal (too few digits for a direction: an
+                       * axis of 1e-320 stays "zero"), a NaN or an infinity */
+    double b[3] = {a[0] / top, a[1] / top, a[2] / top};
+    return top * sqrt(v3_dot(b, b));
+}
+
 /* The plain sum of squares, or where it overflowed or underflowed the sum
  * scaled by the largest modulus: lengths past 1e154 made every line
  * item's length infinite, and so "zero" (it was compared with its ends'
  * infinite norms), lengths below 1e-162 made it 0. */
 double v3_norm(const double a[3])
 {
-    double n = sqrt(v3_dot(a, a));
-    if (n >= 0x1p-450 && n <= DBL_MAX)
-        return n;
-    double top = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
-    if (!(top >= DBL_MIN && top <= DBL_MAX))
-        return n; /* zero, subnormal (too few digits for a direction: an
-                   * axis of 1e-320 stays "zero"), a NaN or an infinity */
-    double b[3] = {a[0] / top, a[1] / top, a[2] / top};
-    return top * sqrt(v3_dot(b, b));
+    double ss = v3_dot(a, a);
+    if (ss >= 0x1p-900 && ss <= DBL_MAX)
+        return sqrt(ss);
+    if (a[0] == 0.0 && a[1] == 0.0 && a[2] == 0.0)
+        return 0.0; /* the common case out of the range: no scaling */
+    return v3_norm_scaled(a, sqrt(ss));
 }
 
 void skew3(const double a[3], double S[9])

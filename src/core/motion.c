@@ -74,11 +74,15 @@ static void forbidden_motion(const eomi_model *m, const citem *ci, double size[2
             for (int c = 0; c < 3; c++)
                 row[r] += ci->G[b][r][c] * v[c] + ci->G[b][r][3 + c] * w[c];
     }
+    size[0] = size[1] = 0;
+    for (int r = 0; r < ci->nrows; r++)
+        size[r >= ci->nf] += row[r] * row[r];
     /* scaled sums where the plain ones leave the range: velocities of
      * 1e300 made both the violation and its scale infinite, and so no
      * violation */
-    size[0] = la_row_norm(ci->nf, row, 1);
-    size[1] = la_row_norm(ci->nrows - ci->nf, row + ci->nf, 1);
+    size[0] = la_norm_plain(sqrt(size[0])) ? sqrt(size[0]) : la_row_norm(ci->nf, row, 1);
+    size[1] = la_norm_plain(sqrt(size[1])) ? sqrt(size[1])
+                                           : la_row_norm(ci->nrows - ci->nf, row + ci->nf, 1);
 }
 
 /* 1 when the reference motion breaks ci; *rel the violation relative to
