@@ -25,8 +25,10 @@
  * normal to them is above this fraction of its own length (each row is
  * measured in its own units, so the test does not depend on them): below
  * it, the transformation would lose more than half the digits.  Body
- * motions whose row is below EOMI_MOTION_RTOL of the largest are
- * constrained ones (round-off) and never picked. */
+ * motions whose row is below EOMI_MOTION_RTOL of the longest of its kind
+ * (translations, rotations) are constrained ones (round-off) and never
+ * picked: N1's round-off is relative to each kind's size, whose ratio is
+ * the length unit (docs/method.md "Physical coordinates"). */
 #define EOMI_PICK_RTOL 1.5e-8
 #define EOMI_MOTION_RTOL 1e-10
 
@@ -80,6 +82,8 @@ typedef struct picker {
     int *dep;        /* dep[i] = 1: row i < nfirst depends on those before */
     double *Q;       /* k x need: orthonormal basis of the picked rows */
     const double *weight; /* rows nfirst..: scale of each (unit invariance) */
+    const int *motion; /* rows nfirst..: the body motion of each (NULL: row i - nfirst) */
+    int ngroup;        /* the bodies' groups of motions (motion_group): 2 per body */
     int all;         /* the QR of all candidates, without the length cut (tests) */
 } picker;
 
@@ -121,17 +125,35 @@ static int pivoted_qr(const eomi_allocator *al, int nx, int k, double *M, int wa
     return st;
 }
 
+/* The group of the picker's candidate i (of the rows nfirst..): its
+ * body's translations (2 b) or rotations (2 b + 1). */
+static int motion_group(const picker *p, int i)
+{
+    return (p->motion ? p->motion[i] : i) / 3;
+}
+
+/* The longest weighted length of each group (big, p->ngroup) of the nc
+ * candidates. */
+static void longest_of_group(const picker *p, int nc, const double *len, double *big)
+{
+    for (int g = 0; g < p->ngroup; g++)
+        big[g] = 0;
+    for (int i = 0; i < nc; i++)
+        big[motion_group(p, i)] = fmax(big[motion_group(p, i)], len[i]);
+}
+
 /* The candidates the QR runs on, in order, into row (their count): those
- * whose weighted length len is above EOMI_MOTION_RTOL of the longest big,
- * and up to EOMI_PICK_FULL_QR the shorter ones as zero columns (-1 - i);
- * with cut > 0, only those of length at least cut. */
-static int candidate_rows(int nc, int k, const double *len, double big, double cut, int *row)
+ * whose weighted length len is above EOMI_MOTION_RTOL of the longest of
+ * their group big[], and up to EOMI_PICK_FULL_QR the shorter ones as zero
+ * columns (-1 - i); with cut > 0, only those of length at least cut. */
+static int candidate_rows(const picker *p, int nc, const double *len, const double *big,
+                          double cut, int *row)
 {
     int nx = 0;
     for (int i = 0; i < nc; i++) {
-        if (len[i] > EOMI_MOTION_RTOL * big && len[i] >= cut)
+        if (len[i] > EOMI_MOTION_RTOL * big[motion_group(p, i)] && len[i] >= cut)
             row[nx++] = i;
-        else if (k <= EOMI_PICK_FULL_QR && cut == 0)
+        else if (p->k <= EOMI_PICK_FULL_QR && cut == 0)
             row[nx++] = -1 - i;
     }
     return nx;
@@ -211,23 +233,25 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
     if (!row)
         return EOM_ERR_NOMEM;
     int *perm = row + nc + 1;
-    /* the candidates' weighted lengths, then R's diagonal */
-    double big = 0, *len = la_scratch(al, (size_t)nc + 1), *rd = len;
+    /* the candidates' weighted lengths, and R's diagonal after them */
+    double *len = la_scratch(al, (size_t)nc + want + p->ngroup + 1), *rd = len + nc,
+           *big = rd + want;
     if (!len) {
         eomi_free(al, row);
         return EOM_ERR_NOMEM;
     }
     eomi_row_norms(nc, k, p->rest, p->ld_rest, len);
     for (int i = 0; i < nc; i++)
-        big = fmax(big, len[i] *= p->weight[i]);
-    int nx = candidate_rows(nc, k, len, big, 0, row), nall = nx, *all = NULL;
+        len[i] *= p->weight[i];
+    longest_of_group(p, nc, len, big);
+    int nx = candidate_rows(p, nc, len, big, 0, row), nall = nx, *all = NULL;
     double next = 0, cut = k > EOMI_PICK_FULL_QR && !p->all
                                ? length_cut(al, len, row, nx, want, &next)
                                : 0;
-    /* the QR of the cut overwrites len: the list of all is kept aside */
+    /* the cut's list overwrites row: the list of all is kept aside */
     if (cut > 0 && (all = eomi_alloc(al, (size_t)nall * sizeof *all)) != NULL) {
         memcpy(all, row, (size_t)nall * sizeof *row);
-        nx = candidate_rows(nc, k, len, big, cut, row);
+        nx = candidate_rows(p, nc, len, big, cut, row);
     }
     int st = nx < want ? EOM_ERR_NUMERICAL : EOM_OK;
     /* above EOMI_PICK_FULL_QR the QR of the longest candidates first
@@ -249,15 +273,20 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         if (!st && pass == 0 && cut_holds(next, rd, want))
             break;
     }
-    /* the rank rule of la.c's pivoted QR (max(m, n) eps |R11|) on the
-     * pivots wanted, with all nc candidates' m: the full QR's tolerance
-     * also when the fixed rows are left out */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON * (st ? 0 : fabs(rd[0]));
-    for (int j = 0; j < want && !st; j++)
-        if (fabs(rd[j]) > tol)
-            p->pick[p->np++] = p->nfirst + row[perm[j]];
+    /* the rank rule of la.c's pivoted QR, max(m, n) eps, with all nc
+     * candidates' m, on each pivot wanted against its own candidate's
+     * weighted length (la.c's is against |R11|, the longest's): its part
+     * normal to the rows before, relative to itself, does not depend on
+     * the units of the rows (a translation of 1e-12 in the weights beside
+     * rotations of 1 is not round-off) */
+    double tol = (nc > k ? nc : k) * DBL_EPSILON;
+    for (int j = 0; j < want && !st; j++) {
+        int r = row[perm[j]]; /* a zero column (r < 0) is never independent */
+        if (r >= 0 && fabs(rd[j]) > tol * len[r])
+            p->pick[p->np++] = p->nfirst + r;
         else
             st = EOM_ERR_NUMERICAL;
+    }
     eomi_free(al, all);
     eomi_free(al, len);
     eomi_free(al, row);
@@ -362,6 +391,7 @@ typedef struct work {
     double *weight;     /* n6: 1 / length for translations, 1 for rotations */
     double *vweight;    /* k1: the completed positions' weights */
     int *which, *dep, *pick;
+    int *vmotion; /* k1: the completed positions' body motions */
     int unit; /* k1 = k2 and a' = b (X = 0, Y = I): Lb = P T */
     eomi_kept_picks *kept;     /* beside the kept factorisation N1 came from, or NULL */
     const eomi_allocator *kept_al; /* the kept factorisation's */
@@ -380,7 +410,7 @@ static int alloc_work(const eomi_allocator *al, int n, work *w)
     int nc = n + w->n6, k1 = w->k1, nr = w->nr;
     size_t sq = (size_t)nr * nr, nd = (size_t)(n + k1) * k1 + 3 * sq + w->n6 + k1;
     double *d = la_scratch(al, nd + 1);
-    int *ints = eomi_alloc(al, ((size_t)n + 2 * (size_t)nc + 3) * sizeof *ints);
+    int *ints = eomi_alloc(al, ((size_t)n + 2 * (size_t)nc + k1 + 4) * sizeof *ints);
     if (!d || !ints) {
         eomi_free(al, d);
         eomi_free(al, ints);
@@ -396,6 +426,7 @@ static int alloc_work(const eomi_allocator *al, int n, work *w)
     w->which = ints;
     w->dep = w->which + n + 1;
     w->pick = w->dep + nc + 1;
+    w->vmotion = w->pick + nc + 1;
     return EOM_OK;
 }
 
@@ -527,7 +558,7 @@ static int pick_positions(const eomi_model *m, const eomi_ss *ss, work *w)
     /* the body motions' rows are read from Phi (= [N1 0]), not copied */
     picker p = {.n = nc, .k = k1, .R = w->cand, .ld = ng > 0 ? ng : 1, .rest = ss->Phi,
                 .ld_rest = n6, .nfirst = ng, .need = k1, .pick = w->pick, .dep = w->dep,
-                .weight = w->weight, .all = m->sys->pick_all};
+                .weight = w->weight, .ngroup = n6 / 3, .all = m->sys->pick_all};
     int st = pick_rows(m->al, &p);
     for (int i = 0; i < ng && !st; i++)
         if (w->dep[i])
@@ -710,12 +741,14 @@ static int choose_velocities(const eomi_model *m, const eomi_ss *ss, work *w, eo
                 k1);
     memset(w->dep, 0, (size_t)(k1 + 1) * sizeof *w->dep);
     double *weight = w->vweight; /* the completed positions' */
-    for (int i = w->ng; i < k1; i++)
+    for (int i = w->ng; i < k1; i++) {
+        w->vmotion[i - w->ng] = -1 - co->pos[i];
         weight[i - w->ng] = w->weight[-1 - co->pos[i]];
+    }
     const double *ty = R + (size_t)k1 * k1;
     picker p = {.n = k1, .k = k2, .R = ty, .ld = k1, .rest = ty + w->ng, .ld_rest = k1,
                 .nfirst = w->ng, .need = k2, .pick = w->pick, .dep = w->dep, .weight = weight,
-                .all = m->sys->pick_all};
+                .motion = w->vmotion, .ngroup = w->n6 / 3, .all = m->sys->pick_all};
     st = EOM_OK;
     int fit = velocities_fit(w, p.R);
     if (fit)
@@ -1311,6 +1344,47 @@ static int scaled_stage(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss,
     return st;
 }
 
+/* The first dynamic row (k1:nr) whose entries in E and A are all exact
+ * zeros, -1 when none: only rows of E's zero diagonal entries are read
+ * whole (models with massless bodies), so the scan costs k2 reads. */
+static int empty_row(const eomi_ss *ss, int k1, int nr)
+{
+    int nl = ss->nl;
+    for (int r = k1; r < nr; r++) {
+        if (ss->E[r + (size_t)r * nl] != 0)
+            continue;
+        int c = 0;
+        while (c < ss->nr && ss->E[r + (size_t)c * nl] == 0 && ss->A[r + (size_t)c * nl] == 0)
+            c++;
+        if (c == ss->nr)
+            return r;
+    }
+    return -1;
+}
+
+static void position_name(const eomi_model *m, const eomi_coords *co, int i, char *buf,
+                          size_t size);
+
+/* A dynamic row that the change of states left empty (none was before):
+ * the pencil sE - A would be singular where the orthonormal one was not,
+ * which L and G (regular) cannot do in exact arithmetic: every entry of
+ * the row fell below the round-off tests of the products (lengths of
+ * very different sizes in one model, docs/reliability.md finding 19). */
+static int lost_row(const eomi_model *m, eomi_coords *co, int row)
+{
+    char name[512];
+    co->physical = 1; /* the physical name of the state, for the message */
+    position_name(m, co, co->vel[row - co->k1], name, sizeof name);
+    co->physical = 0;
+    return eomi_error(m->sys, EOM_ERR_NUMERICAL,
+                      "the physical coordinates could not be formed: the equation of the "
+                      "velocity %s' lost every entry to round-off in the change of states "
+                      "(lengths of very different sizes in the model's unit?); the "
+                      "orthonormal coordinates (EOM_COORDINATES_ORTHONORMAL, --coordinates "
+                      "orthonormal) do not need it",
+                      name);
+}
+
 static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_coords *co)
 {
     const eomi_allocator *al = m->al;
@@ -1334,7 +1408,10 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     }
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
+    int empty = empty_row(ss, k1, w.nr) >= 0; /* before the change of states */
     st = scaled_stage(m, e, ss, co, &w);
+    if (!st && !empty && (empty = empty_row(ss, k1, w.nr)) >= 0)
+        st = lost_row(m, co, empty);
 done:
     eomi_partition_free(al, &w.part);
     free_work(al, &w);

@@ -165,19 +165,57 @@ static void block_units(double L, int coordinates)
     eom_system_free(s);
 }
 
-/* Beyond 1e10 the picks do not see the block's translation: an error
- * that says what failed and what to do (it said "a linear-algebra routine
- * failed choosing the coordinates"). */
-static void block_refused(double L)
+/* The block of block_units beside a pendulum: a bob of mass 1 and
+ * inertia 0.1 (1/L)^2 hanging 2 (1/L) below a hinge about y, under g =
+ * 9.81 m/s^2 (9.81 L in the model's unit).  Closed form: the block's +-i
+ * sqrt(k/m) and the pendulum's +-i sqrt(m_b g d / (I + m_b d^2)), d the
+ * hinge's distance (in metres both are independent of L). */
+static eom_system *pendulum_build(double L)
 {
-    eom_system *s = eom_system_create("block on a spring");
+    eom_system *s = eom_system_create("block and pendulum");
     p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
     p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
     const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
     p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+    p_body(s, "bob", 1.0, 0, 0.5 * L, L, 0.1 * L * L, 0.1 * L * L, 0.1 * L * L);
+    p_rigid(s, "hinge", "bob", "ground", 0, 0.5 * L, 3 * L, 3, 2, 0, 1, 0);
+    p_weight(s, "bob", 0, 0, -9.81 * L);
+    return s;
+}
+
+/* In physical states: at 1e-10 the old picks kept 2 of the 5 positions
+ * (the block's translation, weighted up by 1e10, outweighed the rest);
+ * the bob's translation is judged against the bob's own. */
+static void pendulum_units(double L)
+{
+    const double w[2] = {5.0, sqrt(9.81 * 2 / (0.1 + 4.0))};
+    char name[64];
+    snprintf(name, sizeof name, "block and pendulum, lengths times %g", L);
+    eom_system *s = pendulum_build(L);
+    int n = 0;
+    double *lambda = eigenvalues(s, name, &n);
+    for (int f = 0; f < 2; f++) {
+        int pairs = 0;
+        for (int i = 0; lambda && i < n; i++)
+            pairs += fabs(lambda[2 * i]) <= 1e-10 * w[f] &&
+                     fabs(fabs(lambda[2 * i + 1]) - w[f]) <= 1e-10 * w[f];
+        CHECK_MSG(lambda && pairs == 2, "%s: %d of the roots +-%.6g i among %d", name, pairs, w[f],
+                  n);
+    }
+    free(lambda);
+    eom_system_free(s);
+}
+
+/* At 1e-50 the change of states loses the bob's equation (every entry
+ * below the round-off bounds of the products): refused, naming the
+ * velocity (it was refused by the picks, "1 of the 5"; with the picks
+ * fixed and no check, EOM_OK with the pendulum's roots at 0). */
+static void pendulum_refused(double L)
+{
+    eom_system *s = pendulum_build(L);
     eom_result *r = NULL;
     CHECK_STATUS(eom_linearise(s, &r), EOM_ERR_NUMERICAL);
-    CHECK_CONTAINS(eom_errmsg(s), "the physical coordinates could not be chosen: 3 of the 4");
+    CHECK_CONTAINS(eom_errmsg(s), "the equation of the velocity bob.x' lost every entry");
     CHECK_CONTAINS(eom_errmsg(s), "EOM_COORDINATES_ORTHONORMAL");
     eom_result_free(r);
     eom_system_free(s);
@@ -187,13 +225,18 @@ int main(void)
 {
     bicycle_turned();
     bicycle_units_sweep();
-    /* physical states: up to 1e8 (docs/reliability.md "Observed, not
-     * fixed": the picks' weighted lengths of a free body's translation) */
-    const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8}, far[] = {1e155, 1e-155, 1e300, 1e-300};
+    /* physical states: from 1e10 on in either direction the old picks
+     * cut the block's translation (docs/reliability.md finding 19) */
+    const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8, 1e10, 1e-10, 1e12, 1e-12, 1e100, 1e-100,
+                        1e155, 1e-155, 1e300, 1e-300},
+                 far[] = {1e155, 1e-155, 1e300, 1e-300};
     for (int k = 0; k < (int)(sizeof L / sizeof *L); k++)
         block_units(L[k], EOM_COORDINATES_PHYSICAL);
     for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
         block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
-    block_refused(1e12);
+    pendulum_units(1.0);
+    pendulum_units(1e10);
+    pendulum_units(1e-10);
+    pendulum_refused(1e-50);
     return test_summary("core_invariance");
 }
