@@ -19,7 +19,14 @@
  *   the spring's length was infinite (its ends' sum of squares
  *   overflowed), and so "zero", an error (at 1e-155 and 1e-300 the sum
  *   underflowed to 0: zero again); now its roots are the closed form's
- *   +-i sqrt(k/m) (and in physical states for lengths from 1e-8 to 1e8).
+ *   +-i sqrt(k/m) (and in physical states for lengths from 1e-300 to
+ *   1e300: from 1e10 on either way the old picks cut the translation or
+ *   the rotations, docs/reliability.md finding 19).
+ * - The block beside a pendulum (its bob's translation through a lever
+ *   arm, unlike the block's): physical states at 1 and 1e+-10 against the
+ *   closed form (1e-10 was refused by the old picks), refused at 1e-50,
+ *   where the change of states empties the bob's equation (EOM_OK with
+ *   the pendulum's roots at 0 once the picks were fixed).
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include "bicycle_model.h"
