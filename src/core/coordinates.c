@@ -273,16 +273,15 @@ static int pick_pivoted(const eomi_allocator *al, picker *p, double *v)
         if (!st && pass == 0 && cut_holds(next, rd, want))
             break;
     }
-    /* the rank rule of la.c's pivoted QR, max(m, n) eps, with all nc
-     * candidates' m, on each pivot wanted against its own candidate's
-     * weighted length (la.c's is against |R11|, the longest's): its part
+    /* each pivot wanted is independent by the coordinate items' rule,
+     * EOMI_PICK_RTOL of its own candidate's weighted length (its part
      * normal to the rows before, relative to itself, does not depend on
-     * the units of the rows (a translation of 1e-12 in the weights beside
-     * rotations of 1 is not round-off) */
-    double tol = (nc > k ? nc : k) * DBL_EPSILON;
+     * the units; la.c's rank rule, max(m, n) eps |R11|, is against the
+     * longest candidate's, and a translation of 1e-15 in the weights
+     * beside rotations of 1 is not round-off) */
     for (int j = 0; j < want && !st; j++) {
         int r = row[perm[j]]; /* a zero column (r < 0) is never independent */
-        if (r >= 0 && fabs(rd[j]) > tol * len[r])
+        if (r >= 0 && fabs(rd[j]) > EOMI_PICK_RTOL * len[r])
             p->pick[p->np++] = p->nfirst + r;
         else
             st = EOM_ERR_NUMERICAL;

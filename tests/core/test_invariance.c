@@ -27,6 +27,10 @@
  *   closed form (1e-10 was refused by the old picks), refused at 1e-50,
  *   where the change of states empties the bob's equation (EOM_OK with
  *   the pendulum's roots at 0 once the picks were fixed).
+ * - The block with a body welded to it off its centre: physical states
+ *   against orthonormal ones from 1e-5 to 1e12 (1e12 was refused), and
+ *   refused at 1e-10, where the picks' QR meets a pivot of 1e-10 of its
+ *   own length.
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include "bicycle_model.h"
@@ -228,6 +232,54 @@ static void pendulum_refused(double L)
     eom_system_free(s);
 }
 
+/* The block of block_units with a second body welded to it off its
+ * centre (axes turned): the weld's translations follow the block's
+ * rotations through lever arms of the model's size. */
+static eom_system *welded_build(double L)
+{
+    eom_system *s = eom_system_create("welded block");
+    p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
+    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
+    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
+    p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+    p_body(s, "w", 1.0, 0.3 * L, 0.2 * L, 0.5 * L, 1, 1, 1);
+    p_rigid(s, "weld", "w", "block", 0.1 * L, 0.05 * L, 0.4 * L, 3, 3, 0.3, 0.5, 0.7);
+    return s;
+}
+
+/* Physical states against orthonormal ones (which need no picks), to
+ * 1e-10 of the largest root: at 1e12 the old picks were refused. */
+static void welded_units(double L)
+{
+    char name[64];
+    snprintf(name, sizeof name, "welded block, lengths times %g", L);
+    eom_system *s = welded_build(L);
+    int nref = 0, n = 0;
+    eom_system_set_coordinates(s, EOM_COORDINATES_ORTHONORMAL);
+    double *ref = eigenvalues(s, name, &nref);
+    eom_system_set_coordinates(s, EOM_COORDINATES_PHYSICAL);
+    double *lambda = eigenvalues(s, name, &n);
+    if (ref && lambda)
+        compare_roots(name, n, lambda, nref, ref, 1e-10, 0.0);
+    free(ref);
+    free(lambda);
+    eom_system_free(s);
+}
+
+/* At 1e-10 the greedy QR on the weighted lengths takes w.z after
+ * block.z, whose difference is 1e-10 of either: below EOMI_PICK_RTOL of
+ * its own length, refused (with max(m, n) eps as the bound it was taken,
+ * and the result, EOM_OK, lost the mode at 4.08 rad/s). */
+static void welded_refused(double L)
+{
+    eom_system *s = welded_build(L);
+    eom_result *r = NULL;
+    CHECK_STATUS(eom_linearise(s, &r), EOM_ERR_NUMERICAL);
+    CHECK_CONTAINS(eom_errmsg(s), "the physical coordinates could not be chosen");
+    eom_result_free(r);
+    eom_system_free(s);
+}
+
 int main(void)
 {
     bicycle_turned();
@@ -245,5 +297,9 @@ int main(void)
     pendulum_units(1e10);
     pendulum_units(1e-10);
     pendulum_refused(1e-50);
+    const double weld[] = {1.0, 1e5, 1e10, 1e12, 1e-5};
+    for (int k = 0; k < (int)(sizeof weld / sizeof *weld); k++)
+        welded_units(weld[k]);
+    welded_refused(1e-10);
     return test_summary("core_invariance");
 }
