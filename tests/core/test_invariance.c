@@ -150,6 +150,16 @@ static void bicycle_units_sweep(void)
     free(ref);
 }
 
+/* The block of block_units: mass 2, inertia 1, spring 50 (the closed
+ * form's m and k), lengths in units of 1/L metres. */
+static void add_block(eom_system *s, double L)
+{
+    p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
+    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
+    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
+    p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+}
+
 /* A block of mass m held in x and y at its mass centre (rotations free),
  * on a spring of stiffness k along z from the ground, lengths in units of
  * 1/L metres (the block at z = L, the spring from 0 to 2 L). */
@@ -161,10 +171,7 @@ static void block_units(double L, int coordinates)
              coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
     eom_system *s = eom_system_create("block on a spring");
     eom_system_set_coordinates(s, coordinates);
-    p_body(s, "block", m, 0, 0, L, 1, 1, 1);
-    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
-    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
-    p_spring(s, "spring", "block", l1, "ground", l2, k, 0, 0);
+    add_block(s, L);
     int n = 0;
     double *lambda = eigenvalues(s, name, &n);
     int pairs = 0;
@@ -184,10 +191,7 @@ static void block_units(double L, int coordinates)
 static eom_system *pendulum_build(double L)
 {
     eom_system *s = eom_system_create("block and pendulum");
-    p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
-    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
-    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
-    p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+    add_block(s, L);
     p_body(s, "bob", 1.0, 0, 0.5 * L, L, 0.1 * L * L, 0.1 * L * L, 0.1 * L * L);
     p_rigid(s, "hinge", "bob", "ground", 0, 0.5 * L, 3 * L, 3, 2, 0, 1, 0);
     p_weight(s, "bob", 0, 0, -9.81 * L);
@@ -217,16 +221,13 @@ static void pendulum_units(double L)
     eom_system_free(s);
 }
 
-/* At 1e-50 the change of states loses the bob's equation (every entry
- * below the round-off bounds of the products): refused, naming the
- * velocity (it was refused by the picks, "1 of the 5"; with the picks
- * fixed and no check, EOM_OK with the pendulum's roots at 0). */
-static void pendulum_refused(double L)
+/* s (freed) refused in physical states with a message holding what and
+ * pointing to the orthonormal coordinates. */
+static void refused(eom_system *s, const char *what)
 {
-    eom_system *s = pendulum_build(L);
     eom_result *r = NULL;
     CHECK_STATUS(eom_linearise(s, &r), EOM_ERR_NUMERICAL);
-    CHECK_CONTAINS(eom_errmsg(s), "the equation of the velocity bob.x' lost every entry");
+    CHECK_CONTAINS(eom_errmsg(s), what);
     CHECK_CONTAINS(eom_errmsg(s), "EOM_COORDINATES_ORTHONORMAL");
     eom_result_free(r);
     eom_system_free(s);
@@ -238,10 +239,7 @@ static void pendulum_refused(double L)
 static eom_system *welded_build(double L)
 {
     eom_system *s = eom_system_create("welded block");
-    p_body(s, "block", 2.0, 0, 0, L, 1, 1, 1);
-    p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
-    const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
-    p_spring(s, "spring", "block", l1, "ground", l2, 50.0, 0, 0);
+    add_block(s, L);
     p_body(s, "w", 1.0, 0.3 * L, 0.2 * L, 0.5 * L, 1, 1, 1);
     p_rigid(s, "weld", "w", "block", 0.1 * L, 0.05 * L, 0.4 * L, 3, 3, 0.3, 0.5, 0.7);
     return s;
@@ -266,20 +264,6 @@ static void welded_units(double L)
     eom_system_free(s);
 }
 
-/* At 1e-10 the greedy QR on the weighted lengths takes w.z after
- * block.z, whose difference is 1e-10 of either: below EOMI_PICK_RTOL of
- * its own length, refused (with max(m, n) eps as the bound it was taken,
- * and the result, EOM_OK, lost the mode at 4.08 rad/s). */
-static void welded_refused(double L)
-{
-    eom_system *s = welded_build(L);
-    eom_result *r = NULL;
-    CHECK_STATUS(eom_linearise(s, &r), EOM_ERR_NUMERICAL);
-    CHECK_CONTAINS(eom_errmsg(s), "the physical coordinates could not be chosen");
-    eom_result_free(r);
-    eom_system_free(s);
-}
-
 int main(void)
 {
     bicycle_turned();
@@ -296,10 +280,18 @@ int main(void)
     pendulum_units(1.0);
     pendulum_units(1e10);
     pendulum_units(1e-10);
-    pendulum_refused(1e-50);
+    /* at 1e-50 the change of states loses the bob's equation (every
+     * entry below the round-off bounds of the products): refused, naming
+     * the velocity (refused by the old picks, "1 of the 5"; with the picks
+     * fixed and no check, EOM_OK with the pendulum's roots at 0) */
+    refused(pendulum_build(1e-50), "the equation of the velocity bob.x' lost every entry");
     const double weld[] = {1.0, 1e5, 1e10, 1e12, 1e-5};
     for (int k = 0; k < (int)(sizeof weld / sizeof *weld); k++)
         welded_units(weld[k]);
-    welded_refused(1e-10);
+    /* at 1e-10 the QR on the weighted lengths takes w.z after block.z,
+     * whose part normal to it is 1e-10 of its length: below
+     * EOMI_PICK_RTOL, refused (with max(m, n) eps as the bound it was
+     * taken, and the result, EOM_OK, lost the mode at 4.08 rad/s) */
+    refused(welded_build(1e-10), "the physical coordinates could not be chosen");
     return test_summary("core_invariance");
 }
