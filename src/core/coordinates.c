@@ -21,10 +21,11 @@
 
 #include "core/coordinates.h"
 
-/* A row counts as independent of the rows picked before it when its part
- * normal to them is above this fraction of its own length (each row is
- * measured in its own units, so the test does not depend on them): below
- * it, the transformation would lose more than half the digits.  Body
+/* A row (a coordinate item's, or a body motion's pivot of the QR) counts
+ * as independent of the rows picked before it when its part normal to
+ * them is above this fraction of its own length (each row is measured in
+ * its own units, so the test does not depend on them): below it, the
+ * transformation would lose more than half the digits.  Body
  * motions whose row is below EOMI_MOTION_RTOL of the longest of its kind
  * (translations, rotations) are constrained ones (round-off) and never
  * picked: N1's round-off is relative to each kind's size, whose ratio is
