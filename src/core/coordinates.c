@@ -25,11 +25,11 @@
  * as independent of the rows picked before it when its part normal to
  * them is above this fraction of its own length (each row is measured in
  * its own units, so the test does not depend on them): below it, the
- * transformation would lose more than half the digits.  Body
- * motions whose row is below EOMI_MOTION_RTOL of the longest of its kind
- * (translations, rotations) are constrained ones (round-off) and never
- * picked: N1's round-off is relative to each kind's size, whose ratio is
- * the length unit (docs/method.md "Physical coordinates"). */
+ * transformation would lose more than half the digits.  Body motions
+ * whose row is below EOMI_MOTION_RTOL of the longest of its group (the
+ * same body's translations, or its rotations: one unit each, so that the
+ * cut does not depend on the units) are constrained ones (round-off) and
+ * never picked (docs/method.md "Physical coordinates"). */
 #define EOMI_PICK_RTOL 1.5e-8
 #define EOMI_MOTION_RTOL 1e-10
 
@@ -1408,10 +1408,10 @@ static int physical(const eomi_model *m, const eomi_eqs *e, eomi_ss *ss, eomi_co
     }
     if ((st = choose_positions(m, ss, &w, co)) || (st = choose_velocities(m, ss, &w, co)))
         goto done;
-    int empty = empty_row(ss, k1, w.nr) >= 0; /* before the change of states */
+    int was_empty = empty_row(ss, k1, w.nr) >= 0, lost = -1; /* before the change */
     st = scaled_stage(m, e, ss, co, &w);
-    if (!st && !empty && (empty = empty_row(ss, k1, w.nr)) >= 0)
-        st = lost_row(m, co, empty);
+    if (!st && !was_empty && (lost = empty_row(ss, k1, w.nr)) >= 0)
+        st = lost_row(m, co, lost);
 done:
     eomi_partition_free(al, &w.part);
     free_work(al, &w);
