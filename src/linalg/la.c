@@ -361,10 +361,13 @@ static int null_columns(const eomi_allocator *al, int n, int k, const double *F,
     return apply_q(al, 'N', n, c, k, F, tau, N, n);
 }
 
-int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx)
+/* X := X R^-1, R the triangular factor of X's Householder QR with its
+ * diagonal made positive; *off := the largest |R - I| entry.  Each row of
+ * X is multiplied by R^-1: a row small against the others keeps its own
+ * relative accuracy (the Q of the Householder form errs by eps in every
+ * entry, relative to its columns' norm). */
+static int divide_by_r(const eomi_allocator *al, int n, int k, double *X, int ldx, double *off)
 {
-    if (k == 0)
-        return EOM_OK;
     double *F = eomi_dalloc(al, (size_t)n * k), *tau = eomi_dalloc(al, (size_t)k);
     double query, *work = NULL;
     lapack_int lw;
@@ -381,21 +384,41 @@ int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx
     st = EOM_ERR_NUMERICAL;
     if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, n, k, F, n, tau, work, lw) != 0)
         goto done;
+    *off = 0;
     for (int j = 0; j < k; j++) {
-        memset(X + (size_t)j * ldx, 0, (size_t)n * sizeof *X);
-        X[j + (size_t)j * ldx] = 1.0;
+        double sign = F[j + (size_t)j * n] < 0 ? -1.0 : 1.0;
+        if (!(F[j + (size_t)j * n] != 0))
+            goto done;
+        for (int c = j; c < k; c++) {
+            F[j + (size_t)c * n] *= sign;
+            *off = fmax(*off, fabs(F[j + (size_t)c * n] - (c == j)));
+        }
     }
-    st = apply_q(al, 'N', n, k, k, F, tau, X, ldx);
-    /* R's diagonal made positive: for orthonormal columns X stays X */
-    for (int j = 0; j < k && !st; j++)
-        if (F[j + (size_t)j * n] < 0)
-            for (int i = 0; i < n; i++)
-                X[i + (size_t)j * ldx] = -X[i + (size_t)j * ldx];
+    cblas_dtrsm(CblasColMajor, CblasRight, CblasUpper, CblasNoTrans, CblasNonUnit, n, k, 1.0, F,
+                n, X, ldx);
+    st = EOM_OK;
 done:
     eomi_free(al, work);
     eomi_free(al, F);
     eomi_free(al, tau);
     return st;
+}
+
+/* X R^-1 is orthonormal to eps cond(X) (as Gram-Schmidt): a pass whose R
+ * is within 1/2 of I started from columns of condition below 3 and left
+ * them orthonormal to round-off; X = D N1w of the weighted null space has
+ * a condition up to the weight, so a few passes at most ("twice is
+ * enough" for cond(X) below 1/eps). */
+int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx)
+{
+    enum { max_passes = 4 };
+    double off = 1.0;
+    for (int pass = 0; pass < max_passes && off > 0.5; pass++) {
+        int st = divide_by_r(al, n, k, X, ldx, &off);
+        if (st)
+            return st;
+    }
+    return EOM_OK;
 }
 
 int la_null(const eomi_allocator *al, int m, int n, const double *A, int lda, double **N,

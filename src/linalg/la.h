@@ -93,9 +93,12 @@ double *la_dup(const eomi_allocator *al, const double *x, size_t n);
 
 /* ---- independent rows in order (pick.c) ---- */
 
-/* X (n x k, ld ldx, k <= n, full column rank) := Q of its Householder QR
- * X = Q R (unpivoted, R's diagonal made positive): an orthonormal basis of
- * its span, column j in the span of its first j + 1 columns. */
+/* X (n x k, ld ldx, k <= n, full column rank) := Q of X = Q R (R upper
+ * triangular with a positive diagonal): an orthonormal basis of its span,
+ * column j in the span of its first j + 1 columns.  Formed as X R^-1,
+ * repeated until R is near I, so that each row keeps its own relative
+ * accuracy (rows of sizes 1 and 1/L: method.md "Weighted null space");
+ * EOM_ERR_NUMERICAL for an exactly rank-deficient X. */
 int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx);
 /* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
  * matrix with leading dimension ld, or a vector with ld 1). */

@@ -6,15 +6,16 @@
  *   of those unturned (measured 3e-15 .. 1e-14), in metres and in mm.
  * - The benchmark bicycle with its lengths in units of 1/L metres
  *   (tests/core/bicycle_model.h: lengths, velocities and g times L,
- *   moments of inertia times L^2), on the dense path, has 7 states and the
- *   eigenvalues of L = 1, to 1e-10 of the largest, for L from 1e-3 to 1e7
- *   (1e-9 at 1e-5, measured 3.5e-10: the weights are not taken below 1);
- *   at 1e8 and 1e10 its four roots that are not zero to 1e-8 (the zero pair
- *   is off by 5e-5 there: docs/reliability.md "Observed, not fixed").  On
- *   the old code L = 1e8 and 1e10 were refused as degenerate: the
+ *   moments of inertia times L^2), on the dense path, in both states, has
+ *   7 states and the eigenvalues of L = 1, to 1e-11 of the largest, for L
+ *   from 1e-3 to 1e13, the double zero too (at 1e-5 1e-9, and 1e-8 for
+ *   the zero pair of orthonormal states: the weights are not taken below
+ *   1).  L = 1e8 and 1e10 were
+ *   refused as degenerate (docs/reliability.md finding 14: the
  *   nonholonomic rank floor, bounded on the weighted constraint factor,
  *   was compared with J_nh N1, whose rows R^-1 shrinks by up to the
- *   weight.
+ *   weight); then from 1e8 on the roots were up to 1e-6 and the zero pair
+ *   1.3e-4 of the largest off (finding 18: N1's orthonormalisation).
  * - A block on a spring, lengths of 1e155 and 1e300 (orthonormal states):
  *   the spring's length was infinite (its ends' sum of squares
  *   overflowed), and so "zero", an error (at 1e-155 and 1e-300 the sum
@@ -117,22 +118,38 @@ static void bicycle_turned(void)
         }
 }
 
-static void bicycle_units_sweep(void)
+/* Tolerance of the bicycle's roots at length unit L, relative to the
+ * largest: 1e-11 from 1e-3 on (measured up to 4.4e-13 to 1e13, both states;
+ * on the old code 5.8e-10 at 1e8 and 1.3e-4 for the zero pair at 1e12:
+ * the Householder Q of N1's orthonormalisation erred by eps in its rotation
+ * rows, 1/L of its translation rows); at 1e-5 1e-9 (measured 3.5e-10),
+ * and 1e-8 for the zero pair of orthonormal states (measured 8.1e-9): the
+ * weights are not taken below 1. */
+static double units_tolerance(double L, int coordinates)
+{
+    if (L >= 1e-3)
+        return 1e-11;
+    return coordinates == EOM_COORDINATES_ORTHONORMAL ? 1e-8 : 1e-9;
+}
+
+static void bicycle_units_sweep(int coordinates)
 {
     int nref = 0;
     eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
+    eom_system_set_coordinates(s, coordinates);
     double *ref = eigenvalues(s, "bicycle in metres", &nref);
     eom_system_free(s);
-    const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10};
+    const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10, 1e12, 1e13};
     for (int k = 0; ref && k < (int)(sizeof L / sizeof *L); k++) {
         char name[64];
-        snprintf(name, sizeof name, "bicycle, lengths times %g", L[k]);
+        snprintf(name, sizeof name, "bicycle, lengths times %g%s", L[k],
+                 coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
         int n = 0;
         s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
+        eom_system_set_coordinates(s, coordinates);
         double *lambda = eigenvalues(s, name, &n);
         if (lambda)
-            compare_roots(name, n, lambda, nref, ref, L[k] > 1e7 ? 1e-8 : L[k] < 1e-3 ? 1e-9 : 1e-10,
-                          L[k] > 1e7 ? 1e-3 : 0.0);
+            compare_roots(name, n, lambda, nref, ref, units_tolerance(L[k], coordinates), 0.0);
         free(lambda);
         eom_system_free(s);
     }
@@ -186,7 +203,8 @@ static void block_refused(double L)
 int main(void)
 {
     bicycle_turned();
-    bicycle_units_sweep();
+    bicycle_units_sweep(EOM_COORDINATES_PHYSICAL);
+    bicycle_units_sweep(EOM_COORDINATES_ORTHONORMAL);
     /* physical states: up to 1e8 (docs/reliability.md "Observed, not
      * fixed": the picks' weighted lengths of a free body's translation) */
     const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8}, far[] = {1e155, 1e-155, 1e300, 1e-300};
