@@ -69,6 +69,26 @@ void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx)
             X[i + (size_t)j * ldx] *= len;
 }
 
+/* A force row of J moves a translation, a moment row only rotations: in
+ * J D the force rows are of size L (the translations' weight and the lever
+ * arms), the moment rows of size 1. */
+static int is_force_row(int i, int n6, const double *J, int ldj)
+{
+    for (int j = 0; j < n6; j++)
+        if (is_translation(j) && J[i + (size_t)j * ldj] != 0)
+            return 1;
+    return 0;
+}
+
+void eomi_force_rows_scale(double len, int m, int n6, const double *J, int ldj, int ncols,
+                           double *X, int ldx)
+{
+    for (int i = 0; len != 1.0 && i < m; i++)
+        if (is_force_row(i, n6, J, ldj))
+            for (int j = 0; j < ncols; j++)
+                X[i + (size_t)j * ldx] /= len;
+}
+
 /* Row i of X D's 2-norm by sums scaled by its largest modulus, for rows
  * whose plain sum overflowed or underflowed (la_norm_plain). */
 static double weighted_row_scaled(double len, int i, int n6, const double *X, int ldx)

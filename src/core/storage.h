@@ -123,11 +123,17 @@ void eomi_note_preload_cond(eomi_eqs *e, double cond);
 double eomi_null_length(const eomi_model *m);
 void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx);
 void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
+/* X := S X (X m x ncols), S the row weights of J (m x n6, ld ldj): 1 / len
+ * on J's force rows (a translation entry not zero), 1 on its moment rows,
+ * so that S J D has rows of like size as well as columns (exact: a power
+ * of 2; null(S J D) = null(J D)). */
+void eomi_force_rows_scale(double len, int m, int n6, const double *J, int ldj, int ncols,
+                           double *X, int ldx);
 /* The round-off floor of the pivots of (J_nh N1)^T (constraints.c,
  * docs/method.md "Constraint elimination"): N1 is J's null space only to
  * max(q, n6) eps cond(J), so a row of J_nh that repeats constraints of J
  * (exactly zero on null(J)) comes out of J_nh N1 at up to that times its
- * size.  cond_j is the factor's estimate of cond(J) (of J D when N1 is
+ * size.  cond_j is the factor's estimate of cond(J) (of S J D when N1 is
  * weighted), nh_row the largest 2-norm of J_nh's rows (of J_nh D). */
 double eomi_nh_rank_floor(int q, int n6, double cond_j, double nh_row);
 /* The largest 2-norm of the rows of X D (m x n6 dense, D the weights of

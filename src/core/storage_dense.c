@@ -65,10 +65,14 @@ static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *ext
         return EOM_ERR_NOMEM;
     for (int i = 0; i < n6; i++)
         c[i] = -e->F[i] - (extra ? extra[i] : 0.0);
-    /* fJ factors (J D)^T: (J D)^T lambda_J = D c (exact: D is a power of 2) */
+    /* fJ factors (S J D)^T: (S J D)^T mu = D c and lambda_J = S mu (exact:
+     * S and D are powers of 2) */
     eomi_null_scale_rows(e->null_len, n6, 1, c, n6);
     int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, e->fJ.m);
     eomi_free(m->al, c);
+    if (!st)
+        eomi_force_rows_scale(e->null_len, e->fJ.m, n6, e->rows[ROWS_CONSTRAINT],
+                              e->nrow[ROWS_CONSTRAINT], 1, e->lambda, e->fJ.m);
     return st;
 }
 
@@ -301,11 +305,12 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
 
 /* ---- constraints ---- */
 
-/* The QR of (J D)^T (D = eomi_null_scale_*'s weights: J's columns of like
- * size in any units, method.md "Weighted null space"), and from it N1 =
- * orthonormalise(D null(J D)).  D is a power of 2 per column, so J D is
+/* The QR of (S J D)^T (D = eomi_null_scale_*'s weights: J's columns of
+ * like size in any units; S = eomi_force_rows_scale's: its rows of like
+ * size too, method.md "Weighted null space"), and from it N1 =
+ * orthonormalise(D null(S J D)).  S and D are powers of 2, so S J D is
  * exact and the pivoted QR decides the rank, the dependences and their
- * pivots relative to the weighted columns; the multipliers and W are
+ * pivots relative to the weighted rows and columns; the multipliers and W are
  * solved through the same factor (constraint_forces, dense_minnorm_J).
  * With D = I (the model's length 1) N1 is the factor's null space as it
  * is. */
@@ -319,6 +324,7 @@ static int factor_j(const eomi_allocator *al, eomi_eqs *e)
             return EOM_ERR_NOMEM;
         la_copy(q, n6, J, q, JD, q);
         eomi_null_scale_cols(e->null_len, q, n6, JD, q);
+        eomi_force_rows_scale(e->null_len, q, n6, J, q, n6, JD, q);
     }
     int st = la_qr_factor(al, q, n6, weighted ? JD : J, q, &e->fJ);
     eomi_free(al, JD);
@@ -364,7 +370,7 @@ static int factor_nh(const eomi_allocator *al, eomi_eqs *e, const double *JN)
     return st ? st : la_qr_factor_rank(al, t, k1, JN, t, rank, &e->fN);
 }
 
-/* QR of (J D)^T (its rank, the multipliers, the dependences), N1 (above),
+/* QR of (S J D)^T (its rank, the multipliers, the dependences), N1 (above),
  * the QR of (J_nh N1)^T, and N2 = N1 null(J_nh N1). */
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 {
@@ -657,16 +663,25 @@ static void dense_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y
 }
 
 /* The minimum-norm solution W of J W = B through fJ, the factor of
- * (J D)^T: D Z, Z the minimum-norm solution of (J D) Z = B, solves J W = B;
+ * (S J D)^T: D Z, Z the minimum-norm solution of (S J D) Z = S B, solves
+ * J W = B;
  * its part along null(J), N1 N1^T D Z, is then removed (N1 orthonormal),
  * so that W is the same solution as without weights (the raw matrices of
  * orthonormal states stay those of an unweighted factor). */
 static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                            const double *B, int ldb, double *W, int ldw)
 {
-    int n6 = e->n6, k1 = e->k1;
-    int st = la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
-    if (st || e->null_len == 1.0)
+    int n6 = e->n6, k1 = e->k1, q = e->nrow[ROWS_CONSTRAINT];
+    if (e->null_len == 1.0)
+        return la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
+    double *SB = la_scratch(al, (size_t)q * ncols + 1); /* (S J D) Z = S B */
+    if (!SB)
+        return EOM_ERR_NOMEM;
+    la_copy(q, ncols, B, ldb, SB, q);
+    eomi_force_rows_scale(e->null_len, q, n6, e->rows[ROWS_CONSTRAINT], q, ncols, SB, q);
+    int st = la_qr_solve(al, &e->fJ, ncols, SB, q, W, ldw);
+    eomi_free(al, SB);
+    if (st)
         return st;
     eomi_null_scale_rows(e->null_len, n6, ncols, W, ldw);
     if (k1 == 0) /* null(J) = {0}: D Z is the only solution */

@@ -8,14 +8,18 @@
  *   (tests/core/bicycle_model.h: lengths, velocities and g times L,
  *   moments of inertia times L^2), on the dense path, in both states, has
  *   7 states and the eigenvalues of L = 1, to 1e-11 of the largest, for L
- *   from 1e-3 to 1e13, the double zero too (at 1e-5 1e-9, and 1e-8 for
- *   the zero pair of orthonormal states: the weights are not taken below
- *   1).  L = 1e8 and 1e10 were
- *   refused as degenerate (docs/reliability.md finding 14: the
- *   nonholonomic rank floor, bounded on the weighted constraint factor,
- *   was compared with J_nh N1, whose rows R^-1 shrinks by up to the
- *   weight); then from 1e8 on the roots were up to 1e-6 and the zero pair
- *   1.3e-4 of the largest off (finding 18: N1's orthonormalisation).
+ *   from 1e-3 to 1e15 and at 1e100, the double zero too (at 1e-5 1e-9,
+ *   and 1e-8 for the zero pair of orthonormal states: the weights are not
+ *   taken below 1).  L = 1e8 and 1e10 were refused as degenerate
+ *   (docs/reliability.md finding 14: the nonholonomic rank floor, bounded
+ *   on the weighted constraint factor, was compared with J_nh N1, whose
+ *   rows R^-1 shrinks by up to the weight); then from 1e8 on the roots
+ *   were up to 3e-6 and the zero pair 2.7e-4 of the largest off (finding
+ *   18: N1's orthonormalisation), and 1e15 and 1e100 were refused, "not in
+ *   equilibrium" (finding 18: J D's force and moment rows in two units).
+ * - A compound pendulum on a hinge at lengths of 1, 1e12, 1e15 and 1e100
+ *   (masses 1e-30), both states: the closed form's +-i sqrt(m g l / (I +
+ *   m l^2)); refused from 1e15 on the old code (the rank of J D).
  * - A block on a spring, lengths of 1e155 and 1e300 (orthonormal states):
  *   the spring's length was infinite (its ends' sum of squares
  *   overflowed), and so "zero", an error (at 1e-155 and 1e-300 the sum
@@ -38,7 +42,7 @@ static double *eigenvalues(eom_system *s, const char *name, int *n)
     int st = eom_linearise(s, &r);
     CHECK_MSG(st == EOM_OK, "%s: %s", name, eom_errmsg(s));
     if (!st) {
-        CHECK_MSG(eom_result_dimension(r, EOM_DIM_STATES) == 7 || strstr(name, "block"),
+        CHECK_MSG(eom_result_dimension(r, EOM_DIM_STATES) == 7 || !strstr(name, "bicycle"),
                   "%s: %d states, 7 in metres", name, eom_result_dimension(r, EOM_DIM_STATES));
         CHECK_STATUS(eom_analyse_result(r, NULL, &a), EOM_OK);
     }
@@ -119,10 +123,11 @@ static void bicycle_turned(void)
 }
 
 /* Tolerance of the bicycle's roots at length unit L, relative to the
- * largest: 1e-11 from 1e-3 on (measured up to 4.4e-13 to 1e13, both states;
- * on the old code 5.8e-10 at 1e8 and 1.3e-4 for the zero pair at 1e12:
- * the Householder Q of N1's orthonormalisation erred by eps in its rotation
- * rows, 1/L of its translation rows); at 1e-5 1e-9 (measured 3.5e-10),
+ * largest: 1e-11 from 1e-3 on (measured up to 1.3e-12 in physical states,
+ * at 1e15, and 3.3e-14 in orthonormal ones; on the old code 5.8e-10 at 1e8
+ * and 1.3e-4 for the zero pair at 1e12: the Householder Q of N1's
+ * orthonormalisation erred by eps in its rotation rows, 1/L of its
+ * translation rows); at 1e-5 1e-9 (measured 3.5e-10),
  * and 1e-8 for the zero pair of orthonormal states (measured 8.1e-9): the
  * weights are not taken below 1. */
 static double units_tolerance(double L, int coordinates)
@@ -139,7 +144,7 @@ static void bicycle_units_sweep(int coordinates)
     eom_system_set_coordinates(s, coordinates);
     double *ref = eigenvalues(s, "bicycle in metres", &nref);
     eom_system_free(s);
-    const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10, 1e12, 1e13};
+    const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10, 1e12, 1e13, 1e15, 1e100};
     for (int k = 0; ref && k < (int)(sizeof L / sizeof *L); k++) {
         char name[64];
         snprintf(name, sizeof name, "bicycle, lengths times %g%s", L[k],
@@ -154,6 +159,21 @@ static void bicycle_units_sweep(int coordinates)
         eom_system_free(s);
     }
     free(ref);
+}
+
+/* s (freed here) has the roots +-i omega, to 1e-12 of omega. */
+static void check_pair(eom_system *s, const char *name, double omega)
+{
+    int n = 0;
+    double *lambda = eigenvalues(s, name, &n);
+    int pairs = 0;
+    for (int i = 0; lambda && i < n; i++)
+        pairs += fabs(lambda[2 * i]) <= 1e-12 * omega &&
+                 fabs(fabs(lambda[2 * i + 1]) - omega) <= 1e-12 * omega;
+    CHECK_MSG(lambda && pairs == 2, "%s: %d of the roots +-i %.17g among %d", name, pairs, omega,
+              n);
+    free(lambda);
+    eom_system_free(s);
 }
 
 /* A block of mass m held in x and y at its mass centre (rotations free),
@@ -171,15 +191,28 @@ static void block_units(double L, int coordinates)
     p_rigid(s, "guide", "block", "ground", 0, 0, L, 2, 0, 0, 0, 1);
     const double l1[3] = {0, 0, L}, l2[3] = {0, 0, 0};
     p_spring(s, "spring", "block", l1, "ground", l2, k, 0, 0);
-    int n = 0;
-    double *lambda = eigenvalues(s, name, &n);
-    int pairs = 0;
-    for (int i = 0; lambda && i < n; i++)
-        pairs += fabs(lambda[2 * i]) <= 1e-12 * sqrt(k / m) &&
-                 fabs(fabs(lambda[2 * i + 1]) - sqrt(k / m)) <= 1e-12 * sqrt(k / m);
-    CHECK_MSG(lambda && pairs == 2, "%s: %d of the roots +-i sqrt(k/m) among %d", name, pairs, n);
-    free(lambda);
-    eom_system_free(s);
+    check_pair(s, name, sqrt(k / m));
+}
+
+/* A compound pendulum on a hinge (a rigid point at the origin: 3 forces,
+ * 2 moments about y), its mass centre l below it, under gravity, in units
+ * of 1/L metres and 1/mu kg: +-i sqrt(m g l / (I + m l^2)) in any units.
+ * J's force rows hold entries of size L after the column weight, its
+ * moment rows of size 1: at L = 1e15 J D's pivots were 14 near 1e15 and 6
+ * near 1 against a rank tolerance of 5.5 ("not in equilibrium"). */
+static void pendulum_units(double L, double mu, int coordinates)
+{
+    const double m = 2.0, l = 0.5, iyy = 0.1, g = 9.81;
+    char name[80];
+    snprintf(name, sizeof name, "pendulum, lengths times %g, masses times %g%s", L, mu,
+             coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
+    eom_system *s = eom_system_create("compound pendulum");
+    eom_system_set_coordinates(s, coordinates);
+    const double inertia = iyy * mu * L * L;
+    p_body(s, "bob", m * mu, 0, 0, l * L, inertia, inertia, inertia);
+    p_weight(s, "bob", 0, 0, g * L);
+    p_rigid(s, "hinge", "bob", "ground", 0, 0, 0, 3, 2, 0, 1, 0);
+    check_pair(s, name, sqrt(m * g * l / (iyy + m * l * l)));
 }
 
 /* Beyond 1e10 the picks do not see the block's translation: an error
@@ -213,5 +246,10 @@ int main(void)
     for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
         block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
     block_refused(1e12);
+    const double pendulum[][2] = {{1.0, 1.0}, {1e12, 1.0}, {1e15, 1.0}, {1e100, 1e-30}};
+    for (int k = 0; k < (int)(sizeof pendulum / sizeof *pendulum); k++)
+        for (int c = 0; c < 2; c++)
+            pendulum_units(pendulum[k][0], pendulum[k][1],
+                           c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
     return test_summary("core_invariance");
 }
