@@ -3,7 +3,10 @@
  * - The benchmark bicycle turned by a rotation R (every position,
  *   direction, velocity, g and the inertia tensors: R I R^T, with products
  *   of inertia), in both states: 6 eigenvalues within 1e-12 of the largest
- *   of those unturned (measured 3e-15 .. 1e-14), in metres and in mm.
+ *   of those unturned (measured 3e-15 .. 1e-14), in metres and in mm, and
+ *   in fm (1e15) within 1e-11 (measured 1.4e-12 in physical states, as the
+ *   unturned bicycle's own distance from metres; refused on the old code,
+ *   the rank of J D: docs/reliability.md finding 18).
  * - The benchmark bicycle with its lengths in units of 1/L metres
  *   (tests/core/bicycle_model.h: lengths, velocities and g times L,
  *   moments of inertia times L^2), on the dense path, in both states, has
@@ -95,8 +98,8 @@ static void bicycle_turned(void)
 {
     const double angles[][3] = {{1.0, 0, 0}, {0.5, 0.3, 0.2}, {-2.0, 1.1, -0.7}};
     for (int c = 0; c < 2; c++)
-        for (int u = 0; u < 2; u++) {
-            double L = u ? 1e3 : 1.0;
+        for (int u = 0; u < 3; u++) {
+            double L = u == 2 ? 1e15 : u ? 1e3 : 1.0;
             int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL, nref = 0;
             eom_system *s = bicycle_build_units(5.0, (bicycle_units){L, 1.0, NULL});
             eom_system_set_coordinates(s, coords);
@@ -107,14 +110,14 @@ static void bicycle_turned(void)
                 char name[96];
                 rotation(angles[k][0], angles[k][1], angles[k][2], R);
                 snprintf(name, sizeof name, "bicycle turned by (%g, %g, %g)%s%s", angles[k][0],
-                         angles[k][1], angles[k][2], u ? " in mm" : "",
+                         angles[k][1], angles[k][2], u == 2 ? " in fm" : u ? " in mm" : "",
                          c ? " (orthonormal)" : "");
                 s = bicycle_build_units(5.0, (bicycle_units){L, 1.0, R});
                 eom_system_set_coordinates(s, coords);
                 int n = 0;
                 double *lambda = eigenvalues(s, name, &n);
                 if (lambda)
-                    compare_roots(name, n, lambda, nref, ref, 1e-12, 0.0);
+                    compare_roots(name, n, lambda, nref, ref, u == 2 ? 1e-11 : 1e-12, 0.0);
                 free(lambda);
                 eom_system_free(s);
             }
