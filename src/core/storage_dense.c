@@ -59,7 +59,7 @@ static void given_columns(const eomi_eqs *e, const given_preloads *g, double *HS
  * rows), the basic solution of fJ's pivots on redundant rows. */
 static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *extra)
 {
-    int n6 = e->n6;
+    int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT];
     double *c = eomi_dalloc(m->al, (size_t)n6 + 1);
     if (!c)
         return EOM_ERR_NOMEM;
@@ -68,11 +68,10 @@ static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *ext
     /* fJ factors (S J D)^T: (S J D)^T mu = D c and lambda_J = S mu (exact:
      * S and D are powers of 2) */
     eomi_null_scale_rows(e->null_len, n6, 1, c, n6);
-    int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, e->fJ.m);
+    int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, q);
     eomi_free(m->al, c);
     if (!st)
-        eomi_force_rows_scale(e->null_len, e->fJ.m, n6, e->rows[ROWS_CONSTRAINT],
-                              e->nrow[ROWS_CONSTRAINT], 1, e->lambda, e->fJ.m);
+        eomi_force_rows_scale(e->null_len, q, n6, e->rows[ROWS_CONSTRAINT], q, 1, e->lambda, q);
     return st;
 }
 
@@ -310,8 +309,8 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
  * size too, method.md "Weighted null space"), and from it N1 =
  * orthonormalise(D null(S J D)).  S and D are powers of 2, so S J D is
  * exact and the pivoted QR decides the rank, the dependences and their
- * pivots relative to the weighted rows and columns; the multipliers and W are
- * solved through the same factor (constraint_forces, dense_minnorm_J).
+ * pivots relative to the weighted rows and columns; the multipliers and W
+ * are solved through the same factor (constraint_forces, dense_minnorm_J).
  * With D = I (the model's length 1) N1 is the factor's null space as it
  * is. */
 static int factor_j(const eomi_allocator *al, eomi_eqs *e)
@@ -664,10 +663,10 @@ static void dense_mul_V(const eomi_eqs *e, int ncols, const double *X, double *Y
 
 /* The minimum-norm solution W of J W = B through fJ, the factor of
  * (S J D)^T: D Z, Z the minimum-norm solution of (S J D) Z = S B, solves
- * J W = B;
- * its part along null(J), N1 N1^T D Z, is then removed (N1 orthonormal),
- * so that W is the same solution as without weights (the raw matrices of
- * orthonormal states stay those of an unweighted factor). */
+ * J W = B; its part along null(J), N1 N1^T D Z, is then removed (N1
+ * orthonormal), so that W is the same solution as without weights (the
+ * raw matrices of orthonormal states stay those of an unweighted
+ * factor). */
 static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                            const double *B, int ldb, double *W, int ldw)
 {

@@ -408,7 +408,9 @@ done:
  * is within 1/2 of I started from columns of condition below 3 and left
  * them orthonormal to round-off; X = D N1w of the weighted null space has
  * a condition up to the weight, so a few passes at most ("twice is
- * enough" for cond(X) below 1/eps). */
+ * enough" for cond(X) below 1/eps).  After max_passes X is left as the
+ * last pass made it (not met: on the bicycle at lengths from 1e-5 to
+ * 1e150 the second pass's R is within 4e-14 of I). */
 int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx)
 {
     enum { max_passes = 4 };

@@ -391,8 +391,8 @@ int main(void)
     /* and against its closed form with each of length, mass and time in
      * units of 1e-3, 1 or 1e3 of SI: measured at most 1.3e-13 of the
      * largest root in metres, 3.6e-12 in km (6.3e-12 before the explicit
-     * form's spread trigger, docs/reliability.md finding 15), 8.9e-14 in
-     * mm; before the weighted null space
+     * form's spread trigger, docs/reliability.md finding 15), 6.1e-13 in
+     * mm (8.9e-14 before finding 18's row weights); before the weighted null space
      * (method.md, constraint elimination) up to 4.1e-10 in mm, physical;
      * before the equilibration 1.6e-10 in mm/g/ms and up to 0.35 */
     const double f[3] = {1e-3, 1, 1e3};
