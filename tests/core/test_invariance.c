@@ -203,7 +203,7 @@ static void block_units(double L, int coordinates)
  * J's force rows hold entries of size L after the column weight, its
  * moment rows of size 1: at L = 1e15 J D's pivots were 14 near 1e15 and 6
  * near 1 against a rank tolerance of 5.5 ("not in equilibrium"). */
-static void pendulum_units(double L, double mu, int coordinates)
+static void hinge_units(double L, double mu, int coordinates)
 {
     const double m = 2.0, l = 0.5, iyy = 0.1, g = 9.81;
     char name[80];
@@ -249,10 +249,10 @@ int main(void)
     for (int k = 0; k < (int)(sizeof far / sizeof *far); k++)
         block_units(far[k], EOM_COORDINATES_ORTHONORMAL);
     block_refused(1e12);
-    const double pendulum[][2] = {{1.0, 1.0}, {1e12, 1.0}, {1e15, 1.0}, {1e100, 1e-30}};
-    for (int k = 0; k < (int)(sizeof pendulum / sizeof *pendulum); k++)
+    const double hinge[][2] = {{1.0, 1.0}, {1e12, 1.0}, {1e15, 1.0}, {1e100, 1e-30}};
+    for (int k = 0; k < (int)(sizeof hinge / sizeof *hinge); k++)
         for (int c = 0; c < 2; c++)
-            pendulum_units(pendulum[k][0], pendulum[k][1],
-                           c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
+            hinge_units(hinge[k][0], hinge[k][1],
+                        c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
     return test_summary("core_invariance");
 }
