@@ -983,7 +983,8 @@ static int block_values(const eomi_allocator *al, int nb, double *B, double *re,
  * nearest root of B not taken yet, when it lies within 16 times the
  * residual dropped and has the same kind (real, or the same half plane);
  * a conjugate pair only as a pair.  B's remaining roots are the split
- * structural zeros, which stay exact zeros. */
+ * structural zeros, which stay exact zeros.  Where DGEEV fails on B, the
+ * deflated roots stand (the analysis does not fail for a refinement). */
 static int undo_forced_drop(const eomi_allocator *al, eig_work *w, double *B, int nb, int c0,
                             int hi, double dropped)
 {
@@ -993,6 +994,10 @@ static int undo_forced_drop(const eomi_allocator *al, eig_work *w, double *B, in
     int near[2];
     if (taken)
         memset(taken, 0, (size_t)nb);
+    if (st == EOM_ERR_NUMERICAL) { /* no roots of B: the deflated ones stand */
+        nb = 0;
+        st = EOM_OK;
+    }
     for (int i = c0; !st && i < hi; i += w->wi[i] != 0.0 ? 2 : 1) {
         int pair = w->wi[i] != 0.0 ? 2 : 1, ok = 1;
         for (int h = 0; h < pair; h++) {
