@@ -503,17 +503,57 @@ void eoma_equilibrate_by_e(int n, double *A, double *E, double *rows, double *co
     ruiz(n, A, E, RUIZ_A_OFF_E, rows, cols, work);
 }
 
-int eoma_spread_exponent(int n, const double *E)
+/* The largest moduli of the rows and of the columns of the n x n M. */
+static void line_maxima(int n, const double *M, double *rowmax, double *colmax)
 {
+    for (int i = 0; i < n; i++)
+        rowmax[i] = colmax[i] = 0.0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double x = fabs(M[i + (size_t)j * n]);
+            rowmax[i] = eoma_larger(x, rowmax[i]);
+            colmax[j] = eoma_larger(x, colmax[j]);
+        }
+}
+
+/* Whether row i of M (column i where col) is round-off against a line it
+ * meets: its largest modulus at most n eps times the largest of a column
+ * (row) in which it has a nonzero.  A mass matrix formed in orthonormal
+ * states, N1' M N1 with N1 correct to eps, gives a massless motion such a
+ * row and column: entries eps times the masses beside it in its
+ * couplings, eps^2 on its diagonal (a body cut in two and welded, one
+ * half massless: freqdamp's). */
+static int noise_line(int n, const double *M, int i, int col, const double *rowmax,
+                      const double *colmax)
+{
+    const double *own = col ? colmax : rowmax, *other = col ? rowmax : colmax;
+    double bound = own[i] / ((double)n * DBL_EPSILON);
+    for (int j = 0; j < n; j++) {
+        double x = col ? M[j + (size_t)i * n] : M[i + (size_t)j * n];
+        if (x != 0.0 && other[j] >= bound)
+            return 1;
+    }
+    return 0;
+}
+
+int eoma_spread_exponent(int n, const double *E, const double *E0, double *work)
+{
+    if (n < 2)
+        return 0;
+    double *rowmax = work, *colmax = work + n;
     int lo[2] = {INT_MAX, INT_MAX}, hi[2] = {INT_MIN, INT_MIN};
+    if (E0)
+        line_maxima(n, E0, rowmax, colmax);
     for (int i = 0; i < n; i++) {
-        double line[2] = {0.0, 0.0}; /* row i, column i */
+        int noise[2] = {E0 && noise_line(n, E0, i, 0, rowmax, colmax),
+                        E0 && noise_line(n, E0, i, 1, rowmax, colmax)};
+        double line[2] = {0.0, 0.0}; /* row i, column i of E */
         for (int j = 0; j < n; j++) {
             line[0] = eoma_larger(fabs(E[i + (size_t)j * n]), line[0]);
             line[1] = eoma_larger(fabs(E[j + (size_t)i * n]), line[1]);
         }
         for (int s = 0; s < 2; s++)
-            if (line[s] > 0.0) {
+            if (line[s] > 0.0 && !noise[s]) {
                 int e = ilogb(line[s]);
                 lo[s] = e < lo[s] ? e : lo[s];
                 hi[s] = e > hi[s] ? e : hi[s];
@@ -714,14 +754,14 @@ static void pencil_copy(const eom_ss *ss, double *A, double *E)
  * (Ruiz), or, where that leaves E's rows or columns spread beyond
  * EOMA_JOINT_SPREAD_MAX, by the log-least-squares fit, whose result does
  * not depend on the pencil's row and column scaling (docs/analysis.md,
- * "Eigenvalues, structural zeros and modes"); W: n doubles of scratch. */
+ * "Eigenvalues, structural zeros and modes"); W: n x n doubles of scratch. */
 static int count_equilibration(const eomi_allocator *al, const eom_ss *ss, double *A, double *E,
                                double *W)
 {
     int n = ss->n;
     pencil_copy(ss, A, E);
     eoma_equilibrate_pencil(n, A, E, NULL, NULL, W);
-    if (eoma_spread_exponent(n, E) <= EOMA_JOINT_SPREAD_MAX)
+    if (eoma_spread_exponent(n, E, ss->is_explicit ? NULL : ss->E, W) <= EOMA_JOINT_SPREAD_MAX)
         return EOM_OK;
     pencil_copy(ss, A, E);
     int status = equilibrate_log_ls(al, n, A, E);

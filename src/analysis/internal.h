@@ -59,12 +59,17 @@ int eoma_equilibrate_timed(int n, pencil_equilibrator equilibrate, double *A, do
 
 /* How many binary orders of magnitude the largest moduli of the n x n E's
  * nonzero rows, or of its nonzero columns, span (whichever more; 0 for a
- * zero E).  Above EOMA_JOINT_SPREAD_MAX after the joint equilibration,
+ * zero E), leaving out the lines that are round-off in E0 (E before its
+ * equilibration; NULL: none): a row (column) whose largest modulus is at
+ * most n eps of the largest of a column (row) it has a nonzero in.  Such
+ * a line is a massless motion's in a mass matrix formed in orthonormal
+ * states, and the equilibration by E alone would blow it up to the size
+ * of the masses (docs/analysis.md).  work: 2n doubles.  Above EOMA_JOINT_SPREAD_MAX after the joint equilibration,
  * that equilibration is not trusted alone: TG01FD's backward error, eps
  * times the norm of E, is then more than 2^16 eps of E's smallest rows,
  * and the Wong steps' rank decisions see E's small rows as round-off
  * (docs/analysis.md; the model files reach 2^8.8). */
-int eoma_spread_exponent(int n, const double *E);
+int eoma_spread_exponent(int n, const double *E, const double *E0, double *work);
 #define EOMA_JOINT_SPREAD_MAX 16
 
 /* eom_eigen_property values */

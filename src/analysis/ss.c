@@ -550,8 +550,8 @@ static int reduce(const eom_ss *ss, pencil_equilibrator equilibrate, double t, d
     double *A = w, *E = A + nn, *Z = E + nn, *B = Z + nn, *C = B + (size_t)n * m;
     double *rows = C + (size_t)p * n, *cols = rows + n;
     *k = equilibrated_copy(ss, equilibrate, A, E, B, C, rows, cols, Z); /* Z: scratch */
-    if (spread)
-        *spread = eoma_spread_exponent(n, E);
+    if (spread) /* Z: scratch until TG01FD (2n <= n^2 doubles for n >= 2) */
+        *spread = eoma_spread_exponent(n, E, ss->E, Z);
     return eoma_tg01fd(&ss->alloc, n, m, p, A, E, B, C, Z, t, r, r22);
 }
 

@@ -791,8 +791,53 @@ static void test_negligible_e(void)
     eom_ss_free(ss);
 }
 
+/* freqdamp.json (a block on a spring and a damper to ground, and a
+ * massless body between a damper to the block and a spring to ground)
+ * with its massless body cut in two and welded, in orthonormal states, as
+ * eom_linearise gives it: the massless motion's row and column of E are
+ * round-off, -eps/2 against the block's mass 1 and eps^2/4 on the
+ * diagonal.  Its roots are those of 2 s^3 + 104 s^2 + 600 s + 10000
+ * (m = 1, k = 100, c = 2: (m s^2 + 2 c s + k)(c s + k) = c^2 s^2), and the
+ * massless motion is infinite.  Equilibrated by E alone, the round-off
+ * row came out the size of the masses, and the roots 0, 0 and -4.5e14
+ * (docs/reliability.md finding 20). */
+static void test_massless_round_off(void)
+{
+    const double ulp = 0x1p-53, d = -1.2449156634005061e-14;
+    const double A[25] = {0, 0, -5.0000000000000007e+01, d, 0,
+                          0, 0, d, -1.0000000000000000e+02, 0,
+                          1, 0, -9.9999999999999978e-01, -1.4142135623730951e+00, 0,
+                          0, 1, -1.4142135623730954e+00, -4.0000000000000018e+00, 0,
+                          0, 0, -1.0709707131580621e-16, 1, -1};
+    const double E[25] = {1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, ulp * ulp, -ulp, 0,
+                          0, 0, -ulp, 1, 0, 0, 0, 0, 0, 0};
+    const double B[5] = {0, 0, 0, 0, 1}, C[5] = {1, 0, 0, 0, 0};
+    /* the closed form's roots (numpy.roots of the cubic, checked by sympy) */
+    const double root[3][2] = {{-47.916830720459103, 0},
+                               {-2.0415846397704396, 10.008966029911015},
+                               {-2.0415846397704396, -10.008966029911015}};
+    for (int io = 0; io < 2; io++) {
+        eom_ss *ss = NULL;
+        CHECK_STATUS(eom_ss_from_matrices(5, io, io, A, io ? B : NULL, io ? C : NULL, NULL, E, 0,
+                                          NULL, &ss),
+                     EOM_OK);
+        eom_analysis *an = NULL;
+        CHECK_STATUS(eom_analyse(ss, NULL, &an), EOM_OK);
+        int n = an ? eom_analysis_eigen_count(an) : 0, found = 0;
+        const double *e = an ? eom_analysis_eigenvalues(an) : NULL;
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < n; i++)
+                found += hypot(e[2 * i] - root[k][0], e[2 * i + 1] - root[k][1]) <= 1e-12 * 48;
+        CHECK_MSG(n == 3 && found == 3, "inputs %d: %d eigenvalues, %d of the 3 roots", io, n,
+                  found);
+        eom_analysis_free(an);
+        eom_ss_free(ss);
+    }
+}
+
 int main(void)
 {
+    test_massless_round_off();
     test_negligible_e();
     test_pencil_pair();
     test_not_requested();

@@ -18,3 +18,7 @@ target_include_directories(json_strings PRIVATE ${PROJECT_SOURCE_DIR}/src)
 eom_add_test(json_item_order test_item_order.c PkgConfig::CJSON)
 target_compile_definitions(json_item_order PRIVATE
   EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")
+# Every body of every example model cut in two and welded back.
+eom_add_test(json_split_body test_split_body.c PkgConfig::CJSON)
+target_compile_definitions(json_split_body PRIVATE
+  EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")

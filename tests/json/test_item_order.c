@@ -12,11 +12,9 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
-#include "../core/match_util.h"
 #include "dir_files.h"
-#include "eom/eom_analysis.h"
-#include "eom/eom_json.h"
 #include "test_util.h"
+#include "variant_compare.h"
 
 /* The model text with its items reordered: item i of the new list is item
  * (shift - i) mod n of the old when reverse, (i + shift) mod n else; NULL
@@ -39,57 +37,13 @@ static char *reordered(const char *text, int reverse, int third)
     return out;
 }
 
-/* The status of loading, building, linearising and analysing text in the
- * coordinates asked; the eigenvalues (malloc'd) and their count. */
-static int eigenvalues(const char *text, const char *name, int coordinates, double **lambda,
-                       int *n)
-{
-    eom_json_model *model = eom_json_model_create();
-    eom_system *s = NULL;
-    eom_result *r = NULL;
-    eom_analysis *a = NULL;
-    *lambda = NULL;
-    *n = 0;
-    int st = eom_json_model_load_string(model, text, name, 0);
-    if (!st)
-        st = eom_json_model_build(model, &s);
-    if (!st)
-        st = eom_system_set_coordinates(s, coordinates);
-    if (!st)
-        st = eom_linearise(s, &r);
-    if (!st)
-        st = eom_analyse_result(r, NULL, &a);
-    if (!st && (*lambda = malloc(2 * sizeof **lambda * ((size_t)eom_analysis_eigen_count(a) + 1)))) {
-        *n = eom_analysis_eigen_count(a);
-        memcpy(*lambda, eom_analysis_eigenvalues(a), 2 * sizeof **lambda * (size_t)*n);
-    }
-    eom_analysis_free(a);
-    eom_result_free(r);
-    eom_system_free(s);
-    eom_json_model_free(model);
-    return st;
-}
-
 static void compare(const char *name, const char *text, const char *moved, int coordinates)
 {
-    const double tol = 1e-12;
-    double *ref = NULL, *lambda = NULL, *dist = NULL;
-    int nref = 0, n = 0;
-    int st_ref = eigenvalues(text, name, coordinates, &ref, &nref);
-    int st = eigenvalues(moved, name, coordinates, &lambda, &n);
-    CHECK_MSG(st == st_ref, "%s: status %d, %d as written", name, st, st_ref);
-    CHECK_MSG(n == nref, "%s: %d eigenvalues, %d as written", name, n, nref);
-    double big = 0;
-    for (int i = 0; i < nref; i++)
-        big = fmax(big, hypot(ref[2 * i], ref[2 * i + 1]));
-    if (n == nref && n > 0 && (dist = malloc((size_t)n * sizeof *dist)) &&
-        test_match_nearest(n, ref, lambda, dist, NULL) == 0)
-        for (int i = 0; i < n; i++)
-            CHECK_MSG(dist[i] <= tol * big, "%s: eigenvalue %.15g%+.15gi off by %.3g of the largest",
-                      name, ref[2 * i], ref[2 * i + 1], dist[i] / big);
-    free(dist);
-    free(ref);
-    free(lambda);
+    variant_eigs ref = variant_eigenvalues(text, name, coordinates, NULL);
+    variant_eigs v = variant_eigenvalues(moved, name, coordinates, NULL);
+    variant_compare(name, &ref, &v, 1e-12);
+    free(ref.lambda);
+    free(v.lambda);
 }
 
 int main(void)
