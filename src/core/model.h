@@ -198,6 +198,11 @@ void point_line_rows(citem *ci, double sign2);
  * 2) or has zero length. */
 int eomi_unit_axis(eomi_model *m, citem *ci, const char *field, const double a[3], double u[3]);
 
+/* The largest distance of a mass centre or an attachment point from the
+ * mass centres' centroid (0 when all coincide): the model's size, which
+ * scales with the length unit. */
+double eomi_model_extent(const eomi_model *m);
+
 /* Resolves a body name to an index (ground = m->nbody); reports an error
  * naming the field otherwise. */
 int eomi_find_body(eomi_model *m, const citem *ci, const char *field, const char *name, int *index);

@@ -16,6 +16,15 @@
  * "ride at constant speed" (the bicycle's and the yaw-plane model's
  * 'speed' points).  Its moment rows are still checked.  Every other row
  * must be met to the relative tolerance (docs/method.md).
+ *
+ * Steady means more than a zero relative velocity now: with every v and w
+ * constant, the points a constraint joins must stay joined, so their
+ * relative acceleration in the held directions must vanish too.  A body
+ * spinning about an axis away from its mass centre fails it (its centre
+ * would move on a circle, its velocity would not be constant): two halves
+ * of a spinning rotor welded off its axis linearised with EOM_OK and roots
+ * 6 % off.  That second test covers the force rows of links and of rigid
+ * points that do not slide (docs/method.md).
  */
 #include <math.h>
 #include <stdio.h>
@@ -103,6 +112,81 @@ static int violates(const eomi_model *m, const citem *ci, double size[2], double
     return bad;
 }
 
+/* The acceleration of the point of body b at arm r when v and w stay
+ * constant: w x (w x r); its size, |w|^2 times the arm or the model's
+ * size (extent), whichever is larger, added to *scale: an axis that
+ * misses a mass centre by round-off of the coordinates typed is no
+ * violation (relative to the arm alone, any miss would be one). */
+static void point_acceleration(const eomi_model *m, int b, const double r[3], double extent,
+                               double a[3], double *scale)
+{
+    const double *v, *w;
+    body_motion(m, b, &v, &w);
+    double wr[3], wn = v3_norm(w);
+    v3_cross(w, r, wr);
+    v3_cross(w, wr, a);
+    *scale += wn * wn * fmax(v3_norm(r), extent);
+}
+
+/* The relative velocity of the points of ci's two bodies at their
+ * locations (all three directions), and the size of its terms. */
+static void point_velocity(const eomi_model *m, const citem *ci, double dv[3], double *scale)
+{
+    dv[0] = dv[1] = dv[2] = 0;
+    *scale = 0;
+    for (int b = 0; b < 2; b++) {
+        const double *v, *w;
+        body_motion(m, ci->body[b], &v, &w);
+        double wr[3];
+        v3_cross(w, ci->r[b], wr);
+        for (int c = 0; c < 3; c++)
+            dv[c] += (b ? -1 : 1) * (v[c] + wr[c]);
+        *scale += v3_norm(v) + v3_norm(wr);
+    }
+}
+
+/* The relative acceleration, in ci's force rows, of the points it joins
+ * when every body keeps its v and w (norm over the rows), and the size of
+ * the terms that make it up; 0 and 0 where the test does not apply: rows
+ * of a rolling contact (its point is not a material one), of a speed
+ * holder, moment rows (with w constant, a hinge's axis only turns where
+ * its body's w does, not tested), and a point that slides (its point on
+ * body2 changes).  A link's length has the extra term |dv normal to the
+ * line|^2 / length of its turning line. */
+static void forbidden_acceleration(const eomi_model *m, const citem *ci, double extent,
+                                   double *size, double *scale)
+{
+    *size = *scale = 0;
+    int line = ci->len > 0;
+    if (ci->set != ROWS_CONSTRAINT || ci->rolling || ci->nb != 2 || ci->nf == 0 ||
+        (!line && ci->nm == 0) || speed_holder(m, ci))
+        return;
+    double dv[3], vscale, a[2][3];
+    point_velocity(m, ci, dv, &vscale);
+    if (!line && v3_norm(dv) > MOTION_RTOL * vscale)
+        return;
+    for (int b = 0; b < 2; b++)
+        point_acceleration(m, ci->body[b], ci->r[b], extent, a[b], scale);
+    double turn = 0;
+    if (line) {
+        double along = v3_dot(dv, ci->u), normal[3];
+        for (int c = 0; c < 3; c++)
+            normal[c] = dv[c] - along * ci->u[c];
+        turn = v3_dot(normal, normal) / ci->len;
+        *scale += turn;
+    }
+    double sum = 0;
+    for (int r = 0; r < ci->nf; r++) {
+        /* a link's u runs from body1's end to body2's: its length's second
+         * derivative is turn + u . (a2 - a1) */
+        double acc = line ? turn : 0;
+        for (int b = 0; b < 2; b++)
+            acc += (b ? 1 : -1) * v3_dot(ci->sf[r], a[b]);
+        sum += acc * acc;
+    }
+    *size = sqrt(sum);
+}
+
 static const char *body_label(const eomi_model *m, int b)
 {
     return b < m->nbody ? m->bodies[b].name : "ground";
@@ -110,14 +194,27 @@ static const char *body_label(const eomi_model *m, int b)
 
 int eomi_check_reference_motion(const eomi_model *m)
 {
+    double extent = eomi_model_extent(m);
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
         if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_NH)
             continue;
-        double size[2], rel;
-        if (!violates(m, ci, size, &rel))
-            continue;
+        double size[2], rel, acc, acc_scale;
         char label[EOMI_LABEL_SIZE];
+        if (!violates(m, ci, size, &rel)) {
+            forbidden_acceleration(m, ci, extent, &acc, &acc_scale);
+            if (acc <= MOTION_RTOL * acc_scale)
+                continue;
+            return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
+                              "%s: the reference motion of bodies '%s' and '%s' is not steady at "
+                              "this constraint: with their velocity and angular_velocity kept, "
+                              "its points would accelerate apart in the directions it holds "
+                              "(relative acceleration %.6g, %.2g of the terms involved): a body "
+                              "can spin steadily only about an axis through its mass centre",
+                              eomi_citem_label(m, ci, label, sizeof label),
+                              body_label(m, ci->body[0]), body_label(m, ci->body[1]), acc,
+                              acc / acc_scale);
+        }
         return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
                           "%s: the reference motion of bodies '%s' and '%s' violates this "
                           "constraint: their points at its location move apart in the directions "

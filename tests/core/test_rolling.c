@@ -231,8 +231,62 @@ static void reference_motion_cases(void)
         }
 }
 
+/* A steady motion keeps every v and w: a rotor spinning at w about z on
+ * a bearing, with a second body welded to it (or hinged about z) at
+ * offset d, is steady only when d lies on the spin axis.  Off it, the
+ * second body's centre would move on a circle; the relative velocity at
+ * the weld is zero (its velocity given as w x d), but the points would
+ * accelerate apart by w^2 |d| and the linearisation was wrong with EOM_OK
+ * (a rotor cut into welded halves off its axis: roots 6 % off). */
+static void steady_case(double dx, double dz, int moments, int steady)
+{
+    /* a third body, 1 m away, on its own bearing, gives the model its size */
+    const double w = 30.0;
+    eom_system *s = eom_system_create("rotor");
+    eom_body_desc b;
+    eom_body_init(&b);
+    b.name = "rotor";
+    b.mass = 2;
+    pv3(b.momentsofinertia, 0.1, 0.1, 0.2);
+    pv3(b.angular_velocity, 0, 0, w);
+    eom_add_body(s, &b);
+    b.name = "blade";
+    b.mass = 0.5;
+    pv3(b.location, dx, 0, dz);
+    pv3(b.velocity, 0, w * dx, 0); /* w x d */
+    eom_add_body(s, &b);
+    p_body(s, "idler", 1, 1, 0, 0, 0.1, 0.1, 0.2);
+    p_rigid(s, "bearing", "rotor", "ground", 0, 0, 0, 3, 2, 0, 0, 1);
+    p_rigid(s, "root", "blade", "rotor", 0, 0, dz, 3, moments, 0, 0, 1);
+    p_rigid(s, "idler bearing", "idler", "ground", 1, 0, 0, 3, 3, 0, 0, 1);
+    eom_result *res = NULL;
+    int st = eom_linearise(s, &res);
+    if (steady) {
+        CHECK_MSG(st == EOM_OK, "d = (%g, 0, %g): %s", dx, dz, eom_errmsg(s));
+    } else {
+        CHECK_MSG(st == EOM_ERR_INVALID_VALUE, "d = (%g, 0, %g), %d moments: status %d", dx, dz,
+                  moments, st);
+        CHECK_CONTAINS(eom_errmsg(s), "'root'");
+        CHECK_CONTAINS(eom_errmsg(s), "is not steady");
+        CHECK(res == NULL);
+    }
+    eom_result_free(res);
+    eom_system_free(s);
+}
+
+static void steady_cases(void)
+{
+    steady_case(0.0, 0.2, 3, 1);  /* on the axis: steady */
+    steady_case(0.0, 0.2, 2, 1);
+    steady_case(0.2, 0.0, 3, 0);  /* welded off the axis */
+    steady_case(0.2, 0.1, 2, 0);  /* hinged about z off the axis */
+    steady_case(1e-3, 0.0, 3, 0); /* 1e-3 of the model's size */
+    steady_case(1e-9, 0.0, 3, 1); /* the axis missing by 1e-9 of it: no violation */
+}
+
 int main(void)
 {
+    steady_cases();
     reference_motion_cases();
     for (int z_up = 0; z_up <= 1; z_up++)
         for (int rolling = 0; rolling <= 2; rolling++) {

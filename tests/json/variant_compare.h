@@ -32,24 +32,19 @@ static inline int variant_warned(const eom_system *s, const char *prefix)
     return 0;
 }
 
-static inline variant_eigs variant_eigenvalues(const char *text, const char *name,
-                                               int coordinates, const char *warned_prefix)
+/* The same for a system (kept: the caller frees it). */
+static inline variant_eigs variant_system_eigenvalues(eom_system *s, int coordinates,
+                                                      const char *warned_prefix)
 {
     variant_eigs v = {0, 0, 0, NULL};
-    eom_json_model *model = eom_json_model_create();
-    eom_system *s = NULL;
     eom_result *r = NULL;
     eom_analysis *a = NULL;
-    v.status = eom_json_model_load_string(model, text, name, 0);
-    if (!v.status)
-        v.status = eom_json_model_build(model, &s);
-    if (!v.status)
-        v.status = eom_system_set_coordinates(s, coordinates);
+    v.status = eom_system_set_coordinates(s, coordinates);
     if (!v.status)
         v.status = eom_linearise(s, &r);
     if (!v.status)
         v.status = eom_analyse_result(r, NULL, &a);
-    v.warned = s ? variant_warned(s, warned_prefix) : 0;
+    v.warned = variant_warned(s, warned_prefix);
     size_t bytes = 2 * sizeof *v.lambda * ((size_t)(a ? eom_analysis_eigen_count(a) : 0) + 1);
     if (!v.status && (v.lambda = malloc(bytes))) {
         v.n = eom_analysis_eigen_count(a);
@@ -57,6 +52,20 @@ static inline variant_eigs variant_eigenvalues(const char *text, const char *nam
     }
     eom_analysis_free(a);
     eom_result_free(r);
+    return v;
+}
+
+static inline variant_eigs variant_eigenvalues(const char *text, const char *name,
+                                               int coordinates, const char *warned_prefix)
+{
+    variant_eigs v = {0, 0, 0, NULL};
+    eom_json_model *model = eom_json_model_create();
+    eom_system *s = NULL;
+    v.status = eom_json_model_load_string(model, text, name, 0);
+    if (!v.status)
+        v.status = eom_json_model_build(model, &s);
+    if (!v.status)
+        v = variant_system_eigenvalues(s, coordinates, warned_prefix);
     eom_system_free(s);
     eom_json_model_free(model);
     return v;
