@@ -46,9 +46,24 @@ static double model_length(const eomi_model *m)
 double eomi_null_length(const eomi_model *m)
 {
     /* translations are weighted up only: weighting them down (lengths in
-     * km) measured the bicycle's roots 7.4e-11 off, against 2e-12 unweighted */
+     * km) measured the bicycle's roots 7.4e-11 off, against 2e-12
+     * unweighted; and below the unit the weighted null space, exact to eps
+     * in the weighted coordinates, is off by eps / L in the raw ones along
+     * a body's pure translations: tried, a block beside a pendulum at
+     * 1e-10 lost the pendulum with EOM_OK (docs/reliability.md, "Observed,
+     * not fixed": lengths below the unit) */
     return fmax(model_length(m), 1.0);
 }
+
+/* Where the rest of the weights apply (docs/method.md "Weighted null
+ * space"; the one rule for every caller): from a length of 2^10 on.
+ * Below it N1 is the Householder Q of D null(J D), in error by eps L (at
+ * most 2.3e-13 there) and cheaper than X R^-1's two passes, and S = I. */
+#define EOMI_ROWS_FROM_LENGTH 1024.0 /* 2^10 */
+
+int eomi_null_full(double len) { return len >= EOMI_ROWS_FROM_LENGTH; }
+
+double eomi_row_length(double len) { return eomi_null_full(len) ? len : 1.0; }
 
 /* A body's coordinates are x, y, z, then three rotations: D weights the
  * first three by len. */

@@ -123,6 +123,15 @@ void eomi_note_preload_cond(eomi_eqs *e, double cond);
 double eomi_null_length(const eomi_model *m);
 void eomi_null_scale_rows(double len, int n6, int ncols, double *X, int ldx);
 void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
+/* 1 where the length len (eomi_null_length's) takes the whole of the
+ * weights: S (eomi_force_rows_scale with eomi_row_length(len)) and N1 =
+ * X R^-1 (LA_ORTH_ROWS); 0 where only D applies (N1 the Householder Q of
+ * D null(J D), LA_ORTH_HOUSEHOLDER) or none (len 1).  The one rule, for
+ * every caller (docs/method.md "Weighted null space"). */
+int eomi_null_full(double len);
+/* The length S divides J's force rows by: len where eomi_null_full, else
+ * 1 (S = I). */
+double eomi_row_length(double len);
 /* X := S X (X m x ncols), S the row weights of J (m x n6, ld ldj): 1 / len
  * on J's force rows (a translation entry not zero), 1 on its moment rows,
  * so that S J D has rows of like size as well as columns (exact: a power

@@ -71,7 +71,8 @@ static int constraint_forces(const eomi_model *m, eomi_eqs *e, const double *ext
     int st = la_qr_solve_transpose(m->al, &e->fJ, 1, c, n6, e->lambda, q);
     eomi_free(m->al, c);
     if (!st)
-        eomi_force_rows_scale(e->null_len, q, n6, e->rows[ROWS_CONSTRAINT], q, 1, e->lambda, q);
+        eomi_force_rows_scale(eomi_row_length(e->null_len), q, n6, e->rows[ROWS_CONSTRAINT], q, 1,
+                              e->lambda, q);
     return st;
 }
 
@@ -323,7 +324,7 @@ static int factor_j(const eomi_allocator *al, eomi_eqs *e)
             return EOM_ERR_NOMEM;
         la_copy(q, n6, J, q, JD, q);
         eomi_null_scale_cols(e->null_len, q, n6, JD, q);
-        eomi_force_rows_scale(e->null_len, q, n6, J, q, n6, JD, q);
+        eomi_force_rows_scale(eomi_row_length(e->null_len), q, n6, J, q, n6, JD, q);
     }
     int st = la_qr_factor(al, q, n6, weighted ? JD : J, q, &e->fJ);
     eomi_free(al, JD);
@@ -337,7 +338,8 @@ static int factor_j(const eomi_allocator *al, eomi_eqs *e)
     if (!weighted)
         return EOM_OK;
     eomi_null_scale_rows(e->null_len, n6, k1, e->N1own, n6);
-    return la_orthonormalise(al, n6, k1, e->N1own, n6);
+    return la_orthonormalise(al, n6, k1, e->N1own, n6,
+                             eomi_null_full(e->null_len) ? LA_ORTH_ROWS : LA_ORTH_HOUSEHOLDER);
 }
 
 /* The QR of (J_nh N1)^T, its rank decided where that is invariant to
@@ -677,7 +679,8 @@ static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncol
     if (!SB)
         return EOM_ERR_NOMEM;
     la_copy(q, ncols, B, ldb, SB, q);
-    eomi_force_rows_scale(e->null_len, q, n6, e->rows[ROWS_CONSTRAINT], q, ncols, SB, q);
+    eomi_force_rows_scale(eomi_row_length(e->null_len), q, n6, e->rows[ROWS_CONSTRAINT], q, ncols,
+                          SB, q);
     int st = la_qr_solve(al, &e->fJ, ncols, SB, q, W, ldw);
     eomi_free(al, SB);
     if (st)

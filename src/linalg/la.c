@@ -361,14 +361,16 @@ static int null_columns(const eomi_allocator *al, int n, int k, const double *F,
     return apply_q(al, 'N', n, c, k, F, tau, N, n);
 }
 
-/* X := X R^-1, R the triangular factor of X's Householder QR with its
- * diagonal made positive; *off := the largest |R - I| entry.  Each row of
- * X is multiplied by R^-1: a row small against the others keeps its own
- * relative accuracy (the Q of the Householder form errs by eps in every
- * entry, relative to its columns' norm). */
-static int divide_by_r(const eomi_allocator *al, int n, int k, double *X, int ldx, double *off)
+/* One pass on X's Householder QR X = Q R, R's diagonal made positive
+ * (*off := the largest |R - I| entry).  LA_ORTH_ROWS: X := X R^-1, each
+ * row of X multiplied by R^-1, so that a row small against the others
+ * keeps its own relative accuracy.  LA_ORTH_HOUSEHOLDER: X := Q, formed
+ * from the Householder vectors, exactly orthonormal but in error by eps of
+ * its columns' norm in every entry. */
+static int orthonormal_pass(const eomi_allocator *al, int n, int k, double *X, int ldx,
+                            la_orth_mode mode, double *off)
 {
-    double *F = eomi_dalloc(al, (size_t)n * k), *tau = eomi_dalloc(al, (size_t)k);
+    double *F = eomi_dalloc(al, (size_t)n * k + 1), *tau = eomi_dalloc(al, (size_t)k + 1);
     double query, *work = NULL;
     lapack_int lw;
     int st = EOM_ERR_NOMEM;
@@ -389,14 +391,27 @@ static int divide_by_r(const eomi_allocator *al, int n, int k, double *X, int ld
         double sign = F[j + (size_t)j * n] < 0 ? -1.0 : 1.0;
         if (!(F[j + (size_t)j * n] != 0))
             goto done;
-        for (int c = j; c < k; c++) {
+        for (int c = j; c < k && mode == LA_ORTH_ROWS; c++) {
             F[j + (size_t)c * n] *= sign;
             *off = fmax(*off, fabs(F[j + (size_t)c * n] - (c == j)));
         }
     }
-    cblas_dtrsm(CblasColMajor, CblasRight, CblasUpper, CblasNoTrans, CblasNonUnit, n, k, 1.0, F,
-                n, X, ldx);
-    st = EOM_OK;
+    if (mode == LA_ORTH_ROWS) {
+        cblas_dtrsm(CblasColMajor, CblasRight, CblasUpper, CblasNoTrans, CblasNonUnit, n, k, 1.0,
+                    F, n, X, ldx);
+        st = EOM_OK;
+        goto done;
+    }
+    for (int j = 0; j < k; j++) {
+        memset(X + (size_t)j * ldx, 0, (size_t)n * sizeof *X);
+        X[j + (size_t)j * ldx] = 1.0;
+    }
+    st = apply_q(al, 'N', n, k, k, F, tau, X, ldx);
+    /* R's diagonal made positive: for orthonormal columns X stays X */
+    for (int j = 0; j < k && !st; j++)
+        if (F[j + (size_t)j * n] < 0)
+            for (int i = 0; i < n; i++)
+                X[i + (size_t)j * ldx] = -X[i + (size_t)j * ldx];
 done:
     eomi_free(al, work);
     eomi_free(al, F);
@@ -409,14 +424,16 @@ done:
  * them orthonormal to round-off; X = D N1w of the weighted null space has
  * a condition up to the weight, so a few passes at most ("twice is
  * enough" for cond(X) below 1/eps).  After max_passes X is left as the
- * last pass made it (not met: on the bicycle at lengths from 1e-5 to
- * 1e150 the second pass's R is within 4e-14 of I). */
-int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx)
+ * last pass made it (not met: on the bicycle at lengths from 1e-15 to
+ * 1e150 the second pass's R is within 4e-14 of I).  The Householder Q is
+ * orthonormal after one pass. */
+int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx,
+                      la_orth_mode mode)
 {
     enum { max_passes = 4 };
     double off = 1.0;
     for (int pass = 0; pass < max_passes && off > 0.5; pass++) {
-        int st = divide_by_r(al, n, k, X, ldx, &off);
+        int st = orthonormal_pass(al, n, k, X, ldx, mode, &off);
         if (st)
             return st;
     }

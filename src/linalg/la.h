@@ -95,11 +95,15 @@ double *la_dup(const eomi_allocator *al, const double *x, size_t n);
 
 /* X (n x k, ld ldx, k <= n, full column rank) := Q of X = Q R (R upper
  * triangular with a positive diagonal): an orthonormal basis of its span,
- * column j in the span of its first j + 1 columns.  Formed as X R^-1,
- * repeated until R is near I, so that each row keeps its own relative
- * accuracy (rows of sizes 1 and 1/L: method.md "Weighted null space");
- * EOM_ERR_NUMERICAL for an exactly rank-deficient X. */
-int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx);
+ * column j in the span of its first j + 1 columns.  LA_ORTH_ROWS forms it
+ * as X R^-1, repeated until R is near I, so that each row keeps its own
+ * relative accuracy (rows of sizes 1 and 1/L: method.md "Weighted null
+ * space"); LA_ORTH_HOUSEHOLDER from the Householder vectors (cheaper; in
+ * error by eps of the columns' norm in every entry).  EOM_ERR_NUMERICAL for
+ * an exactly rank-deficient X. */
+typedef enum { LA_ORTH_ROWS, LA_ORTH_HOUSEHOLDER } la_orth_mode;
+int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx,
+                      la_orth_mode mode);
 /* 2-norm of the k entries r[0], r[ld], ... (a row of a column-major
  * matrix with leading dimension ld, or a vector with ld 1). */
 double la_row_norm(int k, const double *r, int ld);

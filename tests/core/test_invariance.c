@@ -20,6 +20,9 @@
  *   were up to 3e-6 and the zero pair 2.7e-4 of the largest off (finding
  *   18: N1's orthonormalisation), and 1e15 and 1e100 were refused, "not in
  *   equilibrium" (finding 18: J D's force and moment rows in two units).
+ * - The bicycle on both sides of the weights' rule (lengths of 2^9 and
+ *   2^10 length units: the Householder Q and S = I below, X R^-1 and S
+ *   from 2^10), both states, within 1e-13 of metres.
  * - A compound pendulum on a hinge at lengths of 1, 1e12, 1e15 and 1e100
  *   (masses 1e-30), both states: the closed form's +-i sqrt(m g l / (I +
  *   m l^2)); refused from 1e15 on the old code (the rank of J D).
@@ -175,6 +178,38 @@ static void bicycle_units_sweep(int coordinates)
     free(ref);
 }
 
+/* The two sides of the weights' rule (eomi_null_full, docs/method.md
+ * "Weighted null space"): the bicycle's model length is 0.763 of its
+ * length unit, so at L = 1300 it rounds to 2^9 (D and the Householder Q
+ * of D null(J D), S = I) and at 1400 to 2^10 (S and N1 = X R^-1).  Both
+ * states, the zero pair included, within 1e-13 of the largest root in
+ * metres on either side (measured 8.6e-15 and 3.2e-14 physical, 7.9e-15
+ * and 1.1e-14 orthonormal), so that the cheaper orthonormalisation below
+ * 2^10 costs no digits there (its error bound, eps L, is 1.1e-13 at 2^9). */
+static void bicycle_rule_sides(int coordinates)
+{
+    int nref = 0;
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
+    eom_system_set_coordinates(s, coordinates);
+    double *ref = eigenvalues(s, "bicycle in metres", &nref);
+    eom_system_free(s);
+    const double L[] = {1300.0, 1400.0};
+    for (int k = 0; ref && k < 2; k++) {
+        char name[80];
+        snprintf(name, sizeof name, "bicycle, lengths times %g (weights' rule)%s", L[k],
+                 coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
+        int n = 0;
+        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
+        eom_system_set_coordinates(s, coordinates);
+        double *lambda = eigenvalues(s, name, &n);
+        if (lambda)
+            compare_roots(name, n, lambda, nref, ref, 1e-13, 0.0);
+        free(lambda);
+        eom_system_free(s);
+    }
+    free(ref);
+}
+
 /* The block of block_units: mass 2, inertia 1, spring 50 (the closed
  * form's m and k), lengths in units of 1/L metres. */
 static void add_block(eom_system *s, double L)
@@ -322,6 +357,8 @@ int main(void)
     bicycle_turned();
     bicycle_units_sweep(EOM_COORDINATES_PHYSICAL);
     bicycle_units_sweep(EOM_COORDINATES_ORTHONORMAL);
+    bicycle_rule_sides(EOM_COORDINATES_PHYSICAL);
+    bicycle_rule_sides(EOM_COORDINATES_ORTHONORMAL);
     /* physical states: from 1e10 on in either direction the old picks
      * cut the block's translation (docs/reliability.md finding 19) */
     const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8, 1e10, 1e-10, 1e12, 1e-12, 1e100, 1e-100,
