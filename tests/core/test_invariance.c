@@ -154,27 +154,42 @@ static double units_tolerance(double L, int coordinates)
     return coordinates == EOM_COORDINATES_ORTHONORMAL ? 1e-8 : 1e-9;
 }
 
+/* The bicycle in units of 1/L metres against ref, its nref eigenvalues in
+ * metres: each within tol of the largest (what names the check). */
+static void bicycle_against_metres(double L, int coordinates, const char *what, int nref,
+                                   const double *ref, double tol)
+{
+    char name[80];
+    snprintf(name, sizeof name, "bicycle, lengths times %g%s%s", L, what,
+             coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
+    int n = 0;
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){L, 1.0, NULL});
+    eom_system_set_coordinates(s, coordinates);
+    double *lambda = eigenvalues(s, name, &n);
+    if (lambda)
+        compare_roots(name, n, lambda, nref, ref, tol, 0.0);
+    free(lambda);
+    eom_system_free(s);
+}
+
+/* The bicycle's eigenvalues in metres (*nref of them, malloc'd), or NULL. */
+static double *bicycle_in_metres(int coordinates, int *nref)
+{
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
+    eom_system_set_coordinates(s, coordinates);
+    double *ref = eigenvalues(s, "bicycle in metres", nref);
+    eom_system_free(s);
+    return ref;
+}
+
 static void bicycle_units_sweep(int coordinates)
 {
     int nref = 0;
-    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
-    eom_system_set_coordinates(s, coordinates);
-    double *ref = eigenvalues(s, "bicycle in metres", &nref);
-    eom_system_free(s);
+    double *ref = bicycle_in_metres(coordinates, &nref);
     const double L[] = {1e-5, 1e-3, 1e3, 1e6, 1e7, 1e8, 1e10, 1e12, 1e13, 1e15, 1e100};
-    for (int k = 0; ref && k < (int)(sizeof L / sizeof *L); k++) {
-        char name[64];
-        snprintf(name, sizeof name, "bicycle, lengths times %g%s", L[k],
-                 coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
-        int n = 0;
-        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
-        eom_system_set_coordinates(s, coordinates);
-        double *lambda = eigenvalues(s, name, &n);
-        if (lambda)
-            compare_roots(name, n, lambda, nref, ref, units_tolerance(L[k], coordinates), 0.0);
-        free(lambda);
-        eom_system_free(s);
-    }
+    for (int k = 0; ref && k < (int)(sizeof L / sizeof *L); k++)
+        bicycle_against_metres(L[k], coordinates, "", nref, ref,
+                               units_tolerance(L[k], coordinates));
     free(ref);
 }
 
@@ -189,24 +204,10 @@ static void bicycle_units_sweep(int coordinates)
 static void bicycle_rule_sides(int coordinates)
 {
     int nref = 0;
-    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
-    eom_system_set_coordinates(s, coordinates);
-    double *ref = eigenvalues(s, "bicycle in metres", &nref);
-    eom_system_free(s);
-    const double L[] = {1300.0, 1400.0};
-    for (int k = 0; ref && k < 2; k++) {
-        char name[80];
-        snprintf(name, sizeof name, "bicycle, lengths times %g (weights' rule)%s", L[k],
-                 coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
-        int n = 0;
-        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
-        eom_system_set_coordinates(s, coordinates);
-        double *lambda = eigenvalues(s, name, &n);
-        if (lambda)
-            compare_roots(name, n, lambda, nref, ref, 1e-13, 0.0);
-        free(lambda);
-        eom_system_free(s);
-    }
+    double *ref = bicycle_in_metres(coordinates, &nref);
+    for (int k = 0; ref && k < 2; k++)
+        bicycle_against_metres(k ? 1400.0 : 1300.0, coordinates, " (weights' rule)", nref, ref,
+                               1e-13);
     free(ref);
 }
 
