@@ -313,7 +313,8 @@ static int free_equilibrium(const eomi_model *m, const eomi_eqs *e, const given_
  * pivots relative to the weighted rows and columns; the multipliers and W
  * are solved through the same factor (constraint_forces, dense_minnorm_J).
  * With D = I (the model's length 1) N1 is the factor's null space as it
- * is. */
+ * is; below a length of 2^10 S = I and the orthonormalisation is the
+ * Householder Q's (eomi_null_full: its eps L error is small there). */
 static int factor_j(const eomi_allocator *al, eomi_eqs *e)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], weighted = e->null_len != 1.0;

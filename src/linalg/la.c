@@ -424,7 +424,7 @@ done:
  * them orthonormal to round-off; X = D N1w of the weighted null space has
  * a condition up to the weight, so a few passes at most ("twice is
  * enough" for cond(X) below 1/eps).  After max_passes X is left as the
- * last pass made it (not met: on the bicycle at lengths from 1e-15 to
+ * last pass made it (not met: on the bicycle at lengths from 1e-5 to
  * 1e150 the second pass's R is within 4e-14 of I).  The Householder Q is
  * orthonormal after one pass. */
 int la_orthonormalise(const eomi_allocator *al, int n, int k, double *X, int ldx,
