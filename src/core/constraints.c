@@ -23,19 +23,7 @@
  * units, and the null space computed from it loses no digits to them. */
 static double model_length(const eomi_model *m)
 {
-    double c[3] = {0, 0, 0}, len = 0, d[3];
-    for (int b = 0; b < m->nbody; b++)
-        for (int i = 0; i < 3; i++)
-            c[i] += m->bodies[b].loc[i] / m->nbody;
-    for (int b = 0; b < m->nbody; b++) {
-        v3_sub(m->bodies[b].loc, c, d);
-        len = fmax(len, v3_norm(d));
-    }
-    for (int i = 0; i < m->nitems; i++)
-        for (int b = 0; b < m->items[i].nb; b++) {
-            v3_sub(m->items[i].loc[b], c, d);
-            len = fmax(len, v3_norm(d));
-        }
+    double len = eomi_model_extent(m);
     if (!(len > 0) || !isfinite(len))
         return 1.0;
     int ex;
