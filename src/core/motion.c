@@ -26,6 +26,7 @@
  * 6 % off.  That second test covers the force rows of links and of rigid
  * points that do not slide (docs/method.md).
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 
@@ -113,18 +114,20 @@ static int violates(const eomi_model *m, const citem *ci, double size[2], double
 }
 
 /* The acceleration of the point of body b at arm r when v and w stay
- * constant: w x (w x r); its size, |w|^2 times the arm or the model's
- * size (extent), whichever is larger, added to *scale: an axis that
- * misses a mass centre by round-off of the coordinates typed is no
- * violation (relative to the arm alone, any miss would be one). */
-static void point_acceleration(const eomi_model *m, int b, const double r[3], double extent,
-                               double a[3], double *scale)
+ * constant, w x (w x r), with w taken as unit w (so that spins far out of
+ * the range give no overflow: both sides of the test scale by unit^2);
+ * its size, |w|^2 times the arm or the model's size (extent), whichever
+ * is larger, added to *scale: an axis that misses a mass centre by the
+ * round-off of the coordinates typed is no violation (relative to the arm
+ * alone, any miss would be one). */
+static void point_acceleration(const eomi_model *m, int b, const double r[3], double unit,
+                               double extent, double a[3], double *scale)
 {
     const double *v, *w;
     body_motion(m, b, &v, &w);
-    double wr[3], wn = v3_norm(w);
-    v3_cross(w, r, wr);
-    v3_cross(w, wr, a);
+    double wu[3] = {w[0] * unit, w[1] * unit, w[2] * unit}, wr[3], wn = v3_norm(wu);
+    v3_cross(wu, r, wr);
+    v3_cross(wu, wr, a);
     *scale += wn * wn * fmax(v3_norm(r), extent);
 }
 
@@ -146,34 +149,38 @@ static void point_velocity(const eomi_model *m, const citem *ci, double dv[3], d
 }
 
 /* The relative acceleration, in ci's force rows, of the points it joins
- * when every body keeps its v and w (norm over the rows), and the size of
- * the terms that make it up; 0 and 0 where the test does not apply: rows
- * of a rolling contact (its point is not a material one), of a speed
- * holder, moment rows (with w constant, a hinge's axis only turns where
- * its body's w does, not tested), and a point that slides (its point on
- * body2 changes).  A link's length has the extra term |dv normal to the
- * line|^2 / length of its turning line. */
-static void forbidden_acceleration(const eomi_model *m, const citem *ci, double extent,
-                                   double *size, double *scale)
+ * when every body keeps its v and w (norm over the rows), relative to the
+ * terms that make it up; 0 where the test does not apply: rows of a
+ * rolling contact (its point is not a material one), of a speed holder,
+ * moment rows (with w constant, a hinge's axis only turns where its
+ * body's w does, not tested), and a point that slides (its point on body2
+ * changes).  A link's length has the extra term |dv normal to the line|^2
+ * / length of its turning line.  Computed in units of the larger spin. */
+static double forbidden_acceleration(const eomi_model *m, const citem *ci, double extent)
 {
-    *size = *scale = 0;
     int line = ci->len > 0;
     if (ci->set != ROWS_CONSTRAINT || ci->rolling || ci->nb != 2 || ci->nf == 0 ||
         (!line && ci->nm == 0) || speed_holder(m, ci))
-        return;
-    double dv[3], vscale, a[2][3];
+        return 0;
+    double dv[3], vscale, a[2][3], scale = 0, top = 0;
     point_velocity(m, ci, dv, &vscale);
     if (!line && v3_norm(dv) > MOTION_RTOL * vscale)
-        return;
+        return 0;
+    for (int b = 0; b < 2; b++) {
+        const double *v, *w;
+        body_motion(m, ci->body[b], &v, &w);
+        top = fmax(top, v3_norm(w));
+    }
+    double unit = top > 0 && top <= DBL_MAX ? 1 / top : 1;
     for (int b = 0; b < 2; b++)
-        point_acceleration(m, ci->body[b], ci->r[b], extent, a[b], scale);
+        point_acceleration(m, ci->body[b], ci->r[b], unit, extent, a[b], &scale);
     double turn = 0;
     if (line) {
         double along = v3_dot(dv, ci->u), normal[3];
         for (int c = 0; c < 3; c++)
-            normal[c] = dv[c] - along * ci->u[c];
+            normal[c] = (dv[c] - along * ci->u[c]) * unit;
         turn = v3_dot(normal, normal) / ci->len;
-        *scale += turn;
+        scale += turn;
     }
     double sum = 0;
     for (int r = 0; r < ci->nf; r++) {
@@ -184,7 +191,9 @@ static void forbidden_acceleration(const eomi_model *m, const citem *ci, double 
             acc += (b ? 1 : -1) * v3_dot(ci->sf[r], a[b]);
         sum += acc * acc;
     }
-    *size = sqrt(sum);
+    /* out of range (or NaN): no verdict from it */
+    double rel = scale > 0 ? sqrt(sum) / scale : 0;
+    return isfinite(rel) ? rel : 0;
 }
 
 static const char *body_label(const eomi_model *m, int b)
@@ -199,21 +208,20 @@ int eomi_check_reference_motion(const eomi_model *m)
         const citem *ci = &m->items[i];
         if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_NH)
             continue;
-        double size[2], rel, acc, acc_scale;
+        double size[2], rel;
         char label[EOMI_LABEL_SIZE];
         if (!violates(m, ci, size, &rel)) {
-            forbidden_acceleration(m, ci, extent, &acc, &acc_scale);
-            if (acc <= MOTION_RTOL * acc_scale)
+            double acc = forbidden_acceleration(m, ci, extent);
+            if (acc <= MOTION_RTOL)
                 continue;
             return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
                               "%s: the reference motion of bodies '%s' and '%s' is not steady at "
                               "this constraint: with their velocity and angular_velocity kept, "
                               "its points would accelerate apart in the directions it holds "
-                              "(relative acceleration %.6g, %.2g of the terms involved): a body "
-                              "can spin steadily only about an axis through its mass centre",
+                              "(%.2g of the acceleration terms involved): a body can spin "
+                              "steadily only about an axis through its mass centre",
                               eomi_citem_label(m, ci, label, sizeof label),
-                              body_label(m, ci->body[0]), body_label(m, ci->body[1]), acc,
-                              acc / acc_scale);
+                              body_label(m, ci->body[0]), body_label(m, ci->body[1]), acc);
         }
         return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
                           "%s: the reference motion of bodies '%s' and '%s' violates this "

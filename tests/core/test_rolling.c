@@ -238,10 +238,9 @@ static void reference_motion_cases(void)
  * the weld is zero (its velocity given as w x d), but the points would
  * accelerate apart by w^2 |d| and the linearisation was wrong with EOM_OK
  * (a rotor cut into welded halves off its axis: roots 6 % off). */
-static void steady_case(double dx, double dz, int moments, int steady)
+static void steady_case(double w, double dx, double dz, int moments, int steady)
 {
     /* a third body, 1 m away, on its own bearing, gives the model its size */
-    const double w = 30.0;
     eom_system *s = eom_system_create("rotor");
     eom_body_desc b;
     eom_body_init(&b);
@@ -262,10 +261,10 @@ static void steady_case(double dx, double dz, int moments, int steady)
     eom_result *res = NULL;
     int st = eom_linearise(s, &res);
     if (steady) {
-        CHECK_MSG(st == EOM_OK, "d = (%g, 0, %g): %s", dx, dz, eom_errmsg(s));
+        CHECK_MSG(st == EOM_OK, "w %g, d = (%g, 0, %g): %s", w, dx, dz, eom_errmsg(s));
     } else {
-        CHECK_MSG(st == EOM_ERR_INVALID_VALUE, "d = (%g, 0, %g), %d moments: status %d", dx, dz,
-                  moments, st);
+        CHECK_MSG(st == EOM_ERR_INVALID_VALUE, "w %g, d = (%g, 0, %g), %d moments: status %d", w,
+                  dx, dz, moments, st);
         CHECK_CONTAINS(eom_errmsg(s), "'root'");
         CHECK_CONTAINS(eom_errmsg(s), "is not steady");
         CHECK(res == NULL);
@@ -276,12 +275,15 @@ static void steady_case(double dx, double dz, int moments, int steady)
 
 static void steady_cases(void)
 {
-    steady_case(0.0, 0.2, 3, 1);  /* on the axis: steady */
-    steady_case(0.0, 0.2, 2, 1);
-    steady_case(0.2, 0.0, 3, 0);  /* welded off the axis */
-    steady_case(0.2, 0.1, 2, 0);  /* hinged about z off the axis */
-    steady_case(1e-3, 0.0, 3, 0); /* 1e-3 of the model's size */
-    steady_case(1e-9, 0.0, 3, 1); /* the axis missing by 1e-9 of it: no violation */
+    steady_case(30, 0.0, 0.2, 3, 1);  /* on the axis: steady */
+    steady_case(30, 0.0, 0.2, 2, 1);
+    steady_case(30, 0.2, 0.0, 3, 0);  /* welded off the axis */
+    steady_case(30, 0.2, 0.1, 2, 0);  /* hinged about z off the axis */
+    steady_case(30, 1e-3, 0.0, 3, 0); /* 1e-3 of the model's size */
+    steady_case(30, 1e-9, 0.0, 3, 1); /* the axis missing by 1e-9 of it: no violation */
+    /* spins whose squares leave the range: judged in units of the spin */
+    steady_case(1e200, 0.0, 0.2, 3, 1);
+    steady_case(1e200, 0.2, 0.0, 3, 0);
 }
 
 int main(void)
