@@ -89,6 +89,23 @@ void eomi_force_rows_scale(double len, int m, int n6, const double *J, int ldj, 
                 X[i + (size_t)j * ldx] /= len;
 }
 
+/* The structured storage's forms of the same weights (storage_sparse.c),
+ * with J in compressed columns. */
+double eomi_null_weight(double len, int j)
+{
+    return is_translation(j) ? len : 1.0;
+}
+
+void eomi_force_rows_weights(double len, const la_sp *J, double *s)
+{
+    for (int i = 0; i < J->m; i++)
+        s[i] = 1.0;
+    for (int j = 0; len != 1.0 && j < J->n; j++)
+        for (la_index k = J->p[j]; is_translation(j) && k < J->p[j + 1]; k++)
+            if (J->x[k] != 0)
+                s[J->i[k]] = 1.0 / len;
+}
+
 /* Row i of X D's 2-norm by sums scaled by its largest modulus, for rows
  * whose plain sum overflowed or underflowed (la_norm_plain). */
 static double weighted_row_scaled(double len, int i, int n6, const double *X, int ldx)

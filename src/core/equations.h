@@ -52,10 +52,11 @@ typedef struct eomi_eqs {
      * the elimination. */
     la_qr fJ, fN;
     int k1, k2;                 /* dimensions of null(J) and null([J; J_nh]) */
-    const double *N1;           /* null(J), n6 x k1, orthonormal (N1own's) */
+    const double *N1;           /* null(J), n6 x k1 (N1own's): orthonormal, but on the
+                                 * structured path with L != 1 D Q [0; I] / L */
     double *N2;                 /* null([J; J_nh]) = N1 null(J_nh N1), n6 x k2 */
     int rankJ;                  /* rank of J */
-    double null_len;            /* L of N1's weights (dense; eomi_null_length) */
+    double null_len;            /* L of N1's weights (eomi_null_length) */
     /* ---- the structured path ---- */
     int sparse;
     la_sp sJ, sJnh, sH;         /* J, J_nh, H (rows[] of these sets stay NULL) */
@@ -129,7 +130,7 @@ typedef struct eomi_factor_cache {
     la_qr fJ, fN;
     double *N2;
     int k1, k2;
-    double null_len; /* the L N1 was weighted with (dense) */
+    double null_len; /* the L N1 was weighted with */
     la_sp sJ, sJnh; /* the structured path's inputs */
     la_sqr qJ;
     double *N1; /* n6 x k1 */

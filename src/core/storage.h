@@ -129,6 +129,11 @@ void eomi_null_scale_cols(double len, int m, int n6, double *X, int ldx);
  * of 2; null(S J D) = null(J D)). */
 void eomi_force_rows_scale(double len, int m, int n6, const double *J, int ldj, int ncols,
                            double *X, int ldx);
+/* The same weights for the structured storage: D's entry of coordinate j
+ * (len on a translation, 1 on a rotation), and s (J->m) the diagonal of
+ * S for J in compressed columns (1 / len on the force rows, else 1). */
+double eomi_null_weight(double len, int j);
+void eomi_force_rows_weights(double len, const la_sp *J, double *s);
 /* The round-off floor of the pivots of (J_nh N1)^T (constraints.c,
  * docs/method.md "Constraint elimination"): N1 is J's null space only to
  * max(q, n6) eps cond(J), so a row of J_nh that repeats constraints of J

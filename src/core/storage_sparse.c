@@ -2,8 +2,10 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  *
  * J, J_nh, H, K_s and the n6 x n6 matrices M, K_e, K, C, V in compressed
- * columns (equations.c), one sparse QR of J^T (SuiteSparseQR) whose Q is
- * applied in Householder form, and the preload systems factored whole
+ * columns (equations.c), one sparse QR of J^T (SuiteSparseQR; of the
+ * weighted (S J D)^T when the model's length L is not 1: "N1's weights"
+ * below) whose Q is applied in Householder form, and the preload systems
+ * factored whole
  * (docs/performance.md).  What it cannot do (rank J < q, EoM's
  * minimum-norm best guess, a rank-deficient deflection system, an
  * inconsistent W) returns EOMI_FALLBACK.
@@ -95,14 +97,16 @@ static int alloc_n1(const eomi_allocator *al, eomi_eqs *e)
  * path: the preload solves here need J of full row rank.  Redundant rows
  * of J_nh only lower the rank of the small dense factor (k2 = k1 - its
  * rank), as on the dense path, which names them the same way. */
-/* The largest 2-norm of A's rows (unweighted: this storage's N1 is);
- * work holds A->m doubles. */
-static double sparse_row_sums(const la_sp *A, double scale, double *work)
+/* The largest 2-norm of the rows of A D (D the weights of len); work
+ * holds A->m doubles. */
+static double sparse_row_sums(const la_sp *A, double len, double scale, double *work)
 {
     memset(work, 0, (size_t)A->m * sizeof *work);
     for (int c = 0; c < A->n; c++)
-        for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
-            work[A->i[k]] += (A->x[k] / scale) * (A->x[k] / scale);
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++) {
+            double x = A->x[k] * eomi_null_weight(len, c) / scale;
+            work[A->i[k]] += x * x;
+        }
     double big = 0;
     for (int i = 0; i < A->m; i++)
         big = fmax(big, work[i]);
@@ -111,14 +115,123 @@ static double sparse_row_sums(const la_sp *A, double scale, double *work)
 
 /* The plain sums, or where they overflowed or underflowed (la_norm_plain)
  * the sums of the entries over the largest modulus. */
-static double sparse_row_size(const la_sp *A, double *work)
+static double sparse_row_size(const la_sp *A, double len, double *work)
 {
-    double size = sparse_row_sums(A, 1.0, work), top = 0;
+    double size = sparse_row_sums(A, len, 1.0, work), top = 0;
     if (la_norm_plain(size))
         return size;
-    for (la_index k = 0; k < A->p[A->n]; k++)
-        top = fmax(top, fabs(A->x[k]));
-    return top > 0 && top <= DBL_MAX ? sparse_row_sums(A, top, work) : size;
+    for (int c = 0; c < A->n; c++)
+        for (la_index k = A->p[c]; k < A->p[c + 1]; k++)
+            top = fmax(top, fabs(A->x[k] * eomi_null_weight(len, c)));
+    return top > 0 && top <= DBL_MAX ? sparse_row_sums(A, len, top, work) : size;
+}
+
+/* ---- N1's weights (docs/method.md "Weighted null space") ----
+ *
+ * With the model's length L not 1 the factor is of (S J D)^T, D and S
+ * constraints.c's weights (exact: powers of 2, and the pattern of J^T),
+ * whose null space N1w = Q [0; I] is orthonormal; N1 = D N1w / L (the
+ * rotation rows of N1w divided by L, the translation rows as they are:
+ * exact) spans null(J) exactly, with entries of at most 1.  Every product
+ * with N1 stays one through Q: N1^T X = [0 I] Q^T (D X / L), and the
+ * kinematic rows take N1's left inverse N1w^T L D^-1, so that they stay
+ * [I 0] exactly.  With L = 1, D = S = I and nothing here runs. */
+
+/* The row weights: of D (WEIGH_D), of D / L (WEIGH_N1, N1's rows) or of
+ * L D^-1 (WEIGH_N1_INV), for the coordinates j % 6 = 0 .. 5. */
+enum { WEIGH_D, WEIGH_N1, WEIGH_N1_INV };
+
+static void row_weights(double len, int kind, double w[6])
+{
+    for (int j = 0; j < 6; j++) {
+        double d = eomi_null_weight(len, j);
+        w[j] = kind == WEIGH_D ? d : kind == WEIGH_N1 ? d / len : len / d;
+    }
+}
+
+/* X's rows (n6 x ncols) times the weights of kind. */
+static void weigh_rows(const eomi_eqs *e, int kind, int ncols, double *X, int ldx)
+{
+    if (e->null_len == 1.0)
+        return;
+    double w[6];
+    row_weights(e->null_len, kind, w);
+    for (int j = 0; j < ncols; j++)
+        for (int r = 0; r < e->n6; r++)
+            X[r + (size_t)j * ldx] *= w[r % 6];
+}
+
+/* The rows of rows[0 .. nrows) that D / L weighs (rotations: the others
+ * have the weight 1 in D / L and L D^-1), into out; their count. */
+static int rotation_rows(const eomi_eqs *e, const int *rows, int nrows, int *out)
+{
+    double w[6];
+    row_weights(e->null_len, WEIGH_N1, w);
+    int n = 0;
+    for (int t = 0; t < nrows; t++)
+        if (w[rows[t] % 6] != 1.0)
+            out[n++] = rows[t];
+    return n;
+}
+
+/* The rows rot[0 .. nrot) of X (ncols columns) times w. */
+static void weigh_listed(const int *rot, int nrot, double w, int ncols, double *X, int ldx)
+{
+    for (int j = 0; j < ncols; j++) {
+        double *col = X + (size_t)j * ldx;
+        for (int t = 0; t < nrot; t++)
+            col[rot[t]] *= w;
+    }
+}
+
+/* S's diagonal (q, allocated), or NULL out of memory. */
+static double *force_rows(const eomi_allocator *al, const eomi_eqs *e)
+{
+    double *s = eomi_dalloc(al, (size_t)e->nrow[ROWS_CONSTRAINT] + 1);
+    if (s)
+        eomi_force_rows_weights(e->null_len, &e->sJ, s);
+    return s;
+}
+
+/* X (q x ncols) := S X. */
+static int scale_force_rows(const eomi_allocator *al, const eomi_eqs *e, int ncols, double *X,
+                            int ldx)
+{
+    double *s = force_rows(al, e);
+    if (!s)
+        return EOM_ERR_NOMEM;
+    for (int j = 0; j < ncols; j++)
+        for (int i = 0; i < e->nrow[ROWS_CONSTRAINT]; i++)
+            X[i + (size_t)j * ldx] *= s[i];
+    eomi_free(al, s);
+    return EOM_OK;
+}
+
+/* (S J D)^T in At, J's transpose weighted. */
+static int weighted_transpose(const eomi_allocator *al, const eomi_eqs *e, la_sp *At)
+{
+    int st = la_sp_transpose(al, &e->sJ, At);
+    if (st || e->null_len == 1.0)
+        return st;
+    double *s = force_rows(al, e), w[6];
+    if (!s)
+        return EOM_ERR_NOMEM;
+    row_weights(e->null_len, WEIGH_D, w);
+    for (int c = 0; c < At->n; c++) /* column c of J^T: row c of J */
+        for (la_index k = At->p[c]; k < At->p[c + 1]; k++)
+            At->x[k] *= w[At->i[k] % 6] * s[c];
+    eomi_free(al, s);
+    return EOM_OK;
+}
+
+/* The QR of (J_nh N1)^T (JN, t x k1), its pivots against the floor of
+ * J_nh D's rows: JN = (J_nh D) N1w / L, the matrix the dense path decides
+ * the rank on (storage_dense.c's factor_nh) divided by L, so the floor is
+ * too (exact). */
+static int factor_nh(const eomi_allocator *al, eomi_eqs *e, const double *JN, double floor)
+{
+    int t = e->nrow[ROWS_NH], k1 = e->k1;
+    return la_qr_factor_floor(al, t, k1, JN, t, floor / e->null_len, &e->fN);
 }
 
 static int factor_afresh(const eomi_model *m, eomi_eqs *e)
@@ -126,7 +239,7 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     const eomi_allocator *al = m->al;
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], t = e->nrow[ROWS_NH];
     la_sp At;
-    int st = la_sp_transpose(al, &e->sJ, &At);
+    int st = weighted_transpose(al, e, &At);
     if (st)
         return st;
     st = la_sqr_factor(al, &At, &e->qJ);
@@ -146,6 +259,16 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     if ((st = la_sqr_q_unit(&e->qJ, q, k1, e->N1own, n6, e->qJ.reach, e->qJ.nreach,
                             &e->n1_finite)))
         return st;
+    if (e->null_len != 1.0) {
+        /* N1 = D N1w / L (its rows outside qJ's reach are zeros); finite
+         * stays: the entries only shrink */
+        int *rot = eomi_alloc(al, ((size_t)e->qJ.nreach + 1) * sizeof *rot);
+        if (!rot)
+            return EOM_ERR_NOMEM;
+        int nrot = rotation_rows(e, e->qJ.reach, e->qJ.nreach, rot);
+        weigh_listed(rot, nrot, 1.0 / e->null_len, k1, e->N1own, n6);
+        eomi_free(al, rot);
+    }
     if (t == 0) {
         e->k2 = k1;
         e->N2 = e->N1own;
@@ -156,10 +279,11 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     double *JN = eomi_dalloc(al, (size_t)t * (k1 + 1) + 1);
     if (!JN)
         return EOM_ERR_NOMEM;
-    double size = sparse_row_size(&e->sJnh, JN + (size_t)t * k1);
+    /* J_nh N1 = (J_nh D) N1w / L: the floor is of J_nh D's rows */
+    double size = sparse_row_size(&e->sJnh, e->null_len, JN + (size_t)t * k1);
     la_sp_mul('N', 1.0, &e->sJnh, k1, e->N1, n6, 0.0, JN, t);
     double floor = eomi_nh_rank_floor(q, n6, la_sqr_diag_cond(&e->qJ), size);
-    st = la_qr_factor_floor(al, t, k1, JN, t, floor, &e->fN);
+    st = factor_nh(al, e, JN, floor);
     eomi_free(al, JN);
     if (st)
         return st;
@@ -167,7 +291,9 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
     if (!(e->N2 = eomi_dalloc(al, (size_t)n6 * k2 + 1)))
         return EOM_ERR_NOMEM;
     la_copy(k1, k2, la_qr_null(&e->fN), k1, e->N2 + q, n6);
-    return la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6);
+    st = la_sqr_qmult(&e->qJ, 'N', k2, e->N2, n6); /* N2 = D Q [0; null(J_nh N1)] / L */
+    weigh_rows(e, WEIGH_N1, k2, e->N2, n6);
+    return st;
 }
 
 /* ---- the factorisation kept for eom_linearise_into (eomi_factor_cache) ----
@@ -179,7 +305,7 @@ static int factor_afresh(const eomi_model *m, eomi_eqs *e)
 static int cache_fits(const eomi_factor_cache *c, const eomi_eqs *e)
 {
     return c->sparse && c->n6 == e->n6 && c->q == e->nrow[ROWS_CONSTRAINT] &&
-           c->t == e->nrow[ROWS_NH] && la_sp_same(&c->sJ, &e->sJ) &&
+           c->t == e->nrow[ROWS_NH] && c->null_len == e->null_len && la_sp_same(&c->sJ, &e->sJ) &&
            la_sp_same(&c->sJnh, &e->sJnh);
 }
 
@@ -224,6 +350,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
     c->n6 = n6;
     c->q = e->nrow[ROWS_CONSTRAINT];
     c->t = t;
+    c->null_len = e->null_len;
     if (e->rankJ < c->q) {
         c->fallback = 1;
         if (la_sp_copy(al, &e->sJ, &c->sJ) || la_sp_copy(al, &e->sJnh, &c->sJnh)) {
@@ -250,6 +377,7 @@ static eomi_factor_cache *make_cache(const eomi_allocator *al, const eomi_eqs *e
 static int sparse_factor_constraints(const eomi_model *m, eomi_eqs *e)
 {
     static const eomi_factor_ops ops = {cache_fits, take_cached, factor_afresh, make_cache};
+    e->null_len = eomi_null_length(m);
     return eomi_factor_kept(m, e, &ops);
 }
 
@@ -439,8 +567,12 @@ static int sparse_rigid(const eomi_model *m, eomi_eqs *e)
         return EOM_ERR_NOMEM;
     for (int i = 0; i < n6; i++)
         c[i] = -e->F[i];
+    /* qJ factors (S J D)^T: (S J D)^T mu = D c and lambda = S mu */
+    weigh_rows(e, WEIGH_D, 1, c, n6);
     int st = la_sqr_lstsq(m->al, &e->qJ, 1, c, n6, e->lambda, q);
     eomi_free(m->al, c);
+    if (!st && e->null_len != 1.0)
+        st = scale_force_rows(m->al, e, 1, e->lambda, q);
     return st;
 }
 
@@ -502,6 +634,7 @@ static void sparse_equilibrium_terms(const eomi_eqs *e, double *r, double *a)
 typedef struct projector {
     const int *only; /* qJ's */
     int nonly;
+    int *rot, nrot; /* the rows of only that N1's weights change (L != 1) */
     int rows_only;
     int finite; /* every entry written to A and E so far is finite */
     la_sp Vt; /* V's transpose (rows_only); K's, C's and M's are e's (sKt, ...) */
@@ -509,6 +642,7 @@ typedef struct projector {
 
 static void projector_free(const eomi_allocator *al, projector *pr)
 {
+    eomi_free(al, pr->rot);
     la_sp_free(al, &pr->Vt);
 }
 
@@ -526,6 +660,11 @@ static int projector_init(const eomi_allocator *al, eomi_eqs *e, projector *pr)
     pr->only = e->qJ.reach; /* la_sqr_reach_null's, formed with N1 (factor_afresh) */
     pr->nonly = e->qJ.nreach;
     pr->rows_only = e->n2_alias;
+    if (e->null_len != 1.0) {
+        if (!(pr->rot = eomi_alloc(al, ((size_t)pr->nonly + 1) * sizeof *pr->rot)))
+            return EOM_ERR_NOMEM;
+        pr->nrot = rotation_rows(e, pr->only, pr->nonly, pr->rot);
+    }
     if (pr->rows_only &&
         /* every transpose, an empty one too (O(rows)): a product may still
          * be asked of an empty K or C beside a nonzero term */
@@ -552,9 +691,15 @@ static int left_project(const eomi_allocator *al, const eomi_eqs *e, projector *
                         int ncols, double *X, double alpha, double *dst, int ld)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], off = q, rows = e->k1;
-    if (level == 1 || e->n2_alias)
+    /* N1^T X = N1w^T (D X / L), or for the kinematic rows N1w^T (L D^-1 X) */
+    int kind = level == 1 ? WEIGH_N1_INV : WEIGH_N1;
+    if (level == 1 || e->n2_alias) {
+        weigh_listed(pr->rot, pr->nrot, kind == WEIGH_N1 ? 1.0 / e->null_len : e->null_len,
+                     ncols, X, n6);
         return la_sqr_qt_rows(&e->qJ, ncols, X, n6, q, e->k1, alpha, dst, ld, pr->only,
                               pr->nonly, &pr->finite);
+    }
+    weigh_rows(e, kind, ncols, X, n6);
     int st = la_sqr_qmult(&e->qJ, 'T', ncols, X, n6);
     if (!st && level == 2 && !e->n2_alias) {
         st = la_qr_apply_qt(al, &e->fN, ncols, X + q, n6);
@@ -587,14 +732,28 @@ static void sparse_mul_V(const eomi_eqs *e, int ncols, const double *X, double *
     la_sp_mul('N', 1.0, &e->sV, ncols, X, e->n6, 0.0, Y, e->n6);
 }
 
+/* W = D Z, Z the minimum-norm solution of (S J D) Z = S B: a solution of
+ * J W = B, the minimum-norm one in the metric of D^-1, in which N1w is
+ * orthonormal (with L = 1 the plain minimum-norm one). */
 static int sparse_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                             const double *B, int ldb, double *W, int ldw)
 {
-    (void)al;
-    return la_sqr_minnorm_t(&e->qJ, ncols, B, ldb, W, ldw);
+    int q = e->nrow[ROWS_CONSTRAINT];
+    if (e->null_len == 1.0)
+        return la_sqr_minnorm_t(&e->qJ, ncols, B, ldb, W, ldw);
+    double *SB = la_scratch(al, (size_t)q * ncols + 1);
+    if (!SB)
+        return EOM_ERR_NOMEM;
+    la_copy(q, ncols, B, ldb, SB, q);
+    int st = scale_force_rows(al, e, ncols, SB, q);
+    if (!st)
+        st = la_sqr_minnorm_t(&e->qJ, ncols, SB, q, W, ldw);
+    eomi_free(al, SB);
+    weigh_rows(e, WEIGH_D, ncols, W, ldw);
+    return st;
 }
 
-/* W += N1 beta with N1 beta = Q [0; beta]. */
+/* W += N1 beta with N1 beta = Q [0; beta] (weighted: D Q [0; beta] / L). */
 static int sparse_add_n1_nh(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                             const double *B, int ldb, double *W, int ldw)
 {
@@ -603,8 +762,10 @@ static int sparse_add_n1_nh(const eomi_allocator *al, const eomi_eqs *e, int nco
     if (!beta)
         return EOM_ERR_NOMEM;
     int st = la_qr_solve(al, &e->fN, ncols, B, ldb, beta + q, n6);
-    if (!st)
+    if (!st) { /* N1 beta = D Q [0; beta] / L */
         st = la_sqr_qmult(&e->qJ, 'N', ncols, beta, n6);
+        weigh_rows(e, WEIGH_N1, ncols, beta, n6);
+    }
     for (int j = 0; !st && j < ncols; j++)
         for (int i = 0; i < n6; i++)
             W[i + (size_t)j * ldw] += beta[i + (size_t)j * n6];

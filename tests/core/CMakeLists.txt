@@ -12,7 +12,7 @@ eom_add_test(core_triangle_modes test_triangle_modes.c)
 eom_add_test(core_accel test_accel.c)
 eom_add_test(core_slider test_slider.c)
 eom_add_test(core_tyre test_tyre.c)
-eom_add_test(core_invariance test_invariance.c)
+eom_add_static_test(core_invariance test_invariance.c)
 
 # Compares both storages through the internal eomi_linearise_path, so it
 # links the static library.

@@ -14,8 +14,13 @@
  * until the items are added (descriptors are copied). */
 /* The chain with each link's mass centre at `centre` times its middle's x
  * (1: the middle; the links' inertia, hinges and springs as chain_build's). */
-static inline eom_system *chain_build_centres(int n, double l, double m, double k, double centre)
+/* unit: the lengths' unit is 1/unit m (unit 1e3: mm); l, k and g are
+ * given in metres and scaled here (k, a moment per radian, by unit^2). */
+static inline eom_system *chain_build_scaled(int n, double l, double m, double k, double centre,
+                                             double unit)
 {
+    l *= unit;
+    k *= unit * unit;
     eom_system *s = eom_system_create("chain");
     char name[32], prev[32];
     for (int i = 0; i < n; i++) {
@@ -33,6 +38,8 @@ static inline eom_system *chain_build_centres(int n, double l, double m, double 
         eom_add_body(s, &b);
         eom_weight_desc w;
         eom_weight_init(&w);
+        for (int d = 0; d < 3; d++)
+            w.g[d] *= unit;
         w.body = name;
         eom_add_weight(s, &w);
         const char *other = i == 0 ? "ground" : prev;
@@ -64,6 +71,17 @@ static inline eom_system *chain_build_centres(int n, double l, double m, double 
         snprintf(prev, sizeof prev, "%s", name);
     }
     return s;
+}
+
+static inline eom_system *chain_build_centres(int n, double l, double m, double k, double centre)
+{
+    return chain_build_scaled(n, l, m, k, centre, 1.0);
+}
+
+/* chain_build with lengths in units of 1/unit m. */
+static inline eom_system *chain_build_units(int n, double l, double m, double k, double unit)
+{
+    return chain_build_scaled(n, l, m, k, 1.0, unit);
 }
 
 static inline eom_system *chain_build(int n, double l, double m, double k)

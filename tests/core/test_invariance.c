@@ -42,6 +42,8 @@
  * SPDX-License-Identifier: GPL-2.0-or-later
  */
 #include "bicycle_model.h"
+#include "chain_model.h"
+#include "core/equations.h"
 #include "eom/eom_analysis.h"
 #include "match_util.h"
 #include "phys_util.h"
@@ -317,11 +319,121 @@ static void welded_units(double L)
     eom_system_free(s);
 }
 
+/* ---- the structured storage (docs/reliability.md finding 20) ---- */
+
+/* The eigenvalues (*n of them, malloc'd) of s linearised on the
+ * structured path (forced, and checked to be the path that made it), or
+ * NULL; *nstates gets the result's states. */
+static double *structured_eigenvalues(eom_system *s, const char *name, int *n, int *nstates)
+{
+    eom_result *r = NULL;
+    eom_analysis *a = NULL;
+    double *lambda = NULL;
+    int sparse = 0;
+    *n = *nstates = 0;
+    int st = eomi_linearise_used(s, EOMI_PATH_SPARSE, &r, &sparse);
+    CHECK_MSG(st == EOM_OK && sparse, "%s: %s (structured path %d)", name,
+              st ? eom_errmsg(s) : "", sparse);
+    if (!st) {
+        *nstates = eom_result_dimension(r, EOM_DIM_STATES);
+        CHECK_STATUS(eom_analyse_result(r, NULL, &a), EOM_OK);
+    }
+    size_t count = a ? (size_t)eom_analysis_eigen_count(a) : 0;
+    if (a && (lambda = malloc(2 * sizeof *lambda * (count + 1)))) {
+        *n = (int)count;
+        memcpy(lambda, eom_analysis_eigenvalues(a), 2 * sizeof *lambda * count);
+    }
+    eom_analysis_free(a);
+    eom_result_free(r);
+    return lambda;
+}
+
+/* The bicycle in units of 1/L metres forced onto the structured path,
+ * against the dense path in metres: 7 states, every root (the double
+ * zero too) within structured_tolerance of the largest.  On the old code
+ * (unweighted N1 there) the zero pair was 2.4e-6 of the largest off at 1e3
+ * in physical states, 1.1e-5 at 1e5 (2.7e-13 and 6.2e-11 in orthonormal
+ * ones), 1e8 and 1e15 fell back on the dense path (rank J < q) and 1e12
+ * was refused ("not in equilibrium").  Measured with the
+ * weights: at most 9.8e-15 from 1e3 to 1e15, and 3.1e-12 at 1e-3 in
+ * physical states (D = I there: the weights are not taken below 1; in
+ * orthonormal states the zero pair is 1.1e-7 off at 1e-3, not tested:
+ * docs/reliability.md, "Observed, not fixed"). */
+static double structured_tolerance(double L)
+{
+    return L >= 1.0 ? 1e-13 : 1e-11;
+}
+
+static void bicycle_structured_units(int coordinates)
+{
+    int nref = 0;
+    eom_system *s = bicycle_build_units(5.0, (bicycle_units){1.0, 1.0, NULL});
+    eom_system_set_coordinates(s, coordinates);
+    double *ref = eigenvalues(s, "bicycle in metres (dense)", &nref);
+    eom_system_free(s);
+    const double L[] = {1e-3, 1.0, 1e3, 1e5, 1e8, 1e12, 1e15};
+    for (int k = coordinates == EOM_COORDINATES_ORTHONORMAL; ref && k < (int)(sizeof L / sizeof *L);
+         k++) {
+        char name[80];
+        snprintf(name, sizeof name, "structured bicycle, lengths times %g%s", L[k],
+                 coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "");
+        int n = 0, states = 0;
+        s = bicycle_build_units(5.0, (bicycle_units){L[k], 1.0, NULL});
+        eom_system_set_coordinates(s, coordinates);
+        double *lambda = structured_eigenvalues(s, name, &n, &states);
+        CHECK_MSG(!lambda || states == 7, "%s: %d states, 7 in metres", name, states);
+        if (lambda)
+            compare_roots(name, n, lambda, nref, ref, structured_tolerance(L[k]), 0.0);
+        free(lambda);
+        eom_system_free(s);
+    }
+    free(ref);
+}
+
+/* A chain of 30 links (it takes the structured path by itself) in mm
+ * against the same chain in metres, both on the structured path: lengths
+ * times 1e3, the hinge springs' stiffness (a moment per radian) times 1e6
+ * and g times 1e3 (chain_build_units); every root within 1e-13 of the
+ * largest (measured 2.5e-14 in physical states, 1.8e-14 in orthonormal
+ * ones; on the old code 2.1e-14 and 2.9e-12). */
+static void chain_structured_mm(int coordinates)
+{
+    const int links = 30;
+    int nref = 0, n = 0, states = 0, ref_states = 0;
+    eom_system *s = chain_build_units(links, 0.5, 1.0, 1000.0, 1.0);
+    eom_system_set_coordinates(s, coordinates);
+    double *ref = structured_eigenvalues(s, "chain_30 in metres", &nref, &ref_states);
+    eom_system_free(s);
+    s = chain_build_units(links, 0.5, 1.0, 1000.0, 1e3);
+    eom_system_set_coordinates(s, coordinates);
+    double *lambda = structured_eigenvalues(s, "chain_30 in mm", &n, &states);
+    eom_system_free(s);
+    CHECK_MSG(states == ref_states && states == 2 * links, "chain_30 in mm: %d states, %d in m",
+              states, ref_states);
+    if (ref && lambda && n == nref) {
+        double big = 0, dist[2 * 30 + 1];
+        for (int i = 0; i < nref; i++)
+            big = fmax(big, hypot(ref[2 * i], ref[2 * i + 1]));
+        CHECK(n <= 2 * links && !test_match_nearest(n, ref, lambda, dist, NULL));
+        for (int i = 0; i < n && n <= 2 * links; i++)
+            CHECK_MSG(dist[i] <= structured_tolerance(1.0) * big,
+                      "chain_30 in mm%s: root %.15g%+.15gi off by %.3g of the largest",
+                      coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "",
+                      ref[2 * i], ref[2 * i + 1], dist[i] / big);
+    }
+    free(ref);
+    free(lambda);
+}
+
 int main(void)
 {
     bicycle_turned();
     bicycle_units_sweep(EOM_COORDINATES_PHYSICAL);
     bicycle_units_sweep(EOM_COORDINATES_ORTHONORMAL);
+    for (int c = 0; c < 2; c++) {
+        bicycle_structured_units(c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
+        chain_structured_mm(c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL);
+    }
     /* physical states: from 1e10 on in either direction the old picks
      * cut the block's translation (docs/reliability.md finding 19) */
     const double L[] = {1.0, 1e6, 1e8, 1e-6, 1e-8, 1e10, 1e-10, 1e12, 1e-12, 1e100, 1e-100,

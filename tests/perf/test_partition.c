@@ -240,23 +240,59 @@ static void add_spring(eom_system *s, const char *name, int link1, int link2, do
     CHECK(eom_add_spring(s, &d) == EOM_OK);
 }
 
-/* The largest |X - Y| over X's largest entry. */
-static double rel_diff(const eom_result *a, const eom_result *b, eom_matrix which)
+/* perm[i] (ns) = the state of b named as a's state i; 1 when b's states
+ * are a's in some order.  The structured storage's N1 is weighted when the
+ * model's length is not 1 (docs/method.md "Weighted null space"), not
+ * orthonormal as the dense one's, and the physical picks' QR on its rows
+ * may take the same motions in another order (docs/reliability.md finding
+ * 20): the change of states is then the same up to that permutation, of
+ * A's and E's rows and columns and of Phi's columns. */
+static int state_perm(const eom_result *a, const eom_result *b, int *perm)
 {
-    int m, n, mb, nb;
+    int ns = eom_result_dimension(a, EOM_DIM_STATES);
+    if (ns != eom_result_dimension(b, EOM_DIM_STATES))
+        return 0;
+    for (int i = 0; i < ns; i++) {
+        perm[i] = -1;
+        for (int j = 0; j < ns && perm[i] < 0; j++)
+            if (strcmp(eom_result_state_name(a, i), eom_result_state_name(b, j)) == 0)
+                perm[i] = j;
+        if (perm[i] < 0)
+            return 0;
+    }
+    return 1;
+}
+
+/* Row or column i of a state-space matrix of a's in b's order: the states
+ * by perm, the rows after them (if any) as they are. */
+static int permuted(const int *perm, int ns, int i)
+{
+    return i < ns ? perm[i] : i;
+}
+
+/* The largest |X - Y P| over X's largest entry, P the states' permutation
+ * perm from b to a (Phi: its columns only). */
+static double rel_diff(const eom_result *a, const eom_result *b, eom_matrix which,
+                       const int *perm)
+{
+    int m, n, mb, nb, ns = eom_result_dimension(a, EOM_DIM_STATES);
     const double *x = eom_result_matrix(a, which, &m, &n);
     const double *y = eom_result_matrix(b, which, &mb, &nb);
     if (m != mb || n != nb)
         return INFINITY;
     double d = 0;
-    for (size_t i = 0; i < (size_t)m * n; i++)
-        d = fmax(d, fabs(x[i] - y[i]));
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < m; i++) {
+            int pi = which == EOM_PHI ? i : permuted(perm, ns, i);
+            d = fmax(d, fabs(x[pi + (size_t)permuted(perm, ns, j) * m] - y[i + (size_t)j * m]));
+        }
     return d / max_abs(m, n, x);
 }
 
 /* s on the structured path (taking the partitioning's route or not, as
- * route says) against the dense path: the same state names, A, E and Phi
- * to 1e-12 of each one's largest entry. */
+ * route says) against the dense path: the same state names (in an order
+ * of their own: state_perm), A, E and Phi to 1e-12 of each one's largest
+ * entry. */
 static void against_dense(eom_system *s, const char *what, int route)
 {
     eom_result *sp = NULL, *de = NULL;
@@ -267,14 +303,17 @@ static void against_dense(eom_system *s, const char *what, int route)
         return;
     CHECK_MSG(eomi_result_partitioned(sp) == route, "%s: the route %s", what,
               route ? "not taken" : "taken");
-    int ns = eom_result_dimension(sp, EOM_DIM_STATES), names = 1;
-    CHECK(ns == eom_result_dimension(de, EOM_DIM_STATES));
+    int ns = eom_result_dimension(sp, EOM_DIM_STATES), ordered = 1;
+    int *perm = malloc(sizeof *perm * ((size_t)ns + 1)), names = perm && state_perm(sp, de, perm);
     for (int i = 0; i < ns && names; i++)
-        names = strcmp(eom_result_state_name(sp, i), eom_result_state_name(de, i)) == 0;
-    double dA = rel_diff(de, sp, EOM_A), dE = rel_diff(de, sp, EOM_E),
-           dP = rel_diff(de, sp, EOM_PHI);
-    printf("%s: against the dense path |A| %.2g, |E| %.2g, |Phi| %.2g of their largest\n", what, dA,
-           dE, dP);
+        ordered &= perm[i] == i;
+    double dA = names ? rel_diff(de, sp, EOM_A, perm) : INFINITY,
+           dE = names ? rel_diff(de, sp, EOM_E, perm) : INFINITY,
+           dP = names ? rel_diff(de, sp, EOM_PHI, perm) : INFINITY;
+    free(perm);
+    printf("%s: against the dense path |A| %.2g, |E| %.2g, |Phi| %.2g of their largest (states "
+           "%s)\n",
+           what, dA, dE, dP, ordered ? "in the same order" : "in another order");
     CHECK_MSG(names && dA <= 1e-12 && dE <= 1e-12 && dP <= 1e-12,
               "%s: names %d, A %.3g, E %.3g, Phi %.3g", what, names, dA, dE, dP);
     eom_result_free(sp);
@@ -423,9 +462,10 @@ static void scaled(int n, double s, eomi_path path)
     eom_result *rb = NULL, *ru = NULL;
     CHECK(eomi_linearise_path(big, path, &rb) == EOM_OK);
     CHECK(eomi_linearise_path(unit, path, &ru) == EOM_OK);
-    int ns = rb ? eom_result_dimension(rb, EOM_DIM_STATES) : 0, names = ru != NULL;
-    for (int i = 0; i < ns && names; i++)
-        names = strcmp(eom_result_state_name(rb, i), eom_result_state_name(ru, i)) == 0;
+    /* the same states, in an order of their own (state_perm: the big
+     * chain's preload solve falls back on the dense path) */
+    int ns = rb ? eom_result_dimension(rb, EOM_DIM_STATES) : 0;
+    int *perm = malloc(sizeof *perm * ((size_t)ns + 1)), names = perm && ru && state_perm(rb, ru, perm);
     double err[3] = {0, 0, 0};
     const eom_matrix which[3] = {EOM_A, EOM_E, EOM_PHI};
     for (int w = 0; w < 3 && names; w++) {
@@ -436,13 +476,15 @@ static void scaled(int n, double s, eomi_path path)
         for (int j = 0; j < c; j++)
             for (int i = 0; i < m; i++) {
                 double f = which[w] != EOM_PHI && i >= n && i < 2 * n ? s : 1.0;
-                d = fmax(d, fabs(x[i + (size_t)j * m] / f - y[i + (size_t)j * m]));
+                int pi = which[w] == EOM_PHI ? i : permuted(perm, ns, i);
+                d = fmax(d, fabs(x[i + (size_t)j * m] / f - y[pi + (size_t)permuted(perm, ns, j) * m]));
             }
         err[w] = d / max_abs(m, c, y);
     }
     CHECK_MSG(names && err[0] <= RTOL && err[1] <= RTOL && err[2] <= RTOL,
               "chain_%d, masses and springs %g (%s path): names %d, A %.3g, E %.3g, Phi %.3g", n,
               s, path == EOMI_PATH_DENSE ? "dense" : "structured", names, err[0], err[1], err[2]);
+    free(perm);
     eom_result_free(rb);
     eom_result_free(ru);
     eom_system_free(big);
