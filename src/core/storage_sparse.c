@@ -635,6 +635,12 @@ typedef struct projector {
     const int *only; /* qJ's */
     int nonly;
     int *rot, nrot; /* the rows of only that N1's weights change (L != 1) */
+    /* the transposes the products read (rows_only): e's, or with L != 1
+     * their columns (A's rows) weighted by D / L, so that the projections
+     * of M, K and C get their rows of X weighted already (weighted) */
+    const la_sp *Kt, *Ct, *Mt;
+    la_sp Kw, Cw, Mw;
+    int weighted;
     int rows_only;
     int finite; /* every entry written to A and E so far is finite */
     la_sp Vt; /* V's transpose (rows_only); K's, C's and M's are e's (sKt, ...) */
@@ -643,6 +649,9 @@ typedef struct projector {
 static void projector_free(const eomi_allocator *al, projector *pr)
 {
     eomi_free(al, pr->rot);
+    la_sp_free(al, &pr->Kw);
+    la_sp_free(al, &pr->Cw);
+    la_sp_free(al, &pr->Mw);
     la_sp_free(al, &pr->Vt);
 }
 
@@ -651,8 +660,20 @@ static int sp_zero(const la_sp *A)
     return A->p[A->n] == 0;
 }
 
+/* B = At with its columns r (the rows of A) times D / L's weights. */
+static int weighted_columns(const eomi_allocator *al, const eomi_eqs *e, const la_sp *At, la_sp *B)
+{
+    double w[6];
+    row_weights(e->null_len, WEIGH_N1, w);
+    int st = la_sp_copy(al, At, B);
+    for (int r = 0; !st && r < B->n; r++)
+        for (la_index k = B->p[r]; k < B->p[r + 1]; k++)
+            B->x[k] *= w[r % 6];
+    return st;
+}
+
 /* K's, C's and M's transposes go to e (freed with it): coordinates_sparse.c
- * reads them again. */
+ * reads them again (unweighted). */
 static int projector_init(const eomi_allocator *al, eomi_eqs *e, projector *pr)
 {
     memset(pr, 0, sizeof *pr);
@@ -671,6 +692,18 @@ static int projector_init(const eomi_allocator *al, eomi_eqs *e, projector *pr)
         (la_sp_transpose(al, &e->sV, &pr->Vt) || la_sp_transpose(al, &e->sK, &e->sKt) ||
          la_sp_transpose(al, &e->sC, &e->sCt) || la_sp_transpose(al, &e->sM, &e->sMt)))
         return EOM_ERR_NOMEM;
+    pr->Kt = &e->sKt;
+    pr->Ct = &e->sCt;
+    pr->Mt = &e->sMt;
+    if (!pr->rows_only || e->null_len == 1.0)
+        return EOM_OK;
+    if (weighted_columns(al, e, &e->sKt, &pr->Kw) || weighted_columns(al, e, &e->sCt, &pr->Cw) ||
+        weighted_columns(al, e, &e->sMt, &pr->Mw))
+        return EOM_ERR_NOMEM;
+    pr->Kt = &pr->Kw;
+    pr->Ct = &pr->Cw;
+    pr->Mt = &pr->Mw;
+    pr->weighted = 1;
     return EOM_OK;
 }
 
@@ -685,21 +718,24 @@ static void product(const eomi_eqs *e, const projector *pr, const la_sp *A, cons
 }
 
 /* dst (ld) = alpha B^T X for the left basis B = N1 (level 1) or N2
- * (level 2); X (n6 x ncols) may be overwritten.  Where B is N1 the rows
- * of Q^T X are written to dst straight from the reflection. */
+ * (level 2); X (n6 x ncols) may be overwritten, and comes with its rows
+ * weighted already when ready (pr->weighted's products).  Where B is N1
+ * the rows of Q^T X are written to dst straight from the reflection. */
 static int left_project(const eomi_allocator *al, const eomi_eqs *e, projector *pr, int level,
-                        int ncols, double *X, double alpha, double *dst, int ld)
+                        int ncols, double *X, int ready, double alpha, double *dst, int ld)
 {
     int n6 = e->n6, q = e->nrow[ROWS_CONSTRAINT], off = q, rows = e->k1;
     /* N1^T X = N1w^T (D X / L), or for the kinematic rows N1w^T (L D^-1 X) */
     int kind = level == 1 ? WEIGH_N1_INV : WEIGH_N1;
     if (level == 1 || e->n2_alias) {
-        weigh_listed(pr->rot, pr->nrot, kind == WEIGH_N1 ? 1.0 / e->null_len : e->null_len,
-                     ncols, X, n6);
+        if (!ready)
+            weigh_listed(pr->rot, pr->nrot, kind == WEIGH_N1 ? 1.0 / e->null_len : e->null_len,
+                         ncols, X, n6);
         return la_sqr_qt_rows(&e->qJ, ncols, X, n6, q, e->k1, alpha, dst, ld, pr->only,
                               pr->nonly, &pr->finite);
     }
-    weigh_rows(e, kind, ncols, X, n6);
+    if (!ready)
+        weigh_rows(e, kind, ncols, X, n6);
     int st = la_sqr_qmult(&e->qJ, 'T', ncols, X, n6);
     if (!st && level == 2 && !e->n2_alias) {
         st = la_qr_apply_qt(al, &e->fN, ncols, X + q, n6);
@@ -833,12 +869,12 @@ static void block_columns(const eomi_eqs *e, const projector *pr, const bases *b
         return;
     }
     if (Rw)
-        product(e, pr, kind == COLS_KC ? &e->sC : &e->sM, kind == COLS_KC ? &e->sCt : &e->sMt,
+        product(e, pr, kind == COLS_KC ? &e->sC : &e->sM, kind == COLS_KC ? pr->Ct : pr->Mt,
                 nc, Rw, 0.0, X);
     else if (!(kind == COLS_KC && part0))
         memset(X, 0, len * sizeof *X);
     if (kind == COLS_KC && part0)
-        product(e, pr, &e->sK, &e->sKt, nc, N1, Rw ? 1.0 : 0.0, X);
+        product(e, pr, &e->sK, pr->Kt, nc, N1, Rw ? 1.0 : 0.0, X);
 }
 
 /* Phi = [N1 0] (n6 x ns) in N1's own storage, which has room for it
@@ -917,6 +953,7 @@ static int project_blocks(const eomi_allocator *al, const eomi_eqs *e, projector
                 int nc = hi - j0 < PROJECT_BLOCK ? hi - j0 : PROJECT_BLOCK;
                 block_columns(e, pr, b, kind, j0, nc, X);
                 int st = left_project(al, e, pr, kind == COLS_V ? 1 : 2, nc, X,
+                                      kind != COLS_V && pr->weighted,
                                       kind == COLS_M ? 1.0 : -1.0, dst + (size_t)j0 * nl, nl);
                 if (st)
                     return st;
@@ -951,9 +988,9 @@ static int assemble_sparse(const eomi_allocator *al, eomi_eqs *e, bases *b, cons
     for (int i = 0; i < nin + nx; i++) {
         memcpy(X, Fr + (size_t)i * n6, (size_t)n6 * sizeof(double));
         memcpy(X + n6, Fu + (size_t)i * n6, (size_t)n6 * sizeof(double));
-        if ((st = left_project(al, e, &pr, 2, 1, X, -1.0, ss->E + k1 + (size_t)(nr + i) * nl,
+        if ((st = left_project(al, e, &pr, 2, 1, X, 0, -1.0, ss->E + k1 + (size_t)(nr + i) * nl,
                                nl)) ||
-            (st = left_project(al, e, &pr, 2, 1, X + n6, 1.0,
+            (st = left_project(al, e, &pr, 2, 1, X + n6, 0, 1.0,
                                ss->A + k1 + (size_t)(nr + i) * nl, nl)))
             goto done;
         if (i >= nin)

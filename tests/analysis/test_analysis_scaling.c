@@ -341,6 +341,34 @@ static double lowest_pencil_root(const eom_result *res, double *im, double *boun
     return best;
 }
 
+/* The chain's lowest natural frequency from its closed form (tests/perf/
+ * test_partition.c's: M' = m Jz^T Jz + (m l^2 / 12) I, K' = k tridiag(-1,
+ * 2, -1) with its last diagonal entry k, in the link rotations): the
+ * largest mu of M' v = mu K' v (K' well conditioned: dsygv's Cholesky is
+ * of it), omega = 1 / sqrt(mu). */
+static double chain_lowest_omega(int n, double l, double m, double k)
+{
+    double *M = calloc((size_t)n * n, sizeof *M), *K = calloc((size_t)n * n, sizeof *K);
+    double *w = malloc(sizeof *w * (size_t)n), omega = NAN;
+    for (int i = 0; M && K && w && i < n; i++) {
+        for (int j = 0; j < n; j++) { /* (Jz^T Jz)_ij = sum_r Jz_ri Jz_rj */
+            double s = 0;
+            for (int r = i > j ? i : j; r < n; r++)
+                s += (r == i ? l / 2 : l) * (r == j ? l / 2 : l);
+            M[i + (size_t)j * n] = m * s + (i == j ? m * l * l / 12 : 0.0);
+        }
+        K[i + (size_t)i * n] = i == n - 1 ? k : 2 * k;
+        if (i > 0)
+            K[i + (size_t)(i - 1) * n] = K[i - 1 + (size_t)i * n] = -k;
+    }
+    if (M && K && w && LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', n, M, n, K, n, w) == 0)
+        omega = 1.0 / sqrt(w[n - 1]);
+    free(M);
+    free(K);
+    free(w);
+    return omega;
+}
+
 static void test_chain(int which)
 {
     eom_system *s = chain_build(640, 0.5, 1.0, 1000.0);
@@ -365,13 +393,24 @@ static void test_chain(int which)
          * conditioned (bound 7.6e-12) but the mass matrix is not, and the
          * explicit A's round-off is the larger: its own bound (5e-7) is
          * added (docs/analysis.md, known limit). */
-        double tol = 4.0 * bound;
-        if (which == EOM_COORDINATES_PHYSICAL)
-            tol += 4.0 * eom_analysis_eigen_property(an, EOM_EIGEN_ERROR_BOUND)[0];
+        /* Since docs/reliability.md finding 20 the structured path's N1 is
+         * weighted (chain_640's length 128), and the orthonormal pencil is
+         * well conditioned too (dggevx's bound 1.95e-12, its root the
+         * closed form's to 1e-11): the explicit A's bound is added in both
+         * states, and the closed form below bounds the analysis' own
+         * error. */
+        double tol = 4.0 * bound + 4.0 * eom_analysis_eigen_property(an, EOM_EIGEN_ERROR_BOUND)[0];
         CHECK_MSG(fabs(hypot(l[0], l[1]) - r) <= tol && fabs(l[1] - im) <= tol,
                   "chain: lowest root %.10g%+.10gi, dggevx %.10g (bound %.3g)", l[0], l[1], r,
                   bound);
         CHECK_CLOSE(l[1], 5.42e-4, 1e-3, 0.0);
+        /* the closed form: 5.42054211123e-4; measured 9.5e-6 relative off
+         * in orthonormal states and 2.0e-6 in physical ones (unweighted:
+         * 1.0e-5 and 4.7e-5) */
+        double omega = chain_lowest_omega(640, 0.5, 1.0, 1000.0);
+        CHECK_MSG(fabs(hypot(l[0], l[1]) - omega) <= 2e-5 * omega,
+                  "chain: lowest root %.12g%+.12gi, the closed form's %.12g (%.3g relative)", l[0],
+                  l[1], omega, fabs(hypot(l[0], l[1]) - omega) / omega);
     }
     eom_analysis_free(an);
     eom_result_free(res);
