@@ -769,8 +769,8 @@ static void sparse_mul_V(const eomi_eqs *e, int ncols, const double *X, double *
 }
 
 /* W = D Z, Z the minimum-norm solution of (S J D) Z = S B: a solution of
- * J W = B, the minimum-norm one in the metric of D^-1, in which N1w is
- * orthonormal (with L = 1 the plain minimum-norm one). */
+ * J W = B, the minimum-norm one in the metric |D^-1 x|, in which N1 is
+ * orthonormal up to the factor L (with L = 1 the plain minimum-norm one). */
 static int sparse_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncols,
                             const double *B, int ldb, double *W, int ldw)
 {
