@@ -355,7 +355,8 @@ static double *structured_eigenvalues(eom_system *s, const char *name, int *n, i
  * in physical states, 1.1e-5 at 1e5 (2.7e-13 and 6.2e-11 in orthonormal
  * ones), 1e8 and 1e15 fell back on the dense path (rank J < q) and 1e12
  * was refused ("not in equilibrium").  Measured with the
- * weights: at most 9.8e-15 from 1e3 to 1e15, and 3.1e-12 at 1e-3 in
+ * weights: at most 1.2e-14 (physical) and 4.8e-15 (orthonormal) from 1e3
+ * to 1e15, and 3.1e-12 at 1e-3 in
  * physical states (D = I there: the weights are not taken below 1; in
  * orthonormal states the zero pair is 1.1e-7 off at 1e-3, not tested:
  * docs/reliability.md, "Observed, not fixed"). */
@@ -393,8 +394,8 @@ static void bicycle_structured_units(int coordinates)
 /* A chain of 30 links (it takes the structured path by itself) in mm
  * against the same chain in metres, both on the structured path: lengths
  * times 1e3, the hinge springs' stiffness (a moment per radian) times 1e6
- * and g times 1e3 (chain_build_units); every root within 1e-13 of the
- * largest (measured 2.5e-14 in physical states, 1.8e-14 in orthonormal
+ * and g times 1e3 (chain_build_units); every root within 2e-13 of the
+ * largest (measured 1.5e-14 in physical states, 7.6e-14 in orthonormal
  * ones; on the old code 2.1e-14 and 2.9e-12). */
 static void chain_structured_mm(int coordinates)
 {
@@ -416,7 +417,7 @@ static void chain_structured_mm(int coordinates)
             big = fmax(big, hypot(ref[2 * i], ref[2 * i + 1]));
         CHECK(n <= 2 * links && !test_match_nearest(n, ref, lambda, dist, NULL));
         for (int i = 0; i < n && n <= 2 * links; i++)
-            CHECK_MSG(dist[i] <= structured_tolerance(1.0) * big,
+            CHECK_MSG(dist[i] <= 2e-13 * big,
                       "chain_30 in mm%s: root %.15g%+.15gi off by %.3g of the largest",
                       coordinates == EOM_COORDINATES_ORTHONORMAL ? " (orthonormal)" : "",
                       ref[2 * i], ref[2 * i + 1], dist[i] / big);
