@@ -393,7 +393,7 @@ static void test_chain(int which)
          * conditioned (bound 7.6e-12) but the mass matrix is not, and the
          * explicit A's round-off is the larger: its own bound (5e-7) is
          * added (docs/analysis.md, known limit). */
-        /* Since docs/reliability.md finding 20 the structured path's N1 is
+        /* Since docs/reliability.md finding 23 the structured path's N1 is
          * weighted (chain_640's length 128), and the orthonormal pencil is
          * well conditioned too (dggevx's bound 1.95e-12, its root the
          * closed form's to 1e-11): the explicit A's bound is added in both

@@ -319,7 +319,7 @@ static void welded_units(double L)
     eom_system_free(s);
 }
 
-/* ---- the structured storage (docs/reliability.md finding 20) ---- */
+/* ---- the structured storage (docs/reliability.md finding 23) ---- */
 
 /* The eigenvalues (*n of them, malloc'd) of s linearised on the
  * structured path (forced, and checked to be the path that made it), or

@@ -245,7 +245,7 @@ static void add_spring(eom_system *s, const char *name, int link1, int link2, do
  * model's length is not 1 (docs/method.md "Weighted null space"), not
  * orthonormal as the dense one's, and the physical picks' QR on its rows
  * may take the same motions in another order (docs/reliability.md finding
- * 20): the change of states is then the same up to that permutation, of
+ * 23): the change of states is then the same up to that permutation, of
  * A's and E's rows and columns and of Phi's columns. */
 static int state_perm(const eom_result *a, const eom_result *b, int *perm)
 {
