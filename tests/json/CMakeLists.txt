@@ -22,3 +22,8 @@ target_compile_definitions(json_item_order PRIVATE
 eom_add_test(json_split_body test_split_body.c PkgConfig::CJSON)
 target_compile_definitions(json_split_body PRIVATE
   EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")
+# Every example model written another way that must keep its eigenvalues:
+# constraints repeated, elastic items split, mirrored, moved, neutral items.
+eom_add_test(json_equivalent_models test_equivalent_models.c PkgConfig::CJSON)
+target_compile_definitions(json_equivalent_models PRIVATE
+  EOM_EXAMPLE_MODELS="${PROJECT_SOURCE_DIR}/examples/models")

@@ -1,0 +1,447 @@
+/* Models that are the same system written another way must have the same
+ * eigenvalues: every model of examples/models, in both states, changed in
+ * five ways that cannot move its roots, compared with the file as written
+ * (variant_compare).
+ *  1. A constraint written twice: every link, rigid_point with forces or
+ *     moments and nh_point repeated under a new name.  The redundancy
+ *     warning must name both, and the pair's preloads must sum to the
+ *     original's (the tangent terms are linear in the preload).
+ *  2. An elastic item split into two halves on the same line: a spring's
+ *     stiffness, damping, inertance and given preload, a flex_point's
+ *     stiffness and damping, a load's force and moment, a weight's g, a
+ *     beam's stiffness.
+ *  3. The mirror image through the plane y = 0: points, axes and
+ *     velocities P x (P = diag(1, -1, 1)), angular velocities and moments
+ *     -P w (pseudovectors), inertia P I P (the xy and yz products change
+ *     sign), a given twist preload (a moment about the mirrored line)
+ *     negated.  A handedness error in a cross product would show here.
+ *  4. The origin moved: every point + c, c ten times the model's extent
+ *     along a skew direction.
+ *  5. Neutral items added: a spring of no stiffness and no damping, a
+ *     sensor, an actuator.
+ * A model whose preloads are indeterminate (the warning "some preloads
+ * cannot be found uniquely") has a minimum-norm best guess that a
+ * repeated or split item takes part in: for those the status and the
+ * eigenvalue count only are compared (as in test_split_body.c).
+ * Measured worst differences: see docs/reliability.md ("Equivalent
+ * models") and the numbers this test prints.
+ */
+#include <cjson/cJSON.h>
+#include <stdio.h>
+
+#include "dir_files.h"
+#include "test_util.h"
+#include "variant_compare.h"
+
+#define INDETERMINATE "some preloads cannot be found uniquely"
+#define REDUNDANT "redundant constraints"
+
+/* f v + add for a number (exact when f is a power of two and add 0) or an
+ * expression string. */
+static cJSON *affine(const cJSON *v, double f, double add)
+{
+    if (cJSON_IsNumber(v))
+        return cJSON_CreateNumber(f * v->valuedouble + add);
+    if (!cJSON_IsString(v))
+        return cJSON_Duplicate(v, 1);
+    size_t len = strlen(v->valuestring) + 64;
+    char *e = malloc(len);
+    cJSON *out = NULL;
+    if (e) {
+        snprintf(e, len, "(%.17g)*(%s)+(%.17g)", f, v->valuestring, add);
+        out = cJSON_CreateString(e);
+        free(e);
+    }
+    return out;
+}
+
+/* Field key of item mapped in place: a scalar (comp ignored), or the
+ * components of a vector whose bit is set in mask, each by f v + add[j]. */
+static void map_field(cJSON *item, const char *key, int mask, double f, const double add[3])
+{
+    cJSON *v = cJSON_GetObjectItem(item, key);
+    if (!v)
+        return;
+    if (!cJSON_IsArray(v)) {
+        cJSON_ReplaceItemInObject(item, key, affine(v, f, add[0]));
+        return;
+    }
+    cJSON *out = cJSON_CreateArray();
+    int j = 0;
+    for (cJSON *e = v->child; out && e; e = e->next, j++)
+        cJSON_AddItemToArray(out, mask >> j & 1 ? affine(e, f, add[j < 3 ? j : 0])
+                                                : cJSON_Duplicate(e, 1));
+    cJSON_ReplaceItemInObject(item, key, out);
+}
+
+static const double no_shift[3] = {0, 0, 0};
+
+static void halve(cJSON *item, const char *key)
+{
+    map_field(item, key, 7, 0.5, no_shift);
+}
+
+static int is_type(const cJSON *item, const char *type)
+{
+    const cJSON *t = cJSON_GetObjectItem(item, "type");
+    return cJSON_IsString(t) && strcmp(t->valuestring, type) == 0;
+}
+
+/* A number field, unset if absent or an expression. */
+static double number(const cJSON *item, const char *key, double unset)
+{
+    const cJSON *v = cJSON_GetObjectItem(item, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : unset;
+}
+
+/* The item's name, given one (item<index>) when it has none. */
+static const char *ensure_name(cJSON *item, int index)
+{
+    const cJSON *n = cJSON_GetObjectItem(item, "name");
+    if (!cJSON_IsString(n)) {
+        char name[64];
+        snprintf(name, sizeof name, "item%d", index);
+        cJSON_DeleteItemFromObject(item, "name");
+        n = cJSON_AddStringToObject(item, "name", name);
+    }
+    return n->valuestring;
+}
+
+/* A copy of item named "<name> twin", added to items. */
+static cJSON *add_twin(cJSON *items, cJSON *item, int index)
+{
+    char name[512];
+    snprintf(name, sizeof name, "%s twin", ensure_name(item, index));
+    cJSON *twin = cJSON_Duplicate(item, 1);
+    cJSON_ReplaceItemInObject(twin, "name", cJSON_CreateString(name));
+    cJSON_AddItemToArray(items, twin);
+    return twin;
+}
+
+/* What a sweep does to the k-th item it applies to (0: not one of its
+ * items) or, for a whole-model sweep, to the model (k = 0 only). */
+typedef int (*change_fn)(cJSON *root, cJSON *items, cJSON *item, int index);
+
+/* The model text changed by the k-th application of change (NULL when
+ * there are fewer; cJSON's, malloc'd); *what: the item's name. */
+static char *changed(const char *text, change_fn change, int k, char *what, size_t size,
+                     int *index)
+{
+    char *out = NULL;
+    for (int i = 0, seen = 0; !out; i++) {
+        cJSON *root = cJSON_Parse(text), *items = cJSON_GetObjectItem(root, "items");
+        cJSON *it = cJSON_GetArrayItem(items, i);
+        if (!it) {
+            cJSON_Delete(root);
+            break;
+        }
+        if (change(root, items, it, i) && seen++ == k) {
+            const cJSON *name = cJSON_GetObjectItem(it, "name");
+            snprintf(what, size, "%s", cJSON_IsString(name) ? name->valuestring : "(model)");
+            out = cJSON_PrintUnformatted(root);
+            *index = i;
+        }
+        cJSON_Delete(root);
+    }
+    return out;
+}
+
+/* ---- 1. a constraint written twice ----------------------------------- */
+
+static int duplicate_constraint(cJSON *root, cJSON *items, cJSON *item, int index)
+{
+    (void)root;
+    int point = is_type(item, "rigid_point");
+    if (!(point || is_type(item, "link") || is_type(item, "nh_point")))
+        return 0;
+    if (point && number(item, "forces", 1) + number(item, "moments", 1) <= 0)
+        return 0;
+    add_twin(items, item, index);
+    return 1;
+}
+
+/* ---- 2. an elastic item split in halves ------------------------------ */
+
+static int split_elastic(cJSON *root, cJSON *items, cJSON *item, int index)
+{
+    (void)root;
+    static const char *fields[] = {"stiffness", "damping", "inertia", "preload",
+                                   "force", "moment", "g"};
+    if (!(is_type(item, "spring") || is_type(item, "flex_point") || is_type(item, "load") ||
+          is_type(item, "weight") || is_type(item, "beam")))
+        return 0;
+    if (is_type(item, "weight") && !cJSON_GetObjectItem(item, "g"))
+        cJSON_AddNumberToObject(item, "g", 9.81);
+    for (size_t f = 0; f < sizeof fields / sizeof *fields; f++)
+        halve(item, fields[f]);
+    add_twin(items, item, index);
+    return 1;
+}
+
+/* ---- 3. the mirror image through y = 0 ------------------------------- */
+
+/* Applied to every item (the whole model: index 0 reports it). */
+static int mirror_item(cJSON *item)
+{
+    static const char *polar[] = {"location", "location1", "location2", "location3",
+                                  "velocity", "axis",      "rolling_axis", "force"};
+    for (size_t f = 0; f < sizeof polar / sizeof *polar; f++)
+        map_field(item, polar[f], 2, -1, no_shift);
+    /* pseudovectors: -P w negates x and z */
+    map_field(item, "angular_velocity", 5, -1, no_shift);
+    map_field(item, "moment", 5, -1, no_shift);
+    /* P I P: the xy and yz products change sign, zx keeps it */
+    map_field(item, "productsofinertia", 3, -1, no_shift);
+    if (is_type(item, "weight") && cJSON_IsArray(cJSON_GetObjectItem(item, "g")))
+        map_field(item, "g", 2, -1, no_shift);
+    /* a twist preload is a moment about the (mirrored) line */
+    if (number(item, "twist", 0) != 0)
+        map_field(item, "preload", 1, -1, no_shift);
+    return 1;
+}
+
+static int each_item(cJSON *items, int (*fn)(cJSON *))
+{
+    for (cJSON *it = items->child; it; it = it->next)
+        fn(it);
+    return 1;
+}
+
+static int mirror(cJSON *root, cJSON *items, cJSON *item, int index)
+{
+    (void)root, (void)item;
+    return index == 0 && each_item(items, mirror_item);
+}
+
+/* ---- 4. the origin moved --------------------------------------------- */
+
+static const char *points[] = {"location", "location1", "location2", "location3"};
+
+/* The largest coordinate of any point of the model (1 when all are 0). */
+static double extent(const cJSON *items)
+{
+    double big = 0;
+    for (const cJSON *it = items->child; it; it = it->next)
+        for (size_t f = 0; f < sizeof points / sizeof *points; f++) {
+            const cJSON *v = cJSON_GetObjectItem(it, points[f]);
+            for (const cJSON *e = v ? v->child : NULL; e; e = e->next)
+                big = fmax(big, cJSON_IsNumber(e) ? fabs(e->valuedouble) : 0);
+        }
+    return big > 0 ? big : 1;
+}
+
+static int shift(cJSON *root, cJSON *items, cJSON *item, int index)
+{
+    (void)root, (void)item;
+    if (index != 0)
+        return 0;
+    /* ten extents along a skew direction (not a power of two: the sums round) */
+    double ext = 10 * extent(items), c[3] = {0.8 * ext, -0.5 * ext, 0.33 * ext};
+    for (cJSON *it = items->child; it; it = it->next)
+        for (size_t f = 0; f < sizeof points / sizeof *points; f++)
+            map_field(it, points[f], 7, 1, c);
+    return 1;
+}
+
+/* ---- 5. neutral items ------------------------------------------------ */
+
+/* A two-point item of type between the model's first body and its second
+ * (or ground), from the first's mass centre to a point beside it. */
+static cJSON *between_bodies(cJSON *items, const char *type)
+{
+    const char *b[2] = {NULL, "ground"};
+    double p[3] = {0, 0, 0};
+    int nb = 0;
+    for (cJSON *it = items->child; it && nb < 2; it = it->next)
+        if (is_type(it, "body")) {
+            const cJSON *loc = cJSON_GetObjectItem(it, "location");
+            for (int j = 0; nb == 0 && j < 3 && cJSON_IsArray(loc); j++) {
+                const cJSON *e = cJSON_GetArrayItem(loc, j);
+                p[j] = cJSON_IsNumber(e) ? e->valuedouble : 0;
+            }
+            b[nb++] = cJSON_GetObjectItem(it, "name")->valuestring;
+        }
+    double ext = extent(items), q[3] = {p[0] + 0.3 * ext, p[1] + 0.2 * ext, p[2] + 0.1 * ext};
+    cJSON *n = cJSON_CreateObject();
+    cJSON_AddStringToObject(n, "type", type);
+    cJSON_AddStringToObject(n, "name", "neutral");
+    cJSON_AddStringToObject(n, "body1", b[0]);
+    cJSON_AddStringToObject(n, "body2", b[1]);
+    cJSON_AddItemToObject(n, "location1", cJSON_CreateDoubleArray(p, 3));
+    cJSON_AddItemToObject(n, "location2", cJSON_CreateDoubleArray(q, 3));
+    cJSON_AddItemToArray(items, n);
+    return n;
+}
+
+static int neutral(cJSON *root, cJSON *items, cJSON *item, int index)
+{
+    (void)root, (void)item;
+    static const char *types[] = {"spring", "sensor", "actuator"};
+    if (index >= 3)
+        return 0;
+    between_bodies(items, types[index]);
+    return 1;
+}
+
+/* ---- the sweeps ------------------------------------------------------ */
+
+typedef struct sweep {
+    const char *name;
+    change_fn change;
+    double tol;
+    int compared, loose;
+    double worst, worst_preload;
+} sweep;
+
+/* A model text loaded, built and linearised in physical states (r NULL
+ * when it fails). */
+typedef struct linearised {
+    eom_json_model *model;
+    eom_system *s;
+    eom_result *r;
+} linearised;
+
+static linearised linearise_text(const char *text, const char *name)
+{
+    linearised l = {eom_json_model_create(), NULL, NULL};
+    if (!eom_json_model_load_string(l.model, text, name, 0) &&
+        !eom_json_model_build(l.model, &l.s) &&
+        eom_system_set_coordinates(l.s, EOM_COORDINATES_PHYSICAL) == EOM_OK &&
+        eom_linearise(l.s, &l.r) != EOM_OK)
+        l.r = NULL;
+    return l;
+}
+
+static void linearised_free(linearised *l)
+{
+    eom_result_free(l->r);
+    eom_system_free(l->s);
+    eom_json_model_free(l->model);
+}
+
+/* The preload of item index (the model's items become the system's in
+ * their order), checked to carry the item's name; NULL when it has none. */
+static const eom_preload *preload_of(const eom_result *r, int index, const char *name)
+{
+    for (int i = 0; r && i < eom_result_preload_count(r); i++) {
+        const eom_preload *p = eom_result_preload(r, i);
+        if (p->item == index) {
+            CHECK_MSG(strcmp(p->name, name) == 0, "item %d: preload of '%s', not '%s'", index,
+                      p->name, name);
+            return p;
+        }
+    }
+    return NULL;
+}
+
+/* The largest preload value of r (1 when all are 0). */
+static double largest_preload(const eom_result *r)
+{
+    double big = 0;
+    for (int i = 0; r && i < eom_result_preload_count(r); i++)
+        for (int j = 0; j < eom_result_preload(r, i)->count; j++)
+            big = fmax(big, fabs(eom_result_preload(r, i)->values[j]));
+    return big > 0 ? big : 1;
+}
+
+/* The repeated constraint item (named item, its twin last in variant):
+ * the redundancy warning names both (unless the list is cut short), and,
+ * when the model's preloads are determinate, the pair's preloads sum to
+ * those of the model with the twin taken out; the largest difference,
+ * relative to the largest preload. */
+static double check_twins(const char *file, const char *variant, const char *item, int index,
+                          int determinate)
+{
+    char twin[600], name[800];
+    snprintf(twin, sizeof twin, "%s twin", item);
+    snprintf(name, sizeof name, "%s, %s repeated", file, item);
+    cJSON *root = cJSON_Parse(variant), *items = cJSON_GetObjectItem(root, "items");
+    int last = cJSON_GetArraySize(items) - 1;
+    cJSON_DeleteItemFromArray(items, last);
+    char *single = cJSON_PrintUnformatted(root);
+    cJSON_Delete(root);
+    linearised one = linearise_text(single, name), two = linearise_text(variant, name);
+    free(single);
+    const char *warning = NULL;
+    for (int i = 0; two.s && i < eom_warning_count(two.s); i++)
+        if (strncmp(eom_warning(two.s, i), REDUNDANT, strlen(REDUNDANT)) == 0)
+            warning = eom_warning(two.s, i);
+    CHECK_MSG(warning != NULL, "%s: no redundancy warning", name);
+    if (warning && !strstr(warning, " more"))
+        CHECK_MSG(strstr(warning, twin) && strstr(warning, item), "%s: the warning '%s'", name,
+                  warning);
+    const eom_preload *p = preload_of(one.r, index, item), *p1 = preload_of(two.r, index, item),
+                      *p2 = preload_of(two.r, last, twin);
+    double worst = 0, big = largest_preload(one.r);
+    /* all three, or none (an nh_point carries no preload) */
+    CHECK_MSG(p ? p1 && p2 && p->count == p1->count && p->count == p2->count : !p1 && !p2,
+              "%s: the preloads", name);
+    for (int j = 0; determinate && p && p1 && p2 && j < p->count; j++) {
+        double d = fabs(p1->values[j] + p2->values[j] - p->values[j]) / big;
+        worst = fmax(worst, d);
+        CHECK_MSG(d <= 1e-12, "%s: preload %d sums to %.15g, %.15g alone (%.3g)", name, j,
+                  p1->values[j] + p2->values[j], p->values[j], d);
+    }
+    linearised_free(&one);
+    linearised_free(&two);
+    return worst;
+}
+
+static void run(sweep *sw, const char *file, const char *text)
+{
+    for (int c = 0; c < 2; c++) {
+        int coords = c ? EOM_COORDINATES_ORTHONORMAL : EOM_COORDINATES_PHYSICAL;
+        variant_eigs ref = variant_eigenvalues(text, file, coords, INDETERMINATE);
+        char what[256], name[800];
+        for (int k = 0; k < 200; k++) {
+            int index = -1;
+            char *variant = changed(text, sw->change, k, what, sizeof what, &index);
+            if (!variant)
+                break;
+            snprintf(name, sizeof name, "%s: %s, %s%s", sw->name, file, what,
+                     c ? " (orthonormal)" : "");
+            variant_eigs v = variant_eigenvalues(variant, name, coords, NULL);
+            int loose = ref.warned && sw->change != mirror && sw->change != shift;
+            double d = variant_compare(name, &ref, &v, loose ? INFINITY : sw->tol);
+            sw->worst = loose ? sw->worst : fmax(sw->worst, d);
+            loose ? sw->loose++ : sw->compared++;
+            if (sw->change == duplicate_constraint && !c)
+                sw->worst_preload =
+                    fmax(sw->worst_preload, check_twins(file, variant, what, index, !ref.warned));
+            free(v.lambda);
+            free(variant);
+        }
+        free(ref.lambda);
+    }
+}
+
+int main(void)
+{
+    char *names[256], path[4096];
+    int count = test_dir_files(EOM_EXAMPLE_MODELS, ".json", names, 256);
+    sweep sweeps[] = {
+        {"constraint repeated", duplicate_constraint, 1e-12, 0, 0, 0, 0},
+        {"elastic item split", split_elastic, 1e-12, 0, 0, 0, 0},
+        {"mirror image", mirror, 1e-12, 0, 0, 0, 0},
+        {"origin moved", shift, 1e-12, 0, 0, 0, 0},
+        {"neutral item", neutral, 1e-12, 0, 0, 0, 0},
+    };
+    int ns = (int)(sizeof sweeps / sizeof *sweeps);
+    CHECK_MSG(count >= 30, "%d example models", count);
+    for (int f = 0; f < count; f++) {
+        snprintf(path, sizeof path, "%s/%s", EOM_EXAMPLE_MODELS, names[f]);
+        char *text = test_read_file(path, NULL);
+        CHECK_MSG(text != NULL, "%s: cannot be read", path);
+        for (int s = 0; text && s < ns; s++)
+            run(&sweeps[s], names[f], text);
+        free(text);
+    }
+    test_dir_files_free(names, count);
+    for (int s = 0; s < ns; s++)
+        printf("%s: %d variants compared, %d by status and count only; worst %.3g of the "
+               "largest\n",
+               sweeps[s].name, sweeps[s].compared, sweeps[s].loose, sweeps[s].worst);
+    printf("repeated constraints' preloads: worst sum %.3g of the largest preload\n",
+           sweeps[0].worst_preload);
+    return test_summary("json_equivalent_models");
+}
