@@ -118,12 +118,19 @@ static cJSON *add_twin(cJSON *items, cJSON *item, int index)
     return twin;
 }
 
-/* What a sweep does to the k-th item it applies to (0: not one of its
- * items) or, for a whole-model sweep, to the model (k = 0 only). */
-typedef int (*change_fn)(cJSON *root, cJSON *items, cJSON *item, int index);
+/* What a sweep does to item index of the model, a fresh copy of it: what
+ * it did, named (NULL: nothing, not one of its items).  A whole-model
+ * change is applied once per index it knows (a plane, an added item). */
+typedef const char *(*change_fn)(cJSON *items, cJSON *item, int index);
 
-/* The model text changed by the k-th application of change (NULL when
- * there are fewer; cJSON's, malloc'd); *what: the item's name. */
+static const char *item_name(const cJSON *item)
+{
+    const cJSON *n = cJSON_GetObjectItem(item, "name");
+    return cJSON_IsString(n) ? n->valuestring : "(unnamed)";
+}
+
+/* The model text changed by the k-th change that applies (NULL when there
+ * are fewer; cJSON's, malloc'd); what: that change, index: the item. */
 static char *changed(const char *text, change_fn change, int k, char *what, size_t size,
                      int *index)
 {
@@ -131,86 +138,93 @@ static char *changed(const char *text, change_fn change, int k, char *what, size
     for (int i = 0, seen = 0; !out; i++) {
         cJSON *root = cJSON_Parse(text), *items = cJSON_GetObjectItem(root, "items");
         cJSON *it = cJSON_GetArrayItem(items, i);
-        if (!it) {
-            cJSON_Delete(root);
-            break;
-        }
-        if (change(root, items, it, i) && seen++ == k) {
-            const cJSON *name = cJSON_GetObjectItem(it, "name");
-            snprintf(what, size, "%s", cJSON_IsString(name) ? name->valuestring : "(model)");
+        const char *did = it ? change(items, it, i) : NULL;
+        if (did && seen++ == k) {
+            snprintf(what, size, "%s", did);
             out = cJSON_PrintUnformatted(root);
             *index = i;
         }
         cJSON_Delete(root);
+        if (!it)
+            break;
     }
     return out;
 }
 
 /* ---- 1. a constraint written twice ----------------------------------- */
 
-static int duplicate_constraint(cJSON *root, cJSON *items, cJSON *item, int index)
+static const char *duplicate_constraint(cJSON *items, cJSON *item, int index)
 {
-    (void)root;
     int point = is_type(item, "rigid_point");
     if (!(point || is_type(item, "link") || is_type(item, "nh_point")))
-        return 0;
+        return NULL;
     if (point && number(item, "forces", 1) + number(item, "moments", 1) <= 0)
-        return 0;
+        return NULL;
     add_twin(items, item, index);
-    return 1;
+    return item_name(item);
 }
 
 /* ---- 2. an elastic item split in halves ------------------------------ */
 
-static int split_elastic(cJSON *root, cJSON *items, cJSON *item, int index)
+static const char *split_elastic(cJSON *items, cJSON *item, int index)
 {
-    (void)root;
     static const char *fields[] = {"stiffness", "damping", "inertia", "preload",
                                    "force", "moment", "g"};
     if (!(is_type(item, "spring") || is_type(item, "flex_point") || is_type(item, "load") ||
           is_type(item, "weight") || is_type(item, "beam")))
-        return 0;
+        return NULL;
     if (is_type(item, "weight") && !cJSON_GetObjectItem(item, "g"))
         cJSON_AddNumberToObject(item, "g", 9.81);
     for (size_t f = 0; f < sizeof fields / sizeof *fields; f++)
         halve(item, fields[f]);
     add_twin(items, item, index);
-    return 1;
+    return item_name(item);
 }
 
-/* ---- 3. the mirror image through y = 0 ------------------------------- */
+/* ---- 3. the mirror image through a coordinate plane ------------------ */
 
-/* Applied to every item (the whole model: index 0 reports it). */
-static int mirror_item(cJSON *item)
+/* Item mirrored through the plane normal to axis a (P = I - 2 e_a e_a^T). */
+static void mirror_item(cJSON *item, int a)
 {
     static const char *polar[] = {"location", "location1", "location2", "location3",
                                   "velocity", "axis",      "rolling_axis", "force"};
+    int normal = 1 << a, in_plane = 7 ^ normal;
     for (size_t f = 0; f < sizeof polar / sizeof *polar; f++)
-        map_field(item, polar[f], 2, -1, no_shift);
-    /* pseudovectors: -P w negates x and z */
-    map_field(item, "angular_velocity", 5, -1, no_shift);
-    map_field(item, "moment", 5, -1, no_shift);
-    /* P I P: the xy and yz products change sign, zx keeps it */
-    map_field(item, "productsofinertia", 3, -1, no_shift);
-    if (is_type(item, "weight") && cJSON_IsArray(cJSON_GetObjectItem(item, "g")))
-        map_field(item, "g", 2, -1, no_shift);
+        map_field(item, polar[f], normal, -1, no_shift);
+    /* pseudovectors, -P w: the components in the plane change sign */
+    map_field(item, "angular_velocity", in_plane, -1, no_shift);
+    map_field(item, "moment", in_plane, -1, no_shift);
+    /* P I P: a product (xy, yz, zx) with one index a changes sign */
+    map_field(item, "productsofinertia", (a != 2) | (a != 0) << 1 | (a != 1) << 2, -1,
+              no_shift);
+    if (is_type(item, "weight")) {
+        /* gravity is a polar vector; a scalar g acts along -z */
+        const cJSON *g = cJSON_GetObjectItem(item, "g");
+        if (!cJSON_IsArray(g) && a == 2) {
+            cJSON *vec = cJSON_CreateArray();
+            cJSON_AddItemToArray(vec, cJSON_CreateNumber(0));
+            cJSON_AddItemToArray(vec, cJSON_CreateNumber(0));
+            cJSON_AddItemToArray(vec, g ? cJSON_Duplicate(g, 1) : cJSON_CreateNumber(9.81));
+            cJSON_DeleteItemFromObject(item, "g");
+            cJSON_AddItemToObject(item, "g", vec);
+        } else if (cJSON_IsArray(g))
+            map_field(item, "g", normal, -1, no_shift);
+    }
     /* a twist preload is a moment about the (mirrored) line */
     if (number(item, "twist", 0) != 0)
         map_field(item, "preload", 1, -1, no_shift);
-    return 1;
 }
 
-static int each_item(cJSON *items, int (*fn)(cJSON *))
+static const char *mirror(cJSON *items, cJSON *item, int index)
 {
+    static const char *planes[] = {"mirrored through x = 0", "mirrored through y = 0",
+                                   "mirrored through z = 0"};
+    (void)item;
+    if (index >= 3)
+        return NULL;
     for (cJSON *it = items->child; it; it = it->next)
-        fn(it);
-    return 1;
-}
-
-static int mirror(cJSON *root, cJSON *items, cJSON *item, int index)
-{
-    (void)root, (void)item;
-    return index == 0 && each_item(items, mirror_item);
+        mirror_item(it, index);
+    return planes[index];
 }
 
 /* ---- 4. the origin moved --------------------------------------------- */
@@ -230,17 +244,17 @@ static double extent(const cJSON *items)
     return big > 0 ? big : 1;
 }
 
-static int shift(cJSON *root, cJSON *items, cJSON *item, int index)
+static const char *shift(cJSON *items, cJSON *item, int index)
 {
-    (void)root, (void)item;
+    (void)item;
     if (index != 0)
-        return 0;
+        return NULL;
     /* ten extents along a skew direction (not a power of two: the sums round) */
     double ext = 10 * extent(items), c[3] = {0.8 * ext, -0.5 * ext, 0.33 * ext};
     for (cJSON *it = items->child; it; it = it->next)
         for (size_t f = 0; f < sizeof points / sizeof *points; f++)
             map_field(it, points[f], 7, 1, c);
-    return 1;
+    return "origin moved";
 }
 
 /* ---- 5. neutral items ------------------------------------------------ */
@@ -273,14 +287,14 @@ static cJSON *between_bodies(cJSON *items, const char *type)
     return n;
 }
 
-static int neutral(cJSON *root, cJSON *items, cJSON *item, int index)
+static const char *neutral(cJSON *items, cJSON *item, int index)
 {
-    (void)root, (void)item;
+    (void)item;
     static const char *types[] = {"spring", "sensor", "actuator"};
     if (index >= 3)
-        return 0;
+        return NULL;
     between_bodies(items, types[index]);
-    return 1;
+    return types[index];
 }
 
 /* ---- the sweeps ------------------------------------------------------ */
