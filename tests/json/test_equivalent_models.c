@@ -401,6 +401,24 @@ static double check_twins(const char *file, const char *variant, const char *ite
     return worst;
 }
 
+/* How many items of the model text have a preload the equilibrium has to
+ * find (constraints, elastic items without a given preload): a variant
+ * with more, of a model whose preloads are indeterminate, changes the
+ * minimum-norm best guess. */
+static int preload_unknowns(const char *text)
+{
+    static const char *types[] = {"link",  "rigid_point", "flex_point", "nh_point",
+                                  "beam",  "triangle_3",  "triangle_5", "spring"};
+    cJSON *root = cJSON_Parse(text), *items = cJSON_GetObjectItem(root, "items");
+    int count = 0;
+    for (const cJSON *it = items ? items->child : NULL; it; it = it->next)
+        for (size_t t = 0; t < sizeof types / sizeof *types; t++)
+            count += is_type(it, types[t]) &&
+                     !(t == sizeof types / sizeof *types - 1 && cJSON_GetObjectItem(it, "preload"));
+    cJSON_Delete(root);
+    return count;
+}
+
 static void run(sweep *sw, const char *file, const char *text)
 {
     for (int c = 0; c < 2; c++) {
@@ -415,7 +433,7 @@ static void run(sweep *sw, const char *file, const char *text)
             snprintf(name, sizeof name, "%s: %s, %s%s", sw->name, file, what,
                      c ? " (orthonormal)" : "");
             variant_eigs v = variant_eigenvalues(variant, name, coords, NULL);
-            int loose = ref.warned && sw->change != mirror && sw->change != shift;
+            int loose = ref.warned && preload_unknowns(variant) > preload_unknowns(text);
             double d = variant_compare(name, &ref, &v, loose ? INFINITY : sw->tol);
             sw->worst = loose ? sw->worst : fmax(sw->worst, d);
             loose ? sw->loose++ : sw->compared++;
