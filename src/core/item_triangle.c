@@ -6,8 +6,8 @@
  *
  * Geometry: normal u by Newell's method (about the centroid, which is the
  * same sum), in-plane axes nu (the element axes, right-handed with u: see
- * triangle_axes), local corner coordinates (x_i, y_i) = nu^T l_i (not
- * centred), signed area A > 0 for that normal.  Corner i moves in plane by
+ * triangle_axes), local corner coordinates (x_i, y_i) = nu^T (l_i - c)
+ * about the centroid c, signed area A > 0 for that normal.  Corner i moves in plane by
  * (u_i, v_i) = nu^T (x - [r_i]x theta) of its body; triangle_5 also uses the
  * drilling rotation omega_i = u^T theta.
  *
@@ -88,11 +88,19 @@ typedef struct tri_local {
     double x[3], y[3], b[3], c[3], area2;
 } tri_local;
 
+/* The corners are taken about their centroid: triangle_5's strain field
+ * and drilling terms hold x and y themselves, not only their differences,
+ * and about a far origin its stiffness lost digits as the square of the
+ * distance (docs/reliability.md, "a mesh far from the origin"). */
 static void local_geometry(const citem *ci, tri_local *g)
 {
+    double cen[3], d[3];
+    for (int k = 0; k < 3; k++)
+        cen[k] = (ci->loc[0][k] + ci->loc[1][k] + ci->loc[2][k]) / 3;
     for (int i = 0; i < 3; i++) {
-        g->x[i] = v3_dot(ci->nu[0], ci->loc[i]);
-        g->y[i] = v3_dot(ci->nu[1], ci->loc[i]);
+        v3_sub(ci->loc[i], cen, d);
+        g->x[i] = v3_dot(ci->nu[0], d);
+        g->y[i] = v3_dot(ci->nu[1], d);
     }
     g->area2 = 0;
     for (int i = 0; i < 3; i++) {

@@ -10,21 +10,32 @@
  *     stiffness, damping, inertance and given preload, a flex_point's
  *     stiffness and damping, a load's force and moment, a weight's g, a
  *     beam's stiffness.
- *  3. The mirror image through the plane y = 0: points, axes and
- *     velocities P x (P = diag(1, -1, 1)), angular velocities and moments
- *     -P w (pseudovectors), inertia P I P (the xy and yz products change
- *     sign), a given twist preload (a moment about the mirrored line)
- *     negated.  A handedness error in a cross product would show here.
- *  4. The origin moved: every point + c, c ten times the model's extent
- *     along a skew direction.
+ *  3. The mirror image through each coordinate plane: points, axes and
+ *     velocities P x (P = I - 2 e e^T), angular velocities and moments
+ *     -P w (pseudovectors), inertia P I P (a product with one index on e
+ *     changes sign), gravity P g (the z = 0 mirror turns it up), a given
+ *     twist preload (a moment about the mirrored line) negated.
+ *  4. The origin moved: every point + c, c 10 and 1e4 times the model's
+ *     extent along a skew direction.
  *  5. Neutral items added: a spring of no stiffness and no damping, a
  *     sensor, an actuator.
- * A model whose preloads are indeterminate (the warning "some preloads
- * cannot be found uniquely") has a minimum-norm best guess that a
- * repeated or split item takes part in: for those the status and the
- * eigenvalue count only are compared (as in test_split_body.c).
- * Measured worst differences: see docs/reliability.md ("Equivalent
- * models") and the numbers this test prints.
+ * A variant that adds a preload unknown to a model whose preloads are
+ * indeterminate (the warning "some preloads cannot be found uniquely")
+ * changes the minimum-norm best guess: for those the status and the
+ * eigenvalue count only are compared (as in test_split_body.c; measured,
+ * only ex_9b's repeated links differ, by up to 5.5e-2).
+ * Measured on all 39 models, of the largest root: repeats 3.2e-14 (their
+ * preloads' sums 6.5e-15 of the largest preload), splits 3.4e-15,
+ * mirrors 1.7e-14, 10 extents 9.1e-15, neutral items 3.7e-15 (checked:
+ * 1e-12); 1e4 extents 2.1e-12 (checked: 1e-10; the shifted input costs
+ * about 10 eps per extent).  It found docs/reliability.md finding 23:
+ * cook_2's triangle_5 lost digits as the square of the distance from
+ * the origin, 1.1e-8 at 1e4 extents.  Each sweep fails when broken on
+ * purpose: one entry pair of skew3 with its sign changed (mirror,
+ * origin, repeats), line items' arms taken from the origin (origin), no
+ * redundancy warning (repeats), the damping not halved (splits), the
+ * zero spring given 1e-3 N/m (neutral), the products or the angular
+ * velocity not mirrored (mirror).
  */
 #include <cjson/cJSON.h>
 #include <stdio.h>
@@ -244,17 +255,30 @@ static double extent(const cJSON *items)
     return big > 0 ? big : 1;
 }
 
-static const char *shift(cJSON *items, cJSON *item, int index)
+/* Every point moved by far model extents along a skew direction (not
+ * along an axis, not by a power of two: the sums round), once (index 0);
+ * what: the label. */
+static const char *shift_by(cJSON *items, int index, double far, const char *what)
 {
-    (void)item;
     if (index != 0)
         return NULL;
-    /* ten extents along a skew direction (not a power of two: the sums round) */
-    double ext = 10 * extent(items), c[3] = {0.8 * ext, -0.5 * ext, 0.33 * ext};
+    double ext = far * extent(items), c[3] = {0.8 * ext, -0.5 * ext, 0.33 * ext};
     for (cJSON *it = items->child; it; it = it->next)
         for (size_t f = 0; f < sizeof points / sizeof *points; f++)
             map_field(it, points[f], 7, 1, c);
-    return "origin moved";
+    return what;
+}
+
+static const char *shift(cJSON *items, cJSON *item, int index)
+{
+    (void)item;
+    return shift_by(items, index, 10, "origin moved by 10 extents");
+}
+
+static const char *shift_far(cJSON *items, cJSON *item, int index)
+{
+    (void)item;
+    return shift_by(items, index, 1e4, "origin moved by 1e4 extents");
 }
 
 /* ---- 5. neutral items ------------------------------------------------ */
@@ -303,6 +327,7 @@ typedef struct sweep {
     const char *name;
     change_fn change;
     double tol;
+    int least; /* variants compared, at least (fewer: the sweep lost its items) */
     int compared, loose;
     double worst, worst_preload;
 } sweep;
@@ -452,11 +477,12 @@ int main(void)
     char *names[256], path[4096];
     int count = test_dir_files(EOM_EXAMPLE_MODELS, ".json", names, 256);
     sweep sweeps[] = {
-        {"constraint repeated", duplicate_constraint, 1e-12, 0, 0, 0, 0},
-        {"elastic item split", split_elastic, 1e-12, 0, 0, 0, 0},
-        {"mirror image", mirror, 1e-12, 0, 0, 0, 0},
-        {"origin moved", shift, 1e-12, 0, 0, 0, 0},
-        {"neutral item", neutral, 1e-12, 0, 0, 0, 0},
+        {"constraint repeated", duplicate_constraint, 1e-12, 330, 0, 0, 0, 0},
+        {"elastic item split", split_elastic, 1e-12, 220, 0, 0, 0, 0},
+        {"mirror image", mirror, 1e-12, 234, 0, 0, 0, 0},
+        {"origin moved", shift, 1e-12, 78, 0, 0, 0, 0},
+        {"origin moved far", shift_far, 1e-10, 78, 0, 0, 0, 0},
+        {"neutral item", neutral, 1e-12, 220, 0, 0, 0, 0},
     };
     int ns = (int)(sizeof sweeps / sizeof *sweeps);
     CHECK_MSG(count >= 30, "%d example models", count);
@@ -473,6 +499,10 @@ int main(void)
         printf("%s: %d variants compared, %d by status and count only; worst %.3g of the "
                "largest\n",
                sweeps[s].name, sweeps[s].compared, sweeps[s].loose, sweeps[s].worst);
+    for (int s = 0; s < ns; s++)
+        CHECK_MSG(sweeps[s].compared >= sweeps[s].least && sweeps[s].loose <= 30,
+                  "%s: %d variants compared, %d by status and count only", sweeps[s].name,
+                  sweeps[s].compared, sweeps[s].loose);
     printf("repeated constraints' preloads: worst sum %.3g of the largest preload\n",
            sweeps[0].worst_preload);
     return test_summary("json_equivalent_models");
