@@ -406,9 +406,12 @@ static double check_twins(const char *file, const char *variant, const char *ite
         if (strncmp(eom_warning(two.s, i), REDUNDANT, strlen(REDUNDANT)) == 0)
             warning = eom_warning(two.s, i);
     CHECK_MSG(warning != NULL, "%s: no redundancy warning", name);
+    char quoted[2][640]; /* as the list names them: item 'NAME' (type) */
+    snprintf(quoted[0], sizeof quoted[0], "'%s'", item);
+    snprintf(quoted[1], sizeof quoted[1], "'%s'", twin);
     if (warning && !strstr(warning, " more"))
-        CHECK_MSG(strstr(warning, twin) && strstr(warning, item), "%s: the warning '%s'", name,
-                  warning);
+        CHECK_MSG(strstr(warning, quoted[0]) && strstr(warning, quoted[1]),
+                  "%s: the warning '%s'", name, warning);
     const eom_preload *p = preload_of(one.r, index, item), *p1 = preload_of(two.r, index, item),
                       *p2 = preload_of(two.r, last, twin);
     double worst = 0, big = largest_preload(one.r);
