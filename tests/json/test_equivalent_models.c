@@ -33,7 +33,8 @@
  * the origin, 1.1e-8 at 1e4 extents.  Each sweep fails when broken on
  * purpose: one entry pair of skew3 with its sign changed (mirror,
  * origin, repeats), line items' arms taken from the origin (origin), no
- * redundancy warning (repeats), the damping not halved (splits), the
+ * redundancy warning or the indeterminate solve's last constraint row
+ * dropped (repeats), the damping not halved (splits), the
  * zero spring given 1e-3 N/m (neutral), the products or the angular
  * velocity not mirrored (mirror).
  */
