@@ -18,7 +18,10 @@
  *  4. The origin moved: every point + c, c 10 and 1e4 times the model's
  *     extent along a skew direction.
  *  5. Neutral items added: a spring of no stiffness and no damping, a
- *     sensor, an actuator.
+ *     sensor, an actuator: an output, or an input and its state, more,
+ *     and A and E the same between the states the models share (by name;
+ *     measured 1.4e-15 of their largest: the structured storage's
+ *     round-off).
  * A variant that adds a preload unknown to a model whose preloads are
  * indeterminate (the warning "some preloads cannot be found uniquely")
  * changes the minimum-norm best guess: for those the status and the
@@ -330,7 +333,7 @@ typedef struct sweep {
     double tol;
     int least; /* variants compared, at least (fewer: the sweep lost its items) */
     int compared, loose;
-    double worst, worst_preload;
+    double worst, worst_preload; /* neutral items: the worst change of A and E */
 } sweep;
 
 /* A model text loaded, built and linearised in physical states (r NULL
@@ -430,6 +433,67 @@ static double check_twins(const char *file, const char *variant, const char *ite
     return worst;
 }
 
+/* The largest difference between matrix which of r1 (n x n, states) and
+ * the same states' entries in r2's (found by name), relative to r1's
+ * largest entry; -1 when a state of r1 is not in r2. */
+static double state_difference(const eom_result *r1, const eom_result *r2, eom_matrix which)
+{
+    int n = eom_result_dimension(r1, EOM_DIM_STATES), n2 = eom_result_dimension(r2, EOM_DIM_STATES);
+    const double *m1 = eom_result_matrix(r1, which, NULL, NULL);
+    const double *m2 = eom_result_matrix(r2, which, NULL, NULL);
+    int *at = malloc((size_t)(n + 1) * sizeof *at);
+    double big = 0, d = 0;
+    for (int i = 0; at && i < n; i++) {
+        at[i] = -1;
+        for (int k = 0; k < n2 && at[i] < 0; k++)
+            if (strcmp(eom_result_state_name(r1, i), eom_result_state_name(r2, k)) == 0)
+                at[i] = k;
+        if (at[i] < 0)
+            d = -1;
+    }
+    for (int j = 0; at && m1 && m2 && d >= 0 && j < n; j++)
+        for (int i = 0; i < n; i++) {
+            big = fmax(big, fabs(m1[i + (size_t)j * n]));
+            d = fmax(d, fabs(m2[at[i] + (size_t)at[j] * n2] - m1[i + (size_t)j * n]));
+        }
+    free(at);
+    return big > 0 && d > 0 ? d / big : d;
+}
+
+/* A neutral item (what: its type) adds nothing (spring), an output
+ * (sensor), or an input and its state (actuator, docs/method.md "Names");
+ * A and E keep their entries between the states they share, by name
+ * (physical states); the largest difference, relative. */
+static double check_neutral(const char *file, const char *text, const char *variant,
+                            const char *what)
+{
+    char name[600];
+    snprintf(name, sizeof name, "%s, a neutral %s", file, what);
+    linearised one = linearise_text(text, name), two = linearise_text(variant, name);
+    double worst = 0;
+    if (one.r) {
+        int more_in = strcmp(what, "actuator") == 0, more_out = strcmp(what, "sensor") == 0;
+        CHECK_MSG(two.r != NULL, "%s: refused (%s)", name, eom_errmsg(two.s));
+        for (int d = EOM_DIM_STATES; two.r && d <= EOM_DIM_OUTPUTS; d++) {
+            int extra = d == EOM_DIM_OUTPUTS ? more_out : more_in;
+            CHECK_MSG(eom_result_dimension(two.r, d) == eom_result_dimension(one.r, d) + extra,
+                      "%s: dimension %d is %d, %d as written", name, d,
+                      eom_result_dimension(two.r, d), eom_result_dimension(one.r, d));
+        }
+        static const eom_matrix shared[] = {EOM_A, EOM_E};
+        for (int k = 0; two.r && k < 2; k++) {
+            double d = state_difference(one.r, two.r, shared[k]);
+            worst = fmax(worst, d);
+            CHECK_MSG(d >= 0 && d <= 1e-12,
+                      "%s: %s moved by %.3g of its largest (-1: a state lost)", name,
+                      k ? "E" : "A", d);
+        }
+    }
+    linearised_free(&one);
+    linearised_free(&two);
+    return worst;
+}
+
 /* How many items of the model text have a preload the equilibrium has to
  * find (constraints, elastic items without a given preload): a variant
  * with more, of a model whose preloads are indeterminate, changes the
@@ -466,6 +530,9 @@ static void run(sweep *sw, const char *file, const char *text)
             double d = variant_compare(name, &ref, &v, loose ? INFINITY : sw->tol);
             sw->worst = loose ? sw->worst : fmax(sw->worst, d);
             loose ? sw->loose++ : sw->compared++;
+            if (sw->change == neutral && !c)
+                sw->worst_preload =
+                    fmax(sw->worst_preload, check_neutral(file, text, variant, what));
             if (sw->change == duplicate_constraint && !c)
                 sw->worst_preload =
                     fmax(sw->worst_preload, check_twins(file, variant, what, index, !ref.warned));
@@ -509,5 +576,7 @@ int main(void)
                   sweeps[s].compared, sweeps[s].loose);
     printf("repeated constraints' preloads: worst sum %.3g of the largest preload\n",
            sweeps[0].worst_preload);
+    printf("neutral items: A and E moved by %.3g of their largest at most\n",
+           sweeps[ns - 1].worst_preload);
     return test_summary("json_equivalent_models");
 }
