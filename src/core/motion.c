@@ -113,6 +113,11 @@ static int violates(const eomi_model *m, const citem *ci, double size[2], double
     return bad;
 }
 
+/* |a| without v3_norm's range care: the steadiness test's sums out of
+ * the range end as no verdict (forbidden_acceleration), and it runs on
+ * every hinge of every linearisation. */
+static double plain_norm(const double a[3]) { return sqrt(v3_dot(a, a)); }
+
 /* The acceleration of the point of body b at arm r when v and w stay
  * constant, w x (w x r), with w taken as unit w (so that spins far out of
  * the range give no overflow: both sides of the test scale by unit^2);
@@ -125,10 +130,10 @@ static void point_acceleration(const eomi_model *m, int b, const double r[3], do
 {
     const double *v, *w;
     body_motion(m, b, &v, &w);
-    double wu[3] = {w[0] * unit, w[1] * unit, w[2] * unit}, wr[3], wn = v3_norm(wu);
+    double wu[3] = {w[0] * unit, w[1] * unit, w[2] * unit}, wr[3], wn = plain_norm(wu);
     v3_cross(wu, r, wr);
     v3_cross(wu, wr, a);
-    *scale += wn * wn * fmax(v3_norm(r), extent);
+    *scale += wn * wn * fmax(plain_norm(r), extent);
 }
 
 /* The relative velocity of the points of ci's two bodies at their
@@ -144,7 +149,7 @@ static void point_velocity(const eomi_model *m, const citem *ci, double dv[3], d
         v3_cross(w, ci->r[b], wr);
         for (int c = 0; c < 3; c++)
             dv[c] += (b ? -1 : 1) * (v[c] + wr[c]);
-        *scale += v3_norm(v) + v3_norm(wr);
+        *scale += plain_norm(v) + plain_norm(wr);
     }
 }
 
@@ -164,12 +169,12 @@ static double forbidden_acceleration(const eomi_model *m, const citem *ci, doubl
         return 0;
     double dv[3], vscale, a[2][3], scale = 0, top = 0;
     point_velocity(m, ci, dv, &vscale);
-    if (!line && v3_norm(dv) > MOTION_RTOL * vscale)
+    if (!line && plain_norm(dv) > MOTION_RTOL * vscale)
         return 0;
     for (int b = 0; b < 2; b++) {
         const double *v, *w;
         body_motion(m, ci->body[b], &v, &w);
-        top = fmax(top, v3_norm(w));
+        top = fmax(top, v3_norm(w)); /* in range: it sets the unit */
     }
     double unit = top > 0 && top <= DBL_MAX ? 1 / top : 1;
     for (int b = 0; b < 2; b++)
@@ -203,7 +208,7 @@ static const char *body_label(const eomi_model *m, int b)
 
 int eomi_check_reference_motion(const eomi_model *m)
 {
-    double extent = eomi_model_extent(m);
+    double extent = -1; /* the model's size, found when first needed */
     for (int i = 0; i < m->nitems; i++) {
         const citem *ci = &m->items[i];
         if (ci->set != ROWS_CONSTRAINT && ci->set != ROWS_NH)
@@ -211,7 +216,13 @@ int eomi_check_reference_motion(const eomi_model *m)
         double size[2], rel;
         char label[EOMI_LABEL_SIZE];
         if (!violates(m, ci, size, &rel)) {
-            double acc = forbidden_acceleration(m, ci, extent);
+            /* judged against the arms first: the size only enlarges the
+             * scale, so a motion steady against its arms is steady */
+            double acc = forbidden_acceleration(m, ci, 0);
+            if (acc > MOTION_RTOL && extent < 0)
+                extent = eomi_model_extent(m);
+            if (acc > MOTION_RTOL)
+                acc = forbidden_acceleration(m, ci, extent);
             if (acc <= MOTION_RTOL)
                 continue;
             return eomi_error(m->sys, EOM_ERR_INVALID_VALUE,
