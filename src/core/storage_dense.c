@@ -674,18 +674,22 @@ static int dense_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int ncol
                            const double *B, int ldb, double *W, int ldw)
 {
     int n6 = e->n6, k1 = e->k1, q = e->nrow[ROWS_CONSTRAINT];
-    if (e->null_len == 1.0)
-        return la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
-    double *SB = la_scratch(al, (size_t)q * ncols + 1); /* (S J D) Z = S B */
-    if (!SB)
-        return EOM_ERR_NOMEM;
-    la_copy(q, ncols, B, ldb, SB, q);
-    eomi_force_rows_scale(eomi_row_length(e->null_len), q, n6, e->rows[ROWS_CONSTRAINT], q, ncols,
-                          SB, q);
-    int st = la_qr_solve(al, &e->fJ, ncols, SB, q, W, ldw);
-    eomi_free(al, SB);
-    if (st)
-        return st;
+    double srow = eomi_row_length(e->null_len);
+    if (srow == 1.0) { /* S = I: no copy of B to scale */
+        int st = la_qr_solve(al, &e->fJ, ncols, B, ldb, W, ldw);
+        if (st || e->null_len == 1.0)
+            return st;
+    } else {
+        double *SB = la_scratch(al, (size_t)q * ncols + 1); /* (S J D) Z = S B */
+        if (!SB)
+            return EOM_ERR_NOMEM;
+        la_copy(q, ncols, B, ldb, SB, q);
+        eomi_force_rows_scale(srow, q, n6, e->rows[ROWS_CONSTRAINT], q, ncols, SB, q);
+        int st = la_qr_solve(al, &e->fJ, ncols, SB, q, W, ldw);
+        eomi_free(al, SB);
+        if (st)
+            return st;
+    }
     eomi_null_scale_rows(e->null_len, n6, ncols, W, ldw);
     if (k1 == 0) /* null(J) = {0}: D Z is the only solution */
         return EOM_OK;

@@ -184,6 +184,10 @@ static void weigh_listed(const int *rot, int nrot, double w, int ncols, double *
     }
 }
 
+/* Whether S is I (below a length of 2^10: eomi_row_length's rule), so
+ * that nothing is scaled, copied or allocated for it. */
+static int rows_unscaled(const eomi_eqs *e) { return eomi_row_length(e->null_len) == 1.0; }
+
 /* S's diagonal (q, allocated), or NULL out of memory. */
 static double *force_rows(const eomi_allocator *al, const eomi_eqs *e)
 {
@@ -197,6 +201,8 @@ static double *force_rows(const eomi_allocator *al, const eomi_eqs *e)
 static int scale_force_rows(const eomi_allocator *al, const eomi_eqs *e, int ncols, double *X,
                             int ldx)
 {
+    if (rows_unscaled(e))
+        return EOM_OK;
     double *s = force_rows(al, e);
     if (!s)
         return EOM_ERR_NOMEM;
@@ -213,13 +219,13 @@ static int weighted_transpose(const eomi_allocator *al, const eomi_eqs *e, la_sp
     int st = la_sp_transpose(al, &e->sJ, At);
     if (st || e->null_len == 1.0)
         return st;
-    double *s = force_rows(al, e), w[6];
-    if (!s)
+    double *s = rows_unscaled(e) ? NULL : force_rows(al, e), w[6];
+    if (!rows_unscaled(e) && !s)
         return EOM_ERR_NOMEM;
     row_weights(e->null_len, WEIGH_D, w);
     for (int c = 0; c < At->n; c++) /* column c of J^T: row c of J */
         for (la_index k = At->p[c]; k < At->p[c + 1]; k++)
-            At->x[k] *= w[At->i[k] % 6] * s[c];
+            At->x[k] *= w[At->i[k] % 6] * (s ? s[c] : 1.0);
     eomi_free(al, s);
     return EOM_OK;
 }
@@ -775,8 +781,11 @@ static int sparse_minnorm_J(const eomi_allocator *al, const eomi_eqs *e, int nco
                             const double *B, int ldb, double *W, int ldw)
 {
     int q = e->nrow[ROWS_CONSTRAINT];
-    if (e->null_len == 1.0)
-        return la_sqr_minnorm_t(&e->qJ, ncols, B, ldb, W, ldw);
+    if (rows_unscaled(e)) {
+        int st = la_sqr_minnorm_t(&e->qJ, ncols, B, ldb, W, ldw);
+        weigh_rows(e, WEIGH_D, ncols, W, ldw); /* nothing where L = 1 */
+        return st;
+    }
     double *SB = la_scratch(al, (size_t)q * ncols + 1);
     if (!SB)
         return EOM_ERR_NOMEM;
